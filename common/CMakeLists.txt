@@ -1,0 +1,26 @@
+# common/: the FCS core (pure C++17 + Eigen: no DDS, no clock, no I/O), plus the config loader and
+# the trace/metrics writers that the simulator and the services share.
+
+add_library(fcs_core STATIC
+  core/src/types.cpp
+  core/src/model.cpp
+  core/src/actuator.cpp
+  core/src/allocator.cpp
+  core/src/riccati.cpp
+  core/src/design.cpp
+  core/src/controller.cpp
+  core/src/reference.cpp
+  core/src/metrics.cpp
+  core/src/scenario.cpp
+  core/src/closed_loop.cpp
+)
+target_include_directories(fcs_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core/include)
+target_link_libraries(fcs_core PUBLIC Eigen3::Eigen PRIVATE fcs_slicot fcs_warnings)
+
+add_library(fcs_config STATIC config/src/loader.cpp)
+target_include_directories(fcs_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/config/include)
+target_link_libraries(fcs_config PUBLIC fcs_core PRIVATE yaml-cpp fcs_warnings)
+
+add_library(fcs_io STATIC io/src/trace_csv.cpp io/src/metrics_json.cpp)
+target_include_directories(fcs_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/io/include)
+target_link_libraries(fcs_io PUBLIC fcs_core PRIVATE fcs_warnings)

@@ -1,0 +1,373 @@
+#include "fcs/config/loader.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <initializer_list>
+#include <sstream>
+
+namespace fcs::config {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string kind_of(const YAML::Node& n) {
+  switch (n.Type()) {
+    case YAML::NodeType::Null: return "nothing (null)";
+    case YAML::NodeType::Scalar: return "'" + n.Scalar() + "'";
+    case YAML::NodeType::Sequence: return "a list of " + std::to_string(n.size());
+    case YAML::NodeType::Map: return "a mapping";
+    case YAML::NodeType::Undefined: break;
+  }
+  return "nothing";
+}
+
+// One YAML document and where it came from; every accessor throws ConfigError naming file and key.
+class Doc {
+ public:
+  explicit Doc(const std::string& path) : path_(path) {
+    std::ifstream f(path);
+    if (!f) throw ConfigError(path + ": cannot open file");
+    try {
+      root_ = YAML::LoadFile(path);
+    } catch (const YAML::Exception& e) {
+      std::ostringstream os;
+      os << path << ":" << e.mark.line + 1 << ":" << e.mark.column + 1 << ": YAML syntax error: " << e.msg;
+      throw ConfigError(os.str());
+    }
+    if (!root_.IsMap()) throw ConfigError(path + ": expected a mapping of keys at the top level, got " + kind_of(root_));
+  }
+  const YAML::Node& root() const { return root_; }
+  const std::string& path() const { return path_; }
+
+  [[noreturn]] void fail(const std::string& key, const std::string& expected, const YAML::Node& got) const {
+    throw ConfigError(path_ + ": key '" + key + "': expected " + expected + ", got " + kind_of(got));
+  }
+  [[noreturn]] void fail_msg(const std::string& key, const std::string& msg) const {
+    throw ConfigError(path_ + ": key '" + key + "': " + msg);
+  }
+
+  YAML::Node child(const YAML::Node& map, const std::string& prefix, const std::string& key) const {
+    const YAML::Node n = map[key];
+    if (!n.IsDefined()) throw ConfigError(path_ + ": key '" + join(prefix, key) + "' is missing");
+    return n;
+  }
+
+  static std::string join(const std::string& prefix, const std::string& key) {
+    return prefix.empty() ? key : prefix + "." + key;
+  }
+
+  // Rejects keys the schema does not know (typos would otherwise be silently ignored).
+  void only_keys(const YAML::Node& map, const std::string& prefix, std::initializer_list<const char*> known) const {
+    for (const auto& kv : map) {
+      const std::string k = kv.first.as<std::string>();
+      bool ok = false;
+      std::string list;
+      for (const char* c : known) {
+        ok = ok || k == c;
+        list += (list.empty() ? "" : ", ") + std::string(c);
+      }
+      if (!ok) throw ConfigError(path_ + ": key '" + join(prefix, k) + "' is not known here (known keys: " + list + ")");
+    }
+  }
+
+  double number(const YAML::Node& map, const std::string& prefix, const std::string& key) const {
+    const YAML::Node n = child(map, prefix, key);
+    return to_number(n, join(prefix, key));
+  }
+  double to_number(const YAML::Node& n, const std::string& full_key) const {
+    if (!n.IsScalar()) fail(full_key, "a number", n);
+    double v = 0.0;
+    try {
+      v = n.as<double>();
+    } catch (const YAML::Exception&) {
+      fail(full_key, "a number", n);
+    }
+    if (!std::isfinite(v)) fail(full_key, "a finite number", n);
+    return v;
+  }
+  double non_negative(const YAML::Node& map, const std::string& prefix, const std::string& key) const {
+    const double v = number(map, prefix, key);
+    if (v < 0.0) fail(join(prefix, key), "a number >= 0", map[key]);
+    return v;
+  }
+  double positive(const YAML::Node& map, const std::string& prefix, const std::string& key) const {
+    const double v = number(map, prefix, key);
+    if (!(v > 0.0)) fail(join(prefix, key), "a number > 0", map[key]);
+    return v;
+  }
+  int integer(const YAML::Node& map, const std::string& prefix, const std::string& key, int min_value) const {
+    const YAML::Node n = child(map, prefix, key);
+    const std::string full = join(prefix, key);
+    if (!n.IsScalar()) fail(full, "a whole number >= " + std::to_string(min_value), n);
+    long long v = 0;
+    try {
+      v = n.as<long long>();
+    } catch (const YAML::Exception&) {
+      fail(full, "a whole number >= " + std::to_string(min_value), n);
+    }
+    if (v < min_value || v > 1000000) fail(full, "a whole number >= " + std::to_string(min_value), n);
+    return static_cast<int>(v);
+  }
+  bool boolean(const YAML::Node& map, const std::string& prefix, const std::string& key) const {
+    const YAML::Node n = child(map, prefix, key);
+    if (!n.IsScalar()) fail(join(prefix, key), "true or false", n);
+    try {
+      return n.as<bool>();
+    } catch (const YAML::Exception&) {
+      fail(join(prefix, key), "true or false", n);
+    }
+  }
+  std::string string(const YAML::Node& map, const std::string& prefix, const std::string& key) const {
+    const YAML::Node n = child(map, prefix, key);
+    if (!n.IsScalar() || n.Scalar().empty()) fail(join(prefix, key), "a non-empty string", n);
+    return n.Scalar();
+  }
+  std::string one_of(const YAML::Node& map, const std::string& prefix, const std::string& key,
+                     std::initializer_list<const char*> options) const {
+    const std::string v = string(map, prefix, key);
+    std::string list;
+    for (const char* o : options) {
+      if (v == o) return v;
+      list += (list.empty() ? "" : ", ") + std::string(o);
+    }
+    fail(join(prefix, key), "one of " + list, map[key]);
+  }
+  YAML::Node mapping(const YAML::Node& map, const std::string& prefix, const std::string& key) const {
+    const YAML::Node n = child(map, prefix, key);
+    if (!n.IsMap()) fail(join(prefix, key), "a mapping", n);
+    return n;
+  }
+  template <int N>
+  Eigen::Matrix<double, N, 1> vector(const YAML::Node& map, const std::string& prefix, const std::string& key) const {
+    const YAML::Node n = child(map, prefix, key);
+    const std::string full = join(prefix, key);
+    if (!n.IsSequence() || n.size() != static_cast<std::size_t>(N)) fail(full, "a list of " + std::to_string(N) + " numbers", n);
+    Eigen::Matrix<double, N, 1> v;
+    for (int i = 0; i < N; ++i) v[i] = to_number(n[static_cast<std::size_t>(i)], full + "[" + std::to_string(i) + "]");
+    return v;
+  }
+  template <int R, int C>
+  Eigen::Matrix<double, R, C> matrix(const YAML::Node& map, const std::string& prefix, const std::string& key) const {
+    const YAML::Node n = child(map, prefix, key);
+    const std::string full = join(prefix, key);
+    const std::string shape = "a " + std::to_string(R) + "x" + std::to_string(C) + " matrix (a list of " +
+                              std::to_string(R) + " rows of " + std::to_string(C) + " numbers)";
+    if (!n.IsSequence() || n.size() != static_cast<std::size_t>(R)) fail(full, shape, n);
+    Eigen::Matrix<double, R, C> m;
+    for (int i = 0; i < R; ++i) {
+      const YAML::Node row = n[static_cast<std::size_t>(i)];
+      const std::string rk = full + "[" + std::to_string(i) + "]";
+      if (!row.IsSequence() || row.size() != static_cast<std::size_t>(C)) {
+        fail(rk, "a row of " + std::to_string(C) + " numbers (the whole key must be " + shape + ")", row);
+      }
+      for (int j = 0; j < C; ++j) m(i, j) = to_number(row[static_cast<std::size_t>(j)], rk + "[" + std::to_string(j) + "]");
+    }
+    return m;
+  }
+
+ private:
+  std::string path_;
+  YAML::Node root_;
+};
+
+// Finds <scenario dir>/../<kind>/<name>.yaml; an unknown name lists the ones that exist.
+std::string preset_path(const Doc& scenario, const std::string& key, const std::string& kind) {
+  const std::string name = scenario.string(scenario.root(), "", key);
+  if (name.find('/') != std::string::npos || name.find("..") != std::string::npos) {
+    scenario.fail(key, "a preset name (no path separators)", scenario.root()[key]);
+  }
+  const fs::path dir = fs::path(scenario.path()).parent_path().parent_path() / kind;
+  const fs::path file = dir / (name + ".yaml");
+  if (fs::exists(file)) return file.string();
+  std::string known;
+  std::error_code ec;
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    if (e.path().extension() == ".yaml") names.push_back(e.path().stem().string());
+  }
+  std::sort(names.begin(), names.end());
+  for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
+  scenario.fail_msg(key, "unknown " + kind + " preset '" + name + "' (no file " + file.string() + "; known: " +
+                             (known.empty() ? "none" : known) + ")");
+}
+
+}  // namespace
+
+AircraftModel load_aircraft(const std::string& path) {
+  const Doc d(path);
+  const YAML::Node& r = d.root();
+  d.only_keys(r, "", {"name", "description", "M_si", "Z_gamma_si", "surfaces", "uncertainty_f_delta", "disturbance_d"});
+  AircraftModel m;
+  m.M = d.matrix<kStates, kStates>(r, "", "M_si");
+  m.Z_gamma = d.matrix<kStates, kSurfaces>(r, "", "Z_gamma_si");
+
+  const YAML::Node surfaces = d.mapping(r, "", "surfaces");
+  for (const auto& kv : surfaces) {
+    const std::string n = kv.first.as<std::string>();
+    if (surface_index(n) < 0) {
+      d.fail_msg("surfaces." + n, "unknown surface (known: left_elevon, right_elevon, pitch_flap, left_amt, right_amt)");
+    }
+  }
+  for (int i = 0; i < kSurfaces; ++i) {
+    const std::string name(kSurfaceNames[static_cast<std::size_t>(i)]);
+    const std::string pre = "surfaces." + name;
+    const YAML::Node s = d.mapping(surfaces, "surfaces", name);
+    d.only_keys(s, pre, {"position_min_deg", "position_max_deg", "rate_limit_deg_s", "failsafe_position_deg"});
+    SurfaceLimits& l = m.limits[static_cast<std::size_t>(i)];
+    const double lo = d.number(s, pre, "position_min_deg");
+    const double hi = d.number(s, pre, "position_max_deg");
+    if (!(hi > lo)) d.fail(pre + ".position_max_deg", "a number greater than position_min_deg (" + std::to_string(lo) + ")", s["position_max_deg"]);
+    const double rate = d.positive(s, pre, "rate_limit_deg_s");
+    const double fs_pos = d.number(s, pre, "failsafe_position_deg");
+    if (fs_pos < lo || fs_pos > hi) d.fail(pre + ".failsafe_position_deg", "a number within [position_min_deg, position_max_deg]", s["failsafe_position_deg"]);
+    l.position_min_rad = lo * kRadPerDeg;
+    l.position_max_rad = hi * kRadPerDeg;
+    l.rate_limit_rad_s = rate * kRadPerDeg;
+    l.failsafe_position_rad = fs_pos * kRadPerDeg;
+  }
+
+  const YAML::Node u = d.mapping(r, "", "uncertainty_f_delta");
+  d.only_keys(u, "uncertainty_f_delta", {"enabled", "gain", "yaw_factor"});
+  m.uncertainty_enabled = d.boolean(u, "uncertainty_f_delta", "enabled");
+  m.f_delta_gain = d.number(u, "uncertainty_f_delta", "gain");
+  m.f_delta_yaw_factor = d.number(u, "uncertainty_f_delta", "yaw_factor");
+
+  const YAML::Node dd = d.mapping(r, "", "disturbance_d");
+  d.only_keys(dd, "disturbance_d", {"enabled", "gain_rad", "weights"});
+  m.disturbance_enabled = d.boolean(dd, "disturbance_d", "enabled");
+  m.disturbance_gain_rad = d.number(dd, "disturbance_d", "gain_rad");
+  m.disturbance_weights = d.vector<kSurfaces>(dd, "disturbance_d", "weights");
+  return m;
+}
+
+ActuatorPreset load_actuator_preset(const std::string& path) {
+  const Doc d(path);
+  const YAML::Node& r = d.root();
+  ActuatorPreset p;
+  const std::string kind = d.one_of(r, "", "nonlinearity", {"none", "dead_zone", "backlash"});
+  p.slope = d.positive(r, "", "slope");
+  p.lag_time_constant_s = d.non_negative(r, "", "lag_time_constant_s");
+  if (kind == "none") {
+    d.only_keys(r, "", {"description", "nonlinearity", "slope", "lag_time_constant_s"});
+    p.kind = NonlinearityKind::kNone;
+  } else if (kind == "dead_zone") {
+    d.only_keys(r, "", {"description", "nonlinearity", "slope", "lag_time_constant_s", "dead_zone_right_rad", "dead_zone_left_rad"});
+    p.kind = NonlinearityKind::kDeadZone;
+    p.deadzone_right_rad = d.positive(r, "", "dead_zone_right_rad");
+    p.deadzone_left_rad = d.positive(r, "", "dead_zone_left_rad");
+  } else {
+    d.only_keys(r, "", {"description", "nonlinearity", "slope", "lag_time_constant_s", "backlash_right_rad", "backlash_left_rad", "backlash_initial_output_rad"});
+    p.kind = NonlinearityKind::kBacklash;
+    p.backlash_right_rad = d.positive(r, "", "backlash_right_rad");
+    p.backlash_left_rad = d.number(r, "", "backlash_left_rad");
+    if (!(p.backlash_left_rad < 0.0)) d.fail("backlash_left_rad", "a number < 0 (Z_l < 0, eq. 10)", r["backlash_left_rad"]);
+    p.backlash_initial_output_rad = d.number(r, "", "backlash_initial_output_rad");
+  }
+  return p;
+}
+
+AllocatorConfig load_allocator(const std::string& path) {
+  const Doc d(path);
+  const YAML::Node& r = d.root();
+  d.only_keys(r, "", {"description", "type", "weights_B"});
+  AllocatorConfig a;
+  d.one_of(r, "", "type", {"pseudo_inverse"});
+  a.kind = AllocatorKind::kPseudoInverse;
+  a.B_diagonal = d.vector<kSurfaces>(r, "", "weights_B");
+  for (int i = 0; i < kSurfaces; ++i) {
+    if (!(a.B_diagonal[i] > 0.0)) d.fail("weights_B[" + std::to_string(i) + "]", "a number > 0", r["weights_B"][i]);
+  }
+  return a;
+}
+
+ControllerConfig load_controller(const std::string& path) {
+  const Doc d(path);
+  const YAML::Node& r = d.root();
+  ControllerConfig c;
+  const std::string type = d.one_of(r, "", "type", {"adaptive_nn", "baseline"});
+  c.k1 = d.positive(r, "", "k1");
+  c.J_diagonal = d.vector<kStates>(r, "", "riccati_J_diagonal");
+  for (int i = 0; i < kStates; ++i) {
+    if (!(c.J_diagonal[i] > 0.0)) d.fail("riccati_J_diagonal[" + std::to_string(i) + "]", "a number > 0 (J positive definite)", r["riccati_J_diagonal"][i]);
+  }
+  c.max_riccati_relative_residual = d.positive(r, "", "riccati_max_relative_residual");
+  if (type == "baseline") {
+    d.only_keys(r, "", {"description", "type", "k1", "riccati_J_diagonal", "riccati_max_relative_residual"});
+    c.kind = ControllerKind::kBaseline;
+    return c;
+  }
+  d.only_keys(r, "", {"description", "type", "k1", "riccati_J_diagonal", "riccati_max_relative_residual", "k2",
+                      "adaptation_gain_Gamma", "rbf", "robust_term", "boundary_layer_delta"});
+  c.kind = ControllerKind::kAdaptiveNn;
+  AdaptiveNnParameters& a = c.adaptive;
+  a.k2 = d.non_negative(r, "", "k2");
+  a.adaptation_gain = d.non_negative(r, "", "adaptation_gain_Gamma");
+  const YAML::Node rbf = d.mapping(r, "", "rbf");
+  d.only_keys(rbf, "rbf", {"nodes", "center_min", "center_max", "width_b"});
+  a.rbf_nodes = d.integer(rbf, "rbf", "nodes", 2);
+  a.rbf_center_min = d.number(rbf, "rbf", "center_min");
+  a.rbf_center_max = d.number(rbf, "rbf", "center_max");
+  if (!(a.rbf_center_max > a.rbf_center_min)) d.fail("rbf.center_max", "a number greater than rbf.center_min", rbf["center_max"]);
+  a.rbf_width_b = d.positive(rbf, "rbf", "width_b");
+  const std::string robust = d.one_of(r, "", "robust_term", {"sign", "saturation"});
+  a.robust_term = robust == "sign" ? RobustTerm::kSign : RobustTerm::kSaturation;
+  a.boundary_layer_delta = d.positive(r, "", "boundary_layer_delta");
+  return c;
+}
+
+Scenario load_scenario(const std::string& path) {
+  const Doc d(path);
+  const YAML::Node& r = d.root();
+  d.only_keys(r, "", {"name", "description", "aircraft", "actuator", "allocator", "controller", "duration_s", "step_s",
+                      "initial_state", "reference"});
+  Scenario s;
+  s.source_file = path;
+  s.name = d.string(r, "", "name");
+  s.aircraft = load_aircraft(preset_path(d, "aircraft", "aircraft"));
+  s.actuator_preset_name = d.string(r, "", "actuator");
+  s.actuator = load_actuator_preset(preset_path(d, "actuator", "actuators"));
+  s.allocator = load_allocator(preset_path(d, "allocator", "allocators"));
+  s.allocator.name = d.string(r, "", "allocator");
+  s.controller = load_controller(preset_path(d, "controller", "controllers"));
+  s.controller.name = d.string(r, "", "controller");
+
+  s.duration_s = d.positive(r, "", "duration_s");
+  s.step_s = d.positive(r, "", "step_s");
+  if (s.step_s > s.duration_s) d.fail("step_s", "a step no longer than duration_s", r["step_s"]);
+  if (std::abs(s.duration_s / s.step_s - std::round(s.duration_s / s.step_s)) > 1e-6) {
+    d.fail("duration_s", "a whole number of steps of step_s", r["duration_s"]);
+  }
+
+  const YAML::Node x0 = d.mapping(r, "", "initial_state");
+  d.only_keys(x0, "initial_state", {"alpha_deg", "beta_deg", "p_deg_s", "q_deg_s", "r_deg_s"});
+  const char* x0_keys[kStates] = {"alpha_deg", "beta_deg", "p_deg_s", "q_deg_s", "r_deg_s"};
+  for (int i = 0; i < kStates; ++i) s.initial_state[i] = d.number(x0, "initial_state", x0_keys[i]) * kRadPerDeg;
+
+  const YAML::Node ref = d.child(r, "", "reference");
+  if (!ref.IsSequence()) d.fail("reference", "a list of steps {channel, value_deg | value_deg_s, start_s, end_s}", ref);
+  std::vector<ReferenceStep> steps;
+  for (std::size_t i = 0; i < ref.size(); ++i) {
+    const std::string pre = "reference[" + std::to_string(i) + "]";
+    const YAML::Node e = ref[i];
+    if (!e.IsMap()) d.fail(pre, "a mapping {channel, value_deg | value_deg_s, start_s, end_s}", e);
+    ReferenceStep st;
+    const std::string ch = d.one_of(e, pre, "channel", {"alpha", "beta", "p"});
+    st.axis = ch == "alpha" ? 0 : ch == "beta" ? 1 : 2;
+    const char* value_key = st.axis == 2 ? "value_deg_s" : "value_deg";
+    d.only_keys(e, pre, {"channel", value_key, "start_s", "end_s"});
+    st.value = d.number(e, pre, value_key) * kRadPerDeg;
+    st.start_s = d.non_negative(e, pre, "start_s");
+    st.end_s = d.number(e, pre, "end_s");
+    if (!(st.end_s > st.start_s)) d.fail(pre + ".end_s", "a time after start_s", e["end_s"]);
+    steps.push_back(st);
+  }
+  s.reference = ReferenceProfile(std::move(steps));
+  return s;
+}
+
+}  // namespace fcs::config

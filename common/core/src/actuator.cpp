@@ -1,0 +1,108 @@
+#include "fcs/actuator.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace fcs {
+
+double dead_zone(double u, double slope, double z_right, double z_left) {
+  // eq. 7
+  if (u >= z_right) return slope * (u - z_right);
+  if (u <= -z_left) return slope * (u + z_left);
+  return 0.0;
+}
+
+double Backlash::step(double u) {
+  // eq. 10: the output is dragged up by phi (u - Z_r), down by phi (u - Z_l), and holds between.
+  const double pushed_up = slope_ * (u - z_right_);
+  const double pushed_down = slope_ * (u - z_left_);
+  if (pushed_up > output_) {
+    output_ = pushed_up;
+  } else if (pushed_down < output_) {
+    output_ = pushed_down;
+  }
+  return output_;
+}
+
+ActuatorChannel::ActuatorChannel(const SurfaceLimits& limits, const ActuatorPreset& preset)
+    : limits_(limits),
+      preset_(preset),
+      backlash_(preset.slope, preset.backlash_right_rad, preset.backlash_left_rad, preset.backlash_initial_output_rad) {
+  if (preset.kind == NonlinearityKind::kBacklash) output_ = preset.backlash_initial_output_rad;
+}
+
+double ActuatorChannel::nonlinearity(double u) {
+  switch (preset_.kind) {
+    case NonlinearityKind::kDeadZone:
+      return dead_zone(u, preset_.slope, preset_.deadzone_right_rad, preset_.deadzone_left_rad);
+    case NonlinearityKind::kBacklash:
+      return backlash_.step(u);
+    case NonlinearityKind::kNone:
+      break;
+  }
+  return preset_.slope * u;  // eq. 6 with epsilon = 0
+}
+
+ActuatorStepReport ActuatorChannel::step(double u_rad, double t_s, double dt_s) {
+  ActuatorStepReport rep;
+  FaultContext ctx{t_s, dt_s, &limits_, u_prev_, output_};
+  const double lo = limits_.position_min_rad, hi = limits_.position_max_rad;
+
+  // 1. command-replacing faults
+  double u = fault_ ? fault_->on_command(u_rad, ctx) : u_rad;
+  // 2. rate limit around the previous command
+  const double rho = limits_.rate_limit_rad_s * (fault_ ? fault_->rate_limit_scale(ctx) : 1.0);
+  const double step_max = rho * dt_s;
+  const double rate_limited = std::clamp(u, u_prev_ - step_max, u_prev_ + step_max);
+  rep.rate_limited = rate_limited != u;
+  // 3. position clip
+  const double clipped = std::clamp(rate_limited, lo, hi);
+  rep.position_limited = clipped != rate_limited;
+  u_prev_ = clipped;
+  rep.command_rad = clipped;
+  // 4. input nonlinearity, 5. clip gamma
+  const double raw = nonlinearity(clipped);
+  double gamma = std::clamp(raw, lo, hi);
+  rep.position_limited = rep.position_limited || gamma != raw;
+  // 6. output faults
+  if (fault_) gamma = fault_->on_output(gamma, ctx);
+  // 7. optional first-order lag (exact discretisation of tau y' = gamma - y, gamma held)
+  if (preset_.lag_time_constant_s > 0.0) {
+    const double a = std::exp(-dt_s / preset_.lag_time_constant_s);
+    output_ = a * output_ + (1.0 - a) * gamma;
+  } else {
+    output_ = gamma;
+  }
+  rep.output_rad = output_;
+  return rep;
+}
+
+namespace {
+std::array<ActuatorChannel, kSurfaces> make_channels(const std::array<SurfaceLimits, kSurfaces>& limits,
+                                                     const ActuatorPreset& preset) {
+  return {ActuatorChannel(limits[0], preset), ActuatorChannel(limits[1], preset), ActuatorChannel(limits[2], preset),
+          ActuatorChannel(limits[3], preset), ActuatorChannel(limits[4], preset)};
+}
+}  // namespace
+
+ActuatorBank::ActuatorBank(const std::array<SurfaceLimits, kSurfaces>& limits, const ActuatorPreset& preset)
+    : channels_(make_channels(limits, preset)) {}
+
+SurfaceVector ActuatorBank::step(const SurfaceVector& u, double t_s, double dt_s,
+                                 std::array<ActuatorStepReport, kSurfaces>* reports) {
+  SurfaceVector gamma;
+  for (int i = 0; i < kSurfaces; ++i) {
+    const ActuatorStepReport rep = channels_[static_cast<std::size_t>(i)].step(u[i], t_s, dt_s);
+    gamma[i] = rep.output_rad;
+    if (reports) (*reports)[static_cast<std::size_t>(i)] = rep;
+  }
+  return gamma;
+}
+
+SurfaceVector ActuatorBank::output() const {
+  SurfaceVector g;
+  for (int i = 0; i < kSurfaces; ++i) g[i] = channels_[static_cast<std::size_t>(i)].output();
+  return g;
+}
+
+}  // namespace fcs

@@ -1,0 +1,6 @@
+# The "conventional" controller the paper compares against: v = v_L = G0^-1 r - k1 Z1^T P x.
+description: baseline linear controller, same P and G0
+type: baseline
+k1: 1.5
+riccati_J_diagonal: [1, 1, 1, 1, 1]
+riccati_max_relative_residual: 1.0e-9

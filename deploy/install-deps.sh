@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Installs the Debian packages FCS needs to build, test, run and plot.
+# Idempotent: apt-get skips what is already installed. Needs root (or sudo).
+set -euo pipefail
+
+packages=(
+  build-essential cmake pkg-config git
+  libfastrtps-dev fastddsgen fastdds-tools   # Fast DDS 2.9, IDL generator, fastdds CLI
+  libeigen3-dev libslicot-dev                # linear algebra, SB02MD Riccati solver
+  libspdlog-dev libfmt-dev libyaml-cpp-dev libcli11-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  libzstd-dev liblz4-dev
+  python3-matplotlib python3-numpy           # fcs-plot (run by /usr/bin/python3)
+  procps psmisc                              # pgrep/pkill/killall for the launcher
+)
+
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#packages[@]} packages already installed"
+  exit 0
+fi
+
+echo "install-deps: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update
+$SUDO apt-get install -y --no-install-recommends "${missing[@]}"

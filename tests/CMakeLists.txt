@@ -1,0 +1,3 @@
+# Every test runs through ctest. Unit tests mirror common/; integration tests start processes.
+include(GoogleTest)
+add_subdirectory(unit)
