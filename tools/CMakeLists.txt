@@ -1,4 +1,2 @@
 add_subdirectory(fcs-sim)
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fcs-plot/CMakeLists.txt)
-  add_subdirectory(fcs-plot)
-endif()
+add_subdirectory(fcs-plot)

@@ -1,0 +1,13 @@
+#!/usr/bin/env bash
+# The test command: installs the Debian dependencies, builds (Release) and runs every test through ctest.
+# Works on a fresh Debian 12 machine as root (or with sudo). Usage: deploy/test.sh [extra ctest args]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+./deploy/install-deps.sh
+build_dir=${FCS_BUILD_DIR:-build}
+cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Release
+cmake --build "$build_dir" -j2
+# Leftovers of killed DDS runs would let old shared-memory segments leak into new tests.
+rm -rf /dev/shm/fastrtps_* /dev/shm/fast_datasharing* 2>/dev/null || true
+ctest --test-dir "$build_dir" -j2 --output-on-failure "$@"
