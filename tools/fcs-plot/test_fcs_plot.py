@@ -134,6 +134,21 @@ class FcsPlotTest(unittest.TestCase):
             self.assertIn("conventional", text)
             self.assertIn("Backlash test", text)
 
+    def test_only_one_figure_with_colours(self):
+        a = make_run_dir(self.tmp, "a")
+        b = make_run_dir(self.tmp, "b")
+        proc = run_plot(a, b, "--out", self.out, "--only", "surfaces",
+                        "--color", "C2", "--color", "#123456")
+        self.assertEqual(proc.returncode, 0, proc.stderr)
+        self.assert_valid_outputs(self.out, ["surfaces.png", "surfaces.svg"])
+        self.assertFalse(os.path.exists(os.path.join(self.out, "states.png")))
+        self.assertIn("#123456", self.svg_text("surfaces.svg"))
+
+    def test_bad_colour(self):
+        d = make_run_dir(self.tmp, "run_d")
+        self.assert_bad_input(run_plot(d, "--out", self.out, "--color", "notacolour"),
+                              "'notacolour' is not a matplotlib colour")
+
     def test_label_falls_back_to_directory_name(self):
         d = make_run_dir(self.tmp, "my_run_dir")  # no metrics.json
         proc = run_plot(d, "--out", self.out)
