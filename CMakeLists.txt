@@ -28,11 +28,15 @@ find_package(LAPACK REQUIRED)
 add_library(fcs_slicot INTERFACE)
 target_link_libraries(fcs_slicot INTERFACE ${SLICOT_LIBRARY} ${LAPACK_LIBRARIES})
 
+# Before any add_subdirectory: add_test() in a directory added earlier would be dropped.
+if(FCS_BUILD_TESTS)
+  enable_testing()
+endif()
+
 add_subdirectory(common)
 add_subdirectory(tools)
 
 if(FCS_BUILD_TESTS)
-  enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
 endif()

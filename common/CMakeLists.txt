@@ -13,6 +13,7 @@ add_library(fcs_core STATIC
   core/src/metrics.cpp
   core/src/scenario.cpp
   core/src/closed_loop.cpp
+  core/src/fault.cpp
 )
 target_include_directories(fcs_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core/include)
 target_link_libraries(fcs_core PUBLIC Eigen3::Eigen PRIVATE fcs_slicot fcs_warnings)

@@ -4,6 +4,7 @@ description: baseline linear controller, actuator deadzone
 aircraft: ice101
 actuator: deadzone
 allocator: pseudo_inverse
+reconfiguration: false      # fly around known faults (SPEC 5)
 controller: baseline
 duration_s: 20.0
 step_s: 0.001
@@ -12,3 +13,4 @@ reference:
   - {channel: alpha, value_deg: 5.0, start_s: 7.0, end_s: 13.0}
   - {channel: beta, value_deg: 0.0, start_s: 0.0, end_s: 20.0}
   - {channel: p, value_deg_s: 10.0, start_s: 6.0, end_s: 16.0}
+faults: []

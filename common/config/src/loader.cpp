@@ -274,16 +274,101 @@ ActuatorPreset load_actuator_preset(const std::string& path) {
 AllocatorConfig load_allocator(const std::string& path) {
   const Doc d(path);
   const YAML::Node& r = d.root();
-  d.only_keys(r, "", {"description", "type", "weights_B"});
   AllocatorConfig a;
-  d.one_of(r, "", "type", {"pseudo_inverse"});
-  a.kind = AllocatorKind::kPseudoInverse;
+  const std::string type = d.one_of(r, "", "type", {"pseudo_inverse", "redistributed_pseudo_inverse", "wls"});
+  a.kind = type == "pseudo_inverse"                 ? AllocatorKind::kPseudoInverse
+           : type == "redistributed_pseudo_inverse" ? AllocatorKind::kRedistributedPseudoInverse
+                                                    : AllocatorKind::kWls;
   a.B_diagonal = d.vector<kSurfaces>(r, "", "weights_B");
   for (int i = 0; i < kSurfaces; ++i) {
     if (!(a.B_diagonal[i] > 0.0)) d.fail("weights_B[" + std::to_string(i) + "]", "a number > 0", r["weights_B"][i]);
   }
+  if (a.kind != AllocatorKind::kWls) {
+    d.only_keys(r, "", {"description", "type", "weights_B"});
+    return a;
+  }
+  d.only_keys(r, "", {"description", "type", "weights_B", "wls"});
+  const YAML::Node w = d.mapping(r, "", "wls");
+  d.only_keys(w, "wls", {"W_u", "W_v", "gamma", "u_desired_deg", "max_iterations"});
+  a.wls.W_u_diagonal = d.vector<kSurfaces>(w, "wls", "W_u");
+  a.wls.W_v_diagonal = d.vector<kAxes>(w, "wls", "W_v");
+  for (int i = 0; i < kSurfaces; ++i)
+    if (!(a.wls.W_u_diagonal[i] > 0.0)) d.fail("wls.W_u[" + std::to_string(i) + "]", "a number > 0", w["W_u"][i]);
+  for (int i = 0; i < kAxes; ++i)
+    if (!(a.wls.W_v_diagonal[i] > 0.0)) d.fail("wls.W_v[" + std::to_string(i) + "]", "a number > 0", w["W_v"][i]);
+  a.wls.gamma = d.positive(w, "wls", "gamma");
+  a.wls.u_desired = d.vector<kSurfaces>(w, "wls", "u_desired_deg") * kRadPerDeg;
+  a.wls.max_iterations = d.integer(w, "wls", "max_iterations", 1);
   return a;
 }
+
+namespace {
+std::vector<ScheduledFault> load_faults(const Doc& d, const AircraftModel& aircraft) {
+  std::vector<ScheduledFault> out;
+  const YAML::Node list = d.child(d.root(), "", "faults");
+  if (!list.IsSequence()) d.fail("faults", "a list of faults {surface, type, at_s, ...} (or [])", list);
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string pre = "faults[" + std::to_string(i) + "]";
+    const YAML::Node e = list[i];
+    if (!e.IsMap()) d.fail(pre, "a mapping {surface, type, at_s, ...}", e);
+    ScheduledFault f;
+    const std::string surface = d.string(e, pre, "surface");
+    f.surface = surface_index(surface);
+    if (f.surface < 0) {
+      d.fail(pre + ".surface", "one of left_elevon, right_elevon, pitch_flap, left_amt, right_amt", e["surface"]);
+    }
+    const std::string type = d.one_of(e, pre, "type",
+                                      {"stuck", "hardover", "float", "loss_of_effectiveness", "bias", "rate_degradation",
+                                       "deadzone_growth", "backlash_growth", "oscillation"});
+    FaultSpec& s = f.spec;
+    s.type = *fault_type_from_name(type);
+    s.id = e["id"].IsDefined() ? d.string(e, pre, "id") : d.path() + ":" + pre;
+    s.activation_s = d.non_negative(e, pre, "at_s");
+    s.duration_s = e["duration_s"].IsDefined() ? d.non_negative(e, pre, "duration_s") : 0.0;
+    switch (s.type) {
+      case FaultType::kStuck:
+        d.only_keys(e, pre, {"surface", "type", "id", "at_s", "duration_s", "angle_deg"});
+        if (e["angle_deg"].IsDefined()) s.angle_rad = d.number(e, pre, "angle_deg") * kRadPerDeg;
+        break;
+      case FaultType::kHardover: {
+        d.only_keys(e, pre, {"surface", "type", "id", "at_s", "duration_s", "direction"});
+        const std::string dir = e["direction"].IsDefined() ? d.one_of(e, pre, "direction", {"latched", "upper", "lower"}) : "latched";
+        s.hardover = dir == "upper" ? HardoverDirection::kUpper : dir == "lower" ? HardoverDirection::kLower : HardoverDirection::kLatched;
+        break;
+      }
+      case FaultType::kFloat:
+        d.only_keys(e, pre, {"surface", "type", "id", "at_s", "duration_s"});
+        break;
+      case FaultType::kLossOfEffectiveness:
+      case FaultType::kRateDegradation:
+        d.only_keys(e, pre, {"surface", "type", "id", "at_s", "duration_s", "factor"});
+        s.factor = d.number(e, pre, "factor");
+        break;
+      case FaultType::kBias:
+        d.only_keys(e, pre, {"surface", "type", "id", "at_s", "duration_s", "bias_deg"});
+        s.bias_rad = d.number(e, pre, "bias_deg") * kRadPerDeg;
+        break;
+      case FaultType::kDeadzoneGrowth:
+      case FaultType::kBacklashGrowth:
+        d.only_keys(e, pre, {"surface", "type", "id", "at_s", "duration_s", "growth_deg"});
+        s.growth_rad = d.number(e, pre, "growth_deg") * kRadPerDeg;
+        break;
+      case FaultType::kOscillation: {
+        d.only_keys(e, pre, {"surface", "type", "id", "at_s", "duration_s", "amplitude_deg", "frequency_hz", "mode"});
+        s.amplitude_rad = d.number(e, pre, "amplitude_deg") * kRadPerDeg;
+        s.frequency_hz = d.positive(e, pre, "frequency_hz");
+        const std::string mode = d.one_of(e, pre, "mode", {"liquid", "solid"});
+        s.oscillation = mode == "solid" ? OscillationMode::kSolid : OscillationMode::kLiquid;
+        break;
+      }
+    }
+    const std::string why = validate_fault(s, aircraft.limits[static_cast<std::size_t>(f.surface)]);
+    if (!why.empty()) d.fail_msg(pre, why + " (surface " + surface + ")");
+    out.push_back(f);
+  }
+  return out;
+}
+}  // namespace
 
 ControllerConfig load_controller(const std::string& path) {
   const Doc d(path);
@@ -323,8 +408,8 @@ ControllerConfig load_controller(const std::string& path) {
 Scenario load_scenario(const std::string& path) {
   const Doc d(path);
   const YAML::Node& r = d.root();
-  d.only_keys(r, "", {"name", "description", "aircraft", "actuator", "allocator", "controller", "duration_s", "step_s",
-                      "initial_state", "reference"});
+  d.only_keys(r, "", {"name", "description", "aircraft", "actuator", "allocator", "reconfiguration", "controller",
+                      "duration_s", "step_s", "initial_state", "reference", "faults"});
   Scenario s;
   s.source_file = path;
   s.name = d.string(r, "", "name");
@@ -333,6 +418,7 @@ Scenario load_scenario(const std::string& path) {
   s.actuator = load_actuator_preset(preset_path(d, "actuator", "actuators"));
   s.allocator = load_allocator(preset_path(d, "allocator", "allocators"));
   s.allocator.name = d.string(r, "", "allocator");
+  s.allocator.reconfiguration = d.boolean(r, "", "reconfiguration");
   s.controller = load_controller(preset_path(d, "controller", "controllers"));
   s.controller.name = d.string(r, "", "controller");
 
@@ -367,6 +453,7 @@ Scenario load_scenario(const std::string& path) {
     steps.push_back(st);
   }
   s.reference = ReferenceProfile(std::move(steps));
+  s.faults = load_faults(d, s.aircraft);
   return s;
 }
 

@@ -12,10 +12,10 @@ double dead_zone(double u, double slope, double z_right, double z_left) {
   return 0.0;
 }
 
-double Backlash::step(double u) {
+double Backlash::step(double u, double z_right, double z_left) {
   // eq. 10: the output is dragged up by phi (u - Z_r), down by phi (u - Z_l), and holds between.
-  const double pushed_up = slope_ * (u - z_right_);
-  const double pushed_down = slope_ * (u - z_left_);
+  const double pushed_up = slope_ * (u - z_right);
+  const double pushed_down = slope_ * (u - z_left);
   if (pushed_up > output_) {
     output_ = pushed_up;
   } else if (pushed_down < output_) {
@@ -31,16 +31,25 @@ ActuatorChannel::ActuatorChannel(const SurfaceLimits& limits, const ActuatorPres
   if (preset.kind == NonlinearityKind::kBacklash) output_ = preset.backlash_initial_output_rad;
 }
 
-double ActuatorChannel::nonlinearity(double u) {
-  switch (preset_.kind) {
+double ActuatorChannel::nonlinearity(double u, const NonlinearityGrowth& growth) {
+  const NonlinearityKind kind = growth.kind == NonlinearityKind::kNone ? preset_.kind : growth.kind;
+  const bool own = kind == preset_.kind;  // widening the preset's own nonlinearity, or a new one
+  double out = 0.0;
+  switch (kind) {
     case NonlinearityKind::kDeadZone:
-      return dead_zone(u, preset_.slope, preset_.deadzone_right_rad, preset_.deadzone_left_rad);
+      out = dead_zone(u, preset_.slope, (own ? preset_.deadzone_right_rad : 0.0) + growth.width_rad,
+                      (own ? preset_.deadzone_left_rad : 0.0) + growth.width_rad);
+      break;
     case NonlinearityKind::kBacklash:
-      return backlash_.step(u);
+      return backlash_.step(u, (own ? preset_.backlash_right_rad : 0.0) + growth.width_rad,
+                            (own ? preset_.backlash_left_rad : 0.0) - growth.width_rad);
     case NonlinearityKind::kNone:
+      out = preset_.slope * u;  // eq. 6 with epsilon = 0
       break;
   }
-  return preset_.slope * u;  // eq. 6 with epsilon = 0
+  // Keeps the backlash memory where the surface is, so a backlash that appears later starts from here.
+  backlash_.reset(out);
+  return out;
 }
 
 ActuatorStepReport ActuatorChannel::step(double u_rad, double t_s, double dt_s) {
@@ -61,7 +70,7 @@ ActuatorStepReport ActuatorChannel::step(double u_rad, double t_s, double dt_s) 
   u_prev_ = clipped;
   rep.command_rad = clipped;
   // 4. input nonlinearity, 5. clip gamma
-  const double raw = nonlinearity(clipped);
+  const double raw = nonlinearity(clipped, fault_ ? fault_->nonlinearity_growth(ctx) : NonlinearityGrowth{});
   double gamma = std::clamp(raw, lo, hi);
   rep.position_limited = rep.position_limited || gamma != raw;
   // 6. output faults

@@ -38,12 +38,23 @@ class Backlash {
  public:
   Backlash(double slope, double z_right, double z_left, double initial_output)
       : slope_(slope), z_right_(z_right), z_left_(z_left), output_(initial_output) {}
-  double step(double u);
+  double step(double u) { return step(u, z_right_, z_left_); }
+  // One step with a (possibly widened) gap [z_left, z_right].
+  double step(double u, double z_right, double z_left);
   double output() const { return output_; }
+  double z_right() const { return z_right_; }
+  double z_left() const { return z_left_; }
   void reset(double output) { output_ = output; }
 
  private:
   double slope_, z_right_, z_left_, output_;
+};
+
+// A fault that widens the input nonlinearity (step 4): which kind, and the width added on each side.
+// A surface whose preset has no such nonlinearity gains one (with the preset's slope), replacing its own.
+struct NonlinearityGrowth {
+  NonlinearityKind kind = NonlinearityKind::kNone;  // kNone: no growth
+  double width_rad = 0.0;
 };
 
 // What a fault sees of its surface when it acts.
@@ -63,6 +74,8 @@ class FaultStage {
   virtual double on_command(double u_rad, const FaultContext&) { return u_rad; }
   // Multiplier on the rate limit for this step (rate_degradation), in (0, 1].
   virtual double rate_limit_scale(const FaultContext&) { return 1.0; }
+  // Step 4: widens the dead zone band or the backlash gap.
+  virtual NonlinearityGrowth nonlinearity_growth(const FaultContext&) { return {}; }
   // Step 6: may change the clipped output gamma.
   virtual double on_output(double gamma_rad, const FaultContext&) { return gamma_rad; }
 };
@@ -89,9 +102,11 @@ class ActuatorChannel {
   // Installs a fault stage (nullptr: none). The channel owns it.
   void set_fault_stage(std::unique_ptr<FaultStage> stage) { fault_ = std::move(stage); }
   FaultStage* fault_stage() const { return fault_.get(); }
+  // Removes any fault stage (a cleared fault restores the healthy chain).
+  void clear_fault() { fault_.reset(); }
 
  private:
-  double nonlinearity(double u);
+  double nonlinearity(double u, const NonlinearityGrowth& growth);
 
   SurfaceLimits limits_;
   ActuatorPreset preset_;

@@ -5,6 +5,7 @@
 #include "fcs/actuator.hpp"
 #include "fcs/allocator.hpp"
 #include "fcs/controller.hpp"
+#include "fcs/fault.hpp"
 #include "fcs/model.hpp"
 #include "fcs/reference.hpp"
 #include "fcs/scenario.hpp"
@@ -19,6 +20,10 @@ std::unique_ptr<Allocator> make_allocator(const Scenario& s);
 AllocationStage make_allocation_stage(const Scenario& s);
 std::unique_ptr<Controller> make_controller(const Scenario& s);
 ActuatorBank make_actuator_bank(const Scenario& s);
+// The actuator bank with the scenario's faults scheduled.
+ActuatorStage make_actuator_stage(const Scenario& s);
+// What the allocator needs to know of a surface's health.
+SurfaceAllocationHealth allocation_health(const SurfaceHealth& h);
 
 
 class ClosedLoop {
@@ -30,7 +35,7 @@ class ClosedLoop {
   bool done() const { return k_ >= steps_; }
   const Plant& plant() const { return plant_; }
   Controller& controller() { return *controller_; }
-  ActuatorBank& actuators() { return actuators_; }
+  ActuatorStage& actuators() { return actuators_; }
   AllocationStage& allocation() { return allocation_; }
 
  private:
@@ -39,7 +44,7 @@ class ClosedLoop {
   ReferenceProfile reference_;
   std::unique_ptr<Controller> controller_;
   AllocationStage allocation_;
-  ActuatorBank actuators_;
+  ActuatorStage actuators_;
   std::int64_t k_ = 0;
   std::int64_t steps_ = 0;
 };

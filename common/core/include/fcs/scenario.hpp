@@ -2,22 +2,27 @@
 #pragma once
 
 #include "fcs/actuator.hpp"
+#include "fcs/allocator.hpp"
+#include "fcs/fault.hpp"
 #include "fcs/controller.hpp"
 #include "fcs/design.hpp"
 #include "fcs/model.hpp"
 #include "fcs/reference.hpp"
 
 #include <string>
+#include <vector>
 
 namespace fcs {
 
-enum class AllocatorKind { kPseudoInverse };
+enum class AllocatorKind { kPseudoInverse, kRedistributedPseudoInverse, kWls };
 enum class ControllerKind { kAdaptiveNn, kBaseline };
 
 struct AllocatorConfig {
   std::string name;                 // preset name, e.g. "pseudo_inverse"
   AllocatorKind kind = AllocatorKind::kPseudoInverse;
-  SurfaceVector B_diagonal = SurfaceVector::Ones();  // A6
+  SurfaceVector B_diagonal = SurfaceVector::Ones();  // A6 (pseudo-inverse family); also W = B^-2 in the design
+  WlsParameters wls;                                 // kWls
+  bool reconfiguration = false;                      // fly around known faults (SPEC §5)
 };
 
 struct ControllerConfig {
@@ -29,6 +34,11 @@ struct ControllerConfig {
   AdaptiveNnParameters adaptive;    // used by kAdaptiveNn
 };
 
+struct ScheduledFault {
+  int surface = 0;
+  FaultSpec spec;
+};
+
 struct Scenario {
   std::string name;
   std::string source_file;          // where it was loaded from (for messages)
@@ -38,6 +48,7 @@ struct Scenario {
   AllocatorConfig allocator;
   ControllerConfig controller;
   ReferenceProfile reference;
+  std::vector<ScheduledFault> faults;
   StateVector initial_state = StateVector::Zero();
   double duration_s = 20.0;
   double step_s = 0.001;            // dt

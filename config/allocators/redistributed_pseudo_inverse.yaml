@@ -1,0 +1,5 @@
+# Redistributed pseudo-inverse (cascaded generalised inverse): pseudo-inverse, clip what leaves the
+# position/rate box, re-solve with the remaining surfaces.
+description: redistributed (cascaded) pseudo-inverse within the position and per-step rate box
+type: redistributed_pseudo_inverse
+weights_B: [1.0, 1.0, 1.0, 1.0, 1.0]
