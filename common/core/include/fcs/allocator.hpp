@@ -135,7 +135,7 @@ class AllocationStage {
   bool reconfiguration_;
   std::array<SurfaceAllocationHealth, kSurfaces> health_{};
   bool any_fixed_ = false;
-  SurfaceVector previous_ = SurfaceVector::Zero();  // last command, clipped to the position box
+  SurfaceVector previous_ = SurfaceVector::Zero();  // last command, clipped to its step's box (position and rate)
 };
 
 }  // namespace fcs
