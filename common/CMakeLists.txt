@@ -25,3 +25,6 @@ target_link_libraries(fcs_config PUBLIC fcs_core PRIVATE yaml-cpp fcs_warnings)
 add_library(fcs_io STATIC io/src/trace_csv.cpp io/src/metrics_json.cpp)
 target_include_directories(fcs_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/io/include)
 target_link_libraries(fcs_io PUBLIC fcs_core PRIVATE fcs_warnings)
+
+# MCAP writer/reader (fcs-record, fcs-replay, fcs-export).
+add_subdirectory(mcap)

@@ -1,3 +1,4 @@
 # Every test runs through ctest. Unit tests mirror common/; integration tests start processes.
 include(GoogleTest)
 add_subdirectory(unit)
+add_subdirectory(mcap)

@@ -1,0 +1,42 @@
+# tests/mcap: the MCAP library (common/mcap), every test labelled `mcap` (ctest -L mcap).
+#   fcs_mcap_tests       GoogleTest: round trips, truncation, SIGKILL, flipped bytes, not-MCAP files.
+#   mcap_conformance_*   files written by fcs-mcap-selftest, checked with the official TypeScript
+#                        reader (@mcap/core) and decoded with @foxglove/omgidl-serialization
+#                        (tests/mcap/js, pinned by its package-lock.json; `npm ci` runs as the
+#                        mcap_js_install fixture, from npm's cache when it has the packages).
+
+add_executable(fcs-mcap-selftest selftest.cpp)
+target_compile_definitions(fcs-mcap-selftest PRIVATE
+  FCS_MCAP_SELFTEST_IDL="${CMAKE_CURRENT_SOURCE_DIR}/fixtures/selftest.idl")
+target_link_libraries(fcs-mcap-selftest PRIVATE fcs_mcap CLI11::CLI11 fcs_warnings)
+
+add_executable(fcs_mcap_tests test_mcap.cpp)
+target_link_libraries(fcs_mcap_tests PRIVATE fcs_mcap GTest::gtest_main fcs_warnings)
+gtest_discover_tests(fcs_mcap_tests PROPERTIES LABELS mcap DISCOVERY_TIMEOUT 60)
+
+# The node project is copied into the build tree and installed there, so the source tree stays
+# clean; FCS_MCAP_JS_DIR is where other suites (the recorder's) find check-mcap.js.
+find_program(FCS_NODE_EXECUTABLE node)
+find_program(FCS_NPM_EXECUTABLE npm)
+set(FCS_MCAP_JS_DIR ${CMAKE_CURRENT_BINARY_DIR}/js CACHE INTERNAL "installed tests/mcap/js")
+foreach(f package.json package-lock.json check-mcap.js)
+  configure_file(${CMAKE_CURRENT_SOURCE_DIR}/js/${f} ${FCS_MCAP_JS_DIR}/${f} COPYONLY)
+endforeach()
+
+if(FCS_NODE_EXECUTABLE AND FCS_NPM_EXECUTABLE)
+  add_test(NAME mcap_js_install
+    COMMAND ${FCS_NPM_EXECUTABLE} ci --prefer-offline --no-audit --no-fund --loglevel=error
+    WORKING_DIRECTORY ${FCS_MCAP_JS_DIR})
+  set_tests_properties(mcap_js_install PROPERTIES
+    FIXTURES_SETUP fcs_mcap_js LABELS mcap TIMEOUT 300 RESOURCE_LOCK fcs_mcap_js_dir)
+  foreach(compression zstd lz4 none)
+    set(out ${CMAKE_CURRENT_BINARY_DIR}/conformance-${compression})
+    add_test(NAME mcap_conformance_${compression}
+      COMMAND sh -c "\"$1\" --out \"$2.mcap\" --expect \"$2.json\" --compression $3 && \"$4\" \"$5/check-mcap.js\" \"$2.mcap\" --expect \"$2.json\""
+              conformance $<TARGET_FILE:fcs-mcap-selftest> ${out} ${compression} ${FCS_NODE_EXECUTABLE} ${FCS_MCAP_JS_DIR})
+    set_tests_properties(mcap_conformance_${compression} PROPERTIES
+      FIXTURES_REQUIRED fcs_mcap_js LABELS mcap TIMEOUT 120)
+  endforeach()
+else()
+  message(WARNING "node/npm not found: the MCAP conformance tests (official TypeScript reader) are not registered")
+endif()

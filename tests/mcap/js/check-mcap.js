@@ -1,0 +1,256 @@
+#!/usr/bin/env node
+// Conformance check of an MCAP file written by fcs_mcap (fcs-record, fcs-mcap-selftest) with the
+// official TypeScript reader, @mcap/core, and Foxglove's OMG IDL / CDR decoder.
+//
+//   node check-mcap.js FILE.mcap [--expect EXPECTED.json] [--dump-json OUT.json]
+//
+// Checks, failing (exit 1) on the first class of problem found:
+//   - McapIndexedReader opens the file through its summary (footer, summary CRC);
+//   - the data section CRC in Data End matches the bytes; the chunk CRCs match (indexed read and
+//     a full McapStreamReader pass, which also requires the closing footer and magic);
+//   - one channel per topic, message encoding "cdr", schema encoding "omgidl";
+//   - the message count per channel equals the Statistics record's (and both passes agree);
+//   - every payload decodes with @foxglove/omgidl-serialization using the schema recorded in the
+//     file (the IDL text), with the schema name as the root type;
+//   - with --expect: the per-topic counts and the listed samples (index -> decoded value) match.
+// --dump-json writes {topic: [decoded messages...]} for other checks (e.g. against trace.csv).
+"use strict";
+
+const fs = require("fs");
+const { McapIndexedReader, McapStreamReader } = require("@mcap/core");
+const { crc32 } = require("@foxglove/crc");
+const { parseIDL } = require("@foxglove/omgidl-parser");
+const { MessageReader } = require("@foxglove/omgidl-serialization");
+const zstd = require("@foxglove/wasm-zstd");
+const lz4 = require("@foxglove/wasm-lz4");
+
+function usage() {
+  console.error("usage: node check-mcap.js FILE.mcap [--expect EXPECTED.json] [--dump-json OUT.json]");
+  process.exit(2);
+}
+
+// IReadable over a file descriptor: random access reads, as McapIndexedReader wants.
+class FileReadable {
+  constructor(fd, size) {
+    this.fd = fd;
+    this.fileSize = size;
+  }
+  async size() {
+    return BigInt(this.fileSize);
+  }
+  async read(offset, size) {
+    const n = Number(size);
+    const buf = Buffer.alloc(n);
+    let done = 0;
+    while (done < n) {
+      const r = fs.readSync(this.fd, buf, done, n - done, Number(offset) + done);
+      if (r === 0) throw new Error(`short read at ${Number(offset) + done}`);
+      done += r;
+    }
+    return new Uint8Array(buf.buffer, buf.byteOffset, buf.byteLength);
+  }
+}
+
+const decompressHandlers = {
+  zstd: (buffer, decompressedSize) => zstd.decompress(buffer, Number(decompressedSize)),
+  lz4: (buffer, decompressedSize) => lz4(buffer, Number(decompressedSize)),
+};
+
+// Decoded values -> plain JSON-comparable values (BigInt -> Number when exact, typed arrays -> arrays).
+function plain(v) {
+  if (typeof v === "bigint") return Number.isSafeInteger(Number(v)) ? Number(v) : v.toString();
+  if (ArrayBuffer.isView(v)) return Array.from(v, plain);
+  if (Array.isArray(v)) return v.map(plain);
+  if (v && typeof v === "object") {
+    const o = {};
+    for (const [k, x] of Object.entries(v)) o[k] = plain(x);
+    return o;
+  }
+  return v;
+}
+
+function deepEqual(a, b, path, diffs) {
+  if (typeof a !== typeof b || Array.isArray(a) !== Array.isArray(b)) {
+    diffs.push(`${path}: ${JSON.stringify(a)} != ${JSON.stringify(b)}`);
+    return;
+  }
+  if (Array.isArray(a)) {
+    if (a.length !== b.length) diffs.push(`${path}: length ${a.length} != ${b.length}`);
+    for (let i = 0; i < Math.min(a.length, b.length); ++i) deepEqual(a[i], b[i], `${path}[${i}]`, diffs);
+    return;
+  }
+  if (a && typeof a === "object") {
+    for (const k of new Set([...Object.keys(a), ...Object.keys(b)]))
+      deepEqual(a[k], b[k], `${path}.${k}`, diffs);
+    return;
+  }
+  if (a !== b) diffs.push(`${path}: ${JSON.stringify(a)} != ${JSON.stringify(b)}`);
+}
+
+async function main() {
+  const args = process.argv.slice(2);
+  let file;
+  let expectPath;
+  let dumpPath;
+  for (let i = 0; i < args.length; ++i) {
+    if (args[i] === "--expect") expectPath = args[++i];
+    else if (args[i] === "--dump-json") dumpPath = args[++i];
+    else if (args[i].startsWith("--")) usage();
+    else if (!file) file = args[i];
+    else usage();
+  }
+  if (!file) usage();
+  await zstd.isLoaded;
+  await lz4.isLoaded;
+
+  const failures = [];
+  const fail = (msg) => failures.push(msg);
+  const fd = fs.openSync(file, "r");
+  const size = fs.fstatSync(fd).size;
+  const readable = new FileReadable(fd, size);
+
+  // 1. Indexed open: footer, summary, summary CRC.
+  const reader = await McapIndexedReader.Initialize({ readable, decompressHandlers });
+  if (reader.chunkIndexes.length === 0) fail("the summary has no Chunk Index records");
+  if (!reader.statistics) fail("the summary has no Statistics record");
+
+  // 2. Data section CRC.
+  if (reader.dataSectionCrc == undefined) {
+    fail("Data End has no data section CRC");
+  } else {
+    const data = await readable.read(0n, reader.dataEndOffset);
+    const crc = crc32(data);
+    if (crc !== reader.dataSectionCrc)
+      fail(`data section CRC mismatch: computed ${crc}, Data End says ${reader.dataSectionCrc}`);
+  }
+
+  // 3. Channels and schemas.
+  const topics = new Map();
+  const decoders = new Map();
+  for (const [id, ch] of reader.channelsById) {
+    if (topics.has(ch.topic)) fail(`topic ${ch.topic} has two channels (${topics.get(ch.topic)} and ${id})`);
+    topics.set(ch.topic, id);
+    if (ch.messageEncoding !== "cdr") fail(`channel ${ch.topic}: message encoding '${ch.messageEncoding}', not 'cdr'`);
+    const schema = reader.schemasById.get(ch.schemaId);
+    if (!schema) {
+      fail(`channel ${ch.topic}: schema ${ch.schemaId} is not in the summary`);
+      continue;
+    }
+    if (schema.encoding !== "omgidl") fail(`schema ${schema.name}: encoding '${schema.encoding}', not 'omgidl'`);
+    try {
+      const defs = parseIDL(new TextDecoder().decode(schema.data));
+      decoders.set(id, new MessageReader(schema.name, defs));
+    } catch (e) {
+      fail(`schema ${schema.name} (channel ${ch.topic}): cannot build a decoder: ${e.message}`);
+    }
+  }
+
+  // 4. Every message through the index (chunk CRCs validated), decoded.
+  const counts = new Map();
+  const decoded = new Map();
+  let decodeErrors = 0;
+  for await (const msg of reader.readMessages({ validateCrcs: true })) {
+    counts.set(msg.channelId, (counts.get(msg.channelId) ?? 0) + 1);
+    const dec = decoders.get(msg.channelId);
+    if (!dec) continue;
+    try {
+      const value = plain(dec.readMessage(msg.data));
+      if (!decoded.has(msg.channelId)) decoded.set(msg.channelId, []);
+      decoded.get(msg.channelId).push(value);
+    } catch (e) {
+      if (decodeErrors++ < 5)
+        fail(`${reader.channelsById.get(msg.channelId).topic}: message at log time ${msg.logTime} does not decode: ${e.message}`);
+    }
+  }
+  if (decodeErrors > 5) fail(`... ${decodeErrors} messages did not decode in all`);
+  const stats = reader.statistics;
+  if (stats) {
+    let total = 0;
+    for (const n of counts.values()) total += n;
+    if (BigInt(total) !== stats.messageCount) fail(`read ${total} messages, Statistics says ${stats.messageCount}`);
+    for (const [id, n] of stats.channelMessageCounts) {
+      const got = counts.get(id) ?? 0;
+      if (BigInt(got) !== n) fail(`channel ${id}: read ${got} messages, Statistics says ${n}`);
+    }
+    if (stats.chunkCount !== reader.chunkIndexes.length)
+      fail(`Statistics counts ${stats.chunkCount} chunks, the summary indexes ${reader.chunkIndexes.length}`);
+  }
+
+  // 5. A full linear pass with the stream reader: every record, chunk CRCs, footer, magic.
+  {
+    const stream = new McapStreamReader({ decompressHandlers, validateCrcs: true });
+    const streamCounts = new Map();
+    let dataEnd = false;
+    const chunkSize = 1 << 20;
+    for (let off = 0; off < size; off += chunkSize) {
+      stream.append(await readable.read(BigInt(off), BigInt(Math.min(chunkSize, size - off))));
+      let rec;
+      while ((rec = stream.nextRecord())) {
+        if (rec.type === "Message") streamCounts.set(rec.channelId, (streamCounts.get(rec.channelId) ?? 0) + 1);
+        if (rec.type === "DataEnd") dataEnd = true;
+      }
+    }
+    if (!stream.done()) fail("McapStreamReader: the file does not end in a valid footer and magic");
+    if (!dataEnd) fail("McapStreamReader: no Data End record");
+    for (const [id, n] of counts)
+      if ((streamCounts.get(id) ?? 0) !== n) fail(`channel ${id}: stream pass read ${streamCounts.get(id) ?? 0}, indexed ${n}`);
+  }
+
+  // 6. Expectations.
+  if (expectPath) {
+    const expect = JSON.parse(fs.readFileSync(expectPath, "utf8"));
+    for (const [topic, e] of Object.entries(expect.topics)) {
+      const id = topics.get(topic);
+      if (id === undefined) {
+        fail(`expected topic ${topic} is not in the file`);
+        continue;
+      }
+      const schema = reader.schemasById.get(reader.channelsById.get(id).schemaId);
+      if (e.schema && schema && schema.name !== e.schema) fail(`${topic}: schema ${schema.name}, expected ${e.schema}`);
+      const got = counts.get(id) ?? 0;
+      if (e.count !== undefined && got !== e.count) fail(`${topic}: ${got} messages, expected ${e.count}`);
+      for (const s of e.samples ?? []) {
+        const values = decoded.get(id) ?? [];
+        if (s.index >= values.length) {
+          fail(`${topic}: no message #${s.index}`);
+          continue;
+        }
+        const diffs = [];
+        deepEqual(values[s.index], s.value, `${topic}#${s.index}`, diffs);
+        for (const d of diffs.slice(0, 5)) fail(`decoded value differs: ${d}`);
+      }
+    }
+    for (const topic of topics.keys())
+      if (!(topic in expect.topics)) fail(`topic ${topic} in the file is not expected`);
+  }
+
+  if (dumpPath) {
+    const out = {};
+    for (const [id, values] of decoded) out[reader.channelsById.get(id).topic] = values;
+    fs.writeFileSync(dumpPath, JSON.stringify(out));
+  }
+
+  fs.closeSync(fd);
+  const lines = [];
+  for (const [topic, id] of [...topics].sort()) {
+    const ch = reader.channelsById.get(id);
+    const schema = reader.schemasById.get(ch.schemaId);
+    lines.push(`  ${topic}: ${counts.get(id) ?? 0} messages (${schema ? schema.name : "no schema"})`);
+  }
+  console.log(
+    `${file}: ${size} bytes, ${reader.chunkIndexes.length} chunks, library '${reader.header.library}', ` +
+      `compression ${[...new Set(reader.chunkIndexes.map((c) => c.compression || "none"))].join("/")}`,
+  );
+  console.log(lines.join("\n"));
+  if (failures.length > 0) {
+    console.error(`FAIL: ${failures.length} problem(s):`);
+    for (const f of failures) console.error(`  - ${f}`);
+    process.exit(1);
+  }
+  console.log("OK: @mcap/core reads it indexed, CRCs match, counts match, every payload decodes");
+}
+
+main().catch((e) => {
+  console.error(`FAIL: ${e.stack || e.message}`);
+  process.exit(1);
+});
