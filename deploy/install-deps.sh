@@ -17,6 +17,13 @@ packages=(
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
 
+# Node.js + npm for the MCAP conformance tests (tests/mcap/js: the official @mcap/core reader,
+# installed by `npm ci` inside ctest). Only when missing: a machine may have its own Node.js
+# (e.g. a nodesource build that bundles npm), which Debian's npm package would conflict with.
+if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
+  packages+=(nodejs npm)
+fi
+
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
