@@ -873,5 +873,26 @@ TEST_F(ScenarioFaults, RefusesAFaultsKeyThatIsNotAList) {
   expect_error("not-list", "faults: {surface: left_elevon}", "faults", "list");
 }
 
+// BUG (common/config/src/loader.cpp, preset_path): a scenario named by a bare file name, e.g.
+// `cd config/scenarios && fcs-sim --scenario fault-stuck-left-elevon.yaml`, resolves its presets at
+// ./aircraft/ice101.yaml instead of ../aircraft/ice101.yaml, because
+// fs::path("x.yaml").parent_path().parent_path() is "" rather than "..". Expected: loads. Got:
+// "key 'aircraft': unknown aircraft preset 'ice101' (no file aircraft/ice101.yaml; known: none)".
+// Fix: resolve from fs::absolute(scenario.path()) (or parent_path() / ".."). Disabled until fixed.
+TEST_F(ScenarioFaults, DISABLED_BareFileNameResolvesPresetsNextToItsDirectory) {
+  write("bare-name", "faults: [{surface: left_elevon, type: float, at_s: 8}]");
+  struct Cwd {
+    fs::path saved = fs::current_path();
+    ~Cwd() { fs::current_path(saved); }
+  } restore;
+  fs::current_path(tmp_.path() / "config" / "scenarios");
+  try {
+    const Scenario s = config::load_scenario("bare-name.yaml");
+    EXPECT_EQ(s.faults.size(), 1u);
+  } catch (const config::ConfigError& e) {
+    ADD_FAILURE() << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace fcs
