@@ -196,13 +196,19 @@ Stats stats_of(std::vector<double> t) {
   return s;
 }
 
-// The pseudo-inverse reference on a sweep, measured once per run (10 passes).
+// The pseudo-inverse reference on a sweep, measured once per run: after a warm-up pass, at least 10
+// passes and 0.5 s, each v keeping its fastest time (as in the benchmarks themselves).
 const Stats& pinv_reference(Sweep sweep) {
   static std::map<Sweep, Stats> ref;
   auto it = ref.find(sweep);
   if (it == ref.end()) {
+    std::vector<double> warm(sweep_size(sweep), std::numeric_limits<double>::infinity());
+    timed_pass("pseudo_inverse", sweep, warm);
     std::vector<double> best(sweep_size(sweep), std::numeric_limits<double>::infinity());
-    for (int pass = 0; pass < 10; ++pass) timed_pass("pseudo_inverse", sweep, best);
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int pass = 0; pass < 10 || std::chrono::steady_clock::now() - t0 < std::chrono::milliseconds(500); ++pass) {
+      timed_pass("pseudo_inverse", sweep, best);
+    }
     it = ref.emplace(sweep, stats_of(best)).first;
   }
   return it->second;
