@@ -2,7 +2,7 @@
 // Conformance check of an MCAP file written by fcs_mcap (fcs-record, fcs-mcap-selftest) with the
 // official TypeScript reader, @mcap/core, and Foxglove's OMG IDL / CDR decoder.
 //
-//   node check-mcap.js FILE.mcap [--expect EXPECTED.json] [--dump-json OUT.json]
+//   node check-mcap.js FILE.mcap [--expect EXPECTED.json] [--trace TRACE.csv] [--dump-json OUT.json]
 //
 // Checks, failing (exit 1) on the first class of problem found:
 //   - McapIndexedReader opens the file through its summary (footer, summary CRC);
@@ -12,7 +12,9 @@
 //   - the message count per channel equals the Statistics record's (and both passes agree);
 //   - every payload decodes with @foxglove/omgidl-serialization using the schema recorded in the
 //     file (the IDL text), with the schema name as the root type;
-//   - with --expect: the per-topic counts and the listed samples (index -> decoded value) match.
+//   - with --expect: the per-topic counts and the listed samples (index -> decoded value) match;
+//   - with --trace (an FCS run's trace.csv, lockstep): each loop topic has one message per trace
+//     row, and the decoded x, r, v, u, gamma of every step equal the trace's values exactly.
 // --dump-json writes {topic: [decoded messages...]} for other checks (e.g. against trace.csv).
 "use strict";
 
@@ -25,7 +27,7 @@ const zstd = require("@foxglove/wasm-zstd");
 const lz4 = require("@foxglove/wasm-lz4");
 
 function usage() {
-  console.error("usage: node check-mcap.js FILE.mcap [--expect EXPECTED.json] [--dump-json OUT.json]");
+  console.error("usage: node check-mcap.js FILE.mcap [--expect EXPECTED.json] [--trace TRACE.csv] [--dump-json OUT.json]");
   process.exit(2);
 }
 
@@ -87,13 +89,56 @@ function deepEqual(a, b, path, diffs) {
   if (a !== b) diffs.push(`${path}: ${JSON.stringify(a)} != ${JSON.stringify(b)}`);
 }
 
+// The FCS loop topics: which field of the decoded sample holds which trace.csv columns.
+const kSurfaces = ["left_elevon", "right_elevon", "pitch_flap", "left_amt", "right_amt"];
+const kLoopFields = {
+  "fcs/aircraft_state": ["x", ["alpha_rad", "beta_rad", "p_rad_s", "q_rad_s", "r_rad_s"]],
+  "fcs/reference": ["r", ["alpha_ref_rad", "beta_ref_rad", "p_ref_rad_s"]],
+  "fcs/virtual_command": ["v", ["v_roll_rad_s2", "v_pitch_rad_s2", "v_yaw_rad_s2"]],
+  "fcs/surface_command": ["u", kSurfaces.map((s) => `u_${s}_rad`)],
+  "fcs/surface_state": ["gamma", kSurfaces.map((s) => `gamma_${s}_rad`)],
+};
+
+function compareTrace(tracePath, topics, decoded, fail) {
+  const lines = fs.readFileSync(tracePath, "utf8").split("\n").filter((l) => l.length > 0);
+  const header = lines[0].split(",");
+  const col = new Map(header.map((h, i) => [h, i]));
+  const rows = lines.slice(1).map((l) => l.split(",").map(Number));
+  const stepCol = col.get("step");
+  for (const [topic, [field, columns]] of Object.entries(kLoopFields)) {
+    const id = topics.get(topic);
+    if (id === undefined) {
+      fail(`--trace: topic ${topic} is not in the file`);
+      continue;
+    }
+    const values = decoded.get(id) ?? [];
+    if (values.length !== rows.length) fail(`${topic}: ${values.length} messages, trace.csv has ${rows.length} steps`);
+    let mismatches = 0;
+    for (const v of values) {
+      const row = rows[v.step];
+      if (!row || row[stepCol] !== v.step) {
+        if (mismatches++ < 5) fail(`${topic}: step ${v.step} is not in trace.csv`);
+        continue;
+      }
+      columns.forEach((c, i) => {
+        const expected = row[col.get(c)];
+        if (v[field][i] !== expected && !(v[field][i] === 0 && expected === 0) && mismatches++ < 5)
+          fail(`${topic} step ${v.step}: ${field}[${i}] = ${v[field][i]}, trace.csv ${c} = ${expected}`);
+      });
+    }
+    if (mismatches > 5) fail(`${topic}: ${mismatches} values differ from trace.csv in all`);
+  }
+}
+
 async function main() {
   const args = process.argv.slice(2);
   let file;
   let expectPath;
   let dumpPath;
+  let tracePath;
   for (let i = 0; i < args.length; ++i) {
     if (args[i] === "--expect") expectPath = args[++i];
+    else if (args[i] === "--trace") tracePath = args[++i];
     else if (args[i] === "--dump-json") dumpPath = args[++i];
     else if (args[i].startsWith("--")) usage();
     else if (!file) file = args[i];
@@ -223,6 +268,8 @@ async function main() {
     for (const topic of topics.keys())
       if (!(topic in expect.topics)) fail(`topic ${topic} in the file is not expected`);
   }
+
+  if (tracePath) compareTrace(tracePath, topics, decoded, fail);
 
   if (dumpPath) {
     const out = {};
