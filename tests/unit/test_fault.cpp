@@ -879,7 +879,7 @@ TEST_F(ScenarioFaults, RefusesAFaultsKeyThatIsNotAList) {
 // fs::path("x.yaml").parent_path().parent_path() is "" rather than "..". Expected: loads. Got:
 // "key 'aircraft': unknown aircraft preset 'ice101' (no file aircraft/ice101.yaml; known: none)".
 // Fix: resolve from fs::absolute(scenario.path()) (or parent_path() / ".."). Disabled until fixed.
-TEST_F(ScenarioFaults, DISABLED_BareFileNameResolvesPresetsNextToItsDirectory) {
+TEST_F(ScenarioFaults, BareFileNameResolvesPresetsNextToItsDirectory) {
   write("bare-name", "faults: [{surface: left_elevon, type: float, at_s: 8}]");
   struct Cwd {
     fs::path saved = fs::current_path();

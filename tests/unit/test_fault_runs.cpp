@@ -401,7 +401,7 @@ RunResult run(const std::string& allocator, bool reconfiguration, int surface, F
     if (with_shadow) {
       const SurfaceVector u = shadow_alloc.allocate(row.v, s.step_s).u;
       const SurfaceVector g = shadow_act.step(u, row.t_s, s.step_s);
-      for (int i = 0; i < kSurfaces; ++i) shadow_alloc.set_health(i, allocation_health(shadow_act.health(i, row.t_s)));
+      for (int i = 0; i < kSurfaces; ++i) shadow_alloc.set_health(i, allocation_health(shadow_act.health(i, row.t_s), s.actuator.slope));
       sum_off += (Z * row.gamma - row.v).squaredNorm();
       sum_on += (Z * g - row.v).squaredNorm();
     }

@@ -181,7 +181,7 @@ std::string preset_path(const Doc& scenario, const std::string& key, const std::
   if (name.find('/') != std::string::npos || name.find("..") != std::string::npos) {
     scenario.fail(key, "a preset name (no path separators)", scenario.root()[key]);
   }
-  const fs::path dir = fs::path(scenario.path()).parent_path().parent_path() / kind;
+  const fs::path dir = fs::absolute(fs::path(scenario.path())).parent_path().parent_path() / kind;
   const fs::path file = dir / (name + ".yaml");
   if (fs::exists(file)) return file.string();
   std::string known;

@@ -40,11 +40,11 @@ ActuatorStage make_actuator_stage(const Scenario& s) {
   return stage;
 }
 
-SurfaceAllocationHealth allocation_health(const SurfaceHealth& h) {
+SurfaceAllocationHealth allocation_health(const SurfaceHealth& h, double actuator_slope) {
   SurfaceAllocationHealth a;
   a.effectiveness = h.effectiveness;
   a.position_fixed = h.position_fixed;
-  a.fixed_position_rad = h.fixed_position_rad;
+  a.fixed_position_rad = h.fixed_position_rad / actuator_slope;
   return a;
 }
 
@@ -68,7 +68,7 @@ void ClosedLoop::step(TraceRow& row, ControllerDiagnostics* diag) {
   row.gamma = actuators_.step(row.u, row.t_s, dt);          // actuator_bank: gamma_k
   plant_.step(row.gamma, row.t_s, dt);                      // plant: x_{k+1}
   if (allocation_.reconfiguration()) {                      // surface_health -> allocator, for step k+1
-    for (int i = 0; i < kSurfaces; ++i) allocation_.set_health(i, allocation_health(actuators_.health(i, row.t_s)));
+    for (int i = 0; i < kSurfaces; ++i) allocation_.set_health(i, allocation_health(actuators_.health(i, row.t_s), scenario_.actuator.slope));
   }
   ++k_;
 }

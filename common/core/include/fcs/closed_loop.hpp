@@ -22,8 +22,10 @@ std::unique_ptr<Controller> make_controller(const Scenario& s);
 ActuatorBank make_actuator_bank(const Scenario& s);
 // The actuator bank with the scenario's faults scheduled.
 ActuatorStage make_actuator_stage(const Scenario& s);
-// What the allocator needs to know of a surface's health.
-SurfaceAllocationHealth allocation_health(const SurfaceHealth& h);
+// What the allocator needs to know of a surface's health. The allocator works in command units
+// (eq. 16: the achieved moment is about Z phi u), so a surface held at gamma counts as a command
+// gamma / phi.
+SurfaceAllocationHealth allocation_health(const SurfaceHealth& h, double actuator_slope);
 
 
 class ClosedLoop {

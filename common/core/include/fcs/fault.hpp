@@ -58,7 +58,7 @@ struct SurfaceHealth {
   std::string fault_id;
   double effectiveness = 1.0;          // 0 for float, k for loss of effectiveness
   bool position_fixed = false;         // stuck or hard-over: the surface does not follow commands
-  double fixed_position_rad = 0.0;     // where it is held (stuck) or heading (hard-over limit)
+  double fixed_position_rad = 0.0;     // where it is now (surface_health() fills in the current output)
 };
 
 class SurfaceFault final : public FaultStage {
