@@ -2,6 +2,8 @@
 #   fcs_mcap_tests       GoogleTest: round trips, truncation, SIGKILL, flipped bytes, not-MCAP files.
 #   mcap_conformance_*   files written by fcs-mcap-selftest, checked with the official TypeScript
 #                        reader (@mcap/core) and decoded with @foxglove/omgidl-serialization
+#   mcap_reads_typescript_writer  files of the official TypeScript writer in four layouts, read
+#                        back by fcs_mcap (fcs-mcap-selftest --check)
 #                        (tests/mcap/js, pinned by its package-lock.json; `npm ci` runs as the
 #                        mcap_js_install fixture, from npm's cache when it has the packages).
 
@@ -19,7 +21,7 @@ gtest_discover_tests(fcs_mcap_tests PROPERTIES LABELS mcap DISCOVERY_TIMEOUT 60)
 find_program(FCS_NODE_EXECUTABLE node)
 find_program(FCS_NPM_EXECUTABLE npm)
 set(FCS_MCAP_JS_DIR ${CMAKE_CURRENT_BINARY_DIR}/js CACHE INTERNAL "installed tests/mcap/js")
-foreach(f package.json package-lock.json check-mcap.js)
+foreach(f package.json package-lock.json check-mcap.js write-mcap.js)
   configure_file(${CMAKE_CURRENT_SOURCE_DIR}/js/${f} ${FCS_MCAP_JS_DIR}/${f} COPYONLY)
 endforeach()
 
@@ -37,6 +39,12 @@ if(FCS_NODE_EXECUTABLE AND FCS_NPM_EXECUTABLE)
     set_tests_properties(mcap_conformance_${compression} PROPERTIES
       FIXTURES_REQUIRED fcs_mcap_js LABELS mcap TIMEOUT 120)
   endforeach()
+  # The other direction: files from the official TypeScript writer, read by fcs_mcap.
+  add_test(NAME mcap_reads_typescript_writer
+    COMMAND sh -c "\"$1\" \"$2/write-mcap.js\" \"$3\" > \"$3.txt\" && while read -r file counts; do \"$4\" --check \"$file\" --expect-counts \"$counts\" || exit 1; done < \"$3.txt\""
+            reverse ${FCS_NODE_EXECUTABLE} ${FCS_MCAP_JS_DIR} ${CMAKE_CURRENT_BINARY_DIR}/typescript-written $<TARGET_FILE:fcs-mcap-selftest>)
+  set_tests_properties(mcap_reads_typescript_writer PROPERTIES
+    FIXTURES_REQUIRED fcs_mcap_js LABELS mcap TIMEOUT 120)
 else()
   message(WARNING "node/npm not found: the MCAP conformance tests (official TypeScript reader) are not registered")
 endif()

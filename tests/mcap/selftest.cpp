@@ -6,6 +6,9 @@
 //   fcs-mcap-selftest --out FILE.mcap --expect FILE.json [--compression zstd|lz4|none]
 //                     [--messages N] [--chunk-size BYTES] [--idl PATH]
 //   fcs-mcap-selftest --bench [--messages N]     writer throughput, 8 topics
+//   fcs-mcap-selftest --check FILE [--expect-counts TOPIC=N,...]
+//                     reads any MCAP file with fcs_mcap's reader (all, then each topic through
+//                     the index) and checks it is intact and holds these message counts
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -17,6 +20,7 @@
 #include <cstring>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -274,6 +278,53 @@ int bench(std::int64_t steps) {
   return 0;
 }
 
+// Reads `path` fully and per topic; every problem and every count mismatch fails.
+int check(const std::string& path, const std::string& expect_counts) {
+  std::map<std::string, std::uint64_t> expected;
+  std::stringstream ss(expect_counts);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    const auto eq = item.rfind('=');
+    if (eq == std::string::npos) throw std::runtime_error("--expect-counts: expected TOPIC=N, got '" + item + "'");
+    expected[item.substr(0, eq)] = std::stoull(item.substr(eq + 1));
+  }
+  fcs::mcap::Reader reader(path);
+  std::map<std::string, std::uint64_t> counts;
+  const auto all = reader.read([&](const fcs::mcap::Message& m) { ++counts[m.channel->topic]; });
+  int failures = 0;
+  std::cout << path << ": " << (reader.indexed() ? "indexed" : "not indexed") << ", library '" << reader.header().library
+            << "', " << all.messages << " messages, " << all.chunks << " chunks\n";
+  if (!all.ok()) {
+    std::cout << "  FAIL: " << all.describe() << "\n";
+    ++failures;
+  }
+  for (const auto& [topic, n] : expected) {
+    const std::uint64_t got = counts.count(topic) > 0 ? counts.at(topic) : 0;
+    std::cout << "  " << topic << ": " << got << " messages" << (got == n ? "" : " FAIL: expected " + std::to_string(n))
+              << "\n";
+    failures += got == n ? 0 : 1;
+  }
+  for (const auto& [topic, n] : counts)
+    if (!expect_counts.empty() && expected.count(topic) == 0) {
+      std::cout << "  FAIL: unexpected topic " << topic << " (" << n << " messages)\n";
+      ++failures;
+    }
+  // Each topic alone (through the chunk indexes when the file has them).
+  for (const auto& [topic, n] : counts) {
+    fcs::mcap::ReadOptions only;
+    only.topics = {topic};
+    std::uint64_t got = 0;
+    const auto r = reader.read([&](const fcs::mcap::Message& m) { got += m.channel->topic == topic ? 1 : 0; }, only);
+    if (!r.ok() || got != n || r.messages != n) {
+      std::cout << "  FAIL: reading " << topic << " alone gave " << got << " messages" << (r.ok() ? "" : ": " + r.describe())
+                << "\n";
+      ++failures;
+    }
+  }
+  std::cout << (failures == 0 ? "OK" : "FAIL") << "\n";
+  return failures == 0 ? 0 : 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -285,6 +336,8 @@ int main(int argc, char** argv) {
   std::int64_t messages = 3000;
   std::uint64_t chunk_size = 64 * 1024;
   bool run_bench = false;
+  std::string check_file;
+  std::string expect_counts;
   app.add_option("--out", out, "MCAP file to write");
   app.add_option("--expect", expect, "JSON file of what a reader must find (default: OUT.expected.json)");
   app.add_option("--idl", idl, "IDL text recorded as the schemas")->check(CLI::ExistingFile);
@@ -293,9 +346,12 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   app.add_option("--chunk-size", chunk_size, "chunk size (uncompressed bytes)")->check(CLI::PositiveNumber);
   app.add_flag("--bench", run_bench, "measure writer throughput instead");
+  app.add_option("--check", check_file, "read this MCAP file instead and check it")->check(CLI::ExistingFile);
+  app.add_option("--expect-counts", expect_counts, "with --check: TOPIC=N,... the messages it must hold");
   CLI11_PARSE(app, argc, argv);
   try {
     if (run_bench) return bench(messages);
+    if (!check_file.empty()) return check(check_file, expect_counts);
     if (out.empty()) {
       std::cerr << "fcs-mcap-selftest: --out is required\n";
       return 2;

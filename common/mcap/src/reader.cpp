@@ -686,7 +686,9 @@ ReadResult Reader::read(const MessageCallback& on_message, const ReadOptions& op
       r.wanted.insert(id);
 
   const bool filtered = r.filter_topics || options.start_time || options.end_time;
-  if (r.indexed && filtered) {
+  // The chunk indexes locate every message only in files that chunk them (the spec asks indexed
+  // files to put all messages in chunks); an indexed file without chunks is read sequentially.
+  if (r.indexed && filtered && !r.chunk_indexes.empty()) {
     r.seek_chunks();
   } else {
     r.sequential();

@@ -5,8 +5,8 @@
 // channels, statistics, chunk indexes; its CRC checked). read() then delivers the messages:
 //   - without filters, by one sequential pass over the data section, checking the data section
 //     CRC, every chunk's CRC and the counts against the summary's statistics;
-//   - with topic / time filters on an indexed file, by seeking to the chunks that can hold what
-//     is asked for (the chunk indexes), checking each chunk's CRC;
+//   - with topic / time filters on an indexed, chunked file, by seeking to the chunks that can
+//     hold what is asked for (the chunk indexes), checking each chunk's CRC;
 //   - on a file without a usable summary (a recorder killed mid-run, a truncated copy, a damaged
 //     footer), by the sequential pass, up to the damage.
 // Damage never loses what precedes it: read() delivers every message of every intact chunk
