@@ -2,3 +2,4 @@
 include(GoogleTest)
 add_subdirectory(unit)
 add_subdirectory(mcap)
+add_subdirectory(recording)

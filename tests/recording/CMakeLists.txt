@@ -1,0 +1,25 @@
+# tests/recording: fcs-record and fcs-export on a real distributed run (deploy/launch.sh, the
+# lockstep paper run), checked with the official TypeScript MCAP reader (tests/mcap/js, installed
+# by the fcs_mcap_js fixture). Labelled `mcap` and `recording`; serial, because a 2-core machine
+# shared with other suites could starve the run. DDS domains 91 and 92 (tests/integration uses
+# 71-79).
+if(TARGET fcs-record AND TARGET fcs-export AND FCS_NODE_EXECUTABLE)
+  foreach(case paper sigkill)
+    if(case STREQUAL paper)
+      set(domain 91)
+    else()
+      set(domain 92)
+    endif()
+    add_test(NAME recording_${case}
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/record_run.sh ${case} ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
+              ${FCS_MCAP_JS_DIR} ${CMAKE_CURRENT_BINARY_DIR}/${case} ${domain})
+    set_tests_properties(recording_${case} PROPERTIES
+      FIXTURES_REQUIRED fcs_mcap_js LABELS "mcap;recording" TIMEOUT 240 RUN_SERIAL TRUE)
+  endforeach()
+endif()
+
+if(TARGET fcs_recording)
+  add_executable(fcs_recording_tests test_raw_type.cpp)
+  target_link_libraries(fcs_recording_tests PRIVATE fcs_recording GTest::gtest_main fcs_warnings)
+  gtest_discover_tests(fcs_recording_tests PROPERTIES LABELS "mcap;recording" DISCOVERY_TIMEOUT 60)
+endif()

@@ -1,0 +1,395 @@
+// fcs-record: records the FCS bus to an MCAP file (https://mcap.dev/spec).
+//
+//   fcs-record -o FILE.mcap [--domain N] [--topics LIST] [--duration-s S]
+//              [--compression zstd|lz4|none] [--chunk-size BYTES] [--chunk-interval-s S]
+//              [--services-config FILE] [--stats-json FILE] [--quiet]
+//
+// One channel per topic (message encoding "cdr"; metadata: DDS type and the recorder's QoS), one
+// schema per type (encoding "omgidl", data = idl/fcs.idl, name = the type's qualified name).
+// Every sample is written as the exact serialized payload the publisher sent (a raw-bytes
+// TopicDataType, no decode/re-encode), with log time = reception time and publish time = the
+// DDS source timestamp (both ns since the Unix epoch), sequence = the publisher's sequence number.
+//
+// Readers: reliable, keep-all, room for 60 s of 1 kHz samples (1000 per instance of a keyed topic); loop topics volatile, the keyed
+// state topics transient-local (so a fault commanded before the recorder started is recorded).
+// One thread takes from every reader through a WaitSet and writes the file; the DDS receive
+// threads only queue. Samples DDS reports lost or rejected, and gaps in a loop topic publisher's
+// sequence numbers, are counted per topic and reported at the end (and in --stats-json).
+// Chunks close at --chunk-size or --chunk-interval-s, whichever comes first: a recorder killed
+// with SIGKILL loses at most that much. SIGINT/SIGTERM close the file properly (summary, footer).
+// Exit status: 0 recorded (lost samples are reported, not an error); 1 cannot record; 2 usage.
+#include <fastdds/dds/core/condition/WaitSet.hpp>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "fcs/config/services.hpp"
+#include "fcs/mcap/writer.hpp"
+#include "fcs/recording/raw_type.hpp"
+#include "fcs/recording/topics.hpp"
+#include "fcs/service/bus.hpp"
+#include "fcs/service/topics.hpp"
+
+namespace {
+
+namespace dds = eprosima::fastdds::dds;
+using eprosima::fastrtps::types::ReturnCode_t;
+using fcs::recording::RawSample;
+using fcs::recording::TopicInfo;
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_signal(int) { g_stop.store(true); }
+
+std::uint64_t wall_ns() {
+  return static_cast<std::uint64_t>(
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count());
+}
+
+std::uint64_t time_ns(const eprosima::fastrtps::rtps::Time_t& t) {
+  const std::int64_t ns = t.to_ns();
+  return ns > 0 ? static_cast<std::uint64_t>(ns) : 0;
+}
+
+// Per-topic bookkeeping.
+struct Recorded {
+  const TopicInfo* info = nullptr;
+  std::string qos_profile;
+  dds::Topic* topic = nullptr;
+  dds::DataReader* reader = nullptr;
+  std::uint16_t channel = 0;
+  std::uint64_t messages = 0;
+  std::uint64_t bytes = 0;
+  std::uint64_t not_valid = 0;  // dispose / unregister notifications (no data to record)
+  std::uint64_t sequence_gaps = 0;
+  std::map<eprosima::fastrtps::rtps::GUID_t, std::int64_t> last_sequence;  // per publisher
+  std::int32_t lost = 0;
+  std::int32_t rejected = 0;
+};
+
+// The recorder takes every loop topic at once: give its UDP sockets a receive buffer of up to
+// 4 MiB (what net.core.rmem_max allows), so that a moment without CPU does not overflow the
+// kernel's default ~200 kB and drop datagrams that the writers' short keep-last histories can no
+// longer repair.
+void enlarge_receive_buffers(dds::DomainParticipantQos& qos) {
+  std::uint32_t limit = 4U << 20;
+  std::ifstream rmem("/proc/sys/net/core/rmem_max");
+  std::uint64_t rmem_max = 0;
+  if (rmem >> rmem_max && rmem_max > 0 && rmem_max < limit) limit = static_cast<std::uint32_t>(rmem_max);
+  for (auto& d : qos.transport().user_transports) {
+    auto udp = std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(d);
+    if (!udp || udp->receiveBufferSize >= limit) continue;
+    auto bigger = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(*udp);
+    bigger->receiveBufferSize = limit;
+    d = bigger;
+  }
+}
+
+const char* reader_profile(const TopicInfo& t) {
+  namespace topic = fcs::service::topic;
+  namespace profile = fcs::service::profile;
+  if (t.name == topic::kServiceStatus) return profile::kStatusReader;
+  if (t.transient_local) return profile::kSurfaceKeyedReader;
+  return profile::loop_reader(fcs::service::Mode::kLockstep);  // the loop profile without a deadline
+}
+
+class Recorder {
+ public:
+  Recorder(int domain, const std::vector<const TopicInfo*>& topics) {
+    auto* factory = dds::DomainParticipantFactory::get_instance();
+    dds::DomainParticipantQos pqos;
+    if (factory->get_participant_qos_from_profile(fcs::service::profile::kParticipant, pqos) != ReturnCode_t::RETCODE_OK)
+      throw std::runtime_error(std::string("QoS profile ") + fcs::service::profile::kParticipant + " is missing");
+    pqos.name("fcs-record");
+    enlarge_receive_buffers(pqos);
+    participant_ = factory->create_participant(static_cast<dds::DomainId_t>(domain), pqos);
+    if (participant_ == nullptr) throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(domain));
+    subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
+    if (subscriber_ == nullptr) throw std::runtime_error("cannot create a DDS subscriber");
+    fcs::recording::register_type_objects();
+    for (const TopicInfo* t : topics) {
+      auto r = std::make_unique<Recorded>();
+      r->info = t;
+      dds::TypeSupport type(new fcs::recording::RawTopicType(t->make_type()));
+      if (type.register_type(participant_) != ReturnCode_t::RETCODE_OK)
+        throw std::runtime_error("cannot register type " + t->type_name);
+      r->topic = participant_->create_topic(t->name, t->type_name, dds::TOPIC_QOS_DEFAULT);
+      if (r->topic == nullptr) throw std::runtime_error("cannot create topic " + t->name);
+      dds::DataReaderQos qos;
+      r->qos_profile = reader_profile(*t);
+      if (subscriber_->get_datareader_qos_from_profile(r->qos_profile, qos) != ReturnCode_t::RETCODE_OK)
+        throw std::runtime_error("QoS profile " + r->qos_profile + " is missing");
+      // Keep everything until taken: room for 60 s at 1 kHz. Liveliness and deadline stay at their
+      // defaults (automatic, infinite), which every FCS writer's offer satisfies.
+      qos.history().kind = dds::KEEP_ALL_HISTORY_QOS;
+      qos.resource_limits().max_instances = t->keyed ? 64 : 1;
+      qos.resource_limits().max_samples_per_instance = t->keyed ? 1000 : 60000;
+      qos.resource_limits().max_samples =
+          qos.resource_limits().max_instances * qos.resource_limits().max_samples_per_instance;
+      qos.resource_limits().allocated_samples = 1024;
+      qos.liveliness() = dds::LivelinessQosPolicy();
+      qos.deadline() = dds::DeadlineQosPolicy();
+      r->reader = subscriber_->create_datareader(r->topic, qos);
+      if (r->reader == nullptr) throw std::runtime_error("cannot create a reader for " + t->name);
+      r->reader->get_statuscondition().set_enabled_statuses(dds::StatusMask::data_available());
+      waitset_.attach_condition(r->reader->get_statuscondition());
+      recorded_.push_back(std::move(r));
+    }
+  }
+
+  ~Recorder() {
+    if (participant_ == nullptr) return;
+    for (auto& r : recorded_) {
+      if (r->reader != nullptr) {
+        waitset_.detach_condition(r->reader->get_statuscondition());
+        subscriber_->delete_datareader(r->reader);
+      }
+    }
+    for (auto& r : recorded_)
+      if (r->topic != nullptr) participant_->delete_topic(r->topic);
+    if (subscriber_ != nullptr) participant_->delete_subscriber(subscriber_);
+    dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+  }
+
+  std::vector<std::unique_ptr<Recorded>>& recorded() { return recorded_; }
+
+  // Adds the schemas and channels to the file.
+  void add_channels(fcs::mcap::Writer& w) {
+    const std::string idl(fcs::recording::idl_text());
+    for (auto& r : recorded_) {
+      const std::uint16_t schema = w.add_schema(r->info->type_name, "omgidl", idl);
+      dds::DataReaderQos qos = r->reader->get_qos();
+      std::map<std::string, std::string> meta{
+          {"dds_type", r->info->type_name},
+          {"dds_topic", r->info->name},
+          {"reliability", qos.reliability().kind == dds::RELIABLE_RELIABILITY_QOS ? "reliable" : "best_effort"},
+          {"durability", qos.durability().kind == dds::TRANSIENT_LOCAL_DURABILITY_QOS ? "transient_local" : "volatile"},
+          {"history", "keep_all"},
+          {"qos_profile", r->qos_profile},
+          {"keyed", r->info->keyed ? "true" : "false"},
+      };
+      r->channel = w.add_channel(schema, r->info->name, "cdr", meta);
+    }
+  }
+
+  // Waits up to `timeout` for samples, then takes and writes every sample available.
+  void pump(fcs::mcap::Writer& w, std::chrono::milliseconds timeout) {
+    dds::ConditionSeq active;
+    waitset_.wait(active, eprosima::fastrtps::Duration_t(0, static_cast<std::uint32_t>(timeout.count() * 1000000)));
+    drain(w);
+  }
+
+  void drain(fcs::mcap::Writer& w) {
+    dds::SampleInfo info;
+    for (auto& r : recorded_) {
+      while (r->reader->take_next_sample(&sample_, &info) == ReturnCode_t::RETCODE_OK) {
+        if (!info.valid_data) {
+          ++r->not_valid;
+          continue;
+        }
+        const std::uint64_t received = time_ns(info.reception_timestamp);
+        const std::uint64_t log_time = received != 0 ? received : wall_ns();
+        const std::uint64_t source = time_ns(info.source_timestamp);
+        const auto& id = info.sample_identity;
+        const std::int64_t seq = id.sequence_number().to64long();
+        auto [it, first] = r->last_sequence.emplace(id.writer_guid(), seq);
+        // Keyed topics keep one sample per instance at the writer, so their sequence numbers skip
+        // superseded samples by design; only the loop topics' gaps are losses.
+        if (!first && !r->info->keyed) {
+          if (seq > it->second + 1) r->sequence_gaps += static_cast<std::uint64_t>(seq - it->second - 1);
+          it->second = seq;
+        }
+        w.write(r->channel, static_cast<std::uint32_t>(seq), log_time, source != 0 ? source : log_time,
+                sample_.bytes.data(), sample_.bytes.size());
+        ++r->messages;
+        r->bytes += sample_.bytes.size();
+      }
+    }
+  }
+
+  void update_loss() {
+    for (auto& r : recorded_) {
+      dds::SampleLostStatus lost;
+      if (r->reader->get_sample_lost_status(lost) == ReturnCode_t::RETCODE_OK) r->lost = lost.total_count;
+      dds::SampleRejectedStatus rejected;
+      if (r->reader->get_sample_rejected_status(rejected) == ReturnCode_t::RETCODE_OK) r->rejected = rejected.total_count;
+    }
+  }
+
+  std::uint64_t total_messages() const {
+    std::uint64_t n = 0;
+    for (const auto& r : recorded_) n += r->messages;
+    return n;
+  }
+  std::uint64_t total_lost() const {
+    std::uint64_t n = 0;
+    for (const auto& r : recorded_)
+      n += static_cast<std::uint64_t>(r->lost) + static_cast<std::uint64_t>(r->rejected) + r->sequence_gaps;
+    return n;
+  }
+
+ private:
+  dds::DomainParticipant* participant_ = nullptr;
+  dds::Subscriber* subscriber_ = nullptr;
+  dds::WaitSet waitset_;
+  std::vector<std::unique_ptr<Recorded>> recorded_;
+  RawSample sample_;
+};
+
+std::string human_bytes(double b) {
+  char buf[32];
+  if (b >= 1e9) std::snprintf(buf, sizeof buf, "%.2f GB", b / 1e9);
+  else if (b >= 1e6) std::snprintf(buf, sizeof buf, "%.2f MB", b / 1e6);
+  else std::snprintf(buf, sizeof buf, "%.1f kB", b / 1e3);
+  return buf;
+}
+
+void write_stats_json(const std::string& path, Recorder& rec, const fcs::mcap::WriterStatistics& st, double seconds) {
+  std::ofstream out(path);
+  out << "{\n  \"file_bytes\": " << st.file_bytes << ",\n  \"chunks\": " << st.chunk_count
+      << ",\n  \"messages\": " << st.message_count << ",\n  \"duration_s\": " << seconds << ",\n  \"topics\": {\n";
+  bool first = true;
+  for (const auto& r : rec.recorded()) {
+    out << (first ? "" : ",\n") << "    \"" << r->info->name << "\": {\"messages\": " << r->messages
+        << ", \"payload_bytes\": " << r->bytes << ", \"lost\": " << r->lost << ", \"rejected\": " << r->rejected
+        << ", \"sequence_gaps\": " << r->sequence_gaps << ", \"publishers\": " << r->last_sequence.size() << "}";
+    first = false;
+  }
+  out << "\n  }\n}\n";
+  if (!out) throw std::runtime_error(path + ": cannot write");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"fcs-record: record the FCS topics to an MCAP file"};
+  std::string output;
+  int domain = -1;
+  std::string topic_list;
+  double duration_s = 0.0;
+  std::string compression = "zstd";
+  std::uint64_t chunk_size = 1024 * 1024;
+  double chunk_interval_s = 1.0;
+  std::string services_config = FCS_DEFAULT_SERVICES_CONFIG;
+  std::string stats_json;
+  bool quiet = false;
+  app.add_option("-o,--output", output, "MCAP file to write")->required();
+  app.add_option("--domain", domain, "DDS domain id (default: default_domain_id of the services config)")
+      ->check(CLI::Range(0, 232));
+  app.add_option("--topics", topic_list, "comma-separated topics (default: every FCS topic)");
+  app.add_option("--duration-s", duration_s, "stop after this many seconds (default: until SIGINT/SIGTERM)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--compression", compression, "chunk compression: zstd | lz4 | none")
+      ->check(CLI::IsMember({"zstd", "lz4", "none"}));
+  app.add_option("--chunk-size", chunk_size, "close a chunk at this many uncompressed bytes")->check(CLI::PositiveNumber);
+  app.add_option("--chunk-interval-s", chunk_interval_s, "and at least this often (bounds what SIGKILL loses)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--services-config", services_config, "services config (names the QoS profile file)");
+  app.add_option("--stats-json", stats_json, "write per-topic counts (messages, lost, rejected, gaps) here at the end");
+  app.add_flag("-q,--quiet", quiet, "no progress line");
+  CLI11_PARSE(app, argc, argv);
+
+  std::vector<const TopicInfo*> topics;
+  try {
+    if (topic_list.empty()) {
+      for (const auto& t : fcs::recording::topics()) topics.push_back(&t);
+    } else {
+      topics = fcs::recording::parse_topic_list(topic_list);
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "fcs-record: --topics: " << e.what() << "\n";
+    return 2;
+  }
+
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  try {
+    const fcs::config::ServicesConfig config = fcs::config::load_services_config(services_config);
+    fcs::service::load_qos_profiles(config.qos_profiles_file);
+    if (domain < 0) domain = config.default_domain_id;
+
+    Recorder rec(domain, topics);
+    fcs::mcap::Writer writer;
+    fcs::mcap::WriterOptions opt;
+    opt.compression = *fcs::mcap::parse_compression(compression);
+    opt.chunk_size = chunk_size;
+    opt.library = "fcs-record (fcs_mcap)";
+    writer.open(output, opt);
+    rec.add_channels(writer);
+    std::cerr << "fcs-record: recording " << topics.size() << " topics on domain " << domain << " to " << output
+              << std::endl;
+
+    const bool tty = !quiet && ::isatty(STDERR_FILENO) == 1;
+    const auto start = std::chrono::steady_clock::now();
+    auto last_chunk = start;
+    auto last_progress = start;
+    std::uint64_t last_messages = 0;
+    std::uint64_t chunks_seen = 0;
+    while (!g_stop.load()) {
+      rec.pump(writer, std::chrono::milliseconds(50));
+      const auto now = std::chrono::steady_clock::now();
+      const auto st_chunks = writer.statistics().chunk_count;
+      if (st_chunks != chunks_seen) {
+        chunks_seen = st_chunks;
+        last_chunk = now;
+      } else if (std::chrono::duration<double>(now - last_chunk).count() >= chunk_interval_s) {
+        writer.flush_chunk();
+        chunks_seen = writer.statistics().chunk_count;
+        last_chunk = now;
+      }
+      if (tty && now - last_progress >= std::chrono::milliseconds(500)) {
+        rec.update_loss();
+        const double dt = std::chrono::duration<double>(now - last_progress).count();
+        const std::uint64_t n = rec.total_messages();
+        std::fprintf(stderr, "\rfcs-record: %llu messages, %s, %.0f msg/s, %llu lost   ",
+                     static_cast<unsigned long long>(n), human_bytes(static_cast<double>(writer.statistics().file_bytes)).c_str(),
+                     static_cast<double>(n - last_messages) / dt, static_cast<unsigned long long>(rec.total_lost()));
+        last_messages = n;
+        last_progress = now;
+      }
+      if (duration_s > 0 && std::chrono::duration<double>(now - start).count() >= duration_s) break;
+    }
+    rec.drain(writer);
+    rec.update_loss();
+    writer.close();
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const auto st = writer.statistics();
+    if (tty) std::fprintf(stderr, "\n");
+    std::fprintf(stderr, "fcs-record: %s: %llu messages in %llu chunks, %s, %.1f s\n", output.c_str(),
+                 static_cast<unsigned long long>(st.message_count), static_cast<unsigned long long>(st.chunk_count),
+                 human_bytes(static_cast<double>(st.file_bytes)).c_str(), seconds);
+    for (const auto& r : rec.recorded()) {
+      std::fprintf(stderr, "  %-22s %8llu messages", r->info->name.c_str(), static_cast<unsigned long long>(r->messages));
+      if (r->lost > 0 || r->rejected > 0 || r->sequence_gaps > 0)
+        std::fprintf(stderr, "  LOST %d, rejected %d, sequence gaps %llu", r->lost, r->rejected,
+                     static_cast<unsigned long long>(r->sequence_gaps));
+      std::fprintf(stderr, "\n");
+    }
+    if (rec.total_lost() > 0)
+      std::fprintf(stderr, "fcs-record: WARNING: %llu samples were lost or rejected\n",
+                   static_cast<unsigned long long>(rec.total_lost()));
+    if (!stats_json.empty()) write_stats_json(stats_json, rec, st, seconds);
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "fcs-record: " << e.what() << "\n";
+    return 1;
+  }
+}

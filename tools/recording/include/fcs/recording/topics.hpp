@@ -1,0 +1,36 @@
+// What fcs-record, fcs-replay and fcs-export know about the FCS bus (SPEC §2): every topic, its
+// IDL type, its durability, and the IDL text recorded as each channel's schema.
+#pragma once
+
+#include <fastdds/dds/topic/TopicDataType.hpp>
+
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace fcs::recording {
+
+struct TopicInfo {
+  std::string name;         // "fcs/aircraft_state"
+  std::string type_name;    // "fcs::msg::AircraftState" (the IDL's fully qualified name, also the MCAP schema name)
+  bool transient_local;     // keyed state topics (fault_command, surface_health, service_status)
+  bool keyed;
+  // The PubSubType fastddsgen generated for the type.
+  std::unique_ptr<eprosima::fastdds::dds::TopicDataType> (*make_type)();
+};
+
+// The eight FCS topics, in SPEC §2 order.
+const std::vector<TopicInfo>& topics();
+// nullptr for a topic that is not an FCS topic.
+const TopicInfo* find_topic(std::string_view name);
+// Comma-separated topic list -> infos; throws std::invalid_argument naming an unknown topic.
+std::vector<const TopicInfo*> parse_topic_list(const std::string& list);
+
+// idl/fcs.idl as built into this binary (the schema of every recorded channel).
+std::string_view idl_text();
+
+// Registers the TypeObjects of every FCS type (so that endpoints announce their type information).
+void register_type_objects();
+
+}  // namespace fcs::recording

@@ -1,0 +1,72 @@
+#include "fcs/recording/topics.hpp"
+
+#include "fcs/idl/fcsPubSubTypes.h"
+#include "fcs/idl/fcsTypeObject.h"
+#include "fcs/service/topics.hpp"
+#include "fcs_idl_text.hpp"
+
+#include <sstream>
+#include <stdexcept>
+
+namespace fcs::recording {
+
+namespace {
+
+template <class T>
+std::unique_ptr<eprosima::fastdds::dds::TopicDataType> make() {
+  return std::make_unique<T>();
+}
+
+}  // namespace
+
+const std::vector<TopicInfo>& topics() {
+  namespace t = fcs::service::topic;
+  static const std::vector<TopicInfo> all = {
+      {t::kAircraftState, "fcs::msg::AircraftState", false, false, make<msg::AircraftStatePubSubType>},
+      {t::kReference, "fcs::msg::Reference", false, false, make<msg::ReferencePubSubType>},
+      {t::kVirtualCommand, "fcs::msg::VirtualCommand", false, false, make<msg::VirtualCommandPubSubType>},
+      {t::kSurfaceCommand, "fcs::msg::SurfaceCommand", false, false, make<msg::SurfaceCommandPubSubType>},
+      {t::kSurfaceState, "fcs::msg::SurfaceState", false, false, make<msg::SurfaceStatePubSubType>},
+      {t::kSurfaceHealth, "fcs::msg::SurfaceHealth", true, true, make<msg::SurfaceHealthPubSubType>},
+      {t::kFaultCommand, "fcs::msg::FaultCommand", true, true, make<msg::FaultCommandPubSubType>},
+      {t::kServiceStatus, "fcs::msg::ServiceStatus", true, true, make<msg::ServiceStatusPubSubType>},
+  };
+  return all;
+}
+
+const TopicInfo* find_topic(std::string_view name) {
+  for (const auto& t : topics())
+    if (t.name == name) return &t;
+  return nullptr;
+}
+
+std::vector<const TopicInfo*> parse_topic_list(const std::string& list) {
+  std::vector<const TopicInfo*> out;
+  std::stringstream ss(list);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    const auto b = item.find_first_not_of(" \t");
+    const auto e = item.find_last_not_of(" \t");
+    if (b == std::string::npos) continue;
+    item = item.substr(b, e - b + 1);
+    // "aircraft_state" is accepted for "fcs/aircraft_state".
+    const TopicInfo* t = find_topic(item);
+    if (t == nullptr) t = find_topic("fcs/" + item);
+    if (t == nullptr) {
+      std::string known;
+      for (const auto& k : topics()) known += (known.empty() ? "" : ", ") + k.name;
+      throw std::invalid_argument("unknown topic '" + item + "' (FCS topics: " + known + ")");
+    }
+    bool dup = false;
+    for (const auto* o : out) dup |= o == t;
+    if (!dup) out.push_back(t);
+  }
+  if (out.empty()) throw std::invalid_argument("empty topic list");
+  return out;
+}
+
+std::string_view idl_text() { return kFcsIdlText; }
+
+void register_type_objects() { registerfcsTypes(); }
+
+}  // namespace fcs::recording
