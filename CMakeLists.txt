@@ -34,6 +34,8 @@ if(FCS_BUILD_TESTS)
 endif()
 
 add_subdirectory(common)
+add_subdirectory(idl)
+add_subdirectory(services)
 add_subdirectory(tools)
 
 if(FCS_BUILD_TESTS)

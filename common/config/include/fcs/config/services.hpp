@@ -1,0 +1,47 @@
+// Loads config/services.yaml: the timing and validation choices of the distributed run (SPEC §8,
+// §9) that are not DDS QoS (the QoS itself is the XML profile file it names). Every error names
+// the file, the key and what was expected, like the scenario loader.
+#pragma once
+
+#include "fcs/config/loader.hpp"
+
+#include <string>
+
+namespace fcs::config {
+
+// Plausibility bounds a loop sample must respect to be applied; beyond them it is rejected.
+struct SampleLimits {
+  double angle_abs_max_rad = 0.0;                     // alpha, beta, their references, u, gamma
+  double rate_abs_max_rad_s = 0.0;                    // p, q, r, p_ref
+  double angular_acceleration_abs_max_rad_s2 = 0.0;   // v and its terms
+};
+
+// The launcher's own timing (deploy/launch.sh reads these keys; they are validated here).
+struct LaunchTimings {
+  double exit_timeout_s = 0.0;  // after the plant exits, how long the others get to exit on their own
+  double stop_timeout_s = 0.0;  // after SIGTERM, how long before SIGKILL
+};
+
+struct ServicesConfig {
+  std::string source_file;
+  std::string qos_profiles_file;    // resolved against the directory of source_file
+  int default_domain_id = 0;
+  double status_period_ms = 0.0;    // service_status publishing period (also asserts liveliness)
+  double match_timeout_s = 0.0;     // startup: every endpoint matched and every service ready
+  double lockstep_step_timeout_ms = 0.0;  // lockstep: a step that takes longer is a stall
+  double finish_timeout_ms = 0.0;   // plant: wait this long for every service's FINISHED answer
+  double final_status_ack_timeout_ms = 0.0;  // a service's last status: wait this long for acknowledgments
+  double failsafe_hold_ms = 0.0;    // actuator_bank: hold the last command this long before slewing
+  int rejection_log_limit = 0;      // per topic and reason: rejections logged one by one, the rest counted
+  SampleLimits limits;
+  LaunchTimings launch;
+};
+
+// Throws ConfigError.
+ServicesConfig load_services_config(const std::string& path);
+
+// Where a scenario's services config lives by default: <dir of scenario>/../services.yaml
+// (next to the preset directories the scenario resolves).
+std::string default_services_config_path(const std::string& scenario_path);
+
+}  // namespace fcs::config

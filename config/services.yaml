@@ -1,0 +1,20 @@
+# The distributed run's timing and validation choices (SPEC §8, §9), read by every service
+# (common/config/src/services.cpp) and by deploy/launch.sh (launch.*). DDS QoS itself -- reliability,
+# history, the realtime loop deadlines, the service_status liveliness lease -- is in the XML below.
+qos_profiles_file: qos/fcs_profiles.xml   # relative to this file; FASTRTPS_DEFAULT_PROFILES_FILE overrides
+default_domain_id: 0                      # when --domain is not given
+status_period_ms: 200                     # service_status period; also asserts liveliness (lease 2 s in the XML)
+match_timeout_s: 30                       # startup: every endpoint matched and every service READY
+lockstep_step_timeout_ms: 5000            # lockstep: a step not complete by then is a stall (plant exits 3)
+finish_timeout_ms: 5000                   # plant: how long to wait for every service to answer FINISHED
+final_status_ack_timeout_ms: 1000         # a service's last status: how long to wait for the others to acknowledge it
+failsafe_hold_ms: 50                      # actuator_bank: hold the last command this long after a missed
+                                          # surface_command deadline, then slew to the fail-safe positions
+rejection_log_limit: 20                   # per topic and reason: log rejections one by one, then only count
+sample_limits:                            # a loop sample beyond these is rejected as out of range
+  angle_abs_max_rad: 3.141592653589793    # alpha, beta, alpha_ref, beta_ref, u, gamma
+  rate_abs_max_rad_s: 100.0               # p, q, r, p_ref
+  angular_acceleration_abs_max_rad_s2: 10000.0  # v, v_L, v_N, v_Delta
+launch:
+  exit_timeout_s: 15                      # after the plant exits, how long the others get to exit on their own
+  stop_timeout_s: 5                       # after SIGTERM, how long before SIGKILL (> final_status_ack_timeout_ms)

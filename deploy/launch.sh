@@ -1,0 +1,233 @@
+#!/usr/bin/env bash
+# deploy/launch.sh: one scenario across the five FCS service processes (SPEC §2, §8).
+#   launch.sh --scenario FILE [--mode lockstep|realtime] [--domain N] [--out DIR]
+#             [--services-config FILE] [--order ORDER] [--start-gap-ms MS]
+# Starts fcs-plant, fcs-guidance, fcs-controller, fcs-allocator and fcs-actuator-bank (any order
+# works: the plant starts step 0 only once all five are READY), waits for the run, and stops
+# everything (SIGTERM, then SIGKILL after launch.stop_timeout_s) on completion, on a failure or on
+# Ctrl-C. DIR gets every service's log (<service>.log) plus trace.csv and metrics.json, and
+# <service>.pid while the run lasts.
+# Exit status: 0 when every service exited 0; 2 for a missing or malformed scenario or config;
+# 3 when the run stalled; 1 for any other failure; 130 when interrupted. A failure names the
+# service that caused it: services that stop because another one failed exit 4 and are not blamed.
+# Binaries come from build/bin of this repository, or FCS_BIN_DIR.
+set -uo pipefail
+
+repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+bin_dir=${FCS_BIN_DIR:-$repo/build/bin}
+readonly services=(plant guidance controller allocator actuator_bank)
+
+usage() {
+  sed -n '2,11p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'
+  cat <<EOF
+ORDER is a comma-separated list of the five services, or 'reverse' or 'random'
+(default: actuator_bank,allocator,controller,guidance,plant). MS delays each start.
+EOF
+}
+
+say() { echo "launch: $*" >&2; }
+die() {
+  local code=$1
+  shift
+  say "$*"
+  exit "$code"
+}
+
+scenario="" mode="lockstep" domain="" out_dir="" services_config="" order="" start_gap_ms=0
+while [[ $# -gt 0 ]]; do
+  case $1 in
+    --scenario) scenario=${2:-}; shift 2 ;;
+    --mode) mode=${2:-}; shift 2 ;;
+    --domain) domain=${2:-}; shift 2 ;;
+    --out) out_dir=${2:-}; shift 2 ;;
+    --services-config) services_config=${2:-}; shift 2 ;;
+    --order) order=${2:-}; shift 2 ;;
+    --start-gap-ms) start_gap_ms=${2:-}; shift 2 ;;
+    -h | --help) usage; exit 0 ;;
+    *) usage >&2; die 2 "unknown argument '$1'" ;;
+  esac
+done
+
+[[ -n $scenario ]] || die 2 "--scenario FILE is required"
+[[ -f $scenario ]] || die 2 "$scenario: cannot open file"
+[[ $mode == lockstep || $mode == realtime ]] || die 2 "--mode: expected lockstep or realtime, got '$mode'"
+[[ -z $domain || $domain =~ ^[0-9]+$ ]] || die 2 "--domain: expected a whole number, got '$domain'"
+[[ $start_gap_ms =~ ^[0-9]+$ ]] || die 2 "--start-gap-ms: expected a whole number, got '$start_gap_ms'"
+
+binary_of() { echo "$bin_dir/fcs-${1//_/-}"; }
+for s in "${services[@]}"; do
+  [[ -x $(binary_of "$s") ]] || die 1 "$(binary_of "$s") not found (build first, or set FCS_BIN_DIR)"
+done
+
+common_args=(--scenario "$scenario" --mode "$mode")
+[[ -n $domain ]] && common_args+=(--domain "$domain")
+[[ -n $services_config ]] && common_args+=(--services-config "$services_config")
+
+# The plant loads scenario, services config and QoS profiles exactly as the run will: a bad file
+# stops everything here, with the loader's reason, before any process starts.
+if ! check=$("$(binary_of plant)" "${common_args[@]}" --check 2>&1); then
+  echo "$check" >&2
+  exit 2
+fi
+
+[[ -n $services_config ]] || services_config=$(dirname "$scenario")/../services.yaml
+# launch.<key> of the services config (validated by the --check above).
+launch_setting() {
+  awk -v key="$1" '
+    /^[^[:space:]#]/ { in_launch = ($1 == "launch:"); next }
+    in_launch && $1 == key ":" { print $2; exit }' "$services_config"
+}
+exit_timeout_s=$(launch_setting exit_timeout_s)
+stop_timeout_s=$(launch_setting stop_timeout_s)
+
+if [[ -z $out_dir ]]; then
+  out_dir=$repo/out/$(basename "$scenario" .yaml)-$mode
+fi
+mkdir -p "$out_dir" || die 1 "cannot create $out_dir"
+rm -f "$out_dir"/{trace.csv,metrics.json} "$out_dir"/{plant,guidance,controller,allocator,actuator_bank}.{log,pid}
+
+case $order in
+  "") start_order=(actuator_bank allocator controller guidance plant) ;;
+  reverse) start_order=(plant guidance controller allocator actuator_bank) ;;
+  random) mapfile -t start_order < <(printf '%s\n' "${services[@]}" | shuf) ;;
+  *)
+    IFS=, read -r -a start_order <<<"$order"
+    sorted_given=$(printf '%s\n' "${start_order[@]}" | sort | tr '\n' ' ')
+    sorted_all=$(printf '%s\n' "${services[@]}" | sort | tr '\n' ' ')
+    [[ $sorted_given == "$sorted_all" ]] || die 2 "--order: expected each of ${services[*]} once, got '$order'"
+    ;;
+esac
+
+declare -A pid_of service_of exit_of stopped_by_us
+alive=()
+exit_order=()
+failed=0
+interrupted=0
+
+# Records every service that has exited since the last call. bash reaps its children as they end,
+# so a pid that no longer answers kill -0 has exited and `wait PID` returns its status.
+reap_exited() {
+  local keep=() p s code why
+  for p in "${alive[@]}"; do
+    if kill -0 "$p" 2>/dev/null; then
+      keep+=("$p")
+      continue
+    fi
+    wait "$p" 2>/dev/null
+    code=$?
+    s=${service_of[$p]}
+    exit_of[$s]=$code
+    exit_order+=("$s")
+    if [[ $code -eq 0 ]]; then
+      say "$s exited 0"
+    else
+      why=$(grep -E ' (error|critical): ' "$out_dir/$s.log" | tail -n 1 | sed 's/^.* \(error\|critical\): //')
+      say "$s exited $code${why:+: $why}"
+      failed=1
+    fi
+  done
+  alive=("${keep[@]+"${keep[@]}"}")
+}
+
+readonly poll_s=0.1  # how often the launcher looks at its children and the plant's log
+
+# SIGTERM to every service still running, SIGKILL to those left after stop_timeout_s.
+stop_all() {
+  [[ ${#alive[@]} -gt 0 ]] || return 0
+  local names=()
+  for p in "${alive[@]}"; do names+=("${service_of[$p]}"); done
+  say "stopping ${names[*]} (SIGTERM)"
+  for p in "${alive[@]}"; do stopped_by_us[${service_of[$p]}]=1; done
+  kill -TERM "${alive[@]}" 2>/dev/null
+  local deadline=$((SECONDS + ${stop_timeout_s%.*}))
+  reap_exited
+  while [[ ${#alive[@]} -gt 0 && $SECONDS -lt $deadline ]]; do
+    sleep "$poll_s"
+    reap_exited
+  done
+  if [[ ${#alive[@]} -gt 0 ]]; then
+    names=()
+    for p in "${alive[@]}"; do names+=("${service_of[$p]}"); done
+    say "${names[*]} still running after ${stop_timeout_s} s: SIGKILL"
+    kill -KILL "${alive[@]}" 2>/dev/null
+    while [[ ${#alive[@]} -gt 0 ]]; do
+      sleep "$poll_s"
+      reap_exited
+    done
+  fi
+}
+
+on_signal() { interrupted=1; }
+trap on_signal INT TERM
+
+say "${#services[@]} services, $mode mode, logs and results in $out_dir"
+for s in "${start_order[@]}"; do
+  args=("${common_args[@]}")
+  [[ $s == plant ]] && args+=(--out "$out_dir")
+  "$(binary_of "$s")" "${args[@]}" >"$out_dir/$s.log" 2>&1 &
+  pid_of[$s]=$!
+  service_of[$!]=$s
+  echo "$!" >"$out_dir/$s.pid"
+  alive+=("$!")
+  [[ $start_gap_ms -gt 0 ]] && sleep "$(awk -v ms="$start_gap_ms" 'BEGIN { print ms / 1000 }')"
+done
+say "started (in this order) ${start_order[*]}"
+
+announced_ready=0
+plant_exit_time=""
+while [[ ${#alive[@]} -gt 0 ]]; do
+  if [[ $interrupted -eq 1 ]]; then
+    say "interrupted"
+    stop_all
+    exit 130
+  fi
+  sleep "$poll_s"
+  reap_exited
+  if [[ $announced_ready -eq 0 ]] && grep -q "all five services READY" "$out_dir/plant.log" 2>/dev/null; then
+    say "all five services matched and READY; running"
+    announced_ready=1
+  fi
+  if [[ $failed -eq 1 ]]; then
+    stop_all
+    break
+  fi
+  if [[ -z $plant_exit_time && -n ${exit_of[plant]:-} ]]; then plant_exit_time=$SECONDS; fi
+  if [[ -n $plant_exit_time && ${#alive[@]} -gt 0 && $((SECONDS - plant_exit_time)) -ge ${exit_timeout_s%.*} ]]; then
+    say "services still running ${exit_timeout_s} s after the plant exited"
+    failed=1
+    stop_all
+  fi
+done
+
+summary=""
+for s in "${services[@]}"; do summary+=" $s=${exit_of[$s]:-?}"; done
+say "exit status:$summary"
+if [[ $failed -eq 0 ]]; then
+  grep -h "steps (.* s sim) in" "$out_dir/plant.log" | sed 's/^.* plant: /launch: /' >&2
+  say "wrote $out_dir/trace.csv and $out_dir/metrics.json"
+  exit 0
+fi
+
+# The cause: the first service that failed on its own (not stopped by us, not exit 4 = "another
+# service failed"); else one that exited 4, the plant first (its log names the cause); else whoever
+# we stopped.
+culprit=""
+for s in "${exit_order[@]}"; do
+  code=${exit_of[$s]}
+  if [[ $code -ne 0 && $code -ne 4 && -z ${stopped_by_us[$s]:-} ]]; then culprit=$s; break; fi
+done
+if [[ -z $culprit ]]; then
+  # The plant conducts the run: its account of another service's failure comes first.
+  for s in plant "${exit_order[@]}"; do [[ ${exit_of[$s]:-0} -eq 4 ]] && { culprit=$s; break; }; done
+fi
+if [[ -z $culprit ]]; then
+  for s in "${exit_order[@]}"; do [[ -n ${stopped_by_us[$s]:-} ]] && { culprit=$s; break; }; done
+fi
+code=${exit_of[$culprit]}
+why=$(grep -E ' (error|critical): ' "$out_dir/$culprit.log" | tail -n 1 | sed 's/^.* \(error\|critical\): //')
+[[ -n ${stopped_by_us[$culprit]:-} ]] && why="did not exit on its own after the run; stopped"
+case $code in
+  2 | 3) ;;
+  *) code=1 ;;
+esac
+die "$code" "failed: $culprit (exit ${exit_of[$culprit]})${why:+: $why}; see $out_dir/$culprit.log"

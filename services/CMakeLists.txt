@@ -1,0 +1,28 @@
+# services/: the five FCS processes. Each is a thin adapter over common/ built on one skeleton
+# (services/skeleton): participant + QoS, validated typed readers/writers, status, signals, CLI.
+
+find_package(fastrtps REQUIRED)
+
+add_library(fcs_service STATIC
+  skeleton/src/bus.cpp
+  skeleton/src/event_queue.cpp
+  skeleton/src/service.cpp
+  skeleton/src/topics.cpp
+  skeleton/src/translate.cpp
+  skeleton/src/validation.cpp
+)
+target_include_directories(fcs_service PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/skeleton/include)
+target_link_libraries(fcs_service
+  PUBLIC fcs_idl fcs_core fcs_config fastrtps spdlog::spdlog
+  PRIVATE CLI11::CLI11 fcs_warnings)
+
+function(fcs_service_executable target source)
+  add_executable(${target} ${source})
+  target_link_libraries(${target} PRIVATE fcs_service fcs_warnings ${ARGN})
+endfunction()
+
+fcs_service_executable(fcs-plant plant/main.cpp fcs_io)
+fcs_service_executable(fcs-guidance guidance/main.cpp)
+fcs_service_executable(fcs-controller controller/main.cpp)
+fcs_service_executable(fcs-allocator allocator/main.cpp)
+fcs_service_executable(fcs-actuator-bank actuator_bank/main.cpp)

@@ -1,0 +1,182 @@
+// fcs-actuator-bank: fcs/surface_command (u_k) -> ActuatorBank::step -> fcs/surface_state (gamma_k), fcs/surface_health
+//   realtime fail-safe: surface_command deadline missed -> FailsafeMonitor (hold, then slew clocked by fcs/aircraft_state)
+#include "fcs/closed_loop.hpp"
+#include "fcs/failsafe.hpp"
+#include "fcs/service/service.hpp"
+#include "fcs/service/translate.hpp"
+#include "fcs/trace.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+
+namespace fcs::service {
+namespace {
+
+class ActuatorBankService final : public Service {
+ public:
+  ActuatorBankService(RunContext ctx, EventQueue& events)
+      : Service(name::kActuatorBank, std::move(ctx), events),
+        bank_(make_actuator_bank(scenario_)),
+        failsafe_(scenario_.aircraft.limits, config_.failsafe_hold_ms * 1e-3),
+        command_gate_(make_gate()),
+        state_gate_(make_gate()),
+        surface_writer_(publish_loop<msg::SurfaceState>(topic::kSurfaceState)),
+        health_writer_(bus_.writer<msg::SurfaceHealth>(topic::kSurfaceHealth, profile::kSurfaceKeyedWriter, {})) {
+    auto& commands = subscribe_loop<msg::SurfaceCommand>(
+        topic::kSurfaceCommand, command_gate_,
+        [this](const msg::SurfaceCommand& u, const SampleMeta& meta) { on_command(u, meta); });
+    command_deadline_ms_ = commands.deadline_s() * 1e3;
+    if (mode_ == Mode::kRealtime) {
+      // The fail-safe runs on the loop's own clock: one actuator step per aircraft state while
+      // commands are missing, with the step and sim time of that state.
+      subscribe_loop<msg::AircraftState>(topic::kAircraftState, state_gate_,
+                                         [this](const msg::AircraftState& x, const SampleMeta& meta) { on_state(x, meta); });
+      commands.on_deadline_missed([this] { on_command_deadline_missed(); });
+      spdlog::info("actuator_bank: fail-safe after a missed surface_command deadline of {:.1f} ms plus a hold of {:.1f} ms",
+                   command_deadline_ms_, config_.failsafe_hold_ms);
+    }
+    publish_health("healthy");
+  }
+
+ private:
+  static double now_s() { return to_seconds(Clock::now()); }
+
+  // dt of the actuator step answering step k: lockstep (and every consecutive step) uses dt
+  // itself, as the in-process loop does; realtime spans the steps since the chain last moved.
+  double step_dt(std::int64_t k) const {
+    if (mode_ == Mode::kLockstep || actuated_step_ < 0) return scenario_.step_s;
+    return static_cast<double>(k - actuated_step_) * scenario_.step_s;
+  }
+
+  void on_command(const msg::SurfaceCommand& cmd, const SampleMeta& meta) {
+    const std::int64_t k = cmd.step();
+    const SurfaceVector u = surface_command_of(cmd);
+    const bool resumed = failsafe_.on_command(u, now_s());
+    if (k <= produced_step_) {
+      // The fail-safe answered this step already (it ticks on states, which run ahead of the
+      // commands derived from them): the command stream is back, but this command is behind the
+      // surfaces. The next ones catch up within the chain's latency.
+      if (resumed) report_resumed(k);
+      return reject(topic::kSurfaceCommand,
+                    Verdict{Rejection::kStale, "step " + std::to_string(k) + " already answered by the fail-safe"});
+    }
+    const double dt_s = step_dt(k);
+    const double t_s = step_time(k, scenario_.step_s);
+    const SurfaceVector gamma = bank_.step(u, t_s, dt_s);
+    emit(k, t_s, gamma, false, meta.received);
+    if (resumed) report_resumed(k);
+  }
+
+  void report_resumed(std::int64_t k) {
+    spdlog::info("fail-safe ended: surface commands returned at step {}; following commands again", k);
+    set_state(msg::SERVICE_RUNNING, "surface commands returned");
+    publish_health("healthy: surface commands returned");
+  }
+
+  void on_command_deadline_missed() {
+    // Only a stream that has started can stop (the deadline clock may run before the first command).
+    if (state() != msg::SERVICE_RUNNING || failsafe_.active() || failsafe_.last_command_s() < 0.0) return;
+    // The miss is queued behind samples: a command may have arrived since it was signalled.
+    const double silent_ms = (now_s() - failsafe_.last_command_s()) * 1e3;
+    if (silent_ms < command_deadline_ms_) return;
+    failsafe_.on_deadline_missed(now_s());
+    spdlog::warn("fail-safe holding: {:.1f} ms without surface_command (deadline {:.1f} ms); holding the last command for {:.1f} ms",
+                 silent_ms, command_deadline_ms_, config_.failsafe_hold_ms);
+    set_state(msg::SERVICE_FAILSAFE, "surface_command deadline missed: holding the last command");
+    publish_health("fail-safe: holding the last command");
+  }
+
+  void on_state(const msg::AircraftState& x, const SampleMeta& meta) {
+    if (!failsafe_.active()) return;
+    const FailsafePhase before = failsafe_.phase();
+    failsafe_.update(now_s());
+    // Holding: the surfaces stay where the last command put them. Slewing: one actuator step per
+    // state not yet answered by a command.
+    if (failsafe_.drives_surfaces() && x.step() > produced_step_) {
+      const std::int64_t k = x.step();
+      // The surfaces stood still while holding: slewing starts from now, one step at a time.
+      if (before == FailsafePhase::kHolding) actuated_step_ = k - 1;
+      SurfaceVector previous;
+      for (int i = 0; i < kSurfaces; ++i) previous[i] = bank_.channel(i).previous_command();
+      const double dt_s = step_dt(k);
+      const SurfaceVector u = failsafe_.command(now_s(), dt_s, previous);
+      const double t_s = step_time(k, scenario_.step_s);
+      const SurfaceVector gamma = bank_.step(u, t_s, dt_s);
+      emit(k, t_s, gamma, true, meta.received);
+    }
+    if (before == FailsafePhase::kHolding && failsafe_.drives_surfaces()) report_phase(FailsafePhase::kSlewing, x.step());
+    if (failsafe_.phase() == FailsafePhase::kAtFailsafe && before != FailsafePhase::kAtFailsafe) {
+      report_phase(FailsafePhase::kAtFailsafe, x.step());
+    }
+  }
+
+  void report_phase(FailsafePhase phase, std::int64_t k) {
+    const double silent_ms = (now_s() - failsafe_.last_command_s()) * 1e3;
+    if (phase == FailsafePhase::kSlewing) {
+      spdlog::warn("fail-safe slewing: {:.1f} ms without surface_command (deadline {:.1f} ms + hold {:.1f} ms); "
+                   "slewing to the fail-safe positions at the rate limits from step {}",
+                   silent_ms, command_deadline_ms_, config_.failsafe_hold_ms, k);
+      set_state(msg::SERVICE_FAILSAFE, "slewing to the fail-safe positions");
+      publish_health("fail-safe: slewing to the fail-safe position");
+    } else if (phase == FailsafePhase::kAtFailsafe) {
+      spdlog::warn("fail-safe reached: every surface at its fail-safe position at step {}, {:.1f} ms without surface_command",
+                   k, silent_ms);
+      set_state(msg::SERVICE_FAILSAFE, "every surface at its fail-safe position");
+      publish_health("fail-safe: at the fail-safe position");
+    }
+  }
+
+  void emit(std::int64_t k, double t_s, const SurfaceVector& gamma, bool failsafe, Clock::time_point received) {
+    if (!surface_writer_.write(make_surface_state(k, t_s, gamma, failsafe))) {
+      spdlog::warn("actuator_bank: writing surface state of step {} failed", k);
+    }
+    produced_step_ = k;
+    actuated_step_ = k;
+    produced_t_s_ = t_s;
+    record_output(k, t_s, received);
+  }
+
+  void publish_health(const std::string& detail) {
+    const SurfaceVector gamma = bank_.output();
+    for (int i = 0; i < kSurfaces; ++i) {
+      msg::SurfaceHealth h = blank<msg::SurfaceHealth>();
+      h.surface(std::string(kSurfaceNames[static_cast<std::size_t>(i)]));
+      h.step(produced_step_);
+      h.sim_time_s(produced_t_s_);
+      h.active_fault(msg::FAULT_NONE);
+      h.fault_command_id(0);
+      h.effectiveness(1.0);
+      h.position_fixed(false);
+      h.fixed_position_rad(0.0);
+      h.failsafe(failsafe_.active());
+      h.failsafe_position_rad(failsafe_.failsafe_positions()[i]);
+      h.position_rad(gamma[i]);
+      h.detail(detail);
+      if (!health_writer_.write(h)) spdlog::warn("actuator_bank: writing surface health failed");
+    }
+  }
+
+  ActuatorBank bank_;
+  FailsafeMonitor failsafe_;
+  StepGate command_gate_;
+  StepGate state_gate_;
+  Writer<msg::SurfaceState>& surface_writer_;
+  Writer<msg::SurfaceHealth>& health_writer_;
+  double command_deadline_ms_ = HUGE_VAL;
+  std::int64_t produced_step_ = -1;  // last step answered on surface_state
+  std::int64_t actuated_step_ = -1;  // last step the actuator chain was stepped for
+  double produced_t_s_ = 0.0;
+};
+
+}  // namespace
+}  // namespace fcs::service
+
+int main(int argc, char** argv) {
+  using namespace fcs::service;
+  const ServiceInfo info{name::kActuatorBank, "fcs-actuator-bank",
+                         "the five surfaces' actuator chains (SPEC §4): deflections gamma for each command u"};
+  return service_main(argc, argv, info, [](RunContext ctx, EventQueue& events) {
+    return std::make_unique<ActuatorBankService>(std::move(ctx), events);
+  });
+}

@@ -1,0 +1,386 @@
+// fcs-plant: fcs/surface_state (gamma_k) -> Plant::step (RK4) -> fcs/aircraft_state (x_{k+1});
+//   conducts the run (READY wait, lockstep steps or realtime ticks, FINISHED) and records
+//   t, x, r, v, u, gamma of every step -> trace.csv, metrics.json
+#include "fcs/closed_loop.hpp"
+#include "fcs/io/metrics_json.hpp"
+#include "fcs/io/trace_csv.hpp"
+#include "fcs/metrics.hpp"
+#include "fcs/model.hpp"
+#include "fcs/service/service.hpp"
+#include "fcs/service/translate.hpp"
+#include "fcs/trace.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <vector>
+
+namespace fcs::service {
+namespace {
+
+struct LatencySummary {
+  double p50_us = 0.0, p99_us = 0.0, max_us = 0.0;
+  std::size_t samples = 0;
+};
+
+// Nearest-rank percentiles of the per-step loop latencies.
+LatencySummary summarize(std::vector<double> us) {
+  LatencySummary s;
+  s.samples = us.size();
+  if (us.empty()) return s;
+  std::sort(us.begin(), us.end());
+  const auto rank = [&](double p) {
+    const auto r = static_cast<std::size_t>(std::ceil(p / 100.0 * static_cast<double>(us.size())));
+    return us[std::min(us.size(), std::max<std::size_t>(r, 1)) - 1];
+  };
+  s.p50_us = rank(50.0);
+  s.p99_us = rank(99.0);
+  s.max_us = us.back();
+  return s;
+}
+
+class PlantService final : public Service {
+ public:
+  PlantService(RunContext ctx, EventQueue& events)
+      : Service(name::kPlant, std::move(ctx), events),
+        plant_(scenario_.aircraft, scenario_.initial_state),
+        metrics_(scenario_.aircraft.effectiveness(), scenario_.aircraft.limits),
+        steps_(scenario_.steps()),
+        reference_gate_(make_gate()),
+        command_gate_(make_gate()),
+        surface_command_gate_(make_gate()),
+        surface_state_gate_(make_gate()),
+        state_writer_(publish_loop<msg::AircraftState>(topic::kAircraftState)),
+        publish_time_ns_(static_cast<std::size_t>(steps_), 0),
+        answered_(static_cast<std::size_t>(steps_), false) {
+    const std::string& out = ctx_.options.out_dir;
+    std::error_code ec;
+    std::filesystem::create_directories(out, ec);
+    if (ec) throw std::runtime_error("cannot create output directory " + out + ": " + ec.message());
+    trace_ = std::make_unique<io::TraceCsvWriter>(out + "/trace.csv");
+    // Until the first surface state arrives (realtime), the surfaces are where the bank starts.
+    latest_gamma_ = make_actuator_bank(scenario_).output();
+
+    // Lockstep fills the row of the current step; realtime keeps the latest for the next tick.
+    const bool realtime = mode_ == Mode::kRealtime;
+    subscribe_loop<msg::Reference>(topic::kReference, reference_gate_,
+                                   [this, realtime](const msg::Reference& r, const SampleMeta&) {
+                                     (realtime ? latest_r_ : row_.r) = reference_of(r);
+                                     arrived(kReference);
+                                   });
+    subscribe_loop<msg::VirtualCommand>(topic::kVirtualCommand, command_gate_,
+                                        [this, realtime](const msg::VirtualCommand& v, const SampleMeta&) {
+                                          (realtime ? latest_v_ : row_.v) = virtual_command_of(v);
+                                          arrived(kVirtualCommand);
+                                        });
+    subscribe_loop<msg::SurfaceCommand>(topic::kSurfaceCommand, surface_command_gate_,
+                                        [this, realtime](const msg::SurfaceCommand& u, const SampleMeta&) {
+                                          (realtime ? latest_u_ : row_.u) = surface_command_of(u);
+                                          arrived(kSurfaceCommand);
+                                        });
+    subscribe_loop<msg::SurfaceState>(topic::kSurfaceState, surface_state_gate_,
+                                      [this](const msg::SurfaceState& g, const SampleMeta& meta) { on_surface_state(g, meta); });
+    set_ceilings(-1);
+  }
+
+ private:
+  enum Input { kReference = 1, kVirtualCommand = 2, kSurfaceCommand = 4, kSurfaceState = 8 };
+  static constexpr int kAllInputs = kReference | kVirtualCommand | kSurfaceCommand | kSurfaceState;
+  enum class Phase { kWaitingForServices, kRunning, kCollectingAnswers };
+
+  // ---- start ----
+  void on_ready() override { maybe_start(); }
+
+  void maybe_start() {
+    if (phase_ != Phase::kWaitingForServices || !ready()) return;
+    for (std::string_view s : kServiceNames) {
+      if (s == name::kPlant) continue;
+      const auto it = peers().find(std::string(s));
+      if (it == peers().end()) return;
+      const auto st = it->second.state();
+      if (st != msg::SERVICE_READY && st != msg::SERVICE_RUNNING) return;
+    }
+    phase_ = Phase::kRunning;
+    run_started_ = Clock::now();
+    const double waited_s = std::chrono::duration<double>(run_started_ - created_).count();
+    spdlog::info("plant: all five services READY after {:.3f} s; starting step 0 of {} ({})", waited_s, steps_,
+                 mode_name(mode_));
+    set_state(msg::SERVICE_RUNNING, "running " + std::string(mode_name(mode_)));
+    publish_state(run_started_);
+  }
+
+  std::string services_not_ready() const {
+    std::string s;
+    for (std::string_view n : kServiceNames) {
+      if (n == name::kPlant) continue;
+      const auto it = peers().find(std::string(n));
+      std::string st = it == peers().end() ? "not seen" : state_name(it->second.state());
+      if (st == "READY" || st == "RUNNING") continue;
+      s += (s.empty() ? "" : ", ") + std::string(n) + " (" + st + ")";
+    }
+    return s;
+  }
+
+  // ---- the loop ----
+  void set_ceilings(std::int64_t k) {
+    // No answer can exist for a state not yet published.
+    for (StepGate* g : {&reference_gate_, &command_gate_, &surface_command_gate_, &surface_state_gate_}) g->set_ceiling(k);
+  }
+
+  void publish_state(Clock::time_point now) {
+    const double t_s = step_time(k_, scenario_.step_s);
+    row_ = TraceRow{};
+    row_.step = k_;
+    row_.t_s = t_s;
+    row_.x = plant_.state();
+    inputs_ = 0;
+    step_started_ = now;
+    set_ceilings(k_);
+    const std::int64_t ns = to_ns(Clock::now());
+    publish_time_ns_[static_cast<std::size_t>(k_)] = ns;
+    if (!state_writer_.write(make_aircraft_state(k_, t_s, row_.x, ns))) {
+      spdlog::warn("plant: writing aircraft state of step {} failed", k_);
+    }
+  }
+
+  // Lockstep: step k ends once r_k, v_k, u_k and gamma_k are all in. Realtime: the tick ends it.
+  void arrived(Input input) {
+    if (mode_ == Mode::kRealtime) return;
+    inputs_ |= input;
+    if (inputs_ == kAllInputs) complete_step(Clock::now());
+  }
+
+  void on_surface_state(const msg::SurfaceState& g, const SampleMeta& meta) {
+    const auto k = static_cast<std::size_t>(g.step());
+    // Loop latency: state published -> matching surface state received (same step).
+    latency_us_.push_back(static_cast<double>(to_ns(meta.received) - publish_time_ns_[k]) * 1e-3);
+    answered_[k] = true;
+    last_input_received_ = meta.received;
+    if (mode_ == Mode::kRealtime) {
+      latest_gamma_ = surface_state_of(g);
+      return;
+    }
+    row_.gamma = surface_state_of(g);
+    arrived(kSurfaceState);
+  }
+
+  // Ends step k: records the row, integrates to x_{k+1}, publishes it (or ends the run).
+  void complete_step(Clock::time_point now) {
+    if (mode_ == Mode::kRealtime) {
+      // Realtime rows carry the latest r, v, u and the gamma the plant integrates with.
+      row_.r = latest_r_;
+      row_.v = latest_v_;
+      row_.u = latest_u_;
+      row_.gamma = latest_gamma_;
+    }
+    trace_->write(row_);
+    metrics_.add(row_);
+    plant_.step(row_.gamma, row_.t_s, scenario_.step_s);
+    record_output(k_, row_.t_s, mode_ == Mode::kLockstep ? last_input_received_ : now);
+    ++k_;
+    if (k_ == steps_) return end_run();
+    publish_state(now);
+  }
+
+  // ---- timing: lockstep stall detection, realtime ticks, end-of-run answers ----
+  std::optional<Clock::time_point> next_wakeup() const override {
+    switch (phase_) {
+      case Phase::kWaitingForServices:
+        return created_ + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(config_.match_timeout_s));
+      case Phase::kRunning:
+        if (mode_ == Mode::kLockstep) {
+          return step_started_ + std::chrono::duration_cast<Clock::duration>(
+                                     std::chrono::duration<double, std::milli>(config_.lockstep_step_timeout_ms));
+        }
+        return tick_time(k_ + 1);
+      case Phase::kCollectingAnswers:
+        return answers_deadline_;
+    }
+    return std::nullopt;
+  }
+
+  // Realtime: step k's state is published at run start + k dt on the steady clock (absolute, so no drift).
+  Clock::time_point tick_time(std::int64_t k) const {
+    return run_started_ + std::chrono::duration_cast<Clock::duration>(
+                              std::chrono::duration<double>(static_cast<double>(k) * scenario_.step_s));
+  }
+
+  void on_wakeup(Clock::time_point now) override {
+    switch (phase_) {
+      case Phase::kWaitingForServices:
+        return finish(exit_code::kStalled, "services not READY after " + std::to_string(config_.match_timeout_s) +
+                                               " s: " + (ready() ? services_not_ready() : bus_.unmatched()));
+      case Phase::kRunning:
+        if (mode_ == Mode::kLockstep) return stall();
+        if (now - tick_time(k_ + 1) > tick_time(1) - tick_time(0)) ++tick_overruns_;
+        return complete_step(now);
+      case Phase::kCollectingAnswers:
+        return end_with_metrics();
+    }
+  }
+
+  // "fcs/surface_state (from actuator_bank), ..." for the inputs step k still lacks (lockstep).
+  std::string waiting_for() const {
+    std::string missing;
+    const std::pair<Input, const char*> inputs[] = {{kReference, topic::kReference},
+                                                    {kVirtualCommand, topic::kVirtualCommand},
+                                                    {kSurfaceCommand, topic::kSurfaceCommand},
+                                                    {kSurfaceState, topic::kSurfaceState}};
+    for (const auto& [bit, t] : inputs) {
+      if (inputs_ & bit) continue;
+      missing += (missing.empty() ? "" : ", ") + std::string(t) + " (from " + std::string(loop_topic_producer(t)) + ")";
+    }
+    return missing;
+  }
+
+  void stall() {
+    trace_->close();
+    finish(exit_code::kStalled, "lockstep stalled at step " + std::to_string(k_) + ": waited " +
+                                    std::to_string(config_.lockstep_step_timeout_ms) + " ms for " + waiting_for());
+  }
+
+  // ---- end of run ----
+  void end_run() {
+    trace_->close();
+    const double wall_s = std::chrono::duration<double>(Clock::now() - run_started_).count();
+    const LatencySummary l = summarize(latency_us_);
+    spdlog::info("plant: {} steps ({} s sim) in {:.3f} s wall ({:.2f}x real time); loop latency p50 {:.1f} us, "
+                 "p99 {:.1f} us, max {:.1f} us over {} steps",
+                 steps_, scenario_.duration_s, wall_s, scenario_.duration_s / wall_s, l.p50_us, l.p99_us, l.max_us,
+                 l.samples);
+    phase_ = Phase::kCollectingAnswers;
+    answers_deadline_ = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                           std::chrono::duration<double, std::milli>(config_.finish_timeout_ms));
+    // The announcement: every other service answers with its own final status and exits.
+    set_state(msg::SERVICE_FINISHED, "run complete: " + std::to_string(steps_) + " steps");
+    maybe_end_with_metrics();
+  }
+
+  void on_peer_status(const msg::ServiceStatus& s) override {
+    const auto st = s.state();
+    if (phase_ == Phase::kWaitingForServices) {
+      if (st == msg::SERVICE_FAILED || st == msg::SERVICE_STOPPED) {
+        return finish(exit_code::kPeerFailed, s.service().to_string() + " is " + state_name(st) + " before the run: " +
+                                              s.detail().to_string());
+      }
+      return maybe_start();
+    }
+    if (phase_ == Phase::kRunning && (st == msg::SERVICE_FAILED || st == msg::SERVICE_STOPPED)) {
+      if (trace_) trace_->close();
+      return finish(exit_code::kPeerFailed, s.service().to_string() + " is " + state_name(st) + " at step " +
+                                            std::to_string(k_) + ": " + s.detail().to_string());
+    }
+    if (phase_ == Phase::kCollectingAnswers) maybe_end_with_metrics();
+  }
+
+  void on_peer_silent(const std::string& service) override {
+    if (phase_ == Phase::kCollectingAnswers) return maybe_end_with_metrics();
+    if (trace_) trace_->close();
+    std::string what = service + " went silent (service_status liveliness lost)";
+    if (phase_ == Phase::kRunning) {
+      what += " at step " + std::to_string(k_);
+      if (mode_ == Mode::kLockstep) what += ", which was waiting for " + waiting_for();
+    }
+    finish(exit_code::kPeerFailed, what);
+  }
+
+  void maybe_end_with_metrics() {
+    for (std::string_view s : kServiceNames) {
+      if (s == name::kPlant) continue;
+      const auto it = peers().find(std::string(s));
+      if (it == peers().end() || it->second.state() != msg::SERVICE_FINISHED) return;
+    }
+    end_with_metrics();
+  }
+
+  void end_with_metrics() {
+    RunMetrics m = metrics_.result();
+    // Every service's deadline misses, as each reported them last.
+    std::int64_t misses = static_cast<std::int64_t>(deadline_misses());
+    std::string unanswered;
+    for (std::string_view s : kServiceNames) {
+      if (s == name::kPlant) continue;
+      const auto it = peers().find(std::string(s));
+      if (it == peers().end() || it->second.state() != msg::SERVICE_FINISHED) {
+        unanswered += (unanswered.empty() ? "" : ", ") + std::string(s);
+      }
+      if (it == peers().end()) continue;
+      const msg::ServiceStatus& st = it->second;
+      misses += static_cast<std::int64_t>(st.deadline_misses_requested() + st.deadline_misses_offered());
+      spdlog::info("plant: {} final: {}, deadline misses {}, rejected non_finite={} out_of_range={} stale={} "
+                   "duplicate={} out_of_sequence={}, {} outputs, processing mean {:.1f} us max {:.1f} us",
+                   s, state_name(st.state()), st.deadline_misses_requested() + st.deadline_misses_offered(),
+                   st.rejected_non_finite(), st.rejected_out_of_range(), st.rejected_stale(), st.rejected_duplicate(),
+                   st.rejected_out_of_sequence(), st.loop().steps_processed(), st.loop().processing_time_mean_us(),
+                   st.loop().processing_time_max_us());
+    }
+    spdlog::info("plant final: deadline misses {}, rejected {} ({})", deadline_misses(), rejections().total(),
+                 rejections().summary());
+    m.deadline_misses = misses;
+
+    std::map<std::string, double> extra;
+    if (mode_ == Mode::kRealtime) {
+      const LatencySummary l = summarize(latency_us_);
+      extra["loop_latency_us.p50"] = l.p50_us;
+      extra["loop_latency_us.p99"] = l.p99_us;
+      extra["loop_latency_us.max"] = l.max_us;
+      extra["loop_latency_samples"] = static_cast<double>(l.samples);
+      extra["realtime_steps_without_surface_state"] =
+          static_cast<double>(std::count(answered_.begin(), answered_.end(), false));
+      extra["realtime_tick_overruns"] = static_cast<double>(tick_overruns_);
+    }
+    const std::string path = ctx_.options.out_dir + "/metrics.json";
+    io::write_metrics_json(path, m, scenario_.name, extra);
+    spdlog::info("plant: wrote {}/trace.csv and {}", ctx_.options.out_dir, path);
+
+    if (!unanswered.empty()) {
+      return finish(exit_code::kPeerFailed, "run complete, but no FINISHED answer within " +
+                                            std::to_string(config_.finish_timeout_ms) + " ms from " + unanswered);
+    }
+    if (!m.bounded) return finish(exit_code::kFailed, "run complete, but the state left the finite range");
+    finish(exit_code::kOk, "run complete: " + std::to_string(steps_) + " steps");
+  }
+
+  Plant plant_;
+  MetricsAccumulator metrics_;
+  std::unique_ptr<io::TraceCsvWriter> trace_;
+  const std::int64_t steps_;
+  StepGate reference_gate_, command_gate_, surface_command_gate_, surface_state_gate_;
+  Writer<msg::AircraftState>& state_writer_;
+
+  Phase phase_ = Phase::kWaitingForServices;
+  const Clock::time_point created_ = Clock::now();
+  Clock::time_point run_started_;
+  Clock::time_point step_started_;
+  Clock::time_point answers_deadline_;
+  Clock::time_point last_input_received_;
+  std::int64_t k_ = 0;
+  TraceRow row_;
+  int inputs_ = 0;
+
+  AxisVector latest_r_ = AxisVector::Zero();
+  AxisVector latest_v_ = AxisVector::Zero();
+  SurfaceVector latest_u_ = SurfaceVector::Zero();
+  SurfaceVector latest_gamma_ = SurfaceVector::Zero();
+
+  std::vector<std::int64_t> publish_time_ns_;
+  std::vector<bool> answered_;
+  std::vector<double> latency_us_;
+  std::int64_t tick_overruns_ = 0;
+};
+
+}  // namespace
+}  // namespace fcs::service
+
+int main(int argc, char** argv) {
+  using namespace fcs::service;
+  const ServiceInfo info{name::kPlant, "fcs-plant",
+                         "the aircraft (RK4, eq. 45-49); conducts the run and writes trace.csv and metrics.json", true};
+  return service_main(argc, argv, info, [](RunContext ctx, EventQueue& events) {
+    return std::make_unique<PlantService>(std::move(ctx), events);
+  });
+}

@@ -1,0 +1,218 @@
+// One DomainParticipant per service, with QoS from the FCS profile file, and typed readers and
+// writers. Loop samples are handled on the listener thread that took them, under the service's
+// lock (one thread wake-up per hop instead of two: the lockstep chain is five hops long); every
+// other listener event (status samples, matches, deadline misses, liveliness) is posted to the
+// service's EventQueue and runs on the service thread, under the same lock.
+#pragma once
+
+#include "fcs/idl/fcsPubSubTypes.h"
+#include "fcs/service/event_queue.hpp"
+#include "fcs/service/translate.hpp"
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+namespace fcs::service {
+
+namespace dds = eprosima::fastdds::dds;
+using InstanceHandle = eprosima::fastrtps::rtps::InstanceHandle_t;
+
+// The PubSubType fastddsgen generated for each topic type.
+template <class T> struct PubSubTypeOf;
+template <> struct PubSubTypeOf<msg::AircraftState> { using type = msg::AircraftStatePubSubType; };
+template <> struct PubSubTypeOf<msg::Reference> { using type = msg::ReferencePubSubType; };
+template <> struct PubSubTypeOf<msg::VirtualCommand> { using type = msg::VirtualCommandPubSubType; };
+template <> struct PubSubTypeOf<msg::SurfaceCommand> { using type = msg::SurfaceCommandPubSubType; };
+template <> struct PubSubTypeOf<msg::SurfaceState> { using type = msg::SurfaceStatePubSubType; };
+template <> struct PubSubTypeOf<msg::SurfaceHealth> { using type = msg::SurfaceHealthPubSubType; };
+template <> struct PubSubTypeOf<msg::FaultCommand> { using type = msg::FaultCommandPubSubType; };
+template <> struct PubSubTypeOf<msg::ServiceStatus> { using type = msg::ServiceStatusPubSubType; };
+
+// Where the QoS profiles come from: FASTRTPS_DEFAULT_PROFILES_FILE when set (Fast DDS loads it
+// itself), else the file named by config/services.yaml, loaded explicitly. Throws
+// config::ConfigError when the file does not load or lacks one of the FCS profile names.
+std::string load_qos_profiles(const std::string& configured_file);
+
+// What a reader knows about a sample besides its value.
+struct SampleMeta {
+  Clock::time_point received;       // when the listener took it (for latency)
+  InstanceHandle publication_handle;  // which writer sent it
+};
+
+class Bus;
+
+// Match bookkeeping shared by readers and writers. An endpoint counts as matched once it has
+// matched an endpoint of every service it expects (by participant name), so a third participant
+// on the domain -- a recorder, a rogue publisher -- can neither stand in for a service nor delay it.
+class Endpoint {
+ public:
+  Endpoint(Bus& bus, std::string topic, std::string kind, std::vector<std::string> expected_peers)
+      : bus_(bus), topic_(std::move(topic)), kind_(std::move(kind)), expected_peers_(std::move(expected_peers)) {}
+  virtual ~Endpoint() = default;
+  const std::string& topic() const { return topic_; }
+  const std::string& kind() const { return kind_; }  // "reader" | "writer"
+  // Remote endpoints matched now, whoever they belong to.
+  int matches() const;
+  // Every expected service has a matched endpoint.
+  bool matched() const { return missing_peers().empty(); }
+  // The expected services not matched yet, e.g. "controller, plant".
+  std::string missing_peers() const;
+  std::uint64_t deadline_misses() const { return deadline_misses_.load(); }
+
+ protected:
+  // From a listener: a remote endpoint (handle) matched (+1) or unmatched (-1).
+  void match_changed(const InstanceHandle& remote, int count_change);
+
+  Bus& bus_;
+  std::string topic_;
+  std::string kind_;
+  std::vector<std::string> expected_peers_;
+  mutable std::mutex match_mutex_;
+  std::vector<InstanceHandle> matched_;
+  std::atomic<std::uint64_t> deadline_misses_{0};
+};
+
+
+template <class T>
+class Writer final : public Endpoint, private dds::DataWriterListener {
+ public:
+  Writer(Bus& bus, const char* topic, const char* profile, std::vector<std::string> expected_readers);
+  ~Writer() override;
+  // False when DDS refuses the sample (logged by the caller).
+  bool write(const T& sample) { return writer_->write(const_cast<T*>(&sample)); }
+  // Waits until every matched reader acknowledged what was written; false on timeout.
+  bool wait_for_acknowledgments(std::chrono::milliseconds timeout);
+  // Deadline the writer offers (infinite: none), in seconds.
+  double deadline_s() const;
+  // Called on the service thread after each offered-deadline miss.
+  void on_deadline_missed(std::function<void()> f) { deadline_handler_ = std::move(f); }
+
+ private:
+  void on_publication_matched(dds::DataWriter*, const dds::PublicationMatchedStatus& s) override;
+  void on_offered_deadline_missed(dds::DataWriter*, const dds::OfferedDeadlineMissedStatus& s) override;
+  void on_offered_incompatible_qos(dds::DataWriter*, const dds::OfferedIncompatibleQosStatus& s) override;
+
+  dds::DataWriter* writer_ = nullptr;
+  std::function<void()> deadline_handler_;
+};
+
+enum class Dispatch {
+  kInline,  // on the listener thread, under the service lock (queued until the service runs)
+  kQueued   // posted to the EventQueue
+};
+
+template <class T>
+class Reader final : public Endpoint, private dds::DataReaderListener {
+ public:
+  using Handler = std::function<void(const T&, const SampleMeta&)>;
+  Reader(Bus& bus, const char* topic, const char* profile, std::vector<std::string> expected_writers, Dispatch dispatch,
+         Handler handler);
+  ~Reader() override;
+  double deadline_s() const;
+  // Called on the service thread after each requested-deadline miss.
+  void on_deadline_missed(std::function<void()> f) { deadline_handler_ = std::move(f); }
+  // Called on the service thread when a matched writer's liveliness changes (alive = false: lost).
+  void on_liveliness_changed(std::function<void(const InstanceHandle&, bool alive)> f) { liveliness_handler_ = std::move(f); }
+
+ private:
+  void on_data_available(dds::DataReader* reader) override;
+  void on_subscription_matched(dds::DataReader*, const dds::SubscriptionMatchedStatus& s) override;
+  void on_requested_deadline_missed(dds::DataReader*, const dds::RequestedDeadlineMissedStatus& s) override;
+  void on_liveliness_changed(dds::DataReader*, const dds::LivelinessChangedStatus& s) override;
+  void on_requested_incompatible_qos(dds::DataReader*, const dds::RequestedIncompatibleQosStatus& s) override;
+
+  Dispatch dispatch_;
+  Handler handler_;
+  dds::DataReader* reader_ = nullptr;
+  std::function<void()> deadline_handler_;
+  std::function<void(const InstanceHandle&, bool)> liveliness_handler_;
+};
+
+class Bus final : private dds::DomainParticipantListener {
+ public:
+  // Creates the participant named `participant_name` on `domain_id` from the fcs_participant profile.
+  // The profiles must already be loaded (load_qos_profiles). Throws std::runtime_error.
+  Bus(const std::string& participant_name, int domain_id, EventQueue& events);
+  ~Bus();
+  Bus(const Bus&) = delete;
+  Bus& operator=(const Bus&) = delete;
+
+  // expected_*: the services whose endpoints this one must match before the service is READY.
+  template <class T>
+  Writer<T>& writer(const char* topic, const char* profile, std::vector<std::string> expected_readers) {
+    auto w = std::make_unique<Writer<T>>(*this, topic, profile, std::move(expected_readers));
+    Writer<T>& ref = *w;
+    endpoints_.push_back(std::move(w));
+    return ref;
+  }
+  template <class T>
+  Reader<T>& reader(const char* topic, const char* profile, std::vector<std::string> expected_writers, Dispatch dispatch,
+                    typename Reader<T>::Handler h) {
+    auto r = std::make_unique<Reader<T>>(*this, topic, profile, std::move(expected_writers), dispatch, std::move(h));
+    Reader<T>& ref = *r;
+    endpoints_.push_back(std::move(r));
+    return ref;
+  }
+
+  // True when every endpoint has matched at least its expected number of peers.
+  bool all_matched() const;
+  // "reader fcs/reference: waiting for guidance; writer fcs/surface_command: waiting for plant".
+  std::string unmatched() const;
+  // The name of the discovered participant a remote endpoint belongs to ("" if not discovered).
+  std::string participant_of(const InstanceHandle& remote_endpoint) const;
+  // Sum of the deadline misses of all readers (requested) or all writers (offered).
+  std::uint64_t requested_deadline_misses() const;
+  std::uint64_t offered_deadline_misses() const;
+  // Called on the service thread whenever a match count changes.
+  void on_match_changed(std::function<void()> f) { match_handler_ = std::move(f); }
+  // Runs an inline handler: returns false when it could not run now (the reader then queues it).
+  using InlineRunner = std::function<bool(const std::function<void()>&)>;
+  void set_inline_runner(InlineRunner runner) { inline_runner_ = std::move(runner); }
+  bool run_inline(const std::function<void()>& f) { return inline_runner_ && inline_runner_(f); }
+
+  // Deletes every DDS entity; no listener runs afterwards. Idempotent.
+  void shutdown();
+
+  // For the endpoints.
+  EventQueue& events() { return events_; }
+  void post_match_changed();
+  dds::Topic* topic(const char* name, dds::TypeSupport type);
+  dds::Publisher* publisher() { return publisher_; }
+  dds::Subscriber* subscriber() { return subscriber_; }
+
+ private:
+  void on_participant_discovery(dds::DomainParticipant*, eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override;
+
+  EventQueue& events_;
+  mutable std::mutex participants_mutex_;
+  std::map<eprosima::fastrtps::rtps::GuidPrefix_t, std::string> participants_;  // discovered: prefix -> name
+  dds::DomainParticipant* participant_ = nullptr;
+  dds::Publisher* publisher_ = nullptr;
+  dds::Subscriber* subscriber_ = nullptr;
+  std::map<std::string, dds::Topic*> topics_;
+  std::vector<std::unique_ptr<Endpoint>> endpoints_;
+  std::function<void()> match_handler_;
+  InlineRunner inline_runner_;
+};
+
+}  // namespace fcs::service
+
+#include "fcs/service/bus_impl.hpp"

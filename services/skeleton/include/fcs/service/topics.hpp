@@ -1,0 +1,54 @@
+// The bus layout of SPEC §2 in one place: topic names, service names, QoS profile names (of
+// config/qos/fcs_profiles.xml) and who reads what, which sets the startup match counts.
+#pragma once
+
+#include <array>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace fcs::service {
+
+enum class Mode { kLockstep, kRealtime };
+std::string_view mode_name(Mode mode);
+
+namespace topic {
+inline constexpr const char* kAircraftState = "fcs/aircraft_state";
+inline constexpr const char* kReference = "fcs/reference";
+inline constexpr const char* kVirtualCommand = "fcs/virtual_command";
+inline constexpr const char* kSurfaceCommand = "fcs/surface_command";
+inline constexpr const char* kSurfaceState = "fcs/surface_state";
+inline constexpr const char* kSurfaceHealth = "fcs/surface_health";
+inline constexpr const char* kFaultCommand = "fcs/fault_command";
+inline constexpr const char* kServiceStatus = "fcs/service_status";
+}  // namespace topic
+
+// Service names: the keys of fcs/service_status and the process names (fcs-<name with '-'>).
+namespace name {
+inline constexpr std::string_view kPlant = "plant";
+inline constexpr std::string_view kGuidance = "guidance";
+inline constexpr std::string_view kController = "controller";
+inline constexpr std::string_view kAllocator = "allocator";
+inline constexpr std::string_view kActuatorBank = "actuator_bank";
+}  // namespace name
+inline constexpr std::array<std::string_view, 5> kServiceNames = {name::kPlant, name::kGuidance, name::kController,
+                                                                   name::kAllocator, name::kActuatorBank};
+
+namespace profile {
+inline constexpr const char* kParticipant = "fcs_participant";
+inline constexpr const char* kSurfaceKeyedWriter = "fcs_surface_keyed_writer";
+inline constexpr const char* kSurfaceKeyedReader = "fcs_surface_keyed_reader";
+inline constexpr const char* kStatusWriter = "fcs_status_writer";
+inline constexpr const char* kStatusReader = "fcs_status_reader";
+// Loop topics: lockstep profiles carry no deadline, realtime ones do.
+const char* loop_writer(Mode mode);
+const char* loop_reader(Mode mode);
+}  // namespace profile
+
+// The services that read a loop topic in `mode`. Its writer waits for all of them before the service
+// reports READY, so that no sample of step 0 is lost to a late match.
+std::vector<std::string> loop_topic_readers(std::string_view topic_name, Mode mode);
+// The service that publishes a loop topic (for stall messages).
+std::string_view loop_topic_producer(std::string_view topic_name);
+
+}  // namespace fcs::service

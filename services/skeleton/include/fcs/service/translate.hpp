@@ -1,0 +1,49 @@
+// Translators between the IDL topic types (fcs::msg) and the core types. Doubles are copied as they
+// are, so a value crosses the bus bit for bit (CDR does not alter IEEE doubles).
+#pragma once
+
+#include "fcs/allocator.hpp"
+#include "fcs/controller.hpp"
+#include "fcs/idl/fcs.h"
+#include "fcs/types.hpp"
+
+#include <array>
+#include <cstdint>
+
+namespace fcs::service {
+
+// A default-valued sample. fastddsgen's default constructors re-register every type object each time
+// (a lock and map look-ups per call); copying a prototype avoids that on the per-step path.
+template <class T>
+T blank() {
+  static const T prototype;
+  return prototype;
+}
+
+template <int N>
+Eigen::Matrix<double, N, 1> to_vector(const std::array<double, static_cast<std::size_t>(N)>& a) {
+  Eigen::Matrix<double, N, 1> v;
+  for (int i = 0; i < N; ++i) v[i] = a[static_cast<std::size_t>(i)];
+  return v;
+}
+template <int N>
+std::array<double, static_cast<std::size_t>(N)> to_array(const Eigen::Matrix<double, N, 1>& v) {
+  std::array<double, static_cast<std::size_t>(N)> a{};
+  for (int i = 0; i < N; ++i) a[static_cast<std::size_t>(i)] = v[i];
+  return a;
+}
+
+inline StateVector state_of(const msg::AircraftState& s) { return to_vector<kStates>(s.x()); }
+inline AxisVector reference_of(const msg::Reference& s) { return to_vector<kAxes>(s.r()); }
+inline AxisVector virtual_command_of(const msg::VirtualCommand& s) { return to_vector<kAxes>(s.v()); }
+inline SurfaceVector surface_command_of(const msg::SurfaceCommand& s) { return to_vector<kSurfaces>(s.u()); }
+inline SurfaceVector surface_state_of(const msg::SurfaceState& s) { return to_vector<kSurfaces>(s.gamma()); }
+
+msg::AircraftState make_aircraft_state(std::int64_t step, double t_s, const StateVector& x, std::int64_t publish_time_ns);
+msg::Reference make_reference(std::int64_t step, double t_s, const AxisVector& r);
+msg::VirtualCommand make_virtual_command(std::int64_t step, double t_s, const AxisVector& v,
+                                         const ControllerDiagnostics& diag);
+msg::SurfaceCommand make_surface_command(std::int64_t step, double t_s, const AllocationResult& a);
+msg::SurfaceState make_surface_state(std::int64_t step, double t_s, const SurfaceVector& gamma, bool failsafe);
+
+}  // namespace fcs::service

@@ -1,0 +1,202 @@
+#include "fcs/service/bus.hpp"
+
+#include "fcs/config/loader.hpp"
+#include "fcs/service/topics.hpp"
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+
+namespace fcs::service {
+
+namespace {
+using eprosima::fastrtps::types::ReturnCode_t;
+std::string g_qos_source;  // the profile file in use, for error messages
+}  // namespace
+
+namespace detail {
+
+double seconds_of(const eprosima::fastrtps::Duration_t& d) {
+  if (d == eprosima::fastrtps::c_TimeInfinite) return HUGE_VAL;
+  return static_cast<double>(d.seconds) + 1e-9 * static_cast<double>(d.nanosec);
+}
+
+void missing_profile(const char* kind, const char* profile) {
+  throw config::ConfigError(g_qos_source + ": no <" + kind + "> profile named '" + profile + "'");
+}
+
+void delete_writer(dds::Publisher* p, dds::DataWriter* w) {
+  if (p == nullptr || w == nullptr) return;
+  w->set_listener(nullptr);
+  p->delete_datawriter(w);
+}
+
+void delete_reader(dds::Subscriber* s, dds::DataReader* r) {
+  if (s == nullptr || r == nullptr) return;
+  r->set_listener(nullptr);
+  s->delete_datareader(r);
+}
+
+}  // namespace detail
+
+std::string load_qos_profiles(const std::string& configured_file) {
+  auto* factory = dds::DomainParticipantFactory::get_instance();
+  const char* env = std::getenv("FASTRTPS_DEFAULT_PROFILES_FILE");
+  if (env != nullptr && *env != '\0') {
+    // Fast DDS reads this file itself; loading ours as well would define every profile twice.
+    g_qos_source = env;
+    if (factory->load_profiles() != ReturnCode_t::RETCODE_OK) {
+      throw config::ConfigError(g_qos_source + " (FASTRTPS_DEFAULT_PROFILES_FILE): Fast DDS could not load it");
+    }
+  } else {
+    g_qos_source = configured_file;
+    if (factory->load_XML_profiles_file(configured_file) != ReturnCode_t::RETCODE_OK) {
+      throw config::ConfigError(configured_file + ": Fast DDS could not load the QoS profiles (its log says why)");
+    }
+  }
+  dds::DomainParticipantQos qos;
+  if (factory->get_participant_qos_from_profile(profile::kParticipant, qos) != ReturnCode_t::RETCODE_OK) {
+    detail::missing_profile("participant", profile::kParticipant);
+  }
+  return g_qos_source;
+}
+
+Bus::Bus(const std::string& participant_name, int domain_id, EventQueue& events) : events_(events) {
+  auto* factory = dds::DomainParticipantFactory::get_instance();
+  dds::DomainParticipantQos qos;
+  if (factory->get_participant_qos_from_profile(profile::kParticipant, qos) != ReturnCode_t::RETCODE_OK) {
+    detail::missing_profile("participant", profile::kParticipant);
+  }
+  qos.name(participant_name);
+  participant_ = factory->create_participant(static_cast<dds::DomainId_t>(domain_id), qos, this,
+                                             dds::StatusMask::none());
+  if (participant_ == nullptr) throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(domain_id));
+  publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
+  subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
+  if (publisher_ == nullptr || subscriber_ == nullptr) {
+    shutdown();
+    throw std::runtime_error("cannot create the DDS publisher/subscriber");
+  }
+}
+
+Bus::~Bus() { shutdown(); }
+
+void Bus::shutdown() {
+  if (participant_ == nullptr) return;
+  endpoints_.clear();  // each deletes its DataReader/DataWriter (listener detached first)
+  for (auto& [name, t] : topics_) participant_->delete_topic(t);
+  topics_.clear();
+  if (publisher_) participant_->delete_publisher(publisher_);
+  if (subscriber_) participant_->delete_subscriber(subscriber_);
+  publisher_ = nullptr;
+  subscriber_ = nullptr;
+  dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+  participant_ = nullptr;
+}
+
+dds::Topic* Bus::topic(const char* name, dds::TypeSupport type) {
+  auto it = topics_.find(name);
+  if (it != topics_.end()) return it->second;
+  if (type.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
+    throw std::runtime_error(std::string("cannot register type ") + type.get_type_name());
+  }
+  dds::Topic* t = participant_->create_topic(name, type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+  if (t == nullptr) throw std::runtime_error(std::string("cannot create topic ") + name);
+  topics_.emplace(name, t);
+  return t;
+}
+
+void Bus::on_participant_discovery(dds::DomainParticipant*, eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) {
+  using Status = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo::DISCOVERY_STATUS;
+  {
+    std::lock_guard<std::mutex> lock(participants_mutex_);
+    const auto& prefix = info.info.m_guid.guidPrefix;
+    if (info.status == Status::DISCOVERED_PARTICIPANT || info.status == Status::CHANGED_QOS_PARTICIPANT) {
+      participants_[prefix] = info.info.m_participantName.to_string();
+    } else {
+      participants_.erase(prefix);
+    }
+  }
+  post_match_changed();  // a match may have been waiting for its participant's name
+}
+
+std::string Bus::participant_of(const InstanceHandle& remote_endpoint) const {
+  const auto guid = eprosima::fastrtps::rtps::iHandle2GUID(remote_endpoint);
+  std::lock_guard<std::mutex> lock(participants_mutex_);
+  const auto it = participants_.find(guid.guidPrefix);
+  return it == participants_.end() ? std::string() : it->second;
+}
+
+int Endpoint::matches() const {
+  std::lock_guard<std::mutex> lock(match_mutex_);
+  return static_cast<int>(matched_.size());
+}
+
+std::string Endpoint::missing_peers() const {
+  std::vector<std::string> present;
+  {
+    std::lock_guard<std::mutex> lock(match_mutex_);
+    for (const auto& h : matched_) present.push_back(bus_.participant_of(h));
+  }
+  std::string missing;
+  for (const auto& want : expected_peers_) {
+    if (std::find(present.begin(), present.end(), want) != present.end()) continue;
+    missing += (missing.empty() ? "" : ", ") + want;
+  }
+  return missing;
+}
+
+void Endpoint::match_changed(const InstanceHandle& remote, int count_change) {
+  {
+    std::lock_guard<std::mutex> lock(match_mutex_);
+    if (count_change > 0) {
+      matched_.push_back(remote);
+    } else if (count_change < 0) {
+      const auto it = std::find(matched_.begin(), matched_.end(), remote);
+      if (it != matched_.end()) matched_.erase(it);
+    }
+  }
+  bus_.post_match_changed();
+}
+
+void Bus::post_match_changed() {
+  events_.post([this] {
+    if (match_handler_) match_handler_();
+  });
+}
+
+bool Bus::all_matched() const {
+  for (const auto& e : endpoints_)
+    if (!e->matched()) return false;
+  return true;
+}
+
+std::string Bus::unmatched() const {
+  std::string s;
+  for (const auto& e : endpoints_) {
+    const std::string missing = e->missing_peers();
+    if (missing.empty()) continue;
+    if (!s.empty()) s += "; ";
+    s += e->kind() + " " + e->topic() + ": waiting for " + missing;
+  }
+  return s;
+}
+
+std::uint64_t Bus::requested_deadline_misses() const {
+  std::uint64_t n = 0;
+  for (const auto& e : endpoints_)
+    if (e->kind() == "reader") n += e->deadline_misses();
+  return n;
+}
+
+std::uint64_t Bus::offered_deadline_misses() const {
+  std::uint64_t n = 0;
+  for (const auto& e : endpoints_)
+    if (e->kind() == "writer") n += e->deadline_misses();
+  return n;
+}
+
+}  // namespace fcs::service

@@ -1,0 +1,341 @@
+#include "fcs/service/service.hpp"
+
+#include "fcs/config/loader.hpp"
+
+#include <CLI/CLI.hpp>
+#include <spdlog/sinks/stdout_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cstdio>
+
+namespace fcs::service {
+
+namespace {
+
+std::chrono::milliseconds ms(double v) { return std::chrono::milliseconds(static_cast<std::int64_t>(v)); }
+
+bool terminal(msg::ServiceState s) {
+  return s == msg::SERVICE_FINISHED || s == msg::SERVICE_FAILED || s == msg::SERVICE_STOPPED;
+}
+
+}  // namespace
+
+const char* state_name(msg::ServiceState s) {
+  switch (s) {
+    case msg::SERVICE_STARTING: return "STARTING";
+    case msg::SERVICE_READY: return "READY";
+    case msg::SERVICE_RUNNING: return "RUNNING";
+    case msg::SERVICE_FAILSAFE: return "FAILSAFE";
+    case msg::SERVICE_FINISHED: return "FINISHED";
+    case msg::SERVICE_FAILED: return "FAILED";
+    case msg::SERVICE_STOPPED: return "STOPPED";
+  }
+  return "UNKNOWN";
+}
+
+Service::Service(std::string_view name, RunContext ctx, EventQueue& events)
+    : name_(name),
+      ctx_(std::move(ctx)),
+      scenario_(ctx_.scenario),
+      config_(ctx_.config),
+      mode_(ctx_.options.mode),
+      events_(events),
+      bus_(std::string(name), ctx_.options.domain_id, events) {
+  // service_status is transient-local: a late reader still gets the latest status, so nobody waits for it.
+  status_writer_ = &bus_.writer<msg::ServiceStatus>(topic::kServiceStatus, profile::kStatusWriter, {});
+  auto& status_reader = bus_.reader<msg::ServiceStatus>(
+      topic::kServiceStatus, profile::kStatusReader, {}, Dispatch::kQueued,
+      [this](const msg::ServiceStatus& s, const SampleMeta& meta) { on_status_sample(s, meta); });
+  status_reader.on_liveliness_changed(
+      [this](const InstanceHandle& handle, bool alive) { on_status_liveliness(handle, alive); });
+  bus_.on_match_changed([this] { check_ready(); });
+  bus_.set_inline_runner([this](const std::function<void()>& handler) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    // Before run() the service may still be under construction: the reader queues the sample.
+    if (!running_) return false;
+    if (done_) return true;  // finished: samples are dropped
+    try {
+      handler();
+    } catch (const std::exception& e) {
+      // Not into Fast DDS's listener thread: the service fails cleanly instead.
+      finish(exit_code::kFailed, std::string("handling a sample failed: ") + e.what());
+    }
+    if (done_) events_.post([] {});  // wake the service thread so that it ends
+    return true;
+  });
+  started_ = Clock::now();
+  spdlog::info("{} on domain {} in {} mode; scenario {} ({} steps of {} s)", name_, ctx_.options.domain_id,
+               mode_name(mode_), scenario_.name, scenario_.steps(), scenario_.step_s);
+  publish_status();
+}
+
+Service::~Service() {
+  bus_.shutdown();
+  events_.close();
+}
+
+int Service::run() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  running_ = true;
+  const auto status_period = ms(config_.status_period_ms);
+  const auto match_deadline = started_ + std::chrono::duration_cast<Clock::duration>(
+                                             std::chrono::duration<double>(config_.match_timeout_s));
+  next_status_ = Clock::now() + status_period;
+  check_ready();
+  while (!done_) {
+    Clock::time_point wake = next_status_;
+    if (!ready_) wake = std::min(wake, match_deadline);
+    if (auto w = next_wakeup()) wake = std::min(wake, *w);
+    EventQueue::Event event;
+    lock.unlock();
+    const bool got = events_.pop_until(wake, event);
+    lock.lock();
+    if (got) event();
+    if (done_) break;
+    const Clock::time_point now = Clock::now();
+    if (auto w = next_wakeup(); w && now >= *w) on_wakeup(now);
+    if (done_) break;
+    if (!ready_ && now >= match_deadline) {
+      finish(exit_code::kStalled, "endpoints not matched after " + std::to_string(config_.match_timeout_s) +
+                                      " s: " + bus_.unmatched());
+      break;
+    }
+    if (now >= next_status_) {
+      publish_status();
+      next_status_ = now + status_period;
+    }
+  }
+  spdlog::info("{} exits {}: state {}, deadline misses {} (requested {}, offered {}), rejected {} ({}), {} outputs",
+               name_, exit_code_, state_name(state_), deadline_misses(), bus_.requested_deadline_misses(),
+               bus_.offered_deadline_misses(), rejections_.total(), rejections_.summary(), steps_processed_);
+  // Listener threads may be waiting for the lock; they must get it (and see done_) before their
+  // readers can be deleted.
+  lock.unlock();
+  bus_.shutdown();
+  events_.close();
+  return exit_code_;
+}
+
+void Service::stop_on_signal(int signal_number) {
+  if (done_) return;
+  spdlog::warn("{}: signal {} received, stopping", name_, signal_number);
+  set_state(msg::SERVICE_STOPPED, "stopped by signal " + std::to_string(signal_number));
+  status_writer_->wait_for_acknowledgments(ms(config_.final_status_ack_timeout_ms));
+  exit_code_ = exit_code::interrupted(signal_number);
+  done_ = true;
+}
+
+void Service::check_ready() {
+  if (ready_ || done_ || !bus_.all_matched()) return;
+  ready_ = true;
+  const double after_s = std::chrono::duration<double>(Clock::now() - started_).count();
+  spdlog::info("{}: every endpoint matched after {:.3f} s; READY", name_, after_s);
+  set_state(msg::SERVICE_READY, "every endpoint matched");
+  on_ready();
+}
+
+void Service::set_state(msg::ServiceState state, const std::string& detail) {
+  state_ = state;
+  detail_ = detail;
+  publish_status();
+}
+
+void Service::publish_status() {
+  msg::ServiceStatus s = blank<msg::ServiceStatus>();
+  s.service(name_);
+  s.state(state_);
+  s.mode(std::string(mode_name(mode_)));
+  s.deadline_misses_requested(bus_.requested_deadline_misses());
+  s.deadline_misses_offered(bus_.offered_deadline_misses());
+  s.rejected_non_finite(rejections_[Rejection::kNonFinite]);
+  s.rejected_out_of_range(rejections_[Rejection::kOutOfRange]);
+  s.rejected_stale(rejections_[Rejection::kStale]);
+  s.rejected_duplicate(rejections_[Rejection::kDuplicate]);
+  s.rejected_out_of_sequence(rejections_[Rejection::kOutOfSequence]);
+  msg::LoopStats loop = blank<msg::LoopStats>();
+  loop.steps_processed(steps_processed_);
+  loop.last_step(last_step_);
+  loop.last_sim_time_s(last_sim_time_s_);
+  loop.processing_time_mean_us(steps_processed_ ? processing_sum_us_ / static_cast<double>(steps_processed_) : 0.0);
+  loop.processing_time_max_us(processing_max_us_);
+  s.loop(loop);
+  // fixed_string<256> truncates; the log has the whole text.
+  s.detail(detail_.substr(0, 255));
+  if (!status_writer_->write(s)) spdlog::warn("{}: service_status write failed", name_);
+}
+
+void Service::finish(int code, const std::string& detail) {
+  if (done_) return;
+  exit_code_ = code;
+  if (code == exit_code::kOk) {
+    spdlog::info("{}: {}", name_, detail);
+    set_state(msg::SERVICE_FINISHED, detail);
+  } else {
+    spdlog::error("{}: {}", name_, detail);
+    set_state(msg::SERVICE_FAILED, detail);
+  }
+  // The last status must reach the others (the plant collects the FINISHED answers).
+  if (!status_writer_->wait_for_acknowledgments(ms(config_.final_status_ack_timeout_ms))) {
+    spdlog::warn("{}: final status not acknowledged by every reader within {} ms", name_,
+                 config_.final_status_ack_timeout_ms);
+  }
+  done_ = true;
+}
+
+void Service::reject(const char* topic_name, const Verdict& verdict) {
+  rejections_.add(verdict.reason);
+  const auto n = ++rejections_by_topic_[{topic_name, static_cast<int>(verdict.reason)}];
+  const auto limit = static_cast<std::uint64_t>(config_.rejection_log_limit);
+  if (n <= limit) {
+    spdlog::warn("{}: rejected {} sample ({}): {}", name_, topic_name, rejection_name(verdict.reason), verdict.why);
+  } else if (n == limit + 1) {
+    spdlog::warn("{}: further {} rejections on {} are counted, not logged", name_, rejection_name(verdict.reason),
+                 topic_name);
+  }
+}
+
+void Service::record_output(std::int64_t step, double sim_time_s, Clock::time_point input_received) {
+  ++steps_processed_;
+  last_step_ = step;
+  last_sim_time_s_ = sim_time_s;
+  const double us = std::chrono::duration<double, std::micro>(Clock::now() - input_received).count();
+  processing_sum_us_ += us;
+  processing_max_us_ = std::max(processing_max_us_, us);
+}
+
+void Service::on_status_sample(const msg::ServiceStatus& s, const SampleMeta& meta) {
+  const std::string who = s.service().to_string();
+  if (who == name_) return;
+  const bool known = std::any_of(status_writers_.begin(), status_writers_.end(),
+                                 [&](const auto& p) { return p.first == meta.publication_handle; });
+  if (!known) status_writers_.emplace_back(meta.publication_handle, who);
+  const auto it = peers_.find(who);
+  if (it == peers_.end() || it->second.state() != s.state()) {
+    spdlog::info("{}: {} is {}{}{}", name_, who, state_name(s.state()), s.detail().size() == 0 ? "" : ": ",
+                 s.detail().to_string());
+  }
+  peers_[who] = s;
+  on_peer_status(s);
+}
+
+void Service::on_status_liveliness(const InstanceHandle& handle, bool alive) {
+  if (alive || done_) return;
+  for (const auto& [h, who] : status_writers_) {
+    if (!(h == handle)) continue;
+    const auto it = peers_.find(who);
+    if (it != peers_.end() && terminal(it->second.state())) return;  // it said goodbye
+    spdlog::error("{}: {} went silent (service_status liveliness lost)", name_, who);
+    on_peer_silent(who);
+    return;
+  }
+}
+
+void Service::on_peer_status(const msg::ServiceStatus& s) {
+  if (s.service().to_string() != name::kPlant) return;
+  switch (s.state()) {
+    case msg::SERVICE_RUNNING:
+      if (state_ == msg::SERVICE_READY) set_state(msg::SERVICE_RUNNING, "in the loop");
+      break;
+    case msg::SERVICE_FINISHED:
+      finish(exit_code::kOk, "the plant finished the run");
+      break;
+    case msg::SERVICE_FAILED:
+    case msg::SERVICE_STOPPED:
+      finish(exit_code::kPeerFailed,
+             std::string("the plant is ") + state_name(s.state()) + ": " + s.detail().to_string());
+      break;
+    default:
+      break;
+  }
+}
+
+void Service::on_peer_silent(const std::string& service) {
+  if (service == name::kPlant) finish(exit_code::kPeerFailed, "the plant went silent before finishing the run");
+}
+
+int service_main(int argc, char** argv, const ServiceInfo& info, const ServiceFactory& make_service) {
+  SignalWatcher signals;  // before any thread exists, so that every thread inherits the signal mask
+  const std::string binary(info.binary);
+
+  CLI::App app{binary + ": " + std::string(info.description)};
+  ServiceOptions options;
+  std::string mode = "lockstep";
+  int domain = -1;
+  bool check_only = false;
+  app.add_option("--scenario", options.scenario_path, "scenario YAML, e.g. config/scenarios/paper-deadzone.yaml")
+      ->required();
+  app.add_option("--domain", domain, "DDS domain id (default: default_domain_id of the services config)")
+      ->check(CLI::Range(0, 232));
+  app.add_option("--mode", mode, "lockstep (deterministic, default) or realtime (wall-clock ticks)")
+      ->check(CLI::IsMember({"lockstep", "realtime"}));
+  app.add_option("--services-config", options.services_config_path,
+                 "services YAML (default: services.yaml next to the scenario's directory)");
+  if (info.with_out_dir) app.add_option("--out", options.out_dir, "output directory for trace.csv and metrics.json");
+  app.add_flag("--check", check_only, "load and validate scenario, services config and QoS profiles, then exit");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? exit_code::kOk : exit_code::kConfig;
+  }
+
+  auto logger = spdlog::stderr_logger_mt(std::string(info.name));
+  logger->set_pattern("%Y-%m-%d %H:%M:%S.%e %n %l: %v");
+  logger->flush_on(spdlog::level::info);
+  spdlog::set_default_logger(logger);
+
+  RunContext ctx;
+  try {
+    ctx.scenario = config::load_scenario(options.scenario_path);
+    if (options.services_config_path.empty()) {
+      options.services_config_path = config::default_services_config_path(options.scenario_path);
+    }
+    ctx.config = config::load_services_config(options.services_config_path);
+    options.domain_id = domain >= 0 ? domain : ctx.config.default_domain_id;
+    options.mode = mode == "realtime" ? Mode::kRealtime : Mode::kLockstep;
+    if (info.with_out_dir && !check_only && options.out_dir.empty()) {
+      throw config::ConfigError("--out DIR is required (where trace.csv and metrics.json go)");
+    }
+    const std::string qos_source = load_qos_profiles(ctx.config.qos_profiles_file);
+    if (check_only) {
+      std::printf("%s: ok: scenario %s (%lld steps), services config %s, QoS profiles %s\n", binary.c_str(),
+                  ctx.scenario.name.c_str(), static_cast<long long>(ctx.scenario.steps()),
+                  options.services_config_path.c_str(), qos_source.c_str());
+      return exit_code::kOk;
+    }
+    spdlog::info("QoS profiles from {}", qos_source);
+  } catch (const config::ConfigError& e) {
+    std::fprintf(stderr, "%s: %s\n", binary.c_str(), e.what());
+    return exit_code::kConfig;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: error: %s\n", binary.c_str(), e.what());
+    return exit_code::kFailed;
+  }
+  ctx.options = options;
+
+  EventQueue events;
+  std::unique_ptr<Service> service;
+  try {
+    service = make_service(std::move(ctx), events);
+  } catch (const config::ConfigError& e) {
+    spdlog::error("{}", e.what());
+    return exit_code::kConfig;
+  } catch (const std::exception& e) {
+    spdlog::error("cannot start: {}", e.what());
+    return exit_code::kFailed;
+  }
+  Service* s = service.get();
+  signals.deliver_to(events, [s](int sig) { s->stop_on_signal(sig); });
+  int code = exit_code::kFailed;
+  try {
+    code = service->run();
+  } catch (const std::exception& e) {
+    spdlog::error("{} failed: {}", info.name, e.what());
+    code = exit_code::kFailed;
+  }
+  signals.stop_delivering();
+  service.reset();
+  return code;
+}
+
+}  // namespace fcs::service

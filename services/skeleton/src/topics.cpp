@@ -1,0 +1,42 @@
+#include "fcs/service/topics.hpp"
+
+namespace fcs::service {
+
+std::string_view mode_name(Mode mode) { return mode == Mode::kLockstep ? "lockstep" : "realtime"; }
+
+namespace profile {
+const char* loop_writer(Mode mode) {
+  return mode == Mode::kLockstep ? "fcs_loop_writer_lockstep" : "fcs_loop_writer_realtime";
+}
+const char* loop_reader(Mode mode) {
+  return mode == Mode::kLockstep ? "fcs_loop_reader_lockstep" : "fcs_loop_reader_realtime";
+}
+}  // namespace profile
+
+std::vector<std::string> loop_topic_readers(std::string_view t, Mode mode) {
+  const auto names = [](std::initializer_list<std::string_view> l) {
+    return std::vector<std::string>(l.begin(), l.end());
+  };
+  // aircraft_state: in realtime the actuator_bank reads it too (the fail-safe's clock).
+  if (t == topic::kAircraftState) {
+    return mode == Mode::kRealtime ? names({name::kGuidance, name::kController, name::kActuatorBank})
+                                   : names({name::kGuidance, name::kController});
+  }
+  // The plant records r, v and u for the trace, so it reads every loop topic.
+  if (t == topic::kReference) return names({name::kController, name::kPlant});
+  if (t == topic::kVirtualCommand) return names({name::kAllocator, name::kPlant});
+  if (t == topic::kSurfaceCommand) return names({name::kActuatorBank, name::kPlant});
+  if (t == topic::kSurfaceState) return names({name::kPlant});
+  return {};
+}
+
+std::string_view loop_topic_producer(std::string_view t) {
+  if (t == topic::kAircraftState) return name::kPlant;
+  if (t == topic::kReference) return name::kGuidance;
+  if (t == topic::kVirtualCommand) return name::kController;
+  if (t == topic::kSurfaceCommand) return name::kAllocator;
+  if (t == topic::kSurfaceState) return name::kActuatorBank;
+  return "?";
+}
+
+}  // namespace fcs::service

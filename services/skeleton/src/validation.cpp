@@ -1,0 +1,143 @@
+#include "fcs/service/validation.hpp"
+
+#include "fcs/trace.hpp"
+#include "fcs/types.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+namespace fcs::service {
+
+namespace {
+
+std::string number(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+// Checks values[i] for finiteness and |values[i]| <= bound(i); field names the array.
+template <std::size_t N, class Bound>
+std::optional<Verdict> check_array(const std::array<double, N>& values, const char* field, Bound bound) {
+  for (std::size_t i = 0; i < N; ++i) {
+    if (!std::isfinite(values[i])) {
+      return Verdict{Rejection::kNonFinite, std::string(field) + "[" + std::to_string(i) + "] = " + number(values[i])};
+    }
+  }
+  for (std::size_t i = 0; i < N; ++i) {
+    const double b = bound(i);
+    if (std::abs(values[i]) > b) {
+      return Verdict{Rejection::kOutOfRange, std::string(field) + "[" + std::to_string(i) + "] = " + number(values[i]) +
+                                                 " beyond +-" + number(b)};
+    }
+  }
+  return std::nullopt;
+}
+
+std::optional<Verdict> check_scalar(double v, const char* field, double min_value, double max_value) {
+  if (!std::isfinite(v)) return Verdict{Rejection::kNonFinite, std::string(field) + " = " + number(v)};
+  if (v < min_value || v > max_value) {
+    return Verdict{Rejection::kOutOfRange,
+                   std::string(field) + " = " + number(v) + " outside [" + number(min_value) + ", " + number(max_value) + "]"};
+  }
+  return std::nullopt;
+}
+
+std::optional<Verdict> check_time(double sim_time_s) {
+  if (!std::isfinite(sim_time_s)) return Verdict{Rejection::kNonFinite, "sim_time_s = " + number(sim_time_s)};
+  return std::nullopt;
+}
+
+}  // namespace
+
+const char* rejection_name(Rejection r) {
+  switch (r) {
+    case Rejection::kNonFinite: return "non_finite";
+    case Rejection::kOutOfRange: return "out_of_range";
+    case Rejection::kStale: return "stale";
+    case Rejection::kDuplicate: return "duplicate";
+    case Rejection::kOutOfSequence: return "out_of_sequence";
+  }
+  return "unknown";
+}
+
+std::uint64_t RejectionCounters::total() const {
+  std::uint64_t n = 0;
+  for (auto c : by_kind) n += c;
+  return n;
+}
+
+RejectionCounters& RejectionCounters::operator+=(const RejectionCounters& o) {
+  for (std::size_t i = 0; i < by_kind.size(); ++i) by_kind[i] += o.by_kind[i];
+  return *this;
+}
+
+std::string RejectionCounters::summary() const {
+  std::string s;
+  for (int i = 0; i < kRejectionKinds; ++i) {
+    if (i) s += ' ';
+    s += rejection_name(static_cast<Rejection>(i));
+    s += '=';
+    s += std::to_string(by_kind[static_cast<std::size_t>(i)]);
+  }
+  return s;
+}
+
+std::optional<Verdict> check_values(const msg::AircraftState& s, const config::SampleLimits& l) {
+  if (auto v = check_time(s.sim_time_s())) return v;
+  // x = [alpha, beta, p, q, r]: two angles, three rates.
+  return check_array(s.x(), "x", [&](std::size_t i) { return i < 2 ? l.angle_abs_max_rad : l.rate_abs_max_rad_s; });
+}
+
+std::optional<Verdict> check_values(const msg::Reference& s, const config::SampleLimits& l) {
+  if (auto v = check_time(s.sim_time_s())) return v;
+  // r = [alpha_ref, beta_ref, p_ref]
+  return check_array(s.r(), "r", [&](std::size_t i) { return i < 2 ? l.angle_abs_max_rad : l.rate_abs_max_rad_s; });
+}
+
+std::optional<Verdict> check_values(const msg::VirtualCommand& s, const config::SampleLimits& l) {
+  if (auto v = check_time(s.sim_time_s())) return v;
+  const auto accel = [&](std::size_t) { return l.angular_acceleration_abs_max_rad_s2; };
+  if (auto v = check_array(s.v(), "v", accel)) return v;
+  if (auto v = check_array(s.v_linear(), "v_linear", accel)) return v;
+  if (auto v = check_array(s.v_nn(), "v_nn", accel)) return v;
+  if (auto v = check_array(s.v_robust(), "v_robust", accel)) return v;
+  // Diagnostics without a physical bound of their own: finite is all that can be asked.
+  const auto unbounded = [](std::size_t) { return HUGE_VAL; };
+  if (auto v = check_array(s.eta(), "eta", unbounded)) return v;
+  if (auto v = check_array(s.reference_state(), "reference_state", unbounded)) return v;
+  return check_scalar(s.weight_norm(), "weight_norm", 0.0, HUGE_VAL);
+}
+
+std::optional<Verdict> check_values(const msg::SurfaceCommand& s, const config::SampleLimits& l) {
+  if (auto v = check_time(s.sim_time_s())) return v;
+  if (auto v = check_array(s.u(), "u", [&](std::size_t) { return l.angle_abs_max_rad; })) return v;
+  return check_scalar(s.allocation_error(), "allocation_error", 0.0, HUGE_VAL);
+}
+
+std::optional<Verdict> check_values(const msg::SurfaceState& s, const config::SampleLimits& l) {
+  if (auto v = check_time(s.sim_time_s())) return v;
+  return check_array(s.gamma(), "gamma", [&](std::size_t) { return l.angle_abs_max_rad; });
+}
+
+std::optional<Verdict> StepGate::check(std::int64_t step, double sim_time_s) const {
+  const std::string k = "step " + std::to_string(step);
+  if (step < 0 || step >= steps_) {
+    return Verdict{Rejection::kOutOfRange, k + " outside the run's [0, " + std::to_string(steps_) + ")"};
+  }
+  if (step == last_) return Verdict{Rejection::kDuplicate, k + " already accepted"};
+  if (step < last_) return Verdict{Rejection::kStale, k + " older than the last accepted step " + std::to_string(last_)};
+  if (step > ceiling_) {
+    return Verdict{Rejection::kOutOfRange, k + " ahead of the latest aircraft state (step " + std::to_string(ceiling_) + ")"};
+  }
+  if (lockstep_ && step != last_ + 1) {
+    return Verdict{Rejection::kOutOfSequence, k + " while step " + std::to_string(last_ + 1) + " is expected"};
+  }
+  if (sim_time_s != step_time(step, dt_s_)) {
+    return Verdict{Rejection::kOutOfRange,
+                   k + " with sim time " + number(sim_time_s) + " s, not t_k = " + number(step_time(step, dt_s_)) + " s"};
+  }
+  return std::nullopt;
+}
+
+}  // namespace fcs::service

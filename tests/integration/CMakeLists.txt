@@ -1,0 +1,30 @@
+# Multi-process integration tests (ctest -L integration): the five services over Fast DDS, started by
+# deploy/launch.sh, compared with fcs-sim. Each test uses its own DDS domain id, so they can run in
+# parallel (ctest -j2), and cleans the shared-memory segments dead processes left behind.
+
+add_executable(fcs-test-bus-probe bus_probe.cpp)
+target_link_libraries(fcs-test-bus-probe PRIVATE fcs_service fcs_config CLI11::CLI11 fcs_warnings)
+
+set(FCS_INTEGRATION_ENV
+  "FCS_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+  "FCS_BIN_DIR=${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+
+# fcs_integration_test(NAME TIMEOUT_S script args...)
+function(fcs_integration_test name timeout_s script)
+  add_test(NAME integration.${name} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${script} ${ARGN})
+  set_tests_properties(integration.${name} PROPERTIES
+    LABELS integration
+    TIMEOUT ${timeout_s}
+    ENVIRONMENT "${FCS_INTEGRATION_ENV}")
+endfunction()
+
+#                    name                     timeout  script                            args (domain ids 71-79)
+fcs_integration_test(lockstep_paper_deadzone  240      test_lockstep_matches_sim.sh      paper-deadzone 71)
+fcs_integration_test(lockstep_paper_backlash  240      test_lockstep_matches_sim.sh      paper-backlash 72)
+fcs_integration_test(realtime_paper_deadzone  180      test_realtime_tracks.sh           73)
+fcs_integration_test(start_order_reverse      120      test_start_order.sh               reverse 74)
+fcs_integration_test(start_order_random       120      test_start_order.sh               random 75)
+fcs_integration_test(rogue_publisher          120      test_rogue_publisher.sh           76)
+fcs_integration_test(failsafe                 120      test_failsafe.sh                  77)
+fcs_integration_test(stalled_service          120      test_stalled_service.sh           78)
+fcs_integration_test(bad_scenario             120      test_bad_scenario.sh)

@@ -1,0 +1,78 @@
+# Shared by the integration tests (sourced). Environment from tests/integration/CMakeLists.txt:
+# FCS_SOURCE_DIR (the repository), FCS_BIN_DIR (the built binaries).
+set -uo pipefail
+
+: "${FCS_SOURCE_DIR:?}" "${FCS_BIN_DIR:?}"
+export FCS_BIN_DIR
+launch=$FCS_SOURCE_DIR/deploy/launch.sh
+test_name=$(basename "$0" .sh)
+work=$(mktemp -d "${TMPDIR:-/tmp}/fcs_it_${test_name}_XXXXXX")
+background_pids=()
+
+cleanup() {
+  local p
+  for p in "${background_pids[@]+"${background_pids[@]}"}"; do kill "$p" 2>/dev/null; done
+  wait 2>/dev/null
+  if [[ ${keep_work:-0} -eq 0 ]]; then rm -rf "$work"; fi
+}
+trap cleanup EXIT
+
+fail() {
+  echo "FAIL ($test_name): $*" >&2
+  keep_work=1
+  echo "kept $work" >&2
+  exit 1
+}
+note() { echo "$test_name: $*"; }
+
+# Fast DDS leaves shared-memory segments behind when a process dies; remove those no live process
+# holds (fastdds shm clean only touches zombies, so tests running in parallel are safe).
+clean_shm_leftovers() {
+  if command -v fastdds >/dev/null 2>&1; then fastdds shm clean >/dev/null 2>&1 || true; fi
+}
+
+# A config tree in $work/config: the repository's presets, services config and QoS (symlinked)
+# plus a copy of scenario NAME renamed NAME-DURATIONs with duration_s set to DURATION. Prints its path.
+short_scenario() {
+  local name=$1 duration_s=$2 d
+  mkdir -p "$work/config/scenarios"
+  for d in aircraft actuators allocators controllers qos; do ln -sfn "$FCS_SOURCE_DIR/config/$d" "$work/config/$d"; done
+  ln -sfn "$FCS_SOURCE_DIR/config/services.yaml" "$work/config/services.yaml"
+  local out=$work/config/scenarios/$name-${duration_s}s.yaml
+  sed -e "s/^duration_s: .*/duration_s: $duration_s/" -e "s/^name: .*/name: $name-${duration_s}s/" \
+    "$FCS_SOURCE_DIR/config/scenarios/$name.yaml" >"$out"
+  grep -q "^duration_s: $duration_s\$" "$out" || fail "could not set duration_s in $out"
+  echo "$out"
+}
+
+# fcs-sim SCENARIO OUT_DIR
+run_sim() {
+  "$FCS_BIN_DIR/fcs-sim" --scenario "$1" --out "$2" --quiet || fail "fcs-sim failed on $1"
+}
+
+# Byte-for-byte comparison of two runs' trace.csv and metrics.json.
+assert_identical_runs() {
+  local expected=$1 actual=$2 f
+  for f in trace.csv metrics.json; do
+    [[ -s $actual/$f ]] || fail "$actual/$f missing or empty"
+    if ! cmp -s "$expected/$f" "$actual/$f"; then
+      cmp "$expected/$f" "$actual/$f" | head -n 3 >&2
+      diff <(head -c 100000 "$expected/$f") <(head -c 100000 "$actual/$f") | head -n 6 >&2
+      fail "$f differs from fcs-sim's"
+    fi
+  done
+}
+
+# A number from metrics.json: json_number FILE KEY [SUBKEY] (flat "key": value lines, or one level down).
+json_number() {
+  /usr/bin/python3 -c '
+import json, sys
+d = json.load(open(sys.argv[1]))
+for k in sys.argv[2:]:
+    d = d[k]
+print(d)' "$@"
+}
+
+# assert_le NAME VALUE MAX / assert_ge NAME VALUE MIN (floating point)
+assert_le() { awk -v v="$2" -v m="$3" 'BEGIN { exit !(v <= m) }' || fail "$1 = $2, expected <= $3"; }
+assert_ge() { awk -v v="$2" -v m="$3" 'BEGIN { exit !(v >= m) }' || fail "$1 = $2, expected >= $3"; }

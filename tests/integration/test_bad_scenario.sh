@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# A missing or malformed scenario makes each service and the launcher exit 2 with the reason.
+source "$(dirname "$0")/lib.sh"
+
+missing=$work/no-such-scenario.yaml
+malformed=$(short_scenario paper-deadzone 1)
+sed -i 's/^step_s: .*/step_s: fast/' "$malformed"
+unknown_key=$work/config/scenarios/unknown-key.yaml
+sed 's/^duration_s:/duraton_s:/' "$FCS_SOURCE_DIR/config/scenarios/paper-none.yaml" >"$unknown_key"
+
+expect_2() {  # what scenario reason-fragment command...
+  local what=$1 scenario=$2 reason=$3
+  shift 3
+  local out rc
+  out=$("$@" --scenario "$scenario" 2>&1)
+  rc=$?
+  [[ $rc -eq 2 ]] || fail "$what on $(basename "$scenario"): exit $rc, expected 2 ($out)"
+  grep -qF -- "$reason" <<<"$out" || fail "$what on $(basename "$scenario"): no reason '$reason' in: $out"
+}
+for b in fcs-plant fcs-guidance fcs-controller fcs-allocator fcs-actuator-bank; do
+  args=()
+  [[ $b == fcs-plant ]] && args=(--out "$work/out")
+  expect_2 "$b" "$missing" "$missing: cannot open file" "$FCS_BIN_DIR/$b" "${args[@]}"
+  expect_2 "$b" "$malformed" "key 'step_s'" "$FCS_BIN_DIR/$b" "${args[@]}"
+  expect_2 "$b" "$unknown_key" "duraton_s" "$FCS_BIN_DIR/$b" "${args[@]}"
+done
+expect_2 launch.sh "$missing" "cannot open file" "$launch" --out "$work/out"
+expect_2 launch.sh "$malformed" "key 'step_s'" "$launch" --out "$work/out"
+expect_2 launch.sh "$unknown_key" "duraton_s" "$launch" --out "$work/out"
+[[ ! -e $work/out/plant.log ]] || fail "launch.sh started services for a bad scenario"
+note "every service and the launcher exit 2 naming the problem"

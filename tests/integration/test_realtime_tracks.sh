@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# Realtime: the plant ticks at 1 kHz on the wall clock and the paper scenario still tracks. The
+# bounds hold on a loaded 2-core machine (another test running beside this one); they are not the
+# lockstep numbers (paper-deadzone lockstep: rms alpha 1.31 deg, rms p 1.43 deg/s).
+# usage: test_realtime_tracks.sh DOMAIN
+source "$(dirname "$0")/lib.sh"
+domain=$1
+clean_shm_leftovers
+
+scenario=$FCS_SOURCE_DIR/config/scenarios/paper-deadzone.yaml
+start=$SECONDS
+"$launch" --scenario "$scenario" --mode realtime --domain "$domain" --out "$work/rt" 2>"$work/launch.err" ||
+  { cat "$work/launch.err" >&2; fail "launch.sh exited non-zero"; }
+wall=$((SECONDS - start))
+m=$work/rt/metrics.json
+cat "$m"
+[[ $(json_number "$m" steps) -eq 20000 ]] || fail "expected 20000 steps"
+[[ $(json_number "$m" bounded) == True ]] || fail "the state left the finite range"
+# A 20 s run ticks for 20 s: neither faster (it would not be real time) nor much slower.
+assert_ge "wall time (s)" "$wall" 20
+assert_le "wall time (s)" "$wall" 40
+# Tracking: the reference steps are 5 deg and 10 deg/s; the loop closes with a few ms of delay.
+assert_le rms_alpha_deg "$(json_number "$m" rms alpha_deg)" 3.0
+assert_le rms_beta_deg "$(json_number "$m" rms beta_deg)" 1.0
+assert_le rms_p_deg_s "$(json_number "$m" rms p_deg_s)" 4.0
+assert_le max_abs_alpha_deg "$(json_number "$m" max_abs alpha_deg)" 10.0
+# Loop latency is measured, per step: most steps must come back, and within a few periods.
+assert_ge loop_latency_samples "$(json_number "$m" loop_latency_samples)" 15000
+p50=$(json_number "$m" loop_latency_us p50)
+p99=$(json_number "$m" loop_latency_us p99)
+max=$(json_number "$m" loop_latency_us max)
+assert_le loop_latency_p50_us "$p50" 10000
+assert_ge loop_latency_max_us "$max" "$p99"
+assert_ge loop_latency_p99_us "$p99" "$p50"
+note "loop latency p50 ${p50} us, p99 ${p99} us, max ${max} us; deadline misses $(json_number "$m" deadline_misses)"
