@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
 # deploy/launch.sh: one scenario across the five FCS service processes (SPEC §2, §8).
 #   launch.sh --scenario FILE [--mode lockstep|realtime] [--domain N] [--out DIR]
-#             [--services-config FILE] [--order ORDER] [--start-gap-ms MS]
+#             [--record FILE.mcap] [--services-config FILE] [--order ORDER] [--start-gap-ms MS]
 # Starts fcs-plant, fcs-guidance, fcs-controller, fcs-allocator and fcs-actuator-bank (any order
 # works: the plant starts step 0 only once all five are READY), waits for the run, and stops
 # everything (SIGTERM, then SIGKILL after launch.stop_timeout_s) on completion, on a failure or on
 # Ctrl-C. DIR gets every service's log (<service>.log) plus trace.csv and metrics.json, and
-# <service>.pid while the run lasts.
+# <service>.pid while the run lasts. --record starts fcs-record first (log: DIR/record.log) and
+# closes the recording (SIGINT) once the services have stopped.
 # Exit status: 0 when every service exited 0; 2 for a missing or malformed scenario or config;
 # 3 when the run stalled; 1 for any other failure; 130 when interrupted. A failure names the
 # service that caused it: services that stop because another one failed exit 4 and are not blamed.
@@ -33,13 +34,14 @@ die() {
   exit "$code"
 }
 
-scenario="" mode="lockstep" domain="" out_dir="" services_config="" order="" start_gap_ms=0
+scenario="" mode="lockstep" domain="" out_dir="" services_config="" order="" start_gap_ms=0 record=""
 while [[ $# -gt 0 ]]; do
   case $1 in
     --scenario) scenario=${2:-}; shift 2 ;;
     --mode) mode=${2:-}; shift 2 ;;
     --domain) domain=${2:-}; shift 2 ;;
     --out) out_dir=${2:-}; shift 2 ;;
+    --record) record=${2:-}; shift 2 ;;
     --services-config) services_config=${2:-}; shift 2 ;;
     --order) order=${2:-}; shift 2 ;;
     --start-gap-ms) start_gap_ms=${2:-}; shift 2 ;;
@@ -53,6 +55,13 @@ done
 [[ $mode == lockstep || $mode == realtime ]] || die 2 "--mode: expected lockstep or realtime, got '$mode'"
 [[ -z $domain || $domain =~ ^[0-9]+$ ]] || die 2 "--domain: expected a whole number, got '$domain'"
 [[ $start_gap_ms =~ ^[0-9]+$ ]] || die 2 "--start-gap-ms: expected a whole number, got '$start_gap_ms'"
+[[ -z $record || $record == *.mcap ]] || die 2 "--record: expected a FILE.mcap, got '$record'"
+if [[ -n $record && -z $order ]]; then
+  # The plant does not wait for the recorder: starting the plant first and the others after it
+  # gives the recorder the whole start-up to match every writer before step 0.
+  order=plant,actuator_bank,allocator,controller,guidance
+  [[ $start_gap_ms -gt 0 ]] || start_gap_ms=300
+fi
 
 binary_of() { echo "$bin_dir/fcs-${1//_/-}"; }
 for s in "${services[@]}"; do
@@ -160,6 +169,37 @@ stop_all() {
 on_signal() { interrupted=1; }
 trap on_signal INT TERM
 
+recorder_pid=""
+# Closes the recording: SIGINT writes the summary and footer.
+stop_recorder() {
+  [[ -n $recorder_pid ]] || return 0
+  kill -INT "$recorder_pid" 2>/dev/null
+  local code=0
+  wait "$recorder_pid" || code=$?
+  recorder_pid=""
+  if [[ $code -ne 0 ]]; then
+    say "fcs-record exited $code: see $out_dir/record.log"
+    return 1
+  fi
+  say "recorded $record ($(grep -h -E 'messages' "$out_dir/record.log" | tail -n 1))"
+}
+if [[ -n $record ]]; then
+  [[ -x $bin_dir/fcs-record ]] || die 1 "$bin_dir/fcs-record not found (build first, or set FCS_BIN_DIR)"
+  mkdir -p "$(dirname "$record")"
+  record_args=(-o "$record" -q)
+  [[ -n $domain ]] && record_args+=(--domain "$domain")
+  [[ -n $services_config ]] && record_args+=(--services-config "$services_config")
+  "$bin_dir/fcs-record" "${record_args[@]}" >"$out_dir/record.log" 2>&1 &
+  recorder_pid=$!
+  for _ in $(seq 100); do
+    grep -q "fcs-record: recording" "$out_dir/record.log" && break
+    kill -0 "$recorder_pid" 2>/dev/null || break
+    sleep "$poll_s"
+  done
+  grep -q "fcs-record: recording" "$out_dir/record.log" || die 1 "fcs-record did not start: $(tail -n 3 "$out_dir/record.log")"
+  say "recording the bus to $record"
+fi
+
 say "${#services[@]} services, $mode mode, logs and results in $out_dir"
 for s in "${start_order[@]}"; do
   args=("${common_args[@]}")
@@ -179,6 +219,7 @@ while [[ ${#alive[@]} -gt 0 ]]; do
   if [[ $interrupted -eq 1 ]]; then
     say "interrupted"
     stop_all
+    stop_recorder
     exit 130
   fi
   sleep "$poll_s"
@@ -199,12 +240,15 @@ while [[ ${#alive[@]} -gt 0 ]]; do
   fi
 done
 
+record_failed=0
+stop_recorder || record_failed=1
 summary=""
 for s in "${services[@]}"; do summary+=" $s=${exit_of[$s]:-?}"; done
 say "exit status:$summary"
 if [[ $failed -eq 0 ]]; then
   grep -h "steps (.* s sim) in" "$out_dir/plant.log" | sed 's/^.* plant: /launch: /' >&2
   say "wrote $out_dir/trace.csv and $out_dir/metrics.json"
+  [[ $record_failed -eq 0 ]] || die 1 "failed: fcs-record; see $out_dir/record.log"
   exit 0
 fi
 
