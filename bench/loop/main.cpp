@@ -1,0 +1,404 @@
+// fcs-bench-loop: the distributed loop against raw Fast DDS, in one run (issue 7).
+//   1. the ping-pong floor (fcs::bench::run_pingpong: AircraftState -> SurfaceState, the loop's QoS
+//      and transport, paced at 1 kHz and flat out);
+//   2. the five-service realtime loop at 1 kHz for --seconds (deploy/launch.sh, paper-deadzone with
+//      a shorter duration, its own domain): loop latency from the plant's metrics.json, tick
+//      overruns, CPU and peak resident memory per service sampled from /proc/<pid> while it runs;
+//   3. the lockstep paper scenario (20 s sim) over DDS: steps per second against the ping-pong bound;
+//   4. the in-process fcs-sim on the same scenario (real-time factor).
+// --json prints one JSON object with every figure, latency_ratio, lockstep_ratio and the targets.
+// Not a test: a benchmark; missed targets are reported, the exit status is 0 whenever it measured.
+#include "../pingpong/pingpong.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <fcntl.h>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <spawn.h>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+#include <thread>
+#include <unistd.h>
+#include <vector>
+
+extern char** environ;
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+const std::vector<std::string> kServices = {"plant", "guidance", "controller", "allocator", "actuator_bank"};
+
+std::string read_file(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+pid_t spawn(const std::vector<std::string>& args, const fs::path& log) {
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&fa, 1, 2);
+  std::vector<std::string> a = args;
+  std::vector<char*> argv;
+  for (auto& s : a) argv.push_back(s.data());
+  argv.push_back(nullptr);
+  pid_t pid = -1;
+  const int rc = posix_spawnp(&pid, argv[0], &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  return rc == 0 ? pid : -1;
+}
+
+int wait_exit(pid_t pid) {
+  int status = 0;
+  if (waitpid(pid, &status, 0) < 0) return -1;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+// A number after "key": in a JSON text, searched from `from` (first match).
+double json_number(const std::string& text, const std::string& key, std::size_t from = 0) {
+  const auto k = text.find("\"" + key + "\"", from);
+  if (k == std::string::npos) return NAN;
+  const auto colon = text.find(':', k);
+  return std::strtod(text.c_str() + colon + 1, nullptr);
+}
+
+// A scenario directory laid out as config/ is (presets resolve from the scenario's parent).
+fs::path make_config_copy(const fs::path& tmp, const fs::path& src, double duration_s, const std::string& name) {
+  fs::create_directories(tmp / "scenarios");
+  for (const char* d : {"aircraft", "actuators", "allocators", "controllers", "qos"}) {
+    if (!fs::exists(tmp / d)) fs::create_directory_symlink(src / "config" / d, tmp / d);
+  }
+  if (!fs::exists(tmp / "services.yaml")) fs::create_symlink(src / "config" / "services.yaml", tmp / "services.yaml");
+  std::istringstream in(read_file(src / "config" / "scenarios" / "paper-deadzone.yaml"));
+  std::ofstream out(tmp / "scenarios" / (name + ".yaml"));
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("duration_s:", 0) == 0) line = "duration_s: " + std::to_string(duration_s);
+    out << line << '\n';
+  }
+  return tmp / "scenarios" / (name + ".yaml");
+}
+
+struct ProcSample {
+  double t = 0;          // s since the run started
+  long ticks = 0;        // utime + stime (clock ticks)
+  long hwm_kb = 0, rss_kb = 0;
+};
+
+bool sample_proc(pid_t pid, double t, ProcSample& s) {
+  std::ifstream st("/proc/" + std::to_string(pid) + "/stat");
+  std::string line;
+  if (!std::getline(st, line)) return false;
+  const auto rp = line.rfind(')');
+  if (rp == std::string::npos) return false;
+  std::istringstream f(line.substr(rp + 2));
+  std::string field;
+  long utime = 0, stime = 0;
+  for (int i = 3; i <= 15 && (f >> field); ++i) {
+    if (i == 14) utime = std::atol(field.c_str());
+    if (i == 15) stime = std::atol(field.c_str());
+  }
+  s.t = t;
+  s.ticks = utime + stime;
+  std::ifstream status("/proc/" + std::to_string(pid) + "/status");
+  while (std::getline(status, line)) {
+    if (line.rfind("VmHWM:", 0) == 0) s.hwm_kb = std::atol(line.c_str() + 6);
+    if (line.rfind("VmRSS:", 0) == 0) s.rss_kb = std::atol(line.c_str() + 6);
+  }
+  return true;
+}
+
+struct ServiceFigures {
+  double cpu_s = 0;           // CPU seconds over the whole process life we saw
+  double cpu_pct_steady = NAN;  // % of one core over the steady part of the run
+  double hwm_mb = 0;
+  double rss_mb = 0;
+  bool seen = false;
+};
+
+struct RunResult {
+  int exit_status = -1;
+  double wall_s = 0;  // launch.sh start to exit
+  std::string metrics;  // metrics.json text
+  std::string launch_log;
+  std::map<std::string, ServiceFigures> services;
+};
+
+RunResult run_launch(const fs::path& src, const fs::path& scenario, const char* mode, int domain, const fs::path& out,
+                     double steady_skip_s) {
+  RunResult r;
+  const fs::path log = out.parent_path() / (std::string("launch-") + mode + ".log");
+  const auto t0 = Clock::now();
+  const pid_t pid = spawn({(src / "deploy" / "launch.sh").string(), "--scenario", scenario.string(), "--mode", mode,
+                           "--domain", std::to_string(domain), "--out", out.string()},
+                          log);
+  if (pid < 0) return r;
+  const long hz = sysconf(_SC_CLK_TCK);
+  std::map<std::string, pid_t> pids;
+  std::map<std::string, std::vector<ProcSample>> samples;
+  int status = 0;
+  for (;;) {
+    const pid_t w = waitpid(pid, &status, WNOHANG);
+    if (w == pid) break;
+    const double t = std::chrono::duration<double>(Clock::now() - t0).count();
+    for (const auto& s : kServices) {
+      if (!pids.count(s)) {
+        const std::string p = read_file(out / (s + ".pid"));
+        if (!p.empty()) pids[s] = static_cast<pid_t>(std::atol(p.c_str()));
+      }
+      if (pids.count(s)) {
+        ProcSample ps;
+        if (sample_proc(pids[s], t, ps)) samples[s].push_back(ps);
+      }
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  r.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  r.exit_status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  r.metrics = read_file(out / "metrics.json");
+  r.launch_log = read_file(log);
+  for (const auto& s : kServices) {
+    ServiceFigures f;
+    const auto& v = samples[s];
+    if (!v.empty()) {
+      f.seen = true;
+      f.cpu_s = static_cast<double>(v.back().ticks) / static_cast<double>(hz);
+      for (const auto& x : v) {
+        f.hwm_mb = std::max(f.hwm_mb, static_cast<double>(x.hwm_kb) / 1024.0);
+        f.rss_mb = std::max(f.rss_mb, static_cast<double>(x.rss_kb) / 1024.0);
+      }
+      // Steady part: from steady_skip_s after the first sample (startup, discovery) to the last.
+      const ProcSample* a = nullptr;
+      for (const auto& x : v)
+        if (x.t >= v.front().t + steady_skip_s) {
+          a = &x;
+          break;
+        }
+      if (a && v.back().t - a->t > 0.5) {
+        f.cpu_pct_steady = 100.0 * static_cast<double>(v.back().ticks - a->ticks) / static_cast<double>(hz) / (v.back().t - a->t);
+      }
+    }
+    r.services[s] = f;
+  }
+  return r;
+}
+
+// "N steps (S s sim) in W s wall" from the launch log.
+bool parse_summary(const std::string& log, double& steps, double& wall) {
+  std::smatch m;
+  const std::regex re(R"(([0-9]+) steps \([0-9.]+ s sim\) in ([0-9.]+) s wall)");
+  if (!std::regex_search(log, m, re)) return false;
+  steps = std::stod(m[1]);
+  wall = std::stod(m[2]);
+  return true;
+}
+
+std::string self_dir() {
+  char buf[4096];
+  const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
+  return n > 0 ? fs::path(std::string(buf, static_cast<std::size_t>(n))).parent_path().string() : std::string(".");
+}
+
+std::string num(double x) {
+  if (!std::isfinite(x)) return "null";
+  char b[64];
+  std::snprintf(b, sizeof b, "%.6g", x);
+  return b;
+}
+
+struct Target {
+  std::string name, rule;
+  double value, limit;
+  bool met;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"fcs-bench-loop: the five-service loop against the raw Fast DDS ping-pong floor, in one run"};
+  bool json = false, skip_lockstep = false;
+  double seconds = 10.0;
+  int domain = 60;
+  std::size_t count = 5000;
+  std::string keep;
+  app.add_flag("--json", json, "print one JSON object");
+  app.add_option("--seconds", seconds, "realtime loop duration (sim = wall seconds)")->capture_default_str();
+  app.add_option("--domain", domain, "first of the three DDS domain ids used (ping-pong, realtime, lockstep)")->capture_default_str();
+  app.add_option("--count", count, "ping-pong round trips per phase")->capture_default_str();
+  app.add_option("--keep", keep, "keep the run directories (logs, traces, RTT dump) in this directory");
+  app.add_flag("--skip-lockstep", skip_lockstep, "leave out the lockstep and fcs-sim runs");
+  CLI11_PARSE(app, argc, argv);
+
+  const fs::path src = FCS_SOURCE_DIR;
+  const fs::path bin = self_dir();
+  fs::path tmp;
+  if (keep.empty()) {
+    char templ[] = "/tmp/fcs-bench-loop.XXXXXX";
+    tmp = mkdtemp(templ);
+  } else {
+    tmp = keep;
+    fs::create_directories(tmp);
+  }
+  auto note = [&](const char* what) {
+    if (!json) std::fprintf(stderr, "fcs-bench-loop: %s\n", what);
+  };
+  setenv("FCS_BIN_DIR", bin.c_str(), 0);
+
+  // 1. The floor.
+  note("ping-pong floor");
+  fcs::bench::PingPongOptions po;
+  po.domain = domain;
+  po.qos_file = fcs::bench::default_qos_file();
+  po.count = count;
+  po.self_exe = (bin / "fcs-bench-pingpong").string();
+  po.dump_file = (tmp / "pingpong-rtt.csv").string();
+  const auto pp = fcs::bench::run_pingpong(po);
+  if (!pp.error.empty()) {
+    std::fprintf(stderr, "fcs-bench-loop: ping-pong: %s\n", pp.error.c_str());
+    return 1;
+  }
+
+  // 2. The realtime loop.
+  note("realtime loop");
+  const fs::path cfg = tmp / "config";
+  const auto rt_scn = make_config_copy(cfg, src, seconds, "paper-deadzone-short");
+  const auto rt = run_launch(src, rt_scn, "realtime", domain + 1, tmp / "realtime", 1.5);
+  const double lat_p50 = json_number(rt.metrics, "p50"), lat_p99 = json_number(rt.metrics, "p99"),
+               lat_max = json_number(rt.metrics, "max", rt.metrics.find("loop_latency_us"));
+  const double lat_n = json_number(rt.metrics, "loop_latency_samples");
+  const double overruns = json_number(rt.metrics, "realtime_tick_overruns");
+  const double unanswered = json_number(rt.metrics, "realtime_steps_without_surface_state");
+  const double rt_steps = json_number(rt.metrics, "steps");
+  const double rt_deadline_misses = json_number(rt.metrics, "deadline_misses");
+  const double latency_ratio = lat_p50 / (2.0 * pp.paced.p50_us);
+
+  // 3. Lockstep paper scenario, 20 s sim.
+  double ls_steps = NAN, ls_run_wall = NAN, ls_total_wall = NAN, ls_sps = NAN, sim_wall = NAN;
+  int ls_status = -1, sim_status = -1;
+  const double rtt_for_bound_us = pp.flat_out.p50_us;  // lockstep runs flat out, so its floor is the flat-out RTT
+  const double ls_bound_sps = 1e6 / (2.5 * rtt_for_bound_us);
+  if (!skip_lockstep) {
+    note("lockstep paper scenario (20 s sim)");
+    const auto ls_scn = make_config_copy(cfg, src, 20.0, "paper-deadzone-20s");
+    const auto ls = run_launch(src, ls_scn, "lockstep", domain + 2, tmp / "lockstep", 1.5);
+    ls_status = ls.exit_status;
+    ls_total_wall = ls.wall_s;
+    if (parse_summary(ls.launch_log, ls_steps, ls_run_wall)) ls_sps = ls_steps / ls_run_wall;
+    // 4. In-process fcs-sim.
+    note("in-process fcs-sim (20 s sim)");
+    const auto t0 = Clock::now();
+    const pid_t p = spawn({(bin / "fcs-sim").string(), "--scenario", ls_scn.string(), "--out", (tmp / "sim").string(), "--quiet"},
+                          tmp / "sim.log");
+    sim_status = p > 0 ? wait_exit(p) : -1;
+    sim_wall = std::chrono::duration<double>(Clock::now() - t0).count();
+  }
+  const double lockstep_ratio = ls_sps / ls_bound_sps;
+  const double sim_rt_factor = 20.0 / sim_wall;
+
+  // Targets (issue 7).
+  std::vector<Target> targets;
+  targets.push_back({"loop_p50_vs_floor", "latency_ratio <= 1.25", latency_ratio, 1.25, latency_ratio <= 1.25});
+  targets.push_back({"loop_p99_us", "loop p99 < 1000 us at 1 kHz", lat_p99, 1000, lat_p99 < 1000});
+  if (!skip_lockstep) {
+    targets.push_back({"lockstep_vs_floor", "lockstep_ratio >= 0.8", lockstep_ratio, 0.8, lockstep_ratio >= 0.8});
+    targets.push_back({"lockstep_20s_wall_s", "20 s paper scenario, five processes, < 10 s wall", ls_run_wall, 10, ls_run_wall < 10});
+    targets.push_back({"fcs_sim_realtime_factor", "fcs-sim >= 1000x real time", sim_rt_factor, 1000, sim_rt_factor >= 1000});
+  }
+  for (const auto& s : kServices) {
+    const auto& f = rt.services.at(s);
+    targets.push_back({s + "_hwm_mb", "resident memory (VmHWM) < 40 MB", f.hwm_mb, 40, f.seen && f.hwm_mb < 40});
+    targets.push_back({s + "_cpu_pct", "CPU < 15 % of a core at 1 kHz", f.cpu_pct_steady, 15, f.cpu_pct_steady < 15});
+  }
+  std::size_t met = 0;
+  for (const auto& t : targets) met += t.met ? 1 : 0;
+  double load1 = NAN;
+  {
+    std::ifstream la("/proc/loadavg");
+    la >> load1;
+  }
+
+  if (json) {
+    auto stats = [](const fcs::bench::RttStats& s) {
+      return "{\"samples\": " + std::to_string(s.samples) + ", \"p50_us\": " + num(s.p50_us) + ", \"p99_us\": " + num(s.p99_us) +
+             ", \"max_us\": " + num(s.max_us) + ", \"mean_us\": " + num(s.mean_us) + ", \"lost\": " + std::to_string(s.lost) + "}";
+    };
+    std::printf("{\n");
+    std::printf("  \"machine\": {\"cpus\": %ld, \"load_avg_1min_at_end\": %s},\n", sysconf(_SC_NPROCESSORS_ONLN), num(load1).c_str());
+    std::printf("  \"pingpong\": {\"transport\": \"UDPv4 loopback\", \"profiles\": \"fcs_loop_writer_realtime/fcs_loop_reader_realtime\", "
+                "\"paced_1khz\": %s, \"flat_out\": %s},\n",
+                stats(pp.paced).c_str(), stats(pp.flat_out).c_str());
+    std::printf("  \"realtime\": {\"seconds\": %s, \"exit_status\": %d, \"steps\": %s, \"loop_latency_us\": {\"p50\": %s, \"p99\": %s, "
+                "\"max\": %s, \"samples\": %s}, \"tick_jitter\": \"not reported by the plant; tick overruns instead\", "
+                "\"tick_overruns\": %s, \"steps_without_surface_state\": %s, \"deadline_misses\": %s,\n    \"services\": {",
+                num(seconds).c_str(), rt.exit_status, num(rt_steps).c_str(), num(lat_p50).c_str(), num(lat_p99).c_str(),
+                num(lat_max).c_str(), num(lat_n).c_str(), num(overruns).c_str(), num(unanswered).c_str(),
+                num(rt_deadline_misses).c_str());
+    bool first = true;
+    for (const auto& s : kServices) {
+      const auto& f = rt.services.at(s);
+      std::printf("%s\"%s\": {\"cpu_s\": %s, \"cpu_pct_of_core\": %s, \"vm_hwm_mb\": %s, \"vm_rss_max_mb\": %s}", first ? "" : ", ",
+                  s.c_str(), num(f.cpu_s).c_str(), num(f.cpu_pct_steady).c_str(), num(f.hwm_mb).c_str(), num(f.rss_mb).c_str());
+      first = false;
+    }
+    std::printf("}},\n");
+    std::printf("  \"lockstep\": {\"exit_status\": %d, \"steps\": %s, \"run_wall_s\": %s, \"launch_wall_s\": %s, \"steps_per_s\": %s, "
+                "\"bound_steps_per_s\": %s, \"bound_rule\": \"1 / (2.5 x flat-out ping-pong RTT p50)\"},\n",
+                ls_status, num(ls_steps).c_str(), num(ls_run_wall).c_str(), num(ls_total_wall).c_str(), num(ls_sps).c_str(),
+                num(ls_bound_sps).c_str());
+    std::printf("  \"fcs_sim\": {\"exit_status\": %d, \"wall_s\": %s, \"realtime_factor\": %s},\n", sim_status, num(sim_wall).c_str(),
+                num(sim_rt_factor).c_str());
+    std::printf("  \"latency_ratio\": %s,\n  \"latency_ratio_rule\": \"loop p50 / (2 x paced 1 kHz ping-pong p50)\",\n",
+                num(latency_ratio).c_str());
+    std::printf("  \"lockstep_ratio\": %s,\n", num(lockstep_ratio).c_str());
+    std::printf("  \"targets\": {");
+    first = true;
+    for (const auto& t : targets) {
+      std::printf("%s\n    \"%s\": {\"rule\": \"%s\", \"value\": %s, \"met\": %s}", first ? "" : ",", t.name.c_str(), t.rule.c_str(),
+                  num(t.value).c_str(), t.met ? "true" : "false");
+      first = false;
+    }
+    std::printf("\n  },\n  \"targets_met\": %zu, \"targets_total\": %zu, \"run_dir\": \"%s\"\n}\n", met, targets.size(), tmp.c_str());
+  } else {
+    std::printf("machine: %ld CPUs, 1-min load average at the end %.2f\n\n", sysconf(_SC_NPROCESSORS_ONLN), load1);
+    std::printf("ping-pong floor (AircraftState -> SurfaceState, UDPv4 loopback, loop realtime QoS)\n");
+    std::printf("  %-12s %8s %10s %10s %10s\n", "phase", "n", "p50_us", "p99_us", "max_us");
+    std::printf("  %-12s %8zu %10.1f %10.1f %10.1f\n", "paced 1 kHz", pp.paced.samples, pp.paced.p50_us, pp.paced.p99_us, pp.paced.max_us);
+    std::printf("  %-12s %8zu %10.1f %10.1f %10.1f\n\n", "flat out", pp.flat_out.samples, pp.flat_out.p50_us, pp.flat_out.p99_us,
+                pp.flat_out.max_us);
+    std::printf("realtime loop, 1 kHz, %.0f s (exit %d): latency p50 %.1f us, p99 %.1f us, max %.1f us over %.0f steps\n", seconds,
+                rt.exit_status, lat_p50, lat_p99, lat_max, lat_n);
+    std::printf("  tick overruns %.0f, steps without surface state %.0f, deadline misses %.0f (tick jitter: not reported by the plant)\n",
+                overruns, unanswered, rt_deadline_misses);
+    std::printf("  %-14s %8s %10s %10s\n", "service", "cpu_s", "cpu_%core", "VmHWM_MB");
+    for (const auto& s : kServices) {
+      const auto& f = rt.services.at(s);
+      std::printf("  %-14s %8.2f %10.1f %10.1f\n", s.c_str(), f.cpu_s, f.cpu_pct_steady, f.hwm_mb);
+    }
+    std::printf("  latency_ratio = p50 / (2 x paced RTT p50) = %.2f\n\n", latency_ratio);
+    if (!skip_lockstep) {
+      std::printf("lockstep paper scenario, 20 s sim (exit %d): %.0f steps in %.2f s (launch total %.2f s) = %.0f steps/s\n", ls_status,
+                  ls_steps, ls_run_wall, ls_total_wall, ls_sps);
+      std::printf("  bound 1 / (2.5 x flat-out RTT p50 %.1f us) = %.0f steps/s; lockstep_ratio = %.2f\n", rtt_for_bound_us, ls_bound_sps,
+                  lockstep_ratio);
+      std::printf("in-process fcs-sim, 20 s sim: %.3f s wall = %.0fx real time (exit %d)\n\n", sim_wall, sim_rt_factor, sim_status);
+    }
+    std::printf("targets (issue 7): %zu of %zu met\n", met, targets.size());
+    for (const auto& t : targets)
+      std::printf("  %-4s %-26s %10.2f  (%s)\n", t.met ? "met" : "MISS", t.name.c_str(), t.value, t.rule.c_str());
+    std::printf("run directory: %s\n", tmp.c_str());
+  }
+  return 0;
+}

@@ -1,0 +1,46 @@
+// Raw Fast DDS ping-pong with the loop's own types, QoS profiles and transport (issue 7): the floor
+// that the five-service loop is measured against. The ping side writes fcs::msg::AircraftState and
+// waits for the fcs::msg::SurfaceState of the same step from the echo side (another process).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace fcs::bench {
+
+struct RttStats {
+  std::size_t samples = 0;
+  double p50_us = 0, p99_us = 0, max_us = 0, min_us = 0, mean_us = 0;
+  double wall_s = 0;
+  std::size_t lost = 0;  // round trips without an answer within the timeout
+};
+
+struct PingPongOptions {
+  int domain = 91;
+  std::string qos_file;              // config/qos/fcs_profiles.xml
+  std::string writer_profile = "fcs_loop_writer_realtime";
+  std::string reader_profile = "fcs_loop_reader_realtime";
+  std::size_t count = 5000;          // round trips per phase
+  std::size_t warmup = 200;
+  double paced_hz = 1000.0;          // the paced phase's rate
+  std::string self_exe;              // binary to exec as the echo side (--role echo)
+  std::string dump_file;             // if set: every RTT (us) of both phases, "phase,rtt_us"
+};
+
+struct PingPongResult {
+  RttStats paced;      // one round trip per 1/paced_hz
+  RttStats flat_out;   // next round trip as soon as the answer is in
+  std::string error;   // empty on success
+};
+
+// Spawns the echo side (self_exe --role echo ...), measures both phases, stops the echo side.
+PingPongResult run_pingpong(const PingPongOptions& o);
+// The echo side: answers every AircraftState with a SurfaceState of the same step until SIGTERM or
+// until the ping side writes step -1. Returns the process exit status.
+int run_echo(const PingPongOptions& o);
+
+RttStats summarize_us(std::vector<double> v);
+std::string default_qos_file();
+
+}  // namespace fcs::bench
