@@ -1,4 +1,7 @@
-// fcs-actuator-bank: fcs/surface_command (u_k) -> ActuatorBank::step -> fcs/surface_state (gamma_k), fcs/surface_health
+// fcs-actuator-bank: fcs/surface_command (u_k) -> ActuatorStage::step -> fcs/surface_state (gamma_k), fcs/surface_health
+//   faults: the scenario's, plus fcs/fault_command (validated, applied at its activation sim time); every
+//   change of a surface's health, and every fault command handled (accepted or refused), goes out on
+//   fcs/surface_health (transient-local, keyed by surface).
 //   realtime fail-safe: surface_command deadline missed -> FailsafeMonitor (hold, then slew clocked by fcs/aircraft_state)
 #include "fcs/closed_loop.hpp"
 #include "fcs/failsafe.hpp"
@@ -9,6 +12,8 @@
 #include <spdlog/spdlog.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <stdexcept>
 
 namespace fcs::service {
 namespace {
@@ -17,7 +22,7 @@ class ActuatorBankService final : public Service {
  public:
   ActuatorBankService(RunContext ctx, EventQueue& events)
       : Service(name::kActuatorBank, std::move(ctx), events),
-        bank_(make_actuator_bank(scenario_)),
+        stage_(make_actuator_stage(scenario_)),
         failsafe_(scenario_.aircraft.limits, config_.failsafe_hold_ms * 1e-3),
         command_gate_(make_gate()),
         state_gate_(make_gate()),
@@ -36,11 +41,74 @@ class ActuatorBankService final : public Service {
       spdlog::info("actuator_bank: fail-safe after a missed surface_command deadline of {:.1f} ms plus a hold of {:.1f} ms",
                    command_deadline_ms_, config_.failsafe_hold_ms);
     }
+    bus_.reader<msg::FaultCommand>(topic::kFaultCommand, profile::kSurfaceKeyedReader, {}, Dispatch::kInline,
+                                   [this](const msg::FaultCommand& c, const SampleMeta&) { on_fault_command(c); });
+    for (int i = 0; i < kSurfaces; ++i) health_[static_cast<std::size_t>(i)] = stage_.health(i, 0.0);
     publish_health("healthy");
   }
 
  private:
   static double now_s() { return to_seconds(Clock::now()); }
+  ActuatorBank& bank() { return stage_.bank(); }
+
+  // A fault command from the bus (fcs-fault, or anyone): validated as the CLI does, then scheduled at
+  // its activation sim time (FAULT_NONE clears). Refusals are counted, logged and reported.
+  void on_fault_command(const msg::FaultCommand& c) {
+    const FaultRequest r = fault_request_of(c);
+    const std::string surface = c.surface().to_string();
+    std::string reason = r.error;
+    if (reason.empty() && !r.clear) {
+      try {
+        stage_.schedule_fault(r.surface, r.spec);
+      } catch (const std::invalid_argument& e) {
+        reason = e.what();
+      }
+    }
+    if (!reason.empty()) {
+      const bool non_finite = reason.find("finite") != std::string::npos;
+      reject(topic::kFaultCommand, Verdict{non_finite ? Rejection::kNonFinite : Rejection::kOutOfRange,
+                                           "fault command " + std::to_string(c.command_id()) + " for '" + surface +
+                                               "' refused: " + reason});
+      if (r.surface >= 0) {
+        const auto i = static_cast<std::size_t>(r.surface);
+        last_command_[i] = c.command_id();
+        refused_[i] = true;
+        publish_surface_health(r.surface, "refused fault command " + std::to_string(c.command_id()) + ": " + reason);
+      }
+      return;
+    }
+    const auto i = static_cast<std::size_t>(r.surface);
+    last_command_[i] = c.command_id();
+    refused_[i] = false;
+    std::string detail;
+    if (r.clear) {
+      stage_.clear_faults(r.surface);
+      health_[i] = stage_.health(r.surface, produced_t_s_);
+      detail = "fault command " + std::to_string(c.command_id()) + ": faults cleared";
+    } else {
+      detail = "fault command " + std::to_string(c.command_id()) + ": " + fault_type_name(r.spec.type) +
+               " scheduled at " + std::to_string(r.spec.activation_s) + " s";
+    }
+    spdlog::info("actuator_bank: {} on {}", detail, surface);
+    publish_surface_health(r.surface, detail);
+  }
+
+  // After a step: publish the surfaces whose health changed.
+  void update_health(double t_s) {
+    for (int i = 0; i < kSurfaces; ++i) {
+      const auto j = static_cast<std::size_t>(i);
+      const SurfaceHealth h = stage_.health(i, t_s);
+      const SurfaceHealth& o = health_[j];
+      const bool changed = h.fault_active != o.fault_active || h.type != o.type || h.fault_id != o.fault_id ||
+                           h.effectiveness != o.effectiveness || h.position_fixed != o.position_fixed ||
+                           (h.position_fixed && h.fixed_position_rad != o.fixed_position_rad);
+      health_[j] = h;
+      if (changed) {
+        publish_surface_health(i, h.fault_active ? std::string("fault ") + fault_type_name(*h.type) + " active"
+                                                 : std::string("healthy"));
+      }
+    }
+  }
 
   // dt of the actuator step answering step k: lockstep (and every consecutive step) uses dt
   // itself, as the in-process loop does; realtime spans the steps since the chain last moved.
@@ -63,7 +131,7 @@ class ActuatorBankService final : public Service {
     }
     const double dt_s = step_dt(k);
     const double t_s = step_time(k, scenario_.step_s);
-    const SurfaceVector gamma = bank_.step(u, t_s, dt_s);
+    const SurfaceVector gamma = stage_.step(u, t_s, dt_s);
     emit(k, t_s, gamma, false, meta.received);
     if (resumed) report_resumed(k);
   }
@@ -98,11 +166,11 @@ class ActuatorBankService final : public Service {
       // The surfaces stood still while holding: slewing starts from now, one step at a time.
       if (before == FailsafePhase::kHolding) actuated_step_ = k - 1;
       SurfaceVector previous;
-      for (int i = 0; i < kSurfaces; ++i) previous[i] = bank_.channel(i).previous_command();
+      for (int i = 0; i < kSurfaces; ++i) previous[i] = bank().channel(i).previous_command();
       const double dt_s = step_dt(k);
       const SurfaceVector u = failsafe_.command(now_s(), dt_s, previous);
       const double t_s = step_time(k, scenario_.step_s);
-      const SurfaceVector gamma = bank_.step(u, t_s, dt_s);
+      const SurfaceVector gamma = stage_.step(u, t_s, dt_s);
       emit(k, t_s, gamma, true, meta.received);
     }
     if (before == FailsafePhase::kHolding && failsafe_.drives_surfaces()) report_phase(FailsafePhase::kSlewing, x.step());
@@ -128,7 +196,10 @@ class ActuatorBankService final : public Service {
   }
 
   void emit(std::int64_t k, double t_s, const SurfaceVector& gamma, bool failsafe, Clock::time_point received) {
-    if (!surface_writer_.write(make_surface_state(k, t_s, gamma, failsafe))) {
+    produced_step_ = k;
+    produced_t_s_ = t_s;
+    update_health(t_s);
+    if (!surface_writer_.write(make_surface_state(k, t_s, gamma, failsafe, &health_))) {
       spdlog::warn("actuator_bank: writing surface state of step {} failed", k);
     }
     produced_step_ = k;
@@ -138,26 +209,34 @@ class ActuatorBankService final : public Service {
   }
 
   void publish_health(const std::string& detail) {
-    const SurfaceVector gamma = bank_.output();
-    for (int i = 0; i < kSurfaces; ++i) {
-      msg::SurfaceHealth h = blank<msg::SurfaceHealth>();
-      h.surface(std::string(kSurfaceNames[static_cast<std::size_t>(i)]));
-      h.step(produced_step_);
-      h.sim_time_s(produced_t_s_);
-      h.active_fault(msg::FAULT_NONE);
-      h.fault_command_id(0);
-      h.effectiveness(1.0);
-      h.position_fixed(false);
-      h.fixed_position_rad(0.0);
-      h.failsafe(failsafe_.active());
-      h.failsafe_position_rad(failsafe_.failsafe_positions()[i]);
-      h.position_rad(gamma[i]);
-      h.detail(detail);
-      if (!health_writer_.write(h)) spdlog::warn("actuator_bank: writing surface health failed");
-    }
+    for (int i = 0; i < kSurfaces; ++i) publish_surface_health(i, detail);
   }
 
-  ActuatorBank bank_;
+  void publish_surface_health(int i, const std::string& detail) {
+    const auto j = static_cast<std::size_t>(i);
+    const SurfaceHealth& s = health_[j];
+    msg::SurfaceHealth h = blank<msg::SurfaceHealth>();
+    h.surface(std::string(kSurfaceNames[j]));
+    h.step(produced_step_);
+    h.sim_time_s(produced_t_s_);
+    h.active_fault(s.fault_active ? fault_type_msg(s.type) : msg::FAULT_NONE);
+    h.fault_command_id(s.fault_active ? std::strtoull(s.fault_id.c_str(), nullptr, 10) : 0);
+    h.effectiveness(s.effectiveness);
+    h.position_fixed(s.position_fixed);
+    h.fixed_position_rad(s.position_fixed ? s.fixed_position_rad : 0.0);
+    h.failsafe(failsafe_.active());
+    h.failsafe_position_rad(failsafe_.failsafe_positions()[i]);
+    h.position_rad(bank().output()[i]);
+    h.detail(detail.substr(0, 255));
+    h.last_command_id(last_command_[j]);
+    h.last_command_refused(refused_[j]);
+    if (!health_writer_.write(h)) spdlog::warn("actuator_bank: writing surface health failed");
+  }
+
+  ActuatorStage stage_;
+  std::array<SurfaceHealth, kSurfaces> health_{};
+  std::array<std::uint64_t, kSurfaces> last_command_{};
+  std::array<bool, kSurfaces> refused_{};
   FailsafeMonitor failsafe_;
   StepGate command_gate_;
   StepGate state_gate_;

@@ -1,10 +1,15 @@
 // fcs-allocator: fcs/virtual_command (v_k) -> AllocationStage::allocate -> fcs/surface_command (u_k)
+//   reconfiguration (scenario allocator.reconfiguration): the surfaces' health travels on fcs/surface_state;
+//   lockstep allocates step k+1 only with the health after actuator step k (as fcs-sim does), realtime
+//   uses the latest.
 #include "fcs/closed_loop.hpp"
 #include "fcs/service/service.hpp"
 #include "fcs/service/translate.hpp"
 #include "fcs/trace.hpp"
 
 #include <spdlog/spdlog.h>
+
+#include <optional>
 
 namespace fcs::service {
 namespace {
@@ -15,15 +20,43 @@ class AllocatorService final : public Service {
       : Service(name::kAllocator, std::move(ctx), events),
         allocation_(make_allocation_stage(scenario_)),
         command_gate_(make_gate()),
+        state_gate_(make_gate()),
         command_writer_(publish_loop<msg::SurfaceCommand>(topic::kSurfaceCommand)) {
     subscribe_loop<msg::VirtualCommand>(
         topic::kVirtualCommand, command_gate_,
         [this](const msg::VirtualCommand& v, const SampleMeta& meta) { on_virtual_command(v, meta); });
-    spdlog::info("allocator: {}", allocation_.allocator().name());
+    subscribe_loop<msg::SurfaceState>(topic::kSurfaceState, state_gate_,
+                                      [this](const msg::SurfaceState& s, const SampleMeta&) { on_surface_state(s); });
+    spdlog::info("allocator: {}, reconfiguration {}", allocation_.allocator().name(),
+                 allocation_.reconfiguration() ? "on" : "off");
   }
 
  private:
+  bool waits_for_health() const { return allocation_.reconfiguration() && mode_ == Mode::kLockstep; }
+
+  void on_surface_state(const msg::SurfaceState& s) {
+    if (!allocation_.reconfiguration()) return;
+    for (int i = 0; i < kSurfaces; ++i) {
+      allocation_.set_health(i, allocation_health_of(s, i, scenario_.actuator.slope));
+    }
+    health_step_ = s.step();
+    if (pending_ && health_step_ >= pending_->first.step() - 1) {
+      auto p = std::move(*pending_);
+      pending_.reset();
+      allocate(p.first, p.second);
+    }
+  }
+
   void on_virtual_command(const msg::VirtualCommand& v, const SampleMeta& meta) {
+    // Lockstep: step k needs the health after actuator step k-1, which may arrive after v_k.
+    if (waits_for_health() && v.step() > 0 && health_step_ < v.step() - 1) {
+      pending_.emplace(v, meta);
+      return;
+    }
+    allocate(v, meta);
+  }
+
+  void allocate(const msg::VirtualCommand& v, const SampleMeta& meta) {
     const std::int64_t k = v.step();
     // Lockstep allocates every step with dt, as the in-process loop does; realtime may skip steps,
     // and the rate box then spans every step since the last allocation.
@@ -41,8 +74,11 @@ class AllocatorService final : public Service {
 
   AllocationStage allocation_;
   StepGate command_gate_;
+  StepGate state_gate_;
   Writer<msg::SurfaceCommand>& command_writer_;
   std::int64_t last_step_ = -1;
+  std::int64_t health_step_ = -1;  // step of the surface state whose health is in force
+  std::optional<std::pair<msg::VirtualCommand, SampleMeta>> pending_;  // lockstep: waiting for that health
 };
 
 }  // namespace

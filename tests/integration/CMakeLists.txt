@@ -4,6 +4,8 @@
 
 add_executable(fcs-test-bus-probe bus_probe.cpp)
 target_link_libraries(fcs-test-bus-probe PRIVATE fcs_service fcs_config CLI11::CLI11 fcs_warnings)
+add_executable(fcs-test-health-probe health_probe.cpp)
+target_link_libraries(fcs-test-health-probe PRIVATE fcs_service fcs_config CLI11::CLI11 fcs_warnings)
 
 set(FCS_INTEGRATION_ENV
   "FCS_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
@@ -26,5 +28,11 @@ fcs_integration_test(start_order_reverse      120      test_start_order.sh      
 fcs_integration_test(start_order_random       120      test_start_order.sh               random 75)
 fcs_integration_test(rogue_publisher          120      test_rogue_publisher.sh           76)
 fcs_integration_test(failsafe                 120      test_failsafe.sh                  77)
-fcs_integration_test(stalled_service          120      test_stalled_service.sh           78)
+fcs_integration_test(stalled_service          120      test_stalled_service.sh           stall 78)
+fcs_integration_test(silent_service           120      test_stalled_service.sh           silent 79)
 fcs_integration_test(bad_scenario             120      test_bad_scenario.sh)
+fcs_integration_test(monitor                  120      test_monitor.sh                   97)
+# Issue 4 (faults over DDS), domain ids 80-89: a fault scenario with reconfiguration, lockstep over five
+# processes, matches fcs-sim byte for byte (health travels on surface_state to the allocator).
+fcs_integration_test(lockstep_fault_stuck_reconfig    240  test_lockstep_matches_sim.sh  fault-stuck-left-elevon-wls-reconfig 80)
+fcs_integration_test(lockstep_fault_hardover_reconfig 240  test_lockstep_matches_sim.sh  fault-hardover-pitch-flap-wls-reconfig 81)

@@ -181,7 +181,7 @@ std::vector<std::string> columns(const std::string& type) {
          "fixed_position_rad", "failsafe", "failsafe_position_rad", "position_rad", "detail"};
   } else if (type == "fcs::msg::FaultCommand") {
     c = {"surface", "command_id", "type", "activation_time_s", "duration_s", "stuck_at_given_angle", "stuck_angle_rad",
-         "hardover_direction", "effectiveness", "bias_rad", "rate_fraction", "nonlinearity_width_factor",
+         "hardover_direction", "factor", "bias_rad", "growth_rad",
          "oscillation_mode", "oscillation_amplitude_rad", "oscillation_frequency_hz"};
   } else if (type == "fcs::msg::ServiceStatus") {
     c = {"service", "state", "mode", "deadline_misses_requested", "deadline_misses_offered", "rejected_non_finite",
@@ -369,8 +369,7 @@ class Exporter {
           .text(fault_.hardover_direction() == msg::HARDOVER_LATCHED ? "latched"
                 : fault_.hardover_direction() == msg::HARDOVER_UPPER ? "upper"
                                                                      : "lower")
-          .num(fault_.effectiveness()).num(fault_.bias_rad()).num(fault_.rate_fraction())
-          .num(fault_.nonlinearity_width_factor())
+          .num(fault_.factor()).num(fault_.bias_rad()).num(fault_.growth_rad())
           .text(fault_.oscillation_mode() == msg::OSCILLATION_LIQUID ? "liquid" : "solid")
           .num(fault_.oscillation_amplitude_rad()).num(fault_.oscillation_frequency_hz());
     } else if (type == "fcs::msg::ServiceStatus") {

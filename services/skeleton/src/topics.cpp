@@ -26,7 +26,8 @@ std::vector<std::string> loop_topic_readers(std::string_view t, Mode mode) {
   if (t == topic::kReference) return names({name::kController, name::kPlant});
   if (t == topic::kVirtualCommand) return names({name::kAllocator, name::kPlant});
   if (t == topic::kSurfaceCommand) return names({name::kActuatorBank, name::kPlant});
-  if (t == topic::kSurfaceState) return names({name::kPlant});
+  // The allocator reads it for the surfaces' health (fault reconfiguration, SPEC §5).
+  if (t == topic::kSurfaceState) return names({name::kPlant, name::kAllocator});
   return {};
 }
 

@@ -1,5 +1,7 @@
 #include "fcs/service/translate.hpp"
 
+#include "fcs/closed_loop.hpp"
+
 namespace fcs::service {
 
 msg::AircraftState make_aircraft_state(std::int64_t step, double t_s, const StateVector& x, std::int64_t publish_time_ns) {
@@ -46,13 +48,103 @@ msg::SurfaceCommand make_surface_command(std::int64_t step, double t_s, const Al
   return s;
 }
 
-msg::SurfaceState make_surface_state(std::int64_t step, double t_s, const SurfaceVector& gamma, bool failsafe) {
+msg::SurfaceState make_surface_state(std::int64_t step, double t_s, const SurfaceVector& gamma, bool failsafe,
+                                     const std::array<SurfaceHealth, kSurfaces>* health) {
   msg::SurfaceState s = blank<msg::SurfaceState>();
   s.step(step);
   s.sim_time_s(t_s);
   s.gamma(to_array<kSurfaces>(gamma));
   s.failsafe(failsafe);
+  std::array<double, kSurfaces> eff{}, fixed_pos{};
+  std::array<bool, kSurfaces> fixed{};
+  for (std::size_t i = 0; i < kSurfaces; ++i) {
+    eff[i] = health ? (*health)[i].effectiveness : 1.0;
+    fixed[i] = health ? (*health)[i].position_fixed : false;
+    fixed_pos[i] = health ? (*health)[i].fixed_position_rad : 0.0;
+  }
+  s.effectiveness(eff);
+  s.position_fixed(fixed);
+  s.fixed_position_rad(fixed_pos);
   return s;
+}
+
+SurfaceAllocationHealth allocation_health_of(const msg::SurfaceState& s, int i, double actuator_slope) {
+  SurfaceHealth h;
+  const auto j = static_cast<std::size_t>(i);
+  h.effectiveness = s.effectiveness()[j];
+  h.position_fixed = s.position_fixed()[j];
+  h.fixed_position_rad = s.fixed_position_rad()[j];
+  return allocation_health(h, actuator_slope);
+}
+
+FaultRequest fault_request_of(const msg::FaultCommand& c) {
+  FaultRequest r;
+  const std::string surface = c.surface().to_string();
+  r.surface = surface_index(surface);
+  if (r.surface < 0) {
+    r.error = "unknown surface '" + surface + "'";
+    return r;
+  }
+  const int t = static_cast<int>(c.type());
+  if (t < static_cast<int>(msg::FAULT_NONE) || t > static_cast<int>(msg::FAULT_OSCILLATION)) {
+    r.error = "unknown fault type " + std::to_string(t);
+    return r;
+  }
+  r.clear = c.type() == msg::FAULT_NONE;
+  FaultSpec& f = r.spec;
+  if (!r.clear) f.type = static_cast<FaultType>(t - 1);
+  f.id = std::to_string(c.command_id());
+  f.activation_s = c.activation_time_s();
+  f.duration_s = c.duration_s();
+  if (c.stuck_at_given_angle()) f.angle_rad = c.stuck_angle_rad();
+  const int d = static_cast<int>(c.hardover_direction());
+  if (d < 0 || d > 2) {
+    r.error = "unknown hard-over direction " + std::to_string(d);
+    return r;
+  }
+  f.hardover = static_cast<HardoverDirection>(d);
+  f.factor = c.factor();
+  f.bias_rad = c.bias_rad();
+  f.growth_rad = c.growth_rad();
+  const int m = static_cast<int>(c.oscillation_mode());
+  if (m < 0 || m > 1) {
+    r.error = "unknown oscillation mode " + std::to_string(m);
+    return r;
+  }
+  f.oscillation = static_cast<OscillationMode>(m);
+  f.amplitude_rad = c.oscillation_amplitude_rad();
+  f.frequency_hz = c.oscillation_frequency_hz();
+  return r;
+}
+
+msg::FaultCommand make_fault_command(const std::string& surface, std::uint64_t command_id, bool clear, const FaultSpec& f) {
+  msg::FaultCommand c;
+  c.surface(surface);
+  c.command_id(command_id);
+  c.type(clear ? msg::FAULT_NONE : static_cast<msg::FaultType>(static_cast<int>(f.type) + 1));
+  c.activation_time_s(f.activation_s);
+  c.duration_s(f.duration_s);
+  c.stuck_at_given_angle(f.angle_rad.has_value());
+  c.stuck_angle_rad(f.angle_rad.value_or(0.0));
+  c.hardover_direction(static_cast<msg::HardoverDirection>(static_cast<int>(f.hardover)));
+  c.factor(f.factor);
+  c.bias_rad(f.bias_rad);
+  c.growth_rad(f.growth_rad);
+  c.oscillation_mode(static_cast<msg::OscillationMode>(static_cast<int>(f.oscillation)));
+  c.oscillation_amplitude_rad(f.amplitude_rad);
+  c.oscillation_frequency_hz(f.frequency_hz);
+  return c;
+}
+
+msg::FaultType fault_type_msg(const std::optional<FaultType>& t) {
+  return t ? static_cast<msg::FaultType>(static_cast<int>(*t) + 1) : msg::FAULT_NONE;
+}
+
+const char* fault_type_msg_name(msg::FaultType t) {
+  if (t == msg::FAULT_NONE) return "none";
+  const int i = static_cast<int>(t);
+  if (i < 1 || i > static_cast<int>(msg::FAULT_OSCILLATION)) return "unknown";
+  return fault_type_name(static_cast<FaultType>(i - 1));
 }
 
 }  // namespace fcs::service

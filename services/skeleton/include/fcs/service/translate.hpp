@@ -4,11 +4,13 @@
 
 #include "fcs/allocator.hpp"
 #include "fcs/controller.hpp"
+#include "fcs/fault.hpp"
 #include "fcs/idl/fcs.h"
 #include "fcs/types.hpp"
 
 #include <array>
 #include <cstdint>
+#include <string>
 
 namespace fcs::service {
 
@@ -44,6 +46,22 @@ msg::Reference make_reference(std::int64_t step, double t_s, const AxisVector& r
 msg::VirtualCommand make_virtual_command(std::int64_t step, double t_s, const AxisVector& v,
                                          const ControllerDiagnostics& diag);
 msg::SurfaceCommand make_surface_command(std::int64_t step, double t_s, const AllocationResult& a);
-msg::SurfaceState make_surface_state(std::int64_t step, double t_s, const SurfaceVector& gamma, bool failsafe);
+// health: each surface's health after the step (healthy when null), carried for the allocator.
+msg::SurfaceState make_surface_state(std::int64_t step, double t_s, const SurfaceVector& gamma, bool failsafe,
+                                     const std::array<SurfaceHealth, kSurfaces>* health = nullptr);
+// The allocation health of surface i carried by a surface state (fixed position in command units).
+SurfaceAllocationHealth allocation_health_of(const msg::SurfaceState& s, int i, double actuator_slope);
+
+// fcs/fault_command <-> the core's fault spec. The spec's id is the command_id in decimal.
+struct FaultRequest {
+  int surface = -1;      // index in kSurfaceNames
+  bool clear = false;    // FAULT_NONE
+  FaultSpec spec;
+  std::string error;     // non-empty: unknown surface or type (the spec is then meaningless)
+};
+FaultRequest fault_request_of(const msg::FaultCommand& c);
+msg::FaultCommand make_fault_command(const std::string& surface, std::uint64_t command_id, bool clear, const FaultSpec& spec);
+msg::FaultType fault_type_msg(const std::optional<FaultType>& t);  // nullopt: FAULT_NONE
+const char* fault_type_msg_name(msg::FaultType t);                 // "none", "stuck", ...
 
 }  // namespace fcs::service
