@@ -78,10 +78,11 @@ double json_number(const std::string& text, const std::string& key, std::size_t 
 // A scenario directory laid out as config/ is (presets resolve from the scenario's parent).
 fs::path make_config_copy(const fs::path& tmp, const fs::path& src, double duration_s, const std::string& name) {
   fs::create_directories(tmp / "scenarios");
+  // Copies, not links: the run uses one snapshot of the configuration even if the tree changes meanwhile.
   for (const char* d : {"aircraft", "actuators", "allocators", "controllers", "qos"}) {
-    if (!fs::exists(tmp / d)) fs::create_directory_symlink(src / "config" / d, tmp / d);
+    if (!fs::exists(tmp / d)) fs::copy(src / "config" / d, tmp / d, fs::copy_options::recursive);
   }
-  if (!fs::exists(tmp / "services.yaml")) fs::create_symlink(src / "config" / "services.yaml", tmp / "services.yaml");
+  if (!fs::exists(tmp / "services.yaml")) fs::copy_file(src / "config" / "services.yaml", tmp / "services.yaml");
   std::istringstream in(read_file(src / "config" / "scenarios" / "paper-deadzone.yaml"));
   std::ofstream out(tmp / "scenarios" / (name + ".yaml"));
   std::string line;
@@ -130,6 +131,7 @@ struct ServiceFigures {
 };
 
 struct RunResult {
+  int attempts = 1;
   int exit_status = -1;
   double wall_s = 0;  // launch.sh start to exit
   std::string metrics;  // metrics.json text
@@ -192,6 +194,17 @@ RunResult run_launch(const fs::path& src, const fs::path& scenario, const char* 
       }
     }
     r.services[s] = f;
+  }
+  return r;
+}
+
+// A run that fails (on a loaded machine a service can miss its liveliness lease) is tried once more.
+RunResult run_launch_retry(const fs::path& src, const fs::path& scenario, const char* mode, int domain, const fs::path& out) {
+  RunResult r = run_launch(src, scenario, mode, domain, out, 1.5);
+  if (r.exit_status != 0) {
+    fs::rename(out, out.string() + "-failed-attempt");
+    r = run_launch(src, scenario, mode, domain, out, 1.5);
+    r.attempts = 2;
   }
   return r;
 }
@@ -275,7 +288,7 @@ int main(int argc, char** argv) {
   note("realtime loop");
   const fs::path cfg = tmp / "config";
   const auto rt_scn = make_config_copy(cfg, src, seconds, "paper-deadzone-short");
-  const auto rt = run_launch(src, rt_scn, "realtime", domain + 1, tmp / "realtime", 1.5);
+  const auto rt = run_launch_retry(src, rt_scn, "realtime", domain + 1, tmp / "realtime");
   const double lat_p50 = json_number(rt.metrics, "p50"), lat_p99 = json_number(rt.metrics, "p99"),
                lat_max = json_number(rt.metrics, "max", rt.metrics.find("loop_latency_us"));
   const double lat_n = json_number(rt.metrics, "loop_latency_samples");
@@ -287,14 +300,15 @@ int main(int argc, char** argv) {
 
   // 3. Lockstep paper scenario, 20 s sim.
   double ls_steps = NAN, ls_run_wall = NAN, ls_total_wall = NAN, ls_sps = NAN, sim_wall = NAN;
-  int ls_status = -1, sim_status = -1;
+  int ls_status = -1, sim_status = -1, ls_attempts = 0;
   const double rtt_for_bound_us = pp.flat_out.p50_us;  // lockstep runs flat out, so its floor is the flat-out RTT
   const double ls_bound_sps = 1e6 / (2.5 * rtt_for_bound_us);
   if (!skip_lockstep) {
     note("lockstep paper scenario (20 s sim)");
     const auto ls_scn = make_config_copy(cfg, src, 20.0, "paper-deadzone-20s");
-    const auto ls = run_launch(src, ls_scn, "lockstep", domain + 2, tmp / "lockstep", 1.5);
+    const auto ls = run_launch_retry(src, ls_scn, "lockstep", domain + 2, tmp / "lockstep");
     ls_status = ls.exit_status;
+    ls_attempts = ls.attempts;
     ls_total_wall = ls.wall_s;
     if (parse_summary(ls.launch_log, ls_steps, ls_run_wall)) ls_sps = ls_steps / ls_run_wall;
     // 4. In-process fcs-sim.
@@ -340,10 +354,10 @@ int main(int argc, char** argv) {
     std::printf("  \"pingpong\": {\"transport\": \"UDPv4 loopback\", \"profiles\": \"fcs_loop_writer_realtime/fcs_loop_reader_realtime\", "
                 "\"paced_1khz\": %s, \"flat_out\": %s},\n",
                 stats(pp.paced).c_str(), stats(pp.flat_out).c_str());
-    std::printf("  \"realtime\": {\"seconds\": %s, \"exit_status\": %d, \"steps\": %s, \"loop_latency_us\": {\"p50\": %s, \"p99\": %s, "
+    std::printf("  \"realtime\": {\"seconds\": %s, \"attempts\": %d, \"exit_status\": %d, \"steps\": %s, \"loop_latency_us\": {\"p50\": %s, \"p99\": %s, "
                 "\"max\": %s, \"samples\": %s}, \"tick_jitter\": \"not reported by the plant; tick overruns instead\", "
                 "\"tick_overruns\": %s, \"steps_without_surface_state\": %s, \"deadline_misses\": %s,\n    \"services\": {",
-                num(seconds).c_str(), rt.exit_status, num(rt_steps).c_str(), num(lat_p50).c_str(), num(lat_p99).c_str(),
+                num(seconds).c_str(), rt.attempts, rt.exit_status, num(rt_steps).c_str(), num(lat_p50).c_str(), num(lat_p99).c_str(),
                 num(lat_max).c_str(), num(lat_n).c_str(), num(overruns).c_str(), num(unanswered).c_str(),
                 num(rt_deadline_misses).c_str());
     bool first = true;
@@ -354,9 +368,9 @@ int main(int argc, char** argv) {
       first = false;
     }
     std::printf("}},\n");
-    std::printf("  \"lockstep\": {\"exit_status\": %d, \"steps\": %s, \"run_wall_s\": %s, \"launch_wall_s\": %s, \"steps_per_s\": %s, "
+    std::printf("  \"lockstep\": {\"attempts\": %d, \"exit_status\": %d, \"steps\": %s, \"run_wall_s\": %s, \"launch_wall_s\": %s, \"steps_per_s\": %s, "
                 "\"bound_steps_per_s\": %s, \"bound_rule\": \"1 / (2.5 x flat-out ping-pong RTT p50)\"},\n",
-                ls_status, num(ls_steps).c_str(), num(ls_run_wall).c_str(), num(ls_total_wall).c_str(), num(ls_sps).c_str(),
+                ls_attempts, ls_status, num(ls_steps).c_str(), num(ls_run_wall).c_str(), num(ls_total_wall).c_str(), num(ls_sps).c_str(),
                 num(ls_bound_sps).c_str());
     std::printf("  \"fcs_sim\": {\"exit_status\": %d, \"wall_s\": %s, \"realtime_factor\": %s},\n", sim_status, num(sim_wall).c_str(),
                 num(sim_rt_factor).c_str());
@@ -378,8 +392,8 @@ int main(int argc, char** argv) {
     std::printf("  %-12s %8zu %10.1f %10.1f %10.1f\n", "paced 1 kHz", pp.paced.samples, pp.paced.p50_us, pp.paced.p99_us, pp.paced.max_us);
     std::printf("  %-12s %8zu %10.1f %10.1f %10.1f\n\n", "flat out", pp.flat_out.samples, pp.flat_out.p50_us, pp.flat_out.p99_us,
                 pp.flat_out.max_us);
-    std::printf("realtime loop, 1 kHz, %.0f s (exit %d): latency p50 %.1f us, p99 %.1f us, max %.1f us over %.0f steps\n", seconds,
-                rt.exit_status, lat_p50, lat_p99, lat_max, lat_n);
+    std::printf("realtime loop, 1 kHz, %.0f s (exit %d, attempts %d): latency p50 %.1f us, p99 %.1f us, max %.1f us over %.0f steps\n", seconds,
+                rt.exit_status, rt.attempts, lat_p50, lat_p99, lat_max, lat_n);
     std::printf("  tick overruns %.0f, steps without surface state %.0f, deadline misses %.0f (tick jitter: not reported by the plant)\n",
                 overruns, unanswered, rt_deadline_misses);
     std::printf("  %-14s %8s %10s %10s\n", "service", "cpu_s", "cpu_%core", "VmHWM_MB");
@@ -389,8 +403,8 @@ int main(int argc, char** argv) {
     }
     std::printf("  latency_ratio = p50 / (2 x paced RTT p50) = %.2f\n\n", latency_ratio);
     if (!skip_lockstep) {
-      std::printf("lockstep paper scenario, 20 s sim (exit %d): %.0f steps in %.2f s (launch total %.2f s) = %.0f steps/s\n", ls_status,
-                  ls_steps, ls_run_wall, ls_total_wall, ls_sps);
+      std::printf("lockstep paper scenario, 20 s sim (exit %d, attempts %d): %.0f steps in %.2f s (launch total %.2f s) = %.0f steps/s\n", ls_status,
+                  ls_attempts, ls_steps, ls_run_wall, ls_total_wall, ls_sps);
       std::printf("  bound 1 / (2.5 x flat-out RTT p50 %.1f us) = %.0f steps/s; lockstep_ratio = %.2f\n", rtt_for_bound_us, ls_bound_sps,
                   lockstep_ratio);
       std::printf("in-process fcs-sim, 20 s sim: %.3f s wall = %.0fx real time (exit %d)\n\n", sim_wall, sim_rt_factor, sim_status);
