@@ -18,3 +18,6 @@ sample_limits:                            # a loop sample beyond these is reject
 launch:
   exit_timeout_s: 15                      # after the plant exits, how long the others get to exit on their own
   stop_timeout_s: 5                       # after SIGTERM, how long before SIGKILL (> final_status_ack_timeout_ms)
+monitor:                                  # fcs-monitor (optional section)
+  discovery_s: 3                          # --once: listen this long before printing the snapshot
+  refresh_period_ms: 500                  # live table: time between redraws

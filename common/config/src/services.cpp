@@ -134,7 +134,7 @@ ServicesConfig load_services_config(const std::string& path) {
   d.only_keys(root, "",
               {"qos_profiles_file", "default_domain_id", "status_period_ms", "match_timeout_s",
                "lockstep_step_timeout_ms", "finish_timeout_ms", "final_status_ack_timeout_ms", "failsafe_hold_ms", "rejection_log_limit",
-               "sample_limits", "launch"});
+               "sample_limits", "launch", "monitor"});
 
   ServicesConfig c;
   c.source_file = path;
@@ -165,6 +165,12 @@ ServicesConfig load_services_config(const std::string& path) {
   c.launch.stop_timeout_s = d.positive(launch, "launch", "stop_timeout_s");
   if (!(c.launch.stop_timeout_s * 1e3 > c.final_status_ack_timeout_ms)) {
     d.fail_msg("launch.stop_timeout_s", "must exceed final_status_ack_timeout_ms, or services are killed while saying goodbye");
+  }
+  if (root["monitor"].IsDefined()) {
+    const YAML::Node monitor = d.mapping(root, "", "monitor");
+    d.only_keys(monitor, "monitor", {"discovery_s", "refresh_period_ms"});
+    c.monitor.discovery_s = d.positive(monitor, "monitor", "discovery_s");
+    c.monitor.refresh_period_ms = d.positive(monitor, "monitor", "refresh_period_ms");
   }
   return c;
 }

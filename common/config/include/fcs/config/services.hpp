@@ -22,6 +22,12 @@ struct LaunchTimings {
   double stop_timeout_s = 0.0;  // after SIGTERM, how long before SIGKILL
 };
 
+// fcs-monitor's timing (optional section `monitor`; these defaults when absent).
+struct MonitorTimings {
+  double discovery_s = 3.0;          // --once: how long to listen before printing the snapshot
+  double refresh_period_ms = 500.0;  // live table: time between redraws
+};
+
 struct ServicesConfig {
   std::string source_file;
   std::string qos_profiles_file;    // resolved against the directory of source_file
@@ -35,6 +41,7 @@ struct ServicesConfig {
   int rejection_log_limit = 0;      // per topic and reason: rejections logged one by one, the rest counted
   SampleLimits limits;
   LaunchTimings launch;
+  MonitorTimings monitor;
 };
 
 // Throws ConfigError.

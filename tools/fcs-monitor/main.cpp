@@ -1,0 +1,341 @@
+// fcs-monitor: what the FCS bus says about the services and the surfaces, live or as one snapshot.
+//
+//   fcs-monitor [--domain N] [--once] [--json] [--services-config FILE]
+//
+// Joins the domain as participant "fcs-monitor" with the skeleton's Bus and QoS profiles and
+// publishes nothing. It reads fcs/service_status (transient-local, liveliness lease), fcs/surface_health
+// (transient-local), and the latest sample of fcs/surface_command, fcs/surface_state and
+// fcs/aircraft_state.
+//
+// A service is alive when its status has been received, its status writer has not lost liveliness
+// (nor been silent for longer than the lease), and its state is neither FAILED, STOPPED nor FINISHED.
+// A service never heard from (e.g. killed before the monitor started: its transient-local status
+// died with it) is listed as not alive with state "UNKNOWN".
+// Loop latency: aircraft_state publish time (CLOCK_MONOTONIC, in the sample) to the monitor's
+// reception of the surface_command of the same step (latest pair); per service, the processing time
+// from its status.
+//
+// --once: listen for monitor.discovery_s of the services config, print one snapshot, exit 0.
+// Otherwise: redraw a table in place every monitor.refresh_period_ms until SIGINT/SIGTERM.
+// --json: the snapshot (or each redraw) as JSON instead of a table.
+// Exit status: 0; 1 cannot join the bus; 2 usage or config error.
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+#include <map>
+#include <optional>
+#include <sstream>
+#include <string>
+
+#include "fcs/config/services.hpp"
+#include "fcs/service/bus.hpp"
+#include "fcs/service/event_queue.hpp"
+#include "fcs/service/topics.hpp"
+
+namespace {
+
+using namespace fcs::service;
+namespace msg = fcs::msg;
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_signal(int) { g_stop.store(true); }
+
+constexpr std::array<const char*, 5> kSurfaces = {"left_elevon", "right_elevon", "pitch_flap", "left_amt", "right_amt"};
+
+const char* state_name(msg::ServiceState s) {
+  switch (s) {
+    case msg::SERVICE_STARTING: return "STARTING";
+    case msg::SERVICE_READY: return "READY";
+    case msg::SERVICE_RUNNING: return "RUNNING";
+    case msg::SERVICE_FAILSAFE: return "FAILSAFE";
+    case msg::SERVICE_FINISHED: return "FINISHED";
+    case msg::SERVICE_FAILED: return "FAILED";
+    case msg::SERVICE_STOPPED: return "STOPPED";
+  }
+  return "INVALID";
+}
+
+const char* fault_name(msg::FaultType f) {
+  switch (f) {
+    case msg::FAULT_NONE: return "none";
+    case msg::FAULT_STUCK: return "stuck";
+    case msg::FAULT_HARDOVER: return "hardover";
+    case msg::FAULT_FLOAT: return "float";
+    case msg::FAULT_LOSS_OF_EFFECTIVENESS: return "loss_of_effectiveness";
+    case msg::FAULT_BIAS: return "bias";
+    case msg::FAULT_RATE_DEGRADATION: return "rate_degradation";
+    case msg::FAULT_DEADZONE_GROWTH: return "deadzone_growth";
+    case msg::FAULT_BACKLASH_GROWTH: return "backlash_growth";
+    case msg::FAULT_OSCILLATION: return "oscillation";
+  }
+  return "invalid";
+}
+
+std::string json_string(const std::string& s) {
+  std::string out = "\"";
+  for (const char c : s) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", static_cast<unsigned>(static_cast<unsigned char>(c)));
+      out += buf;
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
+}
+
+// A JSON number, or null for NaN/Inf/absent.
+std::string json_number(std::optional<double> v) {
+  if (!v || !std::isfinite(*v)) return "null";
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", *v);
+  return buf;
+}
+
+struct ServiceView {
+  std::optional<msg::ServiceStatus> status;
+  InstanceHandle writer;
+  bool liveliness_lost = false;
+  Clock::time_point last_received{};
+};
+
+class Monitor {
+ public:
+  Monitor(int domain, double lease_s, EventQueue& events) : lease_s_(lease_s), bus_("fcs-monitor", domain, events) {
+    auto& status = bus_.reader<msg::ServiceStatus>(
+        topic::kServiceStatus, profile::kStatusReader, {}, Dispatch::kQueued,
+        [this](const msg::ServiceStatus& s, const SampleMeta& m) {
+          ServiceView& v = services_[s.service().to_string()];
+          v.status = s;
+          v.writer = m.publication_handle;
+          v.liveliness_lost = false;
+          v.last_received = m.received;
+        });
+    status.on_liveliness_changed([this](const InstanceHandle& h, bool alive) {
+      for (auto& [name, v] : services_)
+        if (v.writer == h) v.liveliness_lost = !alive;
+    });
+    bus_.reader<msg::SurfaceHealth>(topic::kSurfaceHealth, profile::kSurfaceKeyedReader, {}, Dispatch::kQueued,
+                                    [this](const msg::SurfaceHealth& h, const SampleMeta&) { health_[h.surface().to_string()] = h; });
+    const char* loop = profile::loop_reader(Mode::kLockstep);  // no deadline: the monitor never complains
+    bus_.reader<msg::SurfaceCommand>(topic::kSurfaceCommand, loop, {}, Dispatch::kQueued,
+                                     [this](const msg::SurfaceCommand& c, const SampleMeta& m) {
+                                       command_ = c;
+                                       const auto it = state_publish_ns_.find(c.step());
+                                       if (it != state_publish_ns_.end())
+                                         loop_latency_us_ = static_cast<double>(to_ns(m.received) - it->second) / 1e3;
+                                     });
+    bus_.reader<msg::SurfaceState>(topic::kSurfaceState, loop, {}, Dispatch::kQueued,
+                                   [this](const msg::SurfaceState& s, const SampleMeta&) { surface_state_ = s; });
+    bus_.reader<msg::AircraftState>(topic::kAircraftState, loop, {}, Dispatch::kQueued,
+                                    [this](const msg::AircraftState& a, const SampleMeta&) {
+                                      aircraft_step_ = a.step();
+                                      state_publish_ns_[a.step()] = a.publish_time_ns();
+                                      while (state_publish_ns_.size() > 64) state_publish_ns_.erase(state_publish_ns_.begin());
+                                    });
+  }
+  ~Monitor() { bus_.shutdown(); }
+
+  bool alive(const ServiceView& v, Clock::time_point now) const {
+    if (!v.status || v.liveliness_lost) return false;
+    if (std::chrono::duration<double>(now - v.last_received).count() > lease_s_) return false;
+    const auto s = v.status->state();
+    return s != msg::SERVICE_FAILED && s != msg::SERVICE_STOPPED && s != msg::SERVICE_FINISHED;
+  }
+
+  std::string json(Clock::time_point now) {
+    std::ostringstream o;
+    o << "{\n  \"services\": {";
+    bool first = true;
+    for (const std::string& name : service_names()) {
+      const ServiceView& v = services_[name];
+      o << (first ? "\n" : ",\n") << "    " << json_string(name) << ": {\"alive\": " << (alive(v, now) ? "true" : "false");
+      first = false;
+      if (!v.status) {
+        o << ", \"state\": \"UNKNOWN\"}";
+        continue;
+      }
+      const msg::ServiceStatus& s = *v.status;
+      o << ", \"state\": " << json_string(state_name(s.state())) << ", \"mode\": " << json_string(s.mode().to_string())
+        << ", \"liveliness_lost\": " << (v.liveliness_lost ? "true" : "false")
+        << ", \"status_age_s\": " << json_number(std::chrono::duration<double>(now - v.last_received).count())
+        << ", \"deadline_misses\": " << s.deadline_misses_requested() + s.deadline_misses_offered()
+        << ", \"rejected_samples\": " << rejected(s) << ", \"steps_processed\": " << s.loop().steps_processed()
+        << ", \"last_step\": " << s.loop().last_step()
+        << ", \"processing_time_mean_us\": " << json_number(s.loop().processing_time_mean_us())
+        << ", \"processing_time_max_us\": " << json_number(s.loop().processing_time_max_us())
+        << ", \"detail\": " << json_string(s.detail().to_string()) << "}";
+    }
+    o << "\n  },\n  \"surfaces\": {";
+    for (std::size_t i = 0; i < kSurfaces.size(); ++i) {
+      const auto h = health_.find(kSurfaces[i]);
+      const bool has = h != health_.end();
+      o << (i == 0 ? "\n" : ",\n") << "    \"" << kSurfaces[i] << "\": {"
+        << "\"command_rad\": " << json_number(command_ ? std::optional<double>(command_->u()[i]) : std::nullopt)
+        << ", \"position_rad\": "
+        << json_number(surface_state_ ? std::optional<double>(surface_state_->gamma()[i]) : std::nullopt)
+        << ", \"fault\": " << (has ? json_string(fault_name(h->second.active_fault())) : "null")
+        << ", \"fault_command_id\": " << (has ? std::to_string(h->second.fault_command_id()) : "null")
+        << ", \"effectiveness\": " << json_number(has ? std::optional<double>(h->second.effectiveness()) : std::nullopt)
+        << ", \"failsafe\": " << (has ? (h->second.failsafe() ? "true" : "false") : "null")
+        << ", \"health_detail\": " << (has ? json_string(h->second.detail().to_string()) : "null") << "}";
+    }
+    o << "\n  },\n  \"loop\": {\"aircraft_step\": " << (aircraft_step_ ? std::to_string(*aircraft_step_) : "null")
+      << ", \"surface_command_step\": " << (command_ ? std::to_string(command_->step()) : "null")
+      << ", \"surface_state_step\": " << (surface_state_ ? std::to_string(surface_state_->step()) : "null")
+      << ", \"latency_us\": " << json_number(loop_latency_us_) << "}\n}\n";
+    return o.str();
+  }
+
+  std::string table(Clock::time_point now) {
+    std::ostringstream o;
+    char line[256];
+    std::snprintf(line, sizeof line, "%-14s %-5s %-9s %-9s %9s %9s %10s %12s %12s\n", "SERVICE", "ALIVE", "STATE", "MODE",
+                  "DL_MISS", "REJECTED", "LAST_STEP", "PROC_MEAN_US", "PROC_MAX_US");
+    o << line;
+    for (const std::string& name : service_names()) {
+      const ServiceView& v = services_[name];
+      if (!v.status) {
+        std::snprintf(line, sizeof line, "%-14s %-5s %-9s\n", name.c_str(), "no", "UNKNOWN");
+      } else {
+        const msg::ServiceStatus& s = *v.status;
+        std::snprintf(line, sizeof line, "%-14s %-5s %-9s %-9s %9llu %9llu %10lld %12.1f %12.1f\n", name.c_str(),
+                      alive(v, now) ? "yes" : "NO", state_name(s.state()), s.mode().c_str(),
+                      static_cast<unsigned long long>(s.deadline_misses_requested() + s.deadline_misses_offered()),
+                      static_cast<unsigned long long>(rejected(s)), static_cast<long long>(s.loop().last_step()),
+                      s.loop().processing_time_mean_us(), s.loop().processing_time_max_us());
+      }
+      o << line;
+    }
+    o << "\n";
+    std::snprintf(line, sizeof line, "%-14s %12s %12s %-22s %6s %-8s\n", "SURFACE", "COMMAND_RAD", "POSITION_RAD",
+                  "FAULT", "EFF", "FAILSAFE");
+    o << line;
+    for (std::size_t i = 0; i < kSurfaces.size(); ++i) {
+      const auto h = health_.find(kSurfaces[i]);
+      const bool has = h != health_.end();
+      std::snprintf(line, sizeof line, "%-14s %12.5f %12.5f %-22s %6.2f %-8s\n", kSurfaces[i],
+                    command_ ? command_->u()[i] : NAN, surface_state_ ? surface_state_->gamma()[i] : NAN,
+                    has ? fault_name(h->second.active_fault()) : "?", has ? h->second.effectiveness() : NAN,
+                    has ? (h->second.failsafe() ? "YES" : "no") : "?");
+      o << line;
+    }
+    o << "\nloop: aircraft_state step " << (aircraft_step_ ? std::to_string(*aircraft_step_) : "-")
+      << ", surface_command step " << (command_ ? std::to_string(command_->step()) : "-") << ", latency "
+      << (loop_latency_us_ ? json_number(loop_latency_us_) + " us" : "-") << "\n";
+    return o.str();
+  }
+
+ private:
+  static std::uint64_t rejected(const msg::ServiceStatus& s) {
+    return s.rejected_non_finite() + s.rejected_out_of_range() + s.rejected_stale() + s.rejected_duplicate() +
+           s.rejected_out_of_sequence();
+  }
+  // The five services first, in bus order, then anything else that published a status.
+  std::vector<std::string> service_names() const {
+    std::vector<std::string> names;
+    for (const auto n : kServiceNames) names.emplace_back(n);
+    for (const auto& [n, v] : services_)
+      if (std::find(names.begin(), names.end(), n) == names.end()) names.push_back(n);
+    return names;
+  }
+
+  double lease_s_;
+  Bus bus_;
+  std::map<std::string, ServiceView> services_;
+  std::map<std::string, msg::SurfaceHealth> health_;
+  std::optional<msg::SurfaceCommand> command_;
+  std::optional<msg::SurfaceState> surface_state_;
+  std::optional<long long> aircraft_step_;
+  std::map<long long, std::int64_t> state_publish_ns_;
+  std::optional<double> loop_latency_us_;
+};
+
+// Runs the queued handlers until `until` (or a signal).
+void pump(EventQueue& events, Clock::time_point until) {
+  EventQueue::Event e;
+  while (!g_stop.load()) {
+    const auto now = Clock::now();
+    if (now >= until) break;
+    const auto slice = std::min(until, now + std::chrono::milliseconds(50));
+    if (events.pop_until(slice, e)) e();
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"fcs-monitor: services and surfaces of an FCS run, live or as one snapshot"};
+  int domain = -1;
+  bool once = false;
+  bool as_json = false;
+  std::string services_config = FCS_DEFAULT_SERVICES_CONFIG;
+  app.add_option("--domain", domain, "DDS domain id (default: default_domain_id of the services config)")
+      ->check(CLI::Range(0, 232));
+  app.add_flag("--once", once, "listen for monitor.discovery_s, print one snapshot and exit");
+  app.add_flag("--json", as_json, "JSON instead of a table");
+  app.add_option("--services-config", services_config, "services config (QoS profile file, monitor timing)");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+
+  fcs::config::ServicesConfig config;
+  try {
+    config = fcs::config::load_services_config(services_config);
+    load_qos_profiles(config.qos_profiles_file);
+  } catch (const std::exception& e) {
+    std::cerr << "fcs-monitor: " << e.what() << "\n";
+    return 2;
+  }
+  if (domain < 0) domain = config.default_domain_id;
+
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  EventQueue events;
+  try {
+    // The status liveliness lease of the QoS profile (fcs_status_reader): 2 s.
+    constexpr double kStatusLeaseS = 2.0;
+    Monitor monitor(domain, kStatusLeaseS, events);
+    const auto start = Clock::now();
+    if (once) {
+      pump(events, start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(config.monitor.discovery_s)));
+      const auto now = Clock::now();
+      std::cout << (as_json ? monitor.json(now) : monitor.table(now)) << std::flush;
+    } else {
+      const auto period =
+          std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(config.monitor.refresh_period_ms / 1e3));
+      const bool tty = ::isatty(STDOUT_FILENO) == 1;
+      auto next = start;
+      while (!g_stop.load()) {
+        pump(events, next);
+        if (g_stop.load()) break;
+        const auto now = Clock::now();
+        std::string frame = as_json ? monitor.json(now) : monitor.table(now);
+        if (tty) std::cout << "\x1b[H\x1b[2J";  // home, clear
+        std::cout << "fcs-monitor: domain " << domain << "\n" << frame << std::flush;
+        next += period;
+        if (next < now) next = now + period;
+      }
+    }
+    events.close();
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "fcs-monitor: " << e.what() << "\n";
+    events.close();
+    return 1;
+  }
+}
