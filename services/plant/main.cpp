@@ -10,6 +10,7 @@
 #include "fcs/service/translate.hpp"
 #include "fcs/trace.hpp"
 
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -212,7 +213,7 @@ class PlantService final : public Service {
   void on_wakeup(Clock::time_point now) override {
     switch (phase_) {
       case Phase::kWaitingForServices:
-        return finish(exit_code::kStalled, "services not READY after " + std::to_string(config_.match_timeout_s) +
+        return finish(exit_code::kStalled, "services not READY after " + fmt::format("{:g}", config_.match_timeout_s) +
                                                " s: " + (ready() ? services_not_ready() : bus_.unmatched()));
       case Phase::kRunning:
         if (mode_ == Mode::kLockstep) return stall();
@@ -223,7 +224,8 @@ class PlantService final : public Service {
     }
   }
 
-  // "fcs/surface_state (from actuator_bank), ..." for the inputs step k still lacks (lockstep).
+  // The inputs step k still lacks (lockstep), in chain order, so the first one names the service
+  // that holds up the rest: "fcs/virtual_command (from controller), fcs/surface_command (from ...".
   std::string waiting_for() const {
     std::string missing;
     const std::pair<Input, const char*> inputs[] = {{kReference, topic::kReference},
@@ -240,7 +242,7 @@ class PlantService final : public Service {
   void stall() {
     trace_->close();
     finish(exit_code::kStalled, "lockstep stalled at step " + std::to_string(k_) + ": waited " +
-                                    std::to_string(config_.lockstep_step_timeout_ms) + " ms for " + waiting_for());
+                                    fmt::format("{:g}", config_.lockstep_step_timeout_ms) + " ms for " + waiting_for());
   }
 
   // ---- end of run ----
@@ -339,7 +341,7 @@ class PlantService final : public Service {
 
     if (!unanswered.empty()) {
       return finish(exit_code::kPeerFailed, "run complete, but no FINISHED answer within " +
-                                            std::to_string(config_.finish_timeout_ms) + " ms from " + unanswered);
+                                            fmt::format("{:g}", config_.finish_timeout_ms) + " ms from " + unanswered);
     }
     if (!m.bounded) return finish(exit_code::kFailed, "run complete, but the state left the finite range");
     finish(exit_code::kOk, "run complete: " + std::to_string(steps_) + " steps");

@@ -3,6 +3,7 @@
 #include "fcs/config/loader.hpp"
 
 #include <CLI/CLI.hpp>
+#include <fmt/format.h>
 #include <spdlog/sinks/stdout_sinks.h>
 #include <spdlog/spdlog.h>
 
@@ -97,7 +98,7 @@ int Service::run() {
     if (auto w = next_wakeup(); w && now >= *w) on_wakeup(now);
     if (done_) break;
     if (!ready_ && now >= match_deadline) {
-      finish(exit_code::kStalled, "endpoints not matched after " + std::to_string(config_.match_timeout_s) +
+      finish(exit_code::kStalled, "endpoints not matched after " + fmt::format("{:g}", config_.match_timeout_s) +
                                       " s: " + bus_.unmatched());
       break;
     }
