@@ -65,7 +65,11 @@ class ActuatorBankService final : public Service {
       }
     }
     if (!reason.empty()) {
-      const bool non_finite = reason.find("finite") != std::string::npos;
+      bool non_finite = false;
+      for (double x : {c.activation_time_s(), c.duration_s(), c.stuck_angle_rad(), c.factor(), c.bias_rad(), c.growth_rad(),
+                       c.oscillation_amplitude_rad(), c.oscillation_frequency_hz()}) {
+        non_finite = non_finite || !std::isfinite(x);
+      }
       reject(topic::kFaultCommand, Verdict{non_finite ? Rejection::kNonFinite : Rejection::kOutOfRange,
                                            "fault command " + std::to_string(c.command_id()) + " for '" + surface +
                                                "' refused: " + reason});

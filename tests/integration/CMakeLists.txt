@@ -36,3 +36,4 @@ fcs_integration_test(monitor                  120      test_monitor.sh          
 # processes, matches fcs-sim byte for byte (health travels on surface_state to the allocator).
 fcs_integration_test(lockstep_fault_stuck_reconfig    240  test_lockstep_matches_sim.sh  fault-stuck-left-elevon-wls-reconfig 80)
 fcs_integration_test(lockstep_fault_hardover_reconfig 240  test_lockstep_matches_sim.sh  fault-hardover-pitch-flap-wls-reconfig 81)
+fcs_integration_test(fault_cli                        120  test_fault_cli.sh  84)

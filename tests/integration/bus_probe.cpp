@@ -96,6 +96,26 @@ int rogue(const ProbeOptions& o, const Scenario& scenario) {
   return published > 0 ? 0 : 1;
 }
 
+// rogue-fault: one FaultCommand with a NaN loss-of-effectiveness factor on left_elevon, published
+// straight on the bus (fcs-fault would refuse it); actuator_bank must refuse and count it.
+int rogue_fault(const ProbeOptions& o) {
+  EventQueue events;
+  Bus bus("rogue-fault", o.domain, events);
+  auto& writer = bus.writer<msg::FaultCommand>(topic::kFaultCommand, profile::kSurfaceKeyedWriter, {});
+  FaultSpec f;
+  f.type = FaultType::kLossOfEffectiveness;
+  f.factor = std::numeric_limits<double>::quiet_NaN();
+  const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.duration_s));
+  while (writer.matches() == 0 && Clock::now() < until) pump(events, Clock::now() + 50ms);
+  const bool ok = writer.write(make_fault_command("left_elevon", 4242, false, f)) && writer.matches() > 0;
+  writer.wait_for_acknowledgments(2000ms);
+  std::printf("rogue-fault: published %d NaN fault command\n", ok ? 1 : 0);
+  std::fflush(stdout);
+  bus.shutdown();
+  events.close();
+  return ok ? 0 : 1;
+}
+
 int watch(const ProbeOptions& o) {
   EventQueue events;
   Bus bus("watch", o.domain, events);
@@ -135,7 +155,8 @@ int main(int argc, char** argv) {
   ProbeOptions o;
   auto* rogue_cmd = app.add_subcommand("rogue", "publish NaN/Inf and out-of-range samples on every loop topic");
   auto* watch_cmd = app.add_subcommand("watch", "print surface_health and service_status samples");
-  for (auto* c : {rogue_cmd, watch_cmd}) {
+  auto* rogue_fault_cmd = app.add_subcommand("rogue-fault", "publish a NaN fault command (actuator_bank must refuse it)");
+  for (auto* c : {rogue_cmd, watch_cmd, rogue_fault_cmd}) {
     c->add_option("--domain", o.domain, "DDS domain id")->required();
     c->add_option("--scenario", o.scenario, "scenario YAML (its services config names the QoS profiles)")->required();
     c->add_option("--duration-s", o.duration_s, "how long to run (s)")->required();
@@ -152,6 +173,7 @@ int main(int argc, char** argv) {
     const fcs::Scenario scenario = fcs::config::load_scenario(o.scenario);
     const auto services = fcs::config::load_services_config(fcs::config::default_services_config_path(o.scenario));
     load_qos_profiles(services.qos_profiles_file);
+    if (rogue_fault_cmd->parsed()) return rogue_fault(o);
     return rogue_cmd->parsed() ? rogue(o, scenario) : watch(o);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "fcs-test-bus-probe: %s\n", e.what());

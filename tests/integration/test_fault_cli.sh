@@ -1,0 +1,67 @@
+#!/usr/bin/env bash
+# fcs-fault against a running realtime loop (issue 4): an injected stuck fault is acknowledged by
+# actuator_bank and shows in the trace; bad parameters exit non-zero with the reason; a NaN fault
+# command published straight on the bus is refused and counted by actuator_bank.
+# usage: test_fault_cli.sh DOMAIN
+source "$(dirname "$0")/lib.sh"
+domain=$1
+clean_shm_leftovers
+fault=$FCS_BIN_DIR/fcs-fault
+
+# Bad parameters: refused locally, exit 2, with the reason (no bus needed).
+expect_refused() {  # reason-pattern args...
+  local pattern=$1 rc=0
+  shift
+  "$fault" inject --domain "$domain" "$@" 2>"$work/bad.err" || rc=$?
+  [[ $rc -eq 2 ]] || fail "fcs-fault inject $* exited $rc, expected 2"
+  grep -q "$pattern" "$work/bad.err" || fail "fcs-fault inject $*: no '$pattern' in: $(cat "$work/bad.err")"
+}
+expect_refused "unknown surface" --surface left_wing --type stuck
+expect_refused "unknown fault type" --surface left_elevon --type melted
+expect_refused "outside the surface's limits" --surface left_elevon --type stuck --angle-deg 80
+expect_refused "factor must be in \[0, 1\]" --surface left_elevon --type loss_of_effectiveness --factor 1.5
+expect_refused "needs --factor" --surface left_elevon --type loss_of_effectiveness
+expect_refused "needs --frequency-hz" --surface left_elevon --type oscillation --amplitude-deg 1
+note "bad parameters refused locally with the reason"
+
+# No actuator_bank on the domain: exit 1.
+rc=0
+"$fault" inject --domain "$domain" --surface left_elevon --type float --timeout-s 1 2>"$work/none.err" || rc=$?
+[[ $rc -eq 1 ]] || fail "fcs-fault without a loop exited $rc, expected 1"
+grep -q "no actuator_bank answered on domain $domain" "$work/none.err" || fail "no 'no actuator_bank answered': $(cat "$work/none.err")"
+
+scenario=$(short_scenario paper-deadzone 6)
+"$launch" --scenario "$scenario" --mode realtime --domain "$domain" --out "$work/rt" 2>"$work/launch.err" &
+launch_pid=$!
+background_pids+=("$launch_pid")
+sleep 1.5
+"$fault" inject --domain "$domain" --surface left_elevon --type stuck --angle-deg 5 --at-s 3 --timeout-s 10 \
+  >"$work/inject.out" 2>&1 || { cat "$work/inject.out" >&2; fail "fcs-fault inject exited non-zero"; }
+grep -q "left_elevon: acknowledged" "$work/inject.out" || fail "no acknowledgement: $(cat "$work/inject.out")"
+"$FCS_BIN_DIR/fcs-test-bus-probe" rogue-fault --domain "$domain" --scenario "$scenario" --duration-s 5 >"$work/rogue.out" ||
+  fail "the rogue fault publisher failed"
+"$fault" list --domain "$domain" --timeout-s 5 >"$work/list.out" || fail "fcs-fault list exited non-zero"
+cat "$work/list.out"
+[[ $(grep -c 'fault=' "$work/list.out") -eq 5 ]] || fail "fcs-fault list did not show five surfaces"
+wait "$launch_pid" || { cat "$work/launch.err" >&2; fail "launch.sh exited non-zero"; }
+
+# The trace: gamma_left_elevon = 5 deg from ~3 s on. In realtime the plant integrates the latest
+# surface state it has, which lags under load: the first row at 5 deg lies in [3, 4) s, and every
+# row after it stays there.
+awk -F, -v want="$(awk 'BEGIN { printf "%.12f", 5 * 3.14159265358979323846 / 180 }')" '
+  NR == 1 { for (i = 1; i <= NF; ++i) if ($i == "gamma_left_elevon_rad") c = i; next }
+  { d = $c - want; if (d < 0) d = -d; at = d < 1e-12 }
+  at && first == "" { first = $2 }
+  first != "" { n++; if (!at) bad++ }
+  END {
+    if (!c || first == "" || first < 3.0 || first >= 4.0 || bad || n < 100) {
+      printf "gamma_left_elevon: first at 5 deg at t = %s s, %d of %d rows after it elsewhere\n", first, bad, n; exit 1
+    }
+    printf "gamma_left_elevon at 5 deg from t = %s s on (%d rows)\n", first, n
+  }
+' "$work/rt/trace.csv" || fail "the stuck fault does not show in trace.csv"
+note "stuck at 5 deg from ~3 s in trace.csv"
+
+grep -q "rejected fcs/fault_command sample (non_finite)" "$work/rt/actuator_bank.log" ||
+  fail "actuator_bank did not refuse the NaN fault command"
+note "NaN fault command refused and counted by actuator_bank"

@@ -1,0 +1,250 @@
+// fcs-fault: inject, clear and list surface faults on a running FCS loop (issue 4, SPEC §4).
+//   inject/clear: validate locally (the same validate_fault as actuator_bank) -> fcs/fault_command ->
+//   wait for actuator_bank's acknowledgement on fcs/surface_health (last_command_id == our command_id).
+//   Exit codes: 0 acknowledged (or listed), 1 no actuator_bank answered / it refused, 2 bad arguments.
+#include "fcs/config/loader.hpp"
+#include "fcs/config/services.hpp"
+#include "fcs/fault.hpp"
+#include "fcs/service/bus.hpp"
+#include "fcs/service/service.hpp"
+#include "fcs/service/topics.hpp"
+#include "fcs/service/translate.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace fcs::service {
+namespace {
+
+using namespace std::chrono_literals;
+
+struct Options {
+  std::string scenario = FCS_DEFAULT_SCENARIO;  // for the surfaces' limits and the services config
+  std::optional<int> domain;
+  double timeout_s = 5.0;
+  std::string surface;
+  bool all = false;
+  std::string type;
+  std::optional<double> angle_deg, factor, bias_deg, growth_deg, amplitude_deg, frequency_hz;
+  std::string direction = "latched";
+  std::string mode = "liquid";
+  double at_s = 0.0;
+  double duration_s = 0.0;
+};
+
+struct Usage {
+  std::string reason;
+};
+
+FaultSpec build_spec(const Options& o, const SurfaceLimits& limits) {
+  const auto type = fault_type_from_name(o.type);
+  if (!type) throw Usage{"unknown fault type '" + o.type + "'"};
+  FaultSpec f;
+  f.type = *type;
+  f.activation_s = o.at_s;
+  f.duration_s = o.duration_s;
+  const auto need = [&](const std::optional<double>& v, const char* flag) {
+    if (!v) throw Usage{std::string(fault_type_name(*type)) + " needs " + flag};
+    return *v;
+  };
+  switch (*type) {
+    case FaultType::kStuck:
+      if (o.angle_deg) f.angle_rad = *o.angle_deg * kRadPerDeg;
+      break;
+    case FaultType::kHardover:
+      if (o.direction == "latched") f.hardover = HardoverDirection::kLatched;
+      else if (o.direction == "upper") f.hardover = HardoverDirection::kUpper;
+      else if (o.direction == "lower") f.hardover = HardoverDirection::kLower;
+      else throw Usage{"--direction must be latched, upper or lower, got '" + o.direction + "'"};
+      break;
+    case FaultType::kFloat:
+      break;
+    case FaultType::kLossOfEffectiveness:
+    case FaultType::kRateDegradation:
+      f.factor = need(o.factor, "--factor");
+      break;
+    case FaultType::kBias:
+      f.bias_rad = need(o.bias_deg, "--bias-deg") * kRadPerDeg;
+      break;
+    case FaultType::kDeadzoneGrowth:
+    case FaultType::kBacklashGrowth:
+      f.growth_rad = need(o.growth_deg, "--growth-deg") * kRadPerDeg;
+      break;
+    case FaultType::kOscillation:
+      f.amplitude_rad = need(o.amplitude_deg, "--amplitude-deg") * kRadPerDeg;
+      f.frequency_hz = need(o.frequency_hz, "--frequency-hz");
+      if (o.mode == "liquid") f.oscillation = OscillationMode::kLiquid;
+      else if (o.mode == "solid") f.oscillation = OscillationMode::kSolid;
+      else throw Usage{"--mode must be liquid or solid, got '" + o.mode + "'"};
+      break;
+  }
+  if (const std::string why = validate_fault(f, limits); !why.empty()) throw Usage{why};
+  return f;
+}
+
+std::uint64_t new_command_id() {
+  return static_cast<std::uint64_t>(std::chrono::system_clock::now().time_since_epoch().count());
+}
+
+void print_health(const msg::SurfaceHealth& h) {
+  std::printf("%-13s fault=%-21s command_id=%llu effectiveness=%.3f position_fixed=%d fixed_position_deg=%.3f "
+              "position_deg=%.3f failsafe=%d step=%lld detail=%s\n",
+              h.surface().c_str(), fault_type_msg_name(h.active_fault()),
+              static_cast<unsigned long long>(h.fault_command_id()), h.effectiveness(), h.position_fixed() ? 1 : 0,
+              h.fixed_position_rad() * kDegPerRad, h.position_rad() * kDegPerRad, h.failsafe() ? 1 : 0,
+              static_cast<long long>(h.step()), h.detail().c_str());
+  std::fflush(stdout);
+}
+
+// Publishes the commands and waits for an acknowledgement of each. 0: all accepted.
+int send(int domain, double timeout_s, const std::vector<msg::FaultCommand>& commands) {
+  EventQueue events;
+  Bus bus("fcs-fault", domain, events);
+  std::map<std::string, msg::SurfaceHealth> acks;  // surface -> its acknowledgement
+  std::map<std::string, std::uint64_t> wanted;
+  for (const auto& c : commands) wanted[c.surface().to_string()] = c.command_id();
+  bus.reader<msg::SurfaceHealth>(topic::kSurfaceHealth, profile::kSurfaceKeyedReader, {}, Dispatch::kQueued,
+                                 [&](const msg::SurfaceHealth& h, const SampleMeta&) {
+                                   const auto it = wanted.find(h.surface().to_string());
+                                   if (it != wanted.end() && h.last_command_id() == it->second) acks[it->first] = h;
+                                 });
+  auto& writer = bus.writer<msg::FaultCommand>(topic::kFaultCommand, profile::kSurfaceKeyedWriter, {});
+  for (const auto& c : commands) {
+    if (!writer.write(c)) std::fprintf(stderr, "fcs-fault: writing the fault command for %s failed\n", c.surface().c_str());
+  }
+  const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
+  while (acks.size() < wanted.size() && Clock::now() < until) {
+    EventQueue::Event e;
+    if (events.pop_until(std::min(until, Clock::now() + 50ms), e)) e();
+  }
+  int rc = 0;
+  if (acks.empty()) {
+    std::fprintf(stderr, "fcs-fault: no actuator_bank answered on domain %d within %.1f s\n", domain, timeout_s);
+    rc = 1;
+  } else {
+    for (const auto& [surface, id] : wanted) {
+      const auto it = acks.find(surface);
+      if (it == acks.end()) {
+        std::fprintf(stderr, "fcs-fault: %s: no acknowledgement of command %llu\n", surface.c_str(),
+                     static_cast<unsigned long long>(id));
+        rc = 1;
+      } else if (it->second.last_command_refused()) {
+        std::fprintf(stderr, "fcs-fault: %s: actuator_bank refused: %s\n", surface.c_str(), it->second.detail().c_str());
+        rc = 1;
+      } else {
+        std::printf("%s: acknowledged: %s\n", surface.c_str(), it->second.detail().c_str());
+      }
+    }
+  }
+  std::fflush(stdout);
+  bus.shutdown();
+  events.close();
+  return rc;
+}
+
+int list(int domain, double timeout_s) {
+  EventQueue events;
+  Bus bus("fcs-fault", domain, events);
+  std::map<std::string, msg::SurfaceHealth> health;
+  bus.reader<msg::SurfaceHealth>(topic::kSurfaceHealth, profile::kSurfaceKeyedReader, {}, Dispatch::kQueued,
+                                 [&](const msg::SurfaceHealth& h, const SampleMeta&) { health[h.surface().to_string()] = h; });
+  const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
+  std::optional<Clock::time_point> settle;
+  while (Clock::now() < until && !(settle && Clock::now() > *settle)) {
+    EventQueue::Event e;
+    if (events.pop_until(std::min(until, Clock::now() + 50ms), e)) e();
+    if (health.size() == kSurfaces && !settle) settle = Clock::now() + 200ms;
+  }
+  bus.shutdown();
+  events.close();
+  if (health.empty()) {
+    std::fprintf(stderr, "fcs-fault: no actuator_bank answered on domain %d within %.1f s\n", domain, timeout_s);
+    return 1;
+  }
+  for (const auto name : kSurfaceNames) {
+    const auto it = health.find(std::string(name));
+    if (it != health.end()) print_health(it->second);
+  }
+  return 0;
+}
+
+}  // namespace
+}  // namespace fcs::service
+
+int main(int argc, char** argv) {
+  using namespace fcs::service;
+  CLI::App app{"fcs-fault: inject, clear and list surface faults on a running FCS loop (SPEC §4)"};
+  app.require_subcommand(1);
+  Options o;
+  int domain = 0;
+  auto* inject = app.add_subcommand("inject", "inject a fault on one surface; exits 0 once actuator_bank acknowledges it");
+  auto* clear = app.add_subcommand("clear", "clear the faults of a surface (or --all)");
+  auto* list_cmd = app.add_subcommand("list", "print each surface's health");
+  for (auto* c : {inject, clear, list_cmd}) {
+    c->add_option("--domain", domain, "DDS domain id (default: the services config's default_domain_id)");
+    c->add_option("--scenario", o.scenario, "scenario YAML giving the surface limits and the services config");
+    c->add_option("--timeout-s", o.timeout_s, "how long to wait for actuator_bank (s)");
+  }
+  inject->add_option("--surface", o.surface, "surface name")->required();
+  inject->add_option("--type", o.type,
+                     "stuck|hardover|float|loss_of_effectiveness|bias|rate_degradation|deadzone_growth|backlash_growth|oscillation")
+      ->required();
+  inject->add_option("--angle-deg", o.angle_deg, "stuck: angle (deg); default the value at onset");
+  inject->add_option("--direction", o.direction, "hardover: latched|upper|lower");
+  inject->add_option("--factor", o.factor, "loss_of_effectiveness: k in [0,1]; rate_degradation: fraction in (0,1]");
+  inject->add_option("--bias-deg", o.bias_deg, "bias: b (deg)");
+  inject->add_option("--growth-deg", o.growth_deg, "deadzone_growth/backlash_growth: added width (deg)");
+  inject->add_option("--amplitude-deg", o.amplitude_deg, "oscillation: amplitude (deg)");
+  inject->add_option("--frequency-hz", o.frequency_hz, "oscillation: frequency (Hz)");
+  inject->add_option("--mode", o.mode, "oscillation: liquid|solid");
+  inject->add_option("--at-s", o.at_s, "activation sim time (s)");
+  inject->add_option("--duration-s", o.duration_s, "duration (s); 0: until cleared");
+  auto* surf = clear->add_option("--surface", o.surface, "surface name");
+  auto* all = clear->add_flag("--all", o.all, "every surface");
+  surf->excludes(all);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  try {
+    const fcs::Scenario scenario = fcs::config::load_scenario(o.scenario);
+    const auto services = fcs::config::load_services_config(fcs::config::default_services_config_path(o.scenario));
+    load_qos_profiles(services.qos_profiles_file);
+    bool domain_given = false;
+    for (auto* c : {inject, clear, list_cmd}) domain_given = domain_given || c->count("--domain") > 0;
+    if (!domain_given) domain = services.default_domain_id;
+    if (list_cmd->parsed()) return list(domain, o.timeout_s);
+    std::vector<fcs::msg::FaultCommand> commands;
+    const std::uint64_t id = new_command_id();
+    if (clear->parsed()) {
+      if (!o.all && o.surface.empty()) throw Usage{"clear needs --surface NAME or --all"};
+      for (int i = 0; i < fcs::kSurfaces; ++i) {
+        const std::string name(fcs::kSurfaceNames[static_cast<std::size_t>(i)]);
+        if (!o.all && name != o.surface) continue;
+        commands.push_back(make_fault_command(name, id + static_cast<std::uint64_t>(i), true, fcs::FaultSpec{}));
+      }
+      if (commands.empty()) throw Usage{"unknown surface '" + o.surface + "'"};
+    } else {
+      const int i = fcs::surface_index(o.surface);
+      if (i < 0) throw Usage{"unknown surface '" + o.surface + "'"};
+      fcs::FaultSpec f = build_spec(o, scenario.aircraft.limits[static_cast<std::size_t>(i)]);
+      f.id = std::to_string(id);
+      commands.push_back(make_fault_command(o.surface, id, false, f));
+    }
+    return send(domain, o.timeout_s, commands);
+  } catch (const Usage& u) {
+    std::fprintf(stderr, "fcs-fault: %s\n", u.reason.c_str());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "fcs-fault: %s\n", e.what());
+    return 2;
+  }
+}
