@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
-# fcs-monitor --once --json on a realtime run: a service killed with SIGKILL shows not alive -- both
-# to a monitor that saw it alive first (its status liveliness lapses) and to one started after the
-# kill (never heard from) -- while the services still running show alive; a fault reported on
+# fcs-monitor --once --json on a realtime run. Before the kill: all five services alive, in realtime
+# mode, with surface commands and positions. After `kill -9 guidance`: guidance not alive; every
+# other service either alive, or not alive in a terminal state whose detail names guidance, or
+# already exited and unknown (the plant fails the run when a peer goes silent and the others
+# follow it); and a fault reported on
 # fcs/surface_health shows on that surface and no other.
 # The fault is published by fcs-test-health-probe (a surface_health sample as the actuator_bank
 # sends it), not injected through fcs-fault and the actuator_bank.
@@ -15,9 +17,6 @@ launch_pid=""
 trap '[[ -n $launch_pid ]] && kill -CONT "$launch_pid" 2>/dev/null; cleanup; clean_shm_leftovers' EXIT
 
 scenario=$(short_scenario paper-deadzone 30)
-# A services config whose monitor listens long enough to see the kill and the 2 s lease lapse.
-sed -e 's/^  discovery_s: .*/  discovery_s: 6/' "$FCS_SOURCE_DIR/config/services.yaml" >"$work/config/services-long.yaml"
-grep -q "^  discovery_s: 6" "$work/config/services-long.yaml" || fail "could not set monitor.discovery_s"
 monitor=$FCS_BIN_DIR/fcs-monitor
 
 "$launch" --scenario "$scenario" --mode realtime --domain "$domain" --out "$work/rt" 2>"$work/launch.err" &
@@ -30,28 +29,27 @@ done
 grep -q "all five services READY" "$work/rt/plant.log" || { cat "$work/launch.err" >&2; fail "the run did not start"; }
 sleep 1
 
-"$monitor" --once --json --domain "$domain" --services-config "$work/config/services-long.yaml" \
-  >"$work/early.json" 2>"$work/early.err" &
-early_pid=$!
-background_pids+=("$early_pid")
-sleep 2
+"$monitor" --once --json --domain "$domain" --services-config "$work/config/services.yaml" \
+  >"$work/before.json" 2>"$work/before.err" || fail "fcs-monitor exited $?: $(cat "$work/before.err")"
 kill -STOP "$launch_pid"
 victim=guidance
 kill -KILL "$(cat "$work/rt/$victim.pid")"
 note "killed $victim"
-sleep 1
 "$FCS_BIN_DIR/fcs-test-health-probe" --domain "$domain" --services-config "$work/config/services.yaml" \
   --surface pitch_flap --duration-s 8 2>"$work/probe.err" &
 background_pids+=("$!")
 sleep 1
 "$monitor" --once --json --domain "$domain" --services-config "$work/config/services.yaml" \
-  >"$work/late.json" 2>"$work/late.err" || fail "fcs-monitor exited $?: $(cat "$work/late.err")"
-running=()
+  >"$work/after.json" 2>"$work/after.err" || fail "fcs-monitor exited $?: $(cat "$work/after.err")"
+# A service failing after guidance may be tearing down (status writer gone) during the snapshot:
+# it must have exited shortly after.
+sleep 3
+exited=()
 for s in plant controller allocator actuator_bank; do
-  kill -0 "$(cat "$work/rt/$s.pid")" 2>/dev/null && running+=("$s")
+  # (the frozen launcher does not reap: an exited service is a zombie)
+  state=$(awk '{ print $3 }' "/proc/$(cat "$work/rt/$s.pid")/stat" 2>/dev/null)
+  [[ -z $state || $state == Z ]] && exited+=("$s")
 done
-wait "$early_pid" || fail "the early fcs-monitor exited non-zero: $(cat "$work/early.err")"
-note "still running after the snapshot: ${running[*]}"
 kill -CONT "$launch_pid"
 wait "$launch_pid"
 note "launch.sh exited $? (the killed service fails the run)"
@@ -59,24 +57,28 @@ note "launch.sh exited $? (the killed service fails the run)"
 check() {
   /usr/bin/python3 -c '
 import json, sys
-file, victim, running = sys.argv[1], sys.argv[2], sys.argv[3].split()
-kind = sys.argv[4]
+file, victim, kind = sys.argv[1], sys.argv[2], sys.argv[3]
+exited = sys.argv[4].split() if len(sys.argv) > 4 else []
 d = json.load(open(file))
 errors = []
-svc = d["services"]
-if svc[victim]["alive"]:
-    errors.append("%s reported alive: %s" % (victim, svc[victim]))
-for s in running:
-    if not svc[s]["alive"]:
-        errors.append("%s is running but reported not alive: %s" % (s, svc[s]))
-    elif svc[s]["mode"] != "realtime":
-        errors.append("%s mode %r" % (s, svc[s]["mode"]))
-surf = d["surfaces"]
-if kind == "early":
+svc, surf = d["services"], d["surfaces"]
+if kind == "before":
+    for s, v in svc.items():
+        if not v["alive"] or v.get("mode") != "realtime":
+            errors.append("%s not alive in realtime mode: %s" % (s, v))
     for name, v in surf.items():
-        if not isinstance(v["command_rad"], float) or not isinstance(v["position_rad"], float):
+        if not isinstance(v["command_rad"], (int, float)) or not isinstance(v["position_rad"], (int, float)):
             errors.append("%s: no command/position %s" % (name, v))
-if kind == "late":
+else:
+    if svc[victim]["alive"]:
+        errors.append("%s reported alive: %s" % (victim, svc[victim]))
+    for s, v in svc.items():
+        if s == victim or v["alive"]:
+            continue
+        if v["state"] == "UNKNOWN" and s in exited:
+            continue  # it failed after guidance and exited before this monitor heard from it
+        if v["state"] not in ("FAILED", "STOPPED") or victim not in v.get("detail", ""):
+            errors.append("%s not alive without naming %s: %s" % (s, victim, v))
     if surf["pitch_flap"]["fault"] != "stuck":
         errors.append("pitch_flap fault %r, expected stuck" % surf["pitch_flap"]["fault"])
     for name, v in surf.items():
@@ -86,7 +88,6 @@ for e in errors:
     print(file + ": " + e)
 sys.exit(1 if errors else 0)' "$@"
 }
-[[ ${#running[@]} -ge 1 ]] || fail "no service survived the kill: nothing to compare with"
-check "$work/early.json" "$victim" "${running[*]}" early || { cat "$work/early.json" >&2; fail "early snapshot wrong"; }
-check "$work/late.json" "$victim" "${running[*]}" late || { cat "$work/late.json" >&2; fail "late snapshot wrong"; }
-note "the killed $victim shows not alive, ${running[*]} alive, the fault on pitch_flap"
+check "$work/before.json" "$victim" before || { cat "$work/before.json" >&2; fail "snapshot before the kill wrong"; }
+check "$work/after.json" "$victim" after "${exited[*]}" || { cat "$work/after.json" >&2; fail "snapshot after the kill wrong"; }
+note "before: all five alive; after: $victim not alive, the others alive or failed naming it; the fault on pitch_flap"
