@@ -3,10 +3,13 @@
 //   fcs-export FILE.mcap --out DIR [--scenario FILE] [--topics LIST]
 //
 // DIR/<topic>.csv   one per recorded topic (fcs/aircraft_state -> aircraft_state.csv): a header
-//                   row, then one row per message in file order. Column names carry the SI unit
-//                   (rad, rad/s, rad/s^2, s; ns for the integer clocks; '-' quantities have none);
-//                   every row starts with log_time_ns and publish_time_ns (ns since the Unix epoch:
-//                   reception at the recorder, DDS source timestamp) and the publisher's sequence.
+//                   row, then one row per message in file order, decoded with the IDL recorded in
+//                   the file (so older recordings export after idl/fcs.idl changes). Every row
+//                   starts with log_time_ns and publish_time_ns (ns since the Unix epoch: reception
+//                   at the recorder, DDS source timestamp) and the publisher's sequence; then one
+//                   column per field, arrays expanded with the names of SPEC §2 (alpha_rad, p_rad_s,
+//                   u_left_elevon_rad, v_roll_rad_s2 ...), nested structs joined with '_', fields
+//                   in microseconds converted to seconds (_us -> _s), enums by name.
 // DIR/trace.csv     the run as the plant writes it (step, t, x, r, v, u, gamma), one row per
 //                   step that has all five loop samples, pairing samples by their step index. In
 //                   lockstep this is the plant's trace.csv to the bit; in realtime the plant's rows
@@ -28,72 +31,121 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "fcs/config/loader.hpp"
-#include "fcs/idl/fcs.h"
 #include "fcs/io/metrics_json.hpp"
 #include "fcs/io/trace_csv.hpp"
 #include "fcs/mcap/reader.hpp"
 #include "fcs/metrics.hpp"
-#include "fcs/recording/raw_type.hpp"
-#include "fcs/recording/topics.hpp"
-#include "fcs/service/translate.hpp"
 #include "fcs/trace.hpp"
+#include "idl_cdr.hpp"
 
 namespace {
 
-namespace msg = fcs::msg;
-using fcs::recording::TopicInfo;
+namespace fs = std::filesystem;
 
 const std::array<const char*, 5> kSurfaces = {"left_elevon", "right_elevon", "pitch_flap", "left_amt", "right_amt"};
 const std::array<const char*, 5> kStateCols = {"alpha_rad", "beta_rad", "p_rad_s", "q_rad_s", "r_rad_s"};
 const std::array<const char*, 3> kRefCols = {"alpha_ref_rad", "beta_ref_rad", "p_ref_rad_s"};
 const std::array<const char*, 3> kAxes = {"roll", "pitch", "yaw"};
 
+bool ends_with(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+// How a leaf becomes a column: its name and a scale (1e-6 for microsecond fields).
+struct Column {
+  std::string name;
+  double scale = 1.0;
+};
+
+// "x[2]" -> alpha_rad's neighbours, "u[0]" -> u_left_elevon_rad, "loop.mean_us" -> loop_mean_s.
+Column column_for(const std::string& path, std::size_t array_length) {
+  std::string name = path;
+  std::size_t index = 0;
+  bool indexed = false;
+  const auto lb = path.find('[');
+  if (lb != std::string::npos && path.find('[', lb + 1) == std::string::npos) {
+    index = std::stoul(path.substr(lb + 1));
+    const std::string rest = path.substr(path.find(']') + 1);
+    name = path.substr(0, lb) + rest;
+    indexed = true;
+  }
+  std::replace(name.begin(), name.end(), '.', '_');
+  std::replace(name.begin(), name.end(), '[', '_');
+  name.erase(std::remove(name.begin(), name.end(), ']'), name.end());
+  Column c;
+  if (ends_with(name, "_us")) {
+    name = name.substr(0, name.size() - 3) + "_s";
+    c.scale = 1e-6;
+  }
+  if (name == "allocation_error") name += "_rad_s2";
+  if (!indexed) {
+    c.name = name;
+    return c;
+  }
+  if (array_length == 5 && name == "x") {
+    c.name = kStateCols[index];
+  } else if (array_length == 5 && name == "reference_state") {
+    c.name = name + "_" + kStateCols[index];
+  } else if (array_length == 3 && name == "r") {
+    c.name = kRefCols[index];
+  } else if (array_length == 3) {
+    const bool acceleration = name == "v" || name.rfind("v_", 0) == 0 || name == "eta";
+    c.name = name + "_" + kAxes[index] + (acceleration ? "_rad_s2" : "");
+  } else if (array_length == 5) {
+    if (ends_with(name, "_rad")) c.name = name.substr(0, name.size() - 4) + "_" + kSurfaces[index] + "_rad";
+    else if (name == "u" || name == "gamma") c.name = name + "_" + kSurfaces[index] + "_rad";
+    else c.name = name + "_" + kSurfaces[index];
+  } else {
+    c.name = name + "_" + std::to_string(index);
+  }
+  return c;
+}
+
+// Enumerators as plain words: FAULT_STUCK -> stuck (the prefix all of them share is dropped).
+std::string enum_word(const fcs::idl::Type& e, const std::string& enumerator) {
+  std::size_t common = std::string::npos;
+  for (const auto& x : e.enumerators) {
+    const std::string& first = e.enumerators.front();
+    std::size_t k = 0;
+    while (k < first.size() && k < x.size() && first[k] == x[k]) ++k;
+    common = std::min(common, k);
+  }
+  if (e.enumerators.size() < 2) common = 0;
+  while (common > 0 && enumerator[common - 1] != '_') --common;
+  std::string w = enumerator.substr(common);
+  for (auto& ch : w) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  return w;
+}
+
 // CSV row builder: shortest round-trip numbers, quoted strings where needed.
 class Row {
  public:
   void clear() { s_.clear(); }
   const std::string& str() const { return s_; }
-  Row& num(double v) {
+  void num(double v) {
     sep();
     char buf[32];
     const auto r = std::to_chars(buf, buf + sizeof buf, v);
     s_.append(buf, r.ptr);
-    return *this;
   }
-  Row& num(std::int64_t v) {
+  void integer(std::int64_t v) {
     sep();
     s_ += std::to_string(v);
-    return *this;
   }
-  Row& num(std::uint64_t v) {
+  void unsigned_integer(std::uint64_t v) {
     sep();
     s_ += std::to_string(v);
-    return *this;
   }
-  Row& flag(bool v) {
-    sep();
-    s_ += v ? '1' : '0';
-    return *this;
-  }
-  template <std::size_t N>
-  Row& nums(const std::array<double, N>& a) {
-    for (double v : a) num(v);
-    return *this;
-  }
-  template <std::size_t N>
-  Row& flags(const std::array<bool, N>& a) {
-    for (bool v : a) flag(v);
-    return *this;
-  }
-  Row& text(const std::string& v) {
+  void text(const std::string& v) {
     sep();
     if (v.find_first_of(",\"\n\r") == std::string::npos) {
       s_ += v;
-      return *this;
+      return;
     }
     s_ += '"';
     for (char c : v) {
@@ -101,7 +153,25 @@ class Row {
       s_ += c;
     }
     s_ += '"';
-    return *this;
+  }
+  void value(const fcs::idl::Value& v, const fcs::idl::Leaf& leaf, double scale) {
+    using fcs::idl::Kind;
+    switch (v.kind) {
+      case Kind::Bool: integer(v.b ? 1 : 0); break;
+      case Kind::Int16:
+      case Kind::Int32:
+      case Kind::Int64: integer(v.i); break;
+      case Kind::Octet:
+      case Kind::Char:
+      case Kind::UInt16:
+      case Kind::UInt32:
+      case Kind::UInt64: unsigned_integer(v.u); break;
+      case Kind::Float32:
+      case Kind::Float64: num(scale == 1.0 ? v.f : v.f * scale); break;
+      case Kind::String: text(v.s); break;
+      case Kind::Enum: text(enum_word(*leaf.enum_type, v.s)); break;
+      case Kind::Struct: break;
+    }
   }
 
  private:
@@ -111,125 +181,84 @@ class Row {
   std::string s_;
 };
 
-std::string join(const std::vector<std::string>& cols) {
-  std::string s;
-  for (const auto& c : cols) s += (s.empty() ? "" : ",") + c;
-  return s;
-}
-
-template <std::size_t N>
-void add_cols(std::vector<std::string>& cols, const std::string& prefix, const std::array<const char*, N>& names,
-              const std::string& suffix) {
-  for (const char* n : names) cols.push_back(prefix + n + suffix);
-}
-
-const char* fault_name(msg::FaultType t) {
-  switch (t) {
-    case msg::FAULT_NONE: return "none";
-    case msg::FAULT_STUCK: return "stuck";
-    case msg::FAULT_HARDOVER: return "hardover";
-    case msg::FAULT_FLOAT: return "float";
-    case msg::FAULT_LOSS_OF_EFFECTIVENESS: return "loss_of_effectiveness";
-    case msg::FAULT_BIAS: return "bias";
-    case msg::FAULT_RATE_DEGRADATION: return "rate_degradation";
-    case msg::FAULT_DEADZONE_GROWTH: return "deadzone_growth";
-    case msg::FAULT_BACKLASH_GROWTH: return "backlash_growth";
-    case msg::FAULT_OSCILLATION: return "oscillation";
+double as_double(const fcs::idl::Value& v) {
+  using fcs::idl::Kind;
+  switch (v.kind) {
+    case Kind::Float32:
+    case Kind::Float64: return v.f;
+    case Kind::Int16:
+    case Kind::Int32:
+    case Kind::Int64: return static_cast<double>(v.i);
+    default: return static_cast<double>(v.u);
   }
-  return "unknown";
 }
 
-const char* service_state_name(msg::ServiceState s) {
-  switch (s) {
-    case msg::SERVICE_STARTING: return "starting";
-    case msg::SERVICE_READY: return "ready";
-    case msg::SERVICE_RUNNING: return "running";
-    case msg::SERVICE_FAILSAFE: return "failsafe";
-    case msg::SERVICE_FINISHED: return "finished";
-    case msg::SERVICE_FAILED: return "failed";
-    case msg::SERVICE_STOPPED: return "stopped";
-  }
-  return "unknown";
+std::int64_t as_int(const fcs::idl::Value& v) {
+  using fcs::idl::Kind;
+  if (v.kind == Kind::Int16 || v.kind == Kind::Int32 || v.kind == Kind::Int64) return v.i;
+  if (v.kind == Kind::Float32 || v.kind == Kind::Float64) return static_cast<std::int64_t>(v.f);
+  return static_cast<std::int64_t>(v.u);
 }
 
-// The column names of each topic's CSV (after log_time_ns, publish_time_ns, sequence).
-std::vector<std::string> columns(const std::string& type) {
-  std::vector<std::string> c;
-  if (type == "fcs::msg::AircraftState") {
-    c = {"step", "sim_time_s"};
-    add_cols(c, "", kStateCols, "");
-    c.push_back("plant_publish_time_ns");
-  } else if (type == "fcs::msg::Reference") {
-    c = {"step", "sim_time_s"};
-    add_cols(c, "", kRefCols, "");
-  } else if (type == "fcs::msg::VirtualCommand") {
-    c = {"step", "sim_time_s"};
-    for (const char* term : {"v", "v_linear", "v_nn", "v_robust", "eta"}) add_cols(c, std::string(term) + "_", kAxes, "_rad_s2");
-    add_cols(c, "reference_state_", kStateCols, "");
-    c.push_back("weight_norm");
-  } else if (type == "fcs::msg::SurfaceCommand") {
-    c = {"step", "sim_time_s"};
-    add_cols(c, "u_", kSurfaces, "_rad");
-    c.push_back("allocation_error_rad_s2");
-    add_cols(c, "saturated_", kSurfaces, "");
-  } else if (type == "fcs::msg::SurfaceState") {
-    c = {"step", "sim_time_s"};
-    add_cols(c, "gamma_", kSurfaces, "_rad");
-    c.push_back("failsafe");
-  } else if (type == "fcs::msg::SurfaceHealth") {
-    c = {"surface", "step", "sim_time_s", "active_fault", "fault_command_id", "effectiveness", "position_fixed",
-         "fixed_position_rad", "failsafe", "failsafe_position_rad", "position_rad", "detail"};
-  } else if (type == "fcs::msg::FaultCommand") {
-    c = {"surface", "command_id", "type", "activation_time_s", "duration_s", "stuck_at_given_angle", "stuck_angle_rad",
-         "hardover_direction", "factor", "bias_rad", "growth_rad",
-         "oscillation_mode", "oscillation_amplitude_rad", "oscillation_frequency_hz"};
-  } else if (type == "fcs::msg::ServiceStatus") {
-    c = {"service", "state", "mode", "deadline_misses_requested", "deadline_misses_offered", "rejected_non_finite",
-         "rejected_out_of_range", "rejected_stale", "rejected_duplicate", "rejected_out_of_sequence",
-         "loop_steps_processed", "loop_last_step", "loop_last_sim_time_s", "loop_processing_time_mean_s",
-         "loop_processing_time_max_s", "detail"};
-  }
-  return c;
+// Which part of a trace row a loop topic supplies: the step, the sim time, and the array.
+enum class Part { X = 1, R = 2, V = 4, U = 8, Gamma = 16 };
+constexpr unsigned kAllParts = 31;
+
+struct LoopRole {
+  Part part;
+  const char* field;  // the array member
+  std::size_t length;
+};
+
+std::optional<LoopRole> loop_role(const std::string& topic) {
+  if (topic == "fcs/aircraft_state") return LoopRole{Part::X, "x", 5};
+  if (topic == "fcs/reference") return LoopRole{Part::R, "r", 3};
+  if (topic == "fcs/virtual_command") return LoopRole{Part::V, "v", 3};
+  if (topic == "fcs/surface_command") return LoopRole{Part::U, "u", 5};
+  if (topic == "fcs/surface_state") return LoopRole{Part::Gamma, "gamma", 5};
+  return std::nullopt;
 }
 
-// One loop step as the samples arrive; a TraceRow once all five are in.
 struct PartialStep {
   fcs::TraceRow row;
-  unsigned have = 0;  // bits: 1 x, 2 r, 4 v, 8 u, 16 gamma
+  unsigned have = 0;
   std::uint64_t state_log_time = 0;
   std::uint64_t gamma_log_time = 0;
 };
-constexpr unsigned kAllParts = 31;
 
 class Exporter {
  public:
-  Exporter(const std::string& out_dir, std::optional<fcs::Scenario> scenario)
-      : out_dir_(out_dir), scenario_(std::move(scenario)) {
-    for (const auto& t : fcs::recording::topics()) generated_[t.type_name] = t.make_type();
+  Exporter(std::string out_dir, std::optional<fcs::Scenario> scenario)
+      : out_dir_(std::move(out_dir)), scenario_(std::move(scenario)) {
     if (scenario_)
       metrics_ = std::make_unique<fcs::MetricsAccumulator>(scenario_->aircraft.effectiveness(), scenario_->aircraft.limits);
   }
 
   ~Exporter() {
-    for (auto& [id, f] : files_)
-      if (f.file != nullptr) std::fclose(f.file);
+    for (auto& [id, c] : channels_)
+      if (c.file != nullptr) std::fclose(c.file);
   }
 
   void on_message(const fcs::mcap::Message& m) {
-    auto it = files_.find(m.channel->id);
-    if (it == files_.end()) it = open_topic(*m.channel, m.schema);
-    TopicFile& tf = it->second;
-    if (tf.file == nullptr) return;  // not an FCS type: counted, not exported
-    row_.clear();
-    row_.num(m.log_time).num(m.publish_time).num(static_cast<std::uint64_t>(m.sequence));
-    if (!decode_row(tf, m)) {
-      ++tf.undecodable;
+    auto it = channels_.find(m.channel->id);
+    if (it == channels_.end()) it = open_channel(*m.channel, m.schema);
+    ChannelExport& c = it->second;
+    if (c.file == nullptr) return;
+    if (!fcs::idl::decode(*c.root, m.data, m.size, values_) || values_.size() != c.leaves.size()) {
+      ++c.undecodable;
       return;
     }
-    row_str_ = row_.str();
-    row_str_ += '\n';
-    std::fwrite(row_str_.data(), 1, row_str_.size(), tf.file);
-    ++tf.rows;
+    row_.clear();
+    row_.unsigned_integer(m.log_time);
+    row_.unsigned_integer(m.publish_time);
+    row_.unsigned_integer(m.sequence);
+    for (std::size_t k = 0; k < values_.size(); ++k) row_.value(values_[k], c.leaves[k], c.columns[k].scale);
+    line_ = row_.str();
+    line_ += '\n';
+    std::fwrite(line_.data(), 1, line_.size(), c.file);
+    ++c.rows;
+    if (c.role && c.step_leaf && c.array_leaf) add_loop_sample(c, m.log_time);
+    if (c.is_status) remember_status(c);
   }
 
   // Closes the topic files (a header-only one for each channel without messages), writes the last
@@ -237,15 +266,16 @@ class Exporter {
   void finish(const std::map<std::uint16_t, fcs::mcap::Channel>& channels,
               const std::map<std::uint16_t, fcs::mcap::Schema>& schemas, const std::vector<std::string>& only) {
     for (const auto& [id, ch] : channels) {
-      if (files_.count(id) > 0) continue;
+      if (channels_.count(id) > 0) continue;
       if (!only.empty() && std::find(only.begin(), only.end(), ch.topic) == only.end()) continue;
       const auto s = schemas.find(ch.schema_id);
-      open_topic(ch, s == schemas.end() ? nullptr : &s->second);
+      open_channel(ch, s == schemas.end() ? nullptr : &s->second);
     }
-    for (auto& [id, f] : files_) {
-      if (f.file == nullptr) continue;
-      if (std::fclose(f.file) != 0) throw std::runtime_error(f.path + ": write failed");
-      f.file = nullptr;
+    for (auto& [id, c] : channels_) {
+      if (c.file == nullptr) continue;
+      const bool failed = std::fclose(c.file) != 0;
+      c.file = nullptr;
+      if (failed) throw std::runtime_error(c.path + ": write failed");
     }
     emit_complete_steps(true);
     if (trace_) trace_->close();
@@ -253,11 +283,11 @@ class Exporter {
   }
 
   void report(std::ostream& os) const {
-    for (const auto& [id, f] : files_) {
-      os << "  " << f.topic << ": " << f.rows << " rows";
-      if (!f.path.empty()) os << " -> " << f.path;
-      else os << " (not an FCS topic type: skipped)";
-      if (f.undecodable > 0) os << ", " << f.undecodable << " messages did not decode";
+    for (const auto& [id, c] : channels_) {
+      os << "  " << c.topic << ": " << c.rows << " rows";
+      if (!c.path.empty()) os << " -> " << c.path;
+      else os << " (not exported: " << c.why_not << ")";
+      if (c.undecodable > 0) os << ", " << c.undecodable << " messages did not decode";
       os << "\n";
     }
     if (trace_rows_ > 0) os << "  trace: " << trace_rows_ << " steps -> " << out_dir_ << "/trace.csv";
@@ -269,137 +299,133 @@ class Exporter {
   }
 
  private:
-  struct TopicFile {
+  struct ChannelExport {
     std::string topic;
-    std::string type;
     std::string path;
+    std::string why_not;
     std::FILE* file = nullptr;
+    std::shared_ptr<fcs::idl::Schema> schema;
+    const fcs::idl::Type* root = nullptr;
+    std::vector<fcs::idl::Leaf> leaves;
+    std::vector<Column> columns;
+    std::optional<LoopRole> role;
+    std::optional<std::size_t> step_leaf, time_leaf, array_leaf;
+    bool is_status = false;
+    std::optional<std::size_t> service_leaf, misses_requested_leaf, misses_offered_leaf;
     std::uint64_t rows = 0;
     std::uint64_t undecodable = 0;
   };
 
-  std::map<std::uint16_t, TopicFile>::iterator open_topic(const fcs::mcap::Channel& ch, const fcs::mcap::Schema* schema) {
-    TopicFile tf;
-    tf.topic = ch.topic;
-    const TopicInfo* info = fcs::recording::find_topic(ch.topic);
-    tf.type = schema != nullptr ? schema->name : (info != nullptr ? info->type_name : "");
-    if (generated_.count(tf.type) > 0 && ch.message_encoding == "cdr") {
-      std::string base = ch.topic;
-      if (base.rfind("fcs/", 0) == 0) base = base.substr(4);
-      std::replace(base.begin(), base.end(), '/', '_');
-      tf.path = out_dir_ + "/" + base + ".csv";
-      tf.file = std::fopen(tf.path.c_str(), "w");
-      if (tf.file == nullptr) throw std::runtime_error(tf.path + ": cannot create");
-      std::vector<std::string> cols = {"log_time_ns", "publish_time_ns", "sequence"};
-      for (auto& c : columns(tf.type)) cols.push_back(c);
-      const std::string header = join(cols) + "\n";
-      std::fwrite(header.data(), 1, header.size(), tf.file);
+  std::optional<std::size_t> leaf_index(const ChannelExport& c, const std::string& path) const {
+    for (std::size_t k = 0; k < c.leaves.size(); ++k)
+      if (c.leaves[k].path == path) return k;
+    return std::nullopt;
+  }
+
+  std::map<std::uint16_t, ChannelExport>::iterator open_channel(const fcs::mcap::Channel& ch, const fcs::mcap::Schema* schema) {
+    ChannelExport c;
+    c.topic = ch.topic;
+    if (schema == nullptr || schema->encoding != "omgidl" || ch.message_encoding != "cdr") {
+      c.why_not = "not an omgidl/cdr channel";
+      return channels_.emplace(ch.id, std::move(c)).first;
     }
-    return files_.emplace(ch.id, std::move(tf)).first;
+    try {
+      auto& parsed = schemas_[schema->id];
+      if (!parsed) parsed = std::make_shared<fcs::idl::Schema>(schema->data);
+      c.schema = parsed;
+    } catch (const fcs::idl::IdlError& e) {
+      c.why_not = "its schema does not parse: " + std::string(e.what());
+      return channels_.emplace(ch.id, std::move(c)).first;
+    }
+    c.root = c.schema->find(schema->name);
+    if (c.root == nullptr || c.root->kind != fcs::idl::Kind::Struct) {
+      c.why_not = "its schema does not define the struct " + schema->name;
+      return channels_.emplace(ch.id, std::move(c)).first;
+    }
+    c.leaves = fcs::idl::flatten(*c.root);
+    // Array lengths per member, for the column names.
+    std::map<std::string, std::size_t> lengths;
+    for (const auto& l : c.leaves) {
+      const auto lb = l.path.find('[');
+      if (lb != std::string::npos) ++lengths[l.path.substr(0, lb) + l.path.substr(l.path.find(']') + 1)];
+    }
+    std::vector<std::string> names = {"log_time_ns", "publish_time_ns", "sequence"};
+    for (const auto& l : c.leaves) {
+      const auto lb = l.path.find('[');
+      const std::size_t n = lb == std::string::npos ? 0 : lengths[l.path.substr(0, lb) + l.path.substr(l.path.find(']') + 1)];
+      Column col = column_for(l.path, n);
+      if (std::find(names.begin(), names.end(), col.name) != names.end()) col.name = "sample_" + col.name;
+      names.push_back(col.name);
+      c.columns.push_back(std::move(col));
+    }
+    std::string base = ch.topic;
+    if (base.rfind("fcs/", 0) == 0) base = base.substr(4);
+    std::replace(base.begin(), base.end(), '/', '_');
+    c.path = out_dir_ + "/" + base + ".csv";
+    c.file = std::fopen(c.path.c_str(), "w");
+    if (c.file == nullptr) throw std::runtime_error(c.path + ": cannot create");
+    std::string header;
+    for (const auto& n : names) header += (header.empty() ? "" : ",") + n;
+    header += '\n';
+    std::fwrite(header.data(), 1, header.size(), c.file);
+
+    c.role = loop_role(ch.topic);
+    if (c.role) {
+      c.step_leaf = leaf_index(c, "step");
+      c.time_leaf = leaf_index(c, "sim_time_s");
+      c.array_leaf = leaf_index(c, std::string(c.role->field) + "[0]");
+      if (c.array_leaf && (*c.array_leaf + c.role->length > c.leaves.size() ||
+                           c.leaves[*c.array_leaf + c.role->length - 1].path !=
+                               std::string(c.role->field) + "[" + std::to_string(c.role->length - 1) + "]"))
+        c.array_leaf.reset();
+    }
+    if (ch.topic == "fcs/service_status") {
+      c.is_status = true;
+      c.service_leaf = leaf_index(c, "service");
+      c.misses_requested_leaf = leaf_index(c, "deadline_misses_requested");
+      c.misses_offered_leaf = leaf_index(c, "deadline_misses_offered");
+    }
+    return channels_.emplace(ch.id, std::move(c)).first;
   }
 
-  template <class T>
-  bool decode_as(const fcs::mcap::Message& m, const std::string& type, T& sample) {
-    return fcs::recording::decode(*generated_.at(type), m.data, m.size, &sample);
-  }
-
-  PartialStep& step_of(std::int64_t k) {
-    auto& p = pending_[k];
+  void add_loop_sample(const ChannelExport& c, std::uint64_t log_time) {
+    const std::int64_t k = as_int(values_[*c.step_leaf]);
+    PartialStep& p = pending_[k];
     p.row.step = k;
-    return p;
-  }
-
-  bool decode_row(TopicFile& tf, const fcs::mcap::Message& m) {
-    const std::string& type = tf.type;
-    if (type == "fcs::msg::AircraftState") {
-      if (!decode_as(m, type, state_)) return false;
-      row_.num(static_cast<std::int64_t>(state_.step())).num(state_.sim_time_s()).nums(state_.x())
-          .num(static_cast<std::int64_t>(state_.publish_time_ns()));
-      auto& p = step_of(state_.step());
-      p.row.t_s = state_.sim_time_s();
-      p.row.x = fcs::service::state_of(state_);
-      p.have |= 1;
-      p.state_log_time = m.log_time;
-      loop_sample(state_.step());
-    } else if (type == "fcs::msg::Reference") {
-      if (!decode_as(m, type, reference_)) return false;
-      row_.num(static_cast<std::int64_t>(reference_.step())).num(reference_.sim_time_s()).nums(reference_.r());
-      auto& p = step_of(reference_.step());
-      p.row.r = fcs::service::reference_of(reference_);
-      p.have |= 2;
-      loop_sample(reference_.step());
-    } else if (type == "fcs::msg::VirtualCommand") {
-      if (!decode_as(m, type, virtual_)) return false;
-      row_.num(static_cast<std::int64_t>(virtual_.step())).num(virtual_.sim_time_s()).nums(virtual_.v())
-          .nums(virtual_.v_linear()).nums(virtual_.v_nn()).nums(virtual_.v_robust()).nums(virtual_.eta())
-          .nums(virtual_.reference_state()).num(virtual_.weight_norm());
-      auto& p = step_of(virtual_.step());
-      p.row.v = fcs::service::virtual_command_of(virtual_);
-      p.have |= 4;
-      loop_sample(virtual_.step());
-    } else if (type == "fcs::msg::SurfaceCommand") {
-      if (!decode_as(m, type, command_)) return false;
-      row_.num(static_cast<std::int64_t>(command_.step())).num(command_.sim_time_s()).nums(command_.u())
-          .num(command_.allocation_error()).flags(command_.saturated());
-      auto& p = step_of(command_.step());
-      p.row.u = fcs::service::surface_command_of(command_);
-      p.have |= 8;
-      loop_sample(command_.step());
-    } else if (type == "fcs::msg::SurfaceState") {
-      if (!decode_as(m, type, surface_)) return false;
-      row_.num(static_cast<std::int64_t>(surface_.step())).num(surface_.sim_time_s()).nums(surface_.gamma())
-          .flag(surface_.failsafe());
-      auto& p = step_of(surface_.step());
-      p.row.gamma = fcs::service::surface_state_of(surface_);
-      p.have |= 16;
-      p.gamma_log_time = m.log_time;
-      loop_sample(surface_.step());
-    } else if (type == "fcs::msg::SurfaceHealth") {
-      if (!decode_as(m, type, health_)) return false;
-      row_.text(health_.surface().to_string()).num(static_cast<std::int64_t>(health_.step())).num(health_.sim_time_s())
-          .text(fault_name(health_.active_fault())).num(static_cast<std::uint64_t>(health_.fault_command_id()))
-          .num(health_.effectiveness()).flag(health_.position_fixed()).num(health_.fixed_position_rad())
-          .flag(health_.failsafe()).num(health_.failsafe_position_rad()).num(health_.position_rad())
-          .text(health_.detail().to_string());
-    } else if (type == "fcs::msg::FaultCommand") {
-      if (!decode_as(m, type, fault_)) return false;
-      row_.text(fault_.surface().to_string()).num(static_cast<std::uint64_t>(fault_.command_id()))
-          .text(fault_name(fault_.type())).num(fault_.activation_time_s()).num(fault_.duration_s())
-          .flag(fault_.stuck_at_given_angle()).num(fault_.stuck_angle_rad())
-          .text(fault_.hardover_direction() == msg::HARDOVER_LATCHED ? "latched"
-                : fault_.hardover_direction() == msg::HARDOVER_UPPER ? "upper"
-                                                                     : "lower")
-          .num(fault_.factor()).num(fault_.bias_rad()).num(fault_.growth_rad())
-          .text(fault_.oscillation_mode() == msg::OSCILLATION_LIQUID ? "liquid" : "solid")
-          .num(fault_.oscillation_amplitude_rad()).num(fault_.oscillation_frequency_hz());
-    } else if (type == "fcs::msg::ServiceStatus") {
-      if (!decode_as(m, type, status_)) return false;
-      const auto& l = status_.loop();
-      row_.text(status_.service().to_string()).text(service_state_name(status_.state())).text(status_.mode().to_string())
-          .num(static_cast<std::uint64_t>(status_.deadline_misses_requested()))
-          .num(static_cast<std::uint64_t>(status_.deadline_misses_offered()))
-          .num(static_cast<std::uint64_t>(status_.rejected_non_finite()))
-          .num(static_cast<std::uint64_t>(status_.rejected_out_of_range()))
-          .num(static_cast<std::uint64_t>(status_.rejected_stale()))
-          .num(static_cast<std::uint64_t>(status_.rejected_duplicate()))
-          .num(static_cast<std::uint64_t>(status_.rejected_out_of_sequence()))
-          .num(static_cast<std::uint64_t>(l.steps_processed())).num(static_cast<std::int64_t>(l.last_step()))
-          .num(l.last_sim_time_s()).num(l.processing_time_mean_us() * 1e-6).num(l.processing_time_max_us() * 1e-6)
-          .text(status_.detail().to_string());
-      last_status_[status_.service().to_string()] = status_;
-    } else {
-      return false;
+    const std::size_t a = *c.array_leaf;
+    switch (c.role->part) {
+      case Part::X:
+        for (int j = 0; j < 5; ++j) p.row.x[j] = as_double(values_[a + static_cast<std::size_t>(j)]);
+        if (c.time_leaf) p.row.t_s = as_double(values_[*c.time_leaf]);
+        p.state_log_time = log_time;
+        break;
+      case Part::R:
+        for (int j = 0; j < 3; ++j) p.row.r[j] = as_double(values_[a + static_cast<std::size_t>(j)]);
+        break;
+      case Part::V:
+        for (int j = 0; j < 3; ++j) p.row.v[j] = as_double(values_[a + static_cast<std::size_t>(j)]);
+        break;
+      case Part::U:
+        for (int j = 0; j < 5; ++j) p.row.u[j] = as_double(values_[a + static_cast<std::size_t>(j)]);
+        break;
+      case Part::Gamma:
+        for (int j = 0; j < 5; ++j) p.row.gamma[j] = as_double(values_[a + static_cast<std::size_t>(j)]);
+        p.gamma_log_time = log_time;
+        break;
     }
-    return true;
-  }
-
-  // A loop sample of step k arrived: emit the steps that are complete, in order. A step still
-  // incomplete when samples 1000 steps later arrive is given up (a sample was not recorded).
-  void loop_sample(std::int64_t k) {
+    p.have |= static_cast<unsigned>(c.role->part);
     newest_step_ = std::max(newest_step_, k);
     emit_complete_steps(false);
   }
 
+  void remember_status(const ChannelExport& c) {
+    if (!c.service_leaf || !c.misses_requested_leaf || !c.misses_offered_leaf) return;
+    last_misses_[values_[*c.service_leaf].s] =
+        as_int(values_[*c.misses_requested_leaf]) + as_int(values_[*c.misses_offered_leaf]);
+  }
+
+  // Emits the steps that are complete, in order. A step still incomplete when samples 1000 steps
+  // later have arrived is given up (one of its samples was not recorded).
   void emit_complete_steps(bool at_end) {
     while (!pending_.empty()) {
       auto it = pending_.begin();
@@ -426,8 +452,7 @@ class Exporter {
   void write_metrics() {
     fcs::RunMetrics m = metrics_->result();
     std::int64_t misses = 0;
-    for (const auto& [name, st] : last_status_)
-      misses += static_cast<std::int64_t>(st.deadline_misses_requested() + st.deadline_misses_offered());
+    for (const auto& [name, n] : last_misses_) misses += n;
     m.deadline_misses = misses;
     std::map<std::string, double> extra;
     if (!latency_us_.empty()) {
@@ -444,19 +469,12 @@ class Exporter {
 
   std::string out_dir_;
   std::optional<fcs::Scenario> scenario_;
-  std::map<std::string, std::unique_ptr<eprosima::fastdds::dds::TopicDataType>> generated_;
-  std::map<std::uint16_t, TopicFile> files_;
+  std::map<std::uint16_t, std::shared_ptr<fcs::idl::Schema>> schemas_;
+  std::map<std::uint16_t, ChannelExport> channels_;
+  std::vector<fcs::idl::Value> values_;
   Row row_;
-  std::string row_str_;
-  msg::AircraftState state_;
-  msg::Reference reference_;
-  msg::VirtualCommand virtual_;
-  msg::SurfaceCommand command_;
-  msg::SurfaceState surface_;
-  msg::SurfaceHealth health_;
-  msg::FaultCommand fault_;
-  msg::ServiceStatus status_;
-  std::map<std::string, msg::ServiceStatus> last_status_;
+  std::string line_;
+  std::map<std::string, std::int64_t> last_misses_;
   std::map<std::int64_t, PartialStep> pending_;
   std::int64_t newest_step_ = 0;
   std::uint64_t trace_rows_ = 0;
@@ -465,6 +483,19 @@ class Exporter {
   std::unique_ptr<fcs::MetricsAccumulator> metrics_;
   std::vector<double> latency_us_;
 };
+
+std::vector<std::string> split_topics(const std::string& list) {
+  std::vector<std::string> out;
+  std::string item;
+  std::stringstream ss(list);
+  while (std::getline(ss, item, ',')) {
+    const auto b = item.find_first_not_of(" \t");
+    if (b == std::string::npos) continue;
+    item = item.substr(b, item.find_last_not_of(" \t") - b + 1);
+    out.push_back(item.find('/') == std::string::npos ? "fcs/" + item : item);
+  }
+  return out;
+}
 
 }  // namespace
 
@@ -485,15 +516,14 @@ int main(int argc, char** argv) {
   fcs::mcap::ReadOptions options;
   try {
     if (!scenario_path.empty()) scenario = fcs::config::load_scenario(scenario_path);
-    if (!topic_list.empty())
-      for (const TopicInfo* t : fcs::recording::parse_topic_list(topic_list)) options.topics.push_back(t->name);
+    options.topics = split_topics(topic_list);
   } catch (const std::exception& e) {
     std::cerr << "fcs-export: " << e.what() << "\n";
     return 2;
   }
   try {
     fcs::mcap::Reader reader(input);
-    std::filesystem::create_directories(out_dir);
+    fs::create_directories(out_dir);
     Exporter exporter(out_dir, std::move(scenario));
     const fcs::mcap::ReadResult result =
         reader.read([&](const fcs::mcap::Message& m) { exporter.on_message(m); }, options);
@@ -507,9 +537,6 @@ int main(int argc, char** argv) {
       return 3;
     }
     return 0;
-  } catch (const fcs::mcap::ReadError& e) {
-    std::cerr << "fcs-export: " << e.what() << "\n";
-    return 1;
   } catch (const std::exception& e) {
     std::cerr << "fcs-export: " << e.what() << "\n";
     return 1;

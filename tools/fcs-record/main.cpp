@@ -13,8 +13,12 @@
 // Readers: reliable, keep-all, room for 60 s of 1 kHz samples (1000 per instance of a keyed topic); loop topics volatile, the keyed
 // state topics transient-local (so a fault commanded before the recorder started is recorded).
 // One thread takes from every reader through a WaitSet and writes the file; the DDS receive
-// threads only queue. Samples DDS reports lost or rejected, and gaps in a loop topic publisher's
-// sequence numbers, are counted per topic and reported at the end (and in --stats-json).
+// threads only queue. Loop samples DDS reports lost or rejected, gaps in a publisher's sequence
+// numbers, and the samples it wrote before the recorder matched it (its first sequence number is
+// not 1) are counted per topic and reported at the end (and in --stats-json). The plant does not
+// wait for the recorder: start it before the services. On the keyed state topics the writers keep
+// the latest sample per instance only, so what DDS reports lost there was superseded; reported
+// as such.
 // Chunks close at --chunk-size or --chunk-interval-s, whichever comes first: a recorder killed
 // with SIGKILL loses at most that much. SIGINT/SIGTERM close the file properly (summary, footer).
 // Exit status: 0 recorded (lost samples are reported, not an error); 1 cannot record; 2 usage.
@@ -80,6 +84,7 @@ struct Recorded {
   std::uint64_t bytes = 0;
   std::uint64_t not_valid = 0;  // dispose / unregister notifications (no data to record)
   std::uint64_t sequence_gaps = 0;
+  std::uint64_t missed_at_start = 0;  // loop topics: samples a publisher wrote before the recorder matched it
   std::map<eprosima::fastrtps::rtps::GUID_t, std::int64_t> last_sequence;  // per publisher
   std::int32_t lost = 0;
   std::int32_t rejected = 0;
@@ -213,9 +218,13 @@ class Recorder {
         auto [it, first] = r->last_sequence.emplace(id.writer_guid(), seq);
         // Keyed topics keep one sample per instance at the writer, so their sequence numbers skip
         // superseded samples by design; only the loop topics' gaps are losses.
-        if (!first && !r->info->keyed) {
-          if (seq > it->second + 1) r->sequence_gaps += static_cast<std::uint64_t>(seq - it->second - 1);
-          it->second = seq;
+        if (!r->info->keyed) {
+          if (first) {
+            r->missed_at_start += static_cast<std::uint64_t>(seq - 1);  // RTPS sequence numbers start at 1
+          } else {
+            if (seq > it->second + 1) r->sequence_gaps += static_cast<std::uint64_t>(seq - it->second - 1);
+            it->second = seq;
+          }
         }
         w.write(r->channel, static_cast<std::uint32_t>(seq), log_time, source != 0 ? source : log_time,
                 sample_.bytes.data(), sample_.bytes.size());
@@ -239,10 +248,15 @@ class Recorder {
     for (const auto& r : recorded_) n += r->messages;
     return n;
   }
+  // Loop-topic samples not recorded: lost or rejected by DDS, sequence gaps, missed before matching.
+  // (Keyed state topics keep only the latest sample per instance at the writer: a sample DDS reports
+  // lost there was superseded by a newer one of the same instance, which was recorded.)
   std::uint64_t total_lost() const {
     std::uint64_t n = 0;
     for (const auto& r : recorded_)
-      n += static_cast<std::uint64_t>(r->lost) + static_cast<std::uint64_t>(r->rejected) + r->sequence_gaps;
+      if (!r->info->keyed)
+        n += static_cast<std::uint64_t>(r->lost) + static_cast<std::uint64_t>(r->rejected) + r->sequence_gaps +
+             r->missed_at_start;
     return n;
   }
 
@@ -270,7 +284,9 @@ void write_stats_json(const std::string& path, Recorder& rec, const fcs::mcap::W
   for (const auto& r : rec.recorded()) {
     out << (first ? "" : ",\n") << "    \"" << r->info->name << "\": {\"messages\": " << r->messages
         << ", \"payload_bytes\": " << r->bytes << ", \"lost\": " << r->lost << ", \"rejected\": " << r->rejected
-        << ", \"sequence_gaps\": " << r->sequence_gaps << ", \"publishers\": " << r->last_sequence.size() << "}";
+        << ", \"sequence_gaps\": " << r->sequence_gaps << ", \"missed_at_start\": " << r->missed_at_start
+        << ", \"keyed\": " << (r->info->keyed ? "true" : "false") << ", \"publishers\": " << r->last_sequence.size()
+        << "}";
     first = false;
   }
   out << "\n  }\n}\n";
@@ -378,13 +394,18 @@ int main(int argc, char** argv) {
                  human_bytes(static_cast<double>(st.file_bytes)).c_str(), seconds);
     for (const auto& r : rec.recorded()) {
       std::fprintf(stderr, "  %-22s %8llu messages", r->info->name.c_str(), static_cast<unsigned long long>(r->messages));
-      if (r->lost > 0 || r->rejected > 0 || r->sequence_gaps > 0)
-        std::fprintf(stderr, "  LOST %d, rejected %d, sequence gaps %llu", r->lost, r->rejected,
-                     static_cast<unsigned long long>(r->sequence_gaps));
+      if (r->info->keyed) {
+        if (r->lost > 0 || r->rejected > 0)
+          std::fprintf(stderr, "  (%d superseded at the keep-last writer, %d rejected)", r->lost, r->rejected);
+      } else if (r->lost > 0 || r->rejected > 0 || r->sequence_gaps > 0 || r->missed_at_start > 0) {
+        std::fprintf(stderr, "  LOST %d, rejected %d, sequence gaps %llu, missed before matching %llu", r->lost,
+                     r->rejected, static_cast<unsigned long long>(r->sequence_gaps),
+                     static_cast<unsigned long long>(r->missed_at_start));
+      }
       std::fprintf(stderr, "\n");
     }
     if (rec.total_lost() > 0)
-      std::fprintf(stderr, "fcs-record: WARNING: %llu samples were lost or rejected\n",
+      std::fprintf(stderr, "fcs-record: WARNING: %llu loop samples were not recorded\n",
                    static_cast<unsigned long long>(rec.total_lost()));
     if (!stats_json.empty()) write_stats_json(stats_json, rec, st, seconds);
     return 0;
