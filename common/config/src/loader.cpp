@@ -61,10 +61,18 @@ class Doc {
     return prefix.empty() ? key : prefix + "." + key;
   }
 
+  // A mapping key as a name. A key that is itself a list or a mapping ("? [a, b]: 1", "{[]: 1}")
+  // is refused here: yaml-cpp's as<std::string>() would throw its own exception instead.
+  std::string key_name(const YAML::Node& key, const std::string& prefix) const {
+    if (key.IsScalar() || key.IsNull()) return key.as<std::string>();
+    throw ConfigError(path_ + ": " + (prefix.empty() ? std::string("a top-level key") : "a key under '" + prefix + "'") +
+                      " is " + kind_of(key) + ", expected a plain name");
+  }
+
   // Rejects keys the schema does not know (typos would otherwise be silently ignored).
   void only_keys(const YAML::Node& map, const std::string& prefix, std::initializer_list<const char*> known) const {
     for (const auto& kv : map) {
-      const std::string k = kv.first.as<std::string>();
+      const std::string k = key_name(kv.first, prefix);
       bool ok = false;
       std::string list;
       for (const char* c : known) {
@@ -183,9 +191,9 @@ std::string preset_path(const Doc& scenario, const std::string& key, const std::
   }
   const fs::path dir = fs::absolute(fs::path(scenario.path())).parent_path().parent_path() / kind;
   const fs::path file = dir / (name + ".yaml");
-  if (fs::exists(file)) return file.string();
+  std::error_code ec;  // e.g. a name too long for the file system: not found, not an exception
+  if (fs::exists(file, ec)) return file.string();
   std::string known;
-  std::error_code ec;
   std::vector<std::string> names;
   for (const auto& e : fs::directory_iterator(dir, ec)) {
     if (e.path().extension() == ".yaml") names.push_back(e.path().stem().string());
@@ -208,7 +216,7 @@ AircraftModel load_aircraft(const std::string& path) {
 
   const YAML::Node surfaces = d.mapping(r, "", "surfaces");
   for (const auto& kv : surfaces) {
-    const std::string n = kv.first.as<std::string>();
+    const std::string n = d.key_name(kv.first, "surfaces");
     if (surface_index(n) < 0) {
       d.fail_msg("surfaces." + n, "unknown surface (known: left_elevon, right_elevon, pitch_flap, left_amt, right_amt)");
     }
@@ -425,6 +433,9 @@ Scenario load_scenario(const std::string& path) {
   s.duration_s = d.positive(r, "", "duration_s");
   s.step_s = d.positive(r, "", "step_s");
   if (s.step_s > s.duration_s) d.fail("step_s", "a step no longer than duration_s", r["step_s"]);
+  // Bounded, so that Scenario::steps() (llround) is defined; an infinite ratio would also pass the
+  // whole-number test below as NaN.
+  if (!(s.duration_s / s.step_s <= 1e9)) d.fail("duration_s", "at most 1e9 steps of step_s", r["duration_s"]);
   if (std::abs(s.duration_s / s.step_s - std::round(s.duration_s / s.step_s)) > 1e-6) {
     d.fail("duration_s", "a whole number of steps of step_s", r["duration_s"]);
   }
