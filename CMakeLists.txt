@@ -12,6 +12,22 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(FCS_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(FCS_BUILD_BENCH "Build the Google Benchmark suites" ON)
+option(FCS_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer (deploy/test-hardening.sh)" OFF)
+option(FCS_BUILD_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; implies FCS_SANITIZE)" OFF)
+
+# Sanitizers: for every C/C++ target of this project (not Fortran, not the system libraries). A
+# report aborts the process, so a test or fuzz run that hits one fails. fuzz/ adds libFuzzer's
+# coverage instrumentation to the libraries it fuzzes only.
+if(FCS_BUILD_FUZZ AND NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "FCS_BUILD_FUZZ needs clang (libFuzzer): configure with CC=clang CXX=clang++")
+endif()
+if(FCS_SANITIZE OR FCS_BUILD_FUZZ)
+  set(FCS_SANITIZER_FLAGS -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  foreach(flag IN LISTS FCS_SANITIZER_FLAGS)
+    add_compile_options($<$<COMPILE_LANGUAGE:C,CXX>:${flag}>)
+  endforeach()
+  add_link_options($<$<LINK_LANGUAGE:C,CXX>:-fsanitize=address,undefined>)
+endif()
 
 # Warnings on, for our own targets only.
 add_library(fcs_warnings INTERFACE)
@@ -45,4 +61,7 @@ endif()
 if(FCS_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
+endif()
+if(FCS_BUILD_FUZZ)
+  add_subdirectory(fuzz)
 endif()
