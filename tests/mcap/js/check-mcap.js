@@ -13,8 +13,10 @@
 //   - every payload decodes with @foxglove/omgidl-serialization using the schema recorded in the
 //     file (the IDL text), with the schema name as the root type;
 //   - with --expect: the per-topic counts and the listed samples (index -> decoded value) match;
-//   - with --trace (an FCS run's trace.csv, lockstep): each loop topic has one message per trace
-//     row, and the decoded x, r, v, u, gamma of every step equal the trace's values exactly.
+//   - with --trace (an FCS run's trace.csv, lockstep): each loop topic has one message per step,
+//     from its first recorded step to the run's last without a gap (a recorder that matched a
+//     publisher late misses a prefix, which fcs-record reports), and the decoded x, r, v, u,
+//     gamma of every step equal the trace's values exactly; --trace-complete: from step 0.
 // --dump-json writes {topic: [decoded messages...]} for other checks (e.g. against trace.csv).
 "use strict";
 
@@ -99,7 +101,7 @@ const kLoopFields = {
   "fcs/surface_state": ["gamma", kSurfaces.map((s) => `gamma_${s}_rad`)],
 };
 
-function compareTrace(tracePath, topics, decoded, fail) {
+function compareTrace(tracePath, topics, decoded, fail, complete) {
   const lines = fs.readFileSync(tracePath, "utf8").split("\n").filter((l) => l.length > 0);
   const header = lines[0].split(",");
   const col = new Map(header.map((h, i) => [h, i]));
@@ -112,7 +114,14 @@ function compareTrace(tracePath, topics, decoded, fail) {
       continue;
     }
     const values = decoded.get(id) ?? [];
-    if (values.length !== rows.length) fail(`${topic}: ${values.length} messages, trace.csv has ${rows.length} steps`);
+    const first = values.length > 0 ? values[0].step : rows.length;
+    if (complete && first !== 0) fail(`${topic}: the recording starts at step ${first}, not 0`);
+    if (values.length !== rows.length - first)
+      fail(`${topic}: ${values.length} messages from step ${first}, trace.csv has ${rows.length} steps`);
+    else if (first > 0) console.log(`  ${topic}: recorded from step ${first} (the recorder matched its publisher late)`);
+    values.forEach((v, i) => {
+      if (v.step !== first + i && i < 5) fail(`${topic}: message ${i} is step ${v.step}, expected ${first + i}`);
+    });
     let mismatches = 0;
     for (const v of values) {
       const row = rows[v.step];
@@ -136,9 +145,11 @@ async function main() {
   let expectPath;
   let dumpPath;
   let tracePath;
+  let traceComplete = false;
   for (let i = 0; i < args.length; ++i) {
     if (args[i] === "--expect") expectPath = args[++i];
     else if (args[i] === "--trace") tracePath = args[++i];
+    else if (args[i] === "--trace-complete") traceComplete = true;
     else if (args[i] === "--dump-json") dumpPath = args[++i];
     else if (args[i].startsWith("--")) usage();
     else if (!file) file = args[i];
@@ -269,7 +280,7 @@ async function main() {
       if (!(topic in expect.topics)) fail(`topic ${topic} in the file is not expected`);
   }
 
-  if (tracePath) compareTrace(tracePath, topics, decoded, fail);
+  if (tracePath) compareTrace(tracePath, topics, decoded, fail, traceComplete);
 
   if (dumpPath) {
     const out = {};
