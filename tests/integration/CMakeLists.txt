@@ -14,7 +14,10 @@ set(FCS_INTEGRATION_ENV
 # fcs_integration_test(NAME TIMEOUT_S script args...)
 function(fcs_integration_test name timeout_s script)
   add_test(NAME integration.${name} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${script} ${ARGN})
+  # RUN_SERIAL: a multi-process run gets both cores to itself (realtime bounds and stall timeouts
+  # are about this run's scheduling, not a neighbour's).
   set_tests_properties(integration.${name} PROPERTIES
+    RUN_SERIAL TRUE
     LABELS integration
     TIMEOUT ${timeout_s}
     ENVIRONMENT "${FCS_INTEGRATION_ENV}")
