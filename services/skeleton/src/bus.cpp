@@ -192,6 +192,12 @@ std::uint64_t Bus::requested_deadline_misses() const {
   return n;
 }
 
+std::uint64_t Bus::superseded_samples() const {
+  std::uint64_t n = 0;
+  for (const auto& e : endpoints_) n += e->superseded();
+  return n;
+}
+
 std::uint64_t Bus::offered_deadline_misses() const {
   std::uint64_t n = 0;
   for (const auto& e : endpoints_)

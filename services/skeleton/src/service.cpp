@@ -107,9 +107,11 @@ int Service::run() {
       next_status_ = now + status_period;
     }
   }
-  spdlog::info("{} exits {}: state {}, deadline misses {} (requested {}, offered {}), rejected {} ({}), {} outputs",
+  spdlog::info("{} exits {}: state {}, deadline misses {} (requested {}, offered {}), rejected {} ({}), {} outputs, "
+               "{} samples superseded by newer ones",
                name_, exit_code_, state_name(state_), deadline_misses(), bus_.requested_deadline_misses(),
-               bus_.offered_deadline_misses(), rejections_.total(), rejections_.summary(), steps_processed_);
+               bus_.offered_deadline_misses(), rejections_.total(), rejections_.summary(), steps_processed_,
+               bus_.superseded_samples());
   // Listener threads may be waiting for the lock; they must get it (and see done_) before their
   // readers can be deleted.
   lock.unlock();

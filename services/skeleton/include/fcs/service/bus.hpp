@@ -76,6 +76,8 @@ class Endpoint {
   // The expected services not matched yet, e.g. "controller, plant".
   std::string missing_peers() const;
   std::uint64_t deadline_misses() const { return deadline_misses_.load(); }
+  // Readers with Dispatch::kInlineNewest: samples skipped because a newer one came with them.
+  std::uint64_t superseded() const { return superseded_.load(); }
 
  protected:
   // From a listener: a remote endpoint (handle) matched (+1) or unmatched (-1).
@@ -88,6 +90,7 @@ class Endpoint {
   mutable std::mutex match_mutex_;
   std::vector<InstanceHandle> matched_;
   std::atomic<std::uint64_t> deadline_misses_{0};
+  std::atomic<std::uint64_t> superseded_{0};
 };
 
 
@@ -115,8 +118,10 @@ class Writer final : public Endpoint, private dds::DataWriterListener {
 };
 
 enum class Dispatch {
-  kInline,  // on the listener thread, under the service lock (queued until the service runs)
-  kQueued   // posted to the EventQueue
+  kInline,        // on the listener thread, under the service lock (queued until the service runs)
+  kInlineNewest,  // as kInline, but of the samples taken in one go only the newest is handled: a
+                  // realtime stage that fell behind acts on the latest input, not on a backlog
+  kQueued         // posted to the EventQueue
 };
 
 template <class T>
@@ -134,6 +139,7 @@ class Reader final : public Endpoint, private dds::DataReaderListener {
 
  private:
   void on_data_available(dds::DataReader* reader) override;
+  void deliver(const T& sample, const SampleMeta& meta);
   void on_subscription_matched(dds::DataReader*, const dds::SubscriptionMatchedStatus& s) override;
   void on_requested_deadline_missed(dds::DataReader*, const dds::RequestedDeadlineMissedStatus& s) override;
   void on_liveliness_changed(dds::DataReader*, const dds::LivelinessChangedStatus& s) override;
@@ -181,6 +187,7 @@ class Bus final : private dds::DomainParticipantListener {
   // Sum of the deadline misses of all readers (requested) or all writers (offered).
   std::uint64_t requested_deadline_misses() const;
   std::uint64_t offered_deadline_misses() const;
+  std::uint64_t superseded_samples() const;
   // Called on the service thread whenever a match count changes.
   void on_match_changed(std::function<void()> f) { match_handler_ = std::move(f); }
   // Runs an inline handler: returns false when it could not run now (the reader then queues it).

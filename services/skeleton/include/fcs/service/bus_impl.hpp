@@ -92,13 +92,30 @@ double Reader<T>::deadline_s() const {
 template <class T>
 void Reader<T>::on_data_available(dds::DataReader* reader) {
   T sample = blank<T>();
+  T newest = blank<T>();  // Dispatch::kInlineNewest: the last sample taken so far
+  SampleMeta newest_meta{};
+  std::uint64_t taken = 0;
   dds::SampleInfo info;
   while (reader->take_next_sample(&sample, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
     if (!info.valid_data) continue;  // instance disposal/unregistration notices carry no sample
     const SampleMeta meta{Clock::now(), info.publication_handle};
-    if (dispatch_ == Dispatch::kInline && bus_.run_inline([&] { handler_(sample, meta); })) continue;
-    bus_.events().post([this, sample, meta] { handler_(sample, meta); });
+    if (dispatch_ == Dispatch::kInlineNewest) {
+      newest = sample;
+      newest_meta = meta;
+      ++taken;
+      continue;
+    }
+    deliver(sample, meta);
   }
+  if (taken == 0) return;
+  superseded_.fetch_add(taken - 1);
+  deliver(newest, newest_meta);
+}
+
+template <class T>
+void Reader<T>::deliver(const T& sample, const SampleMeta& meta) {
+  if (dispatch_ != Dispatch::kQueued && bus_.run_inline([&] { handler_(sample, meta); })) return;
+  bus_.events().post([this, sample, meta] { handler_(sample, meta); });
 }
 
 template <class T>

@@ -145,8 +145,9 @@ class Service {
 template <class T>
 Reader<T>& Service::subscribe_loop(const char* topic_name, StepGate& gate,
                                    std::function<void(const T&, const SampleMeta&)> on_accepted) {
+  // Lockstep handles every sample; realtime only the newest of those that arrived together.
   return bus_.reader<T>(topic_name, profile::loop_reader(mode_), {std::string(loop_topic_producer(topic_name))},
-                        Dispatch::kInline,
+                        mode_ == Mode::kLockstep ? Dispatch::kInline : Dispatch::kInlineNewest,
                         [this, topic_name, &gate, on_accepted = std::move(on_accepted)](const T& s, const SampleMeta& meta) {
                           if (auto v = check_values(s, config_.limits)) return reject(topic_name, *v);
                           if (auto v = gate.check(s.step(), s.sim_time_s())) return reject(topic_name, *v);
