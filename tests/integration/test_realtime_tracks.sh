@@ -2,9 +2,9 @@
 # Realtime: the plant ticks at 1 kHz on the wall clock and the paper scenario still tracks. The
 # bounds hold on a loaded 2-core machine (measured at a load average of 11: rms alpha 1.6 deg,
 # rms p 4.7 deg/s, loop latency p50 2.4 ms; at a load of 9 with a lockstep run beside it: rms
-# alpha 2.85, beta 2.73 deg, p 15.6 deg/s, p50 12.6 ms; at a load of 10 from compiler jobs: rms
-# alpha 12.8 deg), loose against the lockstep numbers (rms
-# alpha 1.31 deg, rms p 1.43 deg/s), yet a loop that does not close fails them: the open loop is
+# alpha 2.85, beta 2.73 deg, p 15.6 deg/s, p50 12.6 ms, before realtime readers took only the
+# newest sample), loose against the lockstep numbers (rms alpha 1.31 deg, rms p 1.43 deg/s; realtime
+# at a load of 6: rms alpha 1.31, p 1.45), yet a loop that does not close fails them: the open loop is
 # unstable (lateral eigenvalue +0.435 /s, a factor e^(0.435 * 20) ~ 6000 over the run).
 # usage: test_realtime_tracks.sh DOMAIN
 source "$(dirname "$0")/lib.sh"
@@ -24,16 +24,16 @@ cat "$m"
 assert_ge "wall time (s)" "$wall" 20
 assert_le "wall time (s)" "$wall" 40
 # Tracking: the reference steps are 5 deg and 10 deg/s; the loop closes with a few ms of delay.
-assert_le rms_alpha_deg "$(json_number "$m" rms alpha_deg)" 20.0
-assert_le rms_beta_deg "$(json_number "$m" rms beta_deg)" 10.0
-assert_le rms_p_deg_s "$(json_number "$m" rms p_deg_s)" 60.0
-assert_le max_abs_alpha_deg "$(json_number "$m" max_abs alpha_deg)" 45.0
+assert_le rms_alpha_deg "$(json_number "$m" rms alpha_deg)" 4.0
+assert_le rms_beta_deg "$(json_number "$m" rms beta_deg)" 4.0
+assert_le rms_p_deg_s "$(json_number "$m" rms p_deg_s)" 20.0
+assert_le max_abs_alpha_deg "$(json_number "$m" max_abs alpha_deg)" 12.0
 # Loop latency is measured, per step: most steps must come back, and within a few periods.
 assert_ge loop_latency_samples "$(json_number "$m" loop_latency_samples)" 10000
 p50=$(json_number "$m" loop_latency_us p50)
 p99=$(json_number "$m" loop_latency_us p99)
 max=$(json_number "$m" loop_latency_us max)
-assert_le loop_latency_p50_us "$p50" 50000
+assert_le loop_latency_p50_us "$p50" 20000
 assert_ge loop_latency_max_us "$max" "$p99"
 assert_ge loop_latency_p99_us "$p99" "$p50"
 note "loop latency p50 ${p50} us, p99 ${p99} us, max ${max} us; deadline misses $(json_number "$m" deadline_misses)"
