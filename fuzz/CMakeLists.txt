@@ -7,6 +7,10 @@
 #   fcs_fuzz_actuator     load_actuator_preset
 #   fcs_fuzz_allocator    load_allocator
 #   fcs_fuzz_controller   load_controller
+#   fcs_fuzz_idl_<type>   one per IDL topic type (links to fcs_fuzz_idl, which reads the type from
+#                         its name): arbitrary bytes as the type's CDR payload, through
+#                         <Type>PubSubType::deserialize and what the services do with the sample;
+#                         only when the services are configured (fcs_service)
 
 add_custom_target(fcs_fuzzers)
 
@@ -30,3 +34,17 @@ foreach(loader scenario aircraft actuator allocator controller)
   target_compile_definitions(fcs_fuzz_${loader} PRIVATE
     FCS_FUZZ_LOADER="${loader}" FCS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
+
+if(TARGET fcs_service)
+  fcs_fuzz_instrument(fcs_idl)
+  fcs_fuzz_instrument(fcs_service)
+  # One executable; each type's target is a link to it, named fcs_fuzz_idl_<type>.
+  fcs_fuzz_target(fcs_fuzz_idl fuzz_idl_sample.cpp fcs_service fcs_config)
+  target_compile_definitions(fcs_fuzz_idl PRIVATE FCS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  foreach(type aircraft_state reference virtual_command surface_command surface_state fault_command
+               surface_health service_status)
+    add_custom_command(TARGET fcs_fuzz_idl POST_BUILD
+      COMMAND ${CMAKE_COMMAND} -E create_symlink fcs_fuzz_idl $<TARGET_FILE_DIR:fcs_fuzz_idl>/fcs_fuzz_idl_${type}
+      VERBATIM)
+  endforeach()
+endif()
