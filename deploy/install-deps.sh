@@ -10,6 +10,7 @@ packages=(
   libspdlog-dev libfmt-dev libyaml-cpp-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libzstd-dev liblz4-dev
+  clang libclang-rt-14-dev                   # deploy/test-hardening.sh: libFuzzer, ASan/UBSan runtimes
   python3-matplotlib python3-numpy           # fcs-plot (run by /usr/bin/python3)
   procps psmisc                              # pgrep/pkill/killall for the launcher
 )

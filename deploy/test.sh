@@ -11,3 +11,6 @@ cmake --build "$build_dir" -j2
 # Leftovers of killed DDS runs would let old shared-memory segments leak into new tests.
 rm -rf /dev/shm/fastrtps_* /dev/shm/fast_datasharing* 2>/dev/null || true
 ctest --test-dir "$build_dir" -j2 --output-on-failure "$@"
+# Unit tests under ASan + UBSan, and the fuzz targets for a bounded time (own build dir, clang);
+# FCS_HARDENING=0 skips them.
+[ "${FCS_HARDENING:-1}" = 0 ] || ./deploy/test-hardening.sh
