@@ -1,5 +1,7 @@
 #include "fcs/config/services.hpp"
 
+#include "yaml_doc.hpp"
+
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -14,117 +16,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string describe(const YAML::Node& n) {
-  switch (n.Type()) {
-    case YAML::NodeType::Null: return "nothing (null)";
-    case YAML::NodeType::Scalar: return "'" + n.Scalar() + "'";
-    case YAML::NodeType::Sequence: return "a list of " + std::to_string(n.size());
-    case YAML::NodeType::Map: return "a mapping";
-    case YAML::NodeType::Undefined: break;
-  }
-  return "nothing";
-}
-
-// The services file, with accessors that throw ConfigError naming file, key and expectation.
-class ServicesDoc {
- public:
-  explicit ServicesDoc(const std::string& path) : path_(path) {
-    std::ifstream f(path);
-    if (!f) throw ConfigError(path + ": cannot open file");
-    try {
-      root_ = YAML::LoadFile(path);
-    } catch (const YAML::Exception& e) {
-      std::ostringstream os;
-      os << path << ":" << e.mark.line + 1 << ":" << e.mark.column + 1 << ": YAML syntax error: " << e.msg;
-      throw ConfigError(os.str());
-    }
-    if (!root_.IsMap()) throw ConfigError(path + ": expected a mapping of keys at the top level, got " + describe(root_));
-  }
-  const YAML::Node& root() const { return root_; }
-
-  void only_keys(const YAML::Node& map, const std::string& prefix, std::initializer_list<const char*> known) const {
-    for (const auto& kv : map) {
-      const std::string k = kv.first.as<std::string>();
-      bool ok = false;
-      std::string list;
-      for (const char* c : known) {
-        ok = ok || k == c;
-        list += (list.empty() ? "" : ", ") + std::string(c);
-      }
-      if (!ok) throw ConfigError(path_ + ": key '" + join(prefix, k) + "' is not known here (known keys: " + list + ")");
-    }
-  }
-  YAML::Node child(const YAML::Node& map, const std::string& prefix, const std::string& key) const {
-    const YAML::Node n = map[key];
-    if (!n.IsDefined()) throw ConfigError(path_ + ": key '" + join(prefix, key) + "' is missing");
-    return n;
-  }
-  YAML::Node mapping(const YAML::Node& map, const std::string& prefix, const std::string& key) const {
-    const YAML::Node n = child(map, prefix, key);
-    if (!n.IsMap()) fail(join(prefix, key), "a mapping", n);
-    return n;
-  }
-  double positive(const YAML::Node& map, const std::string& prefix, const std::string& key) const {
-    const YAML::Node n = child(map, prefix, key);
-    const std::string full = join(prefix, key);
-    double v = 0.0;
-    if (!n.IsScalar()) fail(full, "a number > 0", n);
-    try {
-      v = n.as<double>();
-    } catch (const YAML::Exception&) {
-      fail(full, "a number > 0", n);
-    }
-    if (!std::isfinite(v) || !(v > 0.0)) fail(full, "a finite number > 0", n);
-    return v;
-  }
-  double non_negative(const YAML::Node& map, const std::string& prefix, const std::string& key) const {
-    const YAML::Node n = child(map, prefix, key);
-    const std::string full = join(prefix, key);
-    double v = 0.0;
-    if (!n.IsScalar()) fail(full, "a number >= 0", n);
-    try {
-      v = n.as<double>();
-    } catch (const YAML::Exception&) {
-      fail(full, "a number >= 0", n);
-    }
-    if (!std::isfinite(v) || v < 0.0) fail(full, "a finite number >= 0", n);
-    return v;
-  }
-  int integer(const YAML::Node& map, const std::string& prefix, const std::string& key, int min_value,
-              int max_value) const {
-    const YAML::Node n = child(map, prefix, key);
-    const std::string full = join(prefix, key);
-    const std::string expected =
-        "a whole number in [" + std::to_string(min_value) + ", " + std::to_string(max_value) + "]";
-    if (!n.IsScalar()) fail(full, expected, n);
-    long long v = 0;
-    try {
-      v = n.as<long long>();
-    } catch (const YAML::Exception&) {
-      fail(full, expected, n);
-    }
-    if (v < min_value || v > max_value) fail(full, expected, n);
-    return static_cast<int>(v);
-  }
-  std::string string(const YAML::Node& map, const std::string& prefix, const std::string& key) const {
-    const YAML::Node n = child(map, prefix, key);
-    if (!n.IsScalar() || n.Scalar().empty()) fail(join(prefix, key), "a non-empty string", n);
-    return n.Scalar();
-  }
-  [[noreturn]] void fail(const std::string& key, const std::string& expected, const YAML::Node& got) const {
-    throw ConfigError(path_ + ": key '" + key + "': expected " + expected + ", got " + describe(got));
-  }
-  [[noreturn]] void fail_msg(const std::string& key, const std::string& msg) const {
-    throw ConfigError(path_ + ": key '" + key + "': " + msg);
-  }
-
- private:
-  static std::string join(const std::string& prefix, const std::string& key) {
-    return prefix.empty() ? key : prefix + "." + key;
-  }
-  std::string path_;
-  YAML::Node root_;
-};
+using ServicesDoc = detail::YamlDoc;
 
 }  // namespace
 

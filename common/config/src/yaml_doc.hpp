@@ -1,0 +1,207 @@
+// The YAML document wrapper shared by the config loaders (scenario and presets in loader.cpp, the
+// services file in services.cpp): every accessor throws ConfigError naming the file, the key and
+// what was expected. Internal to fcs_config.
+#pragma once
+
+#include "fcs/config/loader.hpp"
+
+#include <Eigen/Dense>
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <fstream>
+#include <initializer_list>
+#include <sstream>
+#include <string>
+
+namespace fcs::config::detail {
+
+inline std::string kind_of(const YAML::Node& n) {
+  switch (n.Type()) {
+    case YAML::NodeType::Null: return "nothing (null)";
+    case YAML::NodeType::Scalar: return "'" + n.Scalar() + "'";
+    case YAML::NodeType::Sequence: return "a list of " + std::to_string(n.size());
+    case YAML::NodeType::Map: return "a mapping";
+    case YAML::NodeType::Undefined: break;
+  }
+  return "nothing";
+}
+
+// One YAML document and where it came from; every accessor throws ConfigError naming file and key.
+class YamlDoc {
+ public:
+  explicit YamlDoc(const std::string& path) : path_(path) {
+    std::ifstream f(path);
+    if (!f) throw ConfigError(path + ": cannot open file");
+    try {
+      root_ = YAML::LoadFile(path);
+    } catch (const YAML::Exception& e) {
+      std::ostringstream os;
+      os << path << ":" << e.mark.line + 1 << ":" << e.mark.column + 1 << ": YAML syntax error: " << e.msg;
+      throw ConfigError(os.str());
+    }
+    if (!root_.IsMap()) throw ConfigError(path + ": expected a mapping of keys at the top level, got " + kind_of(root_));
+  }
+  const YAML::Node& root() const { return root_; }
+  const std::string& path() const { return path_; }
+
+  [[noreturn]] void fail(const std::string& key, const std::string& expected, const YAML::Node& got) const {
+    throw ConfigError(path_ + ": key '" + key + "': expected " + expected + ", got " + kind_of(got));
+  }
+  [[noreturn]] void fail_msg(const std::string& key, const std::string& msg) const {
+    throw ConfigError(path_ + ": key '" + key + "': " + msg);
+  }
+
+  YAML::Node child(const YAML::Node& map, const std::string& prefix, const std::string& key) const {
+    const YAML::Node n = map[key];
+    if (!n.IsDefined()) throw ConfigError(path_ + ": key '" + join(prefix, key) + "' is missing");
+    return n;
+  }
+
+  static std::string join(const std::string& prefix, const std::string& key) {
+    return prefix.empty() ? key : prefix + "." + key;
+  }
+
+  // A mapping key as a name. A key that is itself a list or a mapping ("? [a, b]: 1", "{[]: 1}")
+  // is refused here: yaml-cpp's as<std::string>() would throw its own exception instead.
+  std::string key_name(const YAML::Node& key, const std::string& prefix) const {
+    if (key.IsScalar() || key.IsNull()) return key.as<std::string>();
+    throw ConfigError(path_ + ": " + (prefix.empty() ? std::string("a top-level key") : "a key under '" + prefix + "'") +
+                      " is " + kind_of(key) + ", expected a plain name");
+  }
+
+  // Rejects keys the schema does not know (typos would otherwise be silently ignored).
+  void only_keys(const YAML::Node& map, const std::string& prefix, std::initializer_list<const char*> known) const {
+    for (const auto& kv : map) {
+      const std::string k = key_name(kv.first, prefix);
+      bool ok = false;
+      std::string list;
+      for (const char* c : known) {
+        ok = ok || k == c;
+        list += (list.empty() ? "" : ", ") + std::string(c);
+      }
+      if (!ok) throw ConfigError(path_ + ": key '" + join(prefix, k) + "' is not known here (known keys: " + list + ")");
+    }
+  }
+
+  double number(const YAML::Node& map, const std::string& prefix, const std::string& key) const {
+    const YAML::Node n = child(map, prefix, key);
+    return to_number(n, join(prefix, key));
+  }
+  double to_number(const YAML::Node& n, const std::string& full_key) const {
+    if (!n.IsScalar()) fail(full_key, "a number", n);
+    double v = 0.0;
+    try {
+      v = n.as<double>();
+    } catch (const YAML::Exception&) {
+      fail(full_key, "a number", n);
+    }
+    if (!std::isfinite(v)) fail(full_key, "a finite number", n);
+    return v;
+  }
+  // A number with a bound; any failure (not a number, not finite, out of bound) states the whole expectation.
+  double non_negative(const YAML::Node& map, const std::string& prefix, const std::string& key) const {
+    return bounded(map, prefix, key, "a finite number >= 0", [](double v) { return v >= 0.0; });
+  }
+  double positive(const YAML::Node& map, const std::string& prefix, const std::string& key) const {
+    return bounded(map, prefix, key, "a finite number > 0", [](double v) { return v > 0.0; });
+  }
+  // A whole number in [min_value, max_value].
+  int integer(const YAML::Node& map, const std::string& prefix, const std::string& key, int min_value,
+              int max_value = kNoUpperBound) const {
+    const YAML::Node n = child(map, prefix, key);
+    const std::string full = join(prefix, key);
+    const std::string expected = max_value == kNoUpperBound
+                                     ? "a whole number >= " + std::to_string(min_value)
+                                     : "a whole number in [" + std::to_string(min_value) + ", " +
+                                           std::to_string(max_value) + "]";
+    if (!n.IsScalar()) fail(full, expected, n);
+    long long v = 0;
+    try {
+      v = n.as<long long>();
+    } catch (const YAML::Exception&) {
+      fail(full, expected, n);
+    }
+    if (v < min_value || v > max_value) fail(full, expected, n);
+    return static_cast<int>(v);
+  }
+  static constexpr int kNoUpperBound = 1000000;
+  bool boolean(const YAML::Node& map, const std::string& prefix, const std::string& key) const {
+    const YAML::Node n = child(map, prefix, key);
+    if (!n.IsScalar()) fail(join(prefix, key), "true or false", n);
+    try {
+      return n.as<bool>();
+    } catch (const YAML::Exception&) {
+      fail(join(prefix, key), "true or false", n);
+    }
+  }
+  std::string string(const YAML::Node& map, const std::string& prefix, const std::string& key) const {
+    const YAML::Node n = child(map, prefix, key);
+    if (!n.IsScalar() || n.Scalar().empty()) fail(join(prefix, key), "a non-empty string", n);
+    return n.Scalar();
+  }
+  std::string one_of(const YAML::Node& map, const std::string& prefix, const std::string& key,
+                     std::initializer_list<const char*> options) const {
+    const std::string v = string(map, prefix, key);
+    std::string list;
+    for (const char* o : options) {
+      if (v == o) return v;
+      list += (list.empty() ? "" : ", ") + std::string(o);
+    }
+    fail(join(prefix, key), "one of " + list, map[key]);
+  }
+  YAML::Node mapping(const YAML::Node& map, const std::string& prefix, const std::string& key) const {
+    const YAML::Node n = child(map, prefix, key);
+    if (!n.IsMap()) fail(join(prefix, key), "a mapping", n);
+    return n;
+  }
+  template <class Ok>
+  double bounded(const YAML::Node& map, const std::string& prefix, const std::string& key, const char* expected,
+                 Ok ok) const {
+    const YAML::Node n = child(map, prefix, key);
+    const std::string full = join(prefix, key);
+    if (!n.IsScalar()) fail(full, expected, n);
+    double v = 0.0;
+    try {
+      v = n.as<double>();
+    } catch (const YAML::Exception&) {
+      fail(full, expected, n);
+    }
+    if (!std::isfinite(v) || !ok(v)) fail(full, expected, n);
+    return v;
+  }
+
+  template <int N>
+  Eigen::Matrix<double, N, 1> vector(const YAML::Node& map, const std::string& prefix, const std::string& key) const {
+    const YAML::Node n = child(map, prefix, key);
+    const std::string full = join(prefix, key);
+    if (!n.IsSequence() || n.size() != static_cast<std::size_t>(N)) fail(full, "a list of " + std::to_string(N) + " numbers", n);
+    Eigen::Matrix<double, N, 1> v;
+    for (int i = 0; i < N; ++i) v[i] = to_number(n[static_cast<std::size_t>(i)], full + "[" + std::to_string(i) + "]");
+    return v;
+  }
+  template <int R, int C>
+  Eigen::Matrix<double, R, C> matrix(const YAML::Node& map, const std::string& prefix, const std::string& key) const {
+    const YAML::Node n = child(map, prefix, key);
+    const std::string full = join(prefix, key);
+    const std::string shape = "a " + std::to_string(R) + "x" + std::to_string(C) + " matrix (a list of " +
+                              std::to_string(R) + " rows of " + std::to_string(C) + " numbers)";
+    if (!n.IsSequence() || n.size() != static_cast<std::size_t>(R)) fail(full, shape, n);
+    Eigen::Matrix<double, R, C> m;
+    for (int i = 0; i < R; ++i) {
+      const YAML::Node row = n[static_cast<std::size_t>(i)];
+      const std::string rk = full + "[" + std::to_string(i) + "]";
+      if (!row.IsSequence() || row.size() != static_cast<std::size_t>(C)) {
+        fail(rk, "a row of " + std::to_string(C) + " numbers (the whole key must be " + shape + ")", row);
+      }
+      for (int j = 0; j < C; ++j) m(i, j) = to_number(row[static_cast<std::size_t>(j)], rk + "[" + std::to_string(j) + "]");
+    }
+    return m;
+  }
+
+ private:
+  std::string path_;
+  YAML::Node root_;
+};
+
+}  // namespace fcs::config::detail
