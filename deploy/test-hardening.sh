@@ -97,9 +97,7 @@ run_fuzzer() {
 # Targets failing because of a bug outside fuzz/ that is known and reported (target -> the bug).
 # They still run and their report is shown, but they do not fail this script; the day one
 # passes, it says so and its line here should go.
-declare -A known_failures=(
-  [fcs_fuzz_idl_surface_state]="check_values(SurfaceState) (services/skeleton/src/validation.cpp) checks gamma only: a NaN effectiveness or fixed_position_rad is accepted and reaches the allocator's set_health"
-)
+declare -A known_failures=()
 
 echo "test-hardening: fuzzing ${#fuzzers[@]} targets (config loaders ${fuzz_seconds} s, IDL types ${fuzz_idl_seconds} s each), $jobs at a time"
 declare -A pid_of=()

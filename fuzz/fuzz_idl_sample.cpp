@@ -3,12 +3,11 @@
 // the type comes from the name it is run as (fcs_fuzz_idl_surface_command -> SurfaceCommand, links
 // made by fuzz/CMakeLists.txt), so each type has its own target, corpus and reproducer. Each input
 // goes through what a service does with a received sample:
-//   1. <Type>PubSubType::deserialize into the type. Returning false, or throwing fastcdr's own
-//      exception (bad encapsulation header, a boolean byte other than 0/1, too short), is the
-//      rejection -- Fast DDS's TypeSupport::deserialize turns that exception into false. Any other
-//      exception is a bug. (The DataReader of Fast DDS 2.9 calls the type's deserialize directly,
-//      so there fastcdr's exception escapes take_next_sample(): FCS_FUZZ_STRICT_CDR=1 makes it a
-//      failure here too, to reproduce that.)
+//   1. deserialize through the type support the services register, CheckedPubSubType<<Type>PubSubType>
+//      (services/skeleton bus.hpp). Returning false is the rejection (Fast DDS drops the sample,
+//      the service counts it as malformed). Any exception escaping is a bug: the DataReader of
+//      Fast DDS 2.9 calls the type's deserialize directly, so it would escape take_next_sample()
+//      on the listener thread and end the service.
 //   2. the consumer: for a loop topic, check_values and a StepGate (lockstep and realtime) -- the
 //      validation every loop reader applies -- then the translation of an accepted sample; for
 //      fcs/fault_command, fault_request_of and ActuatorStage::schedule_fault (std::invalid_argument
@@ -43,7 +42,6 @@ namespace {
 using namespace fcs;
 using namespace fcs::service;
 const char* g_type = "?";  // the IDL type under test, for messages
-bool g_strict_cdr = false;  // FCS_FUZZ_STRICT_CDR=1: fastcdr exceptions escaping deserialize fail
 
 [[noreturn]] void bug(const std::string& what) {
   std::fprintf(stderr, "fuzz_idl_sample(%s): %s\n", g_type, what.c_str());
@@ -180,7 +178,7 @@ void consume(const msg::ServiceStatus& s) {
 
 template <class Sample, class SampleType>
 int run_one(const std::uint8_t* data, std::size_t size) {
-  static SampleType type;
+  static CheckedPubSubType<SampleType> type;
   eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(size));
   if (size > 0) std::memcpy(payload.data, data, size);
   payload.length = static_cast<std::uint32_t>(size);
@@ -189,8 +187,7 @@ int run_one(const std::uint8_t* data, std::size_t size) {
   try {
     ok = type.deserialize(&payload, &sample);
   } catch (const eprosima::fastcdr::exception::Exception& e) {
-    if (g_strict_cdr) bug(std::string("fastcdr exception escaped ") + g_type + "PubSubType::deserialize: " + e.what());
-    return 0;  // rejected, as TypeSupport::deserialize does
+    bug(std::string("fastcdr exception escaped the services' ") + g_type + " type support: " + e.what());
   } catch (const std::exception& e) {
     bug(std::string("exception escaped ") + g_type + "PubSubType::deserialize: " + typeid(e).name() + ": " + e.what());
   } catch (...) {
@@ -234,8 +231,6 @@ extern "C" int LLVMFuzzerInitialize(int* argc, char*** argv) {
       g_run = t.run;
     }
   }
-  const char* strict = std::getenv("FCS_FUZZ_STRICT_CDR");
-  g_strict_cdr = strict != nullptr && std::string(strict) == "1";
   if (g_run == nullptr) {
     std::fprintf(stderr, "fuzz_idl_sample: run me as fcs_fuzz_idl_<type>, one of:");
     for (const Target& t : kTargets) std::fprintf(stderr, " %s%s", prefix.c_str(), t.suffix);

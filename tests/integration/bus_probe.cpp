@@ -11,11 +11,13 @@
 #include "fcs/trace.hpp"
 
 #include <CLI/CLI.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
 #include <atomic>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <limits>
 #include <thread>
 
@@ -42,6 +44,67 @@ void pump(EventQueue& events, Clock::time_point until) {
   }
 }
 
+// Payloads that no CDR reader can decode (an encapsulation kind that does not exist), under the
+// loop types' own names: what reaches the readers' deserialize is garbage.
+template <class Generated>
+class GarbagePubSubType final : public Generated {
+ public:
+  bool serialize(void*, eprosima::fastrtps::rtps::SerializedPayload_t* payload) override {
+    static const unsigned char garbage[] = {0x7f, 0x7f, 0x00, 0x00, 0xde, 0xad, 0xbe, 0xef};
+    std::memcpy(payload->data, garbage, sizeof garbage);
+    payload->length = sizeof garbage;
+    payload->encapsulation = 0x7f7f;
+    return true;
+  }
+};
+
+// A raw participant (the services' transport profile) writing garbage payloads on two loop topics.
+class GarbagePublisher {
+ public:
+  explicit GarbagePublisher(int domain) {
+    auto* factory = dds::DomainParticipantFactory::get_instance();
+    dds::DomainParticipantQos qos;
+    factory->get_participant_qos_from_profile(profile::kParticipant, qos);
+    qos.name("rogue-malformed");
+    participant_ = factory->create_participant(static_cast<dds::DomainId_t>(domain), qos);
+    if (participant_ == nullptr) throw std::runtime_error("rogue-malformed: cannot create a participant");
+    publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
+    add<GarbagePubSubType<msg::AircraftStatePubSubType>>(topic::kAircraftState);
+    add<GarbagePubSubType<msg::SurfaceCommandPubSubType>>(topic::kSurfaceCommand);
+  }
+  ~GarbagePublisher() {
+    participant_->delete_contained_entities();
+    dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+  }
+  GarbagePublisher(const GarbagePublisher&) = delete;
+  GarbagePublisher& operator=(const GarbagePublisher&) = delete;
+  // One garbage sample on each topic; returns how many were written.
+  int publish() {
+    int n = 0;
+    for (dds::DataWriter* w : writers_) {
+      char unused = 0;
+      if (w->write(&unused)) ++n;
+    }
+    return n;
+  }
+
+ private:
+  template <class Type>
+  void add(const char* topic_name) {
+    dds::TypeSupport type(new Type());
+    type.register_type(participant_);
+    dds::Topic* t = participant_->create_topic(topic_name, type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+    dds::DataWriterQos wq;
+    publisher_->get_datawriter_qos_from_profile(profile::loop_writer(Mode::kLockstep), wq);
+    dds::DataWriter* w = t ? publisher_->create_datawriter(t, wq) : nullptr;
+    if (w == nullptr) throw std::runtime_error(std::string("rogue-malformed: cannot write ") + topic_name);
+    writers_.push_back(w);
+  }
+  dds::DomainParticipant* participant_ = nullptr;
+  dds::Publisher* publisher_ = nullptr;
+  std::vector<dds::DataWriter*> writers_;
+};
+
 int rogue(const ProbeOptions& o, const Scenario& scenario) {
   EventQueue events;
   Bus bus("rogue", o.domain, events);
@@ -58,12 +121,13 @@ int rogue(const ProbeOptions& o, const Scenario& scenario) {
     f();
     return true;
   });
+  GarbagePublisher garbage(o.domain);
 
   const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.duration_s));
   const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double, std::milli>(o.period_ms));
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
-  std::uint64_t published = 0;
+  std::uint64_t published = 0, malformed = 0;
   for (std::uint64_t round = 0; !g_stop && Clock::now() < deadline; ++round) {
     std::this_thread::sleep_for(period);
     const std::int64_t k = current_step.load();
@@ -88,10 +152,12 @@ int rogue(const ProbeOptions& o, const Scenario& scenario) {
     ok = surface_commands.write(make_surface_command(k, t, a)) && ok;
     ok = surface_states.write(make_surface_state(k, t, u, false)) && ok;
     if (ok) published += 5;
+    malformed += static_cast<std::uint64_t>(garbage.publish());
     EventQueue::Event e;
     while (events.pop_until(Clock::now(), e)) e();
   }
-  std::printf("rogue: published %llu bad samples\n", static_cast<unsigned long long>(published));
+  std::printf("rogue: published %llu bad samples and %llu malformed payloads\n",
+              static_cast<unsigned long long>(published), static_cast<unsigned long long>(malformed));
   std::fflush(stdout);
   return published > 0 ? 0 : 1;
 }
@@ -132,9 +198,7 @@ int watch(const ProbeOptions& o) {
       [](const msg::ServiceStatus& s, const SampleMeta&) {
         std::printf("service_status %s %s rejected=%llu deadline_misses=%llu detail=%s\n", s.service().c_str(),
                     state_name(s.state()),
-                    static_cast<unsigned long long>(s.rejected_non_finite() + s.rejected_out_of_range() +
-                                                    s.rejected_stale() + s.rejected_duplicate() +
-                                                    s.rejected_out_of_sequence()),
+                    static_cast<unsigned long long>(rejected_total(s)),
                     static_cast<unsigned long long>(s.deadline_misses_requested() + s.deadline_misses_offered()),
                     s.detail().c_str());
         std::fflush(stdout);

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # A rogue participant publishing NaN/Inf and out-of-range samples, for the step the run is on, on
-# every loop topic changes nothing (lockstep output still fcs-sim's, byte for byte); every reader
+# every loop topic, and payloads that do not deserialize at all on two of them, changes nothing (lockstep output still fcs-sim's, byte for byte); every reader
 # rejects and counts them, and the counts reach the plant over fcs/service_status.
 # usage: test_rogue_publisher.sh DOMAIN
 source "$(dirname "$0")/lib.sh"
@@ -23,6 +23,7 @@ wait "$rogue_pid"
 cat "$work/rogue.out"
 [[ $launch_rc -eq 0 ]] || { cat "$work/launch.err" >&2; fail "launch.sh exited $launch_rc"; }
 grep -q "published [1-9]" "$work/rogue.out" || fail "the rogue published nothing"
+grep -q "and [1-9][0-9]* malformed payloads" "$work/rogue.out" || fail "the rogue published no malformed payloads"
 
 assert_identical_runs "$work/sim" "$work/dds"
 note "output identical to fcs-sim's despite the rogue"
@@ -52,3 +53,12 @@ for s in guidance controller allocator actuator_bank; do
   note "$s: non_finite=$nf out_of_range=$oor (service_status)"
 done
 grep -q "plant final: deadline misses 0, rejected [1-9]" "$work/dds/plant.log" || fail "the plant counted no rejections"
+# Payloads that do not even deserialize (aircraft_state, surface_command) are dropped and counted by
+# the services that read those topics, and none of them crashed (the run completed above).
+for s in guidance controller actuator_bank; do
+  line=$(grep "plant: $s final: FINISHED" "$work/dds/plant.log")
+  mal=$(sed -n 's/.*malformed=\([0-9]*\).*/\1/p' <<<"$line")
+  [[ ${mal:-0} -gt 0 ]] || fail "$s reported malformed=${mal:-none} over service_status"
+  note "$s: malformed=$mal (service_status)"
+done
+grep -q "rejected [0-9]* malformed sample" "$work/dds/plant.log" || fail "the plant logged no malformed sample"

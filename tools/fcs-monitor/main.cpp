@@ -239,10 +239,7 @@ class Monitor {
   }
 
  private:
-  static std::uint64_t rejected(const msg::ServiceStatus& s) {
-    return s.rejected_non_finite() + s.rejected_out_of_range() + s.rejected_stale() + s.rejected_duplicate() +
-           s.rejected_out_of_sequence();
-  }
+  static std::uint64_t rejected(const msg::ServiceStatus& s) { return rejected_total(s); }
   // The five services first, in bus order, then anything else that published a status.
   std::vector<std::string> service_names() const {
     std::vector<std::string> names;

@@ -13,6 +13,14 @@
 namespace fcs::service {
 
 namespace {
+std::atomic<std::uint64_t> g_malformed_payloads{0};
+}  // namespace
+
+std::uint64_t malformed_payloads() { return g_malformed_payloads.load(); }
+void detail::count_malformed_payload() { g_malformed_payloads.fetch_add(1); }
+
+
+namespace {
 using eprosima::fastrtps::types::ReturnCode_t;
 std::string g_qos_source;  // the profile file in use, for error messages
 }  // namespace

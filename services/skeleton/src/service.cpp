@@ -145,6 +145,13 @@ void Service::set_state(msg::ServiceState state, const std::string& detail) {
 }
 
 void Service::publish_status() {
+  // Malformed payloads are dropped inside the DDS take (CheckedPubSubType): count them here.
+  const std::uint64_t malformed = malformed_payloads();
+  if (malformed > malformed_seen_) {
+    spdlog::warn("{}: rejected {} malformed sample(s) (payload does not deserialize)", name_, malformed - malformed_seen_);
+    rejections_.by_kind[static_cast<std::size_t>(Rejection::kMalformed)] += malformed - malformed_seen_;
+    malformed_seen_ = malformed;
+  }
   msg::ServiceStatus s = blank<msg::ServiceStatus>();
   s.service(name_);
   s.state(state_);
@@ -156,6 +163,7 @@ void Service::publish_status() {
   s.rejected_stale(rejections_[Rejection::kStale]);
   s.rejected_duplicate(rejections_[Rejection::kDuplicate]);
   s.rejected_out_of_sequence(rejections_[Rejection::kOutOfSequence]);
+  s.rejected_malformed(rejections_[Rejection::kMalformed]);
   msg::LoopStats loop = blank<msg::LoopStats>();
   loop.steps_processed(steps_processed_);
   loop.last_step(last_step_);

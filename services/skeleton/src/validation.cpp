@@ -57,6 +57,7 @@ const char* rejection_name(Rejection r) {
     case Rejection::kStale: return "stale";
     case Rejection::kDuplicate: return "duplicate";
     case Rejection::kOutOfSequence: return "out_of_sequence";
+    case Rejection::kMalformed: return "malformed";
   }
   return "unknown";
 }
@@ -117,7 +118,15 @@ std::optional<Verdict> check_values(const msg::SurfaceCommand& s, const config::
 
 std::optional<Verdict> check_values(const msg::SurfaceState& s, const config::SampleLimits& l) {
   if (auto v = check_time(s.sim_time_s())) return v;
-  return check_array(s.gamma(), "gamma", [&](std::size_t) { return l.angle_abs_max_rad; });
+  const auto angle = [&](std::size_t) { return l.angle_abs_max_rad; };
+  if (auto v = check_array(s.gamma(), "gamma", angle)) return v;
+  // The health the allocator reconfigures from (SPEC §5): a fraction of the nominal effect, and
+  // where a stuck or hard-over surface sits.
+  for (std::size_t i = 0; i < s.effectiveness().size(); ++i) {
+    const std::string field = "effectiveness[" + std::to_string(i) + "]";
+    if (auto v = check_scalar(s.effectiveness()[i], field.c_str(), 0.0, 1.0)) return v;
+  }
+  return check_array(s.fixed_position_rad(), "fixed_position_rad", angle);
 }
 
 std::optional<Verdict> StepGate::check(std::int64_t step, double sim_time_s) const {

@@ -20,6 +20,7 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <fastcdr/exceptions/Exception.h>
 
 #include <atomic>
 #include <cstdint>
@@ -45,6 +46,29 @@ template <> struct PubSubTypeOf<msg::SurfaceState> { using type = msg::SurfaceSt
 template <> struct PubSubTypeOf<msg::SurfaceHealth> { using type = msg::SurfaceHealthPubSubType; };
 template <> struct PubSubTypeOf<msg::FaultCommand> { using type = msg::FaultCommandPubSubType; };
 template <> struct PubSubTypeOf<msg::ServiceStatus> { using type = msg::ServiceStatusPubSubType; };
+
+// Payloads that did not deserialize in this process (bad CDR), over every reader and topic.
+std::uint64_t malformed_payloads();
+namespace detail {
+void count_malformed_payload();
+}  // namespace detail
+
+// The generated type support, hardened: fastcdr throws on a bad encapsulation or a short buffer,
+// and Fast DDS 2.9's DataReader calls deserialize directly, so the exception would escape
+// take_next_sample() on the listener thread and end the process on one rogue sample. Here it is a
+// failed deserialization, which Fast DDS drops; the count is reported as rejected (malformed).
+template <class Generated>
+class CheckedPubSubType final : public Generated {
+ public:
+  bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
+    try {
+      if (Generated::deserialize(payload, data)) return true;
+    } catch (const eprosima::fastcdr::exception::Exception&) {
+    }
+    detail::count_malformed_payload();
+    return false;
+  }
+};
 
 // Where the QoS profiles come from: FASTRTPS_DEFAULT_PROFILES_FILE when set (Fast DDS loads it
 // itself), else the file named by config/services.yaml, loaded explicitly. Throws

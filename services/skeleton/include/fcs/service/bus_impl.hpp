@@ -20,7 +20,7 @@ void delete_reader(dds::Subscriber* s, dds::DataReader* r);
 template <class T>
 Writer<T>::Writer(Bus& bus, const char* topic_name, const char* profile, std::vector<std::string> expected_readers)
     : Endpoint(bus, topic_name, "writer", std::move(expected_readers)) {
-  dds::Topic* t = bus.topic(topic_name, dds::TypeSupport(new typename PubSubTypeOf<T>::type()));
+  dds::Topic* t = bus.topic(topic_name, dds::TypeSupport(new CheckedPubSubType<typename PubSubTypeOf<T>::type>()));
   dds::DataWriterQos qos;
   if (bus.publisher()->get_datawriter_qos_from_profile(profile, qos) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
     detail::missing_profile("data_writer", profile);
@@ -70,7 +70,7 @@ template <class T>
 Reader<T>::Reader(Bus& bus, const char* topic_name, const char* profile, std::vector<std::string> expected_writers,
                   Dispatch dispatch, Handler handler)
     : Endpoint(bus, topic_name, "reader", std::move(expected_writers)), dispatch_(dispatch), handler_(std::move(handler)) {
-  dds::Topic* t = bus.topic(topic_name, dds::TypeSupport(new typename PubSubTypeOf<T>::type()));
+  dds::Topic* t = bus.topic(topic_name, dds::TypeSupport(new CheckedPubSubType<typename PubSubTypeOf<T>::type>()));
   dds::DataReaderQos qos;
   if (bus.subscriber()->get_datareader_qos_from_profile(profile, qos) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
     detail::missing_profile("data_reader", profile);

@@ -134,6 +134,7 @@ class Service {
   std::vector<std::pair<InstanceHandle, std::string>> status_writers_;  // liveliness handle -> service
 
   RejectionCounters rejections_;
+  std::uint64_t malformed_seen_ = 0;  // malformed_payloads() already counted in rejections_
   std::map<std::pair<std::string, int>, std::uint64_t> rejections_by_topic_;
   std::uint64_t steps_processed_ = 0;
   std::int64_t last_step_ = -1;

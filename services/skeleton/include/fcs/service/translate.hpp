@@ -40,6 +40,11 @@ inline AxisVector reference_of(const msg::Reference& s) { return to_vector<kAxes
 inline AxisVector virtual_command_of(const msg::VirtualCommand& s) { return to_vector<kAxes>(s.v()); }
 inline SurfaceVector surface_command_of(const msg::SurfaceCommand& s) { return to_vector<kSurfaces>(s.u()); }
 inline SurfaceVector surface_state_of(const msg::SurfaceState& s) { return to_vector<kSurfaces>(s.gamma()); }
+// Every sample a service reported rejected, whatever the reason.
+inline std::uint64_t rejected_total(const msg::ServiceStatus& s) {
+  return s.rejected_non_finite() + s.rejected_out_of_range() + s.rejected_stale() + s.rejected_duplicate() +
+         s.rejected_out_of_sequence() + s.rejected_malformed();
+}
 
 msg::AircraftState make_aircraft_state(std::int64_t step, double t_s, const StateVector& x, std::int64_t publish_time_ns);
 msg::Reference make_reference(std::int64_t step, double t_s, const AxisVector& r);

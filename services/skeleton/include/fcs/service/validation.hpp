@@ -12,8 +12,8 @@
 
 namespace fcs::service {
 
-enum class Rejection { kNonFinite, kOutOfRange, kStale, kDuplicate, kOutOfSequence };
-inline constexpr int kRejectionKinds = 5;
+enum class Rejection { kNonFinite, kOutOfRange, kStale, kDuplicate, kOutOfSequence, kMalformed };
+inline constexpr int kRejectionKinds = 6;
 const char* rejection_name(Rejection r);
 
 struct RejectionCounters {

@@ -1,0 +1,120 @@
+// Bus-sample validation (SPEC §9): every number a service would apply is finite and plausible, and
+// each stream's steps come once, in order, with their own sim time. Table-driven over the fields.
+#include "fcs/service/validation.hpp"
+#include "fcs/trace.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <limits>
+
+namespace {
+
+using fcs::service::check_values;
+using fcs::service::Rejection;
+
+fcs::config::SampleLimits limits() {
+  fcs::config::SampleLimits l;
+  l.angle_abs_max_rad = 3.14;
+  l.rate_abs_max_rad_s = 100.0;
+  l.angular_acceleration_abs_max_rad_s2 = 1e4;
+  return l;
+}
+
+const double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+template <class T>
+struct Case {
+  const char* what;
+  std::function<void(T&)> spoil;
+  Rejection expected;
+};
+
+template <class T>
+void expect_cases(const T& good, const std::vector<Case<T>>& cases) {
+  ASSERT_FALSE(check_values(good, limits()).has_value()) << "the unspoilt sample must pass";
+  for (const auto& c : cases) {
+    T s = good;
+    c.spoil(s);
+    const auto v = check_values(s, limits());
+    ASSERT_TRUE(v.has_value()) << c.what << " was accepted";
+    EXPECT_EQ(v->reason, c.expected) << c.what << ": " << v->why;
+    EXPECT_FALSE(v->why.empty()) << c.what;
+  }
+}
+
+TEST(SampleValidation, SurfaceStateGammaAndTheHealthTheAllocatorUses) {
+  fcs::msg::SurfaceState good;
+  good.step(3);
+  good.sim_time_s(0.003);
+  good.gamma({0.1, -0.1, 0.0, 0.2, 0.3});
+  good.effectiveness({1.0, 0.5, 0.0, 1.0, 1.0});
+  good.fixed_position_rad({0.0, 0.0, 0.0, 0.0, 0.0});
+  using S = fcs::msg::SurfaceState;
+  expect_cases<S>(good, {
+      {"NaN gamma", [](S& s) { s.gamma()[2] = kNaN; }, Rejection::kNonFinite},
+      {"gamma beyond the angle bound", [](S& s) { s.gamma()[0] = 4.0; }, Rejection::kOutOfRange},
+      {"NaN effectiveness", [](S& s) { s.effectiveness()[1] = kNaN; }, Rejection::kNonFinite},
+      {"effectiveness above 1", [](S& s) { s.effectiveness()[3] = 1.5; }, Rejection::kOutOfRange},
+      {"negative effectiveness", [](S& s) { s.effectiveness()[4] = -0.1; }, Rejection::kOutOfRange},
+      {"infinite fixed position", [](S& s) { s.fixed_position_rad()[0] = HUGE_VAL; }, Rejection::kNonFinite},
+      {"fixed position beyond the angle bound", [](S& s) { s.fixed_position_rad()[1] = -5.0; }, Rejection::kOutOfRange},
+      {"NaN sim time", [](S& s) { s.sim_time_s(kNaN); }, Rejection::kNonFinite},
+  });
+}
+
+TEST(SampleValidation, AircraftStateAnglesAndRates) {
+  fcs::msg::AircraftState good;
+  good.step(0);
+  good.sim_time_s(0.0);
+  good.x({0.1, 0.0, 1.0, 0.0, 0.0});
+  using S = fcs::msg::AircraftState;
+  expect_cases<S>(good, {
+      {"NaN alpha", [](S& s) { s.x()[0] = kNaN; }, Rejection::kNonFinite},
+      {"beta beyond the angle bound", [](S& s) { s.x()[1] = 3.5; }, Rejection::kOutOfRange},
+      {"p beyond the rate bound", [](S& s) { s.x()[2] = 150.0; }, Rejection::kOutOfRange},
+  });
+}
+
+TEST(SampleValidation, VirtualAndSurfaceCommands) {
+  fcs::msg::VirtualCommand v;
+  v.v({1.0, -1.0, 0.5});
+  using V = fcs::msg::VirtualCommand;
+  expect_cases<V>(v, {
+      {"NaN v", [](V& s) { s.v()[1] = kNaN; }, Rejection::kNonFinite},
+      {"v beyond the acceleration bound", [](V& s) { s.v()[0] = 2e4; }, Rejection::kOutOfRange},
+      {"NaN eta", [](V& s) { s.eta()[2] = kNaN; }, Rejection::kNonFinite},
+      {"negative weight norm", [](V& s) { s.weight_norm(-1.0); }, Rejection::kOutOfRange},
+  });
+  fcs::msg::SurfaceCommand u;
+  u.u({0.1, 0.1, 0.0, 0.3, 0.0});
+  using U = fcs::msg::SurfaceCommand;
+  expect_cases<U>(u, {
+      {"NaN u", [](U& s) { s.u()[4] = kNaN; }, Rejection::kNonFinite},
+      {"u beyond the angle bound", [](U& s) { s.u()[3] = -4.0; }, Rejection::kOutOfRange},
+      {"negative allocation error", [](U& s) { s.allocation_error(-0.1); }, Rejection::kOutOfRange},
+  });
+}
+
+TEST(StepGate, OnceInOrderWithItsOwnTime) {
+  const double dt = 0.001;
+  fcs::service::StepGate lockstep(100, dt, true);
+  ASSERT_FALSE(lockstep.check(0, fcs::step_time(0, dt)));
+  lockstep.accept(0);
+  EXPECT_EQ(lockstep.check(0, fcs::step_time(0, dt))->reason, Rejection::kDuplicate);
+  EXPECT_EQ(lockstep.check(2, fcs::step_time(2, dt))->reason, Rejection::kOutOfSequence);
+  EXPECT_EQ(lockstep.check(1, 0.0011)->reason, Rejection::kOutOfRange) << "a step must carry t_k";
+  EXPECT_EQ(lockstep.check(100, fcs::step_time(100, dt))->reason, Rejection::kOutOfRange);
+  ASSERT_FALSE(lockstep.check(1, fcs::step_time(1, dt)));
+  lockstep.accept(1);
+  EXPECT_EQ(lockstep.check(0, fcs::step_time(0, dt))->reason, Rejection::kStale);
+
+  fcs::service::StepGate realtime(100, dt, false);
+  realtime.accept(5);
+  EXPECT_FALSE(realtime.check(9, fcs::step_time(9, dt))) << "realtime may skip steps";
+  realtime.set_ceiling(7);
+  EXPECT_EQ(realtime.check(9, fcs::step_time(9, dt))->reason, Rejection::kOutOfRange) << "no answer to a future state";
+}
+
+}  // namespace
