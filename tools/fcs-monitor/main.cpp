@@ -37,6 +37,7 @@
 
 #include "fcs/config/services.hpp"
 #include "fcs/service/bus.hpp"
+#include "fcs/service/service.hpp"
 #include "fcs/service/event_queue.hpp"
 #include "fcs/service/topics.hpp"
 
@@ -48,20 +49,8 @@ namespace msg = fcs::msg;
 std::atomic<bool> g_stop{false};
 extern "C" void on_signal(int) { g_stop.store(true); }
 
-constexpr std::array<const char*, 5> kSurfaces = {"left_elevon", "right_elevon", "pitch_flap", "left_amt", "right_amt"};
-
-const char* state_name(msg::ServiceState s) {
-  switch (s) {
-    case msg::SERVICE_STARTING: return "STARTING";
-    case msg::SERVICE_READY: return "READY";
-    case msg::SERVICE_RUNNING: return "RUNNING";
-    case msg::SERVICE_FAILSAFE: return "FAILSAFE";
-    case msg::SERVICE_FINISHED: return "FINISHED";
-    case msg::SERVICE_FAILED: return "FAILED";
-    case msg::SERVICE_STOPPED: return "STOPPED";
-  }
-  return "INVALID";
-}
+// Surface names in SPEC §2 order; state names as every service logs them.
+const auto& kSurfaces = fcs::kSurfaceNames;
 
 const char* fault_name(msg::FaultType f) {
   switch (f) {
@@ -180,7 +169,7 @@ class Monitor {
     }
     o << "\n  },\n  \"surfaces\": {";
     for (std::size_t i = 0; i < kSurfaces.size(); ++i) {
-      const auto h = health_.find(kSurfaces[i]);
+      const auto h = health_.find(std::string(kSurfaces[i]));
       const bool has = h != health_.end();
       o << (i == 0 ? "\n" : ",\n") << "    \"" << kSurfaces[i] << "\": {"
         << "\"command_rad\": " << json_number(command_ ? std::optional<double>(command_->u()[i]) : std::nullopt)
@@ -224,9 +213,9 @@ class Monitor {
                   "FAULT", "EFF", "FAILSAFE");
     o << line;
     for (std::size_t i = 0; i < kSurfaces.size(); ++i) {
-      const auto h = health_.find(kSurfaces[i]);
+      const auto h = health_.find(std::string(kSurfaces[i]));
       const bool has = h != health_.end();
-      std::snprintf(line, sizeof line, "%-14s %12.5f %12.5f %-22s %6.2f %-8s\n", kSurfaces[i],
+      std::snprintf(line, sizeof line, "%-14s %12.5f %12.5f %-22s %6.2f %-8s\n", std::string(kSurfaces[i]).c_str(),
                     command_ ? command_->u()[i] : NAN, surface_state_ ? surface_state_->gamma()[i] : NAN,
                     has ? fault_name(h->second.active_fault()) : "?", has ? h->second.effectiveness() : NAN,
                     has ? (h->second.failsafe() ? "YES" : "no") : "?");
