@@ -10,6 +10,7 @@ finish_timeout_ms: 5000                   # plant: how long to wait for every se
 final_status_ack_timeout_ms: 1000         # a service's last status: how long to wait for the others to acknowledge it
 failsafe_hold_ms: 50                      # actuator_bank: hold the last command this long after a missed
                                           # surface_command deadline, then slew to the fail-safe positions
+fault_ack_timeout_s: 5                    # fcs-fault: wait this long for actuator_bank's acknowledgement
 rejection_log_limit: 20                   # per topic and reason: log rejections one by one, then only count
 sample_limits:                            # a loop sample beyond these is rejected as out of range
   angle_abs_max_rad: 3.141592653589793    # alpha, beta, alpha_ref, beta_ref, u, gamma

@@ -28,7 +28,7 @@ using namespace std::chrono_literals;
 struct Options {
   std::string scenario = FCS_DEFAULT_SCENARIO;  // for the surfaces' limits and the services config
   std::optional<int> domain;
-  double timeout_s = 5.0;
+  double timeout_s = 0.0;  // --timeout-s; default: fault_ack_timeout_s of the services config
   std::string surface;
   bool all = false;
   std::string type;
@@ -190,7 +190,7 @@ int main(int argc, char** argv) {
   for (auto* c : {inject, clear, list_cmd}) {
     c->add_option("--domain", domain, "DDS domain id (default: the services config's default_domain_id)");
     c->add_option("--scenario", o.scenario, "scenario YAML giving the surface limits and the services config");
-    c->add_option("--timeout-s", o.timeout_s, "how long to wait for actuator_bank (s)");
+    c->add_option("--timeout-s", o.timeout_s, "how long to wait for actuator_bank (s; default fault_ack_timeout_s of config/services.yaml)");
   }
   inject->add_option("--surface", o.surface, "surface name")->required();
   inject->add_option("--type", o.type,
@@ -221,6 +221,10 @@ int main(int argc, char** argv) {
     bool domain_given = false;
     for (auto* c : {inject, clear, list_cmd}) domain_given = domain_given || c->count("--domain") > 0;
     if (!domain_given) domain = services.default_domain_id;
+    bool timeout_given = false;
+    for (auto* c : {inject, clear, list_cmd}) timeout_given = timeout_given || c->count("--timeout-s") > 0;
+    if (!timeout_given) o.timeout_s = services.fault_ack_timeout_s;
+    if (!(o.timeout_s > 0.0)) throw Usage{"--timeout-s must be > 0"};
     if (list_cmd->parsed()) return list(domain, o.timeout_s);
     std::vector<fcs::msg::FaultCommand> commands;
     const std::uint64_t id = new_command_id();

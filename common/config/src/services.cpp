@@ -25,7 +25,7 @@ ServicesConfig load_services_config(const std::string& path) {
   const YAML::Node& root = d.root();
   d.only_keys(root, "",
               {"qos_profiles_file", "default_domain_id", "status_period_ms", "match_timeout_s",
-               "lockstep_step_timeout_ms", "finish_timeout_ms", "final_status_ack_timeout_ms", "failsafe_hold_ms", "rejection_log_limit",
+               "lockstep_step_timeout_ms", "finish_timeout_ms", "final_status_ack_timeout_ms", "failsafe_hold_ms", "fault_ack_timeout_s", "rejection_log_limit",
                "sample_limits", "launch", "monitor"});
 
   ServicesConfig c;
@@ -41,6 +41,7 @@ ServicesConfig load_services_config(const std::string& path) {
   c.finish_timeout_ms = d.positive(root, "", "finish_timeout_ms");
   c.final_status_ack_timeout_ms = d.positive(root, "", "final_status_ack_timeout_ms");
   c.failsafe_hold_ms = d.non_negative(root, "", "failsafe_hold_ms");
+  c.fault_ack_timeout_s = d.positive(root, "", "fault_ack_timeout_s");
   c.rejection_log_limit = d.integer(root, "", "rejection_log_limit", 0, 1000000);
 
   const YAML::Node limits = d.mapping(root, "", "sample_limits");

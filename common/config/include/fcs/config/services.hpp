@@ -38,6 +38,7 @@ struct ServicesConfig {
   double finish_timeout_ms = 0.0;   // plant: wait this long for every service's FINISHED answer
   double final_status_ack_timeout_ms = 0.0;  // a service's last status: wait this long for acknowledgments
   double failsafe_hold_ms = 0.0;    // actuator_bank: hold the last command this long before slewing
+  double fault_ack_timeout_s = 0.0; // fcs-fault: how long to wait for actuator_bank's acknowledgement
   int rejection_log_limit = 0;      // per topic and reason: rejections logged one by one, the rest counted
   SampleLimits limits;
   LaunchTimings launch;
