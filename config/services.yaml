@@ -11,7 +11,13 @@ final_status_ack_timeout_ms: 1000         # a service's last status: how long to
 failsafe_hold_ms: 50                      # actuator_bank: hold the last command this long after a missed
                                           # surface_command deadline, then slew to the fail-safe positions
 fault_ack_timeout_s: 5                    # fcs-fault: wait this long for actuator_bank's acknowledgement
+surface_state_hold_after_ms: 100          # allocator, realtime: surface_state missing this long (the actuator_bank
+                                          # lost, not late) -> repeat the command the surfaces last answered
+silence_confirm_ms: 300                   # a peer's service_status lease lapsed: it is silent only if not back
+                                          # within this (a service resumed from SIGSTOP sees every lease lapse)
 rejection_log_limit: 20                   # per topic and reason: log rejections one by one, then only count
+input_gap_log_limit: 200                  # realtime, per input topic: log each gap (its deadline missed, then
+                                          # its return) naming the producer, then only count (docs/RESILIENCE.md)
 sample_limits:                            # a loop sample beyond these is rejected as out of range
   angle_abs_max_rad: 3.141592653589793    # alpha, beta, alpha_ref, beta_ref, u, gamma
   rate_abs_max_rad_s: 100.0               # p, q, r, p_ref

@@ -9,11 +9,13 @@
 #include "fcs/service/translate.hpp"
 #include "fcs/trace.hpp"
 
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include <cmath>
 #include <cstdlib>
 #include <stdexcept>
+#include <string_view>
 
 namespace fcs::service {
 namespace {
@@ -37,7 +39,6 @@ class ActuatorBankService final : public Service {
       // commands are missing, with the step and sim time of that state.
       subscribe_loop<msg::AircraftState>(topic::kAircraftState, state_gate_,
                                          [this](const msg::AircraftState& x, const SampleMeta& meta) { on_state(x, meta); });
-      commands.on_deadline_missed([this] { on_command_deadline_missed(); });
       spdlog::info("actuator_bank: fail-safe after a missed surface_command deadline of {:.1f} ms plus a hold of {:.1f} ms",
                    command_deadline_ms_, config_.failsafe_hold_ms);
     }
@@ -133,6 +134,7 @@ class ActuatorBankService final : public Service {
       return reject(topic::kSurfaceCommand,
                     Verdict{Rejection::kStale, "step " + std::to_string(k) + " already answered by the fail-safe"});
     }
+    if (mode_ == Mode::kRealtime && actuated_step_ < 0 && k > 0) join_at(k, u);
     const double dt_s = step_dt(k);
     const double t_s = step_time(k, scenario_.step_s);
     const SurfaceVector gamma = stage_.step(u, t_s, dt_s);
@@ -140,10 +142,31 @@ class ActuatorBankService final : public Service {
     if (resumed) report_resumed(k);
   }
 
+  // Realtime, (re)started while the loop runs (docs/RESILIENCE.md, own restart): the first command is
+  // for step k > 0. The surfaces are not at the initial state but wherever the loop left them, and
+  // the bus has no record of that (surface_state is volatile, and the transient-local surface_health
+  // of the previous instance died with its writer): each chain starts at rest at that command -- the
+  // allocator holds its command while surface_state is missing, so it is the command the surfaces
+  // last followed. Faults: the scenario's are scheduled by sim time (those due are installed at this
+  // step), fault commands still on the bus arrived from the transient-local fault_command.
+  void join_at(std::int64_t k, const SurfaceVector& u) {
+    for (int i = 0; i < kSurfaces; ++i) bank().channel(i).start_at_rest(u[i]);
+    actuated_step_ = k - 1;
+    std::string positions;
+    for (int i = 0; i < kSurfaces; ++i) positions += fmt::format("{}{:.4f}", i ? " " : "", bank().output()[i]);
+    spdlog::info("actuator_bank: joined the running loop at step {}: surfaces start at rest at the first command "
+                 "(gamma {} rad)", k, positions);
+  }
+
   void report_resumed(std::int64_t k) {
     spdlog::info("fail-safe ended: surface commands returned at step {}; following commands again", k);
     set_state(msg::SERVICE_RUNNING, "surface commands returned");
     publish_health("healthy: surface commands returned");
+  }
+
+  // The skeleton's gap watch: surface_command missed its deadline (no command for longer than it).
+  void on_input_lost(const char* topic_name) override {
+    if (std::string_view(topic_name) == topic::kSurfaceCommand) on_command_deadline_missed();
   }
 
   void on_command_deadline_missed() {

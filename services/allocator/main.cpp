@@ -9,7 +9,11 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+#include <chrono>
+#include <deque>
 #include <optional>
+#include <string_view>
 
 namespace fcs::service {
 namespace {
@@ -35,6 +39,9 @@ class AllocatorService final : public Service {
   bool waits_for_health() const { return allocation_.reconfiguration() && mode_ == Mode::kLockstep; }
 
   void on_surface_state(const msg::SurfaceState& s) {
+    latest_gamma_ = surface_state_of(s);
+    gamma_step_ = s.step();
+    gamma_received_ = Clock::now();
     if (!allocation_.reconfiguration()) return;
     for (int i = 0; i < kSurfaces; ++i) {
       allocation_.set_health(i, allocation_health_of(s, i, scenario_.actuator.slope));
@@ -56,20 +63,78 @@ class AllocatorService final : public Service {
     allocate(v, meta);
   }
 
+  // Realtime resilience (docs/RESILIENCE.md). surface_state missing for surface_state_hold_after_ms
+  // (the actuator_bank lost or hung, not a late sample): hold the command of the step the surfaces
+  // last reported, so that the surfaces -- frozen where the bank left them -- and a restarted bank,
+  // which starts at rest at its first command, meet where they were. virtual_command back after a gap
+  // (the controller lost or this allocator hung): the surfaces may have moved without us (the
+  // fail-safe), so the rate box restarts from where they are.
+  void on_input_back(const char* topic_name, double) override {
+    if (std::string_view(topic_name) == topic::kSurfaceState && held_) {
+      held_.reset();
+      spdlog::info("allocator: fcs/surface_state returned; allocating again");
+    }
+    if (std::string_view(topic_name) == topic::kVirtualCommand) restart_box_ = true;
+  }
+
+  // Realtime: the command to repeat while surface_state is missing long enough (none: allocate).
+  const AllocationResult* held_command(std::int64_t k) {
+    if (held_) return &*held_;
+    if (!input_lost(topic::kSurfaceState) || sent_.empty()) return nullptr;
+    const double silent_ms = std::chrono::duration<double, std::milli>(Clock::now() - gamma_received_).count();
+    if (silent_ms < config_.surface_state_hold_after_ms) return nullptr;
+    // The command the surfaces last answered: the newest sent for a step no later than theirs.
+    auto it = sent_.rbegin();
+    while (it != sent_.rend() && it->first > gamma_step_) ++it;
+    held_ = it != sent_.rend() ? it->second : sent_.front().second;
+    spdlog::warn("allocator: fcs/surface_state missing for {:.1f} ms: holding the command of step {} (the surfaces' "
+                 "last report) from step {} until it returns",
+                 silent_ms, it != sent_.rend() ? it->first : sent_.front().first, k);
+    return &*held_;
+  }
+
+  // The rate box of step k starts from the surfaces' latest positions (in command units); its dt
+  // spans the steps since that surface state.
+  double restart_box_from_surfaces(std::int64_t k) {
+    SurfaceVector u;
+    for (int i = 0; i < kSurfaces; ++i) u[i] = command_holding(scenario_.actuator, latest_gamma_[i]);
+    allocation_.restart_from(u);
+    restart_box_ = false;
+    spdlog::info("allocator: rate box of step {} restarted from the surfaces' positions of step {}", k, gamma_step_);
+    return static_cast<double>(std::max<std::int64_t>(1, k - gamma_step_)) * scenario_.step_s;
+  }
+
   void allocate(const msg::VirtualCommand& v, const SampleMeta& meta) {
     const std::int64_t k = v.step();
+    if (mode_ == Mode::kRealtime) {
+      if (const AllocationResult* held = held_command(k)) return publish(k, *held, meta);
+    }
+    // Realtime, joining a running loop (a restart): the box starts from the surfaces' positions once
+    // one surface state is known (it comes at the loop rate; before it, the surfaces are taken to be
+    // at the initial state, as at a fresh start).
+    const bool joining = mode_ == Mode::kRealtime && last_step_ < 0 && k > 0;
+    if (mode_ == Mode::kRealtime && gamma_step_ >= 0 && (joining || restart_box_)) {
+      const double dt_s = restart_box_from_surfaces(k);
+      return publish(k, allocation_.allocate(virtual_command_of(v), dt_s), meta);
+    }
     // Lockstep allocates every step with dt, as the in-process loop does; realtime may skip steps,
     // and the rate box then spans every step since the last allocation.
     const double dt_s = mode_ == Mode::kLockstep || last_step_ < 0
                             ? scenario_.step_s
                             : static_cast<double>(k - last_step_) * scenario_.step_s;
-    const AllocationResult a = allocation_.allocate(virtual_command_of(v), dt_s);
+    publish(k, allocation_.allocate(virtual_command_of(v), dt_s), meta);
+  }
+
+  void publish(std::int64_t k, const AllocationResult& a, const SampleMeta& meta) {
     const double t_s = step_time(k, scenario_.step_s);
     if (!command_writer_.write(make_surface_command(k, t_s, a))) {
       spdlog::warn("allocator: writing surface command of step {} failed", k);
     }
     last_step_ = k;
     record_output(k, t_s, meta.received);
+    if (mode_ != Mode::kRealtime) return;
+    sent_.emplace_back(k, a);
+    while (sent_.size() > kSentKept) sent_.pop_front();
   }
 
   AllocationStage allocation_;
@@ -79,6 +144,15 @@ class AllocatorService final : public Service {
   std::int64_t last_step_ = -1;
   std::int64_t health_step_ = -1;  // step of the surface state whose health is in force
   std::optional<std::pair<msg::VirtualCommand, SampleMeta>> pending_;  // lockstep: waiting for that health
+  // Realtime resilience:
+  SurfaceVector latest_gamma_ = SurfaceVector::Zero();  // the surfaces' latest positions (surface_state)
+  std::int64_t gamma_step_ = -1;                        // their step (-1: none yet)
+  Clock::time_point gamma_received_;                    // when that surface state came
+  // The commands last sent, by step: enough to cover the chain's latency on a loaded machine (steps).
+  static constexpr std::size_t kSentKept = 1024;
+  std::deque<std::pair<std::int64_t, AllocationResult>> sent_;
+  std::optional<AllocationResult> held_;  // surface_state missing: this command is repeated
+  bool restart_box_ = false;   // virtual_command back after a gap: the box restarts from the surfaces
 };
 
 }  // namespace

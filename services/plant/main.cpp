@@ -271,6 +271,20 @@ class PlantService final : public Service {
       }
       return maybe_start();
     }
+    const std::string who = s.service().to_string();
+    if (phase_ == Phase::kRunning && mode_ == Mode::kRealtime) {
+      // Realtime (docs/RESILIENCE.md): the loop survives the loss of any other service, and takes a
+      // restarted one back. Lost: it said FAILED/STOPPED, or went silent (on_peer_silent).
+      if (st == msg::SERVICE_FAILED || st == msg::SERVICE_STOPPED) {
+        return lose(who, std::string(state_name(st)) + ": " + s.detail().to_string());
+      }
+      const bool working = st == msg::SERVICE_READY || st == msg::SERVICE_RUNNING || st == msg::SERVICE_FAILSAFE;
+      if (working && lost_.erase(who) > 0) {
+        spdlog::info("plant: {} is back ({}) at step {}", who, state_name(st), k_);
+        set_state(msg::SERVICE_RUNNING, lost_.empty() ? "running realtime" : "running realtime without " + lost_names());
+      }
+      return;
+    }
     if (phase_ == Phase::kRunning && (st == msg::SERVICE_FAILED || st == msg::SERVICE_STOPPED)) {
       if (trace_) trace_->close();
       return finish(exit_code::kPeerFailed, s.service().to_string() + " is " + state_name(st) + " at step " +
@@ -279,8 +293,22 @@ class PlantService final : public Service {
     if (phase_ == Phase::kCollectingAnswers) maybe_end_with_metrics();
   }
 
+  // Realtime: a service lost mid-run; the loop goes on (the actuator_bank fails safe when commands
+  // stop, the plant integrates with the surfaces' latest positions).
+  void lose(const std::string& who, const std::string& why) {
+    if (!lost_.emplace(who, k_).second) return;
+    spdlog::warn("plant: {} lost at step {} ({}); realtime: the loop goes on without it", who, k_, why);
+    set_state(msg::SERVICE_RUNNING, "running realtime without " + lost_names());
+  }
+  std::string lost_names() const {
+    std::string n;
+    for (const auto& [who, step] : lost_) n += (n.empty() ? "" : ", ") + who + " (since step " + std::to_string(step) + ")";
+    return n;
+  }
+
   void on_peer_silent(const std::string& service) override {
     if (phase_ == Phase::kCollectingAnswers) return maybe_end_with_metrics();
+    if (phase_ == Phase::kRunning && mode_ == Mode::kRealtime) return lose(service, "service_status liveliness lost");
     if (trace_) trace_->close();
     std::string what = service + " went silent (service_status liveliness lost)";
     if (phase_ == Phase::kRunning) {
@@ -293,6 +321,7 @@ class PlantService final : public Service {
   void maybe_end_with_metrics() {
     for (std::string_view s : kServiceNames) {
       if (s == name::kPlant) continue;
+      if (lost_.count(std::string(s)) > 0) continue;  // lost and not back: no answer to wait for
       const auto it = peers().find(std::string(s));
       if (it == peers().end() || it->second.state() != msg::SERVICE_FINISHED) return;
     }
@@ -339,6 +368,9 @@ class PlantService final : public Service {
     io::write_metrics_json(path, m, scenario_.name, extra);
     spdlog::info("plant: wrote {}/trace.csv and {}", ctx_.options.out_dir, path);
 
+    if (!lost_.empty()) {
+      return finish(exit_code::kPeerFailed, "run complete, but lost and not back: " + lost_names());
+    }
     if (!unanswered.empty()) {
       return finish(exit_code::kPeerFailed, "run complete, but no FINISHED answer within " +
                                             fmt::format("{:g}", config_.finish_timeout_ms) + " ms from " + unanswered);
@@ -373,6 +405,7 @@ class PlantService final : public Service {
   std::vector<bool> answered_;
   std::vector<double> latency_us_;
   std::int64_t tick_overruns_ = 0;
+  std::map<std::string, std::int64_t> lost_;  // realtime: services lost mid-run and not back -> step
 };
 
 }  // namespace

@@ -40,3 +40,10 @@ fcs_integration_test(monitor                  120      test_monitor.sh          
 fcs_integration_test(lockstep_fault_stuck_reconfig    240  test_lockstep_matches_sim.sh  fault-stuck-left-elevon-wls-reconfig 80)
 fcs_integration_test(lockstep_fault_hardover_reconfig 240  test_lockstep_matches_sim.sh  fault-hardover-pitch-flap-wls-reconfig 81)
 fcs_integration_test(fault_cli                        120  test_fault_cli.sh  84)
+# Issue 6 (resilience), domain ids 110-119: in realtime, each service SIGKILLed mid-run and restarted,
+# then frozen (SIGSTOP) and resumed; the plant killed ends the run cleanly (docs/RESILIENCE.md).
+fcs_integration_test(kill_restart_guidance      90  test_kill_restart.sh  guidance 110)
+fcs_integration_test(kill_restart_controller    90  test_kill_restart.sh  controller 111)
+fcs_integration_test(kill_restart_allocator     90  test_kill_restart.sh  allocator 112)
+fcs_integration_test(kill_restart_actuator_bank 90  test_kill_restart.sh  actuator_bank 113)
+fcs_integration_test(kill_plant                 90  test_kill_restart.sh  plant 114)

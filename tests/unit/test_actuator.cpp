@@ -547,3 +547,47 @@ TEST(FaultStagePlug, DefaultStageChangesNothing) {
 
 }  // namespace
 }  // namespace fcs
+
+// ---------------------------------------------------------------- joining a running loop (docs/RESILIENCE.md)
+namespace fcs {
+namespace {
+
+TEST(CommandHolding, InvertsEachNonlinearityAtRest) {
+  // The command that holds gamma, run through the chain at rest, gives gamma back.
+  for (const ActuatorPreset& p : {dead_zone_preset(), backlash_preset(), none_preset(1.12)}) {
+    for (double gamma : {-0.3, -0.05, -1e-3, 0.0, 2e-3, 0.07, 0.4}) {
+      const double u = command_holding(p, gamma);
+      ActuatorChannel c(wide_limits(), p);
+      c.start_at_rest(u);
+      EXPECT_NEAR(c.output(), gamma, 1e-14) << "kind " << static_cast<int>(p.kind) << " gamma " << gamma;
+      EXPECT_DOUBLE_EQ(c.previous_command(), u);
+      // And it stays there when commanded u again (the backlash holds inside its gap).
+      EXPECT_NEAR(c.step(u, 0.0, 1e-3).output_rad, gamma, 1e-14);
+    }
+  }
+  // Dead zone: the band edge on gamma's side (eq. 7); zero inside the band holds zero.
+  const ActuatorPreset dz = dead_zone_preset();
+  EXPECT_DOUBLE_EQ(command_holding(dz, 0.112), 0.1 + 0.025);
+  EXPECT_DOUBLE_EQ(command_holding(dz, -0.112), -0.1 - 0.025);
+  EXPECT_DOUBLE_EQ(command_holding(dz, 0.0), 0.0);
+}
+
+TEST(StartAtRest, NoJumpFromWhereTheSurfaceIs) {
+  // A chain started at rest at u moves from there at its rate limit, not from the initial state.
+  const SurfaceLimits l = paper_limits()[0];
+  ActuatorChannel c(l, dead_zone_preset());
+  const double u = 0.2;
+  c.start_at_rest(u);
+  const double gamma0 = c.output();
+  EXPECT_NEAR(gamma0, 1.12 * (0.2 - 0.025), 1e-15);
+  const ActuatorStepReport r = c.step(-0.5, 0.0, 1e-3);  // a command far away: rate-limited from u
+  EXPECT_NEAR(r.command_rad, u - l.rate_limit_rad_s * 1e-3, 1e-15);
+  EXPECT_TRUE(r.rate_limited);
+  // Beyond the position limits: clipped there.
+  c.start_at_rest(10.0);
+  EXPECT_DOUBLE_EQ(c.previous_command(), l.position_max_rad);
+  EXPECT_LE(c.output(), l.position_max_rad);
+}
+
+}  // namespace
+}  // namespace fcs

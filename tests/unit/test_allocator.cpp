@@ -228,3 +228,25 @@ TEST(AllocationStage, BoxFollowsWhereTheActuatorCommandWillBe) {
 
 }  // namespace
 }  // namespace fcs
+
+namespace fcs {
+namespace {
+
+TEST(AllocationStage, RestartFromMovesTheRateBox) {
+  // An allocator joining a running loop restarts its rate box from the surfaces (docs/RESILIENCE.md).
+  const auto lim = test::paper_limits();
+  AllocationStage stage = make_stage(std::make_unique<WeightedPseudoInverse>(paper_Z(), SurfaceVector::Ones()), lim);
+  SurfaceVector u;
+  u << 0.1, -0.2, 0.05, 0.3, 2.0;  // the last beyond its 60 deg limit: clipped
+  stage.restart_from(u);
+  for (int i = 0; i < kSurfaces; ++i) {
+    const auto& L = lim[static_cast<std::size_t>(i)];
+    EXPECT_DOUBLE_EQ(stage.previous_command()[i], std::clamp(u[i], L.position_min_rad, L.position_max_rad));
+  }
+  const AllocationBounds box = allocation_bounds(lim, stage.previous_command(), 1e-3);
+  EXPECT_NEAR(box.lower[0], 0.1 - lim[0].rate_limit_rad_s * 1e-3, 1e-15);
+  EXPECT_NEAR(box.upper[1], -0.2 + lim[1].rate_limit_rad_s * 1e-3, 1e-15);
+}
+
+}  // namespace
+}  // namespace fcs

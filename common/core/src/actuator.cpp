@@ -12,6 +12,22 @@ double dead_zone(double u, double slope, double z_right, double z_left) {
   return 0.0;
 }
 
+double command_holding(const ActuatorPreset& preset, double gamma_rad) {
+  const double u = gamma_rad / preset.slope;
+  switch (preset.kind) {
+    case NonlinearityKind::kDeadZone:
+      if (gamma_rad > 0.0) return u + preset.deadzone_right_rad;
+      if (gamma_rad < 0.0) return u - preset.deadzone_left_rad;
+      return 0.0;
+    case NonlinearityKind::kBacklash:
+      // The output holds for any u in [gamma/phi + Z_l, gamma/phi + Z_r] (Z_l < 0 < Z_r).
+      return u + 0.5 * (preset.backlash_right_rad + preset.backlash_left_rad);
+    case NonlinearityKind::kNone:
+      break;
+  }
+  return u;
+}
+
 double Backlash::step(double u, double z_right, double z_left) {
   // eq. 10: the output is dragged up by phi (u - Z_r), down by phi (u - Z_l), and holds between.
   const double pushed_up = slope_ * (u - z_right);
@@ -50,6 +66,26 @@ double ActuatorChannel::nonlinearity(double u, const NonlinearityGrowth& growth)
   // Keeps the backlash memory where the surface is, so a backlash that appears later starts from here.
   backlash_.reset(out);
   return out;
+}
+
+void ActuatorChannel::start_at_rest(double u_rad) {
+  const double lo = limits_.position_min_rad, hi = limits_.position_max_rad;
+  u_prev_ = std::clamp(u_rad, lo, hi);
+  double out = 0.0;
+  switch (preset_.kind) {
+    case NonlinearityKind::kDeadZone:
+      out = dead_zone(u_prev_, preset_.slope, preset_.deadzone_right_rad, preset_.deadzone_left_rad);
+      break;
+    case NonlinearityKind::kBacklash:
+      // At rest inside the gap around u: the middle of what u can hold.
+      out = preset_.slope * (u_prev_ - 0.5 * (preset_.backlash_right_rad + preset_.backlash_left_rad));
+      break;
+    case NonlinearityKind::kNone:
+      out = preset_.slope * u_prev_;
+      break;
+  }
+  output_ = std::clamp(out, lo, hi);
+  backlash_.reset(output_);
 }
 
 ActuatorStepReport ActuatorChannel::step(double u_rad, double t_s, double dt_s) {

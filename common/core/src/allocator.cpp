@@ -250,6 +250,13 @@ void AllocationStage::set_health(int surface, const SurfaceAllocationHealth& h) 
   allocator_->set_effectiveness(Z);
 }
 
+void AllocationStage::restart_from(const SurfaceVector& command_rad) {
+  for (int i = 0; i < kSurfaces; ++i) {
+    const SurfaceLimits& l = limits_[static_cast<std::size_t>(i)];
+    previous_[i] = std::clamp(command_rad[i], l.position_min_rad, l.position_max_rad);
+  }
+}
+
 AllocationResult AllocationStage::allocate(const AxisVector& v, double dt_s) {
   AllocationBounds bounds = allocation_bounds(limits_, previous_, dt_s);
   AllocationResult r;

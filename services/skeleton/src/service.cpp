@@ -88,6 +88,7 @@ int Service::run() {
     Clock::time_point wake = next_status_;
     if (!ready_) wake = std::min(wake, match_deadline);
     if (auto w = next_wakeup()) wake = std::min(wake, *w);
+    for (const auto& [who, at] : silence_suspects_) wake = std::min(wake, at);
     EventQueue::Event event;
     lock.unlock();
     const bool got = events_.pop_until(wake, event);
@@ -95,6 +96,8 @@ int Service::run() {
     if (got) event();
     if (done_) break;
     const Clock::time_point now = Clock::now();
+    confirm_silences(now);
+    if (done_) break;
     if (auto w = next_wakeup(); w && now >= *w) on_wakeup(now);
     if (done_) break;
     if (!ready_ && now >= match_deadline) {
@@ -108,10 +111,10 @@ int Service::run() {
     }
   }
   spdlog::info("{} exits {}: state {}, deadline misses {} (requested {}, offered {}), rejected {} ({}), {} outputs, "
-               "{} samples superseded by newer ones",
+               "{} samples superseded by newer ones; input gaps: {}",
                name_, exit_code_, state_name(state_), deadline_misses(), bus_.requested_deadline_misses(),
                bus_.offered_deadline_misses(), rejections_.total(), rejections_.summary(), steps_processed_,
-               bus_.superseded_samples());
+               bus_.superseded_samples(), mode_ == Mode::kRealtime ? input_gap_summary() : std::string("n/a (lockstep)"));
   // Listener threads may be waiting for the lock; they must get it (and see done_) before their
   // readers can be deleted.
   lock.unlock();
@@ -136,7 +139,79 @@ void Service::check_ready() {
   spdlog::info("{}: every endpoint matched after {:.3f} s; READY", name_, after_s);
   set_state(msg::SERVICE_READY, "every endpoint matched");
   on_ready();
+  // Started (or restarted) while the run is on: join it now, at the current step, instead of
+  // waiting for the plant's next status (docs/RESILIENCE.md, own restart).
+  if (name_ != name::kPlant && state_ == msg::SERVICE_READY) {
+    const auto plant = peers_.find(std::string(name::kPlant));
+    if (plant != peers_.end() && plant->second.state() == msg::SERVICE_RUNNING) join_loop(plant->second);
+  }
 }
+
+void Service::join_loop(const msg::ServiceStatus& plant) {
+  spdlog::info("{}: the plant is RUNNING at step {}: joining the loop", name_, plant.loop().last_step());
+  set_state(msg::SERVICE_RUNNING, "in the loop");
+}
+
+std::size_t Service::add_input_watch(const char* topic_name) {
+  InputWatch w;
+  w.topic = topic_name;
+  w.producer = std::string(loop_topic_producer(topic_name));
+  inputs_.push_back(w);
+  return inputs_.size() - 1;
+}
+
+void Service::set_input_deadline(std::size_t watch, double deadline_s) { inputs_[watch].deadline_ms = deadline_s * 1e3; }
+
+bool Service::input_lost(const char* topic_name) const {
+  for (const InputWatch& w : inputs_) {
+    if (std::string_view(w.topic) == topic_name) return w.lost;
+  }
+  return false;
+}
+
+void Service::input_accepted(std::size_t watch, Clock::time_point received) {
+  InputWatch& w = inputs_[watch];
+  const Clock::time_point previous = w.last;
+  w.last = received;
+  w.started = true;
+  if (!w.lost) return;
+  w.lost = false;
+  const double gap_ms = std::chrono::duration<double, std::milli>(received - previous).count();
+  w.longest_gap_ms = std::max(w.longest_gap_ms, gap_ms);
+  if (w.gaps <= static_cast<std::uint64_t>(config_.input_gap_log_limit)) {
+    spdlog::info("{}: {} from {} back after {:.1f} ms", name_, w.topic, w.producer, gap_ms);
+  }
+  on_input_back(w.topic, gap_ms);
+}
+
+void Service::input_deadline_missed(std::size_t watch) {
+  InputWatch& w = inputs_[watch];
+  // Before the stream's first sample there is nothing to miss; once lost, it stays lost until a sample.
+  if (done_ || !w.started || w.lost) return;
+  // The miss is queued behind samples: one may have arrived since it was signalled.
+  const double silent_ms = std::chrono::duration<double, std::milli>(Clock::now() - w.last).count();
+  if (silent_ms < w.deadline_ms) return;
+  w.lost = true;
+  ++w.gaps;
+  const auto limit = static_cast<std::uint64_t>(config_.input_gap_log_limit);
+  if (w.gaps <= limit) {
+    spdlog::warn("{}: {} from {} missing: {:.1f} ms without a sample (deadline {:.1f} ms)", name_, w.topic, w.producer,
+                 silent_ms, w.deadline_ms);
+  } else if (w.gaps == limit + 1) {
+    spdlog::warn("{}: further gaps on {} are counted, not logged", name_, w.topic);
+  }
+  on_input_lost(w.topic);
+}
+
+std::string Service::input_gap_summary() const {
+  std::string s;
+  for (const InputWatch& w : inputs_) {
+    if (!s.empty()) s += ", ";
+    s += fmt::format("{} {} (longest {:.1f} ms)", w.topic, w.gaps, w.longest_gap_ms);
+  }
+  return s.empty() ? "none" : s;
+}
+
 
 void Service::set_state(msg::ServiceState state, const std::string& detail) {
   state_ = state;
@@ -218,6 +293,7 @@ void Service::record_output(std::int64_t step, double sim_time_s, Clock::time_po
 void Service::on_status_sample(const msg::ServiceStatus& s, const SampleMeta& meta) {
   const std::string who = s.service().to_string();
   if (who == name_) return;
+  silence_suspects_.erase(who);  // a sample: not silent
   const bool known = std::any_of(status_writers_.begin(), status_writers_.end(),
                                  [&](const auto& p) { return p.first == meta.publication_handle; });
   if (!known) status_writers_.emplace_back(meta.publication_handle, who);
@@ -231,14 +307,37 @@ void Service::on_status_sample(const msg::ServiceStatus& s, const SampleMeta& me
 }
 
 void Service::on_status_liveliness(const InstanceHandle& handle, bool alive) {
-  if (alive || done_) return;
+  if (done_) return;
   for (const auto& [h, who] : status_writers_) {
     if (!(h == handle)) continue;
+    if (alive) {
+      if (silence_suspects_.erase(who) > 0) spdlog::info("{}: {} is alive again (service_status liveliness)", name_, who);
+      return;
+    }
     const auto it = peers_.find(who);
     if (it != peers_.end() && terminal(it->second.state())) return;  // it said goodbye
+    // Confirmed only if it stays silent for silence_confirm_ms: a service that was itself frozen
+    // (SIGSTOP) sees every peer's lease lapse at once when it resumes, before their samples come in.
+    if (silence_suspects_.count(who) == 0) {
+      spdlog::warn("{}: {} service_status liveliness lapsed; silent unless it is back within {:g} ms", name_, who,
+                   config_.silence_confirm_ms);
+    }
+    silence_suspects_.emplace(who, Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                                      std::chrono::duration<double, std::milli>(config_.silence_confirm_ms)));
+    return;
+  }
+}
+
+void Service::confirm_silences(Clock::time_point now) {
+  for (auto it = silence_suspects_.begin(); it != silence_suspects_.end() && !done_;) {
+    if (now < it->second) {
+      ++it;
+      continue;
+    }
+    const std::string who = it->first;
+    it = silence_suspects_.erase(it);
     spdlog::error("{}: {} went silent (service_status liveliness lost)", name_, who);
     on_peer_silent(who);
-    return;
   }
 }
 
@@ -246,7 +345,7 @@ void Service::on_peer_status(const msg::ServiceStatus& s) {
   if (s.service().to_string() != name::kPlant) return;
   switch (s.state()) {
     case msg::SERVICE_RUNNING:
-      if (state_ == msg::SERVICE_READY) set_state(msg::SERVICE_RUNNING, "in the loop");
+      if (state_ == msg::SERVICE_READY) join_loop(s);
       break;
     case msg::SERVICE_FINISHED:
       finish(exit_code::kOk, "the plant finished the run");

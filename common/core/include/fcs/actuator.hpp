@@ -32,6 +32,12 @@ struct ActuatorPreset {
 // Dead zone, eq. 7: exactly 0 inside (-z_l, z_r), slope phi outside.
 double dead_zone(double u, double slope, double z_right, double z_left);
 
+// The command that holds a healthy surface of this preset at gamma (rad) at rest: the inverse of the
+// input nonlinearity (dead zone: gamma/phi shifted by the band edge on gamma's side; backlash: gamma/phi
+// plus the middle of the gap; none: gamma/phi). For a service that joins a running loop and must start
+// from where the surfaces are (docs/RESILIENCE.md).
+double command_holding(const ActuatorPreset& preset, double gamma_rad);
+
 // Backlash, eq. 10, with memory. The output follows phi (u - Z_r) while the input pushes it up,
 // phi (u - Z_l) while it pushes it down, and holds inside the gap.
 class Backlash {
@@ -104,6 +110,11 @@ class ActuatorChannel {
   FaultStage* fault_stage() const { return fault_.get(); }
   // Removes any fault stage (a cleared fault restores the healthy chain).
   void clear_fault() { fault_.reset(); }
+  // Starts the chain at rest at command u (clipped to the position limits): the previous command is
+  // u and the surface sits where u holds it (nonlinearity at u, clipped; the backlash memory there, the
+  // lag settled). A restarted actuator_bank joining a running loop does this with its first command,
+  // so the surfaces do not jump back to the initial state (docs/RESILIENCE.md).
+  void start_at_rest(double u_rad);
 
  private:
   double nonlinearity(double u, const NonlinearityGrowth& growth);

@@ -127,6 +127,9 @@ class AllocationStage {
   bool reconfiguration() const { return reconfiguration_; }
   Allocator& allocator() { return *allocator_; }
   const SurfaceVector& previous_command() const { return previous_; }
+  // Restarts the rate box from these commands (clipped to the position limits): an allocator that
+  // joins a running loop, or resumes after its input stopped, starts from where the surfaces are.
+  void restart_from(const SurfaceVector& command_rad);
 
  private:
   std::unique_ptr<Allocator> allocator_;

@@ -40,6 +40,9 @@ struct ServicesConfig {
   double failsafe_hold_ms = 0.0;    // actuator_bank: hold the last command this long before slewing
   double fault_ack_timeout_s = 0.0; // fcs-fault: how long to wait for actuator_bank's acknowledgement
   int rejection_log_limit = 0;      // per topic and reason: rejections logged one by one, the rest counted
+  double surface_state_hold_after_ms = 0.0;  // allocator, realtime: surface_state missing this long -> hold the command
+  double silence_confirm_ms = 0.0;  // a peer's status lease lapsed: declared silent if not back within this
+  int input_gap_log_limit = 0;      // realtime, per input topic: gaps (deadline missed) logged one by one, the rest counted
   SampleLimits limits;
   LaunchTimings launch;
   MonitorTimings monitor;

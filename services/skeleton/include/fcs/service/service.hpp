@@ -72,6 +72,12 @@ class Service {
   virtual void on_peer_status(const msg::ServiceStatus& status);
   // Another service's status writer lost liveliness before it finished. Default: fail if it is the plant.
   virtual void on_peer_silent(const std::string& service);
+  // Realtime (docs/RESILIENCE.md): a loop input that had started missed its deadline -- no sample for
+  // longer than the topic's deadline period -- (lost), or its first sample after that arrived (back,
+  // gap_ms after the last one). The skeleton has logged it naming the producer; both run before the
+  // sample's own handler (back) or on the service thread (lost).
+  virtual void on_input_lost(const char* /*topic_name*/) {}
+  virtual void on_input_back(const char* /*topic_name*/, double /*gap_ms*/) {}
   // When on_wakeup() should run next (none: only events drive the service).
   virtual std::optional<Clock::time_point> next_wakeup() const { return std::nullopt; }
   virtual void on_wakeup(Clock::time_point /*now*/) {}
@@ -101,6 +107,8 @@ class Service {
   // The scenario's step count and dt, as gates need them.
   StepGate make_gate() const { return StepGate(scenario_.steps(), scenario_.step_s, mode_ == Mode::kLockstep); }
   bool ready() const { return ready_; }
+  // Realtime: this loop input is lost (its deadline missed, no sample since).
+  bool input_lost(const char* topic_name) const;
 
   const std::string name_;
   const RunContext ctx_;
@@ -113,8 +121,29 @@ class Service {
  private:
   void publish_status();
   void check_ready();
+  // READY, and the plant RUNNING: RUNNING too (at step 0, or at the current step after a restart).
+  void join_loop(const msg::ServiceStatus& plant);
   void on_status_sample(const msg::ServiceStatus& s, const SampleMeta& meta);
   void on_status_liveliness(const InstanceHandle& handle, bool alive);
+  void confirm_silences(Clock::time_point now);
+  std::map<std::string, Clock::time_point> silence_suspects_;  // lease lapsed -> when to confirm it
+  // The loop inputs' gap watch (realtime): one per subscribe_loop.
+  struct InputWatch {
+    const char* topic;
+    std::string producer;
+    double deadline_ms = 0.0;
+    bool started = false;  // a sample was accepted (no gap is reported before the stream starts)
+    bool lost = false;
+    Clock::time_point last;  // the last accepted sample
+    std::uint64_t gaps = 0;
+    double longest_gap_ms = 0.0;
+  };
+  std::size_t add_input_watch(const char* topic_name);
+  void set_input_deadline(std::size_t watch, double deadline_s);
+  void input_accepted(std::size_t watch, Clock::time_point received);
+  void input_deadline_missed(std::size_t watch);
+  std::string input_gap_summary() const;
+  std::vector<InputWatch> inputs_;
 
   // Held by whichever thread runs a handler: the service thread (events, wake-ups) or a listener
   // thread (loop samples). Every member of a service is touched only under it.
@@ -147,14 +176,20 @@ template <class T>
 Reader<T>& Service::subscribe_loop(const char* topic_name, StepGate& gate,
                                    std::function<void(const T&, const SampleMeta&)> on_accepted) {
   // Lockstep handles every sample; realtime only the newest of those that arrived together.
-  return bus_.reader<T>(topic_name, profile::loop_reader(mode_), {std::string(loop_topic_producer(topic_name))},
+  const std::size_t watch = add_input_watch(topic_name);
+  Reader<T>& reader = bus_.reader<T>(topic_name, profile::loop_reader(mode_), {std::string(loop_topic_producer(topic_name))},
                         mode_ == Mode::kLockstep ? Dispatch::kInline : Dispatch::kInlineNewest,
-                        [this, topic_name, &gate, on_accepted = std::move(on_accepted)](const T& s, const SampleMeta& meta) {
+                        [this, topic_name, &gate, watch, on_accepted = std::move(on_accepted)](const T& s, const SampleMeta& meta) {
                           if (auto v = check_values(s, config_.limits)) return reject(topic_name, *v);
                           if (auto v = gate.check(s.step(), s.sim_time_s())) return reject(topic_name, *v);
                           gate.accept(s.step());
+                          input_accepted(watch, meta.received);
                           on_accepted(s, meta);
                         });
+  // Realtime loop profiles carry a deadline (lockstep ones none: the plant's step timeout covers stalls).
+  set_input_deadline(watch, reader.deadline_s());
+  if (mode_ == Mode::kRealtime) reader.on_deadline_missed([this, watch] { input_deadline_missed(watch); });
+  return reader;
 }
 
 // The common main(): parses `--scenario FILE [--domain N] [--mode lockstep|realtime]
