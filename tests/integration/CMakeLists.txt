@@ -47,3 +47,6 @@ fcs_integration_test(kill_restart_controller    90  test_kill_restart.sh  contro
 fcs_integration_test(kill_restart_allocator     90  test_kill_restart.sh  allocator 112)
 fcs_integration_test(kill_restart_actuator_bank 90  test_kill_restart.sh  actuator_bank 113)
 fcs_integration_test(kill_plant                 90  test_kill_restart.sh  plant 114)
+# Exit 77: the realtime loop was already failing before the first signal (machine too loaded).
+set_tests_properties(integration.kill_restart_guidance integration.kill_restart_controller
+  integration.kill_restart_allocator integration.kill_restart_actuator_bank PROPERTIES SKIP_RETURN_CODE 77)

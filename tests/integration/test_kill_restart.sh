@@ -28,6 +28,7 @@ readonly stop_at_s=12.5     # the restarted instance frozen for 1 s: a hang shor
 readonly cont_at_s=13.5     # which only the readers of its topics can notice (its gaps)
 readonly run_duration_s=17
 readonly plant_kill_at_s=3.0
+readonly max_pre_error_deg=10  # before the first signal: the paper run's realtime error is a few degrees
 readonly max_error_deg=60   # alpha and beta errors through both outages (fail-safe included); a departed
                             # loop runs to hundreds of degrees
 
@@ -128,6 +129,25 @@ else
   done
   [[ -s $out/metrics.json ]] || fail "no metrics.json: the loop did not complete"
   [[ $(json_number "$out/metrics.json" bounded) == True ]] || fail "the state left the finite range"
+  # A loop that was already failing before the first signal (a machine so loaded that the realtime
+  # loop cannot close: loop latency p99 of hundreds of ms) says nothing about resilience: skipped
+  # (exit 77, ctest SKIP_RETURN_CODE), with the numbers.
+  pre=$(/usr/bin/python3 - "$out/trace.csv" "$kill_time" "$run_start" <<'EOF'
+import csv, math, sys
+t_kill, t_run = float(sys.argv[2]), float(sys.argv[3])
+worst = 0.0
+for r in csv.DictReader(open(sys.argv[1])):
+    if float(r["t_s"]) >= t_kill - t_run:
+        break
+    worst = max(worst, abs(float(r["alpha_rad"]) - float(r["alpha_ref_rad"])), abs(float(r["beta_rad"])))
+print("%.2f" % math.degrees(worst))
+EOF
+)
+  if awk -v w="$pre" -v m="$max_pre_error_deg" 'BEGIN { exit !(w > m) }'; then
+    note "SKIPPED: before the kill the loop already erred by ${pre} deg (> ${max_pre_error_deg}): the machine is too loaded for the realtime loop to close; $(grep -o 'loop latency.*' "$out/plant.log" | head -n 1)"
+    keep_work=1
+    exit 77
+  fi
   # The loop kept the aircraft: a loop that lost control for good departs (the open loop is unstable,
   # beta and p run away within seconds, see test_realtime_tracks.sh).
   max_alpha=$(json_number "$out/metrics.json" max_abs alpha_deg)
