@@ -1,13 +1,16 @@
 #!/usr/bin/env bash
 # deploy/launch.sh: one scenario across the five FCS service processes (SPEC §2, §8).
 #   launch.sh --scenario FILE [--mode lockstep|realtime] [--domain N] [--out DIR]
-#             [--record FILE.mcap] [--services-config FILE] [--order ORDER] [--start-gap-ms MS]
+#             [--record FILE.mcap | --await-recorder] [--services-config FILE] [--order ORDER]
+#             [--start-gap-ms MS]
 # Starts fcs-plant, fcs-guidance, fcs-controller, fcs-allocator and fcs-actuator-bank (any order
 # works: the plant starts step 0 only once all five are READY), waits for the run, and stops
 # everything (SIGTERM, then SIGKILL after launch.stop_timeout_s) on completion, on a failure or on
 # Ctrl-C. DIR gets every service's log (<service>.log) plus trace.csv and metrics.json, and
-# <service>.pid while the run lasts. --record starts fcs-record first (log: DIR/record.log) and
-# closes the recording (SIGINT) once the services have stopped.
+# <service>.pid while the run lasts. --record starts fcs-record first (log: DIR/record.log), makes
+# every service wait for it (--await-recorder) so the recording holds the run from step 0, and
+# closes the recording (SIGINT) once the services have stopped. --await-recorder makes them wait for
+# an fcs-record started by someone else.
 # Exit status: 0 when every service exited 0; 2 for a missing or malformed scenario or config;
 # 3 when the run stalled; 1 for any other failure; 130 when interrupted. A failure names the
 # service that caused it: services that stop because another one failed exit 4 and are not blamed.
@@ -19,7 +22,8 @@ bin_dir=${FCS_BIN_DIR:-$repo/build/bin}
 readonly services=(plant guidance controller allocator actuator_bank)
 
 usage() {
-  sed -n '2,11p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'
+  # The header comment, up to `set -uo pipefail`.
+  awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "${BASH_SOURCE[0]}"
   cat <<EOF
 ORDER is a comma-separated list of the five services, or 'reverse' or 'random'
 (default: actuator_bank,allocator,controller,guidance,plant). MS delays each start.
@@ -35,6 +39,7 @@ die() {
 }
 
 scenario="" mode="lockstep" domain="" out_dir="" services_config="" order="" start_gap_ms=0 record=""
+await_recorder=0
 while [[ $# -gt 0 ]]; do
   case $1 in
     --scenario) scenario=${2:-}; shift 2 ;;
@@ -42,6 +47,7 @@ while [[ $# -gt 0 ]]; do
     --domain) domain=${2:-}; shift 2 ;;
     --out) out_dir=${2:-}; shift 2 ;;
     --record) record=${2:-}; shift 2 ;;
+    --await-recorder) await_recorder=1; shift ;;
     --services-config) services_config=${2:-}; shift 2 ;;
     --order) order=${2:-}; shift 2 ;;
     --start-gap-ms) start_gap_ms=${2:-}; shift 2 ;;
@@ -56,12 +62,6 @@ done
 [[ -z $domain || $domain =~ ^[0-9]+$ ]] || die 2 "--domain: expected a whole number, got '$domain'"
 [[ $start_gap_ms =~ ^[0-9]+$ ]] || die 2 "--start-gap-ms: expected a whole number, got '$start_gap_ms'"
 [[ -z $record || $record == *.mcap ]] || die 2 "--record: expected a FILE.mcap, got '$record'"
-if [[ -n $record && -z $order ]]; then
-  # The plant does not wait for the recorder: starting the plant first and the others after it
-  # gives the recorder the whole start-up to match every writer before step 0.
-  order=plant,actuator_bank,allocator,controller,guidance
-  [[ $start_gap_ms -gt 0 ]] || start_gap_ms=300
-fi
 
 binary_of() { echo "$bin_dir/fcs-${1//_/-}"; }
 for s in "${services[@]}"; do
@@ -71,6 +71,8 @@ done
 common_args=(--scenario "$scenario" --mode "$mode")
 [[ -n $domain ]] && common_args+=(--domain "$domain")
 [[ -n $services_config ]] && common_args+=(--services-config "$services_config")
+# Recording: every service waits for fcs-record's readers before READY, so step 0 is recorded.
+[[ -n $record || $await_recorder == 1 ]] && common_args+=(--await-recorder)
 
 # The plant loads scenario, services config and QoS profiles exactly as the run will: a bad file
 # stops everything here, with the loader's reason, before any process starts.

@@ -15,8 +15,10 @@
 // One thread takes from every reader through a WaitSet and writes the file; the DDS receive
 // threads only queue. Loop samples DDS reports lost or rejected, gaps in a publisher's sequence
 // numbers, and the samples it wrote before the recorder matched it (its first sequence number is
-// not 1) are counted per topic and reported at the end (and in --stats-json). The plant does not
-// wait for the recorder: start it before the services. On the keyed state topics the writers keep
+// not 1) are counted per topic and reported at the end (and in --stats-json). Services started
+// with --await-recorder (deploy/launch.sh --record) wait for this recorder before step 0, so none
+// are missed; without it, start the recorder first and expect the first steps may be missed.
+// On the keyed state topics the writers keep
 // the latest sample per instance only, so what DDS reports lost there was superseded; reported
 // as such.
 // Chunks close at --chunk-size or --chunk-interval-s, whichever comes first: a recorder killed
@@ -123,7 +125,7 @@ class Recorder {
     dds::DomainParticipantQos pqos;
     if (factory->get_participant_qos_from_profile(fcs::service::profile::kParticipant, pqos) != ReturnCode_t::RETCODE_OK)
       throw std::runtime_error(std::string("QoS profile ") + fcs::service::profile::kParticipant + " is missing");
-    pqos.name("fcs-record");
+    pqos.name(std::string(fcs::service::name::kRecorder).c_str());  // the services' --await-recorder waits for this name
     enlarge_receive_buffers(pqos);
     participant_ = factory->create_participant(static_cast<dds::DomainId_t>(domain), pqos);
     if (participant_ == nullptr) throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(domain));

@@ -382,6 +382,9 @@ int service_main(int argc, char** argv, const ServiceInfo& info, const ServiceFa
   app.add_option("--services-config", options.services_config_path,
                  "services YAML (default: services.yaml next to the scenario's directory)");
   if (info.with_out_dir) app.add_option("--out", options.out_dir, "output directory for trace.csv and metrics.json");
+  app.add_flag("--await-recorder", options.await_recorder,
+               "report READY only once fcs-record also reads every loop topic this service writes, so that a "
+               "recording starts at step 0 (deploy/launch.sh --record passes it)");
   app.add_flag("--check", check_only, "load and validate scenario, services config and QoS profiles, then exit");
   try {
     app.parse(argc, argv);

@@ -41,6 +41,9 @@ struct ServiceOptions {
   int domain_id = 0;
   Mode mode = Mode::kLockstep;
   std::string out_dir;  // plant only: where trace.csv and metrics.json go
+  // Every loop writer also waits for fcs-record's reader before the service reports READY, so a
+  // recording holds the run from step 0 (deploy/launch.sh --record passes --await-recorder).
+  bool await_recorder = false;
 };
 
 struct RunContext {
@@ -89,7 +92,9 @@ class Service {
   Reader<T>& subscribe_loop(const char* topic_name, StepGate& gate, std::function<void(const T&, const SampleMeta&)> on_accepted);
   template <class T>
   Writer<T>& publish_loop(const char* topic_name) {
-    return bus_.writer<T>(topic_name, profile::loop_writer(mode_), loop_topic_readers(topic_name, mode_));
+    std::vector<std::string> readers = loop_topic_readers(topic_name, mode_);
+    if (ctx_.options.await_recorder) readers.emplace_back(name::kRecorder);
+    return bus_.writer<T>(topic_name, profile::loop_writer(mode_), std::move(readers));
   }
   // Counts and logs a rejected sample (also for checks a service makes itself).
   void reject(const char* topic_name, const Verdict& verdict);

@@ -30,6 +30,8 @@ inline constexpr std::string_view kGuidance = "guidance";
 inline constexpr std::string_view kController = "controller";
 inline constexpr std::string_view kAllocator = "allocator";
 inline constexpr std::string_view kActuatorBank = "actuator_bank";
+// The participant name of fcs-record (not a service: it publishes no status), awaited by --await-recorder.
+inline constexpr std::string_view kRecorder = "fcs-record";
 }  // namespace name
 inline constexpr std::array<std::string_view, 5> kServiceNames = {name::kPlant, name::kGuidance, name::kController,
                                                                    name::kAllocator, name::kActuatorBank};
