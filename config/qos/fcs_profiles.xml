@@ -226,6 +226,15 @@
           </announcement_period>
         </liveliness>
       </qos>
+      <!-- A lost status sample (UDP loopback drops under load) is repaired at the next heartbeat:
+           often enough that a final FINISHED is repaired within final_status_ack_timeout_ms
+           (config/services.yaml), before its writer exits (the Fast DDS default is 3 s). -->
+      <times>
+        <heartbeatPeriod>
+          <sec>0</sec>
+          <nanosec>100000000</nanosec>
+        </heartbeatPeriod>
+      </times>
     </data_writer>
     <data_reader profile_name="fcs_status_reader">
       <topic>
