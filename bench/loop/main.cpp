@@ -5,7 +5,8 @@
 //      a shorter duration, its own domain): loop latency from the plant's metrics.json, tick
 //      overruns, CPU and peak resident memory per service sampled from /proc/<pid> while it runs;
 //   3. the lockstep paper scenario (20 s sim) over DDS: steps per second against the ping-pong bound;
-//   4. the in-process fcs-sim on the same scenario (real-time factor).
+//   4. the in-process fcs-sim on the same scenario (real-time factor);
+//   5. (2b) the realtime loop again, recorded by fcs-record: recorder_latency_ratio = its p50 / 2.'s.
 // --json prints one JSON object with every figure, latency_ratio, lockstep_ratio and the targets.
 // Not a test: a benchmark; missed targets are reported, the exit status is 0 whenever it measured.
 #include "../pingpong/pingpong.hpp"
@@ -140,13 +141,14 @@ struct RunResult {
 };
 
 RunResult run_launch(const fs::path& src, const fs::path& scenario, const char* mode, int domain, const fs::path& out,
-                     double steady_skip_s) {
+                     double steady_skip_s, const std::vector<std::string>& extra_args) {
   RunResult r;
-  const fs::path log = out.parent_path() / (std::string("launch-") + mode + ".log");
+  const fs::path log = out.parent_path() / ("launch-" + out.filename().string() + ".log");
   const auto t0 = Clock::now();
-  const pid_t pid = spawn({(src / "deploy" / "launch.sh").string(), "--scenario", scenario.string(), "--mode", mode,
-                           "--domain", std::to_string(domain), "--out", out.string()},
-                          log);
+  std::vector<std::string> args{(src / "deploy" / "launch.sh").string(), "--scenario", scenario.string(), "--mode", mode,
+                                "--domain", std::to_string(domain), "--out", out.string()};
+  args.insert(args.end(), extra_args.begin(), extra_args.end());
+  const pid_t pid = spawn(args, log);
   if (pid < 0) return r;
   const long hz = sysconf(_SC_CLK_TCK);
   std::map<std::string, pid_t> pids;
@@ -199,11 +201,12 @@ RunResult run_launch(const fs::path& src, const fs::path& scenario, const char* 
 }
 
 // A run that fails (on a loaded machine a service can miss its liveliness lease) is tried once more.
-RunResult run_launch_retry(const fs::path& src, const fs::path& scenario, const char* mode, int domain, const fs::path& out) {
-  RunResult r = run_launch(src, scenario, mode, domain, out, 1.5);
+RunResult run_launch_retry(const fs::path& src, const fs::path& scenario, const char* mode, int domain, const fs::path& out,
+                           const std::vector<std::string>& extra_args = {}) {
+  RunResult r = run_launch(src, scenario, mode, domain, out, 1.5, extra_args);
   if (r.exit_status != 0) {
     fs::rename(out, out.string() + "-failed-attempt");
-    r = run_launch(src, scenario, mode, domain, out, 1.5);
+    r = run_launch(src, scenario, mode, domain, out, 1.5, extra_args);
     r.attempts = 2;
   }
   return r;
@@ -242,17 +245,18 @@ struct Target {
 
 int main(int argc, char** argv) {
   CLI::App app{"fcs-bench-loop: the five-service loop against the raw Fast DDS ping-pong floor, in one run"};
-  bool json = false, skip_lockstep = false;
+  bool json = false, skip_lockstep = false, skip_recorder = false;
   double seconds = 10.0;
   int domain = 60;
   std::size_t count = 5000;
   std::string keep;
   app.add_flag("--json", json, "print one JSON object");
   app.add_option("--seconds", seconds, "realtime loop duration (sim = wall seconds)")->capture_default_str();
-  app.add_option("--domain", domain, "first of the three DDS domain ids used (ping-pong, realtime, lockstep)")->capture_default_str();
+  app.add_option("--domain", domain, "first of the four DDS domain ids used (ping-pong, realtime, lockstep, realtime recorded)")->capture_default_str();
   app.add_option("--count", count, "ping-pong round trips per phase")->capture_default_str();
   app.add_option("--keep", keep, "keep the run directories (logs, traces, RTT dump) in this directory");
   app.add_flag("--skip-lockstep", skip_lockstep, "leave out the lockstep and fcs-sim runs");
+  app.add_flag("--skip-recorder", skip_recorder, "leave out the realtime run recorded by fcs-record");
   CLI11_PARSE(app, argc, argv);
 
   const fs::path src = FCS_SOURCE_DIR;
@@ -298,6 +302,21 @@ int main(int argc, char** argv) {
   const double rt_deadline_misses = json_number(rt.metrics, "deadline_misses");
   const double latency_ratio = lat_p50 / (2.0 * pp.paced.p50_us);
 
+  // 2b. The same realtime loop recorded by fcs-record (deploy/launch.sh --record): what recording
+  // costs the loop (issue 5: < 5 % at p50).
+  double rec_p50 = NAN, rec_p99 = NAN, recorder_latency_ratio = NAN;
+  int rec_status = -1, rec_attempts = 0;
+  if (!skip_recorder) {
+    note("realtime loop with fcs-record");
+    const auto rec = run_launch_retry(src, rt_scn, "realtime", domain + 3, tmp / "realtime-recorded",
+                                      {"--record", (tmp / "realtime-recorded.mcap").string()});
+    rec_status = rec.exit_status;
+    rec_attempts = rec.attempts;
+    rec_p50 = json_number(rec.metrics, "p50");
+    rec_p99 = json_number(rec.metrics, "p99");
+    recorder_latency_ratio = rec_p50 / lat_p50;
+  }
+
   // 3. Lockstep paper scenario, 20 s sim.
   double ls_steps = NAN, ls_run_wall = NAN, ls_total_wall = NAN, ls_sps = NAN, sim_wall = NAN;
   int ls_status = -1, sim_status = -1, ls_attempts = 0;
@@ -326,6 +345,10 @@ int main(int argc, char** argv) {
   std::vector<Target> targets;
   targets.push_back({"loop_p50_vs_floor", "latency_ratio <= 1.25", latency_ratio, 1.25, latency_ratio <= 1.25});
   targets.push_back({"loop_p99_us", "loop p99 < 1000 us at 1 kHz", lat_p99, 1000, lat_p99 < 1000});
+  if (!skip_recorder) {
+    targets.push_back({"recorder_latency_ratio", "recorded / unrecorded loop p50 < 1.05", recorder_latency_ratio, 1.05,
+                       recorder_latency_ratio < 1.05});
+  }
   if (!skip_lockstep) {
     targets.push_back({"lockstep_vs_floor", "lockstep_ratio >= 0.8", lockstep_ratio, 0.8, lockstep_ratio >= 0.8});
     targets.push_back({"lockstep_20s_wall_s", "20 s paper scenario, five processes, < 10 s wall", ls_run_wall, 10, ls_run_wall < 10});
@@ -377,6 +400,10 @@ int main(int argc, char** argv) {
     std::printf("  \"latency_ratio\": %s,\n  \"latency_ratio_rule\": \"loop p50 / (2 x paced 1 kHz ping-pong p50)\",\n",
                 num(latency_ratio).c_str());
     std::printf("  \"lockstep_ratio\": %s,\n", num(lockstep_ratio).c_str());
+    std::printf("  \"realtime_recorded\": {\"attempts\": %d, \"exit_status\": %d, \"loop_latency_us\": {\"p50\": %s, \"p99\": %s}},\n",
+                rec_attempts, rec_status, num(rec_p50).c_str(), num(rec_p99).c_str());
+    std::printf("  \"recorder_latency_ratio\": %s,\n  \"recorder_latency_ratio_rule\": \"loop p50 with fcs-record / without\",\n",
+                num(recorder_latency_ratio).c_str());
     std::printf("  \"targets\": {");
     first = true;
     for (const auto& t : targets) {
@@ -402,6 +429,10 @@ int main(int argc, char** argv) {
       std::printf("  %-14s %8.2f %10.1f %10.1f\n", s.c_str(), f.cpu_s, f.cpu_pct_steady, f.hwm_mb);
     }
     std::printf("  latency_ratio = p50 / (2 x paced RTT p50) = %.2f\n\n", latency_ratio);
+    if (!skip_recorder) {
+      std::printf("realtime loop recorded by fcs-record (exit %d, attempts %d): latency p50 %.1f us, p99 %.1f us; "
+                  "recorder_latency_ratio = %.3f\n\n", rec_status, rec_attempts, rec_p50, rec_p99, recorder_latency_ratio);
+    }
     if (!skip_lockstep) {
       std::printf("lockstep paper scenario, 20 s sim (exit %d, attempts %d): %.0f steps in %.2f s (launch total %.2f s) = %.0f steps/s\n", ls_status,
                   ls_attempts, ls_steps, ls_run_wall, ls_total_wall, ls_sps);
