@@ -65,7 +65,7 @@ AircraftModel load_aircraft(const std::string& path) {
     SurfaceLimits& l = m.limits[static_cast<std::size_t>(i)];
     const double lo = d.number(s, pre, "position_min_deg");
     const double hi = d.number(s, pre, "position_max_deg");
-    if (!(hi > lo)) d.fail(pre + ".position_max_deg", "a number greater than position_min_deg (" + std::to_string(lo) + ")", s["position_max_deg"]);
+    if (!(hi > lo)) d.fail(pre + ".position_max_deg", "a number greater than position_min_deg (" + s["position_min_deg"].Scalar() + ")", s["position_max_deg"]);
     const double rate = d.positive(s, pre, "rate_limit_deg_s");
     const double fs_pos = d.number(s, pre, "failsafe_position_deg");
     if (fs_pos < lo || fs_pos > hi) d.fail(pre + ".failsafe_position_deg", "a number within [position_min_deg, position_max_deg]", s["failsafe_position_deg"]);
@@ -147,7 +147,7 @@ AllocatorConfig load_allocator(const std::string& path) {
 }
 
 namespace {
-std::vector<ScheduledFault> load_faults(const Doc& d, const AircraftModel& aircraft) {
+std::vector<ScheduledFault> load_faults(const Doc& d, const AircraftModel& aircraft, double duration_s) {
   std::vector<ScheduledFault> out;
   const YAML::Node list = d.child(d.root(), "", "faults");
   if (!list.IsSequence()) d.fail("faults", "a list of faults {surface, type, at_s, ...} (or [])", list);
@@ -168,6 +168,15 @@ std::vector<ScheduledFault> load_faults(const Doc& d, const AircraftModel& aircr
     s.type = *fault_type_from_name(type);
     s.id = e["id"].IsDefined() ? d.string(e, pre, "id") : d.path() + ":" + pre;
     s.activation_s = d.non_negative(e, pre, "at_s");
+    // A fault that would start after the run ends is a mistake in the file, not a no-op.
+    if (!(s.activation_s < duration_s)) d.fail(pre + ".at_s", "a time within the run [0, duration_s)", e["at_s"]);
+    if (e["id"].IsDefined()) {
+      for (std::size_t j = 0; j < out.size(); ++j) {
+        if (out[j].spec.id == s.id) {
+          d.fail_msg(pre + ".id", "'" + s.id + "' is already the id of faults[" + std::to_string(j) + "]");
+        }
+      }
+    }
     s.duration_s = e["duration_s"].IsDefined() ? d.non_negative(e, pre, "duration_s") : 0.0;
     switch (s.type) {
       case FaultType::kStuck:
@@ -300,7 +309,7 @@ Scenario load_scenario(const std::string& path) {
     steps.push_back(st);
   }
   s.reference = ReferenceProfile(std::move(steps));
-  s.faults = load_faults(d, s.aircraft);
+  s.faults = load_faults(d, s.aircraft, s.duration_s);
   return s;
 }
 

@@ -32,7 +32,14 @@ ServicesConfig load_services_config(const std::string& path) {
   ServicesConfig c;
   c.source_file = path;
   const fs::path qos = fs::path(path).parent_path() / d.string(root, "", "qos_profiles_file");
-  if (!fs::is_regular_file(qos)) d.fail_msg("qos_profiles_file", "no such file: " + qos.string());
+  const std::string qos_name = root["qos_profiles_file"].Scalar();
+  if (!fs::exists(qos)) {
+    d.fail_msg("qos_profiles_file", "expected an existing QoS profile file, got '" + qos_name + "' (" + qos.string() + ": no such file)");
+  }
+  if (!fs::is_regular_file(qos)) {
+    d.fail_msg("qos_profiles_file",
+               "expected an existing QoS profile file, got '" + qos_name + "' (" + qos.string() + ": not a regular file)");
+  }
   c.qos_profiles_file = qos.lexically_normal().string();
   // DDS domain ids are 0..232 (the RTPS port mapping runs out above).
   c.default_domain_id = d.integer(root, "", "default_domain_id", 0, 232);

@@ -8,11 +8,13 @@
 #include <Eigen/Dense>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <initializer_list>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace fcs::config::detail {
 
@@ -41,6 +43,7 @@ class YamlDoc {
       throw ConfigError(os.str());
     }
     if (!root_.IsMap()) throw ConfigError(path + ": expected a mapping of keys at the top level, got " + kind_of(root_));
+    refuse_duplicate_keys(root_, "");
   }
   const YAML::Node& root() const { return root_; }
   const std::string& path() const { return path_; }
@@ -68,6 +71,25 @@ class YamlDoc {
     if (key.IsScalar() || key.IsNull()) return key.as<std::string>();
     throw ConfigError(path_ + ": " + (prefix.empty() ? std::string("a top-level key") : "a key under '" + prefix + "'") +
                       " is " + kind_of(key) + ", expected a plain name");
+  }
+
+  // yaml-cpp keeps both entries of a key written twice and answers lookups with the first: the
+  // second would be silently ignored. Refused anywhere in the document.
+  void refuse_duplicate_keys(const YAML::Node& n, const std::string& prefix) const {
+    if (n.IsSequence()) {
+      for (std::size_t i = 0; i < n.size(); ++i) refuse_duplicate_keys(n[i], prefix + "[" + std::to_string(i) + "]");
+      return;
+    }
+    if (!n.IsMap()) return;
+    std::vector<std::string> seen;
+    for (const auto& kv : n) {
+      const std::string k = key_name(kv.first, prefix);
+      if (std::find(seen.begin(), seen.end(), k) != seen.end()) {
+        throw ConfigError(path_ + ": key '" + join(prefix, k) + "' appears twice");
+      }
+      seen.push_back(k);
+      refuse_duplicate_keys(kv.second, join(prefix, k));
+    }
   }
 
   // Rejects keys the schema does not know (typos would otherwise be silently ignored).
