@@ -11,7 +11,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <deque>
 #include <optional>
 #include <string_view>
 
@@ -64,8 +63,8 @@ class AllocatorService final : public Service {
   }
 
   // Realtime resilience (docs/RESILIENCE.md). surface_state missing for surface_state_hold_after_ms
-  // (the actuator_bank lost or hung, not a late sample): hold the command of the step the surfaces
-  // last reported, so that the surfaces -- frozen where the bank left them -- and a restarted bank,
+  // (the actuator_bank lost or hung, not a late sample): hold the command that keeps the surfaces
+  // where they last reported, so that the surfaces -- frozen where the bank left them -- and a restarted bank,
   // which starts at rest at its first command, meet where they were. virtual_command back after a gap
   // (the controller lost or this allocator hung): the surfaces may have moved without us (the
   // fail-safe), so the rate box restarts from where they are.
@@ -77,19 +76,19 @@ class AllocatorService final : public Service {
     if (std::string_view(topic_name) == topic::kVirtualCommand) restart_box_ = true;
   }
 
-  // Realtime: the command to repeat while surface_state is missing long enough (none: allocate).
+  // Realtime: the command to repeat while surface_state is missing long enough (none: allocate):
+  // the one that holds every surface exactly where it last reported (command_holding, the inverse of
+  // its nonlinearity), which is where a restarted bank then starts (ActuatorChannel::start_at_rest).
   const AllocationResult* held_command(std::int64_t k) {
     if (held_) return &*held_;
-    if (!input_lost(topic::kSurfaceState) || sent_.empty()) return nullptr;
+    if (!input_lost(topic::kSurfaceState) || !last_sent_ || gamma_step_ < 0) return nullptr;
     const double silent_ms = std::chrono::duration<double, std::milli>(Clock::now() - gamma_received_).count();
     if (silent_ms < config_.surface_state_hold_after_ms) return nullptr;
-    // The command the surfaces last answered: the newest sent for a step no later than theirs.
-    auto it = sent_.rbegin();
-    while (it != sent_.rend() && it->first > gamma_step_) ++it;
-    held_ = it != sent_.rend() ? it->second : sent_.front().second;
-    spdlog::warn("allocator: fcs/surface_state missing for {:.1f} ms: holding the command of step {} (the surfaces' "
-                 "last report) from step {} until it returns",
-                 silent_ms, it != sent_.rend() ? it->first : sent_.front().first, k);
+    held_ = *last_sent_;
+    for (int i = 0; i < kSurfaces; ++i) held_->u[i] = command_holding(scenario_.actuator, latest_gamma_[i]);
+    spdlog::warn("allocator: fcs/surface_state missing for {:.1f} ms: holding the command that keeps the surfaces where "
+                 "they last reported (step {}) from step {} until it returns",
+                 silent_ms, gamma_step_, k);
     return &*held_;
   }
 
@@ -132,9 +131,7 @@ class AllocatorService final : public Service {
     }
     last_step_ = k;
     record_output(k, t_s, meta.received);
-    if (mode_ != Mode::kRealtime) return;
-    sent_.emplace_back(k, a);
-    while (sent_.size() > kSentKept) sent_.pop_front();
+    if (mode_ == Mode::kRealtime) last_sent_ = a;
   }
 
   AllocationStage allocation_;
@@ -148,9 +145,7 @@ class AllocatorService final : public Service {
   SurfaceVector latest_gamma_ = SurfaceVector::Zero();  // the surfaces' latest positions (surface_state)
   std::int64_t gamma_step_ = -1;                        // their step (-1: none yet)
   Clock::time_point gamma_received_;                    // when that surface state came
-  // The commands last sent, by step: enough to cover the chain's latency on a loaded machine (steps).
-  static constexpr std::size_t kSentKept = 1024;
-  std::deque<std::pair<std::int64_t, AllocationResult>> sent_;
+  std::optional<AllocationResult> last_sent_;           // the last command published
   std::optional<AllocationResult> held_;  // surface_state missing: this command is repeated
   bool restart_box_ = false;   // virtual_command back after a gap: the box restarts from the surfaces
 };

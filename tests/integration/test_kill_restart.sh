@@ -291,7 +291,7 @@ case $victim in
     ! bank_after "$kill_time" | grep -q "fail-safe reached" || fail "the bank failed safe although the controller flew on"
     ;;
   actuator_bank)
-    grep -qE "allocator: fcs/surface_state missing for [0-9.]+ ms: holding the command of step" "$out/allocator.log" || fail "the allocator did not hold its command"
+    grep -qE "allocator: fcs/surface_state missing for [0-9.]+ ms: holding the command that keeps the surfaces" "$out/allocator.log" || fail "the allocator did not hold its command"
     grep -q "actuator_bank: joined the running loop at step" "$out/actuator_bank.2.log" ||
       fail "the restarted actuator_bank did not start from the surfaces"
     # No jump: the restarted bank's chains start where the surfaces were frozen (the plant integrates
