@@ -297,6 +297,9 @@ int main(int argc, char** argv) {
                lat_max = json_number(rt.metrics, "max", rt.metrics.find("loop_latency_us"));
   const double lat_n = json_number(rt.metrics, "loop_latency_samples");
   const double overruns = json_number(rt.metrics, "realtime_tick_overruns");
+  const std::size_t jit_at = rt.metrics.find("tick_jitter_us");
+  const double jit_p50 = json_number(rt.metrics, "p50", jit_at), jit_p99 = json_number(rt.metrics, "p99", jit_at),
+               jit_max = json_number(rt.metrics, "max", jit_at);
   const double unanswered = json_number(rt.metrics, "realtime_steps_without_surface_state");
   const double rt_steps = json_number(rt.metrics, "steps");
   const double rt_deadline_misses = json_number(rt.metrics, "deadline_misses");
@@ -378,10 +381,11 @@ int main(int argc, char** argv) {
                 "\"paced_1khz\": %s, \"flat_out\": %s},\n",
                 stats(pp.paced).c_str(), stats(pp.flat_out).c_str());
     std::printf("  \"realtime\": {\"seconds\": %s, \"attempts\": %d, \"exit_status\": %d, \"steps\": %s, \"loop_latency_us\": {\"p50\": %s, \"p99\": %s, "
-                "\"max\": %s, \"samples\": %s}, \"tick_jitter\": \"not reported by the plant; tick overruns instead\", "
+                "\"max\": %s, \"samples\": %s}, \"tick_jitter_us\": {\"p50\": %s, \"p99\": %s, \"max\": %s}, "
                 "\"tick_overruns\": %s, \"steps_without_surface_state\": %s, \"deadline_misses\": %s,\n    \"services\": {",
                 num(seconds).c_str(), rt.attempts, rt.exit_status, num(rt_steps).c_str(), num(lat_p50).c_str(), num(lat_p99).c_str(),
-                num(lat_max).c_str(), num(lat_n).c_str(), num(overruns).c_str(), num(unanswered).c_str(),
+                num(lat_max).c_str(), num(lat_n).c_str(), num(jit_p50).c_str(), num(jit_p99).c_str(), num(jit_max).c_str(),
+                num(overruns).c_str(), num(unanswered).c_str(),
                 num(rt_deadline_misses).c_str());
     bool first = true;
     for (const auto& s : kServices) {
@@ -421,8 +425,9 @@ int main(int argc, char** argv) {
                 pp.flat_out.max_us);
     std::printf("realtime loop, 1 kHz, %.0f s (exit %d, attempts %d): latency p50 %.1f us, p99 %.1f us, max %.1f us over %.0f steps\n", seconds,
                 rt.exit_status, rt.attempts, lat_p50, lat_p99, lat_max, lat_n);
-    std::printf("  tick overruns %.0f, steps without surface state %.0f, deadline misses %.0f (tick jitter: not reported by the plant)\n",
-                overruns, unanswered, rt_deadline_misses);
+    std::printf("  plant tick jitter (wake-up lateness) p50 %.1f us, p99 %.1f us, max %.1f us; tick overruns %.0f, steps without "
+                "surface state %.0f, deadline misses %.0f\n",
+                jit_p50, jit_p99, jit_max, overruns, unanswered, rt_deadline_misses);
     std::printf("  %-14s %8s %10s %10s\n", "service", "cpu_s", "cpu_%core", "VmHWM_MB");
     for (const auto& s : kServices) {
       const auto& f = rt.services.at(s);

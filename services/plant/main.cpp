@@ -107,6 +107,9 @@ class PlantService final : public Service {
     }
     phase_ = Phase::kRunning;
     run_started_ = Clock::now();
+    // One sample per step, allocated here rather than on the per-step path.
+    latency_us_.reserve(static_cast<std::size_t>(steps_));
+    if (mode_ == Mode::kRealtime) tick_lateness_us_.reserve(static_cast<std::size_t>(steps_));
     const double waited_s = std::chrono::duration<double>(run_started_ - created_).count();
     spdlog::info("plant: all five services READY after {:.3f} s; starting step 0 of {} ({})", waited_s, steps_,
                  mode_name(mode_));
@@ -217,6 +220,8 @@ class PlantService final : public Service {
                                                " s: " + (ready() ? services_not_ready() : bus_.unmatched()));
       case Phase::kRunning:
         if (mode_ == Mode::kLockstep) return stall();
+        // Tick jitter: how late this tick's wake-up is against its absolute schedule.
+        tick_lateness_us_.push_back(std::chrono::duration<double, std::micro>(now - tick_time(k_ + 1)).count());
         if (now - tick_time(k_ + 1) > tick_time(1) - tick_time(0)) ++tick_overruns_;
         return complete_step(now);
       case Phase::kCollectingAnswers:
@@ -363,6 +368,10 @@ class PlantService final : public Service {
       extra["realtime_steps_without_surface_state"] =
           static_cast<double>(std::count(answered_.begin(), answered_.end(), false));
       extra["realtime_tick_overruns"] = static_cast<double>(tick_overruns_);
+      const LatencySummary j = summarize(tick_lateness_us_);
+      extra["tick_jitter_us.p50"] = j.p50_us;
+      extra["tick_jitter_us.p99"] = j.p99_us;
+      extra["tick_jitter_us.max"] = j.max_us;
     }
     const std::string path = ctx_.options.out_dir + "/metrics.json";
     io::write_metrics_json(path, m, scenario_.name, extra);
@@ -404,6 +413,7 @@ class PlantService final : public Service {
   std::vector<std::int64_t> publish_time_ns_;
   std::vector<bool> answered_;
   std::vector<double> latency_us_;
+  std::vector<double> tick_lateness_us_;  // realtime: wake-up time - scheduled tick time, per step (us)
   std::int64_t tick_overruns_ = 0;
   std::map<std::string, std::int64_t> lost_;  // realtime: services lost mid-run and not back -> step
 };
