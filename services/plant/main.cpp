@@ -348,10 +348,10 @@ class PlantService final : public Service {
       const msg::ServiceStatus& st = it->second;
       misses += static_cast<std::int64_t>(st.deadline_misses_requested() + st.deadline_misses_offered());
       spdlog::info("plant: {} final: {}, deadline misses {}, rejected non_finite={} out_of_range={} stale={} "
-                   "duplicate={} out_of_sequence={} malformed={}, {} outputs, processing mean {:.1f} us max {:.1f} us",
+                   "duplicate={} out_of_sequence={} malformed={} unexpected_writer={}, {} outputs, processing mean {:.1f} us max {:.1f} us",
                    s, state_name(st.state()), st.deadline_misses_requested() + st.deadline_misses_offered(),
                    st.rejected_non_finite(), st.rejected_out_of_range(), st.rejected_stale(), st.rejected_duplicate(),
-                   st.rejected_out_of_sequence(), st.rejected_malformed(), st.loop().steps_processed(), st.loop().processing_time_mean_us(),
+                   st.rejected_out_of_sequence(), st.rejected_malformed(), st.rejected_unexpected_writer(), st.loop().steps_processed(), st.loop().processing_time_mean_us(),
                    st.loop().processing_time_max_us());
     }
     spdlog::info("plant final: deadline misses {}, rejected {} ({})", deadline_misses(), rejections().total(),

@@ -29,7 +29,7 @@ fcs_integration_test(lockstep_paper_backlash  240      test_lockstep_matches_sim
 fcs_integration_test(realtime_paper_deadzone  180      test_realtime_tracks.sh           73)
 fcs_integration_test(start_order_reverse      120      test_start_order.sh               reverse 74)
 fcs_integration_test(start_order_random       120      test_start_order.sh               random 75)
-fcs_integration_test(rogue_publisher          120      test_rogue_publisher.sh           76)
+fcs_integration_test(rogue_publisher          120      test_rogue_publisher.sh           130)
 fcs_integration_test(config_cli               60       test_config_cli.sh)
 fcs_integration_test(failsafe                 120      test_failsafe.sh                  77)
 fcs_integration_test(stalled_service          120      test_stalled_service.sh           stall 78)

@@ -1,5 +1,6 @@
 // Bus-sample validation (SPEC §9): every number a service would apply is finite and plausible, and
 // each stream's steps come once, in order, with their own sim time. Table-driven over the fields.
+#include "fcs/service/topics.hpp"
 #include "fcs/service/validation.hpp"
 #include "fcs/trace.hpp"
 
@@ -110,11 +111,48 @@ TEST(StepGate, OnceInOrderWithItsOwnTime) {
   lockstep.accept(1);
   EXPECT_EQ(lockstep.check(0, fcs::step_time(0, dt))->reason, Rejection::kStale);
 
+  // A wrong time is a property of the sample: out_of_range whatever the stream's state, even for a
+  // step that would otherwise be a duplicate, stale or out of sequence.
+  EXPECT_EQ(lockstep.check(1, 0.0015)->reason, Rejection::kOutOfRange) << "duplicate step, wrong time";
+  EXPECT_EQ(lockstep.check(0, 0.0005)->reason, Rejection::kOutOfRange) << "stale step, wrong time";
+  EXPECT_EQ(lockstep.check(5, 0.0)->reason, Rejection::kOutOfRange) << "step ahead, wrong time";
+  EXPECT_EQ(lockstep.check(-1, fcs::step_time(0, dt))->reason, Rejection::kOutOfRange) << "negative step";
+
   fcs::service::StepGate realtime(100, dt, false);
   realtime.accept(5);
   EXPECT_FALSE(realtime.check(9, fcs::step_time(9, dt))) << "realtime may skip steps";
   realtime.set_ceiling(7);
   EXPECT_EQ(realtime.check(9, fcs::step_time(9, dt))->reason, Rejection::kOutOfRange) << "no answer to a future state";
+}
+
+// A second publisher on a loop topic (SPEC §9): only the topic's producer, or an instance of it
+// ("controller_standby"), may write it.
+TEST(WriterCheck, OnlyTheTopicsProducer) {
+  using fcs::service::check_writer;
+  namespace topic = fcs::service::topic;
+  struct Row {
+    const char* topic;
+    const char* participant;
+    bool accepted;
+  };
+  const Row rows[] = {
+      {topic::kAircraftState, "plant", true},           {topic::kAircraftState, "rogue", false},
+      {topic::kAircraftState, "plantx", false},         {topic::kAircraftState, "", false},
+      {topic::kReference, "guidance", true},            {topic::kReference, "controller", false},
+      {topic::kVirtualCommand, "controller", true},     {topic::kVirtualCommand, "controller_standby", true},
+      {topic::kVirtualCommand, "controllers", false},   {topic::kSurfaceCommand, "allocator", true},
+      {topic::kSurfaceCommand, "plant", false},         {topic::kSurfaceState, "actuator_bank", true},
+      {topic::kSurfaceState, "actuator", false},        {topic::kSurfaceState, "rogue-malformed", false},
+  };
+  for (const Row& r : rows) {
+    const auto v = check_writer(r.topic, r.participant);
+    EXPECT_EQ(!v.has_value(), r.accepted) << r.topic << " by '" << r.participant << "'";
+    if (v) {
+      EXPECT_EQ(v->reason, Rejection::kUnexpectedWriter);
+      EXPECT_NE(v->why.find(r.participant), std::string::npos) << v->why;
+    }
+  }
+  EXPECT_STREQ(fcs::service::rejection_name(Rejection::kUnexpectedWriter), "unexpected_writer");
 }
 
 }  // namespace

@@ -5,6 +5,8 @@
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastcdr/Cdr.h>
+#include <fastcdr/FastBuffer.h>
 
 #include <algorithm>
 #include <cmath>
@@ -17,6 +19,63 @@ std::atomic<std::uint64_t> g_malformed_payloads{0};
 }  // namespace
 
 std::uint64_t malformed_payloads() { return g_malformed_payloads.load(); }
+
+namespace {
+// Reads the payload as the generated code does, but each string into a std::string whose length
+// is then checked against its IDL bound (fixed_string<N> would have truncated it).
+struct BoundedReader {
+  explicit BoundedReader(const eprosima::fastrtps::rtps::SerializedPayload_t& p)
+      : buffer(reinterpret_cast<char*>(p.data), p.length),
+        cdr(buffer, eprosima::fastcdr::Cdr::DEFAULT_ENDIAN, eprosima::fastcdr::Cdr::DDS_CDR) {
+    cdr.read_encapsulation();
+  }
+  bool string(std::size_t bound) {
+    std::string s;
+    cdr >> s;
+    return s.size() <= bound;
+  }
+  template <class T>
+  void skip(int n = 1) {
+    T v{};
+    for (int i = 0; i < n; ++i) cdr >> v;
+  }
+  eprosima::fastcdr::FastBuffer buffer;
+  eprosima::fastcdr::Cdr cdr;
+};
+}  // namespace
+
+// The field orders of idl/fcs.idl.
+bool strings_within_bounds(const eprosima::fastrtps::rtps::SerializedPayload_t& p, const msg::FaultCommand*) {
+  BoundedReader r(p);
+  return r.string(32);  // surface (the first field)
+}
+
+bool strings_within_bounds(const eprosima::fastrtps::rtps::SerializedPayload_t& p, const msg::SurfaceHealth*) {
+  BoundedReader r(p);
+  if (!r.string(32)) return false;  // surface
+  r.skip<std::int64_t>();           // step
+  r.skip<double>();                 // sim_time_s
+  r.skip<std::uint32_t>();          // active_fault
+  r.skip<std::uint64_t>();          // fault_command_id
+  r.skip<double>();                 // effectiveness
+  r.skip<bool>();                   // position_fixed
+  r.skip<double>();                 // fixed_position_rad
+  r.skip<bool>();                   // failsafe
+  r.skip<double>(2);                // failsafe_position_rad, position_rad
+  return r.string(256);             // detail
+}
+
+bool strings_within_bounds(const eprosima::fastrtps::rtps::SerializedPayload_t& p, const msg::ServiceStatus*) {
+  BoundedReader r(p);
+  if (!r.string(32)) return false;  // service
+  r.skip<std::uint32_t>();          // state
+  if (!r.string(16)) return false;  // mode
+  r.skip<std::uint64_t>(9);         // deadline misses (2), rejections (7)
+  r.skip<std::uint64_t>();          // loop.steps_processed
+  r.skip<std::int64_t>();           // loop.last_step
+  r.skip<double>(3);                // loop times
+  return r.string(256);             // detail
+}
 void detail::count_malformed_payload() { g_malformed_payloads.fetch_add(1); }
 
 
@@ -72,7 +131,8 @@ std::string load_qos_profiles(const std::string& configured_file) {
   return g_qos_source;
 }
 
-Bus::Bus(const std::string& participant_name, int domain_id, EventQueue& events) : events_(events) {
+Bus::Bus(const std::string& participant_name, int domain_id, EventQueue& events)
+    : events_(events), name_(participant_name) {
   auto* factory = dds::DomainParticipantFactory::get_instance();
   dds::DomainParticipantQos qos;
   if (factory->get_participant_qos_from_profile(profile::kParticipant, qos) != ReturnCode_t::RETCODE_OK) {
@@ -133,6 +193,7 @@ void Bus::on_participant_discovery(dds::DomainParticipant*, eprosima::fastrtps::
 
 std::string Bus::participant_of(const InstanceHandle& remote_endpoint) const {
   const auto guid = eprosima::fastrtps::rtps::iHandle2GUID(remote_endpoint);
+  if (participant_ != nullptr && guid.guidPrefix == participant_->guid().guidPrefix) return name_;  // our own endpoint
   std::lock_guard<std::mutex> lock(participants_mutex_);
   const auto it = participants_.find(guid.guidPrefix);
   return it == participants_.end() ? std::string() : it->second;

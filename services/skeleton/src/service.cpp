@@ -50,7 +50,10 @@ Service::Service(std::string_view name, RunContext ctx, EventQueue& events)
       [this](const msg::ServiceStatus& s, const SampleMeta& meta) { on_status_sample(s, meta); });
   status_reader.on_liveliness_changed(
       [this](const InstanceHandle& handle, bool alive) { on_status_liveliness(handle, alive); });
-  bus_.on_match_changed([this] { check_ready(); });
+  bus_.on_match_changed([this] {
+    retry_undiscovered_status();  // a participant's discovery also comes this way
+    check_ready();
+  });
   bus_.set_inline_runner([this](const std::function<void()>& handler) {
     std::lock_guard<std::mutex> lock(mutex_);
     // Before run() the service may still be under construction: the reader queues the sample.
@@ -239,6 +242,7 @@ void Service::publish_status() {
   s.rejected_duplicate(rejections_[Rejection::kDuplicate]);
   s.rejected_out_of_sequence(rejections_[Rejection::kOutOfSequence]);
   s.rejected_malformed(rejections_[Rejection::kMalformed]);
+  s.rejected_unexpected_writer(rejections_[Rejection::kUnexpectedWriter]);
   msg::LoopStats loop = blank<msg::LoopStats>();
   loop.steps_processed(steps_processed_);
   loop.last_step(last_step_);
@@ -292,7 +296,33 @@ void Service::record_output(std::int64_t step, double sim_time_s, Clock::time_po
 
 void Service::on_status_sample(const msg::ServiceStatus& s, const SampleMeta& meta) {
   const std::string who = s.service().to_string();
-  if (who == name_) return;
+  // Only a service speaks for itself (SPEC §9): a status keyed by a service name but written by a
+  // participant of another name (a rogue announcing "plant FINISHED") is rejected, as is a status
+  // for no known service or in a state the IDL does not define.
+  // "<name>" or an instance of it, "<name>_<role>" (a hot-standby controller), both for the key and the writer.
+  const auto instance_of = [](const std::string& text, std::string_view n) {
+    return text.compare(0, n.size(), n) == 0 && (text.size() == n.size() || text[n.size()] == '_');
+  };
+  if (std::none_of(kServiceNames.begin(), kServiceNames.end(), [&](std::string_view n) { return instance_of(who, n); })) {
+    return reject(topic::kServiceStatus, Verdict{Rejection::kOutOfRange, "status for unknown service '" + who + "'"});
+  }
+  const std::string writer = bus_.participant_of(meta.publication_handle);
+  // A transient-local status can arrive before its writer's participant is announced to us.
+  constexpr std::size_t kMaxUndiscovered = 64;
+  if (writer.empty() && undiscovered_status_.size() < kMaxUndiscovered) {
+    undiscovered_status_.emplace_back(s, meta);
+    return;
+  }
+  if (!instance_of(writer, who)) {
+    return reject(topic::kServiceStatus, Verdict{Rejection::kUnexpectedWriter, "status of " + who +
+                                                                                   " written by participant '" + writer + "'"});
+  }
+  if (static_cast<int>(s.state()) < static_cast<int>(msg::SERVICE_STARTING) ||
+      static_cast<int>(s.state()) > static_cast<int>(msg::SERVICE_STOPPED)) {
+    return reject(topic::kServiceStatus, Verdict{Rejection::kOutOfRange, "status of " + who + " in undefined state " +
+                                                                             std::to_string(static_cast<int>(s.state()))});
+  }
+  if (who == name_) return;  // our own status, back from our own writer
   silence_suspects_.erase(who);  // a sample: not silent
   const bool known = std::any_of(status_writers_.begin(), status_writers_.end(),
                                  [&](const auto& p) { return p.first == meta.publication_handle; });
@@ -304,6 +334,12 @@ void Service::on_status_sample(const msg::ServiceStatus& s, const SampleMeta& me
   }
   peers_[who] = s;
   on_peer_status(s);
+}
+
+void Service::retry_undiscovered_status() {
+  std::vector<std::pair<msg::ServiceStatus, SampleMeta>> pending;
+  pending.swap(undiscovered_status_);
+  for (const auto& [s, meta] : pending) on_status_sample(s, meta);
 }
 
 void Service::on_status_liveliness(const InstanceHandle& handle, bool alive) {

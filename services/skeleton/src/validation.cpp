@@ -1,5 +1,7 @@
 #include "fcs/service/validation.hpp"
 
+#include "fcs/service/topics.hpp"
+
 #include "fcs/trace.hpp"
 #include "fcs/types.hpp"
 
@@ -58,6 +60,7 @@ const char* rejection_name(Rejection r) {
     case Rejection::kDuplicate: return "duplicate";
     case Rejection::kOutOfSequence: return "out_of_sequence";
     case Rejection::kMalformed: return "malformed";
+    case Rejection::kUnexpectedWriter: return "unexpected_writer";
   }
   return "unknown";
 }
@@ -129,10 +132,26 @@ std::optional<Verdict> check_values(const msg::SurfaceState& s, const config::Sa
   return check_array(s.fixed_position_rad(), "fixed_position_rad", angle);
 }
 
+std::optional<Verdict> check_writer(const char* topic_name, const std::string& participant) {
+  const std::string_view producer = loop_topic_producer(topic_name);
+  // The producer itself, or an instance of it named "<producer>_<role>" (a hot-standby controller).
+  const bool ok = participant.compare(0, producer.size(), producer) == 0 &&
+                  (participant.size() == producer.size() || participant[producer.size()] == '_');
+  if (ok) return std::nullopt;
+  return Verdict{Rejection::kUnexpectedWriter,
+                 "written by participant '" + participant + "', not by the topic's producer " + std::string(producer)};
+}
+
 std::optional<Verdict> StepGate::check(std::int64_t step, double sim_time_s) const {
   const std::string k = "step " + std::to_string(step);
   if (step < 0 || step >= steps_) {
     return Verdict{Rejection::kOutOfRange, k + " outside the run's [0, " + std::to_string(steps_) + ")"};
+  }
+  // A property of the sample alone: checked before the stream's state, so that a sample carrying
+  // the wrong time is out_of_range whichever step the stream is on.
+  if (sim_time_s != step_time(step, dt_s_)) {
+    return Verdict{Rejection::kOutOfRange,
+                   k + " with sim time " + number(sim_time_s) + " s, not t_k = " + number(step_time(step, dt_s_)) + " s"};
   }
   if (step == last_) return Verdict{Rejection::kDuplicate, k + " already accepted"};
   if (step < last_) return Verdict{Rejection::kStale, k + " older than the last accepted step " + std::to_string(last_)};
@@ -141,10 +160,6 @@ std::optional<Verdict> StepGate::check(std::int64_t step, double sim_time_s) con
   }
   if (lockstep_ && step != last_ + 1) {
     return Verdict{Rejection::kOutOfSequence, k + " while step " + std::to_string(last_ + 1) + " is expected"};
-  }
-  if (sim_time_s != step_time(step, dt_s_)) {
-    return Verdict{Rejection::kOutOfRange,
-                   k + " with sim time " + number(sim_time_s) + " s, not t_k = " + number(step_time(step, dt_s_)) + " s"};
   }
   return std::nullopt;
 }

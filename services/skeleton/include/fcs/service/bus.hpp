@@ -53,16 +53,32 @@ namespace detail {
 void count_malformed_payload();
 }  // namespace detail
 
+// Whether a payload that deserialized into `data` kept within the IDL's bounds. The generated code
+// reads a bounded string (string<32>) into a std::string and assigns it to a fixed_string, which
+// truncates silently: an oversized "left_elevon_and_then_some..." would arrive cut to 32 characters.
+// These re-read the payload's strings and check their lengths. Types without strings: always true.
+bool strings_within_bounds(const eprosima::fastrtps::rtps::SerializedPayload_t& payload, const msg::FaultCommand*);
+bool strings_within_bounds(const eprosima::fastrtps::rtps::SerializedPayload_t& payload, const msg::SurfaceHealth*);
+bool strings_within_bounds(const eprosima::fastrtps::rtps::SerializedPayload_t& payload, const msg::ServiceStatus*);
+inline bool strings_within_bounds(const eprosima::fastrtps::rtps::SerializedPayload_t&, const void*) { return true; }
+
 // The generated type support, hardened: fastcdr throws on a bad encapsulation or a short buffer,
 // and Fast DDS 2.9's DataReader calls deserialize directly, so the exception would escape
 // take_next_sample() on the listener thread and end the process on one rogue sample. Here it is a
 // failed deserialization, which Fast DDS drops; the count is reported as rejected (malformed).
+// Also malformed: a payload longer than the type's maximum serialized size (an oversized array or
+// trailing bytes the generated code would ignore; with the shipped, preallocated reader histories
+// Fast DDS already refuses those before deserializing) and a string longer than its IDL bound.
 template <class Generated>
 class CheckedPubSubType final : public Generated {
  public:
   bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
     try {
-      if (Generated::deserialize(payload, data)) return true;
+      using Type = typename Generated::type;
+      if (payload->length <= this->m_typeSize && Generated::deserialize(payload, data) &&
+          strings_within_bounds(*payload, static_cast<const Type*>(nullptr))) {
+        return true;
+      }
     } catch (const eprosima::fastcdr::exception::Exception&) {
     }
     detail::count_malformed_payload();
@@ -206,7 +222,7 @@ class Bus final : private dds::DomainParticipantListener {
   bool all_matched() const;
   // "reader fcs/reference: waiting for guidance; writer fcs/surface_command: waiting for plant".
   std::string unmatched() const;
-  // The name of the discovered participant a remote endpoint belongs to ("" if not discovered).
+  // The name of the participant an endpoint belongs to: ours, or a discovered one ("" if not discovered).
   std::string participant_of(const InstanceHandle& remote_endpoint) const;
   // Sum of the deadline misses of all readers (requested) or all writers (offered).
   std::uint64_t requested_deadline_misses() const;
@@ -233,6 +249,7 @@ class Bus final : private dds::DomainParticipantListener {
   void on_participant_discovery(dds::DomainParticipant*, eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override;
 
   EventQueue& events_;
+  std::string name_;  // this participant's
   mutable std::mutex participants_mutex_;
   std::map<eprosima::fastrtps::rtps::GuidPrefix_t, std::string> participants_;  // discovered: prefix -> name
   dds::DomainParticipant* participant_ = nullptr;

@@ -86,7 +86,8 @@ class Service {
   virtual void on_wakeup(Clock::time_point /*now*/) {}
 
   // --- helpers ---
-  // A loop-topic reader: each sample is value-checked (check_values) and step-checked (gate);
+  // A loop-topic reader: each sample is writer-checked (check_writer), value-checked (check_values)
+  // and step-checked (gate);
   // rejected ones are counted and logged, accepted ones are marked in the gate and handed on.
   template <class T>
   Reader<T>& subscribe_loop(const char* topic_name, StepGate& gate, std::function<void(const T&, const SampleMeta&)> on_accepted);
@@ -129,6 +130,10 @@ class Service {
   // READY, and the plant RUNNING: RUNNING too (at step 0, or at the current step after a restart).
   void join_loop(const msg::ServiceStatus& plant);
   void on_status_sample(const msg::ServiceStatus& s, const SampleMeta& meta);
+  // Status samples whose writer's participant is not discovered yet (its name decides whether the
+  // sample is believed): handled again when a participant is discovered.
+  std::vector<std::pair<msg::ServiceStatus, SampleMeta>> undiscovered_status_;
+  void retry_undiscovered_status();
   void on_status_liveliness(const InstanceHandle& handle, bool alive);
   void confirm_silences(Clock::time_point now);
   std::map<std::string, Clock::time_point> silence_suspects_;  // lease lapsed -> when to confirm it
@@ -185,6 +190,10 @@ Reader<T>& Service::subscribe_loop(const char* topic_name, StepGate& gate,
   Reader<T>& reader = bus_.reader<T>(topic_name, profile::loop_reader(mode_), {std::string(loop_topic_producer(topic_name))},
                         mode_ == Mode::kLockstep ? Dispatch::kInline : Dispatch::kInlineNewest,
                         [this, topic_name, &gate, watch, on_accepted = std::move(on_accepted)](const T& s, const SampleMeta& meta) {
+                          // A second publisher on the topic first (SPEC §9): its samples are not the loop's.
+                          if (auto v = check_writer(topic_name, bus_.participant_of(meta.publication_handle))) {
+                            return reject(topic_name, *v);
+                          }
                           if (auto v = check_values(s, config_.limits)) return reject(topic_name, *v);
                           if (auto v = gate.check(s.step(), s.sim_time_s())) return reject(topic_name, *v);
                           gate.accept(s.step());

@@ -43,7 +43,7 @@ inline SurfaceVector surface_state_of(const msg::SurfaceState& s) { return to_ve
 // Every sample a service reported rejected, whatever the reason.
 inline std::uint64_t rejected_total(const msg::ServiceStatus& s) {
   return s.rejected_non_finite() + s.rejected_out_of_range() + s.rejected_stale() + s.rejected_duplicate() +
-         s.rejected_out_of_sequence() + s.rejected_malformed();
+         s.rejected_out_of_sequence() + s.rejected_malformed() + s.rejected_unexpected_writer();
 }
 
 msg::AircraftState make_aircraft_state(std::int64_t step, double t_s, const StateVector& x, std::int64_t publish_time_ns);

@@ -12,8 +12,8 @@
 
 namespace fcs::service {
 
-enum class Rejection { kNonFinite, kOutOfRange, kStale, kDuplicate, kOutOfSequence, kMalformed };
-inline constexpr int kRejectionKinds = 6;
+enum class Rejection { kNonFinite, kOutOfRange, kStale, kDuplicate, kOutOfSequence, kMalformed, kUnexpectedWriter };
+inline constexpr int kRejectionKinds = 7;
 const char* rejection_name(Rejection r);
 
 struct RejectionCounters {
@@ -22,7 +22,7 @@ struct RejectionCounters {
   std::uint64_t operator[](Rejection r) const { return by_kind[static_cast<std::size_t>(r)]; }
   std::uint64_t total() const;
   RejectionCounters& operator+=(const RejectionCounters& o);
-  // "non_finite=0 out_of_range=3 stale=0 duplicate=0 out_of_sequence=0"
+  // "non_finite=0 out_of_range=3 stale=0 duplicate=0 out_of_sequence=0 malformed=0 unexpected_writer=0"
   std::string summary() const;
 };
 
@@ -38,10 +38,16 @@ std::optional<Verdict> check_values(const msg::VirtualCommand& s, const config::
 std::optional<Verdict> check_values(const msg::SurfaceCommand& s, const config::SampleLimits& l);
 std::optional<Verdict> check_values(const msg::SurfaceState& s, const config::SampleLimits& l);
 
+// Who may write (SPEC §2, §9): a loop topic has one producer, and a sample from a participant of
+// any other name -- a second publisher on the topic -- is rejected (kUnexpectedWriter), however
+// plausible its values. `participant` is the writing participant's name ("" if not discovered).
+std::optional<Verdict> check_writer(const char* topic_name, const std::string& participant);
+
 // The step discipline of one input stream. A step is accepted once, in increasing order, within
 // [0, steps) and no later than `ceiling`, and only with its own sim time t_k = step_time(k, dt)
 // (bit for bit: every process computes it the same way). In lockstep it must also be exactly the
-// next step after the last accepted one.
+// next step after the last accepted one. The checks that depend on the sample alone (step within
+// the run, its sim time) come first, so that a wrong time is out_of_range whatever the stream's state.
 class StepGate {
  public:
   StepGate(std::int64_t steps, double dt_s, bool lockstep) : steps_(steps), dt_s_(dt_s), lockstep_(lockstep) {}
