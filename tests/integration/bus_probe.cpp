@@ -160,6 +160,11 @@ class RawParticipant {
     if (w == nullptr) throw std::runtime_error(name_ + ": cannot write " + topic_name);
     writers_[topic_name] = w;
   }
+  bool has_writer_profile(const char* writer_profile) const {
+    dds::DataWriterQos wq;
+    return publisher_->get_datawriter_qos_from_profile(writer_profile, wq) ==
+           eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
+  }
   void remove(const char* topic_name) {
     const auto it = writers_.find(topic_name);
     if (it == writers_.end()) return;
@@ -351,8 +356,12 @@ class Hostile {
   // fcs-controller before it publishes v_k.
   void command_rows(std::int64_t last) {
     const char* tv = topic::kVirtualCommand;
-    const char* profile = profile::loop_writer(Mode::kLockstep);
     RawParticipant& producer = *impostors_.at(std::string(name::kController));
+    // The topic's own EXCLUSIVE profile when the QoS file has it (the hot-standby controller's), else
+    // the loop profile: a writer must ask for the readers' ownership kind to match them at all.
+    const char* kExclusiveProfile = "fcs_command_writer_lockstep";
+    const char* profile =
+        producer.has_writer_profile(kExclusiveProfile) ? kExclusiveProfile : profile::loop_writer(Mode::kLockstep);
     try {
       producer.add<msg::VirtualCommand>(tv, profile, 1000000);
       if (!wait_matched(producer, tv, 5s)) throw std::runtime_error("impostor controller not matched on " + std::string(tv));
