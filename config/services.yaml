@@ -22,6 +22,10 @@ sample_limits:                            # a loop sample beyond these is reject
   angle_abs_max_rad: 3.141592653589793    # alpha, beta, alpha_ref, beta_ref, u, gamma
   rate_abs_max_rad_s: 100.0               # p, q, r, p_ref
   angular_acceleration_abs_max_rad_s2: 10000.0  # v, v_L, v_N, v_Delta
+controller:                               # fcs-controller and its hot standby (deploy/launch.sh --standby-controller)
+  ownership_strength_primary: 20          # fcs/virtual_command is EXCLUSIVE (QoS XML): readers take the live writer
+  ownership_strength_standby: 10          #   of the highest strength; both >= 1 (0 is any other writer's), primary > standby
+  weight_log_period_steps: 500            # both instances log ||W_hat|| and v every this many steps (the shadow check)
 launch:
   exit_timeout_s: 15                      # after the plant exits, how long the others get to exit on their own
   stop_timeout_s: 5                       # after SIGTERM, how long before SIGKILL (> final_status_ack_timeout_ms)

@@ -2,7 +2,7 @@
 # deploy/launch.sh: one scenario across the five FCS service processes (SPEC §2, §8).
 #   launch.sh --scenario FILE [--mode lockstep|realtime] [--domain N] [--out DIR]
 #             [--record FILE.mcap | --await-recorder] [--services-config FILE] [--order ORDER]
-#             [--start-gap-ms MS]
+#             [--start-gap-ms MS] [--standby-controller]
 # Starts fcs-plant, fcs-guidance, fcs-controller, fcs-allocator and fcs-actuator-bank (any order
 # works: the plant starts step 0 only once all five are READY), waits for the run, and stops
 # everything (SIGTERM, then SIGKILL after launch.stop_timeout_s) on completion, on a failure or on
@@ -11,6 +11,9 @@
 # every service wait for it (--await-recorder) so the recording holds the run from step 0, and
 # closes the recording (SIGINT) once the services have stopped. --await-recorder makes them wait for
 # an fcs-record started by someone else.
+# --standby-controller (realtime only) also starts a hot-standby fcs-controller (--standby, log
+# DIR/controller_standby.log) right after the controller: the run survives losing either one of the
+# two (exit 0), not both.
 # Exit status: 0 when every service exited 0; 2 for a missing or malformed scenario or config;
 # 3 when the run stalled; 1 for any other failure; 130 when interrupted. A failure names the
 # service that caused it: services that stop because another one failed exit 4 and are not blamed.
@@ -39,7 +42,7 @@ die() {
 }
 
 scenario="" mode="lockstep" domain="" out_dir="" services_config="" order="" start_gap_ms=0 record=""
-await_recorder=0
+await_recorder=0 standby=0
 while [[ $# -gt 0 ]]; do
   case $1 in
     --scenario) scenario=${2:-}; shift 2 ;;
@@ -48,6 +51,7 @@ while [[ $# -gt 0 ]]; do
     --out) out_dir=${2:-}; shift 2 ;;
     --record) record=${2:-}; shift 2 ;;
     --await-recorder) await_recorder=1; shift ;;
+    --standby-controller) standby=1; shift ;;
     --services-config) services_config=${2:-}; shift 2 ;;
     --order) order=${2:-}; shift 2 ;;
     --start-gap-ms) start_gap_ms=${2:-}; shift 2 ;;
@@ -63,7 +67,12 @@ done
 [[ $start_gap_ms =~ ^[0-9]+$ ]] || die 2 "--start-gap-ms: expected a whole number, got '$start_gap_ms'"
 [[ -z $record || $record == *.mcap ]] || die 2 "--record: expected a FILE.mcap, got '$record'"
 
-binary_of() { echo "$bin_dir/fcs-${1//_/-}"; }
+# The processes of this run: the five services, and the hot-standby controller with --standby-controller.
+run_services=("${services[@]}")
+[[ $standby -eq 1 ]] && run_services+=(controller_standby)
+binary_of() {
+  if [[ $1 == controller_standby ]]; then echo "$bin_dir/fcs-controller"; else echo "$bin_dir/fcs-${1//_/-}"; fi
+}
 for s in "${services[@]}"; do
   [[ -x $(binary_of "$s") ]] || die 1 "$(binary_of "$s") not found (build first, or set FCS_BIN_DIR)"
 done
@@ -73,6 +82,9 @@ common_args=(--scenario "$scenario" --mode "$mode")
 [[ -n $services_config ]] && common_args+=(--services-config "$services_config")
 # Recording: every service waits for fcs-record's readers before READY, so step 0 is recorded.
 [[ -n $record || $await_recorder == 1 ]] && common_args+=(--await-recorder)
+# Hot standby: the plant waits for it and survives losing one controller (the plant's --check below
+# refuses it in lockstep).
+[[ $standby -eq 1 ]] && common_args+=(--standby-controller)
 
 # The plant loads scenario, services config and QoS profiles exactly as the run will: a bad file
 # stops everything here, with the loader's reason, before any process starts.
@@ -95,7 +107,7 @@ if [[ -z $out_dir ]]; then
   out_dir=$repo/out/$(basename "$scenario" .yaml)-$mode
 fi
 mkdir -p "$out_dir" || die 1 "cannot create $out_dir"
-rm -f "$out_dir"/{trace.csv,metrics.json} "$out_dir"/{plant,guidance,controller,allocator,actuator_bank}.{log,pid}
+rm -f "$out_dir"/{trace.csv,metrics.json} "$out_dir"/{plant,guidance,controller,controller_standby,allocator,actuator_bank}.{log,pid}
 
 case $order in
   "") start_order=(actuator_bank allocator controller guidance plant) ;;
@@ -108,6 +120,15 @@ case $order in
     [[ $sorted_given == "$sorted_all" ]] || die 2 "--order: expected each of ${services[*]} once, got '$order'"
     ;;
 esac
+if [[ $standby -eq 1 ]]; then
+  # The standby starts right after the primary.
+  with_standby=()
+  for s in "${start_order[@]}"; do
+    with_standby+=("$s")
+    [[ $s == controller ]] && with_standby+=(controller_standby)
+  done
+  start_order=("${with_standby[@]}")
+fi
 
 declare -A pid_of service_of exit_of stopped_by_us
 alive=()
@@ -131,6 +152,11 @@ reap_exited() {
     exit_order+=("$s")
     if [[ $code -eq 0 ]]; then
       say "$s exited 0"
+    elif [[ $standby -eq 1 && ($s == controller || $s == controller_standby) && -z ${stopped_by_us[$s]:-} ]] &&
+      twin_alive "$s"; then
+      # Hot standby: one controller lost, the other carries fcs/virtual_command on.
+      say "$s exited $code; $(twin_of "$s") carries on (hot standby)"
+      tolerated_loss=$s
     else
       why=$(grep -E ' (error|critical): ' "$out_dir/$s.log" | tail -n 1 | sed 's/^.* \(error\|critical\): //')
       say "$s exited $code${why:+: $why}"
@@ -139,6 +165,16 @@ reap_exited() {
   done
   alive=("${keep[@]+"${keep[@]}"}")
 }
+
+# Hot standby: the other controller instance, and whether it is still running.
+twin_of() { if [[ $1 == controller ]]; then echo controller_standby; else echo controller; fi; }
+twin_alive() {
+  local twin p
+  twin=$(twin_of "$1")
+  for p in "${alive[@]}"; do [[ ${service_of[$p]} == "$twin" ]] && return 0; done
+  return 1
+}
+tolerated_loss=""
 
 readonly poll_s=0.1  # how often the launcher looks at its children and the plant's log
 
@@ -202,10 +238,11 @@ if [[ -n $record ]]; then
   say "recording the bus to $record"
 fi
 
-say "${#services[@]} services, $mode mode, logs and results in $out_dir"
+say "${#run_services[@]} services$([[ $standby -eq 1 ]] && echo " (with the hot-standby controller)"), $mode mode, logs and results in $out_dir"
 for s in "${start_order[@]}"; do
   args=("${common_args[@]}")
   [[ $s == plant ]] && args+=(--out "$out_dir")
+  [[ $s == controller_standby ]] && args+=(--standby)
   "$(binary_of "$s")" "${args[@]}" >"$out_dir/$s.log" 2>&1 &
   pid_of[$s]=$!
   service_of[$!]=$s
@@ -245,11 +282,12 @@ done
 record_failed=0
 stop_recorder || record_failed=1
 summary=""
-for s in "${services[@]}"; do summary+=" $s=${exit_of[$s]:-?}"; done
+for s in "${run_services[@]}"; do summary+=" $s=${exit_of[$s]:-?}"; done
 say "exit status:$summary"
 if [[ $failed -eq 0 ]]; then
   grep -h "steps (.* s sim) in" "$out_dir/plant.log" | sed 's/^.* plant: /launch: /' >&2
   say "wrote $out_dir/trace.csv and $out_dir/metrics.json"
+  [[ -z $tolerated_loss ]] || say "$tolerated_loss was lost during the run; $(twin_of "$tolerated_loss") carried it (hot standby)"
   [[ $record_failed -eq 0 ]] || die 1 "failed: fcs-record; see $out_dir/record.log"
   exit 0
 fi

@@ -153,6 +153,133 @@
       </qos>
     </data_reader>
 
+    <!-- fcs/virtual_command: the loop profiles above plus EXCLUSIVE ownership, so that two
+         controllers can publish it (the hot standby started by deploy/launch.sh) and every
+         reader takes the samples of one only: the live writer of the highest ownership strength
+         (config/services.yaml controller.ownership_strength_*, set by fcs-controller; 0, the
+         default, outranks neither). Ownership moves to the standby when the primary misses a
+         reader's deadline (realtime: 5 ms, as the other loop topics) or its liveliness lapses: the
+         realtime writer asserts liveliness with every sample (MANUAL_BY_TOPIC) and a lease of 20 ms,
+         so that readers without a deadline (fcs-record) also move on. Every reader of the topic must
+         ask for EXCLUSIVE too: a SHARED reader or writer does not match (incompatible QoS).
+         The realtime reader is BEST_EFFORT (the writers stay RELIABLE, which a best-effort reader
+         matches): a reliable reader does not acknowledge the samples ownership made it drop, asks
+         for them again, and holds the new owner's samples back until that repair is done (measured:
+         47 ms after the kill instead of a few). A realtime reader acts on the newest command anyway. -->
+    <data_writer profile_name="fcs_command_writer_lockstep">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>32</depth>
+        </historyQos>
+      </topic>
+      <qos>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>VOLATILE</kind>
+        </durability>
+        <ownership>
+          <kind>EXCLUSIVE</kind>
+        </ownership>
+        <publishMode>
+          <kind>SYNCHRONOUS</kind>
+        </publishMode>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="fcs_command_reader_lockstep">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>32</depth>
+        </historyQos>
+      </topic>
+      <qos>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>VOLATILE</kind>
+        </durability>
+        <ownership>
+          <kind>EXCLUSIVE</kind>
+        </ownership>
+      </qos>
+    </data_reader>
+    <data_writer profile_name="fcs_command_writer_realtime">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>8</depth>
+        </historyQos>
+      </topic>
+      <qos>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>VOLATILE</kind>
+        </durability>
+        <ownership>
+          <kind>EXCLUSIVE</kind>
+        </ownership>
+        <deadline>
+          <period>
+            <sec>0</sec>
+            <nanosec>5000000</nanosec>
+          </period>
+        </deadline>
+        <liveliness>
+          <kind>MANUAL_BY_TOPIC</kind>
+          <lease_duration>
+            <sec>0</sec>
+            <nanosec>20000000</nanosec>
+          </lease_duration>
+        </liveliness>
+        <publishMode>
+          <kind>SYNCHRONOUS</kind>
+        </publishMode>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="fcs_command_reader_realtime">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>8</depth>
+        </historyQos>
+      </topic>
+      <qos>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
+        <reliability>
+          <kind>BEST_EFFORT</kind>
+        </reliability>
+        <durability>
+          <kind>VOLATILE</kind>
+        </durability>
+        <ownership>
+          <kind>EXCLUSIVE</kind>
+        </ownership>
+        <deadline>
+          <period>
+            <sec>0</sec>
+            <nanosec>5000000</nanosec>
+          </period>
+        </deadline>
+      </qos>
+    </data_reader>
+
     <!-- fault_command and surface_health: reliable, transient-local, keyed by surface (one
          instance each, last value kept), so a late or restarted service learns the active faults. -->
     <data_writer profile_name="fcs_surface_keyed_writer">

@@ -96,9 +96,26 @@ class PlantService final : public Service {
   // ---- start ----
   void on_ready() override { maybe_start(); }
 
+  // The services the plant conducts: the five, and the hot-standby controller when the run has one
+  // (--standby-controller): it must be READY before step 0 so that it sees every sample.
+  std::vector<std::string_view> services() const {
+    std::vector<std::string_view> v(kServiceNames.begin(), kServiceNames.end());
+    if (ctx_.options.standby_controller) v.push_back(name::kControllerStandby);
+    return v;
+  }
+  // A lost controller instance whose twin is still in the loop: with a hot standby the run does not
+  // miss it (fcs/virtual_command's EXCLUSIVE ownership hands the readers the twin's commands).
+  bool covered_by_twin(const std::string& who) const {
+    if (!ctx_.options.standby_controller) return false;
+    const std::string_view twin = who == name::kController          ? name::kControllerStandby
+                                  : who == name::kControllerStandby ? name::kController
+                                                                    : std::string_view();
+    return !twin.empty() && lost_.count(std::string(twin)) == 0;
+  }
+
   void maybe_start() {
     if (phase_ != Phase::kWaitingForServices || !ready()) return;
-    for (std::string_view s : kServiceNames) {
+    for (std::string_view s : services()) {
       if (s == name::kPlant) continue;
       const auto it = peers().find(std::string(s));
       if (it == peers().end()) return;
@@ -111,7 +128,8 @@ class PlantService final : public Service {
     latency_us_.reserve(static_cast<std::size_t>(steps_));
     if (mode_ == Mode::kRealtime) tick_lateness_us_.reserve(static_cast<std::size_t>(steps_));
     const double waited_s = std::chrono::duration<double>(run_started_ - created_).count();
-    spdlog::info("plant: all five services READY after {:.3f} s; starting step 0 of {} ({})", waited_s, steps_,
+    spdlog::info("plant: all five services READY{} after {:.3f} s; starting step 0 of {} ({})",
+                 ctx_.options.standby_controller ? " (and the hot standby controller_standby)" : "", waited_s, steps_,
                  mode_name(mode_));
     set_state(msg::SERVICE_RUNNING, "running " + std::string(mode_name(mode_)));
     publish_state(run_started_);
@@ -119,7 +137,7 @@ class PlantService final : public Service {
 
   std::string services_not_ready() const {
     std::string s;
-    for (std::string_view n : kServiceNames) {
+    for (std::string_view n : services()) {
       if (n == name::kPlant) continue;
       const auto it = peers().find(std::string(n));
       std::string st = it == peers().end() ? "not seen" : state_name(it->second.state());
@@ -303,6 +321,7 @@ class PlantService final : public Service {
   void lose(const std::string& who, const std::string& why) {
     if (!lost_.emplace(who, k_).second) return;
     spdlog::warn("plant: {} lost at step {} ({}); realtime: the loop goes on without it", who, k_, why);
+    if (covered_by_twin(who)) spdlog::warn("plant: the other controller instance carries fcs/virtual_command (hot standby)");
     set_state(msg::SERVICE_RUNNING, "running realtime without " + lost_names());
   }
   std::string lost_names() const {
@@ -312,7 +331,11 @@ class PlantService final : public Service {
   }
 
   void on_peer_silent(const std::string& service) override {
-    if (phase_ == Phase::kCollectingAnswers) return maybe_end_with_metrics();
+    if (phase_ == Phase::kCollectingAnswers) {
+      // A controller instance that died near the end: its twin answers for fcs/virtual_command.
+      if (covered_by_twin(service)) lost_.emplace(service, k_);
+      return maybe_end_with_metrics();
+    }
     if (phase_ == Phase::kRunning && mode_ == Mode::kRealtime) return lose(service, "service_status liveliness lost");
     if (trace_) trace_->close();
     std::string what = service + " went silent (service_status liveliness lost)";
@@ -324,7 +347,7 @@ class PlantService final : public Service {
   }
 
   void maybe_end_with_metrics() {
-    for (std::string_view s : kServiceNames) {
+    for (std::string_view s : services()) {
       if (s == name::kPlant) continue;
       if (lost_.count(std::string(s)) > 0) continue;  // lost and not back: no answer to wait for
       const auto it = peers().find(std::string(s));
@@ -338,10 +361,10 @@ class PlantService final : public Service {
     // Every service's deadline misses, as each reported them last.
     std::int64_t misses = static_cast<std::int64_t>(deadline_misses());
     std::string unanswered;
-    for (std::string_view s : kServiceNames) {
+    for (std::string_view s : services()) {
       if (s == name::kPlant) continue;
       const auto it = peers().find(std::string(s));
-      if (it == peers().end() || it->second.state() != msg::SERVICE_FINISHED) {
+      if ((it == peers().end() || it->second.state() != msg::SERVICE_FINISHED) && lost_.count(std::string(s)) == 0) {
         unanswered += (unanswered.empty() ? "" : ", ") + std::string(s);
       }
       if (it == peers().end()) continue;
@@ -377,8 +400,12 @@ class PlantService final : public Service {
     io::write_metrics_json(path, m, scenario_.name, extra);
     spdlog::info("plant: wrote {}/trace.csv and {}", ctx_.options.out_dir, path);
 
-    if (!lost_.empty()) {
+    for (const auto& [who, step] : lost_) {
+      if (covered_by_twin(who)) continue;
       return finish(exit_code::kPeerFailed, "run complete, but lost and not back: " + lost_names());
+    }
+    for (const auto& [who, step] : lost_) {
+      spdlog::info("plant: {} lost at step {}; its twin carried fcs/virtual_command to the end (hot standby)", who, step);
     }
     if (!unanswered.empty()) {
       return finish(exit_code::kPeerFailed, "run complete, but no FINISHED answer within " +

@@ -4,6 +4,8 @@
 
 add_executable(fcs-test-bus-probe bus_probe.cpp)
 target_link_libraries(fcs-test-bus-probe PRIVATE fcs_service fcs_config CLI11::CLI11 fcs_warnings)
+add_executable(fcs-test-command-probe command_probe.cpp)
+target_link_libraries(fcs-test-command-probe PRIVATE fcs_service fcs_config CLI11::CLI11 fcs_warnings)
 add_executable(fcs-test-health-probe health_probe.cpp)
 target_link_libraries(fcs-test-health-probe PRIVATE fcs_service fcs_config CLI11::CLI11 fcs_warnings)
 
@@ -51,3 +53,6 @@ fcs_integration_test(kill_plant                 90  test_kill_restart.sh  plant 
 # Exit 77: the realtime loop was already failing before the first signal (machine too loaded).
 set_tests_properties(integration.kill_restart_guidance integration.kill_restart_controller
   integration.kill_restart_allocator integration.kill_restart_actuator_bank PROPERTIES SKIP_RETURN_CODE 77)
+# Issue 6 (hot-standby controller), domain ids 120-129: SIGKILL the primary controller mid-run; the
+# allocator's commands continue within a deadline and the tracking holds (docs/RESILIENCE.md).
+fcs_integration_test(standby_controller               180  test_standby_controller.sh  120)

@@ -230,7 +230,7 @@ const Case kCases[] = {
   {"services_missing_key", V, kServicesYaml, kServicesYaml, "failsafe_hold_ms: 50", "",
    "{dir}/services.yaml: key 'failsafe_hold_ms' is missing"},
   {"services_unknown_key", V, kServicesYaml, kServicesYaml, "status_period_ms: 200", "status_period_ms: 200\ndeadline_msec: 5",
-   "{dir}/services.yaml: key 'deadline_msec' is not known here (known keys: qos_profiles_file, default_domain_id, status_period_ms, match_timeout_s, lockstep_step_timeout_ms, finish_timeout_ms, final_status_ack_timeout_ms, failsafe_hold_ms, fault_ack_timeout_s, rejection_log_limit, input_gap_log_limit, silence_confirm_ms, surface_state_hold_after_ms, sample_limits, launch, monitor)"},
+   "{dir}/services.yaml: key 'deadline_msec' is not known here (known keys: qos_profiles_file, default_domain_id, status_period_ms, match_timeout_s, lockstep_step_timeout_ms, finish_timeout_ms, final_status_ack_timeout_ms, failsafe_hold_ms, fault_ack_timeout_s, rejection_log_limit, input_gap_log_limit, silence_confirm_ms, surface_state_hold_after_ms, sample_limits, controller, launch, monitor)"},
   {"services_negative_timeout", V, kServicesYaml, kServicesYaml, "lockstep_step_timeout_ms: 5000", "lockstep_step_timeout_ms: -5",
    "{dir}/services.yaml: key 'lockstep_step_timeout_ms': expected a finite number > 0, got '-5'"},
   {"services_hold_text", V, kServicesYaml, kServicesYaml, "failsafe_hold_ms: 50", "failsafe_hold_ms: soon",

@@ -87,6 +87,42 @@ TEST(ServicesConfig, BadValuesSayWhatWasExpected) {
             std::string::npos);
 }
 
+// The hot-standby controller's ownership strengths (fcs/virtual_command, EXCLUSIVE ownership).
+TEST(ServicesConfig, ControllerStrengths) {
+  const ServicesConfig c = load_services_config(services_yaml());
+  EXPECT_GE(c.controller.ownership_strength_standby, 1);
+  EXPECT_GT(c.controller.ownership_strength_primary, c.controller.ownership_strength_standby);
+  EXPECT_GE(c.controller.weight_log_period_steps, 1);
+
+  test::TempDir dir("services_controller");
+  const auto expect_error = [&](const std::string& key, const std::string& value, const std::string& message) {
+    const std::string path = variant(dir, key, value);
+    const std::string e = error_of(path);
+    EXPECT_NE(e.find(path + ": "), std::string::npos) << key << ": " << value << " -> " << e;
+    EXPECT_NE(e.find(message), std::string::npos) << key << ": " << value << " -> " << e;
+  };
+  // 0 is the DDS default strength: any writer left unconfigured would tie with it.
+  expect_error("ownership_strength_standby", "0",
+               "key 'controller.ownership_strength_standby': expected a whole number >= 1, got '0'");
+  expect_error("ownership_strength_primary", "-3",
+               "key 'controller.ownership_strength_primary': expected a whole number >= 1, got '-3'");
+  expect_error("ownership_strength_primary", "strong",
+               "key 'controller.ownership_strength_primary': expected a whole number >= 1, got 'strong'");
+  expect_error("ownership_strength_primary", "12.5",
+               "key 'controller.ownership_strength_primary': expected a whole number >= 1, got '12.5'");
+  // The standby must never outrank the primary, nor tie with it.
+  expect_error("ownership_strength_primary", "5",
+               "key 'controller.ownership_strength_primary': must exceed controller.ownership_strength_standby (10), "
+               "or the standby's commands would outrank the primary's");
+  expect_error("ownership_strength_primary", "10", "must exceed controller.ownership_strength_standby (10)");
+  expect_error("weight_log_period_steps", "0",
+               "key 'controller.weight_log_period_steps': expected a whole number >= 1, got '0'");
+  expect_error("ownership_strength_standby", "", "key 'controller.ownership_strength_standby' is missing");
+  expect_error("weight_log_period_steps", "500\n  strength: 3",
+               "key 'controller.strength' is not known here (known keys: ownership_strength_primary, "
+               "ownership_strength_standby, weight_log_period_steps)");
+}
+
 TEST(ServicesConfig, UnknownKeysAreRefused) {
   test::TempDir dir("services_unknown");
   const std::string e = error_of(variant(dir, "status_period_ms", "200\ndeadline_msec: 5"));

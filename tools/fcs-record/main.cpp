@@ -115,7 +115,8 @@ const char* reader_profile(const TopicInfo& t) {
   namespace profile = fcs::service::profile;
   if (t.name == topic::kServiceStatus) return profile::kStatusReader;
   if (t.transient_local) return profile::kSurfaceKeyedReader;
-  return profile::loop_reader(fcs::service::Mode::kLockstep);  // the loop profile without a deadline
+  // The loop profile without a deadline (fcs/virtual_command's has EXCLUSIVE ownership, as its writers).
+  return profile::loop_reader(t.name, fcs::service::Mode::kLockstep);
 }
 
 class Recorder {

@@ -27,7 +27,7 @@ ServicesConfig load_services_config(const std::string& path) {
               {"qos_profiles_file", "default_domain_id", "status_period_ms", "match_timeout_s",
                "lockstep_step_timeout_ms", "finish_timeout_ms", "final_status_ack_timeout_ms", "failsafe_hold_ms", "fault_ack_timeout_s", "rejection_log_limit",
                "input_gap_log_limit", "silence_confirm_ms", "surface_state_hold_after_ms",
-               "sample_limits", "launch", "monitor"});
+               "sample_limits", "controller", "launch", "monitor"});
 
   ServicesConfig c;
   c.source_file = path;
@@ -62,6 +62,20 @@ ServicesConfig load_services_config(const std::string& path) {
   c.limits.rate_abs_max_rad_s = d.positive(limits, "sample_limits", "rate_abs_max_rad_s");
   c.limits.angular_acceleration_abs_max_rad_s2 =
       d.positive(limits, "sample_limits", "angular_acceleration_abs_max_rad_s2");
+
+  const YAML::Node controller = d.mapping(root, "", "controller");
+  d.only_keys(controller, "controller",
+              {"ownership_strength_primary", "ownership_strength_standby", "weight_log_period_steps"});
+  // DDS strengths are unsigned 32-bit; the loader's whole numbers stop at 1e6, plenty for two writers.
+  c.controller.ownership_strength_primary = d.integer(controller, "controller", "ownership_strength_primary", 1);
+  c.controller.ownership_strength_standby = d.integer(controller, "controller", "ownership_strength_standby", 1);
+  if (!(c.controller.ownership_strength_primary > c.controller.ownership_strength_standby)) {
+    d.fail_msg("controller.ownership_strength_primary",
+               "must exceed controller.ownership_strength_standby (" +
+                   std::to_string(c.controller.ownership_strength_standby) +
+                   "), or the standby's commands would outrank the primary's");
+  }
+  c.controller.weight_log_period_steps = d.integer(controller, "controller", "weight_log_period_steps", 1);
 
   const YAML::Node launch = d.mapping(root, "", "launch");
   d.only_keys(launch, "launch", {"exit_timeout_s", "stop_timeout_s"});

@@ -421,6 +421,13 @@ int service_main(int argc, char** argv, const ServiceInfo& info, const ServiceFa
   app.add_flag("--await-recorder", options.await_recorder,
                "report READY only once fcs-record also reads every loop topic this service writes, so that a "
                "recording starts at step 0 (deploy/launch.sh --record passes it)");
+  app.add_flag("--standby-controller", options.standby_controller,
+               "the run has a hot-standby controller (realtime only; deploy/launch.sh --standby-controller passes it)");
+  if (info.with_standby) {
+    app.add_flag("--standby", options.standby,
+                 "run as the hot standby (controller_standby): in shadow on the same inputs, its virtual commands "
+                 "outranked (EXCLUSIVE ownership) until the primary's deadline or liveliness lapses; realtime only");
+  }
   app.add_flag("--check", check_only, "load and validate scenario, services config and QoS profiles, then exit");
   try {
     app.parse(argc, argv);
@@ -442,6 +449,14 @@ int service_main(int argc, char** argv, const ServiceInfo& info, const ServiceFa
     ctx.config = config::load_services_config(options.services_config_path);
     options.domain_id = domain >= 0 ? domain : ctx.config.default_domain_id;
     options.mode = mode == "realtime" ? Mode::kRealtime : Mode::kLockstep;
+    // Lockstep waits for each step's command: a takeover would need the standby to re-send the step
+    // the primary died in, and ownership moves only on a missed deadline or lapsed liveliness, which
+    // lockstep's profiles do not carry. Refused rather than half supported (docs/RESILIENCE.md).
+    if ((options.standby || options.standby_controller) && options.mode == Mode::kLockstep) {
+      throw config::ConfigError(std::string(options.standby ? "--standby" : "--standby-controller") +
+                                ": a hot-standby controller runs only with --mode realtime (lockstep stays one "
+                                "controller, identical to fcs-sim)");
+    }
     if (info.with_out_dir && !check_only && options.out_dir.empty()) {
       throw config::ConfigError("--out DIR is required (where trace.csv and metrics.json go)");
     }

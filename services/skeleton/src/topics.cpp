@@ -11,12 +11,25 @@ const char* loop_writer(Mode mode) {
 const char* loop_reader(Mode mode) {
   return mode == Mode::kLockstep ? "fcs_loop_reader_lockstep" : "fcs_loop_reader_realtime";
 }
+const char* loop_writer(std::string_view topic_name, Mode mode) {
+  if (topic_name != topic::kVirtualCommand) return loop_writer(mode);
+  return mode == Mode::kLockstep ? "fcs_command_writer_lockstep" : "fcs_command_writer_realtime";
+}
+const char* loop_reader(std::string_view topic_name, Mode mode) {
+  if (topic_name != topic::kVirtualCommand) return loop_reader(mode);
+  return mode == Mode::kLockstep ? "fcs_command_reader_lockstep" : "fcs_command_reader_realtime";
+}
 }  // namespace profile
 
-std::vector<std::string> loop_topic_readers(std::string_view t, Mode mode) {
+std::vector<std::string> loop_topic_readers(std::string_view t, Mode mode, bool standby_controller) {
   const auto names = [](std::initializer_list<std::string_view> l) {
     return std::vector<std::string>(l.begin(), l.end());
   };
+  if (standby_controller && (t == topic::kAircraftState || t == topic::kReference)) {
+    std::vector<std::string> readers = loop_topic_readers(t, mode, false);
+    readers.emplace_back(name::kControllerStandby);
+    return readers;
+  }
   // aircraft_state: in realtime the actuator_bank reads it too (the fail-safe's clock).
   if (t == topic::kAircraftState) {
     return mode == Mode::kRealtime ? names({name::kGuidance, name::kController, name::kActuatorBank})

@@ -28,6 +28,16 @@ struct MonitorTimings {
   double refresh_period_ms = 500.0;  // live table: time between redraws
 };
 
+// fcs-controller and its hot standby (deploy/launch.sh --standby-controller). fcs/virtual_command
+// has EXCLUSIVE ownership (QoS XML): readers take the samples of the live writer of the highest
+// strength. Both strengths are >= 1, so that a writer left at the DDS default 0 outranks neither,
+// and the primary's is the higher.
+struct ControllerRedundancy {
+  int ownership_strength_primary = 0;
+  int ownership_strength_standby = 0;
+  int weight_log_period_steps = 0;  // both instances log ||W_hat|| (and v) at every step that is a multiple of this
+};
+
 struct ServicesConfig {
   std::string source_file;
   std::string qos_profiles_file;    // resolved against the directory of source_file
@@ -44,6 +54,7 @@ struct ServicesConfig {
   double silence_confirm_ms = 0.0;  // a peer's status lease lapsed: declared silent if not back within this
   int input_gap_log_limit = 0;      // realtime, per input topic: gaps (deadline missed) logged one by one, the rest counted
   SampleLimits limits;
+  ControllerRedundancy controller;
   LaunchTimings launch;
   MonitorTimings monitor;
 };

@@ -137,8 +137,12 @@ class Endpoint {
 template <class T>
 class Writer final : public Endpoint, private dds::DataWriterListener {
  public:
-  Writer(Bus& bus, const char* topic, const char* profile, std::vector<std::string> expected_readers);
+  // ownership_strength: set when the profile has EXCLUSIVE ownership (fcs/virtual_command), else unused.
+  Writer(Bus& bus, const char* topic, const char* profile, std::vector<std::string> expected_readers,
+         std::uint32_t ownership_strength = 0);
   ~Writer() override;
+  // The profile asks for EXCLUSIVE ownership (the writer of the highest strength owns the topic).
+  bool exclusive_ownership() const;
   // False when DDS refuses the sample (logged by the caller).
   bool write(const T& sample) { return writer_->write(const_cast<T*>(&sample)); }
   // Waits until every matched reader acknowledged what was written; false on timeout.
@@ -203,8 +207,9 @@ class Bus final : private dds::DomainParticipantListener {
 
   // expected_*: the services whose endpoints this one must match before the service is READY.
   template <class T>
-  Writer<T>& writer(const char* topic, const char* profile, std::vector<std::string> expected_readers) {
-    auto w = std::make_unique<Writer<T>>(*this, topic, profile, std::move(expected_readers));
+  Writer<T>& writer(const char* topic, const char* profile, std::vector<std::string> expected_readers,
+                    std::uint32_t ownership_strength = 0) {
+    auto w = std::make_unique<Writer<T>>(*this, topic, profile, std::move(expected_readers), ownership_strength);
     Writer<T>& ref = *w;
     endpoints_.push_back(std::move(w));
     return ref;

@@ -18,13 +18,15 @@ void delete_reader(dds::Subscriber* s, dds::DataReader* r);
 }  // namespace detail
 
 template <class T>
-Writer<T>::Writer(Bus& bus, const char* topic_name, const char* profile, std::vector<std::string> expected_readers)
+Writer<T>::Writer(Bus& bus, const char* topic_name, const char* profile, std::vector<std::string> expected_readers,
+                  std::uint32_t ownership_strength)
     : Endpoint(bus, topic_name, "writer", std::move(expected_readers)) {
   dds::Topic* t = bus.topic(topic_name, dds::TypeSupport(new CheckedPubSubType<typename PubSubTypeOf<T>::type>()));
   dds::DataWriterQos qos;
   if (bus.publisher()->get_datawriter_qos_from_profile(profile, qos) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
     detail::missing_profile("data_writer", profile);
   }
+  if (qos.ownership().kind == dds::EXCLUSIVE_OWNERSHIP_QOS) qos.ownership_strength().value = ownership_strength;
   writer_ = bus.publisher()->create_datawriter(t, qos, this, dds::StatusMask::all());
   if (writer_ == nullptr) throw std::runtime_error(std::string("cannot create the DataWriter of ") + topic_name);
 }
@@ -40,6 +42,11 @@ bool Writer<T>::wait_for_acknowledgments(std::chrono::milliseconds timeout) {
   const eprosima::fastrtps::Duration_t d(static_cast<std::int32_t>(ns / 1000000000),
                                          static_cast<std::uint32_t>(ns % 1000000000));
   return writer_->wait_for_acknowledgments(d) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
+}
+
+template <class T>
+bool Writer<T>::exclusive_ownership() const {
+  return writer_->get_qos().ownership().kind == dds::EXCLUSIVE_OWNERSHIP_QOS;
 }
 
 template <class T>

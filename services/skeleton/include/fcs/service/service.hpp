@@ -44,6 +44,12 @@ struct ServiceOptions {
   // Every loop writer also waits for fcs-record's reader before the service reports READY, so a
   // recording holds the run from step 0 (deploy/launch.sh --record passes --await-recorder).
   bool await_recorder = false;
+  // The run has a hot-standby controller (deploy/launch.sh --standby-controller, realtime only): the
+  // plant waits for it too and survives losing one of the two controllers; plant and guidance send
+  // it every sample from step 0.
+  bool standby_controller = false;
+  // controller only (--standby): this instance is the hot standby, controller_standby.
+  bool standby = false;
 };
 
 struct RunContext {
@@ -91,11 +97,12 @@ class Service {
   // rejected ones are counted and logged, accepted ones are marked in the gate and handed on.
   template <class T>
   Reader<T>& subscribe_loop(const char* topic_name, StepGate& gate, std::function<void(const T&, const SampleMeta&)> on_accepted);
+  // ownership_strength: fcs/virtual_command only (EXCLUSIVE ownership), config controller.ownership_strength_*.
   template <class T>
-  Writer<T>& publish_loop(const char* topic_name) {
-    std::vector<std::string> readers = loop_topic_readers(topic_name, mode_);
+  Writer<T>& publish_loop(const char* topic_name, std::uint32_t ownership_strength = 0) {
+    std::vector<std::string> readers = loop_topic_readers(topic_name, mode_, ctx_.options.standby_controller);
     if (ctx_.options.await_recorder) readers.emplace_back(name::kRecorder);
-    return bus_.writer<T>(topic_name, profile::loop_writer(mode_), std::move(readers));
+    return bus_.writer<T>(topic_name, profile::loop_writer(topic_name, mode_), std::move(readers), ownership_strength);
   }
   // Counts and logs a rejected sample (also for checks a service makes itself).
   void reject(const char* topic_name, const Verdict& verdict);
@@ -187,7 +194,7 @@ Reader<T>& Service::subscribe_loop(const char* topic_name, StepGate& gate,
                                    std::function<void(const T&, const SampleMeta&)> on_accepted) {
   // Lockstep handles every sample; realtime only the newest of those that arrived together.
   const std::size_t watch = add_input_watch(topic_name);
-  Reader<T>& reader = bus_.reader<T>(topic_name, profile::loop_reader(mode_), {std::string(loop_topic_producer(topic_name))},
+  Reader<T>& reader = bus_.reader<T>(topic_name, profile::loop_reader(topic_name, mode_), {std::string(loop_topic_producer(topic_name))},
                         mode_ == Mode::kLockstep ? Dispatch::kInline : Dispatch::kInlineNewest,
                         [this, topic_name, &gate, watch, on_accepted = std::move(on_accepted)](const T& s, const SampleMeta& meta) {
                           // A second publisher on the topic first (SPEC §9): its samples are not the loop's.
@@ -216,6 +223,7 @@ struct ServiceInfo {
   std::string_view binary;       // e.g. "fcs-actuator-bank"
   std::string_view description;  // one line for --help
   bool with_out_dir = false;
+  bool with_standby = false;     // controller: --standby
 };
 int service_main(int argc, char** argv, const ServiceInfo& info, const ServiceFactory& make_service);
 
