@@ -1,14 +1,16 @@
 # tests/recording: fcs-record and fcs-export on a real distributed run (deploy/launch.sh, the
 # lockstep paper run), checked with the official TypeScript MCAP reader (tests/mcap/js, installed
 # by the fcs_mcap_js fixture). Labelled `mcap` and `recording`; serial, because a 2-core machine
-# shared with other suites could starve the run. DDS domains 91 and 92 (tests/integration uses
-# 71-79).
-if(TARGET fcs-record AND TARGET fcs-export AND FCS_NODE_EXECUTABLE)
-  foreach(case paper sigkill)
+# shared with other suites could starve the run. DDS domains 91-94 (tests/integration uses
+# 71-89).
+if(TARGET fcs-record AND TARGET fcs-export AND TARGET fcs-replay AND FCS_NODE_EXECUTABLE)
+  foreach(case paper sigkill replay)
     if(case STREQUAL paper)
       set(domain 91)
-    else()
+    elseif(case STREQUAL sigkill)
       set(domain 92)
+    else()
+      set(domain 93)  # and 94 for the replay
     endif()
     add_test(NAME recording_${case}
       COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/record_run.sh ${case} ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
@@ -28,4 +30,10 @@ if(TARGET fcs_recording AND TARGET fcs_idl_cdr)
   add_executable(fcs_idl_cdr_tests test_idl_cdr.cpp)
   target_link_libraries(fcs_idl_cdr_tests PRIVATE fcs_idl_cdr fcs_recording GTest::gtest_main fcs_warnings)
   gtest_discover_tests(fcs_idl_cdr_tests PROPERTIES LABELS "mcap;recording" DISCOVERY_TIMEOUT 60)
+endif()
+
+if(TARGET fcs_recording)
+  add_executable(fcs_replay_tests test_replay.cpp)
+  target_link_libraries(fcs_replay_tests PRIVATE fcs_recording GTest::gtest_main fcs_warnings)
+  gtest_discover_tests(fcs_replay_tests PROPERTIES LABELS "mcap;recording" DISCOVERY_TIMEOUT 60)
 endif()

@@ -7,6 +7,12 @@
 #     and none was lost or missed (the services wait for the recorder: --await-recorder), the
 #     payloads decoded with the recorded IDL equal trace.csv; fcs-export reproduces trace.csv byte
 #     for byte and metrics.json's values.
+#   record_run.sh replay  BIN_DIR JS_DIR WORK_DIR DOMAIN
+#     fcs-replay of that recording into a live fcs-allocator (on DOMAIN + 1; fcs-replay stands in for
+#     the other four services) reproduces the recorded surface_command of every step (--compare),
+#     and the allocator finishes with the replayed plant; an allocator with other weights is caught
+#     (exit 4, steps that differ); a truncated copy replays its prefix and exits 3 naming the
+#     damage; a file that is not MCAP exits 1.
 #   record_run.sh sigkill BIN_DIR JS_DIR WORK_DIR DOMAIN
 #     SIGKILL mid-run: fcs-export reads the prefix (exit 3, "not closed"), and its trace.csv holds
 #     at least 2000 steps, equal to the plant's rows of the same steps.
@@ -77,6 +83,67 @@ launcher=""
 kill -INT "$recorder"
 wait "$recorder" || fail "fcs-record exited $?: $(cat "$work/record.log")"
 cat "$work/record.log"
+
+if [[ $case_name == replay ]]; then
+  replay_domain=$((domain + 1))
+  allocator=""
+  cleanup() {
+    kill -KILL "$recorder" 2>/dev/null || true
+    [[ -n $allocator ]] && kill -KILL "$allocator" 2>/dev/null || true
+  }
+  # run_replay SCENARIO NAME REPLAY_ARGS...: a live allocator on SCENARIO against the recording;
+  # sets replay_rc and allocator_rc.
+  run_replay() {
+    local scen=$1 name=$2
+    shift 2
+    "$bin/fcs-allocator" --scenario "$scen" --domain "$replay_domain" >"$work/$name-allocator.log" 2>&1 &
+    allocator=$!
+    set +e
+    "$bin/fcs-replay" "$work/run.mcap" --domain "$replay_domain" --live allocator -q "$@" >"$work/$name.log" 2>&1
+    replay_rc=$?
+    wait "$allocator"
+    allocator_rc=$?
+    set -e
+    allocator=""
+    cat "$work/$name.log"
+  }
+  run_replay "$scenario" replay --compare --rate 4
+  ((replay_rc == 0)) || fail "fcs-replay --compare exited $replay_rc"
+  grep -q "compare fcs/surface_command: 20000 recorded outputs of the replayed steps, 20000 received, 20000 equal, 0 differ, 0 missing" \
+    "$work/replay.log" || fail "the live allocator's outputs are not the recorded ones"
+  ((allocator_rc == 0)) || fail "the live allocator exited $allocator_rc: $(tail -3 "$work/replay-allocator.log")"
+  grep -q "allocator exits 0: state FINISHED" "$work/replay-allocator.log" || fail "the allocator did not finish with the replayed plant"
+  grep -q "rejected 0 " "$work/replay-allocator.log" || fail "the live allocator rejected replayed samples: $(tail -1 "$work/replay-allocator.log")"
+
+  # The comparison can fail: an allocator with other weights answers differently.
+  cp -r "$repo/config" "$work/config"
+  sed -i 's/^weights_B: .*/weights_B: [1.0, 1.0, 2.0, 1.0, 1.0]/' "$work/config/allocators/pseudo_inverse.yaml"
+  run_replay "$work/config/scenarios/paper-none.yaml" replay-other --compare --rate 4
+  ((replay_rc == 4)) || fail "fcs-replay --compare against a different allocator exited $replay_rc, expected 4"
+  grep -Eq "compare fcs/surface_command: 20000 recorded outputs .* [1-9][0-9]* differ.*first difference at step" \
+    "$work/replay-other.log" || fail "the differing outputs were not reported"
+
+  # Damage: a truncated copy replays up to the damage and says where it is; not MCAP at all exits 1.
+  head -c 3000000 "$work/run.mcap" >"$work/truncated.mcap"
+  set +e
+  "$bin/fcs-replay" "$work/truncated.mcap" --domain "$replay_domain" --rate 50 -q >"$work/truncated.log" 2>&1
+  rc=$?
+  set -e
+  cat "$work/truncated.log"
+  ((rc == 3)) || fail "fcs-replay of a truncated file exited $rc, expected 3"
+  grep -q "truncated.mcap: truncated at byte" "$work/truncated.log" || fail "the truncation was not reported"
+  grep -q "replayed everything before the damage" "$work/truncated.log" || fail "no prefix replay reported"
+  replayed=$(awk '/samples replayed in/ { print $2 }' "$work/truncated.log")
+  ((replayed > 10000)) || fail "only $replayed samples replayed from the truncated file's prefix"
+  echo "not an mcap file" >"$work/bogus.mcap"
+  set +e
+  "$bin/fcs-replay" "$work/bogus.mcap" --domain "$replay_domain" >"$work/bogus.log" 2>&1
+  rc=$?
+  set -e
+  ((rc == 1)) && grep -q "not an MCAP file" "$work/bogus.log" || fail "not-MCAP: exit $rc, $(cat "$work/bogus.log")"
+  echo "replay: the live allocator reproduced all 20000 recorded surface commands; damage and differences reported"
+  exit 0
+fi
 
 node "$js/check-mcap.js" "$work/run.mcap" --trace "$work/run/trace.csv"
 

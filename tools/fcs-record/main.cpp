@@ -341,9 +341,7 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   try {
-    const fcs::config::ServicesConfig config = fcs::config::load_services_config(services_config);
-    fcs::service::load_qos_profiles(config.qos_profiles_file);
-    if (domain < 0) domain = config.default_domain_id;
+    fcs::recording::join_bus_config(services_config, domain);
 
     Recorder rec(domain, topics);
     fcs::mcap::Writer writer;

@@ -6,7 +6,7 @@ file(READ ${PROJECT_SOURCE_DIR}/idl/fcs.idl FCS_IDL_TEXT)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/idl/fcs.idl)
 configure_file(src/fcs_idl_text.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/fcs_idl_text.hpp @ONLY)
 
-add_library(fcs_recording STATIC src/topics.cpp src/raw_type.cpp)
+add_library(fcs_recording STATIC src/topics.cpp src/raw_type.cpp src/replay.cpp)
 target_include_directories(fcs_recording
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)

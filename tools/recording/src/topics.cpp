@@ -2,6 +2,7 @@
 
 #include "fcs/idl/fcsPubSubTypes.h"
 #include "fcs/idl/fcsTypeObject.h"
+#include "fcs/service/bus.hpp"
 #include "fcs/service/topics.hpp"
 #include "fcs_idl_text.hpp"
 
@@ -68,5 +69,12 @@ std::vector<const TopicInfo*> parse_topic_list(const std::string& list) {
 std::string_view idl_text() { return kFcsIdlText; }
 
 void register_type_objects() { registerfcsTypes(); }
+
+config::ServicesConfig join_bus_config(const std::string& services_config_path, int& domain) {
+  config::ServicesConfig config = config::load_services_config(services_config_path);
+  service::load_qos_profiles(config.qos_profiles_file);
+  if (domain < 0) domain = config.default_domain_id;
+  return config;
+}
 
 }  // namespace fcs::recording

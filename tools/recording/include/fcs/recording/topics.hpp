@@ -4,6 +4,8 @@
 
 #include <fastdds/dds/topic/TopicDataType.hpp>
 
+#include "fcs/config/services.hpp"
+
 #include <memory>
 #include <string>
 #include <string_view>
@@ -32,5 +34,10 @@ std::string_view idl_text();
 
 // Registers the TypeObjects of every FCS type (so that endpoints announce their type information).
 void register_type_objects();
+
+// What a recording tool needs before it joins the bus, as the services do it: the services config,
+// its QoS profiles loaded, and the domain (a negative `domain` becomes default_domain_id).
+// Throws config::ConfigError / std::runtime_error naming the file.
+config::ServicesConfig join_bus_config(const std::string& services_config_path, int& domain);
 
 }  // namespace fcs::recording

@@ -1,0 +1,561 @@
+// fcs-replay: republishes an MCAP recording of the FCS bus (fcs-record) with its recorded timing, so
+// that live services, fcs-monitor or fcs-record run against it (issue 5).
+//
+//   fcs-replay FILE.mcap [--domain N] [--rate R] [--topics LIST] [--start-s S] [--end-s E]
+//              [--live SERVICES] [--compare] [--mode lockstep|realtime] [--settle-s S]
+//              [--services-config FILE] [--quiet]
+//
+// Every sample goes out as the exact recorded CDR payload (a raw-bytes TopicDataType), in the order
+// and with the spacing of the recorded publish times (the writers' source timestamps; see
+// ReorderBuffer), divided by --rate. --start-s/--end-s select by log time, relative to the
+// recording's first message (the time axis of MCAP tools).
+//
+// fcs-replay stands in for the services that are not live (plan_replay in tools/recording): one
+// participant per service, named after it, publishing what that service published in the recording,
+// and — for the services given with --live — reading the live services' loop outputs the way the
+// missing services would, so the live services' start-up matching completes as in the full loop.
+// It waits for the live services' readers before the first sample (at most match_timeout_s of the
+// services config). Topics a live service publishes are not replayed, and neither are the live
+// services' own recorded statuses. --compare checks each live output against the recorded output of
+// the same step (decoded, field by field): the outputs of the replayed steps must all arrive, equal.
+// In lockstep mode with --live, each step's inputs wait for the live services' answer to the
+// previous step (as the plant paces the full loop): --rate is then an upper bound on the speed.
+//
+// Exit status: 0 replayed (and, with --compare, every output equal); 1 cannot replay (not an MCAP
+// file, DDS error); 2 usage; 3 the file is damaged: everything before the damage was replayed, the
+// damage is reported; 4 --compare found outputs that differ or are missing; 5 the live services'
+// readers did not match within match_timeout_s, or (lockstep) did not answer a step within
+// lockstep_step_timeout_ms; 130 interrupted.
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <set>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "fcs/config/services.hpp"
+#include "fcs/mcap/reader.hpp"
+#include "fcs/recording/raw_type.hpp"
+#include "fcs/recording/replay.hpp"
+#include "fcs/recording/topics.hpp"
+#include "fcs/service/bus.hpp"
+#include "fcs/service/topics.hpp"
+
+namespace {
+
+namespace dds = eprosima::fastdds::dds;
+using eprosima::fastrtps::types::ReturnCode_t;
+using fcs::recording::RawSample;
+using fcs::recording::TopicInfo;
+using Clock = std::chrono::steady_clock;
+
+namespace exit_code {
+constexpr int kOk = 0;
+constexpr int kFailed = 1;
+constexpr int kUsage = 2;
+constexpr int kDamaged = 3;
+constexpr int kCompareFailed = 4;
+constexpr int kNotAnswered = 5;  // the live services' readers did not match, or (lockstep) a step got no answer
+}  // namespace exit_code
+
+// fcs-record writes each take of its readers topic by topic, at most one pump period (50 ms) of
+// samples at a time; one second of reordering covers a recorder that lost the CPU for a while.
+constexpr std::uint64_t kReorderWindowNs = 1'000'000'000;
+
+std::atomic<int> g_signal{0};
+extern "C" void on_signal(int s) { g_signal.store(s); }
+
+struct Interrupted {};
+struct Stalled {
+  std::int64_t step;  // the live services did not answer it in time
+};
+
+eprosima::fastrtps::Duration_t duration(double s) {
+  const auto sec = static_cast<std::int32_t>(s);
+  return eprosima::fastrtps::Duration_t(sec, static_cast<std::uint32_t>((s - sec) * 1e9));
+}
+
+// One stand-in participant with its writers and readers.
+class Participant : public dds::DataReaderListener {
+ public:
+  Participant(const std::string& name, int domain, fcs::service::Mode mode, fcs::recording::OutputComparison* compare,
+              std::mutex* compare_mutex, std::condition_variable* compare_changed)
+      : name_(name), mode_(mode), compare_(compare), compare_mutex_(compare_mutex), compare_changed_(compare_changed) {
+    auto* factory = dds::DomainParticipantFactory::get_instance();
+    dds::DomainParticipantQos pqos;
+    if (factory->get_participant_qos_from_profile(fcs::service::profile::kParticipant, pqos) != ReturnCode_t::RETCODE_OK)
+      throw std::runtime_error(std::string("QoS profile ") + fcs::service::profile::kParticipant + " is missing");
+    pqos.name(name);
+    participant_ = factory->create_participant(static_cast<dds::DomainId_t>(domain), pqos);
+    if (participant_ == nullptr) throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(domain));
+    publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
+    subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
+    if (publisher_ == nullptr || subscriber_ == nullptr) throw std::runtime_error("cannot create a publisher/subscriber");
+  }
+
+  ~Participant() override {
+    if (participant_ == nullptr) return;
+    participant_->delete_contained_entities();
+    dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+  }
+
+  void add_writer(const TopicInfo& t) {
+    namespace profile = fcs::service::profile;
+    const char* profile_name = t.name == fcs::service::topic::kServiceStatus ? profile::kStatusWriter
+                               : t.keyed                                     ? profile::kSurfaceKeyedWriter
+                                                                             : profile::loop_writer(t.name, mode_);
+    dds::DataWriterQos qos;
+    if (publisher_->get_datawriter_qos_from_profile(profile_name, qos) != ReturnCode_t::RETCODE_OK)
+      throw std::runtime_error(std::string("QoS profile ") + profile_name + " is missing");
+    if (!t.keyed) {
+      // Keep every sample until the readers have it: a write blocks (up to a second) rather than
+      // overwrite an unacknowledged sample when a reader falls behind a fast replay.
+      qos.history().kind = dds::KEEP_ALL_HISTORY_QOS;
+      qos.resource_limits().max_samples = 1000;
+      qos.resource_limits().max_samples_per_instance = 1000;
+      qos.resource_limits().allocated_samples = 100;
+      qos.reliability().max_blocking_time = duration(1.0);
+    }
+    writers_[t.name] = publisher_->create_datawriter(topic(t), qos);
+    if (writers_[t.name] == nullptr) throw std::runtime_error("cannot create a writer for " + t.name);
+  }
+
+  // `collect`: this reader's samples go to the comparison (one reader per live output topic does).
+  void add_reader(const TopicInfo& t, bool collect) {
+    dds::DataReaderQos qos;
+    const char* profile_name = fcs::service::profile::loop_reader(t.name, mode_);
+    if (subscriber_->get_datareader_qos_from_profile(profile_name, qos) != ReturnCode_t::RETCODE_OK)
+      throw std::runtime_error(std::string("QoS profile ") + profile_name + " is missing");
+    qos.history().kind = dds::KEEP_ALL_HISTORY_QOS;
+    qos.deadline() = dds::DeadlineQosPolicy();  // what the live writer offers is checked by the services, not here
+    dds::DataReader* r = subscriber_->create_datareader(topic(t), qos, this, dds::StatusMask::data_available());
+    if (r == nullptr) throw std::runtime_error("cannot create a reader for " + t.name);
+    readers_[r] = &t;
+    if (collect) collected_.push_back(r);
+  }
+
+  dds::DataWriter* writer(const std::string& topic_name) const {
+    const auto it = writers_.find(topic_name);
+    return it == writers_.end() ? nullptr : it->second;
+  }
+  const std::map<std::string, dds::DataWriter*>& writers() const { return writers_; }
+  const std::map<dds::DataReader*, const TopicInfo*>& readers() const { return readers_; }
+  const std::string& name() const { return name_; }
+
+  void on_data_available(dds::DataReader* reader) override {
+    const TopicInfo* t = readers_.at(reader);
+    RawSample sample;
+    dds::SampleInfo info;
+    while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data || std::find(collected_.begin(), collected_.end(), reader) == collected_.end()) continue;
+      const auto step = fcs::recording::loop_step(*t, sample.bytes.data(), sample.bytes.size());
+      if (!step) continue;
+      {
+        std::lock_guard<std::mutex> lock(*compare_mutex_);
+        compare_->received(*t, *step, std::move(sample.bytes));
+      }
+      compare_changed_->notify_all();
+    }
+  }
+
+ private:
+  dds::Topic* topic(const TopicInfo& t) {
+    auto it = topics_.find(t.name);
+    if (it != topics_.end()) return it->second;
+    dds::TypeSupport type(new fcs::recording::RawTopicType(t.make_type()));
+    if (type.register_type(participant_) != ReturnCode_t::RETCODE_OK)
+      throw std::runtime_error("cannot register type " + t.type_name);
+    dds::Topic* topic = participant_->create_topic(t.name, t.type_name, dds::TOPIC_QOS_DEFAULT);
+    if (topic == nullptr) throw std::runtime_error("cannot create topic " + t.name);
+    topics_[t.name] = topic;
+    return topic;
+  }
+
+  std::string name_;
+  fcs::service::Mode mode_;
+  fcs::recording::OutputComparison* compare_;
+  std::mutex* compare_mutex_;
+  std::condition_variable* compare_changed_;
+  dds::DomainParticipant* participant_ = nullptr;
+  dds::Publisher* publisher_ = nullptr;
+  dds::Subscriber* subscriber_ = nullptr;
+  std::map<std::string, dds::Topic*> topics_;
+  std::map<std::string, dds::DataWriter*> writers_;
+  std::map<dds::DataReader*, const TopicInfo*> readers_;
+  std::vector<dds::DataReader*> collected_;
+};
+
+std::string join(const std::vector<const TopicInfo*>& v) {
+  std::string s;
+  for (const auto* t : v) s += (s.empty() ? "" : ", ") + t->name;
+  return s.empty() ? "-" : s;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"fcs-replay: republish an MCAP recording of the FCS bus with its recorded timing"};
+  std::string file;
+  int domain = -1;
+  double rate = 1.0;
+  std::string topic_list;
+  std::string live_list;
+  double start_s = 0.0;
+  double end_s = -1.0;
+  bool compare = false;
+  std::string mode_name = "lockstep";
+  double settle_s = 2.0;
+  std::string services_config = FCS_DEFAULT_SERVICES_CONFIG;
+  bool quiet = false;
+  app.add_option("file", file, "MCAP file written by fcs-record")->required();
+  app.add_option("--domain", domain, "DDS domain id (default: default_domain_id of the services config)")
+      ->check(CLI::Range(0, 232));
+  app.add_option("--rate", rate, "replay speed: 1 = recorded timing, 2 = twice as fast")->check(CLI::PositiveNumber);
+  app.add_option("--topics", topic_list, "comma-separated topics to replay (default: every recorded topic not "
+                                         "published by a --live service)");
+  app.add_option("--start-s", start_s, "replay from this many seconds after the recording's first message")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--end-s", end_s, "and up to this many (default: the end)")->check(CLI::NonNegativeNumber);
+  app.add_option("--live", live_list, "services running live against the replay (e.g. allocator): their topics are "
+                                      "not replayed, fcs-replay reads their outputs as the missing services would");
+  app.add_flag("--compare", compare, "check the --live services' outputs against the recorded ones, step by step");
+  app.add_option("--mode", mode_name, "the live services' mode (which QoS profiles and readers they have)")
+      ->check(CLI::IsMember({"lockstep", "realtime"}));
+  app.add_option("--settle-s", settle_s, "--compare: wait this long after the last sample for outputs still on the way")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--services-config", services_config, "services config (QoS profile file, match_timeout_s)");
+  app.add_flag("-q,--quiet", quiet, "no progress line");
+  CLI11_PARSE(app, argc, argv);
+  const auto mode = mode_name == "realtime" ? fcs::service::Mode::kRealtime : fcs::service::Mode::kLockstep;
+  if (end_s >= 0 && end_s < start_s) {
+    std::cerr << "fcs-replay: --end-s " << end_s << " is before --start-s " << start_s << "\n";
+    return exit_code::kUsage;
+  }
+  if (compare && live_list.empty()) {
+    std::cerr << "fcs-replay: --compare needs --live SERVICES (whose outputs to compare)\n";
+    return exit_code::kUsage;
+  }
+
+  std::unique_ptr<fcs::mcap::Reader> reader;
+  try {
+    reader = std::make_unique<fcs::mcap::Reader>(file);
+  } catch (const fcs::mcap::ReadError& e) {
+    std::cerr << "fcs-replay: " << e.what() << "\n";
+    return exit_code::kFailed;
+  }
+
+  // The FCS topics the file has (from the summary; a file without one is scanned once).
+  std::vector<const TopicInfo*> recorded;
+  std::map<std::uint16_t, const TopicInfo*> channel_topic;
+  const auto note_channels = [&] {
+    for (const auto& [id, ch] : reader->channels()) {
+      const TopicInfo* t = fcs::recording::find_topic(ch.topic);
+      if (t == nullptr || ch.message_encoding != "cdr") continue;
+      channel_topic[id] = t;
+      if (std::find(recorded.begin(), recorded.end(), t) == recorded.end()) recorded.push_back(t);
+    }
+  };
+  note_channels();
+  if (!reader->indexed()) {
+    reader->read([](const fcs::mcap::Message&) {});
+    note_channels();
+  }
+  std::sort(recorded.begin(), recorded.end());
+
+  fcs::recording::ReplayPlan plan;
+  std::vector<std::string> live;
+  try {
+    live = fcs::recording::parse_service_list(live_list);
+    const auto requested =
+        topic_list.empty() ? std::vector<const TopicInfo*>{} : fcs::recording::parse_topic_list(topic_list);
+    plan = fcs::recording::plan_replay(live, recorded, requested, mode);
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "fcs-replay: " << file << ": " << e.what() << "\n";
+    return exit_code::kUsage;
+  }
+  if (plan.replayed.empty()) {
+    std::cerr << "fcs-replay: " << file << ": nothing to replay (recorded: " << join(recorded) << ")\n";
+    return exit_code::kUsage;
+  }
+  for (const auto& w : plan.warnings) std::cerr << "fcs-replay: warning: " << w << "\n";
+
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  try {
+    const fcs::config::ServicesConfig config = fcs::recording::join_bus_config(services_config, domain);
+    fcs::recording::register_type_objects();
+
+    fcs::recording::OutputComparison comparison;
+    std::mutex comparison_mutex;
+    std::condition_variable comparison_changed;
+    std::vector<std::unique_ptr<Participant>> participants;
+    std::map<std::string, Participant*> by_name;       // stand-in participant -> it
+    std::map<std::string, Participant*> publisher_of;  // topic (but service_status) -> its stand-in
+    std::set<const TopicInfo*> collected;              // live output topics with a collecting reader
+    for (const auto& s : plan.stand_ins) {
+      auto p = std::make_unique<Participant>(s.participant, domain, mode, &comparison, &comparison_mutex,
+                                             &comparison_changed);
+      for (const TopicInfo* t : s.writes) p->add_writer(*t);
+      for (const TopicInfo* t : s.reads) p->add_reader(*t, collected.insert(t).second);
+      std::cerr << "fcs-replay: as " << s.participant << ": publishes " << join(s.writes) << "; reads "
+                << join(s.reads) << "\n";
+      by_name[s.participant] = p.get();
+      for (const TopicInfo* t : s.writes)
+        if (t->name != fcs::service::topic::kServiceStatus) publisher_of[t->name] = p.get();
+      participants.push_back(std::move(p));
+    }
+    std::cerr << "fcs-replay: " << file << " on domain " << domain << " at rate " << rate
+              << (live.empty() ? std::string() : ", live: " + live_list) << "\n";
+
+    // Wait for the live services: each stand-in loop writer matched by every live service that
+    // reads its topic, each stand-in reader by its live writer.
+    if (!live.empty()) {
+      const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                               std::chrono::duration<double>(config.match_timeout_s));
+      std::string waiting;
+      for (;;) {
+        waiting.clear();
+        for (const auto& p : participants) {
+          for (const auto& [topic_name, w] : p->writers()) {
+            const TopicInfo* t = fcs::recording::find_topic(topic_name);
+            if (t->keyed) continue;
+            const auto readers = fcs::service::loop_topic_readers(topic_name, mode);
+            const auto want = std::count_if(live.begin(), live.end(), [&](const std::string& l) {
+              return std::find(readers.begin(), readers.end(), l) != readers.end();
+            });
+            eprosima::fastdds::dds::PublicationMatchedStatus st;
+            w->get_publication_matched_status(st);
+            if (st.current_count < want)
+              waiting += " " + topic_name + " (" + p->name() + " writer: " + std::to_string(st.current_count) + " of " +
+                         std::to_string(want) + " live readers)";
+          }
+          for (const auto& [r, t] : p->readers()) {
+            eprosima::fastdds::dds::SubscriptionMatchedStatus st;
+            r->get_subscription_matched_status(st);
+            if (st.current_count < 1) waiting += " " + t->name + " (" + p->name() + " reader: no live writer)";
+          }
+        }
+        if (waiting.empty() || g_signal.load() != 0) break;
+        if (Clock::now() >= deadline) {
+          std::cerr << "fcs-replay: the live services did not match within " << config.match_timeout_s
+                    << " s:" << waiting << "\n";
+          return exit_code::kNotAnswered;
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      }
+    }
+
+    // Recording start: the summary's first log time, else the first message's.
+    std::optional<std::uint64_t> recording_start;
+    if (reader->statistics() && reader->statistics()->message_count > 0)
+      recording_start = reader->statistics()->message_start_time;
+
+    fcs::recording::ReorderBuffer buffer(kReorderWindowNs);
+    fcs::recording::ReplayClock clock(rate);
+    const auto t0 = Clock::now();
+    auto next_liveliness = t0;
+    const auto status_period = std::chrono::milliseconds(static_cast<int>(config.status_period_ms));
+    std::uint64_t order = 0;
+    std::uint64_t published = 0;
+    std::uint64_t skipped_live_status = 0;
+    std::uint64_t write_failures = 0;
+    std::map<std::string, std::uint64_t> per_topic;
+    const bool tty = !quiet && ::isatty(STDERR_FILENO) == 1;
+    auto last_progress = t0;
+
+    const auto assert_liveliness = [&] {
+      for (const auto& p : participants)
+        if (auto* w = p->writer(fcs::service::topic::kServiceStatus)) w->assert_liveliness();
+    };
+    // Sleeps until `due` (steady clock), keeping the stand-ins' status liveliness asserted.
+    const auto wait_until = [&](Clock::time_point due) {
+      for (;;) {
+        if (g_signal.load() != 0) throw Interrupted{};
+        const auto now = Clock::now();
+        if (now >= next_liveliness) {
+          assert_liveliness();
+          next_liveliness = now + status_period;
+        }
+        if (now >= due) return;
+        std::this_thread::sleep_until(std::min(due, next_liveliness));
+      }
+    };
+    // Lockstep with live services: a step's inputs go out only once the live services have answered
+    // the previous step (as the plant paces the full loop), so a fast replay cannot overrun their
+    // readers and their step gates see every step in order; --rate only bounds the speed then.
+    const bool paced_by_live = mode == fcs::service::Mode::kLockstep && !live.empty();
+    const auto step_timeout = std::chrono::duration_cast<Clock::duration>(
+        std::chrono::duration<double, std::milli>(config.lockstep_step_timeout_ms));
+    std::int64_t answered_up_to = -1;
+    const auto wait_for_answer = [&](std::int64_t step) {
+      if (step <= answered_up_to) return;
+      const auto give_up = Clock::now() + step_timeout;
+      for (;;) {
+        {
+          std::unique_lock<std::mutex> lock(comparison_mutex);
+          if (comparison_changed.wait_until(lock, std::min(give_up, next_liveliness),
+                                            [&] { return comparison.answered(step); }))
+            break;
+        }
+        if (Clock::now() >= give_up) throw Stalled{step};
+        wait_until(Clock::now());  // signals and status liveliness
+      }
+      answered_up_to = step;
+    };
+    const auto send = [&](fcs::recording::TimedMessage& m) {
+      const double due_s = clock.due_s(m.time_ns);
+      wait_until(t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(due_s)));
+      if (paced_by_live && !m.topic->keyed) {
+        if (const auto step = fcs::recording::loop_step(*m.topic, m.bytes.data(), m.bytes.size())) wait_for_answer(*step - 1);
+      }
+      Participant* p = nullptr;
+      if (m.topic->name == fcs::service::topic::kServiceStatus) {
+        const std::string from = fcs::recording::status_sender(m.bytes.data(), m.bytes.size());
+        if (std::find(live.begin(), live.end(), from) != live.end()) {
+          ++skipped_live_status;
+          return;
+        }
+        const auto it = by_name.find(from);
+        p = it != by_name.end() && it->second->writer(m.topic->name) ? it->second : by_name[fcs::recording::kReplayParticipant];
+      } else {
+        p = publisher_of.at(m.topic->name);
+      }
+      RawSample sample{std::move(m.bytes)};
+      if (!p->writer(m.topic->name)->write(&sample)) {
+        ++write_failures;
+        std::cerr << "fcs-replay: writing a " << m.topic->name << " sample failed (no reader took it within 1 s)\n";
+        return;
+      }
+      ++published;
+      ++per_topic[m.topic->name];
+      if (tty && Clock::now() - last_progress >= std::chrono::milliseconds(500)) {
+        std::fprintf(stderr, "\rfcs-replay: %llu samples, %.1f s   ", static_cast<unsigned long long>(published),
+                     std::chrono::duration<double>(Clock::now() - t0).count());
+        last_progress = Clock::now();
+      }
+    };
+
+    const auto replayed = [&](const TopicInfo* t) {
+      return std::find(plan.replayed.begin(), plan.replayed.end(), t) != plan.replayed.end();
+    };
+    const auto is_live_output = [&](const TopicInfo* t) {
+      return std::find(plan.live_outputs.begin(), plan.live_outputs.end(), t) != plan.live_outputs.end();
+    };
+    fcs::mcap::ReadResult result;
+    int code = exit_code::kOk;
+    try {
+      result = reader->read([&](const fcs::mcap::Message& msg) {
+        const auto it = channel_topic.find(msg.channel->id);
+        if (it == channel_topic.end()) return;
+        const TopicInfo* t = it->second;
+        if (!recording_start) recording_start = msg.log_time;
+        const double at_s = msg.log_time > *recording_start
+                                ? static_cast<double>(msg.log_time - *recording_start) * 1e-9
+                                : 0.0;
+        if (at_s < start_s || (end_s >= 0 && at_s > end_s)) return;
+        if (compare && is_live_output(t)) {
+          if (const auto step = fcs::recording::loop_step(*t, msg.data, msg.size)) {
+            std::lock_guard<std::mutex> lock(comparison_mutex);
+            comparison.expect(*t, *step, std::vector<std::uint8_t>(msg.data, msg.data + msg.size));
+          }
+          return;
+        }
+        if (!replayed(t)) return;
+        if (!t->keyed) {
+          if (const auto step = fcs::recording::loop_step(*t, msg.data, msg.size)) {
+            std::lock_guard<std::mutex> lock(comparison_mutex);
+            comparison.replayed_step(*step);
+          }
+        }
+        buffer.push({msg.publish_time, order++, t, std::vector<std::uint8_t>(msg.data, msg.data + msg.size)});
+        while (auto m = buffer.pop(false)) send(*m);
+      });
+      while (auto m = buffer.pop(true)) send(*m);
+    } catch (const Interrupted&) {
+      code = 128 + g_signal.load();
+      std::cerr << "\nfcs-replay: interrupted\n";
+    } catch (const Stalled& s) {
+      code = exit_code::kNotAnswered;
+      std::cerr << "\nfcs-replay: the live " << live_list << " did not answer step " << s.step << " within "
+                << config.lockstep_step_timeout_ms << " ms (lockstep_step_timeout_ms): stopped the replay there\n";
+    }
+    if (tty) std::fprintf(stderr, "\n");
+
+    // Let the readers have the last samples before the participants go.
+    for (const auto& p : participants)
+      for (const auto& [topic_name, w] : p->writers()) w->wait_for_acknowledgments(duration(2.0));
+
+    std::fprintf(stderr, "fcs-replay: %llu samples replayed in %.1f s\n", static_cast<unsigned long long>(published),
+                 std::chrono::duration<double>(Clock::now() - t0).count());
+    for (const auto& [topic_name, n] : per_topic)
+      std::fprintf(stderr, "  %-22s %8llu\n", topic_name.c_str(), static_cast<unsigned long long>(n));
+    if (skipped_live_status > 0)
+      std::fprintf(stderr, "  (%llu recorded statuses of the live services not replayed)\n",
+                   static_cast<unsigned long long>(skipped_live_status));
+    if (write_failures > 0) {
+      std::fprintf(stderr, "fcs-replay: %llu samples could not be written\n", static_cast<unsigned long long>(write_failures));
+      if (code == exit_code::kOk) code = exit_code::kFailed;
+    }
+    if (!result.ok()) {
+      std::cerr << "fcs-replay: " << result.describe() << "\n"
+                << "fcs-replay: replayed everything before the damage\n";
+      if (code == exit_code::kOk) code = exit_code::kDamaged;
+    }
+
+    if (compare && code == exit_code::kOk) {
+      // Outputs of the last steps may still be on the way.
+      const auto settle_until = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                                   std::chrono::duration<double>(settle_s));
+      while (Clock::now() < settle_until && g_signal.load() == 0) {
+        {
+          std::lock_guard<std::mutex> lock(comparison_mutex);
+          if (comparison.complete()) break;
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      }
+      std::lock_guard<std::mutex> lock(comparison_mutex);
+      for (const auto& r : comparison.results()) {
+        std::fprintf(stderr,
+                     "fcs-replay: compare %s: %llu recorded outputs of the replayed steps, %llu received, %llu equal, "
+                     "%llu differ, %llu missing, %llu for unrecorded steps, %llu repeated",
+                     r.topic.c_str(), static_cast<unsigned long long>(r.expected),
+                     static_cast<unsigned long long>(r.received), static_cast<unsigned long long>(r.equal),
+                     static_cast<unsigned long long>(r.differ), static_cast<unsigned long long>(r.missing),
+                     static_cast<unsigned long long>(r.unexpected), static_cast<unsigned long long>(r.repeated));
+        if (r.first_difference_step >= 0) std::fprintf(stderr, " (first difference at step %lld)", static_cast<long long>(r.first_difference_step));
+        std::fprintf(stderr, "\n");
+        if (!r.ok() || r.expected == 0) code = exit_code::kCompareFailed;
+      }
+      if (comparison.results().empty()) {
+        std::fprintf(stderr, "fcs-replay: compare: the recording has no output of the live services to compare\n");
+        code = exit_code::kCompareFailed;
+      }
+    }
+    return code;
+  } catch (const std::exception& e) {
+    std::cerr << "fcs-replay: " << e.what() << "\n";
+    return exit_code::kFailed;
+  }
+}
