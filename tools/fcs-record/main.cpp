@@ -2,7 +2,7 @@
 //
 //   fcs-record -o FILE.mcap [--domain N] [--topics LIST] [--duration-s S]
 //              [--compression zstd|lz4|none] [--chunk-size BYTES] [--chunk-interval-s S]
-//              [--services-config FILE] [--stats-json FILE] [--quiet]
+//              [--services-config FILE] [--stats-json FILE] [--batch-ms MS] [--quiet]
 //
 // One channel per topic (message encoding "cdr"; metadata: DDS type and the recorder's QoS), one
 // schema per type (encoding "omgidl", data = idl/fcs.idl, name = the type's qualified name).
@@ -12,8 +12,8 @@
 //
 // Readers: reliable, keep-all, room for 60 s of 1 kHz samples (1000 per instance of a keyed topic); loop topics volatile, the keyed
 // state topics transient-local (so a fault commanded before the recorder started is recorded).
-// One thread takes from every reader through a WaitSet and writes the file; the DDS receive
-// threads only queue. Loop samples DDS reports lost or rejected, gaps in a publisher's sequence
+// One thread takes from every reader through a WaitSet and writes the file, every --batch-ms (the
+// DDS receive threads only queue; batching spares the loop's CPUs a wake-up per sample). Loop samples DDS reports lost or rejected, gaps in a publisher's sequence
 // numbers, and the samples it wrote before the recorder matched it (its first sequence number is
 // not 1) are counted per topic and reported at the end (and in --stats-json). Services started
 // with --await-recorder (deploy/launch.sh --record) wait for this recorder before step 0, so none
@@ -46,6 +46,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "fcs/config/services.hpp"
@@ -310,6 +311,7 @@ int main(int argc, char** argv) {
   std::string services_config = FCS_DEFAULT_SERVICES_CONFIG;
   std::string stats_json;
   bool quiet = false;
+  double batch_ms = 50.0;
   app.add_option("-o,--output", output, "MCAP file to write")->required();
   app.add_option("--domain", domain, "DDS domain id (default: default_domain_id of the services config)")
       ->check(CLI::Range(0, 232));
@@ -323,6 +325,9 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   app.add_option("--services-config", services_config, "services config (names the QoS profile file)");
   app.add_option("--stats-json", stats_json, "write per-topic counts (messages, lost, rejected, gaps) here at the end");
+  app.add_option("--batch-ms", batch_ms, "take the samples every this many ms (0: as each arrives)")
+      ->check(CLI::Range(0.0, 1000.0))
+      ->capture_default_str();
   app.add_flag("-q,--quiet", quiet, "no progress line");
   CLI11_PARSE(app, argc, argv);
 
@@ -362,6 +367,9 @@ int main(int argc, char** argv) {
     std::uint64_t chunks_seen = 0;
     while (!g_stop.load()) {
       rec.pump(writer, std::chrono::milliseconds(50));
+      // Let samples gather (the readers keep them all) so that the recorder wakes ~1/batch times a
+      // second instead of once per sample: it shares the loop's CPUs.
+      if (batch_ms > 0) std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(batch_ms));
       const auto now = std::chrono::steady_clock::now();
       const auto st_chunks = writer.statistics().chunk_count;
       if (st_chunks != chunks_seen) {
