@@ -219,7 +219,7 @@ stop_recorder() {
     say "fcs-record exited $code: see $out_dir/record.log"
     return 1
   fi
-  say "recorded $record ($(grep -h -E 'messages' "$out_dir/record.log" | tail -n 1))"
+  say "recorded $record ($(grep -h -E 'messages in [0-9]+ chunks' "$out_dir/record.log" | tail -n 1 | sed 's/^fcs-record: [^:]*: //'))"
 }
 if [[ -n $record ]]; then
   [[ -x $bin_dir/fcs-record ]] || die 1 "$bin_dir/fcs-record not found (build first, or set FCS_BIN_DIR)"
