@@ -110,7 +110,7 @@ const Case kCases[] = {
   {"unknown_actuator", S, kNone, kNone, "actuator: none", "actuator: deadzon",
    "{dir}/scenarios/paper-none.yaml: key 'actuator': unknown actuators preset 'deadzon' (no file {dir}/actuators/deadzon.yaml; known: backlash, deadzone, none)"},
   {"unknown_allocator", S, kNone, kNone, "allocator: pseudo_inverse", "allocator: pinv",
-   "{dir}/scenarios/paper-none.yaml: key 'allocator': unknown allocators preset 'pinv' (no file {dir}/allocators/pinv.yaml; known: pseudo_inverse, redistributed_pseudo_inverse, wls)"},
+   "{dir}/scenarios/paper-none.yaml: key 'allocator': unknown allocators preset 'pinv' (no file {dir}/allocators/pinv.yaml; known: pseudo_inverse, redistributed_pseudo_inverse, wls, wls_fault_tolerant)"},
 
   // ---- scenario: reference steps
   {"reference_is_a_mapping", S, kNone, kNone,

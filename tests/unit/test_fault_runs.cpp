@@ -16,6 +16,11 @@
 // AMT at 60 deg, which then has no travel left; an elevon hard-over at -30 deg must be balanced by the
 // other elevon at -30 deg (+ flap and AMTs in pitch), the same. These are flagged unrecoverable and
 // the bounded / reconfiguration assertions are made over exactly the others.
+//
+// With allocators/wls_fault_tolerant.yaml (wls, yaw-priority W_v, AMTs pre-deflected) the issue's
+// claims hold for every surface, the ones flagged unrecoverable included: the airframe holds them
+// through the elevons' adverse yaw and sideslip, which the moment-set analysis does not count
+// (FaultRunsFaultTolerantWls, at the end).
 #include "fcs/closed_loop.hpp"
 #include "fcs/config/loader.hpp"
 #include "fcs/metrics.hpp"
@@ -26,6 +31,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <limits>
 #include <map>
@@ -357,6 +363,9 @@ struct RunResult {
   // Reconfiguration-off runs only: the same v, allocated with reconfiguration on by a shadow
   // allocator driving its own (equally faulty) actuators. RMS ||Z gamma - v|| of both over the run.
   double shadow_error_off = 0.0, shadow_error_on = 0.0;
+  // Sum of ||Z gamma - v||^2 over the steps before the fault (identical with reconfiguration on and
+  // off: nothing differs before it strikes), and the RMS over the steps from the fault on.
+  double pre_fault_sq_sum = 0.0, post_fault_error_rms = 0.0;
 };
 
 Scenario scenario(const std::string& allocator, bool reconfiguration, int surface, Fault fault) {
@@ -390,12 +399,20 @@ RunResult run(const std::string& allocator, bool reconfiguration, int surface, F
   s_on.allocator.reconfiguration = true;
   AllocationStage shadow_alloc = make_allocation_stage(s_on);
   ActuatorStage shadow_act = make_actuator_stage(s_on);
-  double sum_off = 0.0, sum_on = 0.0;
+  double sum_off = 0.0, sum_on = 0.0, sum_post = 0.0;
+  std::int64_t n_post = 0;
   RunResult r;
   TraceRow row;
   while (!loop.done()) {
     loop.step(row);
     metrics.add(row);
+    const double e2 = (Z * row.gamma - row.v).squaredNorm();
+    if (row.t_s < kFaultTime) {
+      r.pre_fault_sq_sum += e2;
+    } else {
+      sum_post += e2;
+      ++n_post;
+    }
     r.max_abs_alpha_deg = std::max(r.max_abs_alpha_deg, std::abs(row.x[0]) * kDegPerRad);
     r.max_abs_beta_deg = std::max(r.max_abs_beta_deg, std::abs(row.x[1]) * kDegPerRad);
     if (with_shadow) {
@@ -412,6 +429,7 @@ RunResult run(const std::string& allocator, bool reconfiguration, int surface, F
   const double n = static_cast<double>(r.metrics.steps);
   r.shadow_error_off = std::sqrt(sum_off / n);
   r.shadow_error_on = std::sqrt(sum_on / n);
+  r.post_fault_error_rms = n_post > 0 ? std::sqrt(sum_post / static_cast<double>(n_post)) : 0.0;
   return r;
 }
 
@@ -548,17 +566,89 @@ TEST(FaultRuns, PaperDeadzoneWithAFaultAtEightSeconds) {
   }
 }
 
-// The issue's criterion taken literally for the stuck cases too: closed-loop allocation_error_rms
-// lower with reconfiguration on. It does NOT hold for a surface stuck near neutral (its onset value
-// is within 4 deg of 0 at 8 s): both elevons with every allocator, the flap with wls. The fault's own
-// deficit is small there, and the closed loop asks more of the remaining (one-sided AMT) surfaces
-// once it knows; the error the allocator leaves for a given v is lower (test above). Disabled so
-// main stays green; run with --gtest_also_run_disabled_tests to see the numbers.
-TEST(FaultRuns, DISABLED_ReconfigurationLowersTheClosedLoopAllocationErrorForStuckSurfaces) {
-  for (const CaseResult& r : matrix()) {
-    if (!r.verdict.recoverable || r.c.fault != Fault::kStuck) continue;
-    EXPECT_LT(r.on.metrics.allocation_error_rms, r.off.metrics.allocation_error_rms) << r.c.name();
+// ============================================================================ the fault-tolerant preset
+//
+// Issue 4's end-to-end claims, for every surface (not only the cases the analysis calls recoverable),
+// hold with config/allocators/wls_fault_tolerant.yaml: wls with W_v = [1, 1, 5.5] (yaw priority) and
+// both AMTs pre-deflected to u_d = 3.5 deg (just outside the dead band). With the three presets above
+// they do not: every AMT stuck / float / hard-over diverges (checked above), and for surfaces stuck
+// near neutral the closed-loop allocation error is higher with reconfiguration on (docs/FAULTS.md).
+
+const char* const kFaultTolerant = "wls_fault_tolerant";
+
+struct FaultTolerantResult {
+  Case c;  // c.allocator unused: always kFaultTolerant
+  RunResult off, on;
+  std::string name() const {
+    return std::string(kSurfaceNames[static_cast<std::size_t>(c.surface)]) + " " + kFaultNames[static_cast<int>(c.fault)] +
+           " " + kFaultTolerant;
   }
+};
+
+// 20 surface x fault cases, reconfiguration off and on: 40 runs, once per test binary.
+const std::vector<FaultTolerantResult>& fault_tolerant_matrix() {
+  static const std::vector<FaultTolerantResult> results = [] {
+    std::vector<FaultTolerantResult> out;
+    for (int s = 0; s < kSurfaces; ++s) {
+      for (Fault f : kFaults) {
+        FaultTolerantResult r;
+        r.c = {s, f, -1};
+        r.off = run(kFaultTolerant, false, s, f, false);
+        r.on = run(kFaultTolerant, true, s, f, false);
+        out.push_back(r);
+      }
+    }
+    std::printf("%-48s | %9s %9s %8s %8s | %9s %9s %8s %8s\n", "case", "off:|a|max", "|b|max", "alloc", "post",
+                "on:|a|max", "|b|max", "alloc", "post");
+    for (const FaultTolerantResult& r : out) {
+      std::printf("%-48s | %9.2f %9.2f %8.4f %8.4f | %9.2f %9.2f %8.4f %8.4f\n", r.name().c_str(),
+                  r.off.max_abs_alpha_deg, r.off.max_abs_beta_deg, r.off.metrics.allocation_error_rms,
+                  r.off.post_fault_error_rms, r.on.max_abs_alpha_deg, r.on.max_abs_beta_deg,
+                  r.on.metrics.allocation_error_rms, r.on.post_fault_error_rms);
+    }
+    return out;
+  }();
+  return results;
+}
+
+TEST(FaultRunsFaultTolerantWls, PresetIsWlsWithYawPriorityAndSplitAmtBias) {
+  // What the claims below are made with (so a retuned preset shows here, not as a mystery failure).
+  const AllocatorConfig a = config::load_allocator((test::config_dir() / "allocators" / "wls_fault_tolerant.yaml").string());
+  EXPECT_EQ(a.kind, AllocatorKind::kWls);
+  EXPECT_GT(a.wls.W_v_diagonal[2], a.wls.W_v_diagonal[0]);  // yaw weighted above roll
+  EXPECT_GT(a.wls.u_desired[kLeftAmt], 0.0);                // both AMTs pre-deflected, the same
+  EXPECT_EQ(a.wls.u_desired[kLeftAmt], a.wls.u_desired[kRightAmt]);
+  EXPECT_TRUE(a.wls.u_desired.head<3>().isZero(0.0));  // elevons and flap: no bias
+  // The paper scenarios keep their allocator (their numbers are the paper's).
+  EXPECT_EQ(config::load_scenario(test::scenario_path("paper-deadzone")).allocator.name, "pseudo_inverse");
+}
+
+TEST(FaultRunsFaultTolerantWls, EverySurfaceAndFaultStaysBounded) {
+  const auto& results = fault_tolerant_matrix();
+  ASSERT_EQ(results.size(), static_cast<std::size_t>(kSurfaces * 4));
+  for (const FaultTolerantResult& r : results) {
+    for (const RunResult* rr : {&r.off, &r.on}) {
+      EXPECT_TRUE(rr->bounded) << r.name() << (rr == &r.off ? ", reconfiguration off" : ", reconfiguration on")
+                               << ": |alpha|max " << rr->max_abs_alpha_deg << " deg, |beta|max "
+                               << rr->max_abs_beta_deg << " deg";
+    }
+    EXPECT_TRUE(r.off.final_health.fault_active) << r.name();
+  }
+}
+
+TEST(FaultRunsFaultTolerantWls, ReconfigurationLowersTheClosedLoopAllocationErrorForEveryStuckAndHardover) {
+  int checked = 0;
+  for (const FaultTolerantResult& r : fault_tolerant_matrix()) {
+    // The runs are identical up to the fault, so comparing the run's allocation_error_rms (metrics.json)
+    // compares the post-fault windows: check that, and that both measures agree on the verdict.
+    EXPECT_EQ(r.off.pre_fault_sq_sum, r.on.pre_fault_sq_sum) << r.name();
+    if (r.c.fault != Fault::kStuck && r.c.fault != Fault::kHardover) continue;
+    EXPECT_LT(r.on.metrics.allocation_error_rms, r.off.metrics.allocation_error_rms) << r.name();
+    EXPECT_LT(r.on.post_fault_error_rms, r.off.post_fault_error_rms) << r.name();
+    EXPECT_EQ(r.off.final_health.fixed_position_rad, r.on.final_health.fixed_position_rad) << r.name();
+    ++checked;
+  }
+  EXPECT_EQ(checked, 2 * kSurfaces);
 }
 
 }  // namespace
