@@ -12,7 +12,9 @@
 #   off. At 4.75 and below some AMT cases diverge; 5.5 keeps a little room above that edge.
 # - u_desired 3.5 deg on both AMTs (split pre-deflection): the AMTs rest just outside the dead band
 #   (z = 0.025 rad = 1.43 deg, eq. 48), so at trim each has live travel both ways; the pitch-down
-#   moment of the bias is trimmed by the elevons and the flap (the tips' roll and yaw cancel). With it,
+#   moment of the bias is trimmed by the elevons and the flap (the tips' roll and yaw cancel). It does
+#   not keep them off 0 in the roll manoeuvre (0.2 and 1.5 deg at t = 8 s): boundedness comes from the
+#   yaw weight, not from the bias. With it,
 #   reconfiguration lowers the closed-loop allocation error for every stuck and hard-over case (the
 #   smallest gain: 0.4 %, left elevon stuck); with no bias the left elevon stuck at its onset value is
 #   0.7 % worse with reconfiguration on (W_v yaw 5). Biases from 4.5 to 20 deg keep the loop bounded,
