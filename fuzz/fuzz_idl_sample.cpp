@@ -105,17 +105,29 @@ void consume(const msg::Reference& s) {
 void consume(const msg::VirtualCommand& s) {
   if (!accepted_loop_sample(s)) return;
   require_finite(s.v(), "v");
+  require_finite(s.r(), "r");  // lineage, passed on by the allocator
   (void)virtual_command_of(s);
 }
 void consume(const msg::SurfaceCommand& s) {
   if (!accepted_loop_sample(s)) return;
   require_finite(s.u(), "u");
+  // lineage, passed on by the actuator_bank to the plant's trace
+  require_finite(s.r(), "r");
+  require_finite(s.v(), "v");
   (void)surface_command_of(s);
 }
 void consume(const msg::SurfaceState& s) {
   if (!accepted_loop_sample(s)) return;
   require_finite(s.gamma(), "gamma");
   (void)surface_state_of(s);
+  // The plant traces the lineage (services/plant on_surface_state).
+  const Lineage l = lineage_of(s);
+  for (int i = 0; i < kAxes; ++i) {
+    if (!std::isfinite(l.r[i]) || !std::isfinite(l.v[i])) bug("accepted a surface state with a non-finite lineage r or v");
+  }
+  for (int i = 0; i < kSurfaces; ++i) {
+    if (!std::isfinite(l.u[i])) bug("accepted a surface state with a non-finite lineage u");
+  }
   // The allocator applies the health a surface state carries (services/allocator on_surface_state).
   for (int i = 0; i < kSurfaces; ++i) {
     const SurfaceAllocationHealth h = allocation_health_of(s, i, 1.12);

@@ -138,6 +138,7 @@ class ActuatorBankService final : public Service {
     const double dt_s = step_dt(k);
     const double t_s = step_time(k, scenario_.step_s);
     const SurfaceVector gamma = stage_.step(u, t_s, dt_s);
+    lineage_ = lineage_of(cmd);
     emit(k, t_s, gamma, false, meta.received);
     if (resumed) report_resumed(k);
   }
@@ -198,6 +199,7 @@ class ActuatorBankService final : public Service {
       const SurfaceVector u = failsafe_.command(now_s(), dt_s, previous);
       const double t_s = step_time(k, scenario_.step_s);
       const SurfaceVector gamma = stage_.step(u, t_s, dt_s);
+      lineage_.u = u;  // r and v stay those of the last command
       emit(k, t_s, gamma, true, meta.received);
     }
     if (before == FailsafePhase::kHolding && failsafe_.drives_surfaces()) report_phase(FailsafePhase::kSlewing, x.step());
@@ -226,7 +228,7 @@ class ActuatorBankService final : public Service {
     produced_step_ = k;
     produced_t_s_ = t_s;
     update_health(t_s);
-    if (!surface_writer_.write(make_surface_state(k, t_s, gamma, failsafe, &health_))) {
+    if (!surface_writer_.write(make_surface_state(k, t_s, gamma, failsafe, lineage_, &health_))) {
       spdlog::warn("actuator_bank: writing surface state of step {} failed", k);
     }
     produced_step_ = k;
@@ -263,6 +265,7 @@ class ActuatorBankService final : public Service {
   ActuatorStage stage_;
   std::array<SurfaceHealth, kSurfaces> health_{};
   std::array<std::uint64_t, kSurfaces> last_command_{};
+  Lineage lineage_;  // of the surface state being produced: the last command's r, v and the u followed
   std::array<bool, kSurfaces> refused_{};
   FailsafeMonitor failsafe_;
   StepGate command_gate_;

@@ -106,7 +106,7 @@ class AllocatorService final : public Service {
   void allocate(const msg::VirtualCommand& v, const SampleMeta& meta) {
     const std::int64_t k = v.step();
     if (mode_ == Mode::kRealtime) {
-      if (const AllocationResult* held = held_command(k)) return publish(k, *held, meta);
+      if (const AllocationResult* held = held_command(k)) return publish(v, *held, meta);
     }
     // Realtime, joining a running loop (a restart): the box starts from the surfaces' positions once
     // one surface state is known (it comes at the loop rate; before it, the surfaces are taken to be
@@ -114,19 +114,21 @@ class AllocatorService final : public Service {
     const bool joining = mode_ == Mode::kRealtime && last_step_ < 0 && k > 0;
     if (mode_ == Mode::kRealtime && gamma_step_ >= 0 && (joining || restart_box_)) {
       const double dt_s = restart_box_from_surfaces(k);
-      return publish(k, allocation_.allocate(virtual_command_of(v), dt_s), meta);
+      return publish(v, allocation_.allocate(virtual_command_of(v), dt_s), meta);
     }
     // Lockstep allocates every step with dt, as the in-process loop does; realtime may skip steps,
     // and the rate box then spans every step since the last allocation.
     const double dt_s = mode_ == Mode::kLockstep || last_step_ < 0
                             ? scenario_.step_s
                             : static_cast<double>(k - last_step_) * scenario_.step_s;
-    publish(k, allocation_.allocate(virtual_command_of(v), dt_s), meta);
+    publish(v, allocation_.allocate(virtual_command_of(v), dt_s), meta);
   }
 
-  void publish(std::int64_t k, const AllocationResult& a, const SampleMeta& meta) {
+  // The command for virtual command v (step k), with v's lineage.
+  void publish(const msg::VirtualCommand& v, const AllocationResult& a, const SampleMeta& meta) {
+    const std::int64_t k = v.step();
     const double t_s = step_time(k, scenario_.step_s);
-    if (!command_writer_.write(make_surface_command(k, t_s, a))) {
+    if (!command_writer_.write(make_surface_command(k, t_s, a, lineage_of(v)))) {
       spdlog::warn("allocator: writing surface command of step {} failed", k);
     }
     last_step_ = k;

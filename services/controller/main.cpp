@@ -78,7 +78,7 @@ class ControllerService final : public Service {
     ControllerDiagnostics diag;
     const AxisVector v = controller_->step(state_->value, reference_->value, dt_s, &diag);
     const double t_s = step_time(k, scenario_.step_s);
-    if (!command_writer_.write(make_virtual_command(k, t_s, v, diag))) {
+    if (!command_writer_.write(make_virtual_command(k, t_s, v, diag, reference_->value))) {
       spdlog::warn("controller: writing virtual command of step {} failed", k);
     }
     last_step_ = k;

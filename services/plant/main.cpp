@@ -51,9 +51,6 @@ class PlantService final : public Service {
         plant_(scenario_.aircraft, scenario_.initial_state),
         metrics_(scenario_.aircraft.effectiveness(), scenario_.aircraft.limits),
         steps_(scenario_.steps()),
-        reference_gate_(make_gate()),
-        command_gate_(make_gate()),
-        surface_command_gate_(make_gate()),
         surface_state_gate_(make_gate()),
         state_writer_(publish_loop<msg::AircraftState>(topic::kAircraftState)),
         publish_time_ns_(static_cast<std::size_t>(steps_), 0),
@@ -66,31 +63,13 @@ class PlantService final : public Service {
     // Until the first surface state arrives (realtime), the surfaces are where the bank starts.
     latest_gamma_ = make_actuator_bank(scenario_).output();
 
-    // Lockstep fills the row of the current step; realtime keeps the latest for the next tick.
-    const bool realtime = mode_ == Mode::kRealtime;
-    subscribe_loop<msg::Reference>(topic::kReference, reference_gate_,
-                                   [this, realtime](const msg::Reference& r, const SampleMeta&) {
-                                     (realtime ? latest_r_ : row_.r) = reference_of(r);
-                                     arrived(kReference);
-                                   });
-    subscribe_loop<msg::VirtualCommand>(topic::kVirtualCommand, command_gate_,
-                                        [this, realtime](const msg::VirtualCommand& v, const SampleMeta&) {
-                                          (realtime ? latest_v_ : row_.v) = virtual_command_of(v);
-                                          arrived(kVirtualCommand);
-                                        });
-    subscribe_loop<msg::SurfaceCommand>(topic::kSurfaceCommand, surface_command_gate_,
-                                        [this, realtime](const msg::SurfaceCommand& u, const SampleMeta&) {
-                                          (realtime ? latest_u_ : row_.u) = surface_command_of(u);
-                                          arrived(kSurfaceCommand);
-                                        });
+    // The plant's only loop input: gamma_k carries the r_k, v_k and u_k that produced it (its lineage).
     subscribe_loop<msg::SurfaceState>(topic::kSurfaceState, surface_state_gate_,
                                       [this](const msg::SurfaceState& g, const SampleMeta& meta) { on_surface_state(g, meta); });
     set_ceilings(-1);
   }
 
  private:
-  enum Input { kReference = 1, kVirtualCommand = 2, kSurfaceCommand = 4, kSurfaceState = 8 };
-  static constexpr int kAllInputs = kReference | kVirtualCommand | kSurfaceCommand | kSurfaceState;
   enum class Phase { kWaitingForServices, kRunning, kCollectingAnswers };
 
   // ---- start ----
@@ -150,7 +129,7 @@ class PlantService final : public Service {
   // ---- the loop ----
   void set_ceilings(std::int64_t k) {
     // No answer can exist for a state not yet published.
-    for (StepGate* g : {&reference_gate_, &command_gate_, &surface_command_gate_, &surface_state_gate_}) g->set_ceiling(k);
+    surface_state_gate_.set_ceiling(k);
   }
 
   void publish_state(Clock::time_point now) {
@@ -159,7 +138,6 @@ class PlantService final : public Service {
     row_.step = k_;
     row_.t_s = t_s;
     row_.x = plant_.state();
-    inputs_ = 0;
     step_started_ = now;
     set_ceilings(k_);
     const std::int64_t ns = to_ns(Clock::now());
@@ -169,34 +147,33 @@ class PlantService final : public Service {
     }
   }
 
-  // Lockstep: step k ends once r_k, v_k, u_k and gamma_k are all in. Realtime: the tick ends it.
-  void arrived(Input input) {
-    if (mode_ == Mode::kRealtime) return;
-    inputs_ |= input;
-    if (inputs_ == kAllInputs) complete_step(Clock::now());
-  }
-
   void on_surface_state(const msg::SurfaceState& g, const SampleMeta& meta) {
     const auto k = static_cast<std::size_t>(g.step());
     // Loop latency: state published -> matching surface state received (same step).
     latency_us_.push_back(static_cast<double>(to_ns(meta.received) - publish_time_ns_[k]) * 1e-3);
     answered_[k] = true;
     last_input_received_ = meta.received;
+    // Realtime keeps the latest for the next tick; lockstep's step k ends with gamma_k.
     if (mode_ == Mode::kRealtime) {
       latest_gamma_ = surface_state_of(g);
+      latest_lineage_ = lineage_of(g);
       return;
     }
     row_.gamma = surface_state_of(g);
-    arrived(kSurfaceState);
+    const Lineage l = lineage_of(g);
+    row_.r = l.r;
+    row_.v = l.v;
+    row_.u = l.u;
+    complete_step(Clock::now());
   }
 
   // Ends step k: records the row, integrates to x_{k+1}, publishes it (or ends the run).
   void complete_step(Clock::time_point now) {
     if (mode_ == Mode::kRealtime) {
-      // Realtime rows carry the latest r, v, u and the gamma the plant integrates with.
-      row_.r = latest_r_;
-      row_.v = latest_v_;
-      row_.u = latest_u_;
+      // Realtime rows carry the gamma the plant integrates with and the r, v, u that produced it.
+      row_.r = latest_lineage_.r;
+      row_.v = latest_lineage_.v;
+      row_.u = latest_lineage_.u;
       row_.gamma = latest_gamma_;
     }
     trace_->write(row_);
@@ -247,18 +224,24 @@ class PlantService final : public Service {
     }
   }
 
-  // The inputs step k still lacks (lockstep), in chain order, so the first one names the service
-  // that holds up the rest: "fcs/virtual_command (from controller), fcs/surface_command (from ...".
+  // The outputs of step k still missing (lockstep), in chain order, so the first one names the
+  // service that holds up the rest: "fcs/virtual_command (from controller), fcs/surface_command (from
+  // ...". The plant reads only gamma_k; the others' progress is each service's last output step in
+  // its service_status (LoopStats.last_step), which every live service refreshes each status period
+  // -- shorter than the step timeout and the liveliness lease -- so a status still behind step k is
+  // a service that has not answered it.
   std::string waiting_for() const {
     std::string missing;
-    const std::pair<Input, const char*> inputs[] = {{kReference, topic::kReference},
-                                                    {kVirtualCommand, topic::kVirtualCommand},
-                                                    {kSurfaceCommand, topic::kSurfaceCommand},
-                                                    {kSurfaceState, topic::kSurfaceState}};
-    for (const auto& [bit, t] : inputs) {
-      if (inputs_ & bit) continue;
-      missing += (missing.empty() ? "" : ", ") + std::string(t) + " (from " + std::string(loop_topic_producer(t)) + ")";
+    const std::pair<std::string_view, const char*> chain[] = {{name::kGuidance, topic::kReference},
+                                                              {name::kController, topic::kVirtualCommand},
+                                                              {name::kAllocator, topic::kSurfaceCommand},
+                                                              {name::kActuatorBank, topic::kSurfaceState}};
+    for (const auto& [service, t] : chain) {
+      const auto it = peers().find(std::string(service));
+      if (it != peers().end() && it->second.loop().last_step() >= k_) continue;
+      missing += (missing.empty() ? "" : ", ") + std::string(t) + " (from " + std::string(service) + ")";
     }
+    if (missing.empty()) missing = std::string(topic::kSurfaceState) + " (from " + std::string(name::kActuatorBank) + ")";
     return missing;
   }
 
@@ -419,7 +402,7 @@ class PlantService final : public Service {
   MetricsAccumulator metrics_;
   std::unique_ptr<io::TraceCsvWriter> trace_;
   const std::int64_t steps_;
-  StepGate reference_gate_, command_gate_, surface_command_gate_, surface_state_gate_;
+  StepGate surface_state_gate_;
   Writer<msg::AircraftState>& state_writer_;
 
   Phase phase_ = Phase::kWaitingForServices;
@@ -430,11 +413,8 @@ class PlantService final : public Service {
   Clock::time_point last_input_received_;
   std::int64_t k_ = 0;
   TraceRow row_;
-  int inputs_ = 0;
 
-  AxisVector latest_r_ = AxisVector::Zero();
-  AxisVector latest_v_ = AxisVector::Zero();
-  SurfaceVector latest_u_ = SurfaceVector::Zero();
+  Lineage latest_lineage_;  // realtime: of the latest surface state
   SurfaceVector latest_gamma_ = SurfaceVector::Zero();
 
   std::vector<std::int64_t> publish_time_ns_;

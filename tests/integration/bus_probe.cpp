@@ -272,17 +272,17 @@ msg::Reference loop_sample(std::int64_t step, double t_s, double value) {
 }
 template <>
 msg::VirtualCommand loop_sample(std::int64_t step, double t_s, double value) {
-  return make_virtual_command(step, t_s, AxisVector::Constant(value), ControllerDiagnostics{});
+  return make_virtual_command(step, t_s, AxisVector::Constant(value), ControllerDiagnostics{}, AxisVector::Zero());
 }
 template <>
 msg::SurfaceCommand loop_sample(std::int64_t step, double t_s, double value) {
   AllocationResult a;
   a.u = SurfaceVector::Constant(value);
-  return make_surface_command(step, t_s, a);
+  return make_surface_command(step, t_s, a, Lineage{});
 }
 template <>
 msg::SurfaceState loop_sample(std::int64_t step, double t_s, double value) {
-  return make_surface_state(step, t_s, SurfaceVector::Constant(value), false);
+  return make_surface_state(step, t_s, SurfaceVector::Constant(value), false, Lineage{});
 }
 
 class Hostile {

@@ -175,8 +175,10 @@ if sys.argv[7]:
     events.append(("SIGSTOP", float(sys.argv[7])))
 services = ["plant", "guidance", "controller", "allocator", "actuator_bank"]
 # Who reads the victim's topics in realtime (services/skeleton/src/topics.cpp).
-readers = {"plant": ["guidance", "controller", "actuator_bank"], "guidance": ["controller", "plant"],
-           "controller": ["allocator", "plant"], "allocator": ["actuator_bank", "plant"],
+# The plant reads surface_state only (r, v, u come with it as lineage): it learns of a lost guidance,
+# controller or allocator from the service_status lease, like every non-reader.
+readers = {"plant": ["guidance", "controller", "actuator_bank"], "guidance": ["controller"],
+           "controller": ["allocator"], "allocator": ["actuator_bank"],
            "actuator_bank": ["plant", "allocator"]}[victim]
 stamp = re.compile(r"^(\d{4}-\d\d-\d\d \d\d:\d\d:\d\d\.\d{3}) ")
 def lines(name):

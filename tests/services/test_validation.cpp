@@ -1,5 +1,6 @@
 // Bus-sample validation (SPEC §9): every number a service would apply is finite and plausible, and
 // each stream's steps come once, in order, with their own sim time. Table-driven over the fields.
+#include "fcs/service/bus.hpp"
 #include "fcs/service/topics.hpp"
 #include "fcs/service/validation.hpp"
 #include "fcs/trace.hpp"
@@ -7,6 +8,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <fstream>
+#include <iterator>
 #include <functional>
 #include <limits>
 
@@ -52,6 +56,9 @@ TEST(SampleValidation, SurfaceStateGammaAndTheHealthTheAllocatorUses) {
   good.gamma({0.1, -0.1, 0.0, 0.2, 0.3});
   good.effectiveness({1.0, 0.5, 0.0, 1.0, 1.0});
   good.fixed_position_rad({0.0, 0.0, 0.0, 0.0, 0.0});
+  good.r({0.08, 0.0, 0.17});
+  good.v({1.0, -2.0, 0.5});
+  good.u({0.1, -0.1, 0.0, 0.2, 0.3});
   using S = fcs::msg::SurfaceState;
   expect_cases<S>(good, {
       {"NaN gamma", [](S& s) { s.gamma()[2] = kNaN; }, Rejection::kNonFinite},
@@ -62,6 +69,13 @@ TEST(SampleValidation, SurfaceStateGammaAndTheHealthTheAllocatorUses) {
       {"infinite fixed position", [](S& s) { s.fixed_position_rad()[0] = HUGE_VAL; }, Rejection::kNonFinite},
       {"fixed position beyond the angle bound", [](S& s) { s.fixed_position_rad()[1] = -5.0; }, Rejection::kOutOfRange},
       {"NaN sim time", [](S& s) { s.sim_time_s(kNaN); }, Rejection::kNonFinite},
+      // The lineage the plant traces (r, v, u of the step).
+      {"NaN lineage r", [](S& s) { s.r()[0] = kNaN; }, Rejection::kNonFinite},
+      {"lineage p_ref beyond the rate bound", [](S& s) { s.r()[2] = 150.0; }, Rejection::kOutOfRange},
+      {"infinite lineage v", [](S& s) { s.v()[2] = -HUGE_VAL; }, Rejection::kNonFinite},
+      {"lineage v beyond the acceleration bound", [](S& s) { s.v()[1] = 2e4; }, Rejection::kOutOfRange},
+      {"NaN lineage u", [](S& s) { s.u()[3] = kNaN; }, Rejection::kNonFinite},
+      {"lineage u beyond the angle bound", [](S& s) { s.u()[4] = 3.5; }, Rejection::kOutOfRange},
   });
 }
 
@@ -87,6 +101,8 @@ TEST(SampleValidation, VirtualAndSurfaceCommands) {
       {"v beyond the acceleration bound", [](V& s) { s.v()[0] = 2e4; }, Rejection::kOutOfRange},
       {"NaN eta", [](V& s) { s.eta()[2] = kNaN; }, Rejection::kNonFinite},
       {"negative weight norm", [](V& s) { s.weight_norm(-1.0); }, Rejection::kOutOfRange},
+      {"NaN lineage r", [](V& s) { s.r()[1] = kNaN; }, Rejection::kNonFinite},
+      {"lineage alpha_ref beyond the angle bound", [](V& s) { s.r()[0] = 4.0; }, Rejection::kOutOfRange},
   });
   fcs::msg::SurfaceCommand u;
   u.u({0.1, 0.1, 0.0, 0.3, 0.0});
@@ -95,6 +111,9 @@ TEST(SampleValidation, VirtualAndSurfaceCommands) {
       {"NaN u", [](U& s) { s.u()[4] = kNaN; }, Rejection::kNonFinite},
       {"u beyond the angle bound", [](U& s) { s.u()[3] = -4.0; }, Rejection::kOutOfRange},
       {"negative allocation error", [](U& s) { s.allocation_error(-0.1); }, Rejection::kOutOfRange},
+      {"infinite lineage r", [](U& s) { s.r()[2] = HUGE_VAL; }, Rejection::kNonFinite},
+      {"NaN lineage v", [](U& s) { s.v()[0] = kNaN; }, Rejection::kNonFinite},
+      {"lineage v beyond the acceleration bound", [](U& s) { s.v()[2] = -3e4; }, Rejection::kOutOfRange},
   });
 }
 
@@ -153,6 +172,39 @@ TEST(WriterCheck, OnlyTheTopicsProducer) {
     }
   }
   EXPECT_STREQ(fcs::service::rejection_name(Rejection::kUnexpectedWriter), "unexpected_writer");
+}
+
+// The committed fuzz seeds (fuzz/corpus/idl_<topic>/typical.bin) are real samples of today's types:
+// each deserializes through the services' type support and passes the value checks. A seed left
+// behind by an IDL change (a field added) would be a malformed payload, and the fuzzer would start
+// from nothing but the header.
+template <class PubSub>
+typename PubSub::type seed_sample(const std::string& topic) {
+  const std::string path = std::string(FCS_SOURCE_DIR) + "/fuzz/corpus/idl_" + topic + "/typical.bin";
+  std::ifstream in(path, std::ios::binary);
+  EXPECT_TRUE(in.good()) << "cannot open " << path;
+  const std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(bytes.size()));
+  std::memcpy(payload.data, bytes.data(), bytes.size());
+  payload.length = static_cast<std::uint32_t>(bytes.size());
+  fcs::service::CheckedPubSubType<PubSub> type;
+  typename PubSub::type sample;
+  EXPECT_TRUE(type.deserialize(&payload, &sample)) << path << " (" << bytes.size() << " bytes) does not deserialize";
+  return sample;
+}
+
+TEST(FuzzSeeds, TypicalSamplesAreValidSamplesOfTheCurrentTypes) {
+  const auto limits_ok = [](const auto& s, const char* topic) {
+    const auto v = check_values(s, limits());
+    EXPECT_FALSE(v.has_value()) << topic << ": " << (v ? v->why : "");
+  };
+  limits_ok(seed_sample<fcs::msg::AircraftStatePubSubType>("aircraft_state"), "aircraft_state");
+  limits_ok(seed_sample<fcs::msg::ReferencePubSubType>("reference"), "reference");
+  limits_ok(seed_sample<fcs::msg::VirtualCommandPubSubType>("virtual_command"), "virtual_command");
+  limits_ok(seed_sample<fcs::msg::SurfaceCommandPubSubType>("surface_command"), "surface_command");
+  const auto state = seed_sample<fcs::msg::SurfaceStatePubSubType>("surface_state");
+  limits_ok(state, "surface_state");
+  EXPECT_NE(state.u()[0], 0.0) << "the surface_state seed carries a lineage";
 }
 
 }  // namespace

@@ -35,10 +35,11 @@ std::vector<std::string> loop_topic_readers(std::string_view t, Mode mode, bool 
     return mode == Mode::kRealtime ? names({name::kGuidance, name::kController, name::kActuatorBank})
                                    : names({name::kGuidance, name::kController});
   }
-  // The plant records r, v and u for the trace, so it reads every loop topic.
-  if (t == topic::kReference) return names({name::kController, name::kPlant});
-  if (t == topic::kVirtualCommand) return names({name::kAllocator, name::kPlant});
-  if (t == topic::kSurfaceCommand) return names({name::kActuatorBank, name::kPlant});
+  // The plant traces r, v and u from fcs/surface_state's lineage, not from these topics: one reader
+  // each, one datagram per step each.
+  if (t == topic::kReference) return names({name::kController});
+  if (t == topic::kVirtualCommand) return names({name::kAllocator});
+  if (t == topic::kSurfaceCommand) return names({name::kActuatorBank});
   // The allocator reads it for the surfaces' health (fault reconfiguration, SPEC §5).
   if (t == topic::kSurfaceState) return names({name::kPlant, name::kAllocator});
   return {};

@@ -22,7 +22,7 @@ msg::Reference make_reference(std::int64_t step, double t_s, const AxisVector& r
 }
 
 msg::VirtualCommand make_virtual_command(std::int64_t step, double t_s, const AxisVector& v,
-                                         const ControllerDiagnostics& diag) {
+                                         const ControllerDiagnostics& diag, const AxisVector& r) {
   msg::VirtualCommand s = blank<msg::VirtualCommand>();
   s.step(step);
   s.sim_time_s(t_s);
@@ -33,10 +33,11 @@ msg::VirtualCommand make_virtual_command(std::int64_t step, double t_s, const Ax
   s.eta(to_array<kAxes>(diag.eta));
   s.reference_state(to_array<kStates>(diag.reference_state));
   s.weight_norm(diag.weight_norm);
+  s.r(to_array<kAxes>(r));
   return s;
 }
 
-msg::SurfaceCommand make_surface_command(std::int64_t step, double t_s, const AllocationResult& a) {
+msg::SurfaceCommand make_surface_command(std::int64_t step, double t_s, const AllocationResult& a, const Lineage& from) {
   msg::SurfaceCommand s = blank<msg::SurfaceCommand>();
   s.step(step);
   s.sim_time_s(t_s);
@@ -45,11 +46,13 @@ msg::SurfaceCommand make_surface_command(std::int64_t step, double t_s, const Al
   std::array<bool, kSurfaces> saturated{};
   for (std::size_t i = 0; i < saturated.size(); ++i) saturated[i] = a.saturated[i];
   s.saturated(saturated);
+  s.r(to_array<kAxes>(from.r));
+  s.v(to_array<kAxes>(from.v));
   return s;
 }
 
 msg::SurfaceState make_surface_state(std::int64_t step, double t_s, const SurfaceVector& gamma, bool failsafe,
-                                     const std::array<SurfaceHealth, kSurfaces>* health) {
+                                     const Lineage& lineage, const std::array<SurfaceHealth, kSurfaces>* health) {
   msg::SurfaceState s = blank<msg::SurfaceState>();
   s.step(step);
   s.sim_time_s(t_s);
@@ -65,6 +68,9 @@ msg::SurfaceState make_surface_state(std::int64_t step, double t_s, const Surfac
   s.effectiveness(eff);
   s.position_fixed(fixed);
   s.fixed_position_rad(fixed_pos);
+  s.r(to_array<kAxes>(lineage.r));
+  s.v(to_array<kAxes>(lineage.v));
+  s.u(to_array<kSurfaces>(lineage.u));
   return s;
 }
 

@@ -45,6 +45,15 @@ std::optional<Verdict> check_scalar(double v, const char* field, double min_valu
   return std::nullopt;
 }
 
+// r = [alpha_ref, beta_ref, p_ref]: two angles, a rate.
+std::optional<Verdict> check_reference(const std::array<double, kAxes>& r, const char* field, const config::SampleLimits& l) {
+  return check_array(r, field, [&](std::size_t i) { return i < 2 ? l.angle_abs_max_rad : l.rate_abs_max_rad_s; });
+}
+
+std::optional<Verdict> check_virtual(const std::array<double, kAxes>& v, const char* field, const config::SampleLimits& l) {
+  return check_array(v, field, [&](std::size_t) { return l.angular_acceleration_abs_max_rad_s2; });
+}
+
 std::optional<Verdict> check_time(double sim_time_s) {
   if (!std::isfinite(sim_time_s)) return Verdict{Rejection::kNonFinite, "sim_time_s = " + number(sim_time_s)};
   return std::nullopt;
@@ -95,8 +104,7 @@ std::optional<Verdict> check_values(const msg::AircraftState& s, const config::S
 
 std::optional<Verdict> check_values(const msg::Reference& s, const config::SampleLimits& l) {
   if (auto v = check_time(s.sim_time_s())) return v;
-  // r = [alpha_ref, beta_ref, p_ref]
-  return check_array(s.r(), "r", [&](std::size_t i) { return i < 2 ? l.angle_abs_max_rad : l.rate_abs_max_rad_s; });
+  return check_reference(s.r(), "r", l);
 }
 
 std::optional<Verdict> check_values(const msg::VirtualCommand& s, const config::SampleLimits& l) {
@@ -110,13 +118,16 @@ std::optional<Verdict> check_values(const msg::VirtualCommand& s, const config::
   const auto unbounded = [](std::size_t) { return HUGE_VAL; };
   if (auto v = check_array(s.eta(), "eta", unbounded)) return v;
   if (auto v = check_array(s.reference_state(), "reference_state", unbounded)) return v;
-  return check_scalar(s.weight_norm(), "weight_norm", 0.0, HUGE_VAL);
+  if (auto v = check_scalar(s.weight_norm(), "weight_norm", 0.0, HUGE_VAL)) return v;
+  return check_reference(s.r(), "r", l);
 }
 
 std::optional<Verdict> check_values(const msg::SurfaceCommand& s, const config::SampleLimits& l) {
   if (auto v = check_time(s.sim_time_s())) return v;
   if (auto v = check_array(s.u(), "u", [&](std::size_t) { return l.angle_abs_max_rad; })) return v;
-  return check_scalar(s.allocation_error(), "allocation_error", 0.0, HUGE_VAL);
+  if (auto v = check_scalar(s.allocation_error(), "allocation_error", 0.0, HUGE_VAL)) return v;
+  if (auto v = check_reference(s.r(), "r", l)) return v;
+  return check_virtual(s.v(), "v", l);
 }
 
 std::optional<Verdict> check_values(const msg::SurfaceState& s, const config::SampleLimits& l) {
@@ -129,7 +140,11 @@ std::optional<Verdict> check_values(const msg::SurfaceState& s, const config::Sa
     const std::string field = "effectiveness[" + std::to_string(i) + "]";
     if (auto v = check_scalar(s.effectiveness()[i], field.c_str(), 0.0, 1.0)) return v;
   }
-  return check_array(s.fixed_position_rad(), "fixed_position_rad", angle);
+  if (auto v = check_array(s.fixed_position_rad(), "fixed_position_rad", angle)) return v;
+  // The lineage the plant traces.
+  if (auto v = check_reference(s.r(), "r", l)) return v;
+  if (auto v = check_virtual(s.v(), "v", l)) return v;
+  return check_array(s.u(), "u", angle);
 }
 
 std::optional<Verdict> check_writer(const char* topic_name, const std::string& participant) {

@@ -46,14 +46,37 @@ inline std::uint64_t rejected_total(const msg::ServiceStatus& s) {
          s.rejected_out_of_sequence() + s.rejected_malformed() + s.rejected_unexpected_writer();
 }
 
+// A loop sample's lineage: the reference, virtual command and surface command of its step that led to
+// it. Each stage passes it on (virtual_command: r; surface_command: r, v; surface_state: r, v, u), so
+// that the plant's trace row of step k holds what produced gamma_k from fcs/surface_state alone: the
+// plant reading fcs/reference, fcs/virtual_command and fcs/surface_command as well cost six datagrams
+// per step and a quarter of the loop's CPU (docs/PERFORMANCE.md).
+struct Lineage {
+  AxisVector r = AxisVector::Zero();
+  AxisVector v = AxisVector::Zero();
+  SurfaceVector u = SurfaceVector::Zero();
+};
+inline Lineage lineage_of(const msg::VirtualCommand& s) {
+  return {to_vector<kAxes>(s.r()), to_vector<kAxes>(s.v()), SurfaceVector::Zero()};
+}
+inline Lineage lineage_of(const msg::SurfaceCommand& s) {
+  return {to_vector<kAxes>(s.r()), to_vector<kAxes>(s.v()), to_vector<kSurfaces>(s.u())};
+}
+inline Lineage lineage_of(const msg::SurfaceState& s) {
+  return {to_vector<kAxes>(s.r()), to_vector<kAxes>(s.v()), to_vector<kSurfaces>(s.u())};
+}
+
 msg::AircraftState make_aircraft_state(std::int64_t step, double t_s, const StateVector& x, std::int64_t publish_time_ns);
 msg::Reference make_reference(std::int64_t step, double t_s, const AxisVector& r);
+// r: the reference the command tracks (its lineage).
 msg::VirtualCommand make_virtual_command(std::int64_t step, double t_s, const AxisVector& v,
-                                         const ControllerDiagnostics& diag);
-msg::SurfaceCommand make_surface_command(std::int64_t step, double t_s, const AllocationResult& a);
+                                         const ControllerDiagnostics& diag, const AxisVector& r);
+// from: the virtual command's lineage (r) and the virtual command allocated (v).
+msg::SurfaceCommand make_surface_command(std::int64_t step, double t_s, const AllocationResult& a, const Lineage& from);
 // health: each surface's health after the step (healthy when null), carried for the allocator.
+// lineage: r, v and the command u the surfaces followed.
 msg::SurfaceState make_surface_state(std::int64_t step, double t_s, const SurfaceVector& gamma, bool failsafe,
-                                     const std::array<SurfaceHealth, kSurfaces>* health = nullptr);
+                                     const Lineage& lineage, const std::array<SurfaceHealth, kSurfaces>* health = nullptr);
 // The allocation health of surface i carried by a surface state (fixed position in command units).
 SurfaceAllocationHealth allocation_health_of(const msg::SurfaceState& s, int i, double actuator_slope);
 
