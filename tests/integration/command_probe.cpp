@@ -46,7 +46,7 @@ int run(int domain, double duration_s, const std::string& out_path) {
   rows.reserve(120000);
   std::mutex rows_mutex;
   // Handlers run on the listener thread, at once.
-  bus.set_inline_runner([&](const std::function<void()>& f) {
+  bus.set_inline_runner([&](FunctionRef f) {
     std::lock_guard<std::mutex> lock(rows_mutex);
     f();
     return true;

@@ -54,7 +54,7 @@ Service::Service(std::string_view name, RunContext ctx, EventQueue& events)
     retry_undiscovered_status();  // a participant's discovery also comes this way
     check_ready();
   });
-  bus_.set_inline_runner([this](const std::function<void()>& handler) {
+  bus_.set_inline_runner([this](FunctionRef handler) {
     std::lock_guard<std::mutex> lock(mutex_);
     // Before run() the service may still be under construction: the reader queues the sample.
     if (!running_) return false;

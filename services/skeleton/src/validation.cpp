@@ -137,8 +137,10 @@ std::optional<Verdict> check_values(const msg::SurfaceState& s, const config::Sa
   // The health the allocator reconfigures from (SPEC §5): a fraction of the nominal effect, and
   // where a stuck or hard-over surface sits.
   for (std::size_t i = 0; i < s.effectiveness().size(); ++i) {
+    const double e = s.effectiveness()[i];
+    if (e >= 0.0 && e <= 1.0) continue;  // the field's name is built only for a rejection (no allocation per sample)
     const std::string field = "effectiveness[" + std::to_string(i) + "]";
-    if (auto v = check_scalar(s.effectiveness()[i], field.c_str(), 0.0, 1.0)) return v;
+    if (auto v = check_scalar(e, field.c_str(), 0.0, 1.0)) return v;
   }
   if (auto v = check_array(s.fixed_position_rad(), "fixed_position_rad", angle)) return v;
   // The lineage the plant traces.

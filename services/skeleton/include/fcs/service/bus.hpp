@@ -25,6 +25,7 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <type_traits>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -98,6 +99,20 @@ struct SampleMeta {
 };
 
 class Bus;
+
+// A non-owning reference to a callable, valid for the call it is passed to. A sample's handler goes
+// to the inline runner through it: a std::function of the capturing lambda would allocate on the
+// heap for every sample (its captures exceed the small-buffer size).
+class FunctionRef {
+ public:
+  template <class F, class = std::enable_if_t<!std::is_same_v<std::decay_t<F>, FunctionRef>>>
+  FunctionRef(F& f) : object_(&f), call_([](void* o) { (*static_cast<F*>(o))(); }) {}  // NOLINT: implicit on purpose
+  void operator()() const { call_(object_); }
+
+ private:
+  void* object_;
+  void (*call_)(void*);
+};
 
 // Match bookkeeping shared by readers and writers. An endpoint counts as matched once it has
 // matched an endpoint of every service it expects (by participant name), so a third participant
@@ -236,9 +251,9 @@ class Bus final : private dds::DomainParticipantListener {
   // Called on the service thread whenever a match count changes.
   void on_match_changed(std::function<void()> f) { match_handler_ = std::move(f); }
   // Runs an inline handler: returns false when it could not run now (the reader then queues it).
-  using InlineRunner = std::function<bool(const std::function<void()>&)>;
+  using InlineRunner = std::function<bool(FunctionRef)>;
   void set_inline_runner(InlineRunner runner) { inline_runner_ = std::move(runner); }
-  bool run_inline(const std::function<void()>& f) { return inline_runner_ && inline_runner_(f); }
+  bool run_inline(FunctionRef f) { return inline_runner_ && inline_runner_(f); }
 
   // Deletes every DDS entity; no listener runs afterwards. Idempotent.
   void shutdown();

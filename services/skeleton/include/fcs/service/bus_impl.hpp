@@ -121,7 +121,8 @@ void Reader<T>::on_data_available(dds::DataReader* reader) {
 
 template <class T>
 void Reader<T>::deliver(const T& sample, const SampleMeta& meta) {
-  if (dispatch_ != Dispatch::kQueued && bus_.run_inline([&] { handler_(sample, meta); })) return;
+  auto handle = [&] { handler_(sample, meta); };
+  if (dispatch_ != Dispatch::kQueued && bus_.run_inline(handle)) return;
   bus_.events().post([this, sample, meta] { handler_(sample, meta); });
 }
 
