@@ -1,6 +1,7 @@
 // fcs-bench-loop: the distributed loop against raw Fast DDS, in one run (issue 7).
 //   1. the ping-pong floor (fcs::bench::run_pingpong: AircraftState -> SurfaceState, the loop's QoS
-//      and transport, paced at 1 kHz and flat out);
+//      and transport, paced at 1 kHz and flat out), and the same over shared memory and data sharing
+//      (the transports the loop leaves out; --skip-transports), with the CPU time per round trip;
 //   2. the five-service realtime loop at 1 kHz for --seconds (deploy/launch.sh, paper-deadzone with
 //      a shorter duration, its own domain): loop latency from the plant's metrics.json, tick
 //      overruns, CPU and peak resident memory per service sampled from /proc/<pid> while it runs;
@@ -245,7 +246,7 @@ struct Target {
 
 int main(int argc, char** argv) {
   CLI::App app{"fcs-bench-loop: the five-service loop against the raw Fast DDS ping-pong floor, in one run"};
-  bool json = false, skip_lockstep = false, skip_recorder = false;
+  bool json = false, skip_lockstep = false, skip_recorder = false, skip_transports = false;
   double seconds = 10.0;
   int domain = 60;
   std::size_t count = 5000;
@@ -257,6 +258,8 @@ int main(int argc, char** argv) {
   app.add_option("--keep", keep, "keep the run directories (logs, traces, RTT dump) in this directory");
   app.add_flag("--skip-lockstep", skip_lockstep, "leave out the lockstep and fcs-sim runs");
   app.add_flag("--skip-recorder", skip_recorder, "leave out the realtime run recorded by fcs-record");
+  app.add_flag("--skip-transports", skip_transports,
+               "leave out the ping-pong over shared memory and data sharing (the transports the loop does not use)");
   CLI11_PARSE(app, argc, argv);
 
   const fs::path src = FCS_SOURCE_DIR;
@@ -288,6 +291,23 @@ int main(int argc, char** argv) {
     return 1;
   }
 
+  // 1b. The same floor over the transports the loop leaves out (config/qos/fcs_profiles.xml says why):
+  // what they would buy on this machine, measured rather than assumed.
+  std::vector<std::pair<std::string, fcs::bench::PingPongResult>> floors = {{"udp", pp}};
+  if (!skip_transports) {
+    for (const std::string t : {"shm", "datasharing"}) {
+      note(("ping-pong floor over " + t).c_str());
+      fcs::bench::PingPongOptions o = po;
+      o.transport = t;
+      o.dump_file.clear();
+      floors.emplace_back(t, fcs::bench::run_pingpong(o));
+      if (!floors.back().second.error.empty()) {
+        std::fprintf(stderr, "fcs-bench-loop: ping-pong over %s: %s\n", t.c_str(), floors.back().second.error.c_str());
+        return 1;
+      }
+    }
+  }
+
   // 2. The realtime loop.
   note("realtime loop");
   const fs::path cfg = tmp / "config";
@@ -304,6 +324,10 @@ int main(int argc, char** argv) {
   const double rt_steps = json_number(rt.metrics, "steps");
   const double rt_deadline_misses = json_number(rt.metrics, "deadline_misses");
   const double latency_ratio = lat_p50 / (2.0 * pp.paced.p50_us);
+  // What one step costs the machine: every service's CPU time over the run per step.
+  double loop_cpu_s = 0;
+  for (const auto& sname : kServices) loop_cpu_s += rt.services.at(sname).cpu_s;
+  const double loop_cpu_us_per_step = rt_steps > 0 ? loop_cpu_s / rt_steps * 1e6 : 0.0;
 
   // 2b. The same realtime loop recorded by fcs-record (deploy/launch.sh --record): what recording
   // costs the loop (issue 5: < 5 % at p50).
@@ -378,8 +402,16 @@ int main(int argc, char** argv) {
     std::printf("{\n");
     std::printf("  \"machine\": {\"cpus\": %ld, \"load_avg_1min_at_end\": %s},\n", sysconf(_SC_NPROCESSORS_ONLN), num(load1).c_str());
     std::printf("  \"pingpong\": {\"transport\": \"UDPv4 loopback\", \"profiles\": \"fcs_loop_writer_realtime/fcs_loop_reader_realtime\", "
-                "\"paced_1khz\": %s, \"flat_out\": %s},\n",
-                stats(pp.paced).c_str(), stats(pp.flat_out).c_str());
+                "\"paced_1khz\": %s, \"flat_out\": %s, \"cpu_us_per_round_trip\": %s},\n",
+                stats(pp.paced).c_str(), stats(pp.flat_out).c_str(), num(pp.cpu_us_per_round_trip).c_str());
+    std::printf("  \"transports\": {");
+    for (std::size_t i = 0; i < floors.size(); ++i) {
+      const auto& [t, r] = floors[i];
+      std::printf("%s\"%s\": {\"paced_1khz_p50_us\": %s, \"flat_out_p50_us\": %s, \"flat_out_p99_us\": %s, \"cpu_us_per_round_trip\": %s}",
+                  i ? ", " : "", t.c_str(), num(r.paced.p50_us).c_str(), num(r.flat_out.p50_us).c_str(), num(r.flat_out.p99_us).c_str(),
+                  num(r.cpu_us_per_round_trip).c_str());
+    }
+    std::printf("},\n");
     std::printf("  \"realtime\": {\"seconds\": %s, \"attempts\": %d, \"exit_status\": %d, \"steps\": %s, \"loop_latency_us\": {\"p50\": %s, \"p99\": %s, "
                 "\"max\": %s, \"samples\": %s}, \"tick_jitter_us\": {\"p50\": %s, \"p99\": %s, \"max\": %s}, "
                 "\"tick_overruns\": %s, \"steps_without_surface_state\": %s, \"deadline_misses\": %s,\n    \"services\": {",
@@ -394,7 +426,7 @@ int main(int argc, char** argv) {
                   s.c_str(), num(f.cpu_s).c_str(), num(f.cpu_pct_steady).c_str(), num(f.hwm_mb).c_str(), num(f.rss_mb).c_str());
       first = false;
     }
-    std::printf("}},\n");
+    std::printf("}, \"cpu_us_per_step_all_services\": %s},\n", num(loop_cpu_us_per_step).c_str());
     std::printf("  \"lockstep\": {\"attempts\": %d, \"exit_status\": %d, \"steps\": %s, \"run_wall_s\": %s, \"launch_wall_s\": %s, \"steps_per_s\": %s, "
                 "\"bound_steps_per_s\": %s, \"bound_rule\": \"1 / (2.5 x flat-out ping-pong RTT p50)\"},\n",
                 ls_attempts, ls_status, num(ls_steps).c_str(), num(ls_run_wall).c_str(), num(ls_total_wall).c_str(), num(ls_sps).c_str(),
@@ -421,8 +453,18 @@ int main(int argc, char** argv) {
     std::printf("ping-pong floor (AircraftState -> SurfaceState, UDPv4 loopback, loop realtime QoS)\n");
     std::printf("  %-12s %8s %10s %10s %10s\n", "phase", "n", "p50_us", "p99_us", "max_us");
     std::printf("  %-12s %8zu %10.1f %10.1f %10.1f\n", "paced 1 kHz", pp.paced.samples, pp.paced.p50_us, pp.paced.p99_us, pp.paced.max_us);
-    std::printf("  %-12s %8zu %10.1f %10.1f %10.1f\n\n", "flat out", pp.flat_out.samples, pp.flat_out.p50_us, pp.flat_out.p99_us,
+    std::printf("  %-12s %8zu %10.1f %10.1f %10.1f\n", "flat out", pp.flat_out.samples, pp.flat_out.p50_us, pp.flat_out.p99_us,
                 pp.flat_out.max_us);
+    std::printf("  CPU of both processes: %.1f us per round trip\n\n", pp.cpu_us_per_round_trip);
+    if (floors.size() > 1) {
+      std::printf("the same ping-pong per transport (the loop uses udp)\n");
+      std::printf("  %-12s %14s %14s %14s %14s\n", "transport", "paced_p50_us", "flat_p50_us", "flat_p99_us", "cpu_us_per_rt");
+      for (const auto& [t, r] : floors) {
+        std::printf("  %-12s %14.1f %14.1f %14.1f %14.1f\n", t.c_str(), r.paced.p50_us, r.flat_out.p50_us, r.flat_out.p99_us,
+                    r.cpu_us_per_round_trip);
+      }
+      std::printf("\n");
+    }
     std::printf("realtime loop, 1 kHz, %.0f s (exit %d, attempts %d): latency p50 %.1f us, p99 %.1f us, max %.1f us over %.0f steps\n", seconds,
                 rt.exit_status, rt.attempts, lat_p50, lat_p99, lat_max, lat_n);
     std::printf("  plant tick jitter (wake-up lateness) p50 %.1f us, p99 %.1f us, max %.1f us; tick overruns %.0f, steps without "
@@ -433,6 +475,7 @@ int main(int argc, char** argv) {
       const auto& f = rt.services.at(s);
       std::printf("  %-14s %8.2f %10.1f %10.1f\n", s.c_str(), f.cpu_s, f.cpu_pct_steady, f.hwm_mb);
     }
+    std::printf("  CPU of the five services: %.1f us per step\n", loop_cpu_us_per_step);
     std::printf("  latency_ratio = p50 / (2 x paced RTT p50) = %.2f\n\n", latency_ratio);
     if (!skip_recorder) {
       std::printf("realtime loop recorded by fcs-record (exit %d, attempts %d): latency p50 %.1f us, p99 %.1f us; "

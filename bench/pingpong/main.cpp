@@ -1,6 +1,6 @@
 // fcs-bench-pingpong: raw Fast DDS round trip (AircraftState out, SurfaceState back) between this
 // process and an echo process it starts (itself with --role echo), with the loop's QoS profiles and
-// transport (config/qos/fcs_profiles.xml: UDPv4 loopback). Reports p50/p99/max round trip (us) of a
+// transport (config/qos/fcs_profiles.xml: UDPv4 loopback; --transport shm|datasharing to compare). Reports p50/p99/max round trip (us) of a
 // phase paced at --rate Hz and of a flat-out phase. Not a test: a benchmark (issue 7).
 #include "pingpong.hpp"
 
@@ -41,6 +41,9 @@ int main(int argc, char** argv) {
   app.add_option("--writer-profile", o.writer_profile, "data_writer profile")->capture_default_str();
   app.add_option("--reader-profile", o.reader_profile, "data_reader profile")->capture_default_str();
   app.add_option("--dump", o.dump_file, "write every round trip (us) to this CSV");
+  app.add_option("--transport", o.transport, "udp (the loop's), shm or datasharing")
+      ->check(CLI::IsMember(fcs::bench::transports()))
+      ->capture_default_str();
   app.add_flag("--json", json, "print one JSON object");
   CLI11_PARSE(app, argc, argv);
   if (role == "echo") return fcs::bench::run_echo(o);
@@ -51,18 +54,21 @@ int main(int argc, char** argv) {
     return 1;
   }
   if (json) {
-    std::printf("{\n  \"transport\": \"UDPv4 loopback (fcs_participant)\", \"writer_profile\": \"%s\", \"reader_profile\": \"%s\",\n",
-                o.writer_profile.c_str(), o.reader_profile.c_str());
-    std::printf("  \"paced_hz\": %.1f,\n", o.paced_hz);
+    std::printf("{\n  \"transport\": \"%s\", \"transport_description\": \"%s\", \"writer_profile\": \"%s\", "
+                "\"reader_profile\": \"%s\",\n",
+                o.transport.c_str(), fcs::bench::transport_description(o.transport).c_str(), o.writer_profile.c_str(),
+                o.reader_profile.c_str());
+    std::printf("  \"paced_hz\": %.1f, \"cpu_us_per_round_trip\": %.1f,\n", o.paced_hz, r.cpu_us_per_round_trip);
     json_stats("paced", r.paced, false);
     json_stats("flat_out", r.flat_out, true);
     std::printf("}\n");
   } else {
-    std::printf("AircraftState -> SurfaceState round trip, UDPv4 loopback, %s / %s\n", o.writer_profile.c_str(),
-                o.reader_profile.c_str());
+    std::printf("AircraftState -> SurfaceState round trip, %s, %s / %s\n",
+                fcs::bench::transport_description(o.transport).c_str(), o.writer_profile.c_str(), o.reader_profile.c_str());
     std::printf("%-10s %7s %9s %9s %9s %9s %7s %5s\n", "phase", "n", "p50_us", "p99_us", "max_us", "mean_us", "wall_s", "lost");
     print_stats(o.paced_hz > 0 ? "paced" : "paced(0)", r.paced);
     print_stats("flat_out", r.flat_out);
+    std::printf("CPU time of both processes: %.1f us per round trip\n", r.cpu_us_per_round_trip);
   }
   return 0;
 }

@@ -14,6 +14,7 @@
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 
 #include <algorithm>
 #include <atomic>
@@ -23,8 +24,10 @@
 #include <cstdio>
 #include <fstream>
 #include <mutex>
+#include <memory>
 #include <spawn.h>
 #include <stdexcept>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <thread>
 #include <unistd.h>
@@ -62,6 +65,12 @@ class Peer : private dds::DataReaderListener {
     if (f->get_participant_qos_from_profile("fcs_participant", pq) != RC::RETCODE_OK)
       throw std::runtime_error("no fcs_participant profile");
     pq.name(name);
+    if (o.transport != "udp") {
+      // In front of the profile's UDP transport: Fast DDS then reaches a peer on this host through
+      // shared memory, and keeps UDP for the rest.
+      pq.transport().user_transports.insert(pq.transport().user_transports.begin(),
+                                            std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
+    }
     participant_ = f->create_participant(static_cast<dds::DomainId_t>(o.domain), pq, nullptr, dds::StatusMask::none());
     if (!participant_) throw std::runtime_error("cannot create participant");
     dds::TypeSupport tout(new typename Ps<Out>::type());
@@ -78,6 +87,10 @@ class Peer : private dds::DataReaderListener {
       throw std::runtime_error("no data_writer profile " + o.writer_profile);
     if (sub_->get_datareader_qos_from_profile(o.reader_profile, rq) != RC::RETCODE_OK)
       throw std::runtime_error("no data_reader profile " + o.reader_profile);
+    if (o.transport == "datasharing") {
+      wq.data_sharing().automatic();
+      rq.data_sharing().automatic();
+    }
     writer_ = pub_->create_datawriter(topic_out, wq, nullptr, dds::StatusMask::none());
     reader_ = sub_->create_datareader(topic_in, rq, this, dds::StatusMask::data_available());
     if (!writer_ || !reader_) throw std::runtime_error("cannot create writer/reader");
@@ -169,6 +182,26 @@ RttStats summarize_us(std::vector<double> v) {
   return s;
 }
 
+const std::vector<std::string>& transports() {
+  static const std::vector<std::string> t = {"udp", "shm", "datasharing"};
+  return t;
+}
+
+std::string transport_description(const std::string& transport) {
+  if (transport == "shm") return "shared memory (SHM transport) + UDPv4 loopback";
+  if (transport == "datasharing") return "data sharing + shared memory + UDPv4 loopback";
+  return "UDPv4 loopback (fcs_participant)";
+}
+
+namespace {
+double cpu_us(int who) {
+  rusage u{};
+  getrusage(who, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) * 1e6 +
+         static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+}  // namespace
+
 std::string default_qos_file() { return std::string(FCS_SOURCE_DIR) + "/config/qos/fcs_profiles.xml"; }
 
 int run_echo(const PingPongOptions& o) {
@@ -190,7 +223,12 @@ int run_echo(const PingPongOptions& o) {
 PingPongResult run_pingpong(const PingPongOptions& o) {
   PingPongResult res;
   const std::string dom = std::to_string(o.domain);
-  std::vector<std::string> args = {o.self_exe, "--role", "echo", "--domain", dom, "--qos", o.qos_file};
+  // The echo side with the same QoS and transport (it must match the ping side's endpoints).
+  std::vector<std::string> args = {o.self_exe, "--role", "echo", "--domain", dom, "--qos", o.qos_file,
+                                   "--writer-profile", o.writer_profile, "--reader-profile", o.reader_profile,
+                                   "--transport", o.transport};
+  const double cpu_self0 = cpu_us(RUSAGE_SELF), cpu_children0 = cpu_us(RUSAGE_CHILDREN);
+  std::size_t round_trips = 0;
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -226,6 +264,7 @@ PingPongResult run_pingpong(const PingPongOptions& o) {
     }
     auto one = [&](std::vector<double>* out, std::size_t& lost) {
       const long long k = step++;
+      ++round_trips;
       s.step(k);
       s.sim_time_s(static_cast<double>(k) * 1e-3);
       const auto t0 = Clock::now();
@@ -272,6 +311,9 @@ PingPongResult run_pingpong(const PingPongOptions& o) {
     res.error = e.what();
   }
   stop_echo();
+  // The echo side was waited for: its CPU time is in RUSAGE_CHILDREN now.
+  const double cpu = cpu_us(RUSAGE_SELF) - cpu_self0 + cpu_us(RUSAGE_CHILDREN) - cpu_children0;
+  if (round_trips > 0) res.cpu_us_per_round_trip = cpu / static_cast<double>(round_trips);
   return res;
 }
 
