@@ -17,8 +17,9 @@
 #   yaw weight, not from the bias. With it,
 #   reconfiguration lowers the closed-loop allocation error for every stuck and hard-over case (the
 #   smallest gain: 0.4 %, left elevon stuck); with no bias the left elevon stuck at its onset value is
-#   0.7 % worse with reconfiguration on (W_v yaw 5). Biases from 4.5 to 20 deg keep the loop bounded,
-#   but the right AMT stuck at its onset value then shows a higher allocation error with it on.
+#   0.7 % worse with reconfiguration on (W_v yaw 5). At W_v yaw 5 to 5.5, biases of 4.5 deg and more
+#   (swept to 20 deg) keep the loop bounded, but the right AMT stuck at its onset value then shows a
+#   higher allocation error with it on.
 # - The price, without any fault: RMS p error 2.4 deg/s against wls.yaml's 0.87 (roll is traded for yaw
 #   on every step the rate box binds). The paper scenarios keep their own allocator.
 description: active-set weighted least squares, gamma 1e6, yaw-priority W_v, AMTs pre-deflected 3.5 deg

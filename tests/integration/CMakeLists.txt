@@ -43,6 +43,9 @@ fcs_integration_test(monitor                  120      test_monitor.sh          
 fcs_integration_test(lockstep_fault_stuck_reconfig    240  test_lockstep_matches_sim.sh  fault-stuck-left-elevon-wls-reconfig 80)
 fcs_integration_test(lockstep_fault_hardover_reconfig 240  test_lockstep_matches_sim.sh  fault-hardover-pitch-flap-wls-reconfig 81)
 fcs_integration_test(fault_cli                        120  test_fault_cli.sh  84)
+# allocators/wls_fault_tolerant.yaml (W_v and u_d of the wls objective) over DDS: the right AMT
+# floating, which only that preset keeps bounded (docs/FAULTS.md), the same numbers as fcs-sim.
+fcs_integration_test(lockstep_fault_float_amt_fault_tolerant 240  test_lockstep_matches_sim.sh  fault-float-right-amt-wls-fault-tolerant-reconfig 82)
 # Issue 6 (resilience), domain ids 110-119: in realtime, each service SIGKILLed mid-run and restarted,
 # then frozen (SIGSTOP) and resumed; the plant killed ends the run cleanly (docs/RESILIENCE.md).
 fcs_integration_test(kill_restart_guidance      90  test_kill_restart.sh  guidance 110)
