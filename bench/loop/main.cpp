@@ -5,7 +5,8 @@
 //   2. the five-service realtime loop at 1 kHz for --seconds (deploy/launch.sh, paper-deadzone with
 //      a shorter duration, its own domain): loop latency from the plant's metrics.json, tick
 //      overruns, CPU and peak resident memory per service sampled from /proc/<pid> while it runs;
-//   3. the lockstep paper scenario (20 s sim) over DDS: steps per second against the ping-pong bound;
+//   3. the lockstep paper scenario (20 s sim) over DDS: steps per second against the bound of a
+//      ping-pong with the lockstep loop profiles (flat out);
 //   4. the in-process fcs-sim on the same scenario (real-time factor);
 //   5. (2b) the realtime loop again, recorded by fcs-record: recorder_latency_ratio = its p50 / 2.'s.
 // --json prints one JSON object with every figure, latency_ratio, lockstep_ratio and the targets.
@@ -347,7 +348,23 @@ int main(int argc, char** argv) {
   // 3. Lockstep paper scenario, 20 s sim.
   double ls_steps = NAN, ls_run_wall = NAN, ls_total_wall = NAN, ls_sps = NAN, sim_wall = NAN;
   int ls_status = -1, sim_status = -1, ls_attempts = 0;
-  const double rtt_for_bound_us = pp.flat_out.p50_us;  // lockstep runs flat out, so its floor is the flat-out RTT
+  // The lockstep loop's floor is the ping-pong with the lockstep loop profiles (no deadline: each
+  // sample then costs Fast DDS no deadline-timer restarts, so it is faster than the realtime one),
+  // flat out, since lockstep runs as fast as the chain answers.
+  fcs::bench::PingPongResult pp_ls;
+  if (!skip_lockstep) {
+    note("ping-pong floor with the lockstep profiles");
+    fcs::bench::PingPongOptions o = po;
+    o.writer_profile = "fcs_loop_writer_lockstep";
+    o.reader_profile = "fcs_loop_reader_lockstep";
+    o.dump_file.clear();
+    pp_ls = fcs::bench::run_pingpong(o);
+    if (!pp_ls.error.empty()) {
+      std::fprintf(stderr, "fcs-bench-loop: ping-pong with the lockstep profiles: %s\n", pp_ls.error.c_str());
+      return 1;
+    }
+  }
+  const double rtt_for_bound_us = pp_ls.flat_out.p50_us;
   const double ls_bound_sps = 1e6 / (2.5 * rtt_for_bound_us);
   if (!skip_lockstep) {
     note("lockstep paper scenario (20 s sim)");
@@ -428,9 +445,11 @@ int main(int argc, char** argv) {
     }
     std::printf("}, \"cpu_us_per_step_all_services\": %s},\n", num(loop_cpu_us_per_step).c_str());
     std::printf("  \"lockstep\": {\"attempts\": %d, \"exit_status\": %d, \"steps\": %s, \"run_wall_s\": %s, \"launch_wall_s\": %s, \"steps_per_s\": %s, "
-                "\"bound_steps_per_s\": %s, \"bound_rule\": \"1 / (2.5 x flat-out ping-pong RTT p50)\"},\n",
+                "\"bound_steps_per_s\": %s, \"bound_rule\": \"1 / (2.5 x flat-out ping-pong RTT p50, lockstep profiles)\", "
+                "\"pingpong_lockstep_profiles\": {\"paced_1khz\": %s, \"flat_out\": %s, \"cpu_us_per_round_trip\": %s}},\n",
                 ls_attempts, ls_status, num(ls_steps).c_str(), num(ls_run_wall).c_str(), num(ls_total_wall).c_str(), num(ls_sps).c_str(),
-                num(ls_bound_sps).c_str());
+                num(ls_bound_sps).c_str(), stats(pp_ls.paced).c_str(), stats(pp_ls.flat_out).c_str(),
+                num(pp_ls.cpu_us_per_round_trip).c_str());
     std::printf("  \"fcs_sim\": {\"exit_status\": %d, \"wall_s\": %s, \"realtime_factor\": %s},\n", sim_status, num(sim_wall).c_str(),
                 num(sim_rt_factor).c_str());
     std::printf("  \"latency_ratio\": %s,\n  \"latency_ratio_rule\": \"loop p50 / (2 x paced 1 kHz ping-pong p50)\",\n",
@@ -484,7 +503,8 @@ int main(int argc, char** argv) {
     if (!skip_lockstep) {
       std::printf("lockstep paper scenario, 20 s sim (exit %d, attempts %d): %.0f steps in %.2f s (launch total %.2f s) = %.0f steps/s\n", ls_status,
                   ls_attempts, ls_steps, ls_run_wall, ls_total_wall, ls_sps);
-      std::printf("  bound 1 / (2.5 x flat-out RTT p50 %.1f us) = %.0f steps/s; lockstep_ratio = %.2f\n", rtt_for_bound_us, ls_bound_sps,
+      std::printf("  bound 1 / (2.5 x flat-out RTT p50 %.1f us, lockstep profiles) = %.0f steps/s; lockstep_ratio = %.2f\n",
+                  rtt_for_bound_us, ls_bound_sps,
                   lockstep_ratio);
       std::printf("in-process fcs-sim, 20 s sim: %.3f s wall = %.0fx real time (exit %d)\n\n", sim_wall, sim_rt_factor, sim_status);
     }
