@@ -271,6 +271,13 @@ int main(int argc, char** argv) {
     tmp = mkdtemp(templ);
   } else {
     tmp = keep;
+    // A directory of an earlier run would hand this one its config copy and its <service>.pid files.
+    std::error_code ec;
+    if (fs::exists(tmp) && !fs::is_empty(tmp, ec)) {
+      std::fprintf(stderr, "fcs-bench-loop: --keep %s: the directory is not empty (an earlier run's?); give a new or empty one\n",
+                   tmp.c_str());
+      return 2;
+    }
     fs::create_directories(tmp);
   }
   auto note = [&](const char* what) {
