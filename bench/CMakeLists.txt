@@ -16,5 +16,5 @@ target_compile_definitions(fcs_bench_pingpong PRIVATE FCS_SOURCE_DIR="${PROJECT_
 add_executable(fcs-bench-pingpong pingpong/main.cpp)
 target_link_libraries(fcs-bench-pingpong PRIVATE fcs_bench_pingpong CLI11::CLI11 fcs_warnings)
 add_executable(fcs-bench-loop loop/main.cpp)
-target_link_libraries(fcs-bench-loop PRIVATE fcs_bench_pingpong CLI11::CLI11 fcs_warnings)
+target_link_libraries(fcs-bench-loop PRIVATE fcs_bench_pingpong fcs_config CLI11::CLI11 fcs_warnings)
 target_compile_definitions(fcs-bench-loop PRIVATE FCS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -18,6 +18,11 @@ silence_confirm_ms: 300                   # a peer's service_status lease lapsed
 rejection_log_limit: 20                   # per topic and reason: log rejections one by one, then only count
 input_gap_log_limit: 200                  # realtime, per input topic: log each gap (its deadline missed, then
                                           # its return) naming the producer, then only count (docs/RESILIENCE.md)
+realtime_fifo_priority: 10                # realtime mode: every thread of a service (Fast DDS's included) runs
+                                          # SCHED_FIFO at this priority, 1-99 (0: the normal scheduler). Loop p99
+                                          # 6.2 -> 1.4 ms on the 2-core VM (docs/PERFORMANCE.md). Needs root or
+                                          # CAP_SYS_NICE; refused, the service says so and runs normally. Not in
+                                          # lockstep: it runs flat out and would take both cores from everything else.
 sample_limits:                            # a loop sample beyond these is rejected as out of range
   angle_abs_max_rad: 3.141592653589793    # alpha, beta, alpha_ref, beta_ref, u, gamma
   rate_abs_max_rad_s: 100.0               # p, q, r, p_ref

@@ -12,6 +12,7 @@
 // --json prints one JSON object with every figure, latency_ratio, lockstep_ratio and the targets.
 // Not a test: a benchmark; missed targets are reported, the exit status is 0 whenever it measured.
 #include "../pingpong/pingpong.hpp"
+#include "fcs/config/services.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -293,6 +294,16 @@ int main(int argc, char** argv) {
   po.count = count;
   po.self_exe = (bin / "fcs-bench-pingpong").string();
   po.dump_file = (tmp / "pingpong-rtt.csv").string();
+  // The realtime floor runs under the realtime services' scheduling (SCHED_FIFO at
+  // realtime_fifo_priority), the lockstep floor below under the normal one, as lockstep services do.
+  int fifo_priority = 0;
+  try {
+    fifo_priority = fcs::config::load_services_config((src / "config" / "services.yaml").string()).realtime_fifo_priority;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "fcs-bench-loop: %s\n", e.what());
+    return 2;
+  }
+  po.fifo_priority = fifo_priority;
   const auto pp = fcs::bench::run_pingpong(po);
   if (!pp.error.empty()) {
     std::fprintf(stderr, "fcs-bench-loop: ping-pong: %s\n", pp.error.c_str());
@@ -364,6 +375,7 @@ int main(int argc, char** argv) {
     fcs::bench::PingPongOptions o = po;
     o.writer_profile = "fcs_loop_writer_lockstep";
     o.reader_profile = "fcs_loop_reader_lockstep";
+    o.fifo_priority = 0;
     o.dump_file.clear();
     pp_ls = fcs::bench::run_pingpong(o);
     if (!pp_ls.error.empty()) {
@@ -426,8 +438,8 @@ int main(int argc, char** argv) {
     std::printf("{\n");
     std::printf("  \"machine\": {\"cpus\": %ld, \"load_avg_1min_at_end\": %s},\n", sysconf(_SC_NPROCESSORS_ONLN), num(load1).c_str());
     std::printf("  \"pingpong\": {\"transport\": \"UDPv4 loopback\", \"profiles\": \"fcs_loop_writer_realtime/fcs_loop_reader_realtime\", "
-                "\"paced_1khz\": %s, \"flat_out\": %s, \"cpu_us_per_round_trip\": %s},\n",
-                stats(pp.paced).c_str(), stats(pp.flat_out).c_str(), num(pp.cpu_us_per_round_trip).c_str());
+                "\"sched_fifo_priority\": %d, \"paced_1khz\": %s, \"flat_out\": %s, \"cpu_us_per_round_trip\": %s},\n",
+                fifo_priority, stats(pp.paced).c_str(), stats(pp.flat_out).c_str(), num(pp.cpu_us_per_round_trip).c_str());
     std::printf("  \"transports\": {");
     for (std::size_t i = 0; i < floors.size(); ++i) {
       const auto& [t, r] = floors[i];
@@ -476,7 +488,8 @@ int main(int argc, char** argv) {
     std::printf("\n  },\n  \"targets_met\": %zu, \"targets_total\": %zu, \"run_dir\": \"%s\"\n}\n", met, targets.size(), tmp.c_str());
   } else {
     std::printf("machine: %ld CPUs, 1-min load average at the end %.2f\n\n", sysconf(_SC_NPROCESSORS_ONLN), load1);
-    std::printf("ping-pong floor (AircraftState -> SurfaceState, UDPv4 loopback, loop realtime QoS)\n");
+    std::printf("ping-pong floor (AircraftState -> SurfaceState, UDPv4 loopback, loop realtime QoS, SCHED_FIFO %d)\n",
+                fifo_priority);
     std::printf("  %-12s %8s %10s %10s %10s\n", "phase", "n", "p50_us", "p99_us", "max_us");
     std::printf("  %-12s %8zu %10.1f %10.1f %10.1f\n", "paced 1 kHz", pp.paced.samples, pp.paced.p50_us, pp.paced.p99_us, pp.paced.max_us);
     std::printf("  %-12s %8zu %10.1f %10.1f %10.1f\n", "flat out", pp.flat_out.samples, pp.flat_out.p50_us, pp.flat_out.p99_us,

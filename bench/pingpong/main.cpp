@@ -41,6 +41,10 @@ int main(int argc, char** argv) {
   app.add_option("--writer-profile", o.writer_profile, "data_writer profile")->capture_default_str();
   app.add_option("--reader-profile", o.reader_profile, "data_reader profile")->capture_default_str();
   app.add_option("--dump", o.dump_file, "write every round trip (us) to this CSV");
+  app.add_option("--fifo-priority", o.fifo_priority,
+                 "SCHED_FIFO priority of both sides' threads, as realtime services run (0: normal scheduler)")
+      ->check(CLI::Range(0, 99))
+      ->capture_default_str();
   app.add_option("--transport", o.transport, "udp (the loop's), shm or datasharing")
       ->check(CLI::IsMember(fcs::bench::transports()))
       ->capture_default_str();

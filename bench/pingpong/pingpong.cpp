@@ -18,6 +18,9 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
+#include <cstring>
+#include <sched.h>
 #include <chrono>
 #include <condition_variable>
 #include <csignal>
@@ -194,6 +197,35 @@ std::string transport_description(const std::string& transport) {
 }
 
 namespace {
+// SCHED_FIFO for this thread while it lives, set before any DDS entity (the threads Fast DDS creates
+// inherit it) and undone at the end, so that fcs-bench-loop, which runs the ping side in-process,
+// does not hand the policy to the services it starts next. Throws when refused: a floor measured
+// under another scheduling than asked for is never reported.
+class FifoScope {
+ public:
+  explicit FifoScope(int priority) {
+    if (priority <= 0) return;
+    old_policy_ = sched_getscheduler(0);
+    sched_getparam(0, &old_param_);
+    sched_param p{};
+    p.sched_priority = priority;
+    if (sched_setscheduler(0, SCHED_FIFO, &p) != 0) {
+      throw std::runtime_error("SCHED_FIFO priority " + std::to_string(priority) + " refused: " + std::strerror(errno));
+    }
+    active_ = true;
+  }
+  ~FifoScope() {
+    if (active_) sched_setscheduler(0, old_policy_, &old_param_);
+  }
+  FifoScope(const FifoScope&) = delete;
+  FifoScope& operator=(const FifoScope&) = delete;
+
+ private:
+  bool active_ = false;
+  int old_policy_ = SCHED_OTHER;
+  sched_param old_param_{};
+};
+
 double cpu_us(int who) {
   rusage u{};
   getrusage(who, &u);
@@ -208,6 +240,7 @@ int run_echo(const PingPongOptions& o) {
   std::signal(SIGTERM, on_signal);
   std::signal(SIGINT, on_signal);
   try {
+    const FifoScope fifo(o.fifo_priority);
     EchoState st;
     Peer<msg::SurfaceState, msg::AircraftState> peer(o, "bench_echo", kPongTopic, kPingTopic, echo_cb, &st);
     st.peer = &peer;
@@ -226,7 +259,7 @@ PingPongResult run_pingpong(const PingPongOptions& o) {
   // The echo side with the same QoS and transport (it must match the ping side's endpoints).
   std::vector<std::string> args = {o.self_exe, "--role", "echo", "--domain", dom, "--qos", o.qos_file,
                                    "--writer-profile", o.writer_profile, "--reader-profile", o.reader_profile,
-                                   "--transport", o.transport};
+                                   "--transport", o.transport, "--fifo-priority", std::to_string(o.fifo_priority)};
   const double cpu_self0 = cpu_us(RUSAGE_SELF), cpu_children0 = cpu_us(RUSAGE_CHILDREN);
   std::size_t round_trips = 0;
   std::vector<char*> argv;
@@ -246,6 +279,7 @@ PingPongResult run_pingpong(const PingPongOptions& o) {
     }
   };
   try {
+    const FifoScope fifo(o.fifo_priority);
     PingState st;
     Peer<msg::AircraftState, msg::SurfaceState> peer(o, "bench_ping", kPingTopic, kPongTopic, ping_cb, &st);
     const auto t_match = Clock::now();

@@ -30,6 +30,10 @@ struct PingPongOptions {
   // "shm" (Fast DDS's shared-memory transport added in front of it) or "datasharing" (shm plus data
   // sharing on both endpoints): what the loop would gain by them (docs/PERFORMANCE.md).
   std::string transport = "udp";
+  // SCHED_FIFO priority of both processes' threads (0: the normal scheduler), as the realtime
+  // services run them (config/services.yaml realtime_fifo_priority): the floor under the same
+  // scheduling as the loop it is compared with.
+  int fifo_priority = 0;
 };
 
 // The transports --transport accepts, and a description of each for the reports.

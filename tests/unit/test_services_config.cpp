@@ -49,6 +49,9 @@ TEST(ServicesConfig, LoadsTheShippedFile) {
   // Physical plausibility bounds, not tracking limits: the paper's surfaces travel at most 60 deg.
   EXPECT_GE(c.limits.angle_abs_max_rad, 60.0 * kRadPerDeg);
   EXPECT_GT(c.launch.stop_timeout_s * 1e3, c.final_status_ack_timeout_ms);
+  // Realtime services run SCHED_FIFO (a valid Linux priority), below the kernel's own RT threads (50+).
+  EXPECT_GE(c.realtime_fifo_priority, 1);
+  EXPECT_LT(c.realtime_fifo_priority, 50);
 }
 
 TEST(ServicesConfig, DefaultPathIsNextToTheScenarioDirectories) {

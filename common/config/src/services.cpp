@@ -26,7 +26,7 @@ ServicesConfig load_services_config(const std::string& path) {
   d.only_keys(root, "",
               {"qos_profiles_file", "default_domain_id", "status_period_ms", "match_timeout_s",
                "lockstep_step_timeout_ms", "finish_timeout_ms", "final_status_ack_timeout_ms", "failsafe_hold_ms", "fault_ack_timeout_s", "rejection_log_limit",
-               "input_gap_log_limit", "silence_confirm_ms", "surface_state_hold_after_ms",
+               "input_gap_log_limit", "silence_confirm_ms", "surface_state_hold_after_ms", "realtime_fifo_priority",
                "sample_limits", "controller", "launch", "monitor"});
 
   ServicesConfig c;
@@ -54,6 +54,8 @@ ServicesConfig load_services_config(const std::string& path) {
   c.input_gap_log_limit = d.integer(root, "", "input_gap_log_limit", 0, 1000000);
   c.silence_confirm_ms = d.non_negative(root, "", "silence_confirm_ms");
   c.surface_state_hold_after_ms = d.non_negative(root, "", "surface_state_hold_after_ms");
+  // SCHED_FIFO priorities are 1..99 on Linux; 0 keeps the normal scheduler.
+  c.realtime_fifo_priority = d.integer(root, "", "realtime_fifo_priority", 0, 99);
 
   const YAML::Node limits = d.mapping(root, "", "sample_limits");
   d.only_keys(limits, "sample_limits",

@@ -8,13 +8,33 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
+#include <sched.h>
 
 namespace fcs::service {
 
 namespace {
 
 std::chrono::milliseconds ms(double v) { return std::chrono::milliseconds(static_cast<std::int64_t>(v)); }
+
+// Realtime mode, before any DDS entity exists: this thread -- the service thread -- goes SCHED_FIFO,
+// and every thread created after it (Fast DDS's receive and event threads) inherits the policy, so a
+// sample's hop is not queued behind the machine's ordinary work (config/services.yaml
+// realtime_fifo_priority; docs/PERFORMANCE.md has what it bought). Refused (no CAP_SYS_NICE, or an
+// RT budget of 0 in a container): said in the log, and the service runs under the normal scheduler.
+void use_realtime_scheduling(int priority) {
+  if (priority <= 0) return;
+  sched_param p{};
+  p.sched_priority = priority;
+  if (sched_setscheduler(0, SCHED_FIFO, &p) != 0) {
+    spdlog::warn("realtime_fifo_priority {}: SCHED_FIFO refused ({}); running under the normal scheduler", priority,
+                 std::strerror(errno));
+    return;
+  }
+  spdlog::info("realtime: every thread runs SCHED_FIFO at priority {}", priority);
+}
 
 bool terminal(msg::ServiceState s) {
   return s == msg::SERVICE_FINISHED || s == msg::SERVICE_FAILED || s == msg::SERVICE_STOPPED;
@@ -476,6 +496,7 @@ int service_main(int argc, char** argv, const ServiceInfo& info, const ServiceFa
     return exit_code::kFailed;
   }
   ctx.options = options;
+  if (options.mode == Mode::kRealtime) use_realtime_scheduling(ctx.config.realtime_fifo_priority);
 
   EventQueue events;
   std::unique_ptr<Service> service;
