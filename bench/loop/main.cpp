@@ -5,6 +5,7 @@
 //   2. the five-service realtime loop at 1 kHz for --seconds (deploy/launch.sh, paper-deadzone with
 //      a shorter duration, its own domain): loop latency from the plant's metrics.json, tick
 //      overruns, CPU and peak resident memory per service sampled from /proc/<pid> while it runs;
+//      then the paced ping-pong again: latency_ratio = loop p50 / (2 x the mean of the two paced p50s);
 //   3. the lockstep paper scenario (20 s sim) over DDS: steps per second against the bound of a
 //      ping-pong with the lockstep loop profiles (flat out);
 //   4. the in-process fcs-sim on the same scenario (real-time factor);
@@ -342,7 +343,19 @@ int main(int argc, char** argv) {
   const double unanswered = json_number(rt.metrics, "realtime_steps_without_surface_state");
   const double rt_steps = json_number(rt.metrics, "steps");
   const double rt_deadline_misses = json_number(rt.metrics, "deadline_misses");
-  const double latency_ratio = lat_p50 / (2.0 * pp.paced.p50_us);
+  // The paced floor again right after the loop: on this VM the paced p50 drifts by tens of percent
+  // from one minute to the next (the host's load, idle wake-ups), so the loop is compared with the
+  // mean of the floor measured just before and just after it.
+  note("ping-pong floor again, after the realtime loop");
+  fcs::bench::PingPongOptions po_after = po;
+  po_after.dump_file.clear();
+  const auto pp_after = fcs::bench::run_pingpong(po_after);
+  if (!pp_after.error.empty()) {
+    std::fprintf(stderr, "fcs-bench-loop: ping-pong after the loop: %s\n", pp_after.error.c_str());
+    return 1;
+  }
+  const double floor_paced_p50_us = 0.5 * (pp.paced.p50_us + pp_after.paced.p50_us);
+  const double latency_ratio = lat_p50 / (2.0 * floor_paced_p50_us);
   // What one step costs the machine: every service's CPU time over the run per step.
   double loop_cpu_s = 0;
   for (const auto& sname : kServices) loop_cpu_s += rt.services.at(sname).cpu_s;
@@ -440,6 +453,8 @@ int main(int argc, char** argv) {
     std::printf("  \"pingpong\": {\"transport\": \"UDPv4 loopback\", \"profiles\": \"fcs_loop_writer_realtime/fcs_loop_reader_realtime\", "
                 "\"sched_fifo_priority\": %d, \"paced_1khz\": %s, \"flat_out\": %s, \"cpu_us_per_round_trip\": %s},\n",
                 fifo_priority, stats(pp.paced).c_str(), stats(pp.flat_out).c_str(), num(pp.cpu_us_per_round_trip).c_str());
+    std::printf("  \"pingpong_after_realtime\": {\"paced_1khz\": %s, \"flat_out\": %s}, \"floor_paced_p50_us\": %s,\n",
+                stats(pp_after.paced).c_str(), stats(pp_after.flat_out).c_str(), num(floor_paced_p50_us).c_str());
     std::printf("  \"transports\": {");
     for (std::size_t i = 0; i < floors.size(); ++i) {
       const auto& [t, r] = floors[i];
@@ -471,7 +486,7 @@ int main(int argc, char** argv) {
                 num(pp_ls.cpu_us_per_round_trip).c_str());
     std::printf("  \"fcs_sim\": {\"exit_status\": %d, \"wall_s\": %s, \"realtime_factor\": %s},\n", sim_status, num(sim_wall).c_str(),
                 num(sim_rt_factor).c_str());
-    std::printf("  \"latency_ratio\": %s,\n  \"latency_ratio_rule\": \"loop p50 / (2 x paced 1 kHz ping-pong p50)\",\n",
+    std::printf("  \"latency_ratio\": %s,\n  \"latency_ratio_rule\": \"loop p50 / (2 x mean paced 1 kHz ping-pong p50, before and after the loop)\",\n",
                 num(latency_ratio).c_str());
     std::printf("  \"lockstep_ratio\": %s,\n", num(lockstep_ratio).c_str());
     std::printf("  \"realtime_recorded\": {\"attempts\": %d, \"exit_status\": %d, \"loop_latency_us\": {\"p50\": %s, \"p99\": %s}},\n",
@@ -494,6 +509,8 @@ int main(int argc, char** argv) {
     std::printf("  %-12s %8zu %10.1f %10.1f %10.1f\n", "paced 1 kHz", pp.paced.samples, pp.paced.p50_us, pp.paced.p99_us, pp.paced.max_us);
     std::printf("  %-12s %8zu %10.1f %10.1f %10.1f\n", "flat out", pp.flat_out.samples, pp.flat_out.p50_us, pp.flat_out.p99_us,
                 pp.flat_out.max_us);
+    std::printf("  %-12s %8zu %10.1f %10.1f %10.1f  (after the realtime loop)\n", "paced 1 kHz", pp_after.paced.samples,
+                pp_after.paced.p50_us, pp_after.paced.p99_us, pp_after.paced.max_us);
     std::printf("  CPU of both processes: %.1f us per round trip\n\n", pp.cpu_us_per_round_trip);
     if (floors.size() > 1) {
       std::printf("the same ping-pong per transport (the loop uses udp)\n");
@@ -515,7 +532,7 @@ int main(int argc, char** argv) {
       std::printf("  %-14s %8.2f %10.1f %10.1f\n", s.c_str(), f.cpu_s, f.cpu_pct_steady, f.hwm_mb);
     }
     std::printf("  CPU of the five services: %.1f us per step\n", loop_cpu_us_per_step);
-    std::printf("  latency_ratio = p50 / (2 x paced RTT p50) = %.2f\n\n", latency_ratio);
+    std::printf("  latency_ratio = p50 / (2 x mean paced RTT p50 before/after, %.1f us) = %.2f\n\n", floor_paced_p50_us, latency_ratio);
     if (!skip_recorder) {
       std::printf("realtime loop recorded by fcs-record (exit %d, attempts %d): latency p50 %.1f us, p99 %.1f us; "
                   "recorder_latency_ratio = %.3f\n\n", rec_status, rec_attempts, rec_p50, rec_p99, recorder_latency_ratio);
