@@ -1,6 +1,7 @@
 #include "fcs/io/trace_csv.hpp"
 
 #include <cerrno>
+#include <charconv>
 #include <cstring>
 #include <stdexcept>
 
@@ -15,10 +16,13 @@ std::string trace_csv_header() {
 }
 
 namespace {
+// The shortest text that reads back as the same double (std::to_chars): exact like "%.17g", a
+// fifth of the characters' cost -- printf's conversion was half of fcs-sim's run (issue 7).
 void append_number(std::string& out, double v) {
   char buf[32];
-  const int n = std::snprintf(buf, sizeof buf, ",%.17g", v);
-  out.append(buf, static_cast<std::size_t>(n));
+  buf[0] = ',';
+  const auto r = std::to_chars(buf + 1, buf + sizeof buf, v);
+  out.append(buf, static_cast<std::size_t>(r.ptr - buf));
 }
 }  // namespace
 
@@ -31,6 +35,22 @@ void format_trace_row(const TraceRow& row, std::string& out) {
   for (int i = 0; i < kAxes; ++i) append_number(out, row.v[i]);
   for (int i = 0; i < kSurfaces; ++i) append_number(out, row.u[i]);
   for (int i = 0; i < kSurfaces; ++i) append_number(out, row.gamma[i]);
+}
+
+void write_loop_latency_csv(const std::string& path, const std::vector<std::int64_t>& steps,
+                            const std::vector<double>& latency_us) {
+  if (steps.size() != latency_us.size()) throw std::invalid_argument("write_loop_latency_csv: steps and latencies differ in length");
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (!f) throw std::runtime_error("cannot open " + path + " for writing: " + std::strerror(errno));
+  std::string out = "step,latency_us\n";
+  out.reserve(out.size() + 24 * steps.size());
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    out.append(std::to_string(steps[i]));
+    append_number(out, latency_us[i]);
+    out.push_back('\n');
+  }
+  const bool ok = std::fwrite(out.data(), 1, out.size(), f) == out.size();
+  if (std::fclose(f) != 0 || !ok) throw std::runtime_error("write to " + path + " failed: " + std::strerror(errno));
 }
 
 TraceCsvWriter::TraceCsvWriter(const std::string& path) : path_(path) {

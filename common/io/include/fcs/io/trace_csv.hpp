@@ -1,17 +1,26 @@
 // trace.csv: one row per step, t, x, r, v, u, gamma; header names carry quantity, surface and unit.
-// Numbers are written with 17 significant digits so that a value read back is the value written.
+// Numbers are written as the shortest text that reads back as the same double (std::to_chars), so a
+// value read back is the value written.
 #pragma once
 
 #include "fcs/trace.hpp"
 
+#include <cstdint>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 namespace fcs::io {
 
 std::string trace_csv_header();
 // Formats one row (no trailing newline) into out, reusing its capacity.
 void format_trace_row(const TraceRow& row, std::string& out);
+
+// loop_latency.csv (realtime runs): "step,latency_us", one row per surface state the plant received,
+// in arrival order (the distribution behind metrics.json's loop_latency_us). Throws
+// std::runtime_error naming the path.
+void write_loop_latency_csv(const std::string& path, const std::vector<std::int64_t>& steps,
+                            const std::vector<double>& latency_us);
 
 class TraceCsvWriter {
  public:
