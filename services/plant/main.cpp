@@ -105,6 +105,7 @@ class PlantService final : public Service {
     run_started_ = Clock::now();
     // One sample per step, allocated here rather than on the per-step path.
     latency_us_.reserve(static_cast<std::size_t>(steps_));
+    latency_step_.reserve(static_cast<std::size_t>(steps_));
     if (mode_ == Mode::kRealtime) tick_lateness_us_.reserve(static_cast<std::size_t>(steps_));
     const double waited_s = std::chrono::duration<double>(run_started_ - created_).count();
     spdlog::info("plant: all five services READY{} after {:.3f} s; starting step 0 of {} ({})",
@@ -151,6 +152,7 @@ class PlantService final : public Service {
     const auto k = static_cast<std::size_t>(g.step());
     // Loop latency: state published -> matching surface state received (same step).
     latency_us_.push_back(static_cast<double>(to_ns(meta.received) - publish_time_ns_[k]) * 1e-3);
+    latency_step_.push_back(g.step());
     answered_[k] = true;
     last_input_received_ = meta.received;
     // Realtime keeps the latest for the next tick; lockstep's step k ends with gamma_k.
@@ -381,7 +383,12 @@ class PlantService final : public Service {
     }
     const std::string path = ctx_.options.out_dir + "/metrics.json";
     io::write_metrics_json(path, m, scenario_.name, extra);
-    spdlog::info("plant: wrote {}/trace.csv and {}", ctx_.options.out_dir, path);
+    if (mode_ == Mode::kRealtime) {
+      io::write_loop_latency_csv(ctx_.options.out_dir + "/loop_latency.csv", latency_step_, latency_us_);
+      spdlog::info("plant: wrote {0}/trace.csv, {1} and {0}/loop_latency.csv", ctx_.options.out_dir, path);
+    } else {
+      spdlog::info("plant: wrote {}/trace.csv and {}", ctx_.options.out_dir, path);
+    }
 
     for (const auto& [who, step] : lost_) {
       if (covered_by_twin(who)) continue;
@@ -420,6 +427,7 @@ class PlantService final : public Service {
   std::vector<std::int64_t> publish_time_ns_;
   std::vector<bool> answered_;
   std::vector<double> latency_us_;
+  std::vector<std::int64_t> latency_step_;  // the step of each latency_us_ sample
   std::vector<double> tick_lateness_us_;  // realtime: wake-up time - scheduled tick time, per step (us)
   std::int64_t tick_overruns_ = 0;
   std::map<std::string, std::int64_t> lost_;  // realtime: services lost mid-run and not back -> step

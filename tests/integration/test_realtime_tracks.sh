@@ -36,4 +36,15 @@ max=$(json_number "$m" loop_latency_us max)
 assert_le loop_latency_p50_us "$p50" 20000
 assert_ge loop_latency_max_us "$max" "$p99"
 assert_ge loop_latency_p99_us "$p99" "$p50"
+# The per-sample dump behind those figures: one row per surface state received, the same p50.
+lat=$work/rt/loop_latency.csv
+[[ $(head -n 1 "$lat") == "step,latency_us" ]] || fail "loop_latency.csv: no header"
+[[ $(($(wc -l <"$lat") - 1)) -eq $(json_number "$m" loop_latency_samples) ]] ||
+  fail "loop_latency.csv has $(($(wc -l <"$lat") - 1)) rows, metrics.json counts $(json_number "$m" loop_latency_samples)"
+/usr/bin/python3 - "$lat" "$p50" <<'EOF_PY' || fail "loop_latency.csv does not give metrics.json's p50"
+import csv, math, sys
+v = sorted(float(r["latency_us"]) for r in csv.DictReader(open(sys.argv[1])))
+p50 = v[min(len(v), max(math.ceil(0.5 * len(v)), 1)) - 1]  # nearest rank, as the plant computes it
+sys.exit(0 if abs(p50 - float(sys.argv[2])) <= 1e-6 * max(1.0, p50) else 1)
+EOF_PY
 note "loop latency p50 ${p50} us, p99 ${p99} us, max ${max} us; deadline misses $(json_number "$m" deadline_misses)"
