@@ -126,6 +126,7 @@ class RawParticipant {
     dds::DomainParticipantQos qos;
     factory->get_participant_qos_from_profile(profile::kParticipant, qos);
     qos.name(name);
+    fcs::service::register_idl_type_objects();  // before the participant (see bus.hpp)
     participant_ = factory->create_participant(static_cast<dds::DomainId_t>(domain), qos);
     if (participant_ == nullptr) throw std::runtime_error(name + ": cannot create a participant");
     publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);

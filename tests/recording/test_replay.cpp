@@ -68,8 +68,9 @@ TEST(ReplayPlan, StandsInForEveryServiceButTheLiveAllocator) {
   ASSERT_NE(controller, nullptr);
   EXPECT_EQ(names(controller->writes), (std::vector<std::string>{"fcs/virtual_command", "fcs/service_status"}));
   EXPECT_TRUE(controller->reads.empty());
-  // The allocator's surface_command writer waits for the actuator_bank and the plant: their
-  // stand-ins read it.
+  // The allocator's surface_command writer waits for the actuator_bank: its stand-in reads it. The
+  // plant reads surface_state only (r, v, u come as its lineage), so its stand-in reads nothing of
+  // the allocator's.
   const auto* bank = stand_in(plan, "actuator_bank");
   ASSERT_NE(bank, nullptr);
   EXPECT_EQ(names(bank->writes),
@@ -77,7 +78,8 @@ TEST(ReplayPlan, StandsInForEveryServiceButTheLiveAllocator) {
   EXPECT_EQ(names(bank->reads), std::vector<std::string>{"fcs/surface_command"});
   const auto* plant = stand_in(plan, "plant");
   ASSERT_NE(plant, nullptr);
-  EXPECT_EQ(names(plant->reads), std::vector<std::string>{"fcs/surface_command"});
+  EXPECT_TRUE(plant->reads.empty());
+  EXPECT_EQ(names(plant->writes), (std::vector<std::string>{"fcs/aircraft_state", "fcs/service_status"}));
   // Fault commands (from fcs-fault) and statuses of other senders go out as fcs-replay.
   const auto* other = stand_in(plan, fcs::recording::kReplayParticipant);
   ASSERT_NE(other, nullptr);

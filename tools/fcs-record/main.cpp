@@ -129,6 +129,7 @@ class Recorder {
       throw std::runtime_error(std::string("QoS profile ") + fcs::service::profile::kParticipant + " is missing");
     pqos.name(std::string(fcs::service::name::kRecorder).c_str());  // the services' --await-recorder waits for this name
     enlarge_receive_buffers(pqos);
+    fcs::service::register_idl_type_objects();  // before the participant (see bus.hpp)
     participant_ = factory->create_participant(static_cast<dds::DomainId_t>(domain), pqos);
     if (participant_ == nullptr) throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(domain));
     subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);

@@ -108,6 +108,7 @@ class Participant : public dds::DataReaderListener {
     if (factory->get_participant_qos_from_profile(fcs::service::profile::kParticipant, pqos) != ReturnCode_t::RETCODE_OK)
       throw std::runtime_error(std::string("QoS profile ") + fcs::service::profile::kParticipant + " is missing");
     pqos.name(name);
+    fcs::service::register_idl_type_objects();  // before the participant (see bus.hpp)
     participant_ = factory->create_participant(static_cast<dds::DomainId_t>(domain), pqos);
     if (participant_ == nullptr) throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(domain));
     publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);

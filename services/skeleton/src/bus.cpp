@@ -1,5 +1,7 @@
 #include "fcs/service/bus.hpp"
 
+#include "fcs/idl/fcsTypeObject.h"
+
 #include "fcs/config/loader.hpp"
 #include "fcs/service/topics.hpp"
 
@@ -131,8 +133,20 @@ std::string load_qos_profiles(const std::string& configured_file) {
   return g_qos_source;
 }
 
+void register_idl_type_objects() {
+  static std::once_flag once;
+  std::call_once(once, [] { registerfcsTypes(); });
+}
+
 Bus::Bus(const std::string& participant_name, int domain_id, EventQueue& events)
     : events_(events), name_(participant_name) {
+  // The XTypes type objects of our types, and Fast DDS's TypeObjectFactory singleton with them, are
+  // built here, before the participant exists. Built lazily (the first reader's createData), their
+  // construction raced the receive thread building the dynamic type of a remote endpoint's type
+  // object from the same factory during discovery: fcs-fault list crashed in
+  // DynamicType::get_all_members about one run in four once the services answered discovery
+  // faster (Fast DDS 2.9.1; seen in integration.fault_cli).
+  register_idl_type_objects();
   auto* factory = dds::DomainParticipantFactory::get_instance();
   dds::DomainParticipantQos qos;
   if (factory->get_participant_qos_from_profile(profile::kParticipant, qos) != ReturnCode_t::RETCODE_OK) {

@@ -100,6 +100,10 @@ struct SampleMeta {
 
 class Bus;
 
+// Builds the type objects of every FCS topic type (fastddsgen's registerfcsTypes, once per process).
+// Call it before the first DomainParticipant: Bus does, and so must anything else creating one.
+void register_idl_type_objects();
+
 // A non-owning reference to a callable, valid for the call it is passed to. A sample's handler goes
 // to the inline runner through it: a std::function of the capturing lambda would allocate on the
 // heap for every sample (its captures exceed the small-buffer size).
