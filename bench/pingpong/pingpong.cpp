@@ -1,6 +1,7 @@
 #include "pingpong.hpp"
 
 #include "fcs/idl/fcsPubSubTypes.h"
+#include "fcs/metrics.hpp"
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -174,9 +175,9 @@ RttStats summarize_us(std::vector<double> v) {
   s.samples = v.size();
   if (v.empty()) return s;
   std::sort(v.begin(), v.end());
-  auto q = [&](double p) { return v[std::min(v.size() - 1, static_cast<std::size_t>(p * static_cast<double>(v.size() - 1) + 0.5))]; };
-  s.p50_us = q(0.50);
-  s.p99_us = q(0.99);
+  // The plant's definition (nearest rank), so that loop and floor percentiles compare like with like.
+  s.p50_us = percentile_nearest_rank(v, 50.0);
+  s.p99_us = percentile_nearest_rank(v, 99.0);
   s.max_us = v.back();
   s.min_us = v.front();
   double sum = 0;

@@ -34,12 +34,8 @@ LatencySummary summarize(std::vector<double> us) {
   s.samples = us.size();
   if (us.empty()) return s;
   std::sort(us.begin(), us.end());
-  const auto rank = [&](double p) {
-    const auto r = static_cast<std::size_t>(std::ceil(p / 100.0 * static_cast<double>(us.size())));
-    return us[std::min(us.size(), std::max<std::size_t>(r, 1)) - 1];
-  };
-  s.p50_us = rank(50.0);
-  s.p99_us = rank(99.0);
+  s.p50_us = percentile_nearest_rank(us, 50.0);
+  s.p99_us = percentile_nearest_rank(us, 99.0);
   s.max_us = us.back();
   return s;
 }

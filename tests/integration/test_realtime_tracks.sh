@@ -36,6 +36,22 @@ max=$(json_number "$m" loop_latency_us max)
 assert_le loop_latency_p50_us "$p50" 20000
 assert_ge loop_latency_max_us "$max" "$p99"
 assert_ge loop_latency_p99_us "$p99" "$p50"
+# The trace's r, v and u come from surface_state's lineage (the plant reads nothing else): alpha_ref
+# must be the reference profile (5 deg on [7, 13) s), v and u must move.
+/usr/bin/python3 - "$work/rt/trace.csv" <<'EOF_PY' || fail "trace.csv lacks the lineage's r, v, u"
+import csv, math, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+ref = [float(r["alpha_ref_rad"]) for r in rows if 8.0 <= float(r["t_s"]) < 12.0]
+quiet = [float(r["alpha_ref_rad"]) for r in rows if float(r["t_s"]) < 6.5]
+ok = ref and all(abs(x - math.radians(5.0)) < 1e-12 for x in ref) and all(x == 0.0 for x in quiet)
+ok = ok and max(abs(float(r["v_roll_rad_s2"])) for r in rows) > 0 and max(abs(float(r["u_left_elevon_rad"])) for r in rows) > 0
+sys.exit(0 if ok else 1)
+EOF_PY
+# Realtime services run SCHED_FIFO (config realtime_fifo_priority), or say why they could not.
+for s in plant guidance controller allocator actuator_bank; do
+  grep -qE "realtime: every thread runs SCHED_FIFO at priority [0-9]+|SCHED_FIFO refused" "$work/rt/$s.log" ||
+    fail "$s.log says nothing of its SCHED_FIFO scheduling"
+done
 # The per-sample dump behind those figures: one row per surface state received, the same p50.
 lat=$work/rt/loop_latency.csv
 [[ $(head -n 1 "$lat") == "step,latency_us" ]] || fail "loop_latency.csv: no header"

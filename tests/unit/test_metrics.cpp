@@ -204,3 +204,13 @@ TEST(Reference, OnTheLoopTimeGrid) {
 
 }  // namespace
 }  // namespace fcs
+
+TEST(Percentile, NearestRank) {
+  const std::vector<double> v = {1, 2, 3, 4, 5, 6, 7, 8, 9, 10};
+  EXPECT_EQ(fcs::percentile_nearest_rank(v, 50.0), 5.0);   // 5 of 10 at or below it
+  EXPECT_EQ(fcs::percentile_nearest_rank(v, 99.0), 10.0);
+  EXPECT_EQ(fcs::percentile_nearest_rank(v, 100.0), 10.0);
+  EXPECT_EQ(fcs::percentile_nearest_rank(v, 1.0), 1.0);
+  EXPECT_EQ(fcs::percentile_nearest_rank({7.0}, 50.0), 7.0);
+  EXPECT_TRUE(std::isnan(fcs::percentile_nearest_rank({}, 50.0)));
+}

@@ -54,4 +54,10 @@ RunMetrics MetricsAccumulator::result() const {
   return m;
 }
 
+double percentile_nearest_rank(const std::vector<double>& sorted, double p) {
+  if (sorted.empty()) return std::nan("");
+  const auto r = static_cast<std::size_t>(std::ceil(p / 100.0 * static_cast<double>(sorted.size())));
+  return sorted[std::min(sorted.size(), std::max<std::size_t>(r, 1)) - 1];
+}
+
 }  // namespace fcs

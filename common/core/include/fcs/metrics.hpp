@@ -7,6 +7,7 @@
 
 #include <array>
 #include <cstdint>
+#include <vector>
 
 namespace fcs {
 
@@ -42,5 +43,10 @@ class MetricsAccumulator {
   SurfaceVector u_last_ = SurfaceVector::Zero();
   bool bounded_ = true;
 };
+
+// The nearest-rank p-th percentile (0 < p <= 100) of values sorted ascending: the smallest value
+// with at least p % of the values at or below it. NaN for no values. The plant's loop latency and
+// the ping-pong floor both use it, so that fcs-bench-loop's ratios compare like with like.
+double percentile_nearest_rank(const std::vector<double>& sorted, double p);
 
 }  // namespace fcs
