@@ -37,6 +37,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(spdlog REQUIRED)
+find_package(fmt REQUIRED)
 
 # SLICOT (Fortran, needs LAPACK/BLAS) for the Riccati equation (SB02MD).
 find_library(SLICOT_LIBRARY NAMES slicot REQUIRED)

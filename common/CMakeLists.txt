@@ -15,9 +15,17 @@ add_library(fcs_core STATIC
   core/src/closed_loop.cpp
   core/src/fault.cpp
   core/src/failsafe.cpp
+  core/src/node/node.cpp
+  core/src/node/bus_table.cpp
+  core/src/node/loop_node.cpp
+  core/src/node/guidance.cpp
+  core/src/node/controller.cpp
+  core/src/node/allocator.cpp
+  core/src/node/actuator_bank.cpp
+  core/src/node/plant.cpp
 )
 target_include_directories(fcs_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core/include)
-target_link_libraries(fcs_core PUBLIC Eigen3::Eigen PRIVATE fcs_slicot fcs_warnings)
+target_link_libraries(fcs_core PUBLIC Eigen3::Eigen PRIVATE fcs_slicot fmt::fmt fcs_warnings)
 
 add_library(fcs_config STATIC config/src/loader.cpp config/src/services.cpp)
 target_include_directories(fcs_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/config/include)

@@ -1,37 +1,28 @@
-// fcs-guidance: fcs/aircraft_state (x_k) -> ReferenceProfile::evaluate(t_k) -> fcs/reference (r_k)
-#include "fcs/reference.hpp"
+// fcs-guidance: fcs/aircraft_state (x_k) -> GuidanceNode (ReferenceProfile at t_k) -> fcs/reference (r_k)
+#include "fcs/node/guidance.hpp"
 #include "fcs/service/service.hpp"
 #include "fcs/service/translate.hpp"
-#include "fcs/trace.hpp"
-
-#include <spdlog/spdlog.h>
 
 namespace fcs::service {
 namespace {
 
-class Guidance final : public Service {
+class GuidanceService final : public Service {
  public:
-  Guidance(RunContext ctx, EventQueue& events)
+  GuidanceService(RunContext ctx, EventQueue& events)
       : Service(name::kGuidance, std::move(ctx), events),
-        reference_(scenario_.reference),
-        state_gate_(make_gate()),
+        node_(scenario_, mode_, node_settings(ctx_), *this),
         reference_writer_(publish_loop<msg::Reference>(topic::kReference)) {
-    subscribe_loop<msg::AircraftState>(topic::kAircraftState, state_gate_,
-                                       [this](const msg::AircraftState& x, const SampleMeta& meta) { on_state(x, meta); });
+    attach(node_);
+    node_.publish_reference = [this](const node::ReferenceSample& r) {
+      write(reference_writer_, to_msg(r), topic::kReference, r.step);
+    };
+    subscribe_loop<msg::AircraftState>(topic::kAircraftState, [this](const msg::AircraftState& x, const SampleMeta& m) {
+      node_.on_state(sample_of(x), m.received);
+    });
   }
 
  private:
-  void on_state(const msg::AircraftState& x, const SampleMeta& meta) {
-    const double t_s = step_time(x.step(), scenario_.step_s);
-    const AxisVector r = reference_.evaluate(t_s);
-    if (!reference_writer_.write(make_reference(x.step(), t_s, r))) {
-      spdlog::warn("guidance: writing reference of step {} failed", x.step());
-    }
-    record_output(x.step(), t_s, meta.received);
-  }
-
-  ReferenceProfile reference_;
-  StepGate state_gate_;
+  node::GuidanceNode node_;
   Writer<msg::Reference>& reference_writer_;
 };
 
@@ -42,6 +33,6 @@ int main(int argc, char** argv) {
   using namespace fcs::service;
   const ServiceInfo info{name::kGuidance, "fcs-guidance", "the reference r(t) for each aircraft state (SPEC A10)"};
   return service_main(argc, argv, info, [](RunContext ctx, EventQueue& events) {
-    return std::make_unique<Guidance>(std::move(ctx), events);
+    return std::make_unique<GuidanceService>(std::move(ctx), events);
   });
 }

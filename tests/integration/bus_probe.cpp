@@ -11,6 +11,7 @@
 #include "fcs/config/services.hpp"
 #include "fcs/reference.hpp"
 #include "fcs/service/bus.hpp"
+#include "fcs/node/guidance.hpp"
 #include "fcs/service/service.hpp"
 #include "fcs/service/topics.hpp"
 #include "fcs/service/translate.hpp"
@@ -554,10 +555,10 @@ class HostileGuidance final : public Service {
         hostile_(hostile),
         bursts_(std::move(bursts)),
         settle_(std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double, std::milli>(settle_ms))),
-        reference_(scenario_.reference),
-        state_gate_(make_gate()),
+        guidance_(scenario_, mode_, node_settings(ctx_), *this),
+        state_gate_(scenario_.steps(), scenario_.step_s, mode_ == Mode::kLockstep),
         reference_writer_(publish_loop<msg::Reference>(topic::kReference)) {
-    subscribe_loop<msg::AircraftState>(topic::kAircraftState, state_gate_,
+    subscribe_loop<msg::AircraftState>(topic::kAircraftState,
                                        [this](const msg::AircraftState& x, const SampleMeta& meta) { on_state(x, meta); });
     worker_ = std::thread([this] { work(); });
   }
@@ -576,6 +577,9 @@ class HostileGuidance final : public Service {
 
  private:
   void on_state(const msg::AircraftState& x, const SampleMeta& meta) {
+    // The step discipline of GuidanceNode, here because the answer may be deferred past a burst.
+    if (auto v = state_gate_.check(x.step(), x.sim_time_s())) return reject(topic::kAircraftState, *v);
+    state_gate_.accept(x.step());
     if (bursts_.count(x.step()) == 0) return answer(x.step(), meta.received);
     // Not on this (listener) thread: the readers of this process must keep taking samples, the
     // hostile ones included, while the burst waits for their acknowledgement.
@@ -585,11 +589,9 @@ class HostileGuidance final : public Service {
   }
 
   void answer(std::int64_t k, Clock::time_point received) {
-    const double t_s = step_time(k, scenario_.step_s);
-    if (!reference_writer_.write(make_reference(k, t_s, reference_.evaluate(t_s)))) {
-      spdlog::warn("guidance: writing reference of step {} failed", k);
-    }
-    record_output(k, t_s, received);
+    const node::ReferenceSample r = guidance_.reference_for(node::StateSample{k, step_time(k, scenario_.step_s), {}});
+    write(reference_writer_, to_msg(r), topic::kReference, k);
+    output(k, r.t_s, received);
   }
 
   void work() {
@@ -622,7 +624,7 @@ class HostileGuidance final : public Service {
   Hostile& hostile_;
   std::set<std::int64_t> bursts_;
   Clock::duration settle_;
-  ReferenceProfile reference_;
+  node::GuidanceNode guidance_;
   StepGate state_gate_;
   Writer<msg::Reference>& reference_writer_;
   mutable std::mutex worker_mutex_;

@@ -48,28 +48,39 @@ SurfaceAllocationHealth allocation_health(const SurfaceHealth& h, double actuato
   return a;
 }
 
+namespace {
+node::NodeSettings in_process_settings() { return node::NodeSettings{}; }
+}  // namespace
+
 ClosedLoop::ClosedLoop(const Scenario& s)
     : scenario_(s),
       plant_(s.aircraft, s.initial_state),
-      reference_(s.reference),
-      controller_(make_controller(s)),
-      allocation_(make_allocation_stage(s)),
-      actuators_(make_actuator_stage(s)),
+      guidance_(s, node::Mode::kLockstep, in_process_settings(), io_),
+      controller_(std::string(node::name::kController), s, node::Mode::kLockstep, in_process_settings(), io_),
+      allocator_(s, node::Mode::kLockstep, in_process_settings(), io_),
+      bank_(s, node::Mode::kLockstep, in_process_settings(), io_),
       steps_(s.steps()) {}
 
 void ClosedLoop::step(TraceRow& row, ControllerDiagnostics* diag) {
   const double dt = scenario_.step_s;
+  const node::StateSample x{k_, step_time(k_, dt), plant_.state()};                  // plant publishes x_k
+  const node::ReferenceSample r = guidance_.reference_for(x);                         // guidance: r_k
+  const node::VirtualCommandSample v = controller_.command_for(x, r.r, dt);           // controller: v_k
+  const node::SurfaceCommandSample u = allocator_.command_for(v, dt);                 // allocator: u_k
+  node::Lineage lineage = u.lineage;
+  lineage.u = u.allocation.u;
+  const node::SurfaceStateSample gamma = bank_.state_for(k_, u.allocation.u, dt, lineage, false);  // gamma_k
+  plant_.step(gamma.gamma, x.t_s, dt);                                                // plant: x_{k+1}
+  // The health after actuator step k reaches the allocator for step k+1, as on fcs/surface_state.
+  if (allocator_.allocation().reconfiguration()) allocator_.take_health(gamma);
   row.step = k_;
-  row.t_s = step_time(k_, dt);
-  row.x = plant_.state();                                   // plant publishes x_k
-  row.r = reference_.evaluate(row.t_s);                     // guidance: r_k
-  row.v = controller_->step(row.x, row.r, dt, diag);        // controller: v_k
-  row.u = allocation_.allocate(row.v, dt).u;                // allocator: u_k
-  row.gamma = actuators_.step(row.u, row.t_s, dt);          // actuator_bank: gamma_k
-  plant_.step(row.gamma, row.t_s, dt);                      // plant: x_{k+1}
-  if (allocation_.reconfiguration()) {                      // surface_health -> allocator, for step k+1
-    for (int i = 0; i < kSurfaces; ++i) allocation_.set_health(i, allocation_health(actuators_.health(i, row.t_s), scenario_.actuator.slope));
-  }
+  row.t_s = x.t_s;
+  row.x = x.x;
+  row.r = r.r;
+  row.v = v.v;
+  row.u = u.allocation.u;
+  row.gamma = gamma.gamma;
+  if (diag != nullptr) *diag = v.diag;
   ++k_;
 }
 

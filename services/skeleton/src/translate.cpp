@@ -2,6 +2,8 @@
 
 #include "fcs/closed_loop.hpp"
 
+#include <cmath>
+
 namespace fcs::service {
 
 msg::AircraftState make_aircraft_state(std::int64_t step, double t_s, const StateVector& x, std::int64_t publish_time_ns) {
@@ -151,6 +153,109 @@ const char* fault_type_msg_name(msg::FaultType t) {
   const int i = static_cast<int>(t);
   if (i < 1 || i > static_cast<int>(msg::FAULT_OSCILLATION)) return "unknown";
   return fault_type_name(static_cast<FaultType>(i - 1));
+}
+
+node::StateSample sample_of(const msg::AircraftState& s) { return {s.step(), s.sim_time_s(), state_of(s)}; }
+
+node::ReferenceSample sample_of(const msg::Reference& s) { return {s.step(), s.sim_time_s(), reference_of(s)}; }
+
+node::VirtualCommandSample sample_of(const msg::VirtualCommand& s) {
+  node::VirtualCommandSample v;
+  v.step = s.step();
+  v.t_s = s.sim_time_s();
+  v.v = to_vector<kAxes>(s.v());
+  v.diag.v_linear = to_vector<kAxes>(s.v_linear());
+  v.diag.v_nn = to_vector<kAxes>(s.v_nn());
+  v.diag.v_robust = to_vector<kAxes>(s.v_robust());
+  v.diag.eta = to_vector<kAxes>(s.eta());
+  v.diag.reference_state = to_vector<kStates>(s.reference_state());
+  v.diag.weight_norm = s.weight_norm();
+  v.r = to_vector<kAxes>(s.r());
+  return v;
+}
+
+node::SurfaceCommandSample sample_of(const msg::SurfaceCommand& s) {
+  node::SurfaceCommandSample c;
+  c.step = s.step();
+  c.t_s = s.sim_time_s();
+  c.allocation.u = to_vector<kSurfaces>(s.u());
+  c.allocation.allocation_error = s.allocation_error();
+  for (std::size_t i = 0; i < kSurfaces; ++i) c.allocation.saturated[i] = s.saturated()[i];
+  c.lineage = lineage_of(s);
+  return c;
+}
+
+node::SurfaceStateSample sample_of(const msg::SurfaceState& s) {
+  node::SurfaceStateSample g;
+  g.step = s.step();
+  g.t_s = s.sim_time_s();
+  g.gamma = surface_state_of(s);
+  g.failsafe = s.failsafe();
+  g.effectiveness = s.effectiveness();
+  g.position_fixed = s.position_fixed();
+  g.fixed_position_rad = s.fixed_position_rad();
+  g.lineage = lineage_of(s);
+  return g;
+}
+
+node::FaultCommandSample sample_of(const msg::FaultCommand& c) {
+  const FaultRequest r = fault_request_of(c);
+  node::FaultCommandSample f;
+  f.surface_name = c.surface().to_string();
+  f.surface = r.surface;
+  f.command_id = c.command_id();
+  f.clear = r.clear;
+  f.spec = r.spec;
+  f.error = r.error;
+  for (double x : {c.activation_time_s(), c.duration_s(), c.stuck_angle_rad(), c.factor(), c.bias_rad(), c.growth_rad(),
+                   c.oscillation_amplitude_rad(), c.oscillation_frequency_hz()}) {
+    f.non_finite = f.non_finite || !std::isfinite(x);
+  }
+  return f;
+}
+
+msg::Reference to_msg(const node::ReferenceSample& s) { return make_reference(s.step, s.t_s, s.r); }
+
+msg::VirtualCommand to_msg(const node::VirtualCommandSample& s) {
+  return make_virtual_command(s.step, s.t_s, s.v, s.diag, s.r);
+}
+
+msg::SurfaceCommand to_msg(const node::SurfaceCommandSample& s) {
+  return make_surface_command(s.step, s.t_s, s.allocation, s.lineage);
+}
+
+msg::SurfaceState to_msg(const node::SurfaceStateSample& s) {
+  msg::SurfaceState m = blank<msg::SurfaceState>();
+  m.step(s.step);
+  m.sim_time_s(s.t_s);
+  m.gamma(to_array<kSurfaces>(s.gamma));
+  m.failsafe(s.failsafe);
+  m.effectiveness(s.effectiveness);
+  m.position_fixed(s.position_fixed);
+  m.fixed_position_rad(s.fixed_position_rad);
+  m.r(to_array<kAxes>(s.lineage.r));
+  m.v(to_array<kAxes>(s.lineage.v));
+  m.u(to_array<kSurfaces>(s.lineage.u));
+  return m;
+}
+
+msg::SurfaceHealth to_msg(const node::SurfaceHealthReport& r) {
+  msg::SurfaceHealth h = blank<msg::SurfaceHealth>();
+  h.surface(std::string(kSurfaceNames[static_cast<std::size_t>(r.surface)]));
+  h.step(r.step);
+  h.sim_time_s(r.t_s);
+  h.active_fault(fault_type_msg(r.active_fault));
+  h.fault_command_id(r.fault_command_id);
+  h.effectiveness(r.effectiveness);
+  h.position_fixed(r.position_fixed);
+  h.fixed_position_rad(r.fixed_position_rad);
+  h.failsafe(r.failsafe);
+  h.failsafe_position_rad(r.failsafe_position_rad);
+  h.position_rad(r.position_rad);
+  h.detail(r.detail.substr(0, 255));
+  h.last_command_id(r.last_command_id);
+  h.last_command_refused(r.last_command_refused);
+  return h;
 }
 
 }  // namespace fcs::service

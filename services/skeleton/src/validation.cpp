@@ -12,11 +12,7 @@ namespace fcs::service {
 
 namespace {
 
-std::string number(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
+std::string number(double v) { return node::exact_number(v); }
 
 // Checks values[i] for finiteness and |values[i]| <= bound(i); field names the array.
 template <std::size_t N, class Bound>
@@ -60,41 +56,6 @@ std::optional<Verdict> check_time(double sim_time_s) {
 }
 
 }  // namespace
-
-const char* rejection_name(Rejection r) {
-  switch (r) {
-    case Rejection::kNonFinite: return "non_finite";
-    case Rejection::kOutOfRange: return "out_of_range";
-    case Rejection::kStale: return "stale";
-    case Rejection::kDuplicate: return "duplicate";
-    case Rejection::kOutOfSequence: return "out_of_sequence";
-    case Rejection::kMalformed: return "malformed";
-    case Rejection::kUnexpectedWriter: return "unexpected_writer";
-  }
-  return "unknown";
-}
-
-std::uint64_t RejectionCounters::total() const {
-  std::uint64_t n = 0;
-  for (auto c : by_kind) n += c;
-  return n;
-}
-
-RejectionCounters& RejectionCounters::operator+=(const RejectionCounters& o) {
-  for (std::size_t i = 0; i < by_kind.size(); ++i) by_kind[i] += o.by_kind[i];
-  return *this;
-}
-
-std::string RejectionCounters::summary() const {
-  std::string s;
-  for (int i = 0; i < kRejectionKinds; ++i) {
-    if (i) s += ' ';
-    s += rejection_name(static_cast<Rejection>(i));
-    s += '=';
-    s += std::to_string(by_kind[static_cast<std::size_t>(i)]);
-  }
-  return s;
-}
 
 std::optional<Verdict> check_values(const msg::AircraftState& s, const config::SampleLimits& l) {
   if (auto v = check_time(s.sim_time_s())) return v;
@@ -152,33 +113,9 @@ std::optional<Verdict> check_values(const msg::SurfaceState& s, const config::Sa
 std::optional<Verdict> check_writer(const char* topic_name, const std::string& participant) {
   const std::string_view producer = loop_topic_producer(topic_name);
   // The producer itself, or an instance of it named "<producer>_<role>" (a hot-standby controller).
-  const bool ok = participant.compare(0, producer.size(), producer) == 0 &&
-                  (participant.size() == producer.size() || participant[producer.size()] == '_');
-  if (ok) return std::nullopt;
+  if (node::is_instance_of(participant, producer)) return std::nullopt;
   return Verdict{Rejection::kUnexpectedWriter,
                  "written by participant '" + participant + "', not by the topic's producer " + std::string(producer)};
-}
-
-std::optional<Verdict> StepGate::check(std::int64_t step, double sim_time_s) const {
-  const std::string k = "step " + std::to_string(step);
-  if (step < 0 || step >= steps_) {
-    return Verdict{Rejection::kOutOfRange, k + " outside the run's [0, " + std::to_string(steps_) + ")"};
-  }
-  // A property of the sample alone: checked before the stream's state, so that a sample carrying
-  // the wrong time is out_of_range whichever step the stream is on.
-  if (sim_time_s != step_time(step, dt_s_)) {
-    return Verdict{Rejection::kOutOfRange,
-                   k + " with sim time " + number(sim_time_s) + " s, not t_k = " + number(step_time(step, dt_s_)) + " s"};
-  }
-  if (step == last_) return Verdict{Rejection::kDuplicate, k + " already accepted"};
-  if (step < last_) return Verdict{Rejection::kStale, k + " older than the last accepted step " + std::to_string(last_)};
-  if (step > ceiling_) {
-    return Verdict{Rejection::kOutOfRange, k + " ahead of the latest aircraft state (step " + std::to_string(ceiling_) + ")"};
-  }
-  if (lockstep_ && step != last_ + 1) {
-    return Verdict{Rejection::kOutOfSequence, k + " while step " + std::to_string(last_ + 1) + " is expected"};
-  }
-  return std::nullopt;
 }
 
 }  // namespace fcs::service

@@ -1,5 +1,5 @@
-// The in-process closed loop (fcs-sim): the same five components the services run, called in the
-// lockstep order of SPEC §8: x_k -> r_k -> v_k -> u_k -> gamma_k -> x_{k+1}.
+// The in-process closed loop (fcs-sim): the services' nodes, called in the lockstep order of SPEC §8:
+// x_k -> r_k -> v_k -> u_k -> gamma_k -> x_{k+1}; and the factories that turn config into components.
 #pragma once
 
 #include "fcs/actuator.hpp"
@@ -7,6 +7,10 @@
 #include "fcs/controller.hpp"
 #include "fcs/fault.hpp"
 #include "fcs/model.hpp"
+#include "fcs/node/actuator_bank.hpp"
+#include "fcs/node/allocator.hpp"
+#include "fcs/node/controller.hpp"
+#include "fcs/node/guidance.hpp"
 #include "fcs/reference.hpp"
 #include "fcs/scenario.hpp"
 #include "fcs/trace.hpp"
@@ -28,25 +32,42 @@ ActuatorStage make_actuator_stage(const Scenario& s);
 SurfaceAllocationHealth allocation_health(const SurfaceHealth& h, double actuator_slope);
 
 
+// The in-process loop runs the services' nodes in lockstep, handing each sample straight to the next
+// stage: the step code is the services' own, so fcs-sim and the five processes agree by construction.
 class ClosedLoop {
  public:
   explicit ClosedLoop(const Scenario& s);
+  ClosedLoop(const ClosedLoop&) = delete;
+  ClosedLoop& operator=(const ClosedLoop&) = delete;
   // Runs step k = current_step(): fills row with t_k, x_k, r_k, v_k, u_k, gamma_k and advances x.
   void step(TraceRow& row, ControllerDiagnostics* diag = nullptr);
   std::int64_t current_step() const { return k_; }
   bool done() const { return k_ >= steps_; }
   const Plant& plant() const { return plant_; }
-  Controller& controller() { return *controller_; }
-  ActuatorStage& actuators() { return actuators_; }
-  AllocationStage& allocation() { return allocation_; }
+  Controller& controller() { return controller_.controller(); }
+  ActuatorStage& actuators() { return bank_.stage(); }
+  AllocationStage& allocation() { return allocator_.allocation(); }
 
  private:
+  // The nodes' port in one process: no log, no status, nothing to reject (samples go straight on).
+  class InProcessIo final : public node::NodeIo {
+   public:
+    node::TimePoint now() const override { return {}; }
+    void log(node::LogLevel, const std::string&) override {}
+    node::ServiceState state() const override { return node::ServiceState::kRunning; }
+    void set_state(node::ServiceState, const std::string&) override {}
+    void finish(int, const std::string&) override {}
+    void reject(const char*, const node::Verdict&) override {}
+    void output(std::int64_t, double, node::TimePoint) override {}
+  };
+
   Scenario scenario_;
+  InProcessIo io_;
   Plant plant_;
-  ReferenceProfile reference_;
-  std::unique_ptr<Controller> controller_;
-  AllocationStage allocation_;
-  ActuatorStage actuators_;
+  node::GuidanceNode guidance_;
+  node::ControllerNode controller_;
+  node::AllocatorNode allocator_;
+  node::ActuatorBankNode bank_;
   std::int64_t k_ = 0;
   std::int64_t steps_ = 0;
 };

@@ -6,6 +6,7 @@
 #include "fcs/controller.hpp"
 #include "fcs/fault.hpp"
 #include "fcs/idl/fcs.h"
+#include "fcs/node/samples.hpp"
 #include "fcs/types.hpp"
 
 #include <array>
@@ -46,16 +47,8 @@ inline std::uint64_t rejected_total(const msg::ServiceStatus& s) {
          s.rejected_out_of_sequence() + s.rejected_malformed() + s.rejected_unexpected_writer();
 }
 
-// A loop sample's lineage: the reference, virtual command and surface command of its step that led to
-// it. Each stage passes it on (virtual_command: r; surface_command: r, v; surface_state: r, v, u), so
-// that the plant's trace row of step k holds what produced gamma_k from fcs/surface_state alone: the
-// plant reading fcs/reference, fcs/virtual_command and fcs/surface_command as well cost six datagrams
-// per step and a quarter of the loop's CPU (docs/PERFORMANCE.md).
-struct Lineage {
-  AxisVector r = AxisVector::Zero();
-  AxisVector v = AxisVector::Zero();
-  SurfaceVector u = SurfaceVector::Zero();
-};
+// What produced a loop sample (its r, v, u), as the nodes pass it on.
+using Lineage = node::Lineage;
 inline Lineage lineage_of(const msg::VirtualCommand& s) {
   return {to_vector<kAxes>(s.r()), to_vector<kAxes>(s.v()), SurfaceVector::Zero()};
 }
@@ -79,6 +72,19 @@ msg::SurfaceState make_surface_state(std::int64_t step, double t_s, const Surfac
                                      const Lineage& lineage, const std::array<SurfaceHealth, kSurfaces>* health = nullptr);
 // The allocation health of surface i carried by a surface state (fixed position in command units).
 SurfaceAllocationHealth allocation_health_of(const msg::SurfaceState& s, int i, double actuator_slope);
+
+// IDL sample <-> node sample, field for field.
+node::StateSample sample_of(const msg::AircraftState& s);
+node::ReferenceSample sample_of(const msg::Reference& s);
+node::VirtualCommandSample sample_of(const msg::VirtualCommand& s);
+node::SurfaceCommandSample sample_of(const msg::SurfaceCommand& s);
+node::SurfaceStateSample sample_of(const msg::SurfaceState& s);
+node::FaultCommandSample sample_of(const msg::FaultCommand& c);
+msg::Reference to_msg(const node::ReferenceSample& s);
+msg::VirtualCommand to_msg(const node::VirtualCommandSample& s);
+msg::SurfaceCommand to_msg(const node::SurfaceCommandSample& s);
+msg::SurfaceState to_msg(const node::SurfaceStateSample& s);
+msg::SurfaceHealth to_msg(const node::SurfaceHealthReport& h);
 
 // fcs/fault_command <-> the core's fault spec. The spec's id is the command_id in decimal.
 struct FaultRequest {

@@ -1,0 +1,85 @@
+// The bus of SPEC §2 as one table: every fcs topic with its IDL type, its producer, the services that
+// consume it in each mode and the QoS profile (config/qos/fcs_profiles.xml) its writers and readers
+// take in each mode. The services, fcs-record, fcs-replay, fcs-monitor, fcs-fault, the test probes and
+// the README's topic table all read it; nothing else restates the bus.
+#pragma once
+
+#include "fcs/node/node.hpp"
+
+#include <array>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace fcs::node {
+
+namespace topic {
+inline constexpr const char* kAircraftState = "fcs/aircraft_state";
+inline constexpr const char* kReference = "fcs/reference";
+inline constexpr const char* kVirtualCommand = "fcs/virtual_command";
+inline constexpr const char* kSurfaceCommand = "fcs/surface_command";
+inline constexpr const char* kSurfaceState = "fcs/surface_state";
+inline constexpr const char* kSurfaceHealth = "fcs/surface_health";
+inline constexpr const char* kFaultCommand = "fcs/fault_command";
+inline constexpr const char* kServiceStatus = "fcs/service_status";
+}  // namespace topic
+
+// Service names: the keys of fcs/service_status and the process names (fcs-<name with '-'>).
+namespace name {
+inline constexpr std::string_view kPlant = "plant";
+inline constexpr std::string_view kGuidance = "guidance";
+inline constexpr std::string_view kController = "controller";
+inline constexpr std::string_view kAllocator = "allocator";
+inline constexpr std::string_view kActuatorBank = "actuator_bank";
+// The hot-standby controller (fcs-controller --standby): a second controller in shadow on the same
+// inputs, not one of the five.
+inline constexpr std::string_view kControllerStandby = "controller_standby";
+// fcs-record's participant (it publishes no status), awaited by --await-recorder.
+inline constexpr std::string_view kRecorder = "fcs-record";
+// fcs-fault's participant: the operator's tool, the producer of fcs/fault_command.
+inline constexpr std::string_view kOperator = "fcs-fault";
+}  // namespace name
+inline constexpr std::array<std::string_view, 5> kServiceNames = {name::kPlant, name::kGuidance, name::kController,
+                                                                   name::kAllocator, name::kActuatorBank};
+
+namespace profile {
+inline constexpr const char* kParticipant = "fcs_participant";
+}  // namespace profile
+
+struct TopicInfo {
+  const char* name;
+  const char* type;          // IDL type name
+  bool loop;                 // one sample per step, step-gated
+  bool keyed;                // keyed by surface or service
+  std::string_view producer;
+  std::vector<std::string_view> consumers_lockstep;
+  std::vector<std::string_view> consumers_realtime;
+  // QoS profile names per mode: writer lockstep, writer realtime, reader lockstep, reader realtime.
+  const char* writer_lockstep;
+  const char* writer_realtime;
+  const char* reader_lockstep;
+  const char* reader_realtime;
+  const char* meaning;
+
+  const char* writer_profile(Mode m) const { return m == Mode::kLockstep ? writer_lockstep : writer_realtime; }
+  const char* reader_profile(Mode m) const { return m == Mode::kLockstep ? reader_lockstep : reader_realtime; }
+  const std::vector<std::string_view>& consumers(Mode m) const {
+    return m == Mode::kLockstep ? consumers_lockstep : consumers_realtime;
+  }
+};
+
+// Every fcs topic, loop topics in chain order first.
+const std::vector<TopicInfo>& bus_table();
+// The row of a topic; throws std::invalid_argument for a name not in the table.
+const TopicInfo& topic_info(std::string_view topic_name);
+// The services that read a loop topic in `mode` (its writer waits for all of them before READY).
+// With a hot standby, controller_standby reads aircraft_state and reference too.
+std::vector<std::string> loop_topic_readers(std::string_view topic_name, Mode mode, bool standby_controller = false);
+// The service that publishes a topic.
+std::string_view topic_producer(std::string_view topic_name);
+// "<name>" or an instance of it "<name>_<role>" (a hot-standby controller).
+bool is_instance_of(std::string_view participant, std::string_view service);
+// The bus table as a Markdown table (README, docs).
+std::string bus_table_markdown();
+
+}  // namespace fcs::node

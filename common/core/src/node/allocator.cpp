@@ -1,0 +1,133 @@
+#include "fcs/node/allocator.hpp"
+
+#include "fcs/actuator.hpp"
+#include "fcs/closed_loop.hpp"
+#include "fcs/trace.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <string_view>
+
+namespace fcs::node {
+
+AllocatorNode::AllocatorNode(const Scenario& scenario, Mode mode, const NodeSettings& settings, NodeIo& io)
+    : LoopNode(std::string(name::kAllocator), scenario, mode, settings, io),
+      allocation_(make_allocation_stage(scenario)),
+      command_input_(add_input(topic::kVirtualCommand)),
+      state_input_(add_input(topic::kSurfaceState)) {
+  io_.log(LogLevel::kInfo, fmt::format("allocator: {}, reconfiguration {}", allocation_.allocator().name(),
+                                       allocation_.reconfiguration() ? "on" : "off"));
+}
+
+SurfaceCommandSample AllocatorNode::command_for(const VirtualCommandSample& v, double dt_s) {
+  SurfaceCommandSample c;
+  c.step = v.step;
+  c.t_s = step_time(v.step, scenario_.step_s);
+  c.allocation = allocation_.allocate(v.v, dt_s);
+  c.lineage.r = v.r;
+  c.lineage.v = v.v;
+  return c;
+}
+
+void AllocatorNode::take_health(const SurfaceStateSample& s) {
+  for (int i = 0; i < kSurfaces; ++i) {
+    const auto j = static_cast<std::size_t>(i);
+    SurfaceHealth h;
+    h.effectiveness = s.effectiveness[j];
+    h.position_fixed = s.position_fixed[j];
+    h.fixed_position_rad = s.fixed_position_rad[j];
+    allocation_.set_health(i, allocation_health(h, scenario_.actuator.slope));
+  }
+  health_step_ = s.step;
+}
+
+void AllocatorNode::on_surface_state(const SurfaceStateSample& s, TimePoint received) {
+  if (!admit(state_input_, s.step, s.t_s, received)) return;
+  latest_gamma_ = s.gamma;
+  gamma_step_ = s.step;
+  gamma_received_ = received;
+  if (!allocation_.reconfiguration()) return;
+  take_health(s);
+  if (pending_ && health_step_ >= pending_->first.step - 1) {
+    auto p = std::move(*pending_);
+    pending_.reset();
+    allocate(p.first, p.second);
+  }
+}
+
+void AllocatorNode::on_virtual_command(const VirtualCommandSample& v, TimePoint received) {
+  if (!admit(command_input_, v.step, v.t_s, received)) return;
+  // Lockstep: step k needs the health after actuator step k-1, which may arrive after v_k.
+  if (waits_for_health() && v.step > 0 && health_step_ < v.step - 1) {
+    pending_.emplace(v, received);
+    return;
+  }
+  allocate(v, received);
+}
+
+void AllocatorNode::on_input_back(const char* topic_name, double /*gap_ms*/) {
+  if (std::string_view(topic_name) == topic::kSurfaceState && held_) {
+    held_.reset();
+    io_.log(LogLevel::kInfo, "allocator: fcs/surface_state returned; allocating again");
+  }
+  if (std::string_view(topic_name) == topic::kVirtualCommand) restart_box_ = true;
+}
+
+// The command that holds every surface exactly where it last reported (command_holding, the inverse
+// of its nonlinearity), which is where a restarted bank starts (ActuatorChannel::start_at_rest).
+const AllocationResult* AllocatorNode::held_command(std::int64_t k) {
+  if (held_) return &*held_;
+  if (!input_lost(topic::kSurfaceState) || !last_sent_ || gamma_step_ < 0) return nullptr;
+  const double silent_ms = milliseconds_between(gamma_received_, io_.now());
+  if (silent_ms < settings_.surface_state_hold_after_ms) return nullptr;
+  held_ = *last_sent_;
+  for (int i = 0; i < kSurfaces; ++i) held_->u[i] = command_holding(scenario_.actuator, latest_gamma_[i]);
+  io_.log(LogLevel::kWarn,
+          fmt::format("allocator: fcs/surface_state missing for {:.1f} ms: holding the command that keeps the "
+                      "surfaces where they last reported (step {}) from step {} until it returns",
+                      silent_ms, gamma_step_, k));
+  return &*held_;
+}
+
+// The rate box of step k starts from the surfaces' latest positions (in command units); its dt spans
+// the steps since that surface state.
+double AllocatorNode::restart_box_from_surfaces(std::int64_t k) {
+  SurfaceVector u;
+  for (int i = 0; i < kSurfaces; ++i) u[i] = command_holding(scenario_.actuator, latest_gamma_[i]);
+  allocation_.restart_from(u);
+  restart_box_ = false;
+  io_.log(LogLevel::kInfo, fmt::format("allocator: rate box of step {} restarted from the surfaces' positions of step {}",
+                                       k, gamma_step_));
+  return static_cast<double>(std::max<std::int64_t>(1, k - gamma_step_)) * scenario_.step_s;
+}
+
+void AllocatorNode::allocate(const VirtualCommandSample& v, TimePoint received) {
+  const std::int64_t k = v.step;
+  if (!lockstep()) {
+    if (const AllocationResult* held = held_command(k)) return publish(v, *held, received);
+    // Joining a running loop (a restart): the box starts from the surfaces' positions once one
+    // surface state is known (before it, the surfaces are taken to be at the initial state).
+    const bool joining = last_step_ < 0 && k > 0;
+    if (gamma_step_ >= 0 && (joining || restart_box_)) {
+      const double dt_s = restart_box_from_surfaces(k);
+      return publish(v, allocation_.allocate(v.v, dt_s), received);
+    }
+  }
+  publish(v, allocation_.allocate(v.v, span_dt(k, last_step_)), received);
+}
+
+void AllocatorNode::publish(const VirtualCommandSample& v, const AllocationResult& a, TimePoint received) {
+  SurfaceCommandSample c;
+  c.step = v.step;
+  c.t_s = step_time(v.step, scenario_.step_s);
+  c.allocation = a;
+  c.lineage.r = v.r;
+  c.lineage.v = v.v;
+  publish_command(c);
+  last_step_ = v.step;
+  io_.output(c.step, c.t_s, received);
+  if (!lockstep()) last_sent_ = a;
+}
+
+}  // namespace fcs::node

@@ -1,0 +1,64 @@
+#include "fcs/node/controller.hpp"
+
+#include "fcs/closed_loop.hpp"
+#include "fcs/trace.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+
+namespace fcs::node {
+
+ControllerNode::ControllerNode(std::string name, const Scenario& scenario, Mode mode, const NodeSettings& settings,
+                               NodeIo& io)
+    : LoopNode(std::move(name), scenario, mode, settings, io),
+      controller_(make_controller(scenario)),
+      state_input_(add_input(topic::kAircraftState)),
+      reference_input_(add_input(topic::kReference)) {}
+
+VirtualCommandSample ControllerNode::command_for(const StateSample& x, const AxisVector& r, double dt_s) {
+  VirtualCommandSample c;
+  c.step = x.step;
+  c.t_s = step_time(x.step, scenario_.step_s);
+  c.v = controller_->step(x.x, r, dt_s, &c.diag);
+  c.r = r;
+  return c;
+}
+
+void ControllerNode::on_state(const StateSample& x, TimePoint received) {
+  if (!admit(state_input_, x.step, x.t_s, received)) return;
+  state_ = Latest<StateSample>{x.step, x, received};
+  maybe_step();
+}
+
+void ControllerNode::on_reference(const ReferenceSample& r, TimePoint received) {
+  if (!admit(reference_input_, r.step, r.t_s, received)) return;
+  reference_ = Latest<AxisVector>{r.step, r.r, received};
+  if (lockstep()) maybe_step();
+}
+
+void ControllerNode::maybe_step() {
+  if (!state_ || !reference_ || state_->step <= last_step_) return;
+  if (lockstep() && reference_->step != state_->step) return;
+  const std::int64_t k = state_->step;
+  const VirtualCommandSample c = command_for(state_->value, reference_->value, span_dt(k, last_step_));
+  publish_command(c);
+  last_step_ = k;
+  io_.output(k, c.t_s, std::max(state_->received, reference_->received));
+  // The shadow check: both instances log this at the same steps, so their weights can be compared.
+  if (k % settings_.weight_log_period_steps == 0) {
+    io_.log(LogLevel::kInfo, fmt::format("{}: step {} weight_norm {:.17g} v {:.17g} {:.17g} {:.17g}", name_, k,
+                                         c.diag.weight_norm, c.v[0], c.v[1], c.v[2]));
+  }
+}
+
+void ControllerNode::on_twin_silent(const std::string& twin) {
+  if (name_ == name::kControllerStandby && twin == name::kController) {
+    io_.log(LogLevel::kWarn, name_ + ": the primary controller went silent; the readers take this standby's commands "
+                                     "(ownership moved when its deadline or liveliness lapsed)");
+  } else if (name_ == name::kController && twin == name::kControllerStandby) {
+    io_.log(LogLevel::kWarn, name_ + ": the hot standby went silent; this controller carries on alone");
+  }
+}
+
+}  // namespace fcs::node

@@ -1,0 +1,140 @@
+#include "fcs/service/service.hpp"
+
+#include "fcs/config/loader.hpp"
+
+#include <CLI/CLI.hpp>
+#include <spdlog/sinks/stdout_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <sched.h>
+
+namespace fcs::service {
+
+namespace {
+
+// Realtime mode, before any DDS entity exists: this thread -- the service thread -- goes SCHED_FIFO,
+// and every thread created after it (Fast DDS's receive and event threads) inherits the policy, so a
+// sample's hop is not queued behind the machine's ordinary work (config/services.yaml
+// realtime_fifo_priority). Refused (no CAP_SYS_NICE, or an RT budget of 0 in a container): said in
+// the log, and the service runs under the normal scheduler.
+void use_realtime_scheduling(int priority) {
+  if (priority <= 0) return;
+  sched_param p{};
+  p.sched_priority = priority;
+  if (sched_setscheduler(0, SCHED_FIFO, &p) != 0) {
+    spdlog::warn("realtime_fifo_priority {}: SCHED_FIFO refused ({}); running under the normal scheduler", priority,
+                 std::strerror(errno));
+    return;
+  }
+  spdlog::info("realtime: every thread runs SCHED_FIFO at priority {}", priority);
+}
+
+}  // namespace
+
+int service_main(int argc, char** argv, const ServiceInfo& info, const ServiceFactory& make_service) {
+  SignalWatcher signals;  // before any thread exists, so that every thread inherits the signal mask
+  const std::string binary(info.binary);
+
+  CLI::App app{binary + ": " + std::string(info.description)};
+  ServiceOptions options;
+  std::string mode = "lockstep";
+  int domain = -1;
+  bool check_only = false;
+  app.add_option("--scenario", options.scenario_path, "scenario YAML, e.g. config/scenarios/paper-deadzone.yaml")
+      ->required();
+  app.add_option("--domain", domain, "DDS domain id (default: default_domain_id of the services config)")
+      ->check(CLI::Range(0, 232));
+  app.add_option("--mode", mode, "lockstep (deterministic, default) or realtime (wall-clock ticks)")
+      ->check(CLI::IsMember({"lockstep", "realtime"}));
+  app.add_option("--services-config", options.services_config_path,
+                 "services YAML (default: services.yaml next to the scenario's directory)");
+  if (info.with_out_dir) app.add_option("--out", options.out_dir, "output directory for trace.csv and metrics.json");
+  app.add_flag("--await-recorder", options.await_recorder,
+               "report READY only once fcs-record also reads every loop topic this service writes, so that a "
+               "recording starts at step 0 (deploy/launch.sh --record passes it)");
+  app.add_flag("--standby-controller", options.standby_controller,
+               "the run has a hot-standby controller (realtime only; deploy/launch.sh --standby-controller passes it)");
+  if (info.with_standby) {
+    app.add_flag("--standby", options.standby,
+                 "run as the hot standby (controller_standby): in shadow on the same inputs, its virtual commands "
+                 "outranked (EXCLUSIVE ownership) until the primary's deadline or liveliness lapses; realtime only");
+  }
+  app.add_flag("--check", check_only, "load and validate scenario, services config and QoS profiles, then exit");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? exit_code::kOk : exit_code::kConfig;
+  }
+
+  auto logger = spdlog::stderr_logger_mt(std::string(info.name));
+  logger->set_pattern("%Y-%m-%d %H:%M:%S.%e %n %l: %v");
+  logger->flush_on(spdlog::level::info);
+  spdlog::set_default_logger(logger);
+
+  RunContext ctx;
+  try {
+    ctx.scenario = config::load_scenario(options.scenario_path);
+    if (options.services_config_path.empty()) {
+      options.services_config_path = config::default_services_config_path(options.scenario_path);
+    }
+    ctx.config = config::load_services_config(options.services_config_path);
+    options.domain_id = domain >= 0 ? domain : ctx.config.default_domain_id;
+    options.mode = mode == "realtime" ? Mode::kRealtime : Mode::kLockstep;
+    // Lockstep waits for each step's command: a takeover would need the standby to re-send the step
+    // the primary died in, and ownership moves only on a missed deadline or lapsed liveliness, which
+    // lockstep's profiles do not carry. Refused rather than half supported (docs/RESILIENCE.md).
+    if ((options.standby || options.standby_controller) && options.mode == Mode::kLockstep) {
+      throw config::ConfigError(std::string(options.standby ? "--standby" : "--standby-controller") +
+                                ": a hot-standby controller runs only with --mode realtime (lockstep stays one "
+                                "controller, identical to fcs-sim)");
+    }
+    if (info.with_out_dir && !check_only && options.out_dir.empty()) {
+      throw config::ConfigError("--out DIR is required (where trace.csv and metrics.json go)");
+    }
+    const std::string qos_source = load_qos_profiles(ctx.config.qos_profiles_file);
+    if (check_only) {
+      std::printf("%s: ok: scenario %s (%lld steps), services config %s, QoS profiles %s\n", binary.c_str(),
+                  ctx.scenario.name.c_str(), static_cast<long long>(ctx.scenario.steps()),
+                  options.services_config_path.c_str(), qos_source.c_str());
+      return exit_code::kOk;
+    }
+    spdlog::info("QoS profiles from {}", qos_source);
+  } catch (const config::ConfigError& e) {
+    std::fprintf(stderr, "%s: %s\n", binary.c_str(), e.what());
+    return exit_code::kConfig;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: error: %s\n", binary.c_str(), e.what());
+    return exit_code::kFailed;
+  }
+  ctx.options = options;
+  if (options.mode == Mode::kRealtime) use_realtime_scheduling(ctx.config.realtime_fifo_priority);
+
+  EventQueue events;
+  std::unique_ptr<Service> service;
+  try {
+    service = make_service(std::move(ctx), events);
+  } catch (const config::ConfigError& e) {
+    spdlog::error("{}", e.what());
+    return exit_code::kConfig;
+  } catch (const std::exception& e) {
+    spdlog::error("cannot start: {}", e.what());
+    return exit_code::kFailed;
+  }
+  Service* s = service.get();
+  signals.deliver_to(events, [s](int sig) { s->stop_on_signal(sig); });
+  int code = exit_code::kFailed;
+  try {
+    code = service->run();
+  } catch (const std::exception& e) {
+    spdlog::error("{} failed: {}", info.name, e.what());
+    code = exit_code::kFailed;
+  }
+  signals.stop_delivering();
+  service.reset();
+  return code;
+}
+
+}  // namespace fcs::service

@@ -1,0 +1,80 @@
+// A node's world in a test: a fake clock moved by hand, and every log line, state, rejection,
+// output and finish the node produced, in order.
+#pragma once
+
+#include "fcs/config/loader.hpp"
+#include "fcs/node/node.hpp"
+#include "fcs/node/samples.hpp"
+#include "fcs/trace.hpp"
+#include "test_support.hpp"
+
+#include <gtest/gtest.h>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace fcs::test {
+
+class FakeIo final : public node::NodeIo {
+ public:
+  node::TimePoint now() const override { return now_; }
+  void advance_ms(double ms) { now_ = node::after_ms(now_, ms); }
+  void log(node::LogLevel level, const std::string& text) override { logs.push_back({level, text}); }
+  node::ServiceState state() const override { return state_; }
+  void set_state(node::ServiceState s, const std::string& detail) override {
+    state_ = s;
+    states.push_back({s, detail});
+  }
+  void finish(int code, const std::string& detail) override {
+    if (!finished) finished = Finish{code, detail};
+  }
+  void reject(const char* topic_name, const node::Verdict& v) override { rejections.push_back({topic_name, v}); }
+  void output(std::int64_t step, double, node::TimePoint) override { outputs.push_back(step); }
+
+  // The log lines containing `text`.
+  int logged(const std::string& text) const {
+    int n = 0;
+    for (const auto& l : logs) n += l.text.find(text) != std::string::npos ? 1 : 0;
+    return n;
+  }
+  std::string all_logs() const {
+    std::string s;
+    for (const auto& l : logs) s += l.text + "\n";
+    return s;
+  }
+
+  struct Log {
+    node::LogLevel level;
+    std::string text;
+  };
+  struct State {
+    node::ServiceState state;
+    std::string detail;
+  };
+  struct Rejected {
+    std::string topic;
+    node::Verdict verdict;
+  };
+  struct Finish {
+    int code;
+    std::string detail;
+  };
+  std::vector<Log> logs;
+  std::vector<State> states;
+  std::vector<Rejected> rejections;
+  std::vector<std::int64_t> outputs;
+  std::optional<Finish> finished;
+
+ private:
+  node::TimePoint now_ = node::TimePoint(std::chrono::seconds(1000));
+  node::ServiceState state_ = node::ServiceState::kRunning;
+};
+
+inline Scenario load(const std::string& name) { return config::load_scenario(scenario_path(name)); }
+
+inline node::StateSample state_sample(const Scenario& s, std::int64_t k, const StateVector& x = StateVector::Zero()) {
+  return {k, step_time(k, s.step_s), x};
+}
+
+}  // namespace fcs::test

@@ -1,0 +1,76 @@
+// The bus table: every topic once, each loop topic with one producer and its consumers in each mode,
+// the profiles the QoS file defines, and the chain the lockstep loop runs.
+#include "fcs/node/bus_table.hpp"
+
+#include "test_support.hpp"
+
+#include <fstream>
+#include <set>
+#include <sstream>
+
+namespace fcs::test {
+namespace {
+
+std::string read(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+TEST(BusTable, EveryTopicOnceWithAProducerAndItsProfilesDefinedInTheQosFile) {
+  const std::string qos = read(config_dir() / "qos" / "fcs_profiles.xml");
+  const std::string idl = read(source_dir() / "idl" / "fcs.idl");
+  std::set<std::string> names;
+  for (const node::TopicInfo& t : node::bus_table()) {
+    EXPECT_TRUE(names.insert(t.name).second) << t.name << " twice";
+    EXPECT_FALSE(t.producer.empty()) << t.name;
+    for (const char* p : {t.writer_lockstep, t.writer_realtime, t.reader_lockstep, t.reader_realtime}) {
+      EXPECT_NE(qos.find(std::string("profile_name=\"") + p + "\""), std::string::npos) << t.name << ": " << p;
+    }
+    const std::string type = std::string(t.type).substr(std::string("fcs::msg::").size());
+    EXPECT_NE(idl.find("struct " + type + " {"), std::string::npos) << t.name << ": " << t.type;
+  }
+  EXPECT_EQ(names.size(), 8u);
+}
+
+TEST(BusTable, LoopTopicsFormTheLockstepChain) {
+  using namespace node;
+  // x -> r -> v -> u -> gamma -> x: each loop topic's producer consumes the one before it.
+  const std::vector<const char*> chain = {topic::kAircraftState, topic::kReference, topic::kVirtualCommand,
+                                          topic::kSurfaceCommand, topic::kSurfaceState};
+  for (std::size_t i = 0; i < chain.size(); ++i) {
+    const TopicInfo& t = topic_info(chain[i]);
+    EXPECT_TRUE(t.loop);
+    const std::string_view next_producer = topic_info(chain[(i + 1) % chain.size()]).producer;
+    for (Mode m : {Mode::kLockstep, Mode::kRealtime}) {
+      const auto& c = t.consumers(m);
+      EXPECT_NE(std::find(c.begin(), c.end(), next_producer), c.end()) << t.name << " must reach " << next_producer;
+    }
+  }
+  EXPECT_EQ(loop_topic_readers(topic::kAircraftState, Mode::kLockstep),
+            (std::vector<std::string>{"guidance", "controller"}));
+  EXPECT_EQ(loop_topic_readers(topic::kAircraftState, Mode::kRealtime),
+            (std::vector<std::string>{"guidance", "controller", "actuator_bank"}))
+      << "realtime: the fail-safe's clock";
+  EXPECT_EQ(loop_topic_readers(topic::kReference, Mode::kRealtime, true),
+            (std::vector<std::string>{"controller", "controller_standby"}));
+  EXPECT_THROW(topic_info("fcs/nothing"), std::invalid_argument);
+}
+
+TEST(BusTable, OnlyVirtualCommandHasTheExclusiveOwnershipProfiles) {
+  for (const node::TopicInfo& t : node::bus_table()) {
+    const bool exclusive = std::string(t.writer_realtime).find("command") != std::string::npos;
+    EXPECT_EQ(exclusive, std::string(t.name) == node::topic::kVirtualCommand) << t.name;
+  }
+}
+
+TEST(BusTable, InstanceNamesMatchTheirService) {
+  EXPECT_TRUE(node::is_instance_of("controller", "controller"));
+  EXPECT_TRUE(node::is_instance_of("controller_standby", "controller"));
+  EXPECT_FALSE(node::is_instance_of("controllers", "controller"));
+  EXPECT_FALSE(node::is_instance_of("plant", "controller"));
+}
+
+}  // namespace
+}  // namespace fcs::test
