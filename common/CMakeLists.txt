@@ -19,7 +19,14 @@ add_library(fcs_core STATIC
 target_include_directories(fcs_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core/include)
 target_link_libraries(fcs_core PUBLIC Eigen3::Eigen PRIVATE fcs_slicot fcs_warnings)
 
-add_library(fcs_config STATIC config/src/loader.cpp config/src/services.cpp)
+add_library(fcs_config STATIC
+  config/src/loader.cpp
+  config/src/services.cpp
+  config/src/schema.cpp
+  config/src/validate.cpp
+  config/src/markdown.cpp
+  config/src/inspect.cpp
+)
 target_include_directories(fcs_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/config/include)
 target_link_libraries(fcs_config PUBLIC fcs_core PRIVATE yaml-cpp fcs_warnings)
 

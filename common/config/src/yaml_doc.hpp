@@ -221,6 +221,58 @@ class YamlDoc {
     return m;
   }
 
+  // Runtime-sized forms of only_keys, one_of, vector and matrix (same messages), for the
+  // schema-driven validator whose key lists and shapes come from tables.
+  void only_keys(const YAML::Node& map, const std::string& prefix, const std::vector<std::string>& known) const {
+    for (const auto& kv : map) {
+      const std::string k = key_name(kv.first, prefix);
+      if (std::find(known.begin(), known.end(), k) == known.end()) {
+        throw ConfigError(path_ + ": key '" + join(prefix, k) + "' is not known here (known keys: " +
+                          comma_list(known) + ")");
+      }
+    }
+  }
+  std::string one_of(const YAML::Node& map, const std::string& prefix, const std::string& key,
+                     const std::vector<std::string>& options) const {
+    const std::string v = string(map, prefix, key);
+    if (std::find(options.begin(), options.end(), v) != options.end()) return v;
+    fail(join(prefix, key), "one of " + comma_list(options), map[key]);
+  }
+  // A list of exactly n finite numbers.
+  std::vector<double> numbers(const YAML::Node& map, const std::string& prefix, const std::string& key,
+                              std::size_t n) const {
+    const YAML::Node list = child(map, prefix, key);
+    const std::string full = join(prefix, key);
+    if (!list.IsSequence() || list.size() != n) fail(full, "a list of " + std::to_string(n) + " numbers", list);
+    std::vector<double> v(n);
+    for (std::size_t i = 0; i < n; ++i) v[i] = to_number(list[i], full + "[" + std::to_string(i) + "]");
+    return v;
+  }
+  // A rows x cols matrix written as a list of rows; its entries row by row.
+  std::vector<double> matrix_entries(const YAML::Node& map, const std::string& prefix, const std::string& key,
+                                     std::size_t rows, std::size_t cols) const {
+    const YAML::Node n = child(map, prefix, key);
+    const std::string full = join(prefix, key);
+    const std::string shape = "a " + std::to_string(rows) + "x" + std::to_string(cols) + " matrix (a list of " +
+                              std::to_string(rows) + " rows of " + std::to_string(cols) + " numbers)";
+    if (!n.IsSequence() || n.size() != rows) fail(full, shape, n);
+    std::vector<double> m;
+    for (std::size_t i = 0; i < rows; ++i) {
+      const YAML::Node row = n[i];
+      const std::string rk = full + "[" + std::to_string(i) + "]";
+      if (!row.IsSequence() || row.size() != cols) {
+        fail(rk, "a row of " + std::to_string(cols) + " numbers (the whole key must be " + shape + ")", row);
+      }
+      for (std::size_t j = 0; j < cols; ++j) m.push_back(to_number(row[j], rk + "[" + std::to_string(j) + "]"));
+    }
+    return m;
+  }
+  static std::string comma_list(const std::vector<std::string>& items) {
+    std::string list;
+    for (const auto& i : items) list += (list.empty() ? "" : ", ") + i;
+    return list;
+  }
+
  private:
   std::string path_;
   YAML::Node root_;

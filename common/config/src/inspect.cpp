@@ -1,0 +1,76 @@
+// fcs-config's questions to the loaders: is this file good, what is the validated value of a key.
+#include "fcs/config/loader.hpp"
+#include "fcs/config/schema.hpp"
+#include "fcs/config/services.hpp"
+
+#include "validate.hpp"
+
+#include <string>
+
+namespace fcs::config::schema {
+
+namespace {
+
+std::string joined(const std::vector<double>& v, std::size_t from, std::size_t to) {
+  std::string out;
+  for (std::size_t i = from; i < to; ++i) out += (i == from ? "" : " ") + detail::shortest(v[i]);
+  return out;
+}
+
+std::string text_of(const Key& k, const detail::Value& v, const std::string& where) {
+  switch (k.type) {
+    case Type::kNumber: return detail::shortest(v.number);
+    case Type::kInteger: return std::to_string(v.integer);
+    case Type::kBool: return v.flag ? "true" : "false";
+    case Type::kString:
+    case Type::kEnum:
+    case Type::kPreset: return v.text;
+    case Type::kVector: return joined(v.numbers, 0, v.numbers.size());
+    case Type::kMatrix: {
+      std::string out;
+      for (std::size_t r = 0; r < k.rows; ++r) {
+        out += (r == 0 ? "" : "; ") + joined(v.numbers, r * k.cols, (r + 1) * k.cols);
+      }
+      return out;
+    }
+    case Type::kSection:
+    case Type::kNamedSections: throw ConfigError(where + " is a section: ask for one of its keys");
+    case Type::kList:
+      throw ConfigError(where + " is a list of " + std::to_string(v.count) + " entries: ask for " + k.path +
+                        "[<i>].<key>");
+  }
+  return "";
+}
+
+}  // namespace
+
+void check_file(FileKind kind, const std::string& path) {
+  switch (kind) {
+    case FileKind::kServices: load_services_config(path); return;
+    case FileKind::kScenario: load_scenario(path); return;
+    case FileKind::kAircraft: load_aircraft(path); return;
+    case FileKind::kActuator: load_actuator_preset(path); return;
+    case FileKind::kAllocator: load_allocator(path); return;
+    case FileKind::kController: load_controller(path); return;
+  }
+}
+
+std::vector<std::string> values_of(FileKind kind, const std::string& path, const std::vector<std::string>& keys) {
+  check_file(kind, path);
+  const FileSchema& s = file_schema(kind);
+  const detail::YamlDoc doc(path);
+  const detail::Values values = detail::validate(doc, s);
+  std::vector<std::string> out;
+  for (const std::string& key : keys) {
+    const std::string where = path + ": key '" + key + "'";
+    const Key* k = find_key(s, key);
+    if (k == nullptr) throw ConfigError(where + " is not a key of " + s.name + " files (docs/CONFIG.md lists them)");
+    if (!values.has(key)) {
+      throw ConfigError(where + " is not set (optional without a default, or left out by this file's choices)");
+    }
+    out.push_back(text_of(*k, values.at(key), where));
+  }
+  return out;
+}
+
+}  // namespace fcs::config::schema

@@ -1,0 +1,141 @@
+// docs/CONFIG.md, generated from the schema tables (fcs-config schema).
+#include "fcs/config/schema.hpp"
+
+#include "validate.hpp"
+
+#include <sstream>
+
+namespace fcs::config::schema {
+
+const std::vector<UnitSuffix>& unit_suffixes() {
+  static const std::vector<UnitSuffix> all = {
+      {"_s", "s", "seconds"},
+      {"_ms", "ms", "milliseconds"},
+      {"_hz", "Hz", "hertz"},
+      {"_deg", "deg", "degrees"},
+      {"_deg_s", "deg/s", "degrees per second"},
+      {"_rad", "rad", "radians"},
+      {"_rad_s", "rad/s", "radians per second"},
+      {"_rad_s2", "rad/s^2", "radians per second squared"},
+      {"_si", "SI", "SI units (rad, rad/s, s)"},
+      {"_steps", "steps", "loop steps"},
+  };
+  return all;
+}
+
+std::string unit_of_name(const std::string& key_name) {
+  const UnitSuffix* best = nullptr;
+  for (const UnitSuffix& u : unit_suffixes()) {
+    const bool ends = key_name.size() > u.suffix.size() &&
+                      key_name.compare(key_name.size() - u.suffix.size(), u.suffix.size(), u.suffix) == 0;
+    if (ends && (best == nullptr || u.suffix.size() > best->suffix.size())) best = &u;
+  }
+  return best == nullptr ? "" : best->unit;
+}
+
+namespace {
+
+std::string code(const std::string& s) { return "`" + s + "`"; }
+
+std::string codes(const std::vector<std::string>& items, const char* last_separator) {
+  std::string out;
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    out += (i == 0 ? "" : i + 1 == items.size() ? last_separator : ", ") + code(items[i]);
+  }
+  return out;
+}
+
+// A table cell: no line breaks, no column separators.
+std::string cell(std::string s) {
+  for (std::size_t at = s.find('|'); at != std::string::npos; at = s.find('|', at + 2)) s.replace(at, 1, "\\|");
+  return s;
+}
+
+std::string type_text(const Key& k) {
+  switch (k.type) {
+    case Type::kNumber: return "number";
+    case Type::kInteger: return "whole number";
+    case Type::kBool: return "true or false";
+    case Type::kString: return "string";
+    case Type::kEnum: return "one of " + codes(k.values, ", ");
+    case Type::kPreset: return "preset name in config/" + k.noun + "/";
+    case Type::kVector: return "list of " + std::to_string(k.cols) + " numbers";
+    case Type::kMatrix: return std::to_string(k.rows) + "x" + std::to_string(k.cols) + " matrix (list of rows)";
+    case Type::kSection: return "section";
+    case Type::kNamedSections: return "section per " + k.noun + ": " + codes(k.values, ", ");
+    case Type::kList: return "list of sections";
+  }
+  return "";
+}
+
+std::string range_text(const Key& k) {
+  if (k.type == Type::kInteger) {
+    const std::string lo = std::to_string(k.min_integer);
+    return k.max_integer == kMaxInteger ? ">= " + lo : "[" + lo + ", " + std::to_string(k.max_integer) + "]";
+  }
+  if (k.op == Op::kNone) return "";
+  const char* op = k.op == Op::kGreater ? "> " : k.op == Op::kGreaterEqual ? ">= " : "< ";
+  const std::string bound = (k.type == Type::kVector ? "each " : "") + std::string(op) + detail::shortest(k.limit);
+  return k.bound_note.empty() ? bound : bound + " (" + k.bound_note + ")";
+}
+
+std::string presence_text(const Key& k) {
+  std::string when;
+  if (!k.when_key.empty()) when = "if " + code(k.when_key) + " is " + codes(k.when_values, " or ") + ": ";
+  if (k.required) {
+    const std::string parent = parent_path(k.path);
+    const std::string absent = k.default_value.empty() ? "" : " (" + code(k.default_value) + " when " + code(parent) +
+                                                                  " is absent)";
+    return when + "required" + absent;
+  }
+  return when + "optional" + (k.default_value.empty() ? "" : ", default " + code(k.default_value));
+}
+
+void file_section(std::ostringstream& os, const FileSchema& s) {
+  os << "\n## " << s.location << "\n\n" << s.about << " `fcs-config check " << s.name << " FILE` loads one.\n\n";
+  os << "| Key | Type | Unit | Range | Present | Meaning |\n|---|---|---|---|---|---|\n";
+  for (const Key& k : s.keys) {
+    os << "| " << code(k.path) << " | " << cell(type_text(k)) << " | " << k.unit << " | " << cell(range_text(k))
+       << " | " << cell(presence_text(k)) << " | " << cell(k.meaning) << " |\n";
+  }
+  if (s.rules.empty()) return;
+  os << "\nRules across keys (checked by the loader after the table):\n\n";
+  for (const Rule& r : s.rules) os << "- " << code(r.key) << ": " << r.text << "\n";
+}
+
+void conventions(std::ostringstream& os) {
+  os << "Conventions, for every file:\n\n"
+        "- A key's unit is the suffix of its name:";
+  const auto& units = unit_suffixes();
+  for (std::size_t i = 0; i < units.size(); ++i) {
+    os << (i == 0 ? " " : ", ") << code(units[i].suffix) << " " << units[i].what;
+  }
+  os << ". A key without one has no unit of its own (its meaning says when it has one).\n"
+        "- Numbers must be finite; whole numbers are at most "
+     << kMaxInteger
+     << " unless their range says otherwise.\n"
+        "- A key the schema does not declare is an error, so that a typo is not silently ignored; so is a key "
+        "written twice.\n"
+        "- `a.b` is key `b` of section `a`; `x[]` is each entry of list `x`; `<surface>` is each surface by name.\n"
+        "- A required key of an optional section is required when the section is there; its default applies "
+        "when the section is absent.\n";
+}
+
+}  // namespace
+
+std::string markdown() {
+  std::ostringstream os;
+  os << "# Configuration reference\n\n"
+        "<!-- Generated by `fcs-config schema` from common/config/src/schema.cpp: do not edit. ctest "
+        "config.docs_current fails when this file and the schema differ; regenerate with `cmake --build build "
+        "--target config-doc`. -->\n\n"
+        "Every key of `config/services.yaml`, the scenarios and the presets, declared once in "
+        "common/config/src/schema.cpp. The loaders (fcs-sim, every service, `fcs-config`) validate each file "
+        "against it; an error names the file, the key and what was expected. `fcs-config get KIND FILE KEY...` "
+        "prints validated values (deploy/launch.sh reads `launch.*` that way).\n\n";
+  conventions(os);
+  for (const FileSchema& s : file_schemas()) file_section(os, s);
+  return os.str();
+}
+
+}  // namespace fcs::config::schema
