@@ -2,6 +2,7 @@
 include(GoogleTest)
 add_subdirectory(unit)
 add_subdirectory(integration)
+add_subdirectory(config)
 add_subdirectory(mcap)
 add_subdirectory(recording)
 add_subdirectory(services)

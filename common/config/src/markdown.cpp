@@ -99,7 +99,7 @@ void file_section(std::ostringstream& os, const FileSchema& s) {
        << " | " << cell(presence_text(k)) << " | " << cell(k.meaning) << " |\n";
   }
   if (s.rules.empty()) return;
-  os << "\nRules across keys (checked by the loader after the table):\n\n";
+  os << "\nRules across keys (checked in code by the loader, once the table's checks pass):\n\n";
   for (const Rule& r : s.rules) os << "- " << code(r.key) << ": " << r.text << "\n";
 }
 

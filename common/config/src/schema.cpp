@@ -154,13 +154,13 @@ std::vector<Key> scenario_top_keys() {
   return {
       text("name").means("the run's name (metrics.json and the services' logs carry it)"),
       text("description").optional().means("free text"),
-      preset("aircraft", "aircraft").means("the aircraft model: config/aircraft/<name>.yaml"),
-      preset("actuator", "actuators").means("the actuator preset: config/actuators/<name>.yaml"),
-      preset("allocator", "allocators").means("the control allocator: config/allocators/<name>.yaml"),
+      preset("aircraft", "aircraft").means("the aircraft model, `config/aircraft/<name>.yaml`"),
+      preset("actuator", "actuators").means("the actuator preset, `config/actuators/<name>.yaml`"),
+      preset("allocator", "allocators").means("the control allocator, `config/allocators/<name>.yaml`"),
       flag("reconfiguration").means("the allocator flies around known faults (surface_health): a surface's "
-                                    "column of Z is scaled by its effectiveness, a fixed surface's moment is "
-                                    "taken out"),
-      preset("controller", "controllers").means("the controller: config/controllers/<name>.yaml"),
+                                    "column of Z is scaled by its effectiveness, a stuck or hard-over one is "
+                                    "fixed at its position"),
+      preset("controller", "controllers").means("the controller, `config/controllers/<name>.yaml`"),
       number("duration_s", "s").greater(0).means("length of the run"),
       number("step_s", "s").greater(0).means("the loop's time step dt"),
       section("initial_state").means("x(0)"),
@@ -217,7 +217,7 @@ std::vector<Key> scenario_fault_keys() {
 std::vector<Rule> scenario_rules() {
   return {
       {"aircraft, actuator, allocator, controller",
-       "a preset name (no path separators) of a file config/<kind>/<name>.yaml, found next to the scenario's "
+       "a preset name (no path separators) of an existing file `<kind>/<name>.yaml` next to the scenario's "
        "directory"},
       {"step_s", "no longer than `duration_s`"},
       {"duration_s", "a whole number of steps of `step_s`, at most 1e9 steps"},
@@ -233,8 +233,8 @@ std::vector<Rule> scenario_rules() {
 
 FileSchema scenario_schema() {
   FileSchema s{FileKind::kScenario, "scenario", "config/scenarios/*.yaml",
-               "One run: the presets it combines (each resolved as <scenario dir>/../<kind>/<name>.yaml), its "
-               "timing, initial state, reference and scheduled faults.",
+               "One run: the presets it combines (each resolved as `<scenario dir>/../<kind>/<name>.yaml`), "
+               "its timing, initial state, reference and scheduled faults.",
                scenario_top_keys(), scenario_rules()};
   for (Key& k : scenario_reference_keys()) s.keys.push_back(std::move(k));
   for (Key& k : scenario_fault_keys()) s.keys.push_back(std::move(k));

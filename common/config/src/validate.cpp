@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <stdexcept>
 
 namespace fcs::config::detail {
@@ -208,7 +209,10 @@ Values validate(const YamlDoc& doc, const schema::FileSchema& schema) {
 
 std::string shortest(double v) {
   char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  // Whole numbers without an exponent, so that a shell can do arithmetic with them.
+  const bool whole = std::abs(v) < 1e15 && v == std::round(v);
+  const auto r = whole ? std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed)
+                       : std::to_chars(buf, buf + sizeof buf, v);
   return std::string(buf, r.ptr);
 }
 

@@ -69,7 +69,7 @@ class Values {
 // Checks the whole document against the schema; throws ConfigError naming file, key and expectation.
 Values validate(const YamlDoc& doc, const schema::FileSchema& schema);
 
-// A number in its shortest form that reads back exactly ("0.001", "5", "1e-09").
+// A number in its shortest form that reads back exactly ("0.001", "1e-09"); whole numbers in full ("1000000").
 std::string shortest(double v);
 
 }  // namespace fcs::config::detail

@@ -127,8 +127,8 @@ std::string markdown();
 
 // Loads `path` as a file of `kind` exactly as the run does (a scenario with its presets, every
 // rule across keys) and returns the validated value of each key as text: a number in its shortest
-// exact form, a list as its numbers separated by spaces (matrix rows by "; "), an absent optional
-// key as its default. Throws ConfigError for a bad file, an undeclared key or one not set.
+// exact form (a whole number without exponent), a list as its numbers separated by spaces (matrix
+// rows by "; "), an absent optional key as its default. Throws ConfigError for a bad file, an undeclared key or one not set.
 std::vector<std::string> values_of(FileKind kind, const std::string& path, const std::vector<std::string>& keys);
 // Loads `path` as a file of `kind` as the run does; throws ConfigError.
 void check_file(FileKind kind, const std::string& path);

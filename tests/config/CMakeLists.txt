@@ -1,0 +1,8 @@
+# The config schema's command line (fcs-config) and its generated reference docs/CONFIG.md. No DDS:
+# both run in a second or less.
+add_test(NAME config.docs_current
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_docs_current.sh $<TARGET_FILE:fcs-config>
+          ${PROJECT_SOURCE_DIR}/docs/CONFIG.md)
+add_test(NAME config.fcs_config_cli
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_fcs_config_cli.sh $<TARGET_FILE:fcs-config> ${PROJECT_SOURCE_DIR})
+set_tests_properties(config.docs_current config.fcs_config_cli PROPERTIES LABELS config TIMEOUT 60)

@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# fcs-config from the command line, as deploy/launch.sh uses it: validated values one per line,
+# exit 2 with the loader's message for a bad file or an unknown key. test_fcs_config_cli.sh FCS_CONFIG SOURCE_DIR
+set -uo pipefail
+fcs_config=$1 config=$2/config
+work=$(mktemp -d "${TMPDIR:-/tmp}/fcs_config_cli_XXXXXX")
+trap 'rm -rf "$work"' EXIT
+fail() {
+  echo "FAIL (test_fcs_config_cli): $*" >&2
+  exit 1
+}
+
+# expect RC EXPECTED-OUTPUT fcs-config-args...: the exit status and the whole output (stdout and stderr).
+expect() {
+  local rc=$1 expected=$2 out got
+  shift 2
+  out=$("$fcs_config" "$@" 2>&1)
+  got=$?
+  [[ $got -eq $rc ]] || fail "fcs-config $*: exit $got, expected $rc ($out)"
+  [[ $out == "$expected" ]] || fail "fcs-config $*: printed '$out', expected '$expected'"
+}
+
+expect 0 $'15\n5' get services "$config/services.yaml" launch.exit_timeout_s launch.stop_timeout_s
+expect 0 $'0.001\n20' get scenario "$config/scenarios/paper-none.yaml" step_s duration_s
+expect 0 "$config/actuators/deadzone.yaml: ok" check actuator "$config/actuators/deadzone.yaml"
+
+# The launcher's timings when the optional monitor section is absent, and when launch is broken.
+sed -e '/^monitor:/,$d' "$config/services.yaml" >"$work/services.yaml"
+ln -s "$config/qos" "$work/qos"
+expect 0 $'3\n500' get services "$work/services.yaml" monitor.discovery_s monitor.refresh_period_ms
+sed -i 's/^  stop_timeout_s: .*/  stop_timeout_s: soon/' "$work/services.yaml"
+expect 2 "fcs-config: $work/services.yaml: key 'launch.stop_timeout_s': expected a finite number > 0, got 'soon'" \
+  get services "$work/services.yaml" launch.exit_timeout_s
+unknown="fcs-config: $config/services.yaml: key 'launch.stop_time' is not a key of services files"
+expect 2 "$unknown (docs/CONFIG.md lists them)" get services "$config/services.yaml" launch.stop_time
+expect 2 "fcs-config: $work/none.yaml: cannot open file" check scenario "$work/none.yaml"
+
+# A kind fcs-config does not know, and a missing key argument, are usage errors (exit 2).
+"$fcs_config" get nonsense "$config/services.yaml" launch.stop_timeout_s >/dev/null 2>&1
+[[ $? -eq 2 ]] || fail "an unknown KIND did not exit 2"
+"$fcs_config" get services "$config/services.yaml" >/dev/null 2>&1
+[[ $? -eq 2 ]] || fail "get without a KEY did not exit 2"
+# The schema's Markdown names every file kind.
+for location in services.yaml 'scenarios/\*.yaml' 'aircraft/\*.yaml' 'controllers/\*.yaml'; do
+  "$fcs_config" schema | grep -q "^## config/$location\$" || fail "fcs-config schema has no section config/$location"
+done
+echo "test_fcs_config_cli: get, check and schema answer as documented"
