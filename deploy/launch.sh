@@ -17,7 +17,8 @@
 # Exit status: 0 when every service exited 0; 2 for a missing or malformed scenario or config;
 # 3 when the run stalled; 1 for any other failure; 130 when interrupted. A failure names the
 # service that caused it: services that stop because another one failed exit 4 and are not blamed.
-# Binaries come from build/bin of this repository, or FCS_BIN_DIR.
+# Binaries come from build/bin of this repository, or FCS_BIN_DIR; launch.* of the services config
+# comes from `fcs-config get services` (docs/CONFIG.md).
 set -uo pipefail
 
 repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -76,6 +77,7 @@ binary_of() {
 for s in "${services[@]}"; do
   [[ -x $(binary_of "$s") ]] || die 1 "$(binary_of "$s") not found (build first, or set FCS_BIN_DIR)"
 done
+[[ -x $bin_dir/fcs-config ]] || die 1 "$bin_dir/fcs-config not found (build first, or set FCS_BIN_DIR)"
 
 common_args=(--scenario "$scenario" --mode "$mode")
 [[ -n $domain ]] && common_args+=(--domain "$domain")
@@ -94,14 +96,13 @@ if ! check=$("$(binary_of plant)" "${common_args[@]}" --check 2>&1); then
 fi
 
 [[ -n $services_config ]] || services_config=$(dirname "$scenario")/../services.yaml
-# launch.<key> of the services config (validated by the --check above).
-launch_setting() {
-  awk -v key="$1" '
-    /^[^[:space:]#]/ { in_launch = ($1 == "launch:"); next }
-    in_launch && $1 == key ":" { print $2; exit }' "$services_config"
-}
-exit_timeout_s=$(launch_setting exit_timeout_s)
-stop_timeout_s=$(launch_setting stop_timeout_s)
+# The launcher's own timing, launch.* of the services config, as the services' loader validated it.
+launch_keys=(launch.exit_timeout_s launch.stop_timeout_s)
+if ! timings=$("$bin_dir/fcs-config" get services "$services_config" "${launch_keys[@]}" 2>&1); then
+  echo "$timings" >&2
+  exit 2
+fi
+{ read -r exit_timeout_s; read -r stop_timeout_s; } <<<"$timings"
 
 if [[ -z $out_dir ]]; then
   out_dir=$repo/out/$(basename "$scenario" .yaml)-$mode
