@@ -40,8 +40,10 @@ expect 2 "fcs-config: $work/none.yaml: cannot open file" check scenario "$work/n
 [[ $? -eq 2 ]] || fail "an unknown KIND did not exit 2"
 "$fcs_config" get services "$config/services.yaml" >/dev/null 2>&1
 [[ $? -eq 2 ]] || fail "get without a KEY did not exit 2"
-# The schema's Markdown names every file kind.
-for location in services.yaml 'scenarios/\*.yaml' 'aircraft/\*.yaml' 'controllers/\*.yaml'; do
-  "$fcs_config" schema | grep -q "^## config/$location\$" || fail "fcs-config schema has no section config/$location"
+# The schema's Markdown names every file kind (read whole: grep -q on a pipe would cut the writer short).
+markdown=$("$fcs_config" schema) || fail "fcs-config schema exited $?"
+for location in services.yaml 'scenarios/*.yaml' 'aircraft/*.yaml' 'actuators/*.yaml' 'allocators/*.yaml' \
+  'controllers/*.yaml'; do
+  grep -qxF "## config/$location" <<<"$markdown" || fail "fcs-config schema has no section config/$location"
 done
 echo "test_fcs_config_cli: get, check and schema answer as documented"
