@@ -14,6 +14,7 @@ option(FCS_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(FCS_BUILD_BENCH "Build the Google Benchmark suites" ON)
 option(FCS_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer (deploy/test-hardening.sh)" OFF)
 option(FCS_BUILD_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; implies FCS_SANITIZE)" OFF)
+option(FCS_WERROR "Warnings are errors in our own targets (deploy/test.sh; off by default: other compilers warn differently)" OFF)
 
 # Sanitizers: for every C/C++ target of this project (not Fortran, not the system libraries). A
 # report aborts the process, so a test or fuzz run that hits one fails. fuzz/ adds libFuzzer's
@@ -32,6 +33,9 @@ endif()
 # Warnings on, for our own targets only.
 add_library(fcs_warnings INTERFACE)
 target_compile_options(fcs_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
+if(FCS_WERROR)
+  target_compile_options(fcs_warnings INTERFACE -Werror)
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
