@@ -3,12 +3,12 @@ add_executable(fcs-bench-core bench_core.cpp)
 target_link_libraries(fcs-bench-core PRIVATE fcs_core fcs_config benchmark::benchmark fcs_warnings)
 target_compile_definitions(fcs-bench-core PRIVATE FCS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-# Allocator solve times (issue 4): median / worst over sweeps of v, ratio to the pseudo-inverse, wls target.
+# Allocator solve times: median / worst over sweeps of v, ratio to the pseudo-inverse, wls target.
 add_executable(fcs-bench-allocators bench_allocators.cpp)
 target_link_libraries(fcs-bench-allocators PRIVATE fcs_core fcs_config benchmark::benchmark fcs_warnings)
 target_compile_definitions(fcs-bench-allocators PRIVATE FCS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-# Distributed loop vs raw Fast DDS (issue 7). Benchmarks, not tests: run them by hand
+# Distributed loop vs raw Fast DDS. Benchmarks, not tests: run them by hand
 # (docs/PERFORMANCE.md). fcs-bench-loop runs deploy/launch.sh and fcs-bench-pingpong from build/bin.
 add_library(fcs_bench_pingpong STATIC pingpong/pingpong.cpp)
 target_link_libraries(fcs_bench_pingpong PUBLIC fcs_idl fastrtps PRIVATE fcs_core fcs_warnings)

@@ -1,4 +1,4 @@
-// Allocator solve time on the ICE101 problem (issue 4): pseudo_inverse, redistributed_pseudo_inverse and
+// Allocator solve time on the ICE101 problem: pseudo_inverse, redistributed_pseudo_inverse and
 // wls, each over two sweeps of v, the per-solve median and worst, and the ratio to the pseudo-inverse
 // measured in the same run. Target: wls median <= 2 us.
 //

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Plot of an fcs-bench-loop run (issue 7): the realtime loop's latency distribution (every step, from
+"""Plot of an fcs-bench-loop run: the realtime loop's latency distribution (every step, from
 the plant's RUN_DIR/realtime/loop_latency.csv) against the ping-pong round-trip distribution (every
 RTT, from RUN_DIR/pingpong-rtt.csv), with the loop's p50/p99/max and the floor from the JSON.
 Run with /usr/bin/python3 (matplotlib):

@@ -1,7 +1,7 @@
 // fcs-bench-pingpong: raw Fast DDS round trip (AircraftState out, SurfaceState back) between this
 // process and an echo process it starts (itself with --role echo), with the loop's QoS profiles and
 // transport (config/qos/fcs_profiles.xml: UDPv4 loopback; --transport shm|datasharing to compare). Reports p50/p99/max round trip (us) of a
-// phase paced at --rate Hz and of a flat-out phase. Not a test: a benchmark (issue 7).
+// phase paced at --rate Hz and of a flat-out phase. Not a test: a benchmark.
 #include "pingpong.hpp"
 
 #include <CLI/CLI.hpp>

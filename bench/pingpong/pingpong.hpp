@@ -1,4 +1,4 @@
-// Raw Fast DDS ping-pong with the loop's own types, QoS profiles and transport (issue 7): the floor
+// Raw Fast DDS ping-pong with the loop's own types, QoS profiles and transport: the floor
 // that the five-service loop is measured against. The ping side writes fcs::msg::AircraftState and
 // waits for the fcs::msg::SurfaceState of the same step from the echo side (another process).
 #pragma once

@@ -38,7 +38,7 @@ fcs_integration_test(stalled_service          120      test_stalled_service.sh  
 fcs_integration_test(silent_service           120      test_stalled_service.sh           silent 79)
 fcs_integration_test(bad_scenario             120      test_bad_scenario.sh)
 fcs_integration_test(monitor                  120      test_monitor.sh                   97)
-# Issue 4 (faults over DDS), domain ids 80-89: a fault scenario with reconfiguration, lockstep over five
+# Faults over DDS, domain ids 80-89: a fault scenario with reconfiguration, lockstep over five
 # processes, matches fcs-sim byte for byte (health travels on surface_state to the allocator).
 fcs_integration_test(lockstep_fault_stuck_reconfig    240  test_lockstep_matches_sim.sh  fault-stuck-left-elevon-wls-reconfig 80)
 fcs_integration_test(lockstep_fault_hardover_reconfig 240  test_lockstep_matches_sim.sh  fault-hardover-pitch-flap-wls-reconfig 81)
@@ -46,7 +46,7 @@ fcs_integration_test(fault_cli                        120  test_fault_cli.sh  84
 # allocators/wls_fault_tolerant.yaml (W_v and u_d of the wls objective) over DDS: the right AMT
 # floating, which only that preset keeps bounded (docs/FAULTS.md), the same numbers as fcs-sim.
 fcs_integration_test(lockstep_fault_float_amt_fault_tolerant 240  test_lockstep_matches_sim.sh  fault-float-right-amt-wls-fault-tolerant-reconfig 82)
-# Issue 6 (resilience), domain ids 110-119: in realtime, each service SIGKILLed mid-run and restarted,
+# Resilience, domain ids 110-119: in realtime, each service SIGKILLed mid-run and restarted,
 # then frozen (SIGSTOP) and resumed; the plant killed ends the run cleanly (docs/RESILIENCE.md).
 fcs_integration_test(kill_restart_guidance      90  test_kill_restart.sh  guidance 110)
 fcs_integration_test(kill_restart_controller    90  test_kill_restart.sh  controller 111)
@@ -56,6 +56,6 @@ fcs_integration_test(kill_plant                 90  test_kill_restart.sh  plant 
 # Exit 77: the realtime loop was already failing before the first signal (machine too loaded).
 set_tests_properties(integration.kill_restart_guidance integration.kill_restart_controller
   integration.kill_restart_allocator integration.kill_restart_actuator_bank PROPERTIES SKIP_RETURN_CODE 77)
-# Issue 6 (hot-standby controller), domain ids 120-129: SIGKILL the primary controller mid-run; the
+# Hot-standby controller, domain ids 120-129: SIGKILL the primary controller mid-run; the
 # allocator's commands continue within a deadline and the tracking holds (docs/RESILIENCE.md).
 fcs_integration_test(standby_controller               180  test_standby_controller.sh  120)

@@ -15,7 +15,7 @@ import re
 import sys
 
 DEG = 180.0 / math.pi
-WINDOW_S = 1.0  # "the next second" after the kill (issue 6)
+WINDOW_S = 1.0  # the takeover must show within a second of the kill
 
 
 def read_probe(path):

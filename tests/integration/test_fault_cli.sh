@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# fcs-fault against a running realtime loop (issue 4): an injected stuck fault is acknowledged by
+# fcs-fault against a running realtime loop: an injected stuck fault is acknowledged by
 # actuator_bank and shows in the trace; bad parameters exit non-zero with the reason; a NaN fault
 # command published straight on the bus is refused and counted by actuator_bank.
 # usage: test_fault_cli.sh DOMAIN

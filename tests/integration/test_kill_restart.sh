@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Resilience in realtime mode (docs/RESILIENCE.md, issue 6): one service of a running loop is
+# Resilience in realtime mode (docs/RESILIENCE.md): one service of a running loop is
 #   1. killed (SIGKILL) mid-run, then restarted (guidance 2.5 s later, past the 2 s service_status
 #      lease; the controller, the allocator and the actuator_bank 1 s later);
 #   2. the restarted instance is frozen (SIGSTOP) for 1 s, then resumed (SIGCONT).

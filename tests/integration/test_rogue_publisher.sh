@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Hostile input on every topic a service reads (issue 6, SPEC §9), table-driven. fcs-test-bus-probe
+# Hostile input on every topic a service reads (SPEC §9), table-driven. fcs-test-bus-probe
 # stands in for fcs-guidance and, at a few steps, holds the loop while it sends one table of hostile
 # samples -- for each topic (aircraft_state, reference, virtual_command, surface_command,
 # surface_state, fault_command, service_status) each kind that applies: NaN, Inf, out of range, a step

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Hot standby (issue 6, docs/RESILIENCE.md): realtime run with deploy/launch.sh --standby-controller,
+# Hot standby (docs/RESILIENCE.md): realtime run with deploy/launch.sh --standby-controller,
 # SIGKILL of the primary controller mid-run (t ~ KILL_AT_S, in the alpha and p transients). Asserts:
 # - the readers of fcs/virtual_command (a probe with the allocator's QoS) took the primary's commands,
 #   then only the standby's; the allocator's surface commands went on;

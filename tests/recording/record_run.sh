@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Records the lockstep paper run (paper-none) through deploy/launch.sh with fcs-record, then checks
-# the file the way issue 5 asks.
+# the file, per case:
 #   record_run.sh paper   BIN_DIR JS_DIR WORK_DIR DOMAIN
 #     SIGINT after the run: the official TypeScript reader (@mcap/core) opens the file indexed, the
 #     CRCs match, one channel per topic, every loop topic has one message per step from step 0

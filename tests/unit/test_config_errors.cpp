@@ -1,4 +1,4 @@
-// Every way a config file can be wrong, one table (issue 6): the scenario, the presets it names
+// Every way a config file can be wrong, one table: the scenario, the presets it names
 // (aircraft, actuator, allocator, controller) and config/services.yaml. Each row breaks one file of a
 // private copy of config/ and states the loader's exact message: the file, the key path and what was
 // expected ("{dir}" stands for the copy's directory).

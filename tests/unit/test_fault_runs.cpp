@@ -1,6 +1,6 @@
 // End to end, in process: paper-deadzone with one surface fault at t = 8 s (stuck at the onset value,
 // hard-over with latched direction, float, 50 % loss of effectiveness) on each of the five surfaces,
-// with each allocator, reconfiguration on and off (issue 4).
+// with each allocator, reconfiguration on and off.
 //
 // Which cases can be flown at all is decided first, by analysis of the attainable moment set
 // (AMS) Phi = { Z u : u in the box, the faulty surface as it is known to be }: for each signed axis
@@ -568,7 +568,7 @@ TEST(FaultRuns, PaperDeadzoneWithAFaultAtEightSeconds) {
 
 // ============================================================================ the fault-tolerant preset
 //
-// Issue 4's end-to-end claims, for every surface (not only the cases the analysis calls recoverable),
+// The end-to-end fault claims (docs/FAULTS.md), for every surface (not only the cases the analysis calls recoverable),
 // hold with config/allocators/wls_fault_tolerant.yaml: wls with W_v = [1, 1, 5.5] (yaw priority) and
 // both AMTs pre-deflected to u_d = 3.5 deg (just outside the dead band). With the three presets above
 // they do not: every AMT stuck / float / hard-over diverges (checked above), and for surfaces stuck

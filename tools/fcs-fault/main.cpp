@@ -1,4 +1,4 @@
-// fcs-fault: inject, clear and list surface faults on a running FCS loop (issue 4, SPEC §4).
+// fcs-fault: inject, clear and list surface faults on a running FCS loop (SPEC §4).
 //   inject/clear: validate locally (the same validate_fault as actuator_bank) -> fcs/fault_command ->
 //   wait for actuator_bank's acknowledgement on fcs/surface_health (last_command_id == our command_id).
 //   Exit codes: 0 acknowledged (or listed), 1 no actuator_bank answered / it refused, 2 bad arguments.

@@ -16,8 +16,8 @@ std::string trace_csv_header() {
 }
 
 namespace {
-// The shortest text that reads back as the same double (std::to_chars): exact like "%.17g", a
-// fifth of the characters' cost -- printf's conversion was half of fcs-sim's run (issue 7).
+// The shortest text that reads back as the same double (std::to_chars): exact like "%.17g", at a
+// fifth of its cost (with printf, the conversion takes half of fcs-sim's run).
 void append_number(std::string& out, double v) {
   char buf[32];
   buf[0] = ',';

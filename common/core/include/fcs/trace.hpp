@@ -1,4 +1,4 @@
-// One loop step as every consumer sees it: t, x, r, v, u, gamma (SPEC §2, issue 2 trace.csv).
+// One loop step as every consumer sees it: t, x, r, v, u, gamma (SPEC §2; the rows of trace.csv).
 #pragma once
 
 #include "fcs/types.hpp"

@@ -1,4 +1,4 @@
-// What fcs-replay decides before and while it republishes a recording (issue 5): which topics it
+// What fcs-replay decides before and while it republishes a recording: which topics it
 // replays, which services it stands in for, in which order and when each sample goes out, and how
 // the live services' outputs compare with the recorded ones. No DDS here: tools/fcs-replay wires it
 // to participants, so the rules are unit-tested on their own (tests/recording/test_replay.cpp).
