@@ -3,6 +3,9 @@
 add_test(NAME config.docs_current
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_docs_current.sh $<TARGET_FILE:fcs-config>
           ${PROJECT_SOURCE_DIR}/docs/CONFIG.md)
+add_test(NAME config.bus_docs_current
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_docs_current.sh $<TARGET_FILE:fcs-config>
+          ${PROJECT_SOURCE_DIR}/docs/BUS.md bus)
 add_test(NAME config.fcs_config_cli
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_fcs_config_cli.sh $<TARGET_FILE:fcs-config> ${PROJECT_SOURCE_DIR})
-set_tests_properties(config.docs_current config.fcs_config_cli PROPERTIES LABELS config TIMEOUT 60)
+set_tests_properties(config.docs_current config.bus_docs_current config.fcs_config_cli PROPERTIES LABELS config TIMEOUT 60)

@@ -9,3 +9,9 @@ add_custom_target(config-doc
   DEPENDS fcs-config
   COMMENT "Writing docs/CONFIG.md from the config schema"
   VERBATIM)
+add_custom_target(bus-doc
+  COMMAND ${CMAKE_COMMAND} -DFCS_CONFIG=$<TARGET_FILE:fcs-config> -DWHAT=bus -DOUT=${PROJECT_SOURCE_DIR}/docs/BUS.md
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/write_doc.cmake
+  DEPENDS fcs-config
+  COMMENT "Writing docs/BUS.md from the bus table"
+  VERBATIM)
