@@ -28,8 +28,15 @@ add_custom_command(
   COMMENT "fastddsgen: generating FCS topic types from idl/fcs.idl"
   VERBATIM)
 
+# How every FCS process registers a topic type (fcs/idl/type_support.hpp); linked with the types, so
+# that whatever uses them has it.
+add_library(fcs_type_support STATIC type_support.cpp)
+target_include_directories(fcs_type_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(fcs_type_support PUBLIC fastrtps PRIVATE fcs_warnings)
+set_target_properties(fcs_type_support PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
 # Generated code is compiled without our warning flags (it is not ours to fix).
 add_library(fcs_idl STATIC ${FCS_IDL_GENERATED_SOURCES})
 target_include_directories(fcs_idl SYSTEM PUBLIC ${FCS_IDL_GENERATED_ROOT})
-target_link_libraries(fcs_idl PUBLIC fastrtps fastcdr)
+target_link_libraries(fcs_idl PUBLIC fcs_type_support fastrtps fastcdr)
 set_target_properties(fcs_idl PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -1,6 +1,7 @@
 #include "pingpong.hpp"
 
 #include "fcs/idl/fcsPubSubTypes.h"
+#include "fcs/idl/type_support.hpp"
 #include "fcs/metrics.hpp"
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
@@ -79,8 +80,8 @@ class Peer : private dds::DataReaderListener {
     if (!participant_) throw std::runtime_error("cannot create participant");
     dds::TypeSupport tout(new typename Ps<Out>::type());
     dds::TypeSupport tin(new typename Ps<In>::type());
-    tout.register_type(participant_);
-    tin.register_type(participant_);
+    fcs::idl::register_type(participant_, tout);
+    fcs::idl::register_type(participant_, tin);
     auto* topic_out = participant_->create_topic(out_topic, tout.get_type_name(), dds::TOPIC_QOS_DEFAULT);
     auto* topic_in = participant_->create_topic(in_topic, tin.get_type_name(), dds::TOPIC_QOS_DEFAULT);
     pub_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);

@@ -9,6 +9,7 @@
 //   watch: fcs/surface_health, fcs/service_status -> one line per sample on stdout
 #include "fcs/config/loader.hpp"
 #include "fcs/config/services.hpp"
+#include "fcs/idl/type_support.hpp"
 #include "fcs/reference.hpp"
 #include "fcs/service/bus.hpp"
 #include "fcs/service/service.hpp"
@@ -147,7 +148,7 @@ class RawParticipant {
       t = it->second;
     } else {
       dds::TypeSupport type(new RawPubSubType<T>());
-      type.register_type(participant_);
+      fcs::idl::register_type(participant_, type);
       t = participant_->create_topic(topic_name, type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
       if (t != nullptr) topics_[topic_name] = t;
     }

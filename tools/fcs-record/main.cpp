@@ -50,6 +50,7 @@
 #include <vector>
 
 #include "fcs/config/services.hpp"
+#include "fcs/idl/type_support.hpp"
 #include "fcs/mcap/writer.hpp"
 #include "fcs/recording/raw_type.hpp"
 #include "fcs/recording/topics.hpp"
@@ -139,7 +140,7 @@ class Recorder {
       auto r = std::make_unique<Recorded>();
       r->info = t;
       dds::TypeSupport type(new fcs::recording::RawTopicType(t->make_type()));
-      if (type.register_type(participant_) != ReturnCode_t::RETCODE_OK)
+      if (fcs::idl::register_type(participant_, type) != ReturnCode_t::RETCODE_OK)
         throw std::runtime_error("cannot register type " + t->type_name);
       r->topic = participant_->create_topic(t->name, t->type_name, dds::TOPIC_QOS_DEFAULT);
       if (r->topic == nullptr) throw std::runtime_error("cannot create topic " + t->name);

@@ -56,6 +56,7 @@
 #include <vector>
 
 #include "fcs/config/services.hpp"
+#include "fcs/idl/type_support.hpp"
 #include "fcs/mcap/reader.hpp"
 #include "fcs/recording/raw_type.hpp"
 #include "fcs/recording/replay.hpp"
@@ -186,7 +187,7 @@ class Participant : public dds::DataReaderListener {
     auto it = topics_.find(t.name);
     if (it != topics_.end()) return it->second;
     dds::TypeSupport type(new fcs::recording::RawTopicType(t.make_type()));
-    if (type.register_type(participant_) != ReturnCode_t::RETCODE_OK)
+    if (fcs::idl::register_type(participant_, type) != ReturnCode_t::RETCODE_OK)
       throw std::runtime_error("cannot register type " + t.type_name);
     dds::Topic* topic = participant_->create_topic(t.name, t.type_name, dds::TOPIC_QOS_DEFAULT);
     if (topic == nullptr) throw std::runtime_error("cannot create topic " + t.name);

@@ -1,6 +1,7 @@
 #include "fcs/service/bus.hpp"
 
 #include "fcs/idl/fcsTypeObject.h"
+#include "fcs/idl/type_support.hpp"
 
 #include "fcs/config/loader.hpp"
 #include "fcs/service/topics.hpp"
@@ -182,7 +183,7 @@ void Bus::shutdown() {
 dds::Topic* Bus::topic(const char* name, dds::TypeSupport type) {
   auto it = topics_.find(name);
   if (it != topics_.end()) return it->second;
-  if (type.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
+  if (fcs::idl::register_type(participant_, type) != ReturnCode_t::RETCODE_OK) {
     throw std::runtime_error(std::string("cannot register type ") + type.get_type_name());
   }
   dds::Topic* t = participant_->create_topic(name, type.get_type_name(), dds::TOPIC_QOS_DEFAULT);

@@ -32,7 +32,7 @@ std::vector<const TopicInfo*> parse_topic_list(const std::string& list);
 // idl/fcs.idl as built into this binary (the schema of every recorded channel).
 std::string_view idl_text();
 
-// Registers the TypeObjects of every FCS type (so that endpoints announce their type information).
+// Registers the TypeObjects of every FCS type (so that endpoints announce them: fcs/idl/type_support.hpp).
 void register_type_objects();
 
 // What a recording tool needs before it joins the bus, as the services do it: the services config,
