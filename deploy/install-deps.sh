@@ -6,6 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config git
   libfastrtps-dev fastddsgen fastdds-tools   # Fast DDS 2.9, IDL generator, fastdds CLI
+  cyclonedds-dev cyclonedds-tools            # tests/interop: Cyclone DDS 0.10 and its idlc (docs/INTEROP.md)
   libeigen3-dev libslicot-dev                # linear algebra, SB02MD Riccati solver
   libspdlog-dev libfmt-dev libyaml-cpp-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev

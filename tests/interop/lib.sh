@@ -1,0 +1,22 @@
+# Shared by the interop tests (sourced): tests/integration/lib.sh (work dir, cleanup, fail, fcs-sim,
+# run comparison) plus Cyclone DDS configured for the FCS bus.
+source "$FCS_SOURCE_DIR/tests/integration/lib.sh"
+export CYCLONEDDS_URI=file://$FCS_SOURCE_DIR/config/interop/cyclonedds.xml
+
+# wait_for_line FILE PATTERN: up to 10 s for a line of a background program's output.
+wait_for_line() {
+  local _
+  for _ in $(seq 1 100); do
+    grep -q "$2" "$1" 2>/dev/null && return 0
+    sleep 0.1
+  done
+  fail "no '$2' in $1: $(cat "$1" "${1%.out}.err" 2>/dev/null)"
+}
+
+# Cyclone reports a discovery message it rejects (an endpoint it drops) as a warning on stderr.
+assert_cyclone_accepted_everything() {
+  local log=$1
+  if grep -E -i "invalid|malformed|incompatible" "$log" >&2; then
+    fail "Cyclone DDS rejected discovery data or QoS of the FCS participants (above, from $log)"
+  fi
+}

@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# Every FCS process registers its topic types through fcs::idl::register_type (idl/type_support.cpp),
+# the one place that keeps Fast DDS 2.9's non-conforming TypeInformation out of discovery
+# (docs/INTEROP.md): a direct TypeSupport::register_type or DomainParticipant::register_type call
+# anywhere else would put it back on the wire for that process's endpoints.
+# usage: test_type_registration.sh   (FCS_SOURCE_DIR from ctest)
+set -uo pipefail
+: "${FCS_SOURCE_DIR:?}"
+cd "$FCS_SOURCE_DIR" || exit 1
+dirs=(services tools tests bench fuzz common)
+direct=$(grep -rnE --include='*.cpp' --include='*.hpp' --include='*.h' '(\.|->)register_type[[:space:]]*\(' "${dirs[@]}")
+if [[ -n $direct ]]; then
+  echo "FAIL: topic types registered without fcs::idl::register_type:" >&2
+  echo "$direct" >&2
+  exit 1
+fi
+uses=$(grep -rlE --include='*.cpp' --include='*.hpp' 'fcs::idl::register_type[[:space:]]*\(' "${dirs[@]}" | sort | tr '\n' ' ')
+echo "type registration: only through fcs::idl::register_type (in: $uses)"
+[[ -n $uses ]] || { echo "FAIL: fcs::idl::register_type is used nowhere" >&2; exit 1; }
