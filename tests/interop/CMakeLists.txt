@@ -27,7 +27,8 @@ foreach(program observer fault)
   add_executable(fcs-cyclone-${program} cyclone_${program}.c)
   target_link_libraries(fcs-cyclone-${program} PRIVATE fcs_cyclone_bus)
 endforeach()
-set_target_properties(fcs_cyclone_bus fcs-cyclone-observer fcs-cyclone-fault PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON)
+set_target_properties(fcs_cyclone_bus fcs-cyclone-observer fcs-cyclone-fault PROPERTIES
+  C_STANDARD 11 C_STANDARD_REQUIRED ON)
 
 # fcs_interop_test(NAME TIMEOUT_S script args...): as tests/integration's, serial (a multi-process run
 # gets both cores), with the Cyclone programs' binaries beside the services'.

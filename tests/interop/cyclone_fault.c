@@ -68,7 +68,8 @@ static fcs_msg_FaultCommand parse_command(const char *spec) {
     else if (strcmp(k, "angle_rad") == 0) {
       c.stuck_at_given_angle = true;
       c.stuck_angle_rad = fcs_arg_double(k, v);
-    } else if (strcmp(k, "direction") == 0) c.hardover_direction = (fcs_msg_HardoverDirection)enum_value(k, v, directions, 3);
+    } else if (strcmp(k, "direction") == 0)
+      c.hardover_direction = (fcs_msg_HardoverDirection)enum_value(k, v, directions, 3);
     else if (strcmp(k, "factor") == 0) c.factor = fcs_arg_double(k, v);
     else if (strcmp(k, "bias_rad") == 0) c.bias_rad = fcs_arg_double(k, v);
     else if (strcmp(k, "growth_rad") == 0) c.growth_rad = fcs_arg_double(k, v);
@@ -146,7 +147,8 @@ int main(int argc, char **argv) {
       for (dds_return_t i = 0; i < n; ++i) {
         if (!info[i].valid_data) continue;
         for (int c = 0; c < n_commands; ++c) {
-          if (acked[c] || h[i].last_command_id != commands[c].command_id || strcmp(h[i].surface, commands[c].surface) != 0)
+          if (acked[c] || h[i].last_command_id != commands[c].command_id ||
+              strcmp(h[i].surface, commands[c].surface) != 0)
             continue;
           acked[c] = true;
           printf("ack surface=%s command_id=%" PRIu64 " refused=%d step=%" PRId64 " detail=%s\n", h[i].surface,

@@ -44,7 +44,8 @@ static const char *const headers[FCS_TOPIC_COUNT] = {
     [FCS_REFERENCE] = "step,sim_time_s,r0,r1,r2",
     [FCS_VIRTUAL_COMMAND] = "step,sim_time_s,v0,v1,v2,v_linear0,v_linear1,v_linear2,v_nn0,v_nn1,v_nn2,"
                             "v_robust0,v_robust1,v_robust2,eta0,eta1,eta2,xr0,xr1,xr2,xr3,xr4,weight_norm,r0,r1,r2",
-    [FCS_SURFACE_COMMAND] = "step,sim_time_s,u0,u1,u2,u3,u4,allocation_error,sat0,sat1,sat2,sat3,sat4,r0,r1,r2,v0,v1,v2",
+    [FCS_SURFACE_COMMAND] = "step,sim_time_s,u0,u1,u2,u3,u4,allocation_error,sat0,sat1,sat2,sat3,sat4,"
+                            "r0,r1,r2,v0,v1,v2",
     [FCS_SURFACE_STATE] = "step,sim_time_s,gamma0,gamma1,gamma2,gamma3,gamma4,failsafe,eff0,eff1,eff2,eff3,eff4,"
                           "fixed0,fixed1,fixed2,fixed3,fixed4,fixed_pos0,fixed_pos1,fixed_pos2,fixed_pos3,fixed_pos4,"
                           "r0,r1,r2,v0,v1,v2,u0,u1,u2,u3,u4",
@@ -190,7 +191,8 @@ static void update_matches(struct observed *o, enum fcs_topic_id id) {
   dds_subscription_matched_status_t st;
   const dds_return_t rc = dds_get_subscription_matched_status(o->reader, &st);
   if (rc < 0) fcs_die("dds_get_subscription_matched_status", rc);
-  if (st.total_count > o->writers_seen) printf("matched %s writers=%" PRIu32 "\n", fcs_topics[id].name, st.current_count);
+  if (st.total_count > o->writers_seen)
+    printf("matched %s writers=%" PRIu32 "\n", fcs_topics[id].name, st.current_count);
   o->writers_seen = st.total_count;
   o->writers_now = st.current_count;
 }

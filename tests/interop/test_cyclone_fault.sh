@@ -47,8 +47,10 @@ ack=$(ack_of left_elevon 1001)
 [[ $ack == *" refused=0 "* ]] || fail "command 1001 was refused: $ack"
 ack_step=$(sed -n 's/.* step=\(-\{0,1\}[0-9]*\) .*/\1/p' <<<"$ack")
 ((ack_step < 8000)) || fail "command 1001 was handled at step $ack_step, after its activation at step 8000"
-[[ $(ack_of right_elevon 1002) == *" refused=1 "*"detail=refused fault command 1002: "*"factor"* ]] || fail "1002 was not refused"
-[[ $(ack_of pitch_flap 1003) == *" refused=1 "*"detail=refused fault command 1003: "*"not a finite"* ]] || fail "1003 was not refused"
+[[ $(ack_of right_elevon 1002) == *" refused=1 "*"detail=refused fault command 1002: "*"factor"* ]] ||
+  fail "1002 was not refused for its factor"
+[[ $(ack_of pitch_flap 1003) == *" refused=1 "*"detail=refused fault command 1003: "*"not a finite"* ]] ||
+  fail "1003 was not refused for its NaN angle"
 ! grep -q "command_id=1004 " <(grep '^ack' "$work/fault.out") || fail "an acknowledgement for the unknown surface"
 note "1001 accepted at step $ack_step (before its activation), 1002 and 1003 refused, all acknowledged to Cyclone"
 
@@ -57,14 +59,16 @@ want="rejected_non_finite=1 rejected_out_of_range=2 rejected_stale=0 rejected_du
 want+=" rejected_out_of_sequence=0 rejected_malformed=0 rejected_unexpected_writer=0"
 grep -q "^final actuator_bank state=4 $want\$" "$work/fault.out" ||
   fail "actuator_bank's final status, as Cyclone decoded it, is not FINISHED with $want"
-line=$(grep "plant: actuator_bank final: FINISHED" "$work/dds/plant.log") || fail "no final status of actuator_bank at the plant"
+line=$(grep "plant: actuator_bank final: FINISHED" "$work/dds/plant.log") ||
+  fail "no final status of actuator_bank at the plant"
 for kv in non_finite=1 out_of_range=2 stale=0 duplicate=0 out_of_sequence=0 malformed=0 unexpected_writer=0; do
   got=$(sed -n "s/.*[ (]${kv%=*}=\([0-9]*\).*/\1/p" <<<"$line" | head -n 1)
   [[ $got == "${kv#*=}" ]] || fail "plant's view of actuator_bank: ${kv%=*}=$got, expected ${kv#*=}: $line"
 done
 for kind_id in out_of_range:1002 non_finite:1003 out_of_range:1004; do
-  grep -q "rejected fcs/fault_command sample (${kind_id%:*}).*fault command ${kind_id#*:} " "$work/dds/actuator_bank.log" ||
-    fail "actuator_bank's log does not show command ${kind_id#*:} rejected (${kind_id%:*})"
+  kind=${kind_id%:*} id=${kind_id#*:}
+  grep -q "rejected fcs/fault_command sample ($kind).*fault command $id " "$work/dds/actuator_bank.log" ||
+    fail "actuator_bank's log does not show command $id rejected ($kind)"
 done
 note "actuator_bank counted non_finite=1 out_of_range=2 (Cyclone's and the plant's view of fcs/service_status)"
 

@@ -44,7 +44,7 @@ assert_cyclone_accepted_everything "$work/observer.err"
   fail "what Cyclone decoded is not the run's trace.csv"
 assert_identical_runs "$work/sim" "$work/dds"
 note "trace.csv and metrics.json identical to fcs-sim's with the Cyclone reader on the bus"
-/usr/bin/python3 - "$work/monitor.json" <<'PY' || fail "fcs-monitor did not see the five services: $(cat "$work/monitor.json")"
+/usr/bin/python3 - "$work/monitor.json" <<'PY' ||
 import json, sys
 snapshot = json.load(open(sys.argv[1]))
 services = snapshot["services"]
@@ -52,4 +52,5 @@ missing = [n for n in ("plant", "guidance", "controller", "allocator", "actuator
            if not services.get(n, {}).get("alive")]
 sys.exit(1 if missing else 0)
 PY
+  fail "fcs-monitor did not see the five services alive: $(cat "$work/monitor.json")"
 note "fcs-monitor saw the five services alive during the run"

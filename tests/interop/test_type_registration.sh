@@ -8,12 +8,13 @@ set -uo pipefail
 : "${FCS_SOURCE_DIR:?}"
 cd "$FCS_SOURCE_DIR" || exit 1
 dirs=(services tools tests bench fuzz common)
-direct=$(grep -rnE --include='*.cpp' --include='*.hpp' --include='*.h' '(\.|->)register_type[[:space:]]*\(' "${dirs[@]}")
+sources=(--include='*.cpp' --include='*.hpp' --include='*.h')
+direct=$(grep -rnE "${sources[@]}" '(\.|->)register_type[[:space:]]*\(' "${dirs[@]}")
 if [[ -n $direct ]]; then
   echo "FAIL: topic types registered without fcs::idl::register_type:" >&2
   echo "$direct" >&2
   exit 1
 fi
-uses=$(grep -rlE --include='*.cpp' --include='*.hpp' 'fcs::idl::register_type[[:space:]]*\(' "${dirs[@]}" | sort | tr '\n' ' ')
+uses=$(grep -rlE "${sources[@]}" 'fcs::idl::register_type[[:space:]]*\(' "${dirs[@]}" | sort | tr '\n' ' ')
 echo "type registration: only through fcs::idl::register_type (in: $uses)"
 [[ -n $uses ]] || { echo "FAIL: fcs::idl::register_type is used nowhere" >&2; exit 1; }
