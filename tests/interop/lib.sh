@@ -13,6 +13,22 @@ wait_for_line() {
   fail "no '$2' in $1: $(cat "$1" "${1%.out}.err" 2>/dev/null)"
 }
 
+# wait_after_run PID NAME: once the services have exited, a Cyclone program has its last sample or
+# never will: up to 10 s for it to exit, then it is stopped and the test fails.
+wait_after_run() {
+  local pid=$1 name=$2 _
+  for _ in $(seq 1 100); do
+    kill -0 "$pid" 2>/dev/null || break
+    sleep 0.1
+  done
+  if kill -0 "$pid" 2>/dev/null; then
+    kill "$pid"
+    wait "$pid"
+    fail "$name still waiting 10 s after the services exited: $(tail -n 5 "$work/$name.err")"
+  fi
+  wait "$pid" || fail "$name exited $?: $(tail -n 5 "$work/$name.err")"
+}
+
 # Cyclone reports a discovery message it rejects (an endpoint it drops) as a warning on stderr.
 assert_cyclone_accepted_everything() {
   local log=$1

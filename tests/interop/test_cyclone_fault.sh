@@ -37,7 +37,7 @@ wait_for_line "$work/fault.out" "^published surface=left_wing command_id=1004"
 
 "$launch" --scenario "$scenario" --mode lockstep --domain "$domain" --out "$work/dds" --record "$work/run.mcap" \
   2>"$work/launch.err" || { cat "$work/launch.err" >&2; fail "launch.sh exited non-zero (logs in $work/dds)"; }
-wait "$fault_pid" || fail "fcs-cyclone-fault exited $?: $(cat "$work/fault.err")"
+wait_after_run "$fault_pid" fault
 cat "$work/fault.out"
 assert_cyclone_accepted_everything "$work/fault.err"
 

@@ -36,7 +36,7 @@ done
   fail "fcs-monitor exited $?: $(cat "$work/monitor.err")"
 wait "$launch_pid" || { cat "$work/launch.err" >&2; fail "launch.sh exited non-zero (logs in $work/dds)"; }
 note "lockstep run took $((SECONDS - start)) s wall"
-wait "$observer_pid" || fail "the Cyclone observer exited $?: $(cat "$work/observer.err")"
+wait_after_run "$observer_pid" observer
 cat "$work/observer.out"
 
 assert_cyclone_accepted_everything "$work/observer.err"
