@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Hardening checks, run by deploy/test.sh after the main ctest run (needs deploy/install-deps.sh):
-#   1. the unit tests (ctest -L unit) built with AddressSanitizer + UndefinedBehaviorSanitizer;
+#   1. the unit and node tests (ctest -L 'unit|node') built with AddressSanitizer + UndefinedBehaviorSanitizer;
 #      any report aborts the test, so the run fails;
 #   2. every libFuzzer target of fuzz/ for a bounded time, from its committed seeds
 #      (fuzz/corpus/<target>) and, for the config loaders, the shipped config/ files; any crash,
@@ -42,7 +42,7 @@ CC=clang CXX=clang++ cmake -S . -B "$build_dir" \
 
 targets=()
 if [ "$run_unit" = 1 ]; then
-  mapfile -t targets < <(cmake --build "$build_dir" --target help | grep -oE '\bfcs_unit_test_[A-Za-z0-9_]+' | sort -u)
+  mapfile -t targets < <(cmake --build "$build_dir" --target help | grep -oE '\bfcs_(unit|node)_test_[A-Za-z0-9_]+' | sort -u)
   if [ ${#targets[@]} -eq 0 ]; then echo "test-hardening: no unit test targets found" >&2; exit 1; fi
 fi
 if [ "$run_fuzz" = 1 ]; then targets+=(fcs_fuzzers); fi
@@ -54,8 +54,8 @@ export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:strict_string_checks=1:detect
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 
 if [ "$run_unit" = 1 ]; then
-  echo "test-hardening: unit tests under ASan + UBSan"
-  ctest --test-dir "$build_dir" -L unit -j"$jobs" --output-on-failure
+  echo "test-hardening: unit and node tests under ASan + UBSan"
+  ctest --test-dir "$build_dir" -L 'unit|node' -j"$jobs" --output-on-failure
 fi
 
 [ "$run_fuzz" = 1 ] || exit 0

@@ -48,7 +48,7 @@ m = re.search(r'<data_reader profile_name="fcs_status_reader">.*?<lease_duration
 print(int(m.group(1)) * 1e3 + int(m.group(2)) / 1e6)
 EOF
 )
-peer_failed=$(sed -n 's/.*kPeerFailed = \([0-9]*\);.*/\1/p' "$FCS_SOURCE_DIR/services/skeleton/include/fcs/service/service.hpp")
+peer_failed=$(sed -n 's/.*kPeerFailed = \([0-9]*\);.*/\1/p' "$FCS_SOURCE_DIR/common/core/include/fcs/node/node.hpp")
 [[ -n $deadline_ms && -n $lease_ms && -n $peer_failed ]] || fail "cannot read the deadline, the lease or kPeerFailed"
 # Liveliness: lost after the lease; a loaded machine adds scheduling delay on top.
 readonly lease_margin_ms=1000
