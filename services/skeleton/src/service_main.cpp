@@ -32,86 +32,69 @@ void use_realtime_scheduling(int priority) {
   spdlog::info("realtime: every thread runs SCHED_FIFO at priority {}", priority);
 }
 
-}  // namespace
-
-int service_main(int argc, char** argv, const ServiceInfo& info, const ServiceFactory& make_service) {
-  SignalWatcher signals;  // before any thread exists, so that every thread inherits the signal mask
-  const std::string binary(info.binary);
-
-  CLI::App app{binary + ": " + std::string(info.description)};
+// What the command line says, before the files are loaded.
+struct CommandLine {
   ServiceOptions options;
   std::string mode = "lockstep";
   int domain = -1;
   bool check_only = false;
-  app.add_option("--scenario", options.scenario_path, "scenario YAML, e.g. config/scenarios/paper-deadzone.yaml")
-      ->required();
-  app.add_option("--domain", domain, "DDS domain id (default: default_domain_id of the services config)")
+};
+
+void add_options(CLI::App& app, const ServiceInfo& info, CommandLine& cl) {
+  ServiceOptions& o = cl.options;
+  app.add_option("--scenario", o.scenario_path, "scenario YAML, e.g. config/scenarios/paper-deadzone.yaml")->required();
+  app.add_option("--domain", cl.domain, "DDS domain id (default: default_domain_id of the services config)")
       ->check(CLI::Range(0, 232));
-  app.add_option("--mode", mode, "lockstep (deterministic, default) or realtime (wall-clock ticks)")
+  app.add_option("--mode", cl.mode, "lockstep (deterministic, default) or realtime (wall-clock ticks)")
       ->check(CLI::IsMember({"lockstep", "realtime"}));
-  app.add_option("--services-config", options.services_config_path,
+  app.add_option("--services-config", o.services_config_path,
                  "services YAML (default: services.yaml next to the scenario's directory)");
-  if (info.with_out_dir) app.add_option("--out", options.out_dir, "output directory for trace.csv and metrics.json");
-  app.add_flag("--await-recorder", options.await_recorder,
+  if (info.with_out_dir) app.add_option("--out", o.out_dir, "output directory for trace.csv and metrics.json");
+  app.add_flag("--await-recorder", o.await_recorder,
                "report READY only once fcs-record also reads every loop topic this service writes, so that a "
                "recording starts at step 0 (deploy/launch.sh --record passes it)");
-  app.add_flag("--standby-controller", options.standby_controller,
+  app.add_flag("--standby-controller", o.standby_controller,
                "the run has a hot-standby controller (realtime only; deploy/launch.sh --standby-controller passes it)");
   if (info.with_standby) {
-    app.add_flag("--standby", options.standby,
+    app.add_flag("--standby", o.standby,
                  "run as the hot standby (controller_standby): in shadow on the same inputs, its virtual commands "
                  "outranked (EXCLUSIVE ownership) until the primary's deadline or liveliness lapses; realtime only");
   }
-  app.add_flag("--check", check_only, "load and validate scenario, services config and QoS profiles, then exit");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? exit_code::kOk : exit_code::kConfig;
-  }
+  app.add_flag("--check", cl.check_only, "load and validate scenario, services config and QoS profiles, then exit");
+}
 
-  auto logger = spdlog::stderr_logger_mt(std::string(info.name));
+void use_stderr_logger(std::string_view name) {
+  auto logger = spdlog::stderr_logger_mt(std::string(name));
   logger->set_pattern("%Y-%m-%d %H:%M:%S.%e %n %l: %v");
   logger->flush_on(spdlog::level::info);
   spdlog::set_default_logger(logger);
+}
 
-  RunContext ctx;
-  try {
-    ctx.scenario = config::load_scenario(options.scenario_path);
-    if (options.services_config_path.empty()) {
-      options.services_config_path = config::default_services_config_path(options.scenario_path);
-    }
-    ctx.config = config::load_services_config(options.services_config_path);
-    options.domain_id = domain >= 0 ? domain : ctx.config.default_domain_id;
-    options.mode = mode == "realtime" ? Mode::kRealtime : Mode::kLockstep;
-    // Lockstep waits for each step's command: a takeover would need the standby to re-send the step
-    // the primary died in, and ownership moves only on a missed deadline or lapsed liveliness, which
-    // lockstep's profiles do not carry. Refused rather than half supported (docs/RESILIENCE.md).
-    if ((options.standby || options.standby_controller) && options.mode == Mode::kLockstep) {
-      throw config::ConfigError(std::string(options.standby ? "--standby" : "--standby-controller") +
-                                ": a hot-standby controller runs only with --mode realtime (lockstep stays one "
-                                "controller, identical to fcs-sim)");
-    }
-    if (info.with_out_dir && !check_only && options.out_dir.empty()) {
-      throw config::ConfigError("--out DIR is required (where trace.csv and metrics.json go)");
-    }
-    const std::string qos_source = load_qos_profiles(ctx.config.qos_profiles_file);
-    if (check_only) {
-      std::printf("%s: ok: scenario %s (%lld steps), services config %s, QoS profiles %s\n", binary.c_str(),
-                  ctx.scenario.name.c_str(), static_cast<long long>(ctx.scenario.steps()),
-                  options.services_config_path.c_str(), qos_source.c_str());
-      return exit_code::kOk;
-    }
-    spdlog::info("QoS profiles from {}", qos_source);
-  } catch (const config::ConfigError& e) {
-    std::fprintf(stderr, "%s: %s\n", binary.c_str(), e.what());
-    return exit_code::kConfig;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "%s: error: %s\n", binary.c_str(), e.what());
-    return exit_code::kFailed;
+// Loads and checks scenario, services config and QoS profiles (throws config::ConfigError).
+// Returns the QoS profiles' source.
+std::string load_run(const ServiceInfo& info, CommandLine& cl, RunContext& ctx) {
+  ServiceOptions& o = cl.options;
+  ctx.scenario = config::load_scenario(o.scenario_path);
+  if (o.services_config_path.empty()) o.services_config_path = config::default_services_config_path(o.scenario_path);
+  ctx.config = config::load_services_config(o.services_config_path);
+  o.domain_id = cl.domain >= 0 ? cl.domain : ctx.config.default_domain_id;
+  o.mode = cl.mode == "realtime" ? Mode::kRealtime : Mode::kLockstep;
+  // Lockstep waits for each step's command: a takeover would need the standby to re-send the step
+  // the primary died in, and ownership moves only on a missed deadline or lapsed liveliness, which
+  // lockstep's profiles do not carry. Refused rather than half supported (docs/RESILIENCE.md).
+  if ((o.standby || o.standby_controller) && o.mode == Mode::kLockstep) {
+    throw config::ConfigError(std::string(o.standby ? "--standby" : "--standby-controller") +
+                              ": a hot-standby controller runs only with --mode realtime (lockstep stays one "
+                              "controller, identical to fcs-sim)");
   }
-  ctx.options = options;
-  if (options.mode == Mode::kRealtime) use_realtime_scheduling(ctx.config.realtime_fifo_priority);
+  if (info.with_out_dir && !cl.check_only && o.out_dir.empty()) {
+    throw config::ConfigError("--out DIR is required (where trace.csv and metrics.json go)");
+  }
+  return load_qos_profiles(ctx.config.qos_profiles_file);
+}
 
+// Builds the service and runs it until it ends; signals stop it.
+int run_service(const ServiceInfo& info, RunContext ctx, const ServiceFactory& make_service, SignalWatcher& signals) {
   EventQueue events;
   std::unique_ptr<Service> service;
   try {
@@ -130,11 +113,45 @@ int service_main(int argc, char** argv, const ServiceInfo& info, const ServiceFa
     code = service->run();
   } catch (const std::exception& e) {
     spdlog::error("{} failed: {}", info.name, e.what());
-    code = exit_code::kFailed;
   }
   signals.stop_delivering();
-  service.reset();
   return code;
+}
+
+}  // namespace
+
+int service_main(int argc, char** argv, const ServiceInfo& info, const ServiceFactory& make_service) {
+  SignalWatcher signals;  // before any thread exists, so that every thread inherits the signal mask
+  const std::string binary(info.binary);
+  CLI::App app{binary + ": " + std::string(info.description)};
+  CommandLine cl;
+  add_options(app, info, cl);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? exit_code::kOk : exit_code::kConfig;
+  }
+  use_stderr_logger(info.name);
+  RunContext ctx;
+  try {
+    const std::string qos_source = load_run(info, cl, ctx);
+    if (cl.check_only) {
+      std::printf("%s: ok: scenario %s (%lld steps), services config %s, QoS profiles %s\n", binary.c_str(),
+                  ctx.scenario.name.c_str(), static_cast<long long>(ctx.scenario.steps()),
+                  cl.options.services_config_path.c_str(), qos_source.c_str());
+      return exit_code::kOk;
+    }
+    spdlog::info("QoS profiles from {}", qos_source);
+  } catch (const config::ConfigError& e) {
+    std::fprintf(stderr, "%s: %s\n", binary.c_str(), e.what());
+    return exit_code::kConfig;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: error: %s\n", binary.c_str(), e.what());
+    return exit_code::kFailed;
+  }
+  ctx.options = cl.options;
+  if (ctx.options.mode == Mode::kRealtime) use_realtime_scheduling(ctx.config.realtime_fifo_priority);
+  return run_service(info, std::move(ctx), make_service, signals);
 }
 
 }  // namespace fcs::service
