@@ -29,3 +29,6 @@ target_link_libraries(fcs_io PUBLIC fcs_core PRIVATE fcs_warnings)
 
 # MCAP writer/reader (fcs-record, fcs-replay, fcs-export).
 add_subdirectory(mcap)
+
+# Monte Carlo campaigns (tools/fcs-campaign).
+add_subdirectory(campaign)

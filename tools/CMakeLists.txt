@@ -1,4 +1,5 @@
 add_subdirectory(fcs-sim)
+add_subdirectory(fcs-campaign)
 add_subdirectory(fcs-plot)
 # The recording tools need the DDS types and the service skeleton (idl/, services/).
 if(TARGET fcs_idl AND TARGET fcs_service)

@@ -1,0 +1,143 @@
+// A Monte Carlo campaign (config/campaigns/*.yaml): a base scenario, the quantities dispersed around it
+// (each with its distribution, in the unit its key names), the faults drawn per run, and the variants
+// (controller / allocator presets) every dispersed run is flown with, so that they compare run by run.
+#pragma once
+
+#include "fcs/metrics.hpp"
+#include "fcs/scenario.hpp"
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace fcs::campaign {
+
+enum class DistributionKind { kFixed, kUniform, kNormal, kChoice };
+
+// How a value is drawn per run. Numbers are in the unit of the key the distribution belongs to.
+struct Distribution {
+  DistributionKind kind = DistributionKind::kFixed;
+  double min = 0.0;                // fixed: the value (min == max); uniform; normal: its bounds
+  double max = 0.0;
+  double mean = 0.0;               // normal
+  double sigma = 0.0;              // normal
+  std::vector<double> values;      // choice among numbers
+  std::vector<std::string> names;  // choice among names; a fixed name is a choice of one
+  std::vector<double> weights;     // choice: one per value or name, > 0
+  bool of_names = false;           // draws names (surface, fault type, ...), not numbers
+};
+
+// A drawn value: a number, a name, or none (a fault field the drawn fault type does not use).
+struct Value {
+  enum class Kind { kNone, kNumber, kName };
+  Kind kind = Kind::kNone;
+  double number = 0.0;
+  std::string name;
+};
+
+// What a dispersed parameter sets. Units are those of the config file the value lands in.
+enum class Target {
+  kZGammaEntry,       // aircraft Z_gamma_si[row][col], SI
+  kZGammaEntryScale,  // factor on Z_gamma[row][col]
+  kZGammaRowScale,    // factor on every entry of Z_gamma row `row`
+  kFDeltaGain,        // aircraft uncertainty_f_delta.gain
+  kFDeltaYawFactor,   // aircraft uncertainty_f_delta.yaw_factor
+  kDisturbanceGain,   // aircraft disturbance_d.gain_rad
+  kDisturbanceWeight, // aircraft disturbance_d.weights[col]
+  kRateLimit,         // aircraft surfaces.<col>.rate_limit_deg_s
+  kPositionMin,       // aircraft surfaces.<col>.position_min_deg
+  kPositionMax,       // aircraft surfaces.<col>.position_max_deg
+  kSlope,             // actuator slope (phi)
+  kDeadZoneWidth,     // actuator dead_zone_right_rad = dead_zone_left_rad
+  kDeadZoneRight,
+  kDeadZoneLeft,
+  kBacklashGap,       // actuator backlash_right_rad = g, backlash_left_rad = -g
+  kBacklashRight,
+  kBacklashLeft,      // < 0 (Z_l, eq. 10)
+  kInitialState,      // scenario initial_state, state `row`, deg or deg/s
+  kReferenceValue,    // scenario reference[row] value, deg or deg/s
+  kFault,             // field `fault_field` of drawn fault `row`
+};
+
+enum class FaultField { kSurface, kType, kAtS, kDurationS, kAngleDeg, kDirection, kFactor, kBiasDeg, kGrowthDeg,
+                        kAmplitudeDeg, kFrequencyHz, kMode };
+
+// One dispersed quantity: a column of runs.csv.
+struct Parameter {
+  std::string name;  // the column, e.g. "actuator.dead_zone_width_rad", "aircraft.Z_gamma_scale.r.left_amt", "faults[0].at_s"
+  std::string key;   // its key path in the campaign file (a wildcard key names several parameters)
+  Target target = Target::kFault;
+  int row = 0;       // Z_gamma row, state, reference step or fault index
+  int col = 0;       // surface
+  FaultField fault_field = FaultField::kSurface;
+  Distribution distribution;
+};
+
+// One way of flying every run: the controller and allocator presets (and reconfiguration switch).
+struct Variant {
+  std::string name;             // a column prefix in runs.csv and a directory name
+  std::string controller;       // preset names, as a scenario names them
+  std::string allocator;
+  bool reconfiguration = false;
+  ControllerConfig controller_config;
+  AllocatorConfig allocator_config;
+  std::string controller_file;  // where the presets were read
+  std::string allocator_file;
+};
+
+// A run departs when it is unbounded or any of its max |errors| exceeds these.
+struct DepartureLimits {
+  double max_abs_alpha_deg = 0.0;
+  double max_abs_beta_deg = 0.0;
+  double max_abs_p_deg_s = 0.0;
+};
+
+struct Campaign {
+  std::string name;
+  std::string description;
+  std::string source_file;
+  std::string base_scenario_name;
+  Scenario base;                       // as loaded, before the campaign's duration
+  std::optional<double> duration_s;    // replaces the base scenario's
+  std::vector<Variant> variants;       // the first is the reference of the paired differences
+  std::vector<Parameter> parameters;   // runs.csv's parameter columns, in the file's order
+  int fault_count = 0;
+  double envelope_period_s = 0.1;      // how often alpha, beta, p are kept for the envelope plots
+  DepartureLimits departure;
+  std::vector<std::string> worst_metrics;  // metric names (metric_fields()) to rank runs by
+  int worst_runs_per_metric = 3;
+  // The files the runs are built from (the written worst-run trees copy or edit them).
+  std::string base_scenario_file, aircraft_file, actuator_file;
+  std::string services_file;           // <config>/services.yaml if it exists (deploy/launch.sh reads it)
+  std::uint64_t fingerprint = 0;       // FNV-1a of the campaign file and every config file above
+
+  double duration() const { return duration_s ? *duration_s : base.duration_s; }
+  std::int64_t steps() const;
+  std::int64_t envelope_stride_steps() const;  // envelope_period_s in steps
+  std::int64_t envelope_samples() const;       // samples at steps 0, stride, 2 stride, ... < steps()
+};
+
+// Whether a fault field is read by faults of this type (surface, type, at_s, duration_s: by every type).
+bool fault_field_applies(FaultField field, FaultType type);
+// The key of a fault field in scenario and campaign files ("at_s", "angle_deg", ...).
+const char* fault_field_key(FaultField field);
+
+// Loads and validates a campaign file. The base scenario is <dir of file>/../scenarios/<name>.yaml,
+// variant presets <dir>/../controllers|allocators/<name>.yaml. Throws config::ConfigError naming the
+// file, the key path and what was expected.
+Campaign load_campaign(const std::string& path);
+
+// The metrics of metrics.json, by their JSON path ("rms.alpha_deg", "total_variation_deg.left_amt", ...),
+// in metrics.json's order: the metric columns of runs.csv.
+enum class MetricKind { kReal, kCount, kFlag };
+struct MetricField {
+  std::string name;
+  MetricKind kind;
+};
+const std::vector<MetricField>& metric_fields();
+double metric_value(const RunMetrics& m, std::size_t field);  // a flag is 1 or 0
+// Index of a metric by name, or -1.
+int metric_index(const std::string& name);
+
+}  // namespace fcs::campaign
