@@ -13,6 +13,7 @@ packages=(
   clang libclang-rt-14-dev                   # deploy/test-hardening.sh: libFuzzer, ASan/UBSan runtimes
   python3-matplotlib python3-numpy           # fcs-plot (run by /usr/bin/python3)
   procps psmisc                              # pgrep/pkill/killall for the launcher
+  parallel                                   # GNU parallel: fcs-campaign shards (tests/campaign, docs/CAMPAIGNS.md)
 )
 
 SUDO=""

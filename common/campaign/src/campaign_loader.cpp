@@ -35,9 +35,9 @@ std::string read_text(const std::string& path) {
   return std::string(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
 }
 
-std::string fmt_g(double v) {
+std::string fmt_g(double v, int digits = 6) {
   char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
+  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
   return buf;
 }
 
@@ -129,7 +129,7 @@ ParsedDistribution parse_distribution(const Doc& d, const YAML::Node& n, const s
       const double mass = normal_mass(dist.mean, dist.sigma, dist.min, dist.max);
       if (!(mass >= kMinNormalMass)) {
         d.fail_msg(key, "expected bounds [min, max] that hold at least 1 % of the normal distribution (they hold " +
-                            fmt_g(100.0 * mass) + " %)");
+                            fmt_g(100.0 * mass, 3) + " %)");
       }
     }
     p.support.push_back({dist.min, Doc::join(key, "min"), n["min"]});
@@ -360,26 +360,29 @@ Range range_of(Target t) {
   }
 }
 
-// Which scalar values of the scenario a parameter sets, to refuse two parameters setting the same one.
+// The scalar values of the scenario a parameter sets, by name, to refuse two parameters setting one.
 std::vector<std::string> touched(const Parameter& p) {
-  const std::string row = std::to_string(p.row), col = std::to_string(p.col);
+  auto z = [](int row, int col) {
+    return "Z_gamma[" + std::string(kStateNames[static_cast<std::size_t>(row)]) + "][" +
+           std::string(kSurfaceNames[static_cast<std::size_t>(col)]) + "]";
+  };
   switch (p.target) {
     case Target::kZGammaEntry:
     case Target::kZGammaEntryScale:
-      return {"Z" + row + "," + col};
+      return {z(p.row, p.col)};
     case Target::kZGammaRowScale: {
       std::vector<std::string> out;
-      for (int c = 0; c < kSurfaces; ++c) out.push_back("Z" + row + "," + std::to_string(c));
+      for (int c = 0; c < kSurfaces; ++c) out.push_back(z(p.row, c));
       return out;
     }
-    case Target::kDeadZoneWidth: return {"dz_right", "dz_left"};
-    case Target::kDeadZoneRight: return {"dz_right"};
-    case Target::kDeadZoneLeft: return {"dz_left"};
-    case Target::kBacklashGap: return {"bl_right", "bl_left"};
-    case Target::kBacklashRight: return {"bl_right"};
-    case Target::kBacklashLeft: return {"bl_left"};
+    case Target::kDeadZoneWidth: return {"dead_zone_right_rad", "dead_zone_left_rad"};
+    case Target::kDeadZoneRight: return {"dead_zone_right_rad"};
+    case Target::kDeadZoneLeft: return {"dead_zone_left_rad"};
+    case Target::kBacklashGap: return {"backlash_right_rad", "backlash_left_rad"};
+    case Target::kBacklashRight: return {"backlash_right_rad"};
+    case Target::kBacklashLeft: return {"backlash_left_rad"};
     case Target::kFault: return {};
-    default: return {std::to_string(static_cast<int>(p.target)) + ":" + row + "," + col};
+    default: return {p.name};
   }
 }
 
@@ -644,7 +647,7 @@ Campaign load_campaign(const std::string& path) {
   for (const auto& [p, dist] : parsed) {
     for (const std::string& t : touched(p)) {
       for (const auto& [value, owner] : owners) {
-        if (value == t) d.fail_msg(p.key, "sets the same value as '" + owner + "' (" + p.name + ")");
+        if (value == t) d.fail_msg(p.key, "sets " + t + ", which '" + owner + "' already sets");
       }
       owners.emplace_back(t, p.key);
     }
@@ -747,12 +750,15 @@ Campaign load_campaign(const std::string& path) {
           for (FaultType t : types) {
             const auto req = required_by(t);
             if (std::find(req.begin(), req.end(), fk.field) != req.end()) {
-              d.fail_msg(key, std::string("is missing (a ") + fault_type_name(t) + " fault needs it)");
+              throw ConfigError(d.path() + ": key '" + key + "' is missing (a " + fault_type_name(t) + " fault needs it)");
             }
           }
           continue;
         }
-        if (!used) d.fail_msg(key, std::string("is not used by any of the fault types drawn (") + list_names(type.dist.names) + ")");
+        if (!used) {
+          throw ConfigError(d.path() + ": key '" + key + "' is not used by any of the fault types drawn (" +
+                            list_names(type.dist.names) + ")");
+        }
         const std::vector<std::string>* names = fk.field == FaultField::kDirection ? &directions
                                                 : fk.field == FaultField::kMode    ? &modes
                                                                                    : nullptr;
