@@ -18,3 +18,9 @@ target_link_libraries(fcs-bench-pingpong PRIVATE fcs_bench_pingpong CLI11::CLI11
 add_executable(fcs-bench-loop loop/main.cpp)
 target_link_libraries(fcs-bench-loop PRIVATE fcs_bench_pingpong fcs_config CLI11::CLI11 fcs_warnings)
 target_compile_definitions(fcs-bench-loop PRIVATE FCS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Monte Carlo campaigns: runs/s against threads and the campaign's cost per run against direct
+# ClosedLoop runs, ratios measured in the same run (docs/CAMPAIGNS.md). No DDS.
+add_executable(fcs-bench-campaign campaign/main.cpp)
+target_link_libraries(fcs-bench-campaign PRIVATE fcs_campaign fcs_config CLI11::CLI11 fcs_warnings)
+target_compile_definitions(fcs-bench-campaign PRIVATE FCS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
