@@ -13,6 +13,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <map>
 #include <set>
@@ -184,6 +185,39 @@ std::string stats_json(const Stats& s) {
   return "{\"mean\": " + json_number(s.mean) + ", \"p50\": " + json_number(s.p50) + ", \"p95\": " + json_number(s.p95) +
          ", \"p99\": " + json_number(s.p99) + ", \"max\": " + json_number(s.max) +
          ", \"count\": " + std::to_string(s.count) + ", \"non_finite\": " + std::to_string(s.non_finite) + "}";
+}
+
+// A parameter and how it is drawn, e.g. {"name": "actuator.slope", "distribution": "uniform", "min": 0.9, "max": 1.35}.
+std::string distribution_json(const Parameter& p) {
+  const Distribution& d = p.distribution;
+  std::string out = "{\"name\": " + json_string(p.name) + ", \"key\": " + json_string(p.key) + ", \"distribution\": ";
+  auto list = [&](const char* key, std::size_t n, const std::function<std::string(std::size_t)>& item) {
+    out += std::string(", \"") + key + "\": [";
+    for (std::size_t i = 0; i < n; ++i) out += (i ? ", " : "") + item(i);
+    out += "]";
+  };
+  switch (d.kind) {
+    case DistributionKind::kFixed:
+      out += "\"fixed\", \"value\": " + (d.of_names ? json_string(d.names[0]) : json_number(d.min));
+      break;
+    case DistributionKind::kUniform:
+      out += "\"uniform\", \"min\": " + json_number(d.min) + ", \"max\": " + json_number(d.max);
+      break;
+    case DistributionKind::kNormal:
+      out += "\"normal\", \"mean\": " + json_number(d.mean) + ", \"sigma\": " + json_number(d.sigma) + ", \"min\": " +
+             json_number(d.min) + ", \"max\": " + json_number(d.max);
+      break;
+    case DistributionKind::kChoice:
+      out += "\"choice\"";
+      if (d.of_names) {
+        list("values", d.names.size(), [&](std::size_t i) { return json_string(d.names[i]); });
+      } else {
+        list("values", d.values.size(), [&](std::size_t i) { return json_number(d.values[i]); });
+      }
+      list("weights", d.weights.size(), [&](std::size_t i) { return json_number(d.weights[i]); });
+      break;
+  }
+  return out + "}";
 }
 
 int column(const RunsTable& t, const std::string& name) {
@@ -473,8 +507,8 @@ void write_summary(const std::string& dir, const Campaign& c, const ShardInfo& w
            ", \"allocator\": " + json_string(var.allocator) + ", \"reconfiguration\": " + (var.reconfiguration ? "true" : "false") + "}";
   }
   out += "],\n  \"parameters\": [";
-  for (std::size_t p = 0; p < n_params; ++p) out += (p ? ", " : "") + json_string(c.parameters[p].name);
-  out += "],\n";
+  for (std::size_t p = 0; p < n_params; ++p) out += std::string(p ? "," : "") + "\n    " + distribution_json(c.parameters[p]);
+  out += "\n  ],\n";
   out += "  \"departure\": {\"max_abs_alpha_deg\": " + json_number(c.departure.max_abs_alpha_deg) +
          ", \"max_abs_beta_deg\": " + json_number(c.departure.max_abs_beta_deg) +
          ", \"max_abs_p_deg_s\": " + json_number(c.departure.max_abs_p_deg_s) + "},\n";
