@@ -1,7 +1,8 @@
 // fcs-bench-campaign: Monte Carlo throughput against threads, and the campaign's cost per run against
 // flying the same scenarios directly, in one run:
+//   0. the base scenario, flown once as fcs-sim flies it (ClosedLoop + MetricsAccumulator, no I/O);
 //   1. direct: every (run, variant) scenario of the campaign built beforehand, then flown one after the
-//      other as fcs-sim flies one (ClosedLoop + MetricsAccumulator, no I/O): the per-run baseline;
+//      other the same way: the per-run baseline for the same work;
 //   2. the campaign (fcs::campaign::fly_runs: sampling, scenario building, envelope, metrics) on 1 thread
 //      and on 2 (or --threads-max) threads, alternated --repeats times; medians.
 // Ratios: speedup = runs/s on T threads / runs/s on 1 thread; work ratio = CPU s on T threads / CPU s on
@@ -92,20 +93,22 @@ int main(int argc, char** argv) {
       const fcs::campaign::Sample s = fcs::campaign::draw_sample(c, seed, r);
       for (std::size_t v = 0; v < c.variants.size(); ++v) scenarios.push_back(fcs::campaign::scenario_for(c, s, v));
     }
-    std::vector<double> direct_wall, direct_cpu, wall_1, cpu_1, wall_n, cpu_n;
+    std::vector<double> single_wall, direct_wall, direct_cpu, wall_1, cpu_1, wall_n, cpu_n;
     double checksum = 0.0;  // keeps the runs from being optimised away
+    auto fly = [&checksum](const fcs::Scenario& s) {
+      fcs::ClosedLoop loop(s);
+      fcs::MetricsAccumulator metrics(s.aircraft.effectiveness(), s.aircraft.limits);
+      fcs::TraceRow row;
+      while (!loop.done()) {
+        loop.step(row);
+        metrics.add(row);
+      }
+      checksum += metrics.result().rms_alpha_deg;
+    };
     for (int rep = 0; rep < repeats; ++rep) {
+      single_wall.push_back(timed([&] { fly(c.base); }).wall_s);
       const Timing d = timed([&] {
-        for (const fcs::Scenario& s : scenarios) {
-          fcs::ClosedLoop loop(s);
-          fcs::MetricsAccumulator metrics(s.aircraft.effectiveness(), s.aircraft.limits);
-          fcs::TraceRow row;
-          while (!loop.done()) {
-            loop.step(row);
-            metrics.add(row);
-          }
-          checksum += metrics.result().rms_alpha_deg;
-        }
+        for (const fcs::Scenario& s : scenarios) fly(s);
       });
       direct_wall.push_back(d.wall_s);
       direct_cpu.push_back(d.cpu_s);
@@ -117,6 +120,7 @@ int main(int argc, char** argv) {
       wall_n.push_back(many.wall_s);
       cpu_n.push_back(many.cpu_s);
     }
+    const double single_ms = 1e3 * median(single_wall);
     const double direct_per_run_ms = 1e3 * median(direct_wall) / variant_runs;
     const double direct_cpu_per_run_ms = 1e3 * median(direct_cpu) / variant_runs;
     const double rate_1 = static_cast<double>(runs) / median(wall_1);
@@ -134,13 +138,15 @@ int main(int argc, char** argv) {
       std::printf("{\n  \"campaign\": \"%s\", \"runs\": %lld, \"variants\": %zu, \"duration_s\": %g, \"repeats\": %d,\n", c.name.c_str(),
                   static_cast<long long>(runs), c.variants.size(), c.duration(), repeats);
       std::printf("  \"machine\": {\"cpus\": %u, \"load_avg_1min_at_end\": %.2f},\n", std::thread::hardware_concurrency(), load);
+      std::printf("  \"base_scenario_single_run\": {\"scenario\": \"%s\", \"ms\": %.3f},\n", c.base.name.c_str(), single_ms);
       std::printf("  \"direct\": {\"per_run_ms\": %.3f, \"cpu_per_run_ms\": %.3f, \"real_time_factor_per_core\": %.1f},\n", direct_per_run_ms,
                   direct_cpu_per_run_ms, rtf_per_core);
       std::printf("  \"campaign_1_thread\": {\"runs_per_s\": %.3f, \"per_run_ms\": %.3f, \"real_time_factor_per_core\": %.1f},\n", rate_1,
                   per_run_1_ms, rtf_campaign_per_core);
       std::printf("  \"campaign_%d_threads\": {\"runs_per_s\": %.3f, \"cpu_s_median\": %.3f, \"cpu_s_1_thread_median\": %.3f},\n", threads_max,
                   rate_n, median(cpu_n), median(cpu_1));
-      std::printf("  \"speedup\": %.3f, \"work_ratio\": %.4f, \"overhead\": %.4f,\n", speedup, work_ratio, overhead);
+      std::printf("  \"speedup\": %.3f, \"work_ratio\": %.4f, \"overhead\": %.4f, \"per_run_vs_single_run\": %.4f,\n", speedup,
+                  work_ratio, overhead, per_run_1_ms / single_ms);
       std::printf("  \"targets\": {\"speedup_ge_1.8\": %s, \"real_time_factor_per_core_ge_1000\": %s},\n", speedup_met ? "true" : "false",
                   rtf_met ? "true" : "false");
       std::printf("  \"checksum\": %.6g\n}\n", checksum);
@@ -150,6 +156,7 @@ int main(int argc, char** argv) {
                 c.name.c_str(), static_cast<long long>(runs), c.variants.size(), c.duration(), repeats,
                 std::thread::hardware_concurrency(), load);
     std::printf("  %-34s %12s %14s %12s\n", "", "runs/s", "ms per run", "cpu s");
+    std::printf("  %-34s %12s %14.2f\n", ("single run of " + c.base.name).c_str(), "", single_ms);
     std::printf("  %-34s %12.2f %14.2f %12.3f\n", "direct (ClosedLoop, as fcs-sim)", 1e3 / direct_per_run_ms / static_cast<double>(c.variants.size()),
                 direct_per_run_ms, median(direct_cpu));
     std::printf("  %-34s %12.2f %14.2f %12.3f\n", "campaign, 1 thread", rate_1, per_run_1_ms, median(cpu_1));
@@ -161,6 +168,8 @@ int main(int argc, char** argv) {
     std::printf("  cpu s %d threads / 1 thread        %.3f   (1.0: threads add no work; load average %.2f on %u CPUs)\n", threads_max,
                 work_ratio, load, std::thread::hardware_concurrency());
     std::printf("  campaign / direct time per run     %.3f   (the campaign's own cost: sampling, scenarios, envelope)\n", overhead);
+    std::printf("  campaign per run / single base run %.3f   (dispersed runs and variants differ from the base in cost)\n",
+                per_run_1_ms / single_ms);
     std::printf("  real-time factor per core, direct  %.0fx   (target >= 1000x: %s)\n", rtf_per_core, rtf_met ? "met" : "NOT met");
     std::printf("  real-time factor per core, campaign %.0fx\n", rtf_campaign_per_core);
     return 0;
