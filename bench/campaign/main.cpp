@@ -77,7 +77,8 @@ int main(int argc, char** argv) {
   app.add_option("--campaign", campaign_file, "campaign file (default: config/campaigns/deadzone.yaml)");
   app.add_option("--runs", runs, "runs per measurement (each flown with every variant)")->check(CLI::Range(1, 100000));
   app.add_option("--repeats", repeats, "measurements of each kind; medians are reported")->check(CLI::Range(1, 100));
-  app.add_option("--threads-max", threads_max, "the multi-threaded measurement's thread count")->check(CLI::Range(2, 1024));
+  app.add_option("--threads-max", threads_max, "the multi-threaded measurement's thread count")
+      ->check(CLI::Range(2, 1024));
   app.add_flag("--json", json, "print one JSON object");
   CLI11_PARSE(app, argc, argv);
 
@@ -113,10 +114,12 @@ int main(int argc, char** argv) {
       direct_wall.push_back(d.wall_s);
       direct_cpu.push_back(d.cpu_s);
       // 2. The campaign on 1 and on threads_max threads, alternated so that load drifts hit both.
-      const Timing one = timed([&] { checksum += static_cast<double>(fcs::campaign::fly_runs(c, seed, 0, runs, 1).size()); });
+      const Timing one =
+          timed([&] { checksum += static_cast<double>(fcs::campaign::fly_runs(c, seed, 0, runs, 1).size()); });
       wall_1.push_back(one.wall_s);
       cpu_1.push_back(one.cpu_s);
-      const Timing many = timed([&] { checksum += static_cast<double>(fcs::campaign::fly_runs(c, seed, 0, runs, threads_max).size()); });
+      const Timing many = timed(
+          [&] { checksum += static_cast<double>(fcs::campaign::fly_runs(c, seed, 0, runs, threads_max).size()); });
       wall_n.push_back(many.wall_s);
       cpu_n.push_back(many.cpu_s);
     }
@@ -135,42 +138,60 @@ int main(int argc, char** argv) {
     const bool speedup_met = speedup >= 1.8, rtf_met = rtf_per_core >= 1000.0;
 
     if (json) {
-      std::printf("{\n  \"campaign\": \"%s\", \"runs\": %lld, \"variants\": %zu, \"duration_s\": %g, \"repeats\": %d,\n", c.name.c_str(),
-                  static_cast<long long>(runs), c.variants.size(), c.duration(), repeats);
-      std::printf("  \"machine\": {\"cpus\": %u, \"load_avg_1min_at_end\": %.2f},\n", std::thread::hardware_concurrency(), load);
-      std::printf("  \"base_scenario_single_run\": {\"scenario\": \"%s\", \"ms\": %.3f},\n", c.base.name.c_str(), single_ms);
-      std::printf("  \"direct\": {\"per_run_ms\": %.3f, \"cpu_per_run_ms\": %.3f, \"real_time_factor_per_core\": %.1f},\n", direct_per_run_ms,
-                  direct_cpu_per_run_ms, rtf_per_core);
-      std::printf("  \"campaign_1_thread\": {\"runs_per_s\": %.3f, \"per_run_ms\": %.3f, \"real_time_factor_per_core\": %.1f},\n", rate_1,
-                  per_run_1_ms, rtf_campaign_per_core);
-      std::printf("  \"campaign_%d_threads\": {\"runs_per_s\": %.3f, \"cpu_s_median\": %.3f, \"cpu_s_1_thread_median\": %.3f},\n", threads_max,
-                  rate_n, median(cpu_n), median(cpu_1));
-      std::printf("  \"speedup\": %.3f, \"work_ratio\": %.4f, \"overhead\": %.4f, \"per_run_vs_single_run\": %.4f,\n", speedup,
-                  work_ratio, overhead, per_run_1_ms / single_ms);
-      std::printf("  \"targets\": {\"speedup_ge_1.8\": %s, \"real_time_factor_per_core_ge_1000\": %s},\n", speedup_met ? "true" : "false",
-                  rtf_met ? "true" : "false");
+      std::printf(
+          "{\n  \"campaign\": \"%s\", \"runs\": %lld, \"variants\": %zu, \"duration_s\": %g, \"repeats\": %d,\n",
+          c.name.c_str(), static_cast<long long>(runs), c.variants.size(), c.duration(), repeats);
+      std::printf("  \"machine\": {\"cpus\": %u, \"load_avg_1min_at_end\": %.2f},\n",
+                  std::thread::hardware_concurrency(), load);
+      std::printf("  \"base_scenario_single_run\": {\"scenario\": \"%s\", \"ms\": %.3f},\n", c.base.name.c_str(),
+                  single_ms);
+      std::printf(
+          "  \"direct\": {\"per_run_ms\": %.3f, \"cpu_per_run_ms\": %.3f, \"real_time_factor_per_core\": %.1f},\n",
+          direct_per_run_ms, direct_cpu_per_run_ms, rtf_per_core);
+      std::printf(
+          "  \"campaign_1_thread\": {\"runs_per_s\": %.3f, \"per_run_ms\": %.3f, \"real_time_factor_per_core\": "
+          "%.1f},\n",
+          rate_1, per_run_1_ms, rtf_campaign_per_core);
+      std::printf(
+          "  \"campaign_%d_threads\": {\"runs_per_s\": %.3f, \"cpu_s_median\": %.3f, \"cpu_s_1_thread_median\": "
+          "%.3f},\n",
+          threads_max, rate_n, median(cpu_n), median(cpu_1));
+      std::printf("  \"speedup\": %.3f, \"work_ratio\": %.4f, \"overhead\": %.4f, \"per_run_vs_single_run\": %.4f,\n",
+                  speedup, work_ratio, overhead, per_run_1_ms / single_ms);
+      std::printf("  \"targets\": {\"speedup_ge_1.8\": %s, \"real_time_factor_per_core_ge_1000\": %s},\n",
+                  speedup_met ? "true" : "false", rtf_met ? "true" : "false");
       std::printf("  \"checksum\": %.6g\n}\n", checksum);
       return 0;
     }
-    std::printf("fcs-bench-campaign: %s, %lld runs x %zu variants of %.1f s, %d repeats (medians); %u CPUs, load %.2f at the end\n\n",
-                c.name.c_str(), static_cast<long long>(runs), c.variants.size(), c.duration(), repeats,
-                std::thread::hardware_concurrency(), load);
+    std::printf(
+        "fcs-bench-campaign: %s, %lld runs x %zu variants of %.1f s, %d repeats (medians); %u CPUs, load %.2f at the "
+        "end\n\n",
+        c.name.c_str(), static_cast<long long>(runs), c.variants.size(), c.duration(), repeats,
+        std::thread::hardware_concurrency(), load);
     std::printf("  %-34s %12s %14s %12s\n", "", "runs/s", "ms per run", "cpu s");
     std::printf("  %-34s %12s %14.2f\n", ("single run of " + c.base.name).c_str(), "", single_ms);
-    std::printf("  %-34s %12.2f %14.2f %12.3f\n", "direct (ClosedLoop, as fcs-sim)", 1e3 / direct_per_run_ms / static_cast<double>(c.variants.size()),
-                direct_per_run_ms, median(direct_cpu));
+    std::printf("  %-34s %12.2f %14.2f %12.3f\n", "direct (ClosedLoop, as fcs-sim)",
+                1e3 / direct_per_run_ms / static_cast<double>(c.variants.size()), direct_per_run_ms,
+                median(direct_cpu));
     std::printf("  %-34s %12.2f %14.2f %12.3f\n", "campaign, 1 thread", rate_1, per_run_1_ms, median(cpu_1));
     char label[64];
     std::snprintf(label, sizeof label, "campaign, %d threads", threads_max);
     std::printf("  %-34s %12.2f %14.2f %12.3f\n\n", label, rate_n, 1e3 * median(wall_n) / variant_runs, median(cpu_n));
-    std::printf("  (a run is one dispersed draw flown with all %zu variants; ms per run is per variant-run)\n\n", c.variants.size());
-    std::printf("  speedup %d threads / 1 thread      %.2fx   (target >= 1.8x: %s)\n", threads_max, speedup, speedup_met ? "met" : "NOT met");
-    std::printf("  cpu s %d threads / 1 thread        %.3f   (1.0: threads add no work; load average %.2f on %u CPUs)\n", threads_max,
-                work_ratio, load, std::thread::hardware_concurrency());
-    std::printf("  campaign / direct time per run     %.3f   (the campaign's own cost: sampling, scenarios, envelope)\n", overhead);
-    std::printf("  campaign per run / single base run %.3f   (dispersed runs and variants differ from the base in cost)\n",
-                per_run_1_ms / single_ms);
-    std::printf("  real-time factor per core, direct  %.0fx   (target >= 1000x: %s)\n", rtf_per_core, rtf_met ? "met" : "NOT met");
+    std::printf("  (a run is one dispersed draw flown with all %zu variants; ms per run is per variant-run)\n\n",
+                c.variants.size());
+    std::printf("  speedup %d threads / 1 thread      %.2fx   (target >= 1.8x: %s)\n", threads_max, speedup,
+                speedup_met ? "met" : "NOT met");
+    std::printf(
+        "  cpu s %d threads / 1 thread        %.3f   (1.0: threads add no work; load average %.2f on %u CPUs)\n",
+        threads_max, work_ratio, load, std::thread::hardware_concurrency());
+    std::printf(
+        "  campaign / direct time per run     %.3f   (the campaign's own cost: sampling, scenarios, envelope)\n",
+        overhead);
+    std::printf(
+        "  campaign per run / single base run %.3f   (dispersed runs and variants differ from the base in cost)\n",
+        per_run_1_ms / single_ms);
+    std::printf("  real-time factor per core, direct  %.0fx   (target >= 1000x: %s)\n", rtf_per_core,
+                rtf_met ? "met" : "NOT met");
     std::printf("  real-time factor per core, campaign %.0fx\n", rtf_campaign_per_core);
     return 0;
   } catch (const std::exception& e) {

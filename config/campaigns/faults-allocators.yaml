@@ -3,12 +3,12 @@
 # measured there at t = 8 s on nominal runs) kept when the fault and the aircraft vary?
 # Every distribution is in the unit its parameter's name ends with. docs/CAMPAIGNS.md runs it 1000 times.
 name: faults-allocators
-description: a random surface fault per run on paper-deadzone, pseudo_inverse vs wls vs wls_fault_tolerant (both with reconfiguration)
+description: a random surface fault per run on paper-deadzone, wls_fault_tolerant vs wls (both reconfiguring) vs pseudo_inverse
 base_scenario: paper-deadzone
 variants:                              # paired differences are against the first
-  - {name: pseudo_inverse, allocator: pseudo_inverse, reconfiguration: false}
-  - {name: wls, allocator: wls, reconfiguration: true}
   - {name: wls_fault_tolerant, allocator: wls_fault_tolerant, reconfiguration: true}
+  - {name: wls, allocator: wls, reconfiguration: true}
+  - {name: pseudo_inverse, allocator: pseudo_inverse, reconfiguration: false}
 dispersions:
   aircraft.Z_gamma_scale.r: {distribution: uniform, min: 0.5, max: 1.5}     # SPEC A1's yaw row
   aircraft.uncertainty_f_delta.gain: {distribution: uniform, min: -0.24, max: 0.0}

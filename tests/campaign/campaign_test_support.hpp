@@ -28,7 +28,9 @@ class ConfigCopy {
     }
   }
   const std::filesystem::path& path() const { return dir_.path(); }
-  std::string campaign(const std::string& name) const { return (dir_.path() / "campaigns" / (name + ".yaml")).string(); }
+  std::string campaign(const std::string& name) const {
+    return (dir_.path() / "campaigns" / (name + ".yaml")).string();
+  }
 
  private:
   TempDir dir_;
@@ -42,12 +44,14 @@ void expect_same_matrix(const A& a, const B& b, const std::string& what) {
   ASSERT_EQ(a.cols(), b.cols()) << what;
   for (int i = 0; i < a.rows(); ++i) {
     for (int j = 0; j < a.cols(); ++j) {
-      EXPECT_TRUE(same_bits(a(i, j), b(i, j))) << what << "(" << i << ", " << j << "): " << a(i, j) << " vs " << b(i, j);
+      EXPECT_TRUE(same_bits(a(i, j), b(i, j)))
+          << what << "(" << i << ", " << j << "): " << a(i, j) << " vs " << b(i, j);
     }
   }
 }
 
-#define FCS_EXPECT_SAME(a, b, what) EXPECT_TRUE(::fcs::test::same_bits((a), (b))) << (what) << ": " << (a) << " vs " << (b)
+#define FCS_EXPECT_SAME(a, b, what) \
+  EXPECT_TRUE(::fcs::test::same_bits((a), (b))) << (what) << ": " << (a) << " vs " << (b)
 
 // Everything a run depends on, compared bit for bit (names too; source_file is where it was read).
 inline void expect_same_scenario(const Scenario& a, const Scenario& b) {
@@ -77,7 +81,8 @@ inline void expect_same_scenario(const Scenario& a, const Scenario& b) {
   FCS_EXPECT_SAME(a.actuator.deadzone_left_rad, b.actuator.deadzone_left_rad, "deadzone_left_rad");
   FCS_EXPECT_SAME(a.actuator.backlash_right_rad, b.actuator.backlash_right_rad, "backlash_right_rad");
   FCS_EXPECT_SAME(a.actuator.backlash_left_rad, b.actuator.backlash_left_rad, "backlash_left_rad");
-  FCS_EXPECT_SAME(a.actuator.backlash_initial_output_rad, b.actuator.backlash_initial_output_rad, "backlash_initial_output_rad");
+  FCS_EXPECT_SAME(a.actuator.backlash_initial_output_rad, b.actuator.backlash_initial_output_rad,
+                  "backlash_initial_output_rad");
   FCS_EXPECT_SAME(a.actuator.lag_time_constant_s, b.actuator.lag_time_constant_s, "lag_time_constant_s");
 
   EXPECT_EQ(a.allocator.name, b.allocator.name);

@@ -72,7 +72,7 @@ TEST(CampaignRandom, AStreamIsAFunctionOfSeedRunAndNameAlone) {
 
 // The streams are part of a campaign's definition: changing them changes every campaign's runs.
 TEST(CampaignRandom, StreamValuesAreFixed) {
-  EXPECT_EQ(mix64(0), 0xE220A8397B1DCDAFull);  // SplitMix64's first output for state 0 (published value)
+  EXPECT_EQ(mix64(0), 0xE220A8397B1DCDAFull);      // SplitMix64's first output for state 0 (published value)
   EXPECT_EQ(fnv1a64("a"), 0xAF63DC4C8601EC8Cull);  // FNV-1a 64 test vector
   // Computed independently (Python, the same definition).
   RandomStream r(1, 0, "actuator.slope");
@@ -152,13 +152,16 @@ TEST_F(CampaignRuns, ZeroDispersionReproducesFcsSim) {
   const std::string scenarios[2] = {"paper-deadzone", "paper-deadzone-baseline"};
   RunMetrics direct[2];
   for (int v = 0; v < 2; ++v) {
-    direct[v] = fly_like_fcs_sim(config::load_scenario((config_.path() / "scenarios" / (scenarios[v] + ".yaml")).string()));
+    direct[v] =
+        fly_like_fcs_sim(config::load_scenario((config_.path() / "scenarios" / (scenarios[v] + ".yaml")).string()));
   }
   for (std::int64_t run = 0; run < 2; ++run) {
     const RunResult r = fly_run(c, 5, run);
     for (int v = 0; v < 2; ++v) {
-      ASSERT_TRUE(r.variants[static_cast<std::size_t>(v)].error.empty()) << r.variants[static_cast<std::size_t>(v)].error;
-      EXPECT_EQ(io::metrics_to_json(r.variants[static_cast<std::size_t>(v)].metrics, "x"), io::metrics_to_json(direct[v], "x"))
+      ASSERT_TRUE(r.variants[static_cast<std::size_t>(v)].error.empty())
+          << r.variants[static_cast<std::size_t>(v)].error;
+      EXPECT_EQ(io::metrics_to_json(r.variants[static_cast<std::size_t>(v)].metrics, "x"),
+                io::metrics_to_json(direct[v], "x"))
           << "run " << run << ", " << scenarios[v];
     }
   }
@@ -318,8 +321,8 @@ TEST_F(CampaignRuns, SummaryAgreesWithRunsCsv) {
       std::sort(sorted.begin(), sorted.end());
       const YAML::Node s = pv["metrics"][metric];
       EXPECT_EQ(s["mean"].as<double>(), sum / static_cast<double>(runs)) << metric;
-      EXPECT_EQ(s["p50"].as<double>(), sorted[7]) << metric;    // nearest rank: ceil(0.50 * 16) = 8th
-      EXPECT_EQ(s["p95"].as<double>(), sorted[15]) << metric;   // ceil(0.95 * 16) = 16th
+      EXPECT_EQ(s["p50"].as<double>(), sorted[7]) << metric;   // nearest rank: ceil(0.50 * 16) = 8th
+      EXPECT_EQ(s["p95"].as<double>(), sorted[15]) << metric;  // ceil(0.95 * 16) = 16th
       EXPECT_EQ(s["max"].as<double>(), sorted[15]) << metric;
     }
     // Worst by rms.alpha_deg: the largest first, each pointing at its tree.

@@ -27,7 +27,8 @@ using Clock = std::chrono::steady_clock;
 // Runs/s and ETA on stderr: a redrawn bar on a terminal, a line every 10 % otherwise.
 class Progress {
  public:
-  Progress(std::int64_t total, bool quiet) : total_(total), quiet_(quiet), tty_(isatty(STDERR_FILENO) != 0), start_(Clock::now()) {}
+  Progress(std::int64_t total, bool quiet)
+      : total_(total), quiet_(quiet), tty_(isatty(STDERR_FILENO) != 0), start_(Clock::now()) {}
   void update(std::int64_t done) {
     if (quiet_) return;
     const auto now = Clock::now();
@@ -66,7 +67,8 @@ int run_plots(const std::string& dir) {
   const fs::path self = fs::read_symlink("/proc/self/exe", ec);
   const fs::path script = self.parent_path() / "fcs-campaign-plot";
   if (ec || !fs::exists(script)) {
-    std::fprintf(stderr, "fcs-campaign: no plot script at %s (run with --no-plots to skip the plots)\n", script.c_str());
+    std::fprintf(stderr, "fcs-campaign: no plot script at %s (run with --no-plots to skip the plots)\n",
+                 script.c_str());
     return 1;
   }
   const pid_t pid = fork();
@@ -79,7 +81,8 @@ int run_plots(const std::string& dir) {
   int status = 0;
   waitpid(pid, &status, 0);
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    std::fprintf(stderr, "fcs-campaign: %s %s failed; runs.csv and summary.json are written\n", script.c_str(), dir.c_str());
+    std::fprintf(stderr, "fcs-campaign: %s %s failed; runs.csv and summary.json are written\n", script.c_str(),
+                 dir.c_str());
     return 1;
   }
   return 0;
@@ -133,11 +136,14 @@ int main(int argc, char** argv) {
     }
 
     if (campaign_file.empty() || out_dir.empty() || app.count("--runs") == 0 || app.count("--seed") == 0) {
-      std::fprintf(stderr, "fcs-campaign: --campaign FILE, --runs N, --seed S and --out DIR are required (or: fcs-campaign merge DIR... --out DIR)\n");
+      std::fprintf(stderr,
+                   "fcs-campaign: --campaign FILE, --runs N, --seed S and --out DIR are required (or: fcs-campaign "
+                   "merge DIR... --out DIR)\n");
       return 2;
     }
     if (runs < 1 || runs > 1000000000) {
-      std::fprintf(stderr, "fcs-campaign: --runs: expected a whole number in [1, 1e9], got %lld\n", static_cast<long long>(runs));
+      std::fprintf(stderr, "fcs-campaign: --runs: expected a whole number in [1, 1e9], got %lld\n",
+                   static_cast<long long>(runs));
       return 2;
     }
     int shard_index = 0, shard_count = 1;
@@ -146,7 +152,8 @@ int main(int argc, char** argv) {
       const std::regex pattern("^([0-9]{1,9})/([0-9]{1,9})$");
       if (!std::regex_match(shard_text, m, pattern) || std::stoi(m[2]) < 1 || std::stoi(m[1]) >= std::stoi(m[2]) ||
           std::stoll(m[2]) > runs) {
-        std::fprintf(stderr, "fcs-campaign: --shard: expected i/N with 0 <= i < N <= runs, got '%s'\n", shard_text.c_str());
+        std::fprintf(stderr, "fcs-campaign: --shard: expected i/N with 0 <= i < N <= runs, got '%s'\n",
+                     shard_text.c_str());
         return 2;
       }
       shard_index = std::stoi(m[1]);
@@ -177,9 +184,10 @@ int main(int argc, char** argv) {
     if (shard_count == 1) fcs::campaign::write_summary(out_dir, c, info);
     if (!quiet) {
       const double n = static_cast<double>(info.last - info.first);
-      std::printf("%s: %lld runs x %zu variants (%.1f s sim each) in %.2f s on %d threads: %.1f runs/s, %.0fx real time\n",
-                  c.name.c_str(), static_cast<long long>(info.last - info.first), c.variants.size(), c.duration(), wall_s,
-                  threads, n / wall_s, n * static_cast<double>(c.variants.size()) * c.duration() / wall_s);
+      std::printf(
+          "%s: %lld runs x %zu variants (%.1f s sim each) in %.2f s on %d threads: %.1f runs/s, %.0fx real time\n",
+          c.name.c_str(), static_cast<long long>(info.last - info.first), c.variants.size(), c.duration(), wall_s,
+          threads, n / wall_s, n * static_cast<double>(c.variants.size()) * c.duration() / wall_s);
       std::size_t errors = 0;
       for (const auto& r : results) {
         for (const auto& v : r.variants) errors += v.error.empty() ? 0 : 1;

@@ -64,8 +64,8 @@ std::string preset_file(const Doc& d, const YAML::Node& map, const std::string& 
     if (e.path().extension() == ".yaml") names.push_back(e.path().stem().string());
   }
   std::sort(names.begin(), names.end());
-  d.fail_msg(full, "unknown " + kind + " preset '" + name + "' (no file " + file.string() + "; known: " +
-                       (names.empty() ? std::string("none") : list_names(names)) + ")");
+  d.fail_msg(full, "unknown " + kind + " preset '" + name + "' (no file " + file.string() +
+                       "; known: " + (names.empty() ? std::string("none") : list_names(names)) + ")");
 }
 
 // ---- distributions
@@ -82,8 +82,7 @@ struct ParsedDistribution {
   std::vector<SupportPoint> support;  // numbers: the bounds (uniform, normal), every value (choice), the value (fixed)
 };
 
-const char* const kDistributionExpected =
-    "a number or a mapping {distribution: uniform | normal | choice, ...}";
+const char* const kDistributionExpected = "a number or a mapping {distribution: uniform | normal | choice, ...}";
 
 // names: the allowed names for a distribution of names (nullptr: numbers).
 ParsedDistribution parse_distribution(const Doc& d, const YAML::Node& n, const std::string& key,
@@ -124,7 +123,8 @@ ParsedDistribution parse_distribution(const Doc& d, const YAML::Node& n, const s
     }
     dist.min = d.number(n, key, "min");
     dist.max = d.number(n, key, "max");
-    if (!(dist.max > dist.min)) d.fail(Doc::join(key, "max"), "a number greater than min (" + n["min"].Scalar() + ")", n["max"]);
+    if (!(dist.max > dist.min))
+      d.fail(Doc::join(key, "max"), "a number greater than min (" + n["min"].Scalar() + ")", n["max"]);
     if (kind == "normal") {
       const double mass = normal_mass(dist.mean, dist.sigma, dist.min, dist.max);
       if (!(mass >= kMinNormalMass)) {
@@ -140,7 +140,8 @@ ParsedDistribution parse_distribution(const Doc& d, const YAML::Node& n, const s
   dist.kind = DistributionKind::kChoice;
   const YAML::Node values = d.child(n, key, "values");
   const std::string values_key = Doc::join(key, "values");
-  if (!values.IsSequence() || values.size() == 0) d.fail(values_key, names ? "a non-empty list of names" : "a non-empty list of numbers", values);
+  if (!values.IsSequence() || values.size() == 0)
+    d.fail(values_key, names ? "a non-empty list of names" : "a non-empty list of numbers", values);
   for (std::size_t i = 0; i < values.size(); ++i) {
     const std::string k = values_key + "[" + std::to_string(i) + "]";
     if (names) {
@@ -154,7 +155,8 @@ ParsedDistribution parse_distribution(const Doc& d, const YAML::Node& n, const s
   if (n["weights"].IsDefined()) {
     const YAML::Node w = n["weights"];
     const std::string wk = Doc::join(key, "weights");
-    if (!w.IsSequence() || w.size() != count) d.fail(wk, "a list of " + std::to_string(count) + " weights (one per value)", w);
+    if (!w.IsSequence() || w.size() != count)
+      d.fail(wk, "a list of " + std::to_string(count) + " weights (one per value)", w);
     for (std::size_t i = 0; i < count; ++i) {
       const std::string k = wk + "[" + std::to_string(i) + "]";
       const double v = d.to_number(w[i], k);
@@ -193,8 +195,12 @@ struct Range {
   std::function<bool(double)> ok;
 };
 
-Range any_number() { return {"a finite number", [](double) { return true; }}; }
-Range positive(const std::string& what) { return {"a number > 0 (" + what + ")", [](double v) { return v > 0.0; }}; }
+Range any_number() {
+  return {"a finite number", [](double) { return true; }};
+}
+Range positive(const std::string& what) {
+  return {"a number > 0 (" + what + ")", [](double v) { return v > 0.0; }};
+}
 
 // The parameter a name stands for; a '*' in a row or surface position stands for every row or surface.
 struct NamePattern {
@@ -257,7 +263,8 @@ std::optional<NamePattern> parse_name(const std::string& name) {
     n.suffix_template = "aircraft.Z_gamma_scale.{row}";
     return n;
   }
-  if (p.size() == 3 && p[0] == "aircraft" && p[1] == "uncertainty_f_delta" && (p[2] == "gain" || p[2] == "yaw_factor")) {
+  if (p.size() == 3 && p[0] == "aircraft" && p[1] == "uncertainty_f_delta" &&
+      (p[2] == "gain" || p[2] == "yaw_factor")) {
     n.target = p[2] == "gain" ? Target::kFDeltaGain : Target::kFDeltaYawFactor;
     n.suffix_template = name;
     return n;
@@ -285,14 +292,13 @@ std::optional<NamePattern> parse_name(const std::string& name) {
     return n;
   }
   if (p.size() == 2 && p[0] == "actuator") {
-    static const std::pair<const char*, Target> kActuator[] = {
-        {"slope", Target::kSlope},
-        {"dead_zone_width_rad", Target::kDeadZoneWidth},
-        {"dead_zone_right_rad", Target::kDeadZoneRight},
-        {"dead_zone_left_rad", Target::kDeadZoneLeft},
-        {"backlash_gap_rad", Target::kBacklashGap},
-        {"backlash_right_rad", Target::kBacklashRight},
-        {"backlash_left_rad", Target::kBacklashLeft}};
+    static const std::pair<const char*, Target> kActuator[] = {{"slope", Target::kSlope},
+                                                               {"dead_zone_width_rad", Target::kDeadZoneWidth},
+                                                               {"dead_zone_right_rad", Target::kDeadZoneRight},
+                                                               {"dead_zone_left_rad", Target::kDeadZoneLeft},
+                                                               {"backlash_gap_rad", Target::kBacklashGap},
+                                                               {"backlash_right_rad", Target::kBacklashRight},
+                                                               {"backlash_left_rad", Target::kBacklashLeft}};
     for (const auto& [key, target] : kActuator) {
       if (p[1] == key) {
         n.target = target;
@@ -314,9 +320,11 @@ std::optional<NamePattern> parse_name(const std::string& name) {
     }
     return std::nullopt;
   }
-  if (p.size() == 2 && p[0].rfind("reference[", 0) == 0 && p[0].back() == ']' && (p[1] == "value_deg" || p[1] == "value_deg_s")) {
+  if (p.size() == 2 && p[0].rfind("reference[", 0) == 0 && p[0].back() == ']' &&
+      (p[1] == "value_deg" || p[1] == "value_deg_s")) {
     const std::string digits = p[0].substr(10, p[0].size() - 11);
-    if (digits.empty() || digits.size() > 6 || !std::all_of(digits.begin(), digits.end(), ::isdigit)) return std::nullopt;
+    if (digits.empty() || digits.size() > 6 || !std::all_of(digits.begin(), digits.end(), ::isdigit))
+      return std::nullopt;
     n.target = Target::kReferenceValue;
     n.row = std::stoi(digits);
     n.suffix_template = name;
@@ -344,8 +352,10 @@ Range range_of(Target t) {
       return positive("a factor on the nominal effectiveness; a scale cannot change its sign");
     case Target::kDisturbanceGain:
       return {"a number >= 0 (the disturbance amplitude d, eq. 49)", [](double v) { return v >= 0.0; }};
-    case Target::kRateLimit: return positive("a rate limit in deg/s");
-    case Target::kSlope: return positive("the actuator slope phi, eq. 6");
+    case Target::kRateLimit:
+      return positive("a rate limit in deg/s");
+    case Target::kSlope:
+      return positive("the actuator slope phi, eq. 6");
     case Target::kDeadZoneWidth:
     case Target::kDeadZoneRight:
     case Target::kDeadZoneLeft:
@@ -375,14 +385,22 @@ std::vector<std::string> touched(const Parameter& p) {
       for (int c = 0; c < kSurfaces; ++c) out.push_back(z(p.row, c));
       return out;
     }
-    case Target::kDeadZoneWidth: return {"dead_zone_right_rad", "dead_zone_left_rad"};
-    case Target::kDeadZoneRight: return {"dead_zone_right_rad"};
-    case Target::kDeadZoneLeft: return {"dead_zone_left_rad"};
-    case Target::kBacklashGap: return {"backlash_right_rad", "backlash_left_rad"};
-    case Target::kBacklashRight: return {"backlash_right_rad"};
-    case Target::kBacklashLeft: return {"backlash_left_rad"};
-    case Target::kFault: return {};
-    default: return {p.name};
+    case Target::kDeadZoneWidth:
+      return {"dead_zone_right_rad", "dead_zone_left_rad"};
+    case Target::kDeadZoneRight:
+      return {"dead_zone_right_rad"};
+    case Target::kDeadZoneLeft:
+      return {"dead_zone_left_rad"};
+    case Target::kBacklashGap:
+      return {"backlash_right_rad", "backlash_left_rad"};
+    case Target::kBacklashRight:
+      return {"backlash_right_rad"};
+    case Target::kBacklashLeft:
+      return {"backlash_left_rad"};
+    case Target::kFault:
+      return {};
+    default:
+      return {p.name};
   }
 }
 
@@ -393,27 +411,39 @@ struct FaultKey {
   FaultField field;
 };
 constexpr FaultKey kFaultKeys[] = {
-    {"surface", FaultField::kSurface},         {"type", FaultField::kType},
-    {"at_s", FaultField::kAtS},                {"duration_s", FaultField::kDurationS},
-    {"angle_deg", FaultField::kAngleDeg},      {"direction", FaultField::kDirection},
-    {"factor", FaultField::kFactor},           {"bias_deg", FaultField::kBiasDeg},
-    {"growth_deg", FaultField::kGrowthDeg},    {"amplitude_deg", FaultField::kAmplitudeDeg},
-    {"frequency_hz", FaultField::kFrequencyHz}, {"mode", FaultField::kMode},
+    {"surface", FaultField::kSurface},
+    {"type", FaultField::kType},
+    {"at_s", FaultField::kAtS},
+    {"duration_s", FaultField::kDurationS},
+    {"angle_deg", FaultField::kAngleDeg},
+    {"direction", FaultField::kDirection},
+    {"factor", FaultField::kFactor},
+    {"bias_deg", FaultField::kBiasDeg},
+    {"growth_deg", FaultField::kGrowthDeg},
+    {"amplitude_deg", FaultField::kAmplitudeDeg},
+    {"frequency_hz", FaultField::kFrequencyHz},
+    {"mode", FaultField::kMode},
 };
 
 // The fault types that read a field (empty: every type).
 std::vector<FaultType> users_of(FaultField f) {
   switch (f) {
-    case FaultField::kAngleDeg: return {FaultType::kStuck};
-    case FaultField::kDirection: return {FaultType::kHardover};
-    case FaultField::kFactor: return {FaultType::kLossOfEffectiveness, FaultType::kRateDegradation};
-    case FaultField::kBiasDeg: return {FaultType::kBias};
-    case FaultField::kGrowthDeg: return {FaultType::kDeadzoneGrowth, FaultType::kBacklashGrowth};
+    case FaultField::kAngleDeg:
+      return {FaultType::kStuck};
+    case FaultField::kDirection:
+      return {FaultType::kHardover};
+    case FaultField::kFactor:
+      return {FaultType::kLossOfEffectiveness, FaultType::kRateDegradation};
+    case FaultField::kBiasDeg:
+      return {FaultType::kBias};
+    case FaultField::kGrowthDeg:
+      return {FaultType::kDeadzoneGrowth, FaultType::kBacklashGrowth};
     case FaultField::kAmplitudeDeg:
     case FaultField::kFrequencyHz:
     case FaultField::kMode:
       return {FaultType::kOscillation};
-    default: return {};
+    default:
+      return {};
   }
 }
 
@@ -423,12 +453,15 @@ std::vector<FaultField> required_by(FaultType t) {
     case FaultType::kLossOfEffectiveness:
     case FaultType::kRateDegradation:
       return {FaultField::kFactor};
-    case FaultType::kBias: return {FaultField::kBiasDeg};
+    case FaultType::kBias:
+      return {FaultField::kBiasDeg};
     case FaultType::kDeadzoneGrowth:
     case FaultType::kBacklashGrowth:
       return {FaultField::kGrowthDeg};
-    case FaultType::kOscillation: return {FaultField::kAmplitudeDeg, FaultField::kFrequencyHz, FaultField::kMode};
-    default: return {};
+    case FaultType::kOscillation:
+      return {FaultField::kAmplitudeDeg, FaultField::kFrequencyHz, FaultField::kMode};
+    default:
+      return {};
   }
 }
 
@@ -441,9 +474,9 @@ const char* fault_key_name(FaultField f) {
 
 std::vector<std::string> fault_type_names() {
   std::vector<std::string> out;
-  for (FaultType t : {FaultType::kStuck, FaultType::kHardover, FaultType::kFloat, FaultType::kLossOfEffectiveness,
-                      FaultType::kBias, FaultType::kRateDegradation, FaultType::kDeadzoneGrowth,
-                      FaultType::kBacklashGrowth, FaultType::kOscillation}) {
+  for (FaultType t :
+       {FaultType::kStuck, FaultType::kHardover, FaultType::kFloat, FaultType::kLossOfEffectiveness, FaultType::kBias,
+        FaultType::kRateDegradation, FaultType::kDeadzoneGrowth, FaultType::kBacklashGrowth, FaultType::kOscillation}) {
     out.push_back(fault_type_name(t));
   }
   return out;
@@ -485,7 +518,8 @@ const std::vector<MetricField>& metric_fields() {
     std::vector<MetricField> f;
     f.push_back({"steps", MetricKind::kCount});
     for (const char* g : {"rms", "max_abs"}) {
-      for (const char* a : {"alpha_deg", "beta_deg", "p_deg_s"}) f.push_back({std::string(g) + "." + a, MetricKind::kReal});
+      for (const char* a : {"alpha_deg", "beta_deg", "p_deg_s"})
+        f.push_back({std::string(g) + "." + a, MetricKind::kReal});
     }
     for (const char* g : {"total_variation_deg", "saturation_fraction"}) {
       for (auto s : kSurfaceNames) f.push_back({std::string(g) + "." + std::string(s), MetricKind::kReal});
@@ -500,22 +534,34 @@ const std::vector<MetricField>& metric_fields() {
 
 double metric_value(const RunMetrics& m, std::size_t field) {
   switch (field) {
-    case 0: return static_cast<double>(m.steps);
-    case 1: return m.rms_alpha_deg;
-    case 2: return m.rms_beta_deg;
-    case 3: return m.rms_p_deg_s;
-    case 4: return m.max_abs_alpha_deg;
-    case 5: return m.max_abs_beta_deg;
-    case 6: return m.max_abs_p_deg_s;
-    default: break;
+    case 0:
+      return static_cast<double>(m.steps);
+    case 1:
+      return m.rms_alpha_deg;
+    case 2:
+      return m.rms_beta_deg;
+    case 3:
+      return m.rms_p_deg_s;
+    case 4:
+      return m.max_abs_alpha_deg;
+    case 5:
+      return m.max_abs_beta_deg;
+    case 6:
+      return m.max_abs_p_deg_s;
+    default:
+      break;
   }
   if (field >= 7 && field < 7 + kSurfaces) return m.total_variation_deg[field - 7];
   if (field >= 7 + kSurfaces && field < 7 + 2 * kSurfaces) return m.saturation_fraction[field - 7 - kSurfaces];
   switch (field - 7 - 2 * kSurfaces) {
-    case 0: return m.allocation_error_rms;
-    case 1: return static_cast<double>(m.deadline_misses);
-    case 2: return m.bounded ? 1.0 : 0.0;
-    default: break;
+    case 0:
+      return m.allocation_error_rms;
+    case 1:
+      return static_cast<double>(m.deadline_misses);
+    case 2:
+      return m.bounded ? 1.0 : 0.0;
+    default:
+      break;
   }
   return std::nan("");
 }
@@ -531,12 +577,14 @@ int metric_index(const std::string& name) {
 Campaign load_campaign(const std::string& path) {
   const Doc d(path);
   const YAML::Node& r = d.root();
-  d.only_keys(r, "", {"name", "description", "base_scenario", "duration_s", "variants", "dispersions", "faults",
-                      "envelope_period_s", "departure", "worst"});
+  d.only_keys(r, "",
+              {"name", "description", "base_scenario", "duration_s", "variants", "dispersions", "faults",
+               "envelope_period_s", "departure", "worst"});
   Campaign c;
   c.source_file = path;
   c.name = d.string(r, "", "name");
-  if (!std::all_of(c.name.begin(), c.name.end(), [](char ch) { return std::isalnum(static_cast<unsigned char>(ch)) || ch == '-' || ch == '_'; })) {
+  if (!std::all_of(c.name.begin(), c.name.end(),
+                   [](char ch) { return std::isalnum(static_cast<unsigned char>(ch)) || ch == '-' || ch == '_'; })) {
     d.fail("name", "a name of letters, digits, '-' and '_' (it names files)", r["name"]);
   }
   if (r["description"].IsDefined()) c.description = d.string(r, "", "description");
@@ -564,7 +612,8 @@ Campaign load_campaign(const std::string& path) {
     const double n = dur / c.base.step_s;
     if (!(n <= 1e9)) d.fail("duration_s", "at most 1e9 steps of the base scenario's step_s", r["duration_s"]);
     if (std::abs(n - std::round(n)) > 1e-6 || n < 1.0) {
-      d.fail("duration_s", "a whole number of steps of the base scenario's step_s (" + fmt_g(c.base.step_s) + " s)", r["duration_s"]);
+      d.fail("duration_s", "a whole number of steps of the base scenario's step_s (" + fmt_g(c.base.step_s) + " s)",
+             r["duration_s"]);
     }
     c.duration_s = dur;
   }
@@ -573,7 +622,8 @@ Campaign load_campaign(const std::string& path) {
   // Variants.
   {
     const YAML::Node list = d.child(r, "", "variants");
-    if (!list.IsSequence() || list.size() == 0) d.fail("variants", "a non-empty list of {name, controller, allocator, reconfiguration}", list);
+    if (!list.IsSequence() || list.size() == 0)
+      d.fail("variants", "a non-empty list of {name, controller, allocator, reconfiguration}", list);
     const YAML::Node base_doc = YAML::LoadFile(c.base_scenario_file);
     for (std::size_t i = 0; i < list.size(); ++i) {
       const std::string pre = "variants[" + std::to_string(i) + "]";
@@ -582,11 +632,14 @@ Campaign load_campaign(const std::string& path) {
       d.only_keys(e, pre, {"name", "controller", "allocator", "reconfiguration"});
       Variant v;
       v.name = d.string(e, pre, "name");
-      if (!std::all_of(v.name.begin(), v.name.end(), [](char ch) { return std::isalnum(static_cast<unsigned char>(ch)) || ch == '-' || ch == '_'; })) {
+      if (!std::all_of(v.name.begin(), v.name.end(), [](char ch) {
+            return std::isalnum(static_cast<unsigned char>(ch)) || ch == '-' || ch == '_';
+          })) {
         d.fail(pre + ".name", "a name of letters, digits, '-' and '_' (it names columns and directories)", e["name"]);
       }
       for (std::size_t j = 0; j < c.variants.size(); ++j) {
-        if (c.variants[j].name == v.name) d.fail_msg(pre + ".name", "'" + v.name + "' is already the name of variants[" + std::to_string(j) + "]");
+        if (c.variants[j].name == v.name)
+          d.fail_msg(pre + ".name", "'" + v.name + "' is already the name of variants[" + std::to_string(j) + "]");
       }
       if (e["controller"].IsDefined()) {
         v.controller = d.string(e, pre, "controller");
@@ -602,7 +655,8 @@ Campaign load_campaign(const std::string& path) {
         v.allocator = base_doc["allocator"].Scalar();
         v.allocator_file = (root / "allocators" / (v.allocator + ".yaml")).string();
       }
-      v.reconfiguration = e["reconfiguration"].IsDefined() ? d.boolean(e, pre, "reconfiguration") : c.base.allocator.reconfiguration;
+      v.reconfiguration =
+          e["reconfiguration"].IsDefined() ? d.boolean(e, pre, "reconfiguration") : c.base.allocator.reconfiguration;
       v.controller_config = config::load_controller(v.controller_file);
       v.controller_config.name = v.controller;
       v.allocator_config = config::load_allocator(v.allocator_file);
@@ -621,7 +675,8 @@ Campaign load_campaign(const std::string& path) {
       const std::string name = d.key_name(kv.first, "dispersions");
       const std::string key = "dispersions." + name;
       const auto pattern = parse_name(name);
-      if (!pattern) d.fail_msg(key, std::string("not a parameter that can be dispersed (known: ") + kKnownParameters + ")");
+      if (!pattern)
+        d.fail_msg(key, std::string("not a parameter that can be dispersed (known: ") + kKnownParameters + ")");
       const ParsedDistribution dist = parse_distribution(d, kv.second, key, nullptr);
       check_support(d, dist, range_of(pattern->target).expected, range_of(pattern->target).ok);
       const int row_lo = pattern->row < 0 ? 0 : pattern->row, row_hi = pattern->row < 0 ? kStates - 1 : pattern->row;
@@ -632,7 +687,10 @@ Campaign load_campaign(const std::string& path) {
           p.name = concrete_name(*pattern, row, col);
           p.key = key;
           p.target = pattern->target;
-          p.row = pattern->has_row || pattern->target == Target::kInitialState || pattern->target == Target::kReferenceValue ? row : 0;
+          p.row =
+              pattern->has_row || pattern->target == Target::kInitialState || pattern->target == Target::kReferenceValue
+                  ? row
+                  : 0;
           p.col = pattern->has_col ? col : 0;
           p.distribution = dist.dist;
           parsed.emplace_back(std::move(p), dist);
@@ -651,23 +709,29 @@ Campaign load_campaign(const std::string& path) {
       }
       owners.emplace_back(t, p.key);
     }
-    const bool dz = p.target == Target::kDeadZoneWidth || p.target == Target::kDeadZoneRight || p.target == Target::kDeadZoneLeft;
-    const bool bl = p.target == Target::kBacklashGap || p.target == Target::kBacklashRight || p.target == Target::kBacklashLeft;
-    if ((dz && b.actuator.kind != NonlinearityKind::kDeadZone) || (bl && b.actuator.kind != NonlinearityKind::kBacklash)) {
+    const bool dz =
+        p.target == Target::kDeadZoneWidth || p.target == Target::kDeadZoneRight || p.target == Target::kDeadZoneLeft;
+    const bool bl =
+        p.target == Target::kBacklashGap || p.target == Target::kBacklashRight || p.target == Target::kBacklashLeft;
+    if ((dz && b.actuator.kind != NonlinearityKind::kDeadZone) ||
+        (bl && b.actuator.kind != NonlinearityKind::kBacklash)) {
       d.fail_msg(p.key, "the base scenario's actuator preset '" + b.actuator_preset_name + "' has no " +
                             (dz ? "dead zone" : "backlash") + " to disperse");
     }
     if (p.target == Target::kReferenceValue) {
       const auto& steps = b.reference.steps();
       if (p.row >= static_cast<int>(steps.size())) {
-        d.fail_msg(p.key, "the base scenario has " + std::to_string(steps.size()) + " reference steps (reference[0] to reference[" +
+        d.fail_msg(p.key, "the base scenario has " + std::to_string(steps.size()) +
+                              " reference steps (reference[0] to reference[" +
                               std::to_string(static_cast<int>(steps.size()) - 1) + "])");
       }
       const bool rate = steps[static_cast<std::size_t>(p.row)].axis == 2;
       if (rate != (p.name.size() > 6 && p.name.compare(p.name.size() - 6, 6, "_deg_s") == 0)) {
-        d.fail_msg(p.key, std::string("reference[") + std::to_string(p.row) + "] is a " +
-                              std::string(kReferenceNames[static_cast<std::size_t>(steps[static_cast<std::size_t>(p.row)].axis)]) +
-                              " step: its value is " + (rate ? "value_deg_s" : "value_deg"));
+        d.fail_msg(
+            p.key,
+            std::string("reference[") + std::to_string(p.row) + "] is a " +
+                std::string(kReferenceNames[static_cast<std::size_t>(steps[static_cast<std::size_t>(p.row)].axis)]) +
+                " step: its value is " + (rate ? "value_deg_s" : "value_deg"));
       }
     }
   }
@@ -689,10 +753,12 @@ Campaign load_campaign(const std::string& path) {
     const std::string surface(kSurfaceNames[si]);
     const double fs_pos = b.aircraft.limits[si].failsafe_position_rad;
     if (!(inner[si].hi_rad > inner[si].lo_rad)) {
-      d.fail_msg(lo_key.empty() ? hi_key : lo_key, "lets " + surface + "'s position_max_deg fall to or below its position_min_deg");
+      d.fail_msg(lo_key.empty() ? hi_key : lo_key,
+                 "lets " + surface + "'s position_max_deg fall to or below its position_min_deg");
     }
     if (fs_pos < inner[si].lo_rad || fs_pos > inner[si].hi_rad) {
-      d.fail_msg(lo_key.empty() ? hi_key : lo_key, "lets " + surface + "'s failsafe position (" + fmt_g(fs_pos * kDegPerRad) +
+      d.fail_msg(lo_key.empty() ? hi_key : lo_key, "lets " + surface + "'s failsafe position (" +
+                                                       fmt_g(fs_pos * kDegPerRad) +
                                                        " deg) fall outside its position limits");
     }
   }
@@ -710,8 +776,9 @@ Campaign load_campaign(const std::string& path) {
       const std::string pre = "faults[" + std::to_string(i) + "]";
       const YAML::Node e = list[i];
       if (!e.IsMap()) d.fail(pre, "a mapping {surface, type, at_s, ...}", e);
-      d.only_keys(e, pre, {"surface", "type", "at_s", "duration_s", "angle_deg", "direction", "factor", "bias_deg",
-                           "growth_deg", "amplitude_deg", "frequency_hz", "mode"});
+      d.only_keys(e, pre,
+                  {"surface", "type", "at_s", "duration_s", "angle_deg", "direction", "factor", "bias_deg",
+                   "growth_deg", "amplitude_deg", "frequency_hz", "mode"});
       auto make = [&](FaultField f, const ParsedDistribution& dist) {
         Parameter p;
         p.name = pre + "." + fault_key_name(f);
@@ -722,7 +789,8 @@ Campaign load_campaign(const std::string& path) {
         p.distribution = dist.dist;
         c.parameters.push_back(p);
       };
-      const ParsedDistribution surface = parse_distribution(d, d.child(e, pre, "surface"), pre + ".surface", &surface_names);
+      const ParsedDistribution surface =
+          parse_distribution(d, d.child(e, pre, "surface"), pre + ".surface", &surface_names);
       const ParsedDistribution type = parse_distribution(d, d.child(e, pre, "type"), pre + ".type", &type_names);
       std::vector<FaultType> types;
       for (const auto& n : type.dist.names) types.push_back(*fault_type_from_name(n));
@@ -750,7 +818,8 @@ Campaign load_campaign(const std::string& path) {
           for (FaultType t : types) {
             const auto req = required_by(t);
             if (std::find(req.begin(), req.end(), fk.field) != req.end()) {
-              throw ConfigError(d.path() + ": key '" + key + "' is missing (a " + fault_type_name(t) + " fault needs it)");
+              throw ConfigError(d.path() + ": key '" + key + "' is missing (a " + fault_type_name(t) +
+                                " fault needs it)");
             }
           }
           continue;
@@ -766,24 +835,29 @@ Campaign load_campaign(const std::string& path) {
         const double travel_deg = travel * kDegPerRad;
         switch (fk.field) {
           case FaultField::kDurationS:
-            check_support(d, dist, "a duration >= 0 s (0: until the end of the run)", [](double v) { return v >= 0.0; });
+            check_support(d, dist, "a duration >= 0 s (0: until the end of the run)",
+                          [](double v) { return v >= 0.0; });
             break;
           case FaultField::kAngleDeg:
-            check_support(d, dist, "an angle within every candidate surface's limits [" + fmt_g(lo * kDegPerRad) + ", " +
-                                       fmt_g(hi * kDegPerRad) + "] deg",
+            check_support(d, dist,
+                          "an angle within every candidate surface's limits [" + fmt_g(lo * kDegPerRad) + ", " +
+                              fmt_g(hi * kDegPerRad) + "] deg",
                           [lo, hi](double v) { return v * kRadPerDeg >= lo && v * kRadPerDeg <= hi; });
             break;
           case FaultField::kFactor: {
             const bool rate = std::find(types.begin(), types.end(), FaultType::kRateDegradation) != types.end();
             if (rate) {
-              check_support(d, dist, "a factor in (0, 1] (rate_degradation)", [](double v) { return v > 0.0 && v <= 1.0; });
+              check_support(d, dist, "a factor in (0, 1] (rate_degradation)",
+                            [](double v) { return v > 0.0 && v <= 1.0; });
             } else {
-              check_support(d, dist, "a factor in [0, 1] (loss_of_effectiveness)", [](double v) { return v >= 0.0 && v <= 1.0; });
+              check_support(d, dist, "a factor in [0, 1] (loss_of_effectiveness)",
+                            [](double v) { return v >= 0.0 && v <= 1.0; });
             }
             break;
           }
           case FaultField::kBiasDeg:
-            check_support(d, dist, "a bias no larger than every candidate surface's travel (" + fmt_g(travel_deg) + " deg)",
+            check_support(d, dist,
+                          "a bias no larger than every candidate surface's travel (" + fmt_g(travel_deg) + " deg)",
                           [travel_deg](double v) { return std::abs(v) <= travel_deg; });
             break;
           case FaultField::kGrowthDeg:
@@ -808,7 +882,8 @@ Campaign load_campaign(const std::string& path) {
     c.envelope_period_s = d.positive(r, "", "envelope_period_s");
     const double n = c.envelope_period_s / b.step_s;
     if (std::abs(n - std::round(n)) > 1e-6 || c.envelope_period_s > duration) {
-      d.fail("envelope_period_s", "a whole number of steps of step_s (" + fmt_g(b.step_s) + " s), no longer than the run",
+      d.fail("envelope_period_s",
+             "a whole number of steps of step_s (" + fmt_g(b.step_s) + " s), no longer than the run",
              r["envelope_period_s"]);
     }
   } else {

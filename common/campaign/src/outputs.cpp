@@ -74,10 +74,18 @@ std::string json_string(const std::string& s) {
   std::string out = "\"";
   for (const char ch : s) {
     switch (ch) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
       default:
         if (static_cast<unsigned char>(ch) < 0x20) {
           char buf[8];
@@ -112,9 +120,12 @@ std::string format_metric(const RunMetrics& m, std::size_t field) {
   const MetricField& f = metric_fields()[field];
   const double v = metric_value(m, field);
   switch (f.kind) {
-    case MetricKind::kCount: return std::to_string(static_cast<long long>(v));
-    case MetricKind::kFlag: return v != 0.0 ? "true" : "false";
-    case MetricKind::kReal: return format_number(v);
+    case MetricKind::kCount:
+      return std::to_string(static_cast<long long>(v));
+    case MetricKind::kFlag:
+      return v != 0.0 ? "true" : "false";
+    case MetricKind::kReal:
+      return format_number(v);
   }
   return "";
 }
@@ -134,7 +145,8 @@ std::string shard_json(const ShardInfo& s) {
 std::string envelope_header(const Campaign& c) {
   std::string h = "run,variant,signal";
   const std::int64_t stride = c.envelope_stride_steps();
-  for (std::int64_t k = 0; k < c.envelope_samples(); ++k) h += "," + format_number(step_time(k * stride, c.base.step_s));
+  for (std::int64_t k = 0; k < c.envelope_samples(); ++k)
+    h += "," + format_number(step_time(k * stride, c.base.step_s));
   return h;
 }
 
@@ -204,8 +216,8 @@ std::string distribution_json(const Parameter& p) {
       out += "\"uniform\", \"min\": " + json_number(d.min) + ", \"max\": " + json_number(d.max);
       break;
     case DistributionKind::kNormal:
-      out += "\"normal\", \"mean\": " + json_number(d.mean) + ", \"sigma\": " + json_number(d.sigma) + ", \"min\": " +
-             json_number(d.min) + ", \"max\": " + json_number(d.max);
+      out += "\"normal\", \"mean\": " + json_number(d.mean) + ", \"sigma\": " + json_number(d.sigma) +
+             ", \"min\": " + json_number(d.min) + ", \"max\": " + json_number(d.max);
       break;
     case DistributionKind::kChoice:
       out += "\"choice\"";
@@ -234,7 +246,8 @@ double badness(double v) { return std::isfinite(v) ? v : std::numeric_limits<dou
 
 std::pair<std::int64_t, std::int64_t> shard_range(std::int64_t runs, int index, int count) {
   // runs and count are at most 1e9 (the CLI's limits), so the products fit in 64 bits.
-  if (count < 1 || index < 0 || index >= count || runs < 0 || runs > 1000000000) throw std::invalid_argument("shard_range: bad shard");
+  if (count < 1 || index < 0 || index >= count || runs < 0 || runs > 1000000000)
+    throw std::invalid_argument("shard_range: bad shard");
   return {runs * index / count, runs * (index + 1) / count};
 }
 
@@ -252,7 +265,8 @@ RunsTable runs_table(const Campaign& c, const std::vector<RunResult>& results) {
     row.push_back(std::to_string(r.sample.run));
     for (const Value& v : r.sample.values) row.push_back(format_value(v));
     for (const VariantRun& v : r.variants) {
-      for (std::size_t f = 0; f < metric_fields().size(); ++f) row.push_back(v.error.empty() ? format_metric(v.metrics, f) : "");
+      for (std::size_t f = 0; f < metric_fields().size(); ++f)
+        row.push_back(v.error.empty() ? format_metric(v.metrics, f) : "");
       row.push_back(plain_cell(v.error));
     }
     t.rows.push_back(std::move(row));
@@ -274,8 +288,8 @@ RunsTable read_runs_csv(const std::string& path) {
   for (std::size_t i = 1; i < lines.size(); ++i) {
     std::vector<std::string> row = split_csv(lines[i]);
     if (row.size() != t.header.size()) {
-      throw std::runtime_error(path + ":" + std::to_string(i + 1) + ": " + std::to_string(row.size()) + " cells, the header has " +
-                               std::to_string(t.header.size()));
+      throw std::runtime_error(path + ":" + std::to_string(i + 1) + ": " + std::to_string(row.size()) +
+                               " cells, the header has " + std::to_string(t.header.size()));
     }
     t.rows.push_back(std::move(row));
   }
@@ -335,7 +349,9 @@ ShardInfo merge_shards(const std::vector<std::string>& dirs, const std::string& 
     if (s.runs != a.runs) differ("runs", std::to_string(a.runs), std::to_string(s.runs));
     if (s.count != a.count) differ("shard count", std::to_string(a.count), std::to_string(s.count));
     const auto range = shard_range(s.runs, s.index, s.count);
-    if (range.first != s.first || range.second != s.last) throw std::runtime_error("merge: " + d + "/shard.json: its run range is not shard " + std::to_string(s.index) + "'s");
+    if (range.first != s.first || range.second != s.last)
+      throw std::runtime_error("merge: " + d + "/shard.json: its run range is not shard " + std::to_string(s.index) +
+                               "'s");
   }
   std::sort(shards.begin(), shards.end(), [](const auto& x, const auto& y) { return x.first.index < y.first.index; });
   for (int i = 0; i < a.count; ++i) {
@@ -343,7 +359,8 @@ ShardInfo merge_shards(const std::vector<std::string>& dirs, const std::string& 
     if (!present) {
       std::string given;
       for (const auto& s : shards) given += (given.empty() ? "" : ", ") + std::to_string(s.first.index);
-      throw std::runtime_error("merge: shard " + std::to_string(i) + "/" + std::to_string(a.count) + " is missing or repeated (shards given: " + given + ")");
+      throw std::runtime_error("merge: shard " + std::to_string(i) + "/" + std::to_string(a.count) +
+                               " is missing or repeated (shards given: " + given + ")");
     }
   }
   if (static_cast<int>(shards.size()) != a.count) throw std::runtime_error("merge: more shard directories than shards");
@@ -353,7 +370,9 @@ ShardInfo merge_shards(const std::vector<std::string>& dirs, const std::string& 
   for (const auto& [s, d] : shards) {
     RunsTable t = read_runs_csv((fs::path(d) / "runs.csv").string());
     if (merged.header.empty()) merged.header = t.header;
-    if (t.header != merged.header) throw std::runtime_error("merge: " + d + "/runs.csv has other columns than " + shards.front().second + "/runs.csv");
+    if (t.header != merged.header)
+      throw std::runtime_error("merge: " + d + "/runs.csv has other columns than " + shards.front().second +
+                               "/runs.csv");
     if (static_cast<std::int64_t>(t.rows.size()) != s.last - s.first) {
       throw std::runtime_error("merge: " + d + "/runs.csv has " + std::to_string(t.rows.size()) + " runs, its shard " +
                                std::to_string(s.last - s.first));
@@ -368,7 +387,8 @@ ShardInfo merge_shards(const std::vector<std::string>& dirs, const std::string& 
     const std::vector<std::string> lines = read_lines(fs::path(d) / "envelope.csv");
     if (lines.empty()) throw std::runtime_error("merge: " + d + "/envelope.csv is empty");
     if (envelope.empty()) envelope = lines[0] + "\n";
-    if (envelope.compare(0, lines[0].size(), lines[0]) != 0) throw std::runtime_error("merge: " + d + "/envelope.csv has other columns");
+    if (envelope.compare(0, lines[0].size(), lines[0]) != 0)
+      throw std::runtime_error("merge: " + d + "/envelope.csv has other columns");
     for (std::size_t i = 1; i < lines.size(); ++i) envelope += lines[i] + "\n";
   }
   std::error_code ec;
@@ -402,10 +422,13 @@ void write_summary(const std::string& dir, const Campaign& c, const ShardInfo& w
   }
   const RunsTable t = read_runs_csv((fs::path(dir) / "runs.csv").string());
   if (static_cast<std::int64_t>(t.rows.size()) != whole.runs) {
-    throw std::runtime_error(dir + "/runs.csv: " + std::to_string(t.rows.size()) + " runs, expected " + std::to_string(whole.runs));
+    throw std::runtime_error(dir + "/runs.csv: " + std::to_string(t.rows.size()) + " runs, expected " +
+                             std::to_string(whole.runs));
   }
   for (std::size_t r = 0; r < t.rows.size(); ++r) {
-    if (t.rows[r][0] != std::to_string(r)) throw std::runtime_error(dir + "/runs.csv: row " + std::to_string(r + 2) + " is run " + t.rows[r][0] + ", expected " + std::to_string(r));
+    if (t.rows[r][0] != std::to_string(r))
+      throw std::runtime_error(dir + "/runs.csv: row " + std::to_string(r + 2) + " is run " + t.rows[r][0] +
+                               ", expected " + std::to_string(r));
   }
   const std::vector<MetricField>& fields = metric_fields();
   const std::size_t n_params = c.parameters.size();
@@ -434,7 +457,9 @@ void write_summary(const std::string& dir, const Campaign& c, const ShardInfo& w
           vd.metric[f][r] = cell == "true" ? 1.0 : 0.0;
         } else {
           const auto x = parse_number(cell);
-          if (!x) throw std::runtime_error(dir + "/runs.csv: run " + row[0] + ": '" + t.header[static_cast<std::size_t>(cols[f])] + "' is '" + cell + "', not a number");
+          if (!x)
+            throw std::runtime_error(dir + "/runs.csv: run " + row[0] + ": '" +
+                                     t.header[static_cast<std::size_t>(cols[f])] + "' is '" + cell + "', not a number");
           vd.metric[f][r] = *x;
         }
       }
@@ -470,7 +495,8 @@ void write_summary(const std::string& dir, const Campaign& c, const ShardInfo& w
       for (std::size_t r = 0; r < t.rows.size(); ++r) {
         if (data[v].flown[r]) rows.push_back(r);
       }
-      std::stable_sort(rows.begin(), rows.end(), [&](std::size_t x, std::size_t y) { return badness(m[x]) > badness(m[y]); });
+      std::stable_sort(rows.begin(), rows.end(),
+                       [&](std::size_t x, std::size_t y) { return badness(m[x]) > badness(m[y]); });
       rows.resize(std::min<std::size_t>(rows.size(), static_cast<std::size_t>(c.worst_runs_per_metric)));
       for (const std::size_t r : rows) worst_trees.insert({v, r});
       worst[{v, name}] = rows;
@@ -482,8 +508,8 @@ void write_summary(const std::string& dir, const Campaign& c, const ShardInfo& w
     const Sample sample = draw_sample(c, whole.seed, run);
     for (std::size_t p = 0; p < n_params; ++p) {
       if (format_value(sample.values[p]) != t.rows[r][p + 1]) {
-        throw std::runtime_error(dir + "/runs.csv: run " + t.rows[r][0] + "'s " + c.parameters[p].name + " is " + t.rows[r][p + 1] +
-                                 ", but (seed, run) draws " + format_value(sample.values[p]));
+        throw std::runtime_error(dir + "/runs.csv: run " + t.rows[r][0] + "'s " + c.parameters[p].name + " is " +
+                                 t.rows[r][p + 1] + ", but (seed, run) draws " + format_value(sample.values[p]));
       }
     }
     const fs::path tree = fs::path("worst") / c.variants[v].name / run_label(run);
@@ -503,11 +529,13 @@ void write_summary(const std::string& dir, const Campaign& c, const ShardInfo& w
   out += "  \"variants\": [";
   for (std::size_t v = 0; v < c.variants.size(); ++v) {
     const Variant& var = c.variants[v];
-    out += std::string(v ? ", " : "") + "{\"name\": " + json_string(var.name) + ", \"controller\": " + json_string(var.controller) +
-           ", \"allocator\": " + json_string(var.allocator) + ", \"reconfiguration\": " + (var.reconfiguration ? "true" : "false") + "}";
+    out += std::string(v ? ", " : "") + "{\"name\": " + json_string(var.name) +
+           ", \"controller\": " + json_string(var.controller) + ", \"allocator\": " + json_string(var.allocator) +
+           ", \"reconfiguration\": " + (var.reconfiguration ? "true" : "false") + "}";
   }
   out += "],\n  \"parameters\": [";
-  for (std::size_t p = 0; p < n_params; ++p) out += std::string(p ? "," : "") + "\n    " + distribution_json(c.parameters[p]);
+  for (std::size_t p = 0; p < n_params; ++p)
+    out += std::string(p ? "," : "") + "\n    " + distribution_json(c.parameters[p]);
   out += "\n  ],\n";
   out += "  \"departure\": {\"max_abs_alpha_deg\": " + json_number(c.departure.max_abs_alpha_deg) +
          ", \"max_abs_beta_deg\": " + json_number(c.departure.max_abs_beta_deg) +
@@ -539,11 +567,13 @@ void write_summary(const std::string& dir, const Campaign& c, const ShardInfo& w
     out += "      \"flown\": " + std::to_string(flown) + ",\n";
     out += "      \"errors\": " + std::to_string(error_runs.size()) + ",\n";
     if (!error_runs.empty()) {
-      out += "      \"first_error\": {\"run\": " + std::to_string(error_runs.front()) + ", \"error\": " +
-             json_string(vd.error[static_cast<std::size_t>(error_runs.front())]) + "},\n";
+      out += "      \"first_error\": {\"run\": " + std::to_string(error_runs.front()) +
+             ", \"error\": " + json_string(vd.error[static_cast<std::size_t>(error_runs.front())]) + "},\n";
     }
-    out += "      \"bounded_fraction\": " + json_number(flown ? static_cast<double>(bounded) / nf : std::nan("")) + ",\n";
-    out += "      \"departed_fraction\": " + json_number(flown ? static_cast<double>(departed_n) / nf : std::nan("")) + ",\n";
+    out +=
+        "      \"bounded_fraction\": " + json_number(flown ? static_cast<double>(bounded) / nf : std::nan("")) + ",\n";
+    out += "      \"departed_fraction\": " + json_number(flown ? static_cast<double>(departed_n) / nf : std::nan("")) +
+           ",\n";
     out += "      \"departed_runs\": [";
     for (std::size_t i = 0; i < departed_runs.size(); ++i) out += (i ? ", " : "") + std::to_string(departed_runs[i]);
     out += "],\n      \"metrics\": {\n";
@@ -554,7 +584,8 @@ void write_summary(const std::string& dir, const Campaign& c, const ShardInfo& w
       for (std::size_t r = 0; r < t.rows.size(); ++r) {
         if (vd.flown[r]) values.push_back(vd.metric[f][r]);
       }
-      out += std::string(first ? "" : ",\n") + "        " + json_string(fields[f].name) + ": " + stats_json(stats_of(values));
+      out += std::string(first ? "" : ",\n") + "        " + json_string(fields[f].name) + ": " +
+             stats_json(stats_of(values));
       first = false;
     }
     out += "\n      },\n      \"worst\": {\n";
@@ -580,8 +611,8 @@ void write_summary(const std::string& dir, const Campaign& c, const ShardInfo& w
   // Paired: each variant against the first, run by run, over the runs both flew to finite values.
   out += "  \"paired\": {";
   for (std::size_t v = 1; v < c.variants.size(); ++v) {
-    out += std::string(v > 1 ? "," : "") + "\n    " + json_string(c.variants[v].name) + ": {\"reference\": " +
-           json_string(c.variants[0].name) + ", \"metrics\": {";
+    out += std::string(v > 1 ? "," : "") + "\n    " + json_string(c.variants[v].name) +
+           ": {\"reference\": " + json_string(c.variants[0].name) + ", \"metrics\": {";
     bool first = true;
     for (std::size_t f = 0; f < fields.size(); ++f) {
       if (fields[f].kind != MetricKind::kReal) continue;
@@ -597,8 +628,9 @@ void write_summary(const std::string& dir, const Campaign& c, const ShardInfo& w
       }
       const Stats s = stats_of(diff);
       const double n = static_cast<double>(diff.size());
-      out += std::string(first ? "" : ",") + "\n      " + json_string(fields[f].name) + ": {\"pairs\": " + std::to_string(diff.size()) +
-             ", \"reference_lower_fraction\": " + json_number(diff.empty() ? std::nan("") : static_cast<double>(lower) / n) +
+      out += std::string(first ? "" : ",") + "\n      " + json_string(fields[f].name) +
+             ": {\"pairs\": " + std::to_string(diff.size()) + ", \"reference_lower_fraction\": " +
+             json_number(diff.empty() ? std::nan("") : static_cast<double>(lower) / n) +
              ", \"equal_fraction\": " + json_number(diff.empty() ? std::nan("") : static_cast<double>(equal) / n) +
              ", \"difference\": " + stats_json(s) + "}";
       first = false;

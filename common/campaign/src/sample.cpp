@@ -21,10 +21,18 @@ Value draw(const Distribution& d, RandomStream& r) {
   }
   v.kind = Value::Kind::kNumber;
   switch (d.kind) {
-    case DistributionKind::kFixed: v.number = d.min; break;
-    case DistributionKind::kUniform: v.number = draw_uniform(r, d.min, d.max); break;
-    case DistributionKind::kNormal: v.number = draw_truncated_normal(r, d.mean, d.sigma, d.min, d.max); break;
-    case DistributionKind::kChoice: v.number = d.values[draw_choice(r, d.weights)]; break;
+    case DistributionKind::kFixed:
+      v.number = d.min;
+      break;
+    case DistributionKind::kUniform:
+      v.number = draw_uniform(r, d.min, d.max);
+      break;
+    case DistributionKind::kNormal:
+      v.number = draw_truncated_normal(r, d.mean, d.sigma, d.min, d.max);
+      break;
+    case DistributionKind::kChoice:
+      v.number = d.values[draw_choice(r, d.weights)];
+      break;
   }
   return v;
 }
@@ -48,9 +56,12 @@ std::string format_number(double v) {
 
 std::string format_value(const Value& v) {
   switch (v.kind) {
-    case Value::Kind::kNone: return "";
-    case Value::Kind::kNumber: return format_number(v.number);
-    case Value::Kind::kName: return v.name;
+    case Value::Kind::kNone:
+      return "";
+    case Value::Kind::kNumber:
+      return format_number(v.number);
+    case Value::Kind::kName:
+      return v.name;
   }
   return "";
 }
@@ -92,7 +103,8 @@ Sample draw_sample(const Campaign& c, std::uint64_t seed, std::int64_t run) {
 }
 
 Scenario scenario_for(const Campaign& c, const Sample& sample, std::size_t variant) {
-  if (sample.values.size() != c.parameters.size()) throw std::invalid_argument("sample does not match the campaign's parameters");
+  if (sample.values.size() != c.parameters.size())
+    throw std::invalid_argument("sample does not match the campaign's parameters");
   const Variant& v = c.variants.at(variant);
   Scenario s = c.base;
   s.name = run_scenario_name(c, sample.run, variant);
@@ -109,46 +121,104 @@ Scenario scenario_for(const Campaign& c, const Sample& sample, std::size_t varia
     const double x = val.number;
     const auto col = static_cast<std::size_t>(p.col);
     switch (p.target) {
-      case Target::kZGammaEntry: a.Z_gamma(p.row, p.col) = x; break;
-      case Target::kZGammaEntryScale: a.Z_gamma(p.row, p.col) = c.base.aircraft.Z_gamma(p.row, p.col) * x; break;
+      case Target::kZGammaEntry:
+        a.Z_gamma(p.row, p.col) = x;
+        break;
+      case Target::kZGammaEntryScale:
+        a.Z_gamma(p.row, p.col) = c.base.aircraft.Z_gamma(p.row, p.col) * x;
+        break;
       case Target::kZGammaRowScale:
         for (int j = 0; j < kSurfaces; ++j) a.Z_gamma(p.row, j) = c.base.aircraft.Z_gamma(p.row, j) * x;
         break;
-      case Target::kFDeltaGain: a.f_delta_gain = x; break;
-      case Target::kFDeltaYawFactor: a.f_delta_yaw_factor = x; break;
-      case Target::kDisturbanceGain: a.disturbance_gain_rad = x; break;
-      case Target::kDisturbanceWeight: a.disturbance_weights[p.col] = x; break;
-      case Target::kRateLimit: a.limits[col].rate_limit_rad_s = x * kRadPerDeg; break;
-      case Target::kPositionMin: a.limits[col].position_min_rad = x * kRadPerDeg; break;
-      case Target::kPositionMax: a.limits[col].position_max_rad = x * kRadPerDeg; break;
-      case Target::kSlope: act.slope = x; break;
-      case Target::kDeadZoneWidth: act.deadzone_right_rad = act.deadzone_left_rad = x; break;
-      case Target::kDeadZoneRight: act.deadzone_right_rad = x; break;
-      case Target::kDeadZoneLeft: act.deadzone_left_rad = x; break;
+      case Target::kFDeltaGain:
+        a.f_delta_gain = x;
+        break;
+      case Target::kFDeltaYawFactor:
+        a.f_delta_yaw_factor = x;
+        break;
+      case Target::kDisturbanceGain:
+        a.disturbance_gain_rad = x;
+        break;
+      case Target::kDisturbanceWeight:
+        a.disturbance_weights[p.col] = x;
+        break;
+      case Target::kRateLimit:
+        a.limits[col].rate_limit_rad_s = x * kRadPerDeg;
+        break;
+      case Target::kPositionMin:
+        a.limits[col].position_min_rad = x * kRadPerDeg;
+        break;
+      case Target::kPositionMax:
+        a.limits[col].position_max_rad = x * kRadPerDeg;
+        break;
+      case Target::kSlope:
+        act.slope = x;
+        break;
+      case Target::kDeadZoneWidth:
+        act.deadzone_right_rad = act.deadzone_left_rad = x;
+        break;
+      case Target::kDeadZoneRight:
+        act.deadzone_right_rad = x;
+        break;
+      case Target::kDeadZoneLeft:
+        act.deadzone_left_rad = x;
+        break;
       case Target::kBacklashGap:
         act.backlash_right_rad = x;
         act.backlash_left_rad = -x;
         break;
-      case Target::kBacklashRight: act.backlash_right_rad = x; break;
-      case Target::kBacklashLeft: act.backlash_left_rad = x; break;
-      case Target::kInitialState: s.initial_state[p.row] = x * kRadPerDeg; break;
-      case Target::kReferenceValue: reference[static_cast<std::size_t>(p.row)].value = x * kRadPerDeg; break;
+      case Target::kBacklashRight:
+        act.backlash_right_rad = x;
+        break;
+      case Target::kBacklashLeft:
+        act.backlash_left_rad = x;
+        break;
+      case Target::kInitialState:
+        s.initial_state[p.row] = x * kRadPerDeg;
+        break;
+      case Target::kReferenceValue:
+        reference[static_cast<std::size_t>(p.row)].value = x * kRadPerDeg;
+        break;
       case Target::kFault: {
         DrawnFault& f = faults[static_cast<std::size_t>(p.row)];
         if (val.kind == Value::Kind::kNone) break;
         switch (p.fault_field) {
-          case FaultField::kSurface: f.surface = surface_index(val.name); break;
-          case FaultField::kType: f.type = *fault_type_from_name(val.name); break;
-          case FaultField::kAtS: f.at_s = x; break;
-          case FaultField::kDurationS: f.duration_s = x; break;
-          case FaultField::kAngleDeg: f.angle_deg = x; break;
-          case FaultField::kDirection: f.direction = val.name; break;
-          case FaultField::kFactor: f.factor = x; break;
-          case FaultField::kBiasDeg: f.bias_deg = x; break;
-          case FaultField::kGrowthDeg: f.growth_deg = x; break;
-          case FaultField::kAmplitudeDeg: f.amplitude_deg = x; break;
-          case FaultField::kFrequencyHz: f.frequency_hz = x; break;
-          case FaultField::kMode: f.mode = val.name; break;
+          case FaultField::kSurface:
+            f.surface = surface_index(val.name);
+            break;
+          case FaultField::kType:
+            f.type = *fault_type_from_name(val.name);
+            break;
+          case FaultField::kAtS:
+            f.at_s = x;
+            break;
+          case FaultField::kDurationS:
+            f.duration_s = x;
+            break;
+          case FaultField::kAngleDeg:
+            f.angle_deg = x;
+            break;
+          case FaultField::kDirection:
+            f.direction = val.name;
+            break;
+          case FaultField::kFactor:
+            f.factor = x;
+            break;
+          case FaultField::kBiasDeg:
+            f.bias_deg = x;
+            break;
+          case FaultField::kGrowthDeg:
+            f.growth_deg = x;
+            break;
+          case FaultField::kAmplitudeDeg:
+            f.amplitude_deg = x;
+            break;
+          case FaultField::kFrequencyHz:
+            f.frequency_hz = x;
+            break;
+          case FaultField::kMode:
+            f.mode = val.name;
+            break;
         }
         break;
       }
@@ -165,7 +235,7 @@ Scenario scenario_for(const Campaign& c, const Sample& sample, std::size_t varia
     spec.activation_s = f.at_s;
     spec.duration_s = f.duration_s.value_or(0.0);
     if (f.angle_deg) spec.angle_rad = *f.angle_deg * kRadPerDeg;
-    spec.hardover = f.direction == "upper" ? HardoverDirection::kUpper
+    spec.hardover = f.direction == "upper"   ? HardoverDirection::kUpper
                     : f.direction == "lower" ? HardoverDirection::kLower
                                              : HardoverDirection::kLatched;
     if (f.factor) spec.factor = *f.factor;

@@ -63,7 +63,8 @@ std::string write_scenario_tree(const Campaign& c, const Sample& sample, std::si
     const Value& val = sample.values[i];
     const std::string surface(kSurfaceNames[static_cast<std::size_t>(p.col)]);
     auto z_entry = [&](int row, int col) {
-      aircraft["Z_gamma_si"][static_cast<std::size_t>(row)][static_cast<std::size_t>(col)] = format_number(s.aircraft.Z_gamma(row, col));
+      aircraft["Z_gamma_si"][static_cast<std::size_t>(row)][static_cast<std::size_t>(col)] =
+          format_number(s.aircraft.Z_gamma(row, col));
       aircraft_changed = true;
     };
     auto air = [&](const char* section, const char* key, double value) {
@@ -76,15 +77,24 @@ std::string write_scenario_tree(const Campaign& c, const Sample& sample, std::si
     };
     switch (p.target) {
       case Target::kZGammaEntry:
-      case Target::kZGammaEntryScale: z_entry(p.row, p.col); break;
+      case Target::kZGammaEntryScale:
+        z_entry(p.row, p.col);
+        break;
       case Target::kZGammaRowScale:
         for (int j = 0; j < kSurfaces; ++j) z_entry(p.row, j);
         break;
-      case Target::kFDeltaGain: air("uncertainty_f_delta", "gain", s.aircraft.f_delta_gain); break;
-      case Target::kFDeltaYawFactor: air("uncertainty_f_delta", "yaw_factor", s.aircraft.f_delta_yaw_factor); break;
-      case Target::kDisturbanceGain: air("disturbance_d", "gain_rad", s.aircraft.disturbance_gain_rad); break;
+      case Target::kFDeltaGain:
+        air("uncertainty_f_delta", "gain", s.aircraft.f_delta_gain);
+        break;
+      case Target::kFDeltaYawFactor:
+        air("uncertainty_f_delta", "yaw_factor", s.aircraft.f_delta_yaw_factor);
+        break;
+      case Target::kDisturbanceGain:
+        air("disturbance_d", "gain_rad", s.aircraft.disturbance_gain_rad);
+        break;
       case Target::kDisturbanceWeight:
-        aircraft["disturbance_d"]["weights"][static_cast<std::size_t>(p.col)] = format_number(s.aircraft.disturbance_weights[p.col]);
+        aircraft["disturbance_d"]["weights"][static_cast<std::size_t>(p.col)] =
+            format_number(s.aircraft.disturbance_weights[p.col]);
         aircraft_changed = true;
         break;
       // Limits are in degrees in the file: the value as drawn, which the loader turns into s's radians.
@@ -98,7 +108,9 @@ std::string write_scenario_tree(const Campaign& c, const Sample& sample, std::si
         aircraft_changed = true;
         break;
       }
-      case Target::kSlope: act("slope", s.actuator.slope); break;
+      case Target::kSlope:
+        act("slope", s.actuator.slope);
+        break;
       case Target::kDeadZoneWidth:
       case Target::kDeadZoneRight:
       case Target::kDeadZoneLeft:
@@ -111,7 +123,9 @@ std::string write_scenario_tree(const Campaign& c, const Sample& sample, std::si
         act("backlash_right_rad", s.actuator.backlash_right_rad);
         act("backlash_left_rad", s.actuator.backlash_left_rad);
         break;
-      case Target::kInitialState: scenario["initial_state"][kInitialStateKeys[p.row]] = format_number(val.number); break;
+      case Target::kInitialState:
+        scenario["initial_state"][kInitialStateKeys[p.row]] = format_number(val.number);
+        break;
       case Target::kReferenceValue: {
         YAML::Node step = scenario["reference"][static_cast<std::size_t>(p.row)];
         step[step["value_deg_s"].IsDefined() ? "value_deg_s" : "value_deg"] = format_number(val.number);

@@ -18,8 +18,8 @@ enum class DistributionKind { kFixed, kUniform, kNormal, kChoice };
 // How a value is drawn per run. Numbers are in the unit of the key the distribution belongs to.
 struct Distribution {
   DistributionKind kind = DistributionKind::kFixed;
-  double min = 0.0;                // fixed: the value (min == max); uniform; normal: its bounds
-  double max = 0.0;
+  double min = 0.0;                // fixed: the value (min == max); uniform, normal: the bounds
+  double max = 0.0;                // fixed: the value; uniform, normal: the bounds
   double mean = 0.0;               // normal
   double sigma = 0.0;              // normal
   std::vector<double> values;      // choice among numbers
@@ -38,46 +38,51 @@ struct Value {
 
 // What a dispersed parameter sets. Units are those of the config file the value lands in.
 enum class Target {
-  kZGammaEntry,       // aircraft Z_gamma_si[row][col], SI
-  kZGammaEntryScale,  // factor on Z_gamma[row][col]
-  kZGammaRowScale,    // factor on every entry of Z_gamma row `row`
-  kFDeltaGain,        // aircraft uncertainty_f_delta.gain
-  kFDeltaYawFactor,   // aircraft uncertainty_f_delta.yaw_factor
-  kDisturbanceGain,   // aircraft disturbance_d.gain_rad
-  kDisturbanceWeight, // aircraft disturbance_d.weights[col]
-  kRateLimit,         // aircraft surfaces.<col>.rate_limit_deg_s
-  kPositionMin,       // aircraft surfaces.<col>.position_min_deg
-  kPositionMax,       // aircraft surfaces.<col>.position_max_deg
-  kSlope,             // actuator slope (phi)
-  kDeadZoneWidth,     // actuator dead_zone_right_rad = dead_zone_left_rad
-  kDeadZoneRight,
-  kDeadZoneLeft,
-  kBacklashGap,       // actuator backlash_right_rad = g, backlash_left_rad = -g
-  kBacklashRight,
-  kBacklashLeft,      // < 0 (Z_l, eq. 10)
-  kInitialState,      // scenario initial_state, state `row`, deg or deg/s
-  kReferenceValue,    // scenario reference[row] value, deg or deg/s
-  kFault,             // field `fault_field` of drawn fault `row`
+  kZGammaEntry,        // aircraft Z_gamma_si[row][col], SI
+  kZGammaEntryScale,   // factor on Z_gamma[row][col]
+  kZGammaRowScale,     // factor on every entry of Z_gamma row `row`
+  kFDeltaGain,         // aircraft uncertainty_f_delta.gain
+  kFDeltaYawFactor,    // aircraft uncertainty_f_delta.yaw_factor
+  kDisturbanceGain,    // aircraft disturbance_d.gain_rad
+  kDisturbanceWeight,  // aircraft disturbance_d.weights[col]
+  kRateLimit,          // aircraft surfaces.<col>.rate_limit_deg_s
+  kPositionMin,        // aircraft surfaces.<col>.position_min_deg
+  kPositionMax,        // aircraft surfaces.<col>.position_max_deg
+  kSlope,              // actuator slope (phi)
+  kDeadZoneWidth,      // actuator dead_zone_right_rad = dead_zone_left_rad
+  kDeadZoneRight,      // actuator dead_zone_right_rad (z_r, eq. 7)
+  kDeadZoneLeft,       // actuator dead_zone_left_rad (z_l, eq. 7)
+  kBacklashGap,        // actuator backlash_right_rad = g, backlash_left_rad = -g
+  kBacklashRight,      // actuator backlash_right_rad (Z_r, eq. 10)
+  kBacklashLeft,       // actuator backlash_left_rad, < 0 (Z_l, eq. 10)
+  kInitialState,       // scenario initial_state, state `row`, deg or deg/s
+  kReferenceValue,     // scenario reference[row] value, deg or deg/s
+  kFault,              // field `fault_field` of drawn fault `row`
 };
 
+// The keys of a fault, as in scenario files: surface, type, at_s, duration_s, angle_deg, direction,
+// factor, bias_deg, growth_deg, amplitude_deg, frequency_hz, mode.
+// clang-format off
 enum class FaultField { kSurface, kType, kAtS, kDurationS, kAngleDeg, kDirection, kFactor, kBiasDeg, kGrowthDeg,
                         kAmplitudeDeg, kFrequencyHz, kMode };
+// clang-format on
 
 // One dispersed quantity: a column of runs.csv.
 struct Parameter {
-  std::string name;  // the column, e.g. "actuator.dead_zone_width_rad", "aircraft.Z_gamma_scale.r.left_amt", "faults[0].at_s"
-  std::string key;   // its key path in the campaign file (a wildcard key names several parameters)
+  // The column, e.g. "actuator.dead_zone_width_rad", "aircraft.Z_gamma_scale.r.left_amt", "faults[0].at_s".
+  std::string name;
+  std::string key;  // its key path in the campaign file (a wildcard key names several parameters)
   Target target = Target::kFault;
-  int row = 0;       // Z_gamma row, state, reference step or fault index
-  int col = 0;       // surface
+  int row = 0;  // Z_gamma row, state, reference step or fault index
+  int col = 0;  // surface
   FaultField fault_field = FaultField::kSurface;
   Distribution distribution;
 };
 
 // One way of flying every run: the controller and allocator presets (and reconfiguration switch).
 struct Variant {
-  std::string name;             // a column prefix in runs.csv and a directory name
-  std::string controller;       // preset names, as a scenario names them
+  std::string name;        // a column prefix in runs.csv and a directory name
+  std::string controller;  // preset names, as a scenario names them
   std::string allocator;
   bool reconfiguration = false;
   ControllerConfig controller_config;
@@ -98,19 +103,19 @@ struct Campaign {
   std::string description;
   std::string source_file;
   std::string base_scenario_name;
-  Scenario base;                       // as loaded, before the campaign's duration
-  std::optional<double> duration_s;    // replaces the base scenario's
-  std::vector<Variant> variants;       // the first is the reference of the paired differences
-  std::vector<Parameter> parameters;   // runs.csv's parameter columns, in the file's order
+  Scenario base;                      // as loaded, before the campaign's duration
+  std::optional<double> duration_s;   // replaces the base scenario's
+  std::vector<Variant> variants;      // the first is the reference of the paired differences
+  std::vector<Parameter> parameters;  // runs.csv's parameter columns, in the file's order
   int fault_count = 0;
-  double envelope_period_s = 0.1;      // how often alpha, beta, p are kept for the envelope plots
+  double envelope_period_s = 0.1;  // how often alpha, beta, p are kept for the envelope plots
   DepartureLimits departure;
   std::vector<std::string> worst_metrics;  // metric names (metric_fields()) to rank runs by
   int worst_runs_per_metric = 3;
   // The files the runs are built from (the written worst-run trees copy or edit them).
   std::string base_scenario_file, aircraft_file, actuator_file;
-  std::string services_file;           // <config>/services.yaml if it exists (deploy/launch.sh reads it)
-  std::uint64_t fingerprint = 0;       // FNV-1a of the campaign file and every config file above
+  std::string services_file;      // <config>/services.yaml if it exists (deploy/launch.sh reads it)
+  std::uint64_t fingerprint = 0;  // FNV-1a of the campaign file, the files above and the variants' presets
 
   double duration() const { return duration_s ? *duration_s : base.duration_s; }
   std::int64_t steps() const;

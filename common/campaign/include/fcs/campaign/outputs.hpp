@@ -36,10 +36,10 @@ struct ShardInfo {
   std::string campaign_file;      // absolute path
   std::uint64_t fingerprint = 0;  // Campaign::fingerprint
   std::uint64_t seed = 0;
-  std::int64_t runs = 0;          // of the whole campaign
-  int index = 0;                  // this shard, 0-based
-  int count = 1;                  // shards in all
-  std::int64_t first = 0;         // its runs: [first, last)
+  std::int64_t runs = 0;   // of the whole campaign
+  int index = 0;           // this shard, 0-based
+  int count = 1;           // shards in all
+  std::int64_t first = 0;  // its runs: [first, last)
   std::int64_t last = 0;
 };
 

@@ -15,14 +15,14 @@
 namespace fcs::campaign {
 
 struct VariantRun {
-  std::string error;             // empty: flown; otherwise why its scenario could not be built or flown
+  std::string error;  // empty: flown; otherwise why its scenario could not be built or flown
   RunMetrics metrics;
   std::vector<double> envelope;  // alpha (rad), beta (rad), p (rad/s) at each envelope sample, interleaved
 };
 
 struct RunResult {
   Sample sample;
-  std::vector<VariantRun> variants;       // one per Campaign::variants
+  std::vector<VariantRun> variants;        // one per Campaign::variants
   std::vector<double> reference_envelope;  // alpha_ref, beta_ref, p_ref at each envelope sample
 };
 
