@@ -2,13 +2,15 @@
 // flying the same scenarios directly, in one run:
 //   0. the base scenario, flown once as fcs-sim flies it (ClosedLoop + MetricsAccumulator, no I/O);
 //   1. direct: every (run, variant) scenario of the campaign built beforehand, then flown one after the
-//      other the same way: the per-run baseline for the same work;
+//      other the same way: the per-run baseline for the same work; and the same split over 2 (or
+//      --threads-max) plain threads: what this machine gives two independent CPU-bound threads right now;
 //   2. the campaign (fcs::campaign::fly_runs: sampling, scenario building, envelope, metrics) on 1 thread
-//      and on 2 (or --threads-max) threads, alternated --repeats times; medians.
-// Ratios: speedup = runs/s on T threads / runs/s on 1 thread; work ratio = CPU s on T threads / CPU s on
-// 1 thread (1.0: threads add no work, so the speedup is bounded by the cores free, the load average
-// says how many were); overhead = campaign time per run on 1 thread / direct time per run; real-time
-// factor per core = simulated s / CPU s of the direct runs.
+//      and on 2 (or --threads-max) threads; all of these alternated --repeats times; medians.
+// Ratios: speedup = runs/s on T threads / runs/s on 1 thread; machine speedup = the direct runs on T
+// plain threads against one (the ceiling other processes leave); efficiency = speedup / machine
+// speedup; work ratio = CPU s on T threads / CPU s on 1 thread (1.0: threads add no work); overhead =
+// campaign time per run on 1 thread / direct time per run; real-time factor per core = simulated s /
+// CPU s of the direct runs.
 // --json prints one JSON object. Not a test: missed targets are reported; the exit status is 0 whenever
 // it measured.
 #include "fcs/campaign/campaign.hpp"
@@ -56,6 +58,19 @@ Timing timed(F&& f) {
   return {std::chrono::duration<double>(Clock::now() - t0).count(), cpu_s() - c0};
 }
 
+// One flight as fcs-sim flies it (ClosedLoop + MetricsAccumulator, no I/O); its RMS alpha keeps it from
+// being optimised away.
+double checksum_of(const fcs::Scenario& s) {
+  fcs::ClosedLoop loop(s);
+  fcs::MetricsAccumulator metrics(s.aircraft.effectiveness(), s.aircraft.limits);
+  fcs::TraceRow row;
+  while (!loop.done()) {
+    loop.step(row);
+    metrics.add(row);
+  }
+  return metrics.result().rms_alpha_deg;
+}
+
 double load_average_1min() {
   double load = -1.0;
   if (std::FILE* f = std::fopen("/proc/loadavg", "r")) {
@@ -94,18 +109,9 @@ int main(int argc, char** argv) {
       const fcs::campaign::Sample s = fcs::campaign::draw_sample(c, seed, r);
       for (std::size_t v = 0; v < c.variants.size(); ++v) scenarios.push_back(fcs::campaign::scenario_for(c, s, v));
     }
-    std::vector<double> single_wall, direct_wall, direct_cpu, wall_1, cpu_1, wall_n, cpu_n;
+    std::vector<double> single_wall, direct_wall, direct_cpu, direct_n_wall, wall_1, cpu_1, wall_n, cpu_n;
     double checksum = 0.0;  // keeps the runs from being optimised away
-    auto fly = [&checksum](const fcs::Scenario& s) {
-      fcs::ClosedLoop loop(s);
-      fcs::MetricsAccumulator metrics(s.aircraft.effectiveness(), s.aircraft.limits);
-      fcs::TraceRow row;
-      while (!loop.done()) {
-        loop.step(row);
-        metrics.add(row);
-      }
-      checksum += metrics.result().rms_alpha_deg;
-    };
+    auto fly = [&checksum](const fcs::Scenario& s) { checksum += checksum_of(s); };
     for (int rep = 0; rep < repeats; ++rep) {
       single_wall.push_back(timed([&] { fly(c.base); }).wall_s);
       const Timing d = timed([&] {
@@ -113,6 +119,23 @@ int main(int argc, char** argv) {
       });
       direct_wall.push_back(d.wall_s);
       direct_cpu.push_back(d.cpu_s);
+      // The same flights on threads_max plain threads (scenario i on thread i mod T).
+      direct_n_wall.push_back(timed([&] {
+                                std::vector<double> sums(static_cast<std::size_t>(threads_max), 0.0);
+                                std::vector<std::thread> pool;
+                                for (int t = 0; t < threads_max; ++t) {
+                                  pool.emplace_back([&, t] {
+                                    double local = 0.0;
+                                    for (std::size_t i = static_cast<std::size_t>(t); i < scenarios.size();
+                                         i += static_cast<std::size_t>(threads_max)) {
+                                      local += checksum_of(scenarios[i]);
+                                    }
+                                    sums[static_cast<std::size_t>(t)] = local;
+                                  });
+                                }
+                                for (auto& th : pool) th.join();
+                                for (const double x : sums) checksum += x;
+                              }).wall_s);
       // 2. The campaign on 1 and on threads_max threads, alternated so that load drifts hit both.
       const Timing one =
           timed([&] { checksum += static_cast<double>(fcs::campaign::fly_runs(c, seed, 0, runs, 1).size()); });
@@ -130,6 +153,8 @@ int main(int argc, char** argv) {
     const double rate_n = static_cast<double>(runs) / median(wall_n);
     const double speedup = rate_n / rate_1;
     const double work_ratio = median(cpu_n) / median(cpu_1);
+    const double machine_speedup = median(direct_wall) / median(direct_n_wall);
+    const double efficiency = speedup / machine_speedup;
     const double per_run_1_ms = 1e3 * median(wall_1) / variant_runs;
     const double overhead = per_run_1_ms / direct_per_run_ms;
     const double rtf_per_core = sim_s / median(direct_cpu);
@@ -156,8 +181,10 @@ int main(int argc, char** argv) {
           "  \"campaign_%d_threads\": {\"runs_per_s\": %.3f, \"cpu_s_median\": %.3f, \"cpu_s_1_thread_median\": "
           "%.3f},\n",
           threads_max, rate_n, median(cpu_n), median(cpu_1));
-      std::printf("  \"speedup\": %.3f, \"work_ratio\": %.4f, \"overhead\": %.4f, \"per_run_vs_single_run\": %.4f,\n",
-                  speedup, work_ratio, overhead, per_run_1_ms / single_ms);
+      std::printf(
+          "  \"speedup\": %.3f, \"machine_speedup\": %.3f, \"efficiency\": %.3f, \"work_ratio\": %.4f, "
+          "\"overhead\": %.4f, \"per_run_vs_single_run\": %.4f,\n",
+          speedup, machine_speedup, efficiency, work_ratio, overhead, per_run_1_ms / single_ms);
       std::printf("  \"targets\": {\"speedup_ge_1.8\": %s, \"real_time_factor_per_core_ge_1000\": %s},\n",
                   speedup_met ? "true" : "false", rtf_met ? "true" : "false");
       std::printf("  \"checksum\": %.6g\n}\n", checksum);
@@ -181,6 +208,10 @@ int main(int argc, char** argv) {
                 c.variants.size());
     std::printf("  speedup %d threads / 1 thread      %.2fx   (target >= 1.8x: %s)\n", threads_max, speedup,
                 speedup_met ? "met" : "NOT met");
+    std::printf(
+        "  machine speedup, plain threads     %.2fx   (the direct runs on %d threads: what the machine gives)\n",
+        machine_speedup, threads_max);
+    std::printf("  efficiency (speedup / machine)     %.3f\n", efficiency);
     std::printf(
         "  cpu s %d threads / 1 thread        %.3f   (1.0: threads add no work; load average %.2f on %u CPUs)\n",
         threads_max, work_ratio, load, std::thread::hardware_concurrency());
