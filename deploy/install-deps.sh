@@ -15,6 +15,7 @@ packages=(
   clang-format-14 clang-tidy-14              # deploy/check-style.sh (14: the version .clang-format is checked with)
   python3-matplotlib python3-numpy           # fcs-plot (run by /usr/bin/python3)
   procps psmisc                              # pgrep/pkill/killall for the launcher
+  parallel                                   # GNU parallel: fcs-campaign shards (tests/campaign, docs/CAMPAIGNS.md)
 )
 
 SUDO=""
