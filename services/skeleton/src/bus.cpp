@@ -180,7 +180,7 @@ void Bus::shutdown() {
   participant_ = nullptr;
 }
 
-dds::Topic* Bus::topic(const char* name, dds::TypeSupport type) {
+dds::Topic* Bus::topic(const char* name, const dds::TypeSupport& type) {
   auto it = topics_.find(name);
   if (it != topics_.end()) return it->second;
   if (fcs::idl::register_type(participant_, type) != ReturnCode_t::RETCODE_OK) {

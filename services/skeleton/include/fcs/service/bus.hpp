@@ -265,7 +265,7 @@ class Bus final : private dds::DomainParticipantListener {
   // For the endpoints.
   EventQueue& events() { return events_; }
   void post_match_changed();
-  dds::Topic* topic(const char* name, dds::TypeSupport type);
+  dds::Topic* topic(const char* name, const dds::TypeSupport& type);
   dds::Publisher* publisher() { return publisher_; }
   dds::Subscriber* subscriber() { return subscriber_; }
 
