@@ -873,12 +873,8 @@ TEST_F(ScenarioFaults, RefusesAFaultsKeyThatIsNotAList) {
   expect_error("not-list", "faults: {surface: left_elevon}", "faults", "list");
 }
 
-// BUG (common/config/src/loader.cpp, preset_path): a scenario named by a bare file name, e.g.
-// `cd config/scenarios && fcs-sim --scenario fault-stuck-left-elevon.yaml`, resolves its presets at
-// ./aircraft/ice101.yaml instead of ../aircraft/ice101.yaml, because
-// fs::path("x.yaml").parent_path().parent_path() is "" rather than "..". Expected: loads. Got:
-// "key 'aircraft': unknown aircraft preset 'ice101' (no file aircraft/ice101.yaml; known: none)".
-// Fix: resolve from fs::absolute(scenario.path()) (or parent_path() / ".."). Disabled until fixed.
+// A scenario named by a bare file name (`cd config/scenarios && fcs-sim --scenario x.yaml`) finds its
+// presets in ../aircraft etc. like any other path, although fs::path("x.yaml").parent_path() is "".
 TEST_F(ScenarioFaults, BareFileNameResolvesPresetsNextToItsDirectory) {
   write("bare-name", "faults: [{surface: left_elevon, type: float, at_s: 8}]");
   struct Cwd {
