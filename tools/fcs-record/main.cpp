@@ -180,6 +180,7 @@ class Recorder {
   }
 
   std::vector<std::unique_ptr<Recorded>>& recorded() { return recorded_; }
+  const std::vector<std::unique_ptr<Recorded>>& recorded() const { return recorded_; }
 
   // Adds the schemas and channels to the file.
   void add_channels(fcs::mcap::Writer& w) {
@@ -298,10 +299,7 @@ void write_stats_json(const std::string& path, Recorder& rec, const fcs::mcap::W
   if (!out) throw std::runtime_error(path + ": cannot write");
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  CLI::App app{"fcs-record: record the FCS topics to an MCAP file"};
+struct Options {
   std::string output;
   int domain = -1;
   std::string topic_list;
@@ -313,31 +311,104 @@ int main(int argc, char** argv) {
   std::string stats_json;
   bool quiet = false;
   double batch_ms = 50.0;
-  app.add_option("-o,--output", output, "MCAP file to write")->required();
-  app.add_option("--domain", domain, "DDS domain id (default: default_domain_id of the services config)")
+};
+
+void add_options(CLI::App& app, Options& o) {
+  app.add_option("-o,--output", o.output, "MCAP file to write")->required();
+  app.add_option("--domain", o.domain, "DDS domain id (default: default_domain_id of the services config)")
       ->check(CLI::Range(0, 232));
-  app.add_option("--topics", topic_list, "comma-separated topics (default: every FCS topic)");
-  app.add_option("--duration-s", duration_s, "stop after this many seconds (default: until SIGINT/SIGTERM)")
+  app.add_option("--topics", o.topic_list, "comma-separated topics (default: every FCS topic)");
+  app.add_option("--duration-s", o.duration_s, "stop after this many seconds (default: until SIGINT/SIGTERM)")
       ->check(CLI::NonNegativeNumber);
-  app.add_option("--compression", compression, "chunk compression: zstd | lz4 | none")
+  app.add_option("--compression", o.compression, "chunk compression: zstd | lz4 | none")
       ->check(CLI::IsMember({"zstd", "lz4", "none"}));
-  app.add_option("--chunk-size", chunk_size, "close a chunk at this many uncompressed bytes")->check(CLI::PositiveNumber);
-  app.add_option("--chunk-interval-s", chunk_interval_s, "and at least this often (bounds what SIGKILL loses)")
+  app.add_option("--chunk-size", o.chunk_size, "close a chunk at this many uncompressed bytes")
       ->check(CLI::PositiveNumber);
-  app.add_option("--services-config", services_config, "services config (names the QoS profile file)");
-  app.add_option("--stats-json", stats_json, "write per-topic counts (messages, lost, rejected, gaps) here at the end");
-  app.add_option("--batch-ms", batch_ms, "take the samples every this many ms (0: as each arrives)")
+  app.add_option("--chunk-interval-s", o.chunk_interval_s, "and at least this often (bounds what SIGKILL loses)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--services-config", o.services_config, "services config (names the QoS profile file)");
+  app.add_option("--stats-json", o.stats_json, "write per-topic counts (messages, lost, rejected, gaps) here at the end");
+  app.add_option("--batch-ms", o.batch_ms, "take the samples every this many ms (0: as each arrives)")
       ->check(CLI::Range(0.0, 1000.0))
       ->capture_default_str();
-  app.add_flag("-q,--quiet", quiet, "no progress line");
+  app.add_flag("-q,--quiet", o.quiet, "no progress line");
+}
+
+// Records until SIGINT/SIGTERM or --duration-s after `start`, closing a chunk at least every
+// --chunk-interval-s; with `tty`, a progress line every half second.
+void record(Recorder& rec, fcs::mcap::Writer& writer, const Options& o, bool tty,
+            std::chrono::steady_clock::time_point start) {
+  auto last_chunk = start;
+  auto last_progress = start;
+  std::uint64_t last_messages = 0;
+  std::uint64_t chunks_seen = 0;
+  while (!g_stop.load()) {
+    rec.pump(writer, std::chrono::milliseconds(50));
+    // Let samples gather (the readers keep them all) so that the recorder wakes ~1/batch times a
+    // second instead of once per sample: it shares the loop's CPUs.
+    if (o.batch_ms > 0) std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(o.batch_ms));
+    const auto now = std::chrono::steady_clock::now();
+    const auto st_chunks = writer.statistics().chunk_count;
+    if (st_chunks != chunks_seen) {
+      chunks_seen = st_chunks;
+      last_chunk = now;
+    } else if (std::chrono::duration<double>(now - last_chunk).count() >= o.chunk_interval_s) {
+      writer.flush_chunk();
+      chunks_seen = writer.statistics().chunk_count;
+      last_chunk = now;
+    }
+    if (tty && now - last_progress >= std::chrono::milliseconds(500)) {
+      rec.update_loss();
+      const double dt = std::chrono::duration<double>(now - last_progress).count();
+      const std::uint64_t n = rec.total_messages();
+      std::fprintf(stderr, "\rfcs-record: %llu messages, %s, %.0f msg/s, %llu lost   ",
+                   static_cast<unsigned long long>(n),
+                   human_bytes(static_cast<double>(writer.statistics().file_bytes)).c_str(),
+                   static_cast<double>(n - last_messages) / dt, static_cast<unsigned long long>(rec.total_lost()));
+      last_messages = n;
+      last_progress = now;
+    }
+    if (o.duration_s > 0 && std::chrono::duration<double>(now - start).count() >= o.duration_s) break;
+  }
+}
+
+// The file's totals and each topic's counts, with what was not recorded.
+void print_summary(const std::string& output, const Recorder& rec, const fcs::mcap::WriterStatistics& st,
+                   double seconds) {
+  std::fprintf(stderr, "fcs-record: %s: %llu messages in %llu chunks, %s, %.1f s\n", output.c_str(),
+               static_cast<unsigned long long>(st.message_count), static_cast<unsigned long long>(st.chunk_count),
+               human_bytes(static_cast<double>(st.file_bytes)).c_str(), seconds);
+  for (const auto& r : rec.recorded()) {
+    std::fprintf(stderr, "  %-22s %8llu messages", r->info->name.c_str(), static_cast<unsigned long long>(r->messages));
+    if (r->info->keyed) {
+      if (r->lost > 0 || r->rejected > 0)
+        std::fprintf(stderr, "  (%d superseded at the keep-last writer, %d rejected)", r->lost, r->rejected);
+    } else if (r->lost > 0 || r->rejected > 0 || r->sequence_gaps > 0 || r->missed_at_start > 0) {
+      std::fprintf(stderr, "  LOST %d, rejected %d, sequence gaps %llu, missed before matching %llu", r->lost,
+                   r->rejected, static_cast<unsigned long long>(r->sequence_gaps),
+                   static_cast<unsigned long long>(r->missed_at_start));
+    }
+    std::fprintf(stderr, "\n");
+  }
+  if (rec.total_lost() > 0)
+    std::fprintf(stderr, "fcs-record: WARNING: %llu loop samples were not recorded\n",
+                 static_cast<unsigned long long>(rec.total_lost()));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"fcs-record: record the FCS topics to an MCAP file"};
+  Options o;
+  add_options(app, o);
   CLI11_PARSE(app, argc, argv);
 
   std::vector<const TopicInfo*> topics;
   try {
-    if (topic_list.empty()) {
+    if (o.topic_list.empty()) {
       for (const auto& t : fcs::recording::topics()) topics.push_back(&t);
     } else {
-      topics = fcs::recording::parse_topic_list(topic_list);
+      topics = fcs::recording::parse_topic_list(o.topic_list);
     }
   } catch (const std::exception& e) {
     std::cerr << "fcs-record: --topics: " << e.what() << "\n";
@@ -347,77 +418,30 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   try {
-    fcs::recording::join_bus_config(services_config, domain);
+    fcs::recording::join_bus_config(o.services_config, o.domain);
 
-    Recorder rec(domain, topics);
+    Recorder rec(o.domain, topics);
     fcs::mcap::Writer writer;
     fcs::mcap::WriterOptions opt;
-    opt.compression = *fcs::mcap::parse_compression(compression);
-    opt.chunk_size = chunk_size;
+    opt.compression = *fcs::mcap::parse_compression(o.compression);
+    opt.chunk_size = o.chunk_size;
     opt.library = "fcs-record (fcs_mcap)";
-    writer.open(output, opt);
+    writer.open(o.output, opt);
     rec.add_channels(writer);
-    std::cerr << "fcs-record: recording " << topics.size() << " topics on domain " << domain << " to " << output
+    std::cerr << "fcs-record: recording " << topics.size() << " topics on domain " << o.domain << " to " << o.output
               << std::endl;
 
-    const bool tty = !quiet && ::isatty(STDERR_FILENO) == 1;
+    const bool tty = !o.quiet && ::isatty(STDERR_FILENO) == 1;
     const auto start = std::chrono::steady_clock::now();
-    auto last_chunk = start;
-    auto last_progress = start;
-    std::uint64_t last_messages = 0;
-    std::uint64_t chunks_seen = 0;
-    while (!g_stop.load()) {
-      rec.pump(writer, std::chrono::milliseconds(50));
-      // Let samples gather (the readers keep them all) so that the recorder wakes ~1/batch times a
-      // second instead of once per sample: it shares the loop's CPUs.
-      if (batch_ms > 0) std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(batch_ms));
-      const auto now = std::chrono::steady_clock::now();
-      const auto st_chunks = writer.statistics().chunk_count;
-      if (st_chunks != chunks_seen) {
-        chunks_seen = st_chunks;
-        last_chunk = now;
-      } else if (std::chrono::duration<double>(now - last_chunk).count() >= chunk_interval_s) {
-        writer.flush_chunk();
-        chunks_seen = writer.statistics().chunk_count;
-        last_chunk = now;
-      }
-      if (tty && now - last_progress >= std::chrono::milliseconds(500)) {
-        rec.update_loss();
-        const double dt = std::chrono::duration<double>(now - last_progress).count();
-        const std::uint64_t n = rec.total_messages();
-        std::fprintf(stderr, "\rfcs-record: %llu messages, %s, %.0f msg/s, %llu lost   ",
-                     static_cast<unsigned long long>(n), human_bytes(static_cast<double>(writer.statistics().file_bytes)).c_str(),
-                     static_cast<double>(n - last_messages) / dt, static_cast<unsigned long long>(rec.total_lost()));
-        last_messages = n;
-        last_progress = now;
-      }
-      if (duration_s > 0 && std::chrono::duration<double>(now - start).count() >= duration_s) break;
-    }
+    record(rec, writer, o, tty, start);
     rec.drain(writer);
     rec.update_loss();
     writer.close();
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const auto st = writer.statistics();
     if (tty) std::fprintf(stderr, "\n");
-    std::fprintf(stderr, "fcs-record: %s: %llu messages in %llu chunks, %s, %.1f s\n", output.c_str(),
-                 static_cast<unsigned long long>(st.message_count), static_cast<unsigned long long>(st.chunk_count),
-                 human_bytes(static_cast<double>(st.file_bytes)).c_str(), seconds);
-    for (const auto& r : rec.recorded()) {
-      std::fprintf(stderr, "  %-22s %8llu messages", r->info->name.c_str(), static_cast<unsigned long long>(r->messages));
-      if (r->info->keyed) {
-        if (r->lost > 0 || r->rejected > 0)
-          std::fprintf(stderr, "  (%d superseded at the keep-last writer, %d rejected)", r->lost, r->rejected);
-      } else if (r->lost > 0 || r->rejected > 0 || r->sequence_gaps > 0 || r->missed_at_start > 0) {
-        std::fprintf(stderr, "  LOST %d, rejected %d, sequence gaps %llu, missed before matching %llu", r->lost,
-                     r->rejected, static_cast<unsigned long long>(r->sequence_gaps),
-                     static_cast<unsigned long long>(r->missed_at_start));
-      }
-      std::fprintf(stderr, "\n");
-    }
-    if (rec.total_lost() > 0)
-      std::fprintf(stderr, "fcs-record: WARNING: %llu loop samples were not recorded\n",
-                   static_cast<unsigned long long>(rec.total_lost()));
-    if (!stats_json.empty()) write_stats_json(stats_json, rec, st, seconds);
+    print_summary(o.output, rec, st, seconds);
+    if (!o.stats_json.empty()) write_stats_json(o.stats_json, rec, st, seconds);
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "fcs-record: " << e.what() << "\n";
