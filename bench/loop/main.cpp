@@ -1,4 +1,4 @@
-// fcs-bench-loop: the distributed loop against raw Fast DDS, in one run (issue 7).
+// fcs-bench-loop: the distributed loop against raw Fast DDS, in one run.
 //   1. the ping-pong floor (fcs::bench::run_pingpong: AircraftState -> SurfaceState, the loop's QoS
 //      and transport, paced at 1 kHz and flat out), and the same over shared memory and data sharing
 //      (the transports the loop leaves out; --skip-transports), with the CPU time per round trip;
@@ -26,6 +26,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <regex>
 #include <spawn.h>
 #include <sstream>
@@ -245,310 +246,458 @@ struct Target {
   bool met;
 };
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  CLI::App app{"fcs-bench-loop: the five-service loop against the raw Fast DDS ping-pong floor, in one run"};
+struct Options {
   bool json = false, skip_lockstep = false, skip_recorder = false, skip_transports = false;
   double seconds = 10.0;
   int domain = 60;
   std::size_t count = 5000;
   std::string keep;
-  app.add_flag("--json", json, "print one JSON object");
-  app.add_option("--seconds", seconds, "realtime loop duration (sim = wall seconds)")->capture_default_str();
-  app.add_option("--domain", domain, "first of the four DDS domain ids used (ping-pong, realtime, lockstep, realtime recorded)")->capture_default_str();
-  app.add_option("--count", count, "ping-pong round trips per phase")->capture_default_str();
-  app.add_option("--keep", keep, "keep the run directories (logs, traces, RTT dump) in this directory");
-  app.add_flag("--skip-lockstep", skip_lockstep, "leave out the lockstep and fcs-sim runs");
-  app.add_flag("--skip-recorder", skip_recorder, "leave out the realtime run recorded by fcs-record");
-  app.add_flag("--skip-transports", skip_transports,
-               "leave out the ping-pong over shared memory and data sharing (the transports the loop does not use)");
-  CLI11_PARSE(app, argc, argv);
+};
 
-  const fs::path src = FCS_SOURCE_DIR;
-  const fs::path bin = self_dir();
-  fs::path tmp;
+void add_options(CLI::App& app, Options& o) {
+  app.add_flag("--json", o.json, "print one JSON object");
+  app.add_option("--seconds", o.seconds, "realtime loop duration (sim = wall seconds)")->capture_default_str();
+  app.add_option("--domain", o.domain,
+                 "first of the four DDS domain ids used (ping-pong, realtime, lockstep, realtime recorded)")
+      ->capture_default_str();
+  app.add_option("--count", o.count, "ping-pong round trips per phase")->capture_default_str();
+  app.add_option("--keep", o.keep, "keep the run directories (logs, traces, RTT dump) in this directory");
+  app.add_flag("--skip-lockstep", o.skip_lockstep, "leave out the lockstep and fcs-sim runs");
+  app.add_flag("--skip-recorder", o.skip_recorder, "leave out the realtime run recorded by fcs-record");
+  app.add_flag("--skip-transports", o.skip_transports,
+               "leave out the ping-pong over shared memory and data sharing (the transports the loop does not use)");
+}
+
+// The run directory: a new temporary one, or --keep's, which must be new or empty (a directory with
+// files from another run would hand this one its config copy and its <service>.pid files).
+std::optional<fs::path> make_run_dir(const std::string& keep) {
   if (keep.empty()) {
     char templ[] = "/tmp/fcs-bench-loop.XXXXXX";
-    tmp = mkdtemp(templ);
-  } else {
-    tmp = keep;
-    // A directory of an earlier run would hand this one its config copy and its <service>.pid files.
-    std::error_code ec;
-    if (fs::exists(tmp) && !fs::is_empty(tmp, ec)) {
-      std::fprintf(stderr, "fcs-bench-loop: --keep %s: the directory is not empty (an earlier run's?); give a new or empty one\n",
-                   tmp.c_str());
+    return fs::path(mkdtemp(templ));
+  }
+  const fs::path tmp = keep;
+  std::error_code ec;
+  if (fs::exists(tmp) && !fs::is_empty(tmp, ec)) {
+    std::fprintf(stderr,
+                 "fcs-bench-loop: --keep %s: the directory is not empty (an earlier run's?); give a new or empty one\n",
+                 tmp.c_str());
+    return std::nullopt;
+  }
+  fs::create_directories(tmp);
+  return tmp;
+}
+
+// The realtime loop's own figures, from the plant's metrics.json.
+struct LoopMetrics {
+  double lat_p50, lat_p99, lat_max, lat_n;
+  double overruns;
+  double jit_p50, jit_p99, jit_max;
+  double unanswered;
+  double steps;
+  double deadline_misses;
+};
+
+LoopMetrics loop_metrics(const std::string& metrics) {
+  LoopMetrics m{};
+  m.lat_p50 = json_number(metrics, "p50");
+  m.lat_p99 = json_number(metrics, "p99");
+  m.lat_max = json_number(metrics, "max", metrics.find("loop_latency_us"));
+  m.lat_n = json_number(metrics, "loop_latency_samples");
+  m.overruns = json_number(metrics, "realtime_tick_overruns");
+  const std::size_t jit_at = metrics.find("tick_jitter_us");
+  m.jit_p50 = json_number(metrics, "p50", jit_at);
+  m.jit_p99 = json_number(metrics, "p99", jit_at);
+  m.jit_max = json_number(metrics, "max", jit_at);
+  m.unanswered = json_number(metrics, "realtime_steps_without_surface_state");
+  m.steps = json_number(metrics, "steps");
+  m.deadline_misses = json_number(metrics, "deadline_misses");
+  return m;
+}
+
+// The measurements, phase by phase (the numbers in the comment at the top of this file).
+class Bench {
+ public:
+  Bench(const Options& o, fs::path src, fs::path bin, fs::path tmp)
+      : o_(o), src_(std::move(src)), bin_(std::move(bin)), tmp_(std::move(tmp)), cfg_(tmp_ / "config") {}
+
+  // Runs every phase; the exit status of the program when one cannot measure (2 config, 1 ping-pong),
+  // else 0.
+  int run() {
+    if (const int rc = floor(); rc != 0) return rc;
+    if (!transport_floors()) return 1;
+    if (!realtime()) return 1;
+    if (!o_.skip_recorder) realtime_recorded();
+    if (!o_.skip_lockstep && !lockstep_floor()) return 1;
+    rtt_for_bound_us_ = pp_ls_.flat_out.p50_us;
+    ls_bound_sps_ = 1e6 / (2.5 * rtt_for_bound_us_);
+    if (!o_.skip_lockstep) lockstep_and_sim();
+    lockstep_ratio_ = ls_sps_ / ls_bound_sps_;
+    sim_rt_factor_ = 20.0 / sim_wall_;
+    collect_targets();
+    {
+      std::ifstream la("/proc/loadavg");
+      la >> load1_;
+    }
+    return 0;
+  }
+
+  void print_json() const;
+  void print_text() const;
+
+ private:
+  void note(const char* what) const {
+    if (!o_.json) std::fprintf(stderr, "fcs-bench-loop: %s\n", what);
+  }
+
+  // 1. The floor. The realtime floor runs under the realtime services' scheduling (SCHED_FIFO at
+  // realtime_fifo_priority), the lockstep floor (lockstep_floor) under the normal one, as lockstep
+  // services do.
+  int floor() {
+    note("ping-pong floor");
+    po_.domain = o_.domain;
+    po_.qos_file = fcs::bench::default_qos_file();
+    po_.count = o_.count;
+    po_.self_exe = (bin_ / "fcs-bench-pingpong").string();
+    po_.dump_file = (tmp_ / "pingpong-rtt.csv").string();
+    try {
+      fifo_priority_ =
+          fcs::config::load_services_config((src_ / "config" / "services.yaml").string()).realtime_fifo_priority;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "fcs-bench-loop: %s\n", e.what());
       return 2;
     }
-    fs::create_directories(tmp);
-  }
-  auto note = [&](const char* what) {
-    if (!json) std::fprintf(stderr, "fcs-bench-loop: %s\n", what);
-  };
-  setenv("FCS_BIN_DIR", bin.c_str(), 0);
-
-  // 1. The floor.
-  note("ping-pong floor");
-  fcs::bench::PingPongOptions po;
-  po.domain = domain;
-  po.qos_file = fcs::bench::default_qos_file();
-  po.count = count;
-  po.self_exe = (bin / "fcs-bench-pingpong").string();
-  po.dump_file = (tmp / "pingpong-rtt.csv").string();
-  // The realtime floor runs under the realtime services' scheduling (SCHED_FIFO at
-  // realtime_fifo_priority), the lockstep floor below under the normal one, as lockstep services do.
-  int fifo_priority = 0;
-  try {
-    fifo_priority = fcs::config::load_services_config((src / "config" / "services.yaml").string()).realtime_fifo_priority;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "fcs-bench-loop: %s\n", e.what());
-    return 2;
-  }
-  po.fifo_priority = fifo_priority;
-  const auto pp = fcs::bench::run_pingpong(po);
-  if (!pp.error.empty()) {
-    std::fprintf(stderr, "fcs-bench-loop: ping-pong: %s\n", pp.error.c_str());
-    return 1;
+    po_.fifo_priority = fifo_priority_;
+    pp_ = fcs::bench::run_pingpong(po_);
+    if (!pp_.error.empty()) {
+      std::fprintf(stderr, "fcs-bench-loop: ping-pong: %s\n", pp_.error.c_str());
+      return 1;
+    }
+    return 0;
   }
 
   // 1b. The same floor over the transports the loop leaves out (config/qos/fcs_profiles.xml says why):
   // what they would buy on this machine, measured rather than assumed.
-  std::vector<std::pair<std::string, fcs::bench::PingPongResult>> floors = {{"udp", pp}};
-  if (!skip_transports) {
+  bool transport_floors() {
+    floors_ = {{"udp", pp_}};
+    if (o_.skip_transports) return true;
     for (const std::string t : {"shm", "datasharing"}) {
       note(("ping-pong floor over " + t).c_str());
-      fcs::bench::PingPongOptions o = po;
+      fcs::bench::PingPongOptions o = po_;
       o.transport = t;
       o.dump_file.clear();
-      floors.emplace_back(t, fcs::bench::run_pingpong(o));
-      if (!floors.back().second.error.empty()) {
-        std::fprintf(stderr, "fcs-bench-loop: ping-pong over %s: %s\n", t.c_str(), floors.back().second.error.c_str());
-        return 1;
+      floors_.emplace_back(t, fcs::bench::run_pingpong(o));
+      if (!floors_.back().second.error.empty()) {
+        std::fprintf(stderr, "fcs-bench-loop: ping-pong over %s: %s\n", t.c_str(), floors_.back().second.error.c_str());
+        return false;
       }
     }
+    return true;
   }
 
-  // 2. The realtime loop.
-  note("realtime loop");
-  const fs::path cfg = tmp / "config";
-  const auto rt_scn = make_config_copy(cfg, src, seconds, "paper-deadzone-short");
-  const auto rt = run_launch_retry(src, rt_scn, "realtime", domain + 1, tmp / "realtime");
-  const double lat_p50 = json_number(rt.metrics, "p50"), lat_p99 = json_number(rt.metrics, "p99"),
-               lat_max = json_number(rt.metrics, "max", rt.metrics.find("loop_latency_us"));
-  const double lat_n = json_number(rt.metrics, "loop_latency_samples");
-  const double overruns = json_number(rt.metrics, "realtime_tick_overruns");
-  const std::size_t jit_at = rt.metrics.find("tick_jitter_us");
-  const double jit_p50 = json_number(rt.metrics, "p50", jit_at), jit_p99 = json_number(rt.metrics, "p99", jit_at),
-               jit_max = json_number(rt.metrics, "max", jit_at);
-  const double unanswered = json_number(rt.metrics, "realtime_steps_without_surface_state");
-  const double rt_steps = json_number(rt.metrics, "steps");
-  const double rt_deadline_misses = json_number(rt.metrics, "deadline_misses");
-  // The paced floor again right after the loop: on this VM the paced p50 drifts by tens of percent
-  // from one minute to the next (the host's load, idle wake-ups), so the loop is compared with the
-  // mean of the floor measured just before and just after it.
-  note("ping-pong floor again, after the realtime loop");
-  fcs::bench::PingPongOptions po_after = po;
-  po_after.dump_file.clear();
-  const auto pp_after = fcs::bench::run_pingpong(po_after);
-  if (!pp_after.error.empty()) {
-    std::fprintf(stderr, "fcs-bench-loop: ping-pong after the loop: %s\n", pp_after.error.c_str());
-    return 1;
+  // 2. The realtime loop, then the paced floor again: on this VM the paced p50 drifts by tens of
+  // percent from one minute to the next (the host's load, idle wake-ups), so the loop is compared
+  // with the mean of the floor measured just before and just after it.
+  bool realtime() {
+    note("realtime loop");
+    rt_scn_ = make_config_copy(cfg_, src_, o_.seconds, "paper-deadzone-short");
+    rt_ = run_launch_retry(src_, rt_scn_, "realtime", o_.domain + 1, tmp_ / "realtime");
+    m_ = loop_metrics(rt_.metrics);
+    note("ping-pong floor again, after the realtime loop");
+    fcs::bench::PingPongOptions po_after = po_;
+    po_after.dump_file.clear();
+    pp_after_ = fcs::bench::run_pingpong(po_after);
+    if (!pp_after_.error.empty()) {
+      std::fprintf(stderr, "fcs-bench-loop: ping-pong after the loop: %s\n", pp_after_.error.c_str());
+      return false;
+    }
+    floor_paced_p50_us_ = 0.5 * (pp_.paced.p50_us + pp_after_.paced.p50_us);
+    latency_ratio_ = m_.lat_p50 / (2.0 * floor_paced_p50_us_);
+    // What one step costs the machine: every service's CPU time over the run per step.
+    double loop_cpu_s = 0;
+    for (const auto& sname : kServices) loop_cpu_s += rt_.services.at(sname).cpu_s;
+    loop_cpu_us_per_step_ = m_.steps > 0 ? loop_cpu_s / m_.steps * 1e6 : 0.0;
+    return true;
   }
-  const double floor_paced_p50_us = 0.5 * (pp.paced.p50_us + pp_after.paced.p50_us);
-  const double latency_ratio = lat_p50 / (2.0 * floor_paced_p50_us);
-  // What one step costs the machine: every service's CPU time over the run per step.
-  double loop_cpu_s = 0;
-  for (const auto& sname : kServices) loop_cpu_s += rt.services.at(sname).cpu_s;
-  const double loop_cpu_us_per_step = rt_steps > 0 ? loop_cpu_s / rt_steps * 1e6 : 0.0;
 
   // 2b. The same realtime loop recorded by fcs-record (deploy/launch.sh --record): what recording
-  // costs the loop (issue 5: < 5 % at p50).
-  double rec_p50 = NAN, rec_p99 = NAN, recorder_latency_ratio = NAN;
-  int rec_status = -1, rec_attempts = 0;
-  if (!skip_recorder) {
+  // costs the loop (target: < 5 % at p50).
+  void realtime_recorded() {
     note("realtime loop with fcs-record");
-    const auto rec = run_launch_retry(src, rt_scn, "realtime", domain + 3, tmp / "realtime-recorded",
-                                      {"--record", (tmp / "realtime-recorded.mcap").string()});
-    rec_status = rec.exit_status;
-    rec_attempts = rec.attempts;
-    rec_p50 = json_number(rec.metrics, "p50");
-    rec_p99 = json_number(rec.metrics, "p99");
-    recorder_latency_ratio = rec_p50 / lat_p50;
+    const auto rec = run_launch_retry(src_, rt_scn_, "realtime", o_.domain + 3, tmp_ / "realtime-recorded",
+                                      {"--record", (tmp_ / "realtime-recorded.mcap").string()});
+    rec_status_ = rec.exit_status;
+    rec_attempts_ = rec.attempts;
+    rec_p50_ = json_number(rec.metrics, "p50");
+    rec_p99_ = json_number(rec.metrics, "p99");
+    recorder_latency_ratio_ = rec_p50_ / m_.lat_p50;
   }
 
-  // 3. Lockstep paper scenario, 20 s sim.
-  double ls_steps = NAN, ls_run_wall = NAN, ls_total_wall = NAN, ls_sps = NAN, sim_wall = NAN;
-  int ls_status = -1, sim_status = -1, ls_attempts = 0;
   // The lockstep loop's floor is the ping-pong with the lockstep loop profiles (no deadline: each
   // sample then costs Fast DDS no deadline-timer restarts, so it is faster than the realtime one),
   // flat out, since lockstep runs as fast as the chain answers.
-  fcs::bench::PingPongResult pp_ls;
-  if (!skip_lockstep) {
+  bool lockstep_floor() {
     note("ping-pong floor with the lockstep profiles");
-    fcs::bench::PingPongOptions o = po;
+    fcs::bench::PingPongOptions o = po_;
     o.writer_profile = "fcs_loop_writer_lockstep";
     o.reader_profile = "fcs_loop_reader_lockstep";
     o.fifo_priority = 0;
     o.dump_file.clear();
-    pp_ls = fcs::bench::run_pingpong(o);
-    if (!pp_ls.error.empty()) {
-      std::fprintf(stderr, "fcs-bench-loop: ping-pong with the lockstep profiles: %s\n", pp_ls.error.c_str());
-      return 1;
+    pp_ls_ = fcs::bench::run_pingpong(o);
+    if (!pp_ls_.error.empty()) {
+      std::fprintf(stderr, "fcs-bench-loop: ping-pong with the lockstep profiles: %s\n", pp_ls_.error.c_str());
+      return false;
     }
+    return true;
   }
-  const double rtt_for_bound_us = pp_ls.flat_out.p50_us;
-  const double ls_bound_sps = 1e6 / (2.5 * rtt_for_bound_us);
-  if (!skip_lockstep) {
+
+  // 3. The lockstep paper scenario, 20 s sim, over DDS; 4. the same in the in-process fcs-sim.
+  void lockstep_and_sim() {
     note("lockstep paper scenario (20 s sim)");
-    const auto ls_scn = make_config_copy(cfg, src, 20.0, "paper-deadzone-20s");
-    const auto ls = run_launch_retry(src, ls_scn, "lockstep", domain + 2, tmp / "lockstep");
-    ls_status = ls.exit_status;
-    ls_attempts = ls.attempts;
-    ls_total_wall = ls.wall_s;
-    if (parse_summary(ls.launch_log, ls_steps, ls_run_wall)) ls_sps = ls_steps / ls_run_wall;
-    // 4. In-process fcs-sim.
+    const auto ls_scn = make_config_copy(cfg_, src_, 20.0, "paper-deadzone-20s");
+    const auto ls = run_launch_retry(src_, ls_scn, "lockstep", o_.domain + 2, tmp_ / "lockstep");
+    ls_status_ = ls.exit_status;
+    ls_attempts_ = ls.attempts;
+    ls_total_wall_ = ls.wall_s;
+    if (parse_summary(ls.launch_log, ls_steps_, ls_run_wall_)) ls_sps_ = ls_steps_ / ls_run_wall_;
     note("in-process fcs-sim (20 s sim)");
     const auto t0 = Clock::now();
-    const pid_t p = spawn({(bin / "fcs-sim").string(), "--scenario", ls_scn.string(), "--out", (tmp / "sim").string(), "--quiet"},
-                          tmp / "sim.log");
-    sim_status = p > 0 ? wait_exit(p) : -1;
-    sim_wall = std::chrono::duration<double>(Clock::now() - t0).count();
+    const pid_t p = spawn(
+        {(bin_ / "fcs-sim").string(), "--scenario", ls_scn.string(), "--out", (tmp_ / "sim").string(), "--quiet"},
+        tmp_ / "sim.log");
+    sim_status_ = p > 0 ? wait_exit(p) : -1;
+    sim_wall_ = std::chrono::duration<double>(Clock::now() - t0).count();
   }
-  const double lockstep_ratio = ls_sps / ls_bound_sps;
-  const double sim_rt_factor = 20.0 / sim_wall;
 
-  // Targets (issue 7).
-  std::vector<Target> targets;
-  targets.push_back({"loop_p50_vs_floor", "latency_ratio <= 1.25", latency_ratio, 1.25, latency_ratio <= 1.25});
-  targets.push_back({"loop_p99_us", "loop p99 < 1000 us at 1 kHz", lat_p99, 1000, lat_p99 < 1000});
-  if (!skip_recorder) {
-    targets.push_back({"recorder_latency_ratio", "recorded / unrecorded loop p50 < 1.05", recorder_latency_ratio, 1.05,
-                       recorder_latency_ratio < 1.05});
+  void collect_targets() {
+    targets_.push_back({"loop_p50_vs_floor", "latency_ratio <= 1.25", latency_ratio_, 1.25, latency_ratio_ <= 1.25});
+    targets_.push_back({"loop_p99_us", "loop p99 < 1000 us at 1 kHz", m_.lat_p99, 1000, m_.lat_p99 < 1000});
+    if (!o_.skip_recorder) {
+      targets_.push_back({"recorder_latency_ratio", "recorded / unrecorded loop p50 < 1.05", recorder_latency_ratio_,
+                          1.05, recorder_latency_ratio_ < 1.05});
+    }
+    if (!o_.skip_lockstep) {
+      targets_.push_back({"lockstep_vs_floor", "lockstep_ratio >= 0.8", lockstep_ratio_, 0.8, lockstep_ratio_ >= 0.8});
+      targets_.push_back({"lockstep_20s_wall_s", "20 s paper scenario, five processes, < 10 s wall", ls_run_wall_, 10,
+                          ls_run_wall_ < 10});
+      targets_.push_back({"fcs_sim_realtime_factor", "fcs-sim >= 1000x real time", sim_rt_factor_, 1000,
+                          sim_rt_factor_ >= 1000});
+    }
+    for (const auto& s : kServices) {
+      const auto& f = rt_.services.at(s);
+      targets_.push_back({s + "_hwm_mb", "resident memory (VmHWM) < 40 MB", f.hwm_mb, 40, f.seen && f.hwm_mb < 40});
+      targets_.push_back(
+          {s + "_cpu_pct", "CPU < 15 % of a core at 1 kHz", f.cpu_pct_steady, 15, f.cpu_pct_steady < 15});
+    }
+    for (const auto& t : targets_) met_ += t.met ? 1 : 0;
   }
-  if (!skip_lockstep) {
-    targets.push_back({"lockstep_vs_floor", "lockstep_ratio >= 0.8", lockstep_ratio, 0.8, lockstep_ratio >= 0.8});
-    targets.push_back({"lockstep_20s_wall_s", "20 s paper scenario, five processes, < 10 s wall", ls_run_wall, 10, ls_run_wall < 10});
-    targets.push_back({"fcs_sim_realtime_factor", "fcs-sim >= 1000x real time", sim_rt_factor, 1000, sim_rt_factor >= 1000});
+
+  void print_json_floors() const;
+  void print_json_realtime() const;
+  void print_json_rest() const;
+  void print_text_floors() const;
+  void print_text_runs() const;
+
+  const Options& o_;
+  const fs::path src_, bin_, tmp_, cfg_;
+  fcs::bench::PingPongOptions po_;
+  int fifo_priority_ = 0;
+  fcs::bench::PingPongResult pp_;
+  std::vector<std::pair<std::string, fcs::bench::PingPongResult>> floors_;
+  fs::path rt_scn_;
+  RunResult rt_;
+  LoopMetrics m_{};
+  fcs::bench::PingPongResult pp_after_;
+  double floor_paced_p50_us_ = NAN, latency_ratio_ = NAN, loop_cpu_us_per_step_ = NAN;
+  double rec_p50_ = NAN, rec_p99_ = NAN, recorder_latency_ratio_ = NAN;
+  int rec_status_ = -1, rec_attempts_ = 0;
+  fcs::bench::PingPongResult pp_ls_;
+  double rtt_for_bound_us_ = NAN, ls_bound_sps_ = NAN;
+  double ls_steps_ = NAN, ls_run_wall_ = NAN, ls_total_wall_ = NAN, ls_sps_ = NAN, sim_wall_ = NAN;
+  int ls_status_ = -1, sim_status_ = -1, ls_attempts_ = 0;
+  double lockstep_ratio_ = NAN, sim_rt_factor_ = NAN;
+  std::vector<Target> targets_;
+  std::size_t met_ = 0;
+  double load1_ = NAN;
+};
+
+std::string stats_json(const fcs::bench::RttStats& s) {
+  return "{\"samples\": " + std::to_string(s.samples) + ", \"p50_us\": " + num(s.p50_us) +
+         ", \"p99_us\": " + num(s.p99_us) + ", \"max_us\": " + num(s.max_us) + ", \"mean_us\": " + num(s.mean_us) +
+         ", \"lost\": " + std::to_string(s.lost) + "}";
+}
+
+void Bench::print_json() const {
+  std::printf("{\n");
+  std::printf("  \"machine\": {\"cpus\": %ld, \"load_avg_1min_at_end\": %s},\n", sysconf(_SC_NPROCESSORS_ONLN),
+              num(load1_).c_str());
+  print_json_floors();
+  print_json_realtime();
+  print_json_rest();
+}
+
+void Bench::print_json_floors() const {
+  std::printf(
+      "  \"pingpong\": {\"transport\": \"UDPv4 loopback\", \"profiles\": "
+      "\"fcs_loop_writer_realtime/fcs_loop_reader_realtime\", "
+      "\"sched_fifo_priority\": %d, \"paced_1khz\": %s, \"flat_out\": %s, \"cpu_us_per_round_trip\": %s},\n",
+      fifo_priority_, stats_json(pp_.paced).c_str(), stats_json(pp_.flat_out).c_str(),
+      num(pp_.cpu_us_per_round_trip).c_str());
+  std::printf("  \"pingpong_after_realtime\": {\"paced_1khz\": %s, \"flat_out\": %s}, \"floor_paced_p50_us\": %s,\n",
+              stats_json(pp_after_.paced).c_str(), stats_json(pp_after_.flat_out).c_str(),
+              num(floor_paced_p50_us_).c_str());
+  std::printf("  \"transports\": {");
+  for (std::size_t i = 0; i < floors_.size(); ++i) {
+    const auto& [t, r] = floors_[i];
+    std::printf(
+        "%s\"%s\": {\"paced_1khz_p50_us\": %s, \"flat_out_p50_us\": %s, \"flat_out_p99_us\": %s, "
+        "\"cpu_us_per_round_trip\": %s}",
+        i ? ", " : "", t.c_str(), num(r.paced.p50_us).c_str(), num(r.flat_out.p50_us).c_str(),
+        num(r.flat_out.p99_us).c_str(), num(r.cpu_us_per_round_trip).c_str());
   }
+  std::printf("},\n");
+}
+
+void Bench::print_json_realtime() const {
+  std::printf(
+      "  \"realtime\": {\"seconds\": %s, \"attempts\": %d, \"exit_status\": %d, \"steps\": %s, \"loop_latency_us\": "
+      "{\"p50\": %s, \"p99\": %s, "
+      "\"max\": %s, \"samples\": %s}, \"tick_jitter_us\": {\"p50\": %s, \"p99\": %s, \"max\": %s}, "
+      "\"tick_overruns\": %s, \"steps_without_surface_state\": %s, \"deadline_misses\": %s,\n    \"services\": {",
+      num(o_.seconds).c_str(), rt_.attempts, rt_.exit_status, num(m_.steps).c_str(), num(m_.lat_p50).c_str(),
+      num(m_.lat_p99).c_str(), num(m_.lat_max).c_str(), num(m_.lat_n).c_str(), num(m_.jit_p50).c_str(),
+      num(m_.jit_p99).c_str(), num(m_.jit_max).c_str(), num(m_.overruns).c_str(), num(m_.unanswered).c_str(),
+      num(m_.deadline_misses).c_str());
+  bool first = true;
   for (const auto& s : kServices) {
-    const auto& f = rt.services.at(s);
-    targets.push_back({s + "_hwm_mb", "resident memory (VmHWM) < 40 MB", f.hwm_mb, 40, f.seen && f.hwm_mb < 40});
-    targets.push_back({s + "_cpu_pct", "CPU < 15 % of a core at 1 kHz", f.cpu_pct_steady, 15, f.cpu_pct_steady < 15});
+    const auto& f = rt_.services.at(s);
+    std::printf("%s\"%s\": {\"cpu_s\": %s, \"cpu_pct_of_core\": %s, \"vm_hwm_mb\": %s, \"vm_rss_max_mb\": %s}",
+                first ? "" : ", ", s.c_str(), num(f.cpu_s).c_str(), num(f.cpu_pct_steady).c_str(),
+                num(f.hwm_mb).c_str(), num(f.rss_mb).c_str());
+    first = false;
   }
-  std::size_t met = 0;
-  for (const auto& t : targets) met += t.met ? 1 : 0;
-  double load1 = NAN;
-  {
-    std::ifstream la("/proc/loadavg");
-    la >> load1;
-  }
+  std::printf("}, \"cpu_us_per_step_all_services\": %s},\n", num(loop_cpu_us_per_step_).c_str());
+}
 
-  if (json) {
-    auto stats = [](const fcs::bench::RttStats& s) {
-      return "{\"samples\": " + std::to_string(s.samples) + ", \"p50_us\": " + num(s.p50_us) + ", \"p99_us\": " + num(s.p99_us) +
-             ", \"max_us\": " + num(s.max_us) + ", \"mean_us\": " + num(s.mean_us) + ", \"lost\": " + std::to_string(s.lost) + "}";
-    };
-    std::printf("{\n");
-    std::printf("  \"machine\": {\"cpus\": %ld, \"load_avg_1min_at_end\": %s},\n", sysconf(_SC_NPROCESSORS_ONLN), num(load1).c_str());
-    std::printf("  \"pingpong\": {\"transport\": \"UDPv4 loopback\", \"profiles\": \"fcs_loop_writer_realtime/fcs_loop_reader_realtime\", "
-                "\"sched_fifo_priority\": %d, \"paced_1khz\": %s, \"flat_out\": %s, \"cpu_us_per_round_trip\": %s},\n",
-                fifo_priority, stats(pp.paced).c_str(), stats(pp.flat_out).c_str(), num(pp.cpu_us_per_round_trip).c_str());
-    std::printf("  \"pingpong_after_realtime\": {\"paced_1khz\": %s, \"flat_out\": %s}, \"floor_paced_p50_us\": %s,\n",
-                stats(pp_after.paced).c_str(), stats(pp_after.flat_out).c_str(), num(floor_paced_p50_us).c_str());
-    std::printf("  \"transports\": {");
-    for (std::size_t i = 0; i < floors.size(); ++i) {
-      const auto& [t, r] = floors[i];
-      std::printf("%s\"%s\": {\"paced_1khz_p50_us\": %s, \"flat_out_p50_us\": %s, \"flat_out_p99_us\": %s, \"cpu_us_per_round_trip\": %s}",
-                  i ? ", " : "", t.c_str(), num(r.paced.p50_us).c_str(), num(r.flat_out.p50_us).c_str(), num(r.flat_out.p99_us).c_str(),
-                  num(r.cpu_us_per_round_trip).c_str());
+void Bench::print_json_rest() const {
+  std::printf(
+      "  \"lockstep\": {\"attempts\": %d, \"exit_status\": %d, \"steps\": %s, \"run_wall_s\": %s, \"launch_wall_s\": "
+      "%s, \"steps_per_s\": %s, "
+      "\"bound_steps_per_s\": %s, \"bound_rule\": \"1 / (2.5 x flat-out ping-pong RTT p50, lockstep profiles)\", "
+      "\"pingpong_lockstep_profiles\": {\"paced_1khz\": %s, \"flat_out\": %s, \"cpu_us_per_round_trip\": %s}},\n",
+      ls_attempts_, ls_status_, num(ls_steps_).c_str(), num(ls_run_wall_).c_str(), num(ls_total_wall_).c_str(),
+      num(ls_sps_).c_str(), num(ls_bound_sps_).c_str(), stats_json(pp_ls_.paced).c_str(),
+      stats_json(pp_ls_.flat_out).c_str(), num(pp_ls_.cpu_us_per_round_trip).c_str());
+  std::printf("  \"fcs_sim\": {\"exit_status\": %d, \"wall_s\": %s, \"realtime_factor\": %s},\n", sim_status_,
+              num(sim_wall_).c_str(), num(sim_rt_factor_).c_str());
+  std::printf(
+      "  \"latency_ratio\": %s,\n  \"latency_ratio_rule\": \"loop p50 / (2 x mean paced 1 kHz ping-pong p50, before "
+      "and after the loop)\",\n",
+      num(latency_ratio_).c_str());
+  std::printf("  \"lockstep_ratio\": %s,\n", num(lockstep_ratio_).c_str());
+  std::printf(
+      "  \"realtime_recorded\": {\"attempts\": %d, \"exit_status\": %d, \"loop_latency_us\": {\"p50\": %s, \"p99\": "
+      "%s}},\n",
+      rec_attempts_, rec_status_, num(rec_p50_).c_str(), num(rec_p99_).c_str());
+  std::printf(
+      "  \"recorder_latency_ratio\": %s,\n  \"recorder_latency_ratio_rule\": \"loop p50 with fcs-record / without\",\n",
+      num(recorder_latency_ratio_).c_str());
+  std::printf("  \"targets\": {");
+  bool first = true;
+  for (const auto& t : targets_) {
+    std::printf("%s\n    \"%s\": {\"rule\": \"%s\", \"value\": %s, \"met\": %s}", first ? "" : ",", t.name.c_str(),
+                t.rule.c_str(), num(t.value).c_str(), t.met ? "true" : "false");
+    first = false;
+  }
+  std::printf("\n  },\n  \"targets_met\": %zu, \"targets_total\": %zu, \"run_dir\": \"%s\"\n}\n", met_,
+              targets_.size(), tmp_.c_str());
+}
+
+void Bench::print_text() const {
+  std::printf("machine: %ld CPUs, 1-min load average at the end %.2f\n\n", sysconf(_SC_NPROCESSORS_ONLN), load1_);
+  print_text_floors();
+  print_text_runs();
+  std::printf("targets (issue 7): %zu of %zu met\n", met_, targets_.size());
+  for (const auto& t : targets_)
+    std::printf("  %-4s %-26s %10.2f  (%s)\n", t.met ? "met" : "MISS", t.name.c_str(), t.value, t.rule.c_str());
+  std::printf("run directory: %s\n", tmp_.c_str());
+}
+
+void Bench::print_text_floors() const {
+  std::printf("ping-pong floor (AircraftState -> SurfaceState, UDPv4 loopback, loop realtime QoS, SCHED_FIFO %d)\n",
+              fifo_priority_);
+  std::printf("  %-12s %8s %10s %10s %10s\n", "phase", "n", "p50_us", "p99_us", "max_us");
+  std::printf("  %-12s %8zu %10.1f %10.1f %10.1f\n", "paced 1 kHz", pp_.paced.samples, pp_.paced.p50_us,
+              pp_.paced.p99_us, pp_.paced.max_us);
+  std::printf("  %-12s %8zu %10.1f %10.1f %10.1f\n", "flat out", pp_.flat_out.samples, pp_.flat_out.p50_us,
+              pp_.flat_out.p99_us, pp_.flat_out.max_us);
+  std::printf("  %-12s %8zu %10.1f %10.1f %10.1f  (after the realtime loop)\n", "paced 1 kHz", pp_after_.paced.samples,
+              pp_after_.paced.p50_us, pp_after_.paced.p99_us, pp_after_.paced.max_us);
+  std::printf("  CPU of both processes: %.1f us per round trip\n\n", pp_.cpu_us_per_round_trip);
+  if (floors_.size() > 1) {
+    std::printf("the same ping-pong per transport (the loop uses udp)\n");
+    std::printf("  %-12s %14s %14s %14s %14s\n", "transport", "paced_p50_us", "flat_p50_us", "flat_p99_us",
+                "cpu_us_per_rt");
+    for (const auto& [t, r] : floors_) {
+      std::printf("  %-12s %14.1f %14.1f %14.1f %14.1f\n", t.c_str(), r.paced.p50_us, r.flat_out.p50_us,
+                  r.flat_out.p99_us, r.cpu_us_per_round_trip);
     }
-    std::printf("},\n");
-    std::printf("  \"realtime\": {\"seconds\": %s, \"attempts\": %d, \"exit_status\": %d, \"steps\": %s, \"loop_latency_us\": {\"p50\": %s, \"p99\": %s, "
-                "\"max\": %s, \"samples\": %s}, \"tick_jitter_us\": {\"p50\": %s, \"p99\": %s, \"max\": %s}, "
-                "\"tick_overruns\": %s, \"steps_without_surface_state\": %s, \"deadline_misses\": %s,\n    \"services\": {",
-                num(seconds).c_str(), rt.attempts, rt.exit_status, num(rt_steps).c_str(), num(lat_p50).c_str(), num(lat_p99).c_str(),
-                num(lat_max).c_str(), num(lat_n).c_str(), num(jit_p50).c_str(), num(jit_p99).c_str(), num(jit_max).c_str(),
-                num(overruns).c_str(), num(unanswered).c_str(),
-                num(rt_deadline_misses).c_str());
-    bool first = true;
-    for (const auto& s : kServices) {
-      const auto& f = rt.services.at(s);
-      std::printf("%s\"%s\": {\"cpu_s\": %s, \"cpu_pct_of_core\": %s, \"vm_hwm_mb\": %s, \"vm_rss_max_mb\": %s}", first ? "" : ", ",
-                  s.c_str(), num(f.cpu_s).c_str(), num(f.cpu_pct_steady).c_str(), num(f.hwm_mb).c_str(), num(f.rss_mb).c_str());
-      first = false;
-    }
-    std::printf("}, \"cpu_us_per_step_all_services\": %s},\n", num(loop_cpu_us_per_step).c_str());
-    std::printf("  \"lockstep\": {\"attempts\": %d, \"exit_status\": %d, \"steps\": %s, \"run_wall_s\": %s, \"launch_wall_s\": %s, \"steps_per_s\": %s, "
-                "\"bound_steps_per_s\": %s, \"bound_rule\": \"1 / (2.5 x flat-out ping-pong RTT p50, lockstep profiles)\", "
-                "\"pingpong_lockstep_profiles\": {\"paced_1khz\": %s, \"flat_out\": %s, \"cpu_us_per_round_trip\": %s}},\n",
-                ls_attempts, ls_status, num(ls_steps).c_str(), num(ls_run_wall).c_str(), num(ls_total_wall).c_str(), num(ls_sps).c_str(),
-                num(ls_bound_sps).c_str(), stats(pp_ls.paced).c_str(), stats(pp_ls.flat_out).c_str(),
-                num(pp_ls.cpu_us_per_round_trip).c_str());
-    std::printf("  \"fcs_sim\": {\"exit_status\": %d, \"wall_s\": %s, \"realtime_factor\": %s},\n", sim_status, num(sim_wall).c_str(),
-                num(sim_rt_factor).c_str());
-    std::printf("  \"latency_ratio\": %s,\n  \"latency_ratio_rule\": \"loop p50 / (2 x mean paced 1 kHz ping-pong p50, before and after the loop)\",\n",
-                num(latency_ratio).c_str());
-    std::printf("  \"lockstep_ratio\": %s,\n", num(lockstep_ratio).c_str());
-    std::printf("  \"realtime_recorded\": {\"attempts\": %d, \"exit_status\": %d, \"loop_latency_us\": {\"p50\": %s, \"p99\": %s}},\n",
-                rec_attempts, rec_status, num(rec_p50).c_str(), num(rec_p99).c_str());
-    std::printf("  \"recorder_latency_ratio\": %s,\n  \"recorder_latency_ratio_rule\": \"loop p50 with fcs-record / without\",\n",
-                num(recorder_latency_ratio).c_str());
-    std::printf("  \"targets\": {");
-    first = true;
-    for (const auto& t : targets) {
-      std::printf("%s\n    \"%s\": {\"rule\": \"%s\", \"value\": %s, \"met\": %s}", first ? "" : ",", t.name.c_str(), t.rule.c_str(),
-                  num(t.value).c_str(), t.met ? "true" : "false");
-      first = false;
-    }
-    std::printf("\n  },\n  \"targets_met\": %zu, \"targets_total\": %zu, \"run_dir\": \"%s\"\n}\n", met, targets.size(), tmp.c_str());
+    std::printf("\n");
+  }
+}
+
+void Bench::print_text_runs() const {
+  std::printf(
+      "realtime loop, 1 kHz, %.0f s (exit %d, attempts %d): latency p50 %.1f us, p99 %.1f us, max %.1f us over %.0f "
+      "steps\n",
+      o_.seconds, rt_.exit_status, rt_.attempts, m_.lat_p50, m_.lat_p99, m_.lat_max, m_.lat_n);
+  std::printf(
+      "  plant tick jitter (wake-up lateness) p50 %.1f us, p99 %.1f us, max %.1f us; tick overruns %.0f, steps "
+      "without surface state %.0f, deadline misses %.0f\n",
+      m_.jit_p50, m_.jit_p99, m_.jit_max, m_.overruns, m_.unanswered, m_.deadline_misses);
+  std::printf("  %-14s %8s %10s %10s\n", "service", "cpu_s", "cpu_%core", "VmHWM_MB");
+  for (const auto& s : kServices) {
+    const auto& f = rt_.services.at(s);
+    std::printf("  %-14s %8.2f %10.1f %10.1f\n", s.c_str(), f.cpu_s, f.cpu_pct_steady, f.hwm_mb);
+  }
+  std::printf("  CPU of the five services: %.1f us per step\n", loop_cpu_us_per_step_);
+  std::printf("  latency_ratio = p50 / (2 x mean paced RTT p50 before/after, %.1f us) = %.2f\n\n", floor_paced_p50_us_,
+              latency_ratio_);
+  if (!o_.skip_recorder) {
+    std::printf(
+        "realtime loop recorded by fcs-record (exit %d, attempts %d): latency p50 %.1f us, p99 %.1f us; "
+        "recorder_latency_ratio = %.3f\n\n",
+        rec_status_, rec_attempts_, rec_p50_, rec_p99_, recorder_latency_ratio_);
+  }
+  if (!o_.skip_lockstep) {
+    std::printf(
+        "lockstep paper scenario, 20 s sim (exit %d, attempts %d): %.0f steps in %.2f s (launch total %.2f s) = %.0f "
+        "steps/s\n",
+        ls_status_, ls_attempts_, ls_steps_, ls_run_wall_, ls_total_wall_, ls_sps_);
+    std::printf("  bound 1 / (2.5 x flat-out RTT p50 %.1f us, lockstep profiles) = %.0f steps/s; lockstep_ratio = %.2f\n",
+                rtt_for_bound_us_, ls_bound_sps_, lockstep_ratio_);
+    std::printf("in-process fcs-sim, 20 s sim: %.3f s wall = %.0fx real time (exit %d)\n\n", sim_wall_, sim_rt_factor_,
+                sim_status_);
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"fcs-bench-loop: the five-service loop against the raw Fast DDS ping-pong floor, in one run"};
+  Options o;
+  add_options(app, o);
+  CLI11_PARSE(app, argc, argv);
+
+  const auto tmp = make_run_dir(o.keep);
+  if (!tmp) return 2;
+  const fs::path bin = self_dir();
+  setenv("FCS_BIN_DIR", bin.c_str(), 0);
+  Bench bench(o, FCS_SOURCE_DIR, bin, *tmp);
+  if (const int rc = bench.run(); rc != 0) return rc;
+  if (o.json) {
+    bench.print_json();
   } else {
-    std::printf("machine: %ld CPUs, 1-min load average at the end %.2f\n\n", sysconf(_SC_NPROCESSORS_ONLN), load1);
-    std::printf("ping-pong floor (AircraftState -> SurfaceState, UDPv4 loopback, loop realtime QoS, SCHED_FIFO %d)\n",
-                fifo_priority);
-    std::printf("  %-12s %8s %10s %10s %10s\n", "phase", "n", "p50_us", "p99_us", "max_us");
-    std::printf("  %-12s %8zu %10.1f %10.1f %10.1f\n", "paced 1 kHz", pp.paced.samples, pp.paced.p50_us, pp.paced.p99_us, pp.paced.max_us);
-    std::printf("  %-12s %8zu %10.1f %10.1f %10.1f\n", "flat out", pp.flat_out.samples, pp.flat_out.p50_us, pp.flat_out.p99_us,
-                pp.flat_out.max_us);
-    std::printf("  %-12s %8zu %10.1f %10.1f %10.1f  (after the realtime loop)\n", "paced 1 kHz", pp_after.paced.samples,
-                pp_after.paced.p50_us, pp_after.paced.p99_us, pp_after.paced.max_us);
-    std::printf("  CPU of both processes: %.1f us per round trip\n\n", pp.cpu_us_per_round_trip);
-    if (floors.size() > 1) {
-      std::printf("the same ping-pong per transport (the loop uses udp)\n");
-      std::printf("  %-12s %14s %14s %14s %14s\n", "transport", "paced_p50_us", "flat_p50_us", "flat_p99_us", "cpu_us_per_rt");
-      for (const auto& [t, r] : floors) {
-        std::printf("  %-12s %14.1f %14.1f %14.1f %14.1f\n", t.c_str(), r.paced.p50_us, r.flat_out.p50_us, r.flat_out.p99_us,
-                    r.cpu_us_per_round_trip);
-      }
-      std::printf("\n");
-    }
-    std::printf("realtime loop, 1 kHz, %.0f s (exit %d, attempts %d): latency p50 %.1f us, p99 %.1f us, max %.1f us over %.0f steps\n", seconds,
-                rt.exit_status, rt.attempts, lat_p50, lat_p99, lat_max, lat_n);
-    std::printf("  plant tick jitter (wake-up lateness) p50 %.1f us, p99 %.1f us, max %.1f us; tick overruns %.0f, steps without "
-                "surface state %.0f, deadline misses %.0f\n",
-                jit_p50, jit_p99, jit_max, overruns, unanswered, rt_deadline_misses);
-    std::printf("  %-14s %8s %10s %10s\n", "service", "cpu_s", "cpu_%core", "VmHWM_MB");
-    for (const auto& s : kServices) {
-      const auto& f = rt.services.at(s);
-      std::printf("  %-14s %8.2f %10.1f %10.1f\n", s.c_str(), f.cpu_s, f.cpu_pct_steady, f.hwm_mb);
-    }
-    std::printf("  CPU of the five services: %.1f us per step\n", loop_cpu_us_per_step);
-    std::printf("  latency_ratio = p50 / (2 x mean paced RTT p50 before/after, %.1f us) = %.2f\n\n", floor_paced_p50_us, latency_ratio);
-    if (!skip_recorder) {
-      std::printf("realtime loop recorded by fcs-record (exit %d, attempts %d): latency p50 %.1f us, p99 %.1f us; "
-                  "recorder_latency_ratio = %.3f\n\n", rec_status, rec_attempts, rec_p50, rec_p99, recorder_latency_ratio);
-    }
-    if (!skip_lockstep) {
-      std::printf("lockstep paper scenario, 20 s sim (exit %d, attempts %d): %.0f steps in %.2f s (launch total %.2f s) = %.0f steps/s\n", ls_status,
-                  ls_attempts, ls_steps, ls_run_wall, ls_total_wall, ls_sps);
-      std::printf("  bound 1 / (2.5 x flat-out RTT p50 %.1f us, lockstep profiles) = %.0f steps/s; lockstep_ratio = %.2f\n",
-                  rtt_for_bound_us, ls_bound_sps,
-                  lockstep_ratio);
-      std::printf("in-process fcs-sim, 20 s sim: %.3f s wall = %.0fx real time (exit %d)\n\n", sim_wall, sim_rt_factor, sim_status);
-    }
-    std::printf("targets (issue 7): %zu of %zu met\n", met, targets.size());
-    for (const auto& t : targets)
-      std::printf("  %-4s %-26s %10.2f  (%s)\n", t.met ? "met" : "MISS", t.name.c_str(), t.value, t.rule.c_str());
-    std::printf("run directory: %s\n", tmp.c_str());
+    bench.print_text();
   }
   return 0;
 }
