@@ -1,13 +1,15 @@
 #!/usr/bin/env bash
-# The test command: installs the Debian dependencies, builds (Release) and runs every test through ctest.
+# The test command: installs the Debian dependencies, builds (Release, warnings as errors), checks the
+# style (deploy/check-style.sh: clang-format, clang-tidy) and runs every test through ctest.
 # Works on a fresh Debian 12 machine as root (or with sudo). Usage: deploy/test.sh [extra ctest args]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 ./deploy/install-deps.sh
 build_dir=${FCS_BUILD_DIR:-build}
-cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Release
+cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Release -DFCS_WERROR=ON
 cmake --build "$build_dir" -j2
+./deploy/check-style.sh "$build_dir"
 # Leftovers of killed DDS runs would let old shared-memory segments leak into new tests.
 rm -rf /dev/shm/fastrtps_* /dev/shm/fast_datasharing* 2>/dev/null || true
 ctest --test-dir "$build_dir" -j2 --output-on-failure "$@"
