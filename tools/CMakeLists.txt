@@ -3,6 +3,7 @@ add_subdirectory(fcs-plot)
 # The recording tools need the DDS types and the service skeleton (idl/, services/).
 if(TARGET fcs_idl AND TARGET fcs_service)
   add_subdirectory(recording)
+  add_subdirectory(fault-args)
   add_subdirectory(fcs-record)
   add_subdirectory(fcs-replay)
   add_subdirectory(fcs-export)

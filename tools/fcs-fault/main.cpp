@@ -1,6 +1,7 @@
 // fcs-fault: inject, clear and list surface faults on a running FCS loop (issue 4, SPEC §4).
-//   inject/clear: validate locally (the same validate_fault as actuator_bank) -> fcs/fault_command ->
-//   wait for actuator_bank's acknowledgement on fcs/surface_health (last_command_id == our command_id).
+//   inject/clear: validate locally (tools/fault-args, shared with fcs-bridge: the same validate_fault as
+//   actuator_bank) -> fcs/fault_command -> wait for actuator_bank's acknowledgement on fcs/surface_health
+//   (last_command_id == our command_id).
 //   Exit codes: 0 acknowledged (or listed), 1 no actuator_bank answered / it refused, 2 bad arguments.
 #include "fcs/config/loader.hpp"
 #include "fcs/config/services.hpp"
@@ -9,6 +10,7 @@
 #include "fcs/service/service.hpp"
 #include "fcs/service/topics.hpp"
 #include "fcs/service/translate.hpp"
+#include "fcs/tools/fault_args.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -27,71 +29,14 @@ using namespace std::chrono_literals;
 
 struct Options {
   std::string scenario = FCS_DEFAULT_SCENARIO;  // for the surfaces' limits and the services config
-  std::optional<int> domain;
   double timeout_s = 0.0;  // --timeout-s; default: fault_ack_timeout_s of the services config
-  std::string surface;
   bool all = false;
-  std::string type;
-  std::optional<double> angle_deg, factor, bias_deg, growth_deg, amplitude_deg, frequency_hz;
-  std::string direction = "latched";
-  std::string mode = "liquid";
-  double at_s = 0.0;
-  double duration_s = 0.0;
+  tools::FaultArgs fault;  // --surface, --type and the fault's parameters
 };
 
 struct Usage {
   std::string reason;
 };
-
-FaultSpec build_spec(const Options& o, const SurfaceLimits& limits) {
-  const auto type = fault_type_from_name(o.type);
-  if (!type) throw Usage{"unknown fault type '" + o.type + "'"};
-  FaultSpec f;
-  f.type = *type;
-  f.activation_s = o.at_s;
-  f.duration_s = o.duration_s;
-  const auto need = [&](const std::optional<double>& v, const char* flag) {
-    if (!v) throw Usage{std::string(fault_type_name(*type)) + " needs " + flag};
-    return *v;
-  };
-  switch (*type) {
-    case FaultType::kStuck:
-      if (o.angle_deg) f.angle_rad = *o.angle_deg * kRadPerDeg;
-      break;
-    case FaultType::kHardover:
-      if (o.direction == "latched") f.hardover = HardoverDirection::kLatched;
-      else if (o.direction == "upper") f.hardover = HardoverDirection::kUpper;
-      else if (o.direction == "lower") f.hardover = HardoverDirection::kLower;
-      else throw Usage{"--direction must be latched, upper or lower, got '" + o.direction + "'"};
-      break;
-    case FaultType::kFloat:
-      break;
-    case FaultType::kLossOfEffectiveness:
-    case FaultType::kRateDegradation:
-      f.factor = need(o.factor, "--factor");
-      break;
-    case FaultType::kBias:
-      f.bias_rad = need(o.bias_deg, "--bias-deg") * kRadPerDeg;
-      break;
-    case FaultType::kDeadzoneGrowth:
-    case FaultType::kBacklashGrowth:
-      f.growth_rad = need(o.growth_deg, "--growth-deg") * kRadPerDeg;
-      break;
-    case FaultType::kOscillation:
-      f.amplitude_rad = need(o.amplitude_deg, "--amplitude-deg") * kRadPerDeg;
-      f.frequency_hz = need(o.frequency_hz, "--frequency-hz");
-      if (o.mode == "liquid") f.oscillation = OscillationMode::kLiquid;
-      else if (o.mode == "solid") f.oscillation = OscillationMode::kSolid;
-      else throw Usage{"--mode must be liquid or solid, got '" + o.mode + "'"};
-      break;
-  }
-  if (const std::string why = validate_fault(f, limits); !why.empty()) throw Usage{why};
-  return f;
-}
-
-std::uint64_t new_command_id() {
-  return static_cast<std::uint64_t>(std::chrono::system_clock::now().time_since_epoch().count());
-}
 
 void print_health(const msg::SurfaceHealth& h) {
   std::printf("%-13s fault=%-21s command_id=%llu effectiveness=%.3f position_fixed=%d fixed_position_deg=%.3f "
@@ -192,21 +137,21 @@ int main(int argc, char** argv) {
     c->add_option("--scenario", o.scenario, "scenario YAML giving the surface limits and the services config");
     c->add_option("--timeout-s", o.timeout_s, "how long to wait for actuator_bank (s; default fault_ack_timeout_s of config/services.yaml)");
   }
-  inject->add_option("--surface", o.surface, "surface name")->required();
-  inject->add_option("--type", o.type,
+  inject->add_option("--surface", o.fault.surface, "surface name")->required();
+  inject->add_option("--type", o.fault.type,
                      "stuck|hardover|float|loss_of_effectiveness|bias|rate_degradation|deadzone_growth|backlash_growth|oscillation")
       ->required();
-  inject->add_option("--angle-deg", o.angle_deg, "stuck: angle (deg); default the value at onset");
-  inject->add_option("--direction", o.direction, "hardover: latched|upper|lower");
-  inject->add_option("--factor", o.factor, "loss_of_effectiveness: k in [0,1]; rate_degradation: fraction in (0,1]");
-  inject->add_option("--bias-deg", o.bias_deg, "bias: b (deg)");
-  inject->add_option("--growth-deg", o.growth_deg, "deadzone_growth/backlash_growth: added width (deg)");
-  inject->add_option("--amplitude-deg", o.amplitude_deg, "oscillation: amplitude (deg)");
-  inject->add_option("--frequency-hz", o.frequency_hz, "oscillation: frequency (Hz)");
-  inject->add_option("--mode", o.mode, "oscillation: liquid|solid");
-  inject->add_option("--at-s", o.at_s, "activation sim time (s)");
-  inject->add_option("--duration-s", o.duration_s, "duration (s); 0: until cleared");
-  auto* surf = clear->add_option("--surface", o.surface, "surface name");
+  inject->add_option("--angle-deg", o.fault.angle_deg, "stuck: angle (deg); default the value at onset");
+  inject->add_option("--direction", o.fault.direction, "hardover: latched|upper|lower");
+  inject->add_option("--factor", o.fault.factor, "loss_of_effectiveness: k in [0,1]; rate_degradation: fraction in (0,1]");
+  inject->add_option("--bias-deg", o.fault.bias_deg, "bias: b (deg)");
+  inject->add_option("--growth-deg", o.fault.growth_deg, "deadzone_growth/backlash_growth: added width (deg)");
+  inject->add_option("--amplitude-deg", o.fault.amplitude_deg, "oscillation: amplitude (deg)");
+  inject->add_option("--frequency-hz", o.fault.frequency_hz, "oscillation: frequency (Hz)");
+  inject->add_option("--mode", o.fault.mode, "oscillation: liquid|solid");
+  inject->add_option("--at-s", o.fault.at_s, "activation sim time (s)");
+  inject->add_option("--duration-s", o.fault.duration_s, "duration (s); 0: until cleared");
+  auto* surf = clear->add_option("--surface", o.fault.surface, "surface name");
   auto* all = clear->add_flag("--all", o.all, "every surface");
   surf->excludes(all);
   try {
@@ -227,21 +172,12 @@ int main(int argc, char** argv) {
     if (!(o.timeout_s > 0.0)) throw Usage{"--timeout-s must be > 0"};
     if (list_cmd->parsed()) return list(domain, o.timeout_s);
     std::vector<fcs::msg::FaultCommand> commands;
-    const std::uint64_t id = new_command_id();
+    const std::uint64_t id = fcs::tools::new_command_id();
     if (clear->parsed()) {
-      if (!o.all && o.surface.empty()) throw Usage{"clear needs --surface NAME or --all"};
-      for (int i = 0; i < fcs::kSurfaces; ++i) {
-        const std::string name(fcs::kSurfaceNames[static_cast<std::size_t>(i)]);
-        if (!o.all && name != o.surface) continue;
-        commands.push_back(make_fault_command(name, id + static_cast<std::uint64_t>(i), true, fcs::FaultSpec{}));
-      }
-      if (commands.empty()) throw Usage{"unknown surface '" + o.surface + "'"};
+      if (!o.all && o.fault.surface.empty()) throw Usage{"clear needs --surface NAME or --all"};
+      commands = fcs::tools::clear_commands(o.fault.surface, o.all, id);
     } else {
-      const int i = fcs::surface_index(o.surface);
-      if (i < 0) throw Usage{"unknown surface '" + o.surface + "'"};
-      fcs::FaultSpec f = build_spec(o, scenario.aircraft.limits[static_cast<std::size_t>(i)]);
-      f.id = std::to_string(id);
-      commands.push_back(make_fault_command(o.surface, id, false, f));
+      commands.push_back(fcs::tools::inject_command(o.fault, scenario.aircraft.limits, id));
     }
     return send(domain, o.timeout_s, commands);
   } catch (const Usage& u) {
