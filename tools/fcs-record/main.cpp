@@ -33,7 +33,6 @@
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
-#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -93,24 +92,6 @@ struct Recorded {
   std::int32_t rejected = 0;
 };
 
-// The recorder takes every loop topic at once: give its UDP sockets a receive buffer of up to
-// 4 MiB (what net.core.rmem_max allows), so that a moment without CPU does not overflow the
-// kernel's default ~200 kB and drop datagrams that the writers' short keep-last histories can no
-// longer repair.
-void enlarge_receive_buffers(dds::DomainParticipantQos& qos) {
-  std::uint32_t limit = 4U << 20;
-  std::ifstream rmem("/proc/sys/net/core/rmem_max");
-  std::uint64_t rmem_max = 0;
-  if (rmem >> rmem_max && rmem_max > 0 && rmem_max < limit) limit = static_cast<std::uint32_t>(rmem_max);
-  for (auto& d : qos.transport().user_transports) {
-    auto udp = std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(d);
-    if (!udp || udp->receiveBufferSize >= limit) continue;
-    auto bigger = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(*udp);
-    bigger->receiveBufferSize = limit;
-    d = bigger;
-  }
-}
-
 const char* reader_profile(const TopicInfo& t) {
   namespace topic = fcs::service::topic;
   namespace profile = fcs::service::profile;
@@ -128,7 +109,7 @@ class Recorder {
     if (factory->get_participant_qos_from_profile(fcs::service::profile::kParticipant, pqos) != ReturnCode_t::RETCODE_OK)
       throw std::runtime_error(std::string("QoS profile ") + fcs::service::profile::kParticipant + " is missing");
     pqos.name(std::string(fcs::service::name::kRecorder).c_str());  // the services' --await-recorder waits for this name
-    enlarge_receive_buffers(pqos);
+    fcs::recording::enlarge_receive_buffers(pqos);
     fcs::service::register_idl_type_objects();  // before the participant (see bus.hpp)
     participant_ = factory->create_participant(static_cast<dds::DomainId_t>(domain), pqos);
     if (participant_ == nullptr) throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(domain));

@@ -6,6 +6,9 @@
 #include "fcs/service/topics.hpp"
 #include "fcs_idl_text.hpp"
 
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+
+#include <fstream>
 #include <sstream>
 #include <stdexcept>
 
@@ -69,6 +72,20 @@ std::vector<const TopicInfo*> parse_topic_list(const std::string& list) {
 std::string_view idl_text() { return kFcsIdlText; }
 
 void register_type_objects() { registerfcsTypes(); }
+
+void enlarge_receive_buffers(eprosima::fastdds::dds::DomainParticipantQos& qos) {
+  std::uint32_t limit = 4U << 20;
+  std::ifstream rmem("/proc/sys/net/core/rmem_max");
+  std::uint64_t rmem_max = 0;
+  if (rmem >> rmem_max && rmem_max > 0 && rmem_max < limit) limit = static_cast<std::uint32_t>(rmem_max);
+  for (auto& d : qos.transport().user_transports) {
+    auto udp = std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(d);
+    if (!udp || udp->receiveBufferSize >= limit) continue;
+    auto bigger = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(*udp);
+    bigger->receiveBufferSize = limit;
+    d = bigger;
+  }
+}
 
 config::ServicesConfig join_bus_config(const std::string& services_config_path, int& domain) {
   config::ServicesConfig config = config::load_services_config(services_config_path);

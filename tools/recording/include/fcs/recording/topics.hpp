@@ -2,6 +2,7 @@
 // IDL type, its durability, and the IDL text recorded as each channel's schema.
 #pragma once
 
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/dds/topic/TopicDataType.hpp>
 
 #include "fcs/config/services.hpp"
@@ -34,6 +35,12 @@ std::string_view idl_text();
 
 // Registers the TypeObjects of every FCS type (so that endpoints announce their type information).
 void register_type_objects();
+
+// For a participant that reads every loop topic at once (fcs-record, fcs-bridge): UDP receive
+// buffers of up to 4 MiB (what net.core.rmem_max allows), so that a moment without CPU does not
+// overflow the kernel's default ~200 kB and drop datagrams that the writers' short keep-last
+// histories can no longer repair.
+void enlarge_receive_buffers(eprosima::fastdds::dds::DomainParticipantQos& qos);
 
 // What a recording tool needs before it joins the bus, as the services do it: the services config,
 // its QoS profiles loaded, and the domain (a negative `domain` becomes default_domain_id).
