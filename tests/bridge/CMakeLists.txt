@@ -1,0 +1,70 @@
+# tests/bridge: fcs-bridge, every test labelled `bridge` (ctest -L bridge). DDS domains 160-169.
+#   fcs_bridge_tests         GoogleTest, no network: queues, frames, channels, subscriptions, late
+#                            joiners, slow clients, sim time, JSON fault commands, config, static files
+#   bridge.foxglove_lockstep the official client (@foxglove/ws-protocol) on each subprotocol during a
+#                            lockstep run, decoded with @foxglove/omgidl-serialization against
+#                            trace.csv step for step; a stalled client does not slow the loop
+#   bridge.stalled_realtime  realtime loop latency with and without a stalled client
+#   bridge.fault_commands    client-published faults: applied with --allow-fault-commands, refused
+#                            without it or when bad, with the reason
+#   bridge.dashboard_browser the page in Debian's chromium (puppeteer-core): every plot gets data,
+#                            pause holds the plots, a screenshot kept in the test's directory
+#   bridge.replay            fcs-replay of a recording through the bridge
+# The node project (tests/bridge/js, pinned by its package-lock.json) is copied into the build tree
+# and installed there by `npm ci` (the bridge.js_install fixture), as tests/mcap does.
+if(NOT TARGET fcs_bridge)
+  return()
+endif()
+
+add_executable(fcs_bridge_tests test_bridge.cpp)
+target_compile_definitions(fcs_bridge_tests PRIVATE FCS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(fcs_bridge_tests PRIVATE fcs_bridge fcs_service fcs_config GTest::gtest_main fcs_warnings)
+gtest_discover_tests(fcs_bridge_tests PROPERTIES LABELS bridge DISCOVERY_TIMEOUT 60)
+
+find_program(FCS_NODE_EXECUTABLE node)
+find_program(FCS_NPM_EXECUTABLE npm)
+find_program(FCS_CHROMIUM_EXECUTABLE chromium PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT FCS_NODE_EXECUTABLE OR NOT FCS_NPM_EXECUTABLE OR NOT TARGET fcs-bridge)
+  message(WARNING "node/npm or fcs-bridge missing: the bridge's end-to-end tests are not registered")
+  return()
+endif()
+
+set(FCS_BRIDGE_JS_DIR ${CMAKE_CURRENT_BINARY_DIR}/js)
+foreach(f package.json package-lock.json lib.js check-live.js stall-client.js fault-client.js browser.js)
+  configure_file(${CMAKE_CURRENT_SOURCE_DIR}/js/${f} ${FCS_BRIDGE_JS_DIR}/${f} COPYONLY)
+endforeach()
+add_test(NAME bridge.js_install
+  COMMAND ${FCS_NPM_EXECUTABLE} ci --prefer-offline --no-audit --no-fund --loglevel=error
+  WORKING_DIRECTORY ${FCS_BRIDGE_JS_DIR})
+# puppeteer-core never downloads a browser; this keeps any other package from trying.
+set_tests_properties(bridge.js_install PROPERTIES
+  FIXTURES_SETUP fcs_bridge_js LABELS bridge TIMEOUT 300 RESOURCE_LOCK fcs_bridge_js_dir
+  ENVIRONMENT "PUPPETEER_SKIP_DOWNLOAD=1")
+
+set(FCS_BRIDGE_ENV
+  "FCS_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+  "FCS_BIN_DIR=${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
+  "FCS_BRIDGE_JS_DIR=${FCS_BRIDGE_JS_DIR}"
+  "FCS_NODE=${FCS_NODE_EXECUTABLE}"
+  "FCS_CHROMIUM=${FCS_CHROMIUM_EXECUTABLE}")
+
+# fcs_bridge_test(NAME TIMEOUT_S script args...): output kept in the build tree (tests/bridge/NAME).
+function(fcs_bridge_test name timeout_s script)
+  add_test(NAME bridge.${name}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${script} ${CMAKE_CURRENT_BINARY_DIR}/${name} ${ARGN})
+  # RUN_SERIAL: these time the loop (lockstep wall time, realtime latency) with and without clients.
+  set_tests_properties(bridge.${name} PROPERTIES
+    FIXTURES_REQUIRED fcs_bridge_js RUN_SERIAL TRUE LABELS bridge TIMEOUT ${timeout_s}
+    ENVIRONMENT "${FCS_BRIDGE_ENV}")
+endfunction()
+
+#               name               timeout  script                       args (domain ids 160-169)
+fcs_bridge_test(foxglove_lockstep  150      test_foxglove_lockstep.sh    160)
+fcs_bridge_test(stalled_realtime   150      test_stalled_realtime.sh     161)
+fcs_bridge_test(fault_commands     150      test_fault_commands.sh       162)
+fcs_bridge_test(replay             150      test_replay.sh               163)
+if(FCS_CHROMIUM_EXECUTABLE)
+  fcs_bridge_test(dashboard_browser 150     test_dashboard_browser.sh    165)
+else()
+  message(WARNING "/usr/bin/chromium not found (Debian package chromium): bridge.dashboard_browser is not registered")
+endif()

@@ -1,0 +1,114 @@
+#!/usr/bin/env node
+// The dashboard in Debian's chromium, headless, driven by puppeteer-core (which never downloads a
+// browser of its own).
+//
+//   node browser.js --url http://127.0.0.1:PORT/ --chromium /usr/bin/chromium --profile DIR
+//                   --screenshot OUT.png --ready FILE [--until-sim-time-s T] [--faults allowed|off]
+//                   [--click-fault SURFACE:TYPE --click-at-sim-time-s T0]
+//
+// Opens the page, writes --ready once it is connected (the test then starts the run), waits until
+// the page reports data in every plot and the sim time has passed T, checks that Pause holds the
+// plots (no redraw while paused) and that the fault buttons show only when the bridge allows fault
+// commands, saves the screenshot, and prints what the page shows. With --click-fault: at sim time
+// T0 it clicks that fault button and waits for the page's surface-health table to show the fault
+// and its status log actuator_bank's acceptance. Exit 1 on any failure, also on an
+// error the page throws.
+"use strict";
+
+const fs = require("fs");
+const puppeteer = require("puppeteer-core");
+const { parseArgs, sleep } = require("./lib.js");
+
+async function main() {
+  const o = parseArgs(process.argv.slice(2), {
+    url: "", chromium: "/usr/bin/chromium", profile: "", screenshot: "", ready: "", until_sim_time_s: "1", faults: "off",
+    timeout_s: "90", click_fault: "", click_at_sim_time_s: "0",
+  });
+  const browser = await puppeteer.launch({
+    executablePath: o.chromium,
+    headless: true,
+    userDataDir: o.profile,
+    args: ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "--disable-background-networking",
+      "--disable-component-update", "--disable-sync", "--window-size=1680,1050"],
+    defaultViewport: { width: 1680, height: 1050 },
+  });
+  const errors = [];
+  try {
+    const page = await browser.newPage();
+    page.on("pageerror", (e) => errors.push(e.message));
+    page.on("console", (m) => {
+      if (m.type() === "error") errors.push(m.text());
+    });
+    await page.goto(o.url, { waitUntil: "load" });
+    await page.waitForFunction(() => document.body.dataset.connection === "open", { timeout: 10000 });
+    fs.writeFileSync(o.ready, "connected\n");
+    const timeout = Number(o.timeout_s) * 1000;
+    const simTimeReached = (t) => page.waitForFunction((x) => Number(document.getElementById("sim-time").textContent) >= x,
+      { timeout, polling: 50 }, t);
+    if (o.click_fault) {
+      const [surface, type] = o.click_fault.split(":");
+      await simTimeReached(Number(o.click_at_sim_time_s));
+      await page.click(`#health button[data-surface='${surface}'][data-type='${type}']`);
+      await page.waitForFunction((s, t) => {
+        const row = document.querySelector(`#health tr[data-surface='${s}']`);
+        const log = document.getElementById("status-log").textContent;
+        return row && row.cells[1].textContent === t && log.includes(`actuator_bank accepted fault command`);
+      }, { timeout: 30000, polling: 100 }, surface, type).catch(async () => {
+        const row = await page.evaluate((s) => document.querySelector(`#health tr[data-surface='${s}']`)?.textContent, surface);
+        const log = await page.evaluate(() => document.getElementById("status-log").textContent);
+        errors.push(`after clicking ${type} for ${surface}: health row '${row}', status log '${log.slice(0, 400)}'`);
+      });
+      console.log(`browser: clicked ${type} for ${surface}; the page shows it in the surface health table`);
+    }
+    await page.waitForFunction((t) => document.body.dataset.allPlotsHaveData === "true" &&
+      Number(document.getElementById("sim-time").textContent) >= t, { timeout, polling: 100 }, Number(o.until_sim_time_s));
+    const faults = await page.evaluate(() => document.body.dataset.faults);
+    if (faults !== o.faults) errors.push(`the page shows fault commands '${faults}', expected '${o.faults}'`);
+    const buttonsShown = await page.evaluate(() => {
+      const b = document.querySelector("#health button[data-type='stuck']");
+      return b !== null && b.offsetParent !== null;
+    });
+    if (buttonsShown !== (o.faults === "allowed")) errors.push(`fault buttons ${buttonsShown ? "shown" : "hidden"} with fault commands ${o.faults}`);
+
+    // Pause holds the plots: no redraw for a while, though data keeps coming; Resume draws again.
+    await page.click("#pause");
+    await sleep(150);
+    const before = await page.evaluate(() => Number(document.body.dataset.redraws));
+    const rxBefore = await page.evaluate(() => document.querySelector("#rates tbody").textContent);
+    await sleep(600);
+    const after = await page.evaluate(() => Number(document.body.dataset.redraws));
+    const rxAfter = await page.evaluate(() => document.querySelector("#rates tbody").textContent);
+    if (after !== before) errors.push(`the plots were redrawn ${after - before} times while paused`);
+    await page.click("#pause");
+    await sleep(300);
+    const resumed = await page.evaluate(() => Number(document.body.dataset.redraws));
+    if (rxAfter !== rxBefore && resumed <= after) errors.push("no redraw after Resume");
+
+    const shown = await page.evaluate(() => ({
+      plots: document.body.dataset.plotsWithData,
+      points: [...document.querySelectorAll(".plot")].map((p) => `${p.id}=${p.dataset.points}`),
+      simTime: document.getElementById("sim-time").textContent,
+      services: [...document.querySelectorAll("#services tbody tr")].map((r) => r.textContent.replace(/\s+/g, " ")),
+      health: [...document.querySelectorAll("#health tbody tr")].map((r) => r.cells[0].textContent + ":" + r.cells[1].textContent),
+      rates: [...document.querySelectorAll("#rates tbody tr")].map((r) => `${r.cells[0].textContent} ${r.cells[1].textContent}/s`),
+      redraws: Number(document.body.dataset.redraws),
+    }));
+    if (shown.services.length < 5) errors.push(`the service table has ${shown.services.length} rows`);
+    if (shown.health.length !== 5 || shown.health.some((h) => h.endsWith(":–"))) errors.push(`surface health: ${shown.health}`);
+    if (shown.rates.length !== 8) errors.push(`message rates for ${shown.rates.length} topics`);
+    await page.screenshot({ path: o.screenshot });
+    console.log(`browser: plots with data ${shown.plots} (${shown.points.join(", ")}); sim time ${shown.simTime} s; ${shown.redraws} redraws`);
+    console.log(`browser: services ${JSON.stringify(shown.services)}`);
+    console.log(`browser: health ${shown.health.join(", ")}; rates ${shown.rates.join(", ")}`);
+    console.log(`browser: screenshot ${o.screenshot}`);
+  } finally {
+    await browser.close();
+  }
+  for (const e of errors) console.error(`FAIL: ${e}`);
+  process.exit(errors.length ? 1 : 0);
+}
+
+main().catch((e) => {
+  console.error(`browser: ${e.stack ?? e}`);
+  process.exit(1);
+});

@@ -1,0 +1,62 @@
+# Shared by the bridge's end-to-end tests (sourced): SCRIPT OUT_DIR DOMAIN. Builds on
+# tests/integration/lib.sh (short_scenario, json_number, fail, the cleanup of background_pids);
+# everything a test wants kept (logs, runs, screenshots) goes to OUT_DIR, in the build tree.
+# Environment from tests/bridge/CMakeLists.txt: FCS_SOURCE_DIR, FCS_BIN_DIR, FCS_BRIDGE_JS_DIR, FCS_NODE.
+: "${FCS_BRIDGE_JS_DIR:?}" "${FCS_NODE:?}"
+source "$FCS_SOURCE_DIR/tests/integration/lib.sh"
+out=$1
+domain=$2
+rm -rf "$out"
+mkdir -p "$out"
+clean_shm_leftovers
+
+# start_bridge NAME [fcs-bridge args...]: on $domain, any free port; sets bridge_pid and bridge_port.
+start_bridge() {
+  local name=$1
+  shift
+  "$FCS_BIN_DIR/fcs-bridge" --domain "$domain" --port 0 --bridge-config "$FCS_SOURCE_DIR/config/bridge.yaml" "$@" \
+    >"$out/$name.log" 2>&1 &
+  bridge_pid=$!
+  background_pids+=("$bridge_pid")
+  local _
+  for _ in $(seq 100); do
+    grep -q "fcs-bridge: serving" "$out/$name.log" && break
+    kill -0 "$bridge_pid" 2>/dev/null || fail "fcs-bridge exited: $(cat "$out/$name.log")"
+    sleep 0.1
+  done
+  bridge_port=$(grep -o 'serving ws://[0-9.]*:[0-9]*' "$out/$name.log" | sed 's/.*://')
+  [[ -n $bridge_port ]] || fail "fcs-bridge did not start: $(cat "$out/$name.log")"
+}
+
+# stop_bridge NAME: SIGTERM; it must exit 0.
+stop_bridge() {
+  kill -TERM "$bridge_pid"
+  local rc=0
+  wait "$bridge_pid" || rc=$?
+  [[ $rc -eq 0 ]] || fail "fcs-bridge exited $rc on SIGTERM: $(tail -3 "$out/$1.log")"
+}
+
+# wait_for_file FILE SECONDS PID: the file appears while PID runs.
+wait_for_file() {
+  local file=$1 seconds=$2 pid=$3 _
+  for _ in $(seq $((seconds * 10))); do
+    [[ -e $file ]] && return 0
+    kill -0 "$pid" 2>/dev/null || return 1
+    sleep 0.1
+  done
+  return 1
+}
+
+# node_bg NAME SCRIPT args...: a node client in the background (log $out/NAME.log); sets node_pid.
+node_bg() {
+  local name=$1 script=$2
+  shift 2
+  FCS_SOURCE_DIR=$FCS_SOURCE_DIR "$FCS_NODE" "$FCS_BRIDGE_JS_DIR/$script" "$@" >"$out/$name.log" 2>&1 &
+  node_pid=$!
+  background_pids+=("$node_pid")
+}
+
+# The plant's wall time of the run (step 0 to the last step), from its summary line.
+plant_wall_s() {
+  sed -n 's/.* s sim) in \([0-9.]*\) s wall.*/\1/p' "$1/plant.log" | tail -n 1
+}

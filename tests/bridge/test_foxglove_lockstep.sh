@@ -1,0 +1,65 @@
+#!/usr/bin/env bash
+# The official Foxglove client against fcs-bridge during lockstep runs (paper-deadzone, 10 s):
+#   run A: one client offering foxglove.websocket.v1;
+#   run B: one client offering foxglove.sdk.v1, and a second client that subscribes to everything
+#          and then stops reading its socket for the whole run.
+# Each client receives every advertised channel (fcs-fault publishes a fault on fcs/fault_command
+# during the run, due after its end so the run is not changed) and its decoded aircraft_state,
+# reference, surface_command and surface_state equal trace.csv step for step (js/check-live.js),
+# from step 0 or, when discovery was slow, from a step within the first 2000 (the services do not
+# wait for the bridge) on to the last.
+# The stalled client is told it lost its oldest messages, and the loop is not slowed: run B's
+# lockstep wall time within 1.5 x run A's + 1 s (a blocked DDS side would stall the run: the
+# plant gives up after lockstep_step_timeout_ms).
+# usage: test_foxglove_lockstep.sh OUT_DIR DOMAIN
+source "$(dirname "$0")/lib.sh"
+scenario=$(short_scenario paper-deadzone 10)
+start_bridge bridge
+url=ws://127.0.0.1:$bridge_port
+
+# run_lockstep NAME SUBPROTOCOL stall|nostall: sets wall_s.
+run_lockstep() {
+  local name=$1 subprotocol=$2 stall=$3 checker stalled="" rc=0
+  node_bg "$name-client" check-live.js --url "$url" --subprotocol "$subprotocol" --ready "$out/$name.ready" \
+    --done "$out/$name.done" --trace "$out/$name/trace.csv" --max-first-step 2000 \
+    --summary "$out/$name-client.json"
+  checker=$node_pid
+  wait_for_file "$out/$name.ready" 20 "$checker" || fail "the $subprotocol client did not subscribe: $(cat "$out/$name-client.log")"
+  if [[ $stall == stall ]]; then
+    node_bg "$name-stalled" stall-client.js --url "$url" --subprotocol foxglove.websocket.v1 \
+      --ready "$out/$name.stalled" --done "$out/$name.done" --summary "$out/$name-stalled.json" --require-drops
+    stalled=$node_pid
+    wait_for_file "$out/$name.stalled" 20 "$stalled" || fail "the stalled client did not start: $(cat "$out/$name-stalled.log")"
+  fi
+  "$FCS_BIN_DIR/fcs-fault" inject --domain "$domain" --scenario "$scenario" --surface right_amt --type float \
+    --at-s 1000 --timeout-s 30 >"$out/$name-fault.log" 2>&1 &
+  local fault=$!
+  background_pids+=("$fault")
+  "$launch" --scenario "$scenario" --mode lockstep --domain "$domain" --out "$out/$name" 2>"$out/$name-launch.log" ||
+    fail "run $name failed: $(tail -3 "$out/$name-launch.log")"
+  wait "$fault" || fail "fcs-fault inject exited non-zero: $(cat "$out/$name-fault.log")"
+  touch "$out/$name.done"
+  wait "$checker" || rc=$?
+  cat "$out/$name-client.log"
+  [[ $rc -eq 0 ]] || fail "run $name: the $subprotocol client's checks failed"
+  if [[ -n $stalled ]]; then
+    rc=0
+    wait "$stalled" || rc=$?
+    cat "$out/$name-stalled.log"
+    [[ $rc -eq 0 ]] || fail "run $name: the stalled client was not told that it lost messages"
+  fi
+  wall_s=$(plant_wall_s "$out/$name")
+  [[ -n $wall_s ]] || fail "run $name: no wall time in plant.log"
+}
+
+run_lockstep A foxglove.websocket.v1 nostall
+wall_a=$wall_s
+run_lockstep B foxglove.sdk.v1 stall
+wall_b=$wall_s
+stop_bridge bridge
+grep "left:" "$out/bridge.log"
+note "lockstep wall time: ${wall_a} s with one client, ${wall_b} s with a stalled client too"
+assert_le "lockstep wall time with the stalled client (s)" "$wall_b" "$(awk -v a="$wall_a" 'BEGIN { print 1.5 * a + 1 }')"
+printf '{"lockstep_wall_s_one_client": %s, "lockstep_wall_s_with_stalled_client": %s}\n' "$wall_a" "$wall_b" \
+  >"$out/timing.json"
+note "both subprotocols: every channel, trace.csv step for step; the stalled client did not slow the loop"

@@ -1,0 +1,33 @@
+// fcs-bridge's bus side: one DomainParticipant ("fcs-bridge") with a reader on every FCS topic and,
+// when fault commands are allowed, a writer of fcs/fault_command. Readers carry the raw CDR bytes
+// (tools/recording's RawTopicType); their listeners copy each sample into the bus queue and return:
+// they never wait for the websocket thread, so a slow client cannot reach the loop.
+#pragma once
+
+#include "fcs/bridge/core.hpp"
+#include "fcs/bridge/queues.hpp"
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace fcs::bridge {
+
+class Bus {
+ public:
+  // The QoS profiles must be loaded (recording::join_bus_config). Throws std::runtime_error.
+  Bus(int domain, SharedDropOldestQueue<BusSample>& queue, bool fault_writer);
+  ~Bus();
+  Bus(const Bus&) = delete;
+  Bus& operator=(const Bus&) = delete;
+
+  // Publishes a fault command's CDR bytes; false (why says so) when there is no writer or DDS refuses it.
+  bool write_fault_command(const std::vector<std::uint8_t>& bytes, std::string& why);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace fcs::bridge

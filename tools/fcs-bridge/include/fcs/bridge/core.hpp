@@ -1,0 +1,143 @@
+// The protocol side of fcs-bridge, without sockets or DDS (tools/fcs-bridge/main.cpp wires it to
+// both; tests/bridge drives it directly): one channel per FCS topic, each client's subscriptions
+// and bounded outbox, the latest sample of every key of the keyed state topics for late joiners,
+// the run's sim time as the clock, and client-published fault commands. Everything runs on one
+// thread (the websocket thread); the bus side only fills a SharedDropOldestQueue.
+#pragma once
+
+#include "fcs/bridge/config.hpp"
+#include "fcs/bridge/protocol.hpp"
+#include "fcs/bridge/queues.hpp"
+#include "fcs/idl/fcs.h"
+#include "fcs/model.hpp"
+#include "fcs/recording/topics.hpp"
+
+#include <nlohmann/json_fwd.hpp>
+
+#include <array>
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace fcs::bridge {
+
+using Clock = std::chrono::steady_clock;
+using ClientId = std::uint64_t;
+
+// One WebSocket message to a client.
+struct Frame {
+  bool binary = false;
+  std::string data;
+};
+
+// A sample taken from the bus: its topic and the serialized payload exactly as published.
+struct BusSample {
+  const recording::TopicInfo* topic = nullptr;
+  std::vector<std::uint8_t> bytes;
+};
+
+struct CoreOptions {
+  BridgeConfig config;
+  bool allow_fault_commands = false;              // --allow-fault-commands
+  std::array<SurfaceLimits, kSurfaces> limits{};  // the surfaces' limits, for checking fault commands
+  std::map<std::string, std::string> metadata;    // added to serverInfo's (domain, ...)
+  std::function<std::uint64_t()> command_ids;     // fault command ids (default tools::new_command_id)
+};
+
+class BridgeCore {
+ public:
+  explicit BridgeCore(CoreOptions options);
+
+  // A client connected (peer: its address, for messages): queues serverInfo, the channels and the
+  // current sim time.
+  ClientId connect(std::string peer, Clock::time_point now);
+  void disconnect(ClientId id);
+  // A text (JSON) or binary message from a client. Anything refused is answered with a status.
+  void on_text(ClientId id, std::string_view text);
+  void on_binary(ClientId id, const std::uint8_t* data, std::size_t size);
+
+  // A sample from the bus: stamped with its sim time, kept as its key's latest (keyed topics),
+  // queued for every client subscribed to its channel.
+  void on_sample(const BusSample& sample);
+  // The bus queue dropped this many samples before the websocket thread took them.
+  void on_bus_dropped(std::uint64_t samples);
+  // Periodic: time messages, and the statuses of clients (and of the bus queue) that dropped messages.
+  void tick(Clock::time_point now);
+
+  // A client's outbox, oldest first; nullptr for an unknown client.
+  DropOldestQueue<Frame>* outbox(ClientId id);
+  std::vector<ClientId> clients() const;
+  // Fault commands accepted from clients since the last call, to be written on fcs/fault_command.
+  std::vector<msg::FaultCommand> take_fault_commands();
+  // Writing one of them failed: its client is told why.
+  void fault_command_failed(const msg::FaultCommand& command, const std::string& why);
+
+  const std::vector<ChannelInfo>& channels() const { return channels_; }
+  std::optional<std::uint64_t> sim_time_ns() const { return sim_time_ns_; }
+
+  struct ClientStats {
+    std::string peer;
+    std::string subprotocol;
+    std::uint64_t queued = 0;   // messages put in its outbox
+    std::uint64_t dropped = 0;  // of those, dropped (oldest first) because it read too slowly
+  };
+  std::optional<ClientStats> stats(ClientId id) const;
+  void set_subprotocol(ClientId id, std::string subprotocol);
+  std::uint64_t bus_dropped() const { return bus_dropped_; }
+
+ private:
+  struct Client {
+    Client(std::string p, const BridgeConfig& c)
+        : peer(std::move(p)), outbox(c.client_queue_max_messages, c.client_queue_max_bytes) {}
+    std::string peer;
+    std::string subprotocol;
+    DropOldestQueue<Frame> outbox;
+    std::uint64_t queued = 0;
+    std::map<std::uint32_t, std::uint32_t> subscriptions;  // subscription id -> channel id
+    std::map<std::uint32_t, std::uint32_t> by_channel;     // channel id -> subscription id
+    std::map<std::uint32_t, std::string> published;        // client channel id -> topic (fault commands)
+    std::uint64_t drops_reported = 0;
+    Clock::time_point last_drop_report{};
+    std::optional<std::uint64_t> time_sent;
+    Clock::time_point last_time_frame{};
+    std::uint64_t bus_drops_reported = 0;
+  };
+  struct Latest {
+    std::uint64_t time_ns = 0;
+    std::vector<std::uint8_t> bytes;
+  };
+  struct PendingAck {
+    ClientId client = 0;
+    std::string surface;
+  };
+
+  void queue(Client& c, Frame f);
+  void status(Client& c, StatusLevel level, const std::string& message, std::string_view id = "");
+  void subscribe(Client& c, const nlohmann::json& message);
+  void unsubscribe(Client& c, const nlohmann::json& message);
+  void client_advertise(Client& c, const nlohmann::json& message);
+  void client_unadvertise(Client& c, const nlohmann::json& message);
+  void on_fault_json(ClientId id, Client& c, std::string_view text);
+  void check_acknowledgement(const BusSample& sample);
+  std::uint64_t next_command_id();
+
+  CoreOptions options_;
+  std::vector<ChannelInfo> channels_;  // id = index + 1, in recording::topics() order
+  std::map<ClientId, Client> clients_;
+  ClientId next_client_ = 1;
+  std::optional<std::uint64_t> sim_time_ns_;
+  std::map<std::uint32_t, std::map<std::string, Latest>> latest_;  // keyed channels: key -> latest
+  std::vector<msg::FaultCommand> fault_commands_;
+  std::map<std::uint64_t, PendingAck> pending_acks_;  // command id -> who sent it
+  std::uint64_t last_command_id_ = 0;
+  std::uint64_t bus_dropped_ = 0;
+  std::string server_info_;
+  std::string advertise_;
+};
+
+}  // namespace fcs::bridge

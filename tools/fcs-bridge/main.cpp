@@ -1,0 +1,89 @@
+// fcs-bridge: the FCS bus, live, for Foxglove (ws://ADDRESS:PORT, Foxglove WebSocket protocol v1) and for
+// its own dashboard page (http://ADDRESS:PORT/, web/dashboard). docs/BRIDGE.md.
+//
+//   fcs-bridge [--domain N] [--port 8765] [--address 127.0.0.1] [--allow-fault-commands]
+//              [--scenario FILE] [--services-config FILE] [--bridge-config FILE] [--web-root DIR]
+//
+// One channel per FCS topic (encoding cdr, schema omgidl = idl/fcs.idl, as fcs-record writes them),
+// each sample's CDR bytes forwarded unchanged and stamped with the run's sim time (the `time`
+// capability). Client publish of fcs/fault_command (JSON) only with --allow-fault-commands.
+// Exit status: 0 stopped by SIGINT/SIGTERM; 1 cannot serve (address in use, DDS); 2 bad arguments or config.
+#include "bus.hpp"
+#include "server.hpp"
+
+#include "fcs/bridge/config.hpp"
+#include "fcs/bridge/core.hpp"
+#include "fcs/bridge/samples.hpp"
+#include "fcs/bridge/static_files.hpp"
+#include "fcs/config/loader.hpp"
+#include "fcs/recording/topics.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <exception>
+#include <string>
+
+int main(int argc, char** argv) {
+  using namespace fcs::bridge;
+  CLI::App app{"fcs-bridge: the FCS bus for Foxglove (WebSocket protocol v1) and the dashboard page"};
+  int domain = -1;
+  int port = 8765;
+  std::string address = "127.0.0.1";
+  bool allow_faults = false;
+  std::string scenario_path = FCS_DEFAULT_SCENARIO;
+  std::string services_config;
+  std::string bridge_config;
+  std::string web_root = FCS_DEFAULT_WEB_ROOT;
+  app.add_option("--domain", domain, "DDS domain id (default: default_domain_id of the services config)")
+      ->check(CLI::Range(0, 232));
+  app.add_option("--port", port, "TCP port of the WebSocket server and the page (0: any free port)")
+      ->check(CLI::Range(0, 65535))
+      ->capture_default_str();
+  app.add_option("--address", address, "address to listen on")->capture_default_str();
+  app.add_flag("--allow-fault-commands", allow_faults,
+               "let clients publish fcs/fault_command (JSON, checked as fcs-fault checks its flags)");
+  app.add_option("--scenario", scenario_path, "scenario YAML giving the surfaces' limits (fault commands)");
+  app.add_option("--services-config", services_config,
+                 "services config (default: services.yaml beside the scenario's presets)");
+  app.add_option("--bridge-config", bridge_config, "bridge config (default: bridge.yaml beside the services config)");
+  app.add_option("--web-root", web_root, "the dashboard page's files")->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+
+  CoreOptions options;
+  try {
+    if (services_config.empty()) services_config = fcs::config::default_services_config_path(scenario_path);
+    if (bridge_config.empty()) bridge_config = default_bridge_config_path(services_config);
+    options.config = load_bridge_config(bridge_config);
+    options.limits = fcs::config::load_scenario(scenario_path).aircraft.limits;
+    fcs::recording::join_bus_config(services_config, domain);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "fcs-bridge: %s\n", e.what());
+    return 2;
+  }
+  options.allow_fault_commands = allow_faults;
+  options.metadata["fcs.domain"] = std::to_string(domain);
+  try {
+    const StaticFiles files(web_root);
+    BridgeCore core(options);
+    SharedDropOldestQueue<BusSample> queue(options.config.bus_queue_max_samples);
+    std::unique_ptr<Bus> bus;
+    Server server(options.config, core, files, queue, [&bus](const fcs::msg::FaultCommand& c, std::string& why) {
+      return bus != nullptr && bus->write_fault_command(encode_fault_command(c), why);
+    });
+    const std::uint16_t bound = server.listen(address, static_cast<std::uint16_t>(port));
+    bus = std::make_unique<Bus>(domain, queue, allow_faults);
+    std::fprintf(
+        stderr,
+        "fcs-bridge: serving ws://%s:%u (Foxglove) and http://%s:%u/ (dashboard) for domain %d; fault commands %s\n",
+        address.c_str(), bound, address.c_str(), bound, domain, allow_faults ? "allowed" : "off");
+    server.run();
+    bus.reset();
+    std::fprintf(stderr, "fcs-bridge: stopped; %llu bus samples dropped before reaching the clients\n",
+                 static_cast<unsigned long long>(queue.dropped()));
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "fcs-bridge: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,389 @@
+#include "fcs/bridge/core.hpp"
+
+#include "fcs/bridge/fault_json.hpp"
+#include "fcs/bridge/samples.hpp"
+#include "fcs/service/topics.hpp"
+#include "fcs/service/translate.hpp"
+#include "fcs/tools/fault_args.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+
+namespace fcs::bridge {
+
+using nlohmann::json;
+
+namespace {
+
+constexpr const char* kDropStatusId = "fcs-bridge.dropped";
+constexpr const char* kBusDropStatusId = "fcs-bridge.bus-dropped";
+// A sim time this far behind the newest one is a new run (or a replay started over), not a late sample.
+constexpr std::uint64_t kRestartBackstepNs = 1'000'000'000;
+
+Clock::duration period(double ms) {
+  return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double, std::milli>(ms));
+}
+
+// Reads an unsigned 32-bit id out of a JSON field, or nothing when it is not one.
+std::optional<std::uint32_t> id_field(const json& j, const char* key) {
+  if (!j.is_object() || !j.contains(key) || !j.at(key).is_number_unsigned()) return std::nullopt;
+  const auto v = j.at(key).get<std::uint64_t>();
+  if (v > 0xFFFFFFFFull) return std::nullopt;
+  return static_cast<std::uint32_t>(v);
+}
+
+std::uint32_t read_u32(const std::uint8_t* p) {
+  return static_cast<std::uint32_t>(p[0]) | static_cast<std::uint32_t>(p[1]) << 8 |
+         static_cast<std::uint32_t>(p[2]) << 16 | static_cast<std::uint32_t>(p[3]) << 24;
+}
+
+}  // namespace
+
+BridgeCore::BridgeCore(CoreOptions options) : options_(std::move(options)) {
+  if (!options_.command_ids) options_.command_ids = tools::new_command_id;
+  const auto& topics = recording::topics();
+  for (std::size_t i = 0; i < topics.size(); ++i) {
+    channels_.push_back(ChannelInfo{static_cast<std::uint32_t>(i + 1), topics[i].name, "cdr", topics[i].type_name,
+                                    "omgidl", recording::idl_text()});
+  }
+  ServerInfo info;
+  info.name = "fcs-bridge";
+  info.capabilities = {"time"};
+  if (options_.allow_fault_commands) {
+    info.capabilities.push_back("clientPublish");
+    info.supported_encodings = {"json"};
+  }
+  info.metadata = dashboard_metadata(options_.config.dashboard);
+  info.metadata["fcs.fault_commands"] = options_.allow_fault_commands ? "allowed" : "off";
+  for (const auto& [k, v] : options_.metadata) info.metadata[k] = v;
+  info.session_id = std::to_string(std::chrono::system_clock::now().time_since_epoch().count());
+  server_info_ = server_info_json(info);
+  advertise_ = advertise_json(channels_);
+}
+
+ClientId BridgeCore::connect(std::string peer, Clock::time_point now) {
+  const ClientId id = next_client_++;
+  Client& c = clients_.emplace(id, Client(std::move(peer), options_.config)).first->second;
+  c.last_drop_report = now;
+  c.last_time_frame = now;
+  c.bus_drops_reported = bus_dropped_;
+  queue(c, Frame{false, server_info_});
+  queue(c, Frame{false, advertise_});
+  if (sim_time_ns_) {
+    queue(c, Frame{true, time_frame(*sim_time_ns_)});
+    c.time_sent = sim_time_ns_;
+  }
+  return id;
+}
+
+void BridgeCore::disconnect(ClientId id) {
+  clients_.erase(id);
+  for (auto it = pending_acks_.begin(); it != pending_acks_.end();) {
+    it = it->second.client == id ? pending_acks_.erase(it) : std::next(it);
+  }
+}
+
+void BridgeCore::set_subprotocol(ClientId id, std::string subprotocol) {
+  const auto it = clients_.find(id);
+  if (it != clients_.end()) it->second.subprotocol = std::move(subprotocol);
+}
+
+DropOldestQueue<Frame>* BridgeCore::outbox(ClientId id) {
+  const auto it = clients_.find(id);
+  return it == clients_.end() ? nullptr : &it->second.outbox;
+}
+
+std::vector<ClientId> BridgeCore::clients() const {
+  std::vector<ClientId> ids;
+  for (const auto& [id, c] : clients_) ids.push_back(id);
+  return ids;
+}
+
+std::optional<BridgeCore::ClientStats> BridgeCore::stats(ClientId id) const {
+  const auto it = clients_.find(id);
+  if (it == clients_.end()) return std::nullopt;
+  return ClientStats{it->second.peer, it->second.subprotocol, it->second.queued, it->second.outbox.dropped()};
+}
+
+void BridgeCore::queue(Client& c, Frame f) {
+  const std::size_t bytes = f.data.size();
+  c.outbox.push(std::move(f), bytes);
+  ++c.queued;
+}
+
+void BridgeCore::status(Client& c, StatusLevel level, const std::string& message, std::string_view id) {
+  queue(c, Frame{false, status_json(level, message, id)});
+}
+
+void BridgeCore::on_text(ClientId id, std::string_view text) {
+  const auto it = clients_.find(id);
+  if (it == clients_.end()) return;
+  Client& c = it->second;
+  const json j = json::parse(text.begin(), text.end(), nullptr, false);
+  if (j.is_discarded() || !j.is_object()) {
+    status(c, StatusLevel::kError, "fcs-bridge: a text message must be a JSON object with an 'op'");
+    return;
+  }
+  const std::string op = j.contains("op") && j.at("op").is_string() ? j.at("op").get<std::string>() : "";
+  if (op == "subscribe") {
+    subscribe(c, j);
+  } else if (op == "unsubscribe") {
+    unsubscribe(c, j);
+  } else if (op == "advertise") {
+    client_advertise(c, j);
+  } else if (op == "unadvertise") {
+    client_unadvertise(c, j);
+  } else if (op.empty()) {
+    status(c, StatusLevel::kError, "fcs-bridge: a text message without a string 'op'");
+  } else {
+    status(c, StatusLevel::kWarning,
+           "fcs-bridge: operation '" + op + "' is not supported (capabilities: time" +
+               std::string(options_.allow_fault_commands ? ", clientPublish)" : ")"));
+  }
+}
+
+void BridgeCore::subscribe(Client& c, const json& message) {
+  if (!message.contains("subscriptions") || !message.at("subscriptions").is_array()) {
+    status(c, StatusLevel::kError, "fcs-bridge: subscribe needs an array 'subscriptions'");
+    return;
+  }
+  for (const auto& s : message.at("subscriptions")) {
+    const auto sub = id_field(s, "id");
+    const auto channel = id_field(s, "channelId");
+    if (!sub || !channel) {
+      status(c, StatusLevel::kError, "fcs-bridge: a subscription needs an unsigned 'id' and 'channelId': " + s.dump());
+      continue;
+    }
+    if (*channel == 0 || *channel > channels_.size()) {
+      status(c, StatusLevel::kError, "fcs-bridge: subscribe: there is no channel " + std::to_string(*channel));
+      continue;
+    }
+    if (c.subscriptions.count(*sub)) {
+      status(c, StatusLevel::kError, "fcs-bridge: subscribe: subscription id " + std::to_string(*sub) + " is in use");
+      continue;
+    }
+    if (c.by_channel.count(*channel)) {
+      status(c, StatusLevel::kError,
+             "fcs-bridge: subscribe: channel " + std::to_string(*channel) + " is already subscribed (subscription " +
+                 std::to_string(c.by_channel.at(*channel)) + ")");
+      continue;
+    }
+    c.subscriptions[*sub] = *channel;
+    c.by_channel[*channel] = *sub;
+    // Late joiners: the latest sample of every key (every service's status, every surface's health) at once.
+    const auto latest = latest_.find(*channel);
+    if (latest == latest_.end()) continue;
+    for (const auto& [key, l] : latest->second) {
+      queue(c, Frame{true, message_data_frame(*sub, l.time_ns, l.bytes.data(), l.bytes.size())});
+    }
+  }
+}
+
+void BridgeCore::unsubscribe(Client& c, const json& message) {
+  if (!message.contains("subscriptionIds") || !message.at("subscriptionIds").is_array()) {
+    status(c, StatusLevel::kError, "fcs-bridge: unsubscribe needs an array 'subscriptionIds'");
+    return;
+  }
+  for (const auto& v : message.at("subscriptionIds")) {
+    const auto it = v.is_number_unsigned() ? c.subscriptions.find(v.get<std::uint32_t>()) : c.subscriptions.end();
+    if (it == c.subscriptions.end()) {
+      status(c, StatusLevel::kWarning, "fcs-bridge: unsubscribe: no subscription " + v.dump());
+      continue;
+    }
+    c.by_channel.erase(it->second);
+    c.subscriptions.erase(it);
+  }
+}
+
+void BridgeCore::client_advertise(Client& c, const json& message) {
+  if (!options_.allow_fault_commands) {
+    status(c, StatusLevel::kError,
+           "fcs-bridge: client publishing is off; fault commands need fcs-bridge --allow-fault-commands");
+    return;
+  }
+  if (!message.contains("channels") || !message.at("channels").is_array()) {
+    status(c, StatusLevel::kError, "fcs-bridge: advertise needs an array 'channels'");
+    return;
+  }
+  for (const auto& ch : message.at("channels")) {
+    const auto id = id_field(ch, "id");
+    const std::string topic =
+        ch.is_object() && ch.contains("topic") && ch.at("topic").is_string() ? ch.at("topic").get<std::string>() : "";
+    const std::string encoding = ch.is_object() && ch.contains("encoding") && ch.at("encoding").is_string()
+                                     ? ch.at("encoding").get<std::string>()
+                                     : "";
+    if (!id) {
+      status(c, StatusLevel::kError, "fcs-bridge: a client channel needs an unsigned 'id': " + ch.dump());
+    } else if (topic != service::topic::kFaultCommand) {
+      status(c, StatusLevel::kError,
+             std::string("fcs-bridge: clients may publish only ") + service::topic::kFaultCommand + ", not '" + topic +
+                 "'");
+    } else if (encoding != "json") {
+      status(c, StatusLevel::kError,
+             std::string("fcs-bridge: ") + service::topic::kFaultCommand + " takes the encoding 'json', not '" +
+                 encoding + "'");
+    } else {
+      c.published[*id] = topic;
+    }
+  }
+}
+
+void BridgeCore::client_unadvertise(Client& c, const json& message) {
+  if (!message.contains("channelIds") || !message.at("channelIds").is_array()) {
+    status(c, StatusLevel::kError, "fcs-bridge: unadvertise needs an array 'channelIds'");
+    return;
+  }
+  for (const auto& v : message.at("channelIds")) {
+    if (v.is_number_unsigned()) c.published.erase(v.get<std::uint32_t>());
+  }
+}
+
+void BridgeCore::on_binary(ClientId id, const std::uint8_t* data, std::size_t size) {
+  const auto it = clients_.find(id);
+  if (it == clients_.end()) return;
+  Client& c = it->second;
+  if (size == 0) {
+    status(c, StatusLevel::kError, "fcs-bridge: an empty binary message");
+    return;
+  }
+  if (data[0] != opcode::kClientMessageData) {
+    status(c, StatusLevel::kError,
+           "fcs-bridge: binary opcode " + std::to_string(data[0]) + " is not supported (only 1, client message data)");
+    return;
+  }
+  if (!options_.allow_fault_commands) {
+    status(c, StatusLevel::kError,
+           "fcs-bridge: fault command refused: client publishing is off (fcs-bridge --allow-fault-commands)");
+    return;
+  }
+  if (size < 5) {
+    status(c, StatusLevel::kError, "fcs-bridge: a client message needs a 4-byte channel id");
+    return;
+  }
+  const std::uint32_t channel = read_u32(data + 1);
+  if (!c.published.count(channel)) {
+    status(c, StatusLevel::kError,
+           "fcs-bridge: fault command refused: client channel " + std::to_string(channel) +
+               " was not advertised (advertise fcs/fault_command with encoding json first)");
+    return;
+  }
+  on_fault_json(id, c, std::string_view(reinterpret_cast<const char*>(data + 5), size - 5));
+}
+
+std::uint64_t BridgeCore::next_command_id() {
+  // Strictly increasing, with room for a clear of every surface (ids id .. id + kSurfaces - 1).
+  last_command_id_ = std::max(options_.command_ids(), last_command_id_ + static_cast<std::uint64_t>(kSurfaces));
+  return last_command_id_;
+}
+
+void BridgeCore::on_fault_json(ClientId id, Client& c, std::string_view text) {
+  std::vector<msg::FaultCommand> commands;
+  try {
+    commands = fault_commands_of_json(text, options_.limits, next_command_id());
+  } catch (const tools::FaultArgsError& e) {
+    status(c, StatusLevel::kError, std::string("fcs-bridge: fault command refused: ") + e.what());
+    return;
+  }
+  for (const auto& command : commands) {
+    pending_acks_[command.command_id()] = PendingAck{id, command.surface().to_string()};
+    status(c, StatusLevel::kInfo,
+           "fcs-bridge: fault command " + std::to_string(command.command_id()) + " (" +
+               service::fault_type_msg_name(command.type()) + " on " + command.surface().to_string() +
+               ") published; waiting for actuator_bank");
+    fault_commands_.push_back(command);
+  }
+}
+
+std::vector<msg::FaultCommand> BridgeCore::take_fault_commands() {
+  std::vector<msg::FaultCommand> out;
+  out.swap(fault_commands_);
+  return out;
+}
+
+void BridgeCore::fault_command_failed(const msg::FaultCommand& command, const std::string& why) {
+  const auto it = pending_acks_.find(command.command_id());
+  if (it == pending_acks_.end()) return;
+  const auto c = clients_.find(it->second.client);
+  if (c != clients_.end()) {
+    status(c->second, StatusLevel::kError,
+           "fcs-bridge: fault command " + std::to_string(command.command_id()) + " was not published: " + why);
+  }
+  pending_acks_.erase(it);
+}
+
+void BridgeCore::check_acknowledgement(const BusSample& sample) {
+  if (pending_acks_.empty()) return;
+  const auto h = decode_surface_health(sample.bytes.data(), sample.bytes.size());
+  if (!h) return;
+  const auto it = pending_acks_.find(h->last_command_id());
+  if (it == pending_acks_.end() || it->second.surface != h->surface().to_string()) return;
+  const auto c = clients_.find(it->second.client);
+  if (c != clients_.end()) {
+    const std::string what = "fault command " + std::to_string(h->last_command_id()) + " for " + it->second.surface;
+    if (h->last_command_refused()) {
+      status(c->second, StatusLevel::kError, "actuator_bank refused " + what + ": " + h->detail().to_string());
+    } else {
+      status(c->second, StatusLevel::kInfo, "actuator_bank accepted " + what + ": " + h->detail().to_string());
+    }
+  }
+  pending_acks_.erase(it);
+}
+
+void BridgeCore::on_sample(const BusSample& sample) {
+  if (sample.topic == nullptr) return;
+  const auto& topics = recording::topics();
+  const auto index = static_cast<std::size_t>(sample.topic - topics.data());
+  if (index >= topics.size()) return;
+  const auto channel = static_cast<std::uint32_t>(index + 1);
+  const auto t = sample_sim_time_ns(*sample.topic, sample.bytes.data(), sample.bytes.size());
+  if (t && (!sim_time_ns_ || *t > *sim_time_ns_ || *t + kRestartBackstepNs < *sim_time_ns_)) sim_time_ns_ = t;
+  // Samples without a sim time of their own (statuses, fault commands) are stamped with the run's.
+  const std::uint64_t stamp = t ? *t : sim_time_ns_.value_or(0);
+  if (sample.topic->keyed) {
+    const std::string key = sample_key(*sample.topic, sample.bytes.data(), sample.bytes.size());
+    if (!key.empty()) latest_[channel][key] = Latest{stamp, sample.bytes};
+    if (sample.topic->name == service::topic::kSurfaceHealth) check_acknowledgement(sample);
+  }
+  for (auto& [id, c] : clients_) {
+    const auto sub = c.by_channel.find(channel);
+    if (sub == c.by_channel.end()) continue;
+    queue(c, Frame{true, message_data_frame(sub->second, stamp, sample.bytes.data(), sample.bytes.size())});
+  }
+}
+
+void BridgeCore::on_bus_dropped(std::uint64_t samples) { bus_dropped_ += samples; }
+
+void BridgeCore::tick(Clock::time_point now) {
+  for (auto& [id, c] : clients_) {
+    if (sim_time_ns_ && c.time_sent != sim_time_ns_ &&
+        now - c.last_time_frame >= period(options_.config.time_period_ms)) {
+      queue(c, Frame{true, time_frame(*sim_time_ns_)});
+      c.time_sent = sim_time_ns_;
+      c.last_time_frame = now;
+    }
+    if (now - c.last_drop_report < period(options_.config.drop_status_period_ms)) continue;
+    const std::uint64_t dropped = c.outbox.dropped();
+    if (dropped > c.drops_reported) {
+      status(c, StatusLevel::kWarning,
+             "fcs-bridge: this client reads too slowly: dropped its " + std::to_string(dropped - c.drops_reported) +
+                 " oldest messages (" + std::to_string(dropped) + " since it connected); the bridge keeps at most " +
+                 std::to_string(c.outbox.max_entries()) + " messages or " + std::to_string(c.outbox.max_bytes()) +
+                 " bytes per client and never holds up the loop",
+             kDropStatusId);
+      c.drops_reported = c.outbox.dropped();
+      c.last_drop_report = now;
+    }
+    if (bus_dropped_ > c.bus_drops_reported) {
+      status(c, StatusLevel::kWarning,
+             "fcs-bridge: the bridge fell behind the bus and dropped " +
+                 std::to_string(bus_dropped_ - c.bus_drops_reported) + " samples before any client got them",
+             kBusDropStatusId);
+      c.bus_drops_reported = bus_dropped_;
+      c.last_drop_report = now;
+    }
+  }
+}
+
+}  // namespace fcs::bridge

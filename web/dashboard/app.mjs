@@ -1,0 +1,400 @@
+// The FCS dashboard: a Foxglove WebSocket client (protocol v1) of the fcs-bridge that serves this
+// page. Messages are decoded with the IDL the bridge advertises (idl-cdr.mjs) into buffers; plots
+// and tables are redrawn from those buffers at dashboard.redraw_rate_hz (config/bridge.yaml, sent
+// in serverInfo's metadata), never per message.
+import { enumNames, makeReader, parseIdl } from "./idl-cdr.mjs";
+
+const SURFACES = ["left_elevon", "right_elevon", "pitch_flap", "left_amt", "right_amt"];
+const DEG = 180 / Math.PI;
+const COLORS = { value: "#1f5fbf", ref: "#d9480f" };
+const FAULT_CHANNEL = 1;  // our client channel for fcs/fault_command
+// The topics the page shows; the others' messages are counted, not decoded.
+const DECODED = new Set(["fcs/aircraft_state", "fcs/reference", "fcs/surface_command", "fcs/surface_state",
+  "fcs/service_status", "fcs/surface_health"]);
+
+// config/bridge.yaml's dashboard section, from serverInfo's metadata; nothing is drawn before it came.
+const SETTINGS = ["redraw_rate_hz", "history_s", "rate_window_s", "status_alive_timeout_s"];
+const settings = {};
+let settingsLoaded = false;
+const $ = (id) => document.getElementById(id);
+
+// ---- buffers ----
+
+// Time-stamped samples of one line, trimmed to the plot's history.
+class Series {
+  constructor() {
+    this.t = [];
+    this.y = [];
+  }
+  push(t, y) {
+    if (this.t.length > 0 && t < this.t[this.t.length - 1] - 1) {
+      this.t.length = 0;  // a new run (sim time went back): start over
+      this.y.length = 0;
+    }
+    this.t.push(t);
+    this.y.push(y);
+  }
+  trim(from) {
+    let n = 0;
+    while (n < this.t.length && this.t[n] < from) n++;
+    if (n > 4096 || n === this.t.length) {
+      this.t.splice(0, n);
+      this.y.splice(0, n);
+    }
+  }
+}
+
+class Plot {
+  constructor(parent, id, title, unit, lines) {
+    this.lines = lines.map((l) => ({ ...l, series: new Series() }));
+    this.el = document.createElement("div");
+    this.el.className = "plot";
+    this.el.id = id;
+    this.el.dataset.points = "0";
+    const legend = this.lines.map((l) => `<span style="color:${l.color}">━ ${l.label}</span>`).join("");
+    this.el.innerHTML = `<h3>${title} (${unit})<span class="legend">${legend}</span></h3><canvas></canvas>`;
+    parent.appendChild(this.el);
+    this.canvas = this.el.querySelector("canvas");
+    this.points = 0;
+  }
+  push(line, t, y) {
+    this.lines[line].series.push(t, y);
+    this.points++;
+  }
+  draw() {
+    const c = this.canvas;
+    const dpr = window.devicePixelRatio || 1;
+    const w = Math.max(1, Math.round(c.clientWidth * dpr));
+    const h = Math.max(1, Math.round(c.clientHeight * dpr));
+    if (c.width !== w || c.height !== h) {
+      c.width = w;
+      c.height = h;
+    }
+    const g = c.getContext("2d");
+    g.setTransform(dpr, 0, 0, dpr, 0, 0);
+    const W = c.clientWidth;
+    const H = c.clientHeight;
+    g.clearRect(0, 0, W, H);
+    this.el.dataset.points = String(this.points);
+    let tMax = -Infinity;
+    for (const l of this.lines) if (l.series.t.length) tMax = Math.max(tMax, l.series.t[l.series.t.length - 1]);
+    if (!Number.isFinite(tMax)) {
+      g.fillStyle = "#8a93a6";
+      g.fillText("waiting for data", 10, H / 2);
+      return;
+    }
+    // The window: the last history_s of sim time, filling from the run's start until it is full.
+    let tFirst = Infinity;
+    for (const l of this.lines) {
+      l.series.trim(tMax - settings.history_s);
+      if (l.series.t.length) tFirst = Math.min(tFirst, l.series.t[0]);
+    }
+    const tMin = Math.max(tFirst, tMax - settings.history_s);
+    let yMin = Infinity;
+    let yMax = -Infinity;
+    const strideOf = (n) => Math.max(1, Math.floor(n / (2 * W)));  // about two points per pixel
+    for (const l of this.lines) {
+      const { t, y } = l.series;
+      // Extremes over every sample (a spike between drawn points still sets the scale).
+      for (let k = 0; k < t.length; k++) {
+        if (t[k] < tMin) continue;
+        if (y[k] < yMin) yMin = y[k];
+        if (y[k] > yMax) yMax = y[k];
+      }
+    }
+    if (yMax - yMin < 1e-3) {
+      yMin -= 0.5;
+      yMax += 0.5;
+    }
+    const pad = 0.08 * (yMax - yMin);
+    yMin -= pad;
+    yMax += pad;
+    const left = 44;
+    const bottom = H - 16;
+    const X = (t) => left + ((t - tMin) / settings.history_s) * (W - left - 6);
+    const Y = (v) => 4 + ((yMax - v) / (yMax - yMin)) * (bottom - 4);
+    g.strokeStyle = "#e3e6ec";
+    g.fillStyle = "#5b6375";
+    g.font = "10px system-ui, sans-serif";
+    g.lineWidth = 1;
+    for (let k = 0; k <= 4; k++) {
+      const v = yMin + ((yMax - yMin) * k) / 4;
+      g.beginPath();
+      g.moveTo(left, Y(v));
+      g.lineTo(W - 6, Y(v));
+      g.stroke();
+      g.fillText(v.toFixed(Math.abs(yMax - yMin) < 2 ? 2 : 1), 2, Y(v) + 3);
+    }
+    for (let s = Math.ceil(tMin); s <= tMax; s += Math.max(1, Math.round(settings.history_s / 10))) {
+      g.fillText(String(s), X(s) - 3, H - 3);
+    }
+    for (const l of this.lines) {
+      const { t, y } = l.series;
+      const stride = strideOf(t.length);
+      g.strokeStyle = l.color;
+      g.lineWidth = l.width ?? 1.4;
+      g.setLineDash(l.dash ?? []);
+      g.beginPath();
+      let started = false;
+      for (let k = 0; k < t.length; k += stride) {
+        if (t[k] < tMin) continue;
+        if (!started) g.moveTo(X(t[k]), Y(y[k]));
+        else g.lineTo(X(t[k]), Y(y[k]));
+        started = true;
+      }
+      g.stroke();
+      g.setLineDash([]);
+    }
+  }
+}
+
+const plots = [];
+function buildPlots() {
+  const states = $("state-plots");
+  const line = (label, color, extra = {}) => ({ label, color, ...extra });
+  plots.alpha = new Plot(states, "plot-alpha", "α", "deg", [line("α", COLORS.value), line("α ref", COLORS.ref, { dash: [5, 3] })]);
+  plots.beta = new Plot(states, "plot-beta", "β", "deg", [line("β", COLORS.value), line("β ref", COLORS.ref, { dash: [5, 3] })]);
+  plots.p = new Plot(states, "plot-p", "p", "deg/s", [line("p", COLORS.value), line("p ref", COLORS.ref, { dash: [5, 3] })]);
+  const surfaces = $("surface-plots");
+  plots.surfaces = SURFACES.map(
+    (s) => new Plot(surfaces, `plot-${s}`, s, "deg",
+                    [line("commanded u", COLORS.ref, { dash: [5, 3] }), line("actual γ", COLORS.value)]));
+  plots.all = [plots.alpha, plots.beta, plots.p, ...plots.surfaces];
+}
+
+// ---- tables ----
+
+const services = new Map();   // name -> { status, received (ms) }
+const health = new Map();     // surface -> decoded SurfaceHealth
+const rates = new Map();      // topic -> { total, buckets: Map(100-ms bucket -> count) }
+const BUCKET_MS = 100;
+let simTime = null;
+let runMode = "";
+let names = { service: [], fault: [] };
+
+// The row of `key` in a table body, created with `cells` empty cells (and `extra` HTML) when new;
+// rows are updated cell by cell, so that a button in one keeps working between redraws.
+function rowOf(table, key, cells, extra = "") {
+  const body = $(table).tBodies[0];
+  let row = body.querySelector(`tr[data-key="${key}"]`);
+  if (!row) {
+    row = document.createElement("tr");
+    row.dataset.key = key;
+    row.innerHTML = "<td></td>".repeat(cells) + extra;
+    const rows = [...body.rows];
+    const after = rows.find((r) => r.dataset.key > key);
+    body.insertBefore(row, after ?? null);
+  }
+  return row;
+}
+function setCells(row, values) {
+  values.forEach((v, i) => {
+    const cell = row.cells[i];
+    const [text, cls] = Array.isArray(v) ? v : [v, ""];
+    if (cell.textContent !== String(text)) cell.textContent = String(text);
+    if (cell.className !== cls) cell.className = cls;
+  });
+}
+
+function renderTables(now) {
+  for (const [name, s] of services) {
+    const st = s.status;
+    const state = names.service[st.state] ?? String(st.state);
+    const ended = ["SERVICE_FINISHED", "SERVICE_FAILED", "SERVICE_STOPPED"].includes(state);
+    const alive = !ended && now - s.received <= settings.status_alive_timeout_s * 1000;
+    const rejected = st.rejected_non_finite + st.rejected_out_of_range + st.rejected_stale + st.rejected_duplicate +
+      st.rejected_out_of_sequence + st.rejected_malformed + st.rejected_unexpected_writer;
+    setCells(rowOf("services", name, 6), [name, [alive ? "yes" : "no", alive ? "yes" : "no"], state.replace("SERVICE_", ""),
+      [rejected, "num"], [st.deadline_misses_requested + st.deadline_misses_offered, "num"], [st.loop.last_step, "num"]]);
+  }
+  for (const s of SURFACES) {
+    const h = health.get(s);
+    const buttons = ["stuck", "float", "none"]
+      .map((t) => `<button type="button" data-surface="${s}" data-type="${t}">${t === "none" ? "clear" : t}</button>`).join("");
+    const row = rowOf("health", `${SURFACES.indexOf(s)}-${s}`, 6, `<td class="fault-col">${buttons}</td>`);
+    row.dataset.surface = s;
+    const fault = h ? (names.fault[h.active_fault] ?? String(h.active_fault)).replace("FAULT_", "").toLowerCase() : "–";
+    row.classList.toggle("faulted", Boolean(h) && fault !== "none");
+    setCells(row, [s, fault, [h ? h.effectiveness.toFixed(2) : "–", "num"], h ? (h.position_fixed ? "yes" : "no") : "–",
+      h ? (h.failsafe ? "yes" : "no") : "–", [h ? `${(h.position_rad * DEG).toFixed(2)}°` : "–", "num"]]);
+  }
+  const oldest = Math.floor((now - settings.rate_window_s * 1000) / BUCKET_MS);
+  for (const [topic, r] of rates) {
+    let n = 0;
+    for (const [b, count] of r.buckets) {
+      if (b < oldest) r.buckets.delete(b);
+      else n += count;
+    }
+    setCells(rowOf("rates", topic, 3), [topic, [(n / settings.rate_window_s).toFixed(0), "num"], [r.total, "num"]]);
+  }
+  $("sim-time").textContent = simTime === null ? "–" : simTime.toFixed(3);
+  $("run-mode").textContent = runMode ? `${runMode} run` : "";
+}
+
+function logStatus(level, message) {
+  const li = document.createElement("li");
+  li.className = `level-${level}`;
+  li.textContent = `${new Date().toLocaleTimeString()}  ${message}`;
+  const log = $("status-log");
+  log.prepend(li);
+  while (log.children.length > 50) log.lastChild.remove();
+}
+
+// ---- the connection ----
+
+let ws = null;
+let faultsAllowed = false;
+const channels = new Map();      // channel id -> { topic, read }
+const readersBySchema = new Map();
+let dirty = true;
+let paused = false;
+
+function onServerInfo(info) {
+  const missing = [];
+  for (const key of SETTINGS) {
+    const v = Number(info.metadata?.[`dashboard.${key}`]);
+    if (Number.isFinite(v) && v > 0) settings[key] = v;
+    else missing.push(`dashboard.${key}`);
+  }
+  if (missing.length) logStatus(2, `the bridge's serverInfo lacks ${missing.join(", ")}: nothing can be drawn`);
+  settingsLoaded = missing.length === 0;
+  faultsAllowed = (info.capabilities ?? []).includes("clientPublish");
+  document.body.dataset.faults = faultsAllowed ? "allowed" : "off";
+  $("fault-note").textContent = faultsAllowed
+    ? "Fault buttons publish fcs/fault_command through the bridge, active from the current sim time."
+    : "Fault commands are off (fcs-bridge --allow-fault-commands turns them on).";
+  if (faultsAllowed) {
+    ws.send(JSON.stringify({ op: "advertise", channels: [{ id: FAULT_CHANNEL, topic: "fcs/fault_command", encoding: "json", schemaName: "fcs::msg::FaultCommand" }] }));
+  }
+}
+
+function onAdvertise(list) {
+  const subscriptions = [];
+  for (const ch of list) {
+    let parsed = readersBySchema.get(ch.schema);
+    if (!parsed) {
+      parsed = parseIdl(ch.schema);
+      readersBySchema.set(ch.schema, parsed);
+      names = { service: enumNames(parsed, "fcs::msg::ServiceState"), fault: enumNames(parsed, "fcs::msg::FaultType") };
+    }
+    channels.set(ch.id, { topic: ch.topic, read: makeReader(parsed, ch.schemaName) });
+    rates.set(ch.topic, rates.get(ch.topic) ?? { total: 0, buckets: new Map() });
+    subscriptions.push({ id: ch.id, channelId: ch.id });
+  }
+  ws.send(JSON.stringify({ op: "subscribe", subscriptions }));
+}
+
+function onMessage(channelId, bytes) {
+  const ch = channels.get(channelId);
+  if (!ch) return;
+  const r = rates.get(ch.topic);
+  r.total++;
+  const bucket = Math.floor(performance.now() / BUCKET_MS);
+  r.buckets.set(bucket, (r.buckets.get(bucket) ?? 0) + 1);
+  if (!DECODED.has(ch.topic)) return;  // counted only
+  const m = ch.read(bytes);
+  const t = m.sim_time_s;
+  switch (ch.topic) {
+    case "fcs/aircraft_state":
+      plots.alpha.push(0, t, m.x[0] * DEG);
+      plots.beta.push(0, t, m.x[1] * DEG);
+      plots.p.push(0, t, m.x[2] * DEG);
+      simTime = t;
+      break;
+    case "fcs/reference":
+      plots.alpha.push(1, t, m.r[0] * DEG);
+      plots.beta.push(1, t, m.r[1] * DEG);
+      plots.p.push(1, t, m.r[2] * DEG);
+      break;
+    case "fcs/surface_command":
+      plots.surfaces.forEach((p, i) => p.push(0, t, m.u[i] * DEG));
+      break;
+    case "fcs/surface_state":
+      plots.surfaces.forEach((p, i) => p.push(1, t, m.gamma[i] * DEG));
+      break;
+    case "fcs/service_status":
+      services.set(m.service, { status: m, received: performance.now() });
+      runMode = m.mode;
+      break;
+    case "fcs/surface_health":
+      health.set(m.surface, m);
+      break;
+    default:
+      break;
+  }
+  dirty = true;
+}
+
+function connect() {
+  ws = new WebSocket(`ws://${location.host}/`, ["foxglove.websocket.v1"]);
+  ws.binaryType = "arraybuffer";
+  ws.onopen = () => {
+    document.body.dataset.connection = "open";
+    $("connection").textContent = "connected";
+  };
+  ws.onclose = () => {
+    document.body.dataset.connection = "closed";
+    $("connection").textContent = "disconnected: reconnecting";
+    channels.clear();
+    setTimeout(connect, 1000);
+  };
+  ws.onmessage = (event) => {
+    if (typeof event.data === "string") {
+      const m = JSON.parse(event.data);
+      if (m.op === "serverInfo") onServerInfo(m);
+      else if (m.op === "advertise") onAdvertise(m.channels);
+      else if (m.op === "status") logStatus(m.level, m.message);
+      return;
+    }
+    const bytes = new Uint8Array(event.data);
+    const view = new DataView(event.data);
+    if (bytes[0] === 1 && bytes.length >= 13) onMessage(view.getUint32(1, true), bytes.subarray(13));
+    else if (bytes[0] === 2 && bytes.length >= 9) simTime = Number(view.getBigUint64(1, true)) / 1e9;
+  };
+}
+
+function sendFault(surface, type) {
+  if (!faultsAllowed || ws?.readyState !== WebSocket.OPEN) return;
+  const command = type === "none" ? { surface, type } : { surface, type, at_s: simTime ?? 0 };
+  const json = new TextEncoder().encode(JSON.stringify(command));
+  const frame = new Uint8Array(5 + json.length);
+  new DataView(frame.buffer).setUint32(1, FAULT_CHANNEL, true);
+  frame[0] = 1;
+  frame.set(json, 5);
+  ws.send(frame);
+  logStatus(0, `sent ${JSON.stringify(command)}`);
+}
+
+// ---- redraw ----
+
+let lastDraw = 0;
+let redraws = 0;
+function frame(now) {
+  requestAnimationFrame(frame);
+  if (!settingsLoaded || now - lastDraw < 1000 / settings.redraw_rate_hz) return;
+  lastDraw = now;
+  renderTables(now);
+  if (paused || !dirty) return;
+  dirty = false;
+  for (const p of plots.all) p.draw();
+  redraws++;
+  const withData = plots.all.filter((p) => p.points > 0).length;
+  document.body.dataset.plotsWithData = `${withData}/${plots.all.length}`;
+  document.body.dataset.allPlotsHaveData = String(withData === plots.all.length);
+  document.body.dataset.redraws = String(redraws);
+}
+
+buildPlots();
+$("pause").addEventListener("click", () => {
+  paused = !paused;
+  $("pause").textContent = paused ? "Resume" : "Pause";
+  $("paused-note").hidden = !paused;
+  document.body.dataset.paused = String(paused);
+  dirty = true;
+});
+$("health").addEventListener("click", (e) => {
+  const b = e.target.closest("button[data-surface]");
+  if (b) sendFault(b.dataset.surface, b.dataset.type);
+});
+connect();
+requestAnimationFrame(frame);
