@@ -14,7 +14,8 @@ dispatch_period_ms: 5                   # the websocket thread takes the bus que
 time_period_ms: 50                      # sim time (time message, opcode 0x02) to each client at most this often
 drop_status_period_ms: 1000             # a client that lost messages is told so at most this often
 dashboard:                              # web/dashboard (sent as serverInfo metadata "dashboard.<key>")
-  redraw_rate_hz: 30                    # plots and tables are redrawn from the buffer at most this often
+  redraw_rate_hz: 30                    # plots are redrawn from the buffer at most this often
+  table_refresh_hz: 5                   # the tables (services, health, rates, sim time) at most this often
   history_s: 20                         # sim time shown by the plots (the paper scenarios are 20 s long)
   rate_window_s: 1                      # message rates per topic: counted over this wall-clock window
   status_alive_timeout_s: 1             # a service whose last status is older than this shows as not alive

@@ -13,6 +13,8 @@ packages=(
   clang libclang-rt-14-dev                   # deploy/test-hardening.sh: libFuzzer, ASan/UBSan runtimes
   python3-matplotlib python3-numpy           # fcs-plot (run by /usr/bin/python3)
   procps psmisc                              # pgrep/pkill/killall for the launcher
+  libwebsocketpp-dev libasio-dev nlohmann-json3-dev  # fcs-bridge: WebSocket server on standalone asio, JSON
+  chromium fonts-dejavu-core                 # tests/bridge: the dashboard page in a real (headless) browser
 )
 
 SUDO=""

@@ -13,7 +13,7 @@ const DECODED = new Set(["fcs/aircraft_state", "fcs/reference", "fcs/surface_com
   "fcs/service_status", "fcs/surface_health"]);
 
 // config/bridge.yaml's dashboard section, from serverInfo's metadata; nothing is drawn before it came.
-const SETTINGS = ["redraw_rate_hz", "history_s", "rate_window_s", "status_alive_timeout_s"];
+const SETTINGS = ["redraw_rate_hz", "table_refresh_hz", "history_s", "rate_window_s", "status_alive_timeout_s"];
 const settings = {};
 let settingsLoaded = false;
 const $ = (id) => document.getElementById(id);
@@ -92,7 +92,6 @@ class Plot {
     const tMin = Math.max(tFirst, tMax - settings.history_s);
     let yMin = Infinity;
     let yMax = -Infinity;
-    const strideOf = (n) => Math.max(1, Math.floor(n / (2 * W)));  // about two points per pixel
     for (const l of this.lines) {
       const { t, y } = l.series;
       // Extremes over every sample (a spike between drawn points still sets the scale).
@@ -130,17 +129,31 @@ class Plot {
     }
     for (const l of this.lines) {
       const { t, y } = l.series;
-      const stride = strideOf(t.length);
+      // Each block of samples one pixel wide is drawn as its minimum and maximum, in time order: the
+      // line costs two points per pixel whatever the rate, and keeps every spike.
+      const stride = Math.max(1, Math.floor(t.length / W));
       g.strokeStyle = l.color;
       g.lineWidth = l.width ?? 1.4;
       g.setLineDash(l.dash ?? []);
       g.beginPath();
       let started = false;
-      for (let k = 0; k < t.length; k += stride) {
-        if (t[k] < tMin) continue;
+      const to = (k) => {
         if (!started) g.moveTo(X(t[k]), Y(y[k]));
         else g.lineTo(X(t[k]), Y(y[k]));
         started = true;
+      };
+      let k0 = 0;
+      while (k0 < t.length && t[k0] < tMin) k0++;
+      for (; k0 < t.length; k0 += stride) {
+        const k1 = Math.min(t.length, k0 + stride);
+        let lo = k0;
+        let hi = k0;
+        for (let k = k0 + 1; k < k1; k++) {
+          if (y[k] < y[lo]) lo = k;
+          if (y[k] > y[hi]) hi = k;
+        }
+        to(Math.min(lo, hi));
+        if (lo !== hi) to(Math.max(lo, hi));
       }
       g.stroke();
       g.setLineDash([]);
@@ -166,6 +179,7 @@ function buildPlots() {
 
 const services = new Map();   // name -> { status, received (ms) }
 const health = new Map();     // surface -> decoded SurfaceHealth
+const gamma = new Map();      // surface -> its latest actual position (rad), from fcs/surface_state
 const rates = new Map();      // topic -> { total, buckets: Map(100-ms bucket -> count) }
 const BUCKET_MS = 100;
 let simTime = null;
@@ -216,7 +230,7 @@ function renderTables(now) {
     const fault = h ? (names.fault[h.active_fault] ?? String(h.active_fault)).replace("FAULT_", "").toLowerCase() : "–";
     row.classList.toggle("faulted", Boolean(h) && fault !== "none");
     setCells(row, [s, fault, [h ? h.effectiveness.toFixed(2) : "–", "num"], h ? (h.position_fixed ? "yes" : "no") : "–",
-      h ? (h.failsafe ? "yes" : "no") : "–", [h ? `${(h.position_rad * DEG).toFixed(2)}°` : "–", "num"]]);
+      h ? (h.failsafe ? "yes" : "no") : "–", [gamma.has(s) ? `${(gamma.get(s) * DEG).toFixed(2)}°` : "–", "num"]]);
   }
   const oldest = Math.floor((now - settings.rate_window_s * 1000) / BUCKET_MS);
   for (const [topic, r] of rates) {
@@ -311,6 +325,7 @@ function onMessage(channelId, bytes) {
       break;
     case "fcs/surface_state":
       plots.surfaces.forEach((p, i) => p.push(1, t, m.gamma[i] * DEG));
+      SURFACES.forEach((s, i) => gamma.set(s, m.gamma[i]));
       break;
     case "fcs/service_status":
       services.set(m.service, { status: m, received: performance.now() });
@@ -368,12 +383,17 @@ function sendFault(surface, type) {
 // ---- redraw ----
 
 let lastDraw = 0;
+let lastTables = 0;
 let redraws = 0;
 function frame(now) {
   requestAnimationFrame(frame);
   if (!settingsLoaded || now - lastDraw < 1000 / settings.redraw_rate_hz) return;
   lastDraw = now;
-  renderTables(now);
+  // Tables change text (layout and paint of the whole column): less often than the plots.
+  if (now - lastTables >= 1000 / settings.table_refresh_hz) {
+    lastTables = now;
+    renderTables(now);
+  }
   if (paused || !dirty) return;
   dirty = false;
   for (const p of plots.all) p.draw();

@@ -107,8 +107,10 @@ BridgeConfig load_bridge_config(const std::string& path) {
   c.time_period_ms = r.positive(root, "", "time_period_ms");
   c.drop_status_period_ms = r.positive(root, "", "drop_status_period_ms");
   const YAML::Node d = r.mapping(root, "", "dashboard");
-  r.exactly(d, "dashboard", {"redraw_rate_hz", "history_s", "rate_window_s", "status_alive_timeout_s"});
+  r.exactly(d, "dashboard",
+            {"redraw_rate_hz", "table_refresh_hz", "history_s", "rate_window_s", "status_alive_timeout_s"});
   c.dashboard.redraw_rate_hz = r.positive(d, "dashboard", "redraw_rate_hz");
+  c.dashboard.table_refresh_hz = r.positive(d, "dashboard", "table_refresh_hz");
   c.dashboard.history_s = r.positive(d, "dashboard", "history_s");
   c.dashboard.rate_window_s = r.positive(d, "dashboard", "rate_window_s");
   c.dashboard.status_alive_timeout_s = r.positive(d, "dashboard", "status_alive_timeout_s");
@@ -121,6 +123,7 @@ std::string default_bridge_config_path(const std::string& services_config_path) 
 
 std::map<std::string, std::string> dashboard_metadata(const DashboardConfig& d) {
   return {{"dashboard.redraw_rate_hz", number_text(d.redraw_rate_hz)},
+          {"dashboard.table_refresh_hz", number_text(d.table_refresh_hz)},
           {"dashboard.history_s", number_text(d.history_s)},
           {"dashboard.rate_window_s", number_text(d.rate_window_s)},
           {"dashboard.status_alive_timeout_s", number_text(d.status_alive_timeout_s)}};

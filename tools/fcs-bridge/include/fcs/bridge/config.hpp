@@ -10,6 +10,7 @@ namespace fcs::bridge {
 // The values are config/bridge.yaml's (every key is required there); zero until loaded.
 struct DashboardConfig {
   double redraw_rate_hz = 0.0;
+  double table_refresh_hz = 0.0;
   double history_s = 0.0;
   double rate_window_s = 0.0;
   double status_alive_timeout_s = 0.0;
