@@ -17,6 +17,8 @@ dashboard:                              # web/dashboard (sent as serverInfo meta
   redraw_rate_hz: 30                    # plots are redrawn from the buffer at most this often
   table_refresh_hz: 5                   # the tables (services, health, rates, sim time) at most this often
   history_s: 20                         # sim time shown by the plots (the paper scenarios are 20 s long)
+  line_gap_s: 0.05                      # plot samples further apart than this are not joined (50 steps): the
+                                        # gap shows messages the bridge dropped for a page that fell behind
   rate_window_s: 1                      # message rates per topic: counted over this wall-clock window
   status_alive_timeout_s: 1             # a service whose last status is older than this shows as not alive
                                         # (services publish every status_period_ms = 200 ms)

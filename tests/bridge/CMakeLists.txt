@@ -7,8 +7,9 @@
 #   bridge.stalled_realtime  realtime loop latency with and without a stalled client
 #   bridge.fault_commands    client-published faults: applied with --allow-fault-commands, refused
 #                            without it or when bad, with the reason
-#   bridge.dashboard_browser the page in Debian's chromium (puppeteer-core): every plot gets data,
-#                            pause holds the plots, a screenshot kept in the test's directory
+#   bridge.dashboard_browser the page in Debian's chromium (puppeteer-core) during a lockstep run:
+#                            every plot gets data, pause holds the plots, a fault button works, a
+#                            screenshot kept in the test's directory
 #   bridge.replay            fcs-replay of a recording through the bridge
 # The node project (tests/bridge/js, pinned by its package-lock.json) is copied into the build tree
 # and installed there by `npm ci` (the bridge.js_install fixture), as tests/mcap does.

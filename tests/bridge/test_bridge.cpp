@@ -187,6 +187,23 @@ TEST(DropOldestQueue, DropsTheOldestBeyondEitherBoundAndCountsThem) {
   EXPECT_EQ(q.dropped(), 6u);
 }
 
+TEST(DropOldestQueue, KeptEntriesGoOnlyWhenNothingElseCan) {
+  DropOldestQueue<int> q(3, 1000);
+  q.push(1, 10, true);
+  q.push(2, 10);
+  q.push(3, 10, true);
+  q.push(4, 10);  // full: 2, the oldest without keep, goes
+  q.push(5, 10);  // then 4
+  std::vector<int> left;
+  for (; !q.empty(); q.pop()) left.push_back(q.front());
+  EXPECT_EQ(left, (std::vector<int>{1, 3, 5}));
+  EXPECT_EQ(q.dropped(), 2u);
+  for (int i = 0; i < 5; ++i) q.push(10 + i, 10, true);  // only kept entries: the oldest go
+  for (left.clear(); !q.empty(); q.pop()) left.push_back(q.front());
+  EXPECT_EQ(left, (std::vector<int>{12, 13, 14}));
+  EXPECT_EQ(q.bytes(), 0u);
+}
+
 TEST(SharedDropOldestQueue, ProducersNeverWaitForTheConsumer) {
   SharedDropOldestQueue<int> q(1000);
   std::vector<std::thread> producers;
@@ -340,6 +357,9 @@ TEST(BridgeCore, ASlowClientLosesItsOldestMessagesAndIsToldTheOthersLoseNothing)
   const std::uint32_t ch = channel_id(core, topic::kAircraftState);
   core.on_text(slow, subscribe_json(1, ch));
   core.on_text(fast, subscribe_json(1, ch));
+  core.on_text(slow, subscribe_json(2, channel_id(core, topic::kSurfaceHealth)));
+  const BusSample health = surface_health("pitch_flap", 0.0);
+  core.on_sample(health);  // a keyed-topic sample: the slow client loses loop samples before it
   drain(core, fast);
   std::vector<Data> fast_got;
   for (int k = 0; k < 1000; ++k) {
@@ -357,6 +377,9 @@ TEST(BridgeCore, ASlowClientLosesItsOldestMessagesAndIsToldTheOthersLoseNothing)
   const auto m = messages(frames);
   ASSERT_FALSE(m.empty());
   EXPECT_EQ(m.back().time_ns, 999'000'000ull);  // the newest are kept
+  EXPECT_EQ(m.front().subscription, 2u);        // and the health sample, though older
+  EXPECT_EQ(m.front().payload, health.bytes);
+  EXPECT_EQ(json::parse(frames[0].data)["op"], "serverInfo");  // as the protocol's own messages
   const auto s = statuses(frames);
   ASSERT_EQ(s.size(), 1u);
   EXPECT_EQ(s[0]["level"], 1);

@@ -6,8 +6,14 @@
 # usage: test_replay.sh OUT_DIR DOMAIN
 source "$(dirname "$0")/lib.sh"
 scenario=$(short_scenario paper-deadzone 5)
+# A fault command in the recording too (due after the run's end, so the run is not changed).
+"$FCS_BIN_DIR/fcs-fault" inject --domain "$domain" --scenario "$scenario" --surface right_amt --type float \
+  --at-s 1000 --timeout-s 30 >"$out/fault.log" 2>&1 &
+fault=$!
+background_pids+=("$fault")
 "$launch" --scenario "$scenario" --mode lockstep --domain "$domain" --out "$out/run" --record "$out/run.mcap" \
   2>"$out/run-launch.log" || fail "the recorded run failed: $(tail -3 "$out/run-launch.log")"
+wait "$fault" || fail "fcs-fault inject exited non-zero: $(cat "$out/fault.log")"
 note "recorded $(grep -o 'recorded .*' "$out/run-launch.log")"
 
 domain=$((domain + 1))

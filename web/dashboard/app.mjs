@@ -13,7 +13,8 @@ const DECODED = new Set(["fcs/aircraft_state", "fcs/reference", "fcs/surface_com
   "fcs/service_status", "fcs/surface_health"]);
 
 // config/bridge.yaml's dashboard section, from serverInfo's metadata; nothing is drawn before it came.
-const SETTINGS = ["redraw_rate_hz", "table_refresh_hz", "history_s", "rate_window_s", "status_alive_timeout_s"];
+const SETTINGS = ["redraw_rate_hz", "table_refresh_hz", "history_s", "line_gap_s", "rate_window_s",
+  "status_alive_timeout_s"];
 const settings = {};
 let settingsLoaded = false;
 const $ = (id) => document.getElementById(id);
@@ -136,11 +137,12 @@ class Plot {
       g.lineWidth = l.width ?? 1.4;
       g.setLineDash(l.dash ?? []);
       g.beginPath();
-      let started = false;
+      // Samples further apart than line_gap_s are not joined: a gap shows messages that never came.
+      let last = -Infinity;
       const to = (k) => {
-        if (!started) g.moveTo(X(t[k]), Y(y[k]));
+        if (t[k] - last > settings.line_gap_s) g.moveTo(X(t[k]), Y(y[k]));
         else g.lineTo(X(t[k]), Y(y[k]));
-        started = true;
+        last = t[k];
       };
       let k0 = 0;
       while (k0 < t.length && t[k0] < tMin) k0++;

@@ -108,10 +108,12 @@ BridgeConfig load_bridge_config(const std::string& path) {
   c.drop_status_period_ms = r.positive(root, "", "drop_status_period_ms");
   const YAML::Node d = r.mapping(root, "", "dashboard");
   r.exactly(d, "dashboard",
-            {"redraw_rate_hz", "table_refresh_hz", "history_s", "rate_window_s", "status_alive_timeout_s"});
+            {"redraw_rate_hz", "table_refresh_hz", "history_s", "line_gap_s", "rate_window_s",
+             "status_alive_timeout_s"});
   c.dashboard.redraw_rate_hz = r.positive(d, "dashboard", "redraw_rate_hz");
   c.dashboard.table_refresh_hz = r.positive(d, "dashboard", "table_refresh_hz");
   c.dashboard.history_s = r.positive(d, "dashboard", "history_s");
+  c.dashboard.line_gap_s = r.positive(d, "dashboard", "line_gap_s");
   c.dashboard.rate_window_s = r.positive(d, "dashboard", "rate_window_s");
   c.dashboard.status_alive_timeout_s = r.positive(d, "dashboard", "status_alive_timeout_s");
   return c;
@@ -125,6 +127,7 @@ std::map<std::string, std::string> dashboard_metadata(const DashboardConfig& d) 
   return {{"dashboard.redraw_rate_hz", number_text(d.redraw_rate_hz)},
           {"dashboard.table_refresh_hz", number_text(d.table_refresh_hz)},
           {"dashboard.history_s", number_text(d.history_s)},
+          {"dashboard.line_gap_s", number_text(d.line_gap_s)},
           {"dashboard.rate_window_s", number_text(d.rate_window_s)},
           {"dashboard.status_alive_timeout_s", number_text(d.status_alive_timeout_s)}};
 }

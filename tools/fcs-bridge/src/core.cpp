@@ -69,10 +69,10 @@ ClientId BridgeCore::connect(std::string peer, Clock::time_point now) {
   c.last_drop_report = now;
   c.last_time_frame = now;
   c.bus_drops_reported = bus_dropped_;
-  queue(c, Frame{false, server_info_});
-  queue(c, Frame{false, advertise_});
+  queue(c, Frame{false, server_info_}, true);
+  queue(c, Frame{false, advertise_}, true);
   if (sim_time_ns_) {
-    queue(c, Frame{true, time_frame(*sim_time_ns_)});
+    queue(c, Frame{true, time_frame(*sim_time_ns_)}, false);
     c.time_sent = sim_time_ns_;
   }
   return id;
@@ -107,14 +107,14 @@ std::optional<BridgeCore::ClientStats> BridgeCore::stats(ClientId id) const {
   return ClientStats{it->second.peer, it->second.subprotocol, it->second.queued, it->second.outbox.dropped()};
 }
 
-void BridgeCore::queue(Client& c, Frame f) {
+void BridgeCore::queue(Client& c, Frame f, bool keep) {
   const std::size_t bytes = f.data.size();
-  c.outbox.push(std::move(f), bytes);
+  c.outbox.push(std::move(f), bytes, keep);
   ++c.queued;
 }
 
 void BridgeCore::status(Client& c, StatusLevel level, const std::string& message, std::string_view id) {
-  queue(c, Frame{false, status_json(level, message, id)});
+  queue(c, Frame{false, status_json(level, message, id)}, true);
 }
 
 void BridgeCore::on_text(ClientId id, std::string_view text) {
@@ -176,7 +176,7 @@ void BridgeCore::subscribe(Client& c, const json& message) {
     const auto latest = latest_.find(*channel);
     if (latest == latest_.end()) continue;
     for (const auto& [key, l] : latest->second) {
-      queue(c, Frame{true, message_data_frame(*sub, l.time_ns, l.bytes.data(), l.bytes.size())});
+      queue(c, Frame{true, message_data_frame(*sub, l.time_ns, l.bytes.data(), l.bytes.size())}, true);
     }
   }
 }
@@ -346,10 +346,13 @@ void BridgeCore::on_sample(const BusSample& sample) {
     if (!key.empty()) latest_[channel][key] = Latest{stamp, sample.bytes};
     if (sample.topic->name == service::topic::kSurfaceHealth) check_acknowledgement(sample);
   }
+  // The keyed state topics (statuses, health, fault commands) are a few samples a second and each is
+  // the latest state of its key: a slow client loses loop samples first.
   for (auto& [id, c] : clients_) {
     const auto sub = c.by_channel.find(channel);
     if (sub == c.by_channel.end()) continue;
-    queue(c, Frame{true, message_data_frame(sub->second, stamp, sample.bytes.data(), sample.bytes.size())});
+    queue(c, Frame{true, message_data_frame(sub->second, stamp, sample.bytes.data(), sample.bytes.size())},
+          sample.topic->keyed);
   }
 }
 
@@ -359,7 +362,7 @@ void BridgeCore::tick(Clock::time_point now) {
   for (auto& [id, c] : clients_) {
     if (sim_time_ns_ && c.time_sent != sim_time_ns_ &&
         now - c.last_time_frame >= period(options_.config.time_period_ms)) {
-      queue(c, Frame{true, time_frame(*sim_time_ns_)});
+      queue(c, Frame{true, time_frame(*sim_time_ns_)}, false);
       c.time_sent = sim_time_ns_;
       c.last_time_frame = now;
     }

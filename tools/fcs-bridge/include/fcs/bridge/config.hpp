@@ -12,6 +12,7 @@ struct DashboardConfig {
   double redraw_rate_hz = 0.0;
   double table_refresh_hz = 0.0;
   double history_s = 0.0;
+  double line_gap_s = 0.0;
   double rate_window_s = 0.0;
   double status_alive_timeout_s = 0.0;
 };

@@ -116,7 +116,8 @@ class BridgeCore {
     std::string surface;
   };
 
-  void queue(Client& c, Frame f);
+  // keep: a frame the outbox drops only when nothing else can go (statuses, keyed-topic samples).
+  void queue(Client& c, Frame f, bool keep);
   void status(Client& c, StatusLevel level, const std::string& message, std::string_view id = "");
   void subscribe(Client& c, const nlohmann::json& message);
   void unsubscribe(Client& c, const nlohmann::json& message);

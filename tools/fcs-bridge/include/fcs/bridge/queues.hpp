@@ -12,21 +12,29 @@
 namespace fcs::bridge {
 
 // FIFO bounded in entries and in bytes (each entry's size given on push). Not thread-safe: one
-// client's outbox, used on the websocket thread only.
+// client's outbox, used on the websocket thread only. Entries pushed with `keep` (the rare ones
+// that carry state or answers: statuses, health) are passed over while an older entry without it
+// can go instead.
 template <class T>
 class DropOldestQueue {
  public:
   DropOldestQueue(std::size_t max_entries, std::size_t max_bytes) : max_entries_(max_entries), max_bytes_(max_bytes) {}
 
-  // Appends, then drops the oldest entries until both bounds hold (a single entry larger than
-  // max_bytes is kept on its own). Returns how many were dropped.
-  std::size_t push(T item, std::size_t bytes) {
-    q_.push_back(Entry{std::move(item), bytes});
+  // Appends, then drops the oldest entries (the oldest without `keep` first) until both bounds
+  // hold; a single entry larger than max_bytes is kept on its own. Returns how many were dropped.
+  std::size_t push(T item, std::size_t bytes, bool keep = false) {
+    q_.push_back(Entry{std::move(item), bytes, keep});
     bytes_ += bytes;
+    if (keep) ++kept_;
     std::size_t dropped = 0;
     while (q_.size() > max_entries_ || (bytes_ > max_bytes_ && q_.size() > 1)) {
-      bytes_ -= q_.front().bytes;
-      q_.pop_front();
+      auto victim = q_.begin();
+      if (kept_ < q_.size()) {
+        while (victim->keep) ++victim;  // there is an entry without keep: the oldest of them goes
+      }
+      bytes_ -= victim->bytes;
+      if (victim->keep) --kept_;
+      q_.erase(victim);
       ++dropped;
     }
     dropped_ += dropped;
@@ -36,6 +44,7 @@ class DropOldestQueue {
   const T& front() const { return q_.front().item; }
   void pop() {
     bytes_ -= q_.front().bytes;
+    if (q_.front().keep) --kept_;
     q_.pop_front();
   }
   std::size_t size() const { return q_.size(); }
@@ -48,11 +57,13 @@ class DropOldestQueue {
   struct Entry {
     T item;
     std::size_t bytes;
+    bool keep;
   };
   std::size_t max_entries_;
   std::size_t max_bytes_;
   std::deque<Entry> q_;
   std::size_t bytes_ = 0;
+  std::size_t kept_ = 0;  // entries with keep
   std::uint64_t dropped_ = 0;
 };
 
