@@ -11,6 +11,8 @@
 #                            every plot gets data, pause holds the plots, a fault button works, a
 #                            screenshot kept in the test's directory
 #   bridge.replay            fcs-replay of a recording through the bridge
+#   bridge.cli               bad arguments and files (exit 2, named), a port in use (exit 1), the
+#                            page over plain HTTP, 404s, a handshake without our subprotocols (400)
 # The node project (tests/bridge/js, pinned by its package-lock.json) is copied into the build tree
 # and installed there by `npm ci` (the bridge.js_install fixture), as tests/mcap does.
 if(NOT TARGET fcs_bridge)
@@ -64,6 +66,7 @@ fcs_bridge_test(foxglove_lockstep  150      test_foxglove_lockstep.sh    160)
 fcs_bridge_test(stalled_realtime   150      test_stalled_realtime.sh     161)
 fcs_bridge_test(fault_commands     150      test_fault_commands.sh       162)
 fcs_bridge_test(replay             150      test_replay.sh               163)
+fcs_bridge_test(cli                60       test_cli.sh                  166)
 if(FCS_CHROMIUM_EXECUTABLE)
   fcs_bridge_test(dashboard_browser 150     test_dashboard_browser.sh    165)
 else()

@@ -7,7 +7,8 @@
 // One channel per FCS topic (encoding cdr, schema omgidl = idl/fcs.idl, as fcs-record writes them),
 // each sample's CDR bytes forwarded unchanged and stamped with the run's sim time (the `time`
 // capability). Client publish of fcs/fault_command (JSON) only with --allow-fault-commands.
-// Exit status: 0 stopped by SIGINT/SIGTERM; 1 cannot serve (address in use, DDS); 2 bad arguments or config.
+// Exit status: 0 stopped by SIGINT/SIGTERM; 1 cannot serve (address in use, DDS); 2 bad arguments,
+// config, scenario or web root.
 #include "bus.hpp"
 #include "server.hpp"
 
@@ -19,10 +20,23 @@
 #include "fcs/recording/topics.hpp"
 
 #include <CLI/CLI.hpp>
+#include <arpa/inet.h>
 
 #include <cstdio>
 #include <exception>
+#include <memory>
+#include <stdexcept>
 #include <string>
+
+namespace {
+
+bool is_ip_address(const std::string& text) {
+  in6_addr v6{};
+  in_addr v4{};
+  return ::inet_pton(AF_INET, text.c_str(), &v4) == 1 || ::inet_pton(AF_INET6, text.c_str(), &v6) == 1;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace fcs::bridge;
@@ -51,12 +65,15 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   CoreOptions options;
+  std::unique_ptr<StaticFiles> files;
   try {
+    options.limits = fcs::config::load_scenario(scenario_path).aircraft.limits;
     if (services_config.empty()) services_config = fcs::config::default_services_config_path(scenario_path);
     if (bridge_config.empty()) bridge_config = default_bridge_config_path(services_config);
     options.config = load_bridge_config(bridge_config);
-    options.limits = fcs::config::load_scenario(scenario_path).aircraft.limits;
     fcs::recording::join_bus_config(services_config, domain);
+    files = std::make_unique<StaticFiles>(web_root);
+    if (!is_ip_address(address)) throw std::invalid_argument("--address '" + address + "': not an IP address");
   } catch (const std::exception& e) {
     std::fprintf(stderr, "fcs-bridge: %s\n", e.what());
     return 2;
@@ -64,11 +81,10 @@ int main(int argc, char** argv) {
   options.allow_fault_commands = allow_faults;
   options.metadata["fcs.domain"] = std::to_string(domain);
   try {
-    const StaticFiles files(web_root);
     BridgeCore core(options);
     SharedDropOldestQueue<BusSample> queue(options.config.bus_queue_max_samples);
     std::unique_ptr<Bus> bus;
-    Server server(options.config, core, files, queue, [&bus](const fcs::msg::FaultCommand& c, std::string& why) {
+    Server server(options.config, core, *files, queue, [&bus](const fcs::msg::FaultCommand& c, std::string& why) {
       return bus != nullptr && bus->write_fault_command(encode_fault_command(c), why);
     });
     const std::uint16_t bound = server.listen(address, static_cast<std::uint16_t>(port));
