@@ -16,6 +16,8 @@ packages=(
   python3-matplotlib python3-numpy           # fcs-plot (run by /usr/bin/python3)
   procps psmisc                              # pgrep/pkill/killall for the launcher
   parallel                                   # GNU parallel: fcs-campaign shards (tests/campaign, docs/CAMPAIGNS.md)
+  libwebsocketpp-dev libasio-dev nlohmann-json3-dev  # fcs-bridge: WebSocket server on standalone asio, JSON
+  chromium fonts-dejavu-core                 # tests/bridge: the dashboard page in a real (headless) browser
 )
 
 SUDO=""
