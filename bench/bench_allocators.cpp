@@ -50,8 +50,9 @@ inline std::uint64_t ticks() {
 const char* const kTimerName = "TSC";
 #else
 inline std::uint64_t ticks() {
-  return static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(
-      std::chrono::steady_clock::now().time_since_epoch()).count());
+  return static_cast<std::uint64_t>(
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
+          .count());
 }
 const char* const kTimerName = "steady_clock";
 #endif
@@ -267,9 +268,10 @@ int main(int argc, char** argv) {
 
   std::printf("\nper-solve time over each sweep (fastest of the passes per v; %s timer, its cost %.1f ns subtracted)\n",
               kTimerName, clock_overhead_ns());
-  std::printf("  box: %zu demands v against the position box; loop: the %zu v of paper-deadzone through "
-              "AllocationStage (dt 1 ms)\n",
-              box_sweep().size(), loop_sweep().size());
+  std::printf(
+      "  box: %zu demands v against the position box; loop: the %zu v of paper-deadzone through "
+      "AllocationStage (dt 1 ms)\n",
+      box_sweep().size(), loop_sweep().size());
   std::printf("%-30s %-5s %10s %10s %10s %10s %12s\n", "allocator", "sweep", "median_us", "p99_us", "worst_us",
               "mean_us", "median/pinv");
   for (const Row& r : summary()) {

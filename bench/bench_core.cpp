@@ -74,12 +74,13 @@ void BM_PaperScenario(benchmark::State& state, const char* scenario) {
   }
   state.counters["real_time_factor"] =
       benchmark::Counter(s.duration_s * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
-  state.counters["steps_per_s"] =
-      benchmark::Counter(static_cast<double>(s.steps()) * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["steps_per_s"] = benchmark::Counter(
+      static_cast<double>(s.steps()) * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK_CAPTURE(BM_PaperScenario, paper_deadzone, "paper-deadzone.yaml")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_PaperScenario, paper_backlash, "paper-backlash.yaml")->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_PaperScenario, paper_deadzone_baseline, "paper-deadzone-baseline.yaml")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_PaperScenario, paper_deadzone_baseline, "paper-deadzone-baseline.yaml")
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -26,8 +26,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path g_root;       // the private temp copy of config/
-std::string g_input;   // where each input is written
+fs::path g_root;      // the private temp copy of config/
+std::string g_input;  // where each input is written
 
 [[noreturn]] void bug(const char* what) {
   std::fprintf(stderr, "fuzz_config_loader(%s): %s\n", FCS_FUZZ_LOADER, what);
@@ -95,8 +95,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   } catch (const fcs::config::ConfigError&) {
     // The documented refusal.
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "fuzz_config_loader(%s): exception other than ConfigError escaped: %s: %s\n",
-                 FCS_FUZZ_LOADER, typeid(e).name(), e.what());
+    std::fprintf(stderr, "fuzz_config_loader(%s): exception other than ConfigError escaped: %s: %s\n", FCS_FUZZ_LOADER,
+                 typeid(e).name(), e.what());
     std::abort();
   } catch (...) {
     bug("non-std exception escaped");

@@ -65,7 +65,8 @@ constexpr double kDt = 0.001;
 template <std::size_t N>
 void require_finite(const std::array<double, N>& a, const char* field) {
   for (std::size_t i = 0; i < N; ++i) {
-    if (!std::isfinite(a[i])) bug(std::string("accepted a sample with non-finite ") + field + "[" + std::to_string(i) + "]");
+    if (!std::isfinite(a[i]))
+      bug(std::string("accepted a sample with non-finite ") + field + "[" + std::to_string(i) + "]");
   }
 }
 void require_finite(double v, const char* field) {
@@ -123,7 +124,8 @@ void consume(const msg::SurfaceState& s) {
   // The plant traces the lineage (services/plant on_surface_state).
   const Lineage l = lineage_of(s);
   for (int i = 0; i < kAxes; ++i) {
-    if (!std::isfinite(l.r[i]) || !std::isfinite(l.v[i])) bug("accepted a surface state with a non-finite lineage r or v");
+    if (!std::isfinite(l.r[i]) || !std::isfinite(l.v[i]))
+      bug("accepted a surface state with a non-finite lineage r or v");
   }
   for (int i = 0; i < kSurfaces; ++i) {
     if (!std::isfinite(l.u[i])) bug("accepted a surface state with a non-finite lineage u");
@@ -142,7 +144,8 @@ const AircraftModel& aircraft() {
   return m;
 }
 const ActuatorPreset& preset() {
-  static const ActuatorPreset p = config::load_actuator_preset(std::string(FCS_SOURCE_DIR) + "/config/actuators/backlash.yaml");
+  static const ActuatorPreset p =
+      config::load_actuator_preset(std::string(FCS_SOURCE_DIR) + "/config/actuators/backlash.yaml");
   return p;
 }
 void consume(const msg::FaultCommand& c) {
@@ -167,7 +170,8 @@ void consume(const msg::FaultCommand& c) {
     const double t = k == 0 ? 0.0 : t0 + (k - 1) * kDt;
     const SurfaceVector gamma = stage.step(u, t, kDt);
     for (int i = 0; i < kSurfaces; ++i) {
-      if (!std::isfinite(gamma[i])) bug("an accepted fault command made surface " + std::to_string(i) + "'s output non-finite");
+      if (!std::isfinite(gamma[i]))
+        bug("an accepted fault command made surface " + std::to_string(i) + "'s output non-finite");
     }
     const SurfaceHealth h = stage.health(r.surface, t);
     if (!std::isfinite(h.effectiveness)) bug("an accepted fault command made the effectiveness non-finite");

@@ -20,9 +20,9 @@
 #include <chrono>
 #include <cmath>
 #include <csignal>
-#include <fcntl.h>
 #include <cstdio>
 #include <cstdlib>
+#include <fcntl.h>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -100,8 +100,8 @@ fs::path make_config_copy(const fs::path& tmp, const fs::path& src, double durat
 }
 
 struct ProcSample {
-  double t = 0;          // s since the run started
-  long ticks = 0;        // utime + stime (clock ticks)
+  double t = 0;    // s since the run started
+  long ticks = 0;  // utime + stime (clock ticks)
   long hwm_kb = 0, rss_kb = 0;
 };
 
@@ -129,7 +129,7 @@ bool sample_proc(pid_t pid, double t, ProcSample& s) {
 }
 
 struct ServiceFigures {
-  double cpu_s = 0;           // CPU seconds over the whole process life we saw
+  double cpu_s = 0;             // CPU seconds over the whole process life we saw
   double cpu_pct_steady = NAN;  // % of one core over the steady part of the run
   double hwm_mb = 0;
   double rss_mb = 0;
@@ -139,7 +139,7 @@ struct ServiceFigures {
 struct RunResult {
   int attempts = 1;
   int exit_status = -1;
-  double wall_s = 0;  // launch.sh start to exit
+  double wall_s = 0;    // launch.sh start to exit
   std::string metrics;  // metrics.json text
   std::string launch_log;
   std::map<std::string, ServiceFigures> services;
@@ -150,8 +150,15 @@ RunResult run_launch(const fs::path& src, const fs::path& scenario, const char* 
   RunResult r;
   const fs::path log = out.parent_path() / ("launch-" + out.filename().string() + ".log");
   const auto t0 = Clock::now();
-  std::vector<std::string> args{(src / "deploy" / "launch.sh").string(), "--scenario", scenario.string(), "--mode", mode,
-                                "--domain", std::to_string(domain), "--out", out.string()};
+  std::vector<std::string> args{(src / "deploy" / "launch.sh").string(),
+                                "--scenario",
+                                scenario.string(),
+                                "--mode",
+                                mode,
+                                "--domain",
+                                std::to_string(domain),
+                                "--out",
+                                out.string()};
   args.insert(args.end(), extra_args.begin(), extra_args.end());
   const pid_t pid = spawn(args, log);
   if (pid < 0) return r;
@@ -197,7 +204,8 @@ RunResult run_launch(const fs::path& src, const fs::path& scenario, const char* 
           break;
         }
       if (a && v.back().t - a->t > 0.5) {
-        f.cpu_pct_steady = 100.0 * static_cast<double>(v.back().ticks - a->ticks) / static_cast<double>(hz) / (v.back().t - a->t);
+        f.cpu_pct_steady =
+            100.0 * static_cast<double>(v.back().ticks - a->ticks) / static_cast<double>(hz) / (v.back().t - a->t);
       }
     }
     r.services[s] = f;
@@ -206,8 +214,8 @@ RunResult run_launch(const fs::path& src, const fs::path& scenario, const char* 
 }
 
 // A run that fails (on a loaded machine a service can miss its liveliness lease) is tried once more.
-RunResult run_launch_retry(const fs::path& src, const fs::path& scenario, const char* mode, int domain, const fs::path& out,
-                           const std::vector<std::string>& extra_args = {}) {
+RunResult run_launch_retry(const fs::path& src, const fs::path& scenario, const char* mode, int domain,
+                           const fs::path& out, const std::vector<std::string>& extra_args = {}) {
   RunResult r = run_launch(src, scenario, mode, domain, out, 1.5, extra_args);
   if (r.exit_status != 0) {
     fs::rename(out, out.string() + "-failed-attempt");
@@ -461,9 +469,9 @@ class Bench {
     if (parse_summary(ls.launch_log, ls_steps_, ls_run_wall_)) ls_sps_ = ls_steps_ / ls_run_wall_;
     note("in-process fcs-sim (20 s sim)");
     const auto t0 = Clock::now();
-    const pid_t p = spawn(
-        {(bin_ / "fcs-sim").string(), "--scenario", ls_scn.string(), "--out", (tmp_ / "sim").string(), "--quiet"},
-        tmp_ / "sim.log");
+    const pid_t p =
+        spawn({(bin_ / "fcs-sim").string(), "--scenario", ls_scn.string(), "--out", (tmp_ / "sim").string(), "--quiet"},
+              tmp_ / "sim.log");
     sim_status_ = p > 0 ? wait_exit(p) : -1;
     sim_wall_ = std::chrono::duration<double>(Clock::now() - t0).count();
   }
@@ -479,8 +487,8 @@ class Bench {
       targets_.push_back({"lockstep_vs_floor", "lockstep_ratio >= 0.8", lockstep_ratio_, 0.8, lockstep_ratio_ >= 0.8});
       targets_.push_back({"lockstep_20s_wall_s", "20 s paper scenario, five processes, < 10 s wall", ls_run_wall_, 10,
                           ls_run_wall_ < 10});
-      targets_.push_back({"fcs_sim_realtime_factor", "fcs-sim >= 1000x real time", sim_rt_factor_, 1000,
-                          sim_rt_factor_ >= 1000});
+      targets_.push_back(
+          {"fcs_sim_realtime_factor", "fcs-sim >= 1000x real time", sim_rt_factor_, 1000, sim_rt_factor_ >= 1000});
     }
     for (const auto& s : kServices) {
       const auto& f = rt_.services.at(s);
@@ -608,8 +616,8 @@ void Bench::print_json_rest() const {
                 t.rule.c_str(), num(t.value).c_str(), t.met ? "true" : "false");
     first = false;
   }
-  std::printf("\n  },\n  \"targets_met\": %zu, \"targets_total\": %zu, \"run_dir\": \"%s\"\n}\n", met_,
-              targets_.size(), tmp_.c_str());
+  std::printf("\n  },\n  \"targets_met\": %zu, \"targets_total\": %zu, \"run_dir\": \"%s\"\n}\n", met_, targets_.size(),
+              tmp_.c_str());
 }
 
 void Bench::print_text() const {
@@ -673,8 +681,9 @@ void Bench::print_text_runs() const {
         "lockstep paper scenario, 20 s sim (exit %d, attempts %d): %.0f steps in %.2f s (launch total %.2f s) = %.0f "
         "steps/s\n",
         ls_status_, ls_attempts_, ls_steps_, ls_run_wall_, ls_total_wall_, ls_sps_);
-    std::printf("  bound 1 / (2.5 x flat-out RTT p50 %.1f us, lockstep profiles) = %.0f steps/s; lockstep_ratio = %.2f\n",
-                rtt_for_bound_us_, ls_bound_sps_, lockstep_ratio_);
+    std::printf(
+        "  bound 1 / (2.5 x flat-out RTT p50 %.1f us, lockstep profiles) = %.0f steps/s; lockstep_ratio = %.2f\n",
+        rtt_for_bound_us_, ls_bound_sps_, lockstep_ratio_);
     std::printf("in-process fcs-sim, 20 s sim: %.3f s wall = %.0fx real time (exit %d)\n\n", sim_wall_, sim_rt_factor_,
                 sim_status_);
   }

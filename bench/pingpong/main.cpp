@@ -1,7 +1,7 @@
 // fcs-bench-pingpong: raw Fast DDS round trip (AircraftState out, SurfaceState back) between this
 // process and an echo process it starts (itself with --role echo), with the loop's QoS profiles and
-// transport (config/qos/fcs_profiles.xml: UDPv4 loopback; --transport shm|datasharing to compare). Reports p50/p99/max round trip (us) of a
-// phase paced at --rate Hz and of a flat-out phase. Not a test: a benchmark.
+// transport (config/qos/fcs_profiles.xml: UDPv4 loopback; --transport shm|datasharing to compare). Reports p50/p99/max
+// round trip (us) of a phase paced at --rate Hz and of a flat-out phase. Not a test: a benchmark.
 #include "pingpong.hpp"
 
 #include <CLI/CLI.hpp>
@@ -16,23 +16,26 @@ std::string self_exe() {
   return n > 0 ? std::string(buf, static_cast<std::size_t>(n)) : std::string();
 }
 void print_stats(const char* name, const fcs::bench::RttStats& s) {
-  std::printf("%-10s %7zu %9.1f %9.1f %9.1f %9.1f %7.2f %5zu\n", name, s.samples, s.p50_us, s.p99_us, s.max_us, s.mean_us,
-              s.wall_s, s.lost);
+  std::printf("%-10s %7zu %9.1f %9.1f %9.1f %9.1f %7.2f %5zu\n", name, s.samples, s.p50_us, s.p99_us, s.max_us,
+              s.mean_us, s.wall_s, s.lost);
 }
 void json_stats(const char* name, const fcs::bench::RttStats& s, bool last) {
-  std::printf("  \"%s\": {\"samples\": %zu, \"p50_us\": %.2f, \"p99_us\": %.2f, \"max_us\": %.2f, \"min_us\": %.2f, "
-              "\"mean_us\": %.2f, \"wall_s\": %.3f, \"lost\": %zu}%s\n",
-              name, s.samples, s.p50_us, s.p99_us, s.max_us, s.min_us, s.mean_us, s.wall_s, s.lost, last ? "" : ",");
+  std::printf(
+      "  \"%s\": {\"samples\": %zu, \"p50_us\": %.2f, \"p99_us\": %.2f, \"max_us\": %.2f, \"min_us\": %.2f, "
+      "\"mean_us\": %.2f, \"wall_s\": %.3f, \"lost\": %zu}%s\n",
+      name, s.samples, s.p50_us, s.p99_us, s.max_us, s.min_us, s.mean_us, s.wall_s, s.lost, last ? "" : ",");
 }
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"fcs-bench-pingpong: raw Fast DDS AircraftState -> SurfaceState round trip with the loop's QoS and transport"};
+  CLI::App app{
+      "fcs-bench-pingpong: raw Fast DDS AircraftState -> SurfaceState round trip with the loop's QoS and transport"};
   fcs::bench::PingPongOptions o;
   o.qos_file = fcs::bench::default_qos_file();
   std::string role = "ping";
   bool json = false;
-  app.add_option("--role", role, "ping (default: starts the echo side itself) or echo")->check(CLI::IsMember({"ping", "echo"}));
+  app.add_option("--role", role, "ping (default: starts the echo side itself) or echo")
+      ->check(CLI::IsMember({"ping", "echo"}));
   app.add_option("--domain", o.domain, "DDS domain id")->capture_default_str();
   app.add_option("--count", o.count, "round trips per phase")->capture_default_str();
   app.add_option("--warmup", o.warmup, "unmeasured round trips before each phase")->capture_default_str();
@@ -58,18 +61,21 @@ int main(int argc, char** argv) {
     return 1;
   }
   if (json) {
-    std::printf("{\n  \"transport\": \"%s\", \"transport_description\": \"%s\", \"writer_profile\": \"%s\", "
-                "\"reader_profile\": \"%s\",\n",
-                o.transport.c_str(), fcs::bench::transport_description(o.transport).c_str(), o.writer_profile.c_str(),
-                o.reader_profile.c_str());
+    std::printf(
+        "{\n  \"transport\": \"%s\", \"transport_description\": \"%s\", \"writer_profile\": \"%s\", "
+        "\"reader_profile\": \"%s\",\n",
+        o.transport.c_str(), fcs::bench::transport_description(o.transport).c_str(), o.writer_profile.c_str(),
+        o.reader_profile.c_str());
     std::printf("  \"paced_hz\": %.1f, \"cpu_us_per_round_trip\": %.1f,\n", o.paced_hz, r.cpu_us_per_round_trip);
     json_stats("paced", r.paced, false);
     json_stats("flat_out", r.flat_out, true);
     std::printf("}\n");
   } else {
     std::printf("AircraftState -> SurfaceState round trip, %s, %s / %s\n",
-                fcs::bench::transport_description(o.transport).c_str(), o.writer_profile.c_str(), o.reader_profile.c_str());
-    std::printf("%-10s %7s %9s %9s %9s %9s %7s %5s\n", "phase", "n", "p50_us", "p99_us", "max_us", "mean_us", "wall_s", "lost");
+                fcs::bench::transport_description(o.transport).c_str(), o.writer_profile.c_str(),
+                o.reader_profile.c_str());
+    std::printf("%-10s %7s %9s %9s %9s %9s %7s %5s\n", "phase", "n", "p50_us", "p99_us", "max_us", "mean_us", "wall_s",
+                "lost");
     print_stats(o.paced_hz > 0 ? "paced" : "paced(0)", r.paced);
     print_stats("flat_out", r.flat_out);
     std::printf("CPU time of both processes: %.1f us per round trip\n", r.cpu_us_per_round_trip);

@@ -21,15 +21,15 @@
 #include <algorithm>
 #include <atomic>
 #include <cerrno>
-#include <cstring>
-#include <sched.h>
 #include <chrono>
 #include <condition_variable>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
-#include <mutex>
 #include <memory>
+#include <mutex>
+#include <sched.h>
 #include <spawn.h>
 #include <stdexcept>
 #include <sys/resource.h>
@@ -51,9 +51,16 @@ constexpr const char* kPongTopic = "bench/pingpong/surface_state";
 std::atomic<bool> g_stop{false};
 void on_signal(int) { g_stop = true; }
 
-template <class T> struct Ps;
-template <> struct Ps<msg::AircraftState> { using type = msg::AircraftStatePubSubType; };
-template <> struct Ps<msg::SurfaceState> { using type = msg::SurfaceStatePubSubType; };
+template <class T>
+struct Ps;
+template <>
+struct Ps<msg::AircraftState> {
+  using type = msg::AircraftStatePubSubType;
+};
+template <>
+struct Ps<msg::SurfaceState> {
+  using type = msg::SurfaceStatePubSubType;
+};
 
 // A participant from the loop's fcs_participant profile with one writer of Out and one reader of In,
 // both from the loop's realtime profiles. The reader's listener takes each sample on the listener
@@ -135,8 +142,8 @@ class Peer : private dds::DataReaderListener {
 struct PingState {
   std::mutex m;
   std::condition_variable cv;
-  long long answered = -1;   // highest step answered
-  Clock::time_point at;      // when it was taken
+  long long answered = -1;  // highest step answered
+  Clock::time_point at;     // when it was taken
 };
 
 void ping_cb(void* ctx, const msg::SurfaceState& s) {
@@ -259,9 +266,21 @@ PingPongResult run_pingpong(const PingPongOptions& o) {
   PingPongResult res;
   const std::string dom = std::to_string(o.domain);
   // The echo side with the same QoS and transport (it must match the ping side's endpoints).
-  std::vector<std::string> args = {o.self_exe, "--role", "echo", "--domain", dom, "--qos", o.qos_file,
-                                   "--writer-profile", o.writer_profile, "--reader-profile", o.reader_profile,
-                                   "--transport", o.transport, "--fifo-priority", std::to_string(o.fifo_priority)};
+  std::vector<std::string> args = {o.self_exe,
+                                   "--role",
+                                   "echo",
+                                   "--domain",
+                                   dom,
+                                   "--qos",
+                                   o.qos_file,
+                                   "--writer-profile",
+                                   o.writer_profile,
+                                   "--reader-profile",
+                                   o.reader_profile,
+                                   "--transport",
+                                   o.transport,
+                                   "--fifo-priority",
+                                   std::to_string(o.fifo_priority)};
   const double cpu_self0 = cpu_us(RUSAGE_SELF), cpu_children0 = cpu_us(RUSAGE_CHILDREN);
   std::size_t round_trips = 0;
   std::vector<char*> argv;
@@ -286,7 +305,8 @@ PingPongResult run_pingpong(const PingPongOptions& o) {
     Peer<msg::AircraftState, msg::SurfaceState> peer(o, "bench_ping", kPingTopic, kPongTopic, ping_cb, &st);
     const auto t_match = Clock::now();
     while (!peer.matched()) {
-      if (Clock::now() - t_match > std::chrono::seconds(20)) throw std::runtime_error("echo side did not match in 20 s");
+      if (Clock::now() - t_match > std::chrono::seconds(20))
+        throw std::runtime_error("echo side did not match in 20 s");
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(200));  // let the echo's writer match too
@@ -319,7 +339,8 @@ PingPongResult run_pingpong(const PingPongOptions& o) {
       std::size_t lost = 0;
       for (std::size_t i = 0; i < o.warmup; ++i) one(nullptr, lost);
       lost = 0;
-      const auto period = hz > 0 ? std::chrono::nanoseconds(static_cast<long long>(1e9 / hz)) : std::chrono::nanoseconds(0);
+      const auto period =
+          hz > 0 ? std::chrono::nanoseconds(static_cast<long long>(1e9 / hz)) : std::chrono::nanoseconds(0);
       const auto start = Clock::now();
       auto next = start;
       for (std::size_t i = 0; i < o.count; ++i) {

@@ -18,14 +18,14 @@ struct RttStats {
 
 struct PingPongOptions {
   int domain = 91;
-  std::string qos_file;              // config/qos/fcs_profiles.xml
+  std::string qos_file;  // config/qos/fcs_profiles.xml
   std::string writer_profile = "fcs_loop_writer_realtime";
   std::string reader_profile = "fcs_loop_reader_realtime";
-  std::size_t count = 5000;          // round trips per phase
+  std::size_t count = 5000;  // round trips per phase
   std::size_t warmup = 200;
-  double paced_hz = 1000.0;          // the paced phase's rate
-  std::string self_exe;              // binary to exec as the echo side (--role echo)
-  std::string dump_file;             // if set: every RTT (us) of both phases, "phase,rtt_us"
+  double paced_hz = 1000.0;  // the paced phase's rate
+  std::string self_exe;      // binary to exec as the echo side (--role echo)
+  std::string dump_file;     // if set: every RTT (us) of both phases, "phase,rtt_us"
   // The transport: "udp" (the loop's: fcs_participant as the QoS file has it, UDPv4 on loopback),
   // "shm" (Fast DDS's shared-memory transport added in front of it) or "datasharing" (shm plus data
   // sharing on both endpoints): what the loop would gain by them (docs/PERFORMANCE.md).
@@ -41,12 +41,12 @@ const std::vector<std::string>& transports();
 std::string transport_description(const std::string& transport);
 
 struct PingPongResult {
-  RttStats paced;      // one round trip per 1/paced_hz
-  RttStats flat_out;   // next round trip as soon as the answer is in
+  RttStats paced;     // one round trip per 1/paced_hz
+  RttStats flat_out;  // next round trip as soon as the answer is in
   // CPU time (user + system) of both processes over the whole run (discovery, warm-ups and both
   // phases) per round trip: what one sample out and one back cost the machine, not just the wait.
   double cpu_us_per_round_trip = 0;
-  std::string error;   // empty on success
+  std::string error;  // empty on success
 };
 
 // Spawns the echo side (self_exe --role echo ...), measures both phases, stops the echo side.

@@ -22,18 +22,17 @@ class ActuatorBankService final : public Service {
     node_.publish_health = [this](const node::SurfaceHealthReport& h) {
       write(health_writer_, to_msg(h), topic::kSurfaceHealth, h.step);
     };
-    subscribe_loop<msg::SurfaceCommand>(topic::kSurfaceCommand, [this](const msg::SurfaceCommand& u, const SampleMeta& m) {
-      node_.on_command(sample_of(u), m.received);
-    });
+    subscribe_loop<msg::SurfaceCommand>(
+        topic::kSurfaceCommand,
+        [this](const msg::SurfaceCommand& u, const SampleMeta& m) { node_.on_command(sample_of(u), m.received); });
     if (mode_ == Mode::kRealtime) {
-      subscribe_loop<msg::AircraftState>(topic::kAircraftState, [this](const msg::AircraftState& x, const SampleMeta& m) {
-        node_.on_state(sample_of(x), m.received);
-      });
+      subscribe_loop<msg::AircraftState>(
+          topic::kAircraftState,
+          [this](const msg::AircraftState& x, const SampleMeta& m) { node_.on_state(sample_of(x), m.received); });
     }
-    bus_.reader<msg::FaultCommand>(topic::kFaultCommand, profile::kSurfaceKeyedReader, {}, Dispatch::kInline,
-                                   [this](const msg::FaultCommand& c, const SampleMeta&) {
-                                     node_.on_fault_command(sample_of(c));
-                                   });
+    bus_.reader<msg::FaultCommand>(
+        topic::kFaultCommand, profile::kSurfaceKeyedReader, {}, Dispatch::kInline,
+        [this](const msg::FaultCommand& c, const SampleMeta&) { node_.on_fault_command(sample_of(c)); });
     node_.start();
   }
 

@@ -17,9 +17,10 @@ class AllocatorService final : public Service {
     node_.publish_command = [this](const node::SurfaceCommandSample& u) {
       write(command_writer_, to_msg(u), topic::kSurfaceCommand, u.step);
     };
-    subscribe_loop<msg::VirtualCommand>(topic::kVirtualCommand, [this](const msg::VirtualCommand& v, const SampleMeta& m) {
-      node_.on_virtual_command(sample_of(v), m.received);
-    });
+    subscribe_loop<msg::VirtualCommand>(topic::kVirtualCommand,
+                                        [this](const msg::VirtualCommand& v, const SampleMeta& m) {
+                                          node_.on_virtual_command(sample_of(v), m.received);
+                                        });
     subscribe_loop<msg::SurfaceState>(topic::kSurfaceState, [this](const msg::SurfaceState& s, const SampleMeta& m) {
       node_.on_surface_state(sample_of(s), m.received);
     });

@@ -1,4 +1,5 @@
-// fcs-controller: fcs/aircraft_state (x_k) + fcs/reference (r_k) -> ControllerNode (eq. 28-31) -> fcs/virtual_command (v_k)
+// fcs-controller: fcs/aircraft_state (x_k) + fcs/reference (r_k) -> ControllerNode (eq. 28-31) -> fcs/virtual_command
+// (v_k)
 //   --standby (realtime only): the hot standby, controller_standby: the same node on the same samples,
 //   publishing at a lower EXCLUSIVE ownership strength (config/services.yaml controller.*), so readers
 //   take its commands only once the primary misses their deadline or its liveliness lapses.
@@ -18,7 +19,8 @@ class ControllerService final : public Service {
         strength_(standby ? config_.controller.ownership_strength_standby
                           : config_.controller.ownership_strength_primary),
         node_(name_, scenario_, mode_, node_settings(ctx_), *this),
-        command_writer_(publish_loop<msg::VirtualCommand>(topic::kVirtualCommand, static_cast<std::uint32_t>(strength_))) {
+        command_writer_(
+            publish_loop<msg::VirtualCommand>(topic::kVirtualCommand, static_cast<std::uint32_t>(strength_))) {
     if (standby && !command_writer_.exclusive_ownership()) {
       throw config::ConfigError(std::string("--standby: the QoS profile ") +
                                 profile::loop_writer(topic::kVirtualCommand, mode_) +
@@ -35,9 +37,10 @@ class ControllerService final : public Service {
       node_.on_reference(sample_of(r), m.received);
     });
     const ControllerDesign& d = node_.controller().design();
-    spdlog::info("{}: {} (k1 {}, Riccati relative residual {:.3g}, rcond {:.3g}); fcs/virtual_command ownership "
-                 "strength {}",
-                 name_, node_.controller().name(), d.k1, d.riccati_relative_residual, d.riccati_rcond, strength_);
+    spdlog::info(
+        "{}: {} (k1 {}, Riccati relative residual {:.3g}, rcond {:.3g}); fcs/virtual_command ownership "
+        "strength {}",
+        name_, node_.controller().name(), d.k1, d.riccati_relative_residual, d.riccati_rcond, strength_);
   }
 
  private:

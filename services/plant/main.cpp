@@ -1,4 +1,5 @@
-// fcs-plant: fcs/surface_state (gamma_k) -> PlantNode (RK4, eq. 45-49; the run's conductor) -> fcs/aircraft_state (x_{k+1})
+// fcs-plant: fcs/surface_state (gamma_k) -> PlantNode (RK4, eq. 45-49; the run's conductor) -> fcs/aircraft_state
+// (x_{k+1})
 //   writes t, x, r, v, u, gamma of every step -> trace.csv, and the run's report -> metrics.json
 #include "fcs/io/metrics_json.hpp"
 #include "fcs/io/trace_csv.hpp"

@@ -457,9 +457,9 @@ TEST(BridgeCore, AllowedFaultCommandIsConvertedPublishedAndItsAcknowledgementRep
   const json info = json::parse(drain(core, id)[0].data);
   EXPECT_EQ(info["capabilities"], json::array({"time", "clientPublish"}));
   EXPECT_EQ(info["supportedEncodings"], json::array({"json"}));
-  core.on_text(id, advertise_json_of({{3, "fcs/fault_command", "json"},
-                                      {4, "fcs/aircraft_state", "json"},
-                                      {5, "fcs/fault_command", "cdr"}}));
+  core.on_text(
+      id, advertise_json_of(
+              {{3, "fcs/fault_command", "json"}, {4, "fcs/aircraft_state", "json"}, {5, "fcs/fault_command", "cdr"}}));
   auto s = statuses(drain(core, id));
   ASSERT_EQ(s.size(), 2u);
   EXPECT_NE(s[0]["message"].get<std::string>().find("publish only fcs/fault_command, not 'fcs/aircraft_state'"),

@@ -10,9 +10,9 @@
 #include "fcs/config/loader.hpp"
 #include "fcs/config/services.hpp"
 #include "fcs/idl/type_support.hpp"
+#include "fcs/node/guidance.hpp"
 #include "fcs/reference.hpp"
 #include "fcs/service/bus.hpp"
-#include "fcs/node/guidance.hpp"
 #include "fcs/service/service.hpp"
 #include "fcs/service/topics.hpp"
 #include "fcs/service/translate.hpp"
@@ -114,7 +114,8 @@ std::vector<unsigned char> manual_cdr(const std::function<void(eprosima::fastcdr
   eprosima::fastcdr::Cdr cdr(fb, eprosima::fastcdr::Cdr::DEFAULT_ENDIAN, eprosima::fastcdr::Cdr::DDS_CDR);
   cdr.serialize_encapsulation();
   body(cdr);
-  return std::vector<unsigned char>(buffer.begin(), buffer.begin() + static_cast<std::ptrdiff_t>(cdr.getSerializedDataLength()));
+  return std::vector<unsigned char>(buffer.begin(),
+                                    buffer.begin() + static_cast<std::ptrdiff_t>(cdr.getSerializedDataLength()));
 }
 
 // An encapsulation kind that does not exist: no CDR reader can decode it.
@@ -296,7 +297,8 @@ class Hostile {
     impostors_.emplace(std::string(name::kPlant), std::make_unique<RawParticipant>(domain, std::string(name::kPlant)));
     for (const char* t : kLoopTopics) {
       const std::string producer(loop_topic_producer(t));
-      if (impostors_.count(producer) == 0) impostors_.emplace(producer, std::make_unique<RawParticipant>(domain, producer));
+      if (impostors_.count(producer) == 0)
+        impostors_.emplace(producer, std::make_unique<RawParticipant>(domain, producer));
     }
     impostors_.at(std::string(name::kPlant))->add<msg::AircraftState>(topic::kAircraftState, loop);
     impostors_.at(std::string(name::kPlant))->add<msg::ServiceStatus>(topic::kServiceStatus, profile::kStatusWriter);
@@ -367,7 +369,8 @@ class Hostile {
         producer.has_writer_profile(kExclusiveProfile) ? kExclusiveProfile : profile::loop_writer(Mode::kLockstep);
     try {
       producer.add<msg::VirtualCommand>(tv, profile, 1000000);
-      if (!wait_matched(producer, tv, 5s)) throw std::runtime_error("impostor controller not matched on " + std::string(tv));
+      if (!wait_matched(producer, tv, 5s))
+        throw std::runtime_error("impostor controller not matched on " + std::string(tv));
       loop_rows<msg::VirtualCommand>(tv, last, Part::kProducer);
       if (!producer.wait_acknowledged()) throw std::runtime_error("impostor controller samples not acknowledged");
       rogue_->add<msg::VirtualCommand>(tv, profile, 2000000);
@@ -404,7 +407,8 @@ class Hostile {
   }
   template <class T>
   void send_raw(RawParticipant& p, const char* topic_name, RawSample<T> sample) {
-    if (!p.write(topic_name, std::move(sample))) throw std::runtime_error(p.name() + ": raw write on " + topic_name + " failed");
+    if (!p.write(topic_name, std::move(sample)))
+      throw std::runtime_error(p.name() + ": raw write on " + topic_name + " failed");
     ++sent_;
   }
   double t(std::int64_t step) const { return step_time(step, dt_); }
@@ -523,14 +527,15 @@ class Hostile {
     // an oversized service name (40 characters for a string<32>)
     msg::ServiceStatus key = blank<msg::ServiceStatus>();
     key.service("oversized");
-    send_raw(*rogue_, ts, RawSample<msg::ServiceStatus>{manual_cdr([](eprosima::fastcdr::Cdr& c) {
-                                                          c << std::string("plant") + std::string(35, 'x');
-                                                          c << std::uint32_t{msg::SERVICE_FINISHED} << std::string("lockstep");
-                                                          for (int i = 0; i < 9; ++i) c << std::uint64_t{0};
-                                                          c << std::uint64_t{0} << std::int64_t{-1} << 0.0 << 0.0 << 0.0;
-                                                          c << std::string("oversized");
-                                                        }),
-                                                        key});
+    send_raw(*rogue_, ts,
+             RawSample<msg::ServiceStatus>{manual_cdr([](eprosima::fastcdr::Cdr& c) {
+                                             c << std::string("plant") + std::string(35, 'x');
+                                             c << std::uint32_t{msg::SERVICE_FINISHED} << std::string("lockstep");
+                                             for (int i = 0; i < 9; ++i) c << std::uint64_t{0};
+                                             c << std::uint64_t{0} << std::int64_t{-1} << 0.0 << 0.0 << 0.0;
+                                             c << std::string("oversized");
+                                           }),
+                                           key});
     expect_keyed_malformed(ts);
     key.service("garbage");
     send_raw(*rogue_, ts, RawSample<msg::ServiceStatus>{garbage_cdr(), key});
@@ -559,8 +564,8 @@ class HostileGuidance final : public Service {
         guidance_(scenario_, mode_, node_settings(ctx_), *this),
         state_gate_(scenario_.steps(), scenario_.step_s, mode_ == Mode::kLockstep),
         reference_writer_(publish_loop<msg::Reference>(topic::kReference)) {
-    subscribe_loop<msg::AircraftState>(topic::kAircraftState,
-                                       [this](const msg::AircraftState& x, const SampleMeta& meta) { on_state(x, meta); });
+    subscribe_loop<msg::AircraftState>(
+        topic::kAircraftState, [this](const msg::AircraftState& x, const SampleMeta& meta) { on_state(x, meta); });
     worker_ = std::thread([this] { work(); });
   }
   ~HostileGuidance() override {
@@ -660,8 +665,8 @@ int hostile(const ProbeOptions& o, const Scenario& scenario, const config::Servi
   int code = exit_code::kFailed;
   std::string failure;
   {
-    HostileGuidance g(std::move(ctx), events, table,
-                      std::set<std::int64_t>(o.burst_steps.begin(), o.burst_steps.end()), o.settle_ms);
+    HostileGuidance g(std::move(ctx), events, table, std::set<std::int64_t>(o.burst_steps.begin(), o.burst_steps.end()),
+                      o.settle_ms);
     signals.deliver_to(events, [&g](int) { g_stop = true; });
     code = g.run();
     signals.stop_delivering();
@@ -690,7 +695,8 @@ int rogue_fault(const ProbeOptions& o) {
   FaultSpec f;
   f.type = FaultType::kLossOfEffectiveness;
   f.factor = std::numeric_limits<double>::quiet_NaN();
-  const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.duration_s));
+  const auto until =
+      Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.duration_s));
   while (writer.matches() == 0 && Clock::now() < until) pump(events, Clock::now() + 50ms);
   const bool ok = writer.write(make_fault_command("left_elevon", 4242, false, f)) && writer.matches() > 0;
   writer.wait_for_acknowledgments(2000ms);
@@ -707,17 +713,17 @@ int watch(const ProbeOptions& o) {
   bus.reader<msg::SurfaceHealth>(
       topic::kSurfaceHealth, profile::kSurfaceKeyedReader, {}, Dispatch::kQueued,
       [](const msg::SurfaceHealth& h, const SampleMeta&) {
-        std::printf("surface_health %s step=%lld failsafe=%d position_rad=%.17g failsafe_position_rad=%.17g detail=%s\n",
-                    h.surface().c_str(), static_cast<long long>(h.step()), h.failsafe() ? 1 : 0, h.position_rad(),
-                    h.failsafe_position_rad(), h.detail().c_str());
+        std::printf(
+            "surface_health %s step=%lld failsafe=%d position_rad=%.17g failsafe_position_rad=%.17g detail=%s\n",
+            h.surface().c_str(), static_cast<long long>(h.step()), h.failsafe() ? 1 : 0, h.position_rad(),
+            h.failsafe_position_rad(), h.detail().c_str());
         std::fflush(stdout);
       });
   bus.reader<msg::ServiceStatus>(
       topic::kServiceStatus, profile::kStatusReader, {}, Dispatch::kQueued,
       [](const msg::ServiceStatus& s, const SampleMeta&) {
         std::printf("service_status %s %s rejected=%llu deadline_misses=%llu detail=%s\n", s.service().c_str(),
-                    state_name(s.state()),
-                    static_cast<unsigned long long>(rejected_total(s)),
+                    state_name(s.state()), static_cast<unsigned long long>(rejected_total(s)),
                     static_cast<unsigned long long>(s.deadline_misses_requested() + s.deadline_misses_offered()),
                     s.detail().c_str());
         std::fflush(stdout);
@@ -739,13 +745,15 @@ int main(int argc, char** argv) {
   auto* hostile_cmd = app.add_subcommand(
       "hostile", "stand in for fcs-guidance and, at --burst-steps, send every hostile sample kind on every topic");
   auto* watch_cmd = app.add_subcommand("watch", "print surface_health and service_status samples");
-  auto* rogue_fault_cmd = app.add_subcommand("rogue-fault", "publish a NaN fault command (actuator_bank must refuse it)");
+  auto* rogue_fault_cmd =
+      app.add_subcommand("rogue-fault", "publish a NaN fault command (actuator_bank must refuse it)");
   for (auto* c : {hostile_cmd, watch_cmd, rogue_fault_cmd}) {
     c->add_option("--domain", o.domain, "DDS domain id")->required();
     c->add_option("--scenario", o.scenario, "scenario YAML (its services config names the QoS profiles)")->required();
     c->add_option("--services-config", o.services_config, "services YAML (default: next to the scenario's directory)");
   }
-  for (auto* c : {watch_cmd, rogue_fault_cmd}) c->add_option("--duration-s", o.duration_s, "how long to run (s)")->required();
+  for (auto* c : {watch_cmd, rogue_fault_cmd})
+    c->add_option("--duration-s", o.duration_s, "how long to run (s)")->required();
   hostile_cmd->add_option("--burst-steps", o.burst_steps, "steps at which the loop is held and the table sent")
       ->required()
       ->delimiter(',');

@@ -51,20 +51,28 @@ int run(int domain, double duration_s, const std::string& out_path) {
     f();
     return true;
   });
-  bus.reader<msg::VirtualCommand>(
-      topic::kVirtualCommand, profile::loop_reader(topic::kVirtualCommand, Mode::kRealtime), {}, Dispatch::kInline,
-      [&](const msg::VirtualCommand& c, const SampleMeta& m) {
-        rows.push_back(Row{topic::kVirtualCommand, to_ns(m.received), c.step(), bus.participant_of(m.publication_handle),
-                           c.weight_norm(), {c.v()[0], c.v()[1], c.v()[2]}});
-      });
+  bus.reader<msg::VirtualCommand>(topic::kVirtualCommand, profile::loop_reader(topic::kVirtualCommand, Mode::kRealtime),
+                                  {}, Dispatch::kInline, [&](const msg::VirtualCommand& c, const SampleMeta& m) {
+                                    rows.push_back(Row{topic::kVirtualCommand,
+                                                       to_ns(m.received),
+                                                       c.step(),
+                                                       bus.participant_of(m.publication_handle),
+                                                       c.weight_norm(),
+                                                       {c.v()[0], c.v()[1], c.v()[2]}});
+                                  });
   bus.reader<msg::SurfaceCommand>(topic::kSurfaceCommand, profile::loop_reader(topic::kSurfaceCommand, Mode::kRealtime),
                                   {}, Dispatch::kInline, [&](const msg::SurfaceCommand& u, const SampleMeta& m) {
-                                    rows.push_back(Row{topic::kSurfaceCommand, to_ns(m.received), u.step(),
-                                                       bus.participant_of(m.publication_handle), 0.0, {0.0, 0.0, 0.0}});
+                                    rows.push_back(Row{topic::kSurfaceCommand,
+                                                       to_ns(m.received),
+                                                       u.step(),
+                                                       bus.participant_of(m.publication_handle),
+                                                       0.0,
+                                                       {0.0, 0.0, 0.0}});
                                   });
   std::printf("command-probe: listening on domain %d\n", domain);
   std::fflush(stdout);
-  const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(duration_s));
+  const auto until =
+      Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(duration_s));
   while (!g_stop && Clock::now() < until) {
     EventQueue::Event e;
     if (events.pop_until(std::min(until, Clock::now() + 50ms), e)) e();

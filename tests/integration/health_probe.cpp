@@ -37,7 +37,8 @@ int main(int argc, char** argv) {
     h.fixed_position_rad(0.05);
     h.position_rad(0.05);
     h.detail("stuck (injected by fcs-test-health-probe)");
-    const auto end = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(duration_s));
+    const auto end =
+        Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(duration_s));
     while (Clock::now() < end) {
       if (!w.write(h)) std::fprintf(stderr, "fcs-test-health-probe: write failed\n");
       std::this_thread::sleep_for(std::chrono::milliseconds(100));

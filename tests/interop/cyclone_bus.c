@@ -4,7 +4,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 
-const char *fcs_program = "fcs-cyclone";
+const char* fcs_program = "fcs-cyclone";
 
 const struct fcs_topic_info fcs_topics[FCS_TOPIC_COUNT] = {
     [FCS_AIRCRAFT_STATE] = {"fcs/aircraft_state", "aircraft_state", &fcs_msg_AircraftState_desc, true, false, false},
@@ -18,13 +18,13 @@ const struct fcs_topic_info fcs_topics[FCS_TOPIC_COUNT] = {
     [FCS_SERVICE_STATUS] = {"fcs/service_status", "service_status", &fcs_msg_ServiceStatus_desc, false, true, false},
 };
 
-void fcs_die(const char *what, dds_return_t rc) {
+void fcs_die(const char* what, dds_return_t rc) {
   fprintf(stderr, "%s: %s: %s\n", fcs_program, what, rc < 0 ? dds_strretcode(rc) : "failed");
   exit(1);
 }
 
-dds_entity_t fcs_participant(int domain, const char *name) {
-  dds_qos_t *qos = dds_create_qos();
+dds_entity_t fcs_participant(int domain, const char* name) {
+  dds_qos_t* qos = dds_create_qos();
   dds_qset_entity_name(qos, name);
   const dds_entity_t p = dds_create_participant((dds_domainid_t)domain, qos, NULL);
   dds_delete_qos(qos);
@@ -40,9 +40,9 @@ static dds_entity_t topic_of(dds_entity_t participant, enum fcs_topic_id id) {
 
 /* What every FCS endpoint of the topic has in common. Plain CDR (XCDR1) is the only data
  * representation Fast DDS 2.9 reads and writes: stated, not left to Cyclone's default. */
-static dds_qos_t *common_qos(enum fcs_topic_id id) {
-  const struct fcs_topic_info *t = &fcs_topics[id];
-  dds_qos_t *qos = dds_create_qos();
+static dds_qos_t* common_qos(enum fcs_topic_id id) {
+  const struct fcs_topic_info* t = &fcs_topics[id];
+  dds_qos_t* qos = dds_create_qos();
   dds_qset_reliability(qos, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
   dds_qset_durability(qos, t->transient_local ? DDS_DURABILITY_TRANSIENT_LOCAL : DDS_DURABILITY_VOLATILE);
   if (t->exclusive_ownership) dds_qset_ownership(qos, DDS_OWNERSHIP_EXCLUSIVE);
@@ -52,7 +52,7 @@ static dds_qos_t *common_qos(enum fcs_topic_id id) {
 }
 
 dds_entity_t fcs_reader(dds_entity_t participant, enum fcs_topic_id id) {
-  dds_qos_t *qos = common_qos(id);
+  dds_qos_t* qos = common_qos(id);
   /* Liveliness and deadline stay at their defaults (automatic, infinite): what every writer offers
    * satisfies them, in lockstep and realtime alike. */
   dds_qset_history(qos, DDS_HISTORY_KEEP_ALL, 0);
@@ -63,7 +63,7 @@ dds_entity_t fcs_reader(dds_entity_t participant, enum fcs_topic_id id) {
 }
 
 dds_entity_t fcs_writer(dds_entity_t participant, enum fcs_topic_id id) {
-  dds_qos_t *qos = common_qos(id);
+  dds_qos_t* qos = common_qos(id);
   /* The keyed topics keep the last sample per key, as the services' writers do. */
   if (fcs_topics[id].transient_local) dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, 1);
   const dds_entity_t w = dds_create_writer(participant, topic_of(participant, id), qos, NULL);
@@ -72,8 +72,8 @@ dds_entity_t fcs_writer(dds_entity_t participant, enum fcs_topic_id id) {
   return w;
 }
 
-long fcs_arg_long(const char *option, const char *value) {
-  char *end = NULL;
+long fcs_arg_long(const char* option, const char* value) {
+  char* end = NULL;
   errno = 0;
   const long v = strtol(value, &end, 10);
   if (errno != 0 || end == value || *end != '\0') {
@@ -83,10 +83,10 @@ long fcs_arg_long(const char *option, const char *value) {
   return v;
 }
 
-double fcs_arg_double(const char *option, const char *value) {
-  char *end = NULL;
+double fcs_arg_double(const char* option, const char* value) {
+  char* end = NULL;
   errno = 0;
-  const double v = strtod(value, &end);  /* also "nan", "inf" */
+  const double v = strtod(value, &end); /* also "nan", "inf" */
   if (errno != 0 || end == value || *end != '\0') {
     fprintf(stderr, "%s: %s: expected a number, got '%s'\n", fcs_program, option, value);
     exit(2);

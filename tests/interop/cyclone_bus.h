@@ -22,20 +22,20 @@ enum fcs_topic_id {
 };
 
 struct fcs_topic_info {
-  const char *name;                       /* "fcs/aircraft_state" */
-  const char *file_stem;                  /* "aircraft_state" */
-  const dds_topic_descriptor_t *descriptor;
-  bool loop;                              /* one sample per step, VOLATILE */
-  bool transient_local;                   /* keyed state topics: late joiners get the last value per key */
-  bool exclusive_ownership;               /* fcs/virtual_command */
+  const char* name;      /* "fcs/aircraft_state" */
+  const char* file_stem; /* "aircraft_state" */
+  const dds_topic_descriptor_t* descriptor;
+  bool loop;                /* one sample per step, VOLATILE */
+  bool transient_local;     /* keyed state topics: late joiners get the last value per key */
+  bool exclusive_ownership; /* fcs/virtual_command */
 };
 
 extern const struct fcs_topic_info fcs_topics[FCS_TOPIC_COUNT];
 
 /* Prints "<program>: <what>: <reason>" and exits 1. */
-void fcs_die(const char *what, dds_return_t rc);
+void fcs_die(const char* what, dds_return_t rc);
 /* A participant on `domain` whose name (PID_ENTITY_NAME) the services see. */
-dds_entity_t fcs_participant(int domain, const char *name);
+dds_entity_t fcs_participant(int domain, const char* name);
 /* A reader that matches every writer of the topic the services create (lockstep or realtime) and
  * keeps every sample until taken. */
 dds_entity_t fcs_reader(dds_entity_t participant, enum fcs_topic_id id);
@@ -43,9 +43,9 @@ dds_entity_t fcs_reader(dds_entity_t participant, enum fcs_topic_id id);
 dds_entity_t fcs_writer(dds_entity_t participant, enum fcs_topic_id id);
 
 /* Whole number / real command-line values; exit 2 naming the option on a bad one. */
-long fcs_arg_long(const char *option, const char *value);
-double fcs_arg_double(const char *option, const char *value);
+long fcs_arg_long(const char* option, const char* value);
+double fcs_arg_double(const char* option, const char* value);
 
-extern const char *fcs_program;
+extern const char* fcs_program;
 
 #endif

@@ -24,10 +24,18 @@
 #define MAX_COMMANDS 16
 #define TAKE_BATCH 16
 
-static const char *const fault_types[] = {"none", "stuck", "hardover", "float", "loss_of_effectiveness", "bias",
-                                          "rate_degradation", "deadzone_growth", "backlash_growth", "oscillation"};
-static const char *const directions[] = {"latched", "upper", "lower"};
-static const char *const modes[] = {"liquid", "solid"};
+static const char* const fault_types[] = {"none",
+                                          "stuck",
+                                          "hardover",
+                                          "float",
+                                          "loss_of_effectiveness",
+                                          "bias",
+                                          "rate_degradation",
+                                          "deadzone_growth",
+                                          "backlash_growth",
+                                          "oscillation"};
+static const char* const directions[] = {"latched", "upper", "lower"};
+static const char* const modes[] = {"liquid", "solid"};
 
 static void usage(void) {
   fprintf(stderr, "usage: %s --domain N [--name NAME] [--timeout-s S] --command SPEC [--command SPEC...]\n",
@@ -36,18 +44,18 @@ static void usage(void) {
 }
 
 /* A name of `names`, or a number (an enum value the IDL may not define). */
-static int enum_value(const char *key, const char *value, const char *const *names, int count) {
+static int enum_value(const char* key, const char* value, const char* const* names, int count) {
   for (int i = 0; i < count; ++i)
     if (strcmp(value, names[i]) == 0) return i;
   return (int)fcs_arg_long(key, value);
 }
 
-static fcs_msg_FaultCommand parse_command(const char *spec) {
+static fcs_msg_FaultCommand parse_command(const char* spec) {
   fcs_msg_FaultCommand c;
   memset(&c, 0, sizeof c);
-  char *copy = strdup(spec);
+  char* copy = strdup(spec);
   for (char *save = NULL, *item = strtok_r(copy, ",", &save); item != NULL; item = strtok_r(NULL, ",", &save)) {
-    char *eq = strchr(item, '=');
+    char* eq = strchr(item, '=');
     if (eq == NULL) {
       fprintf(stderr, "%s: --command: '%s' is not key=value\n", fcs_program, item);
       exit(2);
@@ -61,21 +69,31 @@ static fcs_msg_FaultCommand parse_command(const char *spec) {
         exit(2);
       }
       strcpy(c.surface, v);
-    } else if (strcmp(k, "id") == 0) c.command_id = (uint64_t)fcs_arg_long(k, v);
-    else if (strcmp(k, "type") == 0) c.type = (fcs_msg_FaultType)enum_value(k, v, fault_types, 10);
-    else if (strcmp(k, "at_s") == 0) c.activation_time_s = fcs_arg_double(k, v);
-    else if (strcmp(k, "duration_s") == 0) c.duration_s = fcs_arg_double(k, v);
+    } else if (strcmp(k, "id") == 0)
+      c.command_id = (uint64_t)fcs_arg_long(k, v);
+    else if (strcmp(k, "type") == 0)
+      c.type = (fcs_msg_FaultType)enum_value(k, v, fault_types, 10);
+    else if (strcmp(k, "at_s") == 0)
+      c.activation_time_s = fcs_arg_double(k, v);
+    else if (strcmp(k, "duration_s") == 0)
+      c.duration_s = fcs_arg_double(k, v);
     else if (strcmp(k, "angle_rad") == 0) {
       c.stuck_at_given_angle = true;
       c.stuck_angle_rad = fcs_arg_double(k, v);
     } else if (strcmp(k, "direction") == 0)
       c.hardover_direction = (fcs_msg_HardoverDirection)enum_value(k, v, directions, 3);
-    else if (strcmp(k, "factor") == 0) c.factor = fcs_arg_double(k, v);
-    else if (strcmp(k, "bias_rad") == 0) c.bias_rad = fcs_arg_double(k, v);
-    else if (strcmp(k, "growth_rad") == 0) c.growth_rad = fcs_arg_double(k, v);
-    else if (strcmp(k, "mode") == 0) c.oscillation_mode = (fcs_msg_OscillationMode)enum_value(k, v, modes, 2);
-    else if (strcmp(k, "amplitude_rad") == 0) c.oscillation_amplitude_rad = fcs_arg_double(k, v);
-    else if (strcmp(k, "frequency_hz") == 0) c.oscillation_frequency_hz = fcs_arg_double(k, v);
+    else if (strcmp(k, "factor") == 0)
+      c.factor = fcs_arg_double(k, v);
+    else if (strcmp(k, "bias_rad") == 0)
+      c.bias_rad = fcs_arg_double(k, v);
+    else if (strcmp(k, "growth_rad") == 0)
+      c.growth_rad = fcs_arg_double(k, v);
+    else if (strcmp(k, "mode") == 0)
+      c.oscillation_mode = (fcs_msg_OscillationMode)enum_value(k, v, modes, 2);
+    else if (strcmp(k, "amplitude_rad") == 0)
+      c.oscillation_amplitude_rad = fcs_arg_double(k, v);
+    else if (strcmp(k, "frequency_hz") == 0)
+      c.oscillation_frequency_hz = fcs_arg_double(k, v);
     else {
       fprintf(stderr, "%s: --command: unknown key '%s'\n", fcs_program, k);
       exit(2);
@@ -89,23 +107,28 @@ static fcs_msg_FaultCommand parse_command(const char *spec) {
   return c;
 }
 
-int main(int argc, char **argv) {
+int main(int argc, char** argv) {
   fcs_program = "fcs-cyclone-fault";
   long domain = -1;
-  const char *name = "fcs-cyclone-fault";
+  const char* name = "fcs-cyclone-fault";
   double timeout_s = 120.0;
   fcs_msg_FaultCommand commands[MAX_COMMANDS];
   bool acked[MAX_COMMANDS] = {false};
   int n_commands = 0;
   for (int i = 1; i < argc; i += 2) {
-    const char *a = argv[i];
-    const char *v = i + 1 < argc ? argv[i + 1] : NULL;
+    const char* a = argv[i];
+    const char* v = i + 1 < argc ? argv[i + 1] : NULL;
     if (v == NULL) usage();
-    if (strcmp(a, "--domain") == 0) domain = fcs_arg_long(a, v);
-    else if (strcmp(a, "--name") == 0) name = v;
-    else if (strcmp(a, "--timeout-s") == 0) timeout_s = fcs_arg_double(a, v);
-    else if (strcmp(a, "--command") == 0 && n_commands < MAX_COMMANDS) commands[n_commands++] = parse_command(v);
-    else usage();
+    if (strcmp(a, "--domain") == 0)
+      domain = fcs_arg_long(a, v);
+    else if (strcmp(a, "--name") == 0)
+      name = v;
+    else if (strcmp(a, "--timeout-s") == 0)
+      timeout_s = fcs_arg_double(a, v);
+    else if (strcmp(a, "--command") == 0 && n_commands < MAX_COMMANDS)
+      commands[n_commands++] = parse_command(v);
+    else
+      usage();
   }
   if (domain < 0 || n_commands == 0) usage();
 
@@ -160,7 +183,7 @@ int main(int argc, char **argv) {
     while ((n = dds_take(status, sp, info, TAKE_BATCH, TAKE_BATCH)) != 0) {
       if (n < 0) fcs_die("dds_take fcs/service_status", n);
       for (dds_return_t i = 0; i < n; ++i) {
-        const fcs_msg_ServiceStatus *x = &s[i];
+        const fcs_msg_ServiceStatus* x = &s[i];
         if (!info[i].valid_data || strcmp(x->service, "actuator_bank") != 0) continue;
         if (x->state != fcs_msg_SERVICE_FINISHED && x->state != fcs_msg_SERVICE_FAILED &&
             x->state != fcs_msg_SERVICE_STOPPED)

@@ -23,14 +23,14 @@ static void on_signal(int sig) {
   g_stop = 1;
 }
 
-static void doubles(FILE *f, const double *v, int n) {
+static void doubles(FILE* f, const double* v, int n) {
   for (int i = 0; i < n; ++i) fprintf(f, ",%.17g", v[i]);
 }
-static void bools(FILE *f, const bool *v, int n) {
+static void bools(FILE* f, const bool* v, int n) {
   for (int i = 0; i < n; ++i) fprintf(f, ",%d", v[i] ? 1 : 0);
 }
 /* Strings are the last column or quoted: they may hold commas. */
-static void quoted(FILE *f, const char *s) {
+static void quoted(FILE* f, const char* s) {
   fputs(",\"", f);
   for (; *s != '\0'; ++s) {
     if (*s == '"') fputc('"', f);
@@ -39,45 +39,51 @@ static void quoted(FILE *f, const char *s) {
   fputc('"', f);
 }
 
-static const char *const headers[FCS_TOPIC_COUNT] = {
+static const char* const headers[FCS_TOPIC_COUNT] = {
     [FCS_AIRCRAFT_STATE] = "step,sim_time_s,x0,x1,x2,x3,x4,publish_time_ns",
     [FCS_REFERENCE] = "step,sim_time_s,r0,r1,r2",
-    [FCS_VIRTUAL_COMMAND] = "step,sim_time_s,v0,v1,v2,v_linear0,v_linear1,v_linear2,v_nn0,v_nn1,v_nn2,"
-                            "v_robust0,v_robust1,v_robust2,eta0,eta1,eta2,xr0,xr1,xr2,xr3,xr4,weight_norm,r0,r1,r2",
-    [FCS_SURFACE_COMMAND] = "step,sim_time_s,u0,u1,u2,u3,u4,allocation_error,sat0,sat1,sat2,sat3,sat4,"
-                            "r0,r1,r2,v0,v1,v2",
-    [FCS_SURFACE_STATE] = "step,sim_time_s,gamma0,gamma1,gamma2,gamma3,gamma4,failsafe,eff0,eff1,eff2,eff3,eff4,"
-                          "fixed0,fixed1,fixed2,fixed3,fixed4,fixed_pos0,fixed_pos1,fixed_pos2,fixed_pos3,fixed_pos4,"
-                          "r0,r1,r2,v0,v1,v2,u0,u1,u2,u3,u4",
-    [FCS_SURFACE_HEALTH] = "surface,step,sim_time_s,active_fault,fault_command_id,effectiveness,position_fixed,"
-                           "fixed_position_rad,failsafe,failsafe_position_rad,position_rad,last_command_id,"
-                           "last_command_refused,detail",
-    [FCS_FAULT_COMMAND] = "surface,command_id,type,activation_time_s,duration_s,stuck_at_given_angle,stuck_angle_rad,"
-                          "hardover_direction,factor,bias_rad,growth_rad,oscillation_mode,oscillation_amplitude_rad,"
-                          "oscillation_frequency_hz",
-    [FCS_SERVICE_STATUS] = "service,state,mode,deadline_misses_requested,deadline_misses_offered,rejected_non_finite,"
-                           "rejected_out_of_range,rejected_stale,rejected_duplicate,rejected_out_of_sequence,"
-                           "rejected_malformed,rejected_unexpected_writer,steps_processed,last_step,last_sim_time_s,"
-                           "detail",
+    [FCS_VIRTUAL_COMMAND] =
+        "step,sim_time_s,v0,v1,v2,v_linear0,v_linear1,v_linear2,v_nn0,v_nn1,v_nn2,"
+        "v_robust0,v_robust1,v_robust2,eta0,eta1,eta2,xr0,xr1,xr2,xr3,xr4,weight_norm,r0,r1,r2",
+    [FCS_SURFACE_COMMAND] =
+        "step,sim_time_s,u0,u1,u2,u3,u4,allocation_error,sat0,sat1,sat2,sat3,sat4,"
+        "r0,r1,r2,v0,v1,v2",
+    [FCS_SURFACE_STATE] =
+        "step,sim_time_s,gamma0,gamma1,gamma2,gamma3,gamma4,failsafe,eff0,eff1,eff2,eff3,eff4,"
+        "fixed0,fixed1,fixed2,fixed3,fixed4,fixed_pos0,fixed_pos1,fixed_pos2,fixed_pos3,fixed_pos4,"
+        "r0,r1,r2,v0,v1,v2,u0,u1,u2,u3,u4",
+    [FCS_SURFACE_HEALTH] =
+        "surface,step,sim_time_s,active_fault,fault_command_id,effectiveness,position_fixed,"
+        "fixed_position_rad,failsafe,failsafe_position_rad,position_rad,last_command_id,"
+        "last_command_refused,detail",
+    [FCS_FAULT_COMMAND] =
+        "surface,command_id,type,activation_time_s,duration_s,stuck_at_given_angle,stuck_angle_rad,"
+        "hardover_direction,factor,bias_rad,growth_rad,oscillation_mode,oscillation_amplitude_rad,"
+        "oscillation_frequency_hz",
+    [FCS_SERVICE_STATUS] =
+        "service,state,mode,deadline_misses_requested,deadline_misses_offered,rejected_non_finite,"
+        "rejected_out_of_range,rejected_stale,rejected_duplicate,rejected_out_of_sequence,"
+        "rejected_malformed,rejected_unexpected_writer,steps_processed,last_step,last_sim_time_s,"
+        "detail",
 };
 
-static void write_row(FILE *f, enum fcs_topic_id id, const void *sample) {
+static void write_row(FILE* f, enum fcs_topic_id id, const void* sample) {
   switch (id) {
     case FCS_AIRCRAFT_STATE: {
-      const fcs_msg_AircraftState *s = sample;
+      const fcs_msg_AircraftState* s = sample;
       fprintf(f, "%" PRId64 ",%.17g", s->step, s->sim_time_s);
       doubles(f, s->x, 5);
       fprintf(f, ",%" PRId64, s->publish_time_ns);
       break;
     }
     case FCS_REFERENCE: {
-      const fcs_msg_Reference *s = sample;
+      const fcs_msg_Reference* s = sample;
       fprintf(f, "%" PRId64 ",%.17g", s->step, s->sim_time_s);
       doubles(f, s->r, 3);
       break;
     }
     case FCS_VIRTUAL_COMMAND: {
-      const fcs_msg_VirtualCommand *s = sample;
+      const fcs_msg_VirtualCommand* s = sample;
       fprintf(f, "%" PRId64 ",%.17g", s->step, s->sim_time_s);
       doubles(f, s->v, 3);
       doubles(f, s->v_linear, 3);
@@ -90,7 +96,7 @@ static void write_row(FILE *f, enum fcs_topic_id id, const void *sample) {
       break;
     }
     case FCS_SURFACE_COMMAND: {
-      const fcs_msg_SurfaceCommand *s = sample;
+      const fcs_msg_SurfaceCommand* s = sample;
       fprintf(f, "%" PRId64 ",%.17g", s->step, s->sim_time_s);
       doubles(f, s->u, 5);
       doubles(f, &s->allocation_error, 1);
@@ -100,7 +106,7 @@ static void write_row(FILE *f, enum fcs_topic_id id, const void *sample) {
       break;
     }
     case FCS_SURFACE_STATE: {
-      const fcs_msg_SurfaceState *s = sample;
+      const fcs_msg_SurfaceState* s = sample;
       fprintf(f, "%" PRId64 ",%.17g", s->step, s->sim_time_s);
       doubles(f, s->gamma, 5);
       bools(f, &s->failsafe, 1);
@@ -113,7 +119,7 @@ static void write_row(FILE *f, enum fcs_topic_id id, const void *sample) {
       break;
     }
     case FCS_SURFACE_HEALTH: {
-      const fcs_msg_SurfaceHealth *s = sample;
+      const fcs_msg_SurfaceHealth* s = sample;
       fprintf(f, "%s,%" PRId64 ",%.17g,%d,%" PRIu64, s->surface, s->step, s->sim_time_s, (int)s->active_fault,
               s->fault_command_id);
       doubles(f, &s->effectiveness, 1);
@@ -127,7 +133,7 @@ static void write_row(FILE *f, enum fcs_topic_id id, const void *sample) {
       break;
     }
     case FCS_FAULT_COMMAND: {
-      const fcs_msg_FaultCommand *s = sample;
+      const fcs_msg_FaultCommand* s = sample;
       fprintf(f, "%s,%" PRIu64 ",%d", s->surface, s->command_id, (int)s->type);
       doubles(f, &s->activation_time_s, 1);
       doubles(f, &s->duration_s, 1);
@@ -143,7 +149,7 @@ static void write_row(FILE *f, enum fcs_topic_id id, const void *sample) {
       break;
     }
     case FCS_SERVICE_STATUS: {
-      const fcs_msg_ServiceStatus *s = sample;
+      const fcs_msg_ServiceStatus* s = sample;
       fprintf(f,
               "%s,%d,%s,%" PRIu64 ",%" PRIu64 ",%" PRIu64 ",%" PRIu64 ",%" PRIu64 ",%" PRIu64 ",%" PRIu64 ",%" PRIu64
               ",%" PRIu64 ",%" PRIu64 ",%" PRId64,
@@ -163,23 +169,23 @@ static void write_row(FILE *f, enum fcs_topic_id id, const void *sample) {
 
 struct observed {
   dds_entity_t reader;
-  FILE *out;
-  void *buffer;  /* TAKE_BATCH samples */
+  FILE* out;
+  void* buffer; /* TAKE_BATCH samples */
   uint64_t samples;
-  uint32_t writers_seen;  /* total_count of the subscription-matched status */
+  uint32_t writers_seen; /* total_count of the subscription-matched status */
   uint32_t writers_now;
 };
 
-static void take_all(struct observed *o, enum fcs_topic_id id) {
+static void take_all(struct observed* o, enum fcs_topic_id id) {
   const size_t size = fcs_topics[id].descriptor->m_size;
-  void *ptrs[TAKE_BATCH];
+  void* ptrs[TAKE_BATCH];
   dds_sample_info_t infos[TAKE_BATCH];
-  for (int i = 0; i < TAKE_BATCH; ++i) ptrs[i] = (char *)o->buffer + (size_t)i * size;
+  for (int i = 0; i < TAKE_BATCH; ++i) ptrs[i] = (char*)o->buffer + (size_t)i * size;
   for (;;) {
     const dds_return_t n = dds_take(o->reader, ptrs, infos, TAKE_BATCH, TAKE_BATCH);
     if (n < 0) fcs_die("dds_take", n);
     for (dds_return_t i = 0; i < n; ++i) {
-      if (!infos[i].valid_data) continue;  /* instance disposed or unregistered: no sample */
+      if (!infos[i].valid_data) continue; /* instance disposed or unregistered: no sample */
       write_row(o->out, id, ptrs[i]);
       ++o->samples;
     }
@@ -187,7 +193,7 @@ static void take_all(struct observed *o, enum fcs_topic_id id) {
   }
 }
 
-static void update_matches(struct observed *o, enum fcs_topic_id id) {
+static void update_matches(struct observed* o, enum fcs_topic_id id) {
   dds_subscription_matched_status_t st;
   const dds_return_t rc = dds_get_subscription_matched_status(o->reader, &st);
   if (rc < 0) fcs_die("dds_get_subscription_matched_status", rc);
@@ -198,7 +204,7 @@ static void update_matches(struct observed *o, enum fcs_topic_id id) {
 }
 
 /* Every loop topic and the status topic had writers, and no writer of any topic is left. */
-static bool run_over(const struct observed *obs) {
+static bool run_over(const struct observed* obs) {
   for (int id = 0; id < FCS_TOPIC_COUNT; ++id) {
     const bool required = fcs_topics[id].loop || id == FCS_SERVICE_STATUS;
     if (required && obs[id].writers_seen == 0) return false;
@@ -207,19 +213,23 @@ static bool run_over(const struct observed *obs) {
   return true;
 }
 
-int main(int argc, char **argv) {
+int main(int argc, char** argv) {
   fcs_program = "fcs-cyclone-observer";
   long domain = -1;
-  const char *out_dir = NULL;
-  const char *name = "fcs-cyclone-observer";
+  const char* out_dir = NULL;
+  const char* name = "fcs-cyclone-observer";
   double timeout_s = 120.0;
   for (int i = 1; i < argc; ++i) {
-    const char *a = argv[i];
-    const char *v = i + 1 < argc ? argv[i + 1] : NULL;
-    if (v != NULL && strcmp(a, "--domain") == 0) domain = fcs_arg_long(a, v);
-    else if (v != NULL && strcmp(a, "--out") == 0) out_dir = v;
-    else if (v != NULL && strcmp(a, "--name") == 0) name = v;
-    else if (v != NULL && strcmp(a, "--timeout-s") == 0) timeout_s = fcs_arg_double(a, v);
+    const char* a = argv[i];
+    const char* v = i + 1 < argc ? argv[i + 1] : NULL;
+    if (v != NULL && strcmp(a, "--domain") == 0)
+      domain = fcs_arg_long(a, v);
+    else if (v != NULL && strcmp(a, "--out") == 0)
+      out_dir = v;
+    else if (v != NULL && strcmp(a, "--name") == 0)
+      name = v;
+    else if (v != NULL && strcmp(a, "--timeout-s") == 0)
+      timeout_s = fcs_arg_double(a, v);
     else {
       fprintf(stderr, "usage: %s --domain N --out DIR [--name NAME] [--timeout-s S]\n", fcs_program);
       return 2;
@@ -239,7 +249,7 @@ int main(int argc, char **argv) {
   struct observed obs[FCS_TOPIC_COUNT];
   memset(obs, 0, sizeof obs);
   for (int id = 0; id < FCS_TOPIC_COUNT; ++id) {
-    struct observed *o = &obs[id];
+    struct observed* o = &obs[id];
     char path[4096];
     snprintf(path, sizeof path, "%s/%s.csv", out_dir, fcs_topics[id].file_stem);
     o->out = fopen(path, "w");

@@ -181,7 +181,8 @@ int write_file(const std::string& out, const std::string& expect, const std::str
       if (i % topics[k].every != 0) continue;
       const Sample s = topics[k].make(i);
       const std::uint64_t log_time = t0 + static_cast<std::uint64_t>(i) * 1000000ULL + k * 1000ULL;
-      w.write(ids[k], static_cast<std::uint32_t>(counts[k] + 1), log_time, log_time - 50000, s.cdr.data(), s.cdr.size());
+      w.write(ids[k], static_cast<std::uint32_t>(counts[k] + 1), log_time, log_time - 50000, s.cdr.data(),
+              s.cdr.size());
       // Keep the first, a middle and the last sample of each topic for the reader to compare.
       const std::int64_t n_topic = (steps + topics[k].every - 1) / topics[k].every;
       if (counts[k] == 0 || counts[k] == n_topic / 2 || counts[k] == n_topic - 1)
@@ -203,7 +204,8 @@ int write_file(const std::string& out, const std::string& expect, const std::str
   if (!e) throw std::runtime_error("cannot write " + expect);
   const auto st = w.statistics();
   std::cout << out << ": " << st.message_count << " messages, " << st.chunk_count << " chunks, " << st.file_bytes
-            << " bytes (" << (compression == fcs::mcap::Compression::None ? "none" : fcs::mcap::compression_name(compression))
+            << " bytes ("
+            << (compression == fcs::mcap::Compression::None ? "none" : fcs::mcap::compression_name(compression))
             << ")\n";
   return 0;
 }
@@ -225,8 +227,8 @@ int bench(std::int64_t steps) {
   const std::uint64_t total_messages = static_cast<std::uint64_t>(steps) * sizes.size();
   std::uint64_t payload_bytes = 0;
   for (std::size_t s : sizes) payload_bytes += s * static_cast<std::uint64_t>(steps);
-  std::printf("%lld steps x %zu topics = %llu messages, %.1f MB of payload\n", static_cast<long long>(steps), sizes.size(),
-              static_cast<unsigned long long>(total_messages), static_cast<double>(payload_bytes) / 1e6);
+  std::printf("%lld steps x %zu topics = %llu messages, %.1f MB of payload\n", static_cast<long long>(steps),
+              sizes.size(), static_cast<unsigned long long>(total_messages), static_cast<double>(payload_bytes) / 1e6);
   {
     const auto t0 = std::chrono::steady_clock::now();
     const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
@@ -254,7 +256,8 @@ int bench(std::int64_t steps) {
     w.open(path, opt);
     std::vector<std::uint16_t> ids;
     const std::uint16_t schema = w.add_schema("bench", "omgidl", "struct bench { octet b; };");
-    for (std::size_t k = 0; k < sizes.size(); ++k) ids.push_back(w.add_channel(schema, "bench/" + std::to_string(k), "cdr"));
+    for (std::size_t k = 0; k < sizes.size(); ++k)
+      ids.push_back(w.add_channel(schema, "bench/" + std::to_string(k), "cdr"));
     std::uint64_t t = 1;
     for (std::int64_t i = 0; i < steps; ++i)
       for (std::size_t k = 0; k < payloads.size(); ++k, ++t)
@@ -271,7 +274,8 @@ int bench(std::int64_t steps) {
     std::uint64_t n = 0;
     const auto result = reader.read([&](const fcs::mcap::Message&) { ++n; });
     const double rs = std::chrono::duration<double>(std::chrono::steady_clock::now() - r0).count();
-    if (!result.ok() || n != total_messages) throw std::runtime_error("bench file does not read back: " + result.describe());
+    if (!result.ok() || n != total_messages)
+      throw std::runtime_error("bench file does not read back: " + result.describe());
     std::printf("  read back     %8.2f Mmsg/s\n", static_cast<double>(n) / rs / 1e6);
   }
   ::unlink(path.c_str());
@@ -292,8 +296,8 @@ int check(const std::string& path, const std::string& expect_counts) {
   std::map<std::string, std::uint64_t> counts;
   const auto all = reader.read([&](const fcs::mcap::Message& m) { ++counts[m.channel->topic]; });
   int failures = 0;
-  std::cout << path << ": " << (reader.indexed() ? "indexed" : "not indexed") << ", library '" << reader.header().library
-            << "', " << all.messages << " messages, " << all.chunks << " chunks\n";
+  std::cout << path << ": " << (reader.indexed() ? "indexed" : "not indexed") << ", library '"
+            << reader.header().library << "', " << all.messages << " messages, " << all.chunks << " chunks\n";
   if (!all.ok()) {
     std::cout << "  FAIL: " << all.describe() << "\n";
     ++failures;
@@ -316,8 +320,8 @@ int check(const std::string& path, const std::string& expect_counts) {
     std::uint64_t got = 0;
     const auto r = reader.read([&](const fcs::mcap::Message& m) { got += m.channel->topic == topic ? 1 : 0; }, only);
     if (!r.ok() || got != n || r.messages != n) {
-      std::cout << "  FAIL: reading " << topic << " alone gave " << got << " messages" << (r.ok() ? "" : ": " + r.describe())
-                << "\n";
+      std::cout << "  FAIL: reading " << topic << " alone gave " << got << " messages"
+                << (r.ok() ? "" : ": " + r.describe()) << "\n";
       ++failures;
     }
   }

@@ -171,8 +171,7 @@ TEST_P(RoundTrip, EveryMessageComesBackIndexedAndSequential) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Compressions, RoundTrip,
-                         ::testing::Values(Compression::None, Compression::Zstd, Compression::Lz4),
-                         [](const auto& tp) {
+                         ::testing::Values(Compression::None, Compression::Zstd, Compression::Lz4), [](const auto& tp) {
                            return tp.param == Compression::None ? std::string("none")
                                                                 : std::string(compression_name(tp.param));
                          });
@@ -203,7 +202,8 @@ TEST(Writer, ChunksCloseByTimeAndOnFlush) {
   w.open(path, opt);
   const std::uint16_t ch = w.add_channel(0, "x", "");
   const std::uint8_t byte = 7;
-  for (int i = 0; i < 1000; ++i) w.write(ch, 0, static_cast<std::uint64_t>(i) * 1000000ULL, 0, &byte, 1);  // 1 s at 1 kHz
+  for (int i = 0; i < 1000; ++i)
+    w.write(ch, 0, static_cast<std::uint64_t>(i) * 1000000ULL, 0, &byte, 1);  // 1 s at 1 kHz
   EXPECT_GE(w.statistics().chunk_count, 9U);
   w.write(ch, 0, 1000000000ULL, 0, &byte, 1);
   const auto before = w.statistics().chunk_count;
@@ -260,8 +260,8 @@ TEST(Damage, TruncatedFileDeliversTheCompleteChunks) {
       cumulative.push_back(n);
     }
   }
-  const std::uint64_t data_end = chunks.back().chunk_start_offset + chunks.back().chunk_length +
-                                 chunks.back().message_index_length;
+  const std::uint64_t data_end =
+      chunks.back().chunk_start_offset + chunks.back().chunk_length + chunks.back().message_index_length;
 
   std::vector<std::size_t> cuts;
   for (std::size_t c = 0; c < bytes.size(); c += 97) cuts.push_back(c);
@@ -315,9 +315,9 @@ TEST(Damage, TruncatedFileDeliversTheCompleteChunks) {
   ReadResult result;
   read_all(reader, &result);
   ASSERT_EQ(result.problems.size(), 1U);
-  EXPECT_TRUE(starts_with(result.problems[0].message,
-                          cut_path + ": truncated at byte " + std::to_string(inside) + " inside a Chunk record (offset " +
-                              std::to_string(chunks[3].chunk_start_offset) + ", "))
+  EXPECT_TRUE(starts_with(result.problems[0].message, cut_path + ": truncated at byte " + std::to_string(inside) +
+                                                          " inside a Chunk record (offset " +
+                                                          std::to_string(chunks[3].chunk_start_offset) + ", "))
       << result.problems[0].message;
 }
 
@@ -461,9 +461,7 @@ TEST(Damage, SummaryCrcMismatchFallsBackToTheSequentialPass) {
 TEST(NotMcap, TextFileEmptyFileAndMissingFile) {
   TempDir dir;
   const std::string text = dir.file("notes.txt");
-  {
-    std::ofstream(text) << "step,sim_time_s\n0,0\n1,0.001\n";
-  }
+  { std::ofstream(text) << "step,sim_time_s\n0,0\n1,0.001\n"; }
   try {
     Reader r(text);
     FAIL() << "opened a text file";

@@ -65,7 +65,8 @@ class PlantNodeTest : public ::testing::Test {
 
 TEST_F(PlantNodeTest, StartsStepZeroOnlyOnceAllFiveAreReady) {
   node_.on_ready();
-  for (std::size_t i = 0; i + 1 < kOthers.size(); ++i) node_.on_peer_status(kOthers[i], peer(node::ServiceState::kReady));
+  for (std::size_t i = 0; i + 1 < kOthers.size(); ++i)
+    node_.on_peer_status(kOthers[i], peer(node::ServiceState::kReady));
   EXPECT_TRUE(published_.empty()) << "actuator_bank is not READY yet";
   node_.on_peer_status("actuator_bank", peer(node::ServiceState::kReady));
   ASSERT_EQ(published_.size(), 1u);

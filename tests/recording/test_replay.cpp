@@ -121,8 +121,9 @@ TEST(ReplayPlan, WarnsAboutALiveServiceInputThatNothingPublishes) {
   const auto plan = fcs::recording::plan_replay({"allocator"}, all_topics(), only_v, Mode::kLockstep);
   EXPECT_EQ(names(plan.replayed), std::vector<std::string>{"fcs/virtual_command"});
   ASSERT_EQ(plan.warnings.size(), 1u);
-  EXPECT_EQ(plan.warnings[0], "the live allocator reads fcs/surface_state, which is neither replayed nor published "
-                              "by a live service: it will wait for it");
+  EXPECT_EQ(plan.warnings[0],
+            "the live allocator reads fcs/surface_state, which is neither replayed nor published "
+            "by a live service: it will wait for it");
 }
 
 TEST(ReorderBuffer, ReleasesInLogTimeOrderOnceTheWindowHasPassed) {

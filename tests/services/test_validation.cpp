@@ -10,8 +10,8 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
-#include <iterator>
 #include <functional>
+#include <iterator>
 #include <limits>
 
 namespace {
@@ -60,23 +60,25 @@ TEST(SampleValidation, SurfaceStateGammaAndTheHealthTheAllocatorUses) {
   good.v({1.0, -2.0, 0.5});
   good.u({0.1, -0.1, 0.0, 0.2, 0.3});
   using S = fcs::msg::SurfaceState;
-  expect_cases<S>(good, {
-      {"NaN gamma", [](S& s) { s.gamma()[2] = kNaN; }, Rejection::kNonFinite},
-      {"gamma beyond the angle bound", [](S& s) { s.gamma()[0] = 4.0; }, Rejection::kOutOfRange},
-      {"NaN effectiveness", [](S& s) { s.effectiveness()[1] = kNaN; }, Rejection::kNonFinite},
-      {"effectiveness above 1", [](S& s) { s.effectiveness()[3] = 1.5; }, Rejection::kOutOfRange},
-      {"negative effectiveness", [](S& s) { s.effectiveness()[4] = -0.1; }, Rejection::kOutOfRange},
-      {"infinite fixed position", [](S& s) { s.fixed_position_rad()[0] = HUGE_VAL; }, Rejection::kNonFinite},
-      {"fixed position beyond the angle bound", [](S& s) { s.fixed_position_rad()[1] = -5.0; }, Rejection::kOutOfRange},
-      {"NaN sim time", [](S& s) { s.sim_time_s(kNaN); }, Rejection::kNonFinite},
-      // The lineage the plant traces (r, v, u of the step).
-      {"NaN lineage r", [](S& s) { s.r()[0] = kNaN; }, Rejection::kNonFinite},
-      {"lineage p_ref beyond the rate bound", [](S& s) { s.r()[2] = 150.0; }, Rejection::kOutOfRange},
-      {"infinite lineage v", [](S& s) { s.v()[2] = -HUGE_VAL; }, Rejection::kNonFinite},
-      {"lineage v beyond the acceleration bound", [](S& s) { s.v()[1] = 2e4; }, Rejection::kOutOfRange},
-      {"NaN lineage u", [](S& s) { s.u()[3] = kNaN; }, Rejection::kNonFinite},
-      {"lineage u beyond the angle bound", [](S& s) { s.u()[4] = 3.5; }, Rejection::kOutOfRange},
-  });
+  expect_cases<S>(
+      good, {
+                {"NaN gamma", [](S& s) { s.gamma()[2] = kNaN; }, Rejection::kNonFinite},
+                {"gamma beyond the angle bound", [](S& s) { s.gamma()[0] = 4.0; }, Rejection::kOutOfRange},
+                {"NaN effectiveness", [](S& s) { s.effectiveness()[1] = kNaN; }, Rejection::kNonFinite},
+                {"effectiveness above 1", [](S& s) { s.effectiveness()[3] = 1.5; }, Rejection::kOutOfRange},
+                {"negative effectiveness", [](S& s) { s.effectiveness()[4] = -0.1; }, Rejection::kOutOfRange},
+                {"infinite fixed position", [](S& s) { s.fixed_position_rad()[0] = HUGE_VAL; }, Rejection::kNonFinite},
+                {"fixed position beyond the angle bound", [](S& s) { s.fixed_position_rad()[1] = -5.0; },
+                 Rejection::kOutOfRange},
+                {"NaN sim time", [](S& s) { s.sim_time_s(kNaN); }, Rejection::kNonFinite},
+                // The lineage the plant traces (r, v, u of the step).
+                {"NaN lineage r", [](S& s) { s.r()[0] = kNaN; }, Rejection::kNonFinite},
+                {"lineage p_ref beyond the rate bound", [](S& s) { s.r()[2] = 150.0; }, Rejection::kOutOfRange},
+                {"infinite lineage v", [](S& s) { s.v()[2] = -HUGE_VAL; }, Rejection::kNonFinite},
+                {"lineage v beyond the acceleration bound", [](S& s) { s.v()[1] = 2e4; }, Rejection::kOutOfRange},
+                {"NaN lineage u", [](S& s) { s.u()[3] = kNaN; }, Rejection::kNonFinite},
+                {"lineage u beyond the angle bound", [](S& s) { s.u()[4] = 3.5; }, Rejection::kOutOfRange},
+            });
 }
 
 TEST(SampleValidation, AircraftStateAnglesAndRates) {
@@ -86,35 +88,37 @@ TEST(SampleValidation, AircraftStateAnglesAndRates) {
   good.x({0.1, 0.0, 1.0, 0.0, 0.0});
   using S = fcs::msg::AircraftState;
   expect_cases<S>(good, {
-      {"NaN alpha", [](S& s) { s.x()[0] = kNaN; }, Rejection::kNonFinite},
-      {"beta beyond the angle bound", [](S& s) { s.x()[1] = 3.5; }, Rejection::kOutOfRange},
-      {"p beyond the rate bound", [](S& s) { s.x()[2] = 150.0; }, Rejection::kOutOfRange},
-  });
+                            {"NaN alpha", [](S& s) { s.x()[0] = kNaN; }, Rejection::kNonFinite},
+                            {"beta beyond the angle bound", [](S& s) { s.x()[1] = 3.5; }, Rejection::kOutOfRange},
+                            {"p beyond the rate bound", [](S& s) { s.x()[2] = 150.0; }, Rejection::kOutOfRange},
+                        });
 }
 
 TEST(SampleValidation, VirtualAndSurfaceCommands) {
   fcs::msg::VirtualCommand v;
   v.v({1.0, -1.0, 0.5});
   using V = fcs::msg::VirtualCommand;
-  expect_cases<V>(v, {
-      {"NaN v", [](V& s) { s.v()[1] = kNaN; }, Rejection::kNonFinite},
-      {"v beyond the acceleration bound", [](V& s) { s.v()[0] = 2e4; }, Rejection::kOutOfRange},
-      {"NaN eta", [](V& s) { s.eta()[2] = kNaN; }, Rejection::kNonFinite},
-      {"negative weight norm", [](V& s) { s.weight_norm(-1.0); }, Rejection::kOutOfRange},
-      {"NaN lineage r", [](V& s) { s.r()[1] = kNaN; }, Rejection::kNonFinite},
-      {"lineage alpha_ref beyond the angle bound", [](V& s) { s.r()[0] = 4.0; }, Rejection::kOutOfRange},
-  });
+  expect_cases<V>(
+      v, {
+             {"NaN v", [](V& s) { s.v()[1] = kNaN; }, Rejection::kNonFinite},
+             {"v beyond the acceleration bound", [](V& s) { s.v()[0] = 2e4; }, Rejection::kOutOfRange},
+             {"NaN eta", [](V& s) { s.eta()[2] = kNaN; }, Rejection::kNonFinite},
+             {"negative weight norm", [](V& s) { s.weight_norm(-1.0); }, Rejection::kOutOfRange},
+             {"NaN lineage r", [](V& s) { s.r()[1] = kNaN; }, Rejection::kNonFinite},
+             {"lineage alpha_ref beyond the angle bound", [](V& s) { s.r()[0] = 4.0; }, Rejection::kOutOfRange},
+         });
   fcs::msg::SurfaceCommand u;
   u.u({0.1, 0.1, 0.0, 0.3, 0.0});
   using U = fcs::msg::SurfaceCommand;
-  expect_cases<U>(u, {
-      {"NaN u", [](U& s) { s.u()[4] = kNaN; }, Rejection::kNonFinite},
-      {"u beyond the angle bound", [](U& s) { s.u()[3] = -4.0; }, Rejection::kOutOfRange},
-      {"negative allocation error", [](U& s) { s.allocation_error(-0.1); }, Rejection::kOutOfRange},
-      {"infinite lineage r", [](U& s) { s.r()[2] = HUGE_VAL; }, Rejection::kNonFinite},
-      {"NaN lineage v", [](U& s) { s.v()[0] = kNaN; }, Rejection::kNonFinite},
-      {"lineage v beyond the acceleration bound", [](U& s) { s.v()[2] = -3e4; }, Rejection::kOutOfRange},
-  });
+  expect_cases<U>(
+      u, {
+             {"NaN u", [](U& s) { s.u()[4] = kNaN; }, Rejection::kNonFinite},
+             {"u beyond the angle bound", [](U& s) { s.u()[3] = -4.0; }, Rejection::kOutOfRange},
+             {"negative allocation error", [](U& s) { s.allocation_error(-0.1); }, Rejection::kOutOfRange},
+             {"infinite lineage r", [](U& s) { s.r()[2] = HUGE_VAL; }, Rejection::kNonFinite},
+             {"NaN lineage v", [](U& s) { s.v()[0] = kNaN; }, Rejection::kNonFinite},
+             {"lineage v beyond the acceleration bound", [](U& s) { s.v()[2] = -3e4; }, Rejection::kOutOfRange},
+         });
 }
 
 TEST(StepGate, OnceInOrderWithItsOwnTime) {
@@ -155,13 +159,13 @@ TEST(WriterCheck, OnlyTheTopicsProducer) {
     bool accepted;
   };
   const Row rows[] = {
-      {topic::kAircraftState, "plant", true},           {topic::kAircraftState, "rogue", false},
-      {topic::kAircraftState, "plantx", false},         {topic::kAircraftState, "", false},
-      {topic::kReference, "guidance", true},            {topic::kReference, "controller", false},
-      {topic::kVirtualCommand, "controller", true},     {topic::kVirtualCommand, "controller_standby", true},
-      {topic::kVirtualCommand, "controllers", false},   {topic::kSurfaceCommand, "allocator", true},
-      {topic::kSurfaceCommand, "plant", false},         {topic::kSurfaceState, "actuator_bank", true},
-      {topic::kSurfaceState, "actuator", false},        {topic::kSurfaceState, "rogue-malformed", false},
+      {topic::kAircraftState, "plant", true},         {topic::kAircraftState, "rogue", false},
+      {topic::kAircraftState, "plantx", false},       {topic::kAircraftState, "", false},
+      {topic::kReference, "guidance", true},          {topic::kReference, "controller", false},
+      {topic::kVirtualCommand, "controller", true},   {topic::kVirtualCommand, "controller_standby", true},
+      {topic::kVirtualCommand, "controllers", false}, {topic::kSurfaceCommand, "allocator", true},
+      {topic::kSurfaceCommand, "plant", false},       {topic::kSurfaceState, "actuator_bank", true},
+      {topic::kSurfaceState, "actuator", false},      {topic::kSurfaceState, "rogue-malformed", false},
   };
   for (const Row& r : rows) {
     const auto v = check_writer(r.topic, r.participant);

@@ -249,12 +249,24 @@ TEST_P(ChannelLimits, NeverExceededForRandomAndExtremeCommands) {
     for (int k = 0; k < 20000; ++k) {
       double u;
       switch (pick(rng)) {
-        case 0: u = (k % 2 ? 1.0 : -1.0) * 1e6; break;   // huge steps, alternating
-        case 1: u = (k % 3 ? big : -big); break;         // the largest doubles
-        case 2: u = (k % 2 ? inf : -inf); break;         // infinities
-        case 3: u = lim.position_max_rad + 1e-3; break;  // just outside
-        case 4: u = lim.position_min_rad - 1e-3; break;
-        default: u = small(rng); break;
+        case 0:
+          u = (k % 2 ? 1.0 : -1.0) * 1e6;
+          break;  // huge steps, alternating
+        case 1:
+          u = (k % 3 ? big : -big);
+          break;  // the largest doubles
+        case 2:
+          u = (k % 2 ? inf : -inf);
+          break;  // infinities
+        case 3:
+          u = lim.position_max_rad + 1e-3;
+          break;  // just outside
+        case 4:
+          u = lim.position_min_rad - 1e-3;
+          break;
+        default:
+          u = small(rng);
+          break;
       }
       const ActuatorStepReport rep = ch.step(u, k * dt, dt);
       ASSERT_TRUE(std::isfinite(rep.command_rad)) << "k = " << k;
@@ -448,8 +460,8 @@ TEST(ActuatorChain, FirstOrderLagApproachesTheTarget) {
   double prev = 0.0;
   for (int k = 1; k <= 250; ++k) {
     const double y = ch.step(target, k * dt, dt).output_rad;
-    ASSERT_GT(y, prev) << "k = " << k;       // monotone approach
-    ASSERT_LT(y, target) << "k = " << k;     // never overshoots
+    ASSERT_GT(y, prev) << "k = " << k;    // monotone approach
+    ASSERT_LT(y, target) << "k = " << k;  // never overshoots
     prev = y;
     if (k == 50) {
       EXPECT_NEAR(y, target * (1 - std::exp(-1.0)), 0.02 * target);  // t = tau
@@ -504,8 +516,8 @@ TEST(FaultStagePlug, StepsOneAndSixAndRateScaleAreCalledInPlace) {
   double prev_cmd = 0.0, prev_out = 0.0;
   for (int k = 1; k <= 800; ++k) {
     const double t = k * dt;
-    const auto rep = ch.step(-0.3, t, dt);  // the fault ignores the -0.3
-    const double cmd = std::min(k * step, 0.5);              // step 1 -> 2 (scaled) -> 3
+    const auto rep = ch.step(-0.3, t, dt);                             // the fault ignores the -0.3
+    const double cmd = std::min(k * step, 0.5);                        // step 1 -> 2 (scaled) -> 3
     const double clipped = std::min(1.2 * cmd, lim.position_max_rad);  // step 4 -> 5
     ASSERT_NEAR(rep.command_rad, cmd, 1e-12) << "k = " << k;
     ASSERT_NEAR(calls.output_in.back(), clipped, 1e-12) << "on_output must see the clipped gamma, k = " << k;

@@ -43,9 +43,12 @@ class PseudoInverse : public ::testing::TestWithParam<int> {
  protected:
   SurfaceVector B() const {
     switch (GetParam()) {
-      case 0: return SurfaceVector::Ones();  // A6
-      case 1: return (SurfaceVector() << 1.0, 2.0, 0.5, 3.0, 1.0).finished();
-      default: return (SurfaceVector() << 0.2, 0.2, 5.0, 1.0, 4.0).finished();
+      case 0:
+        return SurfaceVector::Ones();  // A6
+      case 1:
+        return (SurfaceVector() << 1.0, 2.0, 0.5, 3.0, 1.0).finished();
+      default:
+        return (SurfaceVector() << 0.2, 0.2, 5.0, 1.0, 4.0).finished();
     }
   }
   // The same helper shape as PX4's allocator tests: allocate(roll, pitch, yaw).

@@ -24,9 +24,9 @@ enum class Loader { kScenario, kServices, kAircraft, kActuator, kAllocator, kCon
 struct Case {
   const char* label;
   Loader loader;
-  const char* load;      // the file handed to the loader, relative to the copy of config/
-  const char* edit;      // the file broken (relative); nullptr: none
-  const char* from;      // replaced text; nullptr: the whole file becomes `to` (and `to` nullptr: it is deleted)
+  const char* load;  // the file handed to the loader, relative to the copy of config/
+  const char* edit;  // the file broken (relative); nullptr: none
+  const char* from;  // replaced text; nullptr: the whole file becomes `to` (and `to` nullptr: it is deleted)
   const char* to;
   const char* expected;  // the exact message, {dir} = the copy's directory
 };
@@ -302,12 +302,24 @@ TEST_P(ConfigErrors, ExactMessage) {
   std::string message;
   try {
     switch (c.loader) {
-      case Loader::kScenario: config::load_scenario(path); break;
-      case Loader::kServices: config::load_services_config(path); break;
-      case Loader::kAircraft: config::load_aircraft(path); break;
-      case Loader::kActuator: config::load_actuator_preset(path); break;
-      case Loader::kAllocator: config::load_allocator(path); break;
-      case Loader::kController: config::load_controller(path); break;
+      case Loader::kScenario:
+        config::load_scenario(path);
+        break;
+      case Loader::kServices:
+        config::load_services_config(path);
+        break;
+      case Loader::kAircraft:
+        config::load_aircraft(path);
+        break;
+      case Loader::kActuator:
+        config::load_actuator_preset(path);
+        break;
+      case Loader::kAllocator:
+        config::load_allocator(path);
+        break;
+      case Loader::kController:
+        config::load_controller(path);
+        break;
     }
     FAIL() << c.label << ": loaded without complaint";
   } catch (const ConfigError& e) {

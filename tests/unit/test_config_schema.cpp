@@ -253,8 +253,9 @@ TEST(ConfigSchema, ValuesOfRefusesWhatIsNotAValue) {
   EXPECT_EQ(error_of(kS, services, "launch"), services + ": key 'launch' is a section: ask for one of its keys");
   const std::string none = test::scenario_path("paper-none");
   EXPECT_EQ(error_of(schema::FileKind::kScenario, none, "faults[0].at_s"),
-            none + ": key 'faults[0].at_s' is not set (optional without a default, or left out by this file's "
-                   "choices)");
+            none +
+                ": key 'faults[0].at_s' is not set (optional without a default, or left out by this file's "
+                "choices)");
   EXPECT_EQ(error_of(schema::FileKind::kScenario, none, "reference"),
             none + ": key 'reference' is a list of 3 entries: ask for reference[<i>].<key>");
   // A broken file is refused with the loader's message, whatever the key.

@@ -289,8 +289,9 @@ INSTANTIATE_TEST_SUITE_P(
         LyapunovCase{(StateVector() << 2 * kRadPerDeg, -1 * kRadPerDeg, 5 * kRadPerDeg, -2 * kRadPerDeg, 1 * kRadPerDeg)
                          .finished(),
                      AxisVector::Zero()},
-        LyapunovCase{(StateVector() << -3 * kRadPerDeg, 2 * kRadPerDeg, -10 * kRadPerDeg, 0, -2 * kRadPerDeg).finished(),
-                     (AxisVector() << 1 * kRadPerDeg, 0.0, 2 * kRadPerDeg).finished()}),
+        LyapunovCase{
+            (StateVector() << -3 * kRadPerDeg, 2 * kRadPerDeg, -10 * kRadPerDeg, 0, -2 * kRadPerDeg).finished(),
+            (AxisVector() << 1 * kRadPerDeg, 0.0, 2 * kRadPerDeg).finished()}),
     [](const ::testing::TestParamInfo<LyapunovCase>& p) {
       return std::string(p.index == 0 ? "zero_reference" : "constant_reference");
     });

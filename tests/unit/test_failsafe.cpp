@@ -17,9 +17,7 @@ class FailsafeTest : public ::testing::Test {
   FailsafeTest() : limits_(test::paper_limits()), monitor_(limits_, kHold) {}
 
   // A command with every surface deflected, AMTs inside their [0, 60] deg travel.
-  static SurfaceVector deflected() {
-    return (SurfaceVector() << 20.0, -25.0, 10.0, 40.0, 5.0).finished() * kRadPerDeg;
-  }
+  static SurfaceVector deflected() { return (SurfaceVector() << 20.0, -25.0, 10.0, 40.0, 5.0).finished() * kRadPerDeg; }
 
   // Runs the monitor as the actuator_bank does: deadline missed at t_miss, one tick per dt
   // from there; the chain follows the command exactly (rate limit equal to the monitor's).
@@ -78,7 +76,7 @@ TEST_F(FailsafeTest, HoldsForTheHoldTimeThenSlews) {
 
 TEST_F(FailsafeTest, ARepeatedMissDoesNotRestartTheHold) {
   monitor_.on_deadline_missed(2.0);
-  monitor_.on_deadline_missed(2.03);  // Fast DDS reports every missed period
+  monitor_.on_deadline_missed(2.03);     // Fast DDS reports every missed period
   monitor_.update(2.0 + kHold + 0.001);  // a restarted hold would last until 2.08
   EXPECT_EQ(monitor_.phase(), FailsafePhase::kSlewing);
 }

@@ -102,11 +102,13 @@ double slow_sine(double t) { return 0.15 * std::sin(1.3 * t) + 0.05; }
 // ------------------------------------------------------------------------ names
 
 TEST(FaultNames, RoundTripAndUnknown) {
-  const FaultType all[] = {FaultType::kStuck,          FaultType::kHardover,       FaultType::kFloat,
-                           FaultType::kLossOfEffectiveness, FaultType::kBias,      FaultType::kRateDegradation,
-                           FaultType::kDeadzoneGrowth, FaultType::kBacklashGrowth, FaultType::kOscillation};
-  const char* names[] = {"stuck", "hardover", "float", "loss_of_effectiveness", "bias", "rate_degradation",
-                         "deadzone_growth", "backlash_growth", "oscillation"};
+  const FaultType all[] = {
+      FaultType::kStuck,      FaultType::kHardover,        FaultType::kFloat,          FaultType::kLossOfEffectiveness,
+      FaultType::kBias,       FaultType::kRateDegradation, FaultType::kDeadzoneGrowth, FaultType::kBacklashGrowth,
+      FaultType::kOscillation};
+  const char* names[] = {"stuck",      "hardover",         "float",           "loss_of_effectiveness",
+                         "bias",       "rate_degradation", "deadzone_growth", "backlash_growth",
+                         "oscillation"};
   for (std::size_t i = 0; i < std::size(all); ++i) {
     EXPECT_STREQ(fault_type_name(all[i]), names[i]);
     ASSERT_TRUE(fault_type_from_name(names[i]).has_value()) << names[i];
@@ -198,11 +200,13 @@ void expect_hardover(int surface, HardoverDirection dir, const std::function<dou
 }
 
 TEST(HardoverFault, LatchedUpFromAPositiveCommandAtOnset) {
-  expect_hardover(kLeftElevon, HardoverDirection::kLatched, [](double) { return 0.01; }, true);
+  expect_hardover(
+      kLeftElevon, HardoverDirection::kLatched, [](double) { return 0.01; }, true);
 }
 
 TEST(HardoverFault, LatchedDownFromANegativeCommandAtOnset) {
-  expect_hardover(kLeftElevon, HardoverDirection::kLatched, [](double) { return -0.01; }, false);
+  expect_hardover(
+      kLeftElevon, HardoverDirection::kLatched, [](double) { return -0.01; }, false);
 }
 
 TEST(HardoverFault, LatchedDirectionDoesNotFollowTheCommandAfterOnset) {
@@ -215,9 +219,12 @@ TEST(HardoverFault, LatchedDirectionDoesNotFollowTheCommandAfterOnset) {
 }
 
 TEST(HardoverFault, GivenDirectionOverridesTheCommandSign) {
-  expect_hardover(kLeftElevon, HardoverDirection::kUpper, [](double) { return -0.2; }, true);
-  expect_hardover(kLeftElevon, HardoverDirection::kLower, [](double) { return 0.2; }, false);
-  expect_hardover(kRightAmt, HardoverDirection::kLower, [](double) { return 0.3; }, false);  // AMT lower = 0
+  expect_hardover(
+      kLeftElevon, HardoverDirection::kUpper, [](double) { return -0.2; }, true);
+  expect_hardover(
+      kLeftElevon, HardoverDirection::kLower, [](double) { return 0.2; }, false);
+  expect_hardover(
+      kRightAmt, HardoverDirection::kLower, [](double) { return 0.3; }, false);  // AMT lower = 0
 }
 
 TEST(HardoverFault, GoesThroughTheNonlinearityLikeAnyCommand) {
@@ -431,9 +438,9 @@ TEST(FaultTiming, OnsetExactlyAtTheActivationTime) {
 }
 
 TEST(FaultTiming, DurationEndsItAndTheHealthyChainResumes) {
-  for (FaultType type : {FaultType::kStuck, FaultType::kFloat, FaultType::kHardover, FaultType::kBias,
-                         FaultType::kLossOfEffectiveness, FaultType::kOscillation, FaultType::kRateDegradation,
-                         FaultType::kDeadzoneGrowth}) {
+  for (FaultType type :
+       {FaultType::kStuck, FaultType::kFloat, FaultType::kHardover, FaultType::kBias, FaultType::kLossOfEffectiveness,
+        FaultType::kOscillation, FaultType::kRateDegradation, FaultType::kDeadzoneGrowth}) {
     FaultSpec f = spec(type, kOnset, 0.25);  // active on [0.5, 0.75)
     f.factor = 0.5;
     f.bias_rad = 0.05;
@@ -526,9 +533,9 @@ TEST(ActuatorStageFaults, HealthOfEachType) {
     double effectiveness;
     bool fixed;
   };
-  const Case cases[] = {{FaultType::kStuck, 1.0, true},          {FaultType::kHardover, 1.0, true},
-                        {FaultType::kFloat, 0.0, false},         {FaultType::kLossOfEffectiveness, 0.25, false},
-                        {FaultType::kBias, 1.0, false},          {FaultType::kRateDegradation, 1.0, false},
+  const Case cases[] = {{FaultType::kStuck, 1.0, true},           {FaultType::kHardover, 1.0, true},
+                        {FaultType::kFloat, 0.0, false},          {FaultType::kLossOfEffectiveness, 0.25, false},
+                        {FaultType::kBias, 1.0, false},           {FaultType::kRateDegradation, 1.0, false},
                         {FaultType::kDeadzoneGrowth, 1.0, false}, {FaultType::kBacklashGrowth, 1.0, false},
                         {FaultType::kOscillation, 1.0, false}};
   for (const Case& c : cases) {
@@ -815,7 +822,8 @@ TEST_F(ScenarioFaults, LoadsEveryTypeWithItsParameters) {
   EXPECT_DOUBLE_EQ(s.faults[8].spec.amplitude_rad, 3 * kRadPerDeg);
   EXPECT_EQ(s.faults[8].spec.frequency_hz, 2.5);
   // A stuck fault without angle_deg freezes at the onset value.
-  const Scenario t = config::load_scenario(write("stuck-onset", "faults: [{surface: pitch_flap, type: stuck, at_s: 8}]"));
+  const Scenario t =
+      config::load_scenario(write("stuck-onset", "faults: [{surface: pitch_flap, type: stuck, at_s: 8}]"));
   EXPECT_FALSE(t.faults.at(0).spec.angle_rad.has_value());
   EXPECT_EQ(t.faults.at(0).spec.hardover, HardoverDirection::kLatched);
 }
@@ -838,7 +846,8 @@ TEST_F(ScenarioFaults, RefusesMissingParameters) {
   expect_error("no-at", "faults: [{surface: left_elevon, type: float}]", "faults[0].at_s", "missing");
   expect_error("no-surface", "faults: [{type: float, at_s: 8}]", "faults[0].surface", "missing");
   // The second entry is the bad one: the key names its index.
-  expect_error("second", "faults: [{surface: left_elevon, type: float, at_s: 8}, {surface: right_amt, type: bias, at_s: 8}]",
+  expect_error("second",
+               "faults: [{surface: left_elevon, type: float, at_s: 8}, {surface: right_amt, type: bias, at_s: 8}]",
                "faults[1].bias_deg", "missing");
 }
 
@@ -847,8 +856,8 @@ TEST_F(ScenarioFaults, RefusesOutOfRangeValuesWithTheReason) {
                "faults[0]", "factor must be in [0, 1]");
   expect_error("angle-out", "faults: [{surface: right_amt, type: stuck, at_s: 8, angle_deg: -10}]", "faults[0]",
                "outside the surface's limits");
-  expect_error("angle-out-surface", "faults: [{surface: right_amt, type: stuck, at_s: 8, angle_deg: -10}]",
-               "faults[0]", "right_amt");
+  expect_error("angle-out-surface", "faults: [{surface: right_amt, type: stuck, at_s: 8, angle_deg: -10}]", "faults[0]",
+               "right_amt");
   expect_error("neg-duration", "faults: [{surface: left_elevon, type: float, at_s: 8, duration_s: -1}]",
                "faults[0].duration_s", ">= 0");
   expect_error("zero-freq",
@@ -865,8 +874,8 @@ TEST_F(ScenarioFaults, RefusesKeysThatDoNotBelongToTheType) {
   // A typo or another type's parameter would otherwise be silently ignored.
   expect_error("typo", "faults: [{surface: left_elevon, type: loss_of_effectiveness, at_s: 8, factr: 0.5}]",
                "faults[0].factr", "not known");
-  expect_error("foreign", "faults: [{surface: left_elevon, type: float, at_s: 8, angle_deg: 3}]",
-               "faults[0].angle_deg", "not known");
+  expect_error("foreign", "faults: [{surface: left_elevon, type: float, at_s: 8, angle_deg: 3}]", "faults[0].angle_deg",
+               "not known");
 }
 
 TEST_F(ScenarioFaults, RefusesAFaultsKeyThatIsNotAList) {

@@ -215,8 +215,10 @@ TEST(FaultAuthorityAnalysis, ConfigIsTheSpecModel) {
   EXPECT_LT((m.Z_gamma - test::paper_Z_gamma()).cwiseAbs().maxCoeff(), 1e-12);
   const auto lim = test::paper_limits();
   for (int i = 0; i < kSurfaces; ++i) {
-    EXPECT_NEAR(m.limits[static_cast<std::size_t>(i)].position_min_rad, lim[static_cast<std::size_t>(i)].position_min_rad, 1e-12);
-    EXPECT_NEAR(m.limits[static_cast<std::size_t>(i)].position_max_rad, lim[static_cast<std::size_t>(i)].position_max_rad, 1e-12);
+    EXPECT_NEAR(m.limits[static_cast<std::size_t>(i)].position_min_rad,
+                lim[static_cast<std::size_t>(i)].position_min_rad, 1e-12);
+    EXPECT_NEAR(m.limits[static_cast<std::size_t>(i)].position_max_rad,
+                lim[static_cast<std::size_t>(i)].position_max_rad, 1e-12);
   }
 }
 
@@ -302,7 +304,8 @@ TEST(FaultAuthorityAnalysis, AmtAtZeroRemovesOneYawSignEntirely) {
   for (const Case& k : cases) {
     for (Fault f : {Fault::kFloat, Fault::kStuck, Fault::kHardover}) {  // stuck / hard-over at the 0 deg limit
       const SurfaceSet s = faulty_set(m, k.amt, f, 0.0);
-      SCOPED_TRACE(std::string(kSurfaceNames[static_cast<std::size_t>(k.amt)]) + " " + kFaultNames[static_cast<int>(f)]);
+      SCOPED_TRACE(std::string(kSurfaceNames[static_cast<std::size_t>(k.amt)]) + " " +
+                   kFaultNames[static_cast<int>(f)]);
       EXPECT_LE(support(s, k.w), 1e-15) << "a deflection reaches w^T Z u > 0";
       EXPECT_GT(k.w.dot(direction(k.lost_yaw)), 0.0);
       EXPECT_GT(k.w.dot(direction(k.lost_roll)), 0.0);
@@ -358,8 +361,8 @@ const char* const kAllocators[] = {"pseudo_inverse", "redistributed_pseudo_inver
 struct RunResult {
   double max_abs_alpha_deg = 0.0, max_abs_beta_deg = 0.0;
   RunMetrics metrics;
-  bool bounded = false;              // |alpha| < 30 deg and |beta| < 10 deg over the run
-  SurfaceHealth final_health;        // of the faulty surface
+  bool bounded = false;        // |alpha| < 30 deg and |beta| < 10 deg over the run
+  SurfaceHealth final_health;  // of the faulty surface
   // Reconfiguration-off runs only: the same v, allocated with reconfiguration on by a shadow
   // allocator driving its own (equally faulty) actuators. RMS ||Z gamma - v|| of both over the run.
   double shadow_error_off = 0.0, shadow_error_on = 0.0;
@@ -378,9 +381,15 @@ Scenario scenario(const std::string& allocator, bool reconfiguration, int surfac
   f.spec.id = "test_fault_runs";
   f.spec.activation_s = kFaultTime;
   switch (fault) {
-    case Fault::kStuck: f.spec.type = FaultType::kStuck; break;  // at the onset value
-    case Fault::kHardover: f.spec.type = FaultType::kHardover; break;  // latched from the command sign
-    case Fault::kFloat: f.spec.type = FaultType::kFloat; break;
+    case Fault::kStuck:
+      f.spec.type = FaultType::kStuck;
+      break;  // at the onset value
+    case Fault::kHardover:
+      f.spec.type = FaultType::kHardover;
+      break;  // latched from the command sign
+    case Fault::kFloat:
+      f.spec.type = FaultType::kFloat;
+      break;
     case Fault::kLoss50:
       f.spec.type = FaultType::kLossOfEffectiveness;
       f.spec.factor = 0.5;
@@ -418,7 +427,8 @@ RunResult run(const std::string& allocator, bool reconfiguration, int surface, F
     if (with_shadow) {
       const SurfaceVector u = shadow_alloc.allocate(row.v, s.step_s).u;
       const SurfaceVector g = shadow_act.step(u, row.t_s, s.step_s);
-      for (int i = 0; i < kSurfaces; ++i) shadow_alloc.set_health(i, allocation_health(shadow_act.health(i, row.t_s), s.actuator.slope));
+      for (int i = 0; i < kSurfaces; ++i)
+        shadow_alloc.set_health(i, allocation_health(shadow_act.health(i, row.t_s), s.actuator.slope));
       sum_off += (Z * row.gamma - row.v).squaredNorm();
       sum_on += (Z * g - row.v).squaredNorm();
     }
@@ -467,13 +477,14 @@ const std::vector<CaseResult>& matrix() {
         }
       }
     }
-    std::printf("%-48s %-14s | %9s %9s %8s | %9s %9s %8s | shadow off/on\n", "case", "verdict", "off:|a|max",
-                "|b|max", "alloc", "on:|a|max", "|b|max", "alloc");
+    std::printf("%-48s %-14s | %9s %9s %8s | %9s %9s %8s | shadow off/on\n", "case", "verdict", "off:|a|max", "|b|max",
+                "alloc", "on:|a|max", "|b|max", "alloc");
     for (const CaseResult& r : out) {
       std::printf("%-48s %-14s | %9.2f %9.2f %8.3f | %9.2f %9.2f %8.3f | %.3f/%.3f\n", r.c.name().c_str(),
-                  r.verdict.recoverable ? "recoverable" : "unrecoverable", r.off.max_abs_alpha_deg, r.off.max_abs_beta_deg,
-                  r.off.metrics.allocation_error_rms, r.on.max_abs_alpha_deg, r.on.max_abs_beta_deg,
-                  r.on.metrics.allocation_error_rms, r.off.shadow_error_off, r.off.shadow_error_on);
+                  r.verdict.recoverable ? "recoverable" : "unrecoverable", r.off.max_abs_alpha_deg,
+                  r.off.max_abs_beta_deg, r.off.metrics.allocation_error_rms, r.on.max_abs_alpha_deg,
+                  r.on.max_abs_beta_deg, r.on.metrics.allocation_error_rms, r.off.shadow_error_off,
+                  r.off.shadow_error_on);
     }
     return out;
   }();
@@ -580,8 +591,8 @@ struct FaultTolerantResult {
   Case c;  // c.allocator unused: always kFaultTolerant
   RunResult off, on;
   std::string name() const {
-    return std::string(kSurfaceNames[static_cast<std::size_t>(c.surface)]) + " " + kFaultNames[static_cast<int>(c.fault)] +
-           " " + kFaultTolerant;
+    return std::string(kSurfaceNames[static_cast<std::size_t>(c.surface)]) + " " +
+           kFaultNames[static_cast<int>(c.fault)] + " " + kFaultTolerant;
   }
 };
 
@@ -613,7 +624,8 @@ const std::vector<FaultTolerantResult>& fault_tolerant_matrix() {
 
 TEST(FaultRunsFaultTolerantWls, PresetIsWlsWithYawPriorityAndSplitAmtBias) {
   // What the claims below are made with (so a retuned preset shows here, not as a mystery failure).
-  const AllocatorConfig a = config::load_allocator((test::config_dir() / "allocators" / "wls_fault_tolerant.yaml").string());
+  const AllocatorConfig a =
+      config::load_allocator((test::config_dir() / "allocators" / "wls_fault_tolerant.yaml").string());
   EXPECT_EQ(a.kind, AllocatorKind::kWls);
   EXPECT_GT(a.wls.W_v_diagonal[2], a.wls.W_v_diagonal[0]);  // yaw weighted above roll
   EXPECT_GT(a.wls.u_desired[kLeftAmt], 0.0);                // both AMTs pre-deflected, the same
@@ -629,8 +641,8 @@ TEST(FaultRunsFaultTolerantWls, EverySurfaceAndFaultStaysBounded) {
   for (const FaultTolerantResult& r : results) {
     for (const RunResult* rr : {&r.off, &r.on}) {
       EXPECT_TRUE(rr->bounded) << r.name() << (rr == &r.off ? ", reconfiguration off" : ", reconfiguration on")
-                               << ": |alpha|max " << rr->max_abs_alpha_deg << " deg, |beta|max "
-                               << rr->max_abs_beta_deg << " deg";
+                               << ": |alpha|max " << rr->max_abs_alpha_deg << " deg, |beta|max " << rr->max_abs_beta_deg
+                               << " deg";
     }
     EXPECT_TRUE(r.off.final_health.fault_active) << r.name();
   }

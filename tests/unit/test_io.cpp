@@ -413,8 +413,8 @@ TEST(MetricsJson, HasTheSpecFields) {
 
 TEST(MetricsJson, ExtraFieldsNestByDottedPath) {
   const RunMetrics m = sample_metrics();
-  const std::string text = io::metrics_to_json(m, "x", {{"loop_latency_us.p50", 12.5}, {"loop_latency_us.p99", 80.0},
-                                                          {"wall_time_s", 0.75}});
+  const std::string text = io::metrics_to_json(
+      m, "x", {{"loop_latency_us.p50", 12.5}, {"loop_latency_us.p99", 80.0}, {"wall_time_s", 0.75}});
   Json j;
   ASSERT_NO_THROW(j = JsonParser(text).parse()) << text;
   const Json* lat = j.get("loop_latency_us");

@@ -19,9 +19,9 @@ EffectivenessMatrix paper_Z() { return test::paper_Z_gamma().bottomRows<3>(); }
 std::vector<TraceRow> known_trace() {
   const auto lim = test::paper_limits();
   std::vector<TraceRow> rows(4);
-  const double alpha_err[4] = {0.01, -0.02, 0.03, 0.0};   // rad
-  const double beta_err[4] = {0.0, 0.004, 0.0, -0.002};   // rad
-  const double p_err[4] = {0.1, 0.1, -0.1, -0.3};         // rad/s
+  const double alpha_err[4] = {0.01, -0.02, 0.03, 0.0};  // rad
+  const double beta_err[4] = {0.0, 0.004, 0.0, -0.002};  // rad
+  const double p_err[4] = {0.1, 0.1, -0.1, -0.3};        // rad/s
   const double r_alpha[4] = {0.0, 0.0, 0.0873, 0.0873};
   const double r_p[4] = {0.0, 0.1745, 0.1745, 0.0};
   // u per surface (rad); u_0 = 0 so the first increment is the same whichever way it is counted.
@@ -149,9 +149,9 @@ TEST(Reference, A10Steps) {
   struct Probe {
     double t, alpha_deg, p_deg_s;
   };
-  for (const Probe& pr : {Probe{0.0, 0, 0}, Probe{5.999, 0, 0}, Probe{6.0, 0, 10}, Probe{6.5, 0, 10},
-                          Probe{7.0, 5, 10}, Probe{10.0, 5, 10}, Probe{12.999, 5, 10}, Probe{13.0, 0, 10},
-                          Probe{15.999, 0, 10}, Probe{16.0, 0, 0}, Probe{19.999, 0, 0}, Probe{20.0, 0, 0}}) {
+  for (const Probe& pr : {Probe{0.0, 0, 0}, Probe{5.999, 0, 0}, Probe{6.0, 0, 10}, Probe{6.5, 0, 10}, Probe{7.0, 5, 10},
+                          Probe{10.0, 5, 10}, Probe{12.999, 5, 10}, Probe{13.0, 0, 10}, Probe{15.999, 0, 10},
+                          Probe{16.0, 0, 0}, Probe{19.999, 0, 0}, Probe{20.0, 0, 0}}) {
     const AxisVector v = r.evaluate(pr.t);
     EXPECT_NEAR(v[0], pr.alpha_deg * kRadPerDeg, 1e-15) << "t = " << pr.t;
     EXPECT_EQ(v[1], 0.0) << "t = " << pr.t;  // beta_ref = 0 always
@@ -207,7 +207,7 @@ TEST(Reference, OnTheLoopTimeGrid) {
 
 TEST(Percentile, NearestRank) {
   const std::vector<double> v = {1, 2, 3, 4, 5, 6, 7, 8, 9, 10};
-  EXPECT_EQ(fcs::percentile_nearest_rank(v, 50.0), 5.0);   // 5 of 10 at or below it
+  EXPECT_EQ(fcs::percentile_nearest_rank(v, 50.0), 5.0);  // 5 of 10 at or below it
   EXPECT_EQ(fcs::percentile_nearest_rank(v, 99.0), 10.0);
   EXPECT_EQ(fcs::percentile_nearest_rank(v, 100.0), 10.0);
   EXPECT_EQ(fcs::percentile_nearest_rank(v, 1.0), 1.0);

@@ -5,8 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
-#include <unsupported/Eigen/MatrixFunctions>
 #include <cmath>
+#include <unsupported/Eigen/MatrixFunctions>
 
 namespace fcs {
 namespace {

@@ -59,8 +59,7 @@ PaperRunResult run(const std::string& name) {
         ADD_FAILURE() << name << " step " << k << " surface " << kSurfaceNames[static_cast<std::size_t>(i)]
                       << ": gamma " << row.gamma[i] << " in [" << L.position_min_rad << ", " << L.position_max_rad
                       << "], gamma step " << row.gamma[i] - prev_gamma[i] << " (max " << phi * rate_step
-                      << "), command step " << cmd - prev_cmd[i] << " (max " << rate_step << "), shadow gamma "
-                      << g[i];
+                      << "), command step " << cmd - prev_cmd[i] << " (max " << rate_step << "), shadow gamma " << g[i];
       }
       prev_cmd[i] = cmd;
       prev_gamma[i] = row.gamma[i];

@@ -14,7 +14,8 @@ namespace fcs {
 namespace {
 
 // The residual measure the header documents, computed here independently.
-double residual(const Eigen::MatrixXd& A, const Eigen::MatrixXd& G, const Eigen::MatrixXd& Q, const Eigen::MatrixXd& X) {
+double residual(const Eigen::MatrixXd& A, const Eigen::MatrixXd& G, const Eigen::MatrixXd& Q,
+                const Eigen::MatrixXd& X) {
   const Eigen::MatrixXd AtX = A.transpose() * X, XA = X * A, XGX = X * G * X;
   const Eigen::MatrixXd R = AtX + XA - XGX + Q;
   return R.norm() / (AtX.norm() + XA.norm() + XGX.norm() + Q.norm());
@@ -75,8 +76,8 @@ TEST(SolveCare, RandomStabilisableProblems) {
     EXPECT_NEAR(care_relative_residual(A, G, Q, s.X), r, 1e-14 + 1e-6 * r);
     EXPECT_LE((s.X - s.X.transpose()).norm(), 1e-10 * s.X.norm());
     Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (s.X + s.X.transpose()));
-    EXPECT_GT(es.eigenvalues().minCoeff(), 0.0);                 // Q > 0 makes X > 0
-    EXPECT_LT(test::spectral_abscissa(A - G * s.X), 0.0);        // stabilising
+    EXPECT_GT(es.eigenvalues().minCoeff(), 0.0);           // Q > 0 makes X > 0
+    EXPECT_LT(test::spectral_abscissa(A - G * s.X), 0.0);  // stabilising
   }
 }
 

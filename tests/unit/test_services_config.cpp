@@ -80,8 +80,9 @@ TEST(ServicesConfig, BadValuesSayWhatWasExpected) {
   test::TempDir dir("services_bad");
   EXPECT_NE(error_of(variant(dir, "lockstep_step_timeout_ms", "-5")).find("expected a finite number > 0"),
             std::string::npos);
-  EXPECT_NE(error_of(variant(dir, "failsafe_hold_ms", "soon")).find("key 'failsafe_hold_ms': expected a finite number >= 0"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of(variant(dir, "failsafe_hold_ms", "soon")).find("key 'failsafe_hold_ms': expected a finite number >= 0"),
+      std::string::npos);
   EXPECT_NE(error_of(variant(dir, "default_domain_id", "300")).find("expected a whole number in [0, 232]"),
             std::string::npos);
   EXPECT_NE(error_of(variant(dir, "angle_abs_max_rad", ".nan")).find("sample_limits.angle_abs_max_rad"),

@@ -99,8 +99,8 @@ TEST(Wls, MatchesBruteForceOnRandomBoundedProblems) {
     fcs::WlsAllocator wls(pr.Z, pr.p);
     const fcs::AllocationResult r = wls.allocate(v, bx);
     const fcs::SurfaceVector ref = brute_force(pr, v, bx);
-    ASSERT_LE((r.u - ref).cwiseAbs().maxCoeff(), 1e-9) << "trial " << trial << "\nwls " << r.u.transpose()
-                                                       << "\nref " << ref.transpose();
+    ASSERT_LE((r.u - ref).cwiseAbs().maxCoeff(), 1e-9)
+        << "trial " << trial << "\nwls " << r.u.transpose() << "\nref " << ref.transpose();
     EXPECT_LE(cost(pr, v, r.u), cost(pr, v, ref) * (1 + 1e-12) + 1e-15);
     for (int i = 0; i < kSurfaces; ++i) {
       ASSERT_GE(r.u[i], bx.lower[i]);
@@ -182,7 +182,8 @@ TEST(RedistributedPseudoInverse, StaysInBoxAndEqualsPseudoInverseInside) {
           }
         }
         const auto rank = Zfree.cols() == 0 ? 0 : Eigen::FullPivLU<Eigen::MatrixXd>(Zfree).rank();
-        EXPECT_LT(rank, kAxes) << "trial " << trial << ": error " << r.allocation_error << " with free surfaces spanning";
+        EXPECT_LT(rank, kAxes) << "trial " << trial << ": error " << r.allocation_error
+                               << " with free surfaces spanning";
       }
     }
   }

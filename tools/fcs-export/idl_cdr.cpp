@@ -54,12 +54,18 @@ std::vector<Token> tokenize(const std::string& s) {
 
 const Type* primitive(Kind k) {
   static const Type types[] = {
-      {Kind::Bool, "boolean", {}, {}},   {Kind::Octet, "octet", {}, {}},
-      {Kind::Char, "char", {}, {}},      {Kind::Int16, "short", {}, {}},
-      {Kind::UInt16, "unsigned short", {}, {}}, {Kind::Int32, "long", {}, {}},
-      {Kind::UInt32, "unsigned long", {}, {}},  {Kind::Int64, "long long", {}, {}},
-      {Kind::UInt64, "unsigned long long", {}, {}}, {Kind::Float32, "float", {}, {}},
-      {Kind::Float64, "double", {}, {}}, {Kind::String, "string", {}, {}},
+      {Kind::Bool, "boolean", {}, {}},
+      {Kind::Octet, "octet", {}, {}},
+      {Kind::Char, "char", {}, {}},
+      {Kind::Int16, "short", {}, {}},
+      {Kind::UInt16, "unsigned short", {}, {}},
+      {Kind::Int32, "long", {}, {}},
+      {Kind::UInt32, "unsigned long", {}, {}},
+      {Kind::Int64, "long long", {}, {}},
+      {Kind::UInt64, "unsigned long long", {}, {}},
+      {Kind::Float32, "float", {}, {}},
+      {Kind::Float64, "double", {}, {}},
+      {Kind::String, "string", {}, {}},
   };
   for (const Type& t : types)
     if (t.kind == k) return &t;
@@ -92,7 +98,8 @@ class Parser {
     if (!accept(t)) fail(std::string("'") + t + "'");
   }
   std::string identifier() {
-    if (pos_ >= tokens_.size() || !(std::isalpha(static_cast<unsigned char>(tokens_[pos_].text[0])) || tokens_[pos_].text[0] == '_'))
+    if (pos_ >= tokens_.size() ||
+        !(std::isalpha(static_cast<unsigned char>(tokens_[pos_].text[0])) || tokens_[pos_].text[0] == '_'))
       fail("a name");
     return tokens_[pos_++].text;
   }
@@ -217,7 +224,8 @@ class Parser {
       }
       return primitive(Kind::String);
     }
-    if (at("sequence") || at("wstring") || at("map")) fail("a fixed-size type (sequences, wstrings and maps are not supported)");
+    if (at("sequence") || at("wstring") || at("map"))
+      fail("a fixed-size type (sequences, wstrings and maps are not supported)");
     // A scoped name, resolved from the innermost enclosing module outwards.
     std::string name;
     bool absolute = accept("::");
@@ -330,15 +338,31 @@ void read_value(CdrReader& r, const Type& t, std::vector<Value>& out) {
   Value v;
   v.kind = t.kind;
   switch (t.kind) {
-    case Kind::Bool: v.b = r.get(1) != 0; break;
+    case Kind::Bool:
+      v.b = r.get(1) != 0;
+      break;
     case Kind::Octet:
-    case Kind::Char: v.u = r.get(1); break;
-    case Kind::Int16: v.i = static_cast<std::int16_t>(r.get(2)); break;
-    case Kind::UInt16: v.u = r.get(2); break;
-    case Kind::Int32: v.i = static_cast<std::int32_t>(r.get(4)); break;
-    case Kind::UInt32: v.u = r.get(4); break;
-    case Kind::Int64: v.i = static_cast<std::int64_t>(r.get(8)); break;
-    case Kind::UInt64: v.u = r.get(8); break;
+    case Kind::Char:
+      v.u = r.get(1);
+      break;
+    case Kind::Int16:
+      v.i = static_cast<std::int16_t>(r.get(2));
+      break;
+    case Kind::UInt16:
+      v.u = r.get(2);
+      break;
+    case Kind::Int32:
+      v.i = static_cast<std::int32_t>(r.get(4));
+      break;
+    case Kind::UInt32:
+      v.u = r.get(4);
+      break;
+    case Kind::Int64:
+      v.i = static_cast<std::int64_t>(r.get(8));
+      break;
+    case Kind::UInt64:
+      v.u = r.get(8);
+      break;
     case Kind::Float32: {
       const auto bits = static_cast<std::uint32_t>(r.get(4));
       float f;
@@ -351,13 +375,16 @@ void read_value(CdrReader& r, const Type& t, std::vector<Value>& out) {
       std::memcpy(&v.f, &bits, 8);
       break;
     }
-    case Kind::String: v.s = r.string(); break;
+    case Kind::String:
+      v.s = r.string();
+      break;
     case Kind::Enum: {
       v.u = r.get(4);
       v.s = v.u < t.enumerators.size() ? t.enumerators[v.u] : std::to_string(v.u);
       break;
     }
-    case Kind::Struct: break;
+    case Kind::Struct:
+      break;
   }
   out.push_back(std::move(v));
 }

@@ -20,7 +20,22 @@ class IdlError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-enum class Kind { Bool, Octet, Char, Int16, UInt16, Int32, UInt32, Int64, UInt64, Float32, Float64, String, Enum, Struct };
+enum class Kind {
+  Bool,
+  Octet,
+  Char,
+  Int16,
+  UInt16,
+  Int32,
+  UInt32,
+  Int64,
+  UInt64,
+  Float32,
+  Float64,
+  String,
+  Enum,
+  Struct
+};
 
 struct Type;
 
@@ -32,9 +47,9 @@ struct Member {
 
 struct Type {
   Kind kind = Kind::Struct;
-  std::string name;                       // fully qualified ("fcs::msg::AircraftState"), or the primitive's
-  std::vector<Member> members;            // Struct
-  std::vector<std::string> enumerators;   // Enum
+  std::string name;                      // fully qualified ("fcs::msg::AircraftState"), or the primitive's
+  std::vector<Member> members;           // Struct
+  std::vector<std::string> enumerators;  // Enum
 };
 
 // One leaf of a flattened struct: "x[2]", "loop.steps_processed".

@@ -97,9 +97,12 @@ Column column_for(const std::string& path, std::size_t array_length) {
     const bool acceleration = name == "v" || name.rfind("v_", 0) == 0 || name == "eta";
     c.name = name + "_" + kAxes[index] + (acceleration ? "_rad_s2" : "");
   } else if (array_length == 5) {
-    if (ends_with(name, "_rad")) c.name = name.substr(0, name.size() - 4) + "_" + kSurfaces[index] + "_rad";
-    else if (name == "u" || name == "gamma") c.name = name + "_" + kSurfaces[index] + "_rad";
-    else c.name = name + "_" + kSurfaces[index];
+    if (ends_with(name, "_rad"))
+      c.name = name.substr(0, name.size() - 4) + "_" + kSurfaces[index] + "_rad";
+    else if (name == "u" || name == "gamma")
+      c.name = name + "_" + kSurfaces[index] + "_rad";
+    else
+      c.name = name + "_" + kSurfaces[index];
   } else {
     c.name = name + "_" + std::to_string(index);
   }
@@ -157,20 +160,33 @@ class Row {
   void value(const fcs::idl::Value& v, const fcs::idl::Leaf& leaf, double scale) {
     using fcs::idl::Kind;
     switch (v.kind) {
-      case Kind::Bool: integer(v.b ? 1 : 0); break;
+      case Kind::Bool:
+        integer(v.b ? 1 : 0);
+        break;
       case Kind::Int16:
       case Kind::Int32:
-      case Kind::Int64: integer(v.i); break;
+      case Kind::Int64:
+        integer(v.i);
+        break;
       case Kind::Octet:
       case Kind::Char:
       case Kind::UInt16:
       case Kind::UInt32:
-      case Kind::UInt64: unsigned_integer(v.u); break;
+      case Kind::UInt64:
+        unsigned_integer(v.u);
+        break;
       case Kind::Float32:
-      case Kind::Float64: num(scale == 1.0 ? v.f : v.f * scale); break;
-      case Kind::String: text(v.s); break;
-      case Kind::Enum: text(enum_word(*leaf.enum_type, v.s)); break;
-      case Kind::Struct: break;
+      case Kind::Float64:
+        num(scale == 1.0 ? v.f : v.f * scale);
+        break;
+      case Kind::String:
+        text(v.s);
+        break;
+      case Kind::Enum:
+        text(enum_word(*leaf.enum_type, v.s));
+        break;
+      case Kind::Struct:
+        break;
     }
   }
 
@@ -185,11 +201,14 @@ double as_double(const fcs::idl::Value& v) {
   using fcs::idl::Kind;
   switch (v.kind) {
     case Kind::Float32:
-    case Kind::Float64: return v.f;
+    case Kind::Float64:
+      return v.f;
     case Kind::Int16:
     case Kind::Int32:
-    case Kind::Int64: return static_cast<double>(v.i);
-    default: return static_cast<double>(v.u);
+    case Kind::Int64:
+      return static_cast<double>(v.i);
+    default:
+      return static_cast<double>(v.u);
   }
 }
 
@@ -231,7 +250,8 @@ class Exporter {
   Exporter(std::string out_dir, std::optional<fcs::Scenario> scenario)
       : out_dir_(std::move(out_dir)), scenario_(std::move(scenario)) {
     if (scenario_)
-      metrics_ = std::make_unique<fcs::MetricsAccumulator>(scenario_->aircraft.effectiveness(), scenario_->aircraft.limits);
+      metrics_ =
+          std::make_unique<fcs::MetricsAccumulator>(scenario_->aircraft.effectiveness(), scenario_->aircraft.limits);
   }
 
   ~Exporter() {
@@ -285,17 +305,24 @@ class Exporter {
   void report(std::ostream& os) const {
     for (const auto& [id, c] : channels_) {
       os << "  " << c.topic << ": " << c.rows << " rows";
-      if (!c.path.empty()) os << " -> " << c.path;
-      else os << " (not exported: " << c.why_not << ")";
+      if (!c.path.empty())
+        os << " -> " << c.path;
+      else
+        os << " (not exported: " << c.why_not << ")";
       if (c.undecodable > 0) os << ", " << c.undecodable << " messages did not decode";
       os << "\n";
     }
-    if (trace_rows_ > 0) os << "  trace: " << trace_rows_ << " steps -> " << out_dir_ << "/trace.csv";
-    else os << "  trace: no complete loop step (needs aircraft_state, reference, virtual_command, surface_command, surface_state)";
+    if (trace_rows_ > 0)
+      os << "  trace: " << trace_rows_ << " steps -> " << out_dir_ << "/trace.csv";
+    else
+      os << "  trace: no complete loop step (needs aircraft_state, reference, virtual_command, surface_command, "
+            "surface_state)";
     if (incomplete_steps_ > 0) os << "; " << incomplete_steps_ << " steps lacked a loop sample and were left out";
     os << "\n";
-    if (metrics_ && trace_rows_ > 0) os << "  metrics -> " << out_dir_ << "/metrics.json\n";
-    else if (!metrics_) os << "  metrics: not written (they need the aircraft of the run: --scenario FILE)\n";
+    if (metrics_ && trace_rows_ > 0)
+      os << "  metrics -> " << out_dir_ << "/metrics.json\n";
+    else if (!metrics_)
+      os << "  metrics: not written (they need the aircraft of the run: --scenario FILE)\n";
   }
 
  private:
@@ -322,7 +349,8 @@ class Exporter {
     return std::nullopt;
   }
 
-  std::map<std::uint16_t, ChannelExport>::iterator open_channel(const fcs::mcap::Channel& ch, const fcs::mcap::Schema* schema) {
+  std::map<std::uint16_t, ChannelExport>::iterator open_channel(const fcs::mcap::Channel& ch,
+                                                                const fcs::mcap::Schema* schema) {
     ChannelExport c;
     c.topic = ch.topic;
     if (schema == nullptr || schema->encoding != "omgidl" || ch.message_encoding != "cdr") {
@@ -352,7 +380,8 @@ class Exporter {
     std::vector<std::string> names = {"log_time_ns", "publish_time_ns", "sequence"};
     for (const auto& l : c.leaves) {
       const auto lb = l.path.find('[');
-      const std::size_t n = lb == std::string::npos ? 0 : lengths[l.path.substr(0, lb) + l.path.substr(l.path.find(']') + 1)];
+      const std::size_t n =
+          lb == std::string::npos ? 0 : lengths[l.path.substr(0, lb) + l.path.substr(l.path.find(']') + 1)];
       Column col = column_for(l.path, n);
       if (std::find(names.begin(), names.end(), col.name) != names.end()) col.name = "sample_" + col.name;
       names.push_back(col.name);

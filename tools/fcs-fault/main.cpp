@@ -29,7 +29,7 @@ using namespace std::chrono_literals;
 
 struct Options {
   std::string scenario = FCS_DEFAULT_SCENARIO;  // for the surfaces' limits and the services config
-  double timeout_s = 0.0;  // --timeout-s; default: fault_ack_timeout_s of the services config
+  double timeout_s = 0.0;                       // --timeout-s; default: fault_ack_timeout_s of the services config
   bool all = false;
   tools::FaultArgs fault;  // --surface, --type and the fault's parameters
 };
@@ -39,12 +39,12 @@ struct Usage {
 };
 
 void print_health(const msg::SurfaceHealth& h) {
-  std::printf("%-13s fault=%-21s command_id=%llu effectiveness=%.3f position_fixed=%d fixed_position_deg=%.3f "
-              "position_deg=%.3f failsafe=%d step=%lld detail=%s\n",
-              h.surface().c_str(), fault_type_msg_name(h.active_fault()),
-              static_cast<unsigned long long>(h.fault_command_id()), h.effectiveness(), h.position_fixed() ? 1 : 0,
-              h.fixed_position_rad() * kDegPerRad, h.position_rad() * kDegPerRad, h.failsafe() ? 1 : 0,
-              static_cast<long long>(h.step()), h.detail().c_str());
+  std::printf(
+      "%-13s fault=%-21s command_id=%llu effectiveness=%.3f position_fixed=%d fixed_position_deg=%.3f "
+      "position_deg=%.3f failsafe=%d step=%lld detail=%s\n",
+      h.surface().c_str(), fault_type_msg_name(h.active_fault()), static_cast<unsigned long long>(h.fault_command_id()),
+      h.effectiveness(), h.position_fixed() ? 1 : 0, h.fixed_position_rad() * kDegPerRad, h.position_rad() * kDegPerRad,
+      h.failsafe() ? 1 : 0, static_cast<long long>(h.step()), h.detail().c_str());
   std::fflush(stdout);
 }
 
@@ -62,9 +62,11 @@ int send(int domain, double timeout_s, const std::vector<msg::FaultCommand>& com
                                  });
   auto& writer = bus.writer<msg::FaultCommand>(topic::kFaultCommand, profile::kSurfaceKeyedWriter, {});
   for (const auto& c : commands) {
-    if (!writer.write(c)) std::fprintf(stderr, "fcs-fault: writing the fault command for %s failed\n", c.surface().c_str());
+    if (!writer.write(c))
+      std::fprintf(stderr, "fcs-fault: writing the fault command for %s failed\n", c.surface().c_str());
   }
-  const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
+  const auto until =
+      Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
   while (acks.size() < wanted.size() && Clock::now() < until) {
     EventQueue::Event e;
     if (events.pop_until(std::min(until, Clock::now() + 50ms), e)) e();
@@ -81,7 +83,8 @@ int send(int domain, double timeout_s, const std::vector<msg::FaultCommand>& com
                      static_cast<unsigned long long>(id));
         rc = 1;
       } else if (it->second.last_command_refused()) {
-        std::fprintf(stderr, "fcs-fault: %s: actuator_bank refused: %s\n", surface.c_str(), it->second.detail().c_str());
+        std::fprintf(stderr, "fcs-fault: %s: actuator_bank refused: %s\n", surface.c_str(),
+                     it->second.detail().c_str());
         rc = 1;
       } else {
         std::printf("%s: acknowledged: %s\n", surface.c_str(), it->second.detail().c_str());
@@ -98,9 +101,11 @@ int list(int domain, double timeout_s) {
   EventQueue events;
   Bus bus("fcs-fault", domain, events);
   std::map<std::string, msg::SurfaceHealth> health;
-  bus.reader<msg::SurfaceHealth>(topic::kSurfaceHealth, profile::kSurfaceKeyedReader, {}, Dispatch::kQueued,
-                                 [&](const msg::SurfaceHealth& h, const SampleMeta&) { health[h.surface().to_string()] = h; });
-  const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
+  bus.reader<msg::SurfaceHealth>(
+      topic::kSurfaceHealth, profile::kSurfaceKeyedReader, {}, Dispatch::kQueued,
+      [&](const msg::SurfaceHealth& h, const SampleMeta&) { health[h.surface().to_string()] = h; });
+  const auto until =
+      Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
   std::optional<Clock::time_point> settle;
   while (Clock::now() < until && !(settle && Clock::now() > *settle)) {
     EventQueue::Event e;
@@ -129,21 +134,26 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   Options o;
   int domain = 0;
-  auto* inject = app.add_subcommand("inject", "inject a fault on one surface; exits 0 once actuator_bank acknowledges it");
+  auto* inject =
+      app.add_subcommand("inject", "inject a fault on one surface; exits 0 once actuator_bank acknowledges it");
   auto* clear = app.add_subcommand("clear", "clear the faults of a surface (or --all)");
   auto* list_cmd = app.add_subcommand("list", "print each surface's health");
   for (auto* c : {inject, clear, list_cmd}) {
     c->add_option("--domain", domain, "DDS domain id (default: the services config's default_domain_id)");
     c->add_option("--scenario", o.scenario, "scenario YAML giving the surface limits and the services config");
-    c->add_option("--timeout-s", o.timeout_s, "how long to wait for actuator_bank (s; default fault_ack_timeout_s of config/services.yaml)");
+    c->add_option("--timeout-s", o.timeout_s,
+                  "how long to wait for actuator_bank (s; default fault_ack_timeout_s of config/services.yaml)");
   }
   inject->add_option("--surface", o.fault.surface, "surface name")->required();
-  inject->add_option("--type", o.fault.type,
-                     "stuck|hardover|float|loss_of_effectiveness|bias|rate_degradation|deadzone_growth|backlash_growth|oscillation")
+  inject
+      ->add_option("--type", o.fault.type,
+                   "stuck|hardover|float|loss_of_effectiveness|bias|rate_degradation|deadzone_growth|backlash_growth|"
+                   "oscillation")
       ->required();
   inject->add_option("--angle-deg", o.fault.angle_deg, "stuck: angle (deg); default the value at onset");
   inject->add_option("--direction", o.fault.direction, "hardover: latched|upper|lower");
-  inject->add_option("--factor", o.fault.factor, "loss_of_effectiveness: k in [0,1]; rate_degradation: fraction in (0,1]");
+  inject->add_option("--factor", o.fault.factor,
+                     "loss_of_effectiveness: k in [0,1]; rate_degradation: fraction in (0,1]");
   inject->add_option("--bias-deg", o.fault.bias_deg, "bias: b (deg)");
   inject->add_option("--growth-deg", o.fault.growth_deg, "deadzone_growth/backlash_growth: added width (deg)");
   inject->add_option("--amplitude-deg", o.fault.amplitude_deg, "oscillation: amplitude (deg)");

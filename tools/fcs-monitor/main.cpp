@@ -37,8 +37,8 @@
 
 #include "fcs/config/services.hpp"
 #include "fcs/service/bus.hpp"
-#include "fcs/service/service.hpp"
 #include "fcs/service/event_queue.hpp"
+#include "fcs/service/service.hpp"
 #include "fcs/service/topics.hpp"
 
 namespace {
@@ -54,16 +54,26 @@ const auto& kSurfaces = fcs::kSurfaceNames;
 
 const char* fault_name(msg::FaultType f) {
   switch (f) {
-    case msg::FAULT_NONE: return "none";
-    case msg::FAULT_STUCK: return "stuck";
-    case msg::FAULT_HARDOVER: return "hardover";
-    case msg::FAULT_FLOAT: return "float";
-    case msg::FAULT_LOSS_OF_EFFECTIVENESS: return "loss_of_effectiveness";
-    case msg::FAULT_BIAS: return "bias";
-    case msg::FAULT_RATE_DEGRADATION: return "rate_degradation";
-    case msg::FAULT_DEADZONE_GROWTH: return "deadzone_growth";
-    case msg::FAULT_BACKLASH_GROWTH: return "backlash_growth";
-    case msg::FAULT_OSCILLATION: return "oscillation";
+    case msg::FAULT_NONE:
+      return "none";
+    case msg::FAULT_STUCK:
+      return "stuck";
+    case msg::FAULT_HARDOVER:
+      return "hardover";
+    case msg::FAULT_FLOAT:
+      return "float";
+    case msg::FAULT_LOSS_OF_EFFECTIVENESS:
+      return "loss_of_effectiveness";
+    case msg::FAULT_BIAS:
+      return "bias";
+    case msg::FAULT_RATE_DEGRADATION:
+      return "rate_degradation";
+    case msg::FAULT_DEADZONE_GROWTH:
+      return "deadzone_growth";
+    case msg::FAULT_BACKLASH_GROWTH:
+      return "backlash_growth";
+    case msg::FAULT_OSCILLATION:
+      return "oscillation";
   }
   return "invalid";
 }
@@ -103,21 +113,21 @@ struct ServiceView {
 class Monitor {
  public:
   Monitor(int domain, double lease_s, EventQueue& events) : lease_s_(lease_s), bus_("fcs-monitor", domain, events) {
-    auto& status = bus_.reader<msg::ServiceStatus>(
-        topic::kServiceStatus, profile::kStatusReader, {}, Dispatch::kQueued,
-        [this](const msg::ServiceStatus& s, const SampleMeta& m) {
-          ServiceView& v = services_[s.service().to_string()];
-          v.status = s;
-          v.writer = m.publication_handle;
-          v.liveliness_lost = false;
-          v.last_received = m.received;
-        });
+    auto& status = bus_.reader<msg::ServiceStatus>(topic::kServiceStatus, profile::kStatusReader, {}, Dispatch::kQueued,
+                                                   [this](const msg::ServiceStatus& s, const SampleMeta& m) {
+                                                     ServiceView& v = services_[s.service().to_string()];
+                                                     v.status = s;
+                                                     v.writer = m.publication_handle;
+                                                     v.liveliness_lost = false;
+                                                     v.last_received = m.received;
+                                                   });
     status.on_liveliness_changed([this](const InstanceHandle& h, bool alive) {
       for (auto& [name, v] : services_)
         if (v.writer == h) v.liveliness_lost = !alive;
     });
-    bus_.reader<msg::SurfaceHealth>(topic::kSurfaceHealth, profile::kSurfaceKeyedReader, {}, Dispatch::kQueued,
-                                    [this](const msg::SurfaceHealth& h, const SampleMeta&) { health_[h.surface().to_string()] = h; });
+    bus_.reader<msg::SurfaceHealth>(
+        topic::kSurfaceHealth, profile::kSurfaceKeyedReader, {}, Dispatch::kQueued,
+        [this](const msg::SurfaceHealth& h, const SampleMeta&) { health_[h.surface().to_string()] = h; });
     const char* loop = profile::loop_reader(Mode::kLockstep);  // no deadline: the monitor never complains
     bus_.reader<msg::SurfaceCommand>(topic::kSurfaceCommand, loop, {}, Dispatch::kQueued,
                                      [this](const msg::SurfaceCommand& c, const SampleMeta& m) {
@@ -132,7 +142,8 @@ class Monitor {
                                     [this](const msg::AircraftState& a, const SampleMeta&) {
                                       aircraft_step_ = a.step();
                                       state_publish_ns_[a.step()] = a.publish_time_ns();
-                                      while (state_publish_ns_.size() > 64) state_publish_ns_.erase(state_publish_ns_.begin());
+                                      while (state_publish_ns_.size() > 64)
+                                        state_publish_ns_.erase(state_publish_ns_.begin());
                                     });
   }
   ~Monitor() { bus_.shutdown(); }
@@ -150,7 +161,8 @@ class Monitor {
     bool first = true;
     for (const std::string& name : service_names()) {
       const ServiceView& v = services_[name];
-      o << (first ? "\n" : ",\n") << "    " << json_string(name) << ": {\"alive\": " << (alive(v, now) ? "true" : "false");
+      o << (first ? "\n" : ",\n") << "    " << json_string(name)
+        << ": {\"alive\": " << (alive(v, now) ? "true" : "false");
       first = false;
       if (!v.status) {
         o << ", \"state\": \"UNKNOWN\"}";
@@ -191,8 +203,8 @@ class Monitor {
   std::string table(Clock::time_point now) {
     std::ostringstream o;
     char line[256];
-    std::snprintf(line, sizeof line, "%-14s %-5s %-9s %-9s %9s %9s %10s %12s %12s\n", "SERVICE", "ALIVE", "STATE", "MODE",
-                  "DL_MISS", "REJECTED", "LAST_STEP", "PROC_MEAN_US", "PROC_MAX_US");
+    std::snprintf(line, sizeof line, "%-14s %-5s %-9s %-9s %9s %9s %10s %12s %12s\n", "SERVICE", "ALIVE", "STATE",
+                  "MODE", "DL_MISS", "REJECTED", "LAST_STEP", "PROC_MEAN_US", "PROC_MAX_US");
     o << line;
     for (const std::string& name : service_names()) {
       const ServiceView& v = services_[name];
@@ -298,12 +310,13 @@ int main(int argc, char** argv) {
     Monitor monitor(domain, kStatusLeaseS, events);
     const auto start = Clock::now();
     if (once) {
-      pump(events, start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(config.monitor.discovery_s)));
+      pump(events, start + std::chrono::duration_cast<Clock::duration>(
+                               std::chrono::duration<double>(config.monitor.discovery_s)));
       const auto now = Clock::now();
       std::cout << (as_json ? monitor.json(now) : monitor.table(now)) << std::flush;
     } else {
-      const auto period =
-          std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(config.monitor.refresh_period_ms / 1e3));
+      const auto period = std::chrono::duration_cast<Clock::duration>(
+          std::chrono::duration<double>(config.monitor.refresh_period_ms / 1e3));
       const bool tty = ::isatty(STDOUT_FILENO) == 1;
       auto next = start;
       while (!g_stop.load()) {

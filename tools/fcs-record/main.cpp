@@ -10,11 +10,11 @@
 // TopicDataType, no decode/re-encode), with log time = reception time and publish time = the
 // DDS source timestamp (both ns since the Unix epoch), sequence = the publisher's sequence number.
 //
-// Readers: reliable, keep-all, room for 60 s of 1 kHz samples (1000 per instance of a keyed topic); loop topics volatile, the keyed
-// state topics transient-local (so a fault commanded before the recorder started is recorded).
-// One thread takes from every reader through a WaitSet and writes the file, every --batch-ms (the
-// DDS receive threads only queue; batching spares the loop's CPUs a wake-up per sample). Loop samples DDS reports lost or rejected, gaps in a publisher's sequence
-// numbers, and the samples it wrote before the recorder matched it (its first sequence number is
+// Readers: reliable, keep-all, room for 60 s of 1 kHz samples (1000 per instance of a keyed topic); loop topics
+// volatile, the keyed state topics transient-local (so a fault commanded before the recorder started is recorded). One
+// thread takes from every reader through a WaitSet and writes the file, every --batch-ms (the DDS receive threads only
+// queue; batching spares the loop's CPUs a wake-up per sample). Loop samples DDS reports lost or rejected, gaps in a
+// publisher's sequence numbers, and the samples it wrote before the recorder matched it (its first sequence number is
 // not 1) are counted per topic and reported at the end (and in --stats-json). Services started
 // with --await-recorder (deploy/launch.sh --record) wait for this recorder before step 0, so none
 // are missed; without it, start the recorder first and expect the first steps may be missed.
@@ -68,7 +68,8 @@ extern "C" void on_signal(int) { g_stop.store(true); }
 
 std::uint64_t wall_ns() {
   return static_cast<std::uint64_t>(
-      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count());
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+          .count());
 }
 
 std::uint64_t time_ns(const eprosima::fastrtps::rtps::Time_t& t) {
@@ -107,13 +108,16 @@ class Recorder {
   Recorder(int domain, const std::vector<const TopicInfo*>& topics) {
     auto* factory = dds::DomainParticipantFactory::get_instance();
     dds::DomainParticipantQos pqos;
-    if (factory->get_participant_qos_from_profile(fcs::service::profile::kParticipant, pqos) != ReturnCode_t::RETCODE_OK)
+    if (factory->get_participant_qos_from_profile(fcs::service::profile::kParticipant, pqos) !=
+        ReturnCode_t::RETCODE_OK)
       throw std::runtime_error(std::string("QoS profile ") + fcs::service::profile::kParticipant + " is missing");
-    pqos.name(std::string(fcs::service::name::kRecorder).c_str());  // the services' --await-recorder waits for this name
+    pqos.name(
+        std::string(fcs::service::name::kRecorder).c_str());  // the services' --await-recorder waits for this name
     fcs::recording::enlarge_receive_buffers(pqos);
     fcs::service::register_idl_type_objects();  // before the participant (see bus.hpp)
     participant_ = factory->create_participant(static_cast<dds::DomainId_t>(domain), pqos);
-    if (participant_ == nullptr) throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(domain));
+    if (participant_ == nullptr)
+      throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(domain));
     subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
     if (subscriber_ == nullptr) throw std::runtime_error("cannot create a DDS subscriber");
     fcs::recording::register_type_objects();
@@ -227,7 +231,8 @@ class Recorder {
       dds::SampleLostStatus lost;
       if (r->reader->get_sample_lost_status(lost) == ReturnCode_t::RETCODE_OK) r->lost = lost.total_count;
       dds::SampleRejectedStatus rejected;
-      if (r->reader->get_sample_rejected_status(rejected) == ReturnCode_t::RETCODE_OK) r->rejected = rejected.total_count;
+      if (r->reader->get_sample_rejected_status(rejected) == ReturnCode_t::RETCODE_OK)
+        r->rejected = rejected.total_count;
     }
   }
 
@@ -258,9 +263,12 @@ class Recorder {
 
 std::string human_bytes(double b) {
   char buf[32];
-  if (b >= 1e9) std::snprintf(buf, sizeof buf, "%.2f GB", b / 1e9);
-  else if (b >= 1e6) std::snprintf(buf, sizeof buf, "%.2f MB", b / 1e6);
-  else std::snprintf(buf, sizeof buf, "%.1f kB", b / 1e3);
+  if (b >= 1e9)
+    std::snprintf(buf, sizeof buf, "%.2f GB", b / 1e9);
+  else if (b >= 1e6)
+    std::snprintf(buf, sizeof buf, "%.2f MB", b / 1e6);
+  else
+    std::snprintf(buf, sizeof buf, "%.1f kB", b / 1e3);
   return buf;
 }
 
@@ -309,7 +317,8 @@ void add_options(CLI::App& app, Options& o) {
   app.add_option("--chunk-interval-s", o.chunk_interval_s, "and at least this often (bounds what SIGKILL loses)")
       ->check(CLI::PositiveNumber);
   app.add_option("--services-config", o.services_config, "services config (names the QoS profile file)");
-  app.add_option("--stats-json", o.stats_json, "write per-topic counts (messages, lost, rejected, gaps) here at the end");
+  app.add_option("--stats-json", o.stats_json,
+                 "write per-topic counts (messages, lost, rejected, gaps) here at the end");
   app.add_option("--batch-ms", o.batch_ms, "take the samples every this many ms (0: as each arrives)")
       ->check(CLI::Range(0.0, 1000.0))
       ->capture_default_str();

@@ -108,15 +108,18 @@ class Participant : public dds::DataReaderListener {
       : name_(name), mode_(mode), compare_(compare), compare_mutex_(compare_mutex), compare_changed_(compare_changed) {
     auto* factory = dds::DomainParticipantFactory::get_instance();
     dds::DomainParticipantQos pqos;
-    if (factory->get_participant_qos_from_profile(fcs::service::profile::kParticipant, pqos) != ReturnCode_t::RETCODE_OK)
+    if (factory->get_participant_qos_from_profile(fcs::service::profile::kParticipant, pqos) !=
+        ReturnCode_t::RETCODE_OK)
       throw std::runtime_error(std::string("QoS profile ") + fcs::service::profile::kParticipant + " is missing");
     pqos.name(name);
     fcs::service::register_idl_type_objects();  // before the participant (see bus.hpp)
     participant_ = factory->create_participant(static_cast<dds::DomainId_t>(domain), pqos);
-    if (participant_ == nullptr) throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(domain));
+    if (participant_ == nullptr)
+      throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(domain));
     publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
     subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
-    if (publisher_ == nullptr || subscriber_ == nullptr) throw std::runtime_error("cannot create a publisher/subscriber");
+    if (publisher_ == nullptr || subscriber_ == nullptr)
+      throw std::runtime_error("cannot create a publisher/subscriber");
   }
 
   ~Participant() override {
@@ -242,17 +245,20 @@ void add_options(CLI::App& app, Options& o) {
   app.add_option("--domain", o.domain, "DDS domain id (default: default_domain_id of the services config)")
       ->check(CLI::Range(0, 232));
   app.add_option("--rate", o.rate, "replay speed: 1 = recorded timing, 2 = twice as fast")->check(CLI::PositiveNumber);
-  app.add_option("--topics", o.topic_list, "comma-separated topics to replay (default: every recorded topic not "
-                                           "published by a --live service)");
+  app.add_option("--topics", o.topic_list,
+                 "comma-separated topics to replay (default: every recorded topic not "
+                 "published by a --live service)");
   app.add_option("--start-s", o.start_s, "replay from this many seconds after the recording's first message")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--end-s", o.end_s, "and up to this many (default: the end)")->check(CLI::NonNegativeNumber);
-  app.add_option("--live", o.live_list, "services running live against the replay (e.g. allocator): their topics are "
-                                        "not replayed, fcs-replay reads their outputs as the missing services would");
+  app.add_option("--live", o.live_list,
+                 "services running live against the replay (e.g. allocator): their topics are "
+                 "not replayed, fcs-replay reads their outputs as the missing services would");
   app.add_flag("--compare", o.compare, "check the --live services' outputs against the recorded ones, step by step");
   app.add_option("--mode", o.mode_name, "the live services' mode (which QoS profiles and readers they have)")
       ->check(CLI::IsMember({"lockstep", "realtime"}));
-  app.add_option("--settle-s", o.settle_s, "--compare: wait this long after the last sample for outputs still on the way")
+  app.add_option("--settle-s", o.settle_s,
+                 "--compare: wait this long after the last sample for outputs still on the way")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--services-config", o.services_config, "services config (QoS profile file, match_timeout_s)");
   app.add_flag("-q,--quiet", o.quiet, "no progress line");

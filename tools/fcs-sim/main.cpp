@@ -1,5 +1,6 @@
 // fcs-sim: the whole closed loop in one process.
-//   scenario.yaml -> ClosedLoop (guidance -> controller -> allocator -> actuator_bank -> plant) -> trace.csv, metrics.json
+//   scenario.yaml -> ClosedLoop (guidance -> controller -> allocator -> actuator_bank -> plant) -> trace.csv,
+//   metrics.json
 #include "fcs/closed_loop.hpp"
 #include "fcs/config/loader.hpp"
 #include "fcs/io/metrics_json.hpp"

@@ -19,13 +19,18 @@ std::string joined(const std::vector<double>& v, std::size_t from, std::size_t t
 
 std::string text_of(const Key& k, const detail::Value& v, const std::string& where) {
   switch (k.type) {
-    case Type::kNumber: return detail::shortest(v.number);
-    case Type::kInteger: return std::to_string(v.integer);
-    case Type::kBool: return v.flag ? "true" : "false";
+    case Type::kNumber:
+      return detail::shortest(v.number);
+    case Type::kInteger:
+      return std::to_string(v.integer);
+    case Type::kBool:
+      return v.flag ? "true" : "false";
     case Type::kString:
     case Type::kEnum:
-    case Type::kPreset: return v.text;
-    case Type::kVector: return joined(v.numbers, 0, v.numbers.size());
+    case Type::kPreset:
+      return v.text;
+    case Type::kVector:
+      return joined(v.numbers, 0, v.numbers.size());
     case Type::kMatrix: {
       std::string out;
       for (std::size_t r = 0; r < k.rows; ++r) {
@@ -34,7 +39,8 @@ std::string text_of(const Key& k, const detail::Value& v, const std::string& whe
       return out;
     }
     case Type::kSection:
-    case Type::kNamedSections: throw ConfigError(where + " is a section: ask for one of its keys");
+    case Type::kNamedSections:
+      throw ConfigError(where + " is a section: ask for one of its keys");
     case Type::kList:
       throw ConfigError(where + " is a list of " + std::to_string(v.count) + " entries: ask for " + k.path +
                         "[<i>].<key>");
@@ -46,12 +52,24 @@ std::string text_of(const Key& k, const detail::Value& v, const std::string& whe
 
 void check_file(FileKind kind, const std::string& path) {
   switch (kind) {
-    case FileKind::kServices: load_services_config(path); return;
-    case FileKind::kScenario: load_scenario(path); return;
-    case FileKind::kAircraft: load_aircraft(path); return;
-    case FileKind::kActuator: load_actuator_preset(path); return;
-    case FileKind::kAllocator: load_allocator(path); return;
-    case FileKind::kController: load_controller(path); return;
+    case FileKind::kServices:
+      load_services_config(path);
+      return;
+    case FileKind::kScenario:
+      load_scenario(path);
+      return;
+    case FileKind::kAircraft:
+      load_aircraft(path);
+      return;
+    case FileKind::kActuator:
+      load_actuator_preset(path);
+      return;
+    case FileKind::kAllocator:
+      load_allocator(path);
+      return;
+    case FileKind::kController:
+      load_controller(path);
+      return;
   }
 }
 

@@ -39,8 +39,8 @@ std::string preset_path(const Values& v, const std::string& key, const std::stri
     if (e.path().extension() == ".yaml") names.push_back(e.path().stem().string());
   }
   std::sort(names.begin(), names.end());
-  v.doc().fail_msg(key, "unknown " + kind + " preset '" + name + "' (no file " + file.string() + "; known: " +
-                            (names.empty() ? "none" : Doc::comma_list(names)) + ")");
+  v.doc().fail_msg(key, "unknown " + kind + " preset '" + name + "' (no file " + file.string() +
+                            "; known: " + (names.empty() ? "none" : Doc::comma_list(names)) + ")");
 }
 
 SurfaceLimits surface_limits(const Values& v, const std::string& pre) {
@@ -146,12 +146,19 @@ FaultSpec fault_spec(const Values& v, const std::string& pre) {
                                     : HardoverDirection::kLatched;
       break;
     }
-    case FaultType::kFloat: break;
+    case FaultType::kFloat:
+      break;
     case FaultType::kLossOfEffectiveness:
-    case FaultType::kRateDegradation: s.factor = v.number(pre + ".factor"); break;
-    case FaultType::kBias: s.bias_rad = v.number(pre + ".bias_deg") * kRadPerDeg; break;
+    case FaultType::kRateDegradation:
+      s.factor = v.number(pre + ".factor");
+      break;
+    case FaultType::kBias:
+      s.bias_rad = v.number(pre + ".bias_deg") * kRadPerDeg;
+      break;
     case FaultType::kDeadzoneGrowth:
-    case FaultType::kBacklashGrowth: s.growth_rad = v.number(pre + ".growth_deg") * kRadPerDeg; break;
+    case FaultType::kBacklashGrowth:
+      s.growth_rad = v.number(pre + ".growth_deg") * kRadPerDeg;
+      break;
     case FaultType::kOscillation:
       s.amplitude_rad = v.number(pre + ".amplitude_deg") * kRadPerDeg;
       s.frequency_hz = v.number(pre + ".frequency_hz");

@@ -53,17 +53,28 @@ std::string cell(std::string s) {
 
 std::string type_text(const Key& k) {
   switch (k.type) {
-    case Type::kNumber: return "number";
-    case Type::kInteger: return "whole number";
-    case Type::kBool: return "true or false";
-    case Type::kString: return "string";
-    case Type::kEnum: return "one of " + codes(k.values, ", ");
-    case Type::kPreset: return "preset name in config/" + k.noun + "/";
-    case Type::kVector: return "list of " + std::to_string(k.cols) + " numbers";
-    case Type::kMatrix: return std::to_string(k.rows) + "x" + std::to_string(k.cols) + " matrix (list of rows)";
-    case Type::kSection: return "section";
-    case Type::kNamedSections: return "section per " + k.noun + ": " + codes(k.values, ", ");
-    case Type::kList: return "list of sections";
+    case Type::kNumber:
+      return "number";
+    case Type::kInteger:
+      return "whole number";
+    case Type::kBool:
+      return "true or false";
+    case Type::kString:
+      return "string";
+    case Type::kEnum:
+      return "one of " + codes(k.values, ", ");
+    case Type::kPreset:
+      return "preset name in config/" + k.noun + "/";
+    case Type::kVector:
+      return "list of " + std::to_string(k.cols) + " numbers";
+    case Type::kMatrix:
+      return std::to_string(k.rows) + "x" + std::to_string(k.cols) + " matrix (list of rows)";
+    case Type::kSection:
+      return "section";
+    case Type::kNamedSections:
+      return "section per " + k.noun + ": " + codes(k.values, ", ");
+    case Type::kList:
+      return "list of sections";
   }
   return "";
 }
@@ -84,8 +95,8 @@ std::string presence_text(const Key& k) {
   if (!k.when_key.empty()) when = "if " + code(k.when_key) + " is " + codes(k.when_values, " or ") + ": ";
   if (k.required) {
     const std::string parent = parent_path(k.path);
-    const std::string absent = k.default_value.empty() ? "" : " (" + code(k.default_value) + " when " + code(parent) +
-                                                                  " is absent)";
+    const std::string absent =
+        k.default_value.empty() ? "" : " (" + code(k.default_value) + " when " + code(parent) + " is absent)";
     return when + "required" + absent;
   }
   return when + "optional" + (k.default_value.empty() ? "" : ", default " + code(k.default_value));

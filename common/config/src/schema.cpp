@@ -69,37 +69,60 @@ std::vector<std::string> surface_names() { return {kSurfaceNames.begin(), kSurfa
 
 std::vector<Key> services_top_keys() {
   return {
-      text("qos_profiles_file").means("the Fast DDS QoS profile XML (reliability, history, deadlines, the liveliness "
-                                      "lease), relative to this file; FASTRTPS_DEFAULT_PROFILES_FILE overrides it"),
-      whole("default_domain_id", 0, 232).means("DDS domain id when --domain is not given (the RTPS port mapping runs "
-                                               "out above 232)"),
-      number("status_period_ms", "ms").greater(0).means("service_status publishing period; it also asserts "
-                                                        "liveliness (the lease is in the QoS XML)"),
-      number("match_timeout_s", "s").greater(0).means("startup: every endpoint matched and every service READY "
-                                                      "within this"),
-      number("lockstep_step_timeout_ms", "ms").greater(0).means("lockstep: a step not complete by then is a stall "
-                                                                "(the plant exits 3)"),
-      number("finish_timeout_ms", "ms").greater(0).means("plant: how long to wait for every service to answer "
-                                                         "FINISHED"),
-      number("final_status_ack_timeout_ms", "ms").greater(0).means("a service's last status: how long to wait for "
-                                                                   "the others to acknowledge it"),
-      number("failsafe_hold_ms", "ms").at_least(0).means("actuator_bank: hold the last command this long after a "
-                                                         "missed surface_command deadline, then slew to the "
-                                                         "fail-safe positions"),
-      number("fault_ack_timeout_s", "s").greater(0).means("fcs-fault: how long to wait for actuator_bank's "
-                                                          "acknowledgement"),
-      whole("rejection_log_limit", 0).means("per topic and reason: rejected samples are logged one by one up to "
-                                            "this many, then only counted"),
-      whole("input_gap_log_limit", 0).means("realtime, per input topic: gaps (a deadline missed, then the return) "
-                                            "are logged one by one up to this many, then only counted"),
-      number("silence_confirm_ms", "ms").at_least(0).means("a peer's service_status lease lapsed: it is declared "
-                                                           "silent only if not back within this"),
-      number("surface_state_hold_after_ms", "ms").at_least(0).means("allocator, realtime: surface_state missing "
-                                                                    "this long (actuator_bank lost, not late) -> "
-                                                                    "repeat the command the surfaces last answered"),
-      whole("realtime_fifo_priority", 0, 99).means("realtime mode: every thread of a service runs SCHED_FIFO at "
-                                                   "this priority (0: the normal scheduler); needs root or "
-                                                   "CAP_SYS_NICE, else the service says so and runs normally"),
+      text("qos_profiles_file")
+          .means("the Fast DDS QoS profile XML (reliability, history, deadlines, the liveliness "
+                 "lease), relative to this file; FASTRTPS_DEFAULT_PROFILES_FILE overrides it"),
+      whole("default_domain_id", 0, 232)
+          .means("DDS domain id when --domain is not given (the RTPS port mapping runs "
+                 "out above 232)"),
+      number("status_period_ms", "ms")
+          .greater(0)
+          .means("service_status publishing period; it also asserts "
+                 "liveliness (the lease is in the QoS XML)"),
+      number("match_timeout_s", "s")
+          .greater(0)
+          .means("startup: every endpoint matched and every service READY "
+                 "within this"),
+      number("lockstep_step_timeout_ms", "ms")
+          .greater(0)
+          .means("lockstep: a step not complete by then is a stall "
+                 "(the plant exits 3)"),
+      number("finish_timeout_ms", "ms")
+          .greater(0)
+          .means("plant: how long to wait for every service to answer "
+                 "FINISHED"),
+      number("final_status_ack_timeout_ms", "ms")
+          .greater(0)
+          .means("a service's last status: how long to wait for "
+                 "the others to acknowledge it"),
+      number("failsafe_hold_ms", "ms")
+          .at_least(0)
+          .means("actuator_bank: hold the last command this long after a "
+                 "missed surface_command deadline, then slew to the "
+                 "fail-safe positions"),
+      number("fault_ack_timeout_s", "s")
+          .greater(0)
+          .means("fcs-fault: how long to wait for actuator_bank's "
+                 "acknowledgement"),
+      whole("rejection_log_limit", 0)
+          .means("per topic and reason: rejected samples are logged one by one up to "
+                 "this many, then only counted"),
+      whole("input_gap_log_limit", 0)
+          .means("realtime, per input topic: gaps (a deadline missed, then the return) "
+                 "are logged one by one up to this many, then only counted"),
+      number("silence_confirm_ms", "ms")
+          .at_least(0)
+          .means("a peer's service_status lease lapsed: it is declared "
+                 "silent only if not back within this"),
+      number("surface_state_hold_after_ms", "ms")
+          .at_least(0)
+          .means("allocator, realtime: surface_state missing "
+                 "this long (actuator_bank lost, not late) -> "
+                 "repeat the command the surfaces last answered"),
+      whole("realtime_fifo_priority", 0, 99)
+          .means("realtime mode: every thread of a service runs SCHED_FIFO at "
+                 "this priority (0: the normal scheduler); needs root or "
+                 "CAP_SYS_NICE, else the service says so and runs normally"),
   };
 }
 
@@ -108,42 +131,57 @@ std::vector<Key> services_section_keys() {
       section("sample_limits").means("a loop sample beyond these is rejected as out of range"),
       number("sample_limits.angle_abs_max_rad", "rad").greater(0).means("alpha, beta, alpha_ref, beta_ref, u, gamma"),
       number("sample_limits.rate_abs_max_rad_s", "rad/s").greater(0).means("p, q, r, p_ref"),
-      number("sample_limits.angular_acceleration_abs_max_rad_s2", "rad/s^2").greater(0).means("v, v_L, v_N, "
-                                                                                              "v_Delta"),
+      number("sample_limits.angular_acceleration_abs_max_rad_s2", "rad/s^2")
+          .greater(0)
+          .means("v, v_L, v_N, "
+                 "v_Delta"),
       section("controller").means("fcs-controller and its hot standby (deploy/launch.sh --standby-controller)"),
-      whole("controller.ownership_strength_primary", 1).means("the primary's ownership strength on "
-                                                              "fcs/virtual_command (EXCLUSIVE: readers take the "
-                                                              "live writer of the highest strength); >= 1, so that "
-                                                              "a writer left at the DDS default 0 outranks neither"),
+      whole("controller.ownership_strength_primary", 1)
+          .means("the primary's ownership strength on "
+                 "fcs/virtual_command (EXCLUSIVE: readers take the "
+                 "live writer of the highest strength); >= 1, so that "
+                 "a writer left at the DDS default 0 outranks neither"),
       whole("controller.ownership_strength_standby", 1).means("the hot standby's ownership strength"),
       whole("controller.weight_log_period_steps", 1, kMaxInteger, "steps")
           .means("both instances log ||W_hat|| and v at every step that is a multiple of this (the shadow check)"),
       section("launch").means("deploy/launch.sh's own timing (it asks `fcs-config get services` for these)"),
-      number("launch.exit_timeout_s", "s").greater(0).means("after the plant exits, how long the others get to "
-                                                            "exit on their own"),
+      number("launch.exit_timeout_s", "s")
+          .greater(0)
+          .means("after the plant exits, how long the others get to "
+                 "exit on their own"),
       number("launch.stop_timeout_s", "s").greater(0).means("after SIGTERM, how long before SIGKILL"),
       section("monitor").optional().means("fcs-monitor's timing"),
-      number("monitor.discovery_s", "s").greater(0).defaults_to("3").means("--once: how long to listen before "
-                                                                          "printing the snapshot"),
-      number("monitor.refresh_period_ms", "ms").greater(0).defaults_to("500").means("live table: time between "
-                                                                                   "redraws"),
+      number("monitor.discovery_s", "s")
+          .greater(0)
+          .defaults_to("3")
+          .means("--once: how long to listen before "
+                 "printing the snapshot"),
+      number("monitor.refresh_period_ms", "ms")
+          .greater(0)
+          .defaults_to("500")
+          .means("live table: time between "
+                 "redraws"),
   };
 }
 
 FileSchema services_schema() {
-  FileSchema s{FileKind::kServices, "services", "config/services.yaml",
+  FileSchema s{FileKind::kServices,
+               "services",
+               "config/services.yaml",
                "The distributed run's timing and validation choices, read by every service and by "
                "deploy/launch.sh (`launch.*`, through `fcs-config get services`). The QoS itself is the XML file "
                "it names.",
-               services_top_keys(), {}};
+               services_top_keys(),
+               {}};
   for (Key& k : services_section_keys()) s.keys.push_back(std::move(k));
   s.rules = {
       {"qos_profiles_file", "names an existing regular file (relative to the services file)"},
       {"controller.ownership_strength_primary",
        "greater than `controller.ownership_strength_standby`, or the standby's commands would outrank the "
        "primary's"},
-      {"launch.stop_timeout_s", "longer than `final_status_ack_timeout_ms`, or services are killed while saying "
-                                "goodbye"},
+      {"launch.stop_timeout_s",
+       "longer than `final_status_ack_timeout_ms`, or services are killed while saying "
+       "goodbye"},
   };
   return s;
 }
@@ -157,9 +195,10 @@ std::vector<Key> scenario_top_keys() {
       preset("aircraft", "aircraft").means("the aircraft model, `config/aircraft/<name>.yaml`"),
       preset("actuator", "actuators").means("the actuator preset, `config/actuators/<name>.yaml`"),
       preset("allocator", "allocators").means("the control allocator, `config/allocators/<name>.yaml`"),
-      flag("reconfiguration").means("the allocator flies around known faults (surface_health): a surface's "
-                                    "column of Z is scaled by its effectiveness, a stuck or hard-over one is "
-                                    "fixed at its position"),
+      flag("reconfiguration")
+          .means("the allocator flies around known faults (surface_health): a surface's "
+                 "column of Z is scaled by its effectiveness, a stuck or hard-over one is "
+                 "fixed at its position"),
       preset("controller", "controllers").means("the controller, `config/controllers/<name>.yaml`"),
       number("duration_s", "s").greater(0).means("length of the run"),
       number("step_s", "s").greater(0).means("the loop's time step dt"),
@@ -198,18 +237,25 @@ std::vector<Key> scenario_fault_keys() {
       text("faults[].id").optional().means("echoed on surface_health; absent: `<file>:faults[<i>]`"),
       number("faults[].at_s", "s").at_least(0).means("when the fault starts"),
       number("faults[].duration_s", "s").at_least(0).optional("0").means("how long it lasts (0: to the end)"),
-      number("faults[].angle_deg", "deg").optional().when("type", {"stuck"}).means("stuck at this angle; absent: "
-                                                                                   "at its position at onset"),
-      choice("faults[].direction", {"latched", "upper", "lower"}).optional("latched").when("type", {"hardover"})
+      number("faults[].angle_deg", "deg")
+          .optional()
+          .when("type", {"stuck"})
+          .means("stuck at this angle; absent: "
+                 "at its position at onset"),
+      choice("faults[].direction", {"latched", "upper", "lower"})
+          .optional("latched")
+          .when("type", {"hardover"})
           .means("the limit it runs to (latched: the side of the command at onset)"),
-      number("faults[].factor").when("type", {"loss_of_effectiveness", "rate_degradation"})
+      number("faults[].factor")
+          .when("type", {"loss_of_effectiveness", "rate_degradation"})
           .means("loss_of_effectiveness: the remaining effectiveness k; rate_degradation: the fraction of the rate "
                  "limit left"),
       number("faults[].bias_deg", "deg").when("type", {"bias"}).means("added to the surface's deflection"),
       number("faults[].growth_deg", "deg").when("type", growth).means("added width of the dead zone or backlash"),
       number("faults[].amplitude_deg", "deg").when("type", {"oscillation"}).means("amplitude of the oscillation"),
       number("faults[].frequency_hz", "Hz").greater(0).when("type", {"oscillation"}).means("its frequency"),
-      choice("faults[].mode", {"liquid", "solid"}).when("type", {"oscillation"})
+      choice("faults[].mode", {"liquid", "solid"})
+          .when("type", {"oscillation"})
           .means("liquid: added to the deflection; solid: replaces it"),
   };
 }
@@ -232,10 +278,13 @@ std::vector<Rule> scenario_rules() {
 }
 
 FileSchema scenario_schema() {
-  FileSchema s{FileKind::kScenario, "scenario", "config/scenarios/*.yaml",
+  FileSchema s{FileKind::kScenario,
+               "scenario",
+               "config/scenarios/*.yaml",
                "One run: the presets it combines (each resolved as `<scenario dir>/../<kind>/<name>.yaml`), "
                "its timing, initial state, reference and scheduled faults.",
-               scenario_top_keys(), scenario_rules()};
+               scenario_top_keys(),
+               scenario_rules()};
   for (Key& k : scenario_reference_keys()) s.keys.push_back(std::move(k));
   for (Key& k : scenario_fault_keys()) s.keys.push_back(std::move(k));
   return s;
@@ -245,28 +294,34 @@ FileSchema scenario_schema() {
 
 FileSchema aircraft_schema() {
   const std::string each = "surfaces.<surface>";
-  return {FileKind::kAircraft, "aircraft", "config/aircraft/*.yaml",
+  return {FileKind::kAircraft,
+          "aircraft",
+          "config/aircraft/*.yaml",
           "The linearised model x_dot = M x + Z_gamma gamma + f_delta(x) + Z_gamma d(x, gamma, t), x = [alpha, "
           "beta, p, q, r], and the surfaces' limits (paper eq. 45-49).",
           {
               text("name").optional().means("the model's name"),
               text("description").optional().means("free text"),
               matrix("M_si", kStates, kStates, "SI").means("state matrix M (eq. 47), x in rad and rad/s"),
-              matrix("Z_gamma_si", kStates, kSurfaces, "SI").means("control effectiveness Z_gamma (eq. 47), gamma "
-                                                                   "in rad"),
+              matrix("Z_gamma_si", kStates, kSurfaces, "SI")
+                  .means("control effectiveness Z_gamma (eq. 47), gamma "
+                         "in rad"),
               named("surfaces", "surface", surface_names()).means("one entry per surface (eq. 46)"),
               number(each + ".position_min_deg", "deg").means("lower position limit"),
               number(each + ".position_max_deg", "deg").means("upper position limit"),
               number(each + ".rate_limit_deg_s", "deg/s").greater(0).means("rate limit"),
-              number(each + ".failsafe_position_deg", "deg").means("where actuator_bank slews the surface when "
-                                                                   "commands stop"),
-              section("uncertainty_f_delta").means("f_delta(x) = gain [0, sin^2 beta, sin alpha cos p, cos^2 q, "
-                                                   "yaw_factor sin^2(q r)] (eq. 49)"),
+              number(each + ".failsafe_position_deg", "deg")
+                  .means("where actuator_bank slews the surface when "
+                         "commands stop"),
+              section("uncertainty_f_delta")
+                  .means("f_delta(x) = gain [0, sin^2 beta, sin alpha cos p, cos^2 q, "
+                         "yaw_factor sin^2(q r)] (eq. 49)"),
               flag("uncertainty_f_delta.enabled").means("whether the plant adds f_delta"),
               number("uncertainty_f_delta.gain").means("gain of f_delta"),
               number("uncertainty_f_delta.yaw_factor").means("factor of the yaw-rate row"),
-              section("disturbance_d").means("d = gain_rad [w0 sin t, w1 cos alpha, w2 sin^2 t, w3 cos^2 t, w4 0] "
-                                             "per surface (eq. 49)"),
+              section("disturbance_d")
+                  .means("d = gain_rad [w0 sin t, w1 cos alpha, w2 sin^2 t, w3 cos^2 t, w4 0] "
+                         "per surface (eq. 49)"),
               flag("disturbance_d.enabled").means("whether the plant adds d"),
               number("disturbance_d.gain_rad", "rad").means("gain of d"),
               numbers("disturbance_d.weights", kSurfaces).means("w, one per surface"),
@@ -276,7 +331,9 @@ FileSchema aircraft_schema() {
 }
 
 FileSchema actuator_schema() {
-  return {FileKind::kActuator, "actuator", "config/actuators/*.yaml",
+  return {FileKind::kActuator,
+          "actuator",
+          "config/actuators/*.yaml",
           "The actuators' input nonlinearity gamma = phi(u) (eq. 6-10) and lag, the same for every surface.",
           {
               text("description").optional().means("free text"),
@@ -284,13 +341,17 @@ FileSchema actuator_schema() {
               number("slope", "").greater(0).means("phi (eq. 6)"),
               number("lag_time_constant_s", "s").at_least(0).means("first-order lag (0: none)"),
               number("dead_zone_right_rad", "rad").greater(0).when("nonlinearity", {"dead_zone"}).means("z_r (eq. 7)"),
-              number("dead_zone_left_rad", "rad").greater(0).when("nonlinearity", {"dead_zone"})
+              number("dead_zone_left_rad", "rad")
+                  .greater(0)
+                  .when("nonlinearity", {"dead_zone"})
                   .means("z_l (eq. 7): the band is (-z_l, z_r)"),
               number("backlash_right_rad", "rad").greater(0).when("nonlinearity", {"backlash"}).means("Z_r (eq. 10)"),
-              number("backlash_left_rad", "rad").bound(Op::kLess, 0, "Z_l < 0, eq. 10").when("nonlinearity",
-                                                                                           {"backlash"})
+              number("backlash_left_rad", "rad")
+                  .bound(Op::kLess, 0, "Z_l < 0, eq. 10")
+                  .when("nonlinearity", {"backlash"})
                   .means("Z_l (eq. 10)"),
-              number("backlash_initial_output_rad", "rad").when("nonlinearity", {"backlash"})
+              number("backlash_initial_output_rad", "rad")
+                  .when("nonlinearity", {"backlash"})
                   .means("the backlash's output at t = 0"),
           },
           {}};
@@ -298,19 +359,27 @@ FileSchema actuator_schema() {
 
 FileSchema allocator_schema() {
   const std::vector<std::string> wls = {"wls"};
-  return {FileKind::kAllocator, "allocator", "config/allocators/*.yaml",
+  return {FileKind::kAllocator,
+          "allocator",
+          "config/allocators/*.yaml",
           "The control allocator: u from the virtual command v, Z u = v within the surfaces' position and rate "
           "limits.",
           {
               text("description").optional().means("free text"),
               choice("type", {"pseudo_inverse", "redistributed_pseudo_inverse", "wls"}).means("the method"),
-              numbers("weights_B", kSurfaces).bound(Op::kGreater, 0, "").means("B's diagonal (A6); also W = B^-2 in "
-                                                                               "the controller design (eq. 16)"),
-              section("wls").when("type", wls).means("min ||W_u (u - u_d)||^2 + gamma ||W_v (Z u - v)||^2 in the "
-                                                     "position and rate box, by active set"),
+              numbers("weights_B", kSurfaces)
+                  .bound(Op::kGreater, 0, "")
+                  .means("B's diagonal (A6); also W = B^-2 in "
+                         "the controller design (eq. 16)"),
+              section("wls")
+                  .when("type", wls)
+                  .means("min ||W_u (u - u_d)||^2 + gamma ||W_v (Z u - v)||^2 in the "
+                         "position and rate box, by active set"),
               numbers("wls.W_u", kSurfaces).bound(Op::kGreater, 0, "").means("weights on u - u_d (1/rad)"),
-              numbers("wls.W_v", kAxes).bound(Op::kGreater, 0, "").means("weights on Z u - v, roll, pitch, yaw "
-                                                                         "(s^2/rad)"),
+              numbers("wls.W_v", kAxes)
+                  .bound(Op::kGreater, 0, "")
+                  .means("weights on Z u - v, roll, pitch, yaw "
+                         "(s^2/rad)"),
               number("wls.gamma").greater(0).means("priority of Z u = v over u near u_d"),
               numbers("wls.u_desired_deg", kSurfaces, "deg").means("u_d, one per surface"),
               whole("wls.max_iterations", 1).means("active-set iterations per allocation"),
@@ -320,17 +389,22 @@ FileSchema allocator_schema() {
 
 FileSchema controller_schema() {
   const std::vector<std::string> nn = {"adaptive_nn"};
-  return {FileKind::kController, "controller", "config/controllers/*.yaml",
+  return {FileKind::kController,
+          "controller",
+          "config/controllers/*.yaml",
           "The controller: the baseline v_L = G0^-1 r - k1 Z1^T P x, or the adaptive RBF neural network on top of "
           "it (eq. 22-31).",
           {
               text("description").optional().means("free text"),
               choice("type", {"adaptive_nn", "baseline"}).means("the controller"),
               number("k1").greater(0).means("linear gain (eq. 22)"),
-              numbers("riccati_J_diagonal", kStates).bound(Op::kGreater, 0, "J positive definite")
+              numbers("riccati_J_diagonal", kStates)
+                  .bound(Op::kGreater, 0, "J positive definite")
                   .means("J of the Riccati equation, diagonal (A7)"),
-              number("riccati_max_relative_residual").greater(0).means("the design refuses a P with a larger "
-                                                                       "relative residual"),
+              number("riccati_max_relative_residual")
+                  .greater(0)
+                  .means("the design refuses a P with a larger "
+                         "relative residual"),
               number("k2").at_least(0).when("type", nn).means("robust gain (rad/s^2)"),
               number("adaptation_gain_Gamma").at_least(0).when("type", nn).means("Gamma = this times I"),
               section("rbf").when("type", nn).means("the RBF network (A8)"),
@@ -338,8 +412,10 @@ FileSchema controller_schema() {
               number("rbf.center_min").means("lowest centre"),
               number("rbf.center_max").means("highest centre"),
               number("rbf.width_b").greater(0).means("width b"),
-              choice("robust_term", {"sign", "saturation"}).when("type", nn).means("v_Delta: -k2 sign(eta) or -k2 "
-                                                                                   "sat(eta / delta)"),
+              choice("robust_term", {"sign", "saturation"})
+                  .when("type", nn)
+                  .means("v_Delta: -k2 sign(eta) or -k2 "
+                         "sat(eta / delta)"),
               number("boundary_layer_delta").greater(0).when("type", nn).means("delta of sat(eta / delta) (A9)"),
           },
           {{"rbf.center_max", "greater than `rbf.center_min`"}}};
@@ -348,7 +424,7 @@ FileSchema controller_schema() {
 }  // namespace
 
 const std::vector<FileSchema>& file_schemas() {
-  static const std::vector<FileSchema> all = {services_schema(),  scenario_schema(),  aircraft_schema(),
+  static const std::vector<FileSchema> all = {services_schema(), scenario_schema(),  aircraft_schema(),
                                               actuator_schema(), allocator_schema(), controller_schema()};
   return all;
 }
@@ -392,8 +468,8 @@ std::string strip_index(const std::string& segment, bool& indexed) {
   indexed = open != std::string::npos;
   if (!indexed) return segment;
   const std::string digits = segment.substr(open + 1, segment.size() - open - 2);
-  const bool ok = segment.back() == ']' && !digits.empty() &&
-                  digits.find_first_not_of("0123456789") == std::string::npos;
+  const bool ok =
+      segment.back() == ']' && !digits.empty() && digits.find_first_not_of("0123456789") == std::string::npos;
   return ok ? segment.substr(0, open) : "";
 }
 

@@ -20,10 +20,14 @@ std::string bound_text(const Key& k) {
 
 bool within(const Key& k, double v) {
   switch (k.op) {
-    case Op::kNone: return true;
-    case Op::kGreater: return v > k.limit;
-    case Op::kGreaterEqual: return v >= k.limit;
-    case Op::kLess: return v < k.limit;
+    case Op::kNone:
+      return true;
+    case Op::kGreater:
+      return v > k.limit;
+    case Op::kGreaterEqual:
+      return v >= k.limit;
+    case Op::kLess:
+      return v < k.limit;
   }
   return false;
 }
@@ -98,20 +102,38 @@ class Validator {
     const std::string leaf = schema::leaf_name(k.path);
     const std::string full = YamlDoc::join(concrete, leaf);
     switch (k.type) {
-      case Type::kNumber: v.number = number(k, map, concrete); break;
+      case Type::kNumber:
+        v.number = number(k, map, concrete);
+        break;
       case Type::kInteger:
         v.integer = d_.integer(map, concrete, leaf, static_cast<int>(k.min_integer), static_cast<int>(k.max_integer));
         v.number = static_cast<double>(v.integer);
         break;
-      case Type::kBool: v.flag = d_.boolean(map, concrete, leaf); break;
+      case Type::kBool:
+        v.flag = d_.boolean(map, concrete, leaf);
+        break;
       case Type::kString:
-      case Type::kPreset: v.text = d_.string(map, concrete, leaf); break;
-      case Type::kEnum: v.text = d_.one_of(map, concrete, leaf, k.values); break;
-      case Type::kVector: v.numbers = vector(k, map, concrete); break;
-      case Type::kMatrix: v.numbers = d_.matrix_entries(map, concrete, leaf, k.rows, k.cols); break;
-      case Type::kSection: mapping(d_.mapping(map, concrete, leaf), full, k.path); break;
-      case Type::kNamedSections: named(k, d_.mapping(map, concrete, leaf), full); break;
-      case Type::kList: v.count = list(k, v.node, full); break;
+      case Type::kPreset:
+        v.text = d_.string(map, concrete, leaf);
+        break;
+      case Type::kEnum:
+        v.text = d_.one_of(map, concrete, leaf, k.values);
+        break;
+      case Type::kVector:
+        v.numbers = vector(k, map, concrete);
+        break;
+      case Type::kMatrix:
+        v.numbers = d_.matrix_entries(map, concrete, leaf, k.rows, k.cols);
+        break;
+      case Type::kSection:
+        mapping(d_.mapping(map, concrete, leaf), full, k.path);
+        break;
+      case Type::kNamedSections:
+        named(k, d_.mapping(map, concrete, leaf), full);
+        break;
+      case Type::kList:
+        v.count = list(k, v.node, full);
+        break;
     }
   }
 

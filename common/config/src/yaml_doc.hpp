@@ -20,11 +20,16 @@ namespace fcs::config::detail {
 
 inline std::string kind_of(const YAML::Node& n) {
   switch (n.Type()) {
-    case YAML::NodeType::Null: return "nothing (null)";
-    case YAML::NodeType::Scalar: return "'" + n.Scalar() + "'";
-    case YAML::NodeType::Sequence: return "a list of " + std::to_string(n.size());
-    case YAML::NodeType::Map: return "a mapping";
-    case YAML::NodeType::Undefined: break;
+    case YAML::NodeType::Null:
+      return "nothing (null)";
+    case YAML::NodeType::Scalar:
+      return "'" + n.Scalar() + "'";
+    case YAML::NodeType::Sequence:
+      return "a list of " + std::to_string(n.size());
+    case YAML::NodeType::Map:
+      return "a mapping";
+    case YAML::NodeType::Undefined:
+      break;
   }
   return "nothing";
 }
@@ -42,7 +47,8 @@ class YamlDoc {
       os << path << ":" << e.mark.line + 1 << ":" << e.mark.column + 1 << ": YAML syntax error: " << e.msg;
       throw ConfigError(os.str());
     }
-    if (!root_.IsMap()) throw ConfigError(path + ": expected a mapping of keys at the top level, got " + kind_of(root_));
+    if (!root_.IsMap())
+      throw ConfigError(path + ": expected a mapping of keys at the top level, got " + kind_of(root_));
     refuse_duplicate_keys(root_, "");
   }
   const YAML::Node& root() const { return root_; }
@@ -69,8 +75,9 @@ class YamlDoc {
   // is refused here: yaml-cpp's as<std::string>() would throw its own exception instead.
   std::string key_name(const YAML::Node& key, const std::string& prefix) const {
     if (key.IsScalar() || key.IsNull()) return key.as<std::string>();
-    throw ConfigError(path_ + ": " + (prefix.empty() ? std::string("a top-level key") : "a key under '" + prefix + "'") +
-                      " is " + kind_of(key) + ", expected a plain name");
+    throw ConfigError(path_ + ": " +
+                      (prefix.empty() ? std::string("a top-level key") : "a key under '" + prefix + "'") + " is " +
+                      kind_of(key) + ", expected a plain name");
   }
 
   // yaml-cpp keeps both entries of a key written twice and answers lookups with the first: the
@@ -102,7 +109,8 @@ class YamlDoc {
         ok = ok || k == c;
         list += (list.empty() ? "" : ", ") + std::string(c);
       }
-      if (!ok) throw ConfigError(path_ + ": key '" + join(prefix, k) + "' is not known here (known keys: " + list + ")");
+      if (!ok)
+        throw ConfigError(path_ + ": key '" + join(prefix, k) + "' is not known here (known keys: " + list + ")");
     }
   }
 
@@ -133,10 +141,9 @@ class YamlDoc {
               int max_value = kNoUpperBound) const {
     const YAML::Node n = child(map, prefix, key);
     const std::string full = join(prefix, key);
-    const std::string expected = max_value == kNoUpperBound
-                                     ? "a whole number >= " + std::to_string(min_value)
-                                     : "a whole number in [" + std::to_string(min_value) + ", " +
-                                           std::to_string(max_value) + "]";
+    const std::string expected = max_value == kNoUpperBound ? "a whole number >= " + std::to_string(min_value)
+                                                            : "a whole number in [" + std::to_string(min_value) + ", " +
+                                                                  std::to_string(max_value) + "]";
     if (!n.IsScalar()) fail(full, expected, n);
     long long v = 0;
     try {
@@ -197,7 +204,8 @@ class YamlDoc {
   Eigen::Matrix<double, N, 1> vector(const YAML::Node& map, const std::string& prefix, const std::string& key) const {
     const YAML::Node n = child(map, prefix, key);
     const std::string full = join(prefix, key);
-    if (!n.IsSequence() || n.size() != static_cast<std::size_t>(N)) fail(full, "a list of " + std::to_string(N) + " numbers", n);
+    if (!n.IsSequence() || n.size() != static_cast<std::size_t>(N))
+      fail(full, "a list of " + std::to_string(N) + " numbers", n);
     Eigen::Matrix<double, N, 1> v;
     for (int i = 0; i < N; ++i) v[i] = to_number(n[static_cast<std::size_t>(i)], full + "[" + std::to_string(i) + "]");
     return v;
@@ -216,7 +224,8 @@ class YamlDoc {
       if (!row.IsSequence() || row.size() != static_cast<std::size_t>(C)) {
         fail(rk, "a row of " + std::to_string(C) + " numbers (the whole key must be " + shape + ")", row);
       }
-      for (int j = 0; j < C; ++j) m(i, j) = to_number(row[static_cast<std::size_t>(j)], rk + "[" + std::to_string(j) + "]");
+      for (int j = 0; j < C; ++j)
+        m(i, j) = to_number(row[static_cast<std::size_t>(j)], rk + "[" + std::to_string(j) + "]");
     }
     return m;
   }
@@ -227,8 +236,8 @@ class YamlDoc {
     for (const auto& kv : map) {
       const std::string k = key_name(kv.first, prefix);
       if (std::find(known.begin(), known.end(), k) == known.end()) {
-        throw ConfigError(path_ + ": key '" + join(prefix, k) + "' is not known here (known keys: " +
-                          comma_list(known) + ")");
+        throw ConfigError(path_ + ": key '" + join(prefix, k) +
+                          "' is not known here (known keys: " + comma_list(known) + ")");
       }
     }
   }

@@ -183,8 +183,8 @@ AllocationResult WlsAllocator::allocate(const AxisVector& v, const AllocationBou
           i_neg = i;
         }
       }
-      if (i_neg < 0) break;                       // optimal
-      W[static_cast<std::size_t>(i_neg)] = 0;     // free the bound that holds the cost up
+      if (i_neg < 0) break;                    // optimal
+      W[static_cast<std::size_t>(i_neg)] = 0;  // free the bound that holds the cost up
     } else {
       // Step towards u_opt until the first free surface reaches its bound; that bound joins the set.
       double alpha = 1.0;
@@ -192,8 +192,10 @@ AllocationResult WlsAllocator::allocate(const AxisVector& v, const AllocationBou
       for (int k = 0; k < nf; ++k) {
         const int i = idx[k];
         double dist = 1.0;
-        if (p[i] < 0.0) dist = (bounds.lower[i] - u[i]) / p[i];
-        else if (p[i] > 0.0) dist = (bounds.upper[i] - u[i]) / p[i];
+        if (p[i] < 0.0)
+          dist = (bounds.lower[i] - u[i]) / p[i];
+        else if (p[i] > 0.0)
+          dist = (bounds.upper[i] - u[i]) / p[i];
         if (dist < alpha) {
           alpha = dist;
           i_alpha = i;
@@ -227,8 +229,8 @@ AllocationBounds allocation_bounds(const std::array<SurfaceLimits, kSurfaces>& l
   return b;
 }
 
-AllocationStage::AllocationStage(std::unique_ptr<Allocator> allocator, const std::array<SurfaceLimits, kSurfaces>& limits,
-                                 bool reconfiguration)
+AllocationStage::AllocationStage(std::unique_ptr<Allocator> allocator,
+                                 const std::array<SurfaceLimits, kSurfaces>& limits, bool reconfiguration)
     : allocator_(std::move(allocator)),
       nominal_Z_(allocator_->effectiveness()),
       limits_(limits),

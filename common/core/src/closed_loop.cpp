@@ -63,14 +63,14 @@ ClosedLoop::ClosedLoop(const Scenario& s)
 
 void ClosedLoop::step(TraceRow& row, ControllerDiagnostics* diag) {
   const double dt = scenario_.step_s;
-  const node::StateSample x{k_, step_time(k_, dt), plant_.state()};                  // plant publishes x_k
-  const node::ReferenceSample r = guidance_.reference_for(x);                         // guidance: r_k
-  const node::VirtualCommandSample v = controller_.command_for(x, r.r, dt);           // controller: v_k
-  const node::SurfaceCommandSample u = allocator_.command_for(v, dt);                 // allocator: u_k
+  const node::StateSample x{k_, step_time(k_, dt), plant_.state()};          // plant publishes x_k
+  const node::ReferenceSample r = guidance_.reference_for(x);                // guidance: r_k
+  const node::VirtualCommandSample v = controller_.command_for(x, r.r, dt);  // controller: v_k
+  const node::SurfaceCommandSample u = allocator_.command_for(v, dt);        // allocator: u_k
   node::Lineage lineage = u.lineage;
   lineage.u = u.allocation.u;
   const node::SurfaceStateSample gamma = bank_.state_for(k_, u.allocation.u, dt, lineage, false);  // gamma_k
-  plant_.step(gamma.gamma, x.t_s, dt);                                                // plant: x_{k+1}
+  plant_.step(gamma.gamma, x.t_s, dt);                                                             // plant: x_{k+1}
   // The health after actuator step k reaches the allocator for step k+1, as on fcs/surface_state.
   if (allocator_.allocation().reconfiguration()) allocator_.take_health(gamma);
   row.step = k_;

@@ -51,7 +51,7 @@ AdaptiveNnController::AdaptiveNnController(ControllerDesign design, const Adapti
 
 AxisVector AdaptiveNnController::step(const StateVector& x, const AxisVector& r, double dt_s,
                                       ControllerDiagnostics* diag) {
-  const StateVector x_r = design_.reference_state(r);                 // eq. 23
+  const StateVector x_r = design_.reference_state(r);                       // eq. 23
   const AxisVector eta = design_.Z1.transpose() * (design_.P * (x - x_r));  // eta = Z1^T P e_r
   const AxisVector v_L = linear_term(x, r);
   rbf_.evaluate(x, psi_);

@@ -8,10 +8,14 @@ namespace fcs {
 
 std::string_view failsafe_phase_name(FailsafePhase phase) {
   switch (phase) {
-    case FailsafePhase::kNormal: return "normal";
-    case FailsafePhase::kHolding: return "holding";
-    case FailsafePhase::kSlewing: return "slewing";
-    case FailsafePhase::kAtFailsafe: return "at_failsafe";
+    case FailsafePhase::kNormal:
+      return "normal";
+    case FailsafePhase::kHolding:
+      return "holding";
+    case FailsafePhase::kSlewing:
+      return "slewing";
+    case FailsafePhase::kAtFailsafe:
+      return "at_failsafe";
   }
   return "unknown";
 }

@@ -41,7 +41,8 @@ std::optional<FaultType> fault_type_from_name(const std::string& name) {
 
 std::string validate_fault(const FaultSpec& f, const SurfaceLimits& l) {
   if (!std::isfinite(f.activation_s) || f.activation_s < 0.0) return "activation time must be a finite time >= 0 s";
-  if (!std::isfinite(f.duration_s) || f.duration_s < 0.0) return "duration must be a finite time >= 0 s (0: until cleared)";
+  if (!std::isfinite(f.duration_s) || f.duration_s < 0.0)
+    return "duration must be a finite time >= 0 s (0: until cleared)";
   switch (f.type) {
     case FaultType::kStuck:
       if (f.angle_rad) {
@@ -63,7 +64,8 @@ std::string validate_fault(const FaultSpec& f, const SurfaceLimits& l) {
     case FaultType::kBias: {
       const double span = l.position_max_rad - l.position_min_rad;
       if (!std::isfinite(f.bias_rad)) return "bias is not a finite number";
-      if (std::abs(f.bias_rad) > span) return "bias " + deg(f.bias_rad) + " is larger than the surface's travel " + deg(span);
+      if (std::abs(f.bias_rad) > span)
+        return "bias " + deg(f.bias_rad) + " is larger than the surface's travel " + deg(span);
       break;
     }
     case FaultType::kRateDegradation:
@@ -109,8 +111,8 @@ double SurfaceFault::on_command(double u_rad, const FaultContext& ctx) {
   }
   if (spec_.type != FaultType::kHardover) return u_rad;
   if (!latched_) {
-    const bool up = spec_.hardover == HardoverDirection::kUpper ||
-                    (spec_.hardover == HardoverDirection::kLatched && u_rad >= 0.0);
+    const bool up =
+        spec_.hardover == HardoverDirection::kUpper || (spec_.hardover == HardoverDirection::kLatched && u_rad >= 0.0);
     latched_ = up ? limits_.position_max_rad : limits_.position_min_rad;
   }
   return *latched_;  // the rate limit (step 2) makes it slew there
@@ -192,7 +194,8 @@ const SurfaceFault* installed_fault(const ActuatorBank& bank, int surface) {
 }
 
 void ActuatorStage::schedule_fault(int surface, const FaultSpec& spec) {
-  if (surface < 0 || surface >= kSurfaces) throw std::invalid_argument("no surface with index " + std::to_string(surface));
+  if (surface < 0 || surface >= kSurfaces)
+    throw std::invalid_argument("no surface with index " + std::to_string(surface));
   const std::string why = validate_fault(spec, bank_.channel(surface).limits());
   if (!why.empty()) throw std::invalid_argument(why);
   pending_.push_back({surface, spec});
@@ -200,8 +203,9 @@ void ActuatorStage::schedule_fault(int surface, const FaultSpec& spec) {
 
 void ActuatorStage::clear_faults(int surface) {
   clear_fault(bank_, surface);
-  pending_.erase(std::remove_if(pending_.begin(), pending_.end(), [&](const Pending& p) { return p.surface == surface; }),
-                 pending_.end());
+  pending_.erase(
+      std::remove_if(pending_.begin(), pending_.end(), [&](const Pending& p) { return p.surface == surface; }),
+      pending_.end());
 }
 
 SurfaceVector ActuatorStage::step(const SurfaceVector& u, double t_s, double dt_s,

@@ -73,7 +73,8 @@ SurfaceVector disturbance_at(const AircraftModel& m, const StateVector& x, const
   return m.disturbance_gain_rad * m.disturbance_weights.cwiseProduct(shape);
 }
 
-StateVector derivative_at(const AircraftModel& m, const StateVector& x, const SurfaceVector& gamma, const TimeTerms& tt) {
+StateVector derivative_at(const AircraftModel& m, const StateVector& x, const SurfaceVector& gamma,
+                          const TimeTerms& tt) {
   // eq. 45
   return m.M * x + m.Z_gamma * (gamma + disturbance_at(m, x, tt)) + uncertainty(m, x);
 }

@@ -42,8 +42,8 @@ RiccatiSolution solve_care(const Eigen::MatrixXd& A, const Eigen::MatrixXd& G, c
   int info = 0;
   // DICO='C' continuous, HINV='D' (direct Hamiltonian), UPLO='U', SCAL='G' (general scaling),
   // SORT='S' (stable eigenvalues first -> the stabilising solution).
-  sb02md_("C", "D", "U", "G", "S", &n, a.data(), &n, g.data(), &n, q.data(), &n, &rcond, wr.data(), wi.data(),
-          s.data(), &n2, u.data(), &n2, iwork.data(), dwork.data(), &ldwork, bwork.data(), &info, 1, 1, 1, 1, 1);
+  sb02md_("C", "D", "U", "G", "S", &n, a.data(), &n, g.data(), &n, q.data(), &n, &rcond, wr.data(), wi.data(), s.data(),
+          &n2, u.data(), &n2, iwork.data(), dwork.data(), &ldwork, bwork.data(), &info, 1, 1, 1, 1, 1);
   if (info != 0) {
     throw std::runtime_error("SLICOT SB02MD failed to solve the Riccati equation (INFO = " + std::to_string(info) +
                              "; 1: singular Hamiltonian, 2: Schur reduction failed, 3: reordering failed, 4: wrong "

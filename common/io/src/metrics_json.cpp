@@ -64,8 +64,8 @@ std::string metrics_to_json(const RunMetrics& m, const std::string& scenario_nam
   out += "  \"steps\": " + std::to_string(m.steps) + ",\n";
   out += "  \"rms\": {\"alpha_deg\": " + num(m.rms_alpha_deg) + ", \"beta_deg\": " + num(m.rms_beta_deg) +
          ", \"p_deg_s\": " + num(m.rms_p_deg_s) + "},\n";
-  out += "  \"max_abs\": {\"alpha_deg\": " + num(m.max_abs_alpha_deg) + ", \"beta_deg\": " +
-         num(m.max_abs_beta_deg) + ", \"p_deg_s\": " + num(m.max_abs_p_deg_s) + "},\n";
+  out += "  \"max_abs\": {\"alpha_deg\": " + num(m.max_abs_alpha_deg) + ", \"beta_deg\": " + num(m.max_abs_beta_deg) +
+         ", \"p_deg_s\": " + num(m.max_abs_p_deg_s) + "},\n";
   per_surface(out, "total_variation_deg", m.total_variation_deg);
   per_surface(out, "saturation_fraction", m.saturation_fraction);
   out += "  \"allocation_error_rms\": " + num(m.allocation_error_rms) + ",\n";

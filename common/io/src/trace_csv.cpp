@@ -8,8 +8,9 @@
 namespace fcs::io {
 
 std::string trace_csv_header() {
-  std::string h = "step,t_s,alpha_rad,beta_rad,p_rad_s,q_rad_s,r_rad_s,alpha_ref_rad,beta_ref_rad,p_ref_rad_s,"
-                  "v_roll_rad_s2,v_pitch_rad_s2,v_yaw_rad_s2";
+  std::string h =
+      "step,t_s,alpha_rad,beta_rad,p_rad_s,q_rad_s,r_rad_s,alpha_ref_rad,beta_ref_rad,p_ref_rad_s,"
+      "v_roll_rad_s2,v_pitch_rad_s2,v_yaw_rad_s2";
   for (auto s : kSurfaceNames) h.append(",u_").append(s).append("_rad");
   for (auto s : kSurfaceNames) h.append(",gamma_").append(s).append("_rad");
   return h;
@@ -39,7 +40,8 @@ void format_trace_row(const TraceRow& row, std::string& out) {
 
 void write_loop_latency_csv(const std::string& path, const std::vector<std::int64_t>& steps,
                             const std::vector<double>& latency_us) {
-  if (steps.size() != latency_us.size()) throw std::invalid_argument("write_loop_latency_csv: steps and latencies differ in length");
+  if (steps.size() != latency_us.size())
+    throw std::invalid_argument("write_loop_latency_csv: steps and latencies differ in length");
   std::FILE* f = std::fopen(path.c_str(), "w");
   if (!f) throw std::runtime_error("cannot open " + path + " for writing: " + std::strerror(errno));
   std::string out = "step,latency_us\n";

@@ -39,8 +39,10 @@ Compressor::~Compressor() {
 
 std::size_t Compressor::bound(std::size_t size) const {
   switch (compression_) {
-    case Compression::None: return size;
-    case Compression::Zstd: return ZSTD_compressBound(size);
+    case Compression::None:
+      return size;
+    case Compression::Zstd:
+      return ZSTD_compressBound(size);
     case Compression::Lz4: {
       const LZ4F_preferences_t prefs = lz4_preferences(size, level_);
       return LZ4F_compressFrameBound(size, &prefs);
@@ -49,8 +51,7 @@ std::size_t Compressor::bound(std::size_t size) const {
   return size;
 }
 
-std::size_t Compressor::compress(const std::uint8_t* src, std::size_t size, std::uint8_t* dst,
-                                 std::size_t capacity) {
+std::size_t Compressor::compress(const std::uint8_t* src, std::size_t size, std::uint8_t* dst, std::size_t capacity) {
   switch (compression_) {
     case Compression::None:
       if (capacity < size) throw std::runtime_error("compress: output buffer too small");
@@ -83,13 +84,13 @@ Decompressor::~Decompressor() {
   if (lz4_ != nullptr) LZ4F_freeDecompressionContext(lz4_);
 }
 
-bool Decompressor::decompress(Compression compression, const std::uint8_t* src, std::size_t src_size,
-                              std::uint8_t* dst, std::size_t size, std::string* error) {
+bool Decompressor::decompress(Compression compression, const std::uint8_t* src, std::size_t src_size, std::uint8_t* dst,
+                              std::size_t size, std::string* error) {
   switch (compression) {
     case Compression::None:
       if (src_size != size) {
-        *error = "uncompressed chunk holds " + std::to_string(src_size) + " bytes, its header says " +
-                 std::to_string(size);
+        *error =
+            "uncompressed chunk holds " + std::to_string(src_size) + " bytes, its header says " + std::to_string(size);
         return false;
       }
       if (size > 0) std::copy(src, src + size, dst);
@@ -105,8 +106,8 @@ bool Decompressor::decompress(Compression compression, const std::uint8_t* src, 
         return false;
       }
       if (n != size) {
-        *error = "zstd data decompresses to " + std::to_string(n) + " bytes, the chunk header says " +
-                 std::to_string(size);
+        *error =
+            "zstd data decompresses to " + std::to_string(n) + " bytes, the chunk header says " + std::to_string(size);
         return false;
       }
       return true;
@@ -132,14 +133,14 @@ bool Decompressor::decompress(Compression compression, const std::uint8_t* src, 
         out_pos += out_n;
         if (hint == 0) break;  // frame complete
         if (in_n == 0 && out_n == 0) {
-          *error = in_pos >= src_size ? "lz4: frame ends early" : "lz4: data decompresses to more bytes than the chunk header says";
+          *error = in_pos >= src_size ? "lz4: frame ends early"
+                                      : "lz4: data decompresses to more bytes than the chunk header says";
           return false;
         }
       }
       if (out_pos != size || in_pos != src_size) {
         *error = "lz4 data decompresses to " + std::to_string(out_pos) + " bytes from " + std::to_string(in_pos) +
-                 " of " + std::to_string(src_size) + " compressed bytes; the chunk header says " +
-                 std::to_string(size);
+                 " of " + std::to_string(src_size) + " compressed bytes; the chunk header says " + std::to_string(size);
         return false;
       }
       return true;

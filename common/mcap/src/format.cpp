@@ -42,8 +42,8 @@ std::uint32_t crc32_raw_table(std::uint32_t c, const std::uint8_t* p, std::size_
     hi = __builtin_bswap32(hi);
 #endif
     lo ^= c;
-    c = t[7][lo & 0xFFU] ^ t[6][(lo >> 8) & 0xFFU] ^ t[5][(lo >> 16) & 0xFFU] ^ t[4][lo >> 24] ^
-        t[3][hi & 0xFFU] ^ t[2][(hi >> 8) & 0xFFU] ^ t[1][(hi >> 16) & 0xFFU] ^ t[0][hi >> 24];
+    c = t[7][lo & 0xFFU] ^ t[6][(lo >> 8) & 0xFFU] ^ t[5][(lo >> 16) & 0xFFU] ^ t[4][lo >> 24] ^ t[3][hi & 0xFFU] ^
+        t[2][(hi >> 8) & 0xFFU] ^ t[1][(hi >> 16) & 0xFFU] ^ t[0][hi >> 24];
     p += 8;
     size -= 8;
   }
@@ -67,7 +67,7 @@ __attribute__((target("pclmul,sse4.1"))) inline __m128i fold(__m128i x, __m128i 
 }
 
 __attribute__((target("pclmul,sse4.1"))) std::uint32_t crc32_raw_clmul(std::uint32_t c, const std::uint8_t* p,
-                                                                      std::size_t size) {
+                                                                       std::size_t size) {
   __m128i x1 = _mm_xor_si128(load(p), _mm_cvtsi32_si128(static_cast<int>(c)));
   __m128i x2 = load(p + 16);
   __m128i x3 = load(p + 32);
@@ -112,30 +112,48 @@ std::uint32_t crc32_update(std::uint32_t crc, const void* data, std::size_t size
 
 std::string_view opcode_name(std::uint8_t opcode) {
   switch (static_cast<Opcode>(opcode)) {
-    case Opcode::Header: return "Header";
-    case Opcode::Footer: return "Footer";
-    case Opcode::Schema: return "Schema";
-    case Opcode::Channel: return "Channel";
-    case Opcode::Message: return "Message";
-    case Opcode::Chunk: return "Chunk";
-    case Opcode::MessageIndex: return "Message Index";
-    case Opcode::ChunkIndex: return "Chunk Index";
-    case Opcode::Attachment: return "Attachment";
-    case Opcode::AttachmentIndex: return "Attachment Index";
-    case Opcode::Statistics: return "Statistics";
-    case Opcode::Metadata: return "Metadata";
-    case Opcode::MetadataIndex: return "Metadata Index";
-    case Opcode::SummaryOffset: return "Summary Offset";
-    case Opcode::DataEnd: return "Data End";
+    case Opcode::Header:
+      return "Header";
+    case Opcode::Footer:
+      return "Footer";
+    case Opcode::Schema:
+      return "Schema";
+    case Opcode::Channel:
+      return "Channel";
+    case Opcode::Message:
+      return "Message";
+    case Opcode::Chunk:
+      return "Chunk";
+    case Opcode::MessageIndex:
+      return "Message Index";
+    case Opcode::ChunkIndex:
+      return "Chunk Index";
+    case Opcode::Attachment:
+      return "Attachment";
+    case Opcode::AttachmentIndex:
+      return "Attachment Index";
+    case Opcode::Statistics:
+      return "Statistics";
+    case Opcode::Metadata:
+      return "Metadata";
+    case Opcode::MetadataIndex:
+      return "Metadata Index";
+    case Opcode::SummaryOffset:
+      return "Summary Offset";
+    case Opcode::DataEnd:
+      return "Data End";
   }
   return "unknown";
 }
 
 std::string_view compression_name(Compression compression) {
   switch (compression) {
-    case Compression::None: return "";
-    case Compression::Zstd: return "zstd";
-    case Compression::Lz4: return "lz4";
+    case Compression::None:
+      return "";
+    case Compression::Zstd:
+      return "zstd";
+    case Compression::Lz4:
+      return "lz4";
   }
   return "";
 }

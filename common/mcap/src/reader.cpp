@@ -52,8 +52,8 @@ class FileSource {
     buffer_.resize(static_cast<std::size_t>(want));
     std::size_t done = 0;
     while (done < want) {
-      const ssize_t r = ::pread(fd_, buffer_.data() + done, static_cast<std::size_t>(want) - done,
-                                static_cast<off_t>(offset + done));
+      const ssize_t r =
+          ::pread(fd_, buffer_.data() + done, static_cast<std::size_t>(want) - done, static_cast<off_t>(offset + done));
       if (r < 0 && errno == EINTR) continue;
       if (r <= 0) {
         length_ = 0;
@@ -194,7 +194,8 @@ struct Reader::Impl {
     if (head > 0 && m == nullptr) fail(ProblemKind::Io, 0, std::string("read failed: ") + std::strerror(errno));
     if (size < kMagic.size() || std::memcmp(m, kMagic.data(), kMagic.size()) != 0) {
       if (size >= 5 && std::memcmp(m, kMagic.data(), 5) == 0 && m[5] != '0')
-        fail(ProblemKind::NotMcap, 5, "unsupported MCAP major version '" + std::string(1, static_cast<char>(m[5])) + "'");
+        fail(ProblemKind::NotMcap, 5,
+             "unsupported MCAP major version '" + std::string(1, static_cast<char>(m[5])) + "'");
       fail(ProblemKind::NotMcap, 0,
            size < kMagic.size() ? "not an MCAP file (bad magic: the file has only " + std::to_string(size) + " bytes)"
                                 : "not an MCAP file (bad magic)");
@@ -237,8 +238,9 @@ struct Reader::Impl {
   void read_summary() {
     const std::uint64_t tail = kFooterRecordSize + kMagic.size();
     if (size < header_end + tail) {
-      no_summary(ProblemKind::NotClosed, size, "no Footer (the file ends at byte " + std::to_string(size) +
-                                                   "): it was not closed; reading it sequentially");
+      no_summary(
+          ProblemKind::NotClosed, size,
+          "no Footer (the file ends at byte " + std::to_string(size) + "): it was not closed; reading it sequentially");
       return;
     }
     const std::uint64_t footer_offset = size - tail;
@@ -248,9 +250,11 @@ struct Reader::Impl {
       return;
     }
     if (std::memcmp(f + kFooterRecordSize, kMagic.data(), kMagic.size()) != 0 ||
-        f[0] != static_cast<std::uint8_t>(Opcode::Footer) || detail::get_le(f + 1, 8) != kFooterRecordSize - kRecordHeaderSize) {
-      no_summary(ProblemKind::NotClosed, size, "no Footer and closing magic at the end (byte " + std::to_string(size) +
-                                                   "): the file was not closed; reading it sequentially");
+        f[0] != static_cast<std::uint8_t>(Opcode::Footer) ||
+        detail::get_le(f + 1, 8) != kFooterRecordSize - kRecordHeaderSize) {
+      no_summary(ProblemKind::NotClosed, size,
+                 "no Footer and closing magic at the end (byte " + std::to_string(size) +
+                     "): the file was not closed; reading it sequentially");
       return;
     }
     const std::uint64_t summary_start = detail::get_le(f + 9, 8);
@@ -281,14 +285,15 @@ struct Reader::Impl {
       crc = crc32_update(crc, footer_prefix, sizeof footer_prefix);
       if (crc != summary_crc) {
         no_summary(ProblemKind::CrcMismatch, summary_start,
-                   "summary CRC mismatch at offset " + std::to_string(summary_start) + " (stored " + hex32(summary_crc) +
-                       ", computed " + hex32(crc) + "); reading it sequentially");
+                   "summary CRC mismatch at offset " + std::to_string(summary_start) + " (stored " +
+                       hex32(summary_crc) + ", computed " + hex32(crc) + "); reading it sequentially");
         return;
       }
     }
     if (s[0] != static_cast<std::uint8_t>(Opcode::DataEnd) || detail::get_le(s + 1, 8) != 4) {
-      no_summary(ProblemKind::Corrupt, de,
-                 "no Data End record right before the summary (offset " + std::to_string(de) + "); reading it sequentially");
+      no_summary(
+          ProblemKind::Corrupt, de,
+          "no Data End record right before the summary (offset " + std::to_string(de) + "); reading it sequentially");
       return;
     }
     data_end_offset = de;
@@ -296,14 +301,16 @@ struct Reader::Impl {
     while (pos < n) {
       const std::uint64_t off = de + pos;
       if (n - pos < kRecordHeaderSize) {
-        no_summary(ProblemKind::Corrupt, off, "malformed summary record at offset " + std::to_string(off) + "; reading it sequentially");
+        no_summary(ProblemKind::Corrupt, off,
+                   "malformed summary record at offset " + std::to_string(off) + "; reading it sequentially");
         return;
       }
       const std::uint8_t op = s[pos];
       const std::uint64_t len = detail::get_le(s + pos + 1, 8);
       if (len > n - pos - kRecordHeaderSize) {
         no_summary(ProblemKind::Corrupt, off,
-                   "summary " + record_name(op) + " at offset " + std::to_string(off) + " overruns the summary; reading it sequentially");
+                   "summary " + record_name(op) + " at offset " + std::to_string(off) +
+                       " overruns the summary; reading it sequentially");
         return;
       }
       detail::Cursor c(s + pos + kRecordHeaderSize, static_cast<std::size_t>(len));
@@ -339,8 +346,9 @@ struct Reader::Impl {
           break;  // Summary Offset, attachment/metadata indexes, future records: not needed
       }
       if (!ok) {
-        no_summary(ProblemKind::Corrupt, off,
-                   "malformed summary " + record_name(op) + " at offset " + std::to_string(off) + "; reading it sequentially");
+        no_summary(
+            ProblemKind::Corrupt, off,
+            "malformed summary " + record_name(op) + " at offset " + std::to_string(off) + "; reading it sequentially");
         return;
       }
       pos += kRecordHeaderSize + static_cast<std::size_t>(len);
@@ -363,8 +371,9 @@ struct Reader::Impl {
     if (it == schemas.end()) {
       schemas.emplace(s.id, std::move(s));
     } else if (it->second.name != s.name || it->second.encoding != s.encoding || it->second.data != s.data) {
-      report(ProblemKind::IndexMismatch, offset,
-             "Schema " + std::to_string(s.id) + " at offset " + std::to_string(offset) + " differs from an earlier one");
+      report(
+          ProblemKind::IndexMismatch, offset,
+          "Schema " + std::to_string(s.id) + " at offset " + std::to_string(offset) + " differs from an earlier one");
     }
   }
 
@@ -376,8 +385,9 @@ struct Reader::Impl {
       channels.emplace(ch.id, std::move(ch));
     } else if (it->second.topic != ch.topic || it->second.schema_id != ch.schema_id ||
                it->second.message_encoding != ch.message_encoding) {
-      report(ProblemKind::IndexMismatch, offset,
-             "Channel " + std::to_string(ch.id) + " at offset " + std::to_string(offset) + " differs from an earlier one");
+      report(
+          ProblemKind::IndexMismatch, offset,
+          "Channel " + std::to_string(ch.id) + " at offset " + std::to_string(offset) + " differs from an earlier one");
     }
   }
 
@@ -429,7 +439,8 @@ struct Reader::Impl {
     }
     const std::optional<Compression> compression = parse_compression(compression_str);
     if (!compression || compression_str == "none") {
-      report(ProblemKind::Unsupported, offset, "Chunk " + at + " uses unsupported compression '" + compression_str + "'; skipped");
+      report(ProblemKind::Unsupported, offset,
+             "Chunk " + at + " uses unsupported compression '" + compression_str + "'; skipped");
       return;
     }
     if (uncompressed_size > kMaxChunkSize) {
@@ -448,8 +459,8 @@ struct Reader::Impl {
       const std::uint32_t crc = crc32(chunk_buffer.data(), chunk_buffer.size());
       if (crc != stored_crc) {
         report(ProblemKind::CrcMismatch, offset,
-               "chunk CRC mismatch at offset " + std::to_string(offset) + " (stored " + hex32(stored_crc) + ", computed " +
-                   hex32(crc) + "); its messages are skipped");
+               "chunk CRC mismatch at offset " + std::to_string(offset) + " (stored " + hex32(stored_crc) +
+                   ", computed " + hex32(crc) + "); its messages are skipped");
         return;
       }
     }
@@ -459,14 +470,16 @@ struct Reader::Impl {
     std::size_t pos = 0;
     while (pos < records_end) {
       if (records_end - pos < kRecordHeaderSize) {
-        report(ProblemKind::Corrupt, offset, "Chunk " + at + ": record header cut at chunk byte " + std::to_string(pos));
+        report(ProblemKind::Corrupt, offset,
+               "Chunk " + at + ": record header cut at chunk byte " + std::to_string(pos));
         return;
       }
       const std::uint8_t op = r[pos];
       const std::uint64_t len = detail::get_le(r + pos + 1, 8);
       if (len > records_end - pos - kRecordHeaderSize) {
-        report(ProblemKind::Corrupt, offset,
-               "Chunk " + at + ": " + record_name(op) + " at chunk byte " + std::to_string(pos) + " overruns the chunk");
+        report(
+            ProblemKind::Corrupt, offset,
+            "Chunk " + at + ": " + record_name(op) + " at chunk byte " + std::to_string(pos) + " overruns the chunk");
         return;
       }
       const std::uint8_t* body = r + pos + kRecordHeaderSize;
@@ -515,14 +528,14 @@ struct Reader::Impl {
     for (;;) {
       if (pos == size) {
         report(ProblemKind::NotClosed, pos,
-               "ends at byte " + std::to_string(pos) + " without a Data End record: the file was not closed (writer killed?)" +
-                   delivered_note());
+               "ends at byte " + std::to_string(pos) +
+                   " without a Data End record: the file was not closed (writer killed?)" + delivered_note());
         return;
       }
       if (size - pos < kRecordHeaderSize) {
         report(ProblemKind::Truncated, pos,
-               "truncated at byte " + std::to_string(size) + " inside a record header (offset " + std::to_string(pos) + ")" +
-                   delivered_note());
+               "truncated at byte " + std::to_string(size) + " inside a record header (offset " + std::to_string(pos) +
+                   ")" + delivered_note());
         return;
       }
       const std::uint8_t* h = source->read(pos, kRecordHeaderSize);
@@ -535,7 +548,8 @@ struct Reader::Impl {
       std::uint8_t header_bytes[kRecordHeaderSize];
       std::memcpy(header_bytes, h, kRecordHeaderSize);
       if (op == 0) {
-        report(ProblemKind::Corrupt, pos, "invalid record opcode 0x00 at offset " + std::to_string(pos) + delivered_note());
+        report(ProblemKind::Corrupt, pos,
+               "invalid record opcode 0x00 at offset " + std::to_string(pos) + delivered_note());
         return;
       }
       if (len > size - pos - kRecordHeaderSize) {
@@ -550,8 +564,9 @@ struct Reader::Impl {
         return;
       }
       if (op == static_cast<std::uint8_t>(Opcode::Chunk) && len > kMaxChunkSize) {
-        report(ProblemKind::Corrupt, pos, "Chunk at offset " + std::to_string(pos) + " is " + std::to_string(len) +
-                                              " bytes long, more than this reader accepts" + delivered_note());
+        report(ProblemKind::Corrupt, pos,
+               "Chunk at offset " + std::to_string(pos) + " is " + std::to_string(len) +
+                   " bytes long, more than this reader accepts" + delivered_note());
         return;
       }
       const std::uint8_t* body = len > 0 ? source->read(pos + kRecordHeaderSize, static_cast<std::size_t>(len)) : h;
@@ -581,22 +596,31 @@ struct Reader::Impl {
       const std::string where = "at offset " + std::to_string(pos);
       detail::Cursor c(body, n);
       switch (static_cast<Opcode>(op)) {
-        case Opcode::Chunk: process_chunk(body, n, pos); break;
-        case Opcode::Message: deliver(body, n, pos, where); break;
+        case Opcode::Chunk:
+          process_chunk(body, n, pos);
+          break;
+        case Opcode::Message:
+          deliver(body, n, pos, where);
+          break;
         case Opcode::Schema: {
           Schema s;
-          if (parse_schema(c, s)) add_schema(std::move(s), pos);
-          else report(ProblemKind::Corrupt, pos, "malformed Schema record " + where);
+          if (parse_schema(c, s))
+            add_schema(std::move(s), pos);
+          else
+            report(ProblemKind::Corrupt, pos, "malformed Schema record " + where);
           break;
         }
         case Opcode::Channel: {
           Channel ch;
-          if (parse_channel(c, ch)) add_channel(std::move(ch), pos);
-          else report(ProblemKind::Corrupt, pos, "malformed Channel record " + where);
+          if (parse_channel(c, ch))
+            add_channel(std::move(ch), pos);
+          else
+            report(ProblemKind::Corrupt, pos, "malformed Channel record " + where);
           break;
         }
         case Opcode::Footer:
-          report(ProblemKind::Corrupt, pos, "Footer at offset " + std::to_string(pos) + " without a Data End record before it");
+          report(ProblemKind::Corrupt, pos,
+                 "Footer at offset " + std::to_string(pos) + " without a Data End record before it");
           return;
         case Opcode::Header:
           report(ProblemKind::Corrupt, pos, "second Header record at offset " + std::to_string(pos));

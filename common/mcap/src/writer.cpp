@@ -73,14 +73,14 @@ struct Writer::Impl {
   WriterOptions options;
   std::unique_ptr<detail::Compressor> compressor;
 
-  std::uint64_t position = 0;   // bytes handed to the kernel
-  std::uint32_t data_crc = 0;   // running CRC of everything written (the data section, until Data End)
+  std::uint64_t position = 0;  // bytes handed to the kernel
+  std::uint32_t data_crc = 0;  // running CRC of everything written (the data section, until Data End)
 
   std::vector<SchemaEntry> schemas;
   std::vector<ChannelEntry> channels;  // channels[id - 1]
 
-  detail::ByteBuffer chunk;            // uncompressed records of the open chunk
-  detail::ByteBuffer out;              // the assembled Chunk + Message Index group
+  detail::ByteBuffer chunk;                   // uncompressed records of the open chunk
+  detail::ByteBuffer out;                     // the assembled Chunk + Message Index group
   std::vector<std::uint16_t> chunk_channels;  // channels with messages in the open chunk, first-seen order
   std::uint64_t chunk_start_time = 0;
   std::uint64_t chunk_end_time = 0;
@@ -151,8 +151,7 @@ struct Writer::Impl {
     std::sort(ids.begin(), ids.end());
     for (std::uint16_t id : ids) {
       auto& index = channels[id - 1].index;
-      if (!std::is_sorted(index.begin(), index.end(),
-                          [](const auto& a, const auto& b) { return a.first < b.first; }))
+      if (!std::is_sorted(index.begin(), index.end(), [](const auto& a, const auto& b) { return a.first < b.first; }))
         std::stable_sort(index.begin(), index.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
       entry.message_index_offsets.emplace_back(id, position + out.size());
       const std::size_t at = out.begin_record(static_cast<std::uint8_t>(Opcode::MessageIndex));
@@ -327,10 +326,12 @@ std::uint16_t Writer::add_schema(const std::string& name, const std::string& enc
   return impl_->schemas.back().id;
 }
 
-std::uint16_t Writer::add_channel(std::uint16_t schema_id, const std::string& topic, const std::string& message_encoding,
+std::uint16_t Writer::add_channel(std::uint16_t schema_id, const std::string& topic,
+                                  const std::string& message_encoding,
                                   const std::map<std::string, std::string>& metadata) {
   if (!is_open()) throw WriteError(path_ + ": add_channel on a closed writer");
-  if (schema_id > impl_->schemas.size()) impl_->fail("add_channel '" + topic + "': unknown schema id " + std::to_string(schema_id));
+  if (schema_id > impl_->schemas.size())
+    impl_->fail("add_channel '" + topic + "': unknown schema id " + std::to_string(schema_id));
   if (impl_->channels.size() >= 0xFFFF) impl_->fail("too many channels");
   ChannelEntry c;
   c.id = static_cast<std::uint16_t>(impl_->channels.size() + 1);

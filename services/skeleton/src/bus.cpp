@@ -6,10 +6,10 @@
 #include "fcs/config/loader.hpp"
 #include "fcs/service/topics.hpp"
 
-#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
-#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastcdr/Cdr.h>
 #include <fastcdr/FastBuffer.h>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -80,7 +80,6 @@ bool strings_within_bounds(const eprosima::fastrtps::rtps::SerializedPayload_t& 
   return r.string(256);             // detail
 }
 void detail::count_malformed_payload() { g_malformed_payloads.fetch_add(1); }
-
 
 namespace {
 using eprosima::fastrtps::types::ReturnCode_t;
@@ -154,9 +153,10 @@ Bus::Bus(const std::string& participant_name, int domain_id, EventQueue& events)
     detail::missing_profile("participant", profile::kParticipant);
   }
   qos.name(participant_name);
-  participant_ = factory->create_participant(static_cast<dds::DomainId_t>(domain_id), qos, this,
-                                             dds::StatusMask::none());
-  if (participant_ == nullptr) throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(domain_id));
+  participant_ =
+      factory->create_participant(static_cast<dds::DomainId_t>(domain_id), qos, this, dds::StatusMask::none());
+  if (participant_ == nullptr)
+    throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(domain_id));
   publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
   if (publisher_ == nullptr || subscriber_ == nullptr) {

@@ -42,7 +42,7 @@ struct SignalWatcher::State {
   std::mutex mutex;
   EventQueue* queue = nullptr;
   std::function<void(int)> handler;
-  int first_signal = 0;   // 0: none yet
+  int first_signal = 0;  // 0: none yet
   bool delivered = false;
 
   void deliver_locked() {

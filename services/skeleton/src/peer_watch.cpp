@@ -66,7 +66,8 @@ void PeerWatch::on_liveliness(const InstanceHandle& handle, bool alive, Clock::t
   for (const auto& [h, who] : status_writers_) {
     if (!(h == handle)) continue;
     if (alive) {
-      if (silence_suspects_.erase(who) > 0) spdlog::info("{}: {} is alive again (service_status liveliness)", self_, who);
+      if (silence_suspects_.erase(who) > 0)
+        spdlog::info("{}: {} is alive again (service_status liveliness)", self_, who);
       return;
     }
     const auto it = peers_.find(who);

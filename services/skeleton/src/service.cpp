@@ -122,8 +122,8 @@ int Service::run() {
     if (auto w = next_wakeup(); w && now >= *w) on_wakeup(now);
     if (done_) break;
     if (!ready_ && now >= match_deadline) {
-      finish(exit_code::kStalled, "endpoints not matched after " + fmt::format("{:g}", config_.match_timeout_s) +
-                                      " s: " + bus_.unmatched());
+      finish(exit_code::kStalled,
+             "endpoints not matched after " + fmt::format("{:g}", config_.match_timeout_s) + " s: " + bus_.unmatched());
       break;
     }
     if (now >= next_status_) {
@@ -131,12 +131,13 @@ int Service::run() {
       next_status_ = now + status_period;
     }
   }
-  spdlog::info("{} exits {}: state {}, deadline misses {} (requested {}, offered {}), rejected {} ({}), {} outputs, "
-               "{} samples superseded by newer ones; input gaps: {}",
-               name_, exit_code_, node::state_name(state_), deadline_misses(), bus_.requested_deadline_misses(),
-               bus_.offered_deadline_misses(), rejections_.total(), rejections_.summary(), steps_processed_,
-               bus_.superseded_samples(),
-               mode_ == Mode::kRealtime && node_ != nullptr ? node_->input_gap_summary() : std::string("n/a (lockstep)"));
+  spdlog::info(
+      "{} exits {}: state {}, deadline misses {} (requested {}, offered {}), rejected {} ({}), {} outputs, "
+      "{} samples superseded by newer ones; input gaps: {}",
+      name_, exit_code_, node::state_name(state_), deadline_misses(), bus_.requested_deadline_misses(),
+      bus_.offered_deadline_misses(), rejections_.total(), rejections_.summary(), steps_processed_,
+      bus_.superseded_samples(),
+      mode_ == Mode::kRealtime && node_ != nullptr ? node_->input_gap_summary() : std::string("n/a (lockstep)"));
   // Listener threads may be waiting for the lock; they must get it (and see done_) before their
   // readers can be deleted.
   lock.unlock();
@@ -176,9 +177,12 @@ void Service::join_loop(const msg::ServiceStatus& plant) {
 
 void Service::log(node::LogLevel level, const std::string& text) {
   switch (level) {
-    case node::LogLevel::kInfo: return spdlog::info("{}", text);
-    case node::LogLevel::kWarn: return spdlog::warn("{}", text);
-    case node::LogLevel::kError: return spdlog::error("{}", text);
+    case node::LogLevel::kInfo:
+      return spdlog::info("{}", text);
+    case node::LogLevel::kWarn:
+      return spdlog::warn("{}", text);
+    case node::LogLevel::kError:
+      return spdlog::error("{}", text);
   }
 }
 
@@ -291,7 +295,8 @@ void Service::on_peer_status(const msg::ServiceStatus& s) {
       break;
     case msg::SERVICE_FAILED:
     case msg::SERVICE_STOPPED:
-      finish(exit_code::kPeerFailed, std::string("the plant is ") + state_name(s.state()) + ": " + s.detail().to_string());
+      finish(exit_code::kPeerFailed,
+             std::string("the plant is ") + state_name(s.state()) + ": " + s.detail().to_string());
       break;
     default:
       break;

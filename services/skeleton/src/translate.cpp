@@ -6,7 +6,8 @@
 
 namespace fcs::service {
 
-msg::AircraftState make_aircraft_state(std::int64_t step, double t_s, const StateVector& x, std::int64_t publish_time_ns) {
+msg::AircraftState make_aircraft_state(std::int64_t step, double t_s, const StateVector& x,
+                                       std::int64_t publish_time_ns) {
   msg::AircraftState s = blank<msg::AircraftState>();
   s.step(step);
   s.sim_time_s(t_s);
@@ -39,7 +40,8 @@ msg::VirtualCommand make_virtual_command(std::int64_t step, double t_s, const Ax
   return s;
 }
 
-msg::SurfaceCommand make_surface_command(std::int64_t step, double t_s, const AllocationResult& a, const Lineage& from) {
+msg::SurfaceCommand make_surface_command(std::int64_t step, double t_s, const AllocationResult& a,
+                                         const Lineage& from) {
   msg::SurfaceCommand s = blank<msg::SurfaceCommand>();
   s.step(step);
   s.sim_time_s(t_s);
@@ -125,7 +127,8 @@ FaultRequest fault_request_of(const msg::FaultCommand& c) {
   return r;
 }
 
-msg::FaultCommand make_fault_command(const std::string& surface, std::uint64_t command_id, bool clear, const FaultSpec& f) {
+msg::FaultCommand make_fault_command(const std::string& surface, std::uint64_t command_id, bool clear,
+                                     const FaultSpec& f) {
   msg::FaultCommand c;
   c.surface(surface);
   c.command_id(command_id);

@@ -35,18 +35,20 @@ std::optional<Verdict> check_array(const std::array<double, N>& values, const ch
 std::optional<Verdict> check_scalar(double v, const char* field, double min_value, double max_value) {
   if (!std::isfinite(v)) return Verdict{Rejection::kNonFinite, std::string(field) + " = " + number(v)};
   if (v < min_value || v > max_value) {
-    return Verdict{Rejection::kOutOfRange,
-                   std::string(field) + " = " + number(v) + " outside [" + number(min_value) + ", " + number(max_value) + "]"};
+    return Verdict{Rejection::kOutOfRange, std::string(field) + " = " + number(v) + " outside [" + number(min_value) +
+                                               ", " + number(max_value) + "]"};
   }
   return std::nullopt;
 }
 
 // r = [alpha_ref, beta_ref, p_ref]: two angles, a rate.
-std::optional<Verdict> check_reference(const std::array<double, kAxes>& r, const char* field, const config::SampleLimits& l) {
+std::optional<Verdict> check_reference(const std::array<double, kAxes>& r, const char* field,
+                                       const config::SampleLimits& l) {
   return check_array(r, field, [&](std::size_t i) { return i < 2 ? l.angle_abs_max_rad : l.rate_abs_max_rad_s; });
 }
 
-std::optional<Verdict> check_virtual(const std::array<double, kAxes>& v, const char* field, const config::SampleLimits& l) {
+std::optional<Verdict> check_virtual(const std::array<double, kAxes>& v, const char* field,
+                                     const config::SampleLimits& l) {
   return check_array(v, field, [&](std::size_t) { return l.angular_acceleration_abs_max_rad_s2; });
 }
 

@@ -34,11 +34,15 @@ FaultSpec build_fault_spec(const FaultArgs& o, const SurfaceLimits& limits, ArgN
       if (o.angle_deg) f.angle_rad = *o.angle_deg * kRadPerDeg;
       break;
     case FaultType::kHardover:
-      if (o.direction == "latched") f.hardover = HardoverDirection::kLatched;
-      else if (o.direction == "upper") f.hardover = HardoverDirection::kUpper;
-      else if (o.direction == "lower") f.hardover = HardoverDirection::kLower;
-      else throw FaultArgsError(arg_name("direction", names) + " must be latched, upper or lower, got '" + o.direction +
-                                "'");
+      if (o.direction == "latched")
+        f.hardover = HardoverDirection::kLatched;
+      else if (o.direction == "upper")
+        f.hardover = HardoverDirection::kUpper;
+      else if (o.direction == "lower")
+        f.hardover = HardoverDirection::kLower;
+      else
+        throw FaultArgsError(arg_name("direction", names) + " must be latched, upper or lower, got '" + o.direction +
+                             "'");
       break;
     case FaultType::kFloat:
       break;
@@ -56,9 +60,12 @@ FaultSpec build_fault_spec(const FaultArgs& o, const SurfaceLimits& limits, ArgN
     case FaultType::kOscillation:
       f.amplitude_rad = need(o.amplitude_deg, "amplitude_deg") * kRadPerDeg;
       f.frequency_hz = need(o.frequency_hz, "frequency_hz");
-      if (o.mode == "liquid") f.oscillation = OscillationMode::kLiquid;
-      else if (o.mode == "solid") f.oscillation = OscillationMode::kSolid;
-      else throw FaultArgsError(arg_name("mode", names) + " must be liquid or solid, got '" + o.mode + "'");
+      if (o.mode == "liquid")
+        f.oscillation = OscillationMode::kLiquid;
+      else if (o.mode == "solid")
+        f.oscillation = OscillationMode::kSolid;
+      else
+        throw FaultArgsError(arg_name("mode", names) + " must be liquid or solid, got '" + o.mode + "'");
       break;
   }
   if (const std::string why = validate_fault(f, limits); !why.empty()) throw FaultArgsError(why);

@@ -107,9 +107,9 @@ BridgeConfig load_bridge_config(const std::string& path) {
   c.time_period_ms = r.positive(root, "", "time_period_ms");
   c.drop_status_period_ms = r.positive(root, "", "drop_status_period_ms");
   const YAML::Node d = r.mapping(root, "", "dashboard");
-  r.exactly(d, "dashboard",
-            {"redraw_rate_hz", "table_refresh_hz", "history_s", "line_gap_s", "rate_window_s",
-             "status_alive_timeout_s"});
+  r.exactly(
+      d, "dashboard",
+      {"redraw_rate_hz", "table_refresh_hz", "history_s", "line_gap_s", "rate_window_s", "status_alive_timeout_s"});
   c.dashboard.redraw_rate_hz = r.positive(d, "dashboard", "redraw_rate_hz");
   c.dashboard.table_refresh_hz = r.positive(d, "dashboard", "table_refresh_hz");
   c.dashboard.history_s = r.positive(d, "dashboard", "history_s");

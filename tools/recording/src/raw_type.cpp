@@ -53,7 +53,8 @@ bool RawTopicType::getKey(void* data, eprosima::fastrtps::rtps::InstanceHandle_t
   return generated_->getKey(key_sample_, handle, force_md5);
 }
 
-bool decode(eprosima::fastdds::dds::TopicDataType& generated, const std::uint8_t* bytes, std::size_t size, void* sample) {
+bool decode(eprosima::fastdds::dds::TopicDataType& generated, const std::uint8_t* bytes, std::size_t size,
+            void* sample) {
   if (size < 4) return false;
   SerializedPayload_t payload(static_cast<std::uint32_t>(size));
   std::memcpy(payload.data, bytes, size);

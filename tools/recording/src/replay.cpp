@@ -83,7 +83,8 @@ ReplayPlan plan_replay(const std::vector<std::string>& live, const std::vector<c
   for (const TopicInfo* t : requested) {
     if (!contains(recorded, t)) throw std::invalid_argument(t->name + " is not in the recording");
     if (is_live(producer_of(*t)))
-      throw std::invalid_argument(t->name + " is published by the live " + producer_of(*t) + ", it cannot be replayed too");
+      throw std::invalid_argument(t->name + " is published by the live " + producer_of(*t) +
+                                  ", it cannot be replayed too");
   }
   for (const TopicInfo* t : requested.empty() ? recorded : requested)
     if (!is_live(producer_of(*t))) plan.replayed.push_back(t);

@@ -20,13 +20,13 @@ enum class NonlinearityKind { kNone, kDeadZone, kBacklash };
 
 struct ActuatorPreset {
   NonlinearityKind kind = NonlinearityKind::kNone;
-  double slope = 1.0;                 // phi (eq. 6)
-  double deadzone_right_rad = 0.0;    // z_r > 0 (eq. 7)
-  double deadzone_left_rad = 0.0;     // z_l > 0 (eq. 7), band is (-z_l, z_r)
-  double backlash_right_rad = 0.0;    // Z_r > 0 (eq. 10)
-  double backlash_left_rad = 0.0;     // Z_l < 0 (eq. 10)
+  double slope = 1.0;                        // phi (eq. 6)
+  double deadzone_right_rad = 0.0;           // z_r > 0 (eq. 7)
+  double deadzone_left_rad = 0.0;            // z_l > 0 (eq. 7), band is (-z_l, z_r)
+  double backlash_right_rad = 0.0;           // Z_r > 0 (eq. 10)
+  double backlash_left_rad = 0.0;            // Z_l < 0 (eq. 10)
   double backlash_initial_output_rad = 0.0;  // A5: backlash output starts at 0
-  double lag_time_constant_s = 0.0;   // A4
+  double lag_time_constant_s = 0.0;          // A4
 };
 
 // Dead zone, eq. 7: exactly 0 inside (-z_l, z_r), slope phi outside.
@@ -88,8 +88,8 @@ class FaultStage {
 
 // What one step of one surface did, for diagnostics and metrics.
 struct ActuatorStepReport {
-  double command_rad = 0.0;       // after steps 1-3 (what the surface was driven to)
-  double output_rad = 0.0;        // gamma after step 7
+  double command_rad = 0.0;  // after steps 1-3 (what the surface was driven to)
+  double output_rad = 0.0;   // gamma after step 7
   bool rate_limited = false;
   bool position_limited = false;  // command clipped at step 3 or output clipped at step 5
 };
@@ -123,7 +123,7 @@ class ActuatorChannel {
   ActuatorPreset preset_;
   Backlash backlash_;
   double u_prev_ = 0.0;
-  double output_ = 0.0;       // gamma after the lag
+  double output_ = 0.0;  // gamma after the lag
   std::unique_ptr<FaultStage> fault_;
 };
 

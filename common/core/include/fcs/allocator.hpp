@@ -18,7 +18,7 @@ struct AllocationBounds {
 
 struct AllocationResult {
   SurfaceVector u = SurfaceVector::Zero();
-  double allocation_error = 0.0;  // ||Z u - v|| of the command (rad/s^2)
+  double allocation_error = 0.0;            // ||Z u - v|| of the command (rad/s^2)
   std::array<bool, kSurfaces> saturated{};  // u outside (or on) the bounds given
 };
 

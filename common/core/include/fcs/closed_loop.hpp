@@ -31,7 +31,6 @@ ActuatorStage make_actuator_stage(const Scenario& s);
 // gamma / phi.
 SurfaceAllocationHealth allocation_health(const SurfaceHealth& h, double actuator_slope);
 
-
 // The in-process loop runs the services' nodes in lockstep, handing each sample straight to the next
 // stage: the step code is the services' own, so fcs-sim and the five processes agree by construction.
 class ClosedLoop {

@@ -30,9 +30,9 @@ class RbfNetwork {
 enum class RobustTerm { kSign, kSaturation };
 
 struct AdaptiveNnParameters {
-  double k2 = 2.5;                    // robust gain (eq. 31 text)
-  double adaptation_gain = 5.0;       // Gamma = gain * I
-  int rbf_nodes = 64;                 // A8
+  double k2 = 2.5;               // robust gain (eq. 31 text)
+  double adaptation_gain = 5.0;  // Gamma = gain * I
+  int rbf_nodes = 64;            // A8
   double rbf_center_min = -2.5;
   double rbf_center_max = 4.0;
   double rbf_width_b = 0.25;
@@ -42,12 +42,12 @@ struct AdaptiveNnParameters {
 
 // What a controller step computed besides v.
 struct ControllerDiagnostics {
-  AxisVector v_linear = AxisVector::Zero();   // v_L
-  AxisVector v_nn = AxisVector::Zero();       // v_N
-  AxisVector v_robust = AxisVector::Zero();   // v_Delta
-  AxisVector eta = AxisVector::Zero();        // eta = Z1^T P e_r
+  AxisVector v_linear = AxisVector::Zero();           // v_L
+  AxisVector v_nn = AxisVector::Zero();               // v_N
+  AxisVector v_robust = AxisVector::Zero();           // v_Delta
+  AxisVector eta = AxisVector::Zero();                // eta = Z1^T P e_r
   StateVector reference_state = StateVector::Zero();  // x_r
-  double weight_norm = 0.0;                   // ||W_hat||_F after the update
+  double weight_norm = 0.0;                           // ||W_hat||_F after the update
 };
 
 class Controller {

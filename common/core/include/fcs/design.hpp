@@ -7,24 +7,24 @@
 namespace fcs {
 
 struct DesignParameters {
-  double k1 = 1.5;                                        // eq. 22
-  StateVector J_diagonal = StateVector::Ones();           // A7: J = I5
+  double k1 = 1.5;                                              // eq. 22
+  StateVector J_diagonal = StateVector::Ones();                 // A7: J = I5
   SurfaceVector allocation_B_diagonal = SurfaceVector::Ones();  // A6: W = B^-2
-  double actuator_slope = 1.0;                            // phi = slope * I (eq. 6)
-  double max_riccati_relative_residual = 1e-9;            // the design refuses a worse P
+  double actuator_slope = 1.0;                                  // phi = slope * I (eq. 6)
+  double max_riccati_relative_residual = 1e-9;                  // the design refuses a worse P
 };
 
 struct ControllerDesign {
-  EffectivenessMatrix Z;     // eq. 2 (A2)
-  StateAxisMatrix Z_nu;      // eq. 3 (A2)
-  AxisMatrix Z0;             // eq. 16: Z phi W Z^T (Z W Z^T)^-1
-  StateAxisMatrix Z1;        // eq. 16: Z_nu Z0
-  StateMatrix P;             // eq. 22
+  EffectivenessMatrix Z;  // eq. 2 (A2)
+  StateAxisMatrix Z_nu;   // eq. 3 (A2)
+  AxisMatrix Z0;          // eq. 16: Z phi W Z^T (Z W Z^T)^-1
+  StateAxisMatrix Z1;     // eq. 16: Z_nu Z0
+  StateMatrix P;          // eq. 22
   double riccati_relative_residual = 0.0;
   double riccati_rcond = 0.0;
-  StateMatrix closed_loop;   // M - k1 Z1 Z1^T P (Hurwitz)
-  AxisStateMatrix H;         // selects [alpha, beta, p]
-  AxisMatrix G0;             // eq. 23
+  StateMatrix closed_loop;  // M - k1 Z1 Z1^T P (Hurwitz)
+  AxisStateMatrix H;        // selects [alpha, beta, p]
+  AxisMatrix G0;            // eq. 23
   AxisMatrix G0_inverse;
   StateAxisMatrix reference_state_gain;  // x_r = reference_state_gain * r (eq. 23)
   double k1 = 0.0;

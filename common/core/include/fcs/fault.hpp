@@ -33,17 +33,17 @@ enum class OscillationMode { kLiquid, kSolid };             // liquid: added to 
 
 struct FaultSpec {
   FaultType type = FaultType::kStuck;
-  std::string id;                    // who/what injected it, echoed on surface_health
-  double activation_s = 0.0;         // sim time at which it takes effect
-  double duration_s = 0.0;           // 0: permanent until cleared
+  std::string id;             // who/what injected it, echoed on surface_health
+  double activation_s = 0.0;  // sim time at which it takes effect
+  double duration_s = 0.0;    // 0: permanent until cleared
   // stuck: at the onset value unless angle_rad is given; hardover: direction
   std::optional<double> angle_rad;
   HardoverDirection hardover = HardoverDirection::kLatched;
-  double factor = 1.0;               // loss_of_effectiveness: k in [0, 1]; rate_degradation: fraction in (0, 1]
-  double bias_rad = 0.0;             // bias
-  double growth_rad = 0.0;           // deadzone_growth / backlash_growth: added width (>= 0)
-  double amplitude_rad = 0.0;        // oscillation
-  double frequency_hz = 0.0;         // oscillation (> 0)
+  double factor = 1.0;         // loss_of_effectiveness: k in [0, 1]; rate_degradation: fraction in (0, 1]
+  double bias_rad = 0.0;       // bias
+  double growth_rad = 0.0;     // deadzone_growth / backlash_growth: added width (>= 0)
+  double amplitude_rad = 0.0;  // oscillation
+  double frequency_hz = 0.0;   // oscillation (> 0)
   OscillationMode oscillation = OscillationMode::kLiquid;
 };
 
@@ -56,9 +56,9 @@ struct SurfaceHealth {
   bool fault_active = false;
   std::optional<FaultType> type;
   std::string fault_id;
-  double effectiveness = 1.0;          // 0 for float, k for loss of effectiveness
-  bool position_fixed = false;         // stuck or hard-over: the surface does not follow commands
-  double fixed_position_rad = 0.0;     // where it is now (surface_health() fills in the current output)
+  double effectiveness = 1.0;       // 0 for float, k for loss of effectiveness
+  bool position_fixed = false;      // stuck or hard-over: the surface does not follow commands
+  double fixed_position_rad = 0.0;  // where it is now (surface_health() fills in the current output)
 };
 
 class SurfaceFault final : public FaultStage {

@@ -14,12 +14,12 @@ namespace fcs {
 struct RunMetrics {
   double rms_alpha_deg = 0.0, rms_beta_deg = 0.0, rms_p_deg_s = 0.0;
   double max_abs_alpha_deg = 0.0, max_abs_beta_deg = 0.0, max_abs_p_deg_s = 0.0;
-  std::array<double, kSurfaces> total_variation_deg{};   // sum |u_{k+1} - u_k|
-  std::array<double, kSurfaces> saturation_fraction{};   // fraction of steps with gamma on a position limit
-  double allocation_error_rms = 0.0;                     // RMS of ||Z gamma - v|| (rad/s^2)
+  std::array<double, kSurfaces> total_variation_deg{};  // sum |u_{k+1} - u_k|
+  std::array<double, kSurfaces> saturation_fraction{};  // fraction of steps with gamma on a position limit
+  double allocation_error_rms = 0.0;                    // RMS of ||Z gamma - v|| (rad/s^2)
   std::int64_t steps = 0;
-  std::int64_t deadline_misses = 0;                      // filled by the distributed run
-  bool bounded = true;                                   // every state finite over the run
+  std::int64_t deadline_misses = 0;  // filled by the distributed run
+  bool bounded = true;               // every state finite over the run
 };
 
 class MetricsAccumulator {

@@ -15,9 +15,9 @@ struct SurfaceLimits {
 };
 
 struct AircraftModel {
-  StateMatrix M = StateMatrix::Zero();               // eq. 47
+  StateMatrix M = StateMatrix::Zero();                      // eq. 47
   StateSurfaceMatrix Z_gamma = StateSurfaceMatrix::Zero();  // eq. 47 + A1 yaw row
-  std::array<SurfaceLimits, kSurfaces> limits{};     // eq. 46
+  std::array<SurfaceLimits, kSurfaces> limits{};            // eq. 46
 
   // f_delta(x) = gain * [0, sin^2 beta, sin alpha cos p, cos^2 q, yaw_factor sin^2(q r)] (eq. 49)
   bool uncertainty_enabled = true;
@@ -46,8 +46,7 @@ SurfaceVector disturbance(const AircraftModel& m, const StateVector& x, double t
 StateVector state_derivative(const AircraftModel& m, const StateVector& x, const SurfaceVector& gamma, double t_s);
 
 // A3: classic RK4 over [t, t + dt], gamma held, t advancing with the stages.
-StateVector rk4_step(const AircraftModel& m, const StateVector& x, const SurfaceVector& gamma, double t_s,
-                     double dt_s);
+StateVector rk4_step(const AircraftModel& m, const StateVector& x, const SurfaceVector& gamma, double t_s, double dt_s);
 
 // The plant: owns x, advances it by one step.
 class Plant {

@@ -22,11 +22,11 @@ using EffectivenessMatrix = Eigen::Matrix<double, kAxes, kSurfaces>;  // Z (eq. 
 using StateAxisMatrix = Eigen::Matrix<double, kStates, kAxes>;        // Z_nu, Z_1
 using AxisMatrix = Eigen::Matrix<double, kAxes, kAxes>;
 using SurfaceMatrix = Eigen::Matrix<double, kSurfaces, kSurfaces>;
-using AxisStateMatrix = Eigen::Matrix<double, kAxes, kStates>;        // H
+using AxisStateMatrix = Eigen::Matrix<double, kAxes, kStates>;  // H
 
 // Surface order is fixed everywhere (SPEC §2).
-inline constexpr std::array<std::string_view, kSurfaces> kSurfaceNames = {
-    "left_elevon", "right_elevon", "pitch_flap", "left_amt", "right_amt"};
+inline constexpr std::array<std::string_view, kSurfaces> kSurfaceNames = {"left_elevon", "right_elevon", "pitch_flap",
+                                                                          "left_amt", "right_amt"};
 inline constexpr std::array<std::string_view, kStates> kStateNames = {"alpha", "beta", "p", "q", "r"};
 inline constexpr std::array<std::string_view, kAxes> kAxisNames = {"roll", "pitch", "yaw"};
 inline constexpr std::array<std::string_view, kAxes> kReferenceNames = {"alpha", "beta", "p"};

@@ -67,8 +67,8 @@ void ActuatorBankNode::on_fault_command(const FaultCommandSample& c) {
     health_[i] = stage_.health(c.surface, produced_t_s_);
     detail = "fault command " + std::to_string(c.command_id) + ": faults cleared";
   } else {
-    detail = "fault command " + std::to_string(c.command_id) + ": " + fault_type_name(c.spec.type) +
-             " scheduled at " + std::to_string(c.spec.activation_s) + " s";
+    detail = "fault command " + std::to_string(c.command_id) + ": " + fault_type_name(c.spec.type) + " scheduled at " +
+             std::to_string(c.spec.activation_s) + " s";
   }
   io_.log(LogLevel::kInfo, "actuator_bank: " + detail + " on " + c.surface_name);
   publish_surface_health(c.surface, detail);
@@ -77,8 +77,8 @@ void ActuatorBankNode::on_fault_command(const FaultCommandSample& c) {
 // Refusals are counted, logged and reported on the surface's health (when the surface is known).
 void ActuatorBankNode::refuse_fault_command(const FaultCommandSample& c, const std::string& reason) {
   io_.reject(topic::kFaultCommand, Verdict{c.non_finite ? Rejection::kNonFinite : Rejection::kOutOfRange,
-                                           "fault command " + std::to_string(c.command_id) + " for '" +
-                                               c.surface_name + "' refused: " + reason});
+                                           "fault command " + std::to_string(c.command_id) + " for '" + c.surface_name +
+                                               "' refused: " + reason});
   if (c.surface < 0) return;
   const auto i = static_cast<std::size_t>(c.surface);
   last_command_[i] = c.command_id;
@@ -97,8 +97,8 @@ void ActuatorBankNode::update_health(double t_s) {
                          (h.position_fixed && h.fixed_position_rad != o.fixed_position_rad);
     health_[j] = h;
     if (changed && publish_health) {
-      publish_surface_health(i, h.fault_active ? std::string("fault ") + fault_type_name(*h.type) + " active"
-                                               : std::string("healthy"));
+      publish_surface_health(
+          i, h.fault_active ? std::string("fault ") + fault_type_name(*h.type) + " active" : std::string("healthy"));
     }
   }
 }

@@ -97,8 +97,9 @@ double AllocatorNode::restart_box_from_surfaces(std::int64_t k) {
   for (int i = 0; i < kSurfaces; ++i) u[i] = command_holding(scenario_.actuator, latest_gamma_[i]);
   allocation_.restart_from(u);
   restart_box_ = false;
-  io_.log(LogLevel::kInfo, fmt::format("allocator: rate box of step {} restarted from the surfaces' positions of step {}",
-                                       k, gamma_step_));
+  io_.log(
+      LogLevel::kInfo,
+      fmt::format("allocator: rate box of step {} restarted from the surfaces' positions of step {}", k, gamma_step_));
   return static_cast<double>(std::max<std::int64_t>(1, k - gamma_step_)) * scenario_.step_s;
 }
 

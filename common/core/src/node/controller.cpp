@@ -54,8 +54,9 @@ void ControllerNode::maybe_step() {
 
 void ControllerNode::on_twin_silent(const std::string& twin) {
   if (name_ == name::kControllerStandby && twin == name::kController) {
-    io_.log(LogLevel::kWarn, name_ + ": the primary controller went silent; the readers take this standby's commands "
-                                     "(ownership moved when its deadline or liveliness lapsed)");
+    io_.log(LogLevel::kWarn, name_ +
+                                 ": the primary controller went silent; the readers take this standby's commands "
+                                 "(ownership moved when its deadline or liveliness lapsed)");
   } else if (name_ == name::kController && twin == name::kControllerStandby) {
     io_.log(LogLevel::kWarn, name_ + ": the hot standby went silent; this controller carries on alone");
   }

@@ -63,9 +63,9 @@ void LoopNode::input_deadline_missed(const char* topic_name) {
   if (!i->watch.deadline_missed(now)) return;
   const auto limit = static_cast<std::uint64_t>(settings_.input_gap_log_limit);
   if (i->watch.gaps() <= limit) {
-    io_.log(LogLevel::kWarn, fmt::format("{}: {} from {} missing: {:.1f} ms without a sample (deadline {:.1f} ms)",
-                                         name_, i->topic, i->watch.producer(),
-                                         milliseconds_between(i->watch.last(), now), i->watch.deadline_ms()));
+    io_.log(LogLevel::kWarn,
+            fmt::format("{}: {} from {} missing: {:.1f} ms without a sample (deadline {:.1f} ms)", name_, i->topic,
+                        i->watch.producer(), milliseconds_between(i->watch.last(), now), i->watch.deadline_ms()));
   } else if (i->watch.gaps() == limit + 1) {
     io_.log(LogLevel::kWarn, fmt::format("{}: further gaps on {} are counted, not logged", name_, i->topic));
   }

@@ -11,26 +11,40 @@ std::string_view mode_name(Mode mode) { return mode == Mode::kLockstep ? "lockst
 
 const char* state_name(ServiceState s) {
   switch (s) {
-    case ServiceState::kStarting: return "STARTING";
-    case ServiceState::kReady: return "READY";
-    case ServiceState::kRunning: return "RUNNING";
-    case ServiceState::kFailsafe: return "FAILSAFE";
-    case ServiceState::kFinished: return "FINISHED";
-    case ServiceState::kFailed: return "FAILED";
-    case ServiceState::kStopped: return "STOPPED";
+    case ServiceState::kStarting:
+      return "STARTING";
+    case ServiceState::kReady:
+      return "READY";
+    case ServiceState::kRunning:
+      return "RUNNING";
+    case ServiceState::kFailsafe:
+      return "FAILSAFE";
+    case ServiceState::kFinished:
+      return "FINISHED";
+    case ServiceState::kFailed:
+      return "FAILED";
+    case ServiceState::kStopped:
+      return "STOPPED";
   }
   return "UNKNOWN";
 }
 
 const char* rejection_name(Rejection r) {
   switch (r) {
-    case Rejection::kNonFinite: return "non_finite";
-    case Rejection::kOutOfRange: return "out_of_range";
-    case Rejection::kStale: return "stale";
-    case Rejection::kDuplicate: return "duplicate";
-    case Rejection::kOutOfSequence: return "out_of_sequence";
-    case Rejection::kMalformed: return "malformed";
-    case Rejection::kUnexpectedWriter: return "unexpected_writer";
+    case Rejection::kNonFinite:
+      return "non_finite";
+    case Rejection::kOutOfRange:
+      return "out_of_range";
+    case Rejection::kStale:
+      return "stale";
+    case Rejection::kDuplicate:
+      return "duplicate";
+    case Rejection::kOutOfSequence:
+      return "out_of_sequence";
+    case Rejection::kMalformed:
+      return "malformed";
+    case Rejection::kUnexpectedWriter:
+      return "unexpected_writer";
   }
   return "unknown";
 }
@@ -69,11 +83,12 @@ std::optional<Verdict> StepGate::check(std::int64_t step, double sim_time_s) con
     return Verdict{Rejection::kOutOfRange, k + " outside the run's [0, " + std::to_string(steps_) + ")"};
   }
   if (sim_time_s != step_time(step, dt_s_)) {
-    return Verdict{Rejection::kOutOfRange, k + " with sim time " + exact_number(sim_time_s) + " s, not t_k = " +
-                                               exact_number(step_time(step, dt_s_)) + " s"};
+    return Verdict{Rejection::kOutOfRange, k + " with sim time " + exact_number(sim_time_s) +
+                                               " s, not t_k = " + exact_number(step_time(step, dt_s_)) + " s"};
   }
   if (step == last_) return Verdict{Rejection::kDuplicate, k + " already accepted"};
-  if (step < last_) return Verdict{Rejection::kStale, k + " older than the last accepted step " + std::to_string(last_)};
+  if (step < last_)
+    return Verdict{Rejection::kStale, k + " older than the last accepted step " + std::to_string(last_)};
   if (step > ceiling_) {
     return Verdict{Rejection::kOutOfRange,
                    k + " ahead of the latest aircraft state (step " + std::to_string(ceiling_) + ")"};

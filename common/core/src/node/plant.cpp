@@ -159,8 +159,8 @@ void PlantNode::complete_step(TimePoint now) {
 std::optional<TimePoint> PlantNode::next_wakeup() const {
   switch (phase_) {
     case Phase::kWaitingForServices:
-      return created_ + std::chrono::duration_cast<Clock::duration>(
-                            std::chrono::duration<double>(settings_.match_timeout_s));
+      return created_ +
+             std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(settings_.match_timeout_s));
     case Phase::kRunning:
       if (lockstep()) return after_ms(step_started_, settings_.lockstep_step_timeout_ms);
       return tick_time(k_ + 1);
@@ -236,8 +236,7 @@ void PlantNode::on_peer_status(const std::string& who, const PeerStatus& s) {
   const ServiceState st = s.state;
   if (phase_ == Phase::kWaitingForServices) {
     if (st == ServiceState::kFailed || st == ServiceState::kStopped) {
-      return io_.finish(exit_code::kPeerFailed,
-                        who + " is " + state_name(st) + " before the run: " + s.detail);
+      return io_.finish(exit_code::kPeerFailed, who + " is " + state_name(st) + " before the run: " + s.detail);
     }
     return maybe_start();
   }
@@ -357,15 +356,16 @@ void PlantNode::end_with_metrics() {
   }
   for (const auto& [who, step] : lost_) {
     io_.log(LogLevel::kInfo,
-            fmt::format("plant: {} lost at step {}; its twin carried fcs/virtual_command to the end (hot standby)",
-                        who, step));
+            fmt::format("plant: {} lost at step {}; its twin carried fcs/virtual_command to the end (hot standby)", who,
+                        step));
   }
   if (!unanswered.empty()) {
     return io_.finish(exit_code::kPeerFailed, "run complete, but no FINISHED answer within " +
                                                   fmt::format("{:g}", settings_.finish_timeout_ms) + " ms from " +
                                                   unanswered);
   }
-  if (!report.metrics.bounded) return io_.finish(exit_code::kFailed, "run complete, but the state left the finite range");
+  if (!report.metrics.bounded)
+    return io_.finish(exit_code::kFailed, "run complete, but the state left the finite range");
   io_.finish(exit_code::kOk, "run complete: " + std::to_string(steps_) + " steps");
 }
 

@@ -91,9 +91,9 @@ struct Rule {
 
 struct FileSchema {
   FileKind kind;
-  std::string name;      // "services", "scenario", ...: fcs-config's KIND
-  std::string location;  // "config/services.yaml", "config/scenarios/*.yaml"
-  std::string about;     // one paragraph for docs/CONFIG.md
+  std::string name;       // "services", "scenario", ...: fcs-config's KIND
+  std::string location;   // "config/services.yaml", "config/scenarios/*.yaml"
+  std::string about;      // one paragraph for docs/CONFIG.md
   std::vector<Key> keys;  // parents before their children, in the order error messages list known keys
   std::vector<Rule> rules;
 };
@@ -128,7 +128,8 @@ std::string markdown();
 // Loads `path` as a file of `kind` exactly as the run does (a scenario with its presets, every
 // rule across keys) and returns the validated value of each key as text: a number in its shortest
 // exact form (a whole number without exponent), a list as its numbers separated by spaces (matrix
-// rows by "; "), an absent optional key as its default. Throws ConfigError for a bad file, an undeclared key or one not set.
+// rows by "; "), an absent optional key as its default. Throws ConfigError for a bad file, an undeclared key or one not
+// set.
 std::vector<std::string> values_of(FileKind kind, const std::string& path, const std::vector<std::string>& keys);
 // Loads `path` as a file of `kind` as the run does; throws ConfigError.
 void check_file(FileKind kind, const std::string& path);

@@ -11,9 +11,9 @@ namespace fcs::config {
 
 // Plausibility bounds a loop sample must respect to be applied; beyond them it is rejected.
 struct SampleLimits {
-  double angle_abs_max_rad = 0.0;                     // alpha, beta, their references, u, gamma
-  double rate_abs_max_rad_s = 0.0;                    // p, q, r, p_ref
-  double angular_acceleration_abs_max_rad_s2 = 0.0;   // v and its terms
+  double angle_abs_max_rad = 0.0;                    // alpha, beta, their references, u, gamma
+  double rate_abs_max_rad_s = 0.0;                   // p, q, r, p_ref
+  double angular_acceleration_abs_max_rad_s2 = 0.0;  // v and its terms
 };
 
 // The launcher's own timing (deploy/launch.sh reads these keys; they are validated here).
@@ -40,20 +40,21 @@ struct ControllerRedundancy {
 
 struct ServicesConfig {
   std::string source_file;
-  std::string qos_profiles_file;    // resolved against the directory of source_file
+  std::string qos_profiles_file;  // resolved against the directory of source_file
   int default_domain_id = 0;
-  double status_period_ms = 0.0;    // service_status publishing period (also asserts liveliness)
-  double match_timeout_s = 0.0;     // startup: every endpoint matched and every service ready
-  double lockstep_step_timeout_ms = 0.0;  // lockstep: a step that takes longer is a stall
-  double finish_timeout_ms = 0.0;   // plant: wait this long for every service's FINISHED answer
+  double status_period_ms = 0.0;             // service_status publishing period (also asserts liveliness)
+  double match_timeout_s = 0.0;              // startup: every endpoint matched and every service ready
+  double lockstep_step_timeout_ms = 0.0;     // lockstep: a step that takes longer is a stall
+  double finish_timeout_ms = 0.0;            // plant: wait this long for every service's FINISHED answer
   double final_status_ack_timeout_ms = 0.0;  // a service's last status: wait this long for acknowledgments
-  double failsafe_hold_ms = 0.0;    // actuator_bank: hold the last command this long before slewing
-  double fault_ack_timeout_s = 0.0; // fcs-fault: how long to wait for actuator_bank's acknowledgement
-  int rejection_log_limit = 0;      // per topic and reason: rejections logged one by one, the rest counted
+  double failsafe_hold_ms = 0.0;             // actuator_bank: hold the last command this long before slewing
+  double fault_ack_timeout_s = 0.0;          // fcs-fault: how long to wait for actuator_bank's acknowledgement
+  int rejection_log_limit = 0;               // per topic and reason: rejections logged one by one, the rest counted
   double surface_state_hold_after_ms = 0.0;  // allocator, realtime: surface_state missing this long -> hold the command
-  double silence_confirm_ms = 0.0;  // a peer's status lease lapsed: declared silent if not back within this
-  int input_gap_log_limit = 0;      // realtime, per input topic: gaps (deadline missed) logged one by one, the rest counted
-  int realtime_fifo_priority = 0;   // realtime mode: every thread of a service runs SCHED_FIFO at this priority (0: normal)
+  double silence_confirm_ms = 0.0;           // a peer's status lease lapsed: declared silent if not back within this
+  int input_gap_log_limit = 0;  // realtime, per input topic: gaps (deadline missed) logged one by one, the rest counted
+  int realtime_fifo_priority =
+      0;  // realtime mode: every thread of a service runs SCHED_FIFO at this priority (0: normal)
   SampleLimits limits;
   ControllerRedundancy controller;
   LaunchTimings launch;

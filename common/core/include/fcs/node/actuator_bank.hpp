@@ -5,8 +5,8 @@
 //   for failsafe_hold_ms, then slew to the fail-safe positions, clocked by the aircraft states.
 #pragma once
 
-#include "fcs/fault.hpp"
 #include "fcs/failsafe.hpp"
+#include "fcs/fault.hpp"
 #include "fcs/node/loop_node.hpp"
 #include "fcs/node/samples.hpp"
 
@@ -56,7 +56,7 @@ class ActuatorBankNode final : public LoopNode {
   Lineage lineage_;  // of the surface state being produced: the last command's r, v and the u followed
   FailsafeMonitor failsafe_;
   Input& command_input_;
-  Input* state_input_ = nullptr;  // realtime only
+  Input* state_input_ = nullptr;     // realtime only
   std::int64_t produced_step_ = -1;  // last step answered on surface_state
   std::int64_t actuated_step_ = -1;  // last step the actuator chain was stepped for
   double produced_t_s_ = 0.0;

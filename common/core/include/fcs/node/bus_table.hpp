@@ -40,7 +40,7 @@ inline constexpr std::string_view kRecorder = "fcs-record";
 inline constexpr std::string_view kOperator = "fcs-fault";
 }  // namespace name
 inline constexpr std::array<std::string_view, 5> kServiceNames = {name::kPlant, name::kGuidance, name::kController,
-                                                                   name::kAllocator, name::kActuatorBank};
+                                                                  name::kAllocator, name::kActuatorBank};
 
 namespace profile {
 inline constexpr const char* kParticipant = "fcs_participant";
@@ -48,9 +48,9 @@ inline constexpr const char* kParticipant = "fcs_participant";
 
 struct TopicInfo {
   const char* name;
-  const char* type;          // IDL type name
-  bool loop;                 // one sample per step, step-gated
-  bool keyed;                // keyed by surface or service
+  const char* type;  // IDL type name
+  bool loop;         // one sample per step, step-gated
+  bool keyed;        // keyed by surface or service
   std::string_view producer;
   std::vector<std::string_view> consumers_lockstep;
   std::vector<std::string_view> consumers_realtime;

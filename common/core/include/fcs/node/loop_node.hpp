@@ -14,14 +14,14 @@ namespace fcs::node {
 
 // The timing choices the nodes take from config/services.yaml.
 struct NodeSettings {
-  double match_timeout_s = 10.0;             // plant: every service READY within this
-  double lockstep_step_timeout_ms = 2000.0;  // plant, lockstep: a step that takes longer is a stall
-  double finish_timeout_ms = 3000.0;         // plant: how long to wait for the FINISHED answers
-  double failsafe_hold_ms = 50.0;            // actuator_bank: hold the last command this long, then slew
+  double match_timeout_s = 10.0;              // plant: every service READY within this
+  double lockstep_step_timeout_ms = 2000.0;   // plant, lockstep: a step that takes longer is a stall
+  double finish_timeout_ms = 3000.0;          // plant: how long to wait for the FINISHED answers
+  double failsafe_hold_ms = 50.0;             // actuator_bank: hold the last command this long, then slew
   double surface_state_hold_after_ms = 20.0;  // allocator, realtime: surface_state missing this long -> hold
-  int input_gap_log_limit = 10;              // per input: gaps logged one by one, the rest counted
-  int weight_log_period_steps = 1000;        // controller: log ||W_hat|| and v every this many steps
-  bool standby_controller = false;           // the run has a hot-standby controller
+  int input_gap_log_limit = 10;               // per input: gaps logged one by one, the rest counted
+  int weight_log_period_steps = 1000;         // controller: log ||W_hat|| and v every this many steps
+  bool standby_controller = false;            // the run has a hot-standby controller
 };
 
 class LoopNode {

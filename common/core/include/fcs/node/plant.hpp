@@ -22,7 +22,7 @@ namespace fcs::node {
 
 // What the plant knows at the end of the run, for metrics.json and loop_latency.csv.
 struct RunReport {
-  RunMetrics metrics;                  // deadline_misses: the other services' (the adapter adds its own)
+  RunMetrics metrics;                   // deadline_misses: the other services' (the adapter adds its own)
   std::map<std::string, double> extra;  // realtime: loop latency, tick jitter, steps without surface state
   std::vector<std::int64_t> latency_step;
   std::vector<double> latency_us;

@@ -96,9 +96,9 @@ struct FaultCommandSample {
 struct PeerStatus {
   ServiceState state = ServiceState::kStarting;
   std::string detail;
-  std::int64_t last_step = -1;          // its last loop output (LoopStats.last_step)
-  std::uint64_t deadline_misses = 0;    // requested + offered
-  std::string final_report;             // the adapter's one-line account of its counters, for the plant's log
+  std::int64_t last_step = -1;        // its last loop output (LoopStats.last_step)
+  std::uint64_t deadline_misses = 0;  // requested + offered
+  std::string final_report;           // the adapter's one-line account of its counters, for the plant's log
 };
 
 }  // namespace fcs::node

@@ -107,25 +107,25 @@ struct Message {
   const Channel* channel = nullptr;  // never null
   const Schema* schema = nullptr;    // null when the channel has no schema
   std::uint32_t sequence = 0;
-  std::uint64_t log_time = 0;        // ns
-  std::uint64_t publish_time = 0;    // ns
+  std::uint64_t log_time = 0;      // ns
+  std::uint64_t publish_time = 0;  // ns
   const std::uint8_t* data = nullptr;
   std::size_t size = 0;
-  std::uint64_t record_offset = 0;   // file offset of the Chunk (or Message) record holding it
+  std::uint64_t record_offset = 0;  // file offset of the Chunk (or Message) record holding it
 };
 
 struct ReadOptions {
-  std::vector<std::string> topics;            // deliver only these topics; empty: all
-  std::optional<std::uint64_t> start_time;    // deliver only log_time >= start_time (ns)
-  std::optional<std::uint64_t> end_time;      // and log_time <= end_time (ns)
+  std::vector<std::string> topics;          // deliver only these topics; empty: all
+  std::optional<std::uint64_t> start_time;  // deliver only log_time >= start_time (ns)
+  std::optional<std::uint64_t> end_time;    // and log_time <= end_time (ns)
 };
 
 struct ReadResult {
-  std::uint64_t messages = 0;        // messages delivered
-  std::uint64_t chunks = 0;          // chunks decoded
-  bool indexed = false;              // the summary was used (and is intact)
-  bool reached_data_end = false;     // the sequential pass reached the Data End record
-  std::vector<Problem> problems;     // every problem found, in file order; empty: intact
+  std::uint64_t messages = 0;     // messages delivered
+  std::uint64_t chunks = 0;       // chunks decoded
+  bool indexed = false;           // the summary was used (and is intact)
+  bool reached_data_end = false;  // the sequential pass reached the Data End record
+  std::vector<Problem> problems;  // every problem found, in file order; empty: intact
   bool ok() const { return problems.empty(); }
   // The problems, one per line ("" when none).
   std::string describe() const;
@@ -151,7 +151,7 @@ class Reader {
   // sequential pass found.
   const std::map<std::uint16_t, Schema>& schemas() const;
   const std::map<std::uint16_t, Channel>& channels() const;
-  const std::optional<Statistics>& statistics() const;  // from the summary
+  const std::optional<Statistics>& statistics() const;   // from the summary
   const std::vector<ChunkIndex>& chunk_indexes() const;  // from the summary, in file order
 
   using MessageCallback = std::function<void(const Message&)>;

@@ -38,22 +38,22 @@ class WriteError : public std::runtime_error {
 };
 
 struct WriterOptions {
-  std::string profile;                    // Header profile; "" (no well-known profile) by default
-  std::string library = "fcs_mcap";       // Header library string
+  std::string profile;               // Header profile; "" (no well-known profile) by default
+  std::string library = "fcs_mcap";  // Header library string
   Compression compression = Compression::Zstd;
-  int compression_level = 0;              // 0: the library's default (zstd 3, lz4 fast)
-  std::uint64_t chunk_size = 1024 * 1024; // close a chunk once its uncompressed records reach this (bytes)
-  std::uint64_t chunk_duration_ns = 0;    // and/or once its log times span this (ns); 0: size only
+  int compression_level = 0;               // 0: the library's default (zstd 3, lz4 fast)
+  std::uint64_t chunk_size = 1024 * 1024;  // close a chunk once its uncompressed records reach this (bytes)
+  std::uint64_t chunk_duration_ns = 0;     // and/or once its log times span this (ns); 0: size only
 };
 
 // Totals of what has been written so far.
 struct WriterStatistics {
   std::uint64_t message_count = 0;
-  std::uint64_t message_bytes = 0;        // payload bytes of all messages
-  std::uint64_t chunk_count = 0;          // chunks closed (written) so far
-  std::uint64_t file_bytes = 0;           // bytes handed to the kernel so far
-  std::uint64_t message_start_time = 0;   // earliest log time (ns), 0 without messages
-  std::uint64_t message_end_time = 0;     // latest log time (ns)
+  std::uint64_t message_bytes = 0;       // payload bytes of all messages
+  std::uint64_t chunk_count = 0;         // chunks closed (written) so far
+  std::uint64_t file_bytes = 0;          // bytes handed to the kernel so far
+  std::uint64_t message_start_time = 0;  // earliest log time (ns), 0 without messages
+  std::uint64_t message_end_time = 0;    // latest log time (ns)
   std::map<std::uint16_t, std::uint64_t> channel_message_counts;
 };
 

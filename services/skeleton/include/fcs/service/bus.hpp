@@ -9,6 +9,7 @@
 #include "fcs/service/event_queue.hpp"
 #include "fcs/service/translate.hpp"
 
+#include <fastcdr/exceptions/Exception.h>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -20,16 +21,15 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
-#include <fastcdr/exceptions/Exception.h>
 
 #include <atomic>
 #include <cstdint>
 #include <functional>
-#include <type_traits>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace fcs::service {
@@ -38,15 +38,40 @@ namespace dds = eprosima::fastdds::dds;
 using InstanceHandle = eprosima::fastrtps::rtps::InstanceHandle_t;
 
 // The PubSubType fastddsgen generated for each topic type.
-template <class T> struct PubSubTypeOf;
-template <> struct PubSubTypeOf<msg::AircraftState> { using type = msg::AircraftStatePubSubType; };
-template <> struct PubSubTypeOf<msg::Reference> { using type = msg::ReferencePubSubType; };
-template <> struct PubSubTypeOf<msg::VirtualCommand> { using type = msg::VirtualCommandPubSubType; };
-template <> struct PubSubTypeOf<msg::SurfaceCommand> { using type = msg::SurfaceCommandPubSubType; };
-template <> struct PubSubTypeOf<msg::SurfaceState> { using type = msg::SurfaceStatePubSubType; };
-template <> struct PubSubTypeOf<msg::SurfaceHealth> { using type = msg::SurfaceHealthPubSubType; };
-template <> struct PubSubTypeOf<msg::FaultCommand> { using type = msg::FaultCommandPubSubType; };
-template <> struct PubSubTypeOf<msg::ServiceStatus> { using type = msg::ServiceStatusPubSubType; };
+template <class T>
+struct PubSubTypeOf;
+template <>
+struct PubSubTypeOf<msg::AircraftState> {
+  using type = msg::AircraftStatePubSubType;
+};
+template <>
+struct PubSubTypeOf<msg::Reference> {
+  using type = msg::ReferencePubSubType;
+};
+template <>
+struct PubSubTypeOf<msg::VirtualCommand> {
+  using type = msg::VirtualCommandPubSubType;
+};
+template <>
+struct PubSubTypeOf<msg::SurfaceCommand> {
+  using type = msg::SurfaceCommandPubSubType;
+};
+template <>
+struct PubSubTypeOf<msg::SurfaceState> {
+  using type = msg::SurfaceStatePubSubType;
+};
+template <>
+struct PubSubTypeOf<msg::SurfaceHealth> {
+  using type = msg::SurfaceHealthPubSubType;
+};
+template <>
+struct PubSubTypeOf<msg::FaultCommand> {
+  using type = msg::FaultCommandPubSubType;
+};
+template <>
+struct PubSubTypeOf<msg::ServiceStatus> {
+  using type = msg::ServiceStatusPubSubType;
+};
 
 // Payloads that did not deserialize in this process (bad CDR), over every reader and topic.
 std::uint64_t malformed_payloads();
@@ -94,7 +119,7 @@ std::string load_qos_profiles(const std::string& configured_file);
 
 // What a reader knows about a sample besides its value.
 struct SampleMeta {
-  Clock::time_point received;       // when the listener took it (for latency)
+  Clock::time_point received;         // when the listener took it (for latency)
   InstanceHandle publication_handle;  // which writer sent it
 };
 
@@ -152,7 +177,6 @@ class Endpoint {
   std::atomic<std::uint64_t> superseded_{0};
 };
 
-
 template <class T>
 class Writer final : public Endpoint, private dds::DataWriterListener {
  public:
@@ -198,7 +222,9 @@ class Reader final : public Endpoint, private dds::DataReaderListener {
   // Called on the service thread after each requested-deadline miss.
   void on_deadline_missed(std::function<void()> f) { deadline_handler_ = std::move(f); }
   // Called on the service thread when a matched writer's liveliness changes (alive = false: lost).
-  void on_liveliness_changed(std::function<void(const InstanceHandle&, bool alive)> f) { liveliness_handler_ = std::move(f); }
+  void on_liveliness_changed(std::function<void(const InstanceHandle&, bool alive)> f) {
+    liveliness_handler_ = std::move(f);
+  }
 
  private:
   void on_data_available(dds::DataReader* reader) override;
@@ -234,8 +260,8 @@ class Bus final : private dds::DomainParticipantListener {
     return ref;
   }
   template <class T>
-  Reader<T>& reader(const char* topic, const char* profile, std::vector<std::string> expected_writers, Dispatch dispatch,
-                    typename Reader<T>::Handler h) {
+  Reader<T>& reader(const char* topic, const char* profile, std::vector<std::string> expected_writers,
+                    Dispatch dispatch, typename Reader<T>::Handler h) {
     auto r = std::make_unique<Reader<T>>(*this, topic, profile, std::move(expected_writers), dispatch, std::move(h));
     Reader<T>& ref = *r;
     endpoints_.push_back(std::move(r));
@@ -270,7 +296,8 @@ class Bus final : private dds::DomainParticipantListener {
   dds::Subscriber* subscriber() { return subscriber_; }
 
  private:
-  void on_participant_discovery(dds::DomainParticipant*, eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override;
+  void on_participant_discovery(dds::DomainParticipant*,
+                                eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override;
 
   EventQueue& events_;
   std::string name_;  // this participant's

@@ -23,7 +23,8 @@ Writer<T>::Writer(Bus& bus, const char* topic_name, const char* profile, std::ve
     : Endpoint(bus, topic_name, "writer", std::move(expected_readers)) {
   dds::Topic* t = bus.topic(topic_name, dds::TypeSupport(new CheckedPubSubType<typename PubSubTypeOf<T>::type>()));
   dds::DataWriterQos qos;
-  if (bus.publisher()->get_datawriter_qos_from_profile(profile, qos) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+  if (bus.publisher()->get_datawriter_qos_from_profile(profile, qos) !=
+      eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
     detail::missing_profile("data_writer", profile);
   }
   if (qos.ownership().kind == dds::EXCLUSIVE_OWNERSHIP_QOS) qos.ownership_strength().value = ownership_strength;
@@ -69,17 +70,20 @@ void Writer<T>::on_offered_deadline_missed(dds::DataWriter*, const dds::OfferedD
 
 template <class T>
 void Writer<T>::on_offered_incompatible_qos(dds::DataWriter*, const dds::OfferedIncompatibleQosStatus& s) {
-  spdlog::warn("writer {}: a reader requested QoS incompatible with ours (policy id {}); it will not match",
-               topic_, s.last_policy_id);
+  spdlog::warn("writer {}: a reader requested QoS incompatible with ours (policy id {}); it will not match", topic_,
+               s.last_policy_id);
 }
 
 template <class T>
 Reader<T>::Reader(Bus& bus, const char* topic_name, const char* profile, std::vector<std::string> expected_writers,
                   Dispatch dispatch, Handler handler)
-    : Endpoint(bus, topic_name, "reader", std::move(expected_writers)), dispatch_(dispatch), handler_(std::move(handler)) {
+    : Endpoint(bus, topic_name, "reader", std::move(expected_writers)),
+      dispatch_(dispatch),
+      handler_(std::move(handler)) {
   dds::Topic* t = bus.topic(topic_name, dds::TypeSupport(new CheckedPubSubType<typename PubSubTypeOf<T>::type>()));
   dds::DataReaderQos qos;
-  if (bus.subscriber()->get_datareader_qos_from_profile(profile, qos) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+  if (bus.subscriber()->get_datareader_qos_from_profile(profile, qos) !=
+      eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
     detail::missing_profile("data_reader", profile);
   }
   reader_ = bus.subscriber()->create_datareader(t, qos, this, dds::StatusMask::all());

@@ -41,7 +41,7 @@ class PeerWatch {
   Reject reject_;
   std::map<std::string, msg::ServiceStatus> peers_;
   std::vector<std::pair<InstanceHandle, std::string>> status_writers_;  // liveliness handle -> service
-  std::map<std::string, Clock::time_point> silence_suspects_;          // lease lapsed -> when to confirm it
+  std::map<std::string, Clock::time_point> silence_suspects_;           // lease lapsed -> when to confirm it
   std::vector<std::pair<msg::ServiceStatus, SampleMeta>> undiscovered_;
 };
 

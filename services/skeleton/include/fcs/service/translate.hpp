@@ -59,7 +59,8 @@ inline Lineage lineage_of(const msg::SurfaceState& s) {
   return {to_vector<kAxes>(s.r()), to_vector<kAxes>(s.v()), to_vector<kSurfaces>(s.u())};
 }
 
-msg::AircraftState make_aircraft_state(std::int64_t step, double t_s, const StateVector& x, std::int64_t publish_time_ns);
+msg::AircraftState make_aircraft_state(std::int64_t step, double t_s, const StateVector& x,
+                                       std::int64_t publish_time_ns);
 msg::Reference make_reference(std::int64_t step, double t_s, const AxisVector& r);
 // r: the reference the command tracks (its lineage).
 msg::VirtualCommand make_virtual_command(std::int64_t step, double t_s, const AxisVector& v,
@@ -69,7 +70,8 @@ msg::SurfaceCommand make_surface_command(std::int64_t step, double t_s, const Al
 // health: each surface's health after the step (healthy when null), carried for the allocator.
 // lineage: r, v and the command u the surfaces followed.
 msg::SurfaceState make_surface_state(std::int64_t step, double t_s, const SurfaceVector& gamma, bool failsafe,
-                                     const Lineage& lineage, const std::array<SurfaceHealth, kSurfaces>* health = nullptr);
+                                     const Lineage& lineage,
+                                     const std::array<SurfaceHealth, kSurfaces>* health = nullptr);
 // The allocation health of surface i carried by a surface state (fixed position in command units).
 SurfaceAllocationHealth allocation_health_of(const msg::SurfaceState& s, int i, double actuator_slope);
 
@@ -88,13 +90,14 @@ msg::SurfaceHealth to_msg(const node::SurfaceHealthReport& h);
 
 // fcs/fault_command <-> the core's fault spec. The spec's id is the command_id in decimal.
 struct FaultRequest {
-  int surface = -1;      // index in kSurfaceNames
-  bool clear = false;    // FAULT_NONE
+  int surface = -1;    // index in kSurfaceNames
+  bool clear = false;  // FAULT_NONE
   FaultSpec spec;
-  std::string error;     // non-empty: unknown surface or type (the spec is then meaningless)
+  std::string error;  // non-empty: unknown surface or type (the spec is then meaningless)
 };
 FaultRequest fault_request_of(const msg::FaultCommand& c);
-msg::FaultCommand make_fault_command(const std::string& surface, std::uint64_t command_id, bool clear, const FaultSpec& spec);
+msg::FaultCommand make_fault_command(const std::string& surface, std::uint64_t command_id, bool clear,
+                                     const FaultSpec& spec);
 msg::FaultType fault_type_msg(const std::optional<FaultType>& t);  // nullopt: FAULT_NONE
 const char* fault_type_msg_name(msg::FaultType t);                 // "none", "stuck", ...
 

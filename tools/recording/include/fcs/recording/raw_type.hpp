@@ -38,6 +38,7 @@ class RawTopicType final : public eprosima::fastdds::dds::TopicDataType {
 
 // Decodes raw CDR bytes into a sample of the generated type (e.g. fcs::msg::AircraftState);
 // false when the bytes do not decode.
-bool decode(eprosima::fastdds::dds::TopicDataType& generated, const std::uint8_t* bytes, std::size_t size, void* sample);
+bool decode(eprosima::fastdds::dds::TopicDataType& generated, const std::uint8_t* bytes, std::size_t size,
+            void* sample);
 
 }  // namespace fcs::recording

@@ -24,16 +24,16 @@ inline constexpr const char* kReplayParticipant = "fcs-replay";
 // start-up matching (services/skeleton, SPEC §2) expects each loop topic from its producer and each
 // of their loop writers to be read by the services SPEC §2 lists, so a stand-in has both.
 struct StandIn {
-  std::string participant;                 // "plant", "controller", ... or kReplayParticipant
-  std::vector<const TopicInfo*> writes;    // topics it republishes (service_status: its own statuses)
-  std::vector<const TopicInfo*> reads;     // live services' outputs it takes (and compares, with --compare)
+  std::string participant;               // "plant", "controller", ... or kReplayParticipant
+  std::vector<const TopicInfo*> writes;  // topics it republishes (service_status: its own statuses)
+  std::vector<const TopicInfo*> reads;   // live services' outputs it takes (and compares, with --compare)
 };
 
 struct ReplayPlan {
   std::vector<const TopicInfo*> replayed;      // topics republished
   std::vector<const TopicInfo*> live_outputs;  // loop topics the live services publish instead
   std::vector<StandIn> stand_ins;
-  std::vector<std::string> warnings;           // inputs of a live service that nothing will publish
+  std::vector<std::string> warnings;  // inputs of a live service that nothing will publish
 };
 
 // live: the services running against the replay ("allocator", ...; may be empty). recorded: the FCS
@@ -108,13 +108,13 @@ class OutputComparison {
 
   struct TopicResult {
     std::string topic;
-    std::uint64_t expected = 0;   // recorded outputs within the replayed steps
-    std::uint64_t received = 0;   // live outputs (first one per step)
+    std::uint64_t expected = 0;  // recorded outputs within the replayed steps
+    std::uint64_t received = 0;  // live outputs (first one per step)
     std::uint64_t equal = 0;
     std::uint64_t differ = 0;
-    std::uint64_t missing = 0;    // expected, never received
-    std::uint64_t unexpected = 0; // received for a step the recording has no output of
-    std::uint64_t repeated = 0;   // a second output for the same step
+    std::uint64_t missing = 0;     // expected, never received
+    std::uint64_t unexpected = 0;  // received for a step the recording has no output of
+    std::uint64_t repeated = 0;    // a second output for the same step
     std::int64_t first_difference_step = -1;
     bool ok() const { return differ == 0 && missing == 0 && unexpected == 0 && repeated == 0; }
   };

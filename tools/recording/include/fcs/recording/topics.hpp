@@ -15,9 +15,9 @@
 namespace fcs::recording {
 
 struct TopicInfo {
-  std::string name;         // "fcs/aircraft_state"
-  std::string type_name;    // "fcs::msg::AircraftState" (the IDL's fully qualified name, also the MCAP schema name)
-  bool transient_local;     // keyed state topics (fault_command, surface_health, service_status)
+  std::string name;       // "fcs/aircraft_state"
+  std::string type_name;  // "fcs::msg::AircraftState" (the IDL's fully qualified name, also the MCAP schema name)
+  bool transient_local;   // keyed state topics (fault_command, surface_health, service_status)
   bool keyed;
   // The PubSubType fastddsgen generated for the type.
   std::unique_ptr<eprosima::fastdds::dds::TopicDataType> (*make_type)();
