@@ -30,7 +30,7 @@ AxisVector Controller::linear_term(const StateVector& x, const AxisVector& r) co
 
 AxisVector BaselineController::step(const StateVector& x, const AxisVector& r, double /*dt_s*/,
                                     ControllerDiagnostics* diag) {
-  const AxisVector v = linear_term(x, r);
+  AxisVector v = linear_term(x, r);
   if (diag) {
     *diag = ControllerDiagnostics{};
     diag->v_linear = v;
@@ -64,7 +64,7 @@ AxisVector AdaptiveNnController::step(const StateVector& x, const AxisVector& r,
                          : std::clamp(eta[i] / params_.boundary_layer_delta, -1.0, 1.0);
     v_D[i] = -params_.k2 * s;
   }
-  const AxisVector v = v_L - v_N + v_D;  // eq. 28
+  AxisVector v = v_L - v_N + v_D;  // eq. 28
   // Adaptive law W_hat_dot = Gamma psi eta^T, forward Euler, after v is formed.
   W_hat_.noalias() += (dt_s * params_.adaptation_gain) * psi_ * eta.transpose();
   if (diag) {

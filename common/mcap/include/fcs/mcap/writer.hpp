@@ -42,7 +42,7 @@ struct WriterOptions {
   std::string library = "fcs_mcap";       // Header library string
   Compression compression = Compression::Zstd;
   int compression_level = 0;              // 0: the library's default (zstd 3, lz4 fast)
-  std::uint64_t chunk_size = 1024 * 1024; // close a chunk once its uncompressed records reach this (bytes)
+  std::uint64_t chunk_size = 1u << 20;    // close a chunk once its uncompressed records reach this (1 MiB)
   std::uint64_t chunk_duration_ns = 0;    // and/or once its log times span this (ns); 0: size only
 };
 
