@@ -15,7 +15,7 @@ import re
 import sys
 
 DEG = 180.0 / math.pi
-WINDOW_S = 1.0  # the takeover must show within a second of the kill
+WINDOW_S = 1.0  # the span before and after the kill in which command gaps and tracking are measured
 
 
 def read_probe(path):
