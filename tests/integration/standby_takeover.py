@@ -1,4 +1,4 @@
-#!/ usr / bin / python3
+#!/usr/bin/python3
 """The hot-standby run's numbers (test_standby_controller.sh) and, with --plot, its figure.
 
 usage: standby_takeover.py --probe probe.csv --trace trace.csv --sim-trace sim/trace.csv
@@ -31,8 +31,7 @@ def read_probe(path):
 
 def read_trace(path):
     with open(path) as f:
-        return [{
-k: float(v) for k, v in r.items()} for r in csv.DictReader(f)]
+        return [{k: float(v) for k, v in r.items()} for r in csv.DictReader(f)]
 
 
 def read_weights(path):
@@ -89,17 +88,17 @@ def main():
         print("takeover 0")
         return 0
     first_standby = after[0]
-#After the first standby sample, none from the primary(it is dead), and the standby's only.
+    # After the first standby sample, none from the primary (it is dead), and the standby's only.
     print("primary_after_takeover", sum(1 for r in primary if r[0] > first_standby[0]))
     print("standby_before_kill", sum(1 for r in standby if r[0] < last_primary[0]))
     kill_ns = last_primary[0]
-#The largest gap between consecutive commands the allocator took, in the second before and
-#the second after the primary's last sample (the takeover is inside).
+    # The largest gap between consecutive commands the allocator took, in the second before and
+    # the second after the primary's last sample (the takeover is inside).
     around = (kill_ns - int(WINDOW_S * 1e9), kill_ns + int(WINDOW_S * 1e9))
     gv, gv_at = largest_gap_ms([r[0] for r in v], *around)
     gu, _ = largest_gap_ms([r[0] for r in u], *around)
-#The allocator's output across the takeover: from its last surface command at or before the
-#primary 's last virtual command to its first one after the standby' s first.
+    # The allocator's output across the takeover: from its last surface command at or before the
+    # primary's last virtual command to its first one after the standby's first.
     ut = [r[0] for r in u]
     before = [t for t in ut if t <= last_primary[0]]
     after_u = [t for t in ut if t >= first_standby[0]]
@@ -120,10 +119,10 @@ def main():
     print("max_gap_virtual_command_ms", gv)
     print("max_gap_at_takeover", 1 if gv_at == last_primary[0] else 0)
     print("max_gap_surface_command_ms", gu)
-#The weights as the allocator saw them across the takeover : no jump beyond adaptation.
+    # The weights as the allocator saw them across the takeover: no jump beyond adaptation.
     print("weight_norm_jump_rel", abs(first_standby[3] - last_primary[3]) / max(last_primary[3], 1e-12))
 
-#Tracking over the second after the kill, against fcs - sim's (ideal) loop over the same second.
+    # Tracking over the second after the kill, against fcs-sim's (ideal) loop over the same second.
     t_kill = last_primary[1] * o.step_s
     trace = read_trace(o.trace)
     sim = read_trace(o.sim_trace)
@@ -141,7 +140,7 @@ def main():
     print("before_kill_max_beta_err_deg", bb)
     print("before_kill_max_p_err_deg_s", bp)
 
-#The shadow : both instances' weights at the steps both logged while both ran.
+    # The shadow: both instances' weights at the steps both logged while both ran.
     wp = read_weights(o.primary_log)
     ws = read_weights(o.standby_log)
     common = sorted(k for k in wp if k in ws and k <= last_primary[1])
@@ -167,7 +166,7 @@ def plot(o, v, u, trace, sim, wp, ws, last_primary, first_standby, t_kill):
 
     kill_ns = last_primary[0]
     fig, ax = plt.subplots(4, 1, figsize=(9, 11))
-# 1 : gaps between consecutive commands(the allocator's view) around the kill.
+    # 1: gaps between consecutive commands (the allocator's view) around the kill.
     for topic_rows, name, colour in ((v, "virtual_command (probe, allocator QoS)", None),):
         for who, c in (("controller", "tab:blue"), ("controller_standby", "tab:orange")):
             xs, ys = [], []
@@ -186,7 +185,7 @@ def plot(o, v, u, trace, sim, wp, ws, last_primary, first_standby, t_kill):
     ax[0].set_ylabel("gap since previous (ms)")
     ax[0].set_title("Hot standby: SIGKILL of the primary controller (test_standby_controller.sh)")
     ax[0].legend(fontsize=7, loc="upper left")
-# 2, 3 : tracking, realtime run with the kill vs fcs - sim.
+    # 2, 3: tracking, realtime run with the kill vs fcs-sim.
     w0, w1 = t_kill - 1.5, t_kill + 1.5
     tr = [r for r in trace if w0 <= r["t_s"] <= w1]
     sm = [r for r in sim if w0 <= r["t_s"] <= w1]
@@ -199,7 +198,7 @@ def plot(o, v, u, trace, sim, wp, ws, last_primary, first_standby, t_kill):
         a.set_ylabel(unit)
         a.legend(fontsize=7, loc="best")
     ax[2].set_xlabel("sim time (s)")
-# 4 : the two instances' weight norms (logged by each) and what the allocator took.
+    # 4: the two instances' weight norms (logged by each) and what the allocator took.
     ks = sorted(wp)
     ax[3].plot([k * o.step_s for k in ks], [wp[k][0] for k in ks], "o", ms=4, mfc="none", label="primary (its log)")
     ks = sorted(ws)
