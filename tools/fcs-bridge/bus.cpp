@@ -1,5 +1,6 @@
 #include "bus.hpp"
 
+#include "fcs/idl/type_support.hpp"
 #include "fcs/recording/raw_type.hpp"
 #include "fcs/recording/topics.hpp"
 #include "fcs/service/bus.hpp"
@@ -104,7 +105,7 @@ Bus::Bus(int domain, SharedDropOldestQueue<BusSample>& queue, bool fault_writer)
   recording::register_type_objects();
   for (const TopicInfo& t : recording::topics()) {
     dds::TypeSupport type(new recording::RawTopicType(t.make_type()));
-    if (type.register_type(d.participant) != ReturnCode_t::RETCODE_OK) {
+    if (fcs::idl::register_type(d.participant, type) != ReturnCode_t::RETCODE_OK) {
       throw std::runtime_error("cannot register type " + t.type_name);
     }
     dds::Topic* topic = d.participant->create_topic(t.name, t.type_name, dds::TOPIC_QOS_DEFAULT);
