@@ -624,7 +624,7 @@ void Bench::print_text() const {
   std::printf("machine: %ld CPUs, 1-min load average at the end %.2f\n\n", sysconf(_SC_NPROCESSORS_ONLN), load1_);
   print_text_floors();
   print_text_runs();
-  std::printf("targets (issue 7): %zu of %zu met\n", met_, targets_.size());
+  std::printf("targets (docs/PERFORMANCE.md): %zu of %zu met\n", met_, targets_.size());
   for (const auto& t : targets_)
     std::printf("  %-4s %-26s %10.2f  (%s)\n", t.met ? "met" : "MISS", t.name.c_str(), t.value, t.rule.c_str());
   std::printf("run directory: %s\n", tmp_.c_str());
