@@ -6,6 +6,7 @@ find_package(fastrtps REQUIRED)
 add_library(fcs_service STATIC
   skeleton/src/bus.cpp
   skeleton/src/event_queue.cpp
+  skeleton/src/participant.cpp
   skeleton/src/peer_watch.cpp
   skeleton/src/service.cpp
   skeleton/src/service_main.cpp

@@ -121,18 +121,19 @@ std::vector<unsigned char> manual_cdr(const std::function<void(eprosima::fastcdr
 // An encapsulation kind that does not exist: no CDR reader can decode it.
 std::vector<unsigned char> garbage_cdr() { return {0x7f, 0x7f, 0x00, 0x00, 0xde, 0xad, 0xbe, 0xef}; }
 
+// The probe's participants reach every run on the domain (the default partition and fcs.run.*).
+ParticipantOptions probe_participant(const std::string& name, int domain) {
+  return participant_options(name, domain, Role::kTool, kAnyRun);
+}
+
 // One participant of a given name writing raw payloads (its name decides who it passes for).
 class RawParticipant {
  public:
   RawParticipant(int domain, const std::string& name) : name_(name) {
-    auto* factory = dds::DomainParticipantFactory::get_instance();
-    dds::DomainParticipantQos qos;
-    factory->get_participant_qos_from_profile(profile::kParticipant, qos);
-    qos.name(name);
-    fcs::service::register_idl_type_objects();  // before the participant (see bus.hpp)
-    participant_ = factory->create_participant(static_cast<dds::DomainId_t>(domain), qos);
-    if (participant_ == nullptr) throw std::runtime_error(name + ": cannot create a participant");
-    publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
+    participant_ = create_participant(probe_participant(name, domain));
+    dds::PublisherQos pq = dds::PUBLISHER_QOS_DEFAULT;
+    apply_run_partition(pq.partition(), kAnyRun);
+    publisher_ = participant_->create_publisher(pq);
   }
   ~RawParticipant() {
     participant_->delete_contained_entities();
@@ -690,7 +691,7 @@ int hostile(const ProbeOptions& o, const Scenario& scenario, const config::Servi
 // straight on the bus (fcs-fault would refuse it); actuator_bank must refuse and count it.
 int rogue_fault(const ProbeOptions& o) {
   EventQueue events;
-  Bus bus("rogue-fault", o.domain, events);
+  Bus bus(probe_participant("rogue-fault", o.domain), events);
   auto& writer = bus.writer<msg::FaultCommand>(topic::kFaultCommand, profile::kSurfaceKeyedWriter, {});
   FaultSpec f;
   f.type = FaultType::kLossOfEffectiveness;
@@ -709,7 +710,7 @@ int rogue_fault(const ProbeOptions& o) {
 
 int watch(const ProbeOptions& o) {
   EventQueue events;
-  Bus bus("watch", o.domain, events);
+  Bus bus(probe_participant("watch", o.domain), events);
   bus.reader<msg::SurfaceHealth>(
       topic::kSurfaceHealth, profile::kSurfaceKeyedReader, {}, Dispatch::kQueued,
       [](const msg::SurfaceHealth& h, const SampleMeta&) {

@@ -41,7 +41,7 @@ struct Row {
 
 int run(int domain, double duration_s, const std::string& out_path) {
   EventQueue events;
-  Bus bus("command-probe", domain, events);
+  Bus bus(participant_options("command-probe", domain, Role::kTool, kAnyRun), events);
   std::vector<Row> rows;
   rows.reserve(120000);
   std::mutex rows_mutex;

@@ -26,7 +26,7 @@ int main(int argc, char** argv) {
     const auto config = fcs::config::load_services_config(services_config);
     load_qos_profiles(config.qos_profiles_file);
     EventQueue events;
-    Bus bus("health_probe", domain, events);
+    Bus bus(participant_options("health_probe", domain, Role::kTool, kAnyRun), events);
     auto& w = bus.writer<fcs::msg::SurfaceHealth>(topic::kSurfaceHealth, profile::kSurfaceKeyedWriter, {});
     fcs::msg::SurfaceHealth h;
     h.surface(surface);

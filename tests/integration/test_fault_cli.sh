@@ -30,7 +30,7 @@ rc=0
 [[ $rc -eq 1 ]] || fail "fcs-fault without a loop exited $rc, expected 1"
 grep -q "no actuator_bank answered on domain $domain" "$work/none.err" || fail "no 'no actuator_bank answered': $(cat "$work/none.err")"
 
-scenario=$(short_scenario paper-deadzone 6)
+scenario=$(short_scenario paper-deadzone 9)
 "$launch" --scenario "$scenario" --mode realtime --domain "$domain" --out "$work/rt" 2>"$work/launch.err" &
 launch_pid=$!
 background_pids+=("$launch_pid")

@@ -3,6 +3,7 @@
 #include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 const char* fcs_program = "fcs-cyclone";
 
@@ -40,6 +41,17 @@ static dds_entity_t topic_of(dds_entity_t participant, enum fcs_topic_id id) {
 
 /* What every FCS endpoint of the topic has in common. Plain CDR (XCDR1) is the only data
  * representation Fast DDS 2.9 reads and writes: stated, not left to Cyclone's default. */
+/* The run's DDS partition, as the FCS participants take it: none for run "default" (or no FCS_RUN),
+ * else "fcs.run.<FCS_RUN>" (deploy/launch.sh exports FCS_RUN). On a reader's or writer's QoS, Cyclone
+ * gives the partition to the implicit subscriber or publisher it creates. */
+static void set_run_partition(dds_qos_t* qos) {
+  const char* run = getenv("FCS_RUN");
+  if (run == NULL || *run == '\0' || strcmp(run, "default") == 0) return;
+  char partition[96];
+  snprintf(partition, sizeof partition, "fcs.run.%s", run);
+  dds_qset_partition1(qos, partition);
+}
+
 static dds_qos_t* common_qos(enum fcs_topic_id id) {
   const struct fcs_topic_info* t = &fcs_topics[id];
   dds_qos_t* qos = dds_create_qos();
@@ -48,6 +60,7 @@ static dds_qos_t* common_qos(enum fcs_topic_id id) {
   if (t->exclusive_ownership) dds_qset_ownership(qos, DDS_OWNERSHIP_EXCLUSIVE);
   const dds_data_representation_id_t xcdr1 = DDS_DATA_REPRESENTATION_XCDR1;
   dds_qset_data_representation(qos, 1, &xcdr1);
+  set_run_partition(qos);
   return qos;
 }
 

@@ -2,6 +2,8 @@
 # run comparison) plus Cyclone DDS configured for the FCS bus.
 source "$FCS_SOURCE_DIR/tests/integration/lib.sh"
 export CYCLONEDDS_URI=file://$FCS_SOURCE_DIR/config/interop/cyclonedds.xml
+# The run the Cyclone programs join (its partition, fcs.run.ID) and deploy/launch.sh names its run.
+export FCS_RUN=cyclone-$$
 
 # wait_for_line FILE PATTERN: up to 10 s for a line of a background program's output.
 wait_for_line() {

@@ -85,21 +85,17 @@ struct Bus::Impl {
   }
 };
 
-Bus::Bus(int domain, SharedDropOldestQueue<BusSample>& queue, bool fault_writer) : impl_(std::make_unique<Impl>()) {
-  auto* factory = dds::DomainParticipantFactory::get_instance();
-  dds::DomainParticipantQos pqos;
-  if (factory->get_participant_qos_from_profile(service::profile::kParticipant, pqos) != ReturnCode_t::RETCODE_OK) {
-    throw std::runtime_error(std::string("QoS profile ") + service::profile::kParticipant + " is missing");
-  }
-  pqos.name("fcs-bridge");
-  recording::enlarge_receive_buffers(pqos);  // it takes every loop topic, as fcs-record does
-  service::register_idl_type_objects();      // before the participant (see fcs/service/bus.hpp)
+Bus::Bus(const service::ParticipantOptions& p, SharedDropOldestQueue<BusSample>& queue, bool fault_writer)
+    : impl_(std::make_unique<Impl>()) {
   Impl& d = *impl_;
-  d.participant = factory->create_participant(static_cast<dds::DomainId_t>(domain), pqos);
-  if (d.participant == nullptr)
-    throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(domain));
-  d.subscriber = d.participant->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
-  d.publisher = d.participant->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
+  // It takes every loop topic, as fcs-record does: the same larger receive buffers.
+  d.participant = service::create_participant(p, nullptr, recording::enlarge_receive_buffers);
+  dds::SubscriberQos sq = dds::SUBSCRIBER_QOS_DEFAULT;
+  dds::PublisherQos pq = dds::PUBLISHER_QOS_DEFAULT;
+  service::apply_run_partition(sq.partition(), p.run);
+  service::apply_run_partition(pq.partition(), p.run);
+  d.subscriber = d.participant->create_subscriber(sq);
+  d.publisher = d.participant->create_publisher(pq);
   if (d.subscriber == nullptr || d.publisher == nullptr)
     throw std::runtime_error("cannot create a DDS subscriber/publisher");
   recording::register_type_objects();

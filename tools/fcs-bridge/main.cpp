@@ -1,7 +1,7 @@
 // fcs-bridge: the FCS bus, live, for Foxglove (ws://ADDRESS:PORT, Foxglove WebSocket protocol v1) and for
 // its own dashboard page (http://ADDRESS:PORT/, web/dashboard). docs/BRIDGE.md.
 //
-//   fcs-bridge [--domain N] [--port 8765] [--address 127.0.0.1] [--allow-fault-commands]
+//   fcs-bridge [--domain N] [--port 8765] [--address 127.0.0.1] [--allow-fault-commands] [--run ID]
 //              [--scenario FILE] [--services-config FILE] [--bridge-config FILE] [--web-root DIR]
 //
 // One channel per FCS topic (encoding cdr, schema omgidl = idl/fcs.idl, as fcs-record writes them),
@@ -49,6 +49,9 @@ int main(int argc, char** argv) {
   std::string services_config;
   std::string bridge_config;
   std::string web_root = FCS_DEFAULT_WEB_ROOT;
+  fcs::service::ParticipantOptions participant =
+      fcs::service::participant_options("fcs-bridge", 0, fcs::service::Role::kObserver, fcs::service::kAnyRun);
+  fcs::service::add_network_options(app, participant);
   app.add_option("--domain", domain, "DDS domain id (default: default_domain_id of the services config)")
       ->check(CLI::Range(0, 232));
   app.add_option("--port", port, "TCP port of the WebSocket server and the page (0: any free port)")
@@ -72,6 +75,8 @@ int main(int argc, char** argv) {
     if (bridge_config.empty()) bridge_config = default_bridge_config_path(services_config);
     options.config = load_bridge_config(bridge_config);
     fcs::recording::join_bus_config(services_config, domain);
+    fcs::service::check_participant_options(participant);
+    participant.domain_id = domain;
     files = std::make_unique<StaticFiles>(web_root);
     if (!is_ip_address(address)) throw std::invalid_argument("--address '" + address + "': not an IP address");
   } catch (const std::exception& e) {
@@ -88,7 +93,7 @@ int main(int argc, char** argv) {
       return bus != nullptr && bus->write_fault_command(encode_fault_command(c), why);
     });
     const std::uint16_t bound = server.listen(address, static_cast<std::uint16_t>(port));
-    bus = std::make_unique<Bus>(domain, queue, allow_faults);
+    bus = std::make_unique<Bus>(participant, queue, allow_faults);
     std::fprintf(
         stderr,
         "fcs-bridge: serving ws://%s:%u (Foxglove) and http://%s:%u/ (dashboard) for domain %d; fault commands %s\n",

@@ -17,6 +17,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <optional>
 #include <string>
@@ -32,6 +33,8 @@ struct Options {
   double timeout_s = 0.0;                       // --timeout-s; default: fault_ack_timeout_s of the services config
   bool all = false;
   tools::FaultArgs fault;  // --surface, --type and the fault's parameters
+  ParticipantOptions participant =
+      participant_options("fcs-fault", 0, Role::kTool);  // --interface, --peers, ..., --run
 };
 
 struct Usage {
@@ -49,9 +52,10 @@ void print_health(const msg::SurfaceHealth& h) {
 }
 
 // Publishes the commands and waits for an acknowledgement of each. 0: all accepted.
-int send(int domain, double timeout_s, const std::vector<msg::FaultCommand>& commands) {
+int send(const ParticipantOptions& p, double timeout_s, const std::vector<msg::FaultCommand>& commands) {
+  const int domain = p.domain_id;
   EventQueue events;
-  Bus bus("fcs-fault", domain, events);
+  Bus bus(p, events);
   std::map<std::string, msg::SurfaceHealth> acks;  // surface -> its acknowledgement
   std::map<std::string, std::uint64_t> wanted;
   for (const auto& c : commands) wanted[c.surface().to_string()] = c.command_id();
@@ -97,9 +101,10 @@ int send(int domain, double timeout_s, const std::vector<msg::FaultCommand>& com
   return rc;
 }
 
-int list(int domain, double timeout_s) {
+int list(const ParticipantOptions& p, double timeout_s) {
+  const int domain = p.domain_id;
   EventQueue events;
-  Bus bus("fcs-fault", domain, events);
+  Bus bus(p, events);
   std::map<std::string, msg::SurfaceHealth> health;
   bus.reader<msg::SurfaceHealth>(
       topic::kSurfaceHealth, profile::kSurfaceKeyedReader, {}, Dispatch::kQueued,
@@ -143,6 +148,7 @@ int main(int argc, char** argv) {
     c->add_option("--scenario", o.scenario, "scenario YAML giving the surface limits and the services config");
     c->add_option("--timeout-s", o.timeout_s,
                   "how long to wait for actuator_bank (s; default fault_ack_timeout_s of config/services.yaml)");
+    add_network_options(*c, o.participant);  // without --run: the one run whose actuator_bank is on the domain
   }
   inject->add_option("--surface", o.fault.surface, "surface name")->required();
   inject
@@ -180,16 +186,30 @@ int main(int argc, char** argv) {
     for (auto* c : {inject, clear, list_cmd}) timeout_given = timeout_given || c->count("--timeout-s") > 0;
     if (!timeout_given) o.timeout_s = services.fault_ack_timeout_s;
     if (!(o.timeout_s > 0.0)) throw Usage{"--timeout-s must be > 0"};
-    if (list_cmd->parsed()) return list(domain, o.timeout_s);
+    o.participant.domain_id = domain;
+    bool run_given = false;
+    for (auto* c : {inject, clear, list_cmd}) run_given = run_given || c->count("--run") > 0;
+    run_given = run_given || std::getenv("FCS_RUN") != nullptr;
+    check_participant_options(o.participant);
+    // The command is checked before anything joins the bus.
     std::vector<fcs::msg::FaultCommand> commands;
     const std::uint64_t id = fcs::tools::new_command_id();
     if (clear->parsed()) {
       if (!o.all && o.fault.surface.empty()) throw Usage{"clear needs --surface NAME or --all"};
       commands = fcs::tools::clear_commands(o.fault.surface, o.all, id);
-    } else {
+    } else if (inject->parsed()) {
       commands.push_back(fcs::tools::inject_command(o.fault, scenario.aircraft.limits, id));
     }
-    return send(domain, o.timeout_s, commands);
+    if (!run_given) {
+      try {
+        o.participant.run = find_run(o.participant, name::kActuatorBank, o.timeout_s);
+      } catch (const std::runtime_error& e) {
+        std::fprintf(stderr, "fcs-fault: %s\n", e.what());
+        return 1;
+      }
+    }
+    if (list_cmd->parsed()) return list(o.participant, o.timeout_s);
+    return send(o.participant, o.timeout_s, commands);
   } catch (const Usage& u) {
     std::fprintf(stderr, "fcs-fault: %s\n", u.reason.c_str());
     return 2;

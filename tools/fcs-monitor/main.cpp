@@ -1,6 +1,6 @@
 // fcs-monitor: what the FCS bus says about the services and the surfaces, live or as one snapshot.
 //
-//   fcs-monitor [--domain N] [--once] [--json] [--services-config FILE]
+//   fcs-monitor [--domain N] [--once] [--json] [--services-config FILE] [--run ID] [network options]
 //
 // Joins the domain as participant "fcs-monitor" with the skeleton's Bus and QoS profiles and
 // publishes nothing. It reads fcs/service_status (transient-local, liveliness lease), fcs/surface_health
@@ -112,7 +112,7 @@ struct ServiceView {
 
 class Monitor {
  public:
-  Monitor(int domain, double lease_s, EventQueue& events) : lease_s_(lease_s), bus_("fcs-monitor", domain, events) {
+  Monitor(const ParticipantOptions& p, double lease_s, EventQueue& events) : lease_s_(lease_s), bus_(p, events) {
     auto& status = bus_.reader<msg::ServiceStatus>(topic::kServiceStatus, profile::kStatusReader, {}, Dispatch::kQueued,
                                                    [this](const msg::ServiceStatus& s, const SampleMeta& m) {
                                                      ServiceView& v = services_[s.service().to_string()];
@@ -155,9 +155,26 @@ class Monitor {
     return s != msg::SERVICE_FAILED && s != msg::SERVICE_STOPPED && s != msg::SERVICE_FINISHED;
   }
 
+  // The runs whose services are on the domain: run -> "plant@host, guidance@host, ...".
+  std::map<std::string, std::string> runs() const {
+    std::map<std::string, std::string> out;
+    for (const RemoteIdentity& who : bus_.discovered()) {
+      if (who.role != role_name(Role::kService)) continue;
+      std::string& list = out[who.run];
+      list += (list.empty() ? "" : ", ") + who.name + "@" + who.host;
+    }
+    return out;
+  }
+
   std::string json(Clock::time_point now) {
     std::ostringstream o;
-    o << "{\n  \"services\": {";
+    o << "{\n  \"runs\": {";
+    bool first_run = true;
+    for (const auto& [run, services] : runs()) {
+      o << (first_run ? "" : ", ") << json_string(run) << ": " << json_string(services);
+      first_run = false;
+    }
+    o << "},\n  \"services\": {";
     bool first = true;
     for (const std::string& name : service_names()) {
       const ServiceView& v = services_[name];
@@ -202,6 +219,7 @@ class Monitor {
 
   std::string table(Clock::time_point now) {
     std::ostringstream o;
+    for (const auto& [run, services] : runs()) o << "run " << run << ": " << services << "\n";
     char line[256];
     std::snprintf(line, sizeof line, "%-14s %-5s %-9s %-9s %9s %9s %10s %12s %12s\n", "SERVICE", "ALIVE", "STATE",
                   "MODE", "DL_MISS", "REJECTED", "LAST_STEP", "PROC_MEAN_US", "PROC_MAX_US");
@@ -280,6 +298,9 @@ int main(int argc, char** argv) {
   bool once = false;
   bool as_json = false;
   std::string services_config = FCS_DEFAULT_SERVICES_CONFIG;
+  // Every run on the domain, unless --run picks one.
+  ParticipantOptions participant = participant_options("fcs-monitor", 0, Role::kObserver, kAnyRun);
+  add_network_options(app, participant);
   app.add_option("--domain", domain, "DDS domain id (default: default_domain_id of the services config)")
       ->check(CLI::Range(0, 232));
   app.add_flag("--once", once, "listen for monitor.discovery_s, print one snapshot and exit");
@@ -295,6 +316,7 @@ int main(int argc, char** argv) {
   try {
     config = fcs::config::load_services_config(services_config);
     load_qos_profiles(config.qos_profiles_file);
+    check_participant_options(participant);
   } catch (const std::exception& e) {
     std::cerr << "fcs-monitor: " << e.what() << "\n";
     return 2;
@@ -307,7 +329,8 @@ int main(int argc, char** argv) {
   try {
     // The status liveliness lease of the QoS profile (fcs_status_reader): 2 s.
     constexpr double kStatusLeaseS = 2.0;
-    Monitor monitor(domain, kStatusLeaseS, events);
+    participant.domain_id = domain;
+    Monitor monitor(participant, kStatusLeaseS, events);
     const auto start = Clock::now();
     if (once) {
       pump(events, start + std::chrono::duration_cast<Clock::duration>(

@@ -1,6 +1,6 @@
 // fcs-record: records the FCS bus to an MCAP file (https://mcap.dev/spec).
 //
-//   fcs-record -o FILE.mcap [--domain N] [--topics LIST] [--duration-s S]
+//   fcs-record -o FILE.mcap [--domain N] [--topics LIST] [--duration-s S] [--run ID] [network options]
 //              [--compression zstd|lz4|none] [--chunk-size BYTES] [--chunk-interval-s S]
 //              [--services-config FILE] [--stats-json FILE] [--batch-ms MS] [--quiet]
 //
@@ -105,20 +105,12 @@ const char* reader_profile(const TopicInfo& t) {
 
 class Recorder {
  public:
-  Recorder(int domain, const std::vector<const TopicInfo*>& topics) {
-    auto* factory = dds::DomainParticipantFactory::get_instance();
-    dds::DomainParticipantQos pqos;
-    if (factory->get_participant_qos_from_profile(fcs::service::profile::kParticipant, pqos) !=
-        ReturnCode_t::RETCODE_OK)
-      throw std::runtime_error(std::string("QoS profile ") + fcs::service::profile::kParticipant + " is missing");
-    pqos.name(
-        std::string(fcs::service::name::kRecorder).c_str());  // the services' --await-recorder waits for this name
-    fcs::recording::enlarge_receive_buffers(pqos);
-    fcs::service::register_idl_type_objects();  // before the participant (see bus.hpp)
-    participant_ = factory->create_participant(static_cast<dds::DomainId_t>(domain), pqos);
-    if (participant_ == nullptr)
-      throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(domain));
-    subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
+  Recorder(const fcs::service::ParticipantOptions& p, const std::vector<const TopicInfo*>& topics) {
+    // The services' --await-recorder waits for this participant name (p.name).
+    participant_ = fcs::service::create_participant(p, nullptr, fcs::recording::enlarge_receive_buffers);
+    dds::SubscriberQos sq = dds::SUBSCRIBER_QOS_DEFAULT;
+    fcs::service::apply_run_partition(sq.partition(), p.run);
+    subscriber_ = participant_->create_subscriber(sq);
     if (subscriber_ == nullptr) throw std::runtime_error("cannot create a DDS subscriber");
     fcs::recording::register_type_objects();
     for (const TopicInfo* t : topics) {
@@ -301,6 +293,9 @@ struct Options {
   std::string stats_json;
   bool quiet = false;
   double batch_ms = 50.0;
+  // Every run on the domain unless --run (or FCS_RUN, which deploy/launch.sh sets) picks one.
+  fcs::service::ParticipantOptions participant = fcs::service::participant_options(
+      std::string(fcs::service::name::kRecorder), 0, fcs::service::Role::kObserver, fcs::service::kAnyRun);
 };
 
 void add_options(CLI::App& app, Options& o) {
@@ -323,6 +318,7 @@ void add_options(CLI::App& app, Options& o) {
       ->check(CLI::Range(0.0, 1000.0))
       ->capture_default_str();
   app.add_flag("-q,--quiet", o.quiet, "no progress line");
+  fcs::service::add_network_options(app, o.participant);
 }
 
 // Records until SIGINT/SIGTERM or --duration-s after `start`, closing a chunk at least every
@@ -405,13 +401,19 @@ int main(int argc, char** argv) {
     std::cerr << "fcs-record: --topics: " << e.what() << "\n";
     return 2;
   }
+  try {
+    fcs::service::check_participant_options(o.participant);
+  } catch (const std::exception& e) {
+    std::cerr << "fcs-record: " << e.what() << "\n";
+    return 2;
+  }
 
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   try {
     fcs::recording::join_bus_config(o.services_config, o.domain);
-
-    Recorder rec(o.domain, topics);
+    o.participant.domain_id = o.domain;
+    Recorder rec(o.participant, topics);
     fcs::mcap::Writer writer;
     fcs::mcap::WriterOptions opt;
     opt.compression = *fcs::mcap::parse_compression(o.compression);

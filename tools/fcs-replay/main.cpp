@@ -1,7 +1,7 @@
 // fcs-replay: republishes an MCAP recording of the FCS bus (fcs-record) with its recorded timing, so
 // that live services, fcs-monitor or fcs-record run against it.
 //
-//   fcs-replay FILE.mcap [--domain N] [--rate R] [--topics LIST] [--start-s S] [--end-s E]
+//   fcs-replay FILE.mcap [--domain N] [--rate R] [--topics LIST] [--start-s S] [--end-s E] [--run ID]
 //              [--live SERVICES] [--compare] [--mode lockstep|realtime] [--settle-s S]
 //              [--services-config FILE] [--quiet]
 //
@@ -103,21 +103,21 @@ eprosima::fastrtps::Duration_t duration(double s) {
 // One stand-in participant with its writers and readers.
 class Participant : public dds::DataReaderListener {
  public:
-  Participant(const std::string& name, int domain, fcs::service::Mode mode, fcs::recording::OutputComparison* compare,
-              std::mutex* compare_mutex, std::condition_variable* compare_changed)
-      : name_(name), mode_(mode), compare_(compare), compare_mutex_(compare_mutex), compare_changed_(compare_changed) {
-    auto* factory = dds::DomainParticipantFactory::get_instance();
-    dds::DomainParticipantQos pqos;
-    if (factory->get_participant_qos_from_profile(fcs::service::profile::kParticipant, pqos) !=
-        ReturnCode_t::RETCODE_OK)
-      throw std::runtime_error(std::string("QoS profile ") + fcs::service::profile::kParticipant + " is missing");
-    pqos.name(name);
-    fcs::service::register_idl_type_objects();  // before the participant (see bus.hpp)
-    participant_ = factory->create_participant(static_cast<dds::DomainId_t>(domain), pqos);
-    if (participant_ == nullptr)
-      throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(domain));
-    publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
-    subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
+  Participant(const fcs::service::ParticipantOptions& p, fcs::service::Mode mode,
+              fcs::recording::OutputComparison* compare, std::mutex* compare_mutex,
+              std::condition_variable* compare_changed)
+      : name_(p.name),
+        mode_(mode),
+        compare_(compare),
+        compare_mutex_(compare_mutex),
+        compare_changed_(compare_changed) {
+    participant_ = fcs::service::create_participant(p);
+    dds::PublisherQos pq = dds::PUBLISHER_QOS_DEFAULT;
+    dds::SubscriberQos sq = dds::SUBSCRIBER_QOS_DEFAULT;
+    fcs::service::apply_run_partition(pq.partition(), p.run);
+    fcs::service::apply_run_partition(sq.partition(), p.run);
+    publisher_ = participant_->create_publisher(pq);
+    subscriber_ = participant_->create_subscriber(sq);
     if (publisher_ == nullptr || subscriber_ == nullptr)
       throw std::runtime_error("cannot create a publisher/subscriber");
   }
@@ -238,6 +238,8 @@ struct Options {
   std::string services_config = FCS_DEFAULT_SERVICES_CONFIG;
   bool quiet = false;
   fcs::service::Mode mode = fcs::service::Mode::kLockstep;
+  // The stand-ins join this run (--run, FCS_RUN; default: DDS's default partition), named per service.
+  fcs::service::ParticipantOptions participant = fcs::service::participant_options("", 0, fcs::service::Role::kTool);
 };
 
 void add_options(CLI::App& app, Options& o) {
@@ -262,10 +264,17 @@ void add_options(CLI::App& app, Options& o) {
       ->check(CLI::NonNegativeNumber);
   app.add_option("--services-config", o.services_config, "services config (QoS profile file, match_timeout_s)");
   app.add_flag("-q,--quiet", o.quiet, "no progress line");
+  fcs::service::add_network_options(app, o.participant);
 }
 
 // The option combinations CLI11 does not check; prints the first one that is wrong.
 bool options_consistent(const Options& o) {
+  try {
+    fcs::service::check_participant_options(o.participant);
+  } catch (const std::exception& e) {
+    std::cerr << "fcs-replay: " << e.what() << "\n";
+    return false;
+  }
   if (o.end_s >= 0 && o.end_s < o.start_s) {
     std::cerr << "fcs-replay: --end-s " << o.end_s << " is before --start-s " << o.start_s << "\n";
     return false;
@@ -335,13 +344,14 @@ struct StandIns {
   std::map<std::string, Participant*> publisher_of;  // topic (but service_status) -> its stand-in
 };
 
-StandIns make_stand_ins(const fcs::recording::ReplayPlan& plan, int domain, fcs::service::Mode mode,
-                        SharedComparison& shared) {
+StandIns make_stand_ins(const fcs::recording::ReplayPlan& plan, const fcs::service::ParticipantOptions& base,
+                        fcs::service::Mode mode, SharedComparison& shared) {
   StandIns s;
   std::set<const TopicInfo*> collected;  // live output topics with a collecting reader
   for (const auto& stand_in : plan.stand_ins) {
-    auto p = std::make_unique<Participant>(stand_in.participant, domain, mode, &shared.comparison, &shared.mutex,
-                                           &shared.changed);
+    fcs::service::ParticipantOptions options = base;
+    options.name = stand_in.participant;
+    auto p = std::make_unique<Participant>(options, mode, &shared.comparison, &shared.mutex, &shared.changed);
     for (const TopicInfo* t : stand_in.writes) p->add_writer(*t);
     for (const TopicInfo* t : stand_in.reads) p->add_reader(*t, collected.insert(t).second);
     std::cerr << "fcs-replay: as " << stand_in.participant << ": publishes " << join(stand_in.writes) << "; reads "
@@ -630,7 +640,8 @@ int replay(Options& o, fcs::mcap::Reader& reader, const RecordedTopics& recorded
   fcs::recording::register_type_objects();
 
   SharedComparison shared;
-  const StandIns stand_ins = make_stand_ins(plan, o.domain, o.mode, shared);
+  o.participant.domain_id = o.domain;
+  const StandIns stand_ins = make_stand_ins(plan, o.participant, o.mode, shared);
   std::cerr << "fcs-replay: " << o.file << " on domain " << o.domain << " at rate " << o.rate
             << (live.empty() ? std::string() : ", live: " + o.live_list) << "\n";
   if (!live.empty() && !wait_for_live_match(stand_ins, live, o.mode, config.match_timeout_s))

@@ -11,9 +11,12 @@
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <optional>
 
 namespace fcs::service {
 
@@ -138,27 +141,18 @@ void register_idl_type_objects() {
   std::call_once(once, [] { registerfcsTypes(); });
 }
 
-Bus::Bus(const std::string& participant_name, int domain_id, EventQueue& events)
-    : events_(events), name_(participant_name) {
+Bus::Bus(const ParticipantOptions& options, EventQueue& events) : events_(events), options_(options) {
   // The XTypes type objects of our types, and Fast DDS's TypeObjectFactory singleton with them, are
-  // built here, before the participant exists. Built lazily (the first reader's createData), their
-  // construction raced the receive thread building the dynamic type of a remote endpoint's type
-  // object from the same factory during discovery: fcs-fault list crashed in
-  // DynamicType::get_all_members about one run in four once the services answered discovery
-  // faster (Fast DDS 2.9.1; seen in integration.fault_cli).
-  register_idl_type_objects();
-  auto* factory = dds::DomainParticipantFactory::get_instance();
-  dds::DomainParticipantQos qos;
-  if (factory->get_participant_qos_from_profile(profile::kParticipant, qos) != ReturnCode_t::RETCODE_OK) {
-    detail::missing_profile("participant", profile::kParticipant);
-  }
-  qos.name(participant_name);
-  participant_ =
-      factory->create_participant(static_cast<dds::DomainId_t>(domain_id), qos, this, dds::StatusMask::none());
-  if (participant_ == nullptr)
-    throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(domain_id));
-  publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
-  subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
+  // built (in create_participant) before the participant exists. Built lazily (the first reader's
+  // createData), their construction raced the receive thread building the dynamic type of a remote
+  // endpoint's type object from the same factory during discovery (Fast DDS 2.9.1).
+  participant_ = create_participant(options_, this);
+  dds::PublisherQos pub_qos = dds::PUBLISHER_QOS_DEFAULT;
+  dds::SubscriberQos sub_qos = dds::SUBSCRIBER_QOS_DEFAULT;
+  apply_run_partition(pub_qos.partition(), options_.run);
+  apply_run_partition(sub_qos.partition(), options_.run);
+  publisher_ = participant_->create_publisher(pub_qos);
+  subscriber_ = participant_->create_subscriber(sub_qos);
   if (publisher_ == nullptr || subscriber_ == nullptr) {
     shutdown();
     throw std::runtime_error("cannot create the DDS publisher/subscriber");
@@ -198,7 +192,7 @@ void Bus::on_participant_discovery(dds::DomainParticipant*, eprosima::fastrtps::
     std::lock_guard<std::mutex> lock(participants_mutex_);
     const auto& prefix = info.info.m_guid.guidPrefix;
     if (info.status == Status::DISCOVERED_PARTICIPANT || info.status == Status::CHANGED_QOS_PARTICIPANT) {
-      participants_[prefix] = info.info.m_participantName.to_string();
+      participants_[prefix] = remote_identity(info.info);
     } else {
       participants_.erase(prefix);
     }
@@ -207,11 +201,79 @@ void Bus::on_participant_discovery(dds::DomainParticipant*, eprosima::fastrtps::
 }
 
 std::string Bus::participant_of(const InstanceHandle& remote_endpoint) const {
+  return identity_of(remote_endpoint).name;
+}
+
+RemoteIdentity Bus::identity_of(const InstanceHandle& remote_endpoint) const {
   const auto guid = eprosima::fastrtps::rtps::iHandle2GUID(remote_endpoint);
-  if (participant_ != nullptr && guid.guidPrefix == participant_->guid().guidPrefix) return name_;  // our own endpoint
+  if (participant_ != nullptr && guid.guidPrefix == participant_->guid().guidPrefix) {  // our own endpoint
+    return RemoteIdentity{name_, options_.run, role_name(options_.role), "", process_started_ms()};
+  }
   std::lock_guard<std::mutex> lock(participants_mutex_);
   const auto it = participants_.find(guid.guidPrefix);
-  return it == participants_.end() ? std::string() : it->second;
+  return it == participants_.end() ? RemoteIdentity{} : it->second;
+}
+
+std::vector<RemoteIdentity> Bus::foreign_services() const {
+  std::vector<RemoteIdentity> out;
+  std::lock_guard<std::mutex> lock(participants_mutex_);
+  for (const auto& [prefix, who] : participants_) {
+    if (who.role == role_name(Role::kService) && !who.run.empty() && who.run != options_.run) out.push_back(who);
+  }
+  return out;
+}
+
+std::vector<RemoteIdentity> Bus::discovered() const {
+  std::vector<RemoteIdentity> out;
+  std::lock_guard<std::mutex> lock(participants_mutex_);
+  for (const auto& [prefix, who] : participants_)
+    if (!who.run.empty()) out.push_back(who);
+  return out;
+}
+
+std::string find_run(ParticipantOptions options, std::string_view service, double timeout_s) {
+  using namespace std::chrono_literals;
+  options.run = kAnyRun;
+  EventQueue events;
+  Bus bus(options, events);
+  const auto until =
+      Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
+  std::optional<Clock::time_point> settle;
+  std::map<std::string, std::string> runs;  // run -> its hosts of `service`
+  while (Clock::now() < until && !(settle && Clock::now() >= *settle)) {
+    EventQueue::Event e;
+    if (events.pop_until(std::min(until, Clock::now() + 20ms), e)) e();
+    for (const auto& who : bus.discovered()) {
+      if (who.name != service || who.role != role_name(Role::kService)) continue;
+      std::string& hosts = runs[who.run];
+      if (hosts.find(who.host) == std::string::npos) hosts += (hosts.empty() ? "" : ", ") + who.host;
+      if (!settle) settle = Clock::now() + 300ms;
+    }
+  }
+  bus.shutdown();
+  events.close();
+  if (runs.empty()) {
+    throw std::runtime_error("no " + std::string(service) + " answered on domain " + std::to_string(options.domain_id) +
+                             " within " + fmt::format("{:.1f}", timeout_s) + " s (none discovered)");
+  }
+  if (runs.size() > 1) {
+    std::string list;
+    for (const auto& [run, hosts] : runs) list += (list.empty() ? "" : "; ") + run + " (" + hosts + ")";
+    throw std::runtime_error("domain " + std::to_string(options.domain_id) + " carries several runs: " + list +
+                             "; pick one with --run");
+  }
+  return runs.begin()->first;
+}
+
+std::string Bus::unreached_servers() const {
+  std::string s;
+  std::lock_guard<std::mutex> lock(participants_mutex_);
+  const auto& servers = options_.network.discovery_servers;
+  for (std::size_t id = 0; id < servers.size(); ++id) {
+    if (participants_.count(discovery_server_prefix(static_cast<int>(id))) > 0) continue;
+    s += (s.empty() ? "" : ", ") + ("discovery server " + std::to_string(id) + " at " + servers[id]);
+  }
+  return s;
 }
 
 int Endpoint::matches() const {
@@ -259,7 +321,8 @@ bool Bus::all_matched() const {
 }
 
 std::string Bus::unmatched() const {
-  std::string s;
+  std::string s = unreached_servers();
+  if (!s.empty()) s = "never reached " + s;
   for (const auto& e : endpoints_) {
     const std::string missing = e->missing_peers();
     if (missing.empty()) continue;

@@ -11,6 +11,14 @@ namespace {
 
 std::chrono::milliseconds ms(double v) { return std::chrono::milliseconds(static_cast<std::int64_t>(v)); }
 
+ParticipantOptions participant_options(std::string_view name, const ServiceOptions& o) {
+  ParticipantOptions p = o.participant;
+  p.name = std::string(name);
+  p.domain_id = o.domain_id;
+  p.role = Role::kService;
+  return p;
+}
+
 }  // namespace
 
 const char* state_name(msg::ServiceState s) { return node::state_name(node_state(s)); }
@@ -52,7 +60,7 @@ Service::Service(std::string_view name, RunContext ctx, EventQueue& events)
       config_(ctx_.config),
       mode_(ctx_.options.mode),
       events_(events),
-      bus_(std::string(name), ctx_.options.domain_id, events),
+      bus_(participant_options(name, ctx_.options), events),
       peer_watch_(std::string(name), bus_, ctx_.config.silence_confirm_ms,
                   [this](const Verdict& v) { reject(topic::kServiceStatus, v); }) {
   // service_status is transient-local: a late reader still gets the latest status, so nobody waits for it.
@@ -66,7 +74,8 @@ Service::Service(std::string_view name, RunContext ctx, EventQueue& events)
   bus_.on_match_changed([this] {
     // A participant's discovery also comes this way: statuses held for it can be believed now.
     for (const msg::ServiceStatus& s : peer_watch_.retry_undiscovered()) handle_peer_status(s);
-    check_ready();
+    check_other_runs();
+    if (!done_) check_ready();
   });
   bus_.set_inline_runner([this](FunctionRef handler) {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -83,14 +92,43 @@ Service::Service(std::string_view name, RunContext ctx, EventQueue& events)
     return true;
   });
   started_ = Clock::now();
-  spdlog::info("{} on domain {} in {} mode; scenario {} ({} steps of {} s)", name_, ctx_.options.domain_id,
-               mode_name(mode_), scenario_.name, scenario_.steps(), scenario_.step_s);
+  spdlog::info("{} on domain {} in {} mode, run {}; scenario {} ({} steps of {} s)", name_, ctx_.options.domain_id,
+               mode_name(mode_), bus_.options().run, scenario_.name, scenario_.steps(), scenario_.step_s);
   publish_status();
 }
 
 Service::~Service() {
   bus_.shutdown();
   events_.close();
+}
+
+void Service::check_other_runs() {
+  if (done_) return;
+  const std::vector<RemoteIdentity> others = bus_.foreign_services();
+  // The other loop was on the domain first (its oldest service started before this one): refuse, so
+  // that it flies on untouched. A loop that was here first only notes the newcomers.
+  const std::int64_t mine = process_started_ms();
+  std::string first_run;
+  for (const auto& o : others) {
+    if (o.started_ms > 0 && o.started_ms < mine) first_run = o.run;
+  }
+  const bool running = state_ != node::ServiceState::kStarting && state_ != node::ServiceState::kReady;
+  if (!running && !first_run.empty()) {
+    std::string hosts;
+    for (const auto& o : others) {
+      if (o.run == first_run) hosts += (hosts.empty() ? "" : ", ") + o.name + " on " + o.host;
+    }
+    finish(exit_code::kConfig, fmt::format("domain {} already carries run {} ({}): one loop per domain; stop it or "
+                                           "choose another --domain",
+                                           ctx_.options.domain_id, first_run, hosts));
+    return;
+  }
+  for (const auto& o : others) {
+    const std::string key = o.run + "/" + o.name + "/" + o.host;
+    if (!foreign_seen_.emplace(key, o).second) continue;
+    spdlog::warn("ignoring {} of run {} on {}: another loop on domain {} (its samples are in another partition)",
+                 o.name, o.run, o.host, ctx_.options.domain_id);
+  }
 }
 
 Clock::time_point Service::next_wake(Clock::time_point match_deadline) const {
@@ -133,10 +171,10 @@ int Service::run() {
   }
   spdlog::info(
       "{} exits {}: state {}, deadline misses {} (requested {}, offered {}), rejected {} ({}), {} outputs, "
-      "{} samples superseded by newer ones; input gaps: {}",
+      "{} samples superseded by newer ones; participants of other runs ignored: {}; input gaps: {}",
       name_, exit_code_, node::state_name(state_), deadline_misses(), bus_.requested_deadline_misses(),
       bus_.offered_deadline_misses(), rejections_.total(), rejections_.summary(), steps_processed_,
-      bus_.superseded_samples(),
+      bus_.superseded_samples(), foreign_seen_.size(),
       mode_ == Mode::kRealtime && node_ != nullptr ? node_->input_gap_summary() : std::string("n/a (lockstep)"));
   // Listener threads may be waiting for the lock; they must get it (and see done_) before their
   // readers can be deleted.

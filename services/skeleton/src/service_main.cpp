@@ -60,6 +60,7 @@ void add_options(CLI::App& app, const ServiceInfo& info, CommandLine& cl) {
                  "run as the hot standby (controller_standby): in shadow on the same inputs, its virtual commands "
                  "outranked (EXCLUSIVE ownership) until the primary's deadline or liveliness lapses; realtime only");
   }
+  add_network_options(app, o.participant);
   app.add_flag("--check", cl.check_only, "load and validate scenario, services config and QoS profiles, then exit");
 }
 
@@ -79,6 +80,8 @@ std::string load_run(const ServiceInfo& info, CommandLine& cl, RunContext& ctx) 
   ctx.config = config::load_services_config(o.services_config_path);
   o.domain_id = cl.domain >= 0 ? cl.domain : ctx.config.default_domain_id;
   o.mode = cl.mode == "realtime" ? Mode::kRealtime : Mode::kLockstep;
+  o.participant.role = Role::kService;
+  check_participant_options(o.participant);
   // Lockstep waits for each step's command: a takeover would need the standby to re-send the step
   // the primary died in, and ownership moves only on a missed deadline or lapsed liveliness, which
   // lockstep's profiles do not carry. Refused rather than half supported (docs/RESILIENCE.md).

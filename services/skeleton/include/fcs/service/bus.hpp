@@ -7,6 +7,7 @@
 
 #include "fcs/idl/fcsPubSubTypes.h"
 #include "fcs/service/event_queue.hpp"
+#include "fcs/service/participant.hpp"
 #include "fcs/service/translate.hpp"
 
 #include <fastcdr/exceptions/Exception.h>
@@ -243,9 +244,10 @@ class Reader final : public Endpoint, private dds::DataReaderListener {
 
 class Bus final : private dds::DomainParticipantListener {
  public:
-  // Creates the participant named `participant_name` on `domain_id` from the fcs_participant profile.
-  // The profiles must already be loaded (load_qos_profiles). Throws std::runtime_error.
-  Bus(const std::string& participant_name, int domain_id, EventQueue& events);
+  // Creates the participant (participant_qos: the fcs_participant profile, network options, run
+  // identity) with its publisher and subscriber in the run's partition. The profiles must already be
+  // loaded (load_qos_profiles). Throws std::runtime_error.
+  Bus(const ParticipantOptions& options, EventQueue& events);
   ~Bus();
   Bus(const Bus&) = delete;
   Bus& operator=(const Bus&) = delete;
@@ -274,6 +276,15 @@ class Bus final : private dds::DomainParticipantListener {
   std::string unmatched() const;
   // The name of the participant an endpoint belongs to: ours, or a discovered one ("" if not discovered).
   std::string participant_of(const InstanceHandle& remote_endpoint) const;
+  // What the participant of an endpoint announced about itself (empty name if not discovered).
+  RemoteIdentity identity_of(const InstanceHandle& remote_endpoint) const;
+  // The discovered loop services of other runs than ours (another loop on the domain).
+  std::vector<RemoteIdentity> foreign_services() const;
+  // Every discovered participant that announced an identity.
+  std::vector<RemoteIdentity> discovered() const;
+  // The configured discovery servers not discovered yet: "discovery server 0 at 10.0.0.1:11811" ("" if none).
+  std::string unreached_servers() const;
+  const ParticipantOptions& options() const { return options_; }
   // Sum of the deadline misses of all readers (requested) or all writers (offered).
   std::uint64_t requested_deadline_misses() const;
   std::uint64_t offered_deadline_misses() const;
@@ -300,9 +311,10 @@ class Bus final : private dds::DomainParticipantListener {
                                 eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override;
 
   EventQueue& events_;
-  std::string name_;  // this participant's
+  const ParticipantOptions options_;
+  const std::string& name_ = options_.name;  // this participant's
   mutable std::mutex participants_mutex_;
-  std::map<eprosima::fastrtps::rtps::GuidPrefix_t, std::string> participants_;  // discovered: prefix -> name
+  std::map<eprosima::fastrtps::rtps::GuidPrefix_t, RemoteIdentity> participants_;  // discovered
   dds::DomainParticipant* participant_ = nullptr;
   dds::Publisher* publisher_ = nullptr;
   dds::Subscriber* subscriber_ = nullptr;
@@ -311,6 +323,11 @@ class Bus final : private dds::DomainParticipantListener {
   std::function<void()> match_handler_;
   InlineRunner inline_runner_;
 };
+
+// The run a tool acts on when --run is not given: the run of the `service` participants on the domain
+// (discovered within timeout_s, then 300 ms more for others to show up). Throws std::runtime_error
+// when there is none, or several runs (naming each with its hosts: pick one with --run).
+std::string find_run(ParticipantOptions options, std::string_view service, double timeout_s);
 
 }  // namespace fcs::service
 

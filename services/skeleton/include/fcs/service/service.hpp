@@ -12,6 +12,7 @@
 #include "fcs/scenario.hpp"
 #include "fcs/service/bus.hpp"
 #include "fcs/service/event_queue.hpp"
+#include "fcs/service/participant.hpp"
 #include "fcs/service/peer_watch.hpp"
 #include "fcs/service/topics.hpp"
 #include "fcs/service/validation.hpp"
@@ -43,6 +44,8 @@ struct ServiceOptions {
   // losing one of the two controllers; plant and guidance send it every sample from step 0.
   bool standby_controller = false;
   bool standby = false;  // controller only (--standby): this instance is the hot standby
+  // Network options, run identity and keystore (name, domain and role are the service's).
+  ParticipantOptions participant;
 };
 
 struct RunContext {
@@ -111,6 +114,8 @@ class Service : public node::NodeIo {
   }
 
   const std::map<std::string, msg::ServiceStatus>& peers() const { return peer_watch_.peers(); }
+  // Participants of other runs this service saw and ignored.
+  std::size_t foreign_participants_ignored() const { return foreign_seen_.size(); }
   const RejectionCounters& rejections() const { return rejections_; }
   std::uint64_t deadline_misses() const { return bus_.requested_deadline_misses() + bus_.offered_deadline_misses(); }
   bool ready() const { return ready_; }
@@ -133,6 +138,8 @@ class Service : public node::NodeIo {
   void on_status_sample(const msg::ServiceStatus& s, const SampleMeta& meta);
   void handle_peer_status(const msg::ServiceStatus& s);
   void confirm_silences(Clock::time_point now);
+  // Another loop's services on the domain: refuse to start if it was there first, else ignore them.
+  void check_other_runs();
   Clock::time_point next_wake(Clock::time_point match_deadline) const;
 
   // Held by whichever thread runs a handler: the service thread (events, wake-ups) or a listener
@@ -152,7 +159,8 @@ class Service : public node::NodeIo {
   Clock::time_point next_status_;
 
   RejectionCounters rejections_;
-  std::uint64_t malformed_seen_ = 0;  // malformed_payloads() already counted in rejections_
+  std::map<std::string, RemoteIdentity> foreign_seen_;  // other runs' services, by run + name + host
+  std::uint64_t malformed_seen_ = 0;                    // malformed_payloads() already counted in rejections_
   std::map<std::pair<std::string, int>, std::uint64_t> rejections_by_topic_;
   std::uint64_t steps_processed_ = 0;
   std::int64_t last_step_ = -1;
