@@ -34,6 +34,7 @@ add_library(fcs_config STATIC
   config/src/validate.cpp
   config/src/markdown.cpp
   config/src/inspect.cpp
+  config/src/inventory.cpp
 )
 target_include_directories(fcs_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/config/include)
 target_link_libraries(fcs_config PUBLIC fcs_core PRIVATE yaml-cpp fcs_warnings)

@@ -2,7 +2,7 @@
 # deploy/launch.sh: one scenario across the five FCS service processes (SPEC §2, §8).
 #   launch.sh --scenario FILE [--mode lockstep|realtime] [--domain N] [--out DIR]
 #             [--record FILE.mcap | --await-recorder] [--services-config FILE] [--order ORDER]
-#             [--start-gap-ms MS] [--standby-controller]
+#             [--start-gap-ms MS] [--standby-controller] [--run ID] [--hosts FILE]
 # Starts fcs-plant, fcs-guidance, fcs-controller, fcs-allocator and fcs-actuator-bank (any order
 # works: the plant starts step 0 only once all five are READY), waits for the run, and stops
 # everything (SIGTERM, then SIGKILL after launch.stop_timeout_s) on completion, on a failure or on
@@ -14,6 +14,14 @@
 # --standby-controller (realtime only) also starts a hot-standby fcs-controller (--standby, log
 # DIR/controller_standby.log) right after the controller: the run survives losing either one of the
 # two (exit 0), not both.
+# --hosts FILE spreads the run over the hosts of an inventory (docs/DEPLOY.md, `fcs-config hosts`):
+# each service runs through its host's command prefix (`ip netns exec NS`, `ssh HOST`) with
+# --interface set to the host's address and either --peers (every host's address) or
+# --discovery-server (the inventory's server, which the launcher starts with fast-discovery-server
+# and stops with SIGINT). fcs-record runs on the inventory's recorder host. Logs still come to DIR.
+# Every run has an identity (--run ID, else FCS_RUN, else one made from host, time and pid; written
+# to DIR/run_id): its services and recorder publish in the DDS partition fcs.run.ID, so that a second
+# loop on the same domain cannot disturb this one (and refuses to start: exit 2).
 # Exit status: 0 when every service exited 0; 2 for a missing or malformed scenario or config;
 # 3 when the run stalled; 1 for any other failure; 130 when interrupted. A failure names the
 # service that caused it: services that stop because another one failed exit 4 and are not blamed.
@@ -43,7 +51,7 @@ die() {
 }
 
 scenario="" mode="lockstep" domain="" out_dir="" services_config="" order="" start_gap_ms=0 record=""
-await_recorder=0 standby=0
+await_recorder=0 standby=0 run=${FCS_RUN:-} hosts_file=""
 while [[ $# -gt 0 ]]; do
   case $1 in
     --scenario) scenario=${2:-}; shift 2 ;;
@@ -56,6 +64,8 @@ while [[ $# -gt 0 ]]; do
     --services-config) services_config=${2:-}; shift 2 ;;
     --order) order=${2:-}; shift 2 ;;
     --start-gap-ms) start_gap_ms=${2:-}; shift 2 ;;
+    --run) run=${2:-}; shift 2 ;;
+    --hosts) hosts_file=${2:-}; shift 2 ;;
     -h | --help) usage; exit 0 ;;
     *) usage >&2; die 2 "unknown argument '$1'" ;;
   esac
@@ -68,6 +78,13 @@ done
 [[ $start_gap_ms =~ ^[0-9]+$ ]] || die 2 "--start-gap-ms: expected a whole number, got '$start_gap_ms'"
 [[ -z $record || $record == *.mcap ]] || die 2 "--record: expected a FILE.mcap, got '$record'"
 
+if [[ -z $run ]]; then
+  host=$(uname -n)
+  run=$(echo "${host%%.*}" | tr -c 'A-Za-z0-9._-\n' '-')-$(date +%Y%m%dT%H%M%S)-$$
+fi
+[[ $run =~ ^[A-Za-z0-9._-]{1,64}$ ]] || die 2 "--run: expected 1 to 64 characters of A-Z a-z 0-9 . _ -, got '$run'"
+export FCS_RUN=$run  # every process of the run takes it (services, fcs-record)
+
 # The processes of this run: the five services, and the hot-standby controller with --standby-controller.
 run_services=("${services[@]}")
 [[ $standby -eq 1 ]] && run_services+=(controller_standby)
@@ -78,6 +95,54 @@ for s in "${services[@]}"; do
   [[ -x $(binary_of "$s") ]] || die 1 "$(binary_of "$s") not found (build first, or set FCS_BIN_DIR)"
 done
 [[ -x $bin_dir/fcs-config ]] || die 1 "$bin_dir/fcs-config not found (build first, or set FCS_BIN_DIR)"
+
+# The inventory (--hosts): per service its host's prefix and network options. Without it every
+# process runs here on loopback, as always.
+declare -A prefix_of net_args_of
+server_prefix="" server_address="" recorder_host=""
+declare -A host_prefix host_address
+if [[ -n $hosts_file ]]; then
+  inventory=$("$bin_dir/fcs-config" hosts "$hosts_file" 2>&1) || { echo "$inventory" >&2; exit 2; }
+  peers=""
+  while IFS=$'\t' read -r kind a b c d; do
+    case $kind in
+      host)  # NAME ADDRESS SERVICES PREFIX
+        host_address[$a]=$b host_prefix[$a]=$d
+        peers+=${peers:+,}$b
+        [[ $c == - ]] || for s in ${c//,/ }; do prefix_of[$s]=$d net_args_of[$s]=$a; done
+        ;;
+      server) server_address=$b server_prefix=${host_prefix[$a]} ;;
+      recorder) recorder_host=$a ;;
+    esac
+  done <<<"$inventory"
+  # net_args_of held each service's host; now its options.
+  for s in "${!net_args_of[@]}"; do
+    h=${net_args_of[$s]}
+    if [[ -n $server_address ]]; then
+      net_args_of[$s]="--interface ${host_address[$h]} --discovery-server $server_address"
+    else
+      net_args_of[$s]="--interface ${host_address[$h]} --peers $peers"
+    fi
+  done
+  [[ $standby -eq 0 || -n ${prefix_of[controller_standby]:-} ]] ||
+    die 2 "$hosts_file: --standby-controller needs a host listing controller_standby"
+  if [[ -n $recorder_host ]]; then
+    prefix_of[fcs-record]=${host_prefix[$recorder_host]}
+    if [[ -n $server_address ]]; then
+      net_args_of[fcs-record]="--interface ${host_address[$recorder_host]} --discovery-server $server_address"
+    else
+      net_args_of[fcs-record]="--interface ${host_address[$recorder_host]} --peers $peers"
+    fi
+  fi
+fi
+# on_host SERVICE COMMAND...: runs COMMAND where SERVICE runs, with its network options appended.
+# Only in a subshell (`&` or `$(...)`): it execs, so that $! is the program's pid (signals reach it).
+on_host() {
+  local s=$1
+  shift
+  # shellcheck disable=SC2086  # the prefix and the options are words by design
+  exec ${prefix_of[$s]:-} "$@" ${net_args_of[$s]:-}
+}
 
 common_args=(--scenario "$scenario" --mode "$mode")
 [[ -n $domain ]] && common_args+=(--domain "$domain")
@@ -90,7 +155,7 @@ common_args=(--scenario "$scenario" --mode "$mode")
 
 # The plant loads scenario, services config and QoS profiles exactly as the run will: a bad file
 # stops everything here, with the loader's reason, before any process starts.
-if ! check=$("$(binary_of plant)" "${common_args[@]}" --check 2>&1); then
+if ! check=$(on_host plant "$(binary_of plant)" "${common_args[@]}" --run "$run" --check 2>&1); then
   echo "$check" >&2
   exit 2
 fi
@@ -108,6 +173,7 @@ if [[ -z $out_dir ]]; then
   out_dir=$repo/out/$(basename "$scenario" .yaml)-$mode
 fi
 mkdir -p "$out_dir" || die 1 "cannot create $out_dir"
+echo "$run" >"$out_dir/run_id"
 rm -f "$out_dir"/{trace.csv,metrics.json} "$out_dir"/{plant,guidance,controller,controller_standby,allocator,actuator_bank}.{log,pid}
 
 case $order in
@@ -208,6 +274,30 @@ stop_all() {
 on_signal() { interrupted=1; }
 trap on_signal INT TERM
 
+server_pid=""
+# The discovery server stops on SIGINT only (fast-discovery-server of fastdds-tools).
+stop_server() {
+  [[ -n $server_pid ]] || return 0
+  kill -INT "$server_pid" 2>/dev/null
+  wait "$server_pid" 2>/dev/null
+  server_pid=""
+}
+if [[ -n $server_address ]]; then
+  # shellcheck disable=SC2086
+  FCS_RUNTIME_DIR=$out_dir $server_prefix "$repo/deploy/discovery-server.sh" "${server_address%:*}" \
+    "${server_address##*:}" 0 >"$out_dir/discovery_server.log" 2>&1 &
+  server_pid=$!
+  echo "$server_pid" >"$out_dir/discovery_server.pid"
+  for _ in $(seq 50); do
+    grep -q "Server is running" "$out_dir/discovery_server.log" && break
+    kill -0 "$server_pid" 2>/dev/null || break
+    sleep "$poll_s"
+  done
+  grep -q "Server is running" "$out_dir/discovery_server.log" ||
+    die 1 "the discovery server did not start on $server_address: $(tail -n 3 "$out_dir/discovery_server.log")"
+  say "discovery server 0 at $server_address"
+fi
+
 recorder_pid=""
 # Closes the recording: SIGINT writes the summary and footer.
 stop_recorder() {
@@ -228,7 +318,7 @@ if [[ -n $record ]]; then
   record_args=(-o "$record" -q)
   [[ -n $domain ]] && record_args+=(--domain "$domain")
   [[ -n $services_config ]] && record_args+=(--services-config "$services_config")
-  "$bin_dir/fcs-record" "${record_args[@]}" >"$out_dir/record.log" 2>&1 &
+  on_host fcs-record "$bin_dir/fcs-record" "${record_args[@]}" --run "$run" >"$out_dir/record.log" 2>&1 &
   recorder_pid=$!
   for _ in $(seq 100); do
     grep -q "fcs-record: recording" "$out_dir/record.log" && break
@@ -239,12 +329,12 @@ if [[ -n $record ]]; then
   say "recording the bus to $record"
 fi
 
-say "${#run_services[@]} services$([[ $standby -eq 1 ]] && echo " (with the hot-standby controller)"), $mode mode, logs and results in $out_dir"
+say "${#run_services[@]} services$([[ $standby -eq 1 ]] && echo " (with the hot-standby controller)"), $mode mode, run $run, logs and results in $out_dir"
 for s in "${start_order[@]}"; do
   args=("${common_args[@]}")
   [[ $s == plant ]] && args+=(--out "$out_dir")
   [[ $s == controller_standby ]] && args+=(--standby)
-  "$(binary_of "$s")" "${args[@]}" >"$out_dir/$s.log" 2>&1 &
+  on_host "$s" "$(binary_of "$s")" "${args[@]}" --run "$run" >"$out_dir/$s.log" 2>&1 &
   pid_of[$s]=$!
   service_of[$!]=$s
   echo "$!" >"$out_dir/$s.pid"
@@ -260,6 +350,7 @@ while [[ ${#alive[@]} -gt 0 ]]; do
     say "interrupted"
     stop_all
     stop_recorder
+    stop_server
     exit 130
   fi
   sleep "$poll_s"
@@ -282,6 +373,7 @@ done
 
 record_failed=0
 stop_recorder || record_failed=1
+stop_server
 summary=""
 for s in "${run_services[@]}"; do summary+=" $s=${exit_of[$s]:-?}"; done
 say "exit status:$summary"

@@ -3,7 +3,9 @@
 //   fcs-config bus                       docs/BUS.md, generated from the bus table (fcs/node/bus_table.hpp)
 //   fcs-config check KIND FILE...        loads each FILE as the run does; "FILE: ok" per file
 //   fcs-config get KIND FILE KEY...      the validated value of each KEY, one per line (defaults applied)
+//   fcs-config hosts FILE                a host inventory, checked, as deploy/launch.sh --hosts reads it
 // KIND: services, scenario, aircraft, actuator, allocator, controller. Exit 2 for a bad file or key.
+#include "fcs/config/inventory.hpp"
 #include "fcs/config/loader.hpp"
 #include "fcs/config/schema.hpp"
 #include "fcs/node/bus_table.hpp"
@@ -71,6 +73,9 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember(kind_names()));
   get_cmd->add_option("file", file, "config file")->required();
   get_cmd->add_option("keys", keys, "dotted key paths, e.g. launch.stop_timeout_s or faults[0].at_s")->required();
+  CLI::App* hosts_cmd = app.add_subcommand(
+      "hosts", "check a host inventory (deploy/launch.sh --hosts) and print it as tab-separated lines");
+  hosts_cmd->add_option("file", file, "inventory YAML, e.g. config/hosts/netns-three.yaml")->required();
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -86,6 +91,10 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*check_cmd) return check(kind, files);
+    if (*hosts_cmd) {
+      std::fputs(fcs::config::inventory_table(fcs::config::load_inventory(file)).c_str(), stdout);
+      return 0;
+    }
     return get(kind, file, keys);
   } catch (const fcs::config::ConfigError& e) {
     std::fprintf(stderr, "fcs-config: %s\n", e.what());
