@@ -11,6 +11,7 @@
 
 #include <cstddef>
 #include <map>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -48,7 +49,8 @@ class Values {
   }
   template <int R, int C>
   Eigen::Matrix<double, R, C> matrix(const std::string& path) const {
-    return Eigen::Map<const Eigen::Matrix<double, R, C, Eigen::RowMajor>>(entries(path, R * C).data());
+    constexpr std::size_t kEntries = static_cast<std::size_t>(R) * static_cast<std::size_t>(C);
+    return Eigen::Map<const Eigen::Matrix<double, R, C, Eigen::RowMajor>>(entries(path, kEntries).data());
   }
 
   // "FILE: key 'PATH': expected EXPECTED, got <what PATH holds>" (rules across keys).
@@ -57,7 +59,13 @@ class Values {
   }
   const YamlDoc& doc() const { return *doc_; }
   const std::map<std::string, Value>& all() const { return values_; }
-  void set(const std::string& path, Value v) { values_[path] = std::move(v); }
+  // Each path once. Inserted, not assigned: YAML::Node's assignment can throw, and it writes
+  // through to the node the entry held.
+  void set(const std::string& path, Value v) {
+    if (!values_.emplace(path, std::move(v)).second) {
+      throw std::logic_error(doc_->path() + ": '" + path + "' validated twice");
+    }
+  }
 
  private:
   const std::vector<double>& entries(const std::string& path, std::size_t n) const;
