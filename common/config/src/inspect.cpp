@@ -79,8 +79,9 @@ std::vector<std::string> values_of(FileKind kind, const std::string& path, const
   const detail::YamlDoc doc(path);
   const detail::Values values = detail::validate(doc, s);
   std::vector<std::string> out;
+  const std::string file_key = path + ": key '";
   for (const std::string& key : keys) {
-    const std::string where = path + ": key '" + key + "'";
+    const std::string where = file_key + key + "'";
     const Key* k = find_key(s, key);
     if (k == nullptr) throw ConfigError(where + " is not a key of " + s.name + " files (docs/CONFIG.md lists them)");
     if (!values.has(key)) {

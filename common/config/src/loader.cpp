@@ -26,7 +26,7 @@ std::string indexed(const char* list, std::size_t i) { return std::string(list) 
 
 // Finds <scenario dir>/../<kind>/<name>.yaml; an unknown name lists the ones that exist.
 std::string preset_path(const Values& v, const std::string& key, const std::string& kind) {
-  const std::string name = v.text(key);
+  const std::string& name = v.text(key);
   if (name.find('/') != std::string::npos || name.find("..") != std::string::npos) {
     v.fail(key, "a preset name (no path separators)");
   }
@@ -183,8 +183,8 @@ std::vector<ScheduledFault> load_faults(const Values& v, const AircraftModel& ai
         v.doc().fail_msg(pre + ".id", "'" + f.spec.id + "' is already the id of " + indexed("faults", j));
       }
     }
-    const std::string why = validate_fault(f.spec, aircraft.limits[static_cast<std::size_t>(f.surface)]);
-    if (!why.empty()) v.doc().fail_msg(pre, why + " (surface " + surface + ")");
+    std::string why = validate_fault(f.spec, aircraft.limits[static_cast<std::size_t>(f.surface)]);
+    if (!why.empty()) v.doc().fail_msg(pre, why.append(" (surface ").append(surface).append(")"));
     out.push_back(f);
   }
   return out;

@@ -488,7 +488,13 @@ const Key* find_key(const FileSchema& schema, const std::string& concrete_path) 
     if (name.empty()) return nullptr;
     const bool by_name = k != nullptr && k->type == Type::kNamedSections;
     if (by_name && std::find(k->values.begin(), k->values.end(), name) == k->values.end()) return nullptr;
-    spath = by_name ? spath + ".<" + k->noun + ">" : (spath.empty() ? name : spath + "." + name);
+    if (by_name) {
+      spath.append(".<").append(k->noun).append(">");
+    } else if (spath.empty()) {
+      spath = name;
+    } else {
+      spath.append(".").append(name);
+    }
     k = by_name ? nullptr : declared(schema, spath);
     if (!by_name && k == nullptr) return nullptr;
     if (indexed) {

@@ -153,7 +153,7 @@ class Validator {
 
   std::vector<double> vector(const Key& k, const YAML::Node& map, const std::string& concrete) const {
     const std::string leaf = schema::leaf_name(k.path);
-    const std::vector<double> v = d_.numbers(map, concrete, leaf, k.cols);
+    std::vector<double> v = d_.numbers(map, concrete, leaf, k.cols);
     const std::string note = k.bound_note.empty() ? "" : " (" + k.bound_note + ")";
     for (std::size_t i = 0; i < v.size(); ++i) {
       if (!within(k, v[i])) {

@@ -171,7 +171,7 @@ class YamlDoc {
   }
   std::string one_of(const YAML::Node& map, const std::string& prefix, const std::string& key,
                      std::initializer_list<const char*> options) const {
-    const std::string v = string(map, prefix, key);
+    std::string v = string(map, prefix, key);
     std::string list;
     for (const char* o : options) {
       if (v == o) return v;
@@ -243,7 +243,7 @@ class YamlDoc {
   }
   std::string one_of(const YAML::Node& map, const std::string& prefix, const std::string& key,
                      const std::vector<std::string>& options) const {
-    const std::string v = string(map, prefix, key);
+    std::string v = string(map, prefix, key);
     if (std::find(options.begin(), options.end(), v) != options.end()) return v;
     fail(join(prefix, key), "one of " + comma_list(options), map[key]);
   }
