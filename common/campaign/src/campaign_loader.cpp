@@ -16,6 +16,7 @@
 #include <fstream>
 #include <functional>
 #include <iterator>
+#include <map>
 #include <sstream>
 
 namespace fcs::campaign {
@@ -382,6 +383,7 @@ std::vector<std::string> touched(const Parameter& p) {
       return {z(p.row, p.col)};
     case Target::kZGammaRowScale: {
       std::vector<std::string> out;
+      out.reserve(kSurfaces);
       for (int c = 0; c < kSurfaces; ++c) out.push_back(z(p.row, c));
       return out;
     }
@@ -484,9 +486,7 @@ std::vector<std::string> fault_type_names() {
 
 template <class Views>
 std::vector<std::string> to_strings(const Views& views) {
-  std::vector<std::string> out;
-  for (const auto& v : views) out.emplace_back(v);
-  return out;
+  return std::vector<std::string>(views.begin(), views.end());
 }
 
 // The position range every run of the campaign keeps for a surface: the nominal limits narrowed by
@@ -551,9 +551,10 @@ double metric_value(const RunMetrics& m, std::size_t field) {
     default:
       break;
   }
-  if (field >= 7 && field < 7 + kSurfaces) return m.total_variation_deg[field - 7];
-  if (field >= 7 + kSurfaces && field < 7 + 2 * kSurfaces) return m.saturation_fraction[field - 7 - kSurfaces];
-  switch (field - 7 - 2 * kSurfaces) {
+  constexpr auto surfaces = static_cast<std::size_t>(kSurfaces);
+  if (field >= 7 && field < 7 + surfaces) return m.total_variation_deg[field - 7];
+  if (field >= 7 + surfaces && field < 7 + 2 * surfaces) return m.saturation_fraction[field - 7 - surfaces];
+  switch (field - 7 - 2 * surfaces) {
     case 0:
       return m.allocation_error_rms;
     case 1:
@@ -574,23 +575,22 @@ int metric_index(const std::string& name) {
   return -1;
 }
 
-Campaign load_campaign(const std::string& path) {
-  const Doc d(path);
-  const YAML::Node& r = d.root();
-  d.only_keys(r, "",
-              {"name", "description", "base_scenario", "duration_s", "variants", "dispersions", "faults",
-               "envelope_period_s", "departure", "worst"});
-  Campaign c;
-  c.source_file = path;
-  c.name = d.string(r, "", "name");
-  if (!std::all_of(c.name.begin(), c.name.end(),
-                   [](char ch) { return std::isalnum(static_cast<unsigned char>(ch)) || ch == '-' || ch == '_'; })) {
-    d.fail("name", "a name of letters, digits, '-' and '_' (it names files)", r["name"]);
-  }
-  if (r["description"].IsDefined()) c.description = d.string(r, "", "description");
-  const fs::path root = fs::absolute(fs::path(path)).parent_path().parent_path();
+namespace {
 
-  // Base scenario and the files it reads.
+// A campaign or variant name: letters, digits, '-' and '_' (it names files, columns and directories).
+bool is_file_name(const std::string& name) {
+  return std::all_of(name.begin(), name.end(),
+                     [](char ch) { return std::isalnum(static_cast<unsigned char>(ch)) || ch == '-' || ch == '_'; });
+}
+
+void read_name(const Doc& d, const YAML::Node& r, Campaign& c) {
+  c.name = d.string(r, "", "name");
+  if (!is_file_name(c.name)) d.fail("name", "a name of letters, digits, '-' and '_' (it names files)", r["name"]);
+  if (r["description"].IsDefined()) c.description = d.string(r, "", "description");
+}
+
+// The base scenario, the aircraft and actuator files it reads, and <config root>/services.yaml.
+void read_base_scenario(const Doc& d, const YAML::Node& r, const fs::path& root, Campaign& c) {
   c.base_scenario_name = d.string(r, "", "base_scenario");
   c.base_scenario_file = preset_file(d, r, "", "base_scenario", root, "scenarios");
   c.base = config::load_scenario(c.base_scenario_file);
@@ -606,135 +606,152 @@ Campaign load_campaign(const std::string& path) {
     }
   }
   if (fs::exists(root / "services.yaml")) c.services_file = (root / "services.yaml").string();
+}
 
-  if (r["duration_s"].IsDefined()) {
-    const double dur = d.positive(r, "", "duration_s");
-    const double n = dur / c.base.step_s;
-    if (!(n <= 1e9)) d.fail("duration_s", "at most 1e9 steps of the base scenario's step_s", r["duration_s"]);
-    if (std::abs(n - std::round(n)) > 1e-6 || n < 1.0) {
-      d.fail("duration_s", "a whole number of steps of the base scenario's step_s (" + fmt_g(c.base.step_s) + " s)",
-             r["duration_s"]);
-    }
-    c.duration_s = dur;
+// duration_s, when given: a whole number of the base scenario's steps.
+void read_duration(const Doc& d, const YAML::Node& r, Campaign& c) {
+  if (!r["duration_s"].IsDefined()) return;
+  const double dur = d.positive(r, "", "duration_s");
+  const double n = dur / c.base.step_s;
+  if (!(n <= 1e9)) d.fail("duration_s", "at most 1e9 steps of the base scenario's step_s", r["duration_s"]);
+  if (std::abs(n - std::round(n)) > 1e-6 || n < 1.0) {
+    d.fail("duration_s", "a whole number of steps of the base scenario's step_s (" + fmt_g(c.base.step_s) + " s)",
+           r["duration_s"]);
   }
-  const double duration = c.duration();
+  c.duration_s = dur;
+}
 
-  // Variants.
-  {
-    const YAML::Node list = d.child(r, "", "variants");
-    if (!list.IsSequence() || list.size() == 0)
-      d.fail("variants", "a non-empty list of {name, controller, allocator, reconfiguration}", list);
-    const YAML::Node base_doc = YAML::LoadFile(c.base_scenario_file);
-    for (std::size_t i = 0; i < list.size(); ++i) {
-      const std::string pre = "variants[" + std::to_string(i) + "]";
-      const YAML::Node e = list[i];
-      if (!e.IsMap()) d.fail(pre, "a mapping {name, controller, allocator, reconfiguration}", e);
-      d.only_keys(e, pre, {"name", "controller", "allocator", "reconfiguration"});
-      Variant v;
-      v.name = d.string(e, pre, "name");
-      if (!std::all_of(v.name.begin(), v.name.end(), [](char ch) {
-            return std::isalnum(static_cast<unsigned char>(ch)) || ch == '-' || ch == '_';
-          })) {
-        d.fail(pre + ".name", "a name of letters, digits, '-' and '_' (it names columns and directories)", e["name"]);
-      }
-      for (std::size_t j = 0; j < c.variants.size(); ++j) {
-        if (c.variants[j].name == v.name)
-          d.fail_msg(pre + ".name", "'" + v.name + "' is already the name of variants[" + std::to_string(j) + "]");
-      }
-      if (e["controller"].IsDefined()) {
-        v.controller = d.string(e, pre, "controller");
-        v.controller_file = preset_file(d, e, pre, "controller", root, "controllers");
-      } else {
-        v.controller = base_doc["controller"].Scalar();
-        v.controller_file = (root / "controllers" / (v.controller + ".yaml")).string();
-      }
-      if (e["allocator"].IsDefined()) {
-        v.allocator = d.string(e, pre, "allocator");
-        v.allocator_file = preset_file(d, e, pre, "allocator", root, "allocators");
-      } else {
-        v.allocator = base_doc["allocator"].Scalar();
-        v.allocator_file = (root / "allocators" / (v.allocator + ".yaml")).string();
-      }
-      v.reconfiguration =
-          e["reconfiguration"].IsDefined() ? d.boolean(e, pre, "reconfiguration") : c.base.allocator.reconfiguration;
-      v.controller_config = config::load_controller(v.controller_file);
-      v.controller_config.name = v.controller;
-      v.allocator_config = config::load_allocator(v.allocator_file);
-      v.allocator_config.name = v.allocator;
-      v.allocator_config.reconfiguration = v.reconfiguration;
-      c.variants.push_back(std::move(v));
-    }
+// variants[i]: its presets named or the base scenario's (base_doc), loaded; a name not already taken.
+Variant read_variant(const Doc& d, const YAML::Node& e, const std::string& pre, const fs::path& root,
+                     const YAML::Node& base_doc, const Campaign& c) {
+  if (!e.IsMap()) d.fail(pre, "a mapping {name, controller, allocator, reconfiguration}", e);
+  d.only_keys(e, pre, {"name", "controller", "allocator", "reconfiguration"});
+  Variant v;
+  v.name = d.string(e, pre, "name");
+  if (!is_file_name(v.name)) {
+    d.fail(pre + ".name", "a name of letters, digits, '-' and '_' (it names columns and directories)", e["name"]);
   }
+  for (std::size_t j = 0; j < c.variants.size(); ++j) {
+    if (c.variants[j].name == v.name)
+      d.fail_msg(pre + ".name", "'" + v.name + "' is already the name of variants[" + std::to_string(j) + "]");
+  }
+  if (e["controller"].IsDefined()) {
+    v.controller = d.string(e, pre, "controller");
+    v.controller_file = preset_file(d, e, pre, "controller", root, "controllers");
+  } else {
+    v.controller = base_doc["controller"].Scalar();
+    v.controller_file = (root / "controllers" / (v.controller + ".yaml")).string();
+  }
+  if (e["allocator"].IsDefined()) {
+    v.allocator = d.string(e, pre, "allocator");
+    v.allocator_file = preset_file(d, e, pre, "allocator", root, "allocators");
+  } else {
+    v.allocator = base_doc["allocator"].Scalar();
+    v.allocator_file = (root / "allocators" / (v.allocator + ".yaml")).string();
+  }
+  v.reconfiguration =
+      e["reconfiguration"].IsDefined() ? d.boolean(e, pre, "reconfiguration") : c.base.allocator.reconfiguration;
+  v.controller_config = config::load_controller(v.controller_file);
+  v.controller_config.name = v.controller;
+  v.allocator_config = config::load_allocator(v.allocator_file);
+  v.allocator_config.name = v.allocator;
+  v.allocator_config.reconfiguration = v.reconfiguration;
+  return v;
+}
 
-  // Dispersions of the model, the actuators, the initial state and the reference.
-  std::vector<std::pair<Parameter, ParsedDistribution>> parsed;
-  if (r["dispersions"].IsDefined()) {
-    const YAML::Node disp = r["dispersions"];
-    if (!disp.IsMap()) d.fail("dispersions", "a mapping of parameter names to distributions (or {})", disp);
-    for (const auto& kv : disp) {
-      const std::string name = d.key_name(kv.first, "dispersions");
-      const std::string key = "dispersions." + name;
-      const auto pattern = parse_name(name);
-      if (!pattern)
-        d.fail_msg(key, std::string("not a parameter that can be dispersed (known: ") + kKnownParameters + ")");
-      const ParsedDistribution dist = parse_distribution(d, kv.second, key, nullptr);
-      check_support(d, dist, range_of(pattern->target).expected, range_of(pattern->target).ok);
-      const int row_lo = pattern->row < 0 ? 0 : pattern->row, row_hi = pattern->row < 0 ? kStates - 1 : pattern->row;
-      const int col_lo = pattern->col < 0 ? 0 : pattern->col, col_hi = pattern->col < 0 ? kSurfaces - 1 : pattern->col;
-      for (int row = row_lo; row <= (pattern->has_row ? row_hi : row_lo); ++row) {
-        for (int col = col_lo; col <= (pattern->has_col ? col_hi : col_lo); ++col) {
-          Parameter p;
-          p.name = concrete_name(*pattern, row, col);
-          p.key = key;
-          p.target = pattern->target;
-          p.row =
-              pattern->has_row || pattern->target == Target::kInitialState || pattern->target == Target::kReferenceValue
+void read_variants(const Doc& d, const YAML::Node& r, const fs::path& root, Campaign& c) {
+  const YAML::Node list = d.child(r, "", "variants");
+  if (!list.IsSequence() || list.size() == 0)
+    d.fail("variants", "a non-empty list of {name, controller, allocator, reconfiguration}", list);
+  const YAML::Node base_doc = YAML::LoadFile(c.base_scenario_file);
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    c.variants.push_back(read_variant(d, list[i], "variants[" + std::to_string(i) + "]", root, base_doc, c));
+  }
+}
+
+using ParsedParameters = std::vector<std::pair<Parameter, ParsedDistribution>>;
+
+// One entry of dispersions: the parameter it names, one per row and surface a '*' stands for.
+void read_dispersion(const Doc& d, const std::string& name, const YAML::Node& value, ParsedParameters& parsed) {
+  const std::string key = "dispersions." + name;
+  const auto pattern = parse_name(name);
+  if (!pattern) d.fail_msg(key, std::string("not a parameter that can be dispersed (known: ") + kKnownParameters + ")");
+  const ParsedDistribution dist = parse_distribution(d, value, key, nullptr);
+  check_support(d, dist, range_of(pattern->target).expected, range_of(pattern->target).ok);
+  const int row_lo = pattern->row < 0 ? 0 : pattern->row, row_hi = pattern->row < 0 ? kStates - 1 : pattern->row;
+  const int col_lo = pattern->col < 0 ? 0 : pattern->col, col_hi = pattern->col < 0 ? kSurfaces - 1 : pattern->col;
+  for (int row = row_lo; row <= (pattern->has_row ? row_hi : row_lo); ++row) {
+    for (int col = col_lo; col <= (pattern->has_col ? col_hi : col_lo); ++col) {
+      Parameter p;
+      p.name = concrete_name(*pattern, row, col);
+      p.key = key;
+      p.target = pattern->target;
+      p.row = pattern->has_row || pattern->target == Target::kInitialState || pattern->target == Target::kReferenceValue
                   ? row
                   : 0;
-          p.col = pattern->has_col ? col : 0;
-          p.distribution = dist.dist;
-          parsed.emplace_back(std::move(p), dist);
-        }
-      }
+      p.col = pattern->has_col ? col : 0;
+      p.distribution = dist.dist;
+      parsed.emplace_back(std::move(p), dist);
     }
   }
+}
 
-  // Cross-checks against the base scenario and between parameters.
-  const Scenario& b = c.base;
-  std::vector<std::pair<std::string, std::string>> owners;  // touched value -> parameter key
-  for (const auto& [p, dist] : parsed) {
-    for (const std::string& t : touched(p)) {
-      for (const auto& [value, owner] : owners) {
-        if (value == t) d.fail_msg(p.key, "sets " + t + ", which '" + owner + "' already sets");
-      }
-      owners.emplace_back(t, p.key);
-    }
-    const bool dz =
-        p.target == Target::kDeadZoneWidth || p.target == Target::kDeadZoneRight || p.target == Target::kDeadZoneLeft;
-    const bool bl =
-        p.target == Target::kBacklashGap || p.target == Target::kBacklashRight || p.target == Target::kBacklashLeft;
-    if ((dz && b.actuator.kind != NonlinearityKind::kDeadZone) ||
-        (bl && b.actuator.kind != NonlinearityKind::kBacklash)) {
-      d.fail_msg(p.key, "the base scenario's actuator preset '" + b.actuator_preset_name + "' has no " +
-                            (dz ? "dead zone" : "backlash") + " to disperse");
-    }
-    if (p.target == Target::kReferenceValue) {
-      const auto& steps = b.reference.steps();
-      if (p.row >= static_cast<int>(steps.size())) {
-        d.fail_msg(p.key, "the base scenario has " + std::to_string(steps.size()) +
-                              " reference steps (reference[0] to reference[" +
-                              std::to_string(static_cast<int>(steps.size()) - 1) + "])");
-      }
-      const bool rate = steps[static_cast<std::size_t>(p.row)].axis == 2;
-      if (rate != (p.name.size() > 6 && p.name.compare(p.name.size() - 6, 6, "_deg_s") == 0)) {
-        d.fail_msg(
-            p.key,
-            std::string("reference[") + std::to_string(p.row) + "] is a " +
-                std::string(kReferenceNames[static_cast<std::size_t>(steps[static_cast<std::size_t>(p.row)].axis)]) +
-                " step: its value is " + (rate ? "value_deg_s" : "value_deg"));
-      }
-    }
+// Dispersions of the model, the actuators, the initial state and the reference, in the file's order.
+ParsedParameters read_dispersions(const Doc& d, const YAML::Node& r) {
+  ParsedParameters parsed;
+  if (!r["dispersions"].IsDefined()) return parsed;
+  const YAML::Node disp = r["dispersions"];
+  if (!disp.IsMap()) d.fail("dispersions", "a mapping of parameter names to distributions (or {})", disp);
+  for (const auto& kv : disp) read_dispersion(d, d.key_name(kv.first, "dispersions"), kv.second, parsed);
+  return parsed;
+}
+
+// A dead-zone or backlash parameter needs an actuator preset of that kind.
+void check_actuator_kind(const Doc& d, const Parameter& p, const Scenario& b) {
+  const bool dz =
+      p.target == Target::kDeadZoneWidth || p.target == Target::kDeadZoneRight || p.target == Target::kDeadZoneLeft;
+  const bool bl =
+      p.target == Target::kBacklashGap || p.target == Target::kBacklashRight || p.target == Target::kBacklashLeft;
+  if ((dz && b.actuator.kind != NonlinearityKind::kDeadZone) ||
+      (bl && b.actuator.kind != NonlinearityKind::kBacklash)) {
+    d.fail_msg(p.key, "the base scenario's actuator preset '" + b.actuator_preset_name + "' has no " +
+                          (dz ? "dead zone" : "backlash") + " to disperse");
   }
+}
+
+// reference[i].value_deg | value_deg_s: step i exists, and the unit is its axis's.
+void check_reference_step(const Doc& d, const Parameter& p, const Scenario& b) {
+  const auto& steps = b.reference.steps();
+  if (p.row >= static_cast<int>(steps.size())) {
+    d.fail_msg(p.key, "the base scenario has " + std::to_string(steps.size()) +
+                          " reference steps (reference[0] to reference[" +
+                          std::to_string(static_cast<int>(steps.size()) - 1) + "])");
+  }
+  const bool rate = steps[static_cast<std::size_t>(p.row)].axis == 2;
+  if (rate != (p.name.size() > 6 && p.name.compare(p.name.size() - 6, 6, "_deg_s") == 0)) {
+    d.fail_msg(p.key,
+               std::string("reference[") + std::to_string(p.row) + "] is a " +
+                   std::string(kReferenceNames[static_cast<std::size_t>(steps[static_cast<std::size_t>(p.row)].axis)]) +
+                   " step: its value is " + (rate ? "value_deg_s" : "value_deg"));
+  }
+}
+
+// Cross-checks against the base scenario and between parameters: no value set by two of them.
+void check_dispersions(const Doc& d, const ParsedParameters& parsed, const Scenario& b) {
+  std::map<std::string, std::string> owners;  // touched value -> parameter key
+  for (const auto& entry : parsed) {
+    const Parameter& p = entry.first;
+    for (const std::string& t : touched(p)) {
+      const auto [owner, fresh] = owners.emplace(t, p.key);
+      if (!fresh) d.fail_msg(p.key, "sets " + t + ", which '" + owner->second + "' already sets");
+    }
+    check_actuator_kind(d, p, b);
+    if (p.target == Target::kReferenceValue) check_reference_step(d, p, b);
+  }
+}
+
+// The position range every run keeps for each surface; it must hold the failsafe position.
+std::array<InnerLimits, kSurfaces> inner_limits(const Doc& d, const ParsedParameters& parsed, const Scenario& b) {
   std::array<InnerLimits, kSurfaces> inner{};
   for (int s = 0; s < kSurfaces; ++s) {
     const auto si = static_cast<std::size_t>(s);
@@ -762,163 +779,206 @@ Campaign load_campaign(const std::string& path) {
                                                        " deg) fall outside its position limits");
     }
   }
-  for (auto& [p, dist] : parsed) c.parameters.push_back(p);
+  return inner;
+}
 
-  // Faults drawn per run, added to the base scenario's.
-  if (r["faults"].IsDefined()) {
-    const YAML::Node list = r["faults"];
-    if (!list.IsSequence()) d.fail("faults", "a list of fault dispersions {surface, type, at_s, ...} (or [])", list);
-    const std::vector<std::string> surface_names = to_strings(kSurfaceNames);
-    const std::vector<std::string> type_names = fault_type_names();
-    const std::vector<std::string> directions = {"latched", "upper", "lower"};
-    const std::vector<std::string> modes = {"liquid", "solid"};
-    for (std::size_t i = 0; i < list.size(); ++i) {
-      const std::string pre = "faults[" + std::to_string(i) + "]";
-      const YAML::Node e = list[i];
-      if (!e.IsMap()) d.fail(pre, "a mapping {surface, type, at_s, ...}", e);
-      d.only_keys(e, pre,
-                  {"surface", "type", "at_s", "duration_s", "angle_deg", "direction", "factor", "bias_deg",
-                   "growth_deg", "amplitude_deg", "frequency_hz", "mode"});
-      auto make = [&](FaultField f, const ParsedDistribution& dist) {
-        Parameter p;
-        p.name = pre + "." + fault_key_name(f);
-        p.key = p.name;
-        p.target = Target::kFault;
-        p.row = static_cast<int>(i);
-        p.fault_field = f;
-        p.distribution = dist.dist;
-        c.parameters.push_back(p);
-      };
-      const ParsedDistribution surface =
-          parse_distribution(d, d.child(e, pre, "surface"), pre + ".surface", &surface_names);
-      const ParsedDistribution type = parse_distribution(d, d.child(e, pre, "type"), pre + ".type", &type_names);
-      std::vector<FaultType> types;
-      for (const auto& n : type.dist.names) types.push_back(*fault_type_from_name(n));
-      // Travel and limits every candidate surface keeps in every run.
-      double lo = -1e300, hi = 1e300, travel = 1e300;
-      for (const auto& n : surface.dist.names) {
-        const InnerLimits& l = inner[static_cast<std::size_t>(surface_index(n))];
-        lo = std::max(lo, l.lo_rad);
-        hi = std::min(hi, l.hi_rad);
-        travel = std::min(travel, l.hi_rad - l.lo_rad);
-      }
-      make(FaultField::kSurface, surface);
-      make(FaultField::kType, type);
-      const ParsedDistribution at = parse_distribution(d, d.child(e, pre, "at_s"), pre + ".at_s", nullptr);
-      check_support(d, at, "a time within the run [0, duration_s) = [0, " + fmt_g(duration) + ") s",
-                    [duration](double v) { return v >= 0.0 && v < duration; });
-      make(FaultField::kAtS, at);
-      for (const FaultKey& fk : kFaultKeys) {
-        if (fk.field == FaultField::kSurface || fk.field == FaultField::kType || fk.field == FaultField::kAtS) continue;
-        const std::string key = pre + "." + fk.key;
-        const std::vector<FaultType> users = users_of(fk.field);
-        bool used = users.empty();
-        for (FaultType t : types) used = used || std::find(users.begin(), users.end(), t) != users.end();
-        if (!e[fk.key].IsDefined()) {
-          for (FaultType t : types) {
-            const auto req = required_by(t);
-            if (std::find(req.begin(), req.end(), fk.field) != req.end()) {
-              throw ConfigError(d.path() + ": key '" + key + "' is missing (a " + fault_type_name(t) +
-                                " fault needs it)");
-            }
-          }
-          continue;
-        }
-        if (!used) {
-          throw ConfigError(d.path() + ": key '" + key + "' is not used by any of the fault types drawn (" +
-                            list_names(type.dist.names) + ")");
-        }
-        const std::vector<std::string>* names = fk.field == FaultField::kDirection ? &directions
-                                                : fk.field == FaultField::kMode    ? &modes
-                                                                                   : nullptr;
-        const ParsedDistribution dist = parse_distribution(d, e[fk.key], key, names);
-        const double travel_deg = travel * kDegPerRad;
-        switch (fk.field) {
-          case FaultField::kDurationS:
-            check_support(d, dist, "a duration >= 0 s (0: until the end of the run)",
-                          [](double v) { return v >= 0.0; });
-            break;
-          case FaultField::kAngleDeg:
-            check_support(d, dist,
-                          "an angle within every candidate surface's limits [" + fmt_g(lo * kDegPerRad) + ", " +
-                              fmt_g(hi * kDegPerRad) + "] deg",
-                          [lo, hi](double v) { return v * kRadPerDeg >= lo && v * kRadPerDeg <= hi; });
-            break;
-          case FaultField::kFactor: {
-            const bool rate = std::find(types.begin(), types.end(), FaultType::kRateDegradation) != types.end();
-            if (rate) {
-              check_support(d, dist, "a factor in (0, 1] (rate_degradation)",
-                            [](double v) { return v > 0.0 && v <= 1.0; });
-            } else {
-              check_support(d, dist, "a factor in [0, 1] (loss_of_effectiveness)",
-                            [](double v) { return v >= 0.0 && v <= 1.0; });
-            }
-            break;
-          }
-          case FaultField::kBiasDeg:
-            check_support(d, dist,
-                          "a bias no larger than every candidate surface's travel (" + fmt_g(travel_deg) + " deg)",
-                          [travel_deg](double v) { return std::abs(v) <= travel_deg; });
-            break;
-          case FaultField::kGrowthDeg:
-          case FaultField::kAmplitudeDeg:
-            check_support(d, dist, "a width in [0, " + fmt_g(travel_deg) + "] deg (every candidate surface's travel)",
-                          [travel_deg](double v) { return v >= 0.0 && v <= travel_deg; });
-            break;
-          case FaultField::kFrequencyHz:
-            check_support(d, dist, "a frequency > 0 Hz", [](double v) { return v > 0.0; });
-            break;
-          default:
-            break;
-        }
-        make(fk.field, dist);
-      }
-    }
-    c.fault_count = static_cast<int>(list.size());
+// What a fault dispersion is checked against: the names it may draw, the run and the surfaces' limits.
+struct FaultRules {
+  std::vector<std::string> surface_names = to_strings(kSurfaceNames);
+  std::vector<std::string> type_names = fault_type_names();
+  std::vector<std::string> directions = {"latched", "upper", "lower"};
+  std::vector<std::string> modes = {"liquid", "solid"};
+  std::array<InnerLimits, kSurfaces> inner{};
+  double duration = 0.0;
+};
+
+// The limits and travel every candidate surface of a fault keeps in every run.
+struct CandidateReach {
+  double lo = -1e300, hi = 1e300, travel = 1e300;
+};
+
+CandidateReach candidate_reach(const std::vector<std::string>& surfaces,
+                               const std::array<InnerLimits, kSurfaces>& inner) {
+  CandidateReach reach;
+  for (const auto& n : surfaces) {
+    const InnerLimits& l = inner[static_cast<std::size_t>(surface_index(n))];
+    reach.lo = std::max(reach.lo, l.lo_rad);
+    reach.hi = std::min(reach.hi, l.hi_rad);
+    reach.travel = std::min(reach.travel, l.hi_rad - l.lo_rad);
   }
+  return reach;
+}
 
-  // Outputs.
-  if (r["envelope_period_s"].IsDefined()) {
-    c.envelope_period_s = d.positive(r, "", "envelope_period_s");
-    const double n = c.envelope_period_s / b.step_s;
-    if (std::abs(n - std::round(n)) > 1e-6 || c.envelope_period_s > duration) {
-      d.fail("envelope_period_s",
-             "a whole number of steps of step_s (" + fmt_g(b.step_s) + " s), no longer than the run",
-             r["envelope_period_s"]);
+Parameter fault_parameter(const std::string& pre, std::size_t i, FaultField f, const ParsedDistribution& dist) {
+  Parameter p;
+  p.name = pre + "." + fault_key_name(f);
+  p.key = p.name;
+  p.target = Target::kFault;
+  p.row = static_cast<int>(i);
+  p.fault_field = f;
+  p.distribution = dist.dist;
+  return p;
+}
+
+// Whether the optional field `key` of a fault is given: missing is refused when a drawn type needs
+// it, given when no drawn type reads it.
+bool fault_field_given(const Doc& d, const YAML::Node& e, const std::string& key, const FaultKey& fk,
+                       const std::vector<FaultType>& types, const std::vector<std::string>& type_names) {
+  const std::vector<FaultType> users = users_of(fk.field);
+  bool used = users.empty();
+  for (FaultType t : types) used = used || std::find(users.begin(), users.end(), t) != users.end();
+  if (!e[fk.key].IsDefined()) {
+    for (FaultType t : types) {
+      const auto req = required_by(t);
+      if (std::find(req.begin(), req.end(), fk.field) != req.end()) {
+        throw ConfigError(d.path() + ": key '" + key + "' is missing (a " + fault_type_name(t) + " fault needs it)");
+      }
     }
-  } else {
+    return false;
+  }
+  if (!used) {
+    throw ConfigError(d.path() + ": key '" + key + "' is not used by any of the fault types drawn (" +
+                      list_names(type_names) + ")");
+  }
+  return true;
+}
+
+// The physical range of an optional fault field, for the candidate surfaces and the drawn types.
+void check_fault_field(const Doc& d, FaultField field, const ParsedDistribution& dist,
+                       const std::vector<FaultType>& types, const CandidateReach& reach) {
+  const double lo = reach.lo, hi = reach.hi;
+  const double travel_deg = reach.travel * kDegPerRad;
+  switch (field) {
+    case FaultField::kDurationS:
+      check_support(d, dist, "a duration >= 0 s (0: until the end of the run)", [](double v) { return v >= 0.0; });
+      break;
+    case FaultField::kAngleDeg:
+      check_support(d, dist,
+                    "an angle within every candidate surface's limits [" + fmt_g(lo * kDegPerRad) + ", " +
+                        fmt_g(hi * kDegPerRad) + "] deg",
+                    [lo, hi](double v) { return v * kRadPerDeg >= lo && v * kRadPerDeg <= hi; });
+      break;
+    case FaultField::kFactor: {
+      const bool rate = std::find(types.begin(), types.end(), FaultType::kRateDegradation) != types.end();
+      if (rate) {
+        check_support(d, dist, "a factor in (0, 1] (rate_degradation)", [](double v) { return v > 0.0 && v <= 1.0; });
+      } else {
+        check_support(d, dist, "a factor in [0, 1] (loss_of_effectiveness)",
+                      [](double v) { return v >= 0.0 && v <= 1.0; });
+      }
+      break;
+    }
+    case FaultField::kBiasDeg:
+      check_support(d, dist, "a bias no larger than every candidate surface's travel (" + fmt_g(travel_deg) + " deg)",
+                    [travel_deg](double v) { return std::abs(v) <= travel_deg; });
+      break;
+    case FaultField::kGrowthDeg:
+    case FaultField::kAmplitudeDeg:
+      check_support(d, dist, "a width in [0, " + fmt_g(travel_deg) + "] deg (every candidate surface's travel)",
+                    [travel_deg](double v) { return v >= 0.0 && v <= travel_deg; });
+      break;
+    case FaultField::kFrequencyHz:
+      check_support(d, dist, "a frequency > 0 Hz", [](double v) { return v > 0.0; });
+      break;
+    default:
+      break;
+  }
+}
+
+// faults[i]: one parameter per field given, appended to c.parameters (surface, type and at_s first).
+void read_fault(const Doc& d, const YAML::Node& e, std::size_t i, const FaultRules& rules, Campaign& c) {
+  const std::string pre = "faults[" + std::to_string(i) + "]";
+  if (!e.IsMap()) d.fail(pre, "a mapping {surface, type, at_s, ...}", e);
+  d.only_keys(e, pre,
+              {"surface", "type", "at_s", "duration_s", "angle_deg", "direction", "factor", "bias_deg", "growth_deg",
+               "amplitude_deg", "frequency_hz", "mode"});
+  const ParsedDistribution surface =
+      parse_distribution(d, d.child(e, pre, "surface"), pre + ".surface", &rules.surface_names);
+  const ParsedDistribution type = parse_distribution(d, d.child(e, pre, "type"), pre + ".type", &rules.type_names);
+  std::vector<FaultType> types;
+  types.reserve(type.dist.names.size());
+  for (const auto& n : type.dist.names) types.push_back(*fault_type_from_name(n));
+  const CandidateReach reach = candidate_reach(surface.dist.names, rules.inner);
+  c.parameters.push_back(fault_parameter(pre, i, FaultField::kSurface, surface));
+  c.parameters.push_back(fault_parameter(pre, i, FaultField::kType, type));
+  const ParsedDistribution at = parse_distribution(d, d.child(e, pre, "at_s"), pre + ".at_s", nullptr);
+  const double duration = rules.duration;
+  check_support(d, at, "a time within the run [0, duration_s) = [0, " + fmt_g(duration) + ") s",
+                [duration](double v) { return v >= 0.0 && v < duration; });
+  c.parameters.push_back(fault_parameter(pre, i, FaultField::kAtS, at));
+  for (const FaultKey& fk : kFaultKeys) {
+    if (fk.field == FaultField::kSurface || fk.field == FaultField::kType || fk.field == FaultField::kAtS) continue;
+    const std::string key = pre + "." + fk.key;
+    if (!fault_field_given(d, e, key, fk, types, type.dist.names)) continue;
+    const std::vector<std::string>* names = fk.field == FaultField::kDirection ? &rules.directions
+                                            : fk.field == FaultField::kMode    ? &rules.modes
+                                                                               : nullptr;
+    const ParsedDistribution dist = parse_distribution(d, e[fk.key], key, names);
+    check_fault_field(d, fk.field, dist, types, reach);
+    c.parameters.push_back(fault_parameter(pre, i, fk.field, dist));
+  }
+}
+
+// Faults drawn per run, added to the base scenario's.
+void read_faults(const Doc& d, const YAML::Node& r, const std::array<InnerLimits, kSurfaces>& inner, Campaign& c) {
+  if (!r["faults"].IsDefined()) return;
+  const YAML::Node list = r["faults"];
+  if (!list.IsSequence()) d.fail("faults", "a list of fault dispersions {surface, type, at_s, ...} (or [])", list);
+  FaultRules rules;
+  rules.inner = inner;
+  rules.duration = c.duration();
+  for (std::size_t i = 0; i < list.size(); ++i) read_fault(d, list[i], i, rules, c);
+  c.fault_count = static_cast<int>(list.size());
+}
+
+void read_envelope_period(const Doc& d, const YAML::Node& r, Campaign& c) {
+  const double duration = c.duration();
+  if (!r["envelope_period_s"].IsDefined()) {
     c.envelope_period_s = std::min(0.1, duration);
+    return;
   }
-  {
-    const YAML::Node dep = d.mapping(r, "", "departure");
-    d.only_keys(dep, "departure", {"max_abs_alpha_deg", "max_abs_beta_deg", "max_abs_p_deg_s"});
-    c.departure.max_abs_alpha_deg = d.positive(dep, "departure", "max_abs_alpha_deg");
-    c.departure.max_abs_beta_deg = d.positive(dep, "departure", "max_abs_beta_deg");
-    c.departure.max_abs_p_deg_s = d.positive(dep, "departure", "max_abs_p_deg_s");
+  c.envelope_period_s = d.positive(r, "", "envelope_period_s");
+  const double n = c.envelope_period_s / c.base.step_s;
+  if (std::abs(n - std::round(n)) > 1e-6 || c.envelope_period_s > duration) {
+    d.fail("envelope_period_s",
+           "a whole number of steps of step_s (" + fmt_g(c.base.step_s) + " s), no longer than the run",
+           r["envelope_period_s"]);
   }
-  {
-    const YAML::Node w = d.mapping(r, "", "worst");
-    d.only_keys(w, "worst", {"metrics", "runs_per_metric"});
-    const YAML::Node m = d.child(w, "worst", "metrics");
-    std::vector<std::string> known;
-    for (const MetricField& f : metric_fields()) {
-      if (f.kind == MetricKind::kReal) known.push_back(f.name);
-    }
-    if (!m.IsSequence() || m.size() == 0) d.fail("worst.metrics", "a non-empty list of metric names", m);
-    for (std::size_t i = 0; i < m.size(); ++i) {
-      const std::string k = "worst.metrics[" + std::to_string(i) + "]";
-      if (!m[i].IsScalar() || std::find(known.begin(), known.end(), m[i].Scalar()) == known.end()) {
-        d.fail(k, "one of " + list_names(known), m[i]);
-      }
-      if (std::find(c.worst_metrics.begin(), c.worst_metrics.end(), m[i].Scalar()) != c.worst_metrics.end()) {
-        d.fail_msg(k, "'" + m[i].Scalar() + "' is listed twice");
-      }
-      c.worst_metrics.push_back(m[i].Scalar());
-    }
-    c.worst_runs_per_metric = d.integer(w, "worst", "runs_per_metric", 1, 100);
-  }
+}
 
-  // What the runs depend on: the campaign and every file its scenarios are built from.
+void read_departure(const Doc& d, const YAML::Node& r, Campaign& c) {
+  const YAML::Node dep = d.mapping(r, "", "departure");
+  d.only_keys(dep, "departure", {"max_abs_alpha_deg", "max_abs_beta_deg", "max_abs_p_deg_s"});
+  c.departure.max_abs_alpha_deg = d.positive(dep, "departure", "max_abs_alpha_deg");
+  c.departure.max_abs_beta_deg = d.positive(dep, "departure", "max_abs_beta_deg");
+  c.departure.max_abs_p_deg_s = d.positive(dep, "departure", "max_abs_p_deg_s");
+}
+
+// worst: real-valued metrics, each once, and how many runs to keep per metric.
+void read_worst(const Doc& d, const YAML::Node& r, Campaign& c) {
+  const YAML::Node w = d.mapping(r, "", "worst");
+  d.only_keys(w, "worst", {"metrics", "runs_per_metric"});
+  const YAML::Node m = d.child(w, "worst", "metrics");
+  std::vector<std::string> known;
+  for (const MetricField& f : metric_fields()) {
+    if (f.kind == MetricKind::kReal) known.push_back(f.name);
+  }
+  if (!m.IsSequence() || m.size() == 0) d.fail("worst.metrics", "a non-empty list of metric names", m);
+  for (std::size_t i = 0; i < m.size(); ++i) {
+    const std::string k = "worst.metrics[" + std::to_string(i) + "]";
+    if (!m[i].IsScalar() || std::find(known.begin(), known.end(), m[i].Scalar()) == known.end()) {
+      d.fail(k, "one of " + list_names(known), m[i]);
+    }
+    if (std::find(c.worst_metrics.begin(), c.worst_metrics.end(), m[i].Scalar()) != c.worst_metrics.end()) {
+      d.fail_msg(k, "'" + m[i].Scalar() + "' is listed twice");
+    }
+    c.worst_metrics.push_back(m[i].Scalar());
+  }
+  c.worst_runs_per_metric = d.integer(w, "worst", "runs_per_metric", 1, 100);
+}
+
+// What the runs depend on: the campaign and every file its scenarios are built from.
+std::uint64_t fingerprint(const std::string& path, const Campaign& c) {
   std::uint64_t h = fnv1a64(read_text(path));
   std::vector<std::string> files = {c.base_scenario_file, c.aircraft_file, c.actuator_file};
   for (const Variant& v : c.variants) {
@@ -926,7 +986,33 @@ Campaign load_campaign(const std::string& path) {
     files.push_back(v.allocator_file);
   }
   for (const std::string& f : files) h = fnv1a64(read_text(f), fnv1a64(std::string(1, '\0'), h));
-  c.fingerprint = h;
+  return h;
+}
+
+}  // namespace
+
+Campaign load_campaign(const std::string& path) {
+  const Doc d(path);
+  const YAML::Node& r = d.root();
+  d.only_keys(r, "",
+              {"name", "description", "base_scenario", "duration_s", "variants", "dispersions", "faults",
+               "envelope_period_s", "departure", "worst"});
+  Campaign c;
+  c.source_file = path;
+  read_name(d, r, c);
+  const fs::path root = fs::absolute(fs::path(path)).parent_path().parent_path();
+  read_base_scenario(d, r, root, c);
+  read_duration(d, r, c);
+  read_variants(d, r, root, c);
+  const ParsedParameters parsed = read_dispersions(d, r);
+  check_dispersions(d, parsed, c.base);
+  const std::array<InnerLimits, kSurfaces> inner = inner_limits(d, parsed, c.base);
+  for (const auto& entry : parsed) c.parameters.push_back(entry.first);
+  read_faults(d, r, inner, c);
+  read_envelope_period(d, r, c);
+  read_departure(d, r, c);
+  read_worst(d, r, c);
+  c.fingerprint = fingerprint(path, c);
   return c;
 }
 
