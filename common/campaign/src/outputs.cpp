@@ -170,7 +170,7 @@ struct Stats {
   double mean = std::nan(""), p50 = std::nan(""), p95 = std::nan(""), p99 = std::nan(""), max = std::nan("");
 };
 
-Stats stats_of(std::vector<double> values) {
+Stats stats_of(const std::vector<double>& values) {
   Stats s;
   std::vector<double> finite;
   for (const double v : values) {
@@ -237,6 +237,13 @@ int column(const RunsTable& t, const std::string& name) {
     if (t.header[i] == name) return static_cast<int>(i);
   }
   throw std::runtime_error("runs.csv has no column '" + name + "'");
+}
+
+// Shard directory `dir` is of another campaign run than `first_dir`: on `what`, it has y, first_dir x.
+[[noreturn]] void shard_differs(const std::string& dir, const std::string& first_dir, const std::string& what,
+                                const std::string& x, const std::string& y) {
+  throw std::runtime_error("merge: " + dir + " is a shard of another campaign run (" + what + " " + y + ", " +
+                           first_dir + " has " + x + ")");
 }
 
 // Larger is worse; NaN and infinities (an unbounded run) are worse than any number.
@@ -336,18 +343,18 @@ ShardInfo read_shard_json(const std::string& path) {
 ShardInfo merge_shards(const std::vector<std::string>& dirs, const std::string& out_dir) {
   if (dirs.empty()) throw std::runtime_error("merge: no shard directories given");
   std::vector<std::pair<ShardInfo, std::string>> shards;
+  shards.reserve(dirs.size());
   for (const std::string& d : dirs) shards.emplace_back(read_shard_json((fs::path(d) / "shard.json").string()), d);
   const ShardInfo& a = shards.front().first;
+  const std::string& first_dir = shards.front().second;
   for (const auto& [s, d] : shards) {
-    auto differ = [&](const std::string& what, const std::string& x, const std::string& y) {
-      throw std::runtime_error("merge: " + d + " is a shard of another campaign run (" + what + " " + y + ", " +
-                               shards.front().second + " has " + x + ")");
-    };
-    if (s.campaign != a.campaign) differ("campaign", a.campaign, s.campaign);
-    if (s.fingerprint != a.fingerprint) differ("fingerprint", hex64(a.fingerprint), hex64(s.fingerprint));
-    if (s.seed != a.seed) differ("seed", std::to_string(a.seed), std::to_string(s.seed));
-    if (s.runs != a.runs) differ("runs", std::to_string(a.runs), std::to_string(s.runs));
-    if (s.count != a.count) differ("shard count", std::to_string(a.count), std::to_string(s.count));
+    if (s.campaign != a.campaign) shard_differs(d, first_dir, "campaign", a.campaign, s.campaign);
+    if (s.fingerprint != a.fingerprint)
+      shard_differs(d, first_dir, "fingerprint", hex64(a.fingerprint), hex64(s.fingerprint));
+    if (s.seed != a.seed) shard_differs(d, first_dir, "seed", std::to_string(a.seed), std::to_string(s.seed));
+    if (s.runs != a.runs) shard_differs(d, first_dir, "runs", std::to_string(a.runs), std::to_string(s.runs));
+    if (s.count != a.count)
+      shard_differs(d, first_dir, "shard count", std::to_string(a.count), std::to_string(s.count));
     const auto range = shard_range(s.runs, s.index, s.count);
     if (range.first != s.first || range.second != s.last)
       throw std::runtime_error("merge: " + d + "/shard.json: its run range is not shard " + std::to_string(s.index) +
@@ -414,13 +421,23 @@ void clear_outputs(const std::string& dir) {
   }
 }
 
-void write_summary(const std::string& dir, const Campaign& c, const ShardInfo& whole) {
+namespace {
+
+// ---- summary.json
+
+std::size_t field_of(const std::string& name) { return static_cast<std::size_t>(metric_index(name)); }
+
+void check_fingerprint(const std::string& dir, const Campaign& c, const ShardInfo& whole) {
   if (c.fingerprint != whole.fingerprint) {
     throw std::runtime_error(dir + ": its runs were made from another version of " + whole.campaign_file +
                              " or of the config files it reads (fingerprint " + hex64(whole.fingerprint) + ", now " +
                              hex64(c.fingerprint) + ")");
   }
-  const RunsTable t = read_runs_csv((fs::path(dir) / "runs.csv").string());
+}
+
+// dir/runs.csv of the whole campaign: one row per run, in run order.
+RunsTable read_whole_runs(const std::string& dir, const ShardInfo& whole) {
+  RunsTable t = read_runs_csv((fs::path(dir) / "runs.csv").string());
   if (static_cast<std::int64_t>(t.rows.size()) != whole.runs) {
     throw std::runtime_error(dir + "/runs.csv: " + std::to_string(t.rows.size()) + " runs, expected " +
                              std::to_string(whole.runs));
@@ -430,64 +447,55 @@ void write_summary(const std::string& dir, const Campaign& c, const ShardInfo& w
       throw std::runtime_error(dir + "/runs.csv: row " + std::to_string(r + 2) + " is run " + t.rows[r][0] +
                                ", expected " + std::to_string(r));
   }
-  const std::vector<MetricField>& fields = metric_fields();
-  const std::size_t n_params = c.parameters.size();
+  return t;
+}
 
-  // Per variant: each metric's values in run order (NaN where the variant was not flown).
-  struct VariantData {
-    std::vector<bool> flown;
-    std::vector<std::vector<double>> metric;  // [field][run]
-    std::vector<std::string> error;
-  };
-  std::vector<VariantData> data(c.variants.size());
-  for (std::size_t v = 0; v < c.variants.size(); ++v) {
-    VariantData& vd = data[v];
-    vd.metric.assign(fields.size(), std::vector<double>(t.rows.size(), std::nan("")));
-    const int error_col = column(t, c.variants[v].name + ".error");
-    std::vector<int> cols;
-    for (const MetricField& f : fields) cols.push_back(column(t, c.variants[v].name + "." + f.name));
-    for (std::size_t r = 0; r < t.rows.size(); ++r) {
-      const auto& row = t.rows[r];
-      vd.error.push_back(row[static_cast<std::size_t>(error_col)]);
-      vd.flown.push_back(vd.error.back().empty());
-      if (!vd.flown.back()) continue;
-      for (std::size_t f = 0; f < fields.size(); ++f) {
-        const std::string& cell = row[static_cast<std::size_t>(cols[f])];
-        if (fields[f].kind == MetricKind::kFlag) {
-          vd.metric[f][r] = cell == "true" ? 1.0 : 0.0;
-        } else {
-          const auto x = parse_number(cell);
-          if (!x)
-            throw std::runtime_error(dir + "/runs.csv: run " + row[0] + ": '" +
-                                     t.header[static_cast<std::size_t>(cols[f])] + "' is '" + cell + "', not a number");
-          vd.metric[f][r] = *x;
-        }
-      }
-    }
+// One variant's runs as runs.csv has them: each metric's values in run order (NaN where the variant
+// was not flown) and each run's error (empty: flown).
+struct VariantData {
+  std::vector<bool> flown;
+  std::vector<std::vector<double>> metric;  // [field][run]
+  std::vector<std::string> error;
+};
+
+// The value of a metric cell of `row`: a flag is 1 or 0, anything else a number.
+double metric_cell(const std::string& dir, const RunsTable& t, const std::vector<std::string>& row, int col,
+                   MetricKind kind) {
+  const std::string& cell = row[static_cast<std::size_t>(col)];
+  if (kind == MetricKind::kFlag) return cell == "true" ? 1.0 : 0.0;
+  const auto x = parse_number(cell);
+  if (!x) {
+    throw std::runtime_error(dir + "/runs.csv: run " + row[0] + ": '" + t.header[static_cast<std::size_t>(col)] +
+                             "' is '" + cell + "', not a number");
   }
-  const auto field_of = [&](const std::string& name) { return static_cast<std::size_t>(metric_index(name)); };
-  const std::size_t f_bounded = field_of("bounded");
+  return *x;
+}
 
-  // Parameters of a run, as JSON.
-  auto parameters_json = [&](std::size_t r) {
-    std::string out = "{";
-    for (std::size_t p = 0; p < n_params; ++p) {
-      const std::string& cell = t.rows[r][p + 1];
-      out += (p ? ", " : "") + json_string(c.parameters[p].name) + ": ";
-      if (cell.empty()) {
-        out += "null";
-      } else if (c.parameters[p].distribution.of_names) {
-        out += json_string(cell);
-      } else {
-        out += cell;
-      }
-    }
-    return out + "}";
-  };
+VariantData read_variant(const std::string& dir, const RunsTable& t, const std::string& variant) {
+  const std::vector<MetricField>& fields = metric_fields();
+  VariantData vd;
+  vd.metric.assign(fields.size(), std::vector<double>(t.rows.size(), std::nan("")));
+  const int error_col = column(t, variant + ".error");
+  std::vector<int> cols;
+  cols.reserve(fields.size());
+  for (const MetricField& f : fields) cols.push_back(column(t, variant + "." + f.name));
+  for (std::size_t r = 0; r < t.rows.size(); ++r) {
+    const auto& row = t.rows[r];
+    vd.error.push_back(row[static_cast<std::size_t>(error_col)]);
+    vd.flown.push_back(vd.error.back().empty());
+    if (!vd.flown.back()) continue;
+    for (std::size_t f = 0; f < fields.size(); ++f) vd.metric[f][r] = metric_cell(dir, t, row, cols[f], fields[f].kind);
+  }
+  return vd;
+}
 
-  // Worst runs: per variant and metric, the worst runs_per_metric flown runs (ties: lower run first).
-  std::set<std::pair<std::size_t, std::size_t>> worst_trees;  // (variant, row)
-  std::map<std::pair<std::size_t, std::string>, std::vector<std::size_t>> worst;
+// (variant, metric) -> the worst runs_per_metric flown rows by that metric, worst first (ties: lower run first).
+using WorstRows = std::map<std::pair<std::size_t, std::string>, std::vector<std::size_t>>;
+// (variant, row) -> the worst run's scenario file, relative to the output directory.
+using WorstTrees = std::map<std::pair<std::size_t, std::size_t>, std::string>;
+
+WorstRows worst_rows(const Campaign& c, const RunsTable& t, const std::vector<VariantData>& data) {
+  WorstRows worst;
   for (std::size_t v = 0; v < c.variants.size(); ++v) {
     for (const std::string& name : c.worst_metrics) {
       const std::vector<double>& m = data[v].metric[field_of(name)];
@@ -498,15 +506,25 @@ void write_summary(const std::string& dir, const Campaign& c, const ShardInfo& w
       std::stable_sort(rows.begin(), rows.end(),
                        [&](std::size_t x, std::size_t y) { return badness(m[x]) > badness(m[y]); });
       rows.resize(std::min<std::size_t>(rows.size(), static_cast<std::size_t>(c.worst_runs_per_metric)));
-      for (const std::size_t r : rows) worst_trees.insert({v, r});
       worst[{v, name}] = rows;
     }
   }
-  std::map<std::pair<std::size_t, std::size_t>, std::string> tree_of;
-  for (const auto& [v, r] : worst_trees) {
+  return worst;
+}
+
+// dir/worst/<variant>/run-NNNNNN/, a config tree per worst run, its parameters drawn again from
+// (seed, run) and checked against runs.csv.
+WorstTrees write_worst_trees(const std::string& dir, const Campaign& c, const ShardInfo& whole, const RunsTable& t,
+                             const WorstRows& worst) {
+  std::set<std::pair<std::size_t, std::size_t>> runs;  // (variant, row), each once
+  for (const auto& entry : worst) {
+    for (const std::size_t r : entry.second) runs.insert({entry.first.first, r});
+  }
+  WorstTrees tree_of;
+  for (const auto& [v, r] : runs) {
     const std::int64_t run = static_cast<std::int64_t>(r);
     const Sample sample = draw_sample(c, whole.seed, run);
-    for (std::size_t p = 0; p < n_params; ++p) {
+    for (std::size_t p = 0; p < c.parameters.size(); ++p) {
       if (format_value(sample.values[p]) != t.rows[r][p + 1]) {
         throw std::runtime_error(dir + "/runs.csv: run " + t.rows[r][0] + "'s " + c.parameters[p].name + " is " +
                                  t.rows[r][p + 1] + ", but (seed, run) draws " + format_value(sample.values[p]));
@@ -516,7 +534,11 @@ void write_summary(const std::string& dir, const Campaign& c, const ShardInfo& w
     const std::string file = write_scenario_tree(c, sample, v, (fs::path(dir) / tree).string());
     tree_of[{v, r}] = (tree / "scenarios" / fs::path(file).filename()).string();
   }
+  return tree_of;
+}
 
+// The campaign, its variants, parameters and departure limits: summary.json up to "per_variant".
+std::string campaign_json(const Campaign& c, const ShardInfo& whole) {
   std::string out = "{\n";
   out += "  \"campaign\": " + json_string(c.name) + ",\n";
   out += "  \"description\": " + json_string(c.description) + ",\n";
@@ -534,110 +556,188 @@ void write_summary(const std::string& dir, const Campaign& c, const ShardInfo& w
            ", \"reconfiguration\": " + (var.reconfiguration ? "true" : "false") + "}";
   }
   out += "],\n  \"parameters\": [";
-  for (std::size_t p = 0; p < n_params; ++p)
+  for (std::size_t p = 0; p < c.parameters.size(); ++p)
     out += std::string(p ? "," : "") + "\n    " + distribution_json(c.parameters[p]);
   out += "\n  ],\n";
   out += "  \"departure\": {\"max_abs_alpha_deg\": " + json_number(c.departure.max_abs_alpha_deg) +
          ", \"max_abs_beta_deg\": " + json_number(c.departure.max_abs_beta_deg) +
          ", \"max_abs_p_deg_s\": " + json_number(c.departure.max_abs_p_deg_s) + "},\n";
-  out += "  \"per_variant\": {\n";
+  return out;
+}
+
+// Parameters of a run, as JSON.
+std::string parameters_json(const Campaign& c, const RunsTable& t, std::size_t r) {
+  std::string out = "{";
+  for (std::size_t p = 0; p < c.parameters.size(); ++p) {
+    const std::string& cell = t.rows[r][p + 1];
+    out += (p ? ", " : "") + json_string(c.parameters[p].name) + ": ";
+    if (cell.empty()) {
+      out += "null";
+    } else if (c.parameters[p].distribution.of_names) {
+      out += json_string(cell);
+    } else {
+      out += cell;
+    }
+  }
+  return out + "}";
+}
+
+// How a variant's runs ended: flown or an error, bounded, departed.
+struct RunCounts {
+  std::size_t flown = 0, bounded = 0;
+  std::vector<std::int64_t> departed_runs, error_runs;
+};
+
+RunCounts count_runs(const Campaign& c, const VariantData& vd) {
+  const std::size_t f_bounded = field_of("bounded");
+  RunCounts n;
+  for (std::size_t r = 0; r < vd.flown.size(); ++r) {
+    if (!vd.flown[r]) {
+      n.error_runs.push_back(static_cast<std::int64_t>(r));
+      continue;
+    }
+    ++n.flown;
+    RunMetrics m;
+    m.bounded = vd.metric[f_bounded][r] != 0.0;
+    m.max_abs_alpha_deg = vd.metric[field_of("max_abs.alpha_deg")][r];
+    m.max_abs_beta_deg = vd.metric[field_of("max_abs.beta_deg")][r];
+    m.max_abs_p_deg_s = vd.metric[field_of("max_abs.p_deg_s")][r];
+    if (m.bounded) ++n.bounded;
+    if (departed(c, m)) n.departed_runs.push_back(static_cast<std::int64_t>(r));
+  }
+  return n;
+}
+
+// A variant's "flown" to "departed_runs" lines.
+std::string counts_json(const RunCounts& n, const VariantData& vd) {
+  const double nf = static_cast<double>(n.flown);
+  const double departed_n = static_cast<double>(n.departed_runs.size());
+  std::string out;
+  out += "      \"flown\": " + std::to_string(n.flown) + ",\n";
+  out += "      \"errors\": " + std::to_string(n.error_runs.size()) + ",\n";
+  if (!n.error_runs.empty()) {
+    out += "      \"first_error\": {\"run\": " + std::to_string(n.error_runs.front()) +
+           ", \"error\": " + json_string(vd.error[static_cast<std::size_t>(n.error_runs.front())]) + "},\n";
+  }
+  out += "      \"bounded_fraction\": " + json_number(n.flown ? static_cast<double>(n.bounded) / nf : std::nan("")) +
+         ",\n";
+  out += "      \"departed_fraction\": " + json_number(n.flown ? departed_n / nf : std::nan("")) + ",\n";
+  out += "      \"departed_runs\": [";
+  for (std::size_t i = 0; i < n.departed_runs.size(); ++i) out += (i ? ", " : "") + std::to_string(n.departed_runs[i]);
+  return out + "],\n";
+}
+
+// The statistics of every real metric over the runs the variant flew.
+std::string metric_stats_json(const VariantData& vd) {
+  const std::vector<MetricField>& fields = metric_fields();
+  std::string out;
+  bool first = true;
+  for (std::size_t f = 0; f < fields.size(); ++f) {
+    if (fields[f].kind != MetricKind::kReal) continue;
+    std::vector<double> values;
+    for (std::size_t r = 0; r < vd.flown.size(); ++r) {
+      if (vd.flown[r]) values.push_back(vd.metric[f][r]);
+    }
+    out += std::string(first ? "" : ",\n") + "        " + json_string(fields[f].name) + ": " +
+           stats_json(stats_of(values));
+    first = false;
+  }
+  return out;
+}
+
+// Variant v's worst runs by each worst.metrics entry: value, boundedness, scenario and parameters.
+std::string worst_json(const Campaign& c, const RunsTable& t, std::size_t v, const VariantData& vd,
+                       const WorstRows& worst, const WorstTrees& tree_of) {
+  const std::size_t f_bounded = field_of("bounded");
+  std::string out;
+  for (std::size_t w = 0; w < c.worst_metrics.size(); ++w) {
+    const std::string& name = c.worst_metrics[w];
+    out += "        " + json_string(name) + ": [";
+    const auto& rows = worst.at({v, name});
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      const std::size_t r = rows[i];
+      out += std::string(i ? ",\n          " : "\n          ") + "{\"run\": " + t.rows[r][0] +
+             ", \"value\": " + json_number(vd.metric[field_of(name)][r]) +
+             ", \"bounded\": " + (vd.metric[f_bounded][r] != 0.0 ? "true" : "false") +
+             ", \"scenario\": " + json_string(tree_of.at({v, r})) + ", \"parameters\": " + parameters_json(c, t, r) +
+             "}";
+    }
+    out += rows.empty() ? "]" : "\n        ]";
+    out += w + 1 < c.worst_metrics.size() ? ",\n" : "\n";
+  }
+  return out;
+}
+
+// "per_variant": counts, metric statistics and worst runs of each variant.
+std::string per_variant_json(const Campaign& c, const RunsTable& t, const std::vector<VariantData>& data,
+                             const WorstRows& worst, const WorstTrees& tree_of) {
+  std::string out = "  \"per_variant\": {\n";
   for (std::size_t v = 0; v < c.variants.size(); ++v) {
     const VariantData& vd = data[v];
-    std::size_t flown = 0, bounded = 0, departed_n = 0;
-    std::vector<std::int64_t> departed_runs, error_runs;
-    for (std::size_t r = 0; r < t.rows.size(); ++r) {
-      if (!vd.flown[r]) {
-        error_runs.push_back(static_cast<std::int64_t>(r));
-        continue;
-      }
-      ++flown;
-      RunMetrics m;
-      m.bounded = vd.metric[f_bounded][r] != 0.0;
-      m.max_abs_alpha_deg = vd.metric[field_of("max_abs.alpha_deg")][r];
-      m.max_abs_beta_deg = vd.metric[field_of("max_abs.beta_deg")][r];
-      m.max_abs_p_deg_s = vd.metric[field_of("max_abs.p_deg_s")][r];
-      if (m.bounded) ++bounded;
-      if (departed(c, m)) {
-        ++departed_n;
-        departed_runs.push_back(static_cast<std::int64_t>(r));
-      }
-    }
-    const double nf = static_cast<double>(flown);
     out += "    " + json_string(c.variants[v].name) + ": {\n";
-    out += "      \"flown\": " + std::to_string(flown) + ",\n";
-    out += "      \"errors\": " + std::to_string(error_runs.size()) + ",\n";
-    if (!error_runs.empty()) {
-      out += "      \"first_error\": {\"run\": " + std::to_string(error_runs.front()) +
-             ", \"error\": " + json_string(vd.error[static_cast<std::size_t>(error_runs.front())]) + "},\n";
-    }
-    out +=
-        "      \"bounded_fraction\": " + json_number(flown ? static_cast<double>(bounded) / nf : std::nan("")) + ",\n";
-    out += "      \"departed_fraction\": " + json_number(flown ? static_cast<double>(departed_n) / nf : std::nan("")) +
-           ",\n";
-    out += "      \"departed_runs\": [";
-    for (std::size_t i = 0; i < departed_runs.size(); ++i) out += (i ? ", " : "") + std::to_string(departed_runs[i]);
-    out += "],\n      \"metrics\": {\n";
-    bool first = true;
-    for (std::size_t f = 0; f < fields.size(); ++f) {
-      if (fields[f].kind != MetricKind::kReal) continue;
-      std::vector<double> values;
-      for (std::size_t r = 0; r < t.rows.size(); ++r) {
-        if (vd.flown[r]) values.push_back(vd.metric[f][r]);
-      }
-      out += std::string(first ? "" : ",\n") + "        " + json_string(fields[f].name) + ": " +
-             stats_json(stats_of(values));
-      first = false;
-    }
+    out += counts_json(count_runs(c, vd), vd);
+    out += "      \"metrics\": {\n";
+    out += metric_stats_json(vd);
     out += "\n      },\n      \"worst\": {\n";
-    for (std::size_t w = 0; w < c.worst_metrics.size(); ++w) {
-      const std::string& name = c.worst_metrics[w];
-      out += "        " + json_string(name) + ": [";
-      const auto& rows = worst[{v, name}];
-      for (std::size_t i = 0; i < rows.size(); ++i) {
-        const std::size_t r = rows[i];
-        out += std::string(i ? ",\n          " : "\n          ") + "{\"run\": " + t.rows[r][0] +
-               ", \"value\": " + json_number(vd.metric[field_of(name)][r]) +
-               ", \"bounded\": " + (vd.metric[f_bounded][r] != 0.0 ? "true" : "false") +
-               ", \"scenario\": " + json_string(tree_of[{v, r}]) + ", \"parameters\": " + parameters_json(r) + "}";
-      }
-      out += rows.empty() ? "]" : "\n        ]";
-      out += w + 1 < c.worst_metrics.size() ? ",\n" : "\n";
-    }
+    out += worst_json(c, t, v, vd, worst, tree_of);
     out += "      }\n    }";
     out += v + 1 < c.variants.size() ? ",\n" : "\n";
   }
-  out += "  },\n";
+  return out + "  },\n";
+}
 
-  // Paired: each variant against the first, run by run, over the runs both flew to finite values.
-  out += "  \"paired\": {";
+// Variant v against the reference (the first) on metric f, over the runs both flew to finite values.
+std::string paired_metric_json(const VariantData& ref_data, const VariantData& vd, std::size_t f) {
+  std::vector<double> diff;
+  std::size_t lower = 0, equal = 0;
+  for (std::size_t r = 0; r < vd.flown.size(); ++r) {
+    if (!ref_data.flown[r] || !vd.flown[r]) continue;
+    const double ref = ref_data.metric[f][r], x = vd.metric[f][r];
+    if (!std::isfinite(ref) || !std::isfinite(x)) continue;
+    diff.push_back(x - ref);
+    if (ref < x) ++lower;
+    if (ref == x) ++equal;
+  }
+  const Stats s = stats_of(diff);
+  const double n = static_cast<double>(diff.size());
+  return "{\"pairs\": " + std::to_string(diff.size()) + ", \"reference_lower_fraction\": " +
+         json_number(diff.empty() ? std::nan("") : static_cast<double>(lower) / n) +
+         ", \"equal_fraction\": " + json_number(diff.empty() ? std::nan("") : static_cast<double>(equal) / n) +
+         ", \"difference\": " + stats_json(s) + "}";
+}
+
+// "paired": each variant against the first, run by run, metric by metric.
+std::string paired_json(const Campaign& c, const std::vector<VariantData>& data) {
+  const std::vector<MetricField>& fields = metric_fields();
+  std::string out = "  \"paired\": {";
   for (std::size_t v = 1; v < c.variants.size(); ++v) {
     out += std::string(v > 1 ? "," : "") + "\n    " + json_string(c.variants[v].name) +
            ": {\"reference\": " + json_string(c.variants[0].name) + ", \"metrics\": {";
     bool first = true;
     for (std::size_t f = 0; f < fields.size(); ++f) {
       if (fields[f].kind != MetricKind::kReal) continue;
-      std::vector<double> diff;
-      std::size_t lower = 0, equal = 0;
-      for (std::size_t r = 0; r < t.rows.size(); ++r) {
-        if (!data[0].flown[r] || !data[v].flown[r]) continue;
-        const double ref = data[0].metric[f][r], x = data[v].metric[f][r];
-        if (!std::isfinite(ref) || !std::isfinite(x)) continue;
-        diff.push_back(x - ref);
-        if (ref < x) ++lower;
-        if (ref == x) ++equal;
-      }
-      const Stats s = stats_of(diff);
-      const double n = static_cast<double>(diff.size());
-      out += std::string(first ? "" : ",") + "\n      " + json_string(fields[f].name) +
-             ": {\"pairs\": " + std::to_string(diff.size()) + ", \"reference_lower_fraction\": " +
-             json_number(diff.empty() ? std::nan("") : static_cast<double>(lower) / n) +
-             ", \"equal_fraction\": " + json_number(diff.empty() ? std::nan("") : static_cast<double>(equal) / n) +
-             ", \"difference\": " + stats_json(s) + "}";
+      out += std::string(first ? "" : ",") + "\n      " + json_string(fields[f].name) + ": " +
+             paired_metric_json(data[0], data[v], f);
       first = false;
     }
     out += "\n    }}";
   }
-  out += c.variants.size() > 1 ? "\n  }\n" : "}\n";
+  return out + (c.variants.size() > 1 ? "\n  }\n" : "}\n");
+}
+
+}  // namespace
+
+void write_summary(const std::string& dir, const Campaign& c, const ShardInfo& whole) {
+  check_fingerprint(dir, c, whole);
+  const RunsTable t = read_whole_runs(dir, whole);
+  std::vector<VariantData> data;
+  data.reserve(c.variants.size());
+  for (const Variant& v : c.variants) data.push_back(read_variant(dir, t, v.name));
+  const WorstRows worst = worst_rows(c, t, data);
+  const WorstTrees tree_of = write_worst_trees(dir, c, whole, t, worst);
+  std::string out = campaign_json(c, whole);
+  out += per_variant_json(c, t, data, worst, tree_of);
+  out += paired_json(c, data);
   out += "}\n";
   write_file(fs::path(dir) / "summary.json", out);
 }
