@@ -235,19 +235,31 @@ struct Reader::Impl {
     summary_problem = problem(kind, offset, what);
   }
 
-  void read_summary() {
+  // The summary section as the Footer places it, from the Data End record before it to the Footer.
+  struct SummarySpan {
+    std::uint64_t start = 0;     // of the summary's first record
+    std::uint64_t data_end = 0;  // offset of the Data End record
+    std::size_t size = 0;        // bytes from data_end to the Footer
+    std::uint32_t crc = 0;       // 0: none stored
+    // The Footer up to its CRC field, which the CRC covers; a copy, as the next read reuses the buffer.
+    std::uint8_t footer_prefix[kFooterRecordSize - 4] = {};
+  };
+
+  // Reads the Footer and checks where it places the summary; false when there is no usable summary
+  // (no_summary() has said why).
+  bool locate_summary(SummarySpan& span) {
     const std::uint64_t tail = kFooterRecordSize + kMagic.size();
     if (size < header_end + tail) {
       no_summary(
           ProblemKind::NotClosed, size,
           "no Footer (the file ends at byte " + std::to_string(size) + "): it was not closed; reading it sequentially");
-      return;
+      return false;
     }
     const std::uint64_t footer_offset = size - tail;
     const std::uint8_t* f = source->read(footer_offset, static_cast<std::size_t>(tail));
     if (f == nullptr) {
       no_summary(ProblemKind::Io, footer_offset, std::string("cannot read the Footer: ") + std::strerror(errno));
-      return;
+      return false;
     }
     if (std::memcmp(f + kFooterRecordSize, kMagic.data(), kMagic.size()) != 0 ||
         f[0] != static_cast<std::uint8_t>(Opcode::Footer) ||
@@ -255,47 +267,94 @@ struct Reader::Impl {
       no_summary(ProblemKind::NotClosed, size,
                  "no Footer and closing magic at the end (byte " + std::to_string(size) +
                      "): the file was not closed; reading it sequentially");
-      return;
+      return false;
     }
-    const std::uint64_t summary_start = detail::get_le(f + 9, 8);
+    span.start = detail::get_le(f + 9, 8);
     const std::uint64_t summary_offset_start = detail::get_le(f + 17, 8);
-    const std::uint32_t summary_crc = static_cast<std::uint32_t>(detail::get_le(f + 25, 4));
-    std::uint8_t footer_prefix[kFooterRecordSize - 4];
-    std::memcpy(footer_prefix, f, sizeof footer_prefix);
-    if (summary_start == 0) {
+    span.crc = static_cast<std::uint32_t>(detail::get_le(f + 25, 4));
+    std::memcpy(span.footer_prefix, f, sizeof span.footer_prefix);
+    if (span.start == 0) {
       no_summary(ProblemKind::Corrupt, footer_offset, "has no summary section; reading it sequentially", false);
-      return;
+      return false;
     }
-    if (summary_start < header_end + kDataEndRecordSize || summary_start > footer_offset ||
-        (summary_offset_start != 0 && (summary_offset_start < summary_start || summary_offset_start > footer_offset))) {
+    if (span.start < header_end + kDataEndRecordSize || span.start > footer_offset ||
+        (summary_offset_start != 0 && (summary_offset_start < span.start || summary_offset_start > footer_offset))) {
       no_summary(ProblemKind::Corrupt, footer_offset,
                  "the Footer at offset " + std::to_string(footer_offset) + " points outside the file (summary start " +
-                     std::to_string(summary_start) + "); reading it sequentially");
-      return;
+                     std::to_string(span.start) + "); reading it sequentially");
+      return false;
     }
-    const std::uint64_t de = summary_start - kDataEndRecordSize;
-    const std::size_t n = static_cast<std::size_t>(footer_offset - de);
+    span.data_end = span.start - kDataEndRecordSize;
+    span.size = static_cast<std::size_t>(footer_offset - span.data_end);
+    return true;
+  }
+
+  // The summary's CRC (when stored) and the Data End record it must start with; s holds the span.
+  bool check_summary(const SummarySpan& span, const std::uint8_t* s) {
+    if (span.crc != 0) {
+      std::uint32_t crc = crc32(s + kDataEndRecordSize, span.size - kDataEndRecordSize);
+      crc = crc32_update(crc, span.footer_prefix, sizeof span.footer_prefix);
+      if (crc != span.crc) {
+        no_summary(ProblemKind::CrcMismatch, span.start,
+                   "summary CRC mismatch at offset " + std::to_string(span.start) + " (stored " + hex32(span.crc) +
+                       ", computed " + hex32(crc) + "); reading it sequentially");
+        return false;
+      }
+    }
+    if (s[0] != static_cast<std::uint8_t>(Opcode::DataEnd) || detail::get_le(s + 1, 8) != 4) {
+      no_summary(ProblemKind::Corrupt, span.data_end,
+                 "no Data End record right before the summary (offset " + std::to_string(span.data_end) +
+                     "); reading it sequentially");
+      return false;
+    }
+    return true;
+  }
+
+  // Keeps one summary record's schema, channel, statistics or chunk index (a chunk index must point
+  // into the data section, before data_end); false when it is malformed.
+  bool add_summary_record(std::uint8_t op, detail::Cursor& c, std::uint64_t data_end) {
+    switch (static_cast<Opcode>(op)) {
+      case Opcode::Schema: {
+        Schema sc;
+        const bool ok = parse_schema(c, sc);
+        if (ok && sc.id != 0) schemas[sc.id] = std::move(sc);
+        return ok;
+      }
+      case Opcode::Channel: {
+        Channel ch;
+        const bool ok = parse_channel(c, ch);
+        if (ok) channels[ch.id] = std::move(ch);
+        return ok;
+      }
+      case Opcode::Statistics: {
+        Statistics st;
+        const bool ok = parse_statistics(c, st);
+        if (ok) statistics = std::move(st);
+        return ok;
+      }
+      case Opcode::ChunkIndex: {
+        ChunkIndex ci;
+        const bool ok = parse_chunk_index(c, ci) && ci.chunk_start_offset >= header_end &&
+                        ci.chunk_length >= kRecordHeaderSize && ci.chunk_start_offset + ci.chunk_length <= data_end;
+        if (ok) chunk_indexes.push_back(std::move(ci));
+        return ok;
+      }
+      default:
+        return true;  // Summary Offset, attachment/metadata indexes, future records: not needed
+    }
+  }
+
+  void read_summary() {
+    SummarySpan span;
+    if (!locate_summary(span)) return;
+    const std::uint64_t de = span.data_end;
+    const std::size_t n = span.size;
     const std::uint8_t* s = source->read(de, n);
     if (s == nullptr) {
       no_summary(ProblemKind::Io, de, std::string("cannot read the summary: ") + std::strerror(errno));
       return;
     }
-    if (summary_crc != 0) {
-      std::uint32_t crc = crc32(s + kDataEndRecordSize, n - kDataEndRecordSize);
-      crc = crc32_update(crc, footer_prefix, sizeof footer_prefix);
-      if (crc != summary_crc) {
-        no_summary(ProblemKind::CrcMismatch, summary_start,
-                   "summary CRC mismatch at offset " + std::to_string(summary_start) + " (stored " +
-                       hex32(summary_crc) + ", computed " + hex32(crc) + "); reading it sequentially");
-        return;
-      }
-    }
-    if (s[0] != static_cast<std::uint8_t>(Opcode::DataEnd) || detail::get_le(s + 1, 8) != 4) {
-      no_summary(
-          ProblemKind::Corrupt, de,
-          "no Data End record right before the summary (offset " + std::to_string(de) + "); reading it sequentially");
-      return;
-    }
+    if (!check_summary(span, s)) return;
     data_end_offset = de;
     std::size_t pos = kDataEndRecordSize;
     while (pos < n) {
@@ -314,38 +373,7 @@ struct Reader::Impl {
         return;
       }
       detail::Cursor c(s + pos + kRecordHeaderSize, static_cast<std::size_t>(len));
-      bool ok = true;
-      switch (static_cast<Opcode>(op)) {
-        case Opcode::Schema: {
-          Schema sc;
-          ok = parse_schema(c, sc);
-          if (ok && sc.id != 0) schemas[sc.id] = std::move(sc);
-          break;
-        }
-        case Opcode::Channel: {
-          Channel ch;
-          ok = parse_channel(c, ch);
-          if (ok) channels[ch.id] = std::move(ch);
-          break;
-        }
-        case Opcode::Statistics: {
-          Statistics st;
-          ok = parse_statistics(c, st);
-          if (ok) statistics = std::move(st);
-          break;
-        }
-        case Opcode::ChunkIndex: {
-          ChunkIndex ci;
-          ok = parse_chunk_index(c, ci);
-          ok = ok && ci.chunk_start_offset >= header_end && ci.chunk_length >= kRecordHeaderSize &&
-               ci.chunk_start_offset + ci.chunk_length <= de;
-          if (ok) chunk_indexes.push_back(std::move(ci));
-          break;
-        }
-        default:
-          break;  // Summary Offset, attachment/metadata indexes, future records: not needed
-      }
-      if (!ok) {
+      if (!add_summary_record(op, c, de)) {
         no_summary(
             ProblemKind::Corrupt, off,
             "malformed summary " + record_name(op) + " at offset " + std::to_string(off) + "; reading it sequentially");
