@@ -54,11 +54,7 @@ import json, os, sys
 root = os.path.realpath(sys.argv[2])
 for entry in json.load(open(sys.argv[1])):
     f = os.path.realpath(os.path.join(entry["directory"], entry["file"]))
-    # Left out until their clang-tidy findings are fixed (string concatenation, const locals
-    # returned, functions over the size limit): common/config/, common/campaign/ and the MCAP
-    # reader. Every other translation unit of common/ and services/ is checked.
-    pending = (root + "/common/config/", root + "/common/campaign/", root + "/common/mcap/src/reader.cpp")
-    if f.startswith((root + "/common/", root + "/services/")) and not f.startswith(pending):
+    if f.startswith((root + "/common/", root + "/services/")):
         print(f)
 EOF
 )
