@@ -1,6 +1,9 @@
 // fcs-config: the config schema from the command line (docs/CONFIG.md has the keys).
 //   fcs-config schema                    docs/CONFIG.md, generated from the schema
 //   fcs-config bus                       docs/BUS.md, generated from the bus table (fcs/node/bus_table.hpp)
+//   fcs-config bus --format grants       per DDS-Security identity, one line: NAME PUBLISHES SUBSCRIBES
+//                                        (comma-separated topics, "-" for none; deploy/security/make-keystore.sh)
+//   fcs-config bus --format topics       every fcs topic, one per line (the governance's topic rules)
 //   fcs-config check KIND FILE...        loads each FILE as the run does; "FILE: ok" per file
 //   fcs-config get KIND FILE KEY...      the validated value of each KEY, one per line (defaults applied)
 // KIND: services, scenario, aircraft, actuator, allocator, controller. Exit 2 for a bad file or key.
@@ -10,8 +13,10 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace {
@@ -51,6 +56,89 @@ std::string bus_markdown() {
          fcs::node::bus_table_markdown();
 }
 
+// What each DDS-Security identity (an enclave of deploy/security/make-keystore.sh) may publish and
+// subscribe, from the bus table: a service its produced and consumed topics in either mode and its
+// own fcs/service_status (every service writes one and reads everyone's); the tools as they use the
+// bus. Nothing here lists a loop topic by name.
+struct Grant {
+  std::string identity;
+  std::vector<std::string> publishes;
+  std::vector<std::string> subscribes;
+};
+
+void add_unique(std::vector<std::string>& v, const char* topic) {
+  if (std::find(v.begin(), v.end(), topic) == v.end()) v.emplace_back(topic);
+}
+
+bool consumes(const fcs::node::TopicInfo& t, std::string_view who) {
+  const auto has = [who](const std::vector<std::string_view>& v) {
+    return std::find(v.begin(), v.end(), who) != v.end();
+  };
+  return has(t.consumers_lockstep) || has(t.consumers_realtime);
+}
+
+// `service` reads and writes as the process named `as` (the hot standby as the controller).
+Grant service_grant(std::string_view service, std::string_view as) {
+  namespace topic = fcs::node::topic;
+  Grant g{std::string(service), {}, {}};
+  for (const fcs::node::TopicInfo& t : fcs::node::bus_table()) {
+    const bool status = std::string_view(t.name) == topic::kServiceStatus;
+    if (status || t.producer == as) add_unique(g.publishes, t.name);
+    if (status || consumes(t, as)) add_unique(g.subscribes, t.name);
+  }
+  return g;
+}
+
+std::vector<std::string> all_topics() {
+  std::vector<std::string> v;
+  for (const fcs::node::TopicInfo& t : fcs::node::bus_table()) v.emplace_back(t.name);
+  return v;
+}
+
+// The topics the bus table gives the operator's tool (fcs-fault) to produce: fcs/fault_command.
+std::vector<std::string> operator_topics() {
+  std::vector<std::string> v;
+  for (const fcs::node::TopicInfo& t : fcs::node::bus_table()) {
+    if (t.producer == fcs::node::name::kOperator) v.emplace_back(t.name);
+  }
+  return v;
+}
+
+std::vector<Grant> grants() {
+  namespace name = fcs::node::name;
+  std::vector<Grant> out;
+  for (std::string_view s : fcs::node::kServiceNames) {
+    out.push_back(service_grant(s, s));
+    if (s == name::kController) out.push_back(service_grant(name::kControllerStandby, name::kController));
+  }
+  // operator (fcs-fault): writes the fault commands, waits for their acknowledgement on surface_health.
+  out.push_back({"operator", operator_topics(), {fcs::node::topic::kSurfaceHealth}});
+  // monitor (fcs-monitor) and recorder (fcs-record) only listen, to the whole bus.
+  out.push_back({"monitor", {}, all_topics()});
+  out.push_back({"recorder", {}, all_topics()});
+  // bridge (fcs-bridge): the whole bus for its clients, and with --allow-fault-commands it writes the
+  // dashboard's fault commands, so it holds the operator's publish grant too.
+  out.push_back({"bridge", operator_topics(), all_topics()});
+  return out;
+}
+
+std::string bus_grants() {
+  const auto join = [](const std::vector<std::string>& v) {
+    std::string s;
+    for (const std::string& x : v) s += (s.empty() ? "" : ",") + x;
+    return s.empty() ? std::string("-") : s;
+  };
+  std::string out;
+  for (const Grant& g : grants()) out += g.identity + " " + join(g.publishes) + " " + join(g.subscribes) + "\n";
+  return out;
+}
+
+std::string bus_topics() {
+  std::string out;
+  for (const std::string& t : all_topics()) out += t + "\n";
+  return out;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -58,6 +146,12 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   CLI::App* schema_cmd = app.add_subcommand("schema", "print docs/CONFIG.md, generated from the schema");
   CLI::App* bus_cmd = app.add_subcommand("bus", "print docs/BUS.md, generated from the bus table");
+  std::string bus_format = "markdown";
+  bus_cmd
+      ->add_option("--format", bus_format,
+                   "markdown (docs/BUS.md), grants (per DDS-Security identity: NAME PUBLISHES SUBSCRIBES) or "
+                   "topics (one per line)")
+      ->check(CLI::IsMember({"markdown", "grants", "topics"}));
   std::string kind, file;
   std::vector<std::string> files, keys;
   CLI::App* check_cmd = app.add_subcommand("check", "load each FILE as a file of KIND, as the run does");
@@ -82,7 +176,10 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*bus_cmd) {
-      std::fputs(bus_markdown().c_str(), stdout);
+      const std::string text = bus_format == "grants"   ? bus_grants()
+                               : bus_format == "topics" ? bus_topics()
+                                                        : bus_markdown();
+      std::fputs(text.c_str(), stdout);
       return 0;
     }
     if (*check_cmd) return check(kind, files);
