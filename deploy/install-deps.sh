@@ -18,6 +18,7 @@ packages=(
   parallel                                   # GNU parallel: fcs-campaign shards (tests/campaign, docs/CAMPAIGNS.md)
   libwebsocketpp-dev libasio-dev nlohmann-json3-dev  # fcs-bridge: WebSocket server on standalone asio, JSON
   chromium fonts-dejavu-core                 # tests/bridge: the dashboard page in a real (headless) browser
+  openssl libssl-dev                         # deploy/security/make-keystore.sh; libcrypto for the enclave checks
 )
 
 SUDO=""
