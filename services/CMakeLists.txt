@@ -2,11 +2,13 @@
 # (services/skeleton): participant + QoS, validated typed readers/writers, status, signals, CLI.
 
 find_package(fastrtps REQUIRED)
+find_package(OpenSSL 3 REQUIRED)  # libcrypto: the DDS-Security enclave checks (skeleton/src/security.cpp)
 
 add_library(fcs_service STATIC
   skeleton/src/bus.cpp
   skeleton/src/event_queue.cpp
   skeleton/src/peer_watch.cpp
+  skeleton/src/security.cpp
   skeleton/src/service.cpp
   skeleton/src/service_main.cpp
   skeleton/src/topics.cpp
@@ -16,7 +18,7 @@ add_library(fcs_service STATIC
 target_include_directories(fcs_service PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/skeleton/include)
 target_link_libraries(fcs_service
   PUBLIC fcs_idl fcs_core fcs_config fastrtps spdlog::spdlog
-  PRIVATE CLI11::CLI11 fcs_warnings)
+  PRIVATE CLI11::CLI11 OpenSSL::Crypto fcs_warnings)
 
 function(fcs_service_executable target source)
   add_executable(${target} ${source})
