@@ -19,6 +19,7 @@ packages=(
   libwebsocketpp-dev libasio-dev nlohmann-json3-dev  # fcs-bridge: WebSocket server on standalone asio, JSON
   chromium fonts-dejavu-core                 # tests/bridge: the dashboard page in a real (headless) browser
   openssl libssl-dev                         # deploy/security/make-keystore.sh; libcrypto for the enclave checks
+  tcpdump                                    # tests/security: what SIGN and ENCRYPT leave on the wire
 )
 
 SUDO=""

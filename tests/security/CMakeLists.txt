@@ -1,0 +1,34 @@
+# tests/security: DDS-Security (deploy/security/, fcs/service/security.hpp). Label `security`; DDS
+# domains 180-189. The keystores are made once per ctest run by the fixture security_keystores.
+set(FCS_SECURITY_MAKE_KEYSTORE ${PROJECT_SOURCE_DIR}/deploy/security/make-keystore.sh)
+set(FCS_SECURITY_KEYSTORES ${CMAKE_CURRENT_BINARY_DIR}/keystores)
+
+# The layout, the CAs, the signatures and the grants of a fresh keystore, with openssl.
+add_test(NAME security.keystore
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_keystore.sh ${FCS_SECURITY_MAKE_KEYSTORE} $<TARGET_FILE:fcs-config>)
+set_tests_properties(security.keystore PROPERTIES LABELS security TIMEOUT 120)
+
+add_test(NAME security.make_test_keystores
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/make_test_keystores.sh ${FCS_SECURITY_MAKE_KEYSTORE}
+          $<TARGET_FILE:fcs-config> ${FCS_SECURITY_KEYSTORES})
+set_tests_properties(security.make_test_keystores PROPERTIES
+  FIXTURES_SETUP security_keystores LABELS security TIMEOUT 120)
+
+function(fcs_security_gtest target source)
+  add_executable(${target} ${source})
+  target_link_libraries(${target} PRIVATE fcs_service GTest::gtest_main fcs_warnings)
+  target_compile_definitions(${target} PRIVATE FCS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                               FCS_TEST_KEYSTORES="${FCS_SECURITY_KEYSTORES}")
+  gtest_discover_tests(${target} TEST_PREFIX security. DISCOVERY_TIMEOUT 60
+    PROPERTIES LABELS security FIXTURES_REQUIRED security_keystores TIMEOUT 60 ${ARGN})
+endfunction()
+
+fcs_security_gtest(fcs_security_test_check_enclave test_check_enclave.cpp)
+# Participants on loopback UDP: one test at a time, each on its own domain.
+fcs_security_gtest(fcs_security_test_secure_bus test_secure_bus.cpp RUN_SERIAL TRUE)
+
+# The protection kinds on the wire (tcpdump on loopback; skipped without root or tcpdump).
+add_test(NAME security.wire
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_wire.sh $<TARGET_FILE:fcs_security_test_secure_bus>)
+set_tests_properties(security.wire PROPERTIES
+  FIXTURES_REQUIRED security_keystores LABELS security TIMEOUT 120 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)

@@ -1,0 +1,270 @@
+// Real Fast DDS participants secured with apply_security from the test keystores, on the FCS QoS
+// profiles (UDP loopback) and the run partition fcs.run.<ID>, domains 180-189: operator's fault
+// command reaches actuator_bank (ENCRYPT and SIGN governance); monitor may read fault commands but
+// not write them; a plain participant and an identity of a foreign CA never match the secure ones;
+// an endpoint outside the run partitions is refused. Every wait is bounded.
+#include "fcs/idl/fcsPubSubTypes.h"
+#include "fcs/idl/type_support.hpp"
+#include "fcs/service/bus.hpp"
+#include "fcs/service/security.hpp"
+#include "fcs/service/topics.hpp"
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/qos/PublisherQos.hpp>
+#include <fastdds/dds/subscriber/qos/SubscriberQos.hpp>
+#include <fastrtps/attributes/LibrarySettingsAttributes.h>
+#include <fastrtps/xmlparser/XMLProfileManager.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace fcs::service {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+using eprosima::fastrtps::types::ReturnCode_t;
+
+const fs::path kKeystores = FCS_TEST_KEYSTORES;
+constexpr auto kMatchTimeout = 10s;  // discovery and the authentication handshake, on a loaded machine
+constexpr auto kSilence = 3s;        // how long a refused peer is watched for a match or a sample
+
+// Polls `done` every 20 ms until it holds or `timeout` passes.
+bool wait_for(const std::function<bool()>& done, std::chrono::milliseconds timeout) {
+  const auto until = std::chrono::steady_clock::now() + timeout;
+  while (!done()) {
+    if (std::chrono::steady_clock::now() > until) return false;
+    std::this_thread::sleep_for(20ms);
+  }
+  return true;
+}
+
+// One participant with a publisher and a subscriber on `partition` (none: the default partition)
+// and the fcs/fault_command topic; `keystore` empty for plain DDS.
+class Peer {
+ public:
+  Peer(int domain, const std::string& keystore, const std::string& identity, const std::string& partition) {
+    auto* factory = dds::DomainParticipantFactory::get_instance();
+    dds::DomainParticipantQos qos;
+    if (factory->get_participant_qos_from_profile(profile::kParticipant, qos) != ReturnCode_t::RETCODE_OK) {
+      throw std::runtime_error("no participant profile");
+    }
+    const SecurityOptions sec{keystore.empty() ? "" : (kKeystores / keystore).string(), identity};
+    check_enclave(sec);
+    apply_security(qos, sec);
+    qos.name(identity.empty() ? "plain" : identity);
+    participant_ = factory->create_participant(static_cast<dds::DomainId_t>(domain), qos);
+    if (participant_ == nullptr) throw std::runtime_error("create_participant failed for " + identity);
+    dds::PublisherQos pq;
+    dds::SubscriberQos sq;
+    if (!partition.empty()) {
+      pq.partition().push_back(partition.c_str());
+      sq.partition().push_back(partition.c_str());
+    }
+    publisher_ = participant_->create_publisher(pq);
+    subscriber_ = participant_->create_subscriber(sq);
+    dds::TypeSupport type(new msg::FaultCommandPubSubType());
+    if (publisher_ == nullptr || subscriber_ == nullptr ||
+        fcs::idl::register_type(participant_, type) != ReturnCode_t::RETCODE_OK) {
+      throw std::runtime_error("cannot set up " + identity);
+    }
+    topic_ = participant_->create_topic(topic::kFaultCommand, type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+    if (topic_ == nullptr) throw std::runtime_error("cannot create the topic for " + identity);
+  }
+  ~Peer() {
+    participant_->delete_contained_entities();
+    dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+  }
+  Peer(const Peer&) = delete;
+  Peer& operator=(const Peer&) = delete;
+
+  // nullptr when the permissions refuse it.
+  dds::DataWriter* writer() {
+    dds::DataWriterQos q;
+    if (publisher_->get_datawriter_qos_from_profile(profile::kSurfaceKeyedWriter, q) != ReturnCode_t::RETCODE_OK) {
+      throw std::runtime_error("no keyed writer profile");
+    }
+    return publisher_->create_datawriter(topic_, q);
+  }
+  dds::DataReader* reader() {
+    dds::DataReaderQos q;
+    if (subscriber_->get_datareader_qos_from_profile(profile::kSurfaceKeyedReader, q) != ReturnCode_t::RETCODE_OK) {
+      throw std::runtime_error("no keyed reader profile");
+    }
+    return subscriber_->create_datareader(topic_, q);
+  }
+
+ private:
+  dds::DomainParticipant* participant_ = nullptr;
+  dds::Publisher* publisher_ = nullptr;
+  dds::Subscriber* subscriber_ = nullptr;
+  dds::Topic* topic_ = nullptr;
+};
+
+int matched(dds::DataWriter* w) {
+  dds::PublicationMatchedStatus s;
+  w->get_publication_matched_status(s);
+  return s.current_count;
+}
+int matched(dds::DataReader* r) {
+  dds::SubscriptionMatchedStatus s;
+  r->get_subscription_matched_status(s);
+  return s.current_count;
+}
+
+msg::FaultCommand command(std::uint64_t id) {
+  msg::FaultCommand c;
+  c.surface("left_elevon");
+  c.command_id(id);
+  c.type(msg::FAULT_BIAS);
+  c.bias_rad(0.01);
+  return c;
+}
+
+// The command ids `reader` takes within `timeout` (stops early once `want` is among them).
+std::vector<std::uint64_t> take_ids(dds::DataReader* r, std::chrono::milliseconds timeout, std::uint64_t want = 0) {
+  std::vector<std::uint64_t> ids;
+  wait_for(
+      [&] {
+        msg::FaultCommand c;
+        dds::SampleInfo info;
+        while (r->take_next_sample(&c, &info) == ReturnCode_t::RETCODE_OK) {
+          if (info.valid_data) ids.push_back(c.command_id());
+        }
+        return want != 0 && std::find(ids.begin(), ids.end(), want) != ids.end();
+      },
+      timeout);
+  return ids;
+}
+
+class SecureBus : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    load_qos_profiles(std::string(FCS_SOURCE_DIR) + "/config/qos/fcs_profiles.xml");
+    // Every sample over the (loopback) wire, as between the services' processes: within one process
+    // Fast DDS would hand it from writer to reader directly, past the crypto plugin.
+    eprosima::fastrtps::LibrarySettingsAttributes library;
+    library.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_OFF;
+    eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(library);
+    register_idl_type_objects();  // before any participant (see bus.hpp)
+  }
+  static std::string partition() { return "fcs.run.security-test-" + std::to_string(::getpid()); }
+};
+
+class SecureBusByProtection : public SecureBus, public ::testing::WithParamInterface<const char*> {};
+
+TEST_P(SecureBusByProtection, OperatorFaultCommandReachesActuatorBank) {
+  const int domain = std::string(GetParam()) == "keystore" ? 180 : 181;
+  Peer bank(domain, GetParam(), "actuator_bank", partition());
+  Peer op(domain, GetParam(), "operator", partition());
+  dds::DataReader* r = bank.reader();
+  dds::DataWriter* w = op.writer();
+  ASSERT_NE(r, nullptr);
+  ASSERT_NE(w, nullptr);
+  ASSERT_TRUE(wait_for([&] { return matched(w) == 1 && matched(r) == 1; }, kMatchTimeout))
+      << "writer matched " << matched(w) << ", reader " << matched(r);
+  msg::FaultCommand c = command(7);
+  ASSERT_TRUE(w->write(&c));
+  const auto ids = take_ids(r, kMatchTimeout, 7);
+  EXPECT_EQ(ids, std::vector<std::uint64_t>{7});
+}
+INSTANTIATE_TEST_SUITE_P(Governance, SecureBusByProtection, ::testing::Values("keystore", "keystore-sign"),
+                         [](const auto& p) { return std::string(p.param) == "keystore" ? "Encrypt" : "Sign"; });
+
+TEST_F(SecureBus, MonitorReadsButMayNotWriteFaultCommands) {
+  constexpr int kDomain = 182;
+  Peer bank(kDomain, "keystore", "actuator_bank", partition());
+  Peer op(kDomain, "keystore", "operator", partition());
+  Peer monitor(kDomain, "keystore", "monitor", partition());
+  dds::DataReader* r = bank.reader();
+  dds::DataReader* monitor_reader = monitor.reader();
+  dds::DataWriter* w = op.writer();
+  ASSERT_TRUE(r != nullptr && w != nullptr && monitor_reader != nullptr);
+  // The monitor is authenticated and allowed to listen: its reader matches the operator's writer.
+  ASSERT_TRUE(wait_for([&] { return matched(w) == 2 && matched(monitor_reader) == 1; }, kMatchTimeout))
+      << "operator's writer matched " << matched(w);
+  dds::DataWriter* rogue = monitor.writer();
+  if (rogue != nullptr) {  // refused remotely at least: never matched, nothing delivered
+    msg::FaultCommand c = command(666);
+    EXPECT_FALSE(wait_for([&] { return matched(rogue) > 0; }, kSilence)) << "monitor's writer matched";
+    rogue->write(&c);
+  }
+  EXPECT_EQ(rogue, nullptr) << "Fast DDS let monitor create a fault_command writer";
+  const auto ids = take_ids(r, kSilence);
+  EXPECT_TRUE(ids.empty()) << "actuator_bank took " << ids.size() << " samples";
+  EXPECT_EQ(matched(r), 1);  // the operator's writer only
+}
+
+// An outsider's writer and reader match each other (one participant) and nothing else.
+TEST_F(SecureBus, PlainParticipantNeverMatches) {
+  constexpr int kDomain = 183;
+  Peer bank(kDomain, "keystore", "actuator_bank", partition());
+  Peer op(kDomain, "keystore", "operator", partition());
+  Peer plain(kDomain, "", "", partition());
+  dds::DataReader* r = bank.reader();
+  dds::DataWriter* w = op.writer();
+  dds::DataWriter* plain_writer = plain.writer();
+  dds::DataReader* plain_reader = plain.reader();
+  ASSERT_TRUE(r != nullptr && w != nullptr && plain_writer != nullptr && plain_reader != nullptr);
+  ASSERT_TRUE(wait_for([&] { return matched(r) == 1 && matched(w) == 1; }, kMatchTimeout));
+  ASSERT_TRUE(wait_for([&] { return matched(plain_writer) == 1 && matched(plain_reader) == 1; }, kMatchTimeout));
+  msg::FaultCommand forged = command(666);
+  msg::FaultCommand real = command(8);
+  ASSERT_TRUE(w->write(&real));
+  EXPECT_FALSE(wait_for([&] { return matched(plain_writer) > 1 || matched(plain_reader) > 1; }, kSilence))
+      << "the plain participant matched a secure endpoint";
+  ASSERT_TRUE(plain_writer->write(&forged));
+  EXPECT_EQ(take_ids(r, kSilence), std::vector<std::uint64_t>{8});
+  EXPECT_EQ(matched(r), 1);
+  EXPECT_EQ(matched(w), 1);
+  EXPECT_EQ(take_ids(plain_reader, 500ms), std::vector<std::uint64_t>{666});  // its own sample only
+}
+
+TEST_F(SecureBus, ForeignCaIdentityNeverMatches) {
+  constexpr int kDomain = 184;
+  Peer bank(kDomain, "keystore", "actuator_bank", partition());
+  Peer op(kDomain, "keystore", "operator", partition());
+  // A valid enclave of another keystore whose grants cover writing and reading fault commands.
+  Peer foreign(kDomain, "foreign", "bridge", partition());
+  dds::DataReader* r = bank.reader();
+  dds::DataWriter* w = op.writer();
+  dds::DataWriter* foreign_writer = foreign.writer();
+  dds::DataReader* foreign_reader = foreign.reader();
+  ASSERT_TRUE(r != nullptr && w != nullptr && foreign_writer != nullptr && foreign_reader != nullptr);
+  ASSERT_TRUE(wait_for([&] { return matched(r) == 1 && matched(w) == 1; }, kMatchTimeout));
+  ASSERT_TRUE(wait_for([&] { return matched(foreign_writer) == 1 && matched(foreign_reader) == 1; }, kMatchTimeout));
+  msg::FaultCommand forged = command(666);
+  msg::FaultCommand real = command(9);
+  EXPECT_FALSE(wait_for([&] { return matched(foreign_writer) > 1 || matched(foreign_reader) > 1; }, kSilence))
+      << "the foreign identity matched a keystore identity";
+  ASSERT_TRUE(foreign_writer->write(&forged));
+  ASSERT_TRUE(w->write(&real));
+  EXPECT_EQ(take_ids(r, kSilence), std::vector<std::uint64_t>{9});
+  EXPECT_EQ(matched(r), 1);
+  EXPECT_EQ(take_ids(foreign_reader, 500ms), std::vector<std::uint64_t>{666});  // its own sample only
+}
+
+TEST_F(SecureBus, EndpointOutsideTheRunPartitionsIsRefused) {
+  constexpr int kDomain = 185;
+  Peer on_default(kDomain, "keystore", "operator", "");
+  Peer elsewhere(kDomain, "keystore", "operator", "lab.run.1");
+  EXPECT_EQ(on_default.writer(), nullptr);
+  EXPECT_EQ(on_default.reader(), nullptr);
+  EXPECT_EQ(elsewhere.writer(), nullptr);
+  Peer in_run(kDomain, "keystore", "operator", partition());
+  EXPECT_NE(in_run.writer(), nullptr);
+  EXPECT_EQ(in_run.reader(), nullptr);  // operator does not subscribe fault commands at all
+}
+
+}  // namespace
+}  // namespace fcs::service
