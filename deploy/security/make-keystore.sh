@@ -104,7 +104,7 @@ run() {
 
 # X.509 extensions. PKI-DH verifies the chain only (no purpose), but OpenSSL needs CA:TRUE on the
 # trust anchors, and the permissions CA signs the S/MIME documents itself, which OpenSSL's smime
-# purpose check accepts only with digitalSignature in its key usage.
+# purpose check accepts only with digitalSignature (or nonRepudiation) in its key usage.
 cat >"$work/openssl.cnf" <<'EOF'
 [req]
 distinguished_name = req_dn
