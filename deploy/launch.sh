@@ -2,7 +2,7 @@
 # deploy/launch.sh: one scenario across the five FCS service processes (SPEC §2, §8).
 #   launch.sh --scenario FILE [--mode lockstep|realtime] [--domain N] [--out DIR]
 #             [--record FILE.mcap | --await-recorder] [--services-config FILE] [--order ORDER]
-#             [--start-gap-ms MS] [--standby-controller] [--run ID] [--hosts FILE]
+#             [--start-gap-ms MS] [--standby-controller] [--run ID] [--hosts FILE] [--secure KEYSTORE]
 # Starts fcs-plant, fcs-guidance, fcs-controller, fcs-allocator and fcs-actuator-bank (any order
 # works: the plant starts step 0 only once all five are READY), waits for the run, and stops
 # everything (SIGTERM, then SIGKILL after launch.stop_timeout_s) on completion, on a failure or on
@@ -19,6 +19,9 @@
 # --interface set to the host's address and either --peers (every host's address) or
 # --discovery-server (the inventory's server, which the launcher starts with fast-discovery-server
 # and stops with SIGINT). fcs-record runs on the inventory's recorder host. Logs still come to DIR.
+# --secure KEYSTORE runs the loop with DDS-Security (docs/SECURITY.md): every service, and fcs-record
+# with --record, takes --keystore KEYSTORE and acts as its own enclave (fcs-record as recorder).
+# Not with a discovery server (Fast DDS 2.9 has no secure one): use static peers.
 # Every run has an identity (--run ID, else FCS_RUN, else one made from host, time and pid; written
 # to DIR/run_id): its services and recorder publish in the DDS partition fcs.run.ID, so that a second
 # loop on the same domain cannot disturb this one (and refuses to start: exit 2).
@@ -51,7 +54,7 @@ die() {
 }
 
 scenario="" mode="lockstep" domain="" out_dir="" services_config="" order="" start_gap_ms=0 record=""
-await_recorder=0 standby=0 run=${FCS_RUN:-} hosts_file=""
+await_recorder=0 standby=0 run=${FCS_RUN:-} hosts_file="" keystore=""
 while [[ $# -gt 0 ]]; do
   case $1 in
     --scenario) scenario=${2:-}; shift 2 ;;
@@ -66,6 +69,7 @@ while [[ $# -gt 0 ]]; do
     --start-gap-ms) start_gap_ms=${2:-}; shift 2 ;;
     --run) run=${2:-}; shift 2 ;;
     --hosts) hosts_file=${2:-}; shift 2 ;;
+    --secure) keystore=${2:-}; shift 2 ;;
     -h | --help) usage; exit 0 ;;
     *) usage >&2; die 2 "unknown argument '$1'" ;;
   esac
@@ -84,6 +88,11 @@ if [[ -z $run ]]; then
 fi
 [[ $run =~ ^[A-Za-z0-9._-]{1,64}$ ]] || die 2 "--run: expected 1 to 64 characters of A-Z a-z 0-9 . _ -, got '$run'"
 export FCS_RUN=$run  # every process of the run takes it (services, fcs-record)
+
+if [[ -n $keystore ]]; then
+  [[ -d $keystore ]] || die 2 "--secure: $keystore is not a directory (make one with deploy/security/make-keystore.sh)"
+  keystore=$(cd "$keystore" && pwd)
+fi
 
 # The processes of this run: the five services, and the hot-standby controller with --standby-controller.
 run_services=("${services[@]}")
@@ -124,6 +133,8 @@ if [[ -n $hosts_file ]]; then
       net_args_of[$s]="--interface ${host_address[$h]} --peers $peers"
     fi
   done
+  [[ -z $keystore || -z $server_address ]] ||
+    die 2 "--secure with a discovery server ($hosts_file): Fast DDS 2.9 has no secure discovery server; use static peers"
   [[ $standby -eq 0 || -n ${prefix_of[controller_standby]:-} ]] ||
     die 2 "$hosts_file: --standby-controller needs a host listing controller_standby"
   if [[ -n $recorder_host ]]; then
@@ -145,6 +156,7 @@ on_host() {
 }
 
 common_args=(--scenario "$scenario" --mode "$mode")
+[[ -n $keystore ]] && common_args+=(--keystore "$keystore")
 [[ -n $domain ]] && common_args+=(--domain "$domain")
 [[ -n $services_config ]] && common_args+=(--services-config "$services_config")
 # Recording: every service waits for fcs-record's readers before READY, so step 0 is recorded.
@@ -316,6 +328,7 @@ if [[ -n $record ]]; then
   [[ -x $bin_dir/fcs-record ]] || die 1 "$bin_dir/fcs-record not found (build first, or set FCS_BIN_DIR)"
   mkdir -p "$(dirname "$record")"
   record_args=(-o "$record" -q)
+  [[ -n $keystore ]] && record_args+=(--keystore "$keystore")
   [[ -n $domain ]] && record_args+=(--domain "$domain")
   [[ -n $services_config ]] && record_args+=(--services-config "$services_config")
   on_host fcs-record "$bin_dir/fcs-record" "${record_args[@]}" --run "$run" >"$out_dir/record.log" 2>&1 &

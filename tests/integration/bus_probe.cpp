@@ -132,7 +132,7 @@ class RawParticipant {
   RawParticipant(int domain, const std::string& name) : name_(name) {
     participant_ = create_participant(probe_participant(name, domain));
     dds::PublisherQos pq = dds::PUBLISHER_QOS_DEFAULT;
-    apply_run_partition(pq.partition(), kAnyRun);
+    apply_run_partition(pq.partition(), probe_participant(name, domain));
     publisher_ = participant_->create_publisher(pq);
   }
   ~RawParticipant() {

@@ -92,8 +92,8 @@ Bus::Bus(const service::ParticipantOptions& p, SharedDropOldestQueue<BusSample>&
   d.participant = service::create_participant(p, nullptr, recording::enlarge_receive_buffers);
   dds::SubscriberQos sq = dds::SUBSCRIBER_QOS_DEFAULT;
   dds::PublisherQos pq = dds::PUBLISHER_QOS_DEFAULT;
-  service::apply_run_partition(sq.partition(), p.run);
-  service::apply_run_partition(pq.partition(), p.run);
+  service::apply_run_partition(sq.partition(), p);
+  service::apply_run_partition(pq.partition(), p);
   d.subscriber = d.participant->create_subscriber(sq);
   d.publisher = d.participant->create_publisher(pq);
   if (d.subscriber == nullptr || d.publisher == nullptr)

@@ -51,7 +51,8 @@ int main(int argc, char** argv) {
   std::string web_root = FCS_DEFAULT_WEB_ROOT;
   fcs::service::ParticipantOptions participant =
       fcs::service::participant_options("fcs-bridge", 0, fcs::service::Role::kObserver, fcs::service::kAnyRun);
-  fcs::service::add_network_options(app, participant);
+  participant.identity = "bridge";  // its enclave in a keystore, unless --identity
+  fcs::service::add_network_options(app, participant, true);
   app.add_option("--domain", domain, "DDS domain id (default: default_domain_id of the services config)")
       ->check(CLI::Range(0, 232));
   app.add_option("--port", port, "TCP port of the WebSocket server and the page (0: any free port)")

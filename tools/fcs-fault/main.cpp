@@ -143,12 +143,13 @@ int main(int argc, char** argv) {
       app.add_subcommand("inject", "inject a fault on one surface; exits 0 once actuator_bank acknowledges it");
   auto* clear = app.add_subcommand("clear", "clear the faults of a surface (or --all)");
   auto* list_cmd = app.add_subcommand("list", "print each surface's health");
+  o.participant.identity = "operator";  // its enclave in a keystore, unless --identity
   for (auto* c : {inject, clear, list_cmd}) {
     c->add_option("--domain", domain, "DDS domain id (default: the services config's default_domain_id)");
     c->add_option("--scenario", o.scenario, "scenario YAML giving the surface limits and the services config");
     c->add_option("--timeout-s", o.timeout_s,
                   "how long to wait for actuator_bank (s; default fault_ack_timeout_s of config/services.yaml)");
-    add_network_options(*c, o.participant);  // without --run: the one run whose actuator_bank is on the domain
+    add_network_options(*c, o.participant, true);  // without --run: the one run whose actuator_bank is on the domain
   }
   inject->add_option("--surface", o.fault.surface, "surface name")->required();
   inject

@@ -300,7 +300,8 @@ int main(int argc, char** argv) {
   std::string services_config = FCS_DEFAULT_SERVICES_CONFIG;
   // Every run on the domain, unless --run picks one.
   ParticipantOptions participant = participant_options("fcs-monitor", 0, Role::kObserver, kAnyRun);
-  add_network_options(app, participant);
+  participant.identity = "monitor";  // its enclave in a keystore, unless --identity
+  add_network_options(app, participant, true);
   app.add_option("--domain", domain, "DDS domain id (default: default_domain_id of the services config)")
       ->check(CLI::Range(0, 232));
   app.add_flag("--once", once, "listen for monitor.discovery_s, print one snapshot and exit");

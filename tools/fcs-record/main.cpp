@@ -109,7 +109,7 @@ class Recorder {
     // The services' --await-recorder waits for this participant name (p.name).
     participant_ = fcs::service::create_participant(p, nullptr, fcs::recording::enlarge_receive_buffers);
     dds::SubscriberQos sq = dds::SUBSCRIBER_QOS_DEFAULT;
-    fcs::service::apply_run_partition(sq.partition(), p.run);
+    fcs::service::apply_run_partition(sq.partition(), p);
     subscriber_ = participant_->create_subscriber(sq);
     if (subscriber_ == nullptr) throw std::runtime_error("cannot create a DDS subscriber");
     fcs::recording::register_type_objects();
@@ -318,7 +318,8 @@ void add_options(CLI::App& app, Options& o) {
       ->check(CLI::Range(0.0, 1000.0))
       ->capture_default_str();
   app.add_flag("-q,--quiet", o.quiet, "no progress line");
-  fcs::service::add_network_options(app, o.participant);
+  o.participant.identity = "recorder";  // its enclave in a keystore, unless --identity
+  fcs::service::add_network_options(app, o.participant, true);
 }
 
 // Records until SIGINT/SIGTERM or --duration-s after `start`, closing a chunk at least every

@@ -114,8 +114,8 @@ class Participant : public dds::DataReaderListener {
     participant_ = fcs::service::create_participant(p);
     dds::PublisherQos pq = dds::PUBLISHER_QOS_DEFAULT;
     dds::SubscriberQos sq = dds::SUBSCRIBER_QOS_DEFAULT;
-    fcs::service::apply_run_partition(pq.partition(), p.run);
-    fcs::service::apply_run_partition(sq.partition(), p.run);
+    fcs::service::apply_run_partition(pq.partition(), p);
+    fcs::service::apply_run_partition(sq.partition(), p);
     publisher_ = participant_->create_publisher(pq);
     subscriber_ = participant_->create_subscriber(sq);
     if (publisher_ == nullptr || subscriber_ == nullptr)

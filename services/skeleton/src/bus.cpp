@@ -100,6 +100,13 @@ void missing_profile(const char* kind, const char* profile) {
   throw config::ConfigError(g_qos_source + ": no <" + kind + "> profile named '" + profile + "'");
 }
 
+void endpoint_refused(const Bus& bus, const char* kind, const char* topic_name) {
+  const ParticipantOptions& o = bus.options();
+  std::string why = std::string("cannot create the ") + kind + " of " + topic_name;
+  if (o.secure()) why += ": refused by access control (enclave " + o.enclave() + " of " + o.keystore + ")";
+  throw std::runtime_error(why);
+}
+
 void delete_writer(dds::Publisher* p, dds::DataWriter* w) {
   if (p == nullptr || w == nullptr) return;
   w->set_listener(nullptr);
@@ -149,8 +156,8 @@ Bus::Bus(const ParticipantOptions& options, EventQueue& events) : events_(events
   participant_ = create_participant(options_, this);
   dds::PublisherQos pub_qos = dds::PUBLISHER_QOS_DEFAULT;
   dds::SubscriberQos sub_qos = dds::SUBSCRIBER_QOS_DEFAULT;
-  apply_run_partition(pub_qos.partition(), options_.run);
-  apply_run_partition(sub_qos.partition(), options_.run);
+  apply_run_partition(pub_qos.partition(), options_);
+  apply_run_partition(sub_qos.partition(), options_);
   publisher_ = participant_->create_publisher(pub_qos);
   subscriber_ = participant_->create_subscriber(sub_qos);
   if (publisher_ == nullptr || subscriber_ == nullptr) {

@@ -2,6 +2,7 @@
 
 #include "fcs/config/loader.hpp"
 #include "fcs/service/bus.hpp"
+#include "fcs/service/security.hpp"
 #include "fcs/service/topics.hpp"
 
 #include <CLI/CLI.hpp>
@@ -150,7 +151,7 @@ std::int64_t process_started_ms() {
   return started;
 }
 
-void add_network_options(CLI::App& app, ParticipantOptions& o) {
+void add_network_options(CLI::App& app, ParticipantOptions& o, bool with_identity) {
   process_started_ms();  // the process's start, fixed before any discovery
   app.add_option("--interface", o.network.interface,
                  "this host's IPv4 address: bind and whitelist it, UDP only (default: loopback, one host)")
@@ -165,6 +166,13 @@ void add_network_options(CLI::App& app, ParticipantOptions& o) {
       ->delimiter(',');
   app.add_option("--run", o.run, "run identity (DDS partition fcs.run.ID); deploy/launch.sh gives each run its own")
       ->envname("FCS_RUN");
+  app.add_option("--keystore", o.keystore,
+                 "DDS-Security keystore (deploy/security/make-keystore.sh): authenticate, encrypt, and act only "
+                 "as the enclave's permissions allow")
+      ->envname("FCS_KEYSTORE");
+  if (with_identity) {
+    app.add_option("--identity", o.identity, "the keystore's enclave to act as (default: " + o.enclave() + ")");
+  }
 }
 
 void check_participant_options(const ParticipantOptions& o) {
@@ -197,6 +205,17 @@ void check_participant_options(const ParticipantOptions& o) {
   if (!any && !valid) {
     throw ConfigError("--run (FCS_RUN) '" + o.run + "': 1 to 64 characters of A-Z a-z 0-9 . _ -");
   }
+  if (!o.secure()) return;
+  if (!n.discovery_servers.empty()) {
+    throw ConfigError(
+        "--keystore with --discovery-server: Fast DDS 2.9 has no secure discovery server; a secure run across hosts "
+        "uses --peers (docs/SECURITY.md)");
+  }
+  if (o.run == kDefaultRun) {
+    throw ConfigError("--keystore needs a run identity (--run ID, FCS_RUN): the permissions grant the fcs.run.* "
+                      "partitions only");
+  }
+  check_enclave(SecurityOptions{o.keystore, o.enclave()});
 }
 
 dds::DomainParticipantQos participant_qos(const ParticipantOptions& o) {
@@ -211,6 +230,7 @@ dds::DomainParticipantQos participant_qos(const ParticipantOptions& o) {
   if (!n.interface.empty()) bind_interface(qos, n.interface);
   if (!n.peers.empty()) use_peers(qos, n);
   if (!n.discovery_servers.empty()) use_discovery_servers(qos, n, o.role);
+  apply_security(qos, SecurityOptions{o.keystore, o.enclave()});
   auto& props = qos.properties().properties();
   props.emplace_back(kRunProperty, o.run, true);
   props.emplace_back(kRoleProperty, role_name(o.role), true);
@@ -219,15 +239,16 @@ dds::DomainParticipantQos participant_qos(const ParticipantOptions& o) {
   return qos;
 }
 
-std::vector<std::string> run_partitions(const std::string& run) {
+std::vector<std::string> run_partitions(const std::string& run, bool secure) {
   if (run == kDefaultRun) return {};
+  if (run == kAnyRun && secure) return {"fcs.run.*"};
   if (run == kAnyRun) return {"", "fcs.run.*"};
   return {"fcs.run." + run};
 }
 
-void apply_run_partition(dds::PartitionQosPolicy& partition, const std::string& run) {
+void apply_run_partition(dds::PartitionQosPolicy& partition, const ParticipantOptions& o) {
   partition.clear();
-  for (const auto& name : run_partitions(run)) partition.push_back(name.c_str());
+  for (const auto& name : run_partitions(o.run, o.secure())) partition.push_back(name.c_str());
 }
 
 dds::DomainParticipant* create_participant(const ParticipantOptions& o, dds::DomainParticipantListener* listener,

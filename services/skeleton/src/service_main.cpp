@@ -81,6 +81,8 @@ std::string load_run(const ServiceInfo& info, CommandLine& cl, RunContext& ctx) 
   o.domain_id = cl.domain >= 0 ? cl.domain : ctx.config.default_domain_id;
   o.mode = cl.mode == "realtime" ? Mode::kRealtime : Mode::kLockstep;
   o.participant.role = Role::kService;
+  // The enclave a secure service uses: its own name (the standby's is controller_standby).
+  o.participant.name = o.standby ? std::string(node::name::kControllerStandby) : std::string(info.name);
   check_participant_options(o.participant);
   // Lockstep waits for each step's command: a takeover would need the standby to re-send the step
   // the primary died in, and ownership moves only on a missed deadline or lapsed liveliness, which

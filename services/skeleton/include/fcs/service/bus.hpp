@@ -125,6 +125,11 @@ struct SampleMeta {
 };
 
 class Bus;
+namespace detail {
+// Fast DDS refused to create an endpoint: throws std::runtime_error saying so (with a keystore, the
+// likely cause: the enclave's permissions).
+[[noreturn]] void endpoint_refused(const Bus& bus, const char* kind, const char* topic_name);
+}  // namespace detail
 
 // Builds the type objects of every FCS topic type (fastddsgen's registerfcsTypes, once per process).
 // Call it before the first DomainParticipant: Bus does, and so must anything else creating one.

@@ -29,7 +29,7 @@ Writer<T>::Writer(Bus& bus, const char* topic_name, const char* profile, std::ve
   }
   if (qos.ownership().kind == dds::EXCLUSIVE_OWNERSHIP_QOS) qos.ownership_strength().value = ownership_strength;
   writer_ = bus.publisher()->create_datawriter(t, qos, this, dds::StatusMask::all());
-  if (writer_ == nullptr) throw std::runtime_error(std::string("cannot create the DataWriter of ") + topic_name);
+  if (writer_ == nullptr) detail::endpoint_refused(bus, "DataWriter", topic_name);
 }
 
 template <class T>
@@ -87,7 +87,7 @@ Reader<T>::Reader(Bus& bus, const char* topic_name, const char* profile, std::ve
     detail::missing_profile("data_reader", profile);
   }
   reader_ = bus.subscriber()->create_datareader(t, qos, this, dds::StatusMask::all());
-  if (reader_ == nullptr) throw std::runtime_error(std::string("cannot create the DataReader of ") + topic_name);
+  if (reader_ == nullptr) detail::endpoint_refused(bus, "DataReader", topic_name);
 }
 
 template <class T>

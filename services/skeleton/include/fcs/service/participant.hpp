@@ -49,7 +49,9 @@ struct ParticipantOptions {
   NetworkOptions network;
   std::string run = kDefaultRun;  // kAnyRun: match every run's endpoints (observers only)
   std::string keystore;           // DDS-Security keystore directory ("" = plain DDS)
-  std::string identity;           // the keystore's enclave (default: the participant name)
+  std::string identity;           // the keystore's enclave ("" = the participant name)
+  bool secure() const { return !keystore.empty(); }
+  std::string enclave() const { return identity.empty() ? name : identity; }
 };
 
 // Options for `name` on `domain_id` in `run`, plain DDS, no network option (one host).
@@ -63,13 +65,17 @@ inline ParticipantOptions participant_options(std::string name, int domain_id, R
   return o;
 }
 
-// Registers --interface, --peers, --discovery-server and --run on `app`, each also read from its
-// environment variable (FCS_INTERFACE, FCS_PEERS, FCS_DISCOVERY_SERVER, FCS_RUN) when not given.
-// Call check_participant_options after parsing.
-void add_network_options(CLI::App& app, ParticipantOptions& o);
+// Registers --interface, --peers, --discovery-server, --run and --keystore on `app`, each also read
+// from its environment variable (FCS_INTERFACE, FCS_PEERS, FCS_DISCOVERY_SERVER, FCS_RUN,
+// FCS_KEYSTORE) when not given; tools also take --identity (with_identity; services are their own
+// enclave). Call check_participant_options after parsing.
+void add_network_options(CLI::App& app, ParticipantOptions& o, bool with_identity = false);
 
 // Validates what add_network_options parsed; throws config::ConfigError naming the option and the
-// value: not an IPv4 address, not an address of this host (--interface), a bad port, a bad run id.
+// value: not an IPv4 address, not an address of this host (--interface), a bad port, a bad run id,
+// a keystore with a discovery server (Fast DDS 2.9 has no secure discovery server) or without a run
+// identity (the permissions grant the fcs.run.* partitions only). With a keystore, the enclave is
+// checked here, before any DDS traffic (SecurityError naming the file and what is wrong).
 void check_participant_options(const ParticipantOptions& o);
 
 // The participant QoS: the fcs_participant profile (which must be loaded), then the network options
@@ -79,8 +85,9 @@ eprosima::fastdds::dds::DomainParticipantQos participant_qos(const ParticipantOp
 // The DDS partitions of a run, for its publishers and subscribers: none (DDS's default partition,
 // as before runs had an identity) for kDefaultRun, "fcs.run.<run>" for another, and for kAnyRun both
 // the default partition and the pattern "fcs.run.*".
-std::vector<std::string> run_partitions(const std::string& run);
-void apply_run_partition(eprosima::fastdds::dds::PartitionQosPolicy& partition, const std::string& run);
+// Secure, kAnyRun leaves out the default partition: the permissions grant fcs.run.* only.
+std::vector<std::string> run_partitions(const std::string& run, bool secure = false);
+void apply_run_partition(eprosima::fastdds::dds::PartitionQosPolicy& partition, const ParticipantOptions& o);
 
 // Registers the IDL type objects, then creates the participant from participant_qos(o), changed by
 // `adjust` if given (e.g. larger receive buffers for a recorder). Throws std::runtime_error naming
