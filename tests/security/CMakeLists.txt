@@ -32,3 +32,15 @@ add_test(NAME security.wire
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_wire.sh $<TARGET_FILE:fcs_security_test_secure_bus>)
 set_tests_properties(security.wire PROPERTIES
   FIXTURES_REQUIRED security_keystores LABELS security TIMEOUT 120 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
+
+# The five services secured (deploy/launch.sh --secure), domains 186-189.
+set(FCS_SECURITY_RUN_ENV "FCS_SOURCE_DIR=${PROJECT_SOURCE_DIR}" "FCS_BIN_DIR=${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+function(fcs_security_run_test name timeout_s script)
+  add_test(NAME security.${name} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${script} ${ARGN})
+  set_tests_properties(security.${name} PROPERTIES
+    FIXTURES_REQUIRED security_keystores LABELS "security;integration" TIMEOUT ${timeout_s} RUN_SERIAL TRUE
+    ENVIRONMENT "${FCS_SECURITY_RUN_ENV}" SKIP_RETURN_CODE 77)
+endfunction()
+fcs_security_run_test(lockstep_run  180  test_secure_lockstep.sh  ${FCS_SECURITY_KEYSTORES}/keystore 186)
+fcs_security_run_test(access        120  test_secure_access.sh    ${FCS_SECURITY_KEYSTORES} 187)
+fcs_security_run_test(run_wire      120  test_secure_run_wire.sh  ${FCS_SECURITY_KEYSTORES}/keystore 188)

@@ -191,6 +191,7 @@ int main(int argc, char** argv) {
     bool run_given = false;
     for (auto* c : {inject, clear, list_cmd}) run_given = run_given || c->count("--run") > 0;
     run_given = run_given || std::getenv("FCS_RUN") != nullptr;
+    o.participant.finds_run = !run_given;
     check_participant_options(o.participant);
     // The command is checked before anything joins the bus.
     std::vector<fcs::msg::FaultCommand> commands;

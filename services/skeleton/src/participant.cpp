@@ -7,6 +7,8 @@
 
 #include <CLI/CLI.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/log/Log.hpp>
+#include <fastdds/dds/log/StdoutErrConsumer.hpp>
 #include <fastdds/rtps/attributes/ServerAttributes.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
@@ -19,6 +21,7 @@
 #include <algorithm>
 #include <chrono>
 #include <memory>
+#include <mutex>
 
 namespace fcs::service {
 
@@ -211,11 +214,16 @@ void check_participant_options(const ParticipantOptions& o) {
         "--keystore with --discovery-server: Fast DDS 2.9 has no secure discovery server; a secure run across hosts "
         "uses --peers (docs/SECURITY.md)");
   }
-  if (o.run == kDefaultRun) {
-    throw ConfigError("--keystore needs a run identity (--run ID, FCS_RUN): the permissions grant the fcs.run.* "
-                      "partitions only");
+  if (o.run == kDefaultRun && !o.finds_run) {
+    throw ConfigError(
+        "--keystore needs a run identity (--run ID, FCS_RUN): the permissions grant the fcs.run.* "
+        "partitions only");
   }
-  check_enclave(SecurityOptions{o.keystore, o.enclave()});
+  try {
+    check_enclave(SecurityOptions{o.keystore, o.enclave()});
+  } catch (const SecurityError& e) {
+    throw ConfigError(std::string("--keystore (FCS_KEYSTORE): ") + e.what());
+  }
 }
 
 dds::DomainParticipantQos participant_qos(const ParticipantOptions& o) {
@@ -253,6 +261,12 @@ void apply_run_partition(dds::PartitionQosPolicy& partition, const ParticipantOp
 
 dds::DomainParticipant* create_participant(const ParticipantOptions& o, dds::DomainParticipantListener* listener,
                                            const std::function<void(dds::DomainParticipantQos&)>& adjust) {
+  // Fast DDS logs its errors to stdout by default, into a tool's --json output; to stderr instead.
+  static std::once_flag log_to_stderr;
+  std::call_once(log_to_stderr, [] {
+    dds::Log::ClearConsumers();
+    dds::Log::RegisterConsumer(std::make_unique<dds::StdoutErrConsumer>());
+  });
   register_idl_type_objects();  // before the participant (see bus.hpp)
   dds::DomainParticipantQos qos = participant_qos(o);
   if (adjust) adjust(qos);

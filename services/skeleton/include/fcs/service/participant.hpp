@@ -50,6 +50,7 @@ struct ParticipantOptions {
   std::string run = kDefaultRun;  // kAnyRun: match every run's endpoints (observers only)
   std::string keystore;           // DDS-Security keystore directory ("" = plain DDS)
   std::string identity;           // the keystore's enclave ("" = the participant name)
+  bool finds_run = false;         // without --run, the tool looks for the run on the domain (find_run)
   bool secure() const { return !keystore.empty(); }
   std::string enclave() const { return identity.empty() ? name : identity; }
 };

@@ -1,0 +1,50 @@
+#!/usr/bin/env bash
+# On the wire: tcpdump on loopback during a plain and a secure (ENCRYPT) lockstep run of the same
+# scenario. The plain capture holds the aircraft states' doubles (the 8 little-endian bytes of
+# alpha at steps of the trace), so the check can fail; the secure capture holds none of them.
+# Needs root and tcpdump; skipped (77) without them.
+# usage: test_secure_run_wire.sh KEYSTORE DOMAIN
+source "$FCS_SOURCE_DIR/tests/integration/lib.sh"
+keystore=$1 domain=$2
+if [[ $(id -u) -ne 0 ]] || ! command -v tcpdump >/dev/null; then
+  note "skipped (needs root and tcpdump)"
+  exit 77
+fi
+scenario=$(short_scenario paper-deadzone 2)
+
+# run NAME [LAUNCH ARGS...]: a lockstep run captured into NAME.pcap (this domain's ports only).
+run() {
+  local name=$1 pid _
+  shift
+  local ports="portrange $((7400 + 250 * domain))-$((7400 + 250 * domain + 249))"
+  tcpdump -i lo -U -w "$work/$name.pcap" "udp and $ports" >"$work/$name.tcpdump.log" 2>&1 &
+  pid=$!
+  for _ in $(seq 50); do
+    grep -q "listening on" "$work/$name.tcpdump.log" && break
+    sleep 0.1
+  done
+  "$launch" --scenario "$scenario" --mode lockstep --domain "$domain" --out "$work/$name" "$@" 2>"$work/$name.err" ||
+    { kill "$pid"; cat "$work/$name.err" >&2; fail "the $name run failed"; }
+  sleep 0.5  # the last datagrams
+  kill -INT "$pid"
+  wait "$pid"
+}
+run plain
+run secure --secure "$keystore"
+cmp -s "$work/plain/trace.csv" "$work/secure/trace.csv" || fail "the plain and secure runs differ"
+
+# found PCAP: how many of 50 alpha values of the trace (steps 100, 130, ...) appear as 8 raw bytes.
+found() {
+  /usr/bin/python3 - "$work/plain/trace.csv" "$1" <<'PY'
+import csv, struct, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+values = {struct.pack("<d", float(rows[i]["alpha_rad"])) for i in range(100, 100 + 30 * 50, 30)}
+data = open(sys.argv[2], "rb").read()
+print(sum(1 for v in values if v in data))
+PY
+}
+plain=$(found "$work/plain.pcap")
+secure=$(found "$work/secure.pcap")
+[[ $plain -ge 40 ]] || fail "the plain capture holds only $plain of 50 alpha values: the check cannot see samples"
+[[ $secure -eq 0 ]] || fail "the secure capture holds $secure of 50 alpha values in clear"
+note "alpha values on the wire: plain run $plain of 50, secure run $secure"
