@@ -18,6 +18,8 @@ packages=(
   parallel                                   # GNU parallel: fcs-campaign shards (tests/campaign, docs/CAMPAIGNS.md)
   libwebsocketpp-dev libasio-dev nlohmann-json3-dev  # fcs-bridge: WebSocket server on standalone asio, JSON
   chromium fonts-dejavu-core                 # tests/bridge: the dashboard page in a real (headless) browser
+  iproute2 nftables iputils-ping             # deploy/netns.sh, deploy/netfault.sh, tests/network (docs/DEPLOY.md)
+  systemd                                    # systemd-analyze verify of deploy/systemd (tests/network)
 )
 
 SUDO=""
