@@ -105,7 +105,7 @@ teardown() {
     while iptables -w -D "${iptables_rule[@]}" 2>/dev/null; do :; done
   fi
   rm -f "$state_file"
-  say "removed ${prefix}1..$prefix$n and $bridge"
+  if [[ $n -gt 1 ]]; then say "removed ${prefix}1..$prefix$n and $bridge"; else say "removed ${prefix}1 and $bridge"; fi
 }
 
 if [[ $cmd == down ]]; then
