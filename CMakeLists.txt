@@ -70,3 +70,32 @@ endif()
 if(FCS_BUILD_FUZZ)
   add_subdirectory(fuzz)
 endif()
+
+# Install (docs/DEPLOY.md): `cmake --install build --prefix /opt/fcs` puts the services and tools in
+# bin/, the config tree in share/fcs/config, the dashboard page in share/fcs/web/dashboard, the
+# systemd units, example environment and realtime drop-in in share/fcs/systemd, their wrapper in
+# libexec/fcs. Components: runtime, config, systemd.
+set(FCS_INSTALL_PROGRAMS
+  fcs-plant fcs-guidance fcs-controller fcs-allocator fcs-actuator-bank
+  fcs-sim fcs-config fcs-campaign fcs-fault fcs-monitor fcs-record fcs-replay fcs-export fcs-bridge)
+foreach(program IN LISTS FCS_INSTALL_PROGRAMS)
+  if(TARGET ${program})
+    install(TARGETS ${program} RUNTIME DESTINATION bin COMPONENT runtime)
+  endif()
+endforeach()
+install(DIRECTORY config/ DESTINATION share/fcs/config COMPONENT config)
+install(DIRECTORY web/dashboard/ DESTINATION share/fcs/web/dashboard COMPONENT config)
+install(PROGRAMS deploy/systemd/fcs-service-exec DESTINATION libexec/fcs COMPONENT systemd)
+install(FILES deploy/systemd/realtime.conf DESTINATION share/fcs/systemd COMPONENT systemd)
+# The units and the example environment name /opt/fcs; they are installed with the prefix of this
+# install (known only at install time: `cmake --install --prefix` may change it) written in.
+install(CODE "set(fcs_systemd_source \"${PROJECT_SOURCE_DIR}/deploy/systemd\")
+set(fcs_systemd_staging \"${PROJECT_BINARY_DIR}/deploy/systemd\")" COMPONENT systemd)
+install(CODE [[
+  foreach(f fcs@.service fcs-discovery-server.service fcs.target fcs.env)
+    file(READ "${fcs_systemd_source}/${f}" text)
+    string(REPLACE "/opt/fcs/" "${CMAKE_INSTALL_PREFIX}/" text "${text}")
+    file(WRITE "${fcs_systemd_staging}/${f}" "${text}")
+    file(INSTALL "${fcs_systemd_staging}/${f}" DESTINATION "${CMAKE_INSTALL_PREFIX}/share/fcs/systemd")
+  endforeach()
+]] COMPONENT systemd)
