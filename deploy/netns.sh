@@ -62,6 +62,23 @@ done
 bridge=${prefix}br
 [[ ${#bridge} -le $ifname_max ]] ||
   die 2 "--prefix '$prefix' too long: the bridge name '$bridge' would be ${#bridge} characters (Linux allows $ifname_max)"
+# up: the arguments.
+if [[ $cmd == up ]]; then
+  [[ $hosts =~ ^[1-9][0-9]*$ && $hosts -le $max_hosts ]] ||
+    die 2 "up: N must be a whole number from 1 to $max_hosts, got '$hosts'"
+  longest=${prefix}v$hosts
+  [[ ${#longest} -le $ifname_max ]] ||
+    die 2 "--prefix '$prefix' too long for $hosts hosts: the veth name '$longest' would be ${#longest} characters (Linux allows $ifname_max)"
+  [[ $subnet =~ ^([0-9]{1,3})\.([0-9]{1,3})\.([0-9]{1,3})$ ]] ||
+    die 2 "--subnet: expected A.B.C (the first three numbers of a /24), got '$subnet'"
+  for octet in "${BASH_REMATCH[@]:1}"; do
+    [[ $((10#$octet)) -le 255 ]] || die 2 "--subnet: $octet in '$subnet' is not 0-255"
+  done
+  first_octet=$((10#${BASH_REMATCH[1]}))
+  [[ $first_octet -ne 0 && $first_octet -ne 127 && $first_octet -lt 224 ]] ||
+    die 2 "--subnet: '$subnet' is not a unicast subnet (first number 0, 127 or 224 and up)"
+  subnet=$((10#${BASH_REMATCH[1]})).$((10#${BASH_REMATCH[2]})).$((10#${BASH_REMATCH[3]}))
+fi
 [[ $(id -u) -eq 0 ]] || die 1 "$cmd needs root (network namespaces, links and bridges)"
 command -v ip >/dev/null || die 1 "ip not found: install iproute2 (deploy/install-deps.sh)"
 
@@ -120,22 +137,7 @@ if [[ $cmd == down ]]; then
   exit 0
 fi
 
-# --- up: check everything before making anything.
-[[ $hosts =~ ^[1-9][0-9]*$ && $hosts -le $max_hosts ]] ||
-  die 2 "up: N must be a whole number from 1 to $max_hosts, got '$hosts'"
-longest=$(host_veth "$hosts")
-[[ ${#longest} -le $ifname_max ]] ||
-  die 2 "--prefix '$prefix' too long for $hosts hosts: the veth name '$longest' would be ${#longest} characters (Linux allows $ifname_max)"
-[[ $subnet =~ ^([0-9]{1,3})\.([0-9]{1,3})\.([0-9]{1,3})$ ]] ||
-  die 2 "--subnet: expected A.B.C (the first three numbers of a /24), got '$subnet'"
-for octet in "${BASH_REMATCH[@]:1}"; do
-  [[ $((10#$octet)) -le 255 ]] || die 2 "--subnet: $octet in '$subnet' is not 0-255"
-done
-first_octet=$((10#${BASH_REMATCH[1]}))
-[[ $first_octet -ne 0 && $first_octet -ne 127 && $first_octet -lt 224 ]] ||
-  die 2 "--subnet: '$subnet' is not a unicast subnet (first number 0, 127 or 224 and up)"
-subnet=$((10#${BASH_REMATCH[1]})).$((10#${BASH_REMATCH[2]})).$((10#${BASH_REMATCH[3]}))
-
+# --- up: what is in the way, before making anything.
 [[ ! -f $state_file ]] ||
   die 1 "prefix '$prefix' is already up ($state_file): deploy/netns.sh down --prefix $prefix first"
 for ((i = 1; i <= hosts; i++)); do
