@@ -5,8 +5,8 @@
 # up makes namespaces P1..PN (default prefix fcs), each with loopback up and a veth (eth0 inside,
 # Pv<i> in the root namespace) on the bridge Pbr in the root namespace. Host i has A.B.C.i/24
 # (default subnet 10.210.0), the bridge A.B.C.254/24, and multicast goes out eth0. It checks that
-# every namespace reaches the others and prints one line per host, "NAME ADDRESS"; on any failure
-# it removes what it made. Run a program on a host with `ip netns exec P1 PROGRAM ...`.
+# P1 and every other namespace reach each other (a ping each) and prints one line per host,
+# "NAME ADDRESS"; on any failure it removes what it made. Run a program on a host with `ip netns exec P1 PROGRAM ...`.
 # down removes the namespaces, veths and bridge of prefix P that up made (and the iptables rule up
 # may have added); nothing there is fine. What up made is recorded in /run/fcs-netns/P.state.
 # Needs root. Exit status: 0 done; 1 a system command failed or something is in the way; 2 bad usage.
@@ -92,6 +92,13 @@ flock -w 60 9 || die 1 "another deploy/netns.sh held $state_dir for 60 s"
 host_veth() { echo "${prefix}v$1"; }
 ns_exists() { ip netns list | awk -v ns="$1" '$1 == ns { found = 1 } END { exit !found }'; }
 link_exists() { ip link show "$1" >/dev/null 2>&1; }
+# The kernel removes a deleted namespace's veth pair asynchronously: the link may go between the
+# look and the delete. Gone is what counts.
+remove_link() {
+  if link_exists "$1" && ! ip link del "$1" 2>/dev/null && link_exists "$1"; then
+    die 1 "cannot delete interface $1"
+  fi
+}
 
 # The iptables rule that lets bridged traffic through a FORWARD chain which would drop it.
 iptables_rule=(FORWARD -i "$bridge" -o "$bridge" -m comment --comment "fcs-netns $bridge" -j ACCEPT)
@@ -115,9 +122,9 @@ teardown() {
     fi
     # Deleting a namespace deletes its end of the veth and so the pair, unless a process still
     # holds the namespace: then the root end is removed here.
-    if link_exists "$(host_veth "$i")"; then ip link del "$(host_veth "$i")"; fi
+    remove_link "$(host_veth "$i")"
   done
-  if link_exists "$bridge"; then ip link del "$bridge"; fi
+  remove_link "$bridge"
   if [[ $ipt == 1 ]] && command -v iptables >/dev/null; then
     while iptables -w -D "${iptables_rule[@]}" 2>/dev/null; do :; done
   fi
@@ -198,17 +205,20 @@ for ((i = 1; i <= hosts; i++)); do
   ip -n "$ns" route add 224.0.0.0/4 dev eth0
 done
 
-# Every namespace reaches every other one across the bridge (not through it to the root: that
-# would be the INPUT chain, not what the hosts need). One host: nothing to reach.
+# P1 pings every other namespace across the bridge: each round trip crosses the bridge both ways
+# between two of its ports, the path every pair of hosts takes (N - 1 pings, not N^2). Not the
+# bridge's own address: that is the root namespace's INPUT chain, not what the hosts need. A miss
+# is tried again with three more: right after making a few hundred links, the kernel can be slow.
+reaches() {
+  ip netns exec "${prefix}1" ping -q -n -c 1 -W 2 "$1" >/dev/null 2>&1 ||
+    ip netns exec "${prefix}1" ping -q -n -c 3 -i 0.5 -W 3 "$1" >/dev/null 2>&1
+}
 if command -v ping >/dev/null; then
-  for ((i = 1; i <= hosts; i++)); do
-    for ((j = 1; j <= hosts; j++)); do
-      [[ $i -ne $j ]] || continue
-      if ! ip netns exec "$prefix$i" ping -q -n -c 1 -W 2 "$subnet.$j" >/dev/null 2>&1; then
-        say "$prefix$i cannot reach $prefix$j ($subnet.$j) across $bridge: something in the root namespace drops bridged traffic (br_netfilter: see 'nft list ruleset' or 'iptables -S FORWARD'; accept iifname $bridge oifname $bridge)"
-        false
-      fi
-    done
+  for ((j = 2; j <= hosts; j++)); do
+    if ! reaches "$subnet.$j"; then
+      say "${prefix}1 and $prefix$j ($subnet.$j) cannot reach each other across $bridge: something in the root namespace drops bridged traffic (br_netfilter: see 'nft list ruleset' or 'iptables -S FORWARD'; accept iifname $bridge oifname $bridge)"
+      false
+    fi
   done
 else
   say "ping not found (iputils-ping): connectivity between the namespaces not checked"
