@@ -20,6 +20,8 @@ packages=(
   chromium fonts-dejavu-core                 # tests/bridge: the dashboard page in a real (headless) browser
   openssl libssl-dev                         # deploy/security/make-keystore.sh; libcrypto for the enclave checks
   tcpdump                                    # tests/security: what SIGN and ENCRYPT leave on the wire
+  iproute2 nftables iputils-ping             # deploy/netns.sh, deploy/netfault.sh, tests/network (docs/DEPLOY.md)
+  systemd                                    # systemd-analyze verify of deploy/systemd (tests/network)
 )
 
 SUDO=""
