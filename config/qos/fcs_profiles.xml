@@ -76,6 +76,15 @@
           <kind>SYNCHRONOUS</kind>
         </publishMode>
       </qos>
+      <!-- A lost sample (a lossy link) is repaired after the next heartbeat: every 50 ms, so that
+           lockstep rides out packet loss well inside lockstep_step_timeout_ms (the default, 3 s,
+           made a 10 % loss link stall the chain). -->
+      <times>
+        <heartbeatPeriod>
+          <sec>0</sec>
+          <nanosec>50000000</nanosec>
+        </heartbeatPeriod>
+      </times>
     </data_writer>
     <data_reader profile_name="fcs_loop_reader_lockstep">
       <topic>
@@ -190,6 +199,15 @@
           <kind>SYNCHRONOUS</kind>
         </publishMode>
       </qos>
+      <!-- A lost sample (a lossy link) is repaired after the next heartbeat: every 50 ms, so that
+           lockstep rides out packet loss well inside lockstep_step_timeout_ms (the default, 3 s,
+           made a 10 % loss link stall the chain). -->
+      <times>
+        <heartbeatPeriod>
+          <sec>0</sec>
+          <nanosec>50000000</nanosec>
+        </heartbeatPeriod>
+      </times>
     </data_writer>
     <data_reader profile_name="fcs_command_reader_lockstep">
       <topic>
