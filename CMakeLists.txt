@@ -73,8 +73,9 @@ endif()
 
 # Install (docs/DEPLOY.md): `cmake --install build --prefix /opt/fcs` puts the services and tools in
 # bin/, the config tree in share/fcs/config, the dashboard page in share/fcs/web/dashboard, the
-# systemd units, example environment and realtime drop-in in share/fcs/systemd, their wrapper in
-# libexec/fcs, DEPLOY.md in share/doc/fcs. Components: runtime, config, systemd, doc.
+# systemd units, example environment and realtime drop-in in share/fcs/systemd, their wrapper and
+# the discovery server's (deploy/discovery-server.sh) in libexec/fcs, DEPLOY.md in share/doc/fcs.
+# Components: runtime, config, systemd, doc.
 set(FCS_INSTALL_PROGRAMS
   fcs-plant fcs-guidance fcs-controller fcs-allocator fcs-actuator-bank
   fcs-sim fcs-config fcs-campaign fcs-fault fcs-monitor fcs-record fcs-replay fcs-export fcs-bridge)
@@ -86,7 +87,7 @@ endforeach()
 install(DIRECTORY config/ DESTINATION share/fcs/config COMPONENT config)
 install(DIRECTORY web/dashboard/ DESTINATION share/fcs/web/dashboard COMPONENT config)
 install(FILES docs/DEPLOY.md DESTINATION share/doc/fcs COMPONENT doc)
-install(PROGRAMS deploy/systemd/fcs-service-exec DESTINATION libexec/fcs COMPONENT systemd)
+install(PROGRAMS deploy/systemd/fcs-service-exec deploy/discovery-server.sh DESTINATION libexec/fcs COMPONENT systemd)
 install(FILES deploy/systemd/realtime.conf DESTINATION share/fcs/systemd COMPONENT systemd)
 # The units and the example environment name /opt/fcs; they are installed with the prefix of this
 # install (known only at install time: `cmake --install --prefix` may change it) written in.

@@ -1,15 +1,17 @@
 #!/usr/bin/env bash
 # deploy/systemd through `cmake --install` into a temporary prefix (docs/DEPLOY.md):
-#  - the layout: bin/ services and tools, libexec/fcs/fcs-service-exec, share/fcs/{config,web,systemd},
-#    share/doc/fcs/DEPLOY.md; the units and fcs.env name this prefix, not /opt/fcs;
+#  - the layout: bin/ services and tools, libexec/fcs/{fcs-service-exec,discovery-server.sh},
+#    share/fcs/{config,web,systemd}, share/doc/fcs/DEPLOY.md; the units and fcs.env name this prefix,
+#    not /opt/fcs;
 #  - systemd-analyze verify passes with no message on fcs@.service (with realtime.conf as a
 #    drop-in), fcs-discovery-server.service and fcs.target, and fails on a unit whose ExecStart is
 #    missing (the check is real);
 #  - fcs-service-exec --print: each instance's binary and options from the example fcs.env;
 #  - the five services started by fcs-service-exec from the installed tree (lockstep, a 2 s copy of
 #    paper-deadzone) give fcs-sim's trace.csv and metrics.json byte for byte;
-#  - fcs-service-exec discovery-server in a namespace listens at its entry of FCS_DISCOVERY_SERVER
-#    and stops cleanly (exit 0) on SIGINT, the unit's KillSignal.
+#  - fcs-service-exec discovery-server (through the installed discovery-server.sh) in a namespace
+#    listens at its entry of FCS_DISCOVERY_SERVER and stops cleanly (exit 0) on SIGINT, the unit's
+#    KillSignal.
 # Environment: FCS_BUILD_DIR (the configured and built tree), CMAKE_COMMAND, DDS domain id in $1.
 # shellcheck source=tests/network/lib.sh
 source "$(dirname "$0")/lib.sh"
@@ -26,6 +28,7 @@ for f in fcs-plant fcs-guidance fcs-controller fcs-allocator fcs-actuator-bank f
   [[ -x $root/bin/$f ]] || fail "bin/$f not installed"
 done
 [[ -x $root/libexec/fcs/fcs-service-exec ]] || fail "libexec/fcs/fcs-service-exec not installed (or not executable)"
+[[ -x $root/libexec/fcs/discovery-server.sh ]] || fail "libexec/fcs/discovery-server.sh not installed (or not executable)"
 for f in share/fcs/config/services.yaml share/fcs/config/qos/fcs_profiles.xml share/fcs/config/scenarios/paper-deadzone.yaml \
   share/fcs/web/dashboard/index.html share/doc/fcs/DEPLOY.md \
   share/fcs/systemd/fcs@.service share/fcs/systemd/fcs-discovery-server.service share/fcs/systemd/fcs.target \
@@ -77,7 +80,7 @@ for name in "${!expected[@]}"; do
 done
 got=$(with_env env FCS_DISCOVERY_SERVER=192.0.2.10:11811,192.0.2.20:11812 FCS_DISCOVERY_SERVER_ID=1 "$wrapper" --print discovery-server) ||
   fail "fcs-service-exec --print discovery-server failed"
-[[ $got == "$(command -v fast-discovery-server) -i 1 -l 192.0.2.20 -p 11812" ]] || fail "discovery-server: '$got'"
+[[ $got == "$root/libexec/fcs/discovery-server.sh 192.0.2.20 11812 1" ]] || fail "discovery-server: '$got'"
 expect_failure 2 "unknown NAME 'pilot'" with_env "$wrapper" pilot
 expect_failure 2 "FCS_SCENARIO is not set" env -i PATH=/usr/bin:/bin "$wrapper" plant
 expect_failure 2 "FCS_DISCOVERY_SERVER_ID 2, but FCS_DISCOVERY_SERVER '192.0.2.10:11811' has 1 entries" \
@@ -118,7 +121,7 @@ netns_up "$prefix" 1 --subnet "$subnet" >"$work/up.out" 2>"$work/up.err" || fail
 # A background job of a non-interactive shell starts with SIGINT ignored; systemd starts its
 # services with every signal at its default, as this does.
 ip netns exec "${prefix}1" env -i PATH=/usr/bin:/bin FCS_DISCOVERY_SERVER="192.0.2.99:11811,$subnet.1:11888" \
-  FCS_DISCOVERY_SERVER_ID=1 python3 -c '
+  FCS_DISCOVERY_SERVER_ID=1 FCS_RUNTIME_DIR="$work" python3 -c '
 import os, signal, sys
 signal.signal(signal.SIGINT, signal.SIG_DFL)
 os.execv(sys.argv[1], sys.argv[1:])
