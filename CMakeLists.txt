@@ -74,7 +74,7 @@ endif()
 # Install (docs/DEPLOY.md): `cmake --install build --prefix /opt/fcs` puts the services and tools in
 # bin/, the config tree in share/fcs/config, the dashboard page in share/fcs/web/dashboard, the
 # systemd units, example environment and realtime drop-in in share/fcs/systemd, their wrapper and
-# the discovery server's (deploy/discovery-server.sh) in libexec/fcs, DEPLOY.md in share/doc/fcs.
+# the discovery server's (deploy/discovery-server.sh) in libexec/fcs, DEPLOY.md and SECURITY.md in share/doc/fcs.
 # Components: runtime, config, systemd, doc.
 set(FCS_INSTALL_PROGRAMS
   fcs-plant fcs-guidance fcs-controller fcs-allocator fcs-actuator-bank
@@ -86,7 +86,7 @@ foreach(program IN LISTS FCS_INSTALL_PROGRAMS)
 endforeach()
 install(DIRECTORY config/ DESTINATION share/fcs/config COMPONENT config)
 install(DIRECTORY web/dashboard/ DESTINATION share/fcs/web/dashboard COMPONENT config)
-install(FILES docs/DEPLOY.md DESTINATION share/doc/fcs COMPONENT doc)
+install(FILES docs/DEPLOY.md docs/SECURITY.md DESTINATION share/doc/fcs COMPONENT doc)
 install(PROGRAMS deploy/systemd/fcs-service-exec deploy/discovery-server.sh DESTINATION libexec/fcs COMPONENT systemd)
 install(FILES deploy/systemd/realtime.conf DESTINATION share/fcs/systemd COMPONENT systemd)
 # The units and the example environment name /opt/fcs; they are installed with the prefix of this

@@ -17,7 +17,7 @@
 # --hosts FILE spreads the run over the hosts of an inventory (docs/DEPLOY.md, `fcs-config hosts`):
 # each service runs through its host's command prefix (`ip netns exec NS`, `ssh HOST`) with
 # --interface set to the host's address and either --peers (every host's address) or
-# --discovery-server (the inventory's server, which the launcher starts with fast-discovery-server
+# --discovery-server (the inventory's server, which the launcher starts with deploy/discovery-server.sh
 # and stops with SIGINT). fcs-record runs on the inventory's recorder host. Logs still come to DIR.
 # --secure KEYSTORE runs the loop with DDS-Security (docs/SECURITY.md): every service, and fcs-record
 # with --record, takes --keystore KEYSTORE and acts as its own enclave (fcs-record as recorder).
@@ -50,6 +50,8 @@ die() {
   local code=$1
   shift
   say "$*"
+  # A discovery server already started goes with us (stop_server is defined once it can be needed).
+  if declare -F stop_server >/dev/null; then stop_server; fi
   exit "$code"
 }
 

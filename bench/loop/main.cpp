@@ -9,7 +9,9 @@
 //   3. the lockstep paper scenario (20 s sim) over DDS: steps per second against the bound of a
 //      ping-pong with the lockstep loop profiles (flat out);
 //   4. the in-process fcs-sim on the same scenario (real-time factor);
-//   5. (2b) the realtime loop again, recorded by fcs-record: recorder_latency_ratio = its p50 / 2.'s.
+//   5. (2b) the realtime loop again, recorded by fcs-record: recorder_latency_ratio = its p50 / 2.'s;
+//   6. --secure: 2. and 3. under DDS-Security with SIGN and with ENCRYPT governance;
+//   7. --netns: 2. over three network namespaces, against a ping-pong across the same veth link.
 // --json prints one JSON object with every figure, latency_ratio, lockstep_ratio and the targets.
 // Not a test: a benchmark; missed targets are reported, the exit status is 0 whenever it measured.
 #include "../pingpong/pingpong.hpp"
@@ -255,7 +257,8 @@ struct Target {
 };
 
 struct Options {
-  bool json = false, skip_lockstep = false, skip_recorder = false, skip_transports = false;
+  bool json = false, skip_lockstep = false, skip_recorder = false, skip_transports = false, secure = false;
+  bool netns = false;
   double seconds = 10.0;
   int domain = 60;
   std::size_t count = 5000;
@@ -272,6 +275,12 @@ void add_options(CLI::App& app, Options& o) {
   app.add_option("--keep", o.keep, "keep the run directories (logs, traces, RTT dump) in this directory");
   app.add_flag("--skip-lockstep", o.skip_lockstep, "leave out the lockstep and fcs-sim runs");
   app.add_flag("--skip-recorder", o.skip_recorder, "leave out the realtime run recorded by fcs-record");
+  app.add_flag("--secure", o.secure,
+               "also the realtime and lockstep loops under DDS-Security, with SIGN and ENCRYPT governance "
+               "(keystores made by deploy/security/make-keystore.sh), beside the plain runs");
+  app.add_flag("--netns", o.netns,
+               "also the realtime loop over three network namespaces (deploy/netns.sh; needs root), against a "
+               "ping-pong across the same veth link");
   app.add_flag("--skip-transports", o.skip_transports,
                "leave out the ping-pong over shared memory and data sharing (the transports the loop does not use)");
 }
@@ -339,6 +348,8 @@ class Bench {
     rtt_for_bound_us_ = pp_ls_.flat_out.p50_us;
     ls_bound_sps_ = 1e6 / (2.5 * rtt_for_bound_us_);
     if (!o_.skip_lockstep) lockstep_and_sim();
+    if (o_.secure && !secured()) return 1;
+    if (o_.netns && !over_namespaces()) return 1;
     lockstep_ratio_ = ls_sps_ / ls_bound_sps_;
     sim_rt_factor_ = 20.0 / sim_wall_;
     collect_targets();
@@ -476,6 +487,100 @@ class Bench {
     sim_wall_ = std::chrono::duration<double>(Clock::now() - t0).count();
   }
 
+  // 5. DDS-Security: the same realtime and lockstep loops with a keystore of each protection kind.
+  // latency_ratio is against the plain floor (the ping-pong itself runs unsecured).
+  struct SecureFigures {
+    std::string protection;
+    int rt_status = -1, ls_status = -1;
+    double p50 = NAN, p99 = NAN, latency_ratio = NAN, ls_run_wall = NAN;
+  };
+  bool secured() {
+    int domain = o_.domain + 4;
+    for (const char* protection : {"SIGN", "ENCRYPT"}) {
+      SecureFigures f;
+      f.protection = protection;
+      const fs::path keystore = tmp_ / (std::string("keystore-") + protection);
+      note((std::string("keystore with ") + protection + " protection").c_str());
+      const pid_t k = spawn({(src_ / "deploy" / "security" / "make-keystore.sh").string(), "--protection", protection,
+                             "--fcs-config", (bin_ / "fcs-config").string(), keystore.string()},
+                            tmp_ / (std::string("keystore-") + protection + ".log"));
+      if (k <= 0 || wait_exit(k) != 0) {
+        std::fprintf(stderr, "fcs-bench-loop: make-keystore.sh --protection %s failed (see %s)\n", protection,
+                     (tmp_ / (std::string("keystore-") + protection + ".log")).c_str());
+        return false;
+      }
+      note((std::string("realtime loop, ") + protection).c_str());
+      const auto rt = run_launch_retry(src_, rt_scn_, "realtime", domain++,
+                                       tmp_ / (std::string("realtime-") + protection), {"--secure", keystore.string()});
+      f.rt_status = rt.exit_status;
+      f.p50 = json_number(rt.metrics, "p50");
+      f.p99 = json_number(rt.metrics, "p99");
+      f.latency_ratio = f.p50 / (2.0 * floor_paced_p50_us_);
+      if (!o_.skip_lockstep) {
+        note((std::string("lockstep paper scenario, ") + protection).c_str());
+        const auto ls_scn = make_config_copy(cfg_, src_, 20.0, "paper-deadzone-20s");
+        const auto ls =
+            run_launch_retry(src_, ls_scn, "lockstep", domain++, tmp_ / (std::string("lockstep-") + protection),
+                             {"--secure", keystore.string()});
+        f.ls_status = ls.exit_status;
+        double steps = NAN;
+        parse_summary(ls.launch_log, steps, f.ls_run_wall);
+      }
+      secure_.push_back(f);
+    }
+    return true;
+  }
+
+  // 7. The realtime loop over three namespaces on a bridge (deploy/launch.sh --hosts), against the
+  // paced ping-pong from the bridge's address to host 2 over its veth, before and after the loop.
+  bool over_namespaces() {
+    const std::string prefix = "fbn" + std::to_string(getpid() % 100000);
+    const std::string subnet = "10.233." + std::to_string(getpid() % 250);
+    const fs::path netns = src_ / "deploy" / "netns.sh";
+    note("three network namespaces");
+    const pid_t up = spawn({netns.string(), "up", "3", "--prefix", prefix, "--subnet", subnet}, tmp_ / "netns-up.log");
+    if (up <= 0 || wait_exit(up) != 0) {
+      std::fprintf(stderr, "fcs-bench-loop: deploy/netns.sh up failed: %s\n", read_file(tmp_ / "netns-up.log").c_str());
+      return false;
+    }
+    const fs::path inventory = tmp_ / "hosts.yaml";
+    {
+      std::ofstream f(inventory);
+      const char* placement[] = {"[plant, guidance]", "[controller, allocator]", "[actuator_bank]"};
+      f << "hosts:\n";
+      for (int i = 1; i <= 3; ++i) {
+        f << "  - {name: h" << i << ", address: " << subnet << "." << i << ", prefix: ip netns exec " << prefix << i
+          << ", services: " << placement[i - 1] << "}\n";
+      }
+    }
+    fcs::bench::PingPongOptions veth = po_;
+    veth.dump_file.clear();
+    veth.domain = o_.domain + 8;
+    veth.ping_interface = subnet + ".254";
+    veth.echo_interface = subnet + ".2";
+    veth.echo_prefix = "ip netns exec " + prefix + "2";
+    note("ping-pong across a veth link");
+    const auto before = fcs::bench::run_pingpong(veth);
+    note("realtime loop over three namespaces");
+    const auto rt = run_launch_retry(src_, rt_scn_, "realtime", o_.domain + 9, tmp_ / "realtime-netns",
+                                     {"--hosts", inventory.string()});
+    note("ping-pong across the veth link again");
+    const auto after = fcs::bench::run_pingpong(veth);
+    const pid_t down = spawn({netns.string(), "down", "--prefix", prefix}, tmp_ / "netns-down.log");
+    if (down > 0) wait_exit(down);
+    if (!before.error.empty() || !after.error.empty()) {
+      std::fprintf(stderr, "fcs-bench-loop: ping-pong across the veth link: %s\n",
+                   (before.error.empty() ? after.error : before.error).c_str());
+      return false;
+    }
+    netns_.rt_status = rt.exit_status;
+    netns_.p50 = json_number(rt.metrics, "p50");
+    netns_.p99 = json_number(rt.metrics, "p99");
+    netns_.floor_p50 = 0.5 * (before.paced.p50_us + after.paced.p50_us);
+    netns_.latency_ratio = netns_.p50 / (2.0 * netns_.floor_p50);
+    return true;
+  }
+
   void collect_targets() {
     targets_.push_back({"loop_p50_vs_floor", "latency_ratio <= 1.25", latency_ratio_, 1.25, latency_ratio_ <= 1.25});
     targets_.push_back({"loop_p99_us", "loop p99 < 1000 us at 1 kHz", m_.lat_p99, 1000, m_.lat_p99 < 1000});
@@ -517,6 +622,11 @@ class Bench {
   fcs::bench::PingPongResult pp_after_;
   double floor_paced_p50_us_ = NAN, latency_ratio_ = NAN, loop_cpu_us_per_step_ = NAN;
   double rec_p50_ = NAN, rec_p99_ = NAN, recorder_latency_ratio_ = NAN;
+  std::vector<SecureFigures> secure_;
+  struct {
+    int rt_status = -1;
+    double p50 = NAN, p99 = NAN, floor_p50 = NAN, latency_ratio = NAN;
+  } netns_;
   int rec_status_ = -1, rec_attempts_ = 0;
   fcs::bench::PingPongResult pp_ls_;
   double rtt_for_bound_us_ = NAN, ls_bound_sps_ = NAN;
@@ -609,6 +719,26 @@ void Bench::print_json_rest() const {
   std::printf(
       "  \"recorder_latency_ratio\": %s,\n  \"recorder_latency_ratio_rule\": \"loop p50 with fcs-record / without\",\n",
       num(recorder_latency_ratio_).c_str());
+  if (o_.secure) {
+    std::printf(
+        "  \"security\": {\"plain\": {\"realtime_p50_us\": %s, \"latency_ratio\": %s, \"lockstep_run_wall_s\": %s}",
+        num(m_.lat_p50).c_str(), num(latency_ratio_).c_str(), num(ls_run_wall_).c_str());
+    for (const auto& f : secure_) {
+      std::printf(
+          ", \"%s\": {\"realtime_exit_status\": %d, \"realtime_p50_us\": %s, \"realtime_p99_us\": %s, "
+          "\"latency_ratio\": %s, \"lockstep_exit_status\": %d, \"lockstep_run_wall_s\": %s}",
+          f.protection.c_str(), f.rt_status, num(f.p50).c_str(), num(f.p99).c_str(), num(f.latency_ratio).c_str(),
+          f.ls_status, num(f.ls_run_wall).c_str());
+    }
+    std::printf("},\n");
+  }
+  if (o_.netns) {
+    std::printf(
+        "  \"netns\": {\"hosts\": 3, \"realtime_exit_status\": %d, \"realtime_p50_us\": %s, \"realtime_p99_us\": %s, "
+        "\"veth_pingpong_paced_p50_us\": %s, \"latency_ratio\": %s, \"loopback_latency_ratio\": %s},\n",
+        netns_.rt_status, num(netns_.p50).c_str(), num(netns_.p99).c_str(), num(netns_.floor_p50).c_str(),
+        num(netns_.latency_ratio).c_str(), num(latency_ratio_).c_str());
+  }
   std::printf("  \"targets\": {");
   bool first = true;
   for (const auto& t : targets_) {
@@ -686,6 +816,22 @@ void Bench::print_text_runs() const {
         rtt_for_bound_us_, ls_bound_sps_, lockstep_ratio_);
     std::printf("in-process fcs-sim, 20 s sim: %.3f s wall = %.0fx real time (exit %d)\n\n", sim_wall_, sim_rt_factor_,
                 sim_status_);
+  }
+  if (o_.secure) {
+    std::printf("DDS-Security (latency_ratio against the plain floor):\n  %-8s %14s %14s %14s %20s\n", "", "rt p50 us",
+                "rt p99 us", "latency_ratio", "lockstep run wall s");
+    std::printf("  %-8s %14.1f %14.1f %14.2f %20.2f\n", "plain", m_.lat_p50, m_.lat_p99, latency_ratio_, ls_run_wall_);
+    for (const auto& f : secure_) {
+      std::printf("  %-8s %14.1f %14.1f %14.2f %20.2f   (exit %d / %d)\n", f.protection.c_str(), f.p50, f.p99,
+                  f.latency_ratio, f.ls_run_wall, f.rt_status, f.ls_status);
+    }
+    std::printf("\n");
+  }
+  if (o_.netns) {
+    std::printf(
+        "realtime loop over three namespaces (exit %d): latency p50 %.1f us, p99 %.1f us; ping-pong across the veth "
+        "link paced p50 %.1f us; latency_ratio %.2f (loopback %.2f)\n\n",
+        netns_.rt_status, netns_.p50, netns_.p99, netns_.floor_p50, netns_.latency_ratio, latency_ratio_);
   }
 }
 

@@ -48,6 +48,9 @@ int main(int argc, char** argv) {
                  "SCHED_FIFO priority of both sides' threads, as realtime services run (0: normal scheduler)")
       ->check(CLI::Range(0, 99))
       ->capture_default_str();
+  app.add_option("--ping-interface", o.ping_interface, "across hosts: the ping side's IPv4 address");
+  app.add_option("--echo-interface", o.echo_interface, "across hosts: the echo side's IPv4 address");
+  app.add_option("--echo-prefix", o.echo_prefix, "start the echo side through this, e.g. 'ip netns exec fcs2'");
   app.add_option("--transport", o.transport, "udp (the loop's), shm or datasharing")
       ->check(CLI::IsMember(fcs::bench::transports()))
       ->capture_default_str();

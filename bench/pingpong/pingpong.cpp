@@ -3,6 +3,7 @@
 #include "fcs/idl/fcsPubSubTypes.h"
 #include "fcs/idl/type_support.hpp"
 #include "fcs/metrics.hpp"
+#include "fcs/service/participant.hpp"
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -29,6 +30,7 @@
 #include <fstream>
 #include <memory>
 #include <mutex>
+#include <sstream>
 #include <sched.h>
 #include <spawn.h>
 #include <stdexcept>
@@ -73,10 +75,14 @@ class Peer : private dds::DataReaderListener {
       : cb_(cb), ctx_(ctx) {
     auto* f = dds::DomainParticipantFactory::get_instance();
     if (f->load_XML_profiles_file(o.qos_file) != RC::RETCODE_OK) throw std::runtime_error("cannot load " + o.qos_file);
-    dds::DomainParticipantQos pq;
-    if (f->get_participant_qos_from_profile("fcs_participant", pq) != RC::RETCODE_OK)
-      throw std::runtime_error("no fcs_participant profile");
-    pq.name(name);
+    // The services' participant: the fcs_participant profile, bound to o.interface across hosts.
+    fcs::service::ParticipantOptions po = fcs::service::participant_options(name, o.domain, fcs::service::Role::kTool);
+    if (!o.interface.empty()) {
+      po.network.interface = o.interface;
+      po.network.peers = {o.ping_interface, o.echo_interface};
+      fcs::service::check_participant_options(po);
+    }
+    dds::DomainParticipantQos pq = fcs::service::participant_qos(po);
     if (o.transport != "udp") {
       // In front of the profile's UDP transport: Fast DDS then reaches a peer on this host through
       // shared memory, and keeps UDP for the rest.
@@ -251,7 +257,9 @@ int run_echo(const PingPongOptions& o) {
   try {
     const FifoScope fifo(o.fifo_priority);
     EchoState st;
-    Peer<msg::SurfaceState, msg::AircraftState> peer(o, "bench_echo", kPongTopic, kPingTopic, echo_cb, &st);
+    PingPongOptions mine = o;
+    mine.interface = o.echo_interface;
+    Peer<msg::SurfaceState, msg::AircraftState> peer(mine, "bench_echo", kPongTopic, kPingTopic, echo_cb, &st);
     st.peer = &peer;
     while (!g_stop) std::this_thread::sleep_for(std::chrono::milliseconds(20));
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
@@ -281,13 +289,23 @@ PingPongResult run_pingpong(const PingPongOptions& o) {
                                    o.transport,
                                    "--fifo-priority",
                                    std::to_string(o.fifo_priority)};
+  if (!o.echo_interface.empty()) {
+    args.insert(args.end(), {"--ping-interface", o.ping_interface, "--echo-interface", o.echo_interface});
+  }
+  // Through the prefix's words ("ip netns exec NS"): posix_spawnp finds the prefix's program on PATH.
+  std::vector<std::string> prefix;
+  {
+    std::istringstream words(o.echo_prefix);
+    for (std::string w; words >> w;) prefix.push_back(w);
+  }
+  args.insert(args.begin(), prefix.begin(), prefix.end());
   const double cpu_self0 = cpu_us(RUSAGE_SELF), cpu_children0 = cpu_us(RUSAGE_CHILDREN);
   std::size_t round_trips = 0;
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
   pid_t echo = -1;
-  if (posix_spawn(&echo, o.self_exe.c_str(), nullptr, nullptr, argv.data(), environ) != 0) {
+  if (posix_spawnp(&echo, args.front().c_str(), nullptr, nullptr, argv.data(), environ) != 0) {
     res.error = "cannot start the echo side " + o.self_exe;
     return res;
   }
@@ -302,7 +320,9 @@ PingPongResult run_pingpong(const PingPongOptions& o) {
   try {
     const FifoScope fifo(o.fifo_priority);
     PingState st;
-    Peer<msg::AircraftState, msg::SurfaceState> peer(o, "bench_ping", kPingTopic, kPongTopic, ping_cb, &st);
+    PingPongOptions mine = o;
+    mine.interface = o.ping_interface;
+    Peer<msg::AircraftState, msg::SurfaceState> peer(mine, "bench_ping", kPingTopic, kPongTopic, ping_cb, &st);
     const auto t_match = Clock::now();
     while (!peer.matched()) {
       if (Clock::now() - t_match > std::chrono::seconds(20))

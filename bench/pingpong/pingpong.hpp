@@ -34,6 +34,12 @@ struct PingPongOptions {
   // services run them (config/services.yaml realtime_fifo_priority): the floor under the same
   // scheduling as the loop it is compared with.
   int fifo_priority = 0;
+  // Across hosts: each side bound to its own address (UDP, static unicast peers: both addresses), the
+  // echo side started through echo_prefix (e.g. "ip netns exec fcs2"). Empty: loopback, one host.
+  std::string ping_interface;
+  std::string echo_interface;
+  std::string echo_prefix;
+  std::string interface;  // this side's, set by run_pingpong / run_echo from the two above
 };
 
 // The transports --transport accepts, and a description of each for the reports.

@@ -1,5 +1,5 @@
 # netns-three.yaml's hosts, discovering through a Fast DDS discovery server on the simulator host
-# (server id 0; the launcher starts fast-discovery-server -i 0 -l 10.210.0.1 -p 11811).
+# (server id 0; the launcher starts it: deploy/discovery-server.sh 10.210.0.1 11811 0).
 hosts:
   - name: sim
     address: 10.210.0.1

@@ -1,6 +1,7 @@
 # Three hosts as network namespaces (deploy/netns.sh up 3): the simulator with guidance, the flight
 # computer with controller and allocator, and the actuator bank on its own host, next to the
-# actuators. Discovery by static unicast peers (every host's address). deploy/launch.sh --hosts
+# actuators. Discovery by static unicast peers (every host's address).
+# Run with: deploy/launch.sh --scenario FILE --hosts config/hosts/netns-three.yaml
 hosts:
   - name: sim
     address: 10.210.0.1

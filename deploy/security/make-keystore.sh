@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # make-keystore.sh: a DDS-Security keystore for the FCS bus (Fast DDS builtin PKI-DH,
-# Access-Permissions, AES-GCM-GMAC), with openssl only. The layout (deploy/security/README.md):
+# Access-Permissions, AES-GCM-GMAC), with openssl only. The layout (docs/SECURITY.md):
 #
 #   DIR/public/identity_ca.cert.pem      the CA that signs the identities (one per enclave)
 #   DIR/public/permissions_ca.cert.pem   the CA that signs governance and permissions
@@ -147,8 +147,13 @@ sign() {
 # fault commands to the actuator bank. RTPS messages are signed in both variants (rejected before
 # any submessage is parsed when not from an authenticated peer) but not encrypted again: their
 # submessages and payloads already are under ENCRYPT. SIGN leaves the bus readable, for comparing
-# the cost of encryption.
+# the cost of encryption: the signed submessage covers the payload, so the payload itself is not
+# signed again (data_protection_kind NONE). Fast DDS 2.9.1 cannot do data_protection_kind SIGN in a
+# full loop: its crypto plugin then loses the writers ("Cannot find local writer" in
+# encode_writer_submessage) and no status sample ever arrives.
 metadata_kind=${protection}_WITH_ORIGIN_AUTHENTICATION
+data_kind=$protection
+[[ $protection == SIGN ]] && data_kind=NONE
 {
   cat <<EOF
 <?xml version="1.0" encoding="UTF-8"?>
@@ -177,7 +182,7 @@ EOF
           <enable_read_access_control>true</enable_read_access_control>
           <enable_write_access_control>true</enable_write_access_control>
           <metadata_protection_kind>$metadata_kind</metadata_protection_kind>
-          <data_protection_kind>$protection</data_protection_kind>
+          <data_protection_kind>$data_kind</data_protection_kind>
         </topic_rule>
 EOF
   done <<<"$topics"

@@ -2,8 +2,7 @@
 # Services started by hand in namespaces with only the documented options (docs/DEPLOY.md): each
 # gets FCS_INTERFACE (its host's address), FCS_PEERS (every host's) and FCS_RUN from the
 # environment, as a systemd unit's environment file sets them. They form a working loop: the
-# lockstep run equals fcs-sim byte for byte. A tool (fcs-fault list) on a fourth host joins with
-# its options too and finds the run by itself.
+# lockstep run equals fcs-sim byte for byte.
 # usage: test_by_hand.sh DOMAIN
 source "$(dirname "$0")/lib.sh"
 domain=$1

@@ -122,7 +122,10 @@ sign=$work/sign
 mkdir "$sign"  # an empty directory is no keystore yet: it is used
 "$make_keystore" --fcs-config "$fcs_config" --protection SIGN "$sign" >/dev/null 2>&1 || fail "make-keystore --protection SIGN (into an empty directory) failed"
 grep -q '<discovery_protection_kind>SIGN<' "$sign/enclaves/governance.xml" || fail "SIGN: discovery not SIGN"
-[[ $(grep -c '<data_protection_kind>SIGN<' "$sign/enclaves/governance.xml") -eq $n_topics ]] || fail "SIGN: data not SIGN"
+[[ $(grep -c '<data_protection_kind>NONE<' "$sign/enclaves/governance.xml") -eq $n_topics ]] ||
+  fail "SIGN: payloads not left to the signed submessage (data_protection_kind NONE)"
+[[ $(grep -c '<metadata_protection_kind>SIGN_WITH_ORIGIN_AUTHENTICATION<' "$sign/enclaves/governance.xml") -eq $n_topics ]] ||
+  fail "SIGN: submessages not signed with origin authentication"
 if grep -q ENCRYPT "$sign/enclaves/governance.xml"; then fail "SIGN: the governance still encrypts something"; fi
 
 # ------------------------------------------------------------------ refusals

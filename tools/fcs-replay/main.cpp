@@ -351,6 +351,7 @@ StandIns make_stand_ins(const fcs::recording::ReplayPlan& plan, const fcs::servi
   for (const auto& stand_in : plan.stand_ins) {
     fcs::service::ParticipantOptions options = base;
     options.name = stand_in.participant;
+    fcs::service::check_participant_options(options);  // its enclave, with a keystore
     auto p = std::make_unique<Participant>(options, mode, &shared.comparison, &shared.mutex, &shared.changed);
     for (const TopicInfo* t : stand_in.writes) p->add_writer(*t);
     for (const TopicInfo* t : stand_in.reads) p->add_reader(*t, collected.insert(t).second);

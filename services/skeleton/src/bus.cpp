@@ -9,6 +9,7 @@
 #include <fastcdr/Cdr.h>
 #include <fastcdr/FastBuffer.h>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastrtps/config.h>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 
 #include <fmt/format.h>
@@ -199,7 +200,17 @@ void Bus::on_participant_discovery(dds::DomainParticipant*, eprosima::fastrtps::
     std::lock_guard<std::mutex> lock(participants_mutex_);
     const auto& prefix = info.info.m_guid.guidPrefix;
     if (info.status == Status::DISCOVERED_PARTICIPANT || info.status == Status::CHANGED_QOS_PARTICIPANT) {
-      participants_[prefix] = remote_identity(info.info);
+      RemoteIdentity who = remote_identity(info.info);
+#if HAVE_SECURITY
+      // Secure: what a participant without an identity token (plain DDS, never authenticated)
+      // announces is not believed -- it could otherwise pose as an older run and stop ours.
+      if (options_.secure() && info.info.identity_token_.class_id().empty()) {
+        RemoteIdentity unproven;
+        unproven.name = who.name;
+        who = unproven;
+      }
+#endif
+      participants_[prefix] = who;
     } else {
       participants_.erase(prefix);
     }

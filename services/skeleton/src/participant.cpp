@@ -219,6 +219,7 @@ void check_participant_options(const ParticipantOptions& o) {
         "--keystore needs a run identity (--run ID, FCS_RUN): the permissions grant the fcs.run.* "
         "partitions only");
   }
+  if (o.enclave().empty()) return;  // checked per participant once named (fcs-replay's stand-ins)
   try {
     check_enclave(SecurityOptions{o.keystore, o.enclave()});
   } catch (const SecurityError& e) {

@@ -1,5 +1,5 @@
 // DDS-Security for an FCS participant: the enclave of a keystore made by
-// deploy/security/make-keystore.sh (deploy/security/README.md), checked before any DDS entity
+// deploy/security/make-keystore.sh (docs/SECURITY.md), checked before any DDS entity
 // exists, and the participant properties of Fast DDS's builtin plugins (PKI-DH authentication,
 // Access-Permissions, AES-GCM-GMAC) that point at it.
 #pragma once
