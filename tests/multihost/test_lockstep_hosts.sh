@@ -4,6 +4,8 @@
 # lockstep and equal fcs-sim byte for byte. DISCOVERY: peers (static unicast peers) or server (a
 # Fast DDS discovery server on the first host). LOSS_PERCENT > 0: the flight computer's link drops
 # that share of packets in both directions (nftables); reliable QoS repairs it, so the run is still exact.
+# With the discovery server the run is also recorded (--record) by fcs-record on the first host, a
+# super client of the server.
 # usage: test_lockstep_hosts.sh peers|server SCENARIO_NAME DURATION_S|full DOMAIN [LOSS_PERCENT]
 source "$(dirname "$0")/lib.sh"
 discovery=$1 scenario_name=$2 duration=$3 domain=$4 loss=${5:-0}
@@ -24,15 +26,26 @@ if [[ $loss -gt 0 ]]; then
   awk -v l="${lost:-0}" 'BEGIN { exit !(l > 0) }' || fail "$loss% loss configured but ping lost ${lost:-nothing}"
 fi
 
+record=()
+[[ $discovery == server ]] && record=(--record "$work/run.mcap")
 start=$SECONDS
 "$launch" --scenario "$scenario" --mode lockstep --domain "$domain" --out "$work/dds" --hosts "$work/hosts.yaml" \
-  2>"$work/launch.err" || { cat "$work/launch.err" >&2; fail "launch.sh --hosts exited non-zero (logs in $work/dds)"; }
+  "${record[@]}" 2>"$work/launch.err" ||
+  { cat "$work/launch.err" >&2; fail "launch.sh --hosts exited non-zero (logs in $work/dds)"; }
 wall=$((SECONDS - start))
 assert_identical_runs "$work/sim" "$work/dds"
 # The services really were on their hosts' addresses, not on loopback.
 grep -q "plant on domain $domain" "$work/dds/plant.log" || fail "no plant start line"
-[[ $discovery != server ]] || grep -q "discovery server 0 at $(host_ip 1):$port" "$work/launch.err" ||
-  fail "the launcher did not start the discovery server: $(cat "$work/launch.err")"
+if [[ $discovery == server ]]; then
+  grep -q "discovery server 0 at $(host_ip 1):$port" "$work/launch.err" ||
+    fail "the launcher did not start the discovery server: $(cat "$work/launch.err")"
+  # Every step of the aircraft state is in the recording made across hosts.
+  "$FCS_BIN_DIR/fcs-export" "$work/run.mcap" --out "$work/export" >/dev/null 2>&1 ||
+    fail "fcs-export of the recording failed"
+  rows=$(($(wc -l <"$work/export/aircraft_state.csv") - 1))
+  steps=$(($(wc -l <"$work/sim/trace.csv") - 1))
+  [[ $rows -eq $steps ]] || fail "the recording holds $rows aircraft states, the run had $steps steps"
+fi
 if [[ $loss -gt 0 ]]; then
   note "$loss% loss on the flight computer's link (ping lost $lost%): run still exact, ${wall} s wall"
 else
