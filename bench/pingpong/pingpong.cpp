@@ -30,9 +30,9 @@
 #include <fstream>
 #include <memory>
 #include <mutex>
-#include <sstream>
 #include <sched.h>
 #include <spawn.h>
+#include <sstream>
 #include <stdexcept>
 #include <sys/resource.h>
 #include <sys/wait.h>

@@ -9,8 +9,8 @@
 #include <fastcdr/Cdr.h>
 #include <fastcdr/FastBuffer.h>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
-#include <fastrtps/config.h>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastrtps/config.h>
 
 #include <fmt/format.h>
 
