@@ -45,6 +45,22 @@ short_scenario() {
   echo "$out"
 }
 
+# launch_background OUT_DIR LAUNCH_ARGS...: deploy/launch.sh --out OUT_DIR in the background (stderr to
+# OUT_DIR.err), then up to 30 s for its plant to report all five services READY. Sets launch_pid.
+launch_background() {
+  local out=$1 _
+  shift
+  "$launch" --out "$out" "$@" 2>"$out.err" &
+  launch_pid=$!
+  background_pids+=("$launch_pid")
+  for _ in $(seq 1 300); do
+    grep -q "all five services READY" "$out/plant.log" 2>/dev/null && return 0
+    kill -0 "$launch_pid" 2>/dev/null || break
+    sleep 0.1
+  done
+  fail "the run in $out did not start: $(tail -n 3 "$out.err")"
+}
+
 # fcs-sim SCENARIO OUT_DIR
 run_sim() {
   "$FCS_BIN_DIR/fcs-sim" --scenario "$1" --out "$2" --quiet || fail "fcs-sim failed on $1"

@@ -11,15 +11,7 @@ make_hosts 3
 port=$((11811 + domain))
 write_inventory "$work/hosts.yaml" "$port"
 
-"$launch" --scenario "$scenario" --mode lockstep --domain "$domain" --out "$work/dds" --hosts "$work/hosts.yaml" \
-  2>"$work/launch.err" &
-launch_pid=$!
-background_pids+=("$launch_pid")
-for _ in $(seq 1 300); do
-  grep -q "all five services READY" "$work/dds/plant.log" 2>/dev/null && break
-  sleep 0.1
-done
-grep -q "all five services READY" "$work/dds/plant.log" || fail "the run did not start: $(tail -n 5 "$work/launch.err")"
+launch_background "$work/dds" --scenario "$scenario" --mode lockstep --domain "$domain" --hosts "$work/hosts.yaml"
 server_pid=$(cat "$work/dds/discovery_server.pid") || fail "no discovery_server.pid"
 kill -KILL "$server_pid" || fail "cannot kill the discovery server ($server_pid)"
 note "discovery server killed at step $(grep -c . "$work/dds/trace.csv" 2>/dev/null || echo '?')"
@@ -28,7 +20,7 @@ in_host 2 "$FCS_BIN_DIR/fcs-monitor" --once --json --domain "$domain" --interfac
   --discovery-server "$(host_ip 1):$port" >"$work/monitor.json" 2>"$work/monitor.err" ||
   fail "fcs-monitor exited $?: $(cat "$work/monitor.err")"
 kill -0 "$launch_pid" 2>/dev/null || note "(the run ended before the late monitor finished)"
-wait "$launch_pid" || { cat "$work/launch.err" >&2; fail "the run failed after the discovery server was killed"; }
+wait "$launch_pid" || { cat "$work/dds.err" >&2; fail "the run failed after the discovery server was killed"; }
 assert_identical_runs "$work/sim" "$work/dds"
 /usr/bin/python3 - "$work/monitor.json" <<'PY' || fail "the late monitor discovered services through a dead server"
 import json, sys

@@ -11,20 +11,12 @@ scenario=$(short_scenario paper-deadzone 6)
 make_hosts 3
 write_inventory "$work/hosts.yaml"
 
-"$launch" --scenario "$scenario" --mode realtime --domain "$domain" --out "$work/dds" --hosts "$work/hosts.yaml" \
-  2>"$work/launch.err" &
-launch_pid=$!
-background_pids+=("$launch_pid")
-for _ in $(seq 1 300); do
-  grep -q "all five services READY" "$work/dds/plant.log" 2>/dev/null && break
-  sleep 0.1
-done
-grep -q "all five services READY" "$work/dds/plant.log" || fail "the run did not start: $(tail -n 5 "$work/launch.err")"
+launch_background "$work/dds" --scenario "$scenario" --mode realtime --domain "$domain" --hosts "$work/hosts.yaml"
 sleep 2
 "$netfault" partition "$(host_ns 3)" || fail "deploy/netfault.sh partition failed"
 sleep "$cut_s"
 "$netfault" heal "$(host_ns 3)" || fail "deploy/netfault.sh heal failed"
-wait "$launch_pid" || { cat "$work/launch.err" >&2; fail "launch.sh exited non-zero after the partition (logs in $work/dds)"; }
+wait "$launch_pid" || { cat "$work/dds.err" >&2; fail "launch.sh exited non-zero after the partition (logs in $work/dds)"; }
 
 steps=$(($(wc -l <"$work/dds/trace.csv") - 1))
 [[ $steps -eq 6000 ]] || fail "trace.csv has $steps steps, expected 6000"

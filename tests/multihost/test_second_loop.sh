@@ -11,16 +11,9 @@ clean_shm_leftovers
 scenario=$(short_scenario paper-deadzone 8)
 run_sim "$scenario" "$work/sim"
 
-"$launch" --scenario "$scenario" --mode lockstep --domain "$domain" --out "$work/first" 2>"$work/first.err" &
-first_pid=$!
-background_pids+=("$first_pid")
-for _ in $(seq 1 300); do
-  grep -q "all five services READY" "$work/first/plant.log" 2>/dev/null && break
-  sleep 0.1
-done
-grep -q "all five services READY" "$work/first/plant.log" || fail "the first run did not start"
+launch_background "$work/first" --scenario "$scenario" --mode lockstep --domain "$domain"
 sleep 1.5
-kill -0 "$first_pid" 2>/dev/null || fail "the first run ended before the second launch (scenario too short)"
+kill -0 "$launch_pid" 2>/dev/null || fail "the first run ended before the second launch (scenario too short)"
 first_run=$(cat "$work/first/run_id")
 
 "$launch" --scenario "$scenario" --mode lockstep --domain "$domain" --out "$work/second" 2>"$work/second.err"
@@ -29,7 +22,7 @@ rc=$?
 grep -q "domain $domain already carries run $first_run" "$work/second.err" ||
   fail "the second launch did not name the running run: $(tail -n 3 "$work/second.err")"
 
-wait "$first_pid" || { cat "$work/first.err" >&2; fail "the first run failed"; }
+wait "$launch_pid" || { cat "$work/first.err" >&2; fail "the first run failed"; }
 assert_identical_runs "$work/sim" "$work/first"
 ignored=$(grep -ohE "participants of other runs ignored: [0-9]+" "$work/first/plant.log" | grep -oE '[0-9]+$')
 [[ ${ignored:-0} -ge 1 ]] || fail "the first run's plant reports no ignored participant of the second run"

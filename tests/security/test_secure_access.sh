@@ -14,15 +14,8 @@ source "$FCS_SOURCE_DIR/tests/integration/lib.sh"
 keystores=$1 domain=$2
 keystore=$keystores/keystore
 scenario=$(short_scenario paper-deadzone 20)
-"$launch" --scenario "$scenario" --mode realtime --domain "$domain" --out "$work/rt" --secure "$keystore" \
-  --run secure-access 2>"$work/launch.err" &
-launch_pid=$!
-background_pids+=("$launch_pid")
-for _ in $(seq 1 300); do
-  grep -q "all five services READY" "$work/rt/plant.log" 2>/dev/null && break
-  sleep 0.1
-done
-grep -q "all five services READY" "$work/rt/plant.log" || fail "the secure run did not start: $(tail -n 3 "$work/launch.err")"
+launch_background "$work/rt" --scenario "$scenario" --mode realtime --domain "$domain" --secure "$keystore" \
+  --run secure-access
 
 # snapshot NAME ARGS...: fcs-monitor --once --json into NAME.json; prints the services it saw alive.
 snapshot() {
@@ -62,7 +55,7 @@ grep -q "refused by access control" "$work/monitor-fault.out" ||
 grep -q "left_elevon: acknowledged" "$work/operator-fault.out" || fail "no acknowledgement: $(cat "$work/operator-fault.out")"
 
 kill -0 "$launch_pid" 2>/dev/null || fail "the run ended before the checks did (scenario too short for this machine)"
-wait "$launch_pid" || { cat "$work/launch.err" >&2; fail "the secure realtime run failed"; }
+wait "$launch_pid" || { cat "$work/rt.err" >&2; fail "the secure realtime run failed"; }
 # 4. Only the operator's command reached the bank.
 applied=$(grep -c "actuator_bank: fault command .* scheduled at" "$work/rt/actuator_bank.log")
 [[ $applied -eq 1 ]] || fail "the actuator bank applied $applied fault commands, expected 1 (the operator's)"
