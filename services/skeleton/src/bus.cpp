@@ -276,7 +276,7 @@ std::string find_run(ParticipantOptions options, std::string_view service, doubl
   }
   if (runs.size() > 1) {
     std::string list;
-    for (const auto& [run, hosts] : runs) list += (list.empty() ? "" : "; ") + run + " (" + hosts + ")";
+    for (const auto& [run, hosts] : runs) list += fmt::format("{}{} ({})", list.empty() ? "" : "; ", run, hosts);
     throw std::runtime_error("domain " + std::to_string(options.domain_id) + " carries several runs: " + list +
                              "; pick one with --run");
   }
