@@ -407,5 +407,87 @@
         </liveliness>
       </qos>
     </data_reader>
+
+    <!-- fcs-record: every sample kept until taken (keep-all; room for 60 s at 1 kHz per loop topic,
+         1000 samples per surface or service on the keyed topics), no deadline and automatic
+         liveliness, which every FCS writer's offer satisfies in either mode. -->
+    <!-- aircraft_state, reference, surface_command, surface_state -->
+    <data_reader profile_name="fcs_recorder_loop_reader">
+      <topic>
+        <historyQos>
+          <kind>KEEP_ALL</kind>
+        </historyQos>
+        <resourceLimitsQos>
+          <max_samples>60000</max_samples>
+          <max_instances>1</max_instances>
+          <max_samples_per_instance>60000</max_samples_per_instance>
+          <allocated_samples>1024</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>VOLATILE</kind>
+        </durability>
+      </qos>
+    </data_reader>
+    <!-- virtual_command: EXCLUSIVE ownership, as its writers -->
+    <data_reader profile_name="fcs_recorder_command_reader">
+      <topic>
+        <historyQos>
+          <kind>KEEP_ALL</kind>
+        </historyQos>
+        <resourceLimitsQos>
+          <max_samples>60000</max_samples>
+          <max_instances>1</max_instances>
+          <max_samples_per_instance>60000</max_samples_per_instance>
+          <allocated_samples>1024</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>VOLATILE</kind>
+        </durability>
+        <ownership>
+          <kind>EXCLUSIVE</kind>
+        </ownership>
+      </qos>
+    </data_reader>
+    <!-- surface_health, fault_command, service_status: transient-local, keyed -->
+    <data_reader profile_name="fcs_recorder_keyed_reader">
+      <topic>
+        <historyQos>
+          <kind>KEEP_ALL</kind>
+        </historyQos>
+        <resourceLimitsQos>
+          <max_samples>64000</max_samples>
+          <max_instances>64</max_instances>
+          <max_samples_per_instance>1000</max_samples_per_instance>
+          <allocated_samples>1024</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>TRANSIENT_LOCAL</kind>
+        </durability>
+      </qos>
+    </data_reader>
   </profiles>
 </dds>

@@ -94,13 +94,17 @@ struct Recorded {
   std::int32_t rejected = 0;
 };
 
+// The recorder's own profiles (config/qos/fcs_profiles.xml): keep-all, no deadline, automatic
+// liveliness; transient-local on the keyed topics, EXCLUSIVE ownership on fcs/virtual_command.
 const char* reader_profile(const TopicInfo& t) {
-  namespace topic = fcs::service::topic;
-  namespace profile = fcs::service::profile;
-  if (t.name == topic::kServiceStatus) return profile::kStatusReader;
-  if (t.transient_local) return profile::kSurfaceKeyedReader;
-  // The loop profile without a deadline (fcs/virtual_command's has EXCLUSIVE ownership, as its writers).
-  return profile::loop_reader(t.name, fcs::service::Mode::kLockstep);
+  if (t.keyed != t.transient_local) {
+    throw std::runtime_error(t.name +
+                             ": no recorder profile for a topic that is keyed but not transient-local, or "
+                             "the other way round");
+  }
+  if (t.keyed) return "fcs_recorder_keyed_reader";
+  if (t.name == fcs::service::topic::kVirtualCommand) return "fcs_recorder_command_reader";
+  return "fcs_recorder_loop_reader";
 }
 
 class Recorder {
@@ -125,16 +129,6 @@ class Recorder {
       r->qos_profile = reader_profile(*t);
       if (subscriber_->get_datareader_qos_from_profile(r->qos_profile, qos) != ReturnCode_t::RETCODE_OK)
         throw std::runtime_error("QoS profile " + r->qos_profile + " is missing");
-      // Keep everything until taken: room for 60 s at 1 kHz. Liveliness and deadline stay at their
-      // defaults (automatic, infinite), which every FCS writer's offer satisfies.
-      qos.history().kind = dds::KEEP_ALL_HISTORY_QOS;
-      qos.resource_limits().max_instances = t->keyed ? 64 : 1;
-      qos.resource_limits().max_samples_per_instance = t->keyed ? 1000 : 60000;
-      qos.resource_limits().max_samples =
-          qos.resource_limits().max_instances * qos.resource_limits().max_samples_per_instance;
-      qos.resource_limits().allocated_samples = 1024;
-      qos.liveliness() = dds::LivelinessQosPolicy();
-      qos.deadline() = dds::DeadlineQosPolicy();
       r->reader = subscriber_->create_datareader(r->topic, qos);
       if (r->reader == nullptr) throw std::runtime_error("cannot create a reader for " + t->name);
       r->reader->get_statuscondition().set_enabled_statuses(dds::StatusMask::data_available());
