@@ -51,11 +51,26 @@ void print_health(const msg::SurfaceHealth& h) {
   std::fflush(stdout);
 }
 
+// Without --run (p.run kAnyRun): the one run whose actuator_bank is on the domain, found on `bus`
+// itself, so that its endpoints match every participant already discovered (an observer that
+// records the command, too). Returns false (said why) when there is no such single run.
+bool join_run(Bus& bus, EventQueue& events, double timeout_s) {
+  if (bus.options().run != kAnyRun) return true;
+  try {
+    bus.set_run(find_run(bus, events, name::kActuatorBank, timeout_s));
+  } catch (const std::runtime_error& e) {
+    std::fprintf(stderr, "fcs-fault: %s\n", e.what());
+    return false;
+  }
+  return true;
+}
+
 // Publishes the commands and waits for an acknowledgement of each. 0: all accepted.
 int send(const ParticipantOptions& p, double timeout_s, const std::vector<msg::FaultCommand>& commands) {
   const int domain = p.domain_id;
   EventQueue events;
   Bus bus(p, events);
+  if (!join_run(bus, events, timeout_s)) return 1;
   std::map<std::string, msg::SurfaceHealth> acks;  // surface -> its acknowledgement
   std::map<std::string, std::uint64_t> wanted;
   for (const auto& c : commands) wanted[c.surface().to_string()] = c.command_id();
@@ -96,6 +111,10 @@ int send(const ParticipantOptions& p, double timeout_s, const std::vector<msg::F
     }
   }
   std::fflush(stdout);
+  // Every matched reader (an observer recording the command too) has the samples before the
+  // transient-local writer goes away with this process.
+  if (!writer.wait_for_acknowledgments(std::chrono::milliseconds(1000)))
+    std::fprintf(stderr, "fcs-fault: not every reader of fcs/fault_command acknowledged the command within 1 s\n");
   bus.shutdown();
   events.close();
   return rc;
@@ -105,6 +124,7 @@ int list(const ParticipantOptions& p, double timeout_s) {
   const int domain = p.domain_id;
   EventQueue events;
   Bus bus(p, events);
+  if (!join_run(bus, events, timeout_s)) return 1;
   std::map<std::string, msg::SurfaceHealth> health;
   bus.reader<msg::SurfaceHealth>(
       topic::kSurfaceHealth, profile::kSurfaceKeyedReader, {}, Dispatch::kQueued,
@@ -202,14 +222,7 @@ int main(int argc, char** argv) {
     } else if (inject->parsed()) {
       commands.push_back(fcs::tools::inject_command(o.fault, scenario.aircraft.limits, id));
     }
-    if (!run_given) {
-      try {
-        o.participant.run = find_run(o.participant, name::kActuatorBank, o.timeout_s);
-      } catch (const std::runtime_error& e) {
-        std::fprintf(stderr, "fcs-fault: %s\n", e.what());
-        return 1;
-      }
-    }
+    if (!run_given) o.participant.run = kAnyRun;  // narrowed to the one run there is (join_run)
     if (list_cmd->parsed()) return list(o.participant, o.timeout_s);
     return send(o.participant, o.timeout_s, commands);
   } catch (const Usage& u) {

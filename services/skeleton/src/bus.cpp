@@ -169,6 +169,19 @@ Bus::Bus(const ParticipantOptions& options, EventQueue& events) : events_(events
 
 Bus::~Bus() { shutdown(); }
 
+void Bus::set_run(const std::string& run) {
+  if (!endpoints_.empty()) throw std::logic_error("Bus::set_run after an endpoint was created");
+  options_.run = run;
+  dds::PublisherQos pub_qos = publisher_->get_qos();
+  dds::SubscriberQos sub_qos = subscriber_->get_qos();
+  apply_run_partition(pub_qos.partition(), options_);
+  apply_run_partition(sub_qos.partition(), options_);
+  if (publisher_->set_qos(pub_qos) != ReturnCode_t::RETCODE_OK ||
+      subscriber_->set_qos(sub_qos) != ReturnCode_t::RETCODE_OK) {
+    throw std::runtime_error("cannot move the publisher/subscriber to run " + run);
+  }
+}
+
 void Bus::shutdown() {
   if (participant_ == nullptr) return;
   endpoints_.clear();  // each deletes its DataReader/DataWriter (listener detached first)
@@ -249,11 +262,9 @@ std::vector<RemoteIdentity> Bus::discovered() const {
   return out;
 }
 
-std::string find_run(ParticipantOptions options, std::string_view service, double timeout_s) {
+std::string find_run(Bus& bus, EventQueue& events, std::string_view service, double timeout_s) {
   using namespace std::chrono_literals;
-  options.run = kAnyRun;
-  EventQueue events;
-  Bus bus(options, events);
+  const int domain = bus.options().domain_id;
   const auto until =
       Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
   std::optional<Clock::time_point> settle;
@@ -268,16 +279,14 @@ std::string find_run(ParticipantOptions options, std::string_view service, doubl
       if (!settle) settle = Clock::now() + 300ms;
     }
   }
-  bus.shutdown();
-  events.close();
   if (runs.empty()) {
-    throw std::runtime_error("no " + std::string(service) + " answered on domain " + std::to_string(options.domain_id) +
+    throw std::runtime_error("no " + std::string(service) + " answered on domain " + std::to_string(domain) +
                              " within " + fmt::format("{:.1f}", timeout_s) + " s (none discovered)");
   }
   if (runs.size() > 1) {
     std::string list;
     for (const auto& [run, hosts] : runs) list += fmt::format("{}{} ({})", list.empty() ? "" : "; ", run, hosts);
-    throw std::runtime_error("domain " + std::to_string(options.domain_id) + " carries several runs: " + list +
+    throw std::runtime_error("domain " + std::to_string(domain) + " carries several runs: " + list +
                              "; pick one with --run");
   }
   return runs.begin()->first;

@@ -290,6 +290,9 @@ class Bus final : private dds::DomainParticipantListener {
   // The configured discovery servers not discovered yet: "discovery server 0 at 10.0.0.1:11811" ("" if none).
   std::string unreached_servers() const;
   const ParticipantOptions& options() const { return options_; }
+  // Narrows a bus that joined every run (kAnyRun) to `run`: its publisher and subscriber go into that
+  // run's partitions. Before any endpoint is created (throws std::logic_error after).
+  void set_run(const std::string& run);
   // Sum of the deadline misses of all readers (requested) or all writers (offered).
   std::uint64_t requested_deadline_misses() const;
   std::uint64_t offered_deadline_misses() const;
@@ -316,7 +319,7 @@ class Bus final : private dds::DomainParticipantListener {
                                 eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override;
 
   EventQueue& events_;
-  const ParticipantOptions options_;
+  ParticipantOptions options_;
   const std::string& name_ = options_.name;  // this participant's
   mutable std::mutex participants_mutex_;
   std::map<eprosima::fastrtps::rtps::GuidPrefix_t, RemoteIdentity> participants_;  // discovered
@@ -329,10 +332,12 @@ class Bus final : private dds::DomainParticipantListener {
   InlineRunner inline_runner_;
 };
 
-// The run a tool acts on when --run is not given: the run of the `service` participants on the domain
-// (discovered within timeout_s, then 300 ms more for others to show up). Throws std::runtime_error
-// when there is none, or several runs (naming each with its hosts: pick one with --run).
-std::string find_run(ParticipantOptions options, std::string_view service, double timeout_s);
+// The run a tool acts on when --run is not given: `bus` joined every run (kAnyRun); the run of the
+// `service` participants it discovers within timeout_s (then 300 ms more for others to show up),
+// running `events` meanwhile. Throws std::runtime_error when there is none, or several runs (naming
+// each with its hosts: pick one with --run). Its endpoints created afterwards then reach that run
+// only (the only one there is, after set_run) and every participant already discovered.
+std::string find_run(Bus& bus, EventQueue& events, std::string_view service, double timeout_s);
 
 }  // namespace fcs::service
 
