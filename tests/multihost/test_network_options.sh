@@ -34,6 +34,9 @@ expect 2 "'127.0.0.1': expected IP:PORT" "${plant[@]}" --discovery-server 127.0.
 expect 2 "port '70000' is not in 1..65535" "${plant[@]}" --discovery-server 127.0.0.1:70000 --check
 expect 2 "--peers and --discovery-server exclude each other" \
   "${plant[@]}" --interface 127.0.0.1 --peers 127.0.0.1 --discovery-server 127.0.0.1:11811 --check
+expect 2 "--keystore with --discovery-server: Fast DDS 2.9 has no secure discovery server" \
+  "${plant[@]}" --keystore "$work" --run r --discovery-server 127.0.0.1:11811 --check
+expect 2 "--keystore needs a run identity" "${plant[@]}" --keystore "$work" --check
 expect 2 "--run (FCS_RUN) 'a run': 1 to 64 characters" "${plant[@]}" --run "a run" --check
 expect 2 "--interface (FCS_INTERFACE) 'x': not an IPv4 address" \
   "$FCS_BIN_DIR/fcs-fault" list --domain "$domain" --interface x

@@ -2,6 +2,9 @@
 
 #include "yaml_doc.hpp"
 
+#include <arpa/inet.h>
+#include <netinet/in.h>
+
 #include <algorithm>
 #include <array>
 #include <cctype>
@@ -13,18 +16,10 @@ namespace {
 constexpr std::array<const char*, 6> kPlaceable = {"plant",     "guidance",      "controller",
                                                    "allocator", "actuator_bank", "controller_standby"};
 
+// The rule the services apply to --interface (inet_pton), so an inventory never passes what they refuse.
 bool is_ipv4(const std::string& s) {
-  int parts = 0;
-  std::size_t i = 0;
-  while (i <= s.size()) {
-    const std::size_t dot = std::min(s.find('.', i), s.size());
-    const std::string part = s.substr(i, dot - i);
-    if (part.empty() || part.size() > 3 || !std::all_of(part.begin(), part.end(), ::isdigit)) return false;
-    if (std::stoi(part) > 255) return false;
-    ++parts;
-    i = dot + 1;
-  }
-  return parts == 4;
+  in_addr a{};
+  return inet_pton(AF_INET, s.c_str(), &a) == 1;
 }
 
 bool is_name(const std::string& s) {
