@@ -26,7 +26,8 @@ snapshot() {
   /usr/bin/python3 -c 'import json, sys; s = json.load(open(sys.argv[1]))
 print(" ".join(sorted(n for n, v in s["services"].items() if v["alive"])))' "$work/$name.json"
 }
-fault=(chrt -f 10 "$FCS_BIN_DIR/fcs-fault" inject --domain "$domain" --scenario "$scenario" --timeout-s 2)
+fault_base=(chrt -f 10 "$FCS_BIN_DIR/fcs-fault" inject --domain "$domain" --scenario "$scenario")
+fault=("${fault_base[@]}" --timeout-s 2)
 
 # The monitor identity of the run's keystore sees all five (so that the checks below can fail).
 # (Twice at most: five authentication handshakes may outlast one discovery window on a loaded machine.)
@@ -50,7 +51,10 @@ rc=0
 [[ $rc -ne 0 ]] || fail "fcs-fault --identity monitor was not refused"
 grep -q "refused by access control" "$work/monitor-fault.out" ||
   fail "fcs-fault --identity monitor: no access-control refusal: $(cat "$work/monitor-fault.out")"
-"${fault[@]}" --keystore "$keystore" --surface left_elevon --type stuck --angle-deg 2 >"$work/operator-fault.out" 2>&1 ||
+# (A longer wait than the refusals need: on two loaded cores the secure endpoint handshake can
+# take more than 2 s.)
+"${fault_base[@]}" --timeout-s 10 --keystore "$keystore" --surface left_elevon --type stuck --angle-deg 2 \
+  >"$work/operator-fault.out" 2>&1 ||
   fail "fcs-fault as operator exited $?: $(cat "$work/operator-fault.out")"
 grep -q "left_elevon: acknowledged" "$work/operator-fault.out" || fail "no acknowledgement: $(cat "$work/operator-fault.out")"
 
