@@ -81,7 +81,7 @@ const fcs::Scenario& scenario_for(const std::string& allocator) {
     fcs::Scenario s = fcs::config::load_scenario(config_path("scenarios/paper-deadzone.yaml"));
     s.allocator = fcs::config::load_allocator(config_path("allocators/" + allocator + ".yaml"));
     s.allocator.name = allocator;
-    s.allocator.reconfiguration = false;
+    s.allocator.reconfiguration = fcs::Reconfiguration::kNone;
     it = cache.emplace(allocator, std::move(s)).first;
   }
   return it->second;

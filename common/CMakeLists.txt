@@ -14,6 +14,7 @@ add_library(fcs_core STATIC
   core/src/scenario.cpp
   core/src/closed_loop.cpp
   core/src/fault.cpp
+  core/src/fdir.cpp
   core/src/failsafe.cpp
   core/src/node/node.cpp
   core/src/node/bus_table.cpp
@@ -23,6 +24,7 @@ add_library(fcs_core STATIC
   core/src/node/allocator.cpp
   core/src/node/actuator_bank.cpp
   core/src/node/plant.cpp
+  core/src/node/fdir.cpp
 )
 target_include_directories(fcs_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core/include)
 target_link_libraries(fcs_core PUBLIC Eigen3::Eigen PRIVATE fcs_slicot fmt::fmt fcs_warnings)

@@ -3,8 +3,9 @@
 #   launch.sh --scenario FILE [--mode lockstep|realtime] [--domain N] [--out DIR]
 #             [--record FILE.mcap | --await-recorder] [--services-config FILE] [--order ORDER]
 #             [--start-gap-ms MS] [--standby-controller] [--run ID] [--hosts FILE] [--secure KEYSTORE]
-# Starts fcs-plant, fcs-guidance, fcs-controller, fcs-allocator and fcs-actuator-bank (any order
-# works: the plant starts step 0 only once all five are READY), waits for the run, and stops
+# Starts fcs-plant, fcs-guidance, fcs-controller, fcs-allocator and fcs-actuator-bank, and fcs-fdir
+# when the scenario names an fdir preset (any order works: the plant starts step 0 only once all are
+# READY), waits for the run, and stops
 # everything (SIGTERM, then SIGKILL after launch.stop_timeout_s) on completion, on a failure or on
 # Ctrl-C. DIR gets every service's log (<service>.log) plus trace.csv and metrics.json, and
 # <service>.pid while the run lasts. --record starts fcs-record first (log: DIR/record.log), makes
@@ -34,13 +35,14 @@ set -uo pipefail
 
 repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 bin_dir=${FCS_BIN_DIR:-$repo/build/bin}
-readonly services=(plant guidance controller allocator actuator_bank)
+services=(plant guidance controller allocator actuator_bank)  # and fdir when the scenario names one (below)
 
 usage() {
   # The header comment, up to `set -uo pipefail`.
   awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "${BASH_SOURCE[0]}"
   cat <<EOF
-ORDER is a comma-separated list of the five services, or 'reverse' or 'random'
+ORDER is a comma-separated list of the run's services (the five, and fdir when the scenario names an
+fdir preset), or 'reverse' or 'random'
 (default: actuator_bank,allocator,controller,guidance,plant). MS delays each start.
 EOF
 }
@@ -96,9 +98,6 @@ if [[ -n $keystore ]]; then
   keystore=$(cd "$keystore" && pwd)
 fi
 
-# The processes of this run: the five services, and the hot-standby controller with --standby-controller.
-run_services=("${services[@]}")
-[[ $standby -eq 1 ]] && run_services+=(controller_standby)
 binary_of() {
   if [[ $1 == controller_standby ]]; then echo "$bin_dir/fcs-controller"; else echo "$bin_dir/fcs-${1//_/-}"; fi
 }
@@ -174,6 +173,17 @@ if ! check=$(on_host plant "$(binary_of plant)" "${common_args[@]}" --run "$run"
   exit 2
 fi
 
+# The processes of this run: the five services, fcs-fdir when the scenario names an fdir preset
+# (fcs-config processes), and the hot-standby controller with --standby-controller.
+processes=$("$bin_dir/fcs-config" processes "$scenario" 2>&1) || { echo "$processes" >&2; exit 2; }
+mapfile -t services <<<"$processes"
+for s in "${services[@]}"; do
+  [[ -x $(binary_of "$s") ]] || die 1 "$(binary_of "$s") not found (build first, or set FCS_BIN_DIR)"
+  [[ -z $hosts_file || -n ${prefix_of[$s]+set} ]] || die 2 "$hosts_file: the run has $s but no host lists it"
+done
+run_services=("${services[@]}")
+[[ $standby -eq 1 ]] && run_services+=(controller_standby)
+
 [[ -n $services_config ]] || services_config=$(dirname "$scenario")/../services.yaml
 # The launcher's own timing, launch.* of the services config, as the services' loader validated it.
 launch_keys=(launch.exit_timeout_s launch.stop_timeout_s)
@@ -188,11 +198,18 @@ if [[ -z $out_dir ]]; then
 fi
 mkdir -p "$out_dir" || die 1 "cannot create $out_dir"
 echo "$run" >"$out_dir/run_id"
-rm -f "$out_dir"/{trace.csv,metrics.json} "$out_dir"/{plant,guidance,controller,controller_standby,allocator,actuator_bank}.{log,pid}
+rm -f "$out_dir"/{trace.csv,metrics.json} "$out_dir"/{plant,guidance,controller,controller_standby,allocator,actuator_bank,fdir}.{log,pid}
 
 case $order in
   "") start_order=(actuator_bank allocator controller guidance plant) ;;
   reverse) start_order=(plant guidance controller allocator actuator_bank) ;;
+esac
+# fcs-fdir starts first, or last in reverse.
+if [[ ${#services[@]} -gt 5 && ( -z $order || $order == reverse ) ]]; then
+  if [[ $order == reverse ]]; then start_order+=(fdir); else start_order=(fdir "${start_order[@]}"); fi
+fi
+case $order in
+  "" | reverse) ;;
   random) mapfile -t start_order < <(printf '%s\n' "${services[@]}" | shuf) ;;
   *)
     IFS=, read -r -a start_order <<<"$order"

@@ -1,4 +1,4 @@
-# services/: the five FCS processes. Each is a thin adapter over common/ built on one skeleton
+# services/: the FCS processes (five in every run, fcs-fdir when the scenario names an fdir preset). Each is a thin adapter over common/ built on one skeleton
 # (services/skeleton): participant + QoS, validated typed readers/writers, status, signals, CLI.
 
 find_package(fastrtps REQUIRED)
@@ -31,3 +31,4 @@ fcs_service_executable(fcs-guidance guidance/main.cpp)
 fcs_service_executable(fcs-controller controller/main.cpp)
 fcs_service_executable(fcs-allocator allocator/main.cpp)
 fcs_service_executable(fcs-actuator-bank actuator_bank/main.cpp)
+fcs_service_executable(fcs-fdir fdir/main.cpp)

@@ -6,9 +6,9 @@ name: faults-allocators
 description: a random surface fault per run on paper-deadzone, wls_fault_tolerant vs wls (both reconfiguring) vs pseudo_inverse
 base_scenario: paper-deadzone
 variants:                              # paired differences are against the first
-  - {name: wls_fault_tolerant, allocator: wls_fault_tolerant, reconfiguration: true}
-  - {name: wls, allocator: wls, reconfiguration: true}
-  - {name: pseudo_inverse, allocator: pseudo_inverse, reconfiguration: false}
+  - {name: wls_fault_tolerant, allocator: wls_fault_tolerant, reconfiguration: truth}
+  - {name: wls, allocator: wls, reconfiguration: truth}
+  - {name: pseudo_inverse, allocator: pseudo_inverse, reconfiguration: none}
 dispersions:
   aircraft.Z_gamma_scale.r: {distribution: uniform, min: 0.5, max: 1.5}     # SPEC A1's yaw row
   aircraft.uncertainty_f_delta.gain: {distribution: uniform, min: -0.24, max: 0.0}

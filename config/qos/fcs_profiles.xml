@@ -300,6 +300,45 @@
 
     <!-- fault_command and surface_health: reliable, transient-local, keyed by surface (one
          instance each, last value kept), so a late or restarted service learns the active faults. -->
+    <!-- fcs/event: every event kept for late joiners (the monitor, a recorder started late), up to 256 per writer. -->
+    <data_writer profile_name="fcs_event_writer">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>256</depth>
+        </historyQos>
+      </topic>
+      <qos>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>TRANSIENT_LOCAL</kind>
+        </durability>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="fcs_event_reader">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>256</depth>
+        </historyQos>
+      </topic>
+      <qos>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>TRANSIENT_LOCAL</kind>
+        </durability>
+      </qos>
+    </data_reader>
     <data_writer profile_name="fcs_surface_keyed_writer">
       <topic>
         <historyQos>

@@ -6,7 +6,7 @@ description: left elevon floating from t = 8 s, redistributed pseudo-inverse, re
 aircraft: ice101
 actuator: deadzone
 allocator: redistributed_pseudo_inverse
-reconfiguration: true      # fly around known faults (SPEC 5)
+reconfiguration: truth      # none | truth | detected: what the allocator flies around faults from (SPEC 5)
 controller: adaptive_nn
 duration_s: 20.0
 step_s: 0.001

@@ -8,7 +8,7 @@ description: right AMT float at t = 8 s, wls_fault_tolerant, reconfiguration on
 aircraft: ice101
 actuator: deadzone
 allocator: wls_fault_tolerant
-reconfiguration: true      # fly around known faults (SPEC 5)
+reconfiguration: truth      # none | truth | detected: what the allocator flies around faults from (SPEC 5)
 controller: adaptive_nn
 duration_s: 20.0
 step_s: 0.001

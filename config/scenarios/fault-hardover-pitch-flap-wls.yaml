@@ -6,7 +6,7 @@ description: pitch flap hard-over at t = 8 s (direction latched from the command
 aircraft: ice101
 actuator: deadzone
 allocator: wls
-reconfiguration: false      # fly around known faults (SPEC 5)
+reconfiguration: none      # none | truth | detected: what the allocator flies around faults from (SPEC 5)
 controller: adaptive_nn
 duration_s: 20.0
 step_s: 0.001

@@ -6,7 +6,7 @@ description: right elevon 2 deg / 1.5 Hz liquid oscillation for 4 s from t = 8 s
 aircraft: ice101
 actuator: deadzone
 allocator: pseudo_inverse
-reconfiguration: false      # fly around known faults (SPEC 5)
+reconfiguration: none      # none | truth | detected: what the allocator flies around faults from (SPEC 5)
 controller: adaptive_nn
 duration_s: 20.0
 step_s: 0.001

@@ -8,7 +8,7 @@ description: right AMT stuck at t = 8 s, wls_fault_tolerant, reconfiguration off
 aircraft: ice101
 actuator: deadzone
 allocator: wls_fault_tolerant
-reconfiguration: false      # fly around known faults (SPEC 5)
+reconfiguration: none      # none | truth | detected: what the allocator flies around faults from (SPEC 5)
 controller: adaptive_nn
 duration_s: 20.0
 step_s: 0.001

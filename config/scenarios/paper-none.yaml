@@ -4,7 +4,7 @@ description: adaptive NN (saturation robust term), actuator none
 aircraft: ice101
 actuator: none
 allocator: pseudo_inverse
-reconfiguration: false      # fly around known faults (SPEC 5)
+reconfiguration: none      # none | truth | detected: what the allocator flies around faults from (SPEC 5)
 controller: adaptive_nn
 duration_s: 20.0
 step_s: 0.001

@@ -1,5 +1,6 @@
 // fcs-allocator: fcs/virtual_command (v_k) -> AllocatorNode (AllocationStage) -> fcs/surface_command (u_k)
-//   reconfiguration: from the surfaces' health on fcs/surface_state (the node pairs steps in lockstep).
+//   reconfiguration: truth, from the surfaces' health on fcs/surface_state; detected, from the FDIR's
+//   fcs/surface_diagnosis (the node pairs steps in lockstep).
 #include "fcs/node/allocator.hpp"
 #include "fcs/service/service.hpp"
 #include "fcs/service/translate.hpp"
@@ -24,6 +25,12 @@ class AllocatorService final : public Service {
     subscribe_loop<msg::SurfaceState>(topic::kSurfaceState, [this](const msg::SurfaceState& s, const SampleMeta& m) {
       node_.on_surface_state(sample_of(s), m.received);
     });
+    if (scenario_.allocator.reconfiguration == Reconfiguration::kDetected) {
+      subscribe_loop<msg::SurfaceDiagnosis>(topic::kSurfaceDiagnosis,
+                                            [this](const msg::SurfaceDiagnosis& d, const SampleMeta& m) {
+                                              node_.on_surface_diagnosis(sample_of(d), m.received);
+                                            });
+    }
   }
 
  private:

@@ -36,6 +36,14 @@ class PlantService final : public Service {
     subscribe_loop<msg::SurfaceState>(topic::kSurfaceState, [this](const msg::SurfaceState& g, const SampleMeta& m) {
       node_.on_surface_state(sample_of(g), m.received);
     });
+    // The FDIR's detections, for metrics.json `fdir`.
+    if (scenario_.fdir.enabled()) {
+      bus_.reader<msg::Event>(topic::kEvent, profile::kEventReader, {}, Dispatch::kQueued,
+                              [this](const msg::Event& e, const SampleMeta&) {
+                                if (auto v = check_values(e)) return reject(topic::kEvent, *v);
+                                node_.on_event(sample_of(e));
+                              });
+    }
   }
 
   // The trace is complete whatever ends the run.

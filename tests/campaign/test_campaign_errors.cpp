@@ -63,7 +63,7 @@ const Case kCases[] = {
   {"name_with_a_slash", "name: t\n", "name: a/b\n",
    "{file}: key 'name': expected a name of letters, digits, '-' and '_' (it names files), got 'a/b'"},
   {"unknown_base_scenario", "base_scenario: paper-deadzone", "base_scenario: paper-deadzon",
-   "{file}: key 'base_scenario': unknown scenarios preset 'paper-deadzon' (no file {dir}/scenarios/paper-deadzon.yaml; known: fault-float-left-elevon-reconfig, fault-float-right-amt-wls-fault-tolerant-reconfig, fault-hardover-left-amt-wls-fault-tolerant-reconfig, fault-hardover-pitch-flap-wls, fault-hardover-pitch-flap-wls-reconfig, fault-loss-right-amt-wls-reconfig, fault-oscillation-right-elevon, fault-stuck-left-elevon, fault-stuck-left-elevon-wls-reconfig, fault-stuck-right-amt-wls-fault-tolerant, paper-backlash, paper-backlash-baseline, paper-backlash-sign, paper-deadzone, paper-deadzone-baseline, paper-deadzone-sign, paper-none, paper-none-baseline, paper-none-sign)"},
+   "{file}: key 'base_scenario': unknown scenarios preset 'paper-deadzon' (no file {dir}/scenarios/paper-deadzon.yaml; known: fault-float-left-elevon-reconfig, fault-float-right-amt-wls-fault-tolerant-reconfig, fault-hardover-left-amt-wls-fault-tolerant-reconfig, fault-hardover-pitch-flap-wls, fault-hardover-pitch-flap-wls-reconfig, fault-loss-right-amt-wls-reconfig, fault-oscillation-right-elevon, fault-stuck-left-elevon, fault-stuck-left-elevon-wls-detected, fault-stuck-left-elevon-wls-reconfig, fault-stuck-right-amt-wls-fault-tolerant, paper-backlash, paper-backlash-baseline, paper-backlash-sign, paper-deadzone, paper-deadzone-baseline, paper-deadzone-sign, paper-none, paper-none-baseline, paper-none-sign)"},
   {"base_scenario_path", "base_scenario: paper-deadzone", "base_scenario: ../scenarios/paper-deadzone",
    "{file}: key 'base_scenario': expected a preset name (no path separators), got '../scenarios/paper-deadzone'"},
   {"duration_not_whole_steps", "duration_s: 2.0", "duration_s: 2.0005",
@@ -83,7 +83,7 @@ const Case kCases[] = {
   {"variant_name_with_a_dot", "{name: baseline,", "{name: base.line,",
    "{file}: key 'variants[1].name': expected a name of letters, digits, '-' and '_' (it names columns and directories), got 'base.line'"},
   {"variant_reconfiguration_not_bool", "{name: baseline, controller: baseline}", "{name: baseline, reconfiguration: maybe}",
-   "{file}: key 'variants[1].reconfiguration': expected true or false, got 'maybe'"},
+   "{file}: key 'variants[1].reconfiguration': expected one of none, truth, detected, got 'maybe'"},
 
   // ---- dispersions: outside the physical range, named by key
   {"negative_width", kWidth, "actuator.dead_zone_right_rad: {distribution: uniform, min: -0.01, max: 0.05}",

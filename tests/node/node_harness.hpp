@@ -1,5 +1,5 @@
 // A node's world in a test: a fake clock moved by hand, and every log line, state, rejection,
-// output and finish the node produced, in order.
+// output, event and finish the node produced, in order.
 #pragma once
 
 #include "fcs/config/loader.hpp"
@@ -31,6 +31,7 @@ class FakeIo final : public node::NodeIo {
   }
   void reject(const char* topic_name, const node::Verdict& v) override { rejections.push_back({topic_name, v}); }
   void output(std::int64_t step, double, node::TimePoint) override { outputs.push_back(step); }
+  void event(const node::EventRecord& e) override { events.push_back(e); }
 
   // The log lines containing `text`.
   int logged(const std::string& text) const {
@@ -64,6 +65,7 @@ class FakeIo final : public node::NodeIo {
   std::vector<State> states;
   std::vector<Rejected> rejections;
   std::vector<std::int64_t> outputs;
+  std::vector<node::EventRecord> events;
   std::optional<Finish> finished;
 
  private:

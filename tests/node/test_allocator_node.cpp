@@ -38,7 +38,7 @@ struct AllocatorRig {
 
 TEST(AllocatorNode, LockstepWithReconfigurationWaitsForTheHealthOfThePreviousStep) {
   const Scenario s = load("fault-stuck-left-elevon-wls-reconfig");
-  ASSERT_TRUE(s.allocator.reconfiguration);
+  ASSERT_TRUE(s.allocator.reconfigures());
   AllocatorRig rig(s, node::Mode::kLockstep);
   rig.node.on_virtual_command(command(s, 0), rig.io.now());
   ASSERT_EQ(rig.published.size(), 1u) << "step 0 needs no health";

@@ -31,7 +31,7 @@ TEST(BusTable, EveryTopicOnceWithAProducerAndItsProfilesDefinedInTheQosFile) {
     const std::string type = std::string(t.type).substr(std::string("fcs::msg::").size());
     EXPECT_NE(idl.find("struct " + type + " {"), std::string::npos) << t.name << ": " << t.type;
   }
-  EXPECT_EQ(names.size(), 8u);
+  EXPECT_EQ(names.size(), 10u);
 }
 
 TEST(BusTable, LoopTopicsFormTheLockstepChain) {
@@ -53,7 +53,7 @@ TEST(BusTable, LoopTopicsFormTheLockstepChain) {
   EXPECT_EQ(loop_topic_readers(topic::kAircraftState, Mode::kRealtime),
             (std::vector<std::string>{"guidance", "controller", "actuator_bank"}))
       << "realtime: the fail-safe's clock";
-  EXPECT_EQ(loop_topic_readers(topic::kReference, Mode::kRealtime, true),
+  EXPECT_EQ(loop_topic_readers(topic::kReference, Mode::kRealtime, RunShape{true, false, false}),
             (std::vector<std::string>{"controller", "controller_standby"}));
   EXPECT_THROW(topic_info("fcs/nothing"), std::invalid_argument);
 }

@@ -375,7 +375,7 @@ Scenario scenario(const std::string& allocator, bool reconfiguration, int surfac
   Scenario s = config::load_scenario(test::scenario_path("paper-deadzone"));
   s.allocator = config::load_allocator((test::config_dir() / "allocators" / (allocator + ".yaml")).string());
   s.allocator.name = allocator;
-  s.allocator.reconfiguration = reconfiguration;
+  s.allocator.reconfiguration = reconfiguration ? Reconfiguration::kTruth : Reconfiguration::kNone;
   ScheduledFault f;
   f.surface = surface;
   f.spec.id = "test_fault_runs";
@@ -405,7 +405,7 @@ RunResult run(const std::string& allocator, bool reconfiguration, int surface, F
   const EffectivenessMatrix Z = s.aircraft.effectiveness();
   MetricsAccumulator metrics(Z, s.aircraft.limits);
   Scenario s_on = s;
-  s_on.allocator.reconfiguration = true;
+  s_on.allocator.reconfiguration = Reconfiguration::kTruth;
   AllocationStage shadow_alloc = make_allocation_stage(s_on);
   ActuatorStage shadow_act = make_actuator_stage(s_on);
   double sum_off = 0.0, sum_on = 0.0, sum_post = 0.0;

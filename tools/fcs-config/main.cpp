@@ -85,7 +85,8 @@ Grant service_grant(std::string_view service, std::string_view as) {
   Grant g{std::string(service), {}, {}};
   for (const fcs::node::TopicInfo& t : fcs::node::bus_table()) {
     const bool status = std::string_view(t.name) == topic::kServiceStatus;
-    if (status || t.producer == as) add_unique(g.publishes, t.name);
+    const bool everyone_writes = status || std::string_view(t.name) == topic::kEvent;
+    if (everyone_writes || t.producer == as) add_unique(g.publishes, t.name);
     if (status || consumes(t, as)) add_unique(g.subscribes, t.name);
   }
   return g;
@@ -113,6 +114,7 @@ std::vector<Grant> grants() {
     out.push_back(service_grant(s, s));
     if (s == name::kController) out.push_back(service_grant(name::kControllerStandby, name::kController));
   }
+  out.push_back(service_grant(name::kFdir, name::kFdir));
   // operator (fcs-fault): writes the fault commands, waits for their acknowledgement on surface_health.
   out.push_back({"operator", operator_topics(), {fcs::node::topic::kSurfaceHealth}});
   // monitor (fcs-monitor) and recorder (fcs-record) only listen, to the whole bus.
@@ -167,6 +169,9 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember(kind_names()));
   get_cmd->add_option("file", file, "config file")->required();
   get_cmd->add_option("keys", keys, "dotted key paths, e.g. launch.stop_timeout_s or faults[0].at_s")->required();
+  CLI::App* processes_cmd = app.add_subcommand(
+      "processes", "print the services a scenario's run has, one per line (the five, and fdir when it names one)");
+  processes_cmd->add_option("file", file, "scenario YAML")->required();
   CLI::App* hosts_cmd = app.add_subcommand(
       "hosts", "check a host inventory (deploy/launch.sh --hosts) and print it as tab-separated lines");
   hosts_cmd->add_option("file", file, "inventory YAML, e.g. config/hosts/netns-three.yaml")->required();
@@ -188,6 +193,12 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*check_cmd) return check(kind, files);
+    if (*processes_cmd) {
+      const fcs::Scenario s = fcs::config::load_scenario(file);
+      for (std::string_view n : fcs::node::kServiceNames) std::printf("%s\n", std::string(n).c_str());
+      if (s.fdir.enabled()) std::printf("%s\n", std::string(fcs::node::name::kFdir).c_str());
+      return 0;
+    }
     if (*hosts_cmd) {
       std::fputs(fcs::config::inventory_table(fcs::config::load_inventory(file)).c_str(), stdout);
       return 0;

@@ -44,7 +44,8 @@ int main(int argc, char** argv) {
       metrics.add(row);
     }
     trace.close();
-    const fcs::RunMetrics m = metrics.result();
+    fcs::RunMetrics m = metrics.result();
+    if (scenario.fdir.enabled()) m.fdir = fcs::run_fdir_metrics(scenario, loop.fdir_detections());
     fcs::io::write_metrics_json(out_dir + "/metrics.json", m, scenario.name);
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
 
@@ -59,6 +60,14 @@ int main(int argc, char** argv) {
       for (double v : m.total_variation_deg) tv += v;
       std::printf("  total variation %.1f deg (all surfaces), allocation error rms %.4f rad/s^2\n", tv,
                   m.allocation_error_rms);
+      for (const fcs::node::EventRecord& e : loop.events()) {
+        std::printf("  event %s %s %s: %s\n", fcs::node::event_name(e.id), fcs::node::severity_name(e.severity),
+                    e.source.c_str(), e.text.c_str());
+      }
+      if (m.fdir) {
+        std::printf("  fdir: %zu detections, %zu false alarms, %zu missed\n", m.fdir->detections.size(),
+                    m.fdir->false_alarms.size(), m.fdir->missed.size());
+      }
       std::printf("  wrote %s/trace.csv and %s/metrics.json\n", out_dir.c_str(), out_dir.c_str());
     }
     return m.bounded ? 0 : 1;

@@ -649,8 +649,13 @@ Variant read_variant(const Doc& d, const YAML::Node& e, const std::string& pre, 
     v.allocator = base_doc["allocator"].Scalar();
     v.allocator_file = (root / "allocators" / (v.allocator + ".yaml")).string();
   }
-  v.reconfiguration =
-      e["reconfiguration"].IsDefined() ? d.boolean(e, pre, "reconfiguration") : c.base.allocator.reconfiguration;
+  v.reconfiguration = c.base.allocator.reconfiguration;
+  if (e["reconfiguration"].IsDefined()) {
+    v.reconfiguration = *reconfiguration_from_name(d.one_of(e, pre, "reconfiguration", {"none", "truth", "detected"}));
+    if (v.reconfiguration == Reconfiguration::kDetected && c.base.fdir.mode != FdirMode::kActive)
+      d.fail(pre + ".reconfiguration", "none or truth, or a base scenario with an fdir preset in active mode",
+             e["reconfiguration"]);
+  }
   v.controller_config = config::load_controller(v.controller_file);
   v.controller_config.name = v.controller;
   v.allocator_config = config::load_allocator(v.allocator_file);

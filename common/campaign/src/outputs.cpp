@@ -553,7 +553,7 @@ std::string campaign_json(const Campaign& c, const ShardInfo& whole) {
     const Variant& var = c.variants[v];
     out += std::string(v ? ", " : "") + "{\"name\": " + json_string(var.name) +
            ", \"controller\": " + json_string(var.controller) + ", \"allocator\": " + json_string(var.allocator) +
-           ", \"reconfiguration\": " + (var.reconfiguration ? "true" : "false") + "}";
+           ", \"reconfiguration\": " + json_string(reconfiguration_name(var.reconfiguration)) + "}";
   }
   out += "],\n  \"parameters\": [";
   for (std::size_t p = 0; p < c.parameters.size(); ++p)

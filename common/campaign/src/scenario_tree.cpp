@@ -64,7 +64,7 @@ void write_scenario_header(const Campaign& c, const Variant& v, const Scenario& 
   scenario["description"] = what + ", written by fcs-campaign";
   scenario["controller"] = v.controller;
   scenario["allocator"] = v.allocator;
-  scenario["reconfiguration"] = v.reconfiguration;
+  scenario["reconfiguration"] = reconfiguration_name(v.reconfiguration);
   if (c.duration_s) scenario["duration_s"] = format_number(*c.duration_s);
 }
 

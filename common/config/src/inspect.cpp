@@ -70,6 +70,9 @@ void check_file(FileKind kind, const std::string& path) {
     case FileKind::kController:
       load_controller(path);
       return;
+    case FileKind::kFdir:
+      load_fdir(path);
+      return;
   }
 }
 

@@ -245,6 +245,30 @@ ControllerConfig load_controller(const std::string& path) {
   return c;
 }
 
+FdirConfig load_fdir(const std::string& path) {
+  const Doc d(path);
+  const Values v = validated(d, FileKind::kFdir);
+  FdirConfig f;
+  const std::string mode = v.text("mode");
+  f.mode = mode == "active" ? FdirMode::kActive : mode == "passive" ? FdirMode::kPassive : FdirMode::kDisabled;
+  FdirDetection& p = f.detection;
+  p.residual_threshold_rad = v.number("detection.residual_threshold_deg") * kRadPerDeg;
+  p.persistence_steps = v.integer("detection.persistence_steps");
+  p.recovery_steps = v.integer("detection.recovery_steps");
+  p.still_threshold_rad = v.number("detection.still_threshold_deg") * kRadPerDeg;
+  p.zero_tolerance_rad = v.number("detection.zero_tolerance_deg") * kRadPerDeg;
+  p.stop_tolerance_rad = v.number("detection.stop_tolerance_deg") * kRadPerDeg;
+  p.fit_tolerance = v.number("detection.fit_tolerance");
+  if (!(p.fit_tolerance < 1.0)) v.fail("detection.fit_tolerance", "a number less than 1");
+  p.full_rate_fraction = v.number("detection.full_rate_fraction");
+  if (!(p.full_rate_fraction <= 1.0)) v.fail("detection.full_rate_fraction", "a number at most 1");
+  if (v.has("response.allocator")) {
+    f.response_allocator = load_allocator(preset_path(v, "response.allocator", "allocators"));
+    f.response_allocator->name = v.text("response.allocator");
+  }
+  return f;
+}
+
 Scenario load_scenario(const std::string& path) {
   const Doc d(path);
   const Values v = validated(d, FileKind::kScenario);
@@ -256,9 +280,21 @@ Scenario load_scenario(const std::string& path) {
   s.actuator = load_actuator_preset(preset_path(v, "actuator", "actuators"));
   s.allocator = load_allocator(preset_path(v, "allocator", "allocators"));
   s.allocator.name = v.text("allocator");
-  s.allocator.reconfiguration = v.flag("reconfiguration");
+  const auto reconfiguration = reconfiguration_from_name(v.text("reconfiguration"));
+  if (!reconfiguration) throw std::logic_error("the schema's reconfiguration choice is unknown to fcs_core");
+  s.allocator.reconfiguration = *reconfiguration;
   s.controller = load_controller(preset_path(v, "controller", "controllers"));
   s.controller.name = v.text("controller");
+  if (v.has("fdir")) {
+    s.fdir = load_fdir(preset_path(v, "fdir", "fdir"));
+    s.fdir.name = v.text("fdir");
+    if (s.fdir.response_allocator && s.allocator.reconfiguration != Reconfiguration::kDetected) {
+      v.fail("fdir", "an fdir preset without response.allocator, or reconfiguration: detected");
+    }
+  }
+  if (s.allocator.reconfiguration == Reconfiguration::kDetected && s.fdir.mode != FdirMode::kActive) {
+    v.fail("reconfiguration", "truth or none, or an fdir preset in active mode");
+  }
   load_timing(v, s);
   const char* x0_keys[kStates] = {"alpha_deg", "beta_deg", "p_deg_s", "q_deg_s", "r_deg_s"};
   for (int i = 0; i < kStates; ++i) {

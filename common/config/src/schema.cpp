@@ -195,10 +195,15 @@ std::vector<Key> scenario_top_keys() {
       preset("aircraft", "aircraft").means("the aircraft model, `config/aircraft/<name>.yaml`"),
       preset("actuator", "actuators").means("the actuator preset, `config/actuators/<name>.yaml`"),
       preset("allocator", "allocators").means("the control allocator, `config/allocators/<name>.yaml`"),
-      flag("reconfiguration")
-          .means("the allocator flies around known faults (surface_health): a surface's "
-                 "column of Z is scaled by its effectiveness, a stuck or hard-over one is "
-                 "fixed at its position"),
+      choice("reconfiguration", {"none", "truth", "detected"})
+          .means("what the allocator flies around faults from: none; truth, the health the actuator bank "
+                 "reports of the faults it injects; detected, the FDIR's diagnosis from measurements "
+                 "(fcs/surface_diagnosis). A surface's column of Z is scaled by its effectiveness, a stuck or "
+                 "hard-over one is fixed at its position"),
+      preset("fdir", "fdir")
+          .optional()
+          .means("fault detection from measurements, `config/fdir/<name>.yaml` (docs/FDIR.md); absent: "
+                 "no FDIR in the run"),
       preset("controller", "controllers").means("the controller, `config/controllers/<name>.yaml`"),
       number("duration_s", "s").greater(0).means("length of the run"),
       number("step_s", "s").greater(0).means("the loop's time step dt"),
@@ -262,9 +267,11 @@ std::vector<Key> scenario_fault_keys() {
 
 std::vector<Rule> scenario_rules() {
   return {
-      {"aircraft, actuator, allocator, controller",
+      {"aircraft, actuator, allocator, controller, fdir",
        "a preset name (no path separators) of an existing file `<kind>/<name>.yaml` next to the scenario's "
        "directory"},
+      {"reconfiguration", "`detected` needs an `fdir` preset in `active` mode"},
+      {"fdir", "a preset with `response.allocator` needs `reconfiguration: detected`"},
       {"step_s", "no longer than `duration_s`"},
       {"duration_s", "a whole number of steps of `step_s`, at most 1e9 steps"},
       {"reference[].end_s", "after `start_s`"},
@@ -387,6 +394,50 @@ FileSchema allocator_schema() {
           {}};
 }
 
+FileSchema fdir_schema() {
+  return {FileKind::kFdir,
+          "fdir",
+          "config/fdir/*.yaml",
+          "Fault detection, isolation and response from measurements (fcs-fdir, docs/FDIR.md): each surface's "
+          "measured position against its healthy actuator model, thresholds and persistence, and what the run "
+          "does once a fault is detected.",
+          {
+              text("description").optional().means("free text"),
+              choice("mode", {"active", "passive", "disabled"})
+                  .means("active: the diagnosis may drive the allocator (reconfiguration: detected) and the "
+                         "response; passive: reported only; disabled: no FDIR"),
+              section("detection").means("the residual test, per surface"),
+              number("detection.residual_threshold_deg", "deg")
+                  .greater(0)
+                  .means("|measured - model| above this fails a step"),
+              whole("detection.persistence_steps", 1, kMaxInteger, "steps").means("failing steps in a row before a detection"),
+              whole("detection.recovery_steps", 1, kMaxInteger, "steps")
+                  .means("steps in a row on which the surface matches its healthy model where the fault would "
+                         "not, before a recovery"),
+              number("detection.still_threshold_deg", "deg")
+                  .at_least(0)
+                  .means("a surface that moved at most this in a step did not move"),
+              number("detection.zero_tolerance_deg", "deg")
+                  .at_least(0)
+                  .means("a surface within this of 0 trails at zero (floating)"),
+              number("detection.stop_tolerance_deg", "deg").at_least(0).means("within this of a limit: at the stop"),
+              number("detection.fit_tolerance")
+                  .greater(0)
+                  .means("loss of effectiveness: the relative misfit of measured = k model allowed"),
+              number("detection.full_rate_fraction")
+                  .greater(0)
+                  .means("a step moving at least this fraction of the rate limit moves at full rate (hard-over "
+                         "slew); slower steady motion is a degraded rate"),
+              section("response").optional().means("what the run does once a fault is detected (active mode)"),
+              preset("response.allocator", "allocators")
+                  .optional()
+                  .means("switch the allocator to this preset at the first detection (needs reconfiguration: "
+                         "detected)"),
+          },
+          {{"detection.full_rate_fraction", "at most 1"},
+           {"detection.fit_tolerance", "less than 1"}}};
+}
+
 FileSchema controller_schema() {
   const std::vector<std::string> nn = {"adaptive_nn"};
   return {FileKind::kController,
@@ -424,8 +475,9 @@ FileSchema controller_schema() {
 }  // namespace
 
 const std::vector<FileSchema>& file_schemas() {
-  static const std::vector<FileSchema> all = {services_schema(), scenario_schema(),  aircraft_schema(),
-                                              actuator_schema(), allocator_schema(), controller_schema()};
+  static const std::vector<FileSchema> all = {services_schema(),   scenario_schema(),   aircraft_schema(),
+                                              actuator_schema(),   allocator_schema(),  controller_schema(),
+                                              fdir_schema()};
   return all;
 }
 

@@ -243,13 +243,22 @@ void AllocationStage::set_health(int surface, const SurfaceAllocationHealth& h) 
   cur = h;
   any_fixed_ = std::any_of(health_.begin(), health_.end(), [](const auto& x) { return x.position_fixed; });
   if (!changed) return;
-  // Scale each column by its effectiveness; a fixed surface's column leaves the problem.
+  apply_health();
+}
+
+// Scale each column by its effectiveness; a fixed surface's column leaves the problem.
+void AllocationStage::apply_health() {
   EffectivenessMatrix Z = nominal_Z_;
   for (int i = 0; i < kSurfaces; ++i) {
     const auto& hi = health_[static_cast<std::size_t>(i)];
     Z.col(i) *= hi.position_fixed ? 0.0 : hi.effectiveness;
   }
   allocator_->set_effectiveness(Z);
+}
+
+void AllocationStage::replace_allocator(std::unique_ptr<Allocator> allocator) {
+  allocator_ = std::move(allocator);
+  apply_health();
 }
 
 void AllocationStage::restart_from(const SurfaceVector& command_rad) {

@@ -1,5 +1,6 @@
 #include "fcs/closed_loop.hpp"
 
+#include <cmath>
 #include <stdexcept>
 
 namespace fcs {
@@ -18,7 +19,7 @@ std::unique_ptr<Allocator> make_allocator(const Scenario& s) {
 }
 
 AllocationStage make_allocation_stage(const Scenario& s) {
-  return AllocationStage(make_allocator(s), s.aircraft.limits, s.allocator.reconfiguration);
+  return AllocationStage(make_allocator(s), s.aircraft.limits, s.allocator.reconfigures());
 }
 
 std::unique_ptr<Controller> make_controller(const Scenario& s) {
@@ -59,7 +60,37 @@ ClosedLoop::ClosedLoop(const Scenario& s)
       controller_(std::string(node::name::kController), s, node::Mode::kLockstep, in_process_settings(), io_),
       allocator_(s, node::Mode::kLockstep, in_process_settings(), io_),
       bank_(s, node::Mode::kLockstep, in_process_settings(), io_),
-      steps_(s.steps()) {}
+      steps_(s.steps()) {
+  if (s.fdir.enabled()) fdir_.emplace(s, node::Mode::kLockstep, in_process_settings(), io_);
+}
+
+std::vector<FdirDetectionRecord> ClosedLoop::fdir_detections() const {
+  return fdir_ ? fdir_->detections() : std::vector<FdirDetectionRecord>{};
+}
+
+std::vector<InjectedFault> injected_faults(const Scenario& s) {
+  // The first step k whose t_k = k dt reaches t (a fault acts from the step whose time reaches its activation).
+  const auto first_step_at = [&](double t_s) {
+    auto k = static_cast<std::int64_t>(std::floor(t_s / s.step_s));
+    while (step_time(k, s.step_s) < t_s) ++k;
+    while (k > 0 && step_time(k - 1, s.step_s) >= t_s) --k;
+    return k;
+  };
+  std::vector<InjectedFault> out;
+  for (const ScheduledFault& f : s.faults) {
+    InjectedFault i;
+    i.surface = f.surface;
+    i.type = fault_type_name(f.spec.type);
+    i.onset_step = first_step_at(f.spec.activation_s);
+    if (f.spec.duration_s > 0.0) i.end_step = first_step_at(f.spec.activation_s + f.spec.duration_s);
+    out.push_back(i);
+  }
+  return out;
+}
+
+FdirMetrics run_fdir_metrics(const Scenario& s, const std::vector<FdirDetectionRecord>& detections) {
+  return fdir_metrics(detections, injected_faults(s), s.step_s, s.fdir.detection.persistence_steps);
+}
 
 void ClosedLoop::step(TraceRow& row, ControllerDiagnostics* diag) {
   const double dt = scenario_.step_s;
@@ -71,8 +102,14 @@ void ClosedLoop::step(TraceRow& row, ControllerDiagnostics* diag) {
   lineage.u = u.allocation.u;
   const node::SurfaceStateSample gamma = bank_.state_for(k_, u.allocation.u, dt, lineage, false);  // gamma_k
   plant_.step(gamma.gamma, x.t_s, dt);                                                             // plant: x_{k+1}
-  // The health after actuator step k reaches the allocator for step k+1, as on fcs/surface_state.
-  if (allocator_.allocation().reconfiguration()) allocator_.take_health(gamma);
+  // The health after actuator step k reaches the allocator for step k+1, as on fcs/surface_state (or,
+  // reconfiguring from detection, the FDIR's diagnosis of step k, as on fcs/surface_diagnosis).
+  const Reconfiguration from = scenario_.allocator.reconfiguration;
+  if (fdir_) {
+    const node::SurfaceDiagnosisSample d = fdir_->diagnose(gamma, dt);
+    if (from == Reconfiguration::kDetected) allocator_.take_diagnosis(d);
+  }
+  if (from == Reconfiguration::kTruth) allocator_.take_health(gamma);
   row.step = k_;
   row.t_s = x.t_s;
   row.x = x.x;

@@ -55,6 +55,33 @@ void per_surface(std::string& out, const char* key, const std::array<double, kSu
   }
   out += last ? "}\n" : "},\n";
 }
+std::string optional_int(const std::optional<std::int64_t>& v) { return v ? std::to_string(*v) : "null"; }
+
+std::string detection_json(const FdirDetectionRecord& d) {
+  return "{\"surface\": \"" + std::string(kSurfaceNames[static_cast<std::size_t>(d.surface)]) +
+         "\", \"condition\": \"" + d.condition + "\", \"injected\": " +
+         (d.injected_type ? "\"" + *d.injected_type + "\"" : std::string("null")) +
+         ", \"injected_onset_step\": " + optional_int(d.onset_step) +
+         ", \"detection_step\": " + std::to_string(d.detection_step) +
+         ", \"latency_ms\": " + (d.latency_ms ? num(*d.latency_ms) : std::string("null")) + "}";
+}
+
+std::string fdir_json(const FdirMetrics& f) {
+  const auto list = [](const std::vector<FdirDetectionRecord>& v) {
+    std::string s = "[";
+    for (std::size_t i = 0; i < v.size(); ++i) s += std::string(i ? ",\n      " : "\n      ") + detection_json(v[i]);
+    return s + (v.empty() ? "]" : "\n    ]");
+  };
+  std::string missed = "[";
+  for (std::size_t i = 0; i < f.missed.size(); ++i) {
+    const InjectedFault& m = f.missed[i];
+    missed += std::string(i ? ", " : "") + "{\"surface\": \"" +
+              std::string(kSurfaceNames[static_cast<std::size_t>(m.surface)]) + "\", \"injected\": \"" + m.type +
+              "\", \"injected_onset_step\": " + std::to_string(m.onset_step) + "}";
+  }
+  return "{\n    \"detections\": " + list(f.detections) + ",\n    \"false_alarms\": " + list(f.false_alarms) +
+         ",\n    \"missed\": " + missed + "]\n  }";
+}
 }  // namespace
 
 std::string metrics_to_json(const RunMetrics& m, const std::string& scenario_name,
@@ -90,6 +117,7 @@ std::string metrics_to_json(const RunMetrics& m, const std::string& scenario_nam
       emit(out, c, 2);
     }
   }
+  if (m.fdir) out += ",\n  \"fdir\": " + fdir_json(*m.fdir);
   out += "\n}\n";
   return out;
 }

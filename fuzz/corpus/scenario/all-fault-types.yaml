@@ -2,7 +2,7 @@ name: all-fault-types
 aircraft: ice101
 actuator: backlash
 allocator: wls
-reconfiguration: true
+reconfiguration: truth
 controller: adaptive_nn_sign
 duration_s: 2.0
 step_s: 0.01

@@ -3,7 +3,7 @@ description: left elevon floating from t = 8 s, redistributed pseudo-inverse, re
 aircraft: ice101
 actuator: deadzone
 allocator: redistributed_pseudo_inverse
-reconfiguration: true
+reconfiguration: truth
 controller: adaptive_nn
 duration_s: 20.0
 step_s: 0.001

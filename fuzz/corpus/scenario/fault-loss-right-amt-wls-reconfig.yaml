@@ -3,7 +3,7 @@ description: right AMT at 50 % effectiveness from t = 8 s, wls, reconfiguration 
 aircraft: ice101
 actuator: deadzone
 allocator: wls
-reconfiguration: true
+reconfiguration: truth
 controller: adaptive_nn
 duration_s: 20.0
 step_s: 0.001

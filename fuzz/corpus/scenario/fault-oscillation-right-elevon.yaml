@@ -3,7 +3,7 @@ description: right elevon 2 deg / 1.5 Hz liquid oscillation for 4 s from t = 8 s
 aircraft: ice101
 actuator: deadzone
 allocator: pseudo_inverse
-reconfiguration: false
+reconfiguration: none
 controller: adaptive_nn
 duration_s: 20.0
 step_s: 0.001

@@ -3,7 +3,7 @@ description: left elevon stuck at its position at t = 8 s, wls, reconfiguration 
 aircraft: ice101
 actuator: deadzone
 allocator: wls
-reconfiguration: true
+reconfiguration: truth
 controller: adaptive_nn
 duration_s: 20.0
 step_s: 0.001

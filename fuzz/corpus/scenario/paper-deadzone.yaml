@@ -3,7 +3,7 @@ description: adaptive NN (saturation robust term), actuator deadzone
 aircraft: ice101
 actuator: deadzone
 allocator: pseudo_inverse
-reconfiguration: false
+reconfiguration: none
 controller: adaptive_nn
 duration_s: 20.0
 step_s: 0.001

@@ -72,6 +72,18 @@ bool strings_within_bounds(const eprosima::fastrtps::rtps::SerializedPayload_t& 
   return r.string(256);             // detail
 }
 
+bool strings_within_bounds(const eprosima::fastrtps::rtps::SerializedPayload_t& p, const msg::Event*) {
+  BoundedReader r(p);
+  r.skip<std::uint64_t>();          // serial
+  r.skip<std::uint32_t>(2);         // id, severity
+  if (!r.string(32)) return false;  // source
+  r.skip<std::int64_t>();           // step
+  r.skip<double>();                 // sim_time_s
+  if (!r.string(32)) return false;  // surface
+  if (!r.string(32)) return false;  // condition
+  return r.string(256);             // text
+}
+
 bool strings_within_bounds(const eprosima::fastrtps::rtps::SerializedPayload_t& p, const msg::ServiceStatus*) {
   BoundedReader r(p);
   if (!r.string(32)) return false;  // service

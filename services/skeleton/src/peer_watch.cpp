@@ -16,7 +16,7 @@ std::optional<msg::ServiceStatus> PeerWatch::on_sample(const msg::ServiceStatus&
   // A status keyed by a service name but written by a participant of another name (a rogue
   // announcing "plant FINISHED") is rejected, as is a status for no known service or in a state the
   // IDL does not define.
-  if (std::none_of(kServiceNames.begin(), kServiceNames.end(),
+  if (std::none_of(node::kAllServiceNames.begin(), node::kAllServiceNames.end(),
                    [&](std::string_view n) { return node::is_instance_of(who, n); })) {
     reject_(Verdict{Rejection::kOutOfRange, "status for unknown service '" + who + "'"});
     return std::nullopt;

@@ -1,5 +1,7 @@
 #include "fcs/service/service.hpp"
 
+#include "fcs/service/translate.hpp"
+
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
@@ -65,6 +67,8 @@ Service::Service(std::string_view name, RunContext ctx, EventQueue& events)
                   [this](const Verdict& v) { reject(topic::kServiceStatus, v); }) {
   // service_status is transient-local: a late reader still gets the latest status, so nobody waits for it.
   status_writer_ = &bus_.writer<msg::ServiceStatus>(topic::kServiceStatus, profile::kStatusWriter, {});
+  // Events are transient-local too (kept for late readers): nobody is waited for.
+  event_writer_ = &bus_.writer<msg::Event>(topic::kEvent, profile::kEventWriter, {});
   auto& status_reader = bus_.reader<msg::ServiceStatus>(
       topic::kServiceStatus, profile::kStatusReader, {}, Dispatch::kQueued,
       [this](const msg::ServiceStatus& s, const SampleMeta& meta) { on_status_sample(s, meta); });
@@ -296,6 +300,17 @@ void Service::reject(const char* topic_name, const Verdict& verdict) {
     spdlog::warn("{}: further {} rejections on {} are counted, not logged", name_, rejection_name(verdict.reason),
                  topic_name);
   }
+}
+
+void Service::event(const node::EventRecord& e) {
+  const std::string line = fmt::format("event {} ({}) step {}: {}", node::event_name(e.id),
+                                       node::severity_name(e.severity), e.step, e.text);
+  if (e.severity == node::Severity::kInfo) {
+    spdlog::info("{}", line);
+  } else {
+    spdlog::warn("{}", line);
+  }
+  if (!event_writer_->write(to_msg(e, ++events_sent_))) spdlog_write_failed(topic::kEvent, e.step);
 }
 
 void Service::output(std::int64_t step, double sim_time_s, node::TimePoint input_received) {

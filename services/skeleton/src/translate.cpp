@@ -261,4 +261,67 @@ msg::SurfaceHealth to_msg(const node::SurfaceHealthReport& r) {
   return h;
 }
 
+node::SurfaceDiagnosisSample sample_of(const msg::SurfaceDiagnosis& s) {
+  node::SurfaceDiagnosisSample d;
+  d.step = s.step();
+  d.t_s = s.sim_time_s();
+  for (std::size_t i = 0; i < d.surfaces.size(); ++i) {
+    SurfaceDiagnosis& x = d.surfaces[i];
+    x.condition = static_cast<SurfaceCondition>(s.condition()[i]);
+    x.confidence = s.confidence()[i];
+    x.detected_step = s.detected_step()[i];
+    x.position_rad = s.position_rad()[i];
+    x.residual_rad = s.residual_rad()[i];
+    x.stuck_position_rad = s.stuck_position_rad()[i];
+    x.effectiveness = s.effectiveness()[i];
+    x.rate_fraction = s.rate_fraction()[i];
+  }
+  return d;
+}
+
+msg::SurfaceDiagnosis to_msg(const node::SurfaceDiagnosisSample& d) {
+  msg::SurfaceDiagnosis m = blank<msg::SurfaceDiagnosis>();
+  m.step(d.step);
+  m.sim_time_s(d.t_s);
+  for (std::size_t i = 0; i < d.surfaces.size(); ++i) {
+    const SurfaceDiagnosis& x = d.surfaces[i];
+    m.condition()[i] = static_cast<msg::SurfaceCondition>(x.condition);
+    m.confidence()[i] = x.confidence;
+    m.detected_step()[i] = x.detected_step;
+    m.position_rad()[i] = x.position_rad;
+    m.residual_rad()[i] = x.residual_rad;
+    m.stuck_position_rad()[i] = x.stuck_position_rad;
+    m.effectiveness()[i] = x.effectiveness;
+    m.rate_fraction()[i] = x.rate_fraction;
+  }
+  return m;
+}
+
+node::EventRecord sample_of(const msg::Event& e) {
+  node::EventRecord r;
+  r.id = static_cast<node::EventId>(e.id());
+  r.severity = static_cast<node::Severity>(e.severity());
+  r.source = e.source().to_string();
+  r.step = e.step();
+  r.t_s = e.sim_time_s();
+  r.surface = surface_index(e.surface().to_string());
+  r.condition = e.condition().to_string();
+  r.text = e.text().to_string();
+  return r;
+}
+
+msg::Event to_msg(const node::EventRecord& r, std::uint64_t serial) {
+  msg::Event e = blank<msg::Event>();
+  e.serial(serial);
+  e.id(static_cast<msg::EventId>(r.id));
+  e.severity(static_cast<msg::EventSeverity>(r.severity));
+  e.source(r.source.substr(0, 32));
+  e.step(r.step);
+  e.sim_time_s(r.t_s);
+  if (r.surface >= 0) e.surface(std::string(kSurfaceNames[static_cast<std::size_t>(r.surface)]));
+  e.condition(r.condition.substr(0, 32));
+  e.text(r.text.substr(0, 256));
+  return e;
+}
+
 }  // namespace fcs::service

@@ -1,5 +1,6 @@
 #include "fcs/service/validation.hpp"
 
+#include "fcs/fdir.hpp"
 #include "fcs/service/topics.hpp"
 
 #include "fcs/trace.hpp"
@@ -110,6 +111,42 @@ std::optional<Verdict> check_values(const msg::SurfaceState& s, const config::Sa
   if (auto v = check_reference(s.r(), "r", l)) return v;
   if (auto v = check_virtual(s.v(), "v", l)) return v;
   return check_array(s.u(), "u", angle);
+}
+
+std::optional<Verdict> check_values(const msg::SurfaceDiagnosis& s, const config::SampleLimits& l) {
+  if (auto v = check_time(s.sim_time_s())) return v;
+  const auto angle = [&](std::size_t) { return l.angle_abs_max_rad; };
+  for (std::size_t i = 0; i < s.condition().size(); ++i) {
+    const auto c = static_cast<int>(s.condition()[i]);
+    if (c < 0 || c >= kSurfaceConditions) {
+      return Verdict{Rejection::kOutOfRange,
+                     "condition[" + std::to_string(i) + "] = " + std::to_string(c) + " is not a surface condition"};
+    }
+    const double e = s.effectiveness()[i], k = s.confidence()[i], r = s.rate_fraction()[i];
+    if (e >= 0.0 && e <= 1.0 && k >= 0.0 && k <= 1.0 && r >= 0.0 && r <= 1.0) continue;
+    const std::string n = "[" + std::to_string(i) + "]";
+    if (auto v = check_scalar(e, ("effectiveness" + n).c_str(), 0.0, 1.0)) return v;
+    if (auto v = check_scalar(k, ("confidence" + n).c_str(), 0.0, 1.0)) return v;
+    if (auto v = check_scalar(r, ("rate_fraction" + n).c_str(), 0.0, 1.0)) return v;
+  }
+  if (auto v = check_array(s.position_rad(), "position_rad", angle)) return v;
+  if (auto v = check_array(s.residual_rad(), "residual_rad", angle)) return v;
+  return check_array(s.stuck_position_rad(), "stuck_position_rad", angle);
+}
+
+std::optional<Verdict> check_values(const msg::Event& e) {
+  const auto id = static_cast<int>(e.id());
+  if (id < 0 || id >= node::kEventIds) return Verdict{Rejection::kOutOfRange, "id " + std::to_string(id) + " is not an event id"};
+  const auto sev = static_cast<int>(e.severity());
+  if (sev < 0 || sev > static_cast<int>(node::Severity::kCritical))
+    return Verdict{Rejection::kOutOfRange, "severity " + std::to_string(sev) + " is not a severity"};
+  const std::string surface = e.surface().to_string(), condition = e.condition().to_string();
+  if (!surface.empty() && surface_index(surface) < 0)
+    return Verdict{Rejection::kOutOfRange, "surface '" + surface + "' is not one of the five"};
+  if (!condition.empty() && !condition_from_name(condition))
+    return Verdict{Rejection::kOutOfRange, "condition '" + condition + "' is not a surface condition"};
+  if (!std::isfinite(e.sim_time_s())) return Verdict{Rejection::kNonFinite, "sim_time_s is not finite"};
+  return std::nullopt;
 }
 
 std::optional<Verdict> check_writer(const char* topic_name, const std::string& participant) {

@@ -5,8 +5,8 @@ base_scenario: paper-backlash
 duration_s: 2.0
 variants:
   - {name: pinv, allocator: pseudo_inverse}
-  - {name: wls, allocator: wls, reconfiguration: true}
-  - {name: wls_ft, allocator: wls_fault_tolerant, reconfiguration: true}
+  - {name: wls, allocator: wls, reconfiguration: truth}
+  - {name: wls_ft, allocator: wls_fault_tolerant, reconfiguration: truth}
 dispersions:
   actuator.backlash_right_rad: {distribution: uniform, min: 0.005, max: 0.035}
   actuator.backlash_left_rad: {distribution: uniform, min: -0.035, max: -0.005}

@@ -115,6 +115,12 @@ class ActuatorChannel {
   // lag settled). A restarted actuator_bank joining a running loop does this with its first command,
   // so the surfaces do not jump back to the initial state (docs/RESILIENCE.md).
   void start_at_rest(double u_rad);
+  // Puts the surface at gamma (output and backlash memory), keeping the previous command: a model
+  // re-anchored to the measured position every step predicts one step ahead of it (fcs/fdir.hpp).
+  void anchor_output(double gamma_rad) {
+    output_ = gamma_rad;
+    backlash_.reset(gamma_rad);
+  }
 
  private:
   double nonlinearity(double u, const NonlinearityGrowth& growth);

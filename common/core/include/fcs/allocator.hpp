@@ -130,8 +130,12 @@ class AllocationStage {
   // Restarts the rate box from these commands (clipped to the position limits): an allocator that
   // joins a running loop, or resumes after its input stopped, starts from where the surfaces are.
   void restart_from(const SurfaceVector& command_rad);
+  // Another allocator from the next allocation on, with the same health and rate box.
+  void replace_allocator(std::unique_ptr<Allocator> allocator);
 
  private:
+  void apply_health();
+
   std::unique_ptr<Allocator> allocator_;
   EffectivenessMatrix nominal_Z_;
   std::array<SurfaceLimits, kSurfaces> limits_;

@@ -10,12 +10,15 @@
 #include "fcs/node/actuator_bank.hpp"
 #include "fcs/node/allocator.hpp"
 #include "fcs/node/controller.hpp"
+#include "fcs/node/fdir.hpp"
 #include "fcs/node/guidance.hpp"
 #include "fcs/reference.hpp"
 #include "fcs/scenario.hpp"
 #include "fcs/trace.hpp"
 
 #include <memory>
+#include <optional>
+#include <vector>
 
 namespace fcs {
 
@@ -30,6 +33,10 @@ ActuatorStage make_actuator_stage(const Scenario& s);
 // (eq. 16: the achieved moment is about Z phi u), so a surface held at gamma counts as a command
 // gamma / phi.
 SurfaceAllocationHealth allocation_health(const SurfaceHealth& h, double actuator_slope);
+// The scenario's faults as the steps they act on (metrics.json `fdir`).
+std::vector<InjectedFault> injected_faults(const Scenario& s);
+// metrics.json `fdir` of a run: its detections against the scenario's faults.
+FdirMetrics run_fdir_metrics(const Scenario& s, const std::vector<FdirDetectionRecord>& detections);
 
 // The in-process loop runs the services' nodes in lockstep, handing each sample straight to the next
 // stage: the step code is the services' own, so fcs-sim and the five processes agree by construction.
@@ -46,6 +53,10 @@ class ClosedLoop {
   Controller& controller() { return controller_.controller(); }
   ActuatorStage& actuators() { return bank_.stage(); }
   AllocationStage& allocation() { return allocator_.allocation(); }
+  // The run's events so far (FDIR detections, the allocator's response), oldest first.
+  const std::vector<node::EventRecord>& events() const { return io_.events; }
+  // FDIR's detections (empty without FDIR).
+  std::vector<FdirDetectionRecord> fdir_detections() const;
 
  private:
   // The nodes' port in one process: no log, no status, nothing to reject (samples go straight on).
@@ -58,6 +69,8 @@ class ClosedLoop {
     void finish(int, const std::string&) override {}
     void reject(const char*, const node::Verdict&) override {}
     void output(std::int64_t, double, node::TimePoint) override {}
+    void event(const node::EventRecord& e) override { events.push_back(e); }
+    std::vector<node::EventRecord> events;
   };
 
   Scenario scenario_;
@@ -67,6 +80,7 @@ class ClosedLoop {
   node::ControllerNode controller_;
   node::AllocatorNode allocator_;
   node::ActuatorBankNode bank_;
+  std::optional<node::FdirNode> fdir_;
   std::int64_t k_ = 0;
   std::int64_t steps_ = 0;
 };

@@ -1,12 +1,14 @@
 // Run metrics (SPEC §10), accumulated one trace row at a time.
 #pragma once
 
+#include "fcs/fdir.hpp"
 #include "fcs/model.hpp"
 #include "fcs/trace.hpp"
 #include "fcs/types.hpp"
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 namespace fcs {
@@ -20,6 +22,7 @@ struct RunMetrics {
   std::int64_t steps = 0;
   std::int64_t deadline_misses = 0;  // filled by the distributed run
   bool bounded = true;               // every state finite over the run
+  std::optional<FdirMetrics> fdir;   // runs with FDIR: its detections against the injected faults
 };
 
 class MetricsAccumulator {

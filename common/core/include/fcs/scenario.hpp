@@ -6,9 +6,11 @@
 #include "fcs/controller.hpp"
 #include "fcs/design.hpp"
 #include "fcs/fault.hpp"
+#include "fcs/fdir.hpp"
 #include "fcs/model.hpp"
 #include "fcs/reference.hpp"
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -17,12 +19,19 @@ namespace fcs {
 enum class AllocatorKind { kPseudoInverse, kRedistributedPseudoInverse, kWls };
 enum class ControllerKind { kAdaptiveNn, kBaseline };
 
+// What the allocator flies around faults from (SPEC §5): nothing, the truth the actuator bank reports
+// about the faults it injects, or the FDIR's diagnosis from measurements.
+enum class Reconfiguration { kNone, kTruth, kDetected };
+const char* reconfiguration_name(Reconfiguration r);  // "none", "truth", "detected"
+std::optional<Reconfiguration> reconfiguration_from_name(const std::string& name);
+
 struct AllocatorConfig {
   std::string name;  // preset name, e.g. "pseudo_inverse"
   AllocatorKind kind = AllocatorKind::kPseudoInverse;
   SurfaceVector B_diagonal = SurfaceVector::Ones();  // A6 (pseudo-inverse family); also W = B^-2 in the design
   WlsParameters wls;                                 // kWls
-  bool reconfiguration = false;                      // fly around known faults (SPEC §5)
+  Reconfiguration reconfiguration = Reconfiguration::kNone;  // fly around faults, and known from what
+  bool reconfigures() const { return reconfiguration != Reconfiguration::kNone; }
 };
 
 struct ControllerConfig {
@@ -39,6 +48,17 @@ struct ScheduledFault {
   FaultSpec spec;
 };
 
+// The run's FDIR (config/fdir/<name>.yaml): absent (name empty) means none.
+struct FdirConfig {
+  std::string name;
+  FdirMode mode = FdirMode::kDisabled;
+  FdirDetection detection;
+  // Switched to at the first detection (active mode), when set: e.g. wls_fault_tolerant only once a
+  // fault is known, so that the nominal flight keeps the plain preset's tracking.
+  std::optional<AllocatorConfig> response_allocator;
+  bool enabled() const { return mode != FdirMode::kDisabled; }
+};
+
 struct Scenario {
   std::string name;
   std::string source_file;  // where it was loaded from (for messages)
@@ -49,6 +69,7 @@ struct Scenario {
   ControllerConfig controller;
   ReferenceProfile reference;
   std::vector<ScheduledFault> faults;
+  FdirConfig fdir;
   StateVector initial_state = StateVector::Zero();
   double duration_s = 20.0;
   double step_s = 0.001;       // dt

@@ -16,8 +16,10 @@ AllocatorNode::AllocatorNode(const Scenario& scenario, Mode mode, const NodeSett
       allocation_(make_allocation_stage(scenario)),
       command_input_(add_input(topic::kVirtualCommand)),
       state_input_(add_input(topic::kSurfaceState)) {
+  if (scenario.allocator.reconfiguration == Reconfiguration::kDetected)
+    diagnosis_input_ = &add_input(topic::kSurfaceDiagnosis);
   io_.log(LogLevel::kInfo, fmt::format("allocator: {}, reconfiguration {}", allocation_.allocator().name(),
-                                       allocation_.reconfiguration() ? "on" : "off"));
+                                       reconfiguration_name(scenario.allocator.reconfiguration)));
 }
 
 SurfaceCommandSample AllocatorNode::command_for(const VirtualCommandSample& v, double dt_s) {
@@ -42,18 +44,58 @@ void AllocatorNode::take_health(const SurfaceStateSample& s) {
   health_step_ = s.step;
 }
 
-void AllocatorNode::on_surface_state(const SurfaceStateSample& s, TimePoint received) {
-  if (!admit(state_input_, s.step, s.t_s, received)) return;
-  latest_gamma_ = s.gamma;
-  gamma_step_ = s.step;
-  gamma_received_ = received;
-  if (!allocation_.reconfiguration()) return;
-  take_health(s);
+void AllocatorNode::take_diagnosis(const SurfaceDiagnosisSample& d) {
+  bool detected = false;
+  for (int i = 0; i < kSurfaces; ++i) {
+    const SurfaceDiagnosis& s = d.surfaces[static_cast<std::size_t>(i)];
+    allocation_.set_health(i, allocation_health(s, scenario_.actuator.slope));
+    detected = detected || s.condition != SurfaceCondition::kHealthy;
+  }
+  health_step_ = d.step;
+  if (detected && !switched_) respond_to_detection(d.step);
+}
+
+// The FDIR's table may switch the allocator preset once a fault is known (the rate box carries on).
+void AllocatorNode::respond_to_detection(std::int64_t k) {
+  switched_ = true;
+  const std::optional<AllocatorConfig>& to = scenario_.fdir.response_allocator;
+  if (!to || scenario_.fdir.mode != FdirMode::kActive) return;
+  Scenario s = scenario_;
+  s.allocator = *to;
+  allocation_.replace_allocator(make_allocator(s));
+  EventRecord e;
+  e.id = EventId::kAllocatorSwitched;
+  e.severity = Severity::kWarning;
+  e.source = name_;
+  e.step = k;
+  e.t_s = step_time(k, scenario_.step_s);
+  e.text = fmt::format("allocator switched from {} to {} from step {} on (fault detected at step {})",
+                       scenario_.allocator.name, to->name, k + 1, k);
+  io_.event(e);
+}
+
+void AllocatorNode::health_arrived() {
   if (pending_ && health_step_ >= pending_->first.step - 1) {
     auto p = std::move(*pending_);
     pending_.reset();
     allocate(p.first, p.second);
   }
+}
+
+void AllocatorNode::on_surface_diagnosis(const SurfaceDiagnosisSample& d, TimePoint received) {
+  if (diagnosis_input_ == nullptr || !admit(*diagnosis_input_, d.step, d.t_s, received)) return;
+  take_diagnosis(d);
+  health_arrived();
+}
+
+void AllocatorNode::on_surface_state(const SurfaceStateSample& s, TimePoint received) {
+  if (!admit(state_input_, s.step, s.t_s, received)) return;
+  latest_gamma_ = s.gamma;
+  gamma_step_ = s.step;
+  gamma_received_ = received;
+  if (scenario_.allocator.reconfiguration != Reconfiguration::kTruth) return;
+  take_health(s);
+  health_arrived();
 }
 
 void AllocatorNode::on_virtual_command(const VirtualCommandSample& v, TimePoint received) {

@@ -72,13 +72,26 @@ std::vector<TopicInfo> make_table() {
        true,
        false,
        kActuatorBank,
-       {kPlant, kAllocator},
-       {kPlant, kAllocator},
+       {kPlant, kAllocator, kFdir},
+       {kPlant, kAllocator, kFdir},
        kLoopWriterLockstep,
        kLoopWriterRealtime,
        kLoopReaderLockstep,
        kLoopReaderRealtime,
        "gamma_k, each surface's health, with r_k, v_k, u_k"},
+      // Read by the allocator when it reconfigures from detection (reconfiguration: detected).
+      {topic::kSurfaceDiagnosis,
+       "fcs::msg::SurfaceDiagnosis",
+       true,
+       false,
+       kFdir,
+       {kAllocator},
+       {kAllocator},
+       kLoopWriterLockstep,
+       kLoopWriterRealtime,
+       kLoopReaderLockstep,
+       kLoopReaderRealtime,
+       "per surface: detected condition, estimates, confidence, detection step"},
       {topic::kSurfaceHealth,
        "fcs::msg::SurfaceHealth",
        false,
@@ -115,6 +128,18 @@ std::vector<TopicInfo> make_table() {
        "fcs_status_reader",
        "fcs_status_reader",
        "state, counters and loop statistics of each service"},
+      {topic::kEvent,
+       "fcs::msg::Event",
+       false,
+       false,
+       "every service",
+       {kPlant},
+       {kPlant},
+       "fcs_event_writer",
+       "fcs_event_writer",
+       "fcs_event_reader",
+       "fcs_event_reader",
+       "detections, recoveries, fail-safe, standby takeover, rejected commands"},
   };
 }
 
@@ -132,10 +157,23 @@ const TopicInfo& topic_info(std::string_view topic_name) {
   throw std::invalid_argument("unknown topic '" + std::string(topic_name) + "'");
 }
 
-std::vector<std::string> loop_topic_readers(std::string_view topic_name, Mode mode, bool standby_controller) {
+RunShape run_shape(const Scenario& scenario, bool standby_controller) {
+  RunShape s;
+  s.standby_controller = standby_controller;
+  s.fdir = scenario.fdir.enabled();
+  s.detected_reconfiguration = scenario.allocator.reconfiguration == Reconfiguration::kDetected;
+  return s;
+}
+
+std::vector<std::string> loop_topic_readers(std::string_view topic_name, Mode mode, const RunShape& shape) {
   const TopicInfo& t = topic_info(topic_name);
-  std::vector<std::string> readers(t.consumers(mode).begin(), t.consumers(mode).end());
-  if (standby_controller && (topic_name == topic::kAircraftState || topic_name == topic::kReference)) {
+  std::vector<std::string> readers;
+  for (std::string_view c : t.consumers(mode)) {
+    if (c == name::kFdir && !shape.fdir) continue;
+    if (topic_name == topic::kSurfaceDiagnosis && !shape.detected_reconfiguration) continue;
+    readers.emplace_back(c);
+  }
+  if (shape.standby_controller && (topic_name == topic::kAircraftState || topic_name == topic::kReference)) {
     readers.emplace_back(name::kControllerStandby);
   }
   return readers;

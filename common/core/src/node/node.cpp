@@ -118,4 +118,16 @@ bool InputWatch::deadline_missed(TimePoint now) {
   return true;
 }
 
+const char* event_name(EventId id) {
+  static constexpr const char* kNames[kEventIds] = {"fault_detected",   "fault_reclassified", "fault_recovered",
+                                                    "failsafe_entered", "failsafe_exited",    "standby_takeover",
+                                                    "command_rejected", "allocator_switched"};
+  return kNames[static_cast<int>(id)];
+}
+
+const char* severity_name(Severity s) {
+  static constexpr const char* kNames[] = {"info", "warning", "error", "critical"};
+  return kNames[static_cast<int>(s)];
+}
+
 }  // namespace fcs::node

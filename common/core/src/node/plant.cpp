@@ -53,7 +53,17 @@ PlantNode::PlantNode(const Scenario& scenario, Mode mode, const NodeSettings& se
 std::vector<std::string_view> PlantNode::services() const {
   std::vector<std::string_view> v(kServiceNames.begin(), kServiceNames.end());
   if (settings_.standby_controller) v.push_back(name::kControllerStandby);
+  if (scenario_.fdir.enabled()) v.push_back(name::kFdir);
   return v;
+}
+
+void PlantNode::on_event(const EventRecord& e) {
+  if (e.id != EventId::kFaultDetected || e.source != name::kFdir || e.surface < 0) return;
+  FdirDetectionRecord d;
+  d.surface = e.surface;
+  d.detection_step = e.step;
+  d.condition = e.condition;
+  detections_.push_back(d);
 }
 
 // A lost controller instance whose twin is still in the loop: the run does not miss it (EXCLUSIVE
@@ -320,6 +330,7 @@ RunReport PlantNode::make_report() const {
     r.peer_reports.push_back(it->second.final_report);
   }
   r.metrics.deadline_misses = misses;
+  if (scenario_.fdir.enabled()) r.metrics.fdir = run_fdir_metrics(scenario_, detections_);
   if (!lockstep()) {
     const LatencySummary l = summarize(latency_us_);
     r.extra["loop_latency_us.p50"] = l.p50_us;

@@ -84,7 +84,7 @@ struct Variant {
   std::string name;        // a column prefix in runs.csv and a directory name
   std::string controller;  // preset names, as a scenario names them
   std::string allocator;
-  bool reconfiguration = false;
+  Reconfiguration reconfiguration = Reconfiguration::kNone;
   ControllerConfig controller_config;
   AllocatorConfig allocator_config;
   std::string controller_file;  // where the presets were read

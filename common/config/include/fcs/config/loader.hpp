@@ -24,5 +24,7 @@ AircraftModel load_aircraft(const std::string& path);
 ActuatorPreset load_actuator_preset(const std::string& path);
 AllocatorConfig load_allocator(const std::string& path);
 ControllerConfig load_controller(const std::string& path);
+// config/fdir/<name>.yaml (its response allocator resolved as <dir>/../allocators/<name>.yaml).
+FdirConfig load_fdir(const std::string& path);
 
 }  // namespace fcs::config

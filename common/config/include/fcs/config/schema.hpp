@@ -10,7 +10,7 @@
 
 namespace fcs::config::schema {
 
-enum class FileKind { kServices, kScenario, kAircraft, kActuator, kAllocator, kController };
+enum class FileKind { kServices, kScenario, kAircraft, kActuator, kAllocator, kController, kFdir };
 
 enum class Type {
   kNumber,         // a finite number

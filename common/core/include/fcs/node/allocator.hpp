@@ -22,15 +22,20 @@ class AllocatorNode final : public LoopNode {
 
   void on_virtual_command(const VirtualCommandSample& v, TimePoint received);
   void on_surface_state(const SurfaceStateSample& s, TimePoint received);
+  // reconfiguration: detected: the FDIR's diagnosis takes the place of the truth's health.
+  void on_surface_diagnosis(const SurfaceDiagnosisSample& d, TimePoint received);
 
   // The steps themselves, shared with the in-process loop.
   SurfaceCommandSample command_for(const VirtualCommandSample& v, double dt_s);
   void take_health(const SurfaceStateSample& s);
+  void take_diagnosis(const SurfaceDiagnosisSample& d);
   AllocationStage& allocation() { return allocation_; }
 
  private:
   void on_input_back(const char* topic_name, double gap_ms) override;
   bool waits_for_health() const { return allocation_.reconfiguration() && lockstep(); }
+  void health_arrived();
+  void respond_to_detection(std::int64_t k);
   void allocate(const VirtualCommandSample& v, TimePoint received);
   const AllocationResult* held_command(std::int64_t k);
   double restart_box_from_surfaces(std::int64_t k);
@@ -39,6 +44,8 @@ class AllocatorNode final : public LoopNode {
   AllocationStage allocation_;
   Input& command_input_;
   Input& state_input_;
+  Input* diagnosis_input_ = nullptr;  // reconfiguration: detected
+  bool switched_ = false;             // the FDIR's response allocator is in force
   std::int64_t last_step_ = -1;
   std::int64_t health_step_ = -1;  // step of the surface state whose health is in force
   std::optional<std::pair<VirtualCommandSample, TimePoint>> pending_;  // lockstep: waiting for that health

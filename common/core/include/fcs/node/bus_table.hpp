@@ -5,6 +5,7 @@
 #pragma once
 
 #include "fcs/node/node.hpp"
+#include "fcs/scenario.hpp"
 
 #include <array>
 #include <string>
@@ -19,9 +20,11 @@ inline constexpr const char* kReference = "fcs/reference";
 inline constexpr const char* kVirtualCommand = "fcs/virtual_command";
 inline constexpr const char* kSurfaceCommand = "fcs/surface_command";
 inline constexpr const char* kSurfaceState = "fcs/surface_state";
+inline constexpr const char* kSurfaceDiagnosis = "fcs/surface_diagnosis";
 inline constexpr const char* kSurfaceHealth = "fcs/surface_health";
 inline constexpr const char* kFaultCommand = "fcs/fault_command";
 inline constexpr const char* kServiceStatus = "fcs/service_status";
+inline constexpr const char* kEvent = "fcs/event";
 }  // namespace topic
 
 // Service names: the keys of fcs/service_status and the process names (fcs-<name with '-'>).
@@ -31,6 +34,8 @@ inline constexpr std::string_view kGuidance = "guidance";
 inline constexpr std::string_view kController = "controller";
 inline constexpr std::string_view kAllocator = "allocator";
 inline constexpr std::string_view kActuatorBank = "actuator_bank";
+// Fault detection from measurements (fcs-fdir): in the run when its scenario names an fdir preset.
+inline constexpr std::string_view kFdir = "fdir";
 // The hot-standby controller (fcs-controller --standby): a second controller in shadow on the same
 // inputs, not one of the five.
 inline constexpr std::string_view kControllerStandby = "controller_standby";
@@ -41,6 +46,10 @@ inline constexpr std::string_view kOperator = "fcs-fault";
 }  // namespace name
 inline constexpr std::array<std::string_view, 5> kServiceNames = {name::kPlant, name::kGuidance, name::kController,
                                                                   name::kAllocator, name::kActuatorBank};
+
+// Every service a run can have: the five, and fdir (instances "<name>_<role>" included).
+inline constexpr std::array<std::string_view, 6> kAllServiceNames = {
+    name::kPlant, name::kGuidance, name::kController, name::kAllocator, name::kActuatorBank, name::kFdir};
 
 namespace profile {
 inline constexpr const char* kParticipant = "fcs_participant";
@@ -74,7 +83,14 @@ const std::vector<TopicInfo>& bus_table();
 const TopicInfo& topic_info(std::string_view topic_name);
 // The services that read a loop topic in `mode` (its writer waits for all of them before READY).
 // With a hot standby, controller_standby reads aircraft_state and reference too.
-std::vector<std::string> loop_topic_readers(std::string_view topic_name, Mode mode, bool standby_controller = false);
+// Which optional readers a run has.
+struct RunShape {
+  bool standby_controller = false;        // controller_standby reads aircraft_state and reference too
+  bool fdir = false;                      // fdir reads surface_state
+  bool detected_reconfiguration = false;  // the allocator reads surface_diagnosis
+};
+RunShape run_shape(const Scenario& scenario, bool standby_controller);
+std::vector<std::string> loop_topic_readers(std::string_view topic_name, Mode mode, const RunShape& shape = {});
 // The service that publishes a topic.
 std::string_view topic_producer(std::string_view topic_name);
 // "<name>" or an instance of it "<name>_<role>" (a hot-standby controller).

@@ -89,6 +89,34 @@ class StepGate {
 
 enum class LogLevel { kInfo, kWarn, kError };
 
+// fcs/event: what happened to the run, typed, so that recordings, the monitor and the live view show
+// faults and responses as events rather than log lines. The names are the dictionary's event ids.
+enum class EventId {
+  kFaultDetected,      // fdir: a surface's residual persisted; the condition is isolated
+  kFaultReclassified,  // fdir: a detected surface now shows another condition
+  kFaultRecovered,     // fdir: the surface matches its healthy model again
+  kFailsafeEntered,    // actuator_bank: surface commands stopped; holding, then slewing to fail-safe
+  kFailsafeExited,     // actuator_bank: surface commands resumed
+  kStandbyTakeover,    // controller_standby: the primary went silent; the standby's commands count
+  kCommandRejected,    // actuator_bank: a fault command was refused
+  kAllocatorSwitched,  // allocator: the FDIR's response switched the allocator preset
+};
+inline constexpr int kEventIds = 8;
+const char* event_name(EventId id);  // "fault_detected", ...
+enum class Severity { kInfo, kWarning, kError, kCritical };
+const char* severity_name(Severity s);  // "info", "warning", "error", "critical"
+
+struct EventRecord {
+  EventId id = EventId::kFaultDetected;
+  Severity severity = Severity::kInfo;
+  std::string source;  // the service that raised it
+  std::int64_t step = -1;
+  double t_s = 0.0;
+  int surface = -1;       // -1: not about one surface
+  std::string condition;  // fdir events: the surface condition (condition_name), else ""
+  std::string text;
+};
+
 // What a node needs from the process that hosts it: the time, a log, its own status, the rejection
 // count and its loop statistics. The DDS adapter implements it over the bus; tests with a fake clock.
 class NodeIo {
@@ -106,6 +134,8 @@ class NodeIo {
   virtual void reject(const char* topic_name, const Verdict& verdict) = 0;
   // An output for `step` was produced for an input received at `input_received` (loop statistics).
   virtual void output(std::int64_t step, double sim_time_s, TimePoint input_received) = 0;
+  // Publishes an event on fcs/event (and logs it).
+  virtual void event(const EventRecord& e) = 0;
 };
 
 // The realtime gap watch of one loop input: lost once no sample came for longer than its deadline

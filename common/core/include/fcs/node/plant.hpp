@@ -44,6 +44,8 @@ class PlantNode final : public LoopNode {
   void on_peer_status(const std::string& who, const PeerStatus& status);
   void on_peer_silent(const std::string& who);
   void on_surface_state(const SurfaceStateSample& g, TimePoint received);
+  // An event of the run: the FDIR's detections go into metrics.json.
+  void on_event(const EventRecord& e);
   std::optional<TimePoint> next_wakeup() const;
   void on_wakeup(TimePoint now);
 
@@ -94,6 +96,7 @@ class PlantNode final : public LoopNode {
   std::vector<double> tick_lateness_us_;  // realtime: wake-up time - scheduled tick time, per step (us)
   std::int64_t tick_overruns_ = 0;
   std::map<std::string, std::int64_t> lost_;
+  std::vector<FdirDetectionRecord> detections_;
 };
 
 }  // namespace fcs::node

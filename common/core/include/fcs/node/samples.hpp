@@ -5,6 +5,7 @@
 #include "fcs/allocator.hpp"
 #include "fcs/controller.hpp"
 #include "fcs/fault.hpp"
+#include "fcs/fdir.hpp"
 #include "fcs/node/node.hpp"
 #include "fcs/types.hpp"
 
@@ -61,6 +62,12 @@ struct SurfaceStateSample {  // fcs/surface_state
   std::array<bool, kSurfaces> position_fixed{};
   std::array<double, kSurfaces> fixed_position_rad{};
   Lineage lineage;  // r, v and the command u the surfaces followed
+};
+
+struct SurfaceDiagnosisSample {  // fcs/surface_diagnosis
+  std::int64_t step = 0;
+  double t_s = 0.0;
+  std::array<SurfaceDiagnosis, kSurfaces> surfaces{};
 };
 
 // fcs/surface_health: one surface's health and fault-command acknowledgement.

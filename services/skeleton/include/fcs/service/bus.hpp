@@ -73,6 +73,14 @@ template <>
 struct PubSubTypeOf<msg::ServiceStatus> {
   using type = msg::ServiceStatusPubSubType;
 };
+template <>
+struct PubSubTypeOf<msg::SurfaceDiagnosis> {
+  using type = msg::SurfaceDiagnosisPubSubType;
+};
+template <>
+struct PubSubTypeOf<msg::Event> {
+  using type = msg::EventPubSubType;
+};
 
 // Payloads that did not deserialize in this process (bad CDR), over every reader and topic.
 std::uint64_t malformed_payloads();
@@ -87,6 +95,7 @@ void count_malformed_payload();
 bool strings_within_bounds(const eprosima::fastrtps::rtps::SerializedPayload_t& payload, const msg::FaultCommand*);
 bool strings_within_bounds(const eprosima::fastrtps::rtps::SerializedPayload_t& payload, const msg::SurfaceHealth*);
 bool strings_within_bounds(const eprosima::fastrtps::rtps::SerializedPayload_t& payload, const msg::ServiceStatus*);
+bool strings_within_bounds(const eprosima::fastrtps::rtps::SerializedPayload_t& payload, const msg::Event*);
 inline bool strings_within_bounds(const eprosima::fastrtps::rtps::SerializedPayload_t&, const void*) { return true; }
 
 // The generated type support, hardened: fastcdr throws on a bad encapsulation or a short buffer,

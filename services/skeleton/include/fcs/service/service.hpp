@@ -80,6 +80,7 @@ class Service : public node::NodeIo {
   void finish(int code, const std::string& detail) override;
   void reject(const char* topic_name, const Verdict& verdict) override;
   void output(std::int64_t step, double sim_time_s, node::TimePoint input_received) override;
+  void event(const node::EventRecord& e) override;
 
  protected:
   // --- hooks, all called on the service thread ---
@@ -104,7 +105,7 @@ class Service : public node::NodeIo {
   // ownership_strength: fcs/virtual_command only (EXCLUSIVE ownership), config controller.ownership_strength_*.
   template <class T>
   Writer<T>& publish_loop(const char* topic_name, std::uint32_t ownership_strength = 0) {
-    std::vector<std::string> readers = loop_topic_readers(topic_name, mode_, ctx_.options.standby_controller);
+    std::vector<std::string> readers = loop_topic_readers(topic_name, mode_, node::run_shape(scenario_, ctx_.options.standby_controller));
     if (ctx_.options.await_recorder) readers.emplace_back(name::kRecorder);
     return bus_.writer<T>(topic_name, profile::loop_writer(topic_name, mode_), std::move(readers), ownership_strength);
   }
@@ -150,6 +151,8 @@ class Service : public node::NodeIo {
   node::LoopNode* node_ = nullptr;
   PeerWatch peer_watch_;
   Writer<msg::ServiceStatus>* status_writer_ = nullptr;
+  Writer<msg::Event>* event_writer_ = nullptr;
+  std::uint64_t events_sent_ = 0;
   node::ServiceState state_ = node::ServiceState::kStarting;
   std::string detail_;
   bool ready_ = false;

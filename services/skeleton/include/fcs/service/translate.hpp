@@ -82,11 +82,15 @@ node::VirtualCommandSample sample_of(const msg::VirtualCommand& s);
 node::SurfaceCommandSample sample_of(const msg::SurfaceCommand& s);
 node::SurfaceStateSample sample_of(const msg::SurfaceState& s);
 node::FaultCommandSample sample_of(const msg::FaultCommand& c);
+node::SurfaceDiagnosisSample sample_of(const msg::SurfaceDiagnosis& s);
+node::EventRecord sample_of(const msg::Event& e);
 msg::Reference to_msg(const node::ReferenceSample& s);
 msg::VirtualCommand to_msg(const node::VirtualCommandSample& s);
 msg::SurfaceCommand to_msg(const node::SurfaceCommandSample& s);
 msg::SurfaceState to_msg(const node::SurfaceStateSample& s);
 msg::SurfaceHealth to_msg(const node::SurfaceHealthReport& h);
+msg::SurfaceDiagnosis to_msg(const node::SurfaceDiagnosisSample& s);
+msg::Event to_msg(const node::EventRecord& e, std::uint64_t serial);
 
 // fcs/fault_command <-> the core's fault spec. The spec's id is the command_id in decimal.
 struct FaultRequest {

@@ -27,6 +27,9 @@ std::optional<Verdict> check_values(const msg::Reference& s, const config::Sampl
 std::optional<Verdict> check_values(const msg::VirtualCommand& s, const config::SampleLimits& l);
 std::optional<Verdict> check_values(const msg::SurfaceCommand& s, const config::SampleLimits& l);
 std::optional<Verdict> check_values(const msg::SurfaceState& s, const config::SampleLimits& l);
+std::optional<Verdict> check_values(const msg::SurfaceDiagnosis& s, const config::SampleLimits& l);
+// An event's id, severity and surface known, its step and time finite.
+std::optional<Verdict> check_values(const msg::Event& e);
 
 // Who may write (SPEC §2, §9): a loop topic has one producer, and a sample from a participant of
 // any other name -- a second publisher on the topic -- is rejected (kUnexpectedWriter), however
