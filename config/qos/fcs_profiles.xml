@@ -504,6 +504,29 @@
       </qos>
     </data_reader>
     <!-- surface_health, fault_command, service_status: transient-local, keyed -->
+    <!-- fcs/event: keep-all, reliable, transient-local (the events before the recorder joined too). -->
+    <data_reader profile_name="fcs_recorder_event_reader">
+      <topic>
+        <historyQos>
+          <kind>KEEP_ALL</kind>
+        </historyQos>
+        <resourceLimitsQos>
+          <max_samples>64000</max_samples>
+          <allocated_samples>256</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>TRANSIENT_LOCAL</kind>
+        </durability>
+      </qos>
+    </data_reader>
     <data_reader profile_name="fcs_recorder_keyed_reader">
       <topic>
         <historyQos>

@@ -67,7 +67,7 @@ TEST(RawTopicType, KeepsTheExactPayloadAndTheKey) {
 }
 
 TEST(Topics, TableMatchesTheGeneratedTypesAndTheIdl) {
-  ASSERT_EQ(fcs::recording::topics().size(), 8U);
+  ASSERT_EQ(fcs::recording::topics().size(), 10U);
   const std::string idl(fcs::recording::idl_text());
   for (const auto& t : fcs::recording::topics()) {
     auto type = t.make_type();

@@ -58,7 +58,8 @@ TEST(ReplayPlan, StandsInForEveryServiceButTheLiveAllocator) {
   // Everything but what the live allocator publishes.
   EXPECT_EQ(names(plan.replayed),
             (std::vector<std::string>{"fcs/aircraft_state", "fcs/reference", "fcs/virtual_command", "fcs/surface_state",
-                                      "fcs/surface_health", "fcs/fault_command", "fcs/service_status"}));
+                                      "fcs/surface_diagnosis", "fcs/surface_health", "fcs/fault_command",
+                                      "fcs/service_status", "fcs/event"}));
   EXPECT_EQ(names(plan.live_outputs), std::vector<std::string>{"fcs/surface_command"});
   EXPECT_TRUE(plan.warnings.empty());
   EXPECT_EQ(stand_in(plan, "allocator"), nullptr);
@@ -80,10 +81,14 @@ TEST(ReplayPlan, StandsInForEveryServiceButTheLiveAllocator) {
   ASSERT_NE(plant, nullptr);
   EXPECT_TRUE(plant->reads.empty());
   EXPECT_EQ(names(plant->writes), (std::vector<std::string>{"fcs/aircraft_state", "fcs/service_status"}));
-  // Fault commands (from fcs-fault) and statuses of other senders go out as fcs-replay.
+  // A recording of a run with FDIR: fdir's stand-in publishes the diagnosis.
+  const auto* fdir = stand_in(plan, "fdir");
+  ASSERT_NE(fdir, nullptr);
+  EXPECT_EQ(names(fdir->writes), (std::vector<std::string>{"fcs/surface_diagnosis", "fcs/service_status"}));
+  // Fault commands (from fcs-fault), events and statuses of other senders go out as fcs-replay.
   const auto* other = stand_in(plan, fcs::recording::kReplayParticipant);
   ASSERT_NE(other, nullptr);
-  EXPECT_EQ(names(other->writes), (std::vector<std::string>{"fcs/fault_command", "fcs/service_status"}));
+  EXPECT_EQ(names(other->writes), (std::vector<std::string>{"fcs/fault_command", "fcs/service_status", "fcs/event"}));
 }
 
 TEST(ReplayPlan, WithoutLiveServicesEverythingIsReplayedAndNothingRead) {

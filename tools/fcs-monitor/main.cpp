@@ -29,6 +29,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <deque>
 #include <iostream>
 #include <map>
 #include <optional>
@@ -40,11 +41,16 @@
 #include "fcs/service/event_queue.hpp"
 #include "fcs/service/service.hpp"
 #include "fcs/service/topics.hpp"
+#include "fcs/service/translate.hpp"
+#include "fcs/service/validation.hpp"
 
 namespace {
 
 using namespace fcs::service;
 namespace msg = fcs::msg;
+namespace node = fcs::node;
+using fcs::condition_name;
+using fcs::SurfaceCondition;
 
 std::atomic<bool> g_stop{false};
 extern "C" void on_signal(int) { g_stop.store(true); }
@@ -112,7 +118,8 @@ struct ServiceView {
 
 class Monitor {
  public:
-  Monitor(const ParticipantOptions& p, double lease_s, EventQueue& events) : lease_s_(lease_s), bus_(p, events) {
+  Monitor(const ParticipantOptions& p, double lease_s, int events_shown, EventQueue& events)
+      : lease_s_(lease_s), events_shown_(static_cast<std::size_t>(events_shown)), bus_(p, events) {
     auto& status = bus_.reader<msg::ServiceStatus>(topic::kServiceStatus, profile::kStatusReader, {}, Dispatch::kQueued,
                                                    [this](const msg::ServiceStatus& s, const SampleMeta& m) {
                                                      ServiceView& v = services_[s.service().to_string()];
@@ -138,6 +145,14 @@ class Monitor {
                                      });
     bus_.reader<msg::SurfaceState>(topic::kSurfaceState, loop, {}, Dispatch::kQueued,
                                    [this](const msg::SurfaceState& s, const SampleMeta&) { surface_state_ = s; });
+    bus_.reader<msg::SurfaceDiagnosis>(topic::kSurfaceDiagnosis, loop, {}, Dispatch::kQueued,
+                                       [this](const msg::SurfaceDiagnosis& d, const SampleMeta&) { diagnosis_ = d; });
+    bus_.reader<msg::Event>(topic::kEvent, profile::kEventReader, {}, Dispatch::kQueued,
+                            [this](const msg::Event& e, const SampleMeta&) {
+                              if (auto v = check_values(e)) return;  // counted by the services, not shown here
+                              events_.push_back(sample_of(e));
+                              while (events_.size() > events_shown_) events_.pop_front();
+                            });
     bus_.reader<msg::AircraftState>(topic::kAircraftState, loop, {}, Dispatch::kQueued,
                                     [this](const msg::AircraftState& a, const SampleMeta&) {
                                       aircraft_step_ = a.step();
@@ -208,12 +223,23 @@ class Monitor {
         << ", \"fault_command_id\": " << (has ? std::to_string(h->second.fault_command_id()) : "null")
         << ", \"effectiveness\": " << json_number(has ? std::optional<double>(h->second.effectiveness()) : std::nullopt)
         << ", \"failsafe\": " << (has ? (h->second.failsafe() ? "true" : "false") : "null")
-        << ", \"health_detail\": " << (has ? json_string(h->second.detail().to_string()) : "null") << "}";
+        << ", \"health_detail\": " << (has ? json_string(h->second.detail().to_string()) : "null")
+        << ", \"diagnosis\": " << (diagnosis_ ? json_string(condition_name(diagnosed(i))) : "null") << "}";
     }
     o << "\n  },\n  \"loop\": {\"aircraft_step\": " << (aircraft_step_ ? std::to_string(*aircraft_step_) : "null")
       << ", \"surface_command_step\": " << (command_ ? std::to_string(command_->step()) : "null")
       << ", \"surface_state_step\": " << (surface_state_ ? std::to_string(surface_state_->step()) : "null")
-      << ", \"latency_us\": " << json_number(loop_latency_us_) << "}\n}\n";
+      << ", \"latency_us\": " << json_number(loop_latency_us_) << "},\n  \"events\": [";
+    for (std::size_t i = 0; i < events_.size(); ++i) {
+      const node::EventRecord& e = events_[i];
+      o << (i ? ",\n    " : "\n    ") << "{\"id\": " << json_string(node::event_name(e.id))
+        << ", \"severity\": " << json_string(node::severity_name(e.severity)) << ", \"source\": " << json_string(e.source)
+        << ", \"step\": " << e.step << ", \"surface\": "
+        << (e.surface >= 0 ? json_string(std::string(kSurfaces[static_cast<std::size_t>(e.surface)])) : "null")
+        << ", \"condition\": " << (e.condition.empty() ? "null" : json_string(e.condition))
+        << ", \"text\": " << json_string(e.text) << "}";
+    }
+    o << (events_.empty() ? "]\n}\n" : "\n  ]\n}\n");
     return o.str();
   }
 
@@ -239,26 +265,34 @@ class Monitor {
       o << line;
     }
     o << "\n";
-    std::snprintf(line, sizeof line, "%-14s %12s %12s %-22s %6s %-8s\n", "SURFACE", "COMMAND_RAD", "POSITION_RAD",
-                  "FAULT", "EFF", "FAILSAFE");
+    std::snprintf(line, sizeof line, "%-14s %12s %12s %-22s %6s %-8s %-22s\n", "SURFACE", "COMMAND_RAD",
+                  "POSITION_RAD", "FAULT", "EFF", "FAILSAFE", "DIAGNOSIS");
     o << line;
     for (std::size_t i = 0; i < kSurfaces.size(); ++i) {
       const auto h = health_.find(std::string(kSurfaces[i]));
       const bool has = h != health_.end();
-      std::snprintf(line, sizeof line, "%-14s %12.5f %12.5f %-22s %6.2f %-8s\n", std::string(kSurfaces[i]).c_str(),
-                    command_ ? command_->u()[i] : NAN, surface_state_ ? surface_state_->gamma()[i] : NAN,
-                    has ? fault_name(h->second.active_fault()) : "?", has ? h->second.effectiveness() : NAN,
-                    has ? (h->second.failsafe() ? "YES" : "no") : "?");
+      std::snprintf(line, sizeof line, "%-14s %12.5f %12.5f %-22s %6.2f %-8s %-22s\n",
+                    std::string(kSurfaces[i]).c_str(), command_ ? command_->u()[i] : NAN,
+                    surface_state_ ? surface_state_->gamma()[i] : NAN, has ? fault_name(h->second.active_fault()) : "?",
+                    has ? h->second.effectiveness() : NAN, has ? (h->second.failsafe() ? "YES" : "no") : "?",
+                    diagnosis_ ? condition_name(diagnosed(i)) : "-");
       o << line;
     }
     o << "\nloop: aircraft_state step " << (aircraft_step_ ? std::to_string(*aircraft_step_) : "-")
       << ", surface_command step " << (command_ ? std::to_string(command_->step()) : "-") << ", latency "
       << (loop_latency_us_ ? json_number(loop_latency_us_) + " us" : "-") << "\n";
+    if (!events_.empty()) o << "\nEVENTS (latest " << events_.size() << ")\n";
+    for (const node::EventRecord& e : events_) {
+      std::snprintf(line, sizeof line, "%-8s %-18s %-14s step %-7lld %s\n", node::severity_name(e.severity),
+                    node::event_name(e.id), e.source.c_str(), static_cast<long long>(e.step), e.text.c_str());
+      o << line;
+    }
     return o.str();
   }
 
  private:
   static std::uint64_t rejected(const msg::ServiceStatus& s) { return rejected_total(s); }
+  SurfaceCondition diagnosed(std::size_t i) const { return static_cast<SurfaceCondition>(diagnosis_->condition()[i]); }
   // The five services first, in bus order, then anything else that published a status.
   std::vector<std::string> service_names() const {
     std::vector<std::string> names;
@@ -269,11 +303,14 @@ class Monitor {
   }
 
   double lease_s_;
+  std::size_t events_shown_;
   Bus bus_;
   std::map<std::string, ServiceView> services_;
   std::map<std::string, msg::SurfaceHealth> health_;
   std::optional<msg::SurfaceCommand> command_;
   std::optional<msg::SurfaceState> surface_state_;
+  std::optional<msg::SurfaceDiagnosis> diagnosis_;
+  std::deque<node::EventRecord> events_;
   std::optional<long long> aircraft_step_;
   std::map<long long, std::int64_t> state_publish_ns_;
   std::optional<double> loop_latency_us_;
@@ -331,7 +368,7 @@ int main(int argc, char** argv) {
     // The status liveliness lease of the QoS profile (fcs_status_reader): 2 s.
     constexpr double kStatusLeaseS = 2.0;
     participant.domain_id = domain;
-    Monitor monitor(participant, kStatusLeaseS, events);
+    Monitor monitor(participant, kStatusLeaseS, config.monitor.events_shown, events);
     const auto start = Clock::now();
     if (once) {
       pump(events, start + std::chrono::duration_cast<Clock::duration>(

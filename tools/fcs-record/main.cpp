@@ -95,8 +95,9 @@ struct Recorded {
 };
 
 // The recorder's own profiles (config/qos/fcs_profiles.xml): keep-all, no deadline, automatic
-// liveliness; transient-local on the keyed topics, EXCLUSIVE ownership on fcs/virtual_command.
+// liveliness; transient-local on the keyed topics and fcs/event, EXCLUSIVE ownership on fcs/virtual_command.
 const char* reader_profile(const TopicInfo& t) {
+  if (t.name == fcs::service::topic::kEvent) return "fcs_recorder_event_reader";
   if (t.keyed != t.transient_local) {
     throw std::runtime_error(t.name +
                              ": no recorder profile for a topic that is keyed but not transient-local, or "

@@ -161,6 +161,9 @@ std::vector<Key> services_section_keys() {
           .defaults_to("500")
           .means("live table: time between "
                  "redraws"),
+      whole("monitor.events_shown", 1, 10000)
+          .defaults_to("10")
+          .means("how many of the latest fcs/event samples it shows"),
   };
 }
 

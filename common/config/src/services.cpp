@@ -77,6 +77,7 @@ ServicesConfig load_services_config(const std::string& path) {
   // Absent section: the schema's defaults.
   c.monitor.discovery_s = v.number("monitor.discovery_s");
   c.monitor.refresh_period_ms = v.number("monitor.refresh_period_ms");
+  c.monitor.events_shown = v.integer("monitor.events_shown");
   return c;
 }
 

@@ -60,17 +60,8 @@ DiagnosisChange SurfaceMonitor::step(std::int64_t k, double command_rad, double 
   diagnosis_.position_rad = measured_rad;
   dt_s_ = dt_s;
   if (!anchored_) {
+    if (started_ || k > 0) return resync(measured_rad);
     anchored_ = true;
-    if (started_ || k > 0) {
-      // Joining a running loop, or resuming after a pause: the model starts at rest where the surface is.
-      model_.start_at_rest(command_holding(preset_, measured_rad));
-      started_ = true;
-      gamma_prev_ = measured_rad;
-      window_.clear();
-      failing_ = 0;
-      diagnosis_.residual_rad = 0.0;
-      return DiagnosisChange::kNone;
-    }
     gamma_prev_ = model_.output();  // step 0 starts from the bank's initial state
   }
   started_ = true;
@@ -103,9 +94,15 @@ DiagnosisChange SurfaceMonitor::step(std::int64_t k, double command_rad, double 
     }
   } else {
     if (fails && failing_ >= p_.persistence_steps) {
-      // Still failing: a clearer window may show what an unknown anomaly or a slewing hard-over is.
+      // Still failing: a clearer window may show what an unknown anomaly is, or that a stuck surface sits
+      // at a stop (a hard-over). Other conditions stand, so that the allocator is not switched back and
+      // forth between readings of a window where little moves.
       const SurfaceDiagnosis again = classify();
-      if (again.condition != diagnosis_.condition && again.condition != SurfaceCondition::kUnknownAnomaly) {
+      const bool clearer = diagnosis_.condition == SurfaceCondition::kUnknownAnomaly ||
+                           (diagnosis_.condition == SurfaceCondition::kStuck &&
+                            again.condition == SurfaceCondition::kHardover);
+      if (clearer && again.condition != diagnosis_.condition &&
+          again.condition != SurfaceCondition::kUnknownAnomaly) {
         const std::int64_t detected = diagnosis_.detected_step;
         diagnosis_ = again;
         diagnosis_.detected_step = detected;
@@ -128,6 +125,46 @@ DiagnosisChange SurfaceMonitor::step(std::int64_t k, double command_rad, double 
     }
   }
   return change;
+}
+
+// Joining a running loop, or resuming after a pause: the model must start from the chain's hidden state
+// (the rate limiter's last command, the backlash memory), which the position gives back only where the
+// nonlinearity is invertible -- outside the dead band, or while the backlash output is being pushed.
+// Until then nothing is judged; a surface that never moves is taken at rest after recovery_steps.
+DiagnosisChange SurfaceMonitor::resync(double measured_rad) {
+  if (!resyncing_) {
+    resyncing_ = true;
+    resync_steps_ = 0;
+    window_.clear();
+    failing_ = 0;
+  } else {
+    ++resync_steps_;
+  }
+  diagnosis_.residual_rad = 0.0;
+  const double moved = measured_rad - gamma_prev_;
+  const bool moving = resync_steps_ > 0 && std::abs(moved) > p_.still_threshold_rad;
+  const double u = measured_rad / preset_.slope;
+  std::optional<double> command;
+  switch (preset_.kind) {
+    case NonlinearityKind::kNone:
+      command = u;
+      break;
+    case NonlinearityKind::kDeadZone:
+      if (std::abs(measured_rad) > p_.zero_tolerance_rad) command = command_holding(preset_, measured_rad);
+      break;
+    case NonlinearityKind::kBacklash:
+      if (moving) command = u + (moved > 0.0 ? preset_.backlash_right_rad : preset_.backlash_left_rad);
+      break;
+  }
+  if (!command && resync_steps_ >= p_.recovery_steps) command = command_holding(preset_, measured_rad);
+  gamma_prev_ = measured_rad;
+  if (!command) return DiagnosisChange::kNone;
+  model_.start_at_rest(*command);
+  model_.anchor_output(measured_rad);
+  anchored_ = true;
+  resyncing_ = false;
+  started_ = true;
+  return DiagnosisChange::kNone;
 }
 
 // A step that speaks for the healthy model against the diagnosed fault: the measurement matches the
@@ -162,8 +199,15 @@ SurfaceDiagnosis SurfaceMonitor::classify() const {
     return static_cast<double>(std::count_if(window_.begin(), window_.end(), pred)) / n;
   };
   const double zero = fraction([&](const Sample& s) { return std::abs(s.gamma) <= p_.zero_tolerance_rad; });
+  // Still after the window's first step (a surface stuck at a given angle jumps there first).
   const double still =
-      fraction([&](const Sample& s) { return std::abs(s.gamma - s.gamma_prev) <= p_.still_threshold_rad; });
+      window_.size() < 2
+          ? 0.0
+          : static_cast<double>(std::count_if(window_.begin() + 1, window_.end(),
+                                              [&](const Sample& s) {
+                                                return std::abs(s.gamma - s.gamma_prev) <= p_.still_threshold_rad;
+                                              })) /
+                (n - 1.0);
   const double last = window_.back().gamma;
   const bool at_upper = std::abs(last - limits_.position_max_rad) <= p_.stop_tolerance_rad;
   const bool at_lower = std::abs(last - limits_.position_min_rad) <= p_.stop_tolerance_rad;

@@ -25,10 +25,10 @@ bool contains(const std::vector<const TopicInfo*>& v, const TopicInfo* t) {
 }
 
 // The service that publishes a topic; "" for those with no single publisher (fault commands come
-// from fcs-fault, statuses from every service).
+// from fcs-fault, statuses and events from every service).
 std::string producer_of(const TopicInfo& t) {
   if (t.name == topic::kSurfaceHealth) return std::string(name::kActuatorBank);
-  if (t.keyed) return "";
+  if (t.keyed || t.name == topic::kEvent) return "";
   return std::string(service::loop_topic_producer(t.name));
 }
 
@@ -49,6 +49,7 @@ bool with_loop_type(const TopicInfo& t, F&& f) {
   if (t.name == topic::kVirtualCommand) return f(msg::VirtualCommand{});
   if (t.name == topic::kSurfaceCommand) return f(msg::SurfaceCommand{});
   if (t.name == topic::kSurfaceState) return f(msg::SurfaceState{});
+  if (t.name == topic::kSurfaceDiagnosis) return f(msg::SurfaceDiagnosis{});
   return false;
 }
 
@@ -63,11 +64,11 @@ std::vector<std::string> parse_service_list(const std::string& list) {
     if (b == std::string::npos) continue;
     item = item.substr(b, item.find_last_not_of(" \t") - b + 1);
     std::replace(item.begin(), item.end(), '-', '_');  // "actuator-bank" as in the binary's name
-    const bool known = std::any_of(service::kServiceNames.begin(), service::kServiceNames.end(),
+    const bool known = std::any_of(node::kAllServiceNames.begin(), node::kAllServiceNames.end(),
                                    [&](std::string_view n) { return n == item; });
     if (!known) {
       std::string names;
-      for (auto n : service::kServiceNames) names += (names.empty() ? "" : ", ") + std::string(n);
+      for (auto n : node::kAllServiceNames) names += (names.empty() ? "" : ", ") + std::string(n);
       throw std::invalid_argument("unknown service '" + item + "' (FCS services: " + names + ")");
     }
     if (!contains(out, item)) out.push_back(item);
@@ -93,7 +94,7 @@ ReplayPlan plan_replay(const std::vector<std::string>& live, const std::vector<c
   const bool statuses = std::any_of(plan.replayed.begin(), plan.replayed.end(),
                                     [](const TopicInfo* t) { return t->name == topic::kServiceStatus; });
 
-  for (std::string_view s : service::kServiceNames) {
+  for (std::string_view s : node::kAllServiceNames) {
     const std::string svc(s);
     if (is_live(svc)) continue;
     StandIn in{svc, {}, {}};
@@ -106,7 +107,8 @@ ReplayPlan plan_replay(const std::vector<std::string>& live, const std::vector<c
   }
   StandIn other{kReplayParticipant, {}, {}};
   for (const TopicInfo* t : plan.replayed)
-    if (t->name == topic::kFaultCommand || t->name == topic::kServiceStatus) other.writes.push_back(t);
+    if (t->name == topic::kFaultCommand || t->name == topic::kServiceStatus || t->name == topic::kEvent)
+      other.writes.push_back(t);
   if (!other.writes.empty()) plan.stand_ins.push_back(std::move(other));
 
   for (const auto& l : live) {

@@ -31,9 +31,11 @@ const std::vector<TopicInfo>& topics() {
       {t::kVirtualCommand, "fcs::msg::VirtualCommand", false, false, make<msg::VirtualCommandPubSubType>},
       {t::kSurfaceCommand, "fcs::msg::SurfaceCommand", false, false, make<msg::SurfaceCommandPubSubType>},
       {t::kSurfaceState, "fcs::msg::SurfaceState", false, false, make<msg::SurfaceStatePubSubType>},
+      {t::kSurfaceDiagnosis, "fcs::msg::SurfaceDiagnosis", false, false, make<msg::SurfaceDiagnosisPubSubType>},
       {t::kSurfaceHealth, "fcs::msg::SurfaceHealth", true, true, make<msg::SurfaceHealthPubSubType>},
       {t::kFaultCommand, "fcs::msg::FaultCommand", true, true, make<msg::FaultCommandPubSubType>},
       {t::kServiceStatus, "fcs::msg::ServiceStatus", true, true, make<msg::ServiceStatusPubSubType>},
+      {t::kEvent, "fcs::msg::Event", true, false, make<msg::EventPubSubType>},
   };
   return all;
 }

@@ -74,7 +74,8 @@ class SurfaceMonitor {
   SurfaceMonitor(const SurfaceLimits& limits, const ActuatorPreset& preset, const FdirDetection& detection);
   // One step: the command the surface followed, the position measured, over dt. The first step after
   // construction at k = 0 starts from the bank's initial state; any other first step (a monitor that
-  // joins a running loop, or resumes after a pause) starts the model at rest where the surface is.
+  // joins a running loop, or resumes after a pause) starts the model from the measured position once it
+  // shows the chain's state (resync in fdir.cpp).
   DiagnosisChange step(std::int64_t k, double command_rad, double measured_rad, double dt_s);
   // Commands stopped (fail-safe): nothing is judged until the next step, which restarts the model.
   void pause() { anchored_ = false; }
@@ -84,6 +85,7 @@ class SurfaceMonitor {
   struct Sample {
     double gamma, gamma_prev, model, model_step;
   };
+  DiagnosisChange resync(double measured_rad);
   SurfaceDiagnosis classify() const;
   bool informative_match(double gamma, double model) const;
   double full_step(double dt_s) const;
@@ -94,6 +96,8 @@ class SurfaceMonitor {
   ActuatorChannel model_;
   bool anchored_ = false;
   bool started_ = false;
+  bool resyncing_ = false;
+  int resync_steps_ = 0;
   double gamma_prev_ = 0.0;
   double dt_s_ = 0.0;
   int failing_ = 0;

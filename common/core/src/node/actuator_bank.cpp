@@ -79,6 +79,8 @@ void ActuatorBankNode::refuse_fault_command(const FaultCommandSample& c, const s
   io_.reject(topic::kFaultCommand, Verdict{c.non_finite ? Rejection::kNonFinite : Rejection::kOutOfRange,
                                            "fault command " + std::to_string(c.command_id) + " for '" + c.surface_name +
                                                "' refused: " + reason});
+  raise(EventId::kCommandRejected, Severity::kWarning, produced_step_, c.surface,
+        "fault command " + std::to_string(c.command_id) + " for '" + c.surface_name + "' refused: " + reason);
   if (c.surface < 0) return;
   const auto i = static_cast<std::size_t>(c.surface);
   last_command_[i] = c.command_id;
@@ -141,6 +143,8 @@ void ActuatorBankNode::report_resumed(std::int64_t k) {
   io_.log(LogLevel::kInfo,
           fmt::format("fail-safe ended: surface commands returned at step {}; following commands again", k));
   io_.set_state(ServiceState::kRunning, "surface commands returned");
+  raise(EventId::kFailsafeExited, Severity::kInfo, k, -1,
+        fmt::format("surface commands returned at step {}: following commands again", k));
   publish_all_health("healthy: surface commands returned");
 }
 
@@ -159,6 +163,10 @@ void ActuatorBankNode::on_command_deadline_missed() {
                                        "holding the last command for {:.1f} ms",
                                        silent_ms, deadline_ms, settings_.failsafe_hold_ms));
   io_.set_state(ServiceState::kFailsafe, "surface_command deadline missed: holding the last command");
+  raise(EventId::kFailsafeEntered, Severity::kError, produced_step_, -1,
+        fmt::format("no surface_command for {:.1f} ms: holding the last command, then slewing to the fail-safe "
+                    "positions",
+                    silent_ms));
   publish_all_health("fail-safe: holding the last command");
 }
 

@@ -63,15 +63,9 @@ void AllocatorNode::respond_to_detection(std::int64_t k) {
   Scenario s = scenario_;
   s.allocator = *to;
   allocation_.replace_allocator(make_allocator(s));
-  EventRecord e;
-  e.id = EventId::kAllocatorSwitched;
-  e.severity = Severity::kWarning;
-  e.source = name_;
-  e.step = k;
-  e.t_s = step_time(k, scenario_.step_s);
-  e.text = fmt::format("allocator switched from {} to {} from step {} on (fault detected at step {})",
-                       scenario_.allocator.name, to->name, k + 1, k);
-  io_.event(e);
+  raise(EventId::kAllocatorSwitched, Severity::kWarning, k, -1,
+        fmt::format("allocator switched from {} to {} from step {} on (fault detected at step {})",
+                    scenario_.allocator.name, to->name, k + 1, k));
 }
 
 void AllocatorNode::health_arrived() {

@@ -57,6 +57,9 @@ void ControllerNode::on_twin_silent(const std::string& twin) {
     io_.log(LogLevel::kWarn, name_ +
                                  ": the primary controller went silent; the readers take this standby's commands "
                                  "(ownership moved when its deadline or liveliness lapsed)");
+    raise(EventId::kStandbyTakeover, Severity::kWarning, last_step_, -1,
+          "the primary controller went silent after step " + std::to_string(last_step_) +
+              ": the standby's commands count from now on");
   } else if (name_ == name::kController && twin == name::kControllerStandby) {
     io_.log(LogLevel::kWarn, name_ + ": the hot standby went silent; this controller carries on alone");
   }

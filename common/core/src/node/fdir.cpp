@@ -54,7 +54,7 @@ void FdirNode::announce(int surface, DiagnosisChange change, const SurfaceStateS
     case DiagnosisChange::kDetected:
     case DiagnosisChange::kReclassified: {
       e.id = change == DiagnosisChange::kDetected ? EventId::kFaultDetected : EventId::kFaultReclassified;
-      e.severity = Severity::kWarning;
+      e.severity = Severity::kError;
       std::string estimate;
       if (d.condition == SurfaceCondition::kStuck || d.condition == SurfaceCondition::kHardover)
         estimate = fmt::format(" at {:.2f} deg", d.stuck_position_rad * kDegPerRad);

@@ -86,4 +86,16 @@ double LoopNode::span_dt(std::int64_t k, std::int64_t last) const {
   return static_cast<double>(k - last) * scenario_.step_s;
 }
 
+void LoopNode::raise(EventId id, Severity severity, std::int64_t step, int surface, std::string text) {
+  EventRecord e;
+  e.id = id;
+  e.severity = severity;
+  e.source = name_;
+  e.step = step;
+  e.t_s = step >= 0 ? static_cast<double>(step) * scenario_.step_s : 0.0;
+  e.surface = surface;
+  e.text = std::move(text);
+  io_.event(e);
+}
+
 }  // namespace fcs::node

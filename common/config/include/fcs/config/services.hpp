@@ -26,6 +26,7 @@ struct LaunchTimings {
 struct MonitorTimings {
   double discovery_s = 3.0;          // --once: how long to listen before printing the snapshot
   double refresh_period_ms = 500.0;  // live table: time between redraws
+  int events_shown = 10;             // the latest fcs/event samples it shows
 };
 
 // fcs-controller and its hot standby (deploy/launch.sh --standby-controller). fcs/virtual_command

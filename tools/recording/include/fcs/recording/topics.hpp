@@ -17,13 +17,13 @@ namespace fcs::recording {
 struct TopicInfo {
   std::string name;       // "fcs/aircraft_state"
   std::string type_name;  // "fcs::msg::AircraftState" (the IDL's fully qualified name, also the MCAP schema name)
-  bool transient_local;   // keyed state topics (fault_command, surface_health, service_status)
+  bool transient_local;   // keyed state topics (fault_command, surface_health, service_status) and fcs/event
   bool keyed;
   // The PubSubType fastddsgen generated for the type.
   std::unique_ptr<eprosima::fastdds::dds::TopicDataType> (*make_type)();
 };
 
-// The eight FCS topics, in SPEC §2 order.
+// The FCS topics, in SPEC §2 order.
 const std::vector<TopicInfo>& topics();
 // nullptr for a topic that is not an FCS topic.
 const TopicInfo* find_topic(std::string_view name);
