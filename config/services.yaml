@@ -37,3 +37,4 @@ launch:
 monitor:                                  # fcs-monitor (optional section)
   discovery_s: 3                          # --once: listen this long before printing the snapshot
   refresh_period_ms: 500                  # live table: time between redraws
+  events_shown: 10                        # how many of the latest fcs/event samples it shows

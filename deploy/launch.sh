@@ -88,7 +88,7 @@ done
 
 if [[ -z $run ]]; then
   host=$(uname -n)
-  run=$(echo "${host%%.*}" | tr -c 'A-Za-z0-9._-\n' '-')-$(date +%Y%m%dT%H%M%S)-$$
+  run=$(echo "${host%%.*}" | tr -c 'A-Za-z0-9._\n-' '-')-$(date +%Y%m%dT%H%M%S)-$$
 fi
 [[ $run =~ ^[A-Za-z0-9._-]{1,64}$ ]] || die 2 "--run: expected 1 to 64 characters of A-Z a-z 0-9 . _ -, got '$run'"
 export FCS_RUN=$run  # every process of the run takes it (services, fcs-record)

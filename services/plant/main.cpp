@@ -36,13 +36,18 @@ class PlantService final : public Service {
     subscribe_loop<msg::SurfaceState>(topic::kSurfaceState, [this](const msg::SurfaceState& g, const SampleMeta& m) {
       node_.on_surface_state(sample_of(g), m.received);
     });
-    // The FDIR's detections, for metrics.json `fdir`.
+    // The FDIR's detections, and the faults the bank reports, for metrics.json `fdir`.
     if (scenario_.fdir.enabled()) {
       bus_.reader<msg::Event>(topic::kEvent, profile::kEventReader, {}, Dispatch::kQueued,
                               [this](const msg::Event& e, const SampleMeta&) {
                                 if (auto v = check_values(e)) return reject(topic::kEvent, *v);
                                 node_.on_event(sample_of(e));
                               });
+      bus_.reader<msg::SurfaceHealth>(topic::kSurfaceHealth, profile::kSurfaceKeyedReader, {}, Dispatch::kQueued,
+                                      [this](const msg::SurfaceHealth& h, const SampleMeta&) {
+                                        node_.on_surface_fault(surface_index(h.surface().to_string()), h.step(),
+                                                               fault_type_of(h.active_fault()));
+                                      });
     }
   }
 

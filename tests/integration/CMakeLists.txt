@@ -43,6 +43,10 @@ fcs_integration_test(monitor                  120      test_monitor.sh          
 fcs_integration_test(lockstep_fault_stuck_reconfig    240  test_lockstep_matches_sim.sh  fault-stuck-left-elevon-wls-reconfig 80)
 fcs_integration_test(lockstep_fault_hardover_reconfig 240  test_lockstep_matches_sim.sh  fault-hardover-pitch-flap-wls-reconfig 81)
 fcs_integration_test(fault_cli                        120  test_fault_cli.sh  84)
+# FDIR over DDS: reconfiguration from fcs-fdir's diagnosis, lockstep over six processes, equals fcs-sim;
+# realtime: a fault injected with fcs-fault is detected, shown by fcs-monitor and recorded.
+fcs_integration_test(lockstep_fdir_detected           240  test_lockstep_matches_sim.sh  fault-stuck-left-elevon-wls-detected 86)
+fcs_integration_test(fdir_realtime                    120  test_fdir_realtime.sh  87)
 # allocators/wls_fault_tolerant.yaml (W_v and u_d of the wls objective) over DDS: the right AMT
 # floating, which only that preset keeps bounded (docs/FAULTS.md), the same numbers as fcs-sim.
 fcs_integration_test(lockstep_fault_float_amt_fault_tolerant 240  test_lockstep_matches_sim.sh  fault-float-right-amt-wls-fault-tolerant-reconfig 82)

@@ -36,7 +36,7 @@ clean_shm_leftovers() {
 short_scenario() {
   local name=$1 duration_s=$2 d
   mkdir -p "$work/config/scenarios"
-  for d in aircraft actuators allocators controllers qos; do ln -sfn "$FCS_SOURCE_DIR/config/$d" "$work/config/$d"; done
+  for d in aircraft actuators allocators controllers fdir qos; do ln -sfn "$FCS_SOURCE_DIR/config/$d" "$work/config/$d"; done
   ln -sfn "$FCS_SOURCE_DIR/config/services.yaml" "$work/config/services.yaml"
   local out=$work/config/scenarios/$name-${duration_s}s.yaml
   sed -e "s/^duration_s: .*/duration_s: $duration_s/" -e "s/^name: .*/name: $name-${duration_s}s/" \

@@ -198,13 +198,15 @@ TEST(ConfigSchema, MonitorDefaultsAreTheStructsDefaults) {
   replace_in(services, "\nmonitor:", "\n# monitor:");
   replace_in(services, "  discovery_s: 3", "# discovery_s: 3");
   replace_in(services, "  refresh_period_ms: 500", "# refresh_period_ms: 500");
+  replace_in(services, "  events_shown: 10", "# events_shown: 10");
   const config::ServicesConfig c = config::load_services_config(services.string());
   const config::MonitorTimings defaults;
   EXPECT_EQ(c.monitor.discovery_s, defaults.discovery_s);
   EXPECT_EQ(c.monitor.refresh_period_ms, defaults.refresh_period_ms);
+  EXPECT_EQ(c.monitor.events_shown, defaults.events_shown);
   const auto v = schema::values_of(schema::FileKind::kServices, services.string(),
-                                   {"monitor.discovery_s", "monitor.refresh_period_ms"});
-  EXPECT_EQ(v, (std::vector<std::string>{"3", "500"}));
+                                   {"monitor.discovery_s", "monitor.refresh_period_ms", "monitor.events_shown"});
+  EXPECT_EQ(v, (std::vector<std::string>{"3", "500", "10"}));
 }
 
 TEST(ConfigSchema, FaultDefaultsAreTheStructsDefaults) {

@@ -151,6 +151,12 @@ msg::FaultType fault_type_msg(const std::optional<FaultType>& t) {
   return t ? static_cast<msg::FaultType>(static_cast<int>(*t) + 1) : msg::FAULT_NONE;
 }
 
+std::optional<FaultType> fault_type_of(msg::FaultType t) {
+  const int i = static_cast<int>(t);
+  if (i < 1 || i > static_cast<int>(msg::FAULT_OSCILLATION)) return std::nullopt;
+  return static_cast<FaultType>(i - 1);
+}
+
 const char* fault_type_msg_name(msg::FaultType t) {
   if (t == msg::FAULT_NONE) return "none";
   const int i = static_cast<int>(t);

@@ -57,6 +57,17 @@ std::vector<std::string_view> PlantNode::services() const {
   return v;
 }
 
+void PlantNode::on_surface_fault(int surface, std::int64_t step, const std::optional<FaultType>& fault) {
+  if (surface < 0 || surface >= kSurfaces || step < 0) return;
+  InjectedFault* open = nullptr;
+  for (InjectedFault& f : reported_faults_)
+    if (f.surface == surface && f.end_step < 0) open = &f;
+  const std::string type = fault ? fault_type_name(*fault) : "";
+  if (open != nullptr && open->type == type) return;  // the same fault again (another health report)
+  if (open != nullptr) open->end_step = step;
+  if (fault) reported_faults_.push_back({surface, type, step, -1});
+}
+
 void PlantNode::on_event(const EventRecord& e) {
   if (e.id != EventId::kFaultDetected || e.source != name::kFdir || e.surface < 0) return;
   FdirDetectionRecord d;
@@ -96,8 +107,9 @@ void PlantNode::maybe_start() {
   latency_step_.reserve(static_cast<std::size_t>(steps_));
   if (!lockstep()) tick_lateness_us_.reserve(static_cast<std::size_t>(steps_));
   const double waited_s = std::chrono::duration<double>(run_started_ - created_).count();
-  io_.log(LogLevel::kInfo, fmt::format("plant: all five services READY{} after {:.3f} s; starting step 0 of {} ({})",
+  io_.log(LogLevel::kInfo, fmt::format("plant: all five services READY{}{} after {:.3f} s; starting step 0 of {} ({})",
                                        settings_.standby_controller ? " (and the hot standby controller_standby)" : "",
+                                       scenario_.fdir.enabled() ? " (and fdir)" : "",
                                        waited_s, steps_, mode_name(mode_)));
   io_.set_state(ServiceState::kRunning, "running " + std::string(mode_name(mode_)));
   publish_state_now(run_started_);
@@ -330,7 +342,18 @@ RunReport PlantNode::make_report() const {
     r.peer_reports.push_back(it->second.final_report);
   }
   r.metrics.deadline_misses = misses;
-  if (scenario_.fdir.enabled()) r.metrics.fdir = run_fdir_metrics(scenario_, detections_);
+  if (scenario_.fdir.enabled()) {
+    // The scenario's faults, and those the bank reported that the scenario does not explain (injected
+    // with fcs-fault during the run).
+    std::vector<InjectedFault> injected = injected_faults(scenario_);
+    const std::size_t scheduled = injected.size();
+    for (const InjectedFault& f : reported_faults_) {
+      const bool known = std::any_of(injected.begin(), injected.begin() + static_cast<std::ptrdiff_t>(scheduled),
+                                     [&](const InjectedFault& s) { return s.surface == f.surface && s.type == f.type; });
+      if (!known) injected.push_back(f);
+    }
+    r.metrics.fdir = fdir_metrics(detections_, injected, scenario_.step_s, scenario_.fdir.detection.persistence_steps);
+  }
   if (!lockstep()) {
     const LatencySummary l = summarize(latency_us_);
     r.extra["loop_latency_us.p50"] = l.p50_us;

@@ -46,6 +46,9 @@ class PlantNode final : public LoopNode {
   void on_surface_state(const SurfaceStateSample& g, TimePoint received);
   // An event of the run: the FDIR's detections go into metrics.json.
   void on_event(const EventRecord& e);
+  // A surface's fault as the actuator bank reports it (fcs/surface_health): faults injected during the
+  // run (fcs-fault) are known to metrics.json `fdir` from these, the scenario's from the scenario.
+  void on_surface_fault(int surface, std::int64_t step, const std::optional<FaultType>& fault);
   std::optional<TimePoint> next_wakeup() const;
   void on_wakeup(TimePoint now);
 
@@ -97,6 +100,7 @@ class PlantNode final : public LoopNode {
   std::int64_t tick_overruns_ = 0;
   std::map<std::string, std::int64_t> lost_;
   std::vector<FdirDetectionRecord> detections_;
+  std::vector<InjectedFault> reported_faults_;  // from surface_health, in the order they took effect
 };
 
 }  // namespace fcs::node

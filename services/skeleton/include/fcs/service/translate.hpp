@@ -103,6 +103,7 @@ FaultRequest fault_request_of(const msg::FaultCommand& c);
 msg::FaultCommand make_fault_command(const std::string& surface, std::uint64_t command_id, bool clear,
                                      const FaultSpec& spec);
 msg::FaultType fault_type_msg(const std::optional<FaultType>& t);  // nullopt: FAULT_NONE
+std::optional<FaultType> fault_type_of(msg::FaultType t);          // FAULT_NONE (or unknown): nullopt
 const char* fault_type_msg_name(msg::FaultType t);                 // "none", "stuck", ...
 
 }  // namespace fcs::service

@@ -1,0 +1,69 @@
+#!/usr/bin/env bash
+# FDIR in a realtime run (recorded): a stuck fault injected with fcs-fault while the loop runs, which
+# only the actuator bank knows of, is detected by fcs-fdir from the surface positions; the detection
+# is an fcs/event that fcs-monitor shows, fcs-record records, and metrics.json counts against the
+# fault the bank reported (no false alarm, nothing missed).
+# usage: test_fdir_realtime.sh DOMAIN
+source "$(dirname "$0")/lib.sh"
+domain=$1
+clean_shm_leftovers
+
+base=$(short_scenario paper-deadzone 9)
+scenario=${base%.yaml}-fdir.yaml
+sed -e "s/^reconfiguration: .*/reconfiguration: none\nfdir: default/" -e "s/^name: .*/name: paper-deadzone-9s-fdir/" \
+  "$base" >"$scenario"
+grep -q "^fdir: default" "$scenario" || fail "could not add fdir to $scenario"
+services_config=$work/config/services.yaml
+
+launch_background "$work/rt" --scenario "$scenario" --mode realtime --domain "$domain" --record "$work/rt.mcap"
+grep -q "(and fdir)" "$work/rt/plant.log" || fail "the plant did not wait for fdir: $(grep READY "$work/rt/plant.log")"
+# The right elevon freezes at t = 4 s (sim time), where the paper's p_ref step keeps it moving.
+"$FCS_BIN_DIR/fcs-fault" inject --domain "$domain" --surface right_elevon --type stuck --at-s 4 --timeout-s 10 \
+  >"$work/inject.out" 2>&1 || fail "fcs-fault inject exited non-zero: $(cat "$work/inject.out")"
+
+# fcs-monitor shows the detection as an event, and the diagnosis on that surface.
+seen=""
+for _ in $(seq 1 20); do
+  "$FCS_BIN_DIR/fcs-monitor" --once --json --domain "$domain" --services-config "$services_config" \
+    >"$work/monitor.json" 2>"$work/monitor.err" || fail "fcs-monitor exited $?: $(cat "$work/monitor.err")"
+  if /usr/bin/python3 - "$work/monitor.json" <<'PY'
+import json, sys
+m = json.load(open(sys.argv[1]))
+ok = any(e["id"] == "fault_detected" and e["source"] == "fdir" and e["surface"] == "right_elevon" for e in m["events"])
+ok = ok and m["surfaces"]["right_elevon"]["diagnosis"] not in (None, "healthy")
+ok = ok and all(m["surfaces"][s]["diagnosis"] == "healthy" for s in m["surfaces"] if s != "right_elevon")
+sys.exit(0 if ok else 1)
+PY
+  then seen=yes; break; fi
+  sleep 0.5
+done
+[[ -n $seen ]] || fail "fcs-monitor never showed the detection: $(cat "$work/monitor.json")"
+note "fcs-monitor shows the fault_detected event and the diagnosis of right_elevon only"
+
+wait "$launch_pid" || fail "launch.sh exited $?: $(tail -n 5 "$work/rt.err")"
+launch_pid=""
+
+# metrics.json: one detection on right_elevon, answering the injected fault, after its onset.
+/usr/bin/python3 - "$work/rt/metrics.json" <<'PY' || fail "metrics.json fdir: $(grep -A12 '"fdir"' "$work/rt/metrics.json")"
+import json, sys
+f = json.load(open(sys.argv[1]))["fdir"]
+assert not f["false_alarms"], f["false_alarms"]
+assert not f["missed"], f["missed"]
+d = f["detections"][0]
+assert d["surface"] == "right_elevon" and d["injected"] == "stuck", d
+assert d["detection_step"] >= d["injected_onset_step"] >= 4000, d
+assert 0 <= d["latency_ms"] < 2000, d
+print("fdir: %s detected at step %d, %.0f ms after the onset" % (d["condition"], d["detection_step"], d["latency_ms"]))
+PY
+grep -q "event fault_detected" "$work/rt/fdir.log" || fail "fdir did not log the event"
+
+# The recording holds the event and the diagnosis.
+"$FCS_BIN_DIR/fcs-export" "$work/rt.mcap" --out "$work/export" --topics fcs/event,fcs/surface_diagnosis \
+  >"$work/export.out" 2>&1 || fail "fcs-export exited $?: $(cat "$work/export.out")"
+events_csv=$(ls "$work/export"/*event*.csv 2>/dev/null | head -n 1)
+[[ -n $events_csv ]] || fail "no event CSV in $(ls "$work/export")"
+grep -q ",fault_detected,error,fdir,[0-9]*,[0-9.]*,right_elevon,[a-z_]*," "$events_csv" ||
+  fail "the recording has no fault_detected event for right_elevon: $(head -n 5 "$events_csv")"
+diagnosis_csv=$(ls "$work/export"/*surface_diagnosis*.csv 2>/dev/null | head -n 1)
+[[ -n $diagnosis_csv && $(wc -l <"$diagnosis_csv") -gt 1000 ]] || fail "the recording has no diagnosis samples"
+note "the recording holds the fault_detected event and $(($(wc -l <"$diagnosis_csv") - 1)) diagnosis samples"
