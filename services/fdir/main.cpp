@@ -37,8 +37,9 @@ int main(int argc, char** argv) {
                          "fault detection from measurements: each surface's diagnosis from its surface state"};
   return service_main(argc, argv, info, [](RunContext ctx, EventQueue& events) {
     if (!ctx.scenario.fdir.enabled()) {
-      throw fcs::config::ConfigError(ctx.options.scenario_path + ": key 'fdir': the scenario names no fdir preset (or "
-                                "one in disabled mode): this run has no FDIR");
+      throw fcs::config::ConfigError(ctx.options.scenario_path +
+                                     ": key 'fdir': the scenario names no fdir preset (or "
+                                     "one in disabled mode): this run has no FDIR");
     }
     return std::make_unique<FdirService>(std::move(ctx), events);
   });

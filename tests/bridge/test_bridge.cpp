@@ -284,7 +284,7 @@ TEST(BridgeCore, AdvertisesEveryTopicAsTheRecordingsDo) {
     EXPECT_EQ(c["schemaName"], t->type_name);
     EXPECT_EQ(c["schema"], std::string(recording::idl_text()));
   }
-  EXPECT_EQ(topics.size(), 8u);
+  EXPECT_EQ(topics.size(), 10u);
 }
 
 TEST(BridgeCore, ForwardsThePayloadUnchangedStampedWithSimTime) {

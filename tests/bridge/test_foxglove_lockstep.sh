@@ -13,7 +13,7 @@
 # plant gives up after lockstep_step_timeout_ms).
 # usage: test_foxglove_lockstep.sh OUT_DIR DOMAIN
 source "$(dirname "$0")/lib.sh"
-scenario=$(short_scenario paper-deadzone 10)
+scenario=$(fdir_scenario paper-deadzone 10)  # FDIR, and a fault it detects: events and diagnoses
 start_bridge bridge
 url=ws://127.0.0.1:$bridge_port
 

@@ -5,7 +5,7 @@
 # loop topics equal the recorded run's trace.csv step for step (js/check-live.js).
 # usage: test_replay.sh OUT_DIR DOMAIN
 source "$(dirname "$0")/lib.sh"
-scenario=$(short_scenario paper-deadzone 5)
+scenario=$(fdir_scenario paper-deadzone 5)  # FDIR, and a fault it detects: events and diagnoses
 # A fault command in the recording too (due after the run's end, so the run is not changed).
 "$FCS_BIN_DIR/fcs-fault" inject --domain "$domain" --scenario "$scenario" --surface right_amt --type float \
   --at-s 1000 --timeout-s 30 >"$out/fault.log" 2>&1 &

@@ -45,6 +45,18 @@ short_scenario() {
   echo "$out"
 }
 
+# fdir_scenario NAME DURATION_S: short_scenario with FDIR (config/fdir/default.yaml) and a 1 deg bias
+# on the left elevon from t = 1 s, which it detects at once: every FDIR topic carries samples.
+fdir_scenario() {
+  local base out
+  base=$(short_scenario "$1" "$2")
+  out=${base%.yaml}-fdir.yaml
+  sed -e "s/^name: .*/name: $1-$2s-fdir/" -e "s/^reconfiguration: .*/reconfiguration: none\nfdir: default/" \
+    -e "s/^faults: .*/faults: [{surface: left_elevon, type: bias, at_s: 1.0, bias_deg: 1.0}]/" "$base" >"$out"
+  grep -q "^fdir: default" "$out" && grep -q "type: bias" "$out" || fail "could not add fdir and a fault to $out"
+  echo "$out"
+}
+
 # launch_background OUT_DIR LAUNCH_ARGS...: deploy/launch.sh --out OUT_DIR in the background (stderr to
 # OUT_DIR.err), then up to 30 s for its plant to report all five services READY. Sets launch_pid.
 launch_background() {

@@ -64,7 +64,8 @@ TEST(FdirNode, AnswersEveryStepAndRaisesAnEventAtTheDetection) {
   EXPECT_EQ(d.condition, SurfaceCondition::kStuck);
   EXPECT_EQ(d.detected_step, e.step);
   EXPECT_EQ(d.stuck_position_rad, held);
-  for (int i = 1; i < kSurfaces; ++i) EXPECT_EQ(rig.published.back().surfaces[static_cast<std::size_t>(i)].condition, SurfaceCondition::kHealthy);
+  for (int i = 1; i < kSurfaces; ++i)
+    EXPECT_EQ(rig.published.back().surfaces[static_cast<std::size_t>(i)].condition, SurfaceCondition::kHealthy);
   ASSERT_EQ(rig.node.detections().size(), 1u);
   EXPECT_EQ(rig.node.detections()[0].detection_step, e.step);
 }
@@ -75,8 +76,10 @@ TEST(FdirNode, LockstepRejectsStaleDuplicateAndOutOfSequenceSamples) {
   const node::SurfaceStateSample one = rig.step(1, ramp(1));
   rig.node.on_surface_state(one, rig.io.now());
   rig.node.on_surface_state(one, rig.io.now());  // duplicate
-  rig.node.on_surface_state(state(rig.scenario, 0, SurfaceVector::Zero(), SurfaceVector::Zero()), rig.io.now());  // stale
-  rig.node.on_surface_state(state(rig.scenario, 5, SurfaceVector::Zero(), SurfaceVector::Zero()), rig.io.now());  // ahead
+  rig.node.on_surface_state(state(rig.scenario, 0, SurfaceVector::Zero(), SurfaceVector::Zero()),
+                            rig.io.now());  // stale
+  rig.node.on_surface_state(state(rig.scenario, 5, SurfaceVector::Zero(), SurfaceVector::Zero()),
+                            rig.io.now());  // ahead
   EXPECT_EQ(rig.published.size(), 2u);
   ASSERT_EQ(rig.io.rejections.size(), 3u);
   EXPECT_EQ(rig.io.rejections[0].verdict.reason, node::Rejection::kDuplicate);

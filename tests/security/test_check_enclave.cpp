@@ -82,7 +82,7 @@ TEST_F(CheckEnclave, EveryEnclaveOfBothKeystoresPasses) {
       EXPECT_NO_THROW(check_enclave(o)) << o.keystore << " " << o.identity;
       ++n;
     }
-    EXPECT_EQ(n, 10) << ks;
+    EXPECT_EQ(n, 11) << ks;
   }
 }
 

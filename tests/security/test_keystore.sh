@@ -16,7 +16,7 @@ ks=$work/ks
 out=$("$make_keystore" --fcs-config "$fcs_config" --days 10 "$ks" 2>&1) || fail "make-keystore failed: $out"
 
 # ------------------------------------------------------------------ layout
-identities=(plant guidance controller controller_standby allocator actuator_bank operator monitor recorder bridge)
+identities=(plant guidance controller controller_standby allocator actuator_bank fdir operator monitor recorder bridge)
 for f in public/identity_ca.cert.pem public/permissions_ca.cert.pem private/identity_ca.key.pem \
   private/permissions_ca.key.pem enclaves/governance.xml enclaves/governance.p7s; do
   [[ -f $ks/$f ]] || fail "$f missing"

@@ -36,7 +36,8 @@ struct MonitorRun {
 };
 
 // `steps` steps of the chain of `preset_name` with `fault` (none when nullptr) from onset_step on.
-MonitorRun run(const std::string& preset_name, const FaultSpec* fault, std::int64_t steps, double (*command)(std::int64_t) = sweep) {
+MonitorRun run(const std::string& preset_name, const FaultSpec* fault, std::int64_t steps,
+               double (*command)(std::int64_t) = sweep) {
   const ActuatorPreset p = preset(preset_name);
   ActuatorChannel truth(elevon(), p);
   SurfaceMonitor monitor(elevon(), p, detection());
@@ -175,10 +176,11 @@ TEST(Fdir, APauseRestartsTheModelWhereTheSurfaceIs) {
 }
 
 TEST(Fdir, MetricsMatchDetectionsToTheInjectedFaults) {
-  const std::vector<InjectedFault> injected = {{0, "stuck", 8000, -1}, {3, "float", 8000, 9000}, {4, "bias", 12000, -1}};
+  const std::vector<InjectedFault> injected = {
+      {0, "stuck", 8000, -1}, {3, "float", 8000, 9000}, {4, "bias", 12000, -1}};
   std::vector<FdirDetectionRecord> detections = {
-      {0, "stuck", 8131, {}, {}, {}},  // answers the stuck fault
-      {1, "stuck", 8200, {}, {}, {}},  // no fault on right_elevon: false alarm
+      {0, "stuck", 8131, {}, {}, {}},     // answers the stuck fault
+      {1, "stuck", 8200, {}, {}, {}},     // no fault on right_elevon: false alarm
       {3, "floating", 9005, {}, {}, {}},  // within the grace after the float ended
   };
   const FdirMetrics m = fdir_metrics(detections, injected, 0.001, 10);

@@ -58,8 +58,8 @@ TEST(FdirRuns, NominalPaperRunsHaveNoFalseAlarmAndAnUnchangedTrace) {
     const LoopRun without = fly(s);
     s.fdir = default_fdir();
     const LoopRun with = fly(s);
-    EXPECT_TRUE(with.events.empty()) << name << ": " << with.events.size() << " events, first: "
-                                     << (with.events.empty() ? "" : with.events[0].text);
+    EXPECT_TRUE(with.events.empty()) << name << ": " << with.events.size()
+                                     << " events, first: " << (with.events.empty() ? "" : with.events[0].text);
     EXPECT_TRUE(with.fdir.false_alarms.empty()) << name;
     EXPECT_TRUE(same_rows(without.rows, with.rows)) << name << ": the FDIR changed the loop";
   }
@@ -77,9 +77,10 @@ Scenario with_fault(const std::string& base, int surface, FaultSpec spec, Reconf
 
 TEST(FdirRuns, EveryFaultOnEverySurfaceIsDetectedOnThatSurface) {
   std::vector<FaultSpec> specs(9);
-  const FaultType types[] = {FaultType::kStuck,          FaultType::kHardover,       FaultType::kFloat,
-                             FaultType::kLossOfEffectiveness, FaultType::kBias,      FaultType::kRateDegradation,
-                             FaultType::kDeadzoneGrowth, FaultType::kBacklashGrowth, FaultType::kOscillation};
+  const FaultType types[] = {
+      FaultType::kStuck,      FaultType::kHardover,        FaultType::kFloat,          FaultType::kLossOfEffectiveness,
+      FaultType::kBias,       FaultType::kRateDegradation, FaultType::kDeadzoneGrowth, FaultType::kBacklashGrowth,
+      FaultType::kOscillation};
   for (std::size_t i = 0; i < specs.size(); ++i) specs[i].type = types[i];
   specs[3].factor = 0.5;
   specs[4].bias_rad = 2.0 * kRadPerDeg;

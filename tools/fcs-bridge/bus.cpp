@@ -32,12 +32,13 @@ using recording::TopicInfo;
 namespace {
 
 // As fcs-record reads: the keyed state topics with their transient-local profiles (a late bridge
-// still gets every surface's health and every service's status), the loop topics with the lockstep
+// still gets every surface's health, every service's status and the events), the loop topics with the lockstep
 // profile (no deadline; fcs/virtual_command's keeps EXCLUSIVE ownership, as its writers ask).
 const char* reader_profile(const TopicInfo& t) {
   namespace topic = service::topic;
   namespace profile = service::profile;
   if (t.name == topic::kServiceStatus) return profile::kStatusReader;
+  if (t.name == topic::kEvent) return profile::kEventReader;  // the run's events so far, not only the latest
   if (t.transient_local) return profile::kSurfaceKeyedReader;
   return profile::loop_reader(t.name, service::Mode::kLockstep);
 }

@@ -233,8 +233,8 @@ class Monitor {
     for (std::size_t i = 0; i < events_.size(); ++i) {
       const node::EventRecord& e = events_[i];
       o << (i ? ",\n    " : "\n    ") << "{\"id\": " << json_string(node::event_name(e.id))
-        << ", \"severity\": " << json_string(node::severity_name(e.severity)) << ", \"source\": " << json_string(e.source)
-        << ", \"step\": " << e.step << ", \"surface\": "
+        << ", \"severity\": " << json_string(node::severity_name(e.severity))
+        << ", \"source\": " << json_string(e.source) << ", \"step\": " << e.step << ", \"surface\": "
         << (e.surface >= 0 ? json_string(std::string(kSurfaces[static_cast<std::size_t>(e.surface)])) : "null")
         << ", \"condition\": " << (e.condition.empty() ? "null" : json_string(e.condition))
         << ", \"text\": " << json_string(e.text) << "}";
@@ -265,8 +265,8 @@ class Monitor {
       o << line;
     }
     o << "\n";
-    std::snprintf(line, sizeof line, "%-14s %12s %12s %-22s %6s %-8s %-22s\n", "SURFACE", "COMMAND_RAD",
-                  "POSITION_RAD", "FAULT", "EFF", "FAILSAFE", "DIAGNOSIS");
+    std::snprintf(line, sizeof line, "%-14s %12s %12s %-22s %6s %-8s %-22s\n", "SURFACE", "COMMAND_RAD", "POSITION_RAD",
+                  "FAULT", "EFF", "FAILSAFE", "DIAGNOSIS");
     o << line;
     for (std::size_t i = 0; i < kSurfaces.size(); ++i) {
       const auto h = health_.find(std::string(kSurfaces[i]));

@@ -413,7 +413,8 @@ FileSchema fdir_schema() {
               number("detection.residual_threshold_deg", "deg")
                   .greater(0)
                   .means("|measured - model| above this fails a step"),
-              whole("detection.persistence_steps", 1, kMaxInteger, "steps").means("failing steps in a row before a detection"),
+              whole("detection.persistence_steps", 1, kMaxInteger, "steps")
+                  .means("failing steps in a row before a detection"),
               whole("detection.recovery_steps", 1, kMaxInteger, "steps")
                   .means("steps in a row on which the surface matches its healthy model where the fault would "
                          "not, before a recovery"),
@@ -437,8 +438,7 @@ FileSchema fdir_schema() {
                   .means("switch the allocator to this preset at the first detection (needs reconfiguration: "
                          "detected)"),
           },
-          {{"detection.full_rate_fraction", "at most 1"},
-           {"detection.fit_tolerance", "less than 1"}}};
+          {{"detection.full_rate_fraction", "at most 1"}, {"detection.fit_tolerance", "less than 1"}}};
 }
 
 FileSchema controller_schema() {
@@ -478,8 +478,8 @@ FileSchema controller_schema() {
 }  // namespace
 
 const std::vector<FileSchema>& file_schemas() {
-  static const std::vector<FileSchema> all = {services_schema(),   scenario_schema(),   aircraft_schema(),
-                                              actuator_schema(),   allocator_schema(),  controller_schema(),
+  static const std::vector<FileSchema> all = {services_schema(), scenario_schema(),  aircraft_schema(),
+                                              actuator_schema(), allocator_schema(), controller_schema(),
                                               fdir_schema()};
   return all;
 }

@@ -54,7 +54,9 @@ SurfaceMonitor::SurfaceMonitor(const SurfaceLimits& limits, const ActuatorPreset
                                const FdirDetection& detection)
     : limits_(limits), preset_(preset), p_(detection), model_(limits, preset) {}
 
-double SurfaceMonitor::full_step(double dt_s) const { return std::abs(preset_.slope) * limits_.rate_limit_rad_s * dt_s; }
+double SurfaceMonitor::full_step(double dt_s) const {
+  return std::abs(preset_.slope) * limits_.rate_limit_rad_s * dt_s;
+}
 
 DiagnosisChange SurfaceMonitor::step(std::int64_t k, double command_rad, double measured_rad, double dt_s) {
   diagnosis_.position_rad = measured_rad;
@@ -68,8 +70,8 @@ DiagnosisChange SurfaceMonitor::step(std::int64_t k, double command_rad, double 
   // The model runs free beside the surface (an output fault leaves the real chain's memory as the
   // model's), so that a fault's signature is measured against the healthy chain. A command fault
   // (hard-over, degraded rate) moves the real chain's memory away from it: the model follows the surface.
-  const bool command_fault = diagnosis_.condition == SurfaceCondition::kHardover ||
-                             diagnosis_.condition == SurfaceCondition::kRateDegraded;
+  const bool command_fault =
+      diagnosis_.condition == SurfaceCondition::kHardover || diagnosis_.condition == SurfaceCondition::kRateDegraded;
   if (command_fault) model_.anchor_output(gamma_prev_);
   const double before = model_.output();
   const double model = model_.step(command_rad, 0.0, dt_s).output_rad;
@@ -98,11 +100,10 @@ DiagnosisChange SurfaceMonitor::step(std::int64_t k, double command_rad, double 
       // at a stop (a hard-over). Other conditions stand, so that the allocator is not switched back and
       // forth between readings of a window where little moves.
       const SurfaceDiagnosis again = classify();
-      const bool clearer = diagnosis_.condition == SurfaceCondition::kUnknownAnomaly ||
-                           (diagnosis_.condition == SurfaceCondition::kStuck &&
-                            again.condition == SurfaceCondition::kHardover);
-      if (clearer && again.condition != diagnosis_.condition &&
-          again.condition != SurfaceCondition::kUnknownAnomaly) {
+      const bool clearer =
+          diagnosis_.condition == SurfaceCondition::kUnknownAnomaly ||
+          (diagnosis_.condition == SurfaceCondition::kStuck && again.condition == SurfaceCondition::kHardover);
+      if (clearer && again.condition != diagnosis_.condition && again.condition != SurfaceCondition::kUnknownAnomaly) {
         const std::int64_t detected = diagnosis_.detected_step;
         diagnosis_ = again;
         diagnosis_.detected_step = detected;
@@ -203,10 +204,9 @@ SurfaceDiagnosis SurfaceMonitor::classify() const {
   const double still =
       window_.size() < 2
           ? 0.0
-          : static_cast<double>(std::count_if(window_.begin() + 1, window_.end(),
-                                              [&](const Sample& s) {
-                                                return std::abs(s.gamma - s.gamma_prev) <= p_.still_threshold_rad;
-                                              })) /
+          : static_cast<double>(std::count_if(
+                window_.begin() + 1, window_.end(),
+                [&](const Sample& s) { return std::abs(s.gamma - s.gamma_prev) <= p_.still_threshold_rad; })) /
                 (n - 1.0);
   const double last = window_.back().gamma;
   const bool at_upper = std::abs(last - limits_.position_max_rad) <= p_.stop_tolerance_rad;
@@ -300,7 +300,8 @@ std::array<DiagnosisChange, kSurfaces> FaultDetector::step(std::int64_t k, const
                                                            const SurfaceVector& measured, double dt_s) {
   std::array<DiagnosisChange, kSurfaces> changes{};
   for (int i = 0; i < kSurfaces; ++i)
-    changes[static_cast<std::size_t>(i)] = monitors_[static_cast<std::size_t>(i)].step(k, command[i], measured[i], dt_s);
+    changes[static_cast<std::size_t>(i)] =
+        monitors_[static_cast<std::size_t>(i)].step(k, command[i], measured[i], dt_s);
   return changes;
 }
 
@@ -317,7 +318,8 @@ FdirMetrics fdir_metrics(const std::vector<FdirDetectionRecord>& detections, con
     bool answered = false;
     for (std::size_t j = 0; j < injected.size(); ++j) {
       const InjectedFault& f = injected[j];
-      const bool in_force = d.detection_step >= f.onset_step && (f.end_step < 0 || d.detection_step < f.end_step + grace_steps);
+      const bool in_force =
+          d.detection_step >= f.onset_step && (f.end_step < 0 || d.detection_step < f.end_step + grace_steps);
       if (f.surface != d.surface || !in_force) continue;
       r.onset_step = f.onset_step;
       r.injected_type = f.type;

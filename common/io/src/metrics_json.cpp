@@ -59,8 +59,8 @@ std::string optional_int(const std::optional<std::int64_t>& v) { return v ? std:
 
 std::string detection_json(const FdirDetectionRecord& d) {
   return "{\"surface\": \"" + std::string(kSurfaceNames[static_cast<std::size_t>(d.surface)]) +
-         "\", \"condition\": \"" + d.condition + "\", \"injected\": " +
-         (d.injected_type ? "\"" + *d.injected_type + "\"" : std::string("null")) +
+         "\", \"condition\": \"" + d.condition +
+         "\", \"injected\": " + (d.injected_type ? "\"" + *d.injected_type + "\"" : std::string("null")) +
          ", \"injected_onset_step\": " + optional_int(d.onset_step) +
          ", \"detection_step\": " + std::to_string(d.detection_step) +
          ", \"latency_ms\": " + (d.latency_ms ? num(*d.latency_ms) : std::string("null")) + "}";

@@ -303,8 +303,8 @@ void Service::reject(const char* topic_name, const Verdict& verdict) {
 }
 
 void Service::event(const node::EventRecord& e) {
-  const std::string line = fmt::format("event {} ({}) step {}: {}", node::event_name(e.id),
-                                       node::severity_name(e.severity), e.step, e.text);
+  const std::string line =
+      fmt::format("event {} ({}) step {}: {}", node::event_name(e.id), node::severity_name(e.severity), e.step, e.text);
   if (e.severity == node::Severity::kInfo) {
     spdlog::info("{}", line);
   } else {

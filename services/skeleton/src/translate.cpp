@@ -291,7 +291,7 @@ msg::SurfaceDiagnosis to_msg(const node::SurfaceDiagnosisSample& d) {
   m.sim_time_s(d.t_s);
   for (std::size_t i = 0; i < d.surfaces.size(); ++i) {
     const SurfaceDiagnosis& x = d.surfaces[i];
-    m.condition()[i] = static_cast<msg::SurfaceCondition>(x.condition);
+    m.condition()[i] = static_cast<std::uint32_t>(x.condition);
     m.confidence()[i] = x.confidence;
     m.detected_step()[i] = x.detected_step;
     m.position_rad()[i] = x.position_rad;

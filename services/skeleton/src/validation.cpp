@@ -136,7 +136,8 @@ std::optional<Verdict> check_values(const msg::SurfaceDiagnosis& s, const config
 
 std::optional<Verdict> check_values(const msg::Event& e) {
   const auto id = static_cast<int>(e.id());
-  if (id < 0 || id >= node::kEventIds) return Verdict{Rejection::kOutOfRange, "id " + std::to_string(id) + " is not an event id"};
+  if (id < 0 || id >= node::kEventIds)
+    return Verdict{Rejection::kOutOfRange, "id " + std::to_string(id) + " is not an event id"};
   const auto sev = static_cast<int>(e.severity());
   if (sev < 0 || sev > static_cast<int>(node::Severity::kCritical))
     return Verdict{Rejection::kOutOfRange, "severity " + std::to_string(sev) + " is not a severity"};

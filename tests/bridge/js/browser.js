@@ -95,7 +95,7 @@ async function main() {
     }));
     if (shown.services.length < 5) errors.push(`the service table has ${shown.services.length} rows`);
     if (shown.health.length !== 5 || shown.health.some((h) => h.endsWith(":–"))) errors.push(`surface health: ${shown.health}`);
-    if (shown.rates.length !== 8) errors.push(`message rates for ${shown.rates.length} topics`);
+    if (shown.rates.length !== 10) errors.push(`message rates for ${shown.rates.length} topics`);
     await page.screenshot({ path: o.screenshot });
     console.log(`browser: plots with data ${shown.plots} (${shown.points.join(", ")}); sim time ${shown.simTime} s; ${shown.redraws} redraws`);
     console.log(`browser: services ${JSON.stringify(shown.services)}`);

@@ -33,7 +33,8 @@ const kLoopFields = {
   "fcs/surface_state": ["gamma", kSurfaces.map((s) => `gamma_${s}_rad`)],
 };
 const kTopics = ["fcs/aircraft_state", "fcs/reference", "fcs/virtual_command", "fcs/surface_command",
-  "fcs/surface_state", "fcs/surface_health", "fcs/fault_command", "fcs/service_status"];
+  "fcs/surface_state", "fcs/surface_diagnosis", "fcs/surface_health", "fcs/fault_command", "fcs/service_status",
+  "fcs/event"];
 
 async function main() {
   const o = parseArgs(process.argv.slice(2), { url: "", subprotocol: "", ready: "", done: "", trace: "", summary: "",

@@ -114,7 +114,9 @@ class FaultDetector {
   std::array<DiagnosisChange, kSurfaces> step(std::int64_t k, const SurfaceVector& command,
                                               const SurfaceVector& measured, double dt_s);
   void pause();
-  const SurfaceDiagnosis& diagnosis(int surface) const { return monitors_[static_cast<std::size_t>(surface)].diagnosis(); }
+  const SurfaceDiagnosis& diagnosis(int surface) const {
+    return monitors_[static_cast<std::size_t>(surface)].diagnosis();
+  }
 
  private:
   std::vector<SurfaceMonitor> monitors_;

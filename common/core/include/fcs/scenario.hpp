@@ -28,8 +28,8 @@ std::optional<Reconfiguration> reconfiguration_from_name(const std::string& name
 struct AllocatorConfig {
   std::string name;  // preset name, e.g. "pseudo_inverse"
   AllocatorKind kind = AllocatorKind::kPseudoInverse;
-  SurfaceVector B_diagonal = SurfaceVector::Ones();  // A6 (pseudo-inverse family); also W = B^-2 in the design
-  WlsParameters wls;                                 // kWls
+  SurfaceVector B_diagonal = SurfaceVector::Ones();          // A6 (pseudo-inverse family); also W = B^-2 in the design
+  WlsParameters wls;                                         // kWls
   Reconfiguration reconfiguration = Reconfiguration::kNone;  // fly around faults, and known from what
   bool reconfigures() const { return reconfiguration != Reconfiguration::kNone; }
 };

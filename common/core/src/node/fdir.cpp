@@ -10,10 +10,10 @@ FdirNode::FdirNode(const Scenario& scenario, Mode mode, const NodeSettings& sett
     : LoopNode(std::string(name::kFdir), scenario, mode, settings, io),
       detector_(scenario.aircraft.limits, scenario.actuator, scenario.fdir.detection),
       state_input_(add_input(topic::kSurfaceState)) {
-  io_.log(LogLevel::kInfo, fmt::format("fdir: preset {} ({}), residual threshold {:.3f} deg over {} steps",
-                                       scenario.fdir.name, fdir_mode_name(scenario.fdir.mode),
-                                       scenario.fdir.detection.residual_threshold_rad * kDegPerRad,
-                                       scenario.fdir.detection.persistence_steps));
+  io_.log(LogLevel::kInfo,
+          fmt::format("fdir: preset {} ({}), residual threshold {:.3f} deg over {} steps", scenario.fdir.name,
+                      fdir_mode_name(scenario.fdir.mode), scenario.fdir.detection.residual_threshold_rad * kDegPerRad,
+                      scenario.fdir.detection.persistence_steps));
 }
 
 void FdirNode::on_surface_state(const SurfaceStateSample& s, TimePoint received) {
@@ -62,8 +62,8 @@ void FdirNode::announce(int surface, DiagnosisChange change, const SurfaceStateS
         estimate = fmt::format(", effectiveness {:.2f}", d.effectiveness);
       if (d.condition == SurfaceCondition::kRateDegraded)
         estimate = fmt::format(", {:.0f} % of its rate limit", d.rate_fraction * 100.0);
-      e.text = fmt::format("{} {}{} (residual {:.3f} deg, confidence {:.2f}, step {})", who, condition_name(d.condition),
-                           estimate, d.residual_rad * kDegPerRad, d.confidence, s.step);
+      e.text = fmt::format("{} {}{} (residual {:.3f} deg, confidence {:.2f}, step {})", who,
+                           condition_name(d.condition), estimate, d.residual_rad * kDegPerRad, d.confidence, s.step);
       if (change == DiagnosisChange::kDetected)
         detections_.push_back({surface, condition_name(d.condition), s.step, {}, {}, {}});
       break;

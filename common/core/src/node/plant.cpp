@@ -107,10 +107,10 @@ void PlantNode::maybe_start() {
   latency_step_.reserve(static_cast<std::size_t>(steps_));
   if (!lockstep()) tick_lateness_us_.reserve(static_cast<std::size_t>(steps_));
   const double waited_s = std::chrono::duration<double>(run_started_ - created_).count();
-  io_.log(LogLevel::kInfo, fmt::format("plant: all five services READY{}{} after {:.3f} s; starting step 0 of {} ({})",
-                                       settings_.standby_controller ? " (and the hot standby controller_standby)" : "",
-                                       scenario_.fdir.enabled() ? " (and fdir)" : "",
-                                       waited_s, steps_, mode_name(mode_)));
+  io_.log(LogLevel::kInfo,
+          fmt::format("plant: all five services READY{}{} after {:.3f} s; starting step 0 of {} ({})",
+                      settings_.standby_controller ? " (and the hot standby controller_standby)" : "",
+                      scenario_.fdir.enabled() ? " (and fdir)" : "", waited_s, steps_, mode_name(mode_)));
   io_.set_state(ServiceState::kRunning, "running " + std::string(mode_name(mode_)));
   publish_state_now(run_started_);
 }
@@ -348,8 +348,9 @@ RunReport PlantNode::make_report() const {
     std::vector<InjectedFault> injected = injected_faults(scenario_);
     const std::size_t scheduled = injected.size();
     for (const InjectedFault& f : reported_faults_) {
-      const bool known = std::any_of(injected.begin(), injected.begin() + static_cast<std::ptrdiff_t>(scheduled),
-                                     [&](const InjectedFault& s) { return s.surface == f.surface && s.type == f.type; });
+      const bool known =
+          std::any_of(injected.begin(), injected.begin() + static_cast<std::ptrdiff_t>(scheduled),
+                      [&](const InjectedFault& s) { return s.surface == f.surface && s.type == f.type; });
       if (!known) injected.push_back(f);
     }
     r.metrics.fdir = fdir_metrics(detections_, injected, scenario_.step_s, scenario_.fdir.detection.persistence_steps);

@@ -105,7 +105,8 @@ class Service : public node::NodeIo {
   // ownership_strength: fcs/virtual_command only (EXCLUSIVE ownership), config controller.ownership_strength_*.
   template <class T>
   Writer<T>& publish_loop(const char* topic_name, std::uint32_t ownership_strength = 0) {
-    std::vector<std::string> readers = loop_topic_readers(topic_name, mode_, node::run_shape(scenario_, ctx_.options.standby_controller));
+    std::vector<std::string> readers =
+        loop_topic_readers(topic_name, mode_, node::run_shape(scenario_, ctx_.options.standby_controller));
     if (ctx_.options.await_recorder) readers.emplace_back(name::kRecorder);
     return bus_.writer<T>(topic_name, profile::loop_writer(topic_name, mode_), std::move(readers), ownership_strength);
   }
