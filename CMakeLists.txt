@@ -77,7 +77,7 @@ endif()
 # the discovery server's (deploy/discovery-server.sh) in libexec/fcs, DEPLOY.md and SECURITY.md in share/doc/fcs.
 # Components: runtime, config, systemd, doc.
 set(FCS_INSTALL_PROGRAMS
-  fcs-plant fcs-guidance fcs-controller fcs-allocator fcs-actuator-bank
+  fcs-plant fcs-guidance fcs-controller fcs-allocator fcs-actuator-bank fcs-fdir
   fcs-sim fcs-config fcs-campaign fcs-fault fcs-monitor fcs-record fcs-replay fcs-export fcs-bridge)
 foreach(program IN LISTS FCS_INSTALL_PROGRAMS)
   if(TARGET ${program})

@@ -9,3 +9,9 @@ add_test(NAME config.bus_docs_current
 add_test(NAME config.fcs_config_cli
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_fcs_config_cli.sh $<TARGET_FILE:fcs-config> ${PROJECT_SOURCE_DIR})
 set_tests_properties(config.docs_current config.bus_docs_current config.fcs_config_cli PROPERTIES LABELS config TIMEOUT 60)
+if(TARGET fcs-dictionary)
+  add_test(NAME config.dictionary
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_dictionary.py ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/fcs_dictionary.json
+            $<TARGET_FILE:fcs-config>)
+  set_tests_properties(config.dictionary PROPERTIES LABELS config TIMEOUT 60)
+endif()

@@ -13,7 +13,8 @@ constexpr const char* kLoopReaderRealtime = "fcs_loop_reader_realtime";
 constexpr const char* kKeyedWriter = "fcs_surface_keyed_writer";
 constexpr const char* kKeyedReader = "fcs_surface_keyed_reader";
 
-std::vector<TopicInfo> make_table() {
+// The loop topics, in chain order.
+std::vector<TopicInfo> loop_topics() {
   using namespace name;
   return {
       {topic::kAircraftState,
@@ -92,6 +93,13 @@ std::vector<TopicInfo> make_table() {
        kLoopReaderLockstep,
        kLoopReaderRealtime,
        "per surface: detected condition, estimates, confidence, detection step"},
+  };
+}
+
+// The keyed state topics and the events.
+std::vector<TopicInfo> state_topics() {
+  using namespace name;
+  return {
       {topic::kSurfaceHealth,
        "fcs::msg::SurfaceHealth",
        false,
@@ -141,6 +149,12 @@ std::vector<TopicInfo> make_table() {
        "fcs_event_reader",
        "detections, recoveries, fail-safe, standby takeover, rejected commands"},
   };
+}
+
+std::vector<TopicInfo> make_table() {
+  std::vector<TopicInfo> t = loop_topics();
+  for (TopicInfo& s : state_topics()) t.push_back(std::move(s));
+  return t;
 }
 
 }  // namespace
