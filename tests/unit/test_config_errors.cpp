@@ -1,5 +1,5 @@
 // Every way a config file can be wrong, one table: the scenario, the presets it names
-// (aircraft, actuator, allocator, controller) and config/services.yaml. Each row breaks one file of a
+// (aircraft, actuator, allocator, controller, fdir) and config/services.yaml. Each row breaks one file of a
 // private copy of config/ and states the loader's exact message: the file, the key path and what was
 // expected ("{dir}" stands for the copy's directory).
 #include "fcs/config/loader.hpp"
@@ -38,6 +38,7 @@ constexpr Loader V = Loader::kServices;
 const char* const kNone = "scenarios/paper-none.yaml";
 const char* const kDeadzone = "scenarios/paper-deadzone.yaml";
 const char* const kFault = "scenarios/fault-stuck-left-elevon.yaml";
+const char* const kDetected = "scenarios/fault-stuck-left-elevon-wls-detected.yaml";
 const char* const kServicesYaml = "services.yaml";
 
 // clang-format off
@@ -253,6 +254,23 @@ const Case kCases[] = {
    "{dir}/services.yaml: key 'qos_profiles_file': expected an existing QoS profile file, got 'qos/none.xml' ({dir}/qos/none.xml: no such file)"},
   {"services_qos_file_is_a_directory", V, kServicesYaml, kServicesYaml, "qos_profiles_file: qos/fcs_profiles.xml", "qos_profiles_file: qos",
    "{dir}/services.yaml: key 'qos_profiles_file': expected an existing QoS profile file, got 'qos' ({dir}/qos: not a regular file)"},
+  // ---- FDIR (config/fdir/*.yaml and the scenario keys that name it)
+  {"fdir_negative_persistence", S, kDetected, "fdir/default.yaml", "persistence_steps: 10 ", "persistence_steps: -3 ",
+   "{dir}/fdir/default.yaml: key 'detection.persistence_steps': expected a whole number >= 1, got '-3'"},
+  {"fdir_unknown_key", S, kDetected, "fdir/default.yaml", "residual_threshold_deg:", "residual_treshold_deg:",
+   "{dir}/fdir/default.yaml: key 'detection.residual_treshold_deg' is not known here (known keys: residual_threshold_deg, persistence_steps, recovery_steps, still_threshold_deg, zero_tolerance_deg, stop_tolerance_deg, fit_tolerance, full_rate_fraction)"},
+  {"fdir_unknown_mode", S, kDetected, "fdir/default.yaml", "mode: active", "mode: eager",
+   "{dir}/fdir/default.yaml: key 'mode': expected one of active, passive, disabled, got 'eager'"},
+  {"fdir_full_rate_fraction_above_one", S, kDetected, "fdir/default.yaml", "full_rate_fraction: 0.95", "full_rate_fraction: 1.5",
+   "{dir}/fdir/default.yaml: key 'detection.full_rate_fraction': expected a number at most 1, got '1.5'"},
+  {"fdir_unknown_preset", S, kDetected, kDetected, "fdir: default", "fdir: defualt",
+   "{dir}/scenarios/fault-stuck-left-elevon-wls-detected.yaml: key 'fdir': unknown fdir preset 'defualt' (no file {dir}/fdir/defualt.yaml; known: default, wls-fault-tolerant-response)"},
+  {"detected_without_fdir", S, kDetected, kDetected, "fdir: default ", "# fdir: default ",
+   "{dir}/scenarios/fault-stuck-left-elevon-wls-detected.yaml: key 'reconfiguration': expected truth or none, or an fdir preset in active mode, got 'detected'"},
+  {"detected_from_passive_fdir", S, kDetected, "fdir/default.yaml", "mode: active", "mode: passive",
+   "{dir}/scenarios/fault-stuck-left-elevon-wls-detected.yaml: key 'reconfiguration': expected truth or none, or an fdir preset in active mode, got 'detected'"},
+  {"response_without_detected", S, kFault, kFault, "reconfiguration: none", "fdir: wls-fault-tolerant-response\nreconfiguration: none",
+   "{dir}/scenarios/fault-stuck-left-elevon.yaml: key 'fdir': expected an fdir preset without response.allocator, or reconfiguration: detected, got 'wls-fault-tolerant-response'"},
 };
 // clang-format on
 
@@ -273,7 +291,7 @@ std::string replace_all(std::string s, const std::string& what, const std::strin
 class ConfigErrors : public ::testing::TestWithParam<Case> {
  protected:
   void SetUp() override {
-    for (const char* kind : {"aircraft", "actuators", "allocators", "controllers", "scenarios", "qos"}) {
+    for (const char* kind : {"aircraft", "actuators", "allocators", "controllers", "fdir", "scenarios", "qos"}) {
       fs::copy(test::config_dir() / kind, dir_.path() / kind, fs::copy_options::recursive);
     }
     fs::copy_file(test::config_dir() / "services.yaml", dir_.path() / "services.yaml");
@@ -339,6 +357,7 @@ TEST(ConfigErrorsTable, TheUneditedFilesLoad) {
   EXPECT_NO_THROW(config::load_scenario(test::scenario_path("paper-deadzone")));
   EXPECT_NO_THROW(config::load_scenario(test::scenario_path("paper-backlash")));
   EXPECT_NO_THROW(config::load_scenario(test::scenario_path("fault-stuck-left-elevon")));
+  EXPECT_NO_THROW(config::load_scenario(test::scenario_path("fault-stuck-left-elevon-wls-detected")));
   EXPECT_NO_THROW(config::load_allocator((test::config_dir() / "allocators" / "wls.yaml").string()));
   EXPECT_NO_THROW(config::load_services_config((test::config_dir() / "services.yaml").string()));
 }
