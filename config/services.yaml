@@ -11,6 +11,8 @@ final_status_ack_timeout_ms: 1000         # a service's last status: how long to
 failsafe_hold_ms: 50                      # actuator_bank: hold the last command this long after a missed
                                           # surface_command deadline, then slew to the fail-safe positions
 fault_ack_timeout_s: 5                    # fcs-fault: wait this long for actuator_bank's acknowledgement
+fault_settle_ms: 300                     # fcs-fault: after the first answers, listen this long for more
+fault_delivery_timeout_ms: 1000          # fcs-fault: wait this long for every fault_command reader to acknowledge
 surface_state_hold_after_ms: 100          # allocator, realtime: surface_state missing this long (the actuator_bank
                                           # lost, not late) -> repeat the command the surfaces last answered
 silence_confirm_ms: 300                   # a peer's service_status lease lapsed: it is silent only if not back
@@ -34,6 +36,7 @@ controller:                               # fcs-controller and its hot standby (
 launch:
   exit_timeout_s: 15                      # after the plant exits, how long the others get to exit on their own
   stop_timeout_s: 5                       # after SIGTERM, how long before SIGKILL (> final_status_ack_timeout_ms)
+  discovery_server_start_timeout_s: 5     # --hosts with a discovery server: how long it gets to start
 monitor:                                  # fcs-monitor (optional section)
   discovery_s: 3                          # --once: listen this long before printing the snapshot
   refresh_period_ms: 500                  # live table: time between redraws

@@ -186,12 +186,12 @@ run_services=("${services[@]}")
 
 [[ -n $services_config ]] || services_config=$(dirname "$scenario")/../services.yaml
 # The launcher's own timing, launch.* of the services config, as the services' loader validated it.
-launch_keys=(launch.exit_timeout_s launch.stop_timeout_s)
+launch_keys=(launch.exit_timeout_s launch.stop_timeout_s launch.discovery_server_start_timeout_s)
 if ! timings=$("$bin_dir/fcs-config" get services "$services_config" "${launch_keys[@]}" 2>&1); then
   echo "$timings" >&2
   exit 2
 fi
-{ read -r exit_timeout_s; read -r stop_timeout_s; } <<<"$timings"
+{ read -r exit_timeout_s; read -r stop_timeout_s; read -r server_start_timeout_s; } <<<"$timings"
 
 if [[ -z $out_dir ]]; then
   out_dir=$repo/out/$(basename "$scenario" .yaml)-$mode
@@ -319,7 +319,8 @@ if [[ -n $server_address ]]; then
     "${server_address##*:}" 0 >"$out_dir/discovery_server.log" 2>&1 &
   server_pid=$!
   echo "$server_pid" >"$out_dir/discovery_server.pid"
-  for _ in $(seq 50); do
+  server_deadline=$(awk -v s="$server_start_timeout_s" -v now="$(date +%s.%N)" 'BEGIN { printf "%.3f", now + s }')
+  while awk -v d="$server_deadline" -v now="$(date +%s.%N)" 'BEGIN { exit !(now < d) }'; do
     grep -q "Server is running" "$out_dir/discovery_server.log" && break
     kill -0 "$server_pid" 2>/dev/null || break
     sleep "$poll_s"

@@ -31,14 +31,15 @@ using recording::TopicInfo;
 
 namespace {
 
-// As fcs-record reads: the keyed state topics with their transient-local profiles (a late bridge
-// still gets every surface's health, every service's status and the events), the loop topics with the lockstep
-// profile (no deadline; fcs/virtual_command's keeps EXCLUSIVE ownership, as its writers ask).
+// The profiles of the XML as they are: the keyed state topics transient-local, keep-last per instance,
+// with no liveliness asked of the writers (a late bridge still gets every surface's health and every
+// service's status, and a service that stops is the services' business), the events so far, and the
+// loop topics with the lockstep profile (no deadline; fcs/virtual_command's keeps EXCLUSIVE ownership,
+// as its writers ask).
 const char* reader_profile(const TopicInfo& t) {
   namespace topic = service::topic;
   namespace profile = service::profile;
-  if (t.name == topic::kServiceStatus) return profile::kStatusReader;
-  if (t.name == topic::kEvent) return profile::kEventReader;  // the run's events so far, not only the latest
+  if (t.name == topic::kEvent) return profile::kEventReader;
   if (t.transient_local) return profile::kSurfaceKeyedReader;
   return profile::loop_reader(t.name, service::Mode::kLockstep);
 }
@@ -112,9 +113,6 @@ Bus::Bus(const service::ParticipantOptions& p, SharedDropOldestQueue<BusSample>&
     if (d.subscriber->get_datareader_qos_from_profile(reader_profile(t), qos) != ReturnCode_t::RETCODE_OK) {
       throw std::runtime_error(std::string("QoS profile ") + reader_profile(t) + " is missing");
     }
-    // Automatic liveliness and no deadline: every FCS writer's offer satisfies them.
-    qos.liveliness() = dds::LivelinessQosPolicy();
-    qos.deadline() = dds::DeadlineQosPolicy();
     d.listeners.push_back(std::make_unique<Listener>(t, queue));
     dds::DataReader* reader =
         d.subscriber->create_datareader(topic, qos, d.listeners.back().get(), dds::StatusMask::data_available());

@@ -54,10 +54,17 @@ void print_health(const msg::SurfaceHealth& h) {
 // Without --run (p.run kAnyRun): the one run whose actuator_bank is on the domain, found on `bus`
 // itself, so that its endpoints match every participant already discovered (an observer that
 // records the command, too). Returns false (said why) when there is no such single run.
-bool join_run(Bus& bus, EventQueue& events, double timeout_s) {
+// How long fcs-fault waits, and for what (--timeout-s, fault_settle_ms, fault_delivery_timeout_ms).
+struct Waits {
+  double timeout_s = 0.0;
+  double settle_ms = 0.0;
+  double delivery_ms = 0.0;
+};
+
+bool join_run(Bus& bus, EventQueue& events, const Waits& w) {
   if (bus.options().run != kAnyRun) return true;
   try {
-    bus.set_run(find_run(bus, events, name::kActuatorBank, timeout_s));
+    bus.set_run(find_run(bus, events, name::kActuatorBank, w.timeout_s, w.settle_ms));
   } catch (const std::runtime_error& e) {
     std::fprintf(stderr, "fcs-fault: %s\n", e.what());
     return false;
@@ -66,11 +73,12 @@ bool join_run(Bus& bus, EventQueue& events, double timeout_s) {
 }
 
 // Publishes the commands and waits for an acknowledgement of each. 0: all accepted.
-int send(const ParticipantOptions& p, double timeout_s, const std::vector<msg::FaultCommand>& commands) {
+int send(const ParticipantOptions& p, const Waits& w, const std::vector<msg::FaultCommand>& commands) {
   const int domain = p.domain_id;
+  const double timeout_s = w.timeout_s;
   EventQueue events;
   Bus bus(p, events);
-  if (!join_run(bus, events, timeout_s)) return 1;
+  if (!join_run(bus, events, w)) return 1;
   std::map<std::string, msg::SurfaceHealth> acks;  // surface -> its acknowledgement
   std::map<std::string, std::uint64_t> wanted;
   for (const auto& c : commands) wanted[c.surface().to_string()] = c.command_id();
@@ -113,18 +121,21 @@ int send(const ParticipantOptions& p, double timeout_s, const std::vector<msg::F
   std::fflush(stdout);
   // Every matched reader (an observer recording the command too) has the samples before the
   // transient-local writer goes away with this process.
-  if (!writer.wait_for_acknowledgments(std::chrono::milliseconds(1000)))
-    std::fprintf(stderr, "fcs-fault: not every reader of fcs/fault_command acknowledged the command within 1 s\n");
+  if (!writer.wait_for_acknowledgments(std::chrono::milliseconds(std::llround(w.delivery_ms)))) {
+    std::fprintf(stderr, "fcs-fault: not every reader of fcs/fault_command acknowledged the command within %.0f ms\n",
+                 w.delivery_ms);
+  }
   bus.shutdown();
   events.close();
   return rc;
 }
 
-int list(const ParticipantOptions& p, double timeout_s) {
+int list(const ParticipantOptions& p, const Waits& w) {
   const int domain = p.domain_id;
+  const double timeout_s = w.timeout_s;
   EventQueue events;
   Bus bus(p, events);
-  if (!join_run(bus, events, timeout_s)) return 1;
+  if (!join_run(bus, events, w)) return 1;
   std::map<std::string, msg::SurfaceHealth> health;
   bus.reader<msg::SurfaceHealth>(
       topic::kSurfaceHealth, profile::kSurfaceKeyedReader, {}, Dispatch::kQueued,
@@ -135,7 +146,7 @@ int list(const ParticipantOptions& p, double timeout_s) {
   while (Clock::now() < until && !(settle && Clock::now() > *settle)) {
     EventQueue::Event e;
     if (events.pop_until(std::min(until, Clock::now() + 50ms), e)) e();
-    if (health.size() == kSurfaces && !settle) settle = Clock::now() + 200ms;
+    if (health.size() == kSurfaces && !settle) settle = fcs::node::after_ms(Clock::now(), w.settle_ms);
   }
   bus.shutdown();
   events.close();
@@ -223,8 +234,9 @@ int main(int argc, char** argv) {
       commands.push_back(fcs::tools::inject_command(o.fault, scenario.aircraft.limits, id));
     }
     if (!run_given) o.participant.run = kAnyRun;  // narrowed to the one run there is (join_run)
-    if (list_cmd->parsed()) return list(o.participant, o.timeout_s);
-    return send(o.participant, o.timeout_s, commands);
+    const Waits waits{o.timeout_s, services.fault_settle_ms, services.fault_delivery_timeout_ms};
+    if (list_cmd->parsed()) return list(o.participant, waits);
+    return send(o.participant, waits, commands);
   } catch (const Usage& u) {
     std::fprintf(stderr, "fcs-fault: %s\n", u.reason.c_str());
     return 2;

@@ -104,6 +104,16 @@ std::vector<Key> services_top_keys() {
           .greater(0)
           .means("fcs-fault: how long to wait for actuator_bank's "
                  "acknowledgement"),
+      number("fault_settle_ms", "ms")
+          .at_least(0)
+          .optional("300")
+          .means("fcs-fault: once the first actuator_bank (or every surface's health) is seen, how long it listens "
+                 "for more before it decides (which run, what to list)"),
+      number("fault_delivery_timeout_ms", "ms")
+          .greater(0)
+          .optional("1000")
+          .means("fcs-fault: how long it waits for every reader of fcs/fault_command (observers too) to "
+                 "acknowledge the command before it exits"),
       whole("rejection_log_limit", 0)
           .means("per topic and reason: rejected samples are logged one by one up to "
                  "this many, then only counted"),
@@ -150,6 +160,10 @@ std::vector<Key> services_section_keys() {
           .means("after the plant exits, how long the others get to "
                  "exit on their own"),
       number("launch.stop_timeout_s", "s").greater(0).means("after SIGTERM, how long before SIGKILL"),
+      number("launch.discovery_server_start_timeout_s", "s")
+          .greater(0)
+          .optional("5")
+          .means("--hosts with a discovery server: how long the server gets to report it is running"),
       section("monitor").optional().means("fcs-monitor's timing"),
       number("monitor.discovery_s", "s")
           .greater(0)

@@ -59,6 +59,8 @@ ServicesConfig load_services_config(const std::string& path) {
   c.final_status_ack_timeout_ms = v.number("final_status_ack_timeout_ms");
   c.failsafe_hold_ms = v.number("failsafe_hold_ms");
   c.fault_ack_timeout_s = v.number("fault_ack_timeout_s");
+  c.fault_settle_ms = v.number("fault_settle_ms");
+  c.fault_delivery_timeout_ms = v.number("fault_delivery_timeout_ms");
   c.rejection_log_limit = v.integer("rejection_log_limit");
   c.input_gap_log_limit = v.integer("input_gap_log_limit");
   c.silence_confirm_ms = v.number("silence_confirm_ms");
@@ -70,6 +72,7 @@ ServicesConfig load_services_config(const std::string& path) {
   c.controller = controller_redundancy(v);
   c.launch.exit_timeout_s = v.number("launch.exit_timeout_s");
   c.launch.stop_timeout_s = v.number("launch.stop_timeout_s");
+  c.launch.discovery_server_start_timeout_s = v.number("launch.discovery_server_start_timeout_s");
   if (!(c.launch.stop_timeout_s * 1e3 > c.final_status_ack_timeout_ms)) {
     v.doc().fail_msg("launch.stop_timeout_s",
                      "must exceed final_status_ack_timeout_ms, or services are killed while saying goodbye");

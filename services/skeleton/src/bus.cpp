@@ -274,7 +274,7 @@ std::vector<RemoteIdentity> Bus::discovered() const {
   return out;
 }
 
-std::string find_run(Bus& bus, EventQueue& events, std::string_view service, double timeout_s) {
+std::string find_run(Bus& bus, EventQueue& events, std::string_view service, double timeout_s, double settle_ms) {
   using namespace std::chrono_literals;
   const int domain = bus.options().domain_id;
   const auto until =
@@ -288,7 +288,7 @@ std::string find_run(Bus& bus, EventQueue& events, std::string_view service, dou
       if (who.name != service || who.role != role_name(Role::kService)) continue;
       std::string& hosts = runs[who.run];
       if (hosts.find(who.host) == std::string::npos) hosts += (hosts.empty() ? "" : ", ") + who.host;
-      if (!settle) settle = Clock::now() + 300ms;
+      if (!settle) settle = node::after_ms(Clock::now(), settle_ms);
     }
   }
   if (runs.empty()) {

@@ -20,6 +20,7 @@ struct SampleLimits {
 struct LaunchTimings {
   double exit_timeout_s = 0.0;  // after the plant exits, how long the others get to exit on their own
   double stop_timeout_s = 0.0;  // after SIGTERM, how long before SIGKILL
+  double discovery_server_start_timeout_s = 0.0;  // --hosts: how long the discovery server gets to start
 };
 
 // fcs-monitor's timing (optional section `monitor`; these defaults when absent).
@@ -50,6 +51,8 @@ struct ServicesConfig {
   double final_status_ack_timeout_ms = 0.0;  // a service's last status: wait this long for acknowledgments
   double failsafe_hold_ms = 0.0;             // actuator_bank: hold the last command this long before slewing
   double fault_ack_timeout_s = 0.0;          // fcs-fault: how long to wait for actuator_bank's acknowledgement
+  double fault_settle_ms = 0.0;              // fcs-fault: after the first answers, listen this long for more
+  double fault_delivery_timeout_ms = 0.0;    // fcs-fault: wait this long for every fault_command reader's ack
   int rejection_log_limit = 0;               // per topic and reason: rejections logged one by one, the rest counted
   double surface_state_hold_after_ms = 0.0;  // allocator, realtime: surface_state missing this long -> hold the command
   double silence_confirm_ms = 0.0;           // a peer's status lease lapsed: declared silent if not back within this

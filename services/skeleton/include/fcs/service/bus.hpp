@@ -342,11 +342,11 @@ class Bus final : private dds::DomainParticipantListener {
 };
 
 // The run a tool acts on when --run is not given: `bus` joined every run (kAnyRun); the run of the
-// `service` participants it discovers within timeout_s (then 300 ms more for others to show up),
+// `service` participants it discovers within timeout_s (then settle_ms more for others to show up),
 // running `events` meanwhile. Throws std::runtime_error when there is none, or several runs (naming
 // each with its hosts: pick one with --run). Its endpoints created afterwards then reach that run
 // only (the only one there is, after set_run) and every participant already discovered.
-std::string find_run(Bus& bus, EventQueue& events, std::string_view service, double timeout_s);
+std::string find_run(Bus& bus, EventQueue& events, std::string_view service, double timeout_s, double settle_ms);
 
 }  // namespace fcs::service
 
