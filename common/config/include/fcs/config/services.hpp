@@ -18,8 +18,8 @@ struct SampleLimits {
 
 // The launcher's own timing (deploy/launch.sh reads these keys; they are validated here).
 struct LaunchTimings {
-  double exit_timeout_s = 0.0;  // after the plant exits, how long the others get to exit on their own
-  double stop_timeout_s = 0.0;  // after SIGTERM, how long before SIGKILL
+  double exit_timeout_s = 0.0;                    // after the plant exits, how long the others get to exit on their own
+  double stop_timeout_s = 0.0;                    // after SIGTERM, how long before SIGKILL
   double discovery_server_start_timeout_s = 0.0;  // --hosts: how long the discovery server gets to start
 };
 
