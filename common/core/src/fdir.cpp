@@ -247,10 +247,9 @@ SurfaceDiagnosis SurfaceMonitor::classify() const {
   // A window in which the model did not move either (a jump while both hold, as a loss of
   // effectiveness striking in a backlash gap) tells stuck from a scaled output no better than from
   // anything else: unknown until motion shows which (re-classification refines an unknown anomaly).
-  const bool model_moved =
-      window_.size() > 1 && std::any_of(window_.begin() + 1, window_.end(), [&](const Sample& s) {
-        return std::abs(s.model_step) > p_.still_threshold_rad;
-      });
+  const bool model_moved = window_.size() > 1 && std::any_of(window_.begin() + 1, window_.end(), [&](const Sample& s) {
+                             return std::abs(s.model_step) > p_.still_threshold_rad;
+                           });
   if (!model_moved) {
     d.condition = SurfaceCondition::kUnknownAnomaly;
     d.confidence = 0.0;
