@@ -10,7 +10,7 @@ hosts:
   - name: flight-computer
     address: 10.210.0.2
     prefix: ip netns exec fcs2
-    services: [controller, allocator]
+    services: [controller, allocator, fdir]   # fdir runs only when the scenario names an fdir preset
   - name: actuators
     address: 10.210.0.3
     prefix: ip netns exec fcs3

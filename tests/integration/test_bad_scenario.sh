@@ -27,5 +27,14 @@ done
 expect_2 launch.sh "$missing" "cannot open file" "$launch" --out "$work/out"
 expect_2 launch.sh "$malformed" "key 'step_s'" "$launch" --out "$work/out"
 expect_2 launch.sh "$unknown_key" "duraton_s" "$launch" --out "$work/out"
+# An FDIR scenario over an inventory that places no fdir (loopback addresses, no prefix).
+cat >"$work/no-fdir-hosts.yaml" <<'YAML'
+hosts:
+  - {name: a, address: 127.0.0.1, services: [plant, guidance, controller, allocator, actuator_bank]}
+YAML
+expect_2 "launch.sh --hosts" "$FCS_SOURCE_DIR/config/scenarios/fault-stuck-left-elevon-wls-detected.yaml" \
+  "the run has fdir but no host lists it" "$launch" --out "$work/out" --hosts "$work/no-fdir-hosts.yaml"
+# fcs-fdir on a scenario without FDIR.
+expect_2 fcs-fdir "$FCS_SOURCE_DIR/config/scenarios/paper-none.yaml" "names no fdir preset" "$FCS_BIN_DIR/fcs-fdir"
 [[ ! -e $work/out/plant.log ]] || fail "launch.sh started services for a bad scenario"
 note "every service and the launcher exit 2 naming the problem"

@@ -13,8 +13,10 @@ namespace fcs::config {
 
 namespace {
 
-constexpr std::array<const char*, 6> kPlaceable = {"plant",     "guidance",      "controller",
-                                                   "allocator", "actuator_bank", "controller_standby"};
+// The five every run has, then those only some runs have (a hot standby, FDIR): at most one host each.
+constexpr std::array<const char*, 7> kPlaceable = {"plant",         "guidance",           "controller", "allocator",
+                                                   "actuator_bank", "controller_standby", "fdir"};
+constexpr std::size_t kRequired = 5;
 
 // The rule the services apply to --interface (inet_pton), so an inventory never passes what they refuse.
 bool is_ipv4(const std::string& s) {
@@ -48,7 +50,7 @@ InventoryHost load_host(const detail::YamlDoc& doc, const YAML::Node& n, const s
     const bool known = s.IsScalar() && std::find_if(kPlaceable.begin(), kPlaceable.end(),
                                                     [&](const char* p) { return s.Scalar() == p; }) != kPlaceable.end();
     if (!known) {
-      doc.fail(key, "one of plant, guidance, controller, allocator, actuator_bank, controller_standby", s);
+      doc.fail(key, "one of plant, guidance, controller, allocator, actuator_bank, controller_standby, fdir", s);
     }
     h.services.push_back(s.Scalar());
   }
@@ -79,7 +81,7 @@ void check_placement(const detail::YamlDoc& doc, const Inventory& inv) {
       placed.push_back(s);
     }
   }
-  for (std::size_t i = 0; i + 1 < kPlaceable.size(); ++i) {  // all but controller_standby
+  for (std::size_t i = 0; i < kRequired; ++i) {
     if (std::find(placed.begin(), placed.end(), kPlaceable[i]) == placed.end())
       doc.fail_msg("hosts", std::string(kPlaceable[i]) + " is on no host (every service needs one)");
   }

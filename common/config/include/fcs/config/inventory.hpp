@@ -12,7 +12,7 @@ struct InventoryHost {
   std::string name;                   // e.g. "flight-computer"
   std::string address;                // its IPv4 address (the services' --interface)
   std::string prefix;                 // runs a program there: "ip netns exec NS", "ssh HOST"; "" = here
-  std::vector<std::string> services;  // plant, guidance, controller, controller_standby, allocator, actuator_bank
+  std::vector<std::string> services;  // plant, guidance, controller, controller_standby, allocator, actuator_bank, fdir
 };
 
 struct Inventory {
@@ -23,7 +23,8 @@ struct Inventory {
 };
 
 // Loads and checks FILE: every host named once with a distinct IPv4 address, each of the five services
-// on exactly one host (controller_standby optional), server and recorder naming hosts of the list.
+// on exactly one host (controller_standby and fdir optional, at most one host each), server and recorder
+// naming hosts of the list.
 // Throws ConfigError.
 Inventory load_inventory(const std::string& path);
 
