@@ -200,14 +200,14 @@ SurfaceDiagnosis SurfaceMonitor::classify() const {
     return static_cast<double>(std::count_if(window_.begin(), window_.end(), pred)) / n;
   };
   const double zero = fraction([&](const Sample& s) { return std::abs(s.gamma) <= p_.zero_tolerance_rad; });
-  // Still after the window's first step (a surface stuck at a given angle jumps there first).
+  // After the window's first step (a surface stuck at a given angle jumps there first).
+  const auto fraction_after_first = [&](auto pred) {
+    return window_.size() < 2
+               ? 0.0
+               : static_cast<double>(std::count_if(window_.begin() + 1, window_.end(), pred)) / (n - 1.0);
+  };
   const double still =
-      window_.size() < 2
-          ? 0.0
-          : static_cast<double>(std::count_if(
-                window_.begin() + 1, window_.end(),
-                [&](const Sample& s) { return std::abs(s.gamma - s.gamma_prev) <= p_.still_threshold_rad; })) /
-                (n - 1.0);
+      fraction_after_first([&](const Sample& s) { return std::abs(s.gamma - s.gamma_prev) <= p_.still_threshold_rad; });
   const double last = window_.back().gamma;
   const bool at_upper = std::abs(last - limits_.position_max_rad) <= p_.stop_tolerance_rad;
   const bool at_lower = std::abs(last - limits_.position_min_rad) <= p_.stop_tolerance_rad;
@@ -247,9 +247,8 @@ SurfaceDiagnosis SurfaceMonitor::classify() const {
   // A window in which the model did not move either (a jump while both hold, as a loss of
   // effectiveness striking in a backlash gap) tells stuck from a scaled output no better than from
   // anything else: unknown until motion shows which (re-classification refines an unknown anomaly).
-  const bool model_moved = window_.size() > 1 && std::any_of(window_.begin() + 1, window_.end(), [&](const Sample& s) {
-                             return std::abs(s.model_step) > p_.still_threshold_rad;
-                           });
+  const bool model_moved =
+      fraction_after_first([&](const Sample& s) { return std::abs(s.model_step) > p_.still_threshold_rad; }) > 0.0;
   if (!model_moved) {
     d.condition = SurfaceCondition::kUnknownAnomaly;
     d.confidence = 0.0;

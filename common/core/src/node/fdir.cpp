@@ -44,39 +44,25 @@ void FdirNode::announce(int surface, DiagnosisChange change, const SurfaceStateS
   if (change == DiagnosisChange::kNone) return;
   const SurfaceDiagnosis& d = detector_.diagnosis(surface);
   const std::string_view who = kSurfaceNames[static_cast<std::size_t>(surface)];
-  EventRecord e;
-  e.source = name_;
-  e.step = s.step;
-  e.t_s = step_time(s.step, scenario_.step_s);
-  e.surface = surface;
-  e.condition = condition_name(d.condition);
-  switch (change) {
-    case DiagnosisChange::kDetected:
-    case DiagnosisChange::kReclassified: {
-      e.id = change == DiagnosisChange::kDetected ? EventId::kFaultDetected : EventId::kFaultReclassified;
-      e.severity = Severity::kError;
-      std::string estimate;
-      if (d.condition == SurfaceCondition::kStuck || d.condition == SurfaceCondition::kHardover)
-        estimate = fmt::format(" at {:.2f} deg", d.stuck_position_rad * kDegPerRad);
-      if (d.condition == SurfaceCondition::kLossOfEffectiveness)
-        estimate = fmt::format(", effectiveness {:.2f}", d.effectiveness);
-      if (d.condition == SurfaceCondition::kRateDegraded)
-        estimate = fmt::format(", {:.0f} % of its rate limit", d.rate_fraction * 100.0);
-      e.text = fmt::format("{} {}{} (residual {:.3f} deg, confidence {:.2f}, step {})", who,
-                           condition_name(d.condition), estimate, d.residual_rad * kDegPerRad, d.confidence, s.step);
-      if (change == DiagnosisChange::kDetected)
-        detections_.push_back({surface, condition_name(d.condition), s.step, {}, {}, {}});
-      break;
-    }
-    case DiagnosisChange::kRecovered:
-      e.id = EventId::kFaultRecovered;
-      e.severity = Severity::kInfo;
-      e.text = fmt::format("{} matches its healthy model again (step {})", who, s.step);
-      break;
-    case DiagnosisChange::kNone:
-      break;
+  const char* condition = condition_name(d.condition);
+  if (change == DiagnosisChange::kRecovered) {
+    raise(EventId::kFaultRecovered, Severity::kInfo, s.step, surface,
+          fmt::format("{} matches its healthy model again (step {})", who, s.step), condition);
+    return;
   }
-  io_.event(e);
+  std::string estimate;
+  if (d.condition == SurfaceCondition::kStuck || d.condition == SurfaceCondition::kHardover)
+    estimate = fmt::format(" at {:.2f} deg", d.stuck_position_rad * kDegPerRad);
+  if (d.condition == SurfaceCondition::kLossOfEffectiveness)
+    estimate = fmt::format(", effectiveness {:.2f}", d.effectiveness);
+  if (d.condition == SurfaceCondition::kRateDegraded)
+    estimate = fmt::format(", {:.0f} % of its rate limit", d.rate_fraction * 100.0);
+  if (change == DiagnosisChange::kDetected) detections_.push_back({surface, condition, s.step, {}, {}, {}});
+  raise(change == DiagnosisChange::kDetected ? EventId::kFaultDetected : EventId::kFaultReclassified, Severity::kError,
+        s.step, surface,
+        fmt::format("{} {}{} (residual {:.3f} deg, confidence {:.2f}, step {})", who, condition, estimate,
+                    d.residual_rad * kDegPerRad, d.confidence, s.step),
+        condition);
 }
 
 }  // namespace fcs::node

@@ -86,7 +86,8 @@ double LoopNode::span_dt(std::int64_t k, std::int64_t last) const {
   return static_cast<double>(k - last) * scenario_.step_s;
 }
 
-void LoopNode::raise(EventId id, Severity severity, std::int64_t step, int surface, std::string text) {
+void LoopNode::raise(EventId id, Severity severity, std::int64_t step, int surface, std::string text,
+                     std::string condition) {
   EventRecord e;
   e.id = id;
   e.severity = severity;
@@ -95,6 +96,7 @@ void LoopNode::raise(EventId id, Severity severity, std::int64_t step, int surfa
   e.t_s = step >= 0 ? static_cast<double>(step) * scenario_.step_s : 0.0;
   e.surface = surface;
   e.text = std::move(text);
+  e.condition = std::move(condition);
   io_.event(e);
 }
 

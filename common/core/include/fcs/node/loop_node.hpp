@@ -54,8 +54,9 @@ class LoopNode {
   virtual void on_input_lost(const char* /*topic_name*/) {}
   virtual void on_input_back(const char* /*topic_name*/, double /*gap_ms*/) {}
   bool lockstep() const { return mode_ == Mode::kLockstep; }
-  // Publishes an event of this node at `step` (surface -1: none).
-  void raise(EventId id, Severity severity, std::int64_t step, int surface, std::string text);
+  // Publishes an event of this node at `step` (surface -1: none; condition: the FDIR's, else "").
+  void raise(EventId id, Severity severity, std::int64_t step, int surface, std::string text,
+             std::string condition = "");
   // dt of a stage answering step k whose last answer was for step `last` (-1: none): lockstep always
   // dt; realtime spans every step since the last answer.
   double span_dt(std::int64_t k, std::int64_t last) const;
