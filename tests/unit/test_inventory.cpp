@@ -62,9 +62,9 @@ TEST(Inventory, FdirAndTheStandbyAreOptionalButPlacedOnce) {
 TEST(Inventory, AnUnknownServiceOrAMissingOneIsRefusedNamingTheKey) {
   TempDir dir("inventory");
   std::string path = write_inventory(dir, hosts_with("fdri"));
-  EXPECT_EQ(refusal(path),
-            path + ": key 'hosts[1].services[2]': expected one of plant, guidance, controller, allocator, "
-                   "actuator_bank, controller_standby, fdir, got 'fdri'");
+  EXPECT_EQ(refusal(path), path +
+                               ": key 'hosts[1].services[2]': expected one of plant, guidance, controller, allocator, "
+                               "actuator_bank, controller_standby, fdir, got 'fdri'");
   std::string no_bank = hosts_with("fdir");
   no_bank.replace(no_bank.find("[actuator_bank]"), 15, "[]");
   path = write_inventory(dir, no_bank);
