@@ -1,25 +1,30 @@
 #!/usr/bin/env bash
 # The dashboard page in Debian's chromium (headless, puppeteer-core: js/browser.js) during a
-# lockstep run of the paper scenario (paper-deadzone, 20 s) behind fcs-bridge
+# realtime run of the paper scenario (paper-deadzone, 20 s) behind fcs-bridge
 # --allow-fault-commands: the page connects, every plot reports data, Pause holds the plots, the
 # fault buttons show, a click on "stuck" for the pitch flap (at 1.5 s of the page's sim time; a
 # fault the paper run recovers from, docs/FAULTS.md) is acknowledged by actuator_bank in the page's
 # status log and shows in its surface-health table, and the screenshot is kept as
 # OUT_DIR/dashboard.png.
-# Lockstep: its services run under the normal scheduler, as the bridge and the browser do; a
-# realtime run's SCHED_FIFO services leave them only what they do not use, which on the shared
-# 2-core machine was at times nothing for seconds (docs/BRIDGE.md).
+# Realtime, as the page is watched, with realtime_fifo_priority 0: the services share the normal
+# scheduler with the bridge and the browser (SCHED_FIFO services leave them only what they do not
+# use, on the shared 2-core machine at times nothing for seconds, docs/BRIDGE.md). Not lockstep: a
+# lockstep run outran a slow page, which clicked at its sim time 1.5 s after the run had ended.
 # usage: test_dashboard_browser.sh OUT_DIR DOMAIN
 source "$(dirname "$0")/lib.sh"
 : "${FCS_CHROMIUM:?}"
-scenario=$FCS_SOURCE_DIR/config/scenarios/paper-deadzone.yaml
+scenario=$(short_scenario paper-deadzone 20)
+services_config=$work/config/services-normal-scheduler.yaml
+sed 's/^realtime_fifo_priority: [0-9]*/realtime_fifo_priority: 0/' "$FCS_SOURCE_DIR/config/services.yaml" >"$services_config"
+grep -q "^realtime_fifo_priority: 0 " "$services_config" || fail "could not set realtime_fifo_priority in $services_config"
 start_bridge bridge --allow-fault-commands --scenario "$scenario"
 node_bg browser browser.js --url "http://127.0.0.1:$bridge_port/" --chromium "$FCS_CHROMIUM" --profile "$out/profile" \
   --screenshot "$out/dashboard.png" --ready "$out/browser.ready" --until-sim-time-s 15 --faults allowed \
   --click-fault pitch_flap:stuck --click-at-sim-time-s 1.5
 browser=$node_pid
 wait_for_file "$out/browser.ready" 60 "$browser" || fail "the page did not connect: $(cat "$out/browser.log")"
-"$launch" --scenario "$scenario" --mode lockstep --domain "$domain" --out "$out/run" 2>"$out/launch.log" ||
+"$launch" --scenario "$scenario" --mode realtime --services-config "$services_config" --domain "$domain" \
+  --out "$out/run" 2>"$out/launch.log" ||
   fail "the run failed: $(tail -3 "$out/launch.log")"
 rc=0
 wait "$browser" || rc=$?
