@@ -29,6 +29,17 @@ add_library(fcs_core STATIC
 target_include_directories(fcs_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core/include)
 target_link_libraries(fcs_core PUBLIC Eigen3::Eigen PRIVATE fcs_slicot fmt::fmt fcs_warnings)
 
+# The IDL subset parser and CDR decoder, and idl/fcs.idl built in (re-generated when it changes):
+# recordings' schemas, fcs_dictionary.json, the field names config tables name.
+file(READ ${PROJECT_SOURCE_DIR}/idl/fcs.idl FCS_IDL_TEXT)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/idl/fcs.idl)
+configure_file(idl/src/fcs_idl_text.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/fcs_idl_text.hpp @ONLY)
+add_library(fcs_idl_cdr STATIC idl/src/idl_cdr.cpp idl/src/idl_text.cpp)
+target_include_directories(fcs_idl_cdr
+  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/idl/include
+  PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(fcs_idl_cdr PRIVATE fcs_warnings)
+
 add_library(fcs_config STATIC
   config/src/loader.cpp
   config/src/services.cpp
@@ -39,7 +50,7 @@ add_library(fcs_config STATIC
   config/src/inventory.cpp
 )
 target_include_directories(fcs_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/config/include)
-target_link_libraries(fcs_config PUBLIC fcs_core PRIVATE yaml-cpp fcs_warnings)
+target_link_libraries(fcs_config PUBLIC fcs_core PRIVATE fcs_idl_cdr yaml-cpp fcs_warnings)
 
 add_library(fcs_io STATIC io/src/trace_csv.cpp io/src/metrics_json.cpp)
 target_include_directories(fcs_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/io/include)

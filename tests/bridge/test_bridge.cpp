@@ -10,6 +10,7 @@
 #include "fcs/bridge/static_files.hpp"
 #include "fcs/config/loader.hpp"
 #include "fcs/idl/fcsPubSubTypes.h"
+#include "fcs/idl_text.hpp"
 #include "fcs/recording/topics.hpp"
 #include "fcs/service/topics.hpp"
 #include "fcs/service/translate.hpp"
@@ -282,7 +283,7 @@ TEST(BridgeCore, AdvertisesEveryTopicAsTheRecordingsDo) {
     EXPECT_EQ(c["encoding"], "cdr");
     EXPECT_EQ(c["schemaEncoding"], "omgidl");
     EXPECT_EQ(c["schemaName"], t->type_name);
-    EXPECT_EQ(c["schema"], std::string(recording::idl_text()));
+    EXPECT_EQ(c["schema"], std::string(idl::fcs_idl_text()));
   }
   EXPECT_EQ(topics.size(), 10u);
 }

@@ -7,8 +7,9 @@
 #include <string>
 
 #include "fcs/idl/fcsPubSubTypes.h"
+#include "fcs/idl_cdr.hpp"
+#include "fcs/idl_text.hpp"
 #include "fcs/recording/topics.hpp"
-#include "idl_cdr.hpp"
 
 namespace {
 
@@ -19,7 +20,7 @@ std::vector<fcs::idl::Value> round_trip(T& sample, const char* type_name, std::v
   PubSub generated;
   SerializedPayload_t payload(generated.m_typeSize);
   EXPECT_TRUE(generated.serialize(&sample, &payload));
-  static const fcs::idl::Schema schema{std::string(fcs::recording::idl_text())};
+  static const fcs::idl::Schema schema{std::string(fcs::idl::fcs_idl_text())};
   const fcs::idl::Type* root = schema.find(type_name);
   EXPECT_NE(root, nullptr) << type_name;
   if (root == nullptr) return {};

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "fcs/idl/fcsPubSubTypes.h"
+#include "fcs/idl_text.hpp"
 #include "fcs/recording/raw_type.hpp"
 #include "fcs/recording/topics.hpp"
 
@@ -68,7 +69,7 @@ TEST(RawTopicType, KeepsTheExactPayloadAndTheKey) {
 
 TEST(Topics, TableMatchesTheGeneratedTypesAndTheIdl) {
   ASSERT_EQ(fcs::recording::topics().size(), 10U);
-  const std::string idl(fcs::recording::idl_text());
+  const std::string idl(fcs::idl::fcs_idl_text());
   for (const auto& t : fcs::recording::topics()) {
     auto type = t.make_type();
     EXPECT_EQ(type->getName(), t.type_name) << t.name;

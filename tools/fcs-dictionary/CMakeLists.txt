@@ -1,11 +1,7 @@
 # fcs_dictionary.json beside the binaries, rewritten whenever the IDL, the bus table or the schema
 # change (it is built from fcs-dictionary, which links them).
 find_package(nlohmann_json 3.2 CONFIG REQUIRED)
-file(READ ${PROJECT_SOURCE_DIR}/idl/fcs.idl FCS_IDL_TEXT)
-configure_file(${PROJECT_SOURCE_DIR}/tools/recording/src/fcs_idl_text.hpp.in
-               ${CMAKE_CURRENT_BINARY_DIR}/generated/fcs_idl_text.hpp @ONLY)
 add_executable(fcs-dictionary main.cpp)
-target_include_directories(fcs-dictionary PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(fcs-dictionary PRIVATE fcs_idl_cdr fcs_config fcs_core nlohmann_json::nlohmann_json CLI11::CLI11
                                              fcs_warnings)
 set(FCS_DICTIONARY ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/fcs_dictionary.json)

@@ -6,9 +6,9 @@
 #include "fcs/config/schema.hpp"
 #include "fcs/fault.hpp"
 #include "fcs/fdir.hpp"
+#include "fcs/idl_cdr.hpp"
+#include "fcs/idl_text.hpp"
 #include "fcs/node/bus_table.hpp"
-#include "fcs_idl_text.hpp"
-#include "idl_cdr.hpp"
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -126,7 +126,7 @@ json fields_of(const fcs::idl::Type& type, const std::map<std::string, std::stri
 
 json dictionary() {
   namespace node = fcs::node;
-  const std::string idl = fcs::recording::kFcsIdlText;
+  const std::string idl = std::string(fcs::idl::fcs_idl_text());
   const fcs::idl::Schema schema(idl);
   const auto comments = member_comments(idl);
   json topics = json::array();

@@ -41,7 +41,7 @@
 #include "fcs/mcap/reader.hpp"
 #include "fcs/metrics.hpp"
 #include "fcs/trace.hpp"
-#include "idl_cdr.hpp"
+#include "fcs/idl_cdr.hpp"
 
 namespace {
 

@@ -50,6 +50,7 @@
 
 #include "fcs/config/services.hpp"
 #include "fcs/idl/type_support.hpp"
+#include "fcs/idl_text.hpp"
 #include "fcs/mcap/writer.hpp"
 #include "fcs/recording/raw_type.hpp"
 #include "fcs/recording/topics.hpp"
@@ -157,7 +158,7 @@ class Recorder {
 
   // Adds the schemas and channels to the file.
   void add_channels(fcs::mcap::Writer& w) {
-    const std::string idl(fcs::recording::idl_text());
+    const std::string idl(fcs::idl::fcs_idl_text());
     for (auto& r : recorded_) {
       const std::uint16_t schema = w.add_schema(r->info->type_name, "omgidl", idl);
       dds::DataReaderQos qos = r->reader->get_qos();

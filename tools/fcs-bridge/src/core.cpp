@@ -2,6 +2,7 @@
 
 #include "fcs/bridge/fault_json.hpp"
 #include "fcs/bridge/samples.hpp"
+#include "fcs/idl_text.hpp"
 #include "fcs/service/topics.hpp"
 #include "fcs/service/translate.hpp"
 #include "fcs/tools/fault_args.hpp"
@@ -46,7 +47,7 @@ BridgeCore::BridgeCore(CoreOptions options) : options_(std::move(options)) {
   const auto& topics = recording::topics();
   for (std::size_t i = 0; i < topics.size(); ++i) {
     channels_.push_back(ChannelInfo{static_cast<std::uint32_t>(i + 1), topics[i].name, "cdr", topics[i].type_name,
-                                    "omgidl", recording::idl_text()});
+                                    "omgidl", idl::fcs_idl_text()});
   }
   ServerInfo info;
   info.name = "fcs-bridge";

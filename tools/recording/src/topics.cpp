@@ -4,7 +4,6 @@
 #include "fcs/idl/fcsTypeObject.h"
 #include "fcs/service/bus.hpp"
 #include "fcs/service/topics.hpp"
-#include "fcs_idl_text.hpp"
 
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 
@@ -70,8 +69,6 @@ std::vector<const TopicInfo*> parse_topic_list(const std::string& list) {
   if (out.empty()) throw std::invalid_argument("empty topic list");
   return out;
 }
-
-std::string_view idl_text() { return kFcsIdlText; }
 
 void register_type_objects() { registerfcsTypes(); }
 

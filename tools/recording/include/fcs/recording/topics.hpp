@@ -30,9 +30,6 @@ const TopicInfo* find_topic(std::string_view name);
 // Comma-separated topic list -> infos; throws std::invalid_argument naming an unknown topic.
 std::vector<const TopicInfo*> parse_topic_list(const std::string& list);
 
-// idl/fcs.idl as built into this binary (the schema of every recorded channel).
-std::string_view idl_text();
-
 // Registers the TypeObjects of every FCS type (so that endpoints announce them: fcs/idl/type_support.hpp).
 void register_type_objects();
 

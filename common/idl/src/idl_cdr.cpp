@@ -1,4 +1,4 @@
-#include "idl_cdr.hpp"
+#include "fcs/idl_cdr.hpp"
 
 #include <cctype>
 #include <cstring>
