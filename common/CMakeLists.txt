@@ -25,6 +25,8 @@ add_library(fcs_core STATIC
   core/src/node/actuator_bank.cpp
   core/src/node/plant.cpp
   core/src/node/fdir.cpp
+  core/src/node/fields.cpp
+  core/src/node/watch.cpp
 )
 target_include_directories(fcs_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core/include)
 target_link_libraries(fcs_core PUBLIC Eigen3::Eigen PRIVATE fcs_slicot fmt::fmt fcs_warnings)
@@ -48,6 +50,7 @@ add_library(fcs_config STATIC
   config/src/markdown.cpp
   config/src/inspect.cpp
   config/src/inventory.cpp
+  config/src/idl_fields.cpp
 )
 target_include_directories(fcs_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/config/include)
 target_link_libraries(fcs_config PUBLIC fcs_core PRIVATE fcs_idl_cdr yaml-cpp fcs_warnings)

@@ -1,5 +1,6 @@
-// fcs-fdir: fcs/surface_state (gamma_k, u_k) -> FdirNode (each surface against its healthy actuator
-// model) -> fcs/surface_diagnosis, and fcs/event at each detection and recovery.
+// fcs-fdir: fcs/surface_state (gamma_k, u_k), and fcs/aircraft_state when the watch table reads it ->
+// FdirNode (each surface against its healthy actuator model, then the watches) ->
+// fcs/surface_diagnosis, and fcs/event at each detection, recovery and watch firing.
 #include "fcs/config/loader.hpp"
 #include "fcs/node/fdir.hpp"
 #include "fcs/service/service.hpp"
@@ -21,6 +22,12 @@ class FdirService final : public Service {
     subscribe_loop<msg::SurfaceState>(topic::kSurfaceState, [this](const msg::SurfaceState& s, const SampleMeta& m) {
       node_.on_surface_state(sample_of(s), m.received);
     });
+    if (node_.reads_aircraft_state()) {
+      subscribe_loop<msg::AircraftState>(topic::kAircraftState,
+                                         [this](const msg::AircraftState& x, const SampleMeta& m) {
+                                           node_.on_aircraft_state(sample_of(x), m.received);
+                                         });
+    }
   }
 
  private:

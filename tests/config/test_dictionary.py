@@ -37,6 +37,12 @@ check(len(by_name["fcs/surface_diagnosis"]["fields"]) == 2 + 8 * 5, "surface_dia
 keys = {k["key"]: k for k in d["fault_parameters"]}
 check("stuck" in keys["type"]["values"] and keys["at_s"]["unit"] == "s", "fault parameters")
 check("fdir" in d["services"], "services")
+# What an fdir watch table may name (config/fdir/*.yaml watches): fields of three topics, not the adapter's stamp.
+check(fields["x[0]"]["watchable"] and not fields["publish_time_ns"]["watchable"], "aircraft_state watchable fields")
+check(all(not f["watchable"] for f in by_name["fcs/surface_health"]["fields"]), "surface_health is not watchable")
+check([f["unit"] for f in state.values() if f["path"].startswith("r[")] == ["rad", "rad", "rad/s"], "surface_state r units")
+check(d["watch_comparisons"] == ["gt", "ge", "lt", "le", "abs_gt"], "watch comparisons")
+check({"watch_fired", "watch_cleared", "watch_stale"} <= set(d["event_ids"]), "watch event ids")
 for f in failures:
     print("FAIL:", f, file=sys.stderr)
 if failures:

@@ -47,6 +47,9 @@ fcs_integration_test(fault_cli                        120  test_fault_cli.sh  84
 # realtime: a fault injected with fcs-fault is detected, shown by fcs-monitor and recorded.
 fcs_integration_test(lockstep_fdir_detected           240  test_lockstep_matches_sim.sh  fault-stuck-left-elevon-wls-detected 86)
 fcs_integration_test(fdir_realtime                    120  test_fdir_realtime.sh  87)
+# The limit-watches table over DDS (fdir reads aircraft_state too; a gross-residual trip isolates the
+# right elevon before the residual test classifies it): lockstep equals fcs-sim.
+fcs_integration_test(lockstep_fdir_watches            240  test_lockstep_matches_sim.sh  fault-float-right-elevon-watches 88)
 # allocators/wls_fault_tolerant.yaml (W_v and u_d of the wls objective) over DDS: the right AMT
 # floating, which only that preset keeps bounded (docs/FAULTS.md), the same numbers as fcs-sim.
 fcs_integration_test(lockstep_fault_float_amt_fault_tolerant 240  test_lockstep_matches_sim.sh  fault-float-right-amt-wls-fault-tolerant-reconfig 82)

@@ -39,6 +39,8 @@ const char* const kNone = "scenarios/paper-none.yaml";
 const char* const kDeadzone = "scenarios/paper-deadzone.yaml";
 const char* const kFault = "scenarios/fault-stuck-left-elevon.yaml";
 const char* const kDetected = "scenarios/fault-stuck-left-elevon-wls-detected.yaml";
+const char* const kWatches = "scenarios/fault-float-right-elevon-watches.yaml";
+const char* const kWatchTable = "fdir/limit-watches.yaml";
 const char* const kServicesYaml = "services.yaml";
 
 // clang-format off
@@ -264,7 +266,38 @@ const Case kCases[] = {
   {"fdir_full_rate_fraction_above_one", S, kDetected, "fdir/default.yaml", "full_rate_fraction: 0.95", "full_rate_fraction: 1.5",
    "{dir}/fdir/default.yaml: key 'detection.full_rate_fraction': expected a number at most 1, got '1.5'"},
   {"fdir_unknown_preset", S, kDetected, kDetected, "fdir: default", "fdir: defualt",
-   "{dir}/scenarios/fault-stuck-left-elevon-wls-detected.yaml: key 'fdir': unknown fdir preset 'defualt' (no file {dir}/fdir/defualt.yaml; known: default, wls-fault-tolerant-response)"},
+   "{dir}/scenarios/fault-stuck-left-elevon-wls-detected.yaml: key 'fdir': unknown fdir preset 'defualt' (no file {dir}/fdir/defualt.yaml; known: default, limit-watches, wls-fault-tolerant-response)"},
+  // ---- FDIR watch tables (config/fdir/limit-watches.yaml): topics and fields from the IDL and the bus table
+  {"watch_unknown_topic", S, kWatches, kWatchTable, "topic: fcs/aircraft_state, field: \"x[0]\"", "topic: fcs/aircraft_sate, field: \"x[0]\"",
+   "{dir}/fdir/limit-watches.yaml: key 'watches[0].topic': expected a topic an fdir watch reads (fcs/aircraft_state, fcs/surface_state, fcs/surface_diagnosis), got 'fcs/aircraft_sate'"},
+  {"watch_topic_not_watchable", S, kWatches, kWatchTable, "topic: fcs/aircraft_state, field: \"x[0]\"", "topic: fcs/surface_health, field: \"x[0]\"",
+   "{dir}/fdir/limit-watches.yaml: key 'watches[0].topic': expected a topic an fdir watch reads (fcs/aircraft_state, fcs/surface_state, fcs/surface_diagnosis), got 'fcs/surface_health'"},
+  {"watch_unknown_field", S, kWatches, kWatchTable, "field: \"x[0]\"", "field: \"alpha\"",
+   "{dir}/fdir/limit-watches.yaml: key 'watches[0].field': expected a field of fcs/aircraft_state (step, sim_time_s, x[0], x[1], x[2], x[3], x[4]), got 'alpha'"},
+  {"watch_field_index_out_of_range", S, kWatches, kWatchTable, "field: \"residual_rad[0]\"", "field: \"residual_rad[5]\"",
+   "{dir}/fdir/limit-watches.yaml: key 'watches[2].field': expected a field of fcs/surface_diagnosis (step, sim_time_s, condition[0], condition[1], condition[2], condition[3], condition[4], confidence[0], confidence[1], confidence[2], confidence[3], confidence[4], detected_step[0], detected_step[1], detected_step[2], detected_step[3], detected_step[4], position_rad[0], position_rad[1], position_rad[2], position_rad[3], position_rad[4], residual_rad[0], residual_rad[1], residual_rad[2], residual_rad[3], residual_rad[4], stuck_position_rad[0], stuck_position_rad[1], stuck_position_rad[2], stuck_position_rad[3], stuck_position_rad[4], effectiveness[0], effectiveness[1], effectiveness[2], effectiveness[3], effectiveness[4], rate_fraction[0], rate_fraction[1], rate_fraction[2], rate_fraction[3], rate_fraction[4]), got 'residual_rad[5]'"},
+  {"watch_field_not_watchable", S, kWatches, kWatchTable, "field: \"x[0]\"", "field: \"publish_time_ns\"",
+   "{dir}/fdir/limit-watches.yaml: key 'watches[0].field': expected a watchable field of fcs/aircraft_state (step, sim_time_s, x[0], x[1], x[2], x[3], x[4]), got 'publish_time_ns'"},
+  {"watch_negative_persistence", S, kWatches, kWatchTable, "persistence_steps: 20, stale_age_ms: 5, action: envelope_warning}", "persistence_steps: -20, stale_age_ms: 5, action: envelope_warning}",
+   "{dir}/fdir/limit-watches.yaml: key 'watches[0].persistence_steps': expected a whole number >= 1, got '-20'"},
+  {"watch_negative_stale_age", S, kWatches, kWatchTable, "stale_age_ms: 5, action: envelope_warning}", "stale_age_ms: -5, action: envelope_warning}",
+   "{dir}/fdir/limit-watches.yaml: key 'watches[0].stale_age_ms': expected a finite number >= 0, got '-5'"},
+  {"watch_limit_in_the_wrong_unit", S, kWatches, kWatchTable, "limit_deg_s: 60", "limit_deg: 60",
+   "{dir}/fdir/limit-watches.yaml: key 'watches[1].limit_deg': field x[2] of fcs/aircraft_state is in rad/s: give limit_rad_s or limit_deg_s instead"},
+  {"watch_without_limit", S, kWatches, kWatchTable, "limit_deg: 12,", "",
+   "{dir}/fdir/limit-watches.yaml: key 'watches[0]': needs a limit: field x[0] of fcs/aircraft_state is in rad, give limit_rad or limit_deg"},
+  {"watch_unknown_comparison", S, kWatches, kWatchTable, "comparison: abs_gt, limit_deg: 12", "comparison: above, limit_deg: 12",
+   "{dir}/fdir/limit-watches.yaml: key 'watches[0].comparison': expected one of gt, ge, lt, le, abs_gt, got 'above'"},
+  {"watch_unknown_action", S, kWatches, kWatchTable, "action: isolate_right_amt}", "action: isolate_right_amtt}",
+   "{dir}/fdir/limit-watches.yaml: key 'watches[6].action': expected the name of an action of this file (envelope_warning, isolate_left_elevon, isolate_right_elevon, isolate_pitch_flap, isolate_left_amt, isolate_right_amt), got 'isolate_right_amtt'"},
+  {"watch_duplicate_name", S, kWatches, kWatchTable, "name: roll_rate_envelope", "name: alpha_envelope",
+   "{dir}/fdir/limit-watches.yaml: key 'watches[1].name': 'alpha_envelope' is already the name of watches[0]"},
+  {"action_without_surface", S, kWatches, kWatchTable, "type: reconfigure, severity: error, surface: left_elevon, condition", "type: reconfigure, severity: error, condition",
+   "{dir}/fdir/limit-watches.yaml: key 'actions[1].surface' is missing"},
+  {"action_unknown_condition", S, kWatches, kWatchTable, "surface: left_elevon, condition: floating", "surface: left_elevon, condition: lost",
+   "{dir}/fdir/limit-watches.yaml: key 'actions[1].condition': expected one of stuck, floating, got 'lost'"},
+  {"action_negative_cooldown", S, kWatches, kWatchTable, "cooldown_ms: 1000", "cooldown_ms: -1",
+   "{dir}/fdir/limit-watches.yaml: key 'actions[0].cooldown_ms': expected a finite number >= 0, got '-1'"},
   {"detected_without_fdir", S, kDetected, kDetected, "fdir: default ", "# fdir: default ",
    "{dir}/scenarios/fault-stuck-left-elevon-wls-detected.yaml: key 'reconfiguration': expected truth or none, or an fdir preset in active mode, got 'detected'"},
   {"detected_from_passive_fdir", S, kDetected, "fdir/default.yaml", "mode: active", "mode: passive",

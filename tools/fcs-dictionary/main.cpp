@@ -3,21 +3,18 @@
 // producer, consumers and QoS profiles per mode; the event ids, surface conditions and the fault
 // command's types and parameters (from the scenario schema's faults[] keys). Written at build time
 // beside the binaries (and installed with them).
+#include "fcs/config/idl_fields.hpp"
 #include "fcs/config/schema.hpp"
 #include "fcs/fault.hpp"
 #include "fcs/fdir.hpp"
-#include "fcs/idl_cdr.hpp"
-#include "fcs/idl_text.hpp"
 #include "fcs/node/bus_table.hpp"
+#include "fcs/node/fields.hpp"
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
 #include <fstream>
-#include <map>
-#include <regex>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -25,114 +22,25 @@ namespace {
 
 using nlohmann::json;
 
-// Each struct member's comment in the IDL text, by "Struct.member".
-std::map<std::string, std::string> member_comments(const std::string& idl) {
-  std::map<std::string, std::string> out;
-  const std::regex open(R"(^\s*struct\s+(\w+)\s*\{)");
-  const std::regex member(R"(^\s*[\w:<> ]+?\s+(\w+)(\[\d+\])*\s*;\s*//\s*(.*)$)");
-  std::istringstream in(idl);
-  std::string line, current;
-  std::smatch m;
-  while (std::getline(in, line)) {
-    if (std::regex_search(line, m, open)) {
-      current = m[1];
-    } else if (!current.empty() && line.find("};") != std::string::npos) {
-      current.clear();
-    } else if (!current.empty() && std::regex_search(line, m, member)) {
-      out[current + "." + m[1].str()] = m[3];
-    }
-  }
-  return out;
-}
-
-// The unit a member comment gives: its last "(...)" ("(rad)", "(-)", "(rad/s^2)"), or for an array
-// commented "[alpha rad, beta rad, ...]" the last word of entry i.
-std::string unit_of(const std::string& comment, std::size_t index, bool array) {
-  static const std::regex paren(R"(\(([^()\s]{1,12})\)\s*$)");
-  static const std::regex list(R"(^\[([^\]]*)\])");
-  std::smatch m;
-  if (array && std::regex_search(comment, m, list)) {
-    std::vector<std::string> entries;
-    std::stringstream ss(m[1].str());
-    for (std::string e; std::getline(ss, e, ',');) entries.push_back(e);
-    if (index < entries.size()) {
-      const std::string e = entries[index];
-      const auto last = e.find_last_of(' ');
-      if (last != std::string::npos) return e.substr(last + 1);
-    }
-  }
-  if (std::regex_search(comment, m, paren)) return m[1] == "-" ? "" : m[1].str();
-  return "";
-}
-
-const char* kind_name(fcs::idl::Kind k) {
-  using fcs::idl::Kind;
-  switch (k) {
-    case Kind::Bool:
-      return "boolean";
-    case Kind::Octet:
-      return "octet";
-    case Kind::Char:
-      return "char";
-    case Kind::Int16:
-      return "int16";
-    case Kind::UInt16:
-      return "uint16";
-    case Kind::Int32:
-      return "int32";
-    case Kind::UInt32:
-      return "uint32";
-    case Kind::Int64:
-      return "int64";
-    case Kind::UInt64:
-      return "uint64";
-    case Kind::Float32:
-      return "float32";
-    case Kind::Float64:
-      return "float64";
-    case Kind::String:
-      return "string";
-    case Kind::Enum:
-      return "enum";
-    case Kind::Struct:
-      break;
-  }
-  return "struct";
-}
-
-json fields_of(const fcs::idl::Type& type, const std::map<std::string, std::string>& comments) {
+// The fields of a topic; `watchable`: an fdir watch may read it (config/fdir/*.yaml watches).
+json fields_of(const fcs::node::TopicInfo& t) {
   json out = json::array();
-  const std::string short_name = type.name.substr(type.name.rfind(':') + 1);
-  for (const fcs::idl::Leaf& leaf : fcs::idl::flatten(type)) {
-    // "x[2]" -> member x, index 2; "loop.steps_processed" -> the nested struct's comment is not kept.
-    const std::string top = leaf.path.substr(0, leaf.path.find_first_of("[."));
-    const bool array = leaf.path.size() > top.size() && leaf.path[top.size()] == '[';
-    const std::size_t index = array ? std::stoul(leaf.path.substr(top.size() + 1)) : 0;
-    const auto c = comments.find(short_name + "." + top);
-    json f = {{"path", leaf.path}, {"type", kind_name(leaf.kind)}};
-    if (leaf.enum_type != nullptr) f["values"] = leaf.enum_type->enumerators;
-    std::string unit = c != comments.end() ? unit_of(c->second, index, array) : "";
-    // Else the unit the name announces (`fixed_position_rad`, `processing_time_mean_us`), as config keys do.
-    if (unit.empty()) {
-      const std::string last = leaf.path.substr(leaf.path.find_last_of('.') + 1);
-      unit = fcs::config::schema::unit_of_name(last.substr(0, last.find('[')));
-    }
-    f["unit"] = unit;
-    if (c != comments.end()) f["meaning"] = c->second;
-    out.push_back(f);
+  for (const fcs::config::IdlField& f : fcs::config::idl_fields(t.type)) {
+    json j = {{"path", f.path},
+              {"type", f.type},
+              {"unit", f.unit},
+              {"watchable", fcs::node::watchable_field_index(t.name, f.path) >= 0}};
+    if (!f.values.empty()) j["values"] = f.values;
+    if (!f.meaning.empty()) j["meaning"] = f.meaning;
+    out.push_back(j);
   }
   return out;
 }
 
 json dictionary() {
   namespace node = fcs::node;
-  const std::string idl = std::string(fcs::idl::fcs_idl_text());
-  const fcs::idl::Schema schema(idl);
-  const auto comments = member_comments(idl);
   json topics = json::array();
   for (const node::TopicInfo& t : node::bus_table()) {
-    const fcs::idl::Type* type = schema.find(t.type);
-    if (type == nullptr) throw std::runtime_error(std::string("the IDL has no type ") + t.type);
     const auto names = [](const std::vector<std::string_view>& v) {
       std::vector<std::string> s(v.begin(), v.end());
       return s;
@@ -148,7 +56,7 @@ json dictionary() {
           {{"writer", {{"lockstep", t.writer_lockstep}, {"realtime", t.writer_realtime}}},
            {"reader", {{"lockstep", t.reader_lockstep}, {"realtime", t.reader_realtime}}}}},
          {"meaning", t.meaning},
-         {"fields", fields_of(*type, comments)}});
+         {"fields", fields_of(t)}});
   }
   json events = json::array();
   for (int i = 0; i < node::kEventIds; ++i) events.push_back(node::event_name(static_cast<node::EventId>(i)));
@@ -170,6 +78,7 @@ json dictionary() {
           {"topics", topics},
           {"event_ids", events},
           {"surface_conditions", conditions},
+          {"watch_comparisons", {"gt", "ge", "lt", "le", "abs_gt"}},
           {"fault_parameters", fault_keys}};
 }
 

@@ -36,12 +36,12 @@
 #include <vector>
 
 #include "fcs/config/loader.hpp"
+#include "fcs/idl_cdr.hpp"
 #include "fcs/io/metrics_json.hpp"
 #include "fcs/io/trace_csv.hpp"
 #include "fcs/mcap/reader.hpp"
 #include "fcs/metrics.hpp"
 #include "fcs/trace.hpp"
-#include "fcs/idl_cdr.hpp"
 
 namespace {
 

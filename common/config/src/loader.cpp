@@ -1,5 +1,8 @@
 #include "fcs/config/loader.hpp"
 
+#include "fcs/config/idl_fields.hpp"
+#include "fcs/node/bus_table.hpp"
+#include "fcs/node/fields.hpp"
 #include "validate.hpp"
 #include "yaml_doc.hpp"
 
@@ -245,6 +248,131 @@ ControllerConfig load_controller(const std::string& path) {
   return c;
 }
 
+namespace {
+
+std::string joined(const std::vector<std::string>& items, const char* separator = ", ") {
+  std::string out;
+  for (const std::string& i : items) out += (out.empty() ? "" : separator) + i;
+  return out;
+}
+
+// Names unique within a list: "'x' is already the name of watches[0]".
+void unique_name(const Values& v, const char* list, std::size_t i, std::vector<std::string>& names) {
+  const std::string key = indexed(list, i) + ".name";
+  const std::string& name = v.text(key);
+  const auto seen = std::find(names.begin(), names.end(), name);
+  if (seen != names.end())
+    v.doc().fail_msg(
+        key, "'" + name + "' is already the name of " + indexed(list, static_cast<std::size_t>(seen - names.begin())));
+  names.push_back(name);
+}
+
+std::vector<FdirAction> load_fdir_actions(const Values& v) {
+  std::vector<FdirAction> out;
+  std::vector<std::string> names;
+  for (std::size_t i = 0; i < v.count("actions"); ++i) {
+    const std::string pre = indexed("actions", i);
+    unique_name(v, "actions", i, names);
+    FdirAction a;
+    a.name = v.text(pre + ".name");
+    a.type = v.text(pre + ".type") == "reconfigure" ? FdirActionType::kReconfigure : FdirActionType::kEvent;
+    for (int s = 0; s < 4; ++s)
+      if (v.text(pre + ".severity") == node::severity_name(static_cast<node::Severity>(s)))
+        a.severity = static_cast<node::Severity>(s);
+    if (a.type == FdirActionType::kReconfigure) {
+      a.surface = surface_index(v.text(pre + ".surface"));
+      a.condition = *condition_from_name(v.text(pre + ".condition"));
+    }
+    a.cooldown_ms = v.number(pre + ".cooldown_ms");
+    out.push_back(a);
+  }
+  return out;
+}
+
+// The limit key a field's unit takes, and the factor to its SI value.
+struct LimitKey {
+  const char* unit;
+  const char* key;
+  double to_si;
+};
+constexpr LimitKey kLimitKeys[] = {{"", "limit", 1.0},
+                                   {"rad", "limit_rad", 1.0},
+                                   {"rad", "limit_deg", kRadPerDeg},
+                                   {"rad/s", "limit_rad_s", 1.0},
+                                   {"rad/s", "limit_deg_s", kRadPerDeg},
+                                   {"rad/s^2", "limit_rad_s2", 1.0},
+                                   {"s", "limit_s", 1.0}};
+
+// Exactly one limit key, the one the field's unit (from the IDL) takes; the limit in SI.
+double watch_limit(const Values& v, const std::string& pre, const std::string& what, const std::string& unit) {
+  std::vector<std::string> takes, given;
+  for (const LimitKey& k : kLimitKeys) {
+    if (unit == k.unit) takes.push_back(k.key);
+    if (v.has(pre + "." + k.key)) given.push_back(k.key);
+  }
+  const std::string in = unit.empty() ? "has no unit" : "is in " + unit;
+  if (takes.empty()) v.doc().fail_msg(pre + ".field", what + " " + in + ": no limit key takes that unit");
+  if (given.size() != 1) {
+    v.doc().fail_msg(pre, (given.empty() ? "needs a limit: " : "has more than one limit (" + joined(given) + "): ") +
+                              what + " " + in + ", give " + joined(takes, " or "));
+  }
+  const LimitKey* k =
+      std::find_if(std::begin(kLimitKeys), std::end(kLimitKeys), [&](const LimitKey& x) { return given[0] == x.key; });
+  const std::string key = pre + "." + k->key;
+  if (unit != k->unit) v.doc().fail_msg(key, what + " " + in + ": give " + joined(takes, " or ") + " instead");
+  return v.number(key) * k->to_si;
+}
+
+// The watch's topic and field against the bus table and the IDL (what fcs_dictionary.json lists).
+void watch_field(const Values& v, const std::string& pre, FdirWatch& w) {
+  w.topic = v.text(pre + ".topic");
+  const auto& topics = node::watchable_topics();
+  if (std::find(topics.begin(), topics.end(), w.topic) == topics.end()) {
+    std::vector<std::string> names(topics.begin(), topics.end());
+    v.fail(pre + ".topic", "a topic an fdir watch reads (" + joined(names) + ")");
+  }
+  w.field = v.text(pre + ".field");
+  const std::vector<IdlField> fields = idl_fields(node::topic_info(w.topic).type);
+  const auto f = std::find_if(fields.begin(), fields.end(), [&](const IdlField& x) { return x.path == w.field; });
+  w.field_index = node::watchable_field_index(w.topic, w.field);
+  if (f == fields.end() || w.field_index < 0) {
+    const std::string why = f == fields.end() ? "a field of " : "a watchable field of ";
+    v.fail(pre + ".field", why + w.topic + " (" + joined(node::watchable_fields(w.topic)) + ")");
+  }
+  w.unit = f->unit;
+}
+
+std::vector<FdirWatch> load_fdir_watches(const Values& v, const std::vector<FdirAction>& actions) {
+  std::vector<FdirWatch> out;
+  std::vector<std::string> names;
+  for (std::size_t i = 0; i < v.count("watches"); ++i) {
+    const std::string pre = indexed("watches", i);
+    unique_name(v, "watches", i, names);
+    FdirWatch w;
+    w.name = v.text(pre + ".name");
+    watch_field(v, pre, w);
+    w.comparison = *comparison_from_name(v.text(pre + ".comparison"));
+    w.limit = watch_limit(v, pre, "field " + w.field + " of " + w.topic, w.unit);
+    w.persistence_steps = v.integer(pre + ".persistence_steps");
+    w.stale_age_ms = v.number(pre + ".stale_age_ms");
+    const std::string& action = v.text(pre + ".action");
+    std::vector<std::string> action_names;
+    action_names.reserve(actions.size());
+    for (const FdirAction& a : actions) action_names.push_back(a.name);
+    const auto a = std::find(action_names.begin(), action_names.end(), action);
+    if (a == action_names.end()) {
+      v.fail(pre + ".action", action_names.empty()
+                                  ? "the name of an action, but the file has no actions"
+                                  : "the name of an action of this file (" + joined(action_names) + ")");
+    }
+    w.action = static_cast<int>(a - action_names.begin());
+    out.push_back(w);
+  }
+  return out;
+}
+
+}  // namespace
+
 FdirConfig load_fdir(const std::string& path) {
   const Doc d(path);
   const Values v = validated(d, FileKind::kFdir);
@@ -266,6 +394,8 @@ FdirConfig load_fdir(const std::string& path) {
     f.response_allocator = load_allocator(preset_path(v, "response.allocator", "allocators"));
     f.response_allocator->name = v.text("response.allocator");
   }
+  f.actions = load_fdir_actions(v);
+  f.watches = load_fdir_watches(v, f.actions);
   return f;
 }
 

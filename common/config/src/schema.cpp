@@ -2,6 +2,7 @@
 // which error messages list the keys known in a mapping.
 #include "fcs/config/schema.hpp"
 
+#include "fcs/node/fields.hpp"
 #include "fcs/types.hpp"
 
 #include <algorithm>
@@ -411,48 +412,109 @@ FileSchema allocator_schema() {
           {}};
 }
 
+std::string watchable_topic_list() {
+  std::string out;
+  for (std::string_view t : node::watchable_topics()) out += (out.empty() ? "" : ", ") + std::string(t);
+  return out;
+}
+
+// The watch and action tables (after cFS's Limit Checker: watchpoints feeding actionpoints).
+std::vector<Key> fdir_table_keys() {
+  const std::string watch = "{name, topic, field, comparison, limit*, persistence_steps, stale_age_ms, action}";
+  return {
+      list("watches", "a list of watches " + watch + " (or [])", "a mapping " + watch)
+          .optional("[]")
+          .means("limit checks on fields of the loop topics, each step after the residual test"),
+      text("watches[].name").means("names the watch in events and logs"),
+      text("watches[].topic").means("the topic whose newest sample the watch reads (`fcs/aircraft_state`, ...)"),
+      text("watches[].field").means("the field, as fcs_dictionary.json names it (`x[0]`, `residual_rad[2]`)"),
+      choice("watches[].comparison", {"gt", "ge", "lt", "le", "abs_gt"})
+          .means("fails a step when value > limit, >=, <, <=, or |value| > limit"),
+      number("watches[].limit").optional().means("the limit of a field without a unit"),
+      number("watches[].limit_rad", "rad").optional().means("the limit of a field in rad"),
+      number("watches[].limit_deg", "deg").optional().means("the limit of a field in rad, given in degrees"),
+      number("watches[].limit_rad_s", "rad/s").optional().means("the limit of a field in rad/s"),
+      number("watches[].limit_deg_s", "deg/s").optional().means("the limit of a field in rad/s, given in deg/s"),
+      number("watches[].limit_rad_s2", "rad/s^2").optional().means("the limit of a field in rad/s^2"),
+      number("watches[].limit_s", "s").optional().means("the limit of a field in s"),
+      whole("watches[].persistence_steps", 1, kMaxInteger, "steps").means("failing steps in a row that fire it"),
+      number("watches[].stale_age_ms", "ms")
+          .at_least(0)
+          .means("a sample older than this (sim time, against the step judged) is stale: the watch neither "
+                 "fails nor passes"),
+      text("watches[].action").means("the action it fires, by name"),
+      list("actions", "a list of actions {name, type, ...} (or [])", "a mapping {name, type, ...}")
+          .optional("[]")
+          .means("what firing watches do"),
+      text("actions[].name").means("what watches call it"),
+      choice("actions[].type", {"event", "reconfigure"})
+          .means("event: raise fcs/event watch_fired; reconfigure (active mode): isolate a surface in the "
+                 "diagnosis for the rest of the run, so that the allocator flies around it (reconfiguration: "
+                 "detected)"),
+      choice("actions[].severity", {"info", "warning", "error", "critical"}).means("the event's severity"),
+      choice("actions[].surface", surface_names()).when("type", {"reconfigure"}).means("the surface it isolates"),
+      choice("actions[].condition", {"stuck", "floating"})
+          .when("type", {"reconfigure"})
+          .means("stuck: fixed where it is when the action fires; floating: no effect"),
+      number("actions[].cooldown_ms", "ms")
+          .at_least(0)
+          .means("after firing, the action does not fire again for this long (sim time)"),
+  };
+}
+
 FileSchema fdir_schema() {
-  return {FileKind::kFdir,
-          "fdir",
-          "config/fdir/*.yaml",
-          "Fault detection, isolation and response from measurements (fcs-fdir, docs/FDIR.md): each surface's "
-          "measured position against its healthy actuator model, thresholds and persistence, and what the run "
-          "does once a fault is detected.",
-          {
-              text("description").optional().means("free text"),
-              choice("mode", {"active", "passive", "disabled"})
-                  .means("active: the diagnosis may drive the allocator (reconfiguration: detected) and the "
-                         "response; passive: reported only; disabled: no FDIR"),
-              section("detection").means("the residual test, per surface"),
-              number("detection.residual_threshold_deg", "deg")
-                  .greater(0)
-                  .means("|measured - model| above this fails a step"),
-              whole("detection.persistence_steps", 1, kMaxInteger, "steps")
-                  .means("failing steps in a row before a detection"),
-              whole("detection.recovery_steps", 1, kMaxInteger, "steps")
-                  .means("steps in a row on which the surface matches its healthy model where the fault would "
-                         "not, before a recovery"),
-              number("detection.still_threshold_deg", "deg")
-                  .at_least(0)
-                  .means("a surface that moved at most this in a step did not move"),
-              number("detection.zero_tolerance_deg", "deg")
-                  .at_least(0)
-                  .means("a surface within this of 0 trails at zero (floating)"),
-              number("detection.stop_tolerance_deg", "deg").at_least(0).means("within this of a limit: at the stop"),
-              number("detection.fit_tolerance")
-                  .greater(0)
-                  .means("loss of effectiveness: the relative misfit of measured = k model allowed"),
-              number("detection.full_rate_fraction")
-                  .greater(0)
-                  .means("a step moving at least this fraction of the rate limit moves at full rate (hard-over "
-                         "slew); slower steady motion is a degraded rate"),
-              section("response").optional().means("what the run does once a fault is detected (active mode)"),
-              preset("response.allocator", "allocators")
-                  .optional()
-                  .means("switch the allocator to this preset at the first detection (needs reconfiguration: "
-                         "detected)"),
-          },
-          {{"detection.full_rate_fraction", "at most 1"}, {"detection.fit_tolerance", "less than 1"}}};
+  FileSchema s{
+      FileKind::kFdir,
+      "fdir",
+      "config/fdir/*.yaml",
+      "Fault detection, isolation and response from measurements (fcs-fdir, docs/FDIR.md): each surface's "
+      "measured position against its healthy actuator model, thresholds and persistence, the watch and "
+      "action tables, and what the run does once a fault is detected.",
+      {
+          text("description").optional().means("free text"),
+          choice("mode", {"active", "passive", "disabled"})
+              .means("active: the diagnosis may drive the allocator (reconfiguration: detected) and the "
+                     "response; passive: reported only; disabled: no FDIR"),
+          section("detection").means("the residual test, per surface"),
+          number("detection.residual_threshold_deg", "deg")
+              .greater(0)
+              .means("|measured - model| above this fails a step"),
+          whole("detection.persistence_steps", 1, kMaxInteger, "steps")
+              .means("failing steps in a row before a detection"),
+          whole("detection.recovery_steps", 1, kMaxInteger, "steps")
+              .means("steps in a row on which the surface matches its healthy model where the fault would "
+                     "not, before a recovery"),
+          number("detection.still_threshold_deg", "deg")
+              .at_least(0)
+              .means("a surface that moved at most this in a step did not move"),
+          number("detection.zero_tolerance_deg", "deg")
+              .at_least(0)
+              .means("a surface within this of 0 trails at zero (floating)"),
+          number("detection.stop_tolerance_deg", "deg").at_least(0).means("within this of a limit: at the stop"),
+          number("detection.fit_tolerance")
+              .greater(0)
+              .means("loss of effectiveness: the relative misfit of measured = k model allowed"),
+          number("detection.full_rate_fraction")
+              .greater(0)
+              .means("a step moving at least this fraction of the rate limit moves at full rate (hard-over "
+                     "slew); slower steady motion is a degraded rate"),
+          section("response").optional().means("what the run does once a fault is detected (active mode)"),
+          preset("response.allocator", "allocators")
+              .optional()
+              .means("switch the allocator to this preset at the first detection (needs reconfiguration: "
+                     "detected)"),
+      },
+      {{"detection.full_rate_fraction", "at most 1"},
+       {"detection.fit_tolerance", "less than 1"},
+       {"watches[].name, actions[].name", "unique in the file"},
+       {"watches[].topic", "a topic of fcs_dictionary.json an fdir watch reads: " + watchable_topic_list()},
+       {"watches[].field", "a field of that topic's IDL type (fcs_dictionary.json) marked watchable"},
+       {"watches[].limit*",
+        "exactly one, the one the field's unit takes: none `limit`, rad `limit_rad` or `limit_deg`, rad/s "
+        "`limit_rad_s` or `limit_deg_s`, rad/s^2 `limit_rad_s2`, s `limit_s`"},
+       {"watches[].action", "the name of an entry of `actions`"}}};
+  for (Key& k : fdir_table_keys()) s.keys.push_back(std::move(k));
+  return s;
 }
 
 FileSchema controller_schema() {

@@ -106,7 +106,7 @@ void ClosedLoop::step(TraceRow& row, ControllerDiagnostics* diag) {
   // reconfiguring from detection, the FDIR's diagnosis of step k, as on fcs/surface_diagnosis).
   const Reconfiguration from = scenario_.allocator.reconfiguration;
   if (fdir_) {
-    const node::SurfaceDiagnosisSample d = fdir_->diagnose(gamma, dt);
+    const node::SurfaceDiagnosisSample d = fdir_->diagnose(gamma, &x, dt);
     if (from == Reconfiguration::kDetected) allocator_.take_diagnosis(d);
   }
   if (from == Reconfiguration::kTruth) allocator_.take_health(gamma);

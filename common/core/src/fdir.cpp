@@ -18,6 +18,36 @@ std::optional<SurfaceCondition> condition_from_name(const std::string& name) {
   return std::nullopt;
 }
 
+namespace {
+constexpr const char* kComparisonNames[] = {"gt", "ge", "lt", "le", "abs_gt"};
+constexpr const char* kComparisonSymbols[] = {">", ">=", "<", "<=", "|x| >"};
+}  // namespace
+
+const char* comparison_name(WatchComparison c) { return kComparisonNames[static_cast<int>(c)]; }
+const char* comparison_symbol(WatchComparison c) { return kComparisonSymbols[static_cast<int>(c)]; }
+
+std::optional<WatchComparison> comparison_from_name(const std::string& name) {
+  for (int i = 0; i < 5; ++i)
+    if (name == kComparisonNames[i]) return static_cast<WatchComparison>(i);
+  return std::nullopt;
+}
+
+bool comparison_fails(WatchComparison c, double value, double limit) {
+  switch (c) {
+    case WatchComparison::kGreater:
+      return value > limit;
+    case WatchComparison::kGreaterEqual:
+      return value >= limit;
+    case WatchComparison::kLess:
+      return value < limit;
+    case WatchComparison::kLessEqual:
+      return value <= limit;
+    case WatchComparison::kAbsGreater:
+      return std::abs(value) > limit;
+  }
+  return false;
+}
+
 const char* fdir_mode_name(FdirMode m) {
   switch (m) {
     case FdirMode::kActive:

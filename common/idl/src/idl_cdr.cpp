@@ -24,14 +24,12 @@ std::vector<Token> tokenize(const std::string& s) {
       ++i;
     } else if (std::isspace(static_cast<unsigned char>(c))) {
       ++i;
-    } else if (c == '/' && i + 1 < n && s[i + 1] == '/') {
+    } else if ((c == '/' && i + 1 < n && s[i + 1] == '/') || c == '#') {  // a line comment, a preprocessor line
       while (i < n && s[i] != '\n') ++i;
     } else if (c == '/' && i + 1 < n && s[i + 1] == '*') {
       i += 2;
       while (i + 1 < n && !(s[i] == '*' && s[i + 1] == '/')) line += s[i++] == '\n' ? 1 : 0;
       i += 2;
-    } else if (c == '#') {  // preprocessor line
-      while (i < n && s[i] != '\n') ++i;
     } else if (std::isalnum(static_cast<unsigned char>(c)) || c == '_') {
       const std::size_t b = i;
       while (i < n && (std::isalnum(static_cast<unsigned char>(s[i])) || s[i] == '_')) ++i;

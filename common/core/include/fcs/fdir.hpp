@@ -10,6 +10,7 @@
 #include "fcs/actuator.hpp"
 #include "fcs/allocator.hpp"
 #include "fcs/model.hpp"
+#include "fcs/node/node.hpp"
 
 #include <array>
 #include <cstdint>
@@ -120,6 +121,42 @@ class FaultDetector {
 
  private:
   std::vector<SurfaceMonitor> monitors_;
+};
+
+// A table-driven limit check (config/fdir/*.yaml `watches`, after cFS's Limit Checker): one numeric
+// field of a loop topic compared with a limit every step; `persistence_steps` failing steps in a row
+// fire its action. A field whose newest sample is older than `stale_age_ms` (sim time) is stale:
+// neither failing nor passing.
+enum class WatchComparison { kGreater, kGreaterEqual, kLess, kLessEqual, kAbsGreater };
+const char* comparison_name(WatchComparison c);  // "gt", "ge", "lt", "le", "abs_gt"
+std::optional<WatchComparison> comparison_from_name(const std::string& name);
+const char* comparison_symbol(WatchComparison c);  // ">", ">=", "<", "<=", "|x| >"
+bool comparison_fails(WatchComparison c, double value, double limit);
+
+struct FdirWatch {
+  std::string name;
+  std::string topic;  // a watchable loop topic (node::watchable_topics)
+  std::string field;  // its leaf path in idl/fcs.idl ("x[0]", "residual_rad[2]")
+  int field_index = 0;
+  std::string unit;  // the field's SI unit, for messages
+  WatchComparison comparison = WatchComparison::kGreater;
+  double limit = 0.0;  // in the field's SI unit
+  int persistence_steps = 1;
+  double stale_age_ms = 0.0;
+  int action = 0;  // index into FdirConfig::actions
+};
+
+// What a firing watch does: raise an event, or (active mode) isolate a surface, declaring it in the
+// diagnosis with a condition the allocator flies around (reconfiguration: detected). An action fires
+// at most once per cooldown.
+enum class FdirActionType { kEvent, kReconfigure };
+struct FdirAction {
+  std::string name;
+  FdirActionType type = FdirActionType::kEvent;
+  node::Severity severity = node::Severity::kWarning;
+  int surface = -1;                                       // reconfigure
+  SurfaceCondition condition = SurfaceCondition::kStuck;  // reconfigure: stuck (fixed where it is) or floating
+  double cooldown_ms = 0.0;
 };
 
 // metrics.json `fdir`: detections against the faults known to be injected (the scenario's, and those

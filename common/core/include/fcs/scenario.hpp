@@ -56,6 +56,8 @@ struct FdirConfig {
   // Switched to at the first detection (active mode), when set: e.g. wls_fault_tolerant only once a
   // fault is known, so that the nominal flight keeps the plain preset's tracking.
   std::optional<AllocatorConfig> response_allocator;
+  std::vector<FdirWatch> watches;
+  std::vector<FdirAction> actions;
   bool enabled() const { return mode != FdirMode::kDisabled; }
 };
 

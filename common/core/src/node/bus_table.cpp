@@ -22,9 +22,10 @@ std::vector<TopicInfo> loop_topics() {
        true,
        false,
        kPlant,
-       {kGuidance, kController},
+       // fdir: when its watch table reads aircraft_state
+       {kGuidance, kController, kFdir},
        // realtime: the actuator_bank's fail-safe is clocked by the aircraft states
-       {kGuidance, kController, kActuatorBank},
+       {kGuidance, kController, kActuatorBank, kFdir},
        kLoopWriterLockstep,
        kLoopWriterRealtime,
        kLoopReaderLockstep,
@@ -175,6 +176,8 @@ RunShape run_shape(const Scenario& scenario, bool standby_controller) {
   RunShape s;
   s.standby_controller = standby_controller;
   s.fdir = scenario.fdir.enabled();
+  for (const FdirWatch& w : scenario.fdir.watches)
+    s.fdir_reads_aircraft_state |= s.fdir && w.topic == topic::kAircraftState;
   s.detected_reconfiguration = scenario.allocator.reconfiguration == Reconfiguration::kDetected;
   return s;
 }
@@ -184,6 +187,7 @@ std::vector<std::string> loop_topic_readers(std::string_view topic_name, Mode mo
   std::vector<std::string> readers;
   for (std::string_view c : t.consumers(mode)) {
     if (c == name::kFdir && !shape.fdir) continue;
+    if (c == name::kFdir && topic_name == topic::kAircraftState && !shape.fdir_reads_aircraft_state) continue;
     if (topic_name == topic::kSurfaceDiagnosis && !shape.detected_reconfiguration) continue;
     readers.emplace_back(c);
   }

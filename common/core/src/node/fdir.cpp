@@ -9,24 +9,52 @@ namespace fcs::node {
 FdirNode::FdirNode(const Scenario& scenario, Mode mode, const NodeSettings& settings, NodeIo& io)
     : LoopNode(std::string(name::kFdir), scenario, mode, settings, io),
       detector_(scenario.aircraft.limits, scenario.actuator, scenario.fdir.detection),
+      watches_(scenario.fdir.watches, scenario.fdir.actions, scenario.step_s),
       state_input_(add_input(topic::kSurfaceState)) {
-  io_.log(LogLevel::kInfo,
-          fmt::format("fdir: preset {} ({}), residual threshold {:.3f} deg over {} steps", scenario.fdir.name,
-                      fdir_mode_name(scenario.fdir.mode), scenario.fdir.detection.residual_threshold_rad * kDegPerRad,
-                      scenario.fdir.detection.persistence_steps));
+  if (reads_aircraft_state()) aircraft_input_ = &add_input(topic::kAircraftState);
+  io_.log(LogLevel::kInfo, fmt::format("fdir: preset {} ({}), residual threshold {:.3f} deg over {} steps, {} watches",
+                                       scenario.fdir.name, fdir_mode_name(scenario.fdir.mode),
+                                       scenario.fdir.detection.residual_threshold_rad * kDegPerRad,
+                                       scenario.fdir.detection.persistence_steps, scenario.fdir.watches.size()));
+}
+
+void FdirNode::on_aircraft_state(const StateSample& x, TimePoint received) {
+  if (aircraft_input_ == nullptr || !admit(*aircraft_input_, x.step, x.t_s, received)) return;
+  if (mode_ == Mode::kRealtime) {
+    latest_state_ = x;
+    return;
+  }
+  states_[x.step] = x;
+  if (waiting_ && waiting_->first.step == x.step) {
+    auto w = std::move(*waiting_);
+    waiting_.reset();
+    process(w.first, &states_.at(x.step), w.second);
+  }
 }
 
 void FdirNode::on_surface_state(const SurfaceStateSample& s, TimePoint received) {
   if (!admit(state_input_, s.step, s.t_s, received)) return;
+  if (aircraft_input_ == nullptr) return process(s, nullptr, received);
+  if (mode_ == Mode::kRealtime) return process(s, latest_state_ ? &*latest_state_ : nullptr, received);
+  const auto x = states_.find(s.step);
+  if (x == states_.end()) {
+    waiting_.emplace(s, received);  // its aircraft_state is still on the way
+    return;
+  }
+  process(s, &x->second, received);
+}
+
+void FdirNode::process(const SurfaceStateSample& s, const StateSample* state, TimePoint received) {
   // A step not seen (realtime keeps the newest sample): the models restart where the surfaces are.
   if (last_step_ >= 0 && s.step != last_step_ + 1) detector_.pause();
-  const SurfaceDiagnosisSample d = diagnose(s, scenario_.step_s);
+  const SurfaceDiagnosisSample d = diagnose(s, state, scenario_.step_s);
   last_step_ = s.step;
+  states_.erase(states_.begin(), states_.upper_bound(s.step));
   publish_diagnosis(d);
   io_.output(d.step, d.t_s, received);
 }
 
-SurfaceDiagnosisSample FdirNode::diagnose(const SurfaceStateSample& s, double dt_s) {
+SurfaceDiagnosisSample FdirNode::diagnose(const SurfaceStateSample& s, const StateSample* state, double dt_s) {
   if (s.failsafe) {
     detector_.pause();  // the fail-safe's own command, not the loop's: judged again once commands resume
   } else {
@@ -37,7 +65,67 @@ SurfaceDiagnosisSample FdirNode::diagnose(const SurfaceStateSample& s, double dt
   d.step = s.step;
   d.t_s = step_time(s.step, scenario_.step_s);
   for (int i = 0; i < kSurfaces; ++i) d.surfaces[static_cast<std::size_t>(i)] = detector_.diagnosis(i);
+  run_watches(s, state, d);
   return d;
+}
+
+// The table reads this step's diagnosis as the detector made it; isolations then override it.
+void FdirNode::run_watches(const SurfaceStateSample& s, const StateSample* state, SurfaceDiagnosisSample& d) {
+  for (const WatchOutcome& o : watches_.step(d.step, d.t_s, WatchedStep{state, &s, &d})) {
+    const std::string text = watches_.describe(o);
+    const FdirAction& a = watches_.action_of(o.watch);
+    switch (o.kind) {
+      case WatchOutcome::kFired:
+        if (a.type == FdirActionType::kReconfigure) {
+          isolate(o.watch, o, s);
+        } else {
+          raise(EventId::kWatchFired, a.severity, s.step, -1, text + ": " + a.name);
+        }
+        break;
+      case WatchOutcome::kSuppressed:
+        io_.log(LogLevel::kInfo, fmt::format("fdir: {}: action {} within its cooldown", text, a.name));
+        break;
+      case WatchOutcome::kCleared:
+        raise(EventId::kWatchCleared, Severity::kInfo, s.step, -1, text);
+        break;
+      case WatchOutcome::kStale:
+        raise(EventId::kWatchStale, Severity::kWarning, s.step, -1, text);
+        break;
+    }
+  }
+  for (int i = 0; i < kSurfaces; ++i) {
+    const auto j = static_cast<std::size_t>(i);
+    // The detector's own diagnosis, once it has one, knows more than the watch that isolated it.
+    if (!isolated_[j] || d.surfaces[j].condition != SurfaceCondition::kHealthy) continue;
+    SurfaceDiagnosis x = *isolated_[j];
+    x.position_rad = d.surfaces[j].position_rad;
+    x.residual_rad = d.surfaces[j].residual_rad;
+    d.surfaces[j] = x;
+  }
+}
+
+// Active mode: the surface is declared in the diagnosis for the rest of the run (stuck where it is,
+// or floating) wherever the detector finds it healthy, and that is its detection (fault_detected);
+// passive mode, or a surface already diagnosed, only reports the firing.
+void FdirNode::isolate(int watch, const WatchOutcome& o, const SurfaceStateSample& s) {
+  const FdirAction& a = watches_.action_of(watch);
+  const auto j = static_cast<std::size_t>(a.surface);
+  const char* condition = condition_name(a.condition);
+  const std::string text =
+      fmt::format("{}: {} isolates {} as {}", watches_.describe(o), a.name, kSurfaceNames[j], condition);
+  if (scenario_.fdir.mode != FdirMode::kActive)
+    return raise(EventId::kWatchFired, a.severity, s.step, a.surface, text + " (passive: not applied)", condition);
+  if (isolated_[j] || detector_.diagnosis(a.surface).condition != SurfaceCondition::kHealthy)
+    return raise(EventId::kWatchFired, a.severity, s.step, a.surface, text + " (already diagnosed)", condition);
+  SurfaceDiagnosis d;
+  d.condition = a.condition;
+  d.confidence = 1.0;
+  d.detected_step = s.step;
+  d.stuck_position_rad = a.condition == SurfaceCondition::kStuck ? s.gamma[a.surface] : 0.0;
+  d.effectiveness = a.condition == SurfaceCondition::kFloating ? 0.0 : 1.0;
+  isolated_[j] = d;
+  detections_.push_back({a.surface, condition, s.step, {}, {}, {}});
+  raise(EventId::kFaultDetected, a.severity, s.step, a.surface, text, condition);
 }
 
 void FdirNode::announce(int surface, DiagnosisChange change, const SurfaceStateSample& s) {
@@ -57,9 +145,10 @@ void FdirNode::announce(int surface, DiagnosisChange change, const SurfaceStateS
     estimate = fmt::format(", effectiveness {:.2f}", d.effectiveness);
   if (d.condition == SurfaceCondition::kRateDegraded)
     estimate = fmt::format(", {:.0f} % of its rate limit", d.rate_fraction * 100.0);
-  if (change == DiagnosisChange::kDetected) detections_.push_back({surface, condition, s.step, {}, {}, {}});
-  raise(change == DiagnosisChange::kDetected ? EventId::kFaultDetected : EventId::kFaultReclassified, Severity::kError,
-        s.step, surface,
+  // A surface a watch isolated was detected then: the detector's finding reclassifies it.
+  const bool detected = change == DiagnosisChange::kDetected && !isolated_[static_cast<std::size_t>(surface)];
+  if (detected) detections_.push_back({surface, condition, s.step, {}, {}, {}});
+  raise(detected ? EventId::kFaultDetected : EventId::kFaultReclassified, Severity::kError, s.step, surface,
         fmt::format("{} {}{} (residual {:.3f} deg, confidence {:.2f}, step {})", who, condition, estimate,
                     d.residual_rad * kDegPerRad, d.confidence, s.step),
         condition);

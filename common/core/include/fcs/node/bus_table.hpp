@@ -85,9 +85,10 @@ const TopicInfo& topic_info(std::string_view topic_name);
 // With a hot standby, controller_standby reads aircraft_state and reference too.
 // Which optional readers a run has.
 struct RunShape {
-  bool standby_controller = false;        // controller_standby reads aircraft_state and reference too
-  bool fdir = false;                      // fdir reads surface_state
-  bool detected_reconfiguration = false;  // the allocator reads surface_diagnosis
+  bool standby_controller = false;         // controller_standby reads aircraft_state and reference too
+  bool fdir = false;                       // fdir reads surface_state
+  bool fdir_reads_aircraft_state = false;  // and aircraft_state, when a watch of its table does
+  bool detected_reconfiguration = false;   // the allocator reads surface_diagnosis
 };
 RunShape run_shape(const Scenario& scenario, bool standby_controller);
 std::vector<std::string> loop_topic_readers(std::string_view topic_name, Mode mode, const RunShape& shape = {});

@@ -1,14 +1,21 @@
 // fdir: gamma_k and the command u_k the surfaces followed (fcs/surface_state) -> FaultDetector ->
 // each surface's diagnosis (fcs/surface_diagnosis), with an event at each detection, change of
-// condition and recovery. While the actuator bank is in fail-safe nothing is judged. Lockstep answers
-// every step in order (the allocator pairs step k's diagnosis with its step k+1, as it does the truth).
+// condition and recovery; then the preset's watch table (fields of aircraft_state, surface_state and
+// this diagnosis against limits), whose actions raise events or isolate a surface in the diagnosis.
+// While the actuator bank is in fail-safe nothing is judged. Lockstep answers every step in order
+// (the allocator pairs step k's diagnosis with its step k+1, as it does the truth), and a table that
+// watches aircraft_state waits for that step's aircraft_state too.
 #pragma once
 
 #include "fcs/fdir.hpp"
 #include "fcs/node/loop_node.hpp"
 #include "fcs/node/samples.hpp"
+#include "fcs/node/watch.hpp"
 
+#include <array>
 #include <functional>
+#include <map>
+#include <optional>
 #include <vector>
 
 namespace fcs::node {
@@ -19,18 +26,33 @@ class FdirNode final : public LoopNode {
   std::function<void(const SurfaceDiagnosisSample&)> publish_diagnosis;
 
   void on_surface_state(const SurfaceStateSample& s, TimePoint received);
-  // The step itself, shared with the in-process loop.
-  SurfaceDiagnosisSample diagnose(const SurfaceStateSample& s, double dt_s);
+  // Only when the watch table reads fcs/aircraft_state (reads_aircraft_state).
+  void on_aircraft_state(const StateSample& x, TimePoint received);
+  bool reads_aircraft_state() const { return watches_.reads(topic::kAircraftState); }
+  // The step itself, shared with the in-process loop: `state` is aircraft_state of the step (or the
+  // newest one, realtime), nullptr when none arrived.
+  SurfaceDiagnosisSample diagnose(const SurfaceStateSample& s, const StateSample* state, double dt_s);
   // Every detection so far (surface, condition, detection step), for metrics.json.
   const std::vector<FdirDetectionRecord>& detections() const { return detections_; }
 
  private:
+  void process(const SurfaceStateSample& s, const StateSample* state, TimePoint received);
   void announce(int surface, DiagnosisChange change, const SurfaceStateSample& s);
+  void run_watches(const SurfaceStateSample& s, const StateSample* state, SurfaceDiagnosisSample& d);
+  void isolate(int watch, const WatchOutcome& o, const SurfaceStateSample& s);
 
   FaultDetector detector_;
+  WatchTable watches_;
   Input& state_input_;
+  Input* aircraft_input_ = nullptr;
   std::int64_t last_step_ = -1;
   std::vector<FdirDetectionRecord> detections_;
+  // Surfaces a watch's action isolated: the diagnosis they keep for the rest of the run.
+  std::array<std::optional<SurfaceDiagnosis>, kSurfaces> isolated_{};
+  // Lockstep: aircraft_state by step, and a surface_state that waits for its step's aircraft_state.
+  std::map<std::int64_t, StateSample> states_;
+  std::optional<std::pair<SurfaceStateSample, TimePoint>> waiting_;
+  std::optional<StateSample> latest_state_;  // realtime
 };
 
 }  // namespace fcs::node

@@ -100,8 +100,11 @@ enum class EventId {
   kStandbyTakeover,    // controller_standby: the primary went silent; the standby's commands count
   kCommandRejected,    // actuator_bank: a fault command was refused
   kAllocatorSwitched,  // allocator: the FDIR's response switched the allocator preset
+  kWatchFired,         // fdir: a watch of the table failed for its persistence; its action ran
+  kWatchCleared,       // fdir: a watch that fired passes again
+  kWatchStale,         // fdir: a watch's topic has no sample within its stale age
 };
-inline constexpr int kEventIds = 8;
+inline constexpr int kEventIds = 11;
 const char* event_name(EventId id);  // "fault_detected", ...
 enum class Severity { kInfo, kWarning, kError, kCritical };
 const char* severity_name(Severity s);  // "info", "warning", "error", "critical"
