@@ -42,7 +42,7 @@ if(TARGET fcs_service)
   fcs_fuzz_target(fcs_fuzz_idl fuzz_idl_sample.cpp fcs_service fcs_config)
   target_compile_definitions(fcs_fuzz_idl PRIVATE FCS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   foreach(type aircraft_state reference virtual_command surface_command surface_state fault_command
-               surface_health service_status)
+               surface_health service_status surface_diagnosis event)
     add_custom_command(TARGET fcs_fuzz_idl POST_BUILD
       COMMAND ${CMAKE_COMMAND} -E create_symlink fcs_fuzz_idl $<TARGET_FILE_DIR:fcs_fuzz_idl>/fcs_fuzz_idl_${type}
       VERBATIM)

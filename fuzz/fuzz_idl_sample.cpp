@@ -11,8 +11,9 @@
 //   2. the consumer: for a loop topic, check_values and a StepGate (lockstep and realtime) -- the
 //      validation every loop reader applies -- then the translation of an accepted sample; for
 //      fcs/fault_command, fault_request_of and ActuatorStage::schedule_fault (std::invalid_argument
-//      is the documented refusal), then actuator steps at its activation time; for status and
-//      health, what the services and fcs-monitor read of them.
+//      is the documented refusal), then actuator steps at its activation time; for status, health
+//      and events, what the services and fcs-monitor read of them; for a diagnosis, the allocator's
+//      view of it.
 // Oracles: no crash, no sanitizer report (ASan + UBSan), no other exception, and SPEC §9's rule
 // that nothing non-finite is applied: every number of an accepted sample that a consumer uses is
 // finite, and an accepted fault leaves the surfaces' outputs finite.
@@ -138,6 +139,26 @@ void consume(const msg::SurfaceState& s) {
   }
 }
 
+// The allocator's view of a diagnosis (reconfiguration: detected, services/allocator).
+void consume(const msg::SurfaceDiagnosis& s) {
+  if (!accepted_loop_sample(s)) return;
+  const node::SurfaceDiagnosisSample d = sample_of(s);
+  for (const SurfaceDiagnosis& x : d.surfaces) {
+    const SurfaceAllocationHealth h = allocation_health(x, 1.12);
+    require_finite(h.effectiveness, "effectiveness");
+    if (h.position_fixed) require_finite(h.fixed_position_rad, "position_rad or stuck_position_rad");
+  }
+}
+
+// What the plant (metrics), fcs-monitor and fcs-record's readers take of an event.
+void consume(const msg::Event& e) {
+  if (check_values(e)) return;
+  const node::EventRecord r = sample_of(e);
+  (void)node::event_name(r.id);
+  (void)node::severity_name(r.severity);
+  if (r.surface >= kSurfaces) bug("accepted an event on surface " + std::to_string(r.surface));
+}
+
 // fcs/fault_command as actuator_bank handles it (on_fault_command).
 const AircraftModel& aircraft() {
   static const AircraftModel m = config::load_aircraft(std::string(FCS_SOURCE_DIR) + "/config/aircraft/ice101.yaml");
@@ -232,6 +253,8 @@ const Target kTargets[] = {
     {"fault_command", "FaultCommand", run_one<msg::FaultCommand, msg::FaultCommandPubSubType>},
     {"surface_health", "SurfaceHealth", run_one<msg::SurfaceHealth, msg::SurfaceHealthPubSubType>},
     {"service_status", "ServiceStatus", run_one<msg::ServiceStatus, msg::ServiceStatusPubSubType>},
+    {"surface_diagnosis", "SurfaceDiagnosis", run_one<msg::SurfaceDiagnosis, msg::SurfaceDiagnosisPubSubType>},
+    {"event", "Event", run_one<msg::Event, msg::EventPubSubType>},
 };
 int (*g_run)(const std::uint8_t*, std::size_t) = nullptr;
 

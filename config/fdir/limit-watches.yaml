@@ -1,6 +1,7 @@
 # As default.yaml, plus a watch table (docs/FDIR.md): the angle-of-attack and roll-rate envelope
-# raise events, and a gross residual on a surface isolates it at once as floating (no effect), so
-# that the allocator flies around it before the classifier has named the fault.
+# raise events; a gross residual on a surface isolates it at once as floating (no effect), so that
+# the allocator flies around it before the classifier has named the fault; and once the classifier
+# finds the right elevon without effect, the allocator switches to wls_fault_tolerant.
 description: default detection, envelope events and gross-residual trips
 mode: active                        # active | passive (report only) | disabled
 detection:
@@ -29,6 +30,9 @@ watches:
      limit_deg: 2, persistence_steps: 3, stale_age_ms: 0, action: isolate_left_amt}
   - {name: right_amt_trip, topic: fcs/surface_diagnosis, field: "residual_rad[4]", comparison: abs_gt,
      limit_deg: 2, persistence_steps: 3, stale_age_ms: 0, action: isolate_right_amt}
+  # The classifier's own finding (this step's diagnosis as the detector made it).
+  - {name: right_elevon_lost, topic: fcs/surface_diagnosis, field: "effectiveness[1]", comparison: lt,
+     limit: 0.5, persistence_steps: 1, stale_age_ms: 0, action: fault_tolerant_allocator}
 actions:
   - {name: envelope_warning, type: event, severity: warning, cooldown_ms: 1000}
   - {name: isolate_left_elevon, type: reconfigure, severity: error, surface: left_elevon, condition: floating, cooldown_ms: 0}
@@ -36,3 +40,4 @@ actions:
   - {name: isolate_pitch_flap, type: reconfigure, severity: error, surface: pitch_flap, condition: floating, cooldown_ms: 0}
   - {name: isolate_left_amt, type: reconfigure, severity: error, surface: left_amt, condition: floating, cooldown_ms: 0}
   - {name: isolate_right_amt, type: reconfigure, severity: error, surface: right_amt, condition: floating, cooldown_ms: 0}
+  - {name: fault_tolerant_allocator, type: switch_allocator, severity: warning, allocator: wls_fault_tolerant, cooldown_ms: 0}

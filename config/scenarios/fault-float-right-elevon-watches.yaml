@@ -1,6 +1,7 @@
 # Right elevon floating from t = 8 s, wls reconfiguring from detection, with the limit-watches table
 # (docs/FDIR.md): its gross-residual trip isolates the elevon 3 steps after the onset, before the
-# residual test classifies it; envelope watches on aircraft_state stay quiet.
+# residual test classifies it, which then switches the allocator to wls_fault_tolerant; envelope
+# watches on aircraft_state stay quiet.
 name: fault-float-right-elevon-watches
 description: right elevon floating at t = 8 s, wls, reconfiguration from detection and the limit-watches table
 aircraft: ice101

@@ -33,7 +33,7 @@ event = {f["path"]: f for f in by_name["fcs/event"]["fields"]}
 check(event["id"]["type"] == "enum" and len(event["id"]["values"]) == len(d["event_ids"]), "event id enum")
 check("fault_detected" in d["event_ids"] and "failsafe_entered" in d["event_ids"], "event ids")
 check(d["surface_conditions"][0] == "healthy" and "stuck" in d["surface_conditions"], "surface conditions")
-check(len(by_name["fcs/surface_diagnosis"]["fields"]) == 2 + 8 * 5, "surface_diagnosis fields")
+check(len(by_name["fcs/surface_diagnosis"]["fields"]) == 2 + 9 * 5 + 1, "surface_diagnosis fields")
 keys = {k["key"]: k for k in d["fault_parameters"]}
 check("stuck" in keys["type"]["values"] and keys["at_s"]["unit"] == "s", "fault parameters")
 check("fdir" in d["services"], "services")

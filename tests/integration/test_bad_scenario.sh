@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# A missing or malformed scenario makes each service and the launcher exit 2 with the reason.
+# A missing or malformed scenario makes each service and the launcher exit 2 with the reason; so does a
+# bad fdir watch table (a field its topic's IDL type does not have), naming the file and key.
 source "$(dirname "$0")/lib.sh"
 
 missing=$work/no-such-scenario.yaml
@@ -36,5 +37,17 @@ expect_2 "launch.sh --hosts" "$FCS_SOURCE_DIR/config/scenarios/fault-stuck-left-
   "the run has fdir but no host lists it" "$launch" --out "$work/out" --hosts "$work/no-fdir-hosts.yaml"
 # fcs-fdir on a scenario without FDIR.
 expect_2 fcs-fdir "$FCS_SOURCE_DIR/config/scenarios/paper-none.yaml" "names no fdir preset" "$FCS_BIN_DIR/fcs-fdir"
+# A watch table naming a field aircraft_state does not have.
+bad_table=$work/bad-table
+mkdir -p "$bad_table/scenarios" "$bad_table/fdir"
+for d in aircraft actuators allocators controllers qos; do ln -s "$FCS_SOURCE_DIR/config/$d" "$bad_table/$d"; done
+cp "$FCS_SOURCE_DIR/config/fdir/"*.yaml "$bad_table/fdir/"
+sed -i 's/field: "x\[2\]"/field: "p"/' "$bad_table/fdir/limit-watches.yaml"
+cp "$FCS_SOURCE_DIR/config/scenarios/fault-float-right-elevon-watches.yaml" "$bad_table/scenarios/"
+watches=$bad_table/scenarios/fault-float-right-elevon-watches.yaml
+reason="$bad_table/fdir/limit-watches.yaml: key 'watches[1].field': expected a field of fcs/aircraft_state"
+expect_2 fcs-fdir "$watches" "$reason" "$FCS_BIN_DIR/fcs-fdir"
+expect_2 fcs-allocator "$watches" "$reason" "$FCS_BIN_DIR/fcs-allocator"
+expect_2 launch.sh "$watches" "$reason" "$launch" --out "$work/out"
 [[ ! -e $work/out/plant.log ]] || fail "launch.sh started services for a bad scenario"
 note "every service and the launcher exit 2 naming the problem"

@@ -3,6 +3,7 @@
 // table: a lockstep step waits for its aircraft_state, a reconfigure action isolates the surface in
 // the diagnosis (active) or only reports (passive).
 #include "fcs/config/idl_fields.hpp"
+#include "fcs/node/allocator.hpp"
 #include "fcs/node/bus_table.hpp"
 #include "fcs/node/fdir.hpp"
 #include "fcs/node/fields.hpp"
@@ -250,11 +251,69 @@ TEST(FdirNodeWatches, AReconfigureActionIsolatesTheSurfaceInTheDiagnosisWhenActi
   }
 }
 
+// A park action holds the surface at its fail-safe position in the allocator's view; a switch_allocator
+// action names itself in the diagnosis and the allocator switches preset from the next step, once.
+TEST(FdirNodeWatches, ParkAndSwitchAllocatorReachTheAllocatorThroughTheDiagnosis) {
+  FdirAction park = isolate_left_elevon();
+  park.name = "park";
+  park.type = FdirActionType::kPark;
+  FdirAction to_ft = event_action(0);
+  to_ft.name = "to_fault_tolerant";
+  to_ft.type = FdirActionType::kSwitchAllocator;
+  to_ft.allocator = config::load_allocator(std::string(FCS_SOURCE_DIR) + "/config/allocators/wls_fault_tolerant.yaml");
+  to_ft.allocator->name = "wls_fault_tolerant";
+  FdirWatch second = residual_watch();
+  second.name = "left_elevon_switch";
+  second.action = 1;
+  const Scenario s = with_table({residual_watch(), second}, {park, to_ft}, FdirMode::kActive);
+  FakeIo io;
+  node::FdirNode n(s, node::Mode::kLockstep, node::NodeSettings{}, io);
+  std::vector<node::SurfaceDiagnosisSample> out;
+  n.publish_diagnosis = [&](const node::SurfaceDiagnosisSample& d) { out.push_back(d); };
+  n.on_surface_state(surface_state(0, 0.0), io.now());
+  n.on_surface_state(surface_state(1, 0.2), io.now());
+  ASSERT_EQ(out.size(), 2u);
+  EXPECT_FALSE(out[0].surfaces[0].parked);
+  EXPECT_EQ(out[0].allocator_action, -1);
+  EXPECT_TRUE(out[1].surfaces[0].parked);
+  EXPECT_EQ(out[1].surfaces[0].stuck_position_rad, s.aircraft.limits[0].failsafe_position_rad);
+  EXPECT_EQ(out[1].allocator_action, 1);
+  ASSERT_EQ(io.events.size(), 2u);
+  EXPECT_NE(io.events[0].text.find("parks left_elevon at its fail-safe position 0.00 deg"), std::string::npos)
+      << io.events[0].text;
+  EXPECT_NE(io.events[1].text.find("switches the allocator to wls_fault_tolerant"), std::string::npos)
+      << io.events[1].text;
+  const SurfaceAllocationHealth h = allocation_health(out[1].surfaces[0], s.actuator.slope);
+  EXPECT_TRUE(h.position_fixed);
+  EXPECT_EQ(h.fixed_position_rad, s.aircraft.limits[0].failsafe_position_rad / s.actuator.slope);
+
+  node::AllocatorNode allocator(s, node::Mode::kLockstep, node::NodeSettings{}, io);
+  allocator.take_diagnosis(out[0]);
+  EXPECT_EQ(io.events.size(), 2u);
+  allocator.take_diagnosis(out[1]);
+  allocator.take_diagnosis(out[1]);  // the same action in force: no second switch
+  ASSERT_EQ(io.events.size(), 3u);
+  EXPECT_EQ(io.events[2].id, node::EventId::kAllocatorSwitched);
+  EXPECT_EQ(
+      io.events[2].text,
+      "allocator switched from wls to wls_fault_tolerant from step 2 on (fdir action to_fault_tolerant at step 1)");
+  // An index that is not a switch_allocator action of the preset is refused, counted and logged.
+  node::SurfaceDiagnosisSample bad = out[1];
+  bad.step = 2;
+  bad.allocator_action = 0;
+  allocator.take_diagnosis(bad);
+  ASSERT_EQ(io.rejections.size(), 1u);
+  EXPECT_EQ(io.rejections[0].verdict.why,
+            "allocator_action 0 at step 2 is not a switch_allocator action of fdir preset default");
+  EXPECT_EQ(io.events.size(), 3u);
+}
+
 TEST(FdirNodeWatches, TheShippedTableLoadsAndReadsAircraftState) {
   Scenario s = load("fault-stuck-left-elevon-wls-detected");
   s.fdir = config::load_fdir(std::string(FCS_SOURCE_DIR) + "/config/fdir/limit-watches.yaml");
-  EXPECT_EQ(s.fdir.watches.size(), 7u);
-  EXPECT_EQ(s.fdir.actions.size(), 6u);
+  EXPECT_EQ(s.fdir.watches.size(), 8u);
+  EXPECT_EQ(s.fdir.actions.size(), 7u);
+  EXPECT_EQ(s.fdir.actions[6].allocator->name, "wls_fault_tolerant");
   EXPECT_NEAR(s.fdir.watches[0].limit, 12.0 * kRadPerDeg, 1e-15);
   EXPECT_EQ(s.fdir.watches[1].unit, "rad/s");
   EXPECT_EQ(s.fdir.actions[s.fdir.watches[6].action].surface, 4);

@@ -209,6 +209,13 @@ TEST(FuzzSeeds, TypicalSamplesAreValidSamplesOfTheCurrentTypes) {
   const auto state = seed_sample<fcs::msg::SurfaceStatePubSubType>("surface_state");
   limits_ok(state, "surface_state");
   EXPECT_NE(state.u()[0], 0.0) << "the surface_state seed carries a lineage";
+  const auto diagnosis = seed_sample<fcs::msg::SurfaceDiagnosisPubSubType>("surface_diagnosis");
+  limits_ok(diagnosis, "surface_diagnosis");
+  EXPECT_TRUE(diagnosis.parked()[2]) << "the surface_diagnosis seed has a parked surface";
+  EXPECT_EQ(diagnosis.allocator_action(), 1);
+  const auto event = seed_sample<fcs::msg::EventPubSubType>("event");
+  EXPECT_FALSE(check_values(event).has_value());
+  EXPECT_EQ(event.condition().to_string(), "floating");
 }
 
 }  // namespace

@@ -275,13 +275,20 @@ std::vector<FdirAction> load_fdir_actions(const Values& v) {
     unique_name(v, "actions", i, names);
     FdirAction a;
     a.name = v.text(pre + ".name");
-    a.type = v.text(pre + ".type") == "reconfigure" ? FdirActionType::kReconfigure : FdirActionType::kEvent;
+    const std::string& type = v.text(pre + ".type");
+    a.type = type == "reconfigure"        ? FdirActionType::kReconfigure
+             : type == "park"             ? FdirActionType::kPark
+             : type == "switch_allocator" ? FdirActionType::kSwitchAllocator
+                                          : FdirActionType::kEvent;
     for (int s = 0; s < 4; ++s)
       if (v.text(pre + ".severity") == node::severity_name(static_cast<node::Severity>(s)))
         a.severity = static_cast<node::Severity>(s);
-    if (a.type == FdirActionType::kReconfigure) {
+    if (a.type == FdirActionType::kReconfigure || a.type == FdirActionType::kPark)
       a.surface = surface_index(v.text(pre + ".surface"));
-      a.condition = *condition_from_name(v.text(pre + ".condition"));
+    if (a.type == FdirActionType::kReconfigure) a.condition = *condition_from_name(v.text(pre + ".condition"));
+    if (a.type == FdirActionType::kSwitchAllocator) {
+      a.allocator = load_allocator(preset_path(v, pre + ".allocator", "allocators"));
+      a.allocator->name = v.text(pre + ".allocator");
     }
     a.cooldown_ms = v.number(pre + ".cooldown_ms");
     out.push_back(a);
@@ -323,6 +330,20 @@ double watch_limit(const Values& v, const std::string& pre, const std::string& w
   return v.number(key) * k->to_si;
 }
 
+// "step, sim_time_s, x[0..4]": the fields, each array once.
+std::string field_list(const std::vector<std::string>& paths) {
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < paths.size();) {
+    const std::string& p = paths[i];
+    const std::string base = p.substr(0, p.find('['));
+    std::size_t n = 1;
+    while (base != p && i + n < paths.size() && paths[i + n].rfind(base + "[", 0) == 0) ++n;
+    out.push_back(n > 1 ? base + "[0.." + std::to_string(n - 1) + "]" : p);
+    i += n;
+  }
+  return joined(out);
+}
+
 // The watch's topic and field against the bus table and the IDL (what fcs_dictionary.json lists).
 void watch_field(const Values& v, const std::string& pre, FdirWatch& w) {
   w.topic = v.text(pre + ".topic");
@@ -337,7 +358,7 @@ void watch_field(const Values& v, const std::string& pre, FdirWatch& w) {
   w.field_index = node::watchable_field_index(w.topic, w.field);
   if (f == fields.end() || w.field_index < 0) {
     const std::string why = f == fields.end() ? "a field of " : "a watchable field of ";
-    v.fail(pre + ".field", why + w.topic + " (" + joined(node::watchable_fields(w.topic)) + ")");
+    v.fail(pre + ".field", why + w.topic + " (" + field_list(node::watchable_fields(w.topic)) + ")");
   }
   w.unit = f->unit;
 }
@@ -418,8 +439,14 @@ Scenario load_scenario(const std::string& path) {
   if (v.has("fdir")) {
     s.fdir = load_fdir(preset_path(v, "fdir", "fdir"));
     s.fdir.name = v.text("fdir");
-    if (s.fdir.response_allocator && s.allocator.reconfiguration != Reconfiguration::kDetected) {
-      v.fail("fdir", "an fdir preset without response.allocator, or reconfiguration: detected");
+    if (s.allocator.reconfiguration != Reconfiguration::kDetected) {
+      if (s.fdir.response_allocator)
+        v.fail("fdir", "an fdir preset without response.allocator, or reconfiguration: detected");
+      for (const FdirAction& a : s.fdir.actions) {
+        if (a.type == FdirActionType::kPark || a.type == FdirActionType::kSwitchAllocator)
+          v.fail("fdir", "an fdir preset without park or switch_allocator actions (its action " + a.name +
+                             "), or reconfiguration: detected");
+      }
     }
   }
   if (s.allocator.reconfiguration == Reconfiguration::kDetected && s.fdir.mode != FdirMode::kActive) {

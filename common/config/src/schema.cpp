@@ -289,7 +289,9 @@ std::vector<Rule> scenario_rules() {
        "a preset name (no path separators) of an existing file `<kind>/<name>.yaml` next to the scenario's "
        "directory"},
       {"reconfiguration", "`detected` needs an `fdir` preset in `active` mode"},
-      {"fdir", "a preset with `response.allocator` needs `reconfiguration: detected`"},
+      {"fdir",
+       "a preset with `response.allocator`, or with `park` or `switch_allocator` actions, needs "
+       "`reconfiguration: detected`"},
       {"step_s", "no longer than `duration_s`"},
       {"duration_s", "a whole number of steps of `step_s`, at most 1e9 steps"},
       {"reference[].end_s", "after `start_s`"},
@@ -447,15 +449,21 @@ std::vector<Key> fdir_table_keys() {
           .optional("[]")
           .means("what firing watches do"),
       text("actions[].name").means("what watches call it"),
-      choice("actions[].type", {"event", "reconfigure"})
-          .means("event: raise fcs/event watch_fired; reconfigure (active mode): isolate a surface in the "
-                 "diagnosis for the rest of the run, so that the allocator flies around it (reconfiguration: "
-                 "detected)"),
+      choice("actions[].type", {"event", "reconfigure", "park", "switch_allocator"})
+          .means("event: raise fcs/event watch_fired; in active mode, through the diagnosis the allocator reads "
+                 "(reconfiguration: detected), for the rest of the run: reconfigure isolates a surface with a "
+                 "condition the allocator flies around, park has the allocator hold a surface at its fail-safe "
+                 "position, switch_allocator switches the allocator preset"),
       choice("actions[].severity", {"info", "warning", "error", "critical"}).means("the event's severity"),
-      choice("actions[].surface", surface_names()).when("type", {"reconfigure"}).means("the surface it isolates"),
+      choice("actions[].surface", surface_names())
+          .when("type", {"reconfigure", "park"})
+          .means("the surface it isolates or parks"),
       choice("actions[].condition", {"stuck", "floating"})
           .when("type", {"reconfigure"})
           .means("stuck: fixed where it is when the action fires; floating: no effect"),
+      preset("actions[].allocator", "allocators")
+          .when("type", {"switch_allocator"})
+          .means("the allocator preset switched to, `config/allocators/<name>.yaml`"),
       number("actions[].cooldown_ms", "ms")
           .at_least(0)
           .means("after firing, the action does not fire again for this long (sim time)"),

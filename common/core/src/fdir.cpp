@@ -62,6 +62,11 @@ const char* fdir_mode_name(FdirMode m) {
 
 SurfaceAllocationHealth allocation_health(const SurfaceDiagnosis& d, double actuator_slope) {
   SurfaceAllocationHealth a;
+  if (d.parked) {
+    a.position_fixed = true;
+    a.fixed_position_rad = d.stuck_position_rad / actuator_slope;  // the command that holds it there
+    return a;
+  }
   switch (d.condition) {
     case SurfaceCondition::kStuck:
     case SurfaceCondition::kHardover:

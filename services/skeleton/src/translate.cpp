@@ -281,7 +281,9 @@ node::SurfaceDiagnosisSample sample_of(const msg::SurfaceDiagnosis& s) {
     x.stuck_position_rad = s.stuck_position_rad()[i];
     x.effectiveness = s.effectiveness()[i];
     x.rate_fraction = s.rate_fraction()[i];
+    x.parked = s.parked()[i];
   }
+  d.allocator_action = s.allocator_action();
   return d;
 }
 
@@ -299,7 +301,9 @@ msg::SurfaceDiagnosis to_msg(const node::SurfaceDiagnosisSample& d) {
     m.stuck_position_rad()[i] = x.stuck_position_rad;
     m.effectiveness()[i] = x.effectiveness;
     m.rate_fraction()[i] = x.rate_fraction;
+    m.parked()[i] = x.parked;
   }
+  m.allocator_action(d.allocator_action);
   return m;
 }
 

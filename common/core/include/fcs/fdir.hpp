@@ -61,10 +61,12 @@ struct SurfaceDiagnosis {
   double stuck_position_rad = 0.0;  // stuck, hardover: where it is held (rad); floating: 0
   double effectiveness = 1.0;       // estimated fraction of the nominal effect: floating 0, loss k, else 1
   double rate_fraction = 1.0;       // rate_degraded: estimated fraction of the rate limit left
+  bool parked = false;              // an fdir action parked it: held at stuck_position_rad, its fail-safe position
 };
 
 // The allocator's view of a diagnosis (as SurfaceHealth is the truth's): stuck and hard-over surfaces
-// are fixed where they are, a floating one has no effect, a loss of effectiveness scales the column.
+// are fixed where they are, a parked one at its fail-safe position, a floating one has no effect, a
+// loss of effectiveness scales the column.
 SurfaceAllocationHealth allocation_health(const SurfaceDiagnosis& d, double actuator_slope);
 
 // What happened to a surface's diagnosis at a step.
@@ -132,32 +134,6 @@ const char* comparison_name(WatchComparison c);  // "gt", "ge", "lt", "le", "abs
 std::optional<WatchComparison> comparison_from_name(const std::string& name);
 const char* comparison_symbol(WatchComparison c);  // ">", ">=", "<", "<=", "|x| >"
 bool comparison_fails(WatchComparison c, double value, double limit);
-
-struct FdirWatch {
-  std::string name;
-  std::string topic;  // a watchable loop topic (node::watchable_topics)
-  std::string field;  // its leaf path in idl/fcs.idl ("x[0]", "residual_rad[2]")
-  int field_index = 0;
-  std::string unit;  // the field's SI unit, for messages
-  WatchComparison comparison = WatchComparison::kGreater;
-  double limit = 0.0;  // in the field's SI unit
-  int persistence_steps = 1;
-  double stale_age_ms = 0.0;
-  int action = 0;  // index into FdirConfig::actions
-};
-
-// What a firing watch does: raise an event, or (active mode) isolate a surface, declaring it in the
-// diagnosis with a condition the allocator flies around (reconfiguration: detected). An action fires
-// at most once per cooldown.
-enum class FdirActionType { kEvent, kReconfigure };
-struct FdirAction {
-  std::string name;
-  FdirActionType type = FdirActionType::kEvent;
-  node::Severity severity = node::Severity::kWarning;
-  int surface = -1;                                       // reconfigure
-  SurfaceCondition condition = SurfaceCondition::kStuck;  // reconfigure: stuck (fixed where it is) or floating
-  double cooldown_ms = 0.0;
-};
 
 // metrics.json `fdir`: detections against the faults known to be injected (the scenario's, and those
 // the truth reported during the run).

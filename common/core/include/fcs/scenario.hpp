@@ -48,6 +48,35 @@ struct ScheduledFault {
   FaultSpec spec;
 };
 
+// One watch of an fdir preset's table (WatchComparison and its semantics: fcs/fdir.hpp).
+struct FdirWatch {
+  std::string name;
+  std::string topic;  // a watchable loop topic (node::watchable_topics)
+  std::string field;  // its leaf path in idl/fcs.idl ("x[0]", "residual_rad[2]")
+  int field_index = 0;
+  std::string unit;  // the field's SI unit, for messages
+  WatchComparison comparison = WatchComparison::kGreater;
+  double limit = 0.0;  // in the field's SI unit
+  int persistence_steps = 1;
+  double stale_age_ms = 0.0;
+  int action = 0;  // index into FdirConfig::actions
+};
+
+// What a firing watch does: raise an event; or, in active mode and through the diagnosis the allocator
+// reads (reconfiguration: detected), isolate a surface with a condition the allocator flies around,
+// park a surface (the allocator holds it at its fail-safe position), or switch the allocator preset.
+// An action fires at most once per cooldown.
+enum class FdirActionType { kEvent, kReconfigure, kPark, kSwitchAllocator };
+struct FdirAction {
+  std::string name;
+  FdirActionType type = FdirActionType::kEvent;
+  node::Severity severity = node::Severity::kWarning;
+  int surface = -1;                                       // reconfigure, park
+  SurfaceCondition condition = SurfaceCondition::kStuck;  // reconfigure: stuck (fixed where it is) or floating
+  std::optional<AllocatorConfig> allocator;               // switch_allocator: the preset switched to
+  double cooldown_ms = 0.0;
+};
+
 // The run's FDIR (config/fdir/<name>.yaml): absent (name empty) means none.
 struct FdirConfig {
   std::string name;

@@ -15,7 +15,8 @@ AllocatorNode::AllocatorNode(const Scenario& scenario, Mode mode, const NodeSett
     : LoopNode(std::string(name::kAllocator), scenario, mode, settings, io),
       allocation_(make_allocation_stage(scenario)),
       command_input_(add_input(topic::kVirtualCommand)),
-      state_input_(add_input(topic::kSurfaceState)) {
+      state_input_(add_input(topic::kSurfaceState)),
+      allocation_name_(scenario.allocator.name) {
   if (scenario.allocator.reconfiguration == Reconfiguration::kDetected)
     diagnosis_input_ = &add_input(topic::kSurfaceDiagnosis);
   io_.log(LogLevel::kInfo, fmt::format("allocator: {}, reconfiguration {}", allocation_.allocator().name(),
@@ -53,6 +54,25 @@ void AllocatorNode::take_diagnosis(const SurfaceDiagnosisSample& d) {
   }
   health_step_ = d.step;
   if (detected && !switched_) respond_to_detection(d.step);
+  if (d.allocator_action != allocator_action_) follow_allocator_action(d);
+}
+
+// A switch_allocator action of the fdir preset fired: its preset from the next step on. The index
+// names an action of the scenario's own preset; any other is refused (counted, logged).
+void AllocatorNode::follow_allocator_action(const SurfaceDiagnosisSample& d) {
+  const auto& actions = scenario_.fdir.actions;
+  const int i = d.allocator_action;
+  if (i < 0 || i >= static_cast<int>(actions.size()) ||
+      actions[static_cast<std::size_t>(i)].type != FdirActionType::kSwitchAllocator) {
+    io_.reject(topic::kSurfaceDiagnosis,
+               Verdict{Rejection::kOutOfRange, fmt::format("allocator_action {} at step {} is not a switch_allocator "
+                                                           "action of fdir preset {}",
+                                                           i, d.step, scenario_.fdir.name)});
+    return;
+  }
+  allocator_action_ = i;
+  const FdirAction& a = actions[static_cast<std::size_t>(i)];
+  switch_to(*a.allocator, d.step, fmt::format("fdir action {} at step {}", a.name, d.step));
 }
 
 // The FDIR's table may switch the allocator preset once a fault is known (the rate box carries on).
@@ -60,12 +80,16 @@ void AllocatorNode::respond_to_detection(std::int64_t k) {
   switched_ = true;
   const std::optional<AllocatorConfig>& to = scenario_.fdir.response_allocator;
   if (!to || scenario_.fdir.mode != FdirMode::kActive) return;
+  switch_to(*to, k, fmt::format("fault detected at step {}", k));
+}
+
+void AllocatorNode::switch_to(const AllocatorConfig& to, std::int64_t k, const std::string& why) {
   Scenario s = scenario_;
-  s.allocator = *to;
+  s.allocator = to;
   allocation_.replace_allocator(make_allocator(s));
   raise(EventId::kAllocatorSwitched, Severity::kWarning, k, -1,
-        fmt::format("allocator switched from {} to {} from step {} on (fault detected at step {})",
-                    scenario_.allocator.name, to->name, k + 1, k));
+        fmt::format("allocator switched from {} to {} from step {} on ({})", allocation_name_, to.name, k + 1, why));
+  allocation_name_ = to.name;
 }
 
 void AllocatorNode::health_arrived() {

@@ -76,11 +76,7 @@ void FdirNode::run_watches(const SurfaceStateSample& s, const StateSample* state
     const FdirAction& a = watches_.action_of(o.watch);
     switch (o.kind) {
       case WatchOutcome::kFired:
-        if (a.type == FdirActionType::kReconfigure) {
-          isolate(o.watch, o, s);
-        } else {
-          raise(EventId::kWatchFired, a.severity, s.step, -1, text + ": " + a.name);
-        }
+        fire(o, s);
         break;
       case WatchOutcome::kSuppressed:
         io_.log(LogLevel::kInfo, fmt::format("fdir: {}: action {} within its cooldown", text, a.name));
@@ -93,14 +89,44 @@ void FdirNode::run_watches(const SurfaceStateSample& s, const StateSample* state
         break;
     }
   }
+  d.allocator_action = allocator_action_;
   for (int i = 0; i < kSurfaces; ++i) {
     const auto j = static_cast<std::size_t>(i);
+    if (parked_[j]) {
+      d.surfaces[j].parked = true;
+      d.surfaces[j].stuck_position_rad = scenario_.aircraft.limits[j].failsafe_position_rad;
+    }
     // The detector's own diagnosis, once it has one, knows more than the watch that isolated it.
     if (!isolated_[j] || d.surfaces[j].condition != SurfaceCondition::kHealthy) continue;
     SurfaceDiagnosis x = *isolated_[j];
     x.position_rad = d.surfaces[j].position_rad;
     x.residual_rad = d.surfaces[j].residual_rad;
     d.surfaces[j] = x;
+  }
+}
+
+// A watch fired: its action. Those that change what the allocator is told apply in active mode only.
+void FdirNode::fire(const WatchOutcome& o, const SurfaceStateSample& s) {
+  const FdirAction& a = watches_.action_of(o.watch);
+  const std::string text = watches_.describe(o) + ": " + a.name;
+  const bool active = scenario_.fdir.mode == FdirMode::kActive;
+  const std::string passive = active ? "" : " (passive: not applied)";
+  switch (a.type) {
+    case FdirActionType::kEvent:
+      return raise(EventId::kWatchFired, a.severity, s.step, -1, text);
+    case FdirActionType::kReconfigure:
+      return isolate(o.watch, o, s);
+    case FdirActionType::kPark: {
+      const auto j = static_cast<std::size_t>(a.surface);
+      if (active) parked_[j] = true;
+      return raise(EventId::kWatchFired, a.severity, s.step, a.surface,
+                   fmt::format("{} parks {} at its fail-safe position {:.2f} deg{}", text, kSurfaceNames[j],
+                               scenario_.aircraft.limits[j].failsafe_position_rad * kDegPerRad, passive));
+    }
+    case FdirActionType::kSwitchAllocator:
+      if (active) allocator_action_ = watches_.watch(o.watch).action;
+      return raise(EventId::kWatchFired, a.severity, s.step, -1,
+                   fmt::format("{} switches the allocator to {}{}", text, a.allocator->name, passive));
   }
 }
 

@@ -82,6 +82,8 @@ const Layout<SurfaceDiagnosisSample>& diagnosis_layout() {
       per_surface("stuck_position_rad", [](const SurfaceDiagnosis& d) { return d.stuck_position_rad; }),
       per_surface("effectiveness", [](const SurfaceDiagnosis& d) { return d.effectiveness; }),
       per_surface("rate_fraction", [](const SurfaceDiagnosis& d) { return d.rate_fraction; }),
+      per_surface("parked", [](const SurfaceDiagnosis& d) { return b(d.parked); }),
+      {"allocator_action", 1, [](const S& s, int) { return static_cast<double>(s.allocator_action); }},
   });
   return l;
 }

@@ -88,9 +88,9 @@ std::string WatchTable::describe(const WatchOutcome& o) const {
   switch (o.kind) {
     case WatchOutcome::kFired:
     case WatchOutcome::kSuppressed:
-      return fmt::format("watch {}: {} {} = {} {} {} for {} steps", w.name, w.topic, w.field,
+      return fmt::format("watch {}: {} {} = {} {} {} for {} step{}", w.name, w.topic, w.field,
                          with_unit(o.value, w.unit), comparison_symbol(w.comparison), with_unit(w.limit, w.unit),
-                         w.persistence_steps);
+                         w.persistence_steps, w.persistence_steps == 1 ? "" : "s");
     case WatchOutcome::kCleared:
       return fmt::format("watch {}: {} {} = {} passes again", w.name, w.topic, w.field, with_unit(o.value, w.unit));
     case WatchOutcome::kStale:

@@ -36,6 +36,8 @@ class AllocatorNode final : public LoopNode {
   bool waits_for_health() const { return allocation_.reconfiguration() && lockstep(); }
   void health_arrived();
   void respond_to_detection(std::int64_t k);
+  void switch_to(const AllocatorConfig& to, std::int64_t k, const std::string& why);
+  void follow_allocator_action(const SurfaceDiagnosisSample& d);
   void allocate(const VirtualCommandSample& v, TimePoint received);
   const AllocationResult* held_command(std::int64_t k);
   double restart_box_from_surfaces(std::int64_t k);
@@ -46,6 +48,8 @@ class AllocatorNode final : public LoopNode {
   Input& state_input_;
   Input* diagnosis_input_ = nullptr;  // reconfiguration: detected
   bool switched_ = false;             // the FDIR's response allocator is in force
+  int allocator_action_ = -1;         // the fdir switch_allocator action in force
+  std::string allocation_name_;       // the allocator preset in force
   std::int64_t last_step_ = -1;
   std::int64_t health_step_ = -1;  // step of the surface state whose health is in force
   std::optional<std::pair<VirtualCommandSample, TimePoint>> pending_;  // lockstep: waiting for that health

@@ -1,7 +1,8 @@
 // fdir: gamma_k and the command u_k the surfaces followed (fcs/surface_state) -> FaultDetector ->
 // each surface's diagnosis (fcs/surface_diagnosis), with an event at each detection, change of
 // condition and recovery; then the preset's watch table (fields of aircraft_state, surface_state and
-// this diagnosis against limits), whose actions raise events or isolate a surface in the diagnosis.
+// this diagnosis against limits), whose actions raise events, or isolate or park a surface, or switch
+// the allocator preset, through the diagnosis.
 // While the actuator bank is in fail-safe nothing is judged. Lockstep answers every step in order
 // (the allocator pairs step k's diagnosis with its step k+1, as it does the truth), and a table that
 // watches aircraft_state waits for that step's aircraft_state too.
@@ -39,6 +40,7 @@ class FdirNode final : public LoopNode {
   void process(const SurfaceStateSample& s, const StateSample* state, TimePoint received);
   void announce(int surface, DiagnosisChange change, const SurfaceStateSample& s);
   void run_watches(const SurfaceStateSample& s, const StateSample* state, SurfaceDiagnosisSample& d);
+  void fire(const WatchOutcome& o, const SurfaceStateSample& s);
   void isolate(int watch, const WatchOutcome& o, const SurfaceStateSample& s);
 
   FaultDetector detector_;
@@ -49,6 +51,8 @@ class FdirNode final : public LoopNode {
   std::vector<FdirDetectionRecord> detections_;
   // Surfaces a watch's action isolated: the diagnosis they keep for the rest of the run.
   std::array<std::optional<SurfaceDiagnosis>, kSurfaces> isolated_{};
+  std::array<bool, kSurfaces> parked_{};  // parked by an action: held at the fail-safe position
+  int allocator_action_ = -1;             // the switch_allocator action in force
   // Lockstep: aircraft_state by step, and a surface_state that waits for its step's aircraft_state.
   std::map<std::int64_t, StateSample> states_;
   std::optional<std::pair<SurfaceStateSample, TimePoint>> waiting_;

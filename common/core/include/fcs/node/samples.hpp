@@ -68,6 +68,7 @@ struct SurfaceDiagnosisSample {  // fcs/surface_diagnosis
   std::int64_t step = 0;
   double t_s = 0.0;
   std::array<SurfaceDiagnosis, kSurfaces> surfaces{};
+  int allocator_action = -1;  // the switch_allocator action in force (index in the fdir preset's actions), -1: none
 };
 
 // fcs/surface_health: one surface's health and fault-command acknowledgement.

@@ -3,8 +3,8 @@
 // returned; FdirNode raises the events and applies the reconfigurations.
 #pragma once
 
-#include "fcs/fdir.hpp"
 #include "fcs/node/fields.hpp"
+#include "fcs/scenario.hpp"
 
 #include <cstdint>
 #include <string>
