@@ -98,15 +98,12 @@ struct Recorded {
 // The recorder's own profiles (config/qos/fcs_profiles.xml): keep-all, no deadline, automatic
 // liveliness; transient-local on the keyed topics and fcs/event, EXCLUSIVE ownership on fcs/virtual_command.
 const char* reader_profile(const TopicInfo& t) {
-  if (t.name == fcs::service::topic::kEvent) return "fcs_recorder_event_reader";
-  if (t.keyed != t.transient_local) {
+  if (t.keyed != t.transient_local && t.name != fcs::service::topic::kEvent) {
     throw std::runtime_error(t.name +
                              ": no recorder profile for a topic that is keyed but not transient-local, or "
                              "the other way round");
   }
-  if (t.keyed) return "fcs_recorder_keyed_reader";
-  if (t.name == fcs::service::topic::kVirtualCommand) return "fcs_recorder_command_reader";
-  return "fcs_recorder_loop_reader";
+  return fcs::service::profile::recorder_reader(t.name);
 }
 
 class Recorder {

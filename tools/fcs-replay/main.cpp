@@ -132,19 +132,10 @@ class Participant : public dds::DataReaderListener {
     namespace profile = fcs::service::profile;
     const char* profile_name = t.name == fcs::service::topic::kServiceStatus ? profile::kStatusWriter
                                : t.keyed                                     ? profile::kSurfaceKeyedWriter
-                                                                             : profile::loop_writer(t.name, mode_);
+                                                                             : profile::replay_writer(t.name, mode_);
     dds::DataWriterQos qos;
     if (publisher_->get_datawriter_qos_from_profile(profile_name, qos) != ReturnCode_t::RETCODE_OK)
       throw std::runtime_error(std::string("QoS profile ") + profile_name + " is missing");
-    if (!t.keyed) {
-      // Keep every sample until the readers have it: a write blocks (up to a second) rather than
-      // overwrite an unacknowledged sample when a reader falls behind a fast replay.
-      qos.history().kind = dds::KEEP_ALL_HISTORY_QOS;
-      qos.resource_limits().max_samples = 1000;
-      qos.resource_limits().max_samples_per_instance = 1000;
-      qos.resource_limits().allocated_samples = 100;
-      qos.reliability().max_blocking_time = duration(1.0);
-    }
     writers_[t.name] = publisher_->create_datawriter(topic(t), qos);
     if (writers_[t.name] == nullptr) throw std::runtime_error("cannot create a writer for " + t.name);
   }
@@ -152,11 +143,9 @@ class Participant : public dds::DataReaderListener {
   // `collect`: this reader's samples go to the comparison (one reader per live output topic does).
   void add_reader(const TopicInfo& t, bool collect) {
     dds::DataReaderQos qos;
-    const char* profile_name = fcs::service::profile::loop_reader(t.name, mode_);
+    const char* profile_name = fcs::service::profile::recorder_reader(t.name);
     if (subscriber_->get_datareader_qos_from_profile(profile_name, qos) != ReturnCode_t::RETCODE_OK)
       throw std::runtime_error(std::string("QoS profile ") + profile_name + " is missing");
-    qos.history().kind = dds::KEEP_ALL_HISTORY_QOS;
-    qos.deadline() = dds::DeadlineQosPolicy();  // what the live writer offers is checked by the services, not here
     dds::DataReader* r = subscriber_->create_datareader(topic(t), qos, this, dds::StatusMask::data_available());
     if (r == nullptr) throw std::runtime_error("cannot create a reader for " + t.name);
     readers_[r] = &t;

@@ -30,6 +30,11 @@ const char* loop_reader(std::string_view topic_name, Mode mode);
 // The plain loop profiles (every loop topic but fcs/virtual_command, which has EXCLUSIVE ownership).
 const char* loop_writer(Mode mode);
 const char* loop_reader(Mode mode);
+// fcs-record's readers (fcs-replay's comparison readers too): every sample kept, no deadline.
+const char* recorder_reader(std::string_view topic_name);
+// fcs-replay's writers: of a loop topic, the live profile of `mode` with keep-all history; of
+// another unkeyed topic (fcs/event), the live profile.
+const char* replay_writer(std::string_view topic_name, Mode mode);
 }  // namespace profile
 
 using node::loop_topic_readers;
