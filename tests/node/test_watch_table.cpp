@@ -14,18 +14,24 @@
 namespace fcs::test {
 namespace {
 
-FdirWatch alpha_watch(int persistence, double stale_age_ms = 0.0) {
+FdirWatch make_watch(const char* name, const char* topic, const char* field, WatchComparison comparison, double limit,
+                     int persistence, double stale_age_ms = 0.0) {
   FdirWatch w;
-  w.name = "alpha_high";
-  w.topic = node::topic::kAircraftState;
-  w.field = "x[0]";
+  w.name = name;
+  w.topic = topic;
+  w.field = field;
   w.field_index = node::watchable_field_index(w.topic, w.field);
   w.unit = "rad";
-  w.comparison = WatchComparison::kGreater;
-  w.limit = 0.2;
+  w.comparison = comparison;
+  w.limit = limit;
   w.persistence_steps = persistence;
   w.stale_age_ms = stale_age_ms;
   return w;
+}
+
+FdirWatch alpha_watch(int persistence, double stale_age_ms = 0.0) {
+  return make_watch("alpha_high", node::topic::kAircraftState, "x[0]", WatchComparison::kGreater, 0.2, persistence,
+                    stale_age_ms);
 }
 
 FdirAction event_action(double cooldown_ms) {
@@ -193,16 +199,7 @@ TEST(FdirNodeWatches, LockstepWaitsForTheStepsAircraftStateAndRaisesTheEvent) {
 }
 
 FdirWatch residual_watch() {
-  FdirWatch w;
-  w.name = "left_elevon_trip";
-  w.topic = node::topic::kSurfaceState;
-  w.field = "gamma[0]";
-  w.field_index = node::watchable_field_index(w.topic, w.field);
-  w.unit = "rad";
-  w.comparison = WatchComparison::kAbsGreater;
-  w.limit = 0.1;
-  w.persistence_steps = 1;
-  return w;
+  return make_watch("left_elevon_trip", node::topic::kSurfaceState, "gamma[0]", WatchComparison::kAbsGreater, 0.1, 1);
 }
 
 FdirAction isolate_left_elevon() {

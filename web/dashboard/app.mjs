@@ -10,7 +10,8 @@ const COLORS = { value: "#1f5fbf", ref: "#d9480f" };
 const FAULT_CHANNEL = 1;  // our client channel for fcs/fault_command
 // The topics the page shows; the others' messages are counted, not decoded.
 const DECODED = new Set(["fcs/aircraft_state", "fcs/reference", "fcs/surface_command", "fcs/surface_state",
-  "fcs/service_status", "fcs/surface_health"]);
+  "fcs/service_status", "fcs/surface_health", "fcs/surface_diagnosis", "fcs/event"]);
+const EVENTS_SHOWN = 100;  // the newest events in the table (fcs/event: detections, fail-safe, switches)
 
 // config/bridge.yaml's dashboard section, from serverInfo's metadata; nothing is drawn before it came.
 const SETTINGS = ["redraw_rate_hz", "table_refresh_hz", "history_s", "line_gap_s", "rate_window_s",
@@ -182,11 +183,17 @@ function buildPlots() {
 const services = new Map();   // name -> { status, received (ms) }
 const health = new Map();     // surface -> decoded SurfaceHealth
 const gamma = new Map();      // surface -> its latest actual position (rad), from fcs/surface_state
+const diagnosis = new Map();  // surface -> its latest condition, from fcs/surface_diagnosis
+const events = [];            // the newest fcs/event samples, newest first
+const eventKinds = new Set(); // every "id:surface" seen (body data-events), so that a flood hides none
+let eventsChanged = false;
 const rates = new Map();      // topic -> { total, buckets: Map(100-ms bucket -> count) }
 const BUCKET_MS = 100;
 let simTime = null;
 let runMode = "";
-let names = { service: [], fault: [] };
+let names = { service: [], fault: [], condition: [], event: [], severity: [] };
+// "CONDITION_LOSS_OF_EFFECTIVENESS" -> "loss_of_effectiveness"
+const enumText = (list, v, prefix) => (list[v] ?? String(v)).replace(prefix, "").toLowerCase();
 
 // The row of `key` in a table body, created with `cells` empty cells (and `extra` HTML) when new;
 // rows are updated cell by cell, so that a button in one keeps working between redraws.
@@ -227,13 +234,16 @@ function renderTables(now) {
     const h = health.get(s);
     const buttons = ["stuck", "float", "none"]
       .map((t) => `<button type="button" data-surface="${s}" data-type="${t}">${t === "none" ? "clear" : t}</button>`).join("");
-    const row = rowOf("health", `${SURFACES.indexOf(s)}-${s}`, 6, `<td class="fault-col">${buttons}</td>`);
+    const row = rowOf("health", `${SURFACES.indexOf(s)}-${s}`, 7, `<td class="fault-col">${buttons}</td>`);
     row.dataset.surface = s;
     const fault = h ? (names.fault[h.active_fault] ?? String(h.active_fault)).replace("FAULT_", "").toLowerCase() : "–";
     row.classList.toggle("faulted", Boolean(h) && fault !== "none");
-    setCells(row, [s, fault, [h ? h.effectiveness.toFixed(2) : "–", "num"], h ? (h.position_fixed ? "yes" : "no") : "–",
+    const d = diagnosis.get(s) ?? "–";
+    setCells(row, [s, fault, [d, d !== "–" && d !== "healthy" ? "diagnosed" : ""],
+      [h ? h.effectiveness.toFixed(2) : "–", "num"], h ? (h.position_fixed ? "yes" : "no") : "–",
       h ? (h.failsafe ? "yes" : "no") : "–", [gamma.has(s) ? `${(gamma.get(s) * DEG).toFixed(2)}°` : "–", "num"]]);
   }
+  if (eventsChanged) renderEvents();
   const oldest = Math.floor((now - settings.rate_window_s * 1000) / BUCKET_MS);
   for (const [topic, r] of rates) {
     let n = 0;
@@ -245,6 +255,25 @@ function renderTables(now) {
   }
   $("sim-time").textContent = simTime === null ? "–" : simTime.toFixed(3);
   $("run-mode").textContent = runMode ? `${runMode} run` : "";
+}
+
+function renderEvents() {
+  eventsChanged = false;
+  document.body.dataset.events = [...eventKinds].join(" ");
+  const body = $("events").tBodies[0];
+  body.replaceChildren(...events.map((e) => {
+    const tr = document.createElement("tr");
+    const severity = enumText(names.severity, e.severity, "SEVERITY_");
+    tr.className = `severity-${severity}`;
+    tr.dataset.event = enumText(names.event, e.id, "EVENT_");
+    tr.dataset.surface = e.surface;
+    for (const v of [e.sim_time_s.toFixed(3), severity, e.source, tr.dataset.event, e.surface || "–", e.text]) {
+      const td = document.createElement("td");
+      td.textContent = v;
+      tr.appendChild(td);
+    }
+    return tr;
+  }));
 }
 
 function logStatus(level, message) {
@@ -291,7 +320,13 @@ function onAdvertise(list) {
     if (!parsed) {
       parsed = parseIdl(ch.schema);
       readersBySchema.set(ch.schema, parsed);
-      names = { service: enumNames(parsed, "fcs::msg::ServiceState"), fault: enumNames(parsed, "fcs::msg::FaultType") };
+      names = {
+        service: enumNames(parsed, "fcs::msg::ServiceState"),
+        fault: enumNames(parsed, "fcs::msg::FaultType"),
+        condition: enumNames(parsed, "fcs::msg::SurfaceCondition"),
+        event: enumNames(parsed, "fcs::msg::EventId"),
+        severity: enumNames(parsed, "fcs::msg::EventSeverity"),
+      };
     }
     channels.set(ch.id, { topic: ch.topic, read: makeReader(parsed, ch.schemaName) });
     rates.set(ch.topic, rates.get(ch.topic) ?? { total: 0, buckets: new Map() });
@@ -335,6 +370,15 @@ function onMessage(channelId, bytes) {
       break;
     case "fcs/surface_health":
       health.set(m.surface, m);
+      break;
+    case "fcs/surface_diagnosis":
+      SURFACES.forEach((s, i) => diagnosis.set(s, enumText(names.condition, m.condition[i], "CONDITION_")));
+      break;
+    case "fcs/event":
+      eventKinds.add(`${enumText(names.event, m.id, "EVENT_")}:${m.surface || "-"}`);
+      events.unshift(m);
+      if (events.length > EVENTS_SHOWN) events.length = EVENTS_SHOWN;
+      eventsChanged = true;
       break;
     default:
       break;

@@ -4,15 +4,16 @@
 //
 //   node browser.js --url http://127.0.0.1:PORT/ --chromium /usr/bin/chromium --profile DIR
 //                   --screenshot OUT.png --ready FILE [--until-sim-time-s T] [--faults allowed|off]
-//                   [--click-fault SURFACE:TYPE --click-at-sim-time-s T0]
+//                   [--click-fault SURFACE:TYPE --click-at-sim-time-s T0] [--expect-event ID:SURFACE]
 //
 // Opens the page, writes --ready once it is connected (the test then starts the run), waits until
 // the page reports data in every plot and the sim time has passed T, checks that Pause holds the
 // plots (no redraw while paused) and that the fault buttons show only when the bridge allows fault
 // commands, saves the screenshot, and prints what the page shows. With --click-fault: at sim time
 // T0 it clicks that fault button and waits for the page's surface-health table to show the fault
-// and its status log actuator_bank's acceptance. Exit 1 on any failure, also on an
-// error the page throws.
+// and its status log actuator_bank's acceptance. With --expect-event: the page has shown that fcs/event
+// on that surface (body data-events), and its surface-health table a diagnosis other than healthy there.
+// Exit 1 on any failure, also on an error the page throws.
 "use strict";
 
 const fs = require("fs");
@@ -22,7 +23,7 @@ const { parseArgs, sleep } = require("./lib.js");
 async function main() {
   const o = parseArgs(process.argv.slice(2), {
     url: "", chromium: "/usr/bin/chromium", profile: "", screenshot: "", ready: "", until_sim_time_s: "1", faults: "off",
-    timeout_s: "90", click_fault: "", click_at_sim_time_s: "0",
+    timeout_s: "90", click_fault: "", click_at_sim_time_s: "0", expect_event: "",
   });
   const browser = await puppeteer.launch({
     executablePath: o.chromium,
@@ -60,6 +61,22 @@ async function main() {
       });
       console.log(`browser: clicked ${type} for ${surface}; the page shows it in the surface health table`);
     }
+    if (o.expect_event) {
+      const [id, surface] = o.expect_event.split(":");
+      await page.waitForFunction((i, s) => {
+        const row = document.querySelector(`#health tr[data-surface='${s}']`);
+        return (document.body.dataset.events ?? "").split(" ").includes(`${i}:${s}`) &&
+          row && !["healthy", "–"].includes(row.cells[2].textContent);
+      }, { timeout: 30000, polling: 100 }, id, surface).catch(async () => {
+        const shown = await page.evaluate(() => document.body.dataset.events);
+        errors.push(`no ${id} event on ${surface} with its diagnosis in the page; events seen: '${shown}'`);
+      });
+      const seen = await page.evaluate((s) => ({
+        event: document.querySelector("#events tbody tr")?.textContent,
+        diagnosis: document.querySelector(`#health tr[data-surface='${s}']`)?.cells[2].textContent,
+      }), surface);
+      console.log(`browser: the events table shows ${id} on ${surface} (diagnosis ${seen.diagnosis}); newest: ${seen.event}`);
+    }
     await page.waitForFunction((t) => document.body.dataset.allPlotsHaveData === "true" &&
       Number(document.getElementById("sim-time").textContent) >= t, { timeout, polling: 100 }, Number(o.until_sim_time_s));
     const faults = await page.evaluate(() => document.body.dataset.faults);
@@ -89,12 +106,12 @@ async function main() {
       points: [...document.querySelectorAll(".plot")].map((p) => `${p.id}=${p.dataset.points}`),
       simTime: document.getElementById("sim-time").textContent,
       services: [...document.querySelectorAll("#services tbody tr")].map((r) => r.textContent.replace(/\s+/g, " ")),
-      health: [...document.querySelectorAll("#health tbody tr")].map((r) => r.cells[0].textContent + ":" + r.cells[1].textContent),
+      health: [...document.querySelectorAll("#health tbody tr")].map((r) => `${r.cells[0].textContent}:${r.cells[1].textContent}:${r.cells[2].textContent}`),
       rates: [...document.querySelectorAll("#rates tbody tr")].map((r) => `${r.cells[0].textContent} ${r.cells[1].textContent}/s`),
       redraws: Number(document.body.dataset.redraws),
     }));
     if (shown.services.length < 5) errors.push(`the service table has ${shown.services.length} rows`);
-    if (shown.health.length !== 5 || shown.health.some((h) => h.endsWith(":–"))) errors.push(`surface health: ${shown.health}`);
+    if (shown.health.length !== 5 || shown.health.some((h) => h.split(":").includes("–"))) errors.push(`surface health: ${shown.health}`);
     if (shown.rates.length !== 10) errors.push(`message rates for ${shown.rates.length} topics`);
     await page.screenshot({ path: o.screenshot });
     console.log(`browser: plots with data ${shown.plots} (${shown.points.join(", ")}); sim time ${shown.simTime} s; ${shown.redraws} redraws`);
