@@ -19,8 +19,9 @@ write_inventory "$work/hosts.yaml"
 rc=$?
 [[ $rc -eq 3 ]] || { cat "$work/launch.err" >&2; fail "launch.sh exited $rc, expected 3"; }
 # The start gates name the unreachable service from both sides: the allocator waits for
-# actuator_bank, the cut-off actuator_bank for everyone it talks to.
-grep -q "endpoints not matched after 4 s: .*waiting for actuator_bank" "$work/dds/allocator.log" ||
+# actuator_bank (its own gate, or the plant's FAILED status, both after 4 s, whichever comes first),
+# the cut-off actuator_bank for everyone it talks to.
+grep -q "after 4 s: .*waiting for actuator_bank" "$work/dds/allocator.log" ||
   fail "the allocator's start gate did not name actuator_bank: $(grep -E 'error' "$work/dds/allocator.log" | tail -n 2)"
 tail -n 1 "$work/launch.err" | grep -q "failed: .*actuator_bank" ||
   fail "the launcher's verdict does not name actuator_bank: $(tail -n 1 "$work/launch.err")"
