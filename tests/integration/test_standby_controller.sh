@@ -96,11 +96,12 @@ assert_ge "commands from the standby after the kill" "$(num from_standby)" 1000
 # the standby's next one: the gap is the deadline plus up to one loop period until the standby's
 # next command, plus delivery and scheduling. Tolerance: 2 loop periods, plus the scheduling jitter
 # this run's loop already showed -- the longest gap between the primary's own commands in the
-# second before the kill, less one period (at least 3 ms). On this 2-core machine shared by four
-# builds (load average 5-10) the loop alone leaves gaps of up to ~20 ms; measured takeovers: 4.5,
+# second before the kill, less one period (at least 8 ms: one delay at the kill after quiet gaps
+# measured 12.7 ms; the limit stays below the 20 ms liveliness lease, the next slower path). On this
+# 2-core machine shared by four builds (load average 5-10) the loop alone leaves gaps of up to ~20 ms; measured takeovers: 4.5,
 # 5.3, 6.4 ms on a quieter machine, 15.4 ms at a load of 8.8 with 19 ms gaps before the kill. A
 # takeover by any slower path (the status lease, 2 s; the participant lease, 10 s) fails this.
-jitter_ms=$(awk -v g="$(num max_gap_before_kill_ms)" -v p="$step_s" 'BEGIN { j = g - 1e3 * p; print (j > 3 ? j : 3) }')
+jitter_ms=$(awk -v g="$(num max_gap_before_kill_ms)" -v p="$step_s" 'BEGIN { j = g - 1e3 * p; print (j > 8 ? j : 8) }')
 limit_ms=$(awk -v d="$deadline_ms" -v p="$step_s" -v j="$jitter_ms" 'BEGIN { print d + 2e3 * p + j }')
 assert_le "takeover gap on fcs/virtual_command (ms)" "$(num takeover_gap_ms)" "$limit_ms"
 # The allocator answered the standby's commands at once: its output has no longer gap across the takeover.
