@@ -198,6 +198,31 @@ TEST(FdirNodeWatches, LockstepWaitsForTheStepsAircraftStateAndRaisesTheEvent) {
       << io.events[0].text;
 }
 
+// Realtime: the step is judged with the newest aircraft_state at once (no waiting); one older than
+// the stale age, or none, makes the watch stale, reported once per episode.
+TEST(FdirNodeWatches, RealtimeJudgesWithTheNewestAircraftStateAndReportsItStale) {
+  const Scenario s = with_table({alpha_watch(1, 2.0)}, {event_action(0)}, FdirMode::kActive);
+  FakeIo io;
+  node::FdirNode n(s, node::Mode::kRealtime, node::NodeSettings{}, io);
+  std::vector<node::SurfaceDiagnosisSample> out;
+  n.publish_diagnosis = [&](const node::SurfaceDiagnosisSample& d) { out.push_back(d); };
+  n.on_surface_state(surface_state(0, 0.0), io.now());  // no aircraft_state yet
+  n.on_surface_state(surface_state(1, 0.0), io.now());
+  ASSERT_EQ(out.size(), 2u);
+  ASSERT_EQ(io.events.size(), 1u);
+  EXPECT_EQ(io.events[0].id, node::EventId::kWatchStale);
+  node::StateSample x{2, step_time(2, 0.001), StateVector::Zero()};
+  x.x[0] = 0.3;
+  n.on_aircraft_state(x, io.now());
+  n.on_surface_state(surface_state(4, 0.0), io.now());  // 2 ms newer: fresh enough, and failing
+  ASSERT_EQ(io.events.size(), 2u);
+  EXPECT_EQ(io.events[1].id, node::EventId::kWatchFired);
+  n.on_surface_state(surface_state(5, 0.0), io.now());  // 3 ms newer: stale again
+  ASSERT_EQ(io.events.size(), 3u);
+  EXPECT_EQ(io.events[2].id, node::EventId::kWatchStale);
+  EXPECT_EQ(out.size(), 4u);
+}
+
 FdirWatch residual_watch() {
   return make_watch("left_elevon_trip", node::topic::kSurfaceState, "gamma[0]", WatchComparison::kAbsGreater, 0.1, 1);
 }

@@ -60,6 +60,9 @@ json dictionary() {
   }
   json events = json::array();
   for (int i = 0; i < node::kEventIds; ++i) events.push_back(node::event_name(static_cast<node::EventId>(i)));
+  json comparisons = json::array();
+  for (int i = 0; i < fcs::kWatchComparisons; ++i)
+    comparisons.push_back(fcs::comparison_name(static_cast<fcs::WatchComparison>(i)));
   json conditions = json::array();
   for (int i = 0; i < fcs::kSurfaceConditions; ++i)
     conditions.push_back(fcs::condition_name(static_cast<fcs::SurfaceCondition>(i)));
@@ -78,7 +81,7 @@ json dictionary() {
           {"topics", topics},
           {"event_ids", events},
           {"surface_conditions", conditions},
-          {"watch_comparisons", {"gt", "ge", "lt", "le", "abs_gt"}},
+          {"watch_comparisons", comparisons},
           {"fault_parameters", fault_keys}};
 }
 

@@ -280,7 +280,7 @@ std::vector<FdirAction> load_fdir_actions(const Values& v) {
              : type == "park"             ? FdirActionType::kPark
              : type == "switch_allocator" ? FdirActionType::kSwitchAllocator
                                           : FdirActionType::kEvent;
-    for (int s = 0; s < 4; ++s)
+    for (int s = 0; s <= static_cast<int>(node::Severity::kCritical); ++s)
       if (v.text(pre + ".severity") == node::severity_name(static_cast<node::Severity>(s)))
         a.severity = static_cast<node::Severity>(s);
     if (a.type == FdirActionType::kReconfigure || a.type == FdirActionType::kPark)

@@ -2,6 +2,7 @@
 // which error messages list the keys known in a mapping.
 #include "fcs/config/schema.hpp"
 
+#include "fcs/fdir.hpp"
 #include "fcs/node/fields.hpp"
 #include "fcs/types.hpp"
 
@@ -65,6 +66,20 @@ Key list(const std::string& path, const std::string& list_expected, const std::s
 }
 
 std::vector<std::string> surface_names() { return {kSurfaceNames.begin(), kSurfaceNames.end()}; }
+// The core's names, so that the schema restates none of them.
+std::vector<std::string> comparison_names() {
+  std::vector<std::string> out;
+  out.reserve(kWatchComparisons);
+  for (int i = 0; i < kWatchComparisons; ++i) out.emplace_back(comparison_name(static_cast<WatchComparison>(i)));
+  return out;
+}
+std::vector<std::string> severity_names() {
+  std::vector<std::string> out;
+  out.reserve(static_cast<std::size_t>(node::Severity::kCritical) + 1);
+  for (int i = 0; i <= static_cast<int>(node::Severity::kCritical); ++i)
+    out.emplace_back(node::severity_name(static_cast<node::Severity>(i)));
+  return out;
+}
 
 // ---------------------------------------------------------------- config/services.yaml
 
@@ -430,7 +445,7 @@ std::vector<Key> fdir_table_keys() {
       text("watches[].name").means("names the watch in events and logs"),
       text("watches[].topic").means("the topic whose newest sample the watch reads (`fcs/aircraft_state`, ...)"),
       text("watches[].field").means("the field, as fcs_dictionary.json names it (`x[0]`, `residual_rad[2]`)"),
-      choice("watches[].comparison", {"gt", "ge", "lt", "le", "abs_gt"})
+      choice("watches[].comparison", comparison_names())
           .means("fails a step when value > limit, >=, <, <=, or |value| > limit"),
       number("watches[].limit").optional().means("the limit of a field without a unit"),
       number("watches[].limit_rad", "rad").optional().means("the limit of a field in rad"),
@@ -454,7 +469,7 @@ std::vector<Key> fdir_table_keys() {
                  "(reconfiguration: detected), for the rest of the run: reconfigure isolates a surface with a "
                  "condition the allocator flies around, park has the allocator hold a surface at its fail-safe "
                  "position, switch_allocator switches the allocator preset"),
-      choice("actions[].severity", {"info", "warning", "error", "critical"}).means("the event's severity"),
+      choice("actions[].severity", severity_names()).means("the event's severity"),
       choice("actions[].surface", surface_names())
           .when("type", {"reconfigure", "park"})
           .means("the surface it isolates or parks"),

@@ -19,15 +19,15 @@ std::optional<SurfaceCondition> condition_from_name(const std::string& name) {
 }
 
 namespace {
-constexpr const char* kComparisonNames[] = {"gt", "ge", "lt", "le", "abs_gt"};
-constexpr const char* kComparisonSymbols[] = {">", ">=", "<", "<=", "|x| >"};
+constexpr const char* kComparisonNames[kWatchComparisons] = {"gt", "ge", "lt", "le", "abs_gt"};
+constexpr const char* kComparisonSymbols[kWatchComparisons] = {">", ">=", "<", "<=", "|x| >"};
 }  // namespace
 
 const char* comparison_name(WatchComparison c) { return kComparisonNames[static_cast<int>(c)]; }
 const char* comparison_symbol(WatchComparison c) { return kComparisonSymbols[static_cast<int>(c)]; }
 
 std::optional<WatchComparison> comparison_from_name(const std::string& name) {
-  for (int i = 0; i < 5; ++i)
+  for (int i = 0; i < kWatchComparisons; ++i)
     if (name == kComparisonNames[i]) return static_cast<WatchComparison>(i);
   return std::nullopt;
 }

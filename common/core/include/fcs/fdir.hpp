@@ -130,6 +130,7 @@ class FaultDetector {
 // fire its action. A field whose newest sample is older than `stale_age_ms` (sim time) is stale:
 // neither failing nor passing.
 enum class WatchComparison { kGreater, kGreaterEqual, kLess, kLessEqual, kAbsGreater };
+inline constexpr int kWatchComparisons = 5;
 const char* comparison_name(WatchComparison c);  // "gt", "ge", "lt", "le", "abs_gt"
 std::optional<WatchComparison> comparison_from_name(const std::string& name);
 const char* comparison_symbol(WatchComparison c);  // ">", ">=", "<", "<=", "|x| >"
