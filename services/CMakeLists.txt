@@ -9,6 +9,7 @@ add_library(fcs_service STATIC
   skeleton/src/event_queue.cpp
   skeleton/src/participant.cpp
   skeleton/src/peer_watch.cpp
+  skeleton/src/raw.cpp
   skeleton/src/security.cpp
   skeleton/src/service.cpp
   skeleton/src/service_main.cpp

@@ -357,6 +357,15 @@
           <kind>TRANSIENT_LOCAL</kind>
         </durability>
       </qos>
+      <!-- A lost fault command or health sample is repaired at the next heartbeat: within 100 ms,
+           not the Fast DDS default of 3 s, so that a fault injected over a lossy link applies at once
+           and a writer's wait for acknowledgments ends soon. -->
+      <times>
+        <heartbeatPeriod>
+          <sec>0</sec>
+          <nanosec>100000000</nanosec>
+        </heartbeatPeriod>
+      </times>
     </data_writer>
     <data_reader profile_name="fcs_surface_keyed_reader">
       <topic>

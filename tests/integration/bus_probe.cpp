@@ -6,13 +6,15 @@
 //            verdict is too: the probe prints the expected rejection count per service, topic and
 //            kind (test_rogue_publisher.sh compares them with the services' logs and counters).
 //   rogue-fault: one NaN fault command (actuator_bank must refuse it)
-//   watch: fcs/surface_health, fcs/service_status -> one line per sample on stdout
+//   watch: fcs/surface_health, fcs/service_status, fcs/event -> one line per sample on stdout, with
+//          reception times (and the last fcs/surface_command's, for the fail-safe timing)
 #include "fcs/config/loader.hpp"
 #include "fcs/config/services.hpp"
 #include "fcs/idl/type_support.hpp"
 #include "fcs/node/guidance.hpp"
 #include "fcs/reference.hpp"
 #include "fcs/service/bus.hpp"
+#include "fcs/service/raw.hpp"
 #include "fcs/service/service.hpp"
 #include "fcs/service/topics.hpp"
 #include "fcs/service/translate.hpp"
@@ -21,7 +23,6 @@
 #include <CLI/CLI.hpp>
 #include <fastcdr/Cdr.h>
 #include <fastcdr/FastBuffer.h>
-#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <spdlog/sinks/stdout_sinks.h>
 #include <spdlog/spdlog.h>
 
@@ -73,29 +74,8 @@ struct RawSample {
   T key_source;
 };
 
-// A topic type that writes RawSample bytes as they are, under the IDL type's own name.
-template <class T>
-class RawPubSubType final : public PubSubTypeOf<T>::type {
-  using Generated = typename PubSubTypeOf<T>::type;
-
- public:
-  RawPubSubType() { this->m_typeSize = 4096; }  // room for oversized payloads
-  bool serialize(void* data, SerializedPayload_t* payload) override {
-    const auto* s = static_cast<const RawSample<T>*>(data);
-    if (s->bytes.size() > payload->max_size) return false;
-    std::memcpy(payload->data, s->bytes.data(), s->bytes.size());
-    payload->length = static_cast<std::uint32_t>(s->bytes.size());
-    payload->encapsulation = CDR_LE;
-    return true;
-  }
-  std::function<std::uint32_t()> getSerializedSizeProvider(void* data) override {
-    const std::size_t n = static_cast<const RawSample<T>*>(data)->bytes.size();
-    return [n] { return static_cast<std::uint32_t>(n); };
-  }
-  bool getKey(void* data, eprosima::fastrtps::rtps::InstanceHandle_t* handle, bool force_md5) override {
-    return Generated::getKey(&static_cast<RawSample<T>*>(data)->key_source, handle, force_md5);
-  }
-};
+// Room for oversized payloads (a string beyond its IDL bound) beside the type's own maximum.
+constexpr std::uint32_t kMaxProbePayloadBytes = 4096;
 
 // A sample as the generated type support serializes it.
 template <class T>
@@ -129,58 +109,29 @@ ParticipantOptions probe_participant(const std::string& name, int domain) {
 // One participant of a given name writing raw payloads (its name decides who it passes for).
 class RawParticipant {
  public:
-  RawParticipant(int domain, const std::string& name) : name_(name) {
-    participant_ = create_participant(probe_participant(name, domain));
-    dds::PublisherQos pq = dds::PUBLISHER_QOS_DEFAULT;
-    apply_run_partition(pq.partition(), probe_participant(name, domain));
-    publisher_ = participant_->create_publisher(pq);
-  }
+  RawParticipant(int domain, const std::string& name) : name_(name), bus_(probe_participant(name, domain), events_) {}
   ~RawParticipant() {
-    participant_->delete_contained_entities();
-    dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+    bus_.shutdown();
+    events_.close();
   }
   RawParticipant(const RawParticipant&) = delete;
   RawParticipant& operator=(const RawParticipant&) = delete;
 
   // ownership_strength: for a profile with EXCLUSIVE ownership (fcs/virtual_command).
-  template <class T>
   void add(const char* topic_name, const char* writer_profile, std::uint32_t ownership_strength = 0) {
-    dds::Topic* t = nullptr;
-    const auto it = topics_.find(topic_name);
-    if (it != topics_.end()) {
-      t = it->second;
-    } else {
-      dds::TypeSupport type(new RawPubSubType<T>());
-      fcs::idl::register_type(participant_, type);
-      t = participant_->create_topic(topic_name, type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
-      if (t != nullptr) topics_[topic_name] = t;
-    }
-    dds::DataWriterQos wq;
-    publisher_->get_datawriter_qos_from_profile(writer_profile, wq);
-    if (wq.ownership().kind == dds::EXCLUSIVE_OWNERSHIP_QOS) wq.ownership_strength().value = ownership_strength;
-    // Readers acknowledge on heartbeats: a short period, so that a burst is acknowledged well inside
-    // the plant's lockstep step timeout.
-    wq.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 10000000);
-    dds::DataWriter* w = t ? publisher_->create_datawriter(t, wq) : nullptr;
-    if (w == nullptr) throw std::runtime_error(name_ + ": cannot write " + topic_name);
-    writers_[topic_name] = w;
-  }
-  bool has_writer_profile(const char* writer_profile) const {
-    dds::DataWriterQos wq;
-    return publisher_->get_datawriter_qos_from_profile(writer_profile, wq) ==
-           eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
+    writers_[topic_name] = &bus_.raw_writer(topic_name, writer_profile, {}, ownership_strength, kMaxProbePayloadBytes);
   }
   void remove(const char* topic_name) {
     const auto it = writers_.find(topic_name);
     if (it == writers_.end()) return;
-    publisher_->delete_datawriter(it->second);
+    bus_.remove(*it->second);
     writers_.erase(it);
   }
   template <class T>
-  bool write(const char* topic_name, RawSample<T> sample) {
+  bool write(const char* topic_name, const RawSample<T>& sample) {
     const auto it = writers_.find(topic_name);
     if (it == writers_.end()) throw std::runtime_error(name_ + " has no writer on " + topic_name);
-    return it->second->write(&sample);
+    return it->second->write(service::RawSample{sample.bytes, cdr_of(sample.key_source)});
   }
   template <class T>
   bool write(const char* topic_name, const T& sample) {
@@ -193,10 +144,7 @@ class RawParticipant {
       bool all = true;
       for (const auto& [topic_name, w] : writers_) {
         const auto want = readers.find(topic_name);
-        if (want == readers.end()) continue;
-        dds::PublicationMatchedStatus st;
-        w->get_publication_matched_status(st);
-        all = all && st.current_count >= want->second;
+        if (want != readers.end()) all = all && w->matches() >= want->second;
       }
       if (all) return true;
       if (Clock::now() > until) return false;
@@ -205,21 +153,16 @@ class RawParticipant {
   }
   bool wait_acknowledged() const {
     bool ok = true;
-    for (const auto& [topic_name, w] : writers_) {
-      ok = w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0)) ==
-               eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK &&
-           ok;
-    }
+    for (const auto& [topic_name, w] : writers_) ok = w->wait_for_acknowledgments(2s) && ok;
     return ok;
   }
   const std::string& name() const { return name_; }
 
  private:
   std::string name_;
-  dds::DomainParticipant* participant_ = nullptr;
-  dds::Publisher* publisher_ = nullptr;
-  std::map<std::string, dds::DataWriter*> writers_;
-  std::map<std::string, dds::Topic*> topics_;
+  EventQueue events_;  // the bus's match notices, not acted on
+  Bus bus_;
+  std::map<std::string, RawWriter*> writers_;
 };
 
 // ------------------------------------------------------------------ the hostile table
@@ -301,19 +244,19 @@ class Hostile {
       if (impostors_.count(producer) == 0)
         impostors_.emplace(producer, std::make_unique<RawParticipant>(domain, producer));
     }
-    impostors_.at(std::string(name::kPlant))->add<msg::AircraftState>(topic::kAircraftState, loop);
-    impostors_.at(std::string(name::kPlant))->add<msg::ServiceStatus>(topic::kServiceStatus, profile::kStatusWriter);
-    impostors_.at(std::string(name::kGuidance))->add<msg::Reference>(topic::kReference, loop);
-    impostors_.at(std::string(name::kAllocator))->add<msg::SurfaceCommand>(topic::kSurfaceCommand, loop);
-    impostors_.at(std::string(name::kActuatorBank))->add<msg::SurfaceState>(topic::kSurfaceState, loop);
+    impostors_.at(std::string(name::kPlant))->add(topic::kAircraftState, loop);
+    impostors_.at(std::string(name::kPlant))->add(topic::kServiceStatus, profile::kStatusWriter);
+    impostors_.at(std::string(name::kGuidance))->add(topic::kReference, loop);
+    impostors_.at(std::string(name::kAllocator))->add(topic::kSurfaceCommand, loop);
+    impostors_.at(std::string(name::kActuatorBank))->add(topic::kSurfaceState, loop);
     // ... and a second publisher under its own name on every topic.
     rogue_ = std::make_unique<RawParticipant>(domain, "rogue");
-    rogue_->add<msg::AircraftState>(topic::kAircraftState, loop);
-    rogue_->add<msg::Reference>(topic::kReference, loop);
-    rogue_->add<msg::SurfaceCommand>(topic::kSurfaceCommand, loop);
-    rogue_->add<msg::SurfaceState>(topic::kSurfaceState, loop);
-    rogue_->add<msg::FaultCommand>(topic::kFaultCommand, profile::kSurfaceKeyedWriter);
-    rogue_->add<msg::ServiceStatus>(topic::kServiceStatus, profile::kStatusWriter);
+    rogue_->add(topic::kAircraftState, loop);
+    rogue_->add(topic::kReference, loop);
+    rogue_->add(topic::kSurfaceCommand, loop);
+    rogue_->add(topic::kSurfaceState, loop);
+    rogue_->add(topic::kFaultCommand, profile::kSurfaceKeyedWriter);
+    rogue_->add(topic::kServiceStatus, profile::kStatusWriter);
   }
 
   // Every writer matched every reader of its topic.
@@ -363,18 +306,15 @@ class Hostile {
   void command_rows(std::int64_t last) {
     const char* tv = topic::kVirtualCommand;
     RawParticipant& producer = *impostors_.at(std::string(name::kController));
-    // The topic's own EXCLUSIVE profile when the QoS file has it (the hot-standby controller's), else
-    // the loop profile: a writer must ask for the readers' ownership kind to match them at all.
-    const char* kExclusiveProfile = "fcs_command_writer_lockstep";
-    const char* profile =
-        producer.has_writer_profile(kExclusiveProfile) ? kExclusiveProfile : profile::loop_writer(Mode::kLockstep);
+    // The topic's own EXCLUSIVE profile: a writer must ask for the readers' ownership kind to match them.
+    const char* profile = profile::loop_writer(tv, Mode::kLockstep);
     try {
-      producer.add<msg::VirtualCommand>(tv, profile, 1000000);
+      producer.add(tv, profile, 1000000);
       if (!wait_matched(producer, tv, 5s))
         throw std::runtime_error("impostor controller not matched on " + std::string(tv));
       loop_rows<msg::VirtualCommand>(tv, last, Part::kProducer);
       if (!producer.wait_acknowledged()) throw std::runtime_error("impostor controller samples not acknowledged");
-      rogue_->add<msg::VirtualCommand>(tv, profile, 2000000);
+      rogue_->add(tv, profile, 2000000);
       if (!wait_matched(*rogue_, tv, 5s)) throw std::runtime_error("rogue not matched on " + std::string(tv));
       loop_rows<msg::VirtualCommand>(tv, last, Part::kRogue);
       if (!rogue_->wait_acknowledged()) throw std::runtime_error("rogue samples not acknowledged");
@@ -711,13 +651,22 @@ int rogue_fault(const ProbeOptions& o) {
 int watch(const ProbeOptions& o) {
   EventQueue events;
   Bus bus(probe_participant("watch", o.domain), events);
+  // Each line carries its reception time (recv_ns, CLOCK_MONOTONIC) and, for surface_health, when the
+  // last surface command was received (last_command_ns, 0: none yet): timing read off the bus.
+  std::int64_t last_command_ns = 0;
+  bus.reader<msg::SurfaceCommand>(topic::kSurfaceCommand, profile::recorder_reader(topic::kSurfaceCommand), {},
+                                  Dispatch::kQueued, [&](const msg::SurfaceCommand&, const SampleMeta& meta) {
+                                    last_command_ns = std::max(last_command_ns, to_ns(meta.received));
+                                  });
   bus.reader<msg::SurfaceHealth>(
       topic::kSurfaceHealth, profile::kSurfaceKeyedReader, {}, Dispatch::kQueued,
-      [](const msg::SurfaceHealth& h, const SampleMeta&) {
+      [&](const msg::SurfaceHealth& h, const SampleMeta& meta) {
         std::printf(
-            "surface_health %s step=%lld failsafe=%d position_rad=%.17g failsafe_position_rad=%.17g detail=%s\n",
+            "surface_health %s step=%lld failsafe=%d position_rad=%.17g failsafe_position_rad=%.17g recv_ns=%lld "
+            "last_command_ns=%lld detail=%s\n",
             h.surface().c_str(), static_cast<long long>(h.step()), h.failsafe() ? 1 : 0, h.position_rad(),
-            h.failsafe_position_rad(), h.detail().c_str());
+            h.failsafe_position_rad(), static_cast<long long>(to_ns(meta.received)),
+            static_cast<long long>(last_command_ns), h.detail().c_str());
         std::fflush(stdout);
       });
   bus.reader<msg::ServiceStatus>(
@@ -727,6 +676,13 @@ int watch(const ProbeOptions& o) {
                     state_name(s.state()), static_cast<unsigned long long>(rejected_total(s)),
                     static_cast<unsigned long long>(s.deadline_misses_requested() + s.deadline_misses_offered()),
                     s.detail().c_str());
+        std::fflush(stdout);
+      });
+  bus.reader<msg::Event>(
+      topic::kEvent, profile::kEventReader, {}, Dispatch::kQueued, [](const msg::Event& e, const SampleMeta& meta) {
+        std::printf("event %s source=%s step=%lld recv_ns=%lld text=%s\n",
+                    node::event_name(static_cast<node::EventId>(e.id())), e.source().c_str(),
+                    static_cast<long long>(e.step()), static_cast<long long>(to_ns(meta.received)), e.text().c_str());
         std::fflush(stdout);
       });
   pump(events, Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.duration_s)));
@@ -745,7 +701,7 @@ int main(int argc, char** argv) {
   ProbeOptions o;
   auto* hostile_cmd = app.add_subcommand(
       "hostile", "stand in for fcs-guidance and, at --burst-steps, send every hostile sample kind on every topic");
-  auto* watch_cmd = app.add_subcommand("watch", "print surface_health and service_status samples");
+  auto* watch_cmd = app.add_subcommand("watch", "print surface_health, service_status and event samples");
   auto* rogue_fault_cmd =
       app.add_subcommand("rogue-fault", "publish a NaN fault command (actuator_bank must refuse it)");
   for (auto* c : {hostile_cmd, watch_cmd, rogue_fault_cmd}) {

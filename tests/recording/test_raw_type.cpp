@@ -1,25 +1,29 @@
-// fcs_recording: the raw-bytes TopicDataType keeps a sample's serialized payload exactly, republishes
+// The raw-bytes TopicDataType keeps a sample's serialized payload exactly, republishes
 // it unchanged, computes the same instance key as the generated type, and the topic table matches
-// the IDL.
+// the IDL; raw endpoints on the services' Bus reach typed ones both ways (DDS domain 201).
 #include <gtest/gtest.h>
 
 #include <fastdds/rtps/common/InstanceHandle.h>
 #include <fastdds/rtps/common/SerializedPayload.h>
 
+#include <chrono>
 #include <cstring>
 #include <string>
+#include <thread>
 
 #include "fcs/idl/fcsPubSubTypes.h"
 #include "fcs/idl_text.hpp"
-#include "fcs/recording/raw_type.hpp"
 #include "fcs/recording/topics.hpp"
+#include "fcs/service/bus.hpp"
+#include "fcs/service/raw.hpp"
+#include "fcs/service/topics.hpp"
 
 namespace {
 
 using eprosima::fastrtps::rtps::InstanceHandle_t;
 using eprosima::fastrtps::rtps::SerializedPayload_t;
-using fcs::recording::RawSample;
-using fcs::recording::RawTopicType;
+using fcs::service::RawSample;
+using fcs::service::RawTopicType;
 
 TEST(RawTopicType, KeepsTheExactPayloadAndTheKey) {
   fcs::msg::SurfaceHealth h;
@@ -59,11 +63,11 @@ TEST(RawTopicType, KeepsTheExactPayloadAndTheKey) {
 
   // And it decodes back.
   fcs::msg::SurfaceHealth back;
-  ASSERT_TRUE(fcs::recording::decode(generated, sample->bytes.data(), sample->bytes.size(), &back));
+  ASSERT_TRUE(fcs::service::decode(generated, sample->bytes.data(), sample->bytes.size(), &back));
   EXPECT_EQ(back.surface().to_string(), "pitch_flap");
   EXPECT_EQ(back.step(), 1234);
   EXPECT_EQ(back.detail().to_string(), "stuck at -0.1 rad");
-  EXPECT_FALSE(fcs::recording::decode(generated, sample->bytes.data(), 10, &back));  // cut short
+  EXPECT_FALSE(fcs::service::decode(generated, sample->bytes.data(), 10, &back));  // cut short
   raw.deleteData(sample);
 }
 
@@ -79,6 +83,128 @@ TEST(Topics, TableMatchesTheGeneratedTypesAndTheIdl) {
   }
   EXPECT_EQ(fcs::recording::parse_topic_list("aircraft_state, fcs/surface_state,aircraft_state").size(), 2U);
   EXPECT_THROW(fcs::recording::parse_topic_list("fcs/nope"), std::invalid_argument);
+}
+
+// Runs `events` until `done` or 5 s.
+template <class Done>
+bool pump_until(fcs::service::EventQueue& events, Done done) {
+  const auto until = fcs::service::Clock::now() + std::chrono::seconds(5);
+  while (!done() && fcs::service::Clock::now() < until) {
+    fcs::service::EventQueue::Event e;
+    if (events.pop_until(fcs::service::Clock::now() + std::chrono::milliseconds(10), e)) e();
+  }
+  return done();
+}
+
+class RawBus : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { fcs::service::load_qos_profiles(FCS_SOURCE_DIR "/config/qos/fcs_profiles.xml"); }
+  static fcs::service::ParticipantOptions options(const std::string& name) {
+    return fcs::service::participant_options(name, 201, fcs::service::Role::kTool, "raw-bus-test");
+  }
+};
+
+TEST_F(RawBus, RawWriterReachesTypedAndRawReadersByteForByte) {
+  namespace topic = fcs::service::topic;
+  const char* profile = fcs::service::profile::kSurfaceKeyedWriter;
+  fcs::service::EventQueue events;
+  fcs::service::Bus writer_bus(options("raw-writer"), events);
+  fcs::service::Bus typed_bus(options("typed-reader"), events);
+  fcs::service::Bus raw_bus(options("raw-reader"), events);
+
+  std::mutex mutex;
+  std::vector<std::string> typed_surfaces;
+  std::vector<std::vector<std::uint8_t>> raw_payloads;
+  std::vector<fcs::service::RawSampleInfo> raw_infos;
+  typed_bus.reader<fcs::msg::SurfaceHealth>(topic::kSurfaceHealth, fcs::service::profile::kSurfaceKeyedReader, {},
+                                            fcs::service::Dispatch::kQueued,
+                                            [&](const fcs::msg::SurfaceHealth& h, const fcs::service::SampleMeta&) {
+                                              std::lock_guard<std::mutex> lock(mutex);
+                                              typed_surfaces.push_back(h.surface().to_string());
+                                            });
+  raw_bus.raw_reader(topic::kSurfaceHealth, fcs::service::profile::kSurfaceKeyedReader, {"raw-writer"},
+                     [&](const RawSample& s, const fcs::service::RawSampleInfo& info) {
+                       std::lock_guard<std::mutex> lock(mutex);
+                       raw_payloads.push_back(s.bytes);
+                       raw_infos.push_back(info);
+                     });
+  fcs::service::RawWriter& w = writer_bus.raw_writer(topic::kSurfaceHealth, profile, {"typed-reader", "raw-reader"});
+  ASSERT_TRUE(pump_until(events, [&] { return w.matched() && raw_bus.all_matched(); })) << writer_bus.unmatched();
+
+  fcs::msg::SurfaceHealth h;
+  h.surface("pitch_flap");
+  h.step(7);
+  h.detail("written raw");
+  fcs::msg::SurfaceHealthPubSubType generated;
+  SerializedPayload_t payload(generated.m_typeSize);
+  ASSERT_TRUE(generated.serialize(&h, &payload));
+  const std::vector<std::uint8_t> bytes(payload.data, payload.data + payload.length);
+  ASSERT_TRUE(w.write(RawSample{bytes, {}}));
+  ASSERT_TRUE(w.wait_for_acknowledgments(std::chrono::seconds(2)));
+  ASSERT_TRUE(pump_until(events, [&] {
+    std::lock_guard<std::mutex> lock(mutex);
+    return !typed_surfaces.empty() && !raw_payloads.empty();
+  }));
+  std::lock_guard<std::mutex> lock(mutex);
+  EXPECT_EQ(typed_surfaces, std::vector<std::string>{"pitch_flap"});
+  ASSERT_EQ(raw_payloads.size(), 1U);
+  EXPECT_EQ(raw_payloads[0], bytes);
+  EXPECT_TRUE(raw_infos[0].valid);
+  EXPECT_EQ(raw_infos[0].sequence, 1);
+  EXPECT_GT(raw_infos[0].received_ns, 0U);
+  EXPECT_EQ(raw_bus.participant_of(raw_infos[0].publication_handle), "raw-writer");
+}
+
+TEST_F(RawBus, ReaderWithoutHandlerKeepsSamplesForTakeAndCountsNothingLost) {
+  namespace topic = fcs::service::topic;
+  fcs::service::EventQueue events;
+  fcs::service::Bus writer_bus(options("event-writer"), events);
+  fcs::service::Bus reader_bus(options("event-taker"), events);
+  fcs::service::RawReader& r =
+      reader_bus.raw_reader(topic::kEvent, fcs::service::profile::recorder_reader(topic::kEvent), {"event-writer"});
+  fcs::service::Writer<fcs::msg::Event>& w =
+      writer_bus.writer<fcs::msg::Event>(topic::kEvent, fcs::service::profile::kEventWriter, {"event-taker"});
+  ASSERT_TRUE(pump_until(events, [&] { return w.matched() && r.matched(); }));
+  for (std::uint64_t serial = 1; serial <= 3; ++serial) {
+    fcs::msg::Event e;
+    e.serial(serial);
+    e.source("test");
+    ASSERT_TRUE(w.write(e));
+  }
+  ASSERT_TRUE(w.wait_for_acknowledgments(std::chrono::seconds(2)));
+  RawSample s;
+  fcs::service::RawSampleInfo info;
+  std::vector<std::uint64_t> serials;
+  fcs::msg::EventPubSubType generated;
+  while (r.take(s, info)) {
+    fcs::msg::Event e;
+    ASSERT_TRUE(fcs::service::decode(generated, s.bytes.data(), s.bytes.size(), &e));
+    serials.push_back(e.serial());
+  }
+  EXPECT_EQ(serials, (std::vector<std::uint64_t>{1, 2, 3}));
+  EXPECT_EQ(r.lost(), 0);
+  EXPECT_EQ(r.rejected(), 0);
+  EXPECT_TRUE(r.reliable());
+  EXPECT_TRUE(r.transient_local());
+}
+
+TEST_F(RawBus, OneParticipantTakesATopicTypedOrRawNotBoth) {
+  namespace topic = fcs::service::topic;
+  fcs::service::EventQueue events;
+  fcs::service::Bus bus(options("mixed"), events);
+  fcs::service::RawWriter& w = bus.raw_writer(topic::kFaultCommand, fcs::service::profile::kSurfaceKeyedWriter, {});
+  EXPECT_THROW(
+      bus.reader<fcs::msg::FaultCommand>(topic::kFaultCommand, fcs::service::profile::kSurfaceKeyedReader, {},
+                                         fcs::service::Dispatch::kQueued,
+                                         [](const fcs::msg::FaultCommand&, const fcs::service::SampleMeta&) {}),
+      std::logic_error);
+  fcs::service::Bus other(options("other"), events);
+  fcs::service::RawReader& foreign =
+      other.raw_reader(topic::kFaultCommand, fcs::service::profile::kSurfaceKeyedReader, {"mixed"});
+  ASSERT_TRUE(pump_until(events, [&] { return foreign.matched(); }));
+  EXPECT_THROW(bus.remove(foreign), std::logic_error);  // not one of its endpoints
+  bus.remove(w);                                        // deletes the DataWriter: the reader loses its match
+  EXPECT_TRUE(pump_until(events, [&] { return foreign.matches() == 0; }));
 }
 
 }  // namespace

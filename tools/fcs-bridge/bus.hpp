@@ -1,7 +1,7 @@
 // fcs-bridge's bus side: one DomainParticipant ("fcs-bridge") with a reader on every FCS topic and,
-// when fault commands are allowed, a writer of fcs/fault_command. Readers carry the raw CDR bytes
-// (tools/recording's RawTopicType); their listeners copy each sample into the bus queue and return:
-// they never wait for the websocket thread, so a slow client cannot reach the loop.
+// when fault commands are allowed, a writer of fcs/fault_command, on the services' bus
+// (fcs/service/raw.hpp). Readers carry the raw CDR bytes; their handlers copy each sample into the bus
+// queue and return: they never wait for the websocket thread, so a slow client cannot reach the loop.
 #pragma once
 
 #include "fcs/service/participant.hpp"

@@ -25,14 +25,6 @@
 // with SIGKILL loses at most that much. SIGINT/SIGTERM close the file properly (summary, footer).
 // Exit status: 0 recorded (lost samples are reported, not an error); 1 cannot record; 2 usage.
 #include <fastdds/dds/core/condition/WaitSet.hpp>
-#include <fastdds/dds/domain/DomainParticipant.hpp>
-#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
-#include <fastdds/dds/subscriber/DataReader.hpp>
-#include <fastdds/dds/subscriber/SampleInfo.hpp>
-#include <fastdds/dds/subscriber/Subscriber.hpp>
-#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
-#include <fastdds/dds/topic/Topic.hpp>
-#include <fastdds/dds/topic/TypeSupport.hpp>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -49,20 +41,18 @@
 #include <vector>
 
 #include "fcs/config/services.hpp"
-#include "fcs/idl/type_support.hpp"
 #include "fcs/idl_text.hpp"
 #include "fcs/mcap/writer.hpp"
-#include "fcs/recording/raw_type.hpp"
 #include "fcs/recording/topics.hpp"
 #include "fcs/service/bus.hpp"
+#include "fcs/service/raw.hpp"
 #include "fcs/service/topics.hpp"
 
 namespace {
 
 namespace dds = eprosima::fastdds::dds;
-using eprosima::fastrtps::types::ReturnCode_t;
-using fcs::recording::RawSample;
 using fcs::recording::TopicInfo;
+using fcs::service::RawSample;
 
 std::atomic<bool> g_stop{false};
 extern "C" void on_signal(int) { g_stop.store(true); }
@@ -73,17 +63,11 @@ std::uint64_t wall_ns() {
           .count());
 }
 
-std::uint64_t time_ns(const eprosima::fastrtps::rtps::Time_t& t) {
-  const std::int64_t ns = t.to_ns();
-  return ns > 0 ? static_cast<std::uint64_t>(ns) : 0;
-}
-
 // Per-topic bookkeeping.
 struct Recorded {
   const TopicInfo* info = nullptr;
   std::string qos_profile;
-  dds::Topic* topic = nullptr;
-  dds::DataReader* reader = nullptr;
+  fcs::service::RawReader* reader = nullptr;
   std::uint16_t channel = 0;
   std::uint64_t messages = 0;
   std::uint64_t bytes = 0;
@@ -108,46 +92,24 @@ const char* reader_profile(const TopicInfo& t) {
 
 class Recorder {
  public:
-  Recorder(const fcs::service::ParticipantOptions& p, const std::vector<const TopicInfo*>& topics) {
-    // The services' --await-recorder waits for this participant name (p.name).
-    participant_ = fcs::service::create_participant(p, nullptr, fcs::recording::enlarge_receive_buffers);
-    dds::SubscriberQos sq = dds::SUBSCRIBER_QOS_DEFAULT;
-    fcs::service::apply_run_partition(sq.partition(), p);
-    subscriber_ = participant_->create_subscriber(sq);
-    if (subscriber_ == nullptr) throw std::runtime_error("cannot create a DDS subscriber");
-    fcs::recording::register_type_objects();
+  // The services' --await-recorder waits for this participant name (p.name).
+  Recorder(const fcs::service::ParticipantOptions& p, const std::vector<const TopicInfo*>& topics)
+      : bus_(p, events_, fcs::recording::enlarge_receive_buffers) {
     for (const TopicInfo* t : topics) {
       auto r = std::make_unique<Recorded>();
       r->info = t;
-      dds::TypeSupport type(new fcs::recording::RawTopicType(t->make_type()));
-      if (fcs::idl::register_type(participant_, type) != ReturnCode_t::RETCODE_OK)
-        throw std::runtime_error("cannot register type " + t->type_name);
-      r->topic = participant_->create_topic(t->name, t->type_name, dds::TOPIC_QOS_DEFAULT);
-      if (r->topic == nullptr) throw std::runtime_error("cannot create topic " + t->name);
-      dds::DataReaderQos qos;
       r->qos_profile = reader_profile(*t);
-      if (subscriber_->get_datareader_qos_from_profile(r->qos_profile, qos) != ReturnCode_t::RETCODE_OK)
-        throw std::runtime_error("QoS profile " + r->qos_profile + " is missing");
-      r->reader = subscriber_->create_datareader(r->topic, qos);
-      if (r->reader == nullptr) throw std::runtime_error("cannot create a reader for " + t->name);
-      r->reader->get_statuscondition().set_enabled_statuses(dds::StatusMask::data_available());
-      waitset_.attach_condition(r->reader->get_statuscondition());
+      // Samples wait in the reader until the recording thread takes them (no handler).
+      r->reader = &bus_.raw_reader(t->name.c_str(), r->qos_profile.c_str(), {});
+      waitset_.attach_condition(r->reader->data_condition());
       recorded_.push_back(std::move(r));
     }
   }
 
   ~Recorder() {
-    if (participant_ == nullptr) return;
-    for (auto& r : recorded_) {
-      if (r->reader != nullptr) {
-        waitset_.detach_condition(r->reader->get_statuscondition());
-        subscriber_->delete_datareader(r->reader);
-      }
-    }
-    for (auto& r : recorded_)
-      if (r->topic != nullptr) participant_->delete_topic(r->topic);
-    if (subscriber_ != nullptr) participant_->delete_subscriber(subscriber_);
-    dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+    for (auto& r : recorded_) waitset_.detach_condition(r->reader->data_condition());
+    bus_.shutdown();
+    events_.close();
   }
 
   std::vector<std::unique_ptr<Recorded>>& recorded() { return recorded_; }
@@ -158,12 +120,11 @@ class Recorder {
     const std::string idl(fcs::idl::fcs_idl_text());
     for (auto& r : recorded_) {
       const std::uint16_t schema = w.add_schema(r->info->type_name, "omgidl", idl);
-      dds::DataReaderQos qos = r->reader->get_qos();
       std::map<std::string, std::string> meta{
           {"dds_type", r->info->type_name},
           {"dds_topic", r->info->name},
-          {"reliability", qos.reliability().kind == dds::RELIABLE_RELIABILITY_QOS ? "reliable" : "best_effort"},
-          {"durability", qos.durability().kind == dds::TRANSIENT_LOCAL_DURABILITY_QOS ? "transient_local" : "volatile"},
+          {"reliability", r->reader->reliable() ? "reliable" : "best_effort"},
+          {"durability", r->reader->transient_local() ? "transient_local" : "volatile"},
           {"history", "keep_all"},
           {"qos_profile", r->qos_profile},
           {"keyed", r->info->keyed ? "true" : "false"},
@@ -176,23 +137,24 @@ class Recorder {
   void pump(fcs::mcap::Writer& w, std::chrono::milliseconds timeout) {
     dds::ConditionSeq active;
     waitset_.wait(active, eprosima::fastrtps::Duration_t(0, static_cast<std::uint32_t>(timeout.count() * 1000000)));
+    // The bus's match and discovery notices: nothing here acts on them, they only must not pile up.
+    fcs::service::EventQueue::Event e;
+    while (events_.pop_until(fcs::service::Clock::now(), e)) e();
     drain(w);
   }
 
   void drain(fcs::mcap::Writer& w) {
-    dds::SampleInfo info;
+    fcs::service::RawSampleInfo info;
     for (auto& r : recorded_) {
-      while (r->reader->take_next_sample(&sample_, &info) == ReturnCode_t::RETCODE_OK) {
-        if (!info.valid_data) {
+      while (r->reader->take(sample_, info)) {
+        if (!info.valid) {
           ++r->not_valid;
           continue;
         }
-        const std::uint64_t received = time_ns(info.reception_timestamp);
-        const std::uint64_t log_time = received != 0 ? received : wall_ns();
-        const std::uint64_t source = time_ns(info.source_timestamp);
-        const auto& id = info.sample_identity;
-        const std::int64_t seq = id.sequence_number().to64long();
-        auto [it, first] = r->last_sequence.emplace(id.writer_guid(), seq);
+        const std::uint64_t log_time = info.received_ns != 0 ? info.received_ns : wall_ns();
+        const std::uint64_t source = info.source_ns;
+        const std::int64_t seq = info.sequence;
+        auto [it, first] = r->last_sequence.emplace(info.writer, seq);
         // Keyed topics keep one sample per instance at the writer, so their sequence numbers skip
         // superseded samples by design; only the loop topics' gaps are losses.
         if (!r->info->keyed) {
@@ -213,11 +175,8 @@ class Recorder {
 
   void update_loss() {
     for (auto& r : recorded_) {
-      dds::SampleLostStatus lost;
-      if (r->reader->get_sample_lost_status(lost) == ReturnCode_t::RETCODE_OK) r->lost = lost.total_count;
-      dds::SampleRejectedStatus rejected;
-      if (r->reader->get_sample_rejected_status(rejected) == ReturnCode_t::RETCODE_OK)
-        r->rejected = rejected.total_count;
+      r->lost = r->reader->lost();
+      r->rejected = r->reader->rejected();
     }
   }
 
@@ -239,8 +198,8 @@ class Recorder {
   }
 
  private:
-  dds::DomainParticipant* participant_ = nullptr;
-  dds::Subscriber* subscriber_ = nullptr;
+  fcs::service::EventQueue events_;
+  fcs::service::Bus bus_;
   dds::WaitSet waitset_;
   std::vector<std::unique_ptr<Recorded>> recorded_;
   RawSample sample_;

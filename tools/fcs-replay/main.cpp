@@ -26,18 +26,6 @@
 // damage is reported; 4 --compare found outputs that differ or are missing; 5 the live services'
 // readers did not match within match_timeout_s, or (lockstep) did not answer a step within
 // lockstep_step_timeout_ms; 130 interrupted.
-#include <fastdds/dds/domain/DomainParticipant.hpp>
-#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
-#include <fastdds/dds/publisher/DataWriter.hpp>
-#include <fastdds/dds/publisher/Publisher.hpp>
-#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
-#include <fastdds/dds/subscriber/DataReader.hpp>
-#include <fastdds/dds/subscriber/DataReaderListener.hpp>
-#include <fastdds/dds/subscriber/SampleInfo.hpp>
-#include <fastdds/dds/subscriber/Subscriber.hpp>
-#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
-#include <fastdds/dds/topic/Topic.hpp>
-#include <fastdds/dds/topic/TypeSupport.hpp>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -58,20 +46,17 @@
 #include <vector>
 
 #include "fcs/config/services.hpp"
-#include "fcs/idl/type_support.hpp"
 #include "fcs/mcap/reader.hpp"
-#include "fcs/recording/raw_type.hpp"
 #include "fcs/recording/replay.hpp"
 #include "fcs/recording/topics.hpp"
 #include "fcs/service/bus.hpp"
+#include "fcs/service/raw.hpp"
 #include "fcs/service/topics.hpp"
 
 namespace {
 
-namespace dds = eprosima::fastdds::dds;
-using eprosima::fastrtps::types::ReturnCode_t;
-using fcs::recording::RawSample;
 using fcs::recording::TopicInfo;
+using fcs::service::RawSample;
 using Clock = std::chrono::steady_clock;
 
 namespace exit_code {
@@ -95,13 +80,8 @@ struct Stalled {
   std::int64_t step;  // the live services did not answer it in time
 };
 
-eprosima::fastrtps::Duration_t duration(double s) {
-  const auto sec = static_cast<std::int32_t>(s);
-  return eprosima::fastrtps::Duration_t(sec, static_cast<std::uint32_t>((s - sec) * 1e9));
-}
-
 // One stand-in participant with its writers and readers.
-class Participant : public dds::DataReaderListener {
+class Participant {
  public:
   Participant(const fcs::service::ParticipantOptions& p, fcs::service::Mode mode,
               fcs::recording::OutputComparison* compare, std::mutex* compare_mutex,
@@ -110,97 +90,59 @@ class Participant : public dds::DataReaderListener {
         mode_(mode),
         compare_(compare),
         compare_mutex_(compare_mutex),
-        compare_changed_(compare_changed) {
-    participant_ = fcs::service::create_participant(p);
-    dds::PublisherQos pq = dds::PUBLISHER_QOS_DEFAULT;
-    dds::SubscriberQos sq = dds::SUBSCRIBER_QOS_DEFAULT;
-    fcs::service::apply_run_partition(pq.partition(), p);
-    fcs::service::apply_run_partition(sq.partition(), p);
-    publisher_ = participant_->create_publisher(pq);
-    subscriber_ = participant_->create_subscriber(sq);
-    if (publisher_ == nullptr || subscriber_ == nullptr)
-      throw std::runtime_error("cannot create a publisher/subscriber");
-  }
+        compare_changed_(compare_changed),
+        bus_(p, events_) {}
 
-  ~Participant() override {
-    if (participant_ == nullptr) return;
-    participant_->delete_contained_entities();
-    dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+  ~Participant() {
+    bus_.shutdown();  // no reader handler runs afterwards
+    events_.close();
   }
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
 
   void add_writer(const TopicInfo& t) {
     namespace profile = fcs::service::profile;
     const char* profile_name = t.name == fcs::service::topic::kServiceStatus ? profile::kStatusWriter
                                : t.keyed                                     ? profile::kSurfaceKeyedWriter
                                                                              : profile::replay_writer(t.name, mode_);
-    dds::DataWriterQos qos;
-    if (publisher_->get_datawriter_qos_from_profile(profile_name, qos) != ReturnCode_t::RETCODE_OK)
-      throw std::runtime_error(std::string("QoS profile ") + profile_name + " is missing");
-    writers_[t.name] = publisher_->create_datawriter(topic(t), qos);
-    if (writers_[t.name] == nullptr) throw std::runtime_error("cannot create a writer for " + t.name);
+    writers_[t.name] = &bus_.raw_writer(t.name.c_str(), profile_name, {});
   }
 
-  // `collect`: this reader's samples go to the comparison (one reader per live output topic does).
+  // `collect`: this reader's samples go to the comparison (one reader per live output topic does);
+  // the others' are taken and dropped, so that their keep-all histories never hold a writer back.
   void add_reader(const TopicInfo& t, bool collect) {
-    dds::DataReaderQos qos;
-    const char* profile_name = fcs::service::profile::recorder_reader(t.name);
-    if (subscriber_->get_datareader_qos_from_profile(profile_name, qos) != ReturnCode_t::RETCODE_OK)
-      throw std::runtime_error(std::string("QoS profile ") + profile_name + " is missing");
-    dds::DataReader* r = subscriber_->create_datareader(topic(t), qos, this, dds::StatusMask::data_available());
-    if (r == nullptr) throw std::runtime_error("cannot create a reader for " + t.name);
-    readers_[r] = &t;
-    if (collect) collected_.push_back(r);
+    const TopicInfo* topic = &t;
+    auto handler = [this, topic, collect](const RawSample& sample, const fcs::service::RawSampleInfo&) {
+      if (!collect) return;
+      const auto step = fcs::recording::loop_step(*topic, sample.bytes.data(), sample.bytes.size());
+      if (!step) return;
+      {
+        std::lock_guard<std::mutex> lock(*compare_mutex_);
+        compare_->received(*topic, *step, sample.bytes);
+      }
+      compare_changed_->notify_all();
+    };
+    readers_[&bus_.raw_reader(t.name.c_str(), fcs::service::profile::recorder_reader(t.name), {}, handler)] = &t;
   }
 
-  dds::DataWriter* writer(const std::string& topic_name) const {
+  fcs::service::RawWriter* writer(const std::string& topic_name) const {
     const auto it = writers_.find(topic_name);
     return it == writers_.end() ? nullptr : it->second;
   }
-  const std::map<std::string, dds::DataWriter*>& writers() const { return writers_; }
-  const std::map<dds::DataReader*, const TopicInfo*>& readers() const { return readers_; }
+  const std::map<std::string, fcs::service::RawWriter*>& writers() const { return writers_; }
+  const std::map<fcs::service::RawReader*, const TopicInfo*>& readers() const { return readers_; }
   const std::string& name() const { return name_; }
 
-  void on_data_available(dds::DataReader* reader) override {
-    const TopicInfo* t = readers_.at(reader);
-    RawSample sample;
-    dds::SampleInfo info;
-    while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data || std::find(collected_.begin(), collected_.end(), reader) == collected_.end()) continue;
-      const auto step = fcs::recording::loop_step(*t, sample.bytes.data(), sample.bytes.size());
-      if (!step) continue;
-      {
-        std::lock_guard<std::mutex> lock(*compare_mutex_);
-        compare_->received(*t, *step, std::move(sample.bytes));
-      }
-      compare_changed_->notify_all();
-    }
-  }
-
  private:
-  dds::Topic* topic(const TopicInfo& t) {
-    auto it = topics_.find(t.name);
-    if (it != topics_.end()) return it->second;
-    dds::TypeSupport type(new fcs::recording::RawTopicType(t.make_type()));
-    if (fcs::idl::register_type(participant_, type) != ReturnCode_t::RETCODE_OK)
-      throw std::runtime_error("cannot register type " + t.type_name);
-    dds::Topic* topic = participant_->create_topic(t.name, t.type_name, dds::TOPIC_QOS_DEFAULT);
-    if (topic == nullptr) throw std::runtime_error("cannot create topic " + t.name);
-    topics_[t.name] = topic;
-    return topic;
-  }
-
   std::string name_;
   fcs::service::Mode mode_;
   fcs::recording::OutputComparison* compare_;
   std::mutex* compare_mutex_;
   std::condition_variable* compare_changed_;
-  dds::DomainParticipant* participant_ = nullptr;
-  dds::Publisher* publisher_ = nullptr;
-  dds::Subscriber* subscriber_ = nullptr;
-  std::map<std::string, dds::Topic*> topics_;
-  std::map<std::string, dds::DataWriter*> writers_;
-  std::map<dds::DataReader*, const TopicInfo*> readers_;
-  std::vector<dds::DataReader*> collected_;
+  fcs::service::EventQueue events_;  // the bus's match notices, not acted on
+  fcs::service::Bus bus_;
+  std::map<std::string, fcs::service::RawWriter*> writers_;
+  std::map<fcs::service::RawReader*, const TopicInfo*> readers_;
 };
 
 std::string join(const std::vector<const TopicInfo*>& v) {
@@ -366,16 +308,12 @@ std::string unmatched(const StandIns& stand_ins, const std::vector<std::string>&
       const auto want = std::count_if(live.begin(), live.end(), [&](const std::string& l) {
         return std::find(readers.begin(), readers.end(), l) != readers.end();
       });
-      eprosima::fastdds::dds::PublicationMatchedStatus st;
-      w->get_publication_matched_status(st);
-      if (st.current_count < want)
-        waiting += " " + topic_name + " (" + p->name() + " writer: " + std::to_string(st.current_count) + " of " +
+      if (w->matches() < want)
+        waiting += " " + topic_name + " (" + p->name() + " writer: " + std::to_string(w->matches()) + " of " +
                    std::to_string(want) + " live readers)";
     }
     for (const auto& [r, t] : p->readers()) {
-      eprosima::fastdds::dds::SubscriptionMatchedStatus st;
-      r->get_subscription_matched_status(st);
-      if (st.current_count < 1) waiting += " " + t->name + " (" + p->name() + " reader: no live writer)";
+      if (r->matches() < 1) waiting += " " + t->name + " (" + p->name() + " reader: no live writer)";
     }
   }
   return waiting;
@@ -438,7 +376,7 @@ class Replayer {
   // the participants go.
   void drain() const {
     for (const auto& p : stand_ins_.participants)
-      for (const auto& [topic_name, w] : p->writers()) w->wait_for_acknowledgments(duration(2.0));
+      for (const auto& [topic_name, w] : p->writers()) w->wait_for_acknowledgments(std::chrono::seconds(2));
   }
 
   // Prints the counts; kFailed when some sample could not be written, else kOk.
@@ -552,8 +490,8 @@ class Replayer {
       ++skipped_live_status_;
       return;
     }
-    RawSample sample{std::move(m.bytes)};
-    if (!p->writer(m.topic->name)->write(&sample)) {
+    RawSample sample{std::move(m.bytes), {}};
+    if (!p->writer(m.topic->name)->write(sample)) {
       ++write_failures_;
       std::cerr << "fcs-replay: writing a " << m.topic->name << " sample failed (no reader took it within 1 s)\n";
       return;
@@ -627,7 +565,6 @@ int settle_and_compare(SharedComparison& shared, double settle_s) {
 int replay(Options& o, fcs::mcap::Reader& reader, const RecordedTopics& recorded,
            const fcs::recording::ReplayPlan& plan, const std::vector<std::string>& live) {
   const fcs::config::ServicesConfig config = fcs::recording::join_bus_config(o.services_config, o.domain);
-  fcs::recording::register_type_objects();
 
   SharedComparison shared;
   o.participant.domain_id = o.domain;

@@ -1,6 +1,6 @@
 # fcs_recording: the FCS bus as the recording tools see it (topic table, raw CDR TopicDataType,
 # idl/fcs.idl built in as the MCAP schema text). Used by fcs-record, fcs-replay and fcs-export.
 
-add_library(fcs_recording STATIC src/topics.cpp src/raw_type.cpp src/replay.cpp)
+add_library(fcs_recording STATIC src/topics.cpp src/replay.cpp)
 target_include_directories(fcs_recording PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(fcs_recording PUBLIC fcs_idl fcs_idl_cdr fcs_service fcs_mcap PRIVATE fcs_warnings)

@@ -161,12 +161,14 @@ void register_idl_type_objects() {
   std::call_once(once, [] { registerfcsTypes(); });
 }
 
-Bus::Bus(const ParticipantOptions& options, EventQueue& events) : events_(events), options_(options) {
+Bus::Bus(const ParticipantOptions& options, EventQueue& events,
+         const std::function<void(dds::DomainParticipantQos&)>& adjust)
+    : events_(events), options_(options) {
   // The XTypes type objects of our types, and Fast DDS's TypeObjectFactory singleton with them, are
   // built (in create_participant) before the participant exists. Built lazily (the first reader's
   // createData), their construction raced the receive thread building the dynamic type of a remote
   // endpoint's type object from the same factory during discovery (Fast DDS 2.9.1).
-  participant_ = create_participant(options_, this);
+  participant_ = create_participant(options_, this, adjust);
   dds::PublisherQos pub_qos = dds::PUBLISHER_QOS_DEFAULT;
   dds::SubscriberQos sub_qos = dds::SUBSCRIBER_QOS_DEFAULT;
   apply_run_partition(pub_qos.partition(), options_);
@@ -197,7 +199,7 @@ void Bus::set_run(const std::string& run) {
 void Bus::shutdown() {
   if (participant_ == nullptr) return;
   endpoints_.clear();  // each deletes its DataReader/DataWriter (listener detached first)
-  for (auto& [name, t] : topics_) participant_->delete_topic(t);
+  for (auto& [name, t] : topics_) participant_->delete_topic(t.topic);
   topics_.clear();
   if (publisher_) participant_->delete_publisher(publisher_);
   if (subscriber_) participant_->delete_subscriber(subscriber_);
@@ -207,15 +209,19 @@ void Bus::shutdown() {
   participant_ = nullptr;
 }
 
-dds::Topic* Bus::topic(const char* name, const dds::TypeSupport& type) {
+dds::Topic* Bus::topic(const char* name, const dds::TypeSupport& type, bool raw) {
   auto it = topics_.find(name);
-  if (it != topics_.end()) return it->second;
+  if (it != topics_.end()) {
+    if (it->second.raw != raw)
+      throw std::logic_error(std::string(name) + ": typed and raw endpoints in one participant");
+    return it->second.topic;
+  }
   if (fcs::idl::register_type(participant_, type) != ReturnCode_t::RETCODE_OK) {
     throw std::runtime_error(std::string("cannot register type ") + type.get_type_name());
   }
   dds::Topic* t = participant_->create_topic(name, type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
   if (t == nullptr) throw std::runtime_error(std::string("cannot create topic ") + name);
-  topics_.emplace(name, t);
+  topics_.emplace(name, TopicEntry{t, raw});
   return t;
 }
 
@@ -351,6 +357,13 @@ void Bus::post_match_changed() {
   events_.post([this] {
     if (match_handler_) match_handler_();
   });
+}
+
+void Bus::remove(const Endpoint& endpoint) {
+  const auto it =
+      std::find_if(endpoints_.begin(), endpoints_.end(), [&](const auto& e) { return e.get() == &endpoint; });
+  if (it == endpoints_.end()) throw std::logic_error("Bus::remove: not an endpoint of this bus");
+  endpoints_.erase(it);
 }
 
 bool Bus::all_matched() const {

@@ -1,7 +1,7 @@
 #include "fcs/bridge/samples.hpp"
 
 #include "fcs/idl/fcsPubSubTypes.h"
-#include "fcs/recording/raw_type.hpp"
+#include "fcs/service/raw.hpp"
 #include "fcs/service/topics.hpp"
 
 #include <fastdds/rtps/common/SerializedPayload.h>
@@ -18,7 +18,7 @@ template <class PubSub, class T>
 std::optional<T> decode_as(const std::uint8_t* bytes, std::size_t size) {
   static PubSub type;  // stateless; used on the websocket thread only
   T sample;
-  if (!recording::decode(type, bytes, size, &sample)) return std::nullopt;
+  if (!service::decode(type, bytes, size, &sample)) return std::nullopt;
   return sample;
 }
 

@@ -1,7 +1,7 @@
 #include "fcs/recording/replay.hpp"
 
 #include "fcs/idl/fcs.h"
-#include "fcs/recording/raw_type.hpp"
+#include "fcs/service/raw.hpp"
 
 #include <algorithm>
 #include <map>
@@ -38,7 +38,7 @@ bool decode_as(const TopicInfo& t, const std::uint8_t* bytes, std::size_t size, 
   thread_local std::map<std::string, std::unique_ptr<eprosima::fastdds::dds::TopicDataType>> types;
   auto& type = types[t.name];
   if (!type) type = t.make_type();
-  return decode(*type, bytes, size, &out);
+  return service::decode(*type, bytes, size, &out);
 }
 
 // Calls f(T{}) with the generated type of a loop topic; false for a topic without a step.

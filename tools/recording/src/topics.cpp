@@ -1,8 +1,7 @@
 #include "fcs/recording/topics.hpp"
 
-#include "fcs/idl/fcsPubSubTypes.h"
-#include "fcs/idl/fcsTypeObject.h"
 #include "fcs/service/bus.hpp"
+#include "fcs/service/raw.hpp"
 #include "fcs/service/topics.hpp"
 
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
@@ -13,29 +12,16 @@
 
 namespace fcs::recording {
 
-namespace {
-
-template <class T>
-std::unique_ptr<eprosima::fastdds::dds::TopicDataType> make() {
-  return std::make_unique<T>();
+std::unique_ptr<eprosima::fastdds::dds::TopicDataType> TopicInfo::make_type() const {
+  return service::generated_type(name);
 }
 
-}  // namespace
-
 const std::vector<TopicInfo>& topics() {
-  namespace t = fcs::service::topic;
-  static const std::vector<TopicInfo> all = {
-      {t::kAircraftState, "fcs::msg::AircraftState", false, false, make<msg::AircraftStatePubSubType>},
-      {t::kReference, "fcs::msg::Reference", false, false, make<msg::ReferencePubSubType>},
-      {t::kVirtualCommand, "fcs::msg::VirtualCommand", false, false, make<msg::VirtualCommandPubSubType>},
-      {t::kSurfaceCommand, "fcs::msg::SurfaceCommand", false, false, make<msg::SurfaceCommandPubSubType>},
-      {t::kSurfaceState, "fcs::msg::SurfaceState", false, false, make<msg::SurfaceStatePubSubType>},
-      {t::kSurfaceDiagnosis, "fcs::msg::SurfaceDiagnosis", false, false, make<msg::SurfaceDiagnosisPubSubType>},
-      {t::kSurfaceHealth, "fcs::msg::SurfaceHealth", true, true, make<msg::SurfaceHealthPubSubType>},
-      {t::kFaultCommand, "fcs::msg::FaultCommand", true, true, make<msg::FaultCommandPubSubType>},
-      {t::kServiceStatus, "fcs::msg::ServiceStatus", true, true, make<msg::ServiceStatusPubSubType>},
-      {t::kEvent, "fcs::msg::Event", true, false, make<msg::EventPubSubType>},
-  };
+  static const std::vector<TopicInfo> all = [] {
+    std::vector<TopicInfo> v;
+    for (const node::TopicInfo& t : node::bus_table()) v.push_back({t.name, t.type, !t.loop, t.keyed});
+    return v;
+  }();
   return all;
 }
 
@@ -69,8 +55,6 @@ std::vector<const TopicInfo*> parse_topic_list(const std::string& list) {
   if (out.empty()) throw std::invalid_argument("empty topic list");
   return out;
 }
-
-void register_type_objects() { registerfcsTypes(); }
 
 void enlarge_receive_buffers(eprosima::fastdds::dds::DomainParticipantQos& qos) {
   std::uint32_t limit = 4U << 20;

@@ -164,9 +164,9 @@ void ActuatorBankNode::on_command_deadline_missed() {
                                        silent_ms, deadline_ms, settings_.failsafe_hold_ms));
   io_.set_state(ServiceState::kFailsafe, "surface_command deadline missed: holding the last command");
   raise(EventId::kFailsafeEntered, Severity::kError, produced_step_, -1,
-        fmt::format("no surface_command for {:.1f} ms: holding the last command, then slewing to the fail-safe "
-                    "positions",
-                    silent_ms));
+        fmt::format("no surface_command for {:.1f} ms (deadline {:.1f} ms): holding the last command for {:.1f} "
+                    "ms, then slewing to the fail-safe positions",
+                    silent_ms, deadline_ms, settings_.failsafe_hold_ms));
   publish_all_health("fail-safe: holding the last command");
 }
 

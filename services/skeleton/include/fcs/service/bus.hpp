@@ -134,6 +134,10 @@ struct SampleMeta {
 };
 
 class Bus;
+class RawReader;
+class RawWriter;
+struct RawSample;
+struct RawSampleInfo;
 namespace detail {
 // Fast DDS refused to create an endpoint: throws std::runtime_error saying so (with a keystore, the
 // likely cause: the enclave's permissions).
@@ -260,8 +264,10 @@ class Bus final : private dds::DomainParticipantListener {
  public:
   // Creates the participant (participant_qos: the fcs_participant profile, network options, run
   // identity) with its publisher and subscriber in the run's partition. The profiles must already be
-  // loaded (load_qos_profiles). Throws std::runtime_error.
-  Bus(const ParticipantOptions& options, EventQueue& events);
+  // loaded (load_qos_profiles); `adjust` may change the participant QoS first (a recorder's larger
+  // receive buffers). Throws std::runtime_error.
+  Bus(const ParticipantOptions& options, EventQueue& events,
+      const std::function<void(dds::DomainParticipantQos&)>& adjust = {});
   ~Bus();
   Bus(const Bus&) = delete;
   Bus& operator=(const Bus&) = delete;
@@ -283,6 +289,16 @@ class Bus final : private dds::DomainParticipantListener {
     endpoints_.push_back(std::move(r));
     return ref;
   }
+
+  // Type-erased endpoints (fcs/service/raw.hpp): samples as their serialized bytes. A topic takes
+  // typed or raw endpoints in one participant, not both (std::logic_error).
+  RawWriter& raw_writer(const char* topic, const char* profile, std::vector<std::string> expected_readers,
+                        std::uint32_t ownership_strength = 0, std::uint32_t max_size_bytes = 0);
+  RawReader& raw_reader(const char* topic, const char* profile, std::vector<std::string> expected_writers,
+                        std::function<void(const RawSample&, const RawSampleInfo&)> handler = {});
+
+  // Deletes one endpoint of this bus (its DDS reader or writer); a reference to it dangles afterwards.
+  void remove(const Endpoint& endpoint);
 
   // True when every endpoint has matched at least its expected number of peers.
   bool all_matched() const;
@@ -319,7 +335,8 @@ class Bus final : private dds::DomainParticipantListener {
   // For the endpoints.
   EventQueue& events() { return events_; }
   void post_match_changed();
-  dds::Topic* topic(const char* name, const dds::TypeSupport& type);
+  // The topic of that name, created with `type` the first time; `raw`: a RawTopicType.
+  dds::Topic* topic(const char* name, const dds::TypeSupport& type, bool raw = false);
   dds::Publisher* publisher() { return publisher_; }
   dds::Subscriber* subscriber() { return subscriber_; }
 
@@ -335,7 +352,11 @@ class Bus final : private dds::DomainParticipantListener {
   dds::DomainParticipant* participant_ = nullptr;
   dds::Publisher* publisher_ = nullptr;
   dds::Subscriber* subscriber_ = nullptr;
-  std::map<std::string, dds::Topic*> topics_;
+  struct TopicEntry {
+    dds::Topic* topic;
+    bool raw;
+  };
+  std::map<std::string, TopicEntry> topics_;
   std::vector<std::unique_ptr<Endpoint>> endpoints_;
   std::function<void()> match_handler_;
   InlineRunner inline_runner_;

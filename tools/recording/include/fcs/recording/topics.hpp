@@ -14,24 +14,22 @@
 
 namespace fcs::recording {
 
+// A bus-table topic (fcs/node/bus_table.hpp) as the recording tools use it.
 struct TopicInfo {
   std::string name;       // "fcs/aircraft_state"
   std::string type_name;  // "fcs::msg::AircraftState" (the IDL's fully qualified name, also the MCAP schema name)
-  bool transient_local;   // keyed state topics (fault_command, surface_health, service_status) and fcs/event
+  bool transient_local;   // the topics that are not loop topics: keyed state topics and fcs/event
   bool keyed;
   // The PubSubType fastddsgen generated for the type.
-  std::unique_ptr<eprosima::fastdds::dds::TopicDataType> (*make_type)();
+  std::unique_ptr<eprosima::fastdds::dds::TopicDataType> make_type() const;
 };
 
-// The FCS topics, in SPEC §2 order.
+// The FCS topics, in the bus table's order.
 const std::vector<TopicInfo>& topics();
 // nullptr for a topic that is not an FCS topic.
 const TopicInfo* find_topic(std::string_view name);
 // Comma-separated topic list -> infos; throws std::invalid_argument naming an unknown topic.
 std::vector<const TopicInfo*> parse_topic_list(const std::string& list);
-
-// Registers the TypeObjects of every FCS type (so that endpoints announce them: fcs/idl/type_support.hpp).
-void register_type_objects();
 
 // For a participant that reads every loop topic at once (fcs-record, fcs-bridge): UDP receive
 // buffers of up to 4 MiB (what net.core.rmem_max allows), so that a moment without CPU does not
