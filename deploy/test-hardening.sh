@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Hardening checks, run by deploy/test.sh after the main ctest run (needs deploy/install-deps.sh):
-#   1. the unit and node tests (ctest -L 'unit|node') built with AddressSanitizer + UndefinedBehaviorSanitizer;
-#      any report aborts the test, so the run fails;
+#   1. the unit and node tests (ctest -L 'unit|node', but the sweeps over every surface and fault) built
+#      with AddressSanitizer + UndefinedBehaviorSanitizer; any report aborts the test, so the run fails;
 #   2. every libFuzzer target of fuzz/ for a bounded time, from its committed seeds
 #      (fuzz/corpus/<target>) and, for the config loaders, the shipped config/ files; any crash,
 #      sanitizer report, leak, timeout or escaped exception fails, and the input that did it is
@@ -53,9 +53,13 @@ cmake --build "$build_dir" -j"$jobs" --target "${targets[@]}"
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 
+# The sweeps over every surface and fault run 15-20x slower under the sanitizers (a minute each) and
+# add no code path: the single-fault runs and the fault model tests take the same ones. The Release
+# ctest of deploy/test.sh runs them.
+readonly sweeps='^(FaultRuns\.PaperDeadzoneWithAFaultAtEightSeconds|FdirRuns\.EveryFaultOnEverySurfaceIsDetectedOnThatSurface|FaultRunsFaultTolerantWls\.(EverySurfaceAndFaultStaysBounded|ReconfigurationLowersTheClosedLoopAllocationErrorForEveryStuckAndHardover))$'
 if [ "$run_unit" = 1 ]; then
-  echo "test-hardening: unit and node tests under ASan + UBSan"
-  ctest --test-dir "$build_dir" -L 'unit|node' -j"$jobs" --output-on-failure
+  echo "test-hardening: unit and node tests under ASan + UBSan (without the fault sweeps)"
+  ctest --test-dir "$build_dir" -L 'unit|node' -E "$sweeps" -j"$jobs" --output-on-failure
 fi
 
 [ "$run_fuzz" = 1 ] || exit 0

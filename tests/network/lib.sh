@@ -82,12 +82,12 @@ free_subnet() {
   fail "no free /24 in 10.211.20-219"
 }
 
-# ping_loss NS ADDRESS [COUNT]: a ping flood, COUNT (200) echo requests 10 ms apart; sets loss to
+# ping_loss NS ADDRESS [COUNT]: a ping flood, COUNT (200) echo requests 2 ms apart (root may); sets loss to
 # the percentage of requests without a reply. -W 1: after the last request, wait 1 s for replies.
 # Not in $(...): a failure must end the test itself.
 ping_loss() {
   local ns=$1 address=$2 count=${3:-200} summary sent received
-  summary=$(ip netns exec "$ns" ping -n -i 0.01 -c "$count" -q -W 1 "$address" 2>&1 | grep 'packets transmitted')
+  summary=$(ip netns exec "$ns" ping -n -i 0.002 -c "$count" -q -W 1 "$address" 2>&1 | grep 'packets transmitted')
   [[ $summary =~ ^([0-9]+)\ packets\ transmitted,\ ([0-9]+)\ received ]] ||
     fail "ping from $ns to $address printed no summary: '$summary'"
   sent=${BASH_REMATCH[1]} received=${BASH_REMATCH[2]}

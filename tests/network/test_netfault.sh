@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # deploy/netfault.sh between two namespaces of deploy/netns.sh, measured with a 200-request ping
-# flood (10 ms apart) from host 1 to host 2, the faults on host 2:
+# flood (2 ms apart) from host 1 to host 2, the faults on host 2:
 #   none                 0 % lost
 #   loss 50 in           25-75 % (each request dropped with p = 0.5 on its way in; expected 50 %)
 #   loss 50 out          25-75 % (each reply dropped on its way out; expected 50 %)
