@@ -20,6 +20,8 @@ silence_confirm_ms: 300                   # a peer's service_status lease lapsed
 rejection_log_limit: 20                   # per topic and reason: log rejections one by one, then only count
 input_gap_log_limit: 200                  # realtime, per input topic: log each gap (its deadline missed, then
                                           # its return) naming the producer, then only count (docs/RESILIENCE.md)
+input_gap_event_limit: 5                  # realtime, per input topic: the first gaps also go out on fcs/event
+                                          # (input_lost, input_returned; a loaded machine must not flood it)
 realtime_fifo_priority: 10                # realtime mode: every thread of a service (Fast DDS's included) runs
                                           # SCHED_FIFO at this priority, 1-99 (0: the normal scheduler). Loop p99
                                           # 6.2 -> 1.4 ms on the 2-core VM (docs/PERFORMANCE.md). Needs root or

@@ -648,11 +648,19 @@ int rogue_fault(const ProbeOptions& o) {
   return ok ? 0 : 1;
 }
 
+// A reception time on the wall clock (ns since the epoch), for scripts that time their signals with
+// bash's EPOCHREALTIME.
+long long wall_ns_of(Clock::time_point received) {
+  const auto wall = std::chrono::system_clock::now() - (Clock::now() - received);
+  return static_cast<long long>(std::chrono::duration_cast<std::chrono::nanoseconds>(wall.time_since_epoch()).count());
+}
+
 int watch(const ProbeOptions& o) {
   EventQueue events;
   Bus bus(probe_participant("watch", o.domain), events);
-  // Each line carries its reception time (recv_ns, CLOCK_MONOTONIC) and, for surface_health, when the
-  // last surface command was received (last_command_ns, 0: none yet): timing read off the bus.
+  // Each line carries its reception time (recv_ns on CLOCK_MONOTONIC, recv_wall_ns on the wall clock)
+  // and, for surface_health, when the last surface command was received (last_command_ns, 0: none
+  // yet): timing read off the bus.
   std::int64_t last_command_ns = 0;
   bus.reader<msg::SurfaceCommand>(topic::kSurfaceCommand, profile::recorder_reader(topic::kSurfaceCommand), {},
                                   Dispatch::kQueued, [&](const msg::SurfaceCommand&, const SampleMeta& meta) {
@@ -663,26 +671,28 @@ int watch(const ProbeOptions& o) {
       [&](const msg::SurfaceHealth& h, const SampleMeta& meta) {
         std::printf(
             "surface_health %s step=%lld failsafe=%d position_rad=%.17g failsafe_position_rad=%.17g recv_ns=%lld "
-            "last_command_ns=%lld detail=%s\n",
+            "last_command_ns=%lld recv_wall_ns=%lld detail=%s\n",
             h.surface().c_str(), static_cast<long long>(h.step()), h.failsafe() ? 1 : 0, h.position_rad(),
             h.failsafe_position_rad(), static_cast<long long>(to_ns(meta.received)),
-            static_cast<long long>(last_command_ns), h.detail().c_str());
+            static_cast<long long>(last_command_ns), wall_ns_of(meta.received), h.detail().c_str());
         std::fflush(stdout);
       });
   bus.reader<msg::ServiceStatus>(
       topic::kServiceStatus, profile::kStatusReader, {}, Dispatch::kQueued,
-      [](const msg::ServiceStatus& s, const SampleMeta&) {
-        std::printf("service_status %s %s rejected=%llu deadline_misses=%llu detail=%s\n", s.service().c_str(),
-                    state_name(s.state()), static_cast<unsigned long long>(rejected_total(s)),
+      [](const msg::ServiceStatus& s, const SampleMeta& meta) {
+        std::printf("service_status %s %s rejected=%llu deadline_misses=%llu steps=%llu recv_wall_ns=%lld detail=%s\n",
+                    s.service().c_str(), state_name(s.state()), static_cast<unsigned long long>(rejected_total(s)),
                     static_cast<unsigned long long>(s.deadline_misses_requested() + s.deadline_misses_offered()),
+                    static_cast<unsigned long long>(s.loop().steps_processed()), wall_ns_of(meta.received),
                     s.detail().c_str());
         std::fflush(stdout);
       });
   bus.reader<msg::Event>(
       topic::kEvent, profile::kEventReader, {}, Dispatch::kQueued, [](const msg::Event& e, const SampleMeta& meta) {
-        std::printf("event %s source=%s step=%lld recv_ns=%lld text=%s\n",
+        std::printf("event %s source=%s step=%lld condition=%s recv_ns=%lld recv_wall_ns=%lld text=%s\n",
                     node::event_name(static_cast<node::EventId>(e.id())), e.source().c_str(),
-                    static_cast<long long>(e.step()), static_cast<long long>(to_ns(meta.received)), e.text().c_str());
+                    static_cast<long long>(e.step()), e.condition().c_str(),
+                    static_cast<long long>(to_ns(meta.received)), wall_ns_of(meta.received), e.text().c_str());
         std::fflush(stdout);
       });
   pump(events, Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.duration_s)));

@@ -10,6 +10,9 @@
 # step and the run completes (every service exits 0, the restarted one included). A restarted
 # actuator_bank starts from where the surfaces were (no jump back to the initial state).
 # The plant killed ends the run: the others exit kPeerFailed naming the plant.
+# What the services noticed is read off the bus by the watch probe (fcs/event: input_lost and
+# peer_lost with their reception times, fail-safe events; fcs/service_status; fcs/surface_health),
+# and what the loop did from the plant's trace.csv and metrics.json; no service log is read.
 # usage: test_kill_restart.sh guidance|controller|allocator|actuator_bank|plant DOMAIN
 source "$(dirname "$0")/lib.sh"
 victim=$1 domain=$2
@@ -49,7 +52,10 @@ print(int(m.group(1)) * 1e3 + int(m.group(2)) / 1e6)
 EOF
 )
 peer_failed=$(sed -n 's/.*kPeerFailed = \([0-9]*\);.*/\1/p' "$FCS_SOURCE_DIR/common/core/include/fcs/node/node.hpp")
-[[ -n $deadline_ms && -n $lease_ms && -n $peer_failed ]] || fail "cannot read the deadline, the lease or kPeerFailed"
+# A lapsed lease is a loss once it stays lapsed this long (peer_lost is raised then).
+confirm_ms=$(sed -n 's/^silence_confirm_ms: *\([0-9.]*\).*/\1/p' "$FCS_SOURCE_DIR/config/services.yaml")
+[[ -n $deadline_ms && -n $lease_ms && -n $peer_failed && -n $confirm_ms ]] ||
+  fail "cannot read the deadline, the lease, kPeerFailed or silence_confirm_ms"
 # Liveliness: lost after the lease; a loaded machine adds scheduling delay on top.
 readonly lease_margin_ms=1000
 
@@ -76,15 +82,30 @@ sleep_until() {
 }
 alive() { kill -0 "${pid_of[$1]}" 2>/dev/null; }
 
+watch=$work/watch.out
+"$FCS_BIN_DIR/fcs-test-bus-probe" watch --domain "$domain" --scenario "$scenario" --duration-s 90 >"$watch" 2>&1 &
+watch_pid=$!
+background_pids+=("$watch_pid")
 for s in actuator_bank allocator controller guidance plant; do start "$s" "$out/$s.log"; done
 for _ in $(seq 1 600); do  # 30 s
-  grep -q "all five services READY" "$out/plant.log" 2>/dev/null && break
+  grep -q "^service_status plant RUNNING" "$watch" 2>/dev/null && break
   for s in "${services[@]}"; do alive "$s" || fail "$s exited at startup: $(tail -n 1 "$out/$s.log")"; done
   sleep 0.05
 done
-grep -q "all five services READY" "$out/plant.log" || fail "the run did not start"
-# The run's clock: the plant's own stamp of step 0 (this script may be scheduled late on a loaded machine).
-run_start=$(date -d "$(grep -m 1 "all five services READY" "$out/plant.log" | cut -c 1-23)" +%s.%N)
+grep -q "^service_status plant RUNNING" "$watch" || fail "the run did not start (no RUNNING plant on fcs/service_status)"
+# The run's clock: when the plant's RUNNING status came in (this script may be scheduled late on a
+# loaded machine).
+run_start=$(sed -n 's/^service_status plant RUNNING .* recv_wall_ns=\([0-9]*\) .*/\1/p' "$watch" | head -n 1 |
+  awk '{ printf "%.6f", $1 / 1e9 }')
+# The watch's lines from wall time T (s since the epoch) on.
+watch_after() {
+  awk -v t="$1" 'match($0, / recv_wall_ns=[0-9]+/) { if (substr($0, RSTART + 14, RLENGTH - 14) / 1e9 >= t - 0.001) print }' "$watch"
+}
+stop_watch() {
+  sleep 0.3  # the last statuses and events on their way
+  kill -INT "$watch_pid" 2>/dev/null
+  wait "$watch_pid"
+}
 others=()
 for s in "${services[@]}"; do [[ $s == "$victim" ]] || others+=("$s"); done
 
@@ -98,8 +119,11 @@ if [[ $victim == plant ]]; then
     wait "${pid_of[$s]}"
     rc=$?
     [[ $rc -eq $peer_failed ]] || fail "$s exited $rc after the plant was killed, expected $peer_failed (kPeerFailed)"
-    grep -q "error: $s: the plant went silent before finishing the run" "$out/$s.log" ||
-      fail "$s did not name the plant as the cause"
+  done
+  stop_watch
+  for s in "${others[@]}"; do
+    grep -q "^service_status $s FAILED .*detail=the plant went silent before finishing the run" "$watch" ||
+      fail "$s did not name the plant as the cause in its final status"
   done
   exit_s=$(awk -v k="$kill_time" -v n="$(now_s)" 'BEGIN { print n - k }')
   note "all four exited $peer_failed naming the plant, ${exit_s} s after the kill"
@@ -115,7 +139,8 @@ else
   start "$victim" "$out/$victim.2.log"
   # ---- 2. SIGSTOP, then SIGCONT ----
   sleep_until "$stop_at_s"
-  grep -q "joining the loop" "$out/$victim.2.log" || fail "the restarted $victim did not join the loop (see $out/$victim.2.log)"
+  watch_after "$restart_time" | grep "^service_status $victim RUNNING" >/dev/null ||
+    fail "the restarted $victim did not join the loop (no RUNNING status; see $out/$victim.2.log)"
   stop_time=$EPOCHREALTIME
   kill -STOP "${pid_of[$victim]}"
   sleep_until "$cont_at_s"
@@ -127,6 +152,7 @@ else
     rc=$?
     [[ $rc -eq 0 ]] || { tail -n 5 "$out/$s.log" "$out/$victim.2.log" >&2; fail "$s exited $rc, expected 0"; }
   done
+  stop_watch
   [[ -s $out/metrics.json ]] || fail "no metrics.json: the loop did not complete"
   [[ $(json_number "$out/metrics.json" bounded) == True ]] || fail "the state left the finite range"
   # A loop that was already failing before the first signal (a machine so loaded that the realtime
@@ -144,7 +170,7 @@ print("%.2f" % math.degrees(worst))
 EOF
 )
   if awk -v w="$pre" -v m="$max_pre_error_deg" 'BEGIN { exit !(w > m) }'; then
-    note "SKIPPED: before the kill the loop already erred by ${pre} deg (> ${max_pre_error_deg}): the machine is too loaded for the realtime loop to close; $(grep -o 'loop latency.*' "$out/plant.log" | head -n 1)"
+    note "SKIPPED: before the kill the loop already erred by ${pre} deg (> ${max_pre_error_deg}): the machine is too loaded for the realtime loop to close"
     keep_work=1
     exit 77
   fi
@@ -161,80 +187,89 @@ EOF
   fi
 fi
 
-# ---- detection times, from the logs ----
+# ---- detection times, from fcs/event ----
 dead_s=$(awk -v k="$kill_at_s" -v r="$restart_at_s" 'BEGIN { print r - k }')
 dead_past_lease=$(awk -v d="$dead_s" -v l="$lease_ms" 'BEGIN { print (d * 1e3 > l + 300) ? 1 : 0 }')
 [[ $victim == plant ]] && dead_past_lease=1
-/usr/bin/python3 - "$out" "$victim" "$deadline_ms" "$lease_ms" "$lease_margin_ms" "$kill_time" "${stop_time:-}" \
-  "$dead_past_lease" >"$work/analysis.out" 2>&1 <<'EOF'
-import datetime, os, re, sys
-out, victim = sys.argv[1], sys.argv[2]
+/usr/bin/python3 - "$watch" "$victim" "$deadline_ms" "$lease_ms" "$lease_margin_ms" "$kill_time" "${stop_time:-}" \
+  "$dead_past_lease" "$confirm_ms" >"$work/analysis.out" 2>&1 <<'EOF'
+import re, sys
+watch, victim = sys.argv[1], sys.argv[2]
 deadline_ms, lease_ms, margin_ms = map(float, sys.argv[3:6])
-events = [("SIGKILL", float(sys.argv[6]))]
+confirm_ms = float(sys.argv[9])
+signals = [("SIGKILL", float(sys.argv[6]))]
 if sys.argv[7]:
-    events.append(("SIGSTOP", float(sys.argv[7])))
+    signals.append(("SIGSTOP", float(sys.argv[7])))
 services = ["plant", "guidance", "controller", "allocator", "actuator_bank"]
-# Who reads the victim's topics in realtime (services/skeleton/src/topics.cpp).
+# Who reads the victim's topics in realtime (the bus table, fcs/node/bus_table.hpp).
 # The plant reads surface_state only (r, v, u come with it as lineage): it learns of a lost guidance,
 # controller or allocator from the service_status lease, like every non-reader.
 readers = {"plant": ["guidance", "controller", "actuator_bank"], "guidance": ["controller"],
            "controller": ["allocator"], "allocator": ["actuator_bank"],
            "actuator_bank": ["plant", "allocator"]}[victim]
-stamp = re.compile(r"^(\d{4}-\d\d-\d\d \d\d:\d\d:\d\d\.\d{3}) ")
-def lines(name):
-    for l in open(os.path.join(out, name + ".log"), errors="replace"):
-        m = stamp.match(l)
-        if m:
-            yield datetime.datetime.strptime(m.group(1), "%Y-%m-%d %H:%M:%S.%f").timestamp(), l.rstrip()
+line = re.compile(r"^event (\w+) source=(\w+) step=-?\d+ condition=(\S*) recv_ns=\d+ recv_wall_ns=(\d+) text=(.*)$")
+events = []  # (wall s, id, source, condition, text), in reception order
+for l in open(watch, errors="replace"):
+    m = line.match(l.rstrip("\n"))
+    if m:
+        events.append((int(m.group(4)) / 1e9, m.group(1), m.group(2), m.group(3), m.group(5)))
+events.sort()
 failures = []
 # The loop (its first reader) names the victim within three deadline periods; every reader within
 # that plus the scheduling delay of a loaded 2-core machine (up to 142 ms seen at a load of 9).
+# A non-reader names it once the lease lapsed and stayed lapsed for silence_confirm_ms.
 bound_gap_ms = 3 * deadline_ms
 scheduling_margin_ms = 200
-for event, t0 in events:
+for signal, t0 in signals:
     first_reader_ms = None
     for peer in services:
         if peer == victim:
             continue
-        gap = re.compile(r"fcs/\w+ from %s missing" % victim)
-        silent = re.compile(r"%s (went silent|service_status liveliness lapsed)" % victim)
+        def lost(e):
+            return e[1] == "input_lost" and e[2] == peer and (" from %s missing" % victim) in e[4]
+        def back(e):
+            return e[1] == "input_returned" and e[2] == peer and (" from %s back" % victim) in e[4]
+        def silent(e):
+            return e[1] == "peer_lost" and e[2] == peer and e[3] == victim
         first = None
-        back = re.compile(r"fcs/\w+ from %s back after" % victim)
         missing_before = None  # a gap that began before the signal and had not ended: already noticed
-        for t, l in lines(peer):
-            # Log stamps are truncated to the ms: a line of the same ms as t0 counts.
-            if t < t0 - 0.001:
-                if gap.search(l):
-                    missing_before = (t0, l)
-                elif back.search(l):
+        for e in events:
+            if e[0] < t0 - 0.001:
+                if lost(e):
+                    missing_before = (t0,) + e[1:]
+                elif back(e):
                     missing_before = None
                 continue
             if missing_before is not None:
                 first = missing_before
                 break
-            if gap.search(l) or silent.search(l):
-                first = (t, l)
+            if lost(e) or silent(e):
+                first = e
                 break
+        if first is None and missing_before is not None:
+            first = missing_before
         if first is None:
             # A 1 s hang is shorter than the lease: only the readers of the victim's topics see it.
-            if peer in readers or (event == "SIGKILL" and sys.argv[8] == "1"):
-                failures.append("%s: %s never named %s" % (event, peer, victim))
+            if peer in readers or (signal == "SIGKILL" and sys.argv[8] == "1"):
+                failures.append("%s: %s never named %s on fcs/event" % (signal, peer, victim))
             continue
         ms = max(0.0, (first[0] - t0) * 1e3)
-        how = "gap" if gap.search(first[1]) else "liveliness"
-        print("%s %s: %s detected by %s after %.0f ms (%s)" % (event, victim, victim, peer, ms, how))
+        how = "gap" if first[1] == "input_lost" else "liveliness"
+        print("%s %s: %s detected by %s after %.0f ms (%s)" % (signal, victim, victim, peer, ms, how))
         if peer in readers:
             first_reader_ms = ms if first_reader_ms is None else min(first_reader_ms, ms)
-        bound = bound_gap_ms + scheduling_margin_ms if peer in readers else lease_ms + margin_ms
+        bound = bound_gap_ms + scheduling_margin_ms if peer in readers else lease_ms + confirm_ms + margin_ms
         if ms > bound:
             failures.append("%s: %s named %s after %.0f ms, expected <= %.0f ms (%s)" %
-                            (event, peer, victim, ms, bound,
-                             "3 deadline periods + scheduling margin" if peer in readers else "lease + margin"))
+                            (signal, peer, victim, ms, bound,
+                             "3 deadline periods + scheduling margin" if peer in readers
+                             else "lease + silence_confirm_ms + margin"))
     if first_reader_ms is not None:
-        print("%s %s: first detection after %.0f ms (3 deadline periods: %.0f ms)" % (event, victim, first_reader_ms, bound_gap_ms))
+        print("%s %s: first detection after %.0f ms (3 deadline periods: %.0f ms)" %
+              (signal, victim, first_reader_ms, bound_gap_ms))
         if first_reader_ms > bound_gap_ms:
             failures.append("%s: first detection of %s after %.0f ms, expected <= %.0f ms (3 deadline periods)" %
-                            (event, victim, first_reader_ms, bound_gap_ms))
+                            (signal, victim, first_reader_ms, bound_gap_ms))
 for f in failures:
     print("FAILURE " + f)
 sys.exit(1 if failures else 0)
@@ -244,44 +279,32 @@ cat "$work/analysis.out"
 [[ $analysis_rc -eq 0 ]] || fail "$(grep FAILURE "$work/analysis.out" | head -n 3 | tr '\n' ';')"
 [[ $victim == plant ]] && { note "plant loss: detected, named, every service failed cleanly"; exit 0; }
 
-plant_log=$out/plant.log
 if [[ $dead_past_lease -eq 1 ]]; then
-  grep -q "plant: $victim lost at step" "$plant_log" || fail "the plant did not report $victim lost"
-  grep -q "plant: $victim is back" "$plant_log" || fail "the plant did not report $victim back"
+  grep -q "^event peer_lost source=plant .* condition=$victim " "$watch" || fail "the plant did not report $victim lost"
+  grep -q "^event peer_returned source=plant .* condition=$victim " "$watch" ||
+    fail "the plant did not report $victim back"
 fi
-grep -qE "$victim exits 0: .* [1-9][0-9]* outputs" "$out/$victim.2.log" || fail "the restarted $victim produced no output"
-rejoin=$(/usr/bin/python3 - "$out/$victim.2.log" "$restart_time" <<'EOF'
-import datetime, re, sys
-for l in open(sys.argv[1]):
-    if "joining the loop" in l:
-        t = datetime.datetime.strptime(l[:23], "%Y-%m-%d %H:%M:%S.%f").timestamp()
-        print("%.2f" % (t - float(sys.argv[2])))
-        break
-EOF
-)
+# The restarted instance's last status: FINISHED with steps of its own.
+final=$(grep "^service_status $victim " "$watch" | tail -n 1)
+[[ $final =~ ^service_status\ $victim\ FINISHED\ .*\ steps=([0-9]+)\  && ${BASH_REMATCH[1]} -gt 0 ]] ||
+  fail "the restarted $victim did not finish with outputs of its own: $final"
+rejoin=$(watch_after "$restart_time" | sed -n "s/^service_status $victim RUNNING .* recv_wall_ns=\([0-9]*\) .*/\1/p" |
+  head -n 1 | awk -v r="$restart_time" '{ printf "%.2f", $1 / 1e9 - r }')
 note "restarted $victim joined the loop ${rejoin} s after its start"
 
-bank=$out/actuator_bank.log
-# Log lines of the bank after wall time T (epoch s).
-bank_after() {
-  /usr/bin/python3 - "$bank" "$1" <<'EOF'
-import datetime, sys
-for l in open(sys.argv[1], errors="replace"):
-    try:
-        t = datetime.datetime.strptime(l[:23], "%Y-%m-%d %H:%M:%S.%f").timestamp()
-    except ValueError:
-        continue
-    if t >= float(sys.argv[2]) - 0.001:
-        print(l.rstrip())
-EOF
+# The fail-safe as fcs/event and fcs/surface_health report it, from wall time T on.
+failsafe_sequence_after() {
+  watch_after "$1" | awk '
+    /^event failsafe_entered source=actuator_bank/ { h = 1 }
+    h && /^surface_health .* failsafe=1 .*detail=fail-safe: slewing/ { s = 1 }
+    s && /^surface_health .* failsafe=1 .*detail=fail-safe: at the fail-safe position/ { r = 1 }
+    r && /^event failsafe_exited source=actuator_bank/ { e = 1 } END { exit !e }'
 }
 case $victim in
   allocator | controller)
     # Commands stop: hold, slew, fail-safe reached; commands back: followed again (SPEC §9).
     for window in "$kill_time" "$stop_time"; do
-      bank_after "$window" | awk '
-        /fail-safe holding/ { h = 1 } h && /fail-safe slewing/ { s = 1 } s && /fail-safe reached/ { r = 1 }
-        r && /fail-safe ended: surface commands returned/ { e = 1 } END { exit !e }' ||
+      failsafe_sequence_after "$window" ||
         fail "actuator_bank did not hold, slew, reach fail-safe and resume after $victim stopped at $window"
     done
     note "actuator_bank failed safe and resumed, after the kill and after the freeze"
@@ -289,36 +312,39 @@ case $victim in
   guidance)
     # The controller flies on with the last reference: its commands never stop, so no fail-safe
     # episode reaches the fail-safe positions.
-    grep -q "controller: fcs/reference from guidance missing" "$out/controller.log" || fail "controller did not notice"
-    ! bank_after "$kill_time" | grep -q "fail-safe reached" || fail "the bank failed safe although the controller flew on"
+    grep -q "^event input_lost source=controller .* condition=fcs/reference .*from guidance missing" "$watch" ||
+      fail "controller did not notice"
+    ! watch_after "$kill_time" | grep "^surface_health .*detail=fail-safe: at the fail-safe position" >/dev/null ||
+      fail "the bank failed safe although the controller flew on"
     ;;
   actuator_bank)
-    grep -qE "allocator: fcs/surface_state missing for [0-9.]+ ms: holding the command that keeps the surfaces" "$out/allocator.log" || fail "the allocator did not hold its command"
-    grep -q "actuator_bank: joined the running loop at step" "$out/actuator_bank.2.log" ||
-      fail "the restarted actuator_bank did not start from the surfaces"
+    # The allocator holds its command without surface_state (a node test times it): it saw the gap.
+    grep -q "^event input_lost source=allocator .* condition=fcs/surface_state " "$watch" ||
+      fail "the allocator did not notice fcs/surface_state missing"
     # No jump: the restarted bank's chains start where the surfaces were frozen (the plant integrates
-    # with the latest surface state while there is none): its first output (logged when it joins)
+    # with the latest surface state while there is none): in the plant's trace, its first output is
     # within 10 rate-limit steps of the frozen state. From there on its own rate limits hold.
     /usr/bin/python3 - "$out/trace.csv" "$restart_time" "$run_start" "$FCS_SOURCE_DIR/config/aircraft/ice101.yaml" \
-      "$out/actuator_bank.2.log" >"$work/jump.out" 2>&1 <<'EOF'
+      >"$work/jump.out" 2>&1 <<'EOF'
 import csv, math, re, sys
 trace, t_restart, t_run = sys.argv[1], float(sys.argv[2]), float(sys.argv[3])
 rates = [float(x) for x in re.findall(r"rate_limit_deg_s:\s*([0-9.]+)", open(sys.argv[4]).read())]
-m = re.search(r"joined the running loop at step (\d+): .*\(gamma ([-0-9. ]+) rad\)", open(sys.argv[5]).read())
-if not m:
-    print("FAILURE the restarted bank did not report where it joined"); sys.exit(1)
-joined = [float(x) for x in m.group(2).split()]
 rows = list(csv.DictReader(open(trace)))
 g = [k for k in rows[0] if k.startswith("gamma_")]
-steps_allowed = 10  # rate-limit steps of 1 ms: the allocator's hold starts within surface_state_hold_after_ms
+steps_allowed = 10
 dt = float(rows[1]["t_s"]) - float(rows[0]["t_s"])
 bound = [math.radians(r) * dt * steps_allowed for r in rates]
-# The surfaces as frozen: the row at the restart's sim time (no surface state since the kill).
-frozen = [float(rows[int((t_restart - t_run) / dt)][c]) for c in g]
+restart_row = min(len(rows) - 1, int((t_restart - t_run) / dt))
+frozen = [float(rows[restart_row][c]) for c in g]
 if not any(abs(b) > x for b, x in zip(frozen, bound)):
     print("FAILURE surfaces near their initial state at the kill: a jump would not show"); sys.exit(1)
-print("frozen at %s deg; restarted bank joined at step %s at %s deg; bound %s deg" % (
-    [round(math.degrees(x), 3) for x in frozen], m.group(1), [round(math.degrees(x), 3) for x in joined],
+# The restarted bank's first output: the first row after the restart whose surfaces moved.
+first = next((i for i in range(restart_row, len(rows)) if [float(rows[i][c]) for c in g] != frozen), None)
+if first is None:
+    print("FAILURE the surfaces never moved after the restart"); sys.exit(1)
+joined = [float(rows[first][c]) for c in g]
+print("frozen at %s deg; the restarted bank's first output (t %s s) at %s deg; bound %s deg" % (
+    [round(math.degrees(x), 3) for x in frozen], rows[first]["t_s"], [round(math.degrees(x), 3) for x in joined],
     [round(math.degrees(x), 2) for x in bound]))
 sys.exit(0 if all(abs(a - b) <= x + 1e-4 for a, b, x in zip(joined, frozen, bound)) else 1)
 EOF

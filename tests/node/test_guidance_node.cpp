@@ -83,6 +83,32 @@ TEST_F(RealtimeGuidanceNodeTest, SkippedStepsAreFineAndAGapIsReportedOnceWithThe
   EXPECT_FALSE(node_.input_lost(node::topic::kAircraftState));
   EXPECT_EQ(io_.logged("fcs/aircraft_state from plant back after 20.0 ms"), 1) << io_.all_logs();
   EXPECT_EQ(node_.input_gap_summary(), "fcs/aircraft_state 1 (longest 20.0 ms)");
+  // And on fcs/event: lost at the last step taken, back at the step that returned; the topic as condition.
+  ASSERT_EQ(io_.events.size(), 2u);
+  EXPECT_EQ(io_.events[0].id, node::EventId::kInputLost);
+  EXPECT_EQ(io_.events[0].severity, node::Severity::kWarning);
+  EXPECT_EQ(io_.events[0].step, 4);
+  EXPECT_EQ(io_.events[0].condition, node::topic::kAircraftState);
+  EXPECT_EQ(io_.events[0].text, "fcs/aircraft_state from plant missing: 14.0 ms without a sample (deadline 5.0 ms)");
+  EXPECT_EQ(io_.events[1].id, node::EventId::kInputReturned);
+  EXPECT_EQ(io_.events[1].step, 25);
+  EXPECT_EQ(io_.events[1].condition, node::topic::kAircraftState);
+}
+
+TEST_F(RealtimeGuidanceNodeTest, OnlyTheFirstGapsOfAnInputBecomeEvents) {
+  node_.set_input_deadline_ms(node::topic::kAircraftState, 5.0);
+  const int gaps = node::NodeSettings{}.input_gap_event_limit + 3;
+  std::int64_t k = 0;
+  for (int g = 0; g < gaps; ++g) {
+    node_.on_state(state_sample(scenario_, k++), io_.now());
+    io_.advance_ms(10.0);
+    node_.input_deadline_missed(node::topic::kAircraftState);
+  }
+  node_.on_state(state_sample(scenario_, k), io_.now());
+  // Each gap logged (within input_gap_log_limit); events for the first input_gap_event_limit only.
+  EXPECT_EQ(io_.logged("fcs/aircraft_state from plant missing"), gaps) << io_.all_logs();
+  EXPECT_EQ(io_.events.size(), 2u * static_cast<std::size_t>(node::NodeSettings{}.input_gap_event_limit));
+  EXPECT_EQ(node_.input_gap_summary(), "fcs/aircraft_state " + std::to_string(gaps) + " (longest 10.0 ms)");
 }
 
 }  // namespace

@@ -136,6 +136,9 @@ std::vector<Key> services_top_keys() {
       whole("input_gap_log_limit", 0)
           .means("realtime, per input topic: gaps (a deadline missed, then the return) "
                  "are logged one by one up to this many, then only counted"),
+      whole("input_gap_event_limit", 0)
+          .means("realtime, per input topic: the first this many of the logged gaps also go out "
+                 "on fcs/event (input_lost, input_returned)"),
       number("silence_confirm_ms", "ms")
           .at_least(0)
           .means("a peer's service_status lease lapsed: it is declared "

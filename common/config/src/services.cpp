@@ -63,6 +63,7 @@ ServicesConfig load_services_config(const std::string& path) {
   c.fault_delivery_timeout_ms = v.number("fault_delivery_timeout_ms");
   c.rejection_log_limit = v.integer("rejection_log_limit");
   c.input_gap_log_limit = v.integer("input_gap_log_limit");
+  c.input_gap_event_limit = v.integer("input_gap_event_limit");
   c.silence_confirm_ms = v.number("silence_confirm_ms");
   c.surface_state_hold_after_ms = v.number("surface_state_hold_after_ms");
   c.realtime_fifo_priority = v.integer("realtime_fifo_priority");

@@ -34,6 +34,7 @@ node::NodeSettings node_settings(const RunContext& ctx) {
   s.failsafe_hold_ms = c.failsafe_hold_ms;
   s.surface_state_hold_after_ms = c.surface_state_hold_after_ms;
   s.input_gap_log_limit = c.input_gap_log_limit;
+  s.input_gap_event_limit = c.input_gap_event_limit;
   s.weight_log_period_steps = c.controller.weight_log_period_steps;
   s.standby_controller = ctx.options.standby_controller;
   return s;
@@ -327,12 +328,23 @@ void Service::on_status_sample(const msg::ServiceStatus& s, const SampleMeta& me
 }
 
 void Service::handle_peer_status(const msg::ServiceStatus& s) {
-  if (!done_) on_peer_status(s);
+  if (done_) return;
+  const std::string who = s.service().to_string();
+  if (silent_peers_.erase(who) > 0) {
+    event(node::EventRecord{node::EventId::kPeerReturned, node::Severity::kInfo, name_, last_step_, last_sim_time_s_,
+                            -1, who, who + " publishes its status again (" + state_name(s.state()) + ")"});
+  }
+  on_peer_status(s);
 }
 
 void Service::confirm_silences(Clock::time_point now) {
   for (const std::string& who : peer_watch_.confirm_silences(now)) {
     if (done_) return;
+    silent_peers_.insert(who);
+    event(node::EventRecord{node::EventId::kPeerLost, node::Severity::kWarning, name_, last_step_, last_sim_time_s_, -1,
+                            who,
+                            who + " went silent: its service_status liveliness lapsed and stayed lapsed for " +
+                                fmt::format("{:g}", ctx_.config.silence_confirm_ms) + " ms"});
     on_peer_silent(who);
   }
 }

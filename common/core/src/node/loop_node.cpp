@@ -48,8 +48,11 @@ bool LoopNode::admit(Input& input, std::int64_t step, double t_s, TimePoint rece
   input.gate.accept(step);
   if (auto gap_ms = input.watch.accepted(received)) {
     if (input.watch.gaps() <= static_cast<std::uint64_t>(settings_.input_gap_log_limit)) {
-      io_.log(LogLevel::kInfo,
-              fmt::format("{}: {} from {} back after {:.1f} ms", name_, input.topic, input.watch.producer(), *gap_ms));
+      const std::string text =
+          fmt::format("{} from {} back after {:.1f} ms", input.topic, input.watch.producer(), *gap_ms);
+      io_.log(LogLevel::kInfo, name_ + ": " + text);
+      if (input.watch.gaps() <= static_cast<std::uint64_t>(settings_.input_gap_event_limit))
+        raise(EventId::kInputReturned, Severity::kInfo, step, -1, text, input.topic);
     }
     on_input_back(input.topic, *gap_ms);
   }
@@ -63,9 +66,12 @@ void LoopNode::input_deadline_missed(const char* topic_name) {
   if (!i->watch.deadline_missed(now)) return;
   const auto limit = static_cast<std::uint64_t>(settings_.input_gap_log_limit);
   if (i->watch.gaps() <= limit) {
-    io_.log(LogLevel::kWarn,
-            fmt::format("{}: {} from {} missing: {:.1f} ms without a sample (deadline {:.1f} ms)", name_, i->topic,
-                        i->watch.producer(), milliseconds_between(i->watch.last(), now), i->watch.deadline_ms()));
+    const std::string text =
+        fmt::format("{} from {} missing: {:.1f} ms without a sample (deadline {:.1f} ms)", i->topic,
+                    i->watch.producer(), milliseconds_between(i->watch.last(), now), i->watch.deadline_ms());
+    io_.log(LogLevel::kWarn, name_ + ": " + text);
+    if (i->watch.gaps() <= static_cast<std::uint64_t>(settings_.input_gap_event_limit))
+      raise(EventId::kInputLost, Severity::kWarning, i->gate.last(), -1, text, i->topic);
   } else if (i->watch.gaps() == limit + 1) {
     io_.log(LogLevel::kWarn, fmt::format("{}: further gaps on {} are counted, not logged", name_, i->topic));
   }

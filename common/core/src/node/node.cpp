@@ -119,10 +119,10 @@ bool InputWatch::deadline_missed(TimePoint now) {
 }
 
 const char* event_name(EventId id) {
-  static constexpr const char* kNames[kEventIds] = {"fault_detected",   "fault_reclassified", "fault_recovered",
-                                                    "failsafe_entered", "failsafe_exited",    "standby_takeover",
-                                                    "command_rejected", "allocator_switched", "watch_fired",
-                                                    "watch_cleared",    "watch_stale"};
+  static constexpr const char* kNames[kEventIds] = {
+      "fault_detected",   "fault_reclassified", "fault_recovered",    "failsafe_entered", "failsafe_exited",
+      "standby_takeover", "command_rejected",   "allocator_switched", "watch_fired",      "watch_cleared",
+      "watch_stale",      "input_lost",         "input_returned",     "peer_lost",        "peer_returned"};
   return kNames[static_cast<int>(id)];
 }
 

@@ -57,6 +57,7 @@ struct ServicesConfig {
   double surface_state_hold_after_ms = 0.0;  // allocator, realtime: surface_state missing this long -> hold the command
   double silence_confirm_ms = 0.0;           // a peer's status lease lapsed: declared silent if not back within this
   int input_gap_log_limit = 0;  // realtime, per input topic: gaps (deadline missed) logged one by one, the rest counted
+  int input_gap_event_limit = 0;  // realtime, per input topic: the first gaps raised as events too
   int realtime_fifo_priority =
       0;  // realtime mode: every thread of a service runs SCHED_FIFO at this priority (0: normal)
   SampleLimits limits;

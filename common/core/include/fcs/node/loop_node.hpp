@@ -20,6 +20,7 @@ struct NodeSettings {
   double failsafe_hold_ms = 50.0;             // actuator_bank: hold the last command this long, then slew
   double surface_state_hold_after_ms = 20.0;  // allocator, realtime: surface_state missing this long -> hold
   int input_gap_log_limit = 10;               // per input: gaps logged one by one, the rest counted
+  int input_gap_event_limit = 5;              // per input: the first gaps raised as events (input_lost/returned)
   int weight_log_period_steps = 1000;         // controller: log ||W_hat|| and v every this many steps
   bool standby_controller = false;            // the run has a hot-standby controller
 };

@@ -103,8 +103,12 @@ enum class EventId {
   kWatchFired,         // fdir: a watch of the table failed for its persistence; its action ran
   kWatchCleared,       // fdir: a watch that fired passes again
   kWatchStale,         // fdir: a watch's topic has no sample within its stale age
+  kInputLost,          // any loop service (realtime): an input topic missed its deadline (condition: the topic)
+  kInputReturned,      // any loop service (realtime): samples of that input came back
+  kPeerLost,           // any service: a peer's service_status liveliness lapsed for good (condition: the peer)
+  kPeerReturned,       // any service: a peer that went silent publishes its status again
 };
-inline constexpr int kEventIds = 11;
+inline constexpr int kEventIds = 15;
 const char* event_name(EventId id);  // "fault_detected", ...
 enum class Severity { kInfo, kWarning, kError, kCritical };
 const char* severity_name(Severity s);  // "info", "warning", "error", "critical"
@@ -116,7 +120,8 @@ struct EventRecord {
   std::int64_t step = -1;
   double t_s = 0.0;
   int surface = -1;       // -1: not about one surface
-  std::string condition;  // fdir events: the surface condition (condition_name), else ""
+  std::string condition;  // fdir events: the surface condition (condition_name); input and peer events: the
+                          // topic or the peer; else ""
   std::string text;
 };
 

@@ -24,6 +24,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <string>
 #include <string_view>
 
@@ -154,6 +155,7 @@ class Service : public node::NodeIo {
   Writer<msg::ServiceStatus>* status_writer_ = nullptr;
   Writer<msg::Event>* event_writer_ = nullptr;
   std::uint64_t events_sent_ = 0;
+  std::set<std::string> silent_peers_;  // confirmed silent (peer_lost raised), until their status returns
   node::ServiceState state_ = node::ServiceState::kStarting;
   std::string detail_;
   bool ready_ = false;
