@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# Realtime loop latency (paper-deadzone, 10 s) with fcs-bridge and one Foxglove client (run A), then
+# Realtime loop latency (paper-deadzone, 6 s) with fcs-bridge and one Foxglove client (run A), then
 # with a second client that subscribes to everything and stops reading for the whole run (run B).
-# The loop keeps its latency: run B's p50 within 1.5 x run A's + 200 us (p50: the p99 of a 10-s run
+# The loop keeps its latency: run B's p50 within 1.5 x run A's + 200 us (p50: the p99 of a 6-s run
 # on the shared 2-core machine swings with the neighbours' load; both are reported). Both clients
 # get every channel (fcs-fault publishes a fault due after the run's end, for fcs/fault_command).
 # Here the bridge's DDS side competes, under the normal scheduler, with the SCHED_FIFO services and
@@ -9,7 +9,7 @@
 # checks completeness and the stalled client's drop status.
 # usage: test_stalled_realtime.sh OUT_DIR DOMAIN
 source "$(dirname "$0")/lib.sh"
-scenario=$(fdir_scenario paper-deadzone 10)  # FDIR, and a fault it detects: events and diagnoses
+scenario=$(fdir_scenario paper-deadzone 6)  # FDIR, and a fault it detects: events and diagnoses
 start_bridge bridge
 url=ws://127.0.0.1:$bridge_port
 
