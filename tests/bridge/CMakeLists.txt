@@ -11,6 +11,7 @@
 #                            every plot gets data, pause holds the plots, a fault button works, a
 #                            screenshot kept in the test's directory
 #   bridge.replay            fcs-replay of a recording through the bridge
+#   bridge.line_path         the dashboard's plot line: breaks where samples are missing, nowhere else
 #   bridge.cli               bad arguments and files (exit 2, named), a port in use (exit 1), the
 #                            page over plain HTTP, 404s, a handshake without our subprotocols (400)
 # The node project (tests/bridge/js, pinned by its package-lock.json) is copied into the build tree
@@ -31,6 +32,10 @@ if(NOT FCS_NODE_EXECUTABLE OR NOT FCS_NPM_EXECUTABLE OR NOT TARGET fcs-bridge)
   message(WARNING "node/npm or fcs-bridge missing: the bridge's end-to-end tests are not registered")
   return()
 endif()
+
+# The dashboard's plot line decimation, in node without a browser or packages.
+add_test(NAME bridge.line_path COMMAND ${FCS_NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/js/line-path-test.mjs)
+set_tests_properties(bridge.line_path PROPERTIES LABELS bridge ENVIRONMENT "FCS_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 
 set(FCS_BRIDGE_JS_DIR ${CMAKE_CURRENT_BINARY_DIR}/js)
 foreach(f package.json package-lock.json lib.js check-live.js stall-client.js fault-client.js browser.js)

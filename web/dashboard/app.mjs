@@ -3,6 +3,7 @@
 // and tables are redrawn from those buffers at dashboard.redraw_rate_hz (config/bridge.yaml, sent
 // in serverInfo's metadata), never per message.
 import { enumNames, makeReader, parseIdl } from "./idl-cdr.mjs";
+import { linePath } from "./line-path.mjs";
 
 const SURFACES = ["left_elevon", "right_elevon", "pitch_flap", "left_amt", "right_amt"];
 const DEG = 180 / Math.PI;
@@ -131,32 +132,15 @@ class Plot {
     }
     for (const l of this.lines) {
       const { t, y } = l.series;
-      // Each block of samples one pixel wide is drawn as its minimum and maximum, in time order: the
-      // line costs two points per pixel whatever the rate, and keeps every spike.
-      const stride = Math.max(1, Math.floor(t.length / W));
       g.strokeStyle = l.color;
       g.lineWidth = l.width ?? 1.4;
       g.setLineDash(l.dash ?? []);
       g.beginPath();
-      // Samples further apart than line_gap_s are not joined: a gap shows messages that never came.
-      let last = -Infinity;
-      const to = (k) => {
-        if (t[k] - last > settings.line_gap_s) g.moveTo(X(t[k]), Y(y[k]));
-        else g.lineTo(X(t[k]), Y(y[k]));
-        last = t[k];
-      };
-      let k0 = 0;
-      while (k0 < t.length && t[k0] < tMin) k0++;
-      for (; k0 < t.length; k0 += stride) {
-        const k1 = Math.min(t.length, k0 + stride);
-        let lo = k0;
-        let hi = k0;
-        for (let k = k0 + 1; k < k1; k++) {
-          if (y[k] < y[lo]) lo = k;
-          if (y[k] > y[hi]) hi = k;
-        }
-        to(Math.min(lo, hi));
-        if (lo !== hi) to(Math.max(lo, hi));
+      let first = 0;
+      while (first < t.length && t[first] < tMin) first++;
+      for (const { k, join } of linePath(t, y, first, Math.max(1, Math.floor(t.length / W)), settings.line_gap_s)) {
+        if (join) g.lineTo(X(t[k]), Y(y[k]));
+        else g.moveTo(X(t[k]), Y(y[k]));
       }
       g.stroke();
       g.setLineDash([]);
