@@ -56,24 +56,26 @@ set(FCS_BRIDGE_ENV
   "FCS_NODE=${FCS_NODE_EXECUTABLE}"
   "FCS_CHROMIUM=${FCS_CHROMIUM_EXECUTABLE}")
 
-# fcs_bridge_test(NAME TIMEOUT_S script args...): output kept in the build tree (tests/bridge/NAME).
-function(fcs_bridge_test name timeout_s script)
+# fcs_bridge_test(NAME TIMEOUT_S SERIAL script args...): output kept in the build tree
+# (tests/bridge/NAME). SERIAL TRUE: the test runs alone, as it times the loop with and without
+# clients (realtime latency) or needs the machine's every cycle for a client that must keep up
+# (the lockstep client's completeness, the browser); FALSE: it may share the machine.
+function(fcs_bridge_test name timeout_s serial script)
   add_test(NAME bridge.${name}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${script} ${CMAKE_CURRENT_BINARY_DIR}/${name} ${ARGN})
-  # RUN_SERIAL: these time the loop (lockstep wall time, realtime latency) with and without clients.
   set_tests_properties(bridge.${name} PROPERTIES
-    FIXTURES_REQUIRED fcs_bridge_js RUN_SERIAL TRUE LABELS bridge TIMEOUT ${timeout_s}
+    FIXTURES_REQUIRED fcs_bridge_js RUN_SERIAL ${serial} LABELS bridge TIMEOUT ${timeout_s}
     ENVIRONMENT "${FCS_BRIDGE_ENV}")
 endfunction()
 
-#               name               timeout  script                       args (domain ids 160-169)
-fcs_bridge_test(foxglove_lockstep  150      test_foxglove_lockstep.sh    160)
-fcs_bridge_test(stalled_realtime   150      test_stalled_realtime.sh     161)
-fcs_bridge_test(fault_commands     150      test_fault_commands.sh       162)
-fcs_bridge_test(replay             150      test_replay.sh               163)
-fcs_bridge_test(cli                60       test_cli.sh                  166)
+#               name               timeout  serial  script                       args (domain ids 160-169)
+fcs_bridge_test(foxglove_lockstep  150      TRUE    test_foxglove_lockstep.sh    160)
+fcs_bridge_test(stalled_realtime   150      TRUE    test_stalled_realtime.sh     161)
+fcs_bridge_test(fault_commands     150      FALSE   test_fault_commands.sh       162)
+fcs_bridge_test(replay             150      FALSE   test_replay.sh               163)
+fcs_bridge_test(cli                60       FALSE   test_cli.sh                  166)
 if(FCS_CHROMIUM_EXECUTABLE)
-  fcs_bridge_test(dashboard_browser 150     test_dashboard_browser.sh    165)
+  fcs_bridge_test(dashboard_browser 150     TRUE    test_dashboard_browser.sh    165)
 else()
   message(WARNING "/usr/bin/chromium not found (Debian package chromium): bridge.dashboard_browser is not registered")
 endif()
