@@ -30,7 +30,12 @@ check(fields["sim_time_s"]["unit"] == "s", "aircraft_state sim_time_s unit")
 state = {f["path"]: f for f in by_name["fcs/surface_state"]["fields"]}
 check(state["gamma[4]"]["unit"] == "rad" and state["fixed_position_rad[0]"]["unit"] == "rad", "surface_state units")
 event = {f["path"]: f for f in by_name["fcs/event"]["fields"]}
-check(event["id"]["type"] == "enum" and len(event["id"]["values"]) == len(d["event_ids"]), "event id enum")
+# The IDL's EventId is the node's EventId, name for name and in order: services cast one to the other.
+check(event["id"]["type"] == "enum" and
+      [v.lower().removeprefix("event_") for v in event["id"]["values"]] == d["event_ids"],
+      f"IDL EventId {event['id']['values']} != the node's {d['event_ids']}")
+check([v.lower().removeprefix("severity_") for v in event["severity"]["values"]] ==
+      ["info", "warning", "error", "critical"], f"IDL EventSeverity {event['severity']['values']}")
 check("fault_detected" in d["event_ids"] and "failsafe_entered" in d["event_ids"], "event ids")
 check(d["surface_conditions"][0] == "healthy" and "stuck" in d["surface_conditions"], "surface conditions")
 check(len(by_name["fcs/surface_diagnosis"]["fields"]) == 2 + 9 * 5 + 1, "surface_diagnosis fields")

@@ -280,9 +280,7 @@ std::vector<FdirAction> load_fdir_actions(const Values& v) {
              : type == "park"             ? FdirActionType::kPark
              : type == "switch_allocator" ? FdirActionType::kSwitchAllocator
                                           : FdirActionType::kEvent;
-    for (int s = 0; s <= static_cast<int>(node::Severity::kCritical); ++s)
-      if (v.text(pre + ".severity") == node::severity_name(static_cast<node::Severity>(s)))
-        a.severity = static_cast<node::Severity>(s);
+    a.severity = *node::severity_from_name(v.text(pre + ".severity"));  // the schema checked the name
     if (a.type == FdirActionType::kReconfigure || a.type == FdirActionType::kPark)
       a.surface = surface_index(v.text(pre + ".surface"));
     if (a.type == FdirActionType::kReconfigure) a.condition = *condition_from_name(v.text(pre + ".condition"));

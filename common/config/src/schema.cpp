@@ -75,9 +75,8 @@ std::vector<std::string> comparison_names() {
 }
 std::vector<std::string> severity_names() {
   std::vector<std::string> out;
-  out.reserve(static_cast<std::size_t>(node::Severity::kCritical) + 1);
-  for (int i = 0; i <= static_cast<int>(node::Severity::kCritical); ++i)
-    out.emplace_back(node::severity_name(static_cast<node::Severity>(i)));
+  out.reserve(node::kSeverities);
+  for (int i = 0; i < node::kSeverities; ++i) out.emplace_back(node::severity_name(static_cast<node::Severity>(i)));
   return out;
 }
 

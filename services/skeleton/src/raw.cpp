@@ -9,7 +9,6 @@
 #include <fastdds/rtps/common/SerializedPayload.h>
 
 #include <cstring>
-#include <map>
 #include <stdexcept>
 
 namespace fcs::service {
@@ -79,30 +78,26 @@ bool decode(eprosima::fastdds::dds::TopicDataType& generated, const std::uint8_t
 }
 
 namespace {
-template <class T>
-std::unique_ptr<eprosima::fastdds::dds::TopicDataType> make() {
-  return std::make_unique<T>();
+// The first of the generated types whose name (fastddsgen's, the IDL's qualified name) is `type`.
+template <class... Generated>
+std::unique_ptr<eprosima::fastdds::dds::TopicDataType> generated_named(std::string_view type) {
+  std::unique_ptr<eprosima::fastdds::dds::TopicDataType> out;
+  const auto try_one = [&](auto made) {
+    if (out == nullptr && type == made->getName()) out = std::move(made);
+  };
+  (try_one(std::make_unique<Generated>()), ...);
+  return out;
 }
 }  // namespace
 
 std::unique_ptr<eprosima::fastdds::dds::TopicDataType> generated_type(std::string_view topic_name) {
-  using Make = std::unique_ptr<eprosima::fastdds::dds::TopicDataType> (*)();
-  static const std::map<std::string_view, Make> by_type = {
-      {"fcs::msg::AircraftState", make<msg::AircraftStatePubSubType>},
-      {"fcs::msg::Reference", make<msg::ReferencePubSubType>},
-      {"fcs::msg::VirtualCommand", make<msg::VirtualCommandPubSubType>},
-      {"fcs::msg::SurfaceCommand", make<msg::SurfaceCommandPubSubType>},
-      {"fcs::msg::SurfaceState", make<msg::SurfaceStatePubSubType>},
-      {"fcs::msg::SurfaceDiagnosis", make<msg::SurfaceDiagnosisPubSubType>},
-      {"fcs::msg::SurfaceHealth", make<msg::SurfaceHealthPubSubType>},
-      {"fcs::msg::FaultCommand", make<msg::FaultCommandPubSubType>},
-      {"fcs::msg::ServiceStatus", make<msg::ServiceStatusPubSubType>},
-      {"fcs::msg::Event", make<msg::EventPubSubType>},
-  };
   const char* type = node::topic_info(topic_name).type;
-  const auto it = by_type.find(type);
-  if (it == by_type.end()) throw std::logic_error(std::string(type) + ": no generated type support");
-  return it->second();
+  auto out = generated_named<msg::AircraftStatePubSubType, msg::ReferencePubSubType, msg::VirtualCommandPubSubType,
+                             msg::SurfaceCommandPubSubType, msg::SurfaceStatePubSubType,
+                             msg::SurfaceDiagnosisPubSubType, msg::SurfaceHealthPubSubType, msg::FaultCommandPubSubType,
+                             msg::ServiceStatusPubSubType, msg::EventPubSubType>(type);
+  if (out == nullptr) throw std::logic_error(std::string(type) + ": no generated type support");
+  return out;
 }
 
 // ------------------------------------------------------------------ endpoints

@@ -126,9 +126,16 @@ const char* event_name(EventId id) {
   return kNames[static_cast<int>(id)];
 }
 
-const char* severity_name(Severity s) {
-  static constexpr const char* kNames[] = {"info", "warning", "error", "critical"};
-  return kNames[static_cast<int>(s)];
+namespace {
+constexpr const char* kSeverityNames[kSeverities] = {"info", "warning", "error", "critical"};
+}  // namespace
+
+const char* severity_name(Severity s) { return kSeverityNames[static_cast<int>(s)]; }
+
+std::optional<Severity> severity_from_name(const std::string& name) {
+  for (int i = 0; i < kSeverities; ++i)
+    if (name == kSeverityNames[i]) return static_cast<Severity>(i);
+  return std::nullopt;
 }
 
 }  // namespace fcs::node

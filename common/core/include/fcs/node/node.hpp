@@ -111,7 +111,9 @@ enum class EventId {
 inline constexpr int kEventIds = 15;
 const char* event_name(EventId id);  // "fault_detected", ...
 enum class Severity { kInfo, kWarning, kError, kCritical };
+inline constexpr int kSeverities = 4;
 const char* severity_name(Severity s);  // "info", "warning", "error", "critical"
+std::optional<Severity> severity_from_name(const std::string& name);
 
 struct EventRecord {
   EventId id = EventId::kFaultDetected;
