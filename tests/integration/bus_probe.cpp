@@ -109,11 +109,10 @@ ParticipantOptions probe_participant(const std::string& name, int domain) {
 // One participant of a given name writing raw payloads (its name decides who it passes for).
 class RawParticipant {
  public:
-  RawParticipant(int domain, const std::string& name) : name_(name), bus_(probe_participant(name, domain), events_) {}
-  ~RawParticipant() {
-    bus_.shutdown();
-    events_.close();
+  RawParticipant(int domain, const std::string& name) : name_(name), bus_(probe_participant(name, domain), events_) {
+    events_.close();  // the bus's match and discovery notices are not acted on: dropped
   }
+  ~RawParticipant() { bus_.shutdown(); }
   RawParticipant(const RawParticipant&) = delete;
   RawParticipant& operator=(const RawParticipant&) = delete;
 
@@ -160,7 +159,7 @@ class RawParticipant {
 
  private:
   std::string name_;
-  EventQueue events_;  // the bus's match notices, not acted on
+  EventQueue events_;
   Bus bus_;
   std::map<std::string, RawWriter*> writers_;
 };

@@ -29,20 +29,20 @@ const char* reader_profile(const TopicInfo& t) {
 }  // namespace
 
 struct Bus::Impl {
-  service::EventQueue events;  // match notices, not acted on
+  service::EventQueue events;  // closed: the bus's match and discovery notices are not acted on, dropped
   std::unique_ptr<service::Bus> bus;
   service::RawWriter* fault_writer = nullptr;
   service::RawSample fault_sample;
 
   ~Impl() {
     if (bus) bus->shutdown();  // no handler runs afterwards
-    events.close();
   }
 };
 
 Bus::Bus(const service::ParticipantOptions& p, SharedDropOldestQueue<BusSample>& queue, bool fault_writer)
     : impl_(std::make_unique<Impl>()) {
   Impl& d = *impl_;
+  d.events.close();
   // It takes every loop topic, as fcs-record does: the same larger receive buffers.
   d.bus = std::make_unique<service::Bus>(p, d.events, recording::enlarge_receive_buffers);
   for (const TopicInfo& t : recording::topics()) {

@@ -95,6 +95,7 @@ class Recorder {
   // The services' --await-recorder waits for this participant name (p.name).
   Recorder(const fcs::service::ParticipantOptions& p, const std::vector<const TopicInfo*>& topics)
       : bus_(p, events_, fcs::recording::enlarge_receive_buffers) {
+    events_.close();  // nothing here acts on the bus's match and discovery notices: dropped
     for (const TopicInfo* t : topics) {
       auto r = std::make_unique<Recorded>();
       r->info = t;
@@ -109,7 +110,6 @@ class Recorder {
   ~Recorder() {
     for (auto& r : recorded_) waitset_.detach_condition(r->reader->data_condition());
     bus_.shutdown();
-    events_.close();
   }
 
   std::vector<std::unique_ptr<Recorded>>& recorded() { return recorded_; }
@@ -137,9 +137,6 @@ class Recorder {
   void pump(fcs::mcap::Writer& w, std::chrono::milliseconds timeout) {
     dds::ConditionSeq active;
     waitset_.wait(active, eprosima::fastrtps::Duration_t(0, static_cast<std::uint32_t>(timeout.count() * 1000000)));
-    // The bus's match and discovery notices: nothing here acts on them, they only must not pile up.
-    fcs::service::EventQueue::Event e;
-    while (events_.pop_until(fcs::service::Clock::now(), e)) e();
     drain(w);
   }
 

@@ -91,11 +91,12 @@ class Participant {
         compare_(compare),
         compare_mutex_(compare_mutex),
         compare_changed_(compare_changed),
-        bus_(p, events_) {}
+        bus_(p, events_) {
+    events_.close();  // the bus's match and discovery notices are not acted on: dropped
+  }
 
   ~Participant() {
     bus_.shutdown();  // no reader handler runs afterwards
-    events_.close();
   }
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;
@@ -139,7 +140,7 @@ class Participant {
   fcs::recording::OutputComparison* compare_;
   std::mutex* compare_mutex_;
   std::condition_variable* compare_changed_;
-  fcs::service::EventQueue events_;  // the bus's match notices, not acted on
+  fcs::service::EventQueue events_;
   fcs::service::Bus bus_;
   std::map<std::string, fcs::service::RawWriter*> writers_;
   std::map<fcs::service::RawReader*, const TopicInfo*> readers_;
