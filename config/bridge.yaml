@@ -22,3 +22,4 @@ dashboard:                              # web/dashboard (sent as serverInfo meta
   rate_window_s: 1                      # message rates per topic: counted over this wall-clock window
   status_alive_timeout_s: 1             # a service whose last status is older than this shows as not alive
                                         # (services publish every status_period_ms = 200 ms)
+  events_shown: 100                     # the events table keeps the newest this many fcs/event samples

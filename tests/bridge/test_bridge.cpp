@@ -272,6 +272,7 @@ TEST(BridgeCore, AdvertisesEveryTopicAsTheRecordingsDo) {
   const auto shipped = load_bridge_config(FCS_SOURCE_DIR "/config/bridge.yaml").dashboard;
   EXPECT_EQ(info["metadata"]["dashboard.redraw_rate_hz"], dashboard_metadata(shipped).at("dashboard.redraw_rate_hz"));
   EXPECT_EQ(std::stod(info["metadata"]["dashboard.history_s"].get<std::string>()), shipped.history_s);
+  EXPECT_EQ(info["metadata"]["dashboard.events_shown"], std::to_string(shipped.events_shown));
   const json adv = json::parse(frames[1].data);
   EXPECT_EQ(adv["op"], "advertise");
   ASSERT_EQ(adv["channels"].size(), recording::topics().size());
@@ -696,6 +697,8 @@ TEST(BridgeConfig, ErrorsNameTheKey) {
   EXPECT_NE(refusal_of(good + "dispatch_period_ms: 3\n").find("given twice"), std::string::npos);
   EXPECT_NE(refusal_of("bus_queue_max_samples: 10\n").find("is missing"), std::string::npos);
   EXPECT_NE(refusal_of(replace("bus_queue_max_samples: 20000", "bus_queue_max_samples: 2.5")).find("whole number"),
+            std::string::npos);
+  EXPECT_NE(refusal_of(replace("  events_shown: 100", "  events_shown: 0.5")).find("key 'dashboard.events_shown'"),
             std::string::npos);
   std::filesystem::remove_all(d);
 }

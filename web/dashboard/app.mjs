@@ -12,11 +12,10 @@ const FAULT_CHANNEL = 1;  // our client channel for fcs/fault_command
 // The topics the page shows; the others' messages are counted, not decoded.
 const DECODED = new Set(["fcs/aircraft_state", "fcs/reference", "fcs/surface_command", "fcs/surface_state",
   "fcs/service_status", "fcs/surface_health", "fcs/surface_diagnosis", "fcs/event"]);
-const EVENTS_SHOWN = 100;  // the newest events in the table (fcs/event: detections, fail-safe, switches)
 
 // config/bridge.yaml's dashboard section, from serverInfo's metadata; nothing is drawn before it came.
 const SETTINGS = ["redraw_rate_hz", "table_refresh_hz", "history_s", "line_gap_s", "rate_window_s",
-  "status_alive_timeout_s"];
+  "status_alive_timeout_s", "events_shown"];
 const settings = {};
 let settingsLoaded = false;
 const $ = (id) => document.getElementById(id);
@@ -361,7 +360,7 @@ function onMessage(channelId, bytes) {
     case "fcs/event":
       eventKinds.add(`${enumText(names.event, m.id, "EVENT_")}:${m.surface || "-"}`);
       events.unshift(m);
-      if (events.length > EVENTS_SHOWN) events.length = EVENTS_SHOWN;
+      if (events.length > settings.events_shown) events.length = settings.events_shown;
       eventsChanged = true;
       break;
     default:

@@ -107,15 +107,16 @@ BridgeConfig load_bridge_config(const std::string& path) {
   c.time_period_ms = r.positive(root, "", "time_period_ms");
   c.drop_status_period_ms = r.positive(root, "", "drop_status_period_ms");
   const YAML::Node d = r.mapping(root, "", "dashboard");
-  r.exactly(
-      d, "dashboard",
-      {"redraw_rate_hz", "table_refresh_hz", "history_s", "line_gap_s", "rate_window_s", "status_alive_timeout_s"});
+  r.exactly(d, "dashboard",
+            {"redraw_rate_hz", "table_refresh_hz", "history_s", "line_gap_s", "rate_window_s", "status_alive_timeout_s",
+             "events_shown"});
   c.dashboard.redraw_rate_hz = r.positive(d, "dashboard", "redraw_rate_hz");
   c.dashboard.table_refresh_hz = r.positive(d, "dashboard", "table_refresh_hz");
   c.dashboard.history_s = r.positive(d, "dashboard", "history_s");
   c.dashboard.line_gap_s = r.positive(d, "dashboard", "line_gap_s");
   c.dashboard.rate_window_s = r.positive(d, "dashboard", "rate_window_s");
   c.dashboard.status_alive_timeout_s = r.positive(d, "dashboard", "status_alive_timeout_s");
+  c.dashboard.events_shown = r.count(d, "dashboard", "events_shown");
   return c;
 }
 
@@ -129,7 +130,8 @@ std::map<std::string, std::string> dashboard_metadata(const DashboardConfig& d) 
           {"dashboard.history_s", number_text(d.history_s)},
           {"dashboard.line_gap_s", number_text(d.line_gap_s)},
           {"dashboard.rate_window_s", number_text(d.rate_window_s)},
-          {"dashboard.status_alive_timeout_s", number_text(d.status_alive_timeout_s)}};
+          {"dashboard.status_alive_timeout_s", number_text(d.status_alive_timeout_s)},
+          {"dashboard.events_shown", std::to_string(d.events_shown)}};
 }
 
 }  // namespace fcs::bridge

@@ -15,6 +15,7 @@ struct DashboardConfig {
   double line_gap_s = 0.0;
   double rate_window_s = 0.0;
   double status_alive_timeout_s = 0.0;
+  std::size_t events_shown = 0;
 };
 
 struct BridgeConfig {
