@@ -55,7 +55,6 @@ if(FCS_BUILD_TESTS)
 endif()
 
 add_subdirectory(common)
-add_subdirectory(idl)
 add_subdirectory(services)
 add_subdirectory(tools)
 

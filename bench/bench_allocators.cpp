@@ -16,8 +16,10 @@
 //   wls_median_target_met            (wls only) 1 when median <= 2000 ns
 // A summary table follows the benchmark output.
 #include "fcs/allocator.hpp"
-#include "fcs/closed_loop.hpp"
+#include "fcs/components.hpp"
 #include "fcs/config/loader.hpp"
+#include "fcs/config/node_settings.hpp"
+#include "fcs/loop/fly.hpp"
 
 #include <benchmark/benchmark.h>
 
@@ -111,13 +113,9 @@ const std::vector<fcs::AxisVector>& box_sweep() {
 const std::vector<fcs::AxisVector>& loop_sweep() {
   static const std::vector<fcs::AxisVector> v = [] {
     const fcs::Scenario& s = scenario_for("pseudo_inverse");
-    fcs::ClosedLoop loop(s);
     std::vector<fcs::AxisVector> out;
-    fcs::TraceRow row;
-    while (!loop.done()) {
-      loop.step(row);
-      out.push_back(row.v);
-    }
+    fcs::fly(s, fcs::config::node_settings_for(std::string(FCS_SOURCE_DIR) + "/config/scenarios/paper-deadzone.yaml"),
+             [&](const fcs::TraceRow& row, const fcs::ControllerDiagnostics&) { out.push_back(row.v); });
     return out;
   }();
   return v;

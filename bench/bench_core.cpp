@@ -1,7 +1,9 @@
 // Core benchmarks: one plant step, one actuator-bank step, one controller step, one allocation, and
 // the whole 20 s paper scenario in process, reported as a real-time factor (sim seconds per wall second).
-#include "fcs/closed_loop.hpp"
+#include "fcs/components.hpp"
 #include "fcs/config/loader.hpp"
+#include "fcs/config/node_settings.hpp"
+#include "fcs/loop/fly.hpp"
 
 #include <benchmark/benchmark.h>
 
@@ -65,12 +67,12 @@ BENCHMARK(BM_AllocatorSolve);
 
 // The whole paper scenario; counter real_time_factor = simulated seconds per wall second.
 void BM_PaperScenario(benchmark::State& state, const char* scenario) {
-  const fcs::Scenario s = fcs::config::load_scenario(std::string(FCS_SOURCE_DIR) + "/config/scenarios/" + scenario);
-  fcs::TraceRow row;
+  const std::string path = std::string(FCS_SOURCE_DIR) + "/config/scenarios/" + scenario;
+  const fcs::Scenario s = fcs::config::load_scenario(path);
+  const fcs::node::NodeSettings settings = fcs::config::node_settings_for(path);
   for (auto _ : state) {
-    fcs::ClosedLoop loop(s);
-    while (!loop.done()) loop.step(row);
-    benchmark::DoNotOptimize(row);
+    const fcs::Flight f = fcs::fly(s, settings);
+    benchmark::DoNotOptimize(f.metrics.rms_alpha_deg);
   }
   state.counters["real_time_factor"] =
       benchmark::Counter(s.duration_s * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);

@@ -10,7 +10,7 @@
 #   fcs_fuzz_idl_<type>   one per IDL topic type (links to fcs_fuzz_idl, which reads the type from
 #                         its name): arbitrary bytes as the type's CDR payload, through
 #                         <Type>PubSubType::deserialize and what the services do with the sample;
-#                         only when the services are configured (fcs_service)
+#                         only when the DDS runtime is configured (fcs_dds)
 
 add_custom_target(fcs_fuzzers)
 
@@ -35,11 +35,13 @@ foreach(loader scenario aircraft actuator allocator controller)
     FCS_FUZZ_LOADER="${loader}" FCS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
 
-if(TARGET fcs_service)
-  fcs_fuzz_instrument(fcs_idl)
-  fcs_fuzz_instrument(fcs_service)
+if(TARGET fcs_dds)
+  fcs_fuzz_instrument(fcs_dds_types)
+  fcs_fuzz_instrument(fcs_dds)
+  fcs_fuzz_instrument(fcs_bus)
+  fcs_fuzz_instrument(fcs_node)
   # One executable; each type's target is a link to it, named fcs_fuzz_idl_<type>.
-  fcs_fuzz_target(fcs_fuzz_idl fuzz_idl_sample.cpp fcs_service fcs_config)
+  fcs_fuzz_target(fcs_fuzz_idl fuzz_idl_sample.cpp fcs_dds fcs_node fcs_config)
   target_compile_definitions(fcs_fuzz_idl PRIVATE FCS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   foreach(type aircraft_state reference virtual_command surface_command surface_state fault_command
                surface_health service_status surface_diagnosis event)

@@ -154,8 +154,8 @@ void consume(const msg::SurfaceDiagnosis& s) {
 void consume(const msg::Event& e) {
   if (check_values(e)) return;
   const node::EventRecord r = sample_of(e);
-  (void)node::event_name(r.id);
-  (void)node::severity_name(r.severity);
+  (void)fcs::event_name(r.id);
+  (void)fcs::severity_name(r.severity);
   if (r.surface >= kSurfaces) bug("accepted an event on surface " + std::to_string(r.surface));
 }
 

@@ -2,10 +2,8 @@ add_subdirectory(fcs-sim)
 add_subdirectory(fcs-config)
 add_subdirectory(fcs-campaign)
 add_subdirectory(fcs-plot)
-# The recording tools need the DDS types and the service skeleton (idl/, services/).
-if(TARGET fcs_idl AND TARGET fcs_service)
-  add_subdirectory(recording)
-  add_subdirectory(fault-args)
+# The DDS tools need the DDS runtime (common/dds).
+if(TARGET fcs_dds AND TARGET fcs_service)
   add_subdirectory(fcs-record)
   add_subdirectory(fcs-replay)
   add_subdirectory(fcs-export)

@@ -1,6 +1,6 @@
 // fcs-bench-campaign: Monte Carlo throughput against threads, and the campaign's cost per run against
 // flying the same scenarios directly, in one run:
-//   0. the base scenario, flown once as fcs-sim flies it (ClosedLoop + MetricsAccumulator, no I/O);
+//   0. the base scenario, flown once as fcs-sim flies it (fly, no I/O);
 //   1. direct: every (run, variant) scenario of the campaign built beforehand, then flown one after the
 //      other the same way: the per-run baseline for the same work; and the same split over 2 (or
 //      --threads-max) plain threads: what this machine gives two independent CPU-bound threads right now;
@@ -16,8 +16,9 @@
 #include "fcs/campaign/campaign.hpp"
 #include "fcs/campaign/runner.hpp"
 #include "fcs/campaign/sample.hpp"
-#include "fcs/closed_loop.hpp"
 #include "fcs/config/loader.hpp"
+#include "fcs/config/node_settings.hpp"
+#include "fcs/loop/fly.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -58,17 +59,9 @@ Timing timed(F&& f) {
   return {std::chrono::duration<double>(Clock::now() - t0).count(), cpu_s() - c0};
 }
 
-// One flight as fcs-sim flies it (ClosedLoop + MetricsAccumulator, no I/O); its RMS alpha keeps it from
-// being optimised away.
-double checksum_of(const fcs::Scenario& s) {
-  fcs::ClosedLoop loop(s);
-  fcs::MetricsAccumulator metrics(s.aircraft.effectiveness(), s.aircraft.limits);
-  fcs::TraceRow row;
-  while (!loop.done()) {
-    loop.step(row);
-    metrics.add(row);
-  }
-  return metrics.result().rms_alpha_deg;
+// One flight as fcs-sim flies it (fly, no I/O); its RMS alpha keeps it from being optimised away.
+double checksum_of(const fcs::Scenario& s, const fcs::node::NodeSettings& settings) {
+  return fcs::fly(s, settings).metrics.rms_alpha_deg;
 }
 
 double load_average_1min() {
@@ -111,7 +104,9 @@ int main(int argc, char** argv) {
     }
     std::vector<double> single_wall, direct_wall, direct_cpu, direct_n_wall, wall_1, cpu_1, wall_n, cpu_n;
     double checksum = 0.0;  // keeps the runs from being optimised away
-    auto fly = [&checksum](const fcs::Scenario& s) { checksum += checksum_of(s); };
+    const fcs::node::NodeSettings settings =
+        fcs::config::node_settings(fcs::config::load_services_config(c.services_file));
+    auto fly = [&checksum, &settings](const fcs::Scenario& s) { checksum += checksum_of(s, settings); };
     for (int rep = 0; rep < repeats; ++rep) {
       single_wall.push_back(timed([&] { fly(c.base); }).wall_s);
       const Timing d = timed([&] {
@@ -128,7 +123,7 @@ int main(int argc, char** argv) {
                                     double local = 0.0;
                                     for (std::size_t i = static_cast<std::size_t>(t); i < scenarios.size();
                                          i += static_cast<std::size_t>(threads_max)) {
-                                      local += checksum_of(scenarios[i]);
+                                      local += checksum_of(scenarios[i], settings);
                                     }
                                     sums[static_cast<std::size_t>(t)] = local;
                                   });
@@ -197,7 +192,7 @@ int main(int argc, char** argv) {
         std::thread::hardware_concurrency(), load);
     std::printf("  %-34s %12s %14s %12s\n", "", "runs/s", "ms per run", "cpu s");
     std::printf("  %-34s %12s %14.2f\n", ("single run of " + c.base.name).c_str(), "", single_ms);
-    std::printf("  %-34s %12.2f %14.2f %12.3f\n", "direct (ClosedLoop, as fcs-sim)",
+    std::printf("  %-34s %12.2f %14.2f %12.3f\n", "direct (fly, as fcs-sim)",
                 1e3 / direct_per_run_ms / static_cast<double>(c.variants.size()), direct_per_run_ms,
                 median(direct_cpu));
     std::printf("  %-34s %12.2f %14.2f %12.3f\n", "campaign, 1 thread", rate_1, per_run_1_ms, median(cpu_1));

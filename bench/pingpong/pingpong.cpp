@@ -1,9 +1,9 @@
 #include "pingpong.hpp"
 
+#include "fcs/dds/participant.hpp"
+#include "fcs/dds/type_support.hpp"
 #include "fcs/idl/fcsPubSubTypes.h"
-#include "fcs/idl/type_support.hpp"
 #include "fcs/metrics.hpp"
-#include "fcs/service/participant.hpp"
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -76,13 +76,13 @@ class Peer : private dds::DataReaderListener {
     auto* f = dds::DomainParticipantFactory::get_instance();
     if (f->load_XML_profiles_file(o.qos_file) != RC::RETCODE_OK) throw std::runtime_error("cannot load " + o.qos_file);
     // The services' participant: the fcs_participant profile, bound to o.interface across hosts.
-    fcs::service::ParticipantOptions po = fcs::service::participant_options(name, o.domain, fcs::service::Role::kTool);
+    fcs::dds::ParticipantOptions po = fcs::dds::participant_options(name, o.domain, fcs::dds::Role::kTool);
     if (!o.interface.empty()) {
       po.network.interface = o.interface;
       po.network.peers = {o.ping_interface, o.echo_interface};
-      fcs::service::check_participant_options(po);
+      fcs::dds::check_participant_options(po);
     }
-    dds::DomainParticipantQos pq = fcs::service::participant_qos(po);
+    dds::DomainParticipantQos pq = fcs::dds::participant_qos(po);
     if (o.transport != "udp") {
       // In front of the profile's UDP transport: Fast DDS then reaches a peer on this host through
       // shared memory, and keeps UDP for the rest.
@@ -93,8 +93,8 @@ class Peer : private dds::DataReaderListener {
     if (!participant_) throw std::runtime_error("cannot create participant");
     dds::TypeSupport tout(new typename Ps<Out>::type());
     dds::TypeSupport tin(new typename Ps<In>::type());
-    fcs::idl::register_type(participant_, tout);
-    fcs::idl::register_type(participant_, tin);
+    fcs::dds::register_type(participant_, tout);
+    fcs::dds::register_type(participant_, tin);
     auto* topic_out = participant_->create_topic(out_topic, tout.get_type_name(), dds::TOPIC_QOS_DEFAULT);
     auto* topic_in = participant_->create_topic(in_topic, tin.get_type_name(), dds::TOPIC_QOS_DEFAULT);
     pub_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);

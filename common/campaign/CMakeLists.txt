@@ -12,4 +12,4 @@ add_library(fcs_campaign STATIC
 target_include_directories(fcs_campaign PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                         PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../config/src)
 find_package(Threads REQUIRED)
-target_link_libraries(fcs_campaign PUBLIC fcs_core fcs_config PRIVATE yaml-cpp Threads::Threads fcs_warnings)
+target_link_libraries(fcs_campaign PUBLIC fcs_loop fcs_config PRIVATE yaml-cpp Threads::Threads fcs_warnings)

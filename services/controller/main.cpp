@@ -5,7 +5,6 @@
 //   take its commands only once the primary misses their deadline or its liveliness lapses.
 #include "fcs/node/controller.hpp"
 #include "fcs/service/service.hpp"
-#include "fcs/service/translate.hpp"
 
 #include <spdlog/spdlog.h>
 
@@ -16,31 +15,14 @@ class ControllerService final : public Service {
  public:
   ControllerService(RunContext ctx, EventQueue& events, bool standby)
       : Service(standby ? name::kControllerStandby : name::kController, std::move(ctx), events),
-        strength_(standby ? config_.controller.ownership_strength_standby
-                          : config_.controller.ownership_strength_primary),
-        node_(name_, scenario_, mode_, node_settings(ctx_), *this),
-        command_writer_(
-            publish_loop<msg::VirtualCommand>(topic::kVirtualCommand, static_cast<std::uint32_t>(strength_))) {
-    if (standby && !command_writer_.exclusive_ownership()) {
-      throw config::ConfigError(std::string("--standby: the QoS profile ") +
-                                profile::loop_writer(topic::kVirtualCommand, mode_) +
-                                " must have EXCLUSIVE ownership, or readers would take both controllers' commands");
-    }
+        node_(name_, scenario_, mode_, settings_, *this) {
     attach(node_);
-    node_.publish_command = [this](const node::VirtualCommandSample& v) {
-      write(command_writer_, to_msg(v), topic::kVirtualCommand, v.step);
-    };
-    subscribe_loop<msg::AircraftState>(topic::kAircraftState, [this](const msg::AircraftState& x, const SampleMeta& m) {
-      node_.on_state(sample_of(x), m.received);
-    });
-    subscribe_loop<msg::Reference>(topic::kReference, [this](const msg::Reference& r, const SampleMeta& m) {
-      node_.on_reference(sample_of(r), m.received);
-    });
     const ControllerDesign& d = node_.controller().design();
     spdlog::info(
         "{}: {} (k1 {}, Riccati relative residual {:.3g}, rcond {:.3g}); fcs/virtual_command ownership "
         "strength {}",
-        name_, node_.controller().name(), d.k1, d.riccati_relative_residual, d.riccati_rcond, strength_);
+        name_, node_.controller().name(), d.k1, d.riccati_relative_residual, d.riccati_rcond,
+        standby ? config_.controller.ownership_strength_standby : config_.controller.ownership_strength_primary);
   }
 
  private:
@@ -49,9 +31,7 @@ class ControllerService final : public Service {
     Service::on_peer_silent(service);
   }
 
-  const int strength_;
   node::ControllerNode node_;
-  Writer<msg::VirtualCommand>& command_writer_;
 };
 
 }  // namespace

@@ -4,39 +4,6 @@
 #include "fcs/config/loader.hpp"
 #include "fcs/node/fdir.hpp"
 #include "fcs/service/service.hpp"
-#include "fcs/service/translate.hpp"
-
-namespace fcs::service {
-namespace {
-
-class FdirService final : public Service {
- public:
-  FdirService(RunContext ctx, EventQueue& events)
-      : Service(name::kFdir, std::move(ctx), events),
-        node_(scenario_, mode_, node_settings(ctx_), *this),
-        diagnosis_writer_(publish_loop<msg::SurfaceDiagnosis>(topic::kSurfaceDiagnosis)) {
-    attach(node_);
-    node_.publish_diagnosis = [this](const node::SurfaceDiagnosisSample& d) {
-      write(diagnosis_writer_, to_msg(d), topic::kSurfaceDiagnosis, d.step);
-    };
-    subscribe_loop<msg::SurfaceState>(topic::kSurfaceState, [this](const msg::SurfaceState& s, const SampleMeta& m) {
-      node_.on_surface_state(sample_of(s), m.received);
-    });
-    if (node_.reads_aircraft_state()) {
-      subscribe_loop<msg::AircraftState>(topic::kAircraftState,
-                                         [this](const msg::AircraftState& x, const SampleMeta& m) {
-                                           node_.on_aircraft_state(sample_of(x), m.received);
-                                         });
-    }
-  }
-
- private:
-  node::FdirNode node_;
-  Writer<msg::SurfaceDiagnosis>& diagnosis_writer_;
-};
-
-}  // namespace
-}  // namespace fcs::service
 
 int main(int argc, char** argv) {
   using namespace fcs::service;
@@ -48,6 +15,6 @@ int main(int argc, char** argv) {
                                      ": key 'fdir': the scenario names no fdir preset (or "
                                      "one in disabled mode): this run has no FDIR");
     }
-    return std::make_unique<FdirService>(std::move(ctx), events);
+    return std::make_unique<NodeService<fcs::node::FdirNode>>(name::kFdir, std::move(ctx), events);
   });
 }

@@ -5,7 +5,6 @@
 #include "fcs/io/trace_csv.hpp"
 #include "fcs/node/plant.hpp"
 #include "fcs/service/service.hpp"
-#include "fcs/service/translate.hpp"
 
 #include <spdlog/spdlog.h>
 
@@ -18,37 +17,16 @@ namespace {
 class PlantService final : public Service {
  public:
   PlantService(RunContext ctx, EventQueue& events)
-      : Service(name::kPlant, std::move(ctx), events),
-        node_(scenario_, mode_, node_settings(ctx_), *this),
-        state_writer_(publish_loop<msg::AircraftState>(topic::kAircraftState)) {
+      : Service(name::kPlant, std::move(ctx), events), node_(scenario_, mode_, settings_, *this) {
     const std::string& out = ctx_.options.out_dir;
     std::error_code ec;
     std::filesystem::create_directories(out, ec);
     if (ec) throw std::runtime_error("cannot create output directory " + out + ": " + ec.message());
     trace_ = std::make_unique<io::TraceCsvWriter>(out + "/trace.csv");
     attach(node_);
-    node_.publish_state = [this](const node::StateSample& x, node::TimePoint published) {
-      write(state_writer_, make_aircraft_state(x.step, x.t_s, x.x, to_ns(published)), topic::kAircraftState, x.step);
-    };
     node_.write_row = [this](const TraceRow& row) { trace_->write(row); };
     node_.write_report = [this](const node::RunReport& r) { write_report(r); };
     node_.describe_unmatched = [this] { return bus_.unmatched(); };
-    subscribe_loop<msg::SurfaceState>(topic::kSurfaceState, [this](const msg::SurfaceState& g, const SampleMeta& m) {
-      node_.on_surface_state(sample_of(g), m.received);
-    });
-    // The FDIR's detections, and the faults the bank reports, for metrics.json `fdir`.
-    if (scenario_.fdir.enabled()) {
-      bus_.reader<msg::Event>(topic::kEvent, profile::kEventReader, {}, Dispatch::kQueued,
-                              [this](const msg::Event& e, const SampleMeta&) {
-                                if (auto v = check_values(e)) return reject(topic::kEvent, *v);
-                                node_.on_event(sample_of(e));
-                              });
-      bus_.reader<msg::SurfaceHealth>(topic::kSurfaceHealth, profile::kSurfaceKeyedReader, {}, Dispatch::kQueued,
-                                      [this](const msg::SurfaceHealth& h, const SampleMeta&) {
-                                        node_.on_surface_fault(surface_index(h.surface().to_string()), h.step(),
-                                                               fault_type_of(h.active_fault()));
-                                      });
-    }
   }
 
   // The trace is complete whatever ends the run.
@@ -59,8 +37,8 @@ class PlantService final : public Service {
 
  private:
   void on_ready() override { node_.on_ready(); }
-  void on_peer_status(const msg::ServiceStatus& s) override {
-    node_.on_peer_status(s.service().to_string(), peer_status_of(s));
+  void on_peer_status(const bus::ServiceStatus& s) override {
+    node_.on_peer_status(s.service, node::peer_status_of(s));
   }
   void on_peer_silent(const std::string& service) override { node_.on_peer_silent(service); }
   std::optional<Clock::time_point> next_wakeup() const override { return node_.next_wakeup(); }
@@ -83,7 +61,6 @@ class PlantService final : public Service {
   }
 
   node::PlantNode node_;
-  Writer<msg::AircraftState>& state_writer_;
   std::unique_ptr<io::TraceCsvWriter> trace_;
 };
 

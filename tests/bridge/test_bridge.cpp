@@ -9,12 +9,13 @@
 #include "fcs/bridge/samples.hpp"
 #include "fcs/bridge/static_files.hpp"
 #include "fcs/config/loader.hpp"
+#include "fcs/dds/topics.hpp"
+#include "fcs/dds/types.hpp"
+#include "fcs/fault_args.hpp"
 #include "fcs/idl/fcsPubSubTypes.h"
 #include "fcs/idl_text.hpp"
+#include "fcs/node/samples.hpp"
 #include "fcs/recording/topics.hpp"
-#include "fcs/service/topics.hpp"
-#include "fcs/service/translate.hpp"
-#include "fcs/tools/fault_args.hpp"
 
 #include <fastdds/rtps/common/SerializedPayload.h>
 #include <gtest/gtest.h>
@@ -32,7 +33,7 @@ namespace fcs::bridge {
 namespace {
 
 using nlohmann::json;
-namespace topic = service::topic;
+namespace topic = dds::topic;
 using namespace std::chrono_literals;
 
 template <class PubSub, class T>
@@ -41,6 +42,22 @@ std::vector<std::uint8_t> encode(const T& sample) {
   eprosima::fastrtps::rtps::SerializedPayload_t payload(type.m_typeSize);
   EXPECT_TRUE(type.serialize(const_cast<T*>(&sample), &payload));
   return {payload.data, payload.data + payload.length};
+}
+
+// A plain sample as fastddsgen's type.
+template <class T>
+typename dds::DdsType<T>::Msg msg_of(const T& plain) {
+  typename dds::DdsType<T>::Msg m;
+  dds::to_dds(plain, m);
+  return m;
+}
+
+msg::Reference reference(std::int64_t step, double t_s, const AxisVector& r) {
+  bus::Reference plain;
+  plain.step = step;
+  plain.sim_time_s = t_s;
+  plain.r = to_array<kAxes>(r);
+  return msg_of(plain);
 }
 
 BusSample sample_of(const char* topic_name, std::vector<std::uint8_t> bytes) {
@@ -52,8 +69,9 @@ BusSample sample_of(const char* topic_name, std::vector<std::uint8_t> bytes) {
 BusSample aircraft_state(std::int64_t step) {
   StateVector x;
   x << 0.01 * static_cast<double>(step), -0.02, 0.3, 0.004, -0.5;
-  return sample_of(topic::kAircraftState, encode<msg::AircraftStatePubSubType>(service::make_aircraft_state(
-                                              step, static_cast<double>(step) * 1e-3, x, 123456789)));
+  bus::AircraftState a = node::state_sample(step, static_cast<double>(step) * 1e-3, x);
+  a.publish_time_ns = 123456789;
+  return sample_of(topic::kAircraftState, encode<msg::AircraftStatePubSubType>(msg_of(a)));
 }
 
 BusSample service_status(const std::string& service, msg::ServiceState state) {
@@ -485,13 +503,13 @@ TEST(BridgeCore, AllowedFaultCommandIsConvertedPublishedAndItsAcknowledgementRep
   send(3, R"({"surface": "left_elevon", "type": "stuck", "angle_deg": 3, "at_s": 2})");
   const auto commands = core.take_fault_commands();
   ASSERT_EQ(commands.size(), 1u);
-  const msg::FaultCommand& c = commands[0];
-  EXPECT_EQ(c.surface().to_string(), "left_elevon");
-  EXPECT_EQ(c.type(), msg::FAULT_STUCK);
-  EXPECT_TRUE(c.stuck_at_given_angle());
-  EXPECT_DOUBLE_EQ(c.stuck_angle_rad(), 3 * kRadPerDeg);
-  EXPECT_DOUBLE_EQ(c.activation_time_s(), 2.0);
-  const std::uint64_t cid = c.command_id();  // from options().command_ids, strictly increasing
+  const bus::FaultCommand& c = commands[0];
+  EXPECT_EQ(c.surface, "left_elevon");
+  EXPECT_EQ(c.type, bus::FaultType::FAULT_STUCK);
+  EXPECT_TRUE(c.stuck_at_given_angle);
+  EXPECT_DOUBLE_EQ(c.stuck_angle_rad, 3 * kRadPerDeg);
+  EXPECT_DOUBLE_EQ(c.activation_time_s, 2.0);
+  const std::uint64_t cid = c.command_id;  // from options().command_ids, strictly increasing
   EXPECT_GT(cid, 1000u);
   s = statuses(drain(core, id));
   ASSERT_EQ(s.size(), 1u);
@@ -512,7 +530,7 @@ TEST(BridgeCore, AllowedFaultCommandIsConvertedPublishedAndItsAcknowledgementRep
   const auto refused = core.take_fault_commands();
   ASSERT_EQ(refused.size(), 1u);
   drain(core, id);
-  core.on_sample(surface_health("right_amt", 0.2, refused[0].command_id(), true, "too late"));
+  core.on_sample(surface_health("right_amt", 0.2, refused[0].command_id, true, "too late"));
   s = statuses(drain(core, id));
   ASSERT_EQ(s.size(), 1u);
   EXPECT_EQ(s[0]["level"], 2);
@@ -605,13 +623,13 @@ TEST(FaultJson, GivesTheCommandFcsFaultWouldSend) {
 TEST(FaultJson, NoneClearsOneSurfaceOrAll) {
   const auto one = fault_commands_of_json(R"({"surface": "right_elevon", "type": "none"})", kLimits, 10);
   ASSERT_EQ(one.size(), 1u);
-  EXPECT_EQ(one[0].type(), msg::FAULT_NONE);
-  EXPECT_EQ(one[0].surface().to_string(), "right_elevon");
+  EXPECT_EQ(one[0].type, bus::FaultType::FAULT_NONE);
+  EXPECT_EQ(one[0].surface, "right_elevon");
   const auto all = fault_commands_of_json(R"({"surface": "all", "type": "none"})", kLimits, 10);
   ASSERT_EQ(all.size(), static_cast<std::size_t>(kSurfaces));
   for (std::size_t i = 0; i < all.size(); ++i) {
-    EXPECT_EQ(all[i].surface().to_string(), kSurfaceNames[i]);
-    EXPECT_EQ(all[i].command_id(), 10 + i);
+    EXPECT_EQ(all[i].surface, kSurfaceNames[i]);
+    EXPECT_EQ(all[i].command_id, 10 + i);
   }
 }
 
@@ -620,8 +638,8 @@ TEST(FaultJson, NoneClearsOneSurfaceOrAll) {
 TEST(Samples, SimTimeOfEveryLoopTopicAndOfHealth) {
   const AxisVector r(0.1, 0.2, 0.3);
   EXPECT_EQ(sample_sim_time_ns(*recording::find_topic(topic::kReference),
-                               encode<msg::ReferencePubSubType>(service::make_reference(42, 0.042, r)).data(),
-                               encode<msg::ReferencePubSubType>(service::make_reference(42, 0.042, r)).size()),
+                               encode<msg::ReferencePubSubType>(reference(42, 0.042, r)).data(),
+                               encode<msg::ReferencePubSubType>(reference(42, 0.042, r)).size()),
             42'000'000ull);
   msg::SurfaceState ss;
   ss.step(19999);
@@ -643,7 +661,7 @@ TEST(Samples, SimTimeOfEveryLoopTopicAndOfHealth) {
 TEST(Samples, FaultCommandEncodesAsTheGeneratedType) {
   const auto c = fault_commands_of_json(R"({"surface": "left_amt", "type": "float", "at_s": 1})", kLimits, 5)[0];
   const auto bytes = encode_fault_command(c);
-  EXPECT_EQ(bytes, encode<msg::FaultCommandPubSubType>(c));
+  EXPECT_EQ(bytes, encode<msg::FaultCommandPubSubType>(msg_of(c)));
   EXPECT_EQ(sample_key(*recording::find_topic(topic::kFaultCommand), bytes.data(), bytes.size()), "left_amt");
 }
 

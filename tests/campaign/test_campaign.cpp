@@ -7,10 +7,10 @@
 #include "fcs/campaign/runner.hpp"
 #include "fcs/campaign/sample.hpp"
 #include "fcs/campaign/scenario_tree.hpp"
-#include "fcs/closed_loop.hpp"
 #include "fcs/config/loader.hpp"
 #include "fcs/config/services.hpp"
 #include "fcs/io/metrics_json.hpp"
+#include "fcs/loop/fly.hpp"
 
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
@@ -48,16 +48,7 @@ void expect_same_tree(const fs::path& a, const fs::path& b) {
 }
 
 // What fcs-sim does with a scenario: the loop and the metrics accumulator.
-RunMetrics fly_like_fcs_sim(const Scenario& s) {
-  ClosedLoop loop(s);
-  MetricsAccumulator metrics(s.aircraft.effectiveness(), s.aircraft.limits);
-  TraceRow row;
-  while (!loop.done()) {
-    loop.step(row);
-    metrics.add(row);
-  }
-  return metrics.result();
-}
+RunMetrics fly_like_fcs_sim(const Scenario& s) { return fly(s, test::shipped_settings()).metrics; }
 
 // ---- random streams
 

@@ -10,14 +10,14 @@
 //          reception times (and the last fcs/surface_command's, for the fail-safe timing)
 #include "fcs/config/loader.hpp"
 #include "fcs/config/services.hpp"
-#include "fcs/idl/type_support.hpp"
+#include "fcs/dds/bus.hpp"
+#include "fcs/dds/raw.hpp"
+#include "fcs/dds/topics.hpp"
+#include "fcs/dds/type_support.hpp"
 #include "fcs/node/guidance.hpp"
+#include "fcs/node/samples.hpp"
 #include "fcs/reference.hpp"
-#include "fcs/service/bus.hpp"
-#include "fcs/service/raw.hpp"
 #include "fcs/service/service.hpp"
-#include "fcs/service/topics.hpp"
-#include "fcs/service/translate.hpp"
 #include "fcs/trace.hpp"
 
 #include <CLI/CLI.hpp>
@@ -38,10 +38,14 @@
 #include <thread>
 #include <tuple>
 
-namespace fcs::service {
+namespace fcs::dds {
 namespace {
 
 using namespace std::chrono_literals;
+using bus::kRejectionKinds;
+using bus::Rejection;
+using bus::rejection_name;
+using bus::topic_readers;
 using eprosima::fastrtps::rtps::SerializedPayload_t;
 
 std::atomic<bool> g_stop{false};
@@ -80,7 +84,7 @@ constexpr std::uint32_t kMaxProbePayloadBytes = 4096;
 // A sample as the generated type support serializes it.
 template <class T>
 std::vector<unsigned char> cdr_of(const T& sample) {
-  typename PubSubTypeOf<T>::type type;
+  typename DdsType<typename PlainOf<T>::type>::PubSub type;
   T copy = sample;
   SerializedPayload_t payload(type.getSerializedSizeProvider(&copy)());
   if (!type.serialize(&copy, &payload)) throw std::runtime_error("cannot serialize a sample");
@@ -130,7 +134,7 @@ class RawParticipant {
   bool write(const char* topic_name, const RawSample<T>& sample) {
     const auto it = writers_.find(topic_name);
     if (it == writers_.end()) throw std::runtime_error(name_ + " has no writer on " + topic_name);
-    return it->second->write(service::RawSample{sample.bytes, cdr_of(sample.key_source)});
+    return it->second->write(dds::RawSample{sample.bytes, cdr_of(sample.key_source)});
   }
   template <class T>
   bool write(const char* topic_name, const T& sample) {
@@ -173,7 +177,7 @@ std::vector<std::string> readers_of(const char* topic_name) {
     return std::vector<std::string>(kServiceNames.begin(), kServiceNames.end());
   }
   if (std::strcmp(topic_name, topic::kFaultCommand) == 0) return {std::string(name::kActuatorBank)};
-  return loop_topic_readers(topic_name, Mode::kLockstep);
+  return topic_readers(topic_name, Mode::kLockstep);
 }
 
 // Expected rejections: (service, topic, kind) -> count.
@@ -206,30 +210,49 @@ class Expectations {
   std::map<Key, std::uint64_t> counts_;
 };
 
+// A plain sample as fastddsgen's type, as a foreign writer puts it on the bus.
+template <class T>
+typename DdsType<T>::Msg wire(const T& plain) {
+  typename DdsType<T>::Msg m = blank<typename DdsType<T>::Msg>();
+  to_dds(plain, m);
+  return m;
+}
+
+msg::FaultCommand make_fault_command(const std::string& surface, std::uint64_t id, bool clear, const FaultSpec& f) {
+  return wire(node::fault_command_sample(surface, id, clear, f));
+}
+
 // A loop sample of `topic_name` for `step` at `t_s` with every main value `value` (x, r, v, u, gamma).
 template <class T>
 T loop_sample(std::int64_t step, double t_s, double value);
 template <>
 msg::AircraftState loop_sample(std::int64_t step, double t_s, double value) {
-  return make_aircraft_state(step, t_s, StateVector::Constant(value), to_ns(Clock::now()));
+  bus::AircraftState x = node::state_sample(step, t_s, StateVector::Constant(value));
+  x.publish_time_ns = to_ns(Clock::now());
+  return wire(x);
 }
 template <>
 msg::Reference loop_sample(std::int64_t step, double t_s, double value) {
-  return make_reference(step, t_s, AxisVector::Constant(value));
+  bus::Reference r;
+  r.step = step;
+  r.sim_time_s = t_s;
+  r.r = to_array<kAxes>(AxisVector::Constant(value));
+  return wire(r);
 }
 template <>
 msg::VirtualCommand loop_sample(std::int64_t step, double t_s, double value) {
-  return make_virtual_command(step, t_s, AxisVector::Constant(value), ControllerDiagnostics{}, AxisVector::Zero());
+  return wire(node::virtual_command_sample(step, t_s, AxisVector::Constant(value), ControllerDiagnostics{},
+                                           AxisVector::Zero()));
 }
 template <>
 msg::SurfaceCommand loop_sample(std::int64_t step, double t_s, double value) {
   AllocationResult a;
   a.u = SurfaceVector::Constant(value);
-  return make_surface_command(step, t_s, a, Lineage{});
+  return wire(node::surface_command_sample(step, t_s, a, node::Lineage{}));
 }
 template <>
 msg::SurfaceState loop_sample(std::int64_t step, double t_s, double value) {
-  return make_surface_state(step, t_s, SurfaceVector::Constant(value), false, Lineage{});
+  return wire(node::surface_state_sample(step, t_s, SurfaceVector::Constant(value), false, node::Lineage{}));
 }
 
 class Hostile {
@@ -492,20 +515,33 @@ class Hostile {
   std::uint64_t sent_ = 0;
 };
 
+// The guidance service's ports (the bus table's), answered by HostileGuidance below.
+class DeferredGuidanceNode final : public node::LoopNode {
+ public:
+  DeferredGuidanceNode(const Scenario& s, Mode mode, const node::NodeSettings& settings, node::NodeIo& io,
+                       std::function<void(const bus::AircraftState&, node::TimePoint)> on_state)
+      : LoopNode(std::string(name::kGuidance), s, mode, settings, io) {
+    ports_.input<bus::AircraftState>(topic::kAircraftState, std::move(on_state));
+    ports_.output(topic::kReference, publish_reference);
+  }
+  std::function<void(const bus::Reference&)> publish_reference;
+};
+
 // fcs-guidance's job, bit for bit (services/guidance/main.cpp), except that at the burst steps the
 // reference waits until the hostile table has been sent and acknowledged: the loop holds at step k.
-class HostileGuidance final : public Service {
+class HostileGuidance final : public service::Service {
  public:
-  HostileGuidance(RunContext ctx, EventQueue& events, Hostile& hostile, std::set<std::int64_t> bursts, double settle_ms)
+  HostileGuidance(service::RunContext ctx, EventQueue& events, Hostile& hostile, std::set<std::int64_t> bursts,
+                  double settle_ms)
       : Service(name::kGuidance, std::move(ctx), events),
         hostile_(hostile),
         bursts_(std::move(bursts)),
         settle_(std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double, std::milli>(settle_ms))),
-        guidance_(scenario_, mode_, node_settings(ctx_), *this),
-        state_gate_(scenario_.steps(), scenario_.step_s, mode_ == Mode::kLockstep),
-        reference_writer_(publish_loop<msg::Reference>(topic::kReference)) {
-    subscribe_loop<msg::AircraftState>(
-        topic::kAircraftState, [this](const msg::AircraftState& x, const SampleMeta& meta) { on_state(x, meta); });
+        guidance_(scenario_, mode_, settings_, *this),
+        ports_(scenario_, mode_, settings_, *this,
+               [this](const bus::AircraftState& x, node::TimePoint received) { on_state(x, received); }),
+        state_gate_(scenario_.steps(), scenario_.step_s, mode_ == Mode::kLockstep) {
+    attach(ports_);
     worker_ = std::thread([this] { work(); });
   }
   ~HostileGuidance() override {
@@ -522,22 +558,23 @@ class HostileGuidance final : public Service {
   }
 
  private:
-  void on_state(const msg::AircraftState& x, const SampleMeta& meta) {
+  void on_state(const bus::AircraftState& x, node::TimePoint received) {
     // The step discipline of GuidanceNode, here because the answer may be deferred past a burst.
-    if (auto v = state_gate_.check(x.step(), x.sim_time_s())) return reject(topic::kAircraftState, *v);
-    state_gate_.accept(x.step());
-    if (bursts_.count(x.step()) == 0) return answer(x.step(), meta.received);
+    if (auto v = state_gate_.check(x.step, x.sim_time_s)) return reject(topic::kAircraftState, *v);
+    state_gate_.accept(x.step);
+    if (bursts_.count(x.step) == 0) return answer(x.step, received);
     // Not on this (listener) thread: the readers of this process must keep taking samples, the
     // hostile ones included, while the burst waits for their acknowledgement.
     std::lock_guard<std::mutex> lock(worker_mutex_);
-    pending_.emplace_back(x.step(), meta.received);
+    pending_.emplace_back(x.step, received);
     worker_cv_.notify_all();
   }
 
   void answer(std::int64_t k, Clock::time_point received) {
-    const node::ReferenceSample r = guidance_.reference_for(node::StateSample{k, step_time(k, scenario_.step_s), {}});
-    write(reference_writer_, to_msg(r), topic::kReference, k);
-    output(k, r.t_s, received);
+    const bus::Reference r =
+        guidance_.reference_for(node::state_sample(k, step_time(k, scenario_.step_s), StateVector::Zero()));
+    ports_.publish_reference(r);
+    output(k, r.sim_time_s, received);
   }
 
   void work() {
@@ -571,8 +608,8 @@ class HostileGuidance final : public Service {
   std::set<std::int64_t> bursts_;
   Clock::duration settle_;
   node::GuidanceNode guidance_;
-  StepGate state_gate_;
-  Writer<msg::Reference>& reference_writer_;
+  DeferredGuidanceNode ports_;
+  node::StepGate state_gate_;
   mutable std::mutex worker_mutex_;
   std::condition_variable worker_cv_;
   std::vector<std::pair<std::int64_t, Clock::time_point>> pending_;
@@ -595,14 +632,14 @@ int hostile(const ProbeOptions& o, const Scenario& scenario, const config::Servi
 
   SignalWatcher signals;
   Hostile table(o.domain, scenario);
-  RunContext ctx;
+  service::RunContext ctx;
   ctx.scenario = scenario;
   ctx.config = services;
   ctx.options.scenario_path = o.scenario;
   ctx.options.domain_id = o.domain;
   ctx.options.mode = Mode::kLockstep;
   EventQueue events;
-  int code = exit_code::kFailed;
+  int code = node::exit_code::kFailed;
   std::string failure;
   {
     HostileGuidance g(std::move(ctx), events, table, std::set<std::int64_t>(o.burst_steps.begin(), o.burst_steps.end()),
@@ -617,11 +654,11 @@ int hostile(const ProbeOptions& o, const Scenario& scenario, const config::Servi
   table.expectations().print();
   if (!failure.empty()) {
     std::fprintf(stderr, "fcs-test-bus-probe: %s\n", failure.c_str());
-    return exit_code::kFailed;
+    return node::exit_code::kFailed;
   }
   if (table.bursts() != static_cast<int>(o.burst_steps.size())) {
     std::fprintf(stderr, "fcs-test-bus-probe: %d of %zu bursts sent\n", table.bursts(), o.burst_steps.size());
-    return exit_code::kFailed;
+    return node::exit_code::kFailed;
   }
   return code;
 }
@@ -676,20 +713,21 @@ int watch(const ProbeOptions& o) {
             static_cast<long long>(last_command_ns), wall_ns_of(meta.received), h.detail().c_str());
         std::fflush(stdout);
       });
-  bus.reader<msg::ServiceStatus>(
+  bus.reader<bus::ServiceStatus>(
       topic::kServiceStatus, profile::kStatusReader, {}, Dispatch::kQueued,
-      [](const msg::ServiceStatus& s, const SampleMeta& meta) {
+      [](const bus::ServiceStatus& s, const SampleMeta& meta) {
         std::printf("service_status %s %s rejected=%llu deadline_misses=%llu steps=%llu recv_wall_ns=%lld detail=%s\n",
-                    s.service().c_str(), state_name(s.state()), static_cast<unsigned long long>(rejected_total(s)),
-                    static_cast<unsigned long long>(s.deadline_misses_requested() + s.deadline_misses_offered()),
-                    static_cast<unsigned long long>(s.loop().steps_processed()), wall_ns_of(meta.received),
-                    s.detail().c_str());
+                    s.service.c_str(), node::state_name(node::state_of(s.state)),
+                    static_cast<unsigned long long>(node::rejected_total(s)),
+                    static_cast<unsigned long long>(s.deadline_misses_requested + s.deadline_misses_offered),
+                    static_cast<unsigned long long>(s.loop.steps_processed), wall_ns_of(meta.received),
+                    s.detail.c_str());
         std::fflush(stdout);
       });
   bus.reader<msg::Event>(
       topic::kEvent, profile::kEventReader, {}, Dispatch::kQueued, [](const msg::Event& e, const SampleMeta& meta) {
         std::printf("event %s source=%s step=%lld condition=%s recv_ns=%lld recv_wall_ns=%lld text=%s\n",
-                    node::event_name(static_cast<node::EventId>(e.id())), e.source().c_str(),
+                    fcs::event_name(static_cast<fcs::EventId>(e.id())), e.source().c_str(),
                     static_cast<long long>(e.step()), e.condition().c_str(),
                     static_cast<long long>(to_ns(meta.received)), wall_ns_of(meta.received), e.text().c_str());
         std::fflush(stdout);
@@ -701,10 +739,10 @@ int watch(const ProbeOptions& o) {
 }
 
 }  // namespace
-}  // namespace fcs::service
+}  // namespace fcs::dds
 
 int main(int argc, char** argv) {
-  using namespace fcs::service;
+  using namespace fcs::dds;
   CLI::App app{"fcs-test-bus-probe: hostile participants or a watcher on an FCS domain (integration tests)"};
   app.require_subcommand(1);
   ProbeOptions o;

@@ -10,8 +10,8 @@
 //   only for virtual_command).
 #include "fcs/config/loader.hpp"
 #include "fcs/config/services.hpp"
-#include "fcs/service/bus.hpp"
-#include "fcs/service/topics.hpp"
+#include "fcs/dds/bus.hpp"
+#include "fcs/dds/topics.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -22,7 +22,7 @@
 #include <string>
 #include <vector>
 
-namespace fcs::service {
+namespace fcs::dds {
 namespace {
 
 using namespace std::chrono_literals;
@@ -90,7 +90,7 @@ int run(int domain, double duration_s, const std::string& out_path) {
 }
 
 }  // namespace
-}  // namespace fcs::service
+}  // namespace fcs::dds
 
 int main(int argc, char** argv) {
   CLI::App app{"fcs-test-command-probe: records fcs/virtual_command and fcs/surface_command arrivals (tests)"};
@@ -102,12 +102,12 @@ int main(int argc, char** argv) {
   app.add_option("--duration-s", duration_s, "stop after this long (or at SIGINT/SIGTERM)");
   app.add_option("--out", out, "CSV file")->required();
   CLI11_PARSE(app, argc, argv);
-  std::signal(SIGINT, fcs::service::on_stop_signal);
-  std::signal(SIGTERM, fcs::service::on_stop_signal);
+  std::signal(SIGINT, fcs::dds::on_stop_signal);
+  std::signal(SIGTERM, fcs::dds::on_stop_signal);
   try {
     const auto config = fcs::config::load_services_config(services_config);
-    fcs::service::load_qos_profiles(config.qos_profiles_file);
-    return fcs::service::run(domain, duration_s, out);
+    fcs::dds::load_qos_profiles(config.qos_profiles_file);
+    return fcs::dds::run(domain, duration_s, out);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "fcs-test-command-probe: %s\n", e.what());
     return 2;

@@ -2,8 +2,8 @@
 // actuator_bank would after a fault (test_monitor.sh: a stand-in until fault injection reaches the
 // actuator_bank). Republishes every 100 ms for --duration-s, so it stays the latest sample.
 #include "fcs/config/services.hpp"
-#include "fcs/service/bus.hpp"
-#include "fcs/service/topics.hpp"
+#include "fcs/dds/bus.hpp"
+#include "fcs/dds/topics.hpp"
 
 #include <CLI/CLI.hpp>
 #include <chrono>
@@ -11,7 +11,7 @@
 #include <thread>
 
 int main(int argc, char** argv) {
-  using namespace fcs::service;
+  using namespace fcs::dds;
   CLI::App app{"fcs-test-health-probe: publish a stuck fault on one surface's fcs/surface_health"};
   int domain = 0;
   std::string services_config;

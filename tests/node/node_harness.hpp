@@ -29,7 +29,7 @@ class FakeIo final : public node::NodeIo {
   void finish(int code, const std::string& detail) override {
     if (!finished) finished = Finish{code, detail};
   }
-  void reject(const char* topic_name, const node::Verdict& v) override { rejections.push_back({topic_name, v}); }
+  void reject(const char* topic_name, const bus::Verdict& v) override { rejections.push_back({topic_name, v}); }
   void output(std::int64_t step, double, node::TimePoint) override { outputs.push_back(step); }
   void event(const node::EventRecord& e) override { events.push_back(e); }
 
@@ -55,7 +55,7 @@ class FakeIo final : public node::NodeIo {
   };
   struct Rejected {
     std::string topic;
-    node::Verdict verdict;
+    bus::Verdict verdict;
   };
   struct Finish {
     int code;
@@ -75,8 +75,14 @@ class FakeIo final : public node::NodeIo {
 
 inline Scenario load(const std::string& name) { return config::load_scenario(scenario_path(name)); }
 
-inline node::StateSample state_sample(const Scenario& s, std::int64_t k, const StateVector& x = StateVector::Zero()) {
-  return {k, step_time(k, s.step_s), x};
+inline bus::AircraftState state_sample(const Scenario& s, std::int64_t k, const StateVector& x = StateVector::Zero()) {
+  return node::state_sample(k, step_time(k, s.step_s), x);
+}
+
+// An array field of a sample as a vector (to compare with the core's).
+template <std::size_t N>
+Eigen::Matrix<double, static_cast<int>(N), 1> vec(const std::array<double, N>& a) {
+  return to_vector<static_cast<int>(N)>(a);
 }
 
 }  // namespace fcs::test

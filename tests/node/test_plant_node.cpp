@@ -1,13 +1,20 @@
 // PlantNode, the run's conductor: the start gate, lockstep steps and the stall diagnosis that names
 // the service holding up the chain, realtime ticks on the (fake) clock, losing and taking back a
 // service, the end-of-run answers and the report.
-#include "fcs/closed_loop.hpp"
+#include "fcs/loop/closed_loop.hpp"
 #include "fcs/node/plant.hpp"
 
 #include "node_harness.hpp"
 
 namespace fcs::test {
 namespace {
+
+// A timeout as the plant's messages write it (%g).
+std::string seconds(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
 
 node::PeerStatus peer(node::ServiceState st, std::int64_t last_step = -1, const std::string& detail = "") {
   node::PeerStatus p;
@@ -22,10 +29,10 @@ const std::vector<std::string> kOthers = {"guidance", "controller", "allocator",
 
 class PlantNodeTest : public ::testing::Test {
  protected:
-  explicit PlantNodeTest(node::Mode mode = node::Mode::kLockstep, bool standby = false)
+  explicit PlantNodeTest(bus::Mode mode = bus::Mode::kLockstep, bool standby = false)
       : scenario_(short_run(load("paper-deadzone"))), node_(scenario_, mode, settings(standby), io_) {
     io_.set_state(node::ServiceState::kStarting, "");
-    node_.publish_state = [this](const node::StateSample& x, node::TimePoint) { published_.push_back(x); };
+    node_.publish_state = [this](const bus::AircraftState& x) { published_.push_back(x); };
     node_.write_row = [this](const TraceRow& r) { rows_.push_back(r); };
     node_.write_report = [this](const node::RunReport& r) { report_ = r; };
     node_.describe_unmatched = [] { return std::string("reader fcs/surface_state: waiting for actuator_bank"); };
@@ -35,7 +42,7 @@ class PlantNodeTest : public ::testing::Test {
     return s;
   }
   static node::NodeSettings settings(bool standby) {
-    node::NodeSettings n;
+    node::NodeSettings n = shipped_settings();
     n.standby_controller = standby;
     return n;
   }
@@ -43,13 +50,10 @@ class PlantNodeTest : public ::testing::Test {
     node_.on_ready();
     for (const auto& who : kOthers) node_.on_peer_status(who, peer(node::ServiceState::kReady));
   }
-  node::SurfaceStateSample answer(std::int64_t k, const SurfaceVector& gamma = SurfaceVector::Constant(0.01)) {
-    node::SurfaceStateSample g;
-    g.step = k;
-    g.t_s = step_time(k, scenario_.step_s);
-    g.gamma = gamma;
-    g.lineage.u = gamma * 2.0;
-    return g;
+  bus::SurfaceState answer(std::int64_t k, const SurfaceVector& gamma = SurfaceVector::Constant(0.01)) {
+    node::Lineage lineage;
+    lineage.u = gamma * 2.0;
+    return node::surface_state_sample(k, step_time(k, scenario_.step_s), gamma, false, lineage);
   }
   void finish_answers() {
     for (const auto& who : kOthers) node_.on_peer_status(who, peer(node::ServiceState::kFinished, 49));
@@ -58,7 +62,7 @@ class PlantNodeTest : public ::testing::Test {
   Scenario scenario_;
   FakeIo io_;
   node::PlantNode node_;
-  std::vector<node::StateSample> published_;
+  std::vector<bus::AircraftState> published_;
   std::vector<TraceRow> rows_;
   std::optional<node::RunReport> report_;
 };
@@ -71,7 +75,7 @@ TEST_F(PlantNodeTest, StartsStepZeroOnlyOnceAllFiveAreReady) {
   node_.on_peer_status("actuator_bank", peer(node::ServiceState::kReady));
   ASSERT_EQ(published_.size(), 1u);
   EXPECT_EQ(published_[0].step, 0);
-  EXPECT_EQ(published_[0].x, scenario_.initial_state);
+  EXPECT_EQ(vec(published_[0].x), scenario_.initial_state);
   EXPECT_EQ(io_.state(), node::ServiceState::kRunning);
 }
 
@@ -80,18 +84,19 @@ TEST_F(PlantNodeTest, NamesTheServicesNotReadyWhenTheStartGateTimesOut) {
   node_.on_peer_status("guidance", peer(node::ServiceState::kReady));
   node_.on_peer_status("allocator", peer(node::ServiceState::kStarting));
   ASSERT_TRUE(node_.next_wakeup());
-  io_.advance_ms(10000.0);
+  io_.advance_ms(shipped_settings().match_timeout_s * 1e3);
   node_.on_wakeup(*node_.next_wakeup());
   ASSERT_TRUE(io_.finished);
   EXPECT_EQ(io_.finished->code, node::exit_code::kStalled);
-  EXPECT_EQ(io_.finished->detail,
-            "services not READY after 10 s: controller (not seen), allocator (STARTING), actuator_bank (not seen)");
+  EXPECT_EQ(io_.finished->detail, "services not READY after " + seconds(shipped_settings().match_timeout_s) +
+                                      " s: controller (not seen), allocator (STARTING), actuator_bank (not seen)");
 }
 
 TEST_F(PlantNodeTest, BeforeItsOwnEndpointsMatchTheTimeoutNamesTheUnmatchedEndpoints) {
   node_.on_wakeup(*node_.next_wakeup());
   ASSERT_TRUE(io_.finished);
-  EXPECT_EQ(io_.finished->detail, "services not READY after 10 s: reader fcs/surface_state: waiting for actuator_bank");
+  EXPECT_EQ(io_.finished->detail, "services not READY after " + seconds(shipped_settings().match_timeout_s) +
+                                      " s: reader fcs/surface_state: waiting for actuator_bank");
 }
 
 TEST_F(PlantNodeTest, LockstepRunsEveryStepOnItsAnswerAndEndsWithTheReport) {
@@ -99,7 +104,7 @@ TEST_F(PlantNodeTest, LockstepRunsEveryStepOnItsAnswerAndEndsWithTheReport) {
   Plant reference(scenario_.aircraft, scenario_.initial_state);
   for (std::int64_t k = 0; k < 50; ++k) {
     ASSERT_EQ(published_.back().step, k);
-    ASSERT_EQ(published_.back().x, reference.state());
+    ASSERT_EQ(vec(published_.back().x), reference.state());
     node_.on_surface_state(answer(k), io_.now());
     reference.step(SurfaceVector::Constant(0.01), step_time(k, scenario_.step_s), scenario_.step_s);
   }
@@ -132,15 +137,16 @@ TEST_F(PlantNodeTest, LockstepStallNamesTheFirstServiceBehindInTheChain) {
   node_.on_peer_status("controller", peer(node::ServiceState::kRunning, 2));
   node_.on_peer_status("allocator", peer(node::ServiceState::kRunning, 2));
   node_.on_peer_status("actuator_bank", peer(node::ServiceState::kRunning, 2));
-  io_.advance_ms(1999.0);
-  EXPECT_GT(*node_.next_wakeup(), io_.now()) << "the step timeout is 2000 ms";
+  io_.advance_ms(shipped_settings().lockstep_step_timeout_ms - 1.0);
+  EXPECT_GT(*node_.next_wakeup(), io_.now()) << "the step timeout is lockstep_step_timeout_ms";
   io_.advance_ms(1.0);
   node_.on_wakeup(io_.now());
   ASSERT_TRUE(io_.finished);
   EXPECT_EQ(io_.finished->code, node::exit_code::kStalled);
-  EXPECT_EQ(io_.finished->detail,
-            "lockstep stalled at step 3: waited 2000 ms for fcs/virtual_command (from controller), "
-            "fcs/surface_command (from allocator), fcs/surface_state (from actuator_bank)");
+  EXPECT_EQ(io_.finished->detail, "lockstep stalled at step 3: waited " +
+                                      seconds(shipped_settings().lockstep_step_timeout_ms) +
+                                      " ms for fcs/virtual_command (from controller), "
+                                      "fcs/surface_command (from allocator), fcs/surface_state (from actuator_bank)");
 }
 
 TEST_F(PlantNodeTest, LockstepEndsWhenAServiceFailsOrGoesSilent) {
@@ -166,18 +172,19 @@ TEST_F(PlantNodeTest, NoFinishedAnswerWithinTheTimeoutNamesWhoDidNotAnswer) {
   all_ready();
   for (std::int64_t k = 0; k < 50; ++k) node_.on_surface_state(answer(k), io_.now());
   node_.on_peer_status("guidance", peer(node::ServiceState::kFinished, 49));
-  io_.advance_ms(3000.0);
+  io_.advance_ms(shipped_settings().finish_timeout_ms);
   node_.on_wakeup(*node_.next_wakeup());
   ASSERT_TRUE(io_.finished);
   EXPECT_EQ(io_.finished->code, node::exit_code::kPeerFailed);
-  EXPECT_EQ(io_.finished->detail,
-            "run complete, but no FINISHED answer within 3000 ms from controller, allocator, actuator_bank");
+  EXPECT_EQ(io_.finished->detail, "run complete, but no FINISHED answer within " +
+                                      seconds(shipped_settings().finish_timeout_ms) +
+                                      " ms from controller, allocator, actuator_bank");
   EXPECT_TRUE(report_) << "metrics are written all the same";
 }
 
 class RealtimePlantNodeTest : public PlantNodeTest {
  protected:
-  RealtimePlantNodeTest() : PlantNodeTest(node::Mode::kRealtime) {}
+  RealtimePlantNodeTest() : PlantNodeTest(bus::Mode::kRealtime) {}
 };
 
 TEST_F(RealtimePlantNodeTest, TicksOnTheClockWithTheLatestSurfaceState) {
@@ -246,7 +253,7 @@ TEST_F(RealtimePlantNodeTest, AServiceLostAndNotBackFailsTheRunAfterItsReport) {
 
 class StandbyPlantNodeTest : public PlantNodeTest {
  protected:
-  StandbyPlantNodeTest() : PlantNodeTest(node::Mode::kRealtime, true) {}
+  StandbyPlantNodeTest() : PlantNodeTest(bus::Mode::kRealtime, true) {}
 };
 
 TEST_F(StandbyPlantNodeTest, WaitsForTheStandbyAndSurvivesLosingThePrimaryController) {

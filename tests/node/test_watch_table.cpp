@@ -2,9 +2,10 @@
 // are the IDL's (as fcs_dictionary.json lists them) and read the sample's values; and FdirNode with a
 // table: a lockstep step waits for its aircraft_state, a reconfigure action isolates the surface in
 // the diagnosis (active) or only reports (passive).
+#include "fcs/bus/bus_table.hpp"
+#include "fcs/components.hpp"
 #include "fcs/config/idl_fields.hpp"
 #include "fcs/node/allocator.hpp"
-#include "fcs/node/bus_table.hpp"
 #include "fcs/node/fdir.hpp"
 #include "fcs/node/fields.hpp"
 #include "fcs/node/watch.hpp"
@@ -30,7 +31,7 @@ FdirWatch make_watch(const char* name, const char* topic, const char* field, Wat
 }
 
 FdirWatch alpha_watch(int persistence, double stale_age_ms = 0.0) {
-  return make_watch("alpha_high", node::topic::kAircraftState, "x[0]", WatchComparison::kGreater, 0.2, persistence,
+  return make_watch("alpha_high", bus::topic::kAircraftState, "x[0]", WatchComparison::kGreater, 0.2, persistence,
                     stale_age_ms);
 }
 
@@ -43,13 +44,13 @@ FdirAction event_action(double cooldown_ms) {
 
 struct TableRun {
   node::WatchTable table;
-  node::StateSample x;
+  bus::AircraftState x;
   // Step k with alpha = `alpha` (a sample of step k), or no aircraft_state at all.
   std::vector<node::WatchOutcome> step(std::int64_t k, std::optional<double> alpha, double state_age_steps = 0) {
     node::WatchedStep s;
     if (alpha) {
       x.step = k;
-      x.t_s = step_time(k, 0.001) - state_age_steps * 0.001;
+      x.sim_time_s = step_time(k, 0.001) - state_age_steps * 0.001;
       x.x[0] = *alpha;
       s.aircraft_state = &x;
     }
@@ -121,41 +122,43 @@ TEST(WatchTable, ComparisonsAreStrictOrInclusiveAsNamed) {
 TEST(WatchableFields, AreTheIdlLeavesOfEachWatchableTopic) {
   for (std::string_view t : node::watchable_topics()) {
     std::vector<std::string> idl;
-    for (const config::IdlField& f : config::idl_fields(node::topic_info(t).type))
+    for (const config::IdlField& f : config::idl_fields(bus::topic_info(t).type))
       if (f.path != "publish_time_ns") idl.push_back(f.path);
     EXPECT_EQ(node::watchable_fields(t), idl) << t;
   }
-  EXPECT_TRUE(node::watchable_fields(node::topic::kSurfaceHealth).empty());
-  EXPECT_EQ(node::watchable_field_index(node::topic::kAircraftState, "publish_time_ns"), -1);
+  EXPECT_TRUE(node::watchable_fields(bus::topic::kSurfaceHealth).empty());
+  EXPECT_EQ(node::watchable_field_index(bus::topic::kAircraftState, "publish_time_ns"), -1);
 }
 
 TEST(WatchableFields, ReadTheValuesTheSampleHolds) {
-  node::StateSample x{42, 0.042, StateVector::Zero()};
-  x.x << 0.1, 0.2, 0.3, 0.4, 0.5;
-  node::SurfaceStateSample g;
+  bus::AircraftState x;
+  x.step = 42;
+  x.sim_time_s = 0.042;
+  x.x = {0.1, 0.2, 0.3, 0.4, 0.5};
+  bus::SurfaceState g;
   g.step = 42;
-  g.gamma << 1, 2, 3, 4, 5;
+  g.gamma = {1, 2, 3, 4, 5};
   g.failsafe = true;
   g.position_fixed[3] = true;
-  g.lineage.u << -1, -2, -3, -4, -5;
-  node::SurfaceDiagnosisSample d;
-  d.surfaces[2].condition = SurfaceCondition::kFloating;
-  d.surfaces[4].residual_rad = 0.125;
+  g.u = {-1, -2, -3, -4, -5};
+  bus::SurfaceDiagnosis d;
+  d.condition[2] = static_cast<std::uint32_t>(SurfaceCondition::kFloating);
+  d.residual_rad[4] = 0.125;
   const node::WatchedStep s{&x, &g, &d};
   const auto value = [&](const char* topic, const char* field) {
     const int i = node::watchable_field_index(topic, field);
     EXPECT_GE(i, 0) << field;
     return node::watched_value(s, topic, i);
   };
-  EXPECT_EQ(value(node::topic::kAircraftState, "step"), 42.0);
-  EXPECT_EQ(value(node::topic::kAircraftState, "x[3]"), 0.4);
-  EXPECT_EQ(value(node::topic::kSurfaceState, "gamma[1]"), 2.0);
-  EXPECT_EQ(value(node::topic::kSurfaceState, "failsafe"), 1.0);
-  EXPECT_EQ(value(node::topic::kSurfaceState, "position_fixed[3]"), 1.0);
-  EXPECT_EQ(value(node::topic::kSurfaceState, "position_fixed[2]"), 0.0);
-  EXPECT_EQ(value(node::topic::kSurfaceState, "u[4]"), -5.0);
-  EXPECT_EQ(value(node::topic::kSurfaceDiagnosis, "condition[2]"), static_cast<double>(SurfaceCondition::kFloating));
-  EXPECT_EQ(value(node::topic::kSurfaceDiagnosis, "residual_rad[4]"), 0.125);
+  EXPECT_EQ(value(bus::topic::kAircraftState, "step"), 42.0);
+  EXPECT_EQ(value(bus::topic::kAircraftState, "x[3]"), 0.4);
+  EXPECT_EQ(value(bus::topic::kSurfaceState, "gamma[1]"), 2.0);
+  EXPECT_EQ(value(bus::topic::kSurfaceState, "failsafe"), 1.0);
+  EXPECT_EQ(value(bus::topic::kSurfaceState, "position_fixed[3]"), 1.0);
+  EXPECT_EQ(value(bus::topic::kSurfaceState, "position_fixed[2]"), 0.0);
+  EXPECT_EQ(value(bus::topic::kSurfaceState, "u[4]"), -5.0);
+  EXPECT_EQ(value(bus::topic::kSurfaceDiagnosis, "condition[2]"), static_cast<double>(SurfaceCondition::kFloating));
+  EXPECT_EQ(value(bus::topic::kSurfaceDiagnosis, "residual_rad[4]"), 0.125);
 }
 
 // A scenario with the limit-watches preset, its table replaced by `watches` and `actions`.
@@ -167,32 +170,33 @@ Scenario with_table(std::vector<FdirWatch> watches, std::vector<FdirAction> acti
   return s;
 }
 
-node::SurfaceStateSample surface_state(std::int64_t k, double gamma0) {
-  node::SurfaceStateSample g;
-  g.step = k;
-  g.t_s = step_time(k, 0.001);
-  g.gamma[0] = gamma0;
-  return g;
+bus::SurfaceState surface_state(std::int64_t k, double gamma0) {
+  SurfaceVector gamma = SurfaceVector::Zero();
+  gamma[0] = gamma0;
+  return node::surface_state_sample(k, step_time(k, 0.001), gamma, false, node::Lineage{});
 }
+
+// Surface i's diagnosis in a published sample.
+SurfaceDiagnosis surface(const bus::SurfaceDiagnosis& d, std::size_t i) { return node::diagnoses_of(d)[i]; }
 
 TEST(FdirNodeWatches, LockstepWaitsForTheStepsAircraftStateAndRaisesTheEvent) {
   const Scenario s = with_table({alpha_watch(2)}, {event_action(0)}, FdirMode::kActive);
   FakeIo io;
-  node::FdirNode n(s, node::Mode::kLockstep, node::NodeSettings{}, io);
+  node::FdirNode n(s, bus::Mode::kLockstep, shipped_settings(), io);
   ASSERT_TRUE(n.reads_aircraft_state());
-  std::vector<node::SurfaceDiagnosisSample> out;
-  n.publish_diagnosis = [&](const node::SurfaceDiagnosisSample& d) { out.push_back(d); };
+  std::vector<bus::SurfaceDiagnosis> out;
+  n.publish_diagnosis = [&](const bus::SurfaceDiagnosis& d) { out.push_back(d); };
   for (std::int64_t k = 0; k < 3; ++k) {
     n.on_surface_state(surface_state(k, 0.0), io.now());  // before its aircraft_state: waits
     EXPECT_EQ(out.size(), static_cast<std::size_t>(k));
-    node::StateSample x{k, step_time(k, 0.001), StateVector::Zero()};
+    bus::AircraftState x = node::state_sample(k, step_time(k, 0.001), StateVector::Zero());
     x.x[0] = 0.3;
     n.on_aircraft_state(x, io.now());
     EXPECT_EQ(out.size(), static_cast<std::size_t>(k + 1));
   }
   ASSERT_EQ(io.events.size(), 1u);
-  EXPECT_EQ(io.events[0].id, node::EventId::kWatchFired);
-  EXPECT_EQ(io.events[0].severity, node::Severity::kWarning);
+  EXPECT_EQ(io.events[0].id, fcs::EventId::kWatchFired);
+  EXPECT_EQ(io.events[0].severity, fcs::Severity::kWarning);
   EXPECT_EQ(io.events[0].step, 1);
   EXPECT_NE(io.events[0].text.find("watch alpha_high: fcs/aircraft_state x[0] = 0.3 rad"), std::string::npos)
       << io.events[0].text;
@@ -203,35 +207,35 @@ TEST(FdirNodeWatches, LockstepWaitsForTheStepsAircraftStateAndRaisesTheEvent) {
 TEST(FdirNodeWatches, RealtimeJudgesWithTheNewestAircraftStateAndReportsItStale) {
   const Scenario s = with_table({alpha_watch(1, 2.0)}, {event_action(0)}, FdirMode::kActive);
   FakeIo io;
-  node::FdirNode n(s, node::Mode::kRealtime, node::NodeSettings{}, io);
-  std::vector<node::SurfaceDiagnosisSample> out;
-  n.publish_diagnosis = [&](const node::SurfaceDiagnosisSample& d) { out.push_back(d); };
+  node::FdirNode n(s, bus::Mode::kRealtime, shipped_settings(), io);
+  std::vector<bus::SurfaceDiagnosis> out;
+  n.publish_diagnosis = [&](const bus::SurfaceDiagnosis& d) { out.push_back(d); };
   n.on_surface_state(surface_state(0, 0.0), io.now());  // no aircraft_state yet
   n.on_surface_state(surface_state(1, 0.0), io.now());
   ASSERT_EQ(out.size(), 2u);
   ASSERT_EQ(io.events.size(), 1u);
-  EXPECT_EQ(io.events[0].id, node::EventId::kWatchStale);
-  node::StateSample x{2, step_time(2, 0.001), StateVector::Zero()};
+  EXPECT_EQ(io.events[0].id, fcs::EventId::kWatchStale);
+  bus::AircraftState x = node::state_sample(2, step_time(2, 0.001), StateVector::Zero());
   x.x[0] = 0.3;
   n.on_aircraft_state(x, io.now());
   n.on_surface_state(surface_state(4, 0.0), io.now());  // 2 ms newer: fresh enough, and failing
   ASSERT_EQ(io.events.size(), 2u);
-  EXPECT_EQ(io.events[1].id, node::EventId::kWatchFired);
+  EXPECT_EQ(io.events[1].id, fcs::EventId::kWatchFired);
   n.on_surface_state(surface_state(5, 0.0), io.now());  // 3 ms newer: stale again
   ASSERT_EQ(io.events.size(), 3u);
-  EXPECT_EQ(io.events[2].id, node::EventId::kWatchStale);
+  EXPECT_EQ(io.events[2].id, fcs::EventId::kWatchStale);
   EXPECT_EQ(out.size(), 4u);
 }
 
 FdirWatch residual_watch() {
-  return make_watch("left_elevon_trip", node::topic::kSurfaceState, "gamma[0]", WatchComparison::kAbsGreater, 0.1, 1);
+  return make_watch("left_elevon_trip", bus::topic::kSurfaceState, "gamma[0]", WatchComparison::kAbsGreater, 0.1, 1);
 }
 
 FdirAction isolate_left_elevon() {
   FdirAction a;
   a.name = "isolate";
   a.type = FdirActionType::kReconfigure;
-  a.severity = node::Severity::kError;
+  a.severity = fcs::Severity::kError;
   a.surface = 0;
   a.condition = SurfaceCondition::kFloating;
   return a;
@@ -241,10 +245,10 @@ TEST(FdirNodeWatches, AReconfigureActionIsolatesTheSurfaceInTheDiagnosisWhenActi
   for (const FdirMode mode : {FdirMode::kActive, FdirMode::kPassive}) {
     const Scenario s = with_table({residual_watch()}, {isolate_left_elevon()}, mode);
     FakeIo io;
-    node::FdirNode n(s, node::Mode::kLockstep, node::NodeSettings{}, io);
+    node::FdirNode n(s, bus::Mode::kLockstep, shipped_settings(), io);
     EXPECT_FALSE(n.reads_aircraft_state());
-    std::vector<node::SurfaceDiagnosisSample> out;
-    n.publish_diagnosis = [&](const node::SurfaceDiagnosisSample& d) { out.push_back(d); };
+    std::vector<bus::SurfaceDiagnosis> out;
+    n.publish_diagnosis = [&](const bus::SurfaceDiagnosis& d) { out.push_back(d); };
     n.on_surface_state(surface_state(0, 0.0), io.now());
     n.on_surface_state(surface_state(1, 0.2), io.now());  // the table fires at step 1
     n.on_surface_state(surface_state(2, 0.0), io.now());  // and the isolation stays
@@ -252,22 +256,22 @@ TEST(FdirNodeWatches, AReconfigureActionIsolatesTheSurfaceInTheDiagnosisWhenActi
     ASSERT_FALSE(io.events.empty());
     const node::EventRecord& e = io.events[0];
     // Active: the isolation is the surface's detection; passive: only the firing is reported.
-    EXPECT_EQ(e.id, mode == FdirMode::kActive ? node::EventId::kFaultDetected : node::EventId::kWatchFired);
+    EXPECT_EQ(e.id, mode == FdirMode::kActive ? fcs::EventId::kFaultDetected : fcs::EventId::kWatchFired);
     EXPECT_EQ(e.surface, 0);
     EXPECT_EQ(e.condition, "floating");
-    EXPECT_EQ(out[0].surfaces[0].condition, SurfaceCondition::kHealthy);
+    EXPECT_EQ(surface(out[0], 0).condition, SurfaceCondition::kHealthy);
     if (mode == FdirMode::kActive) {
       for (std::size_t k : {1u, 2u}) {
-        EXPECT_EQ(out[k].surfaces[0].condition, SurfaceCondition::kFloating) << k;
-        EXPECT_EQ(out[k].surfaces[0].effectiveness, 0.0);
-        EXPECT_EQ(out[k].surfaces[0].detected_step, 1);
+        EXPECT_EQ(surface(out[k], 0).condition, SurfaceCondition::kFloating) << k;
+        EXPECT_EQ(surface(out[k], 0).effectiveness, 0.0);
+        EXPECT_EQ(surface(out[k], 0).detected_step, 1);
       }
       ASSERT_EQ(n.detections().size(), 1u);
       EXPECT_EQ(n.detections()[0].condition, "floating");
-      EXPECT_EQ(allocation_health(out[2].surfaces[0], s.actuator.slope).effectiveness, 0.0);
+      EXPECT_EQ(allocation_health(surface(out[2], 0), s.actuator.slope).effectiveness, 0.0);
     } else {
       EXPECT_NE(e.text.find("(passive: not applied)"), std::string::npos) << e.text;
-      EXPECT_EQ(out[2].surfaces[0].condition, SurfaceCondition::kHealthy);
+      EXPECT_EQ(surface(out[2], 0).condition, SurfaceCondition::kHealthy);
       EXPECT_TRUE(n.detections().empty());
     }
   }
@@ -289,38 +293,38 @@ TEST(FdirNodeWatches, ParkAndSwitchAllocatorReachTheAllocatorThroughTheDiagnosis
   second.action = 1;
   const Scenario s = with_table({residual_watch(), second}, {park, to_ft}, FdirMode::kActive);
   FakeIo io;
-  node::FdirNode n(s, node::Mode::kLockstep, node::NodeSettings{}, io);
-  std::vector<node::SurfaceDiagnosisSample> out;
-  n.publish_diagnosis = [&](const node::SurfaceDiagnosisSample& d) { out.push_back(d); };
+  node::FdirNode n(s, bus::Mode::kLockstep, shipped_settings(), io);
+  std::vector<bus::SurfaceDiagnosis> out;
+  n.publish_diagnosis = [&](const bus::SurfaceDiagnosis& d) { out.push_back(d); };
   n.on_surface_state(surface_state(0, 0.0), io.now());
   n.on_surface_state(surface_state(1, 0.2), io.now());
   ASSERT_EQ(out.size(), 2u);
-  EXPECT_FALSE(out[0].surfaces[0].parked);
+  EXPECT_FALSE(surface(out[0], 0).parked);
   EXPECT_EQ(out[0].allocator_action, -1);
-  EXPECT_TRUE(out[1].surfaces[0].parked);
-  EXPECT_EQ(out[1].surfaces[0].stuck_position_rad, s.aircraft.limits[0].failsafe_position_rad);
+  EXPECT_TRUE(surface(out[1], 0).parked);
+  EXPECT_EQ(surface(out[1], 0).stuck_position_rad, s.aircraft.limits[0].failsafe_position_rad);
   EXPECT_EQ(out[1].allocator_action, 1);
   ASSERT_EQ(io.events.size(), 2u);
   EXPECT_NE(io.events[0].text.find("parks left_elevon at its fail-safe position 0.00 deg"), std::string::npos)
       << io.events[0].text;
   EXPECT_NE(io.events[1].text.find("switches the allocator to wls_fault_tolerant"), std::string::npos)
       << io.events[1].text;
-  const SurfaceAllocationHealth h = allocation_health(out[1].surfaces[0], s.actuator.slope);
+  const SurfaceAllocationHealth h = allocation_health(surface(out[1], 0), s.actuator.slope);
   EXPECT_TRUE(h.position_fixed);
   EXPECT_EQ(h.fixed_position_rad, s.aircraft.limits[0].failsafe_position_rad / s.actuator.slope);
 
-  node::AllocatorNode allocator(s, node::Mode::kLockstep, node::NodeSettings{}, io);
+  node::AllocatorNode allocator(s, bus::Mode::kLockstep, shipped_settings(), io);
   allocator.take_diagnosis(out[0]);
   EXPECT_EQ(io.events.size(), 2u);
   allocator.take_diagnosis(out[1]);
   allocator.take_diagnosis(out[1]);  // the same action in force: no second switch
   ASSERT_EQ(io.events.size(), 3u);
-  EXPECT_EQ(io.events[2].id, node::EventId::kAllocatorSwitched);
+  EXPECT_EQ(io.events[2].id, fcs::EventId::kAllocatorSwitched);
   EXPECT_EQ(
       io.events[2].text,
       "allocator switched from wls to wls_fault_tolerant from step 2 on (fdir action to_fault_tolerant at step 1)");
   // An index that is not a switch_allocator action of the preset is refused, counted and logged.
-  node::SurfaceDiagnosisSample bad = out[1];
+  bus::SurfaceDiagnosis bad = out[1];
   bad.step = 2;
   bad.allocator_action = 0;
   allocator.take_diagnosis(bad);

@@ -11,19 +11,19 @@
 #include <string>
 #include <thread>
 
+#include "fcs/dds/bus.hpp"
+#include "fcs/dds/raw.hpp"
+#include "fcs/dds/topics.hpp"
 #include "fcs/idl/fcsPubSubTypes.h"
 #include "fcs/idl_text.hpp"
 #include "fcs/recording/topics.hpp"
-#include "fcs/service/bus.hpp"
-#include "fcs/service/raw.hpp"
-#include "fcs/service/topics.hpp"
 
 namespace {
 
 using eprosima::fastrtps::rtps::InstanceHandle_t;
 using eprosima::fastrtps::rtps::SerializedPayload_t;
-using fcs::service::RawSample;
-using fcs::service::RawTopicType;
+using fcs::dds::RawSample;
+using fcs::dds::RawTopicType;
 
 TEST(RawTopicType, KeepsTheExactPayloadAndTheKey) {
   fcs::msg::SurfaceHealth h;
@@ -63,11 +63,11 @@ TEST(RawTopicType, KeepsTheExactPayloadAndTheKey) {
 
   // And it decodes back.
   fcs::msg::SurfaceHealth back;
-  ASSERT_TRUE(fcs::service::decode(generated, sample->bytes.data(), sample->bytes.size(), &back));
+  ASSERT_TRUE(fcs::dds::decode(generated, sample->bytes.data(), sample->bytes.size(), &back));
   EXPECT_EQ(back.surface().to_string(), "pitch_flap");
   EXPECT_EQ(back.step(), 1234);
   EXPECT_EQ(back.detail().to_string(), "stuck at -0.1 rad");
-  EXPECT_FALSE(fcs::service::decode(generated, sample->bytes.data(), 10, &back));  // cut short
+  EXPECT_FALSE(fcs::dds::decode(generated, sample->bytes.data(), 10, &back));  // cut short
   raw.deleteData(sample);
 }
 
@@ -87,48 +87,48 @@ TEST(Topics, TableMatchesTheGeneratedTypesAndTheIdl) {
 
 // Runs `events` until `done` or 5 s.
 template <class Done>
-bool pump_until(fcs::service::EventQueue& events, Done done) {
-  const auto until = fcs::service::Clock::now() + std::chrono::seconds(5);
-  while (!done() && fcs::service::Clock::now() < until) {
-    fcs::service::EventQueue::Event e;
-    if (events.pop_until(fcs::service::Clock::now() + std::chrono::milliseconds(10), e)) e();
+bool pump_until(fcs::dds::EventQueue& events, Done done) {
+  const auto until = fcs::dds::Clock::now() + std::chrono::seconds(5);
+  while (!done() && fcs::dds::Clock::now() < until) {
+    fcs::dds::EventQueue::Event e;
+    if (events.pop_until(fcs::dds::Clock::now() + std::chrono::milliseconds(10), e)) e();
   }
   return done();
 }
 
 class RawBus : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() { fcs::service::load_qos_profiles(FCS_SOURCE_DIR "/config/qos/fcs_profiles.xml"); }
-  static fcs::service::ParticipantOptions options(const std::string& name) {
-    return fcs::service::participant_options(name, 201, fcs::service::Role::kTool, "raw-bus-test");
+  static void SetUpTestSuite() { fcs::dds::load_qos_profiles(FCS_SOURCE_DIR "/config/qos/fcs_profiles.xml"); }
+  static fcs::dds::ParticipantOptions options(const std::string& name) {
+    return fcs::dds::participant_options(name, 201, fcs::dds::Role::kTool, "raw-bus-test");
   }
 };
 
 TEST_F(RawBus, RawWriterReachesTypedAndRawReadersByteForByte) {
-  namespace topic = fcs::service::topic;
-  const char* profile = fcs::service::profile::kSurfaceKeyedWriter;
-  fcs::service::EventQueue events;
-  fcs::service::Bus writer_bus(options("raw-writer"), events);
-  fcs::service::Bus typed_bus(options("typed-reader"), events);
-  fcs::service::Bus raw_bus(options("raw-reader"), events);
+  namespace topic = fcs::dds::topic;
+  const char* profile = fcs::dds::profile::kSurfaceKeyedWriter;
+  fcs::dds::EventQueue events;
+  fcs::dds::Bus writer_bus(options("raw-writer"), events);
+  fcs::dds::Bus typed_bus(options("typed-reader"), events);
+  fcs::dds::Bus raw_bus(options("raw-reader"), events);
 
   std::mutex mutex;
   std::vector<std::string> typed_surfaces;
   std::vector<std::vector<std::uint8_t>> raw_payloads;
-  std::vector<fcs::service::RawSampleInfo> raw_infos;
-  typed_bus.reader<fcs::msg::SurfaceHealth>(topic::kSurfaceHealth, fcs::service::profile::kSurfaceKeyedReader, {},
-                                            fcs::service::Dispatch::kQueued,
-                                            [&](const fcs::msg::SurfaceHealth& h, const fcs::service::SampleMeta&) {
+  std::vector<fcs::dds::RawSampleInfo> raw_infos;
+  typed_bus.reader<fcs::msg::SurfaceHealth>(topic::kSurfaceHealth, fcs::dds::profile::kSurfaceKeyedReader, {},
+                                            fcs::dds::Dispatch::kQueued,
+                                            [&](const fcs::msg::SurfaceHealth& h, const fcs::dds::SampleMeta&) {
                                               std::lock_guard<std::mutex> lock(mutex);
                                               typed_surfaces.push_back(h.surface().to_string());
                                             });
-  raw_bus.raw_reader(topic::kSurfaceHealth, fcs::service::profile::kSurfaceKeyedReader, {"raw-writer"},
-                     [&](const RawSample& s, const fcs::service::RawSampleInfo& info) {
+  raw_bus.raw_reader(topic::kSurfaceHealth, fcs::dds::profile::kSurfaceKeyedReader, {"raw-writer"},
+                     [&](const RawSample& s, const fcs::dds::RawSampleInfo& info) {
                        std::lock_guard<std::mutex> lock(mutex);
                        raw_payloads.push_back(s.bytes);
                        raw_infos.push_back(info);
                      });
-  fcs::service::RawWriter& w = writer_bus.raw_writer(topic::kSurfaceHealth, profile, {"typed-reader", "raw-reader"});
+  fcs::dds::RawWriter& w = writer_bus.raw_writer(topic::kSurfaceHealth, profile, {"typed-reader", "raw-reader"});
   ASSERT_TRUE(pump_until(events, [&] { return w.matched() && raw_bus.all_matched(); })) << writer_bus.unmatched();
 
   fcs::msg::SurfaceHealth h;
@@ -156,14 +156,14 @@ TEST_F(RawBus, RawWriterReachesTypedAndRawReadersByteForByte) {
 }
 
 TEST_F(RawBus, ReaderWithoutHandlerKeepsSamplesForTakeAndCountsNothingLost) {
-  namespace topic = fcs::service::topic;
-  fcs::service::EventQueue events;
-  fcs::service::Bus writer_bus(options("event-writer"), events);
-  fcs::service::Bus reader_bus(options("event-taker"), events);
-  fcs::service::RawReader& r =
-      reader_bus.raw_reader(topic::kEvent, fcs::service::profile::recorder_reader(topic::kEvent), {"event-writer"});
-  fcs::service::Writer<fcs::msg::Event>& w =
-      writer_bus.writer<fcs::msg::Event>(topic::kEvent, fcs::service::profile::kEventWriter, {"event-taker"});
+  namespace topic = fcs::dds::topic;
+  fcs::dds::EventQueue events;
+  fcs::dds::Bus writer_bus(options("event-writer"), events);
+  fcs::dds::Bus reader_bus(options("event-taker"), events);
+  fcs::dds::RawReader& r =
+      reader_bus.raw_reader(topic::kEvent, fcs::dds::profile::recorder_reader(topic::kEvent), {"event-writer"});
+  fcs::dds::Writer<fcs::msg::Event>& w =
+      writer_bus.writer<fcs::msg::Event>(topic::kEvent, fcs::dds::profile::kEventWriter, {"event-taker"});
   ASSERT_TRUE(pump_until(events, [&] { return w.matched() && r.matched(); }));
   for (std::uint64_t serial = 1; serial <= 3; ++serial) {
     fcs::msg::Event e;
@@ -173,12 +173,12 @@ TEST_F(RawBus, ReaderWithoutHandlerKeepsSamplesForTakeAndCountsNothingLost) {
   }
   ASSERT_TRUE(w.wait_for_acknowledgments(std::chrono::seconds(2)));
   RawSample s;
-  fcs::service::RawSampleInfo info;
+  fcs::dds::RawSampleInfo info;
   std::vector<std::uint64_t> serials;
   fcs::msg::EventPubSubType generated;
   while (r.take(s, info)) {
     fcs::msg::Event e;
-    ASSERT_TRUE(fcs::service::decode(generated, s.bytes.data(), s.bytes.size(), &e));
+    ASSERT_TRUE(fcs::dds::decode(generated, s.bytes.data(), s.bytes.size(), &e));
     serials.push_back(e.serial());
   }
   EXPECT_EQ(serials, (std::vector<std::uint64_t>{1, 2, 3}));
@@ -189,18 +189,17 @@ TEST_F(RawBus, ReaderWithoutHandlerKeepsSamplesForTakeAndCountsNothingLost) {
 }
 
 TEST_F(RawBus, OneParticipantTakesATopicTypedOrRawNotBoth) {
-  namespace topic = fcs::service::topic;
-  fcs::service::EventQueue events;
-  fcs::service::Bus bus(options("mixed"), events);
-  fcs::service::RawWriter& w = bus.raw_writer(topic::kFaultCommand, fcs::service::profile::kSurfaceKeyedWriter, {});
-  EXPECT_THROW(
-      bus.reader<fcs::msg::FaultCommand>(topic::kFaultCommand, fcs::service::profile::kSurfaceKeyedReader, {},
-                                         fcs::service::Dispatch::kQueued,
-                                         [](const fcs::msg::FaultCommand&, const fcs::service::SampleMeta&) {}),
-      std::logic_error);
-  fcs::service::Bus other(options("other"), events);
-  fcs::service::RawReader& foreign =
-      other.raw_reader(topic::kFaultCommand, fcs::service::profile::kSurfaceKeyedReader, {"mixed"});
+  namespace topic = fcs::dds::topic;
+  fcs::dds::EventQueue events;
+  fcs::dds::Bus bus(options("mixed"), events);
+  fcs::dds::RawWriter& w = bus.raw_writer(topic::kFaultCommand, fcs::dds::profile::kSurfaceKeyedWriter, {});
+  EXPECT_THROW(bus.reader<fcs::msg::FaultCommand>(topic::kFaultCommand, fcs::dds::profile::kSurfaceKeyedReader, {},
+                                                  fcs::dds::Dispatch::kQueued,
+                                                  [](const fcs::msg::FaultCommand&, const fcs::dds::SampleMeta&) {}),
+               std::logic_error);
+  fcs::dds::Bus other(options("other"), events);
+  fcs::dds::RawReader& foreign =
+      other.raw_reader(topic::kFaultCommand, fcs::dds::profile::kSurfaceKeyedReader, {"mixed"});
   ASSERT_TRUE(pump_until(events, [&] { return foreign.matched(); }));
   EXPECT_THROW(bus.remove(foreign), std::logic_error);  // not one of its endpoints
   bus.remove(w);                                        // deletes the DataWriter: the reader loses its match

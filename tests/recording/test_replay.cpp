@@ -15,9 +15,9 @@
 
 namespace {
 
+using fcs::dds::Mode;
 using fcs::recording::find_topic;
 using fcs::recording::TopicInfo;
-using fcs::service::Mode;
 
 std::vector<const TopicInfo*> all_topics() {
   std::vector<const TopicInfo*> v;

@@ -16,7 +16,7 @@ set_tests_properties(security.make_test_keystores PROPERTIES
 
 function(fcs_security_gtest target source)
   add_executable(${target} ${source})
-  target_link_libraries(${target} PRIVATE fcs_service GTest::gtest_main fcs_warnings)
+  target_link_libraries(${target} PRIVATE fcs_dds GTest::gtest_main fcs_warnings)
   target_compile_definitions(${target} PRIVATE FCS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                FCS_TEST_KEYSTORES="${FCS_SECURITY_KEYSTORES}")
   gtest_discover_tests(${target} TEST_PREFIX security. DISCOVERY_TIMEOUT 60

@@ -1,9 +1,9 @@
-// fcs::service::check_enclave and apply_security on the keystores of make_test_keystores.sh: every
+// fcs::dds::check_enclave and apply_security on the keystores of make_test_keystores.sh: every
 // good enclave passes; each broken one (a file missing, a directory or garbage in its place, an
 // expired or not yet valid certificate, one from a foreign CA, a key of another identity, a
 // tampered or foreign signature, one CA for both roles, no grant or an expired one) is a
 // SecurityError naming the file. Each test works on its own copy of the keystore.
-#include "fcs/service/security.hpp"
+#include "fcs/dds/security.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -15,7 +15,7 @@
 #include <map>
 #include <string>
 
-namespace fcs::service {
+namespace fcs::dds {
 namespace {
 
 namespace fs = std::filesystem;
@@ -264,4 +264,4 @@ TEST_F(CheckEnclave, ExpiredGrant) {
 }
 
 }  // namespace
-}  // namespace fcs::service
+}  // namespace fcs::dds

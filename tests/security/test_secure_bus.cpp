@@ -3,11 +3,11 @@
 // command reaches actuator_bank (ENCRYPT and SIGN governance); monitor may read fault commands but
 // not write them; a plain participant and an identity of a foreign CA never match the secure ones;
 // an endpoint outside the run partitions is refused. Every wait is bounded.
+#include "fcs/dds/bus.hpp"
+#include "fcs/dds/security.hpp"
+#include "fcs/dds/topics.hpp"
+#include "fcs/dds/type_support.hpp"
 #include "fcs/idl/fcsPubSubTypes.h"
-#include "fcs/idl/type_support.hpp"
-#include "fcs/service/bus.hpp"
-#include "fcs/service/security.hpp"
-#include "fcs/service/topics.hpp"
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/qos/PublisherQos.hpp>
@@ -28,7 +28,7 @@
 #include <thread>
 #include <vector>
 
-namespace fcs::service {
+namespace fcs::dds {
 namespace {
 
 namespace fs = std::filesystem;
@@ -54,8 +54,8 @@ bool wait_for(const std::function<bool()>& done, std::chrono::milliseconds timeo
 class Peer {
  public:
   Peer(int domain, const std::string& keystore, const std::string& identity, const std::string& partition) {
-    auto* factory = dds::DomainParticipantFactory::get_instance();
-    dds::DomainParticipantQos qos;
+    auto* factory = fastdds::DomainParticipantFactory::get_instance();
+    fastdds::DomainParticipantQos qos;
     if (factory->get_participant_qos_from_profile(profile::kParticipant, qos) != ReturnCode_t::RETCODE_OK) {
       throw std::runtime_error("no participant profile");
     }
@@ -63,41 +63,41 @@ class Peer {
     check_enclave(sec);
     apply_security(qos, sec);
     qos.name(identity.empty() ? "plain" : identity);
-    participant_ = factory->create_participant(static_cast<dds::DomainId_t>(domain), qos);
+    participant_ = factory->create_participant(static_cast<fastdds::DomainId_t>(domain), qos);
     if (participant_ == nullptr) throw std::runtime_error("create_participant failed for " + identity);
-    dds::PublisherQos pq;
-    dds::SubscriberQos sq;
+    fastdds::PublisherQos pq;
+    fastdds::SubscriberQos sq;
     if (!partition.empty()) {
       pq.partition().push_back(partition.c_str());
       sq.partition().push_back(partition.c_str());
     }
     publisher_ = participant_->create_publisher(pq);
     subscriber_ = participant_->create_subscriber(sq);
-    dds::TypeSupport type(new msg::FaultCommandPubSubType());
+    fastdds::TypeSupport type(new msg::FaultCommandPubSubType());
     if (publisher_ == nullptr || subscriber_ == nullptr ||
-        fcs::idl::register_type(participant_, type) != ReturnCode_t::RETCODE_OK) {
+        fcs::dds::register_type(participant_, type) != ReturnCode_t::RETCODE_OK) {
       throw std::runtime_error("cannot set up " + identity);
     }
-    topic_ = participant_->create_topic(topic::kFaultCommand, type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+    topic_ = participant_->create_topic(topic::kFaultCommand, type.get_type_name(), fastdds::TOPIC_QOS_DEFAULT);
     if (topic_ == nullptr) throw std::runtime_error("cannot create the topic for " + identity);
   }
   ~Peer() {
     participant_->delete_contained_entities();
-    dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+    fastdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
   }
   Peer(const Peer&) = delete;
   Peer& operator=(const Peer&) = delete;
 
   // nullptr when the permissions refuse it.
-  dds::DataWriter* writer() {
-    dds::DataWriterQos q;
+  fastdds::DataWriter* writer() {
+    fastdds::DataWriterQos q;
     if (publisher_->get_datawriter_qos_from_profile(profile::kSurfaceKeyedWriter, q) != ReturnCode_t::RETCODE_OK) {
       throw std::runtime_error("no keyed writer profile");
     }
     return publisher_->create_datawriter(topic_, q);
   }
-  dds::DataReader* reader() {
-    dds::DataReaderQos q;
+  fastdds::DataReader* reader() {
+    fastdds::DataReaderQos q;
     if (subscriber_->get_datareader_qos_from_profile(profile::kSurfaceKeyedReader, q) != ReturnCode_t::RETCODE_OK) {
       throw std::runtime_error("no keyed reader profile");
     }
@@ -105,19 +105,19 @@ class Peer {
   }
 
  private:
-  dds::DomainParticipant* participant_ = nullptr;
-  dds::Publisher* publisher_ = nullptr;
-  dds::Subscriber* subscriber_ = nullptr;
-  dds::Topic* topic_ = nullptr;
+  fastdds::DomainParticipant* participant_ = nullptr;
+  fastdds::Publisher* publisher_ = nullptr;
+  fastdds::Subscriber* subscriber_ = nullptr;
+  fastdds::Topic* topic_ = nullptr;
 };
 
-int matched(dds::DataWriter* w) {
-  dds::PublicationMatchedStatus s;
+int matched(fastdds::DataWriter* w) {
+  fastdds::PublicationMatchedStatus s;
   w->get_publication_matched_status(s);
   return s.current_count;
 }
-int matched(dds::DataReader* r) {
-  dds::SubscriptionMatchedStatus s;
+int matched(fastdds::DataReader* r) {
+  fastdds::SubscriptionMatchedStatus s;
   r->get_subscription_matched_status(s);
   return s.current_count;
 }
@@ -132,12 +132,12 @@ msg::FaultCommand command(std::uint64_t id) {
 }
 
 // The command ids `reader` takes within `timeout` (stops early once `want` is among them).
-std::vector<std::uint64_t> take_ids(dds::DataReader* r, std::chrono::milliseconds timeout, std::uint64_t want = 0) {
+std::vector<std::uint64_t> take_ids(fastdds::DataReader* r, std::chrono::milliseconds timeout, std::uint64_t want = 0) {
   std::vector<std::uint64_t> ids;
   wait_for(
       [&] {
         msg::FaultCommand c;
-        dds::SampleInfo info;
+        fastdds::SampleInfo info;
         while (r->take_next_sample(&c, &info) == ReturnCode_t::RETCODE_OK) {
           if (info.valid_data) ids.push_back(c.command_id());
         }
@@ -167,8 +167,8 @@ TEST_P(SecureBusByProtection, OperatorFaultCommandReachesActuatorBank) {
   const int domain = std::string(GetParam()) == "keystore" ? 180 : 181;
   Peer bank(domain, GetParam(), "actuator_bank", partition());
   Peer op(domain, GetParam(), "operator", partition());
-  dds::DataReader* r = bank.reader();
-  dds::DataWriter* w = op.writer();
+  fastdds::DataReader* r = bank.reader();
+  fastdds::DataWriter* w = op.writer();
   ASSERT_NE(r, nullptr);
   ASSERT_NE(w, nullptr);
   ASSERT_TRUE(wait_for([&] { return matched(w) == 1 && matched(r) == 1; }, kMatchTimeout))
@@ -186,14 +186,14 @@ TEST_F(SecureBus, MonitorReadsButMayNotWriteFaultCommands) {
   Peer bank(kDomain, "keystore", "actuator_bank", partition());
   Peer op(kDomain, "keystore", "operator", partition());
   Peer monitor(kDomain, "keystore", "monitor", partition());
-  dds::DataReader* r = bank.reader();
-  dds::DataReader* monitor_reader = monitor.reader();
-  dds::DataWriter* w = op.writer();
+  fastdds::DataReader* r = bank.reader();
+  fastdds::DataReader* monitor_reader = monitor.reader();
+  fastdds::DataWriter* w = op.writer();
   ASSERT_TRUE(r != nullptr && w != nullptr && monitor_reader != nullptr);
   // The monitor is authenticated and allowed to listen: its reader matches the operator's writer.
   ASSERT_TRUE(wait_for([&] { return matched(w) == 2 && matched(monitor_reader) == 1; }, kMatchTimeout))
       << "operator's writer matched " << matched(w);
-  dds::DataWriter* rogue = monitor.writer();
+  fastdds::DataWriter* rogue = monitor.writer();
   if (rogue != nullptr) {  // refused remotely at least: never matched, nothing delivered
     msg::FaultCommand c = command(666);
     EXPECT_FALSE(wait_for([&] { return matched(rogue) > 0; }, kSilence)) << "monitor's writer matched";
@@ -211,10 +211,10 @@ TEST_F(SecureBus, PlainParticipantNeverMatches) {
   Peer bank(kDomain, "keystore", "actuator_bank", partition());
   Peer op(kDomain, "keystore", "operator", partition());
   Peer plain(kDomain, "", "", partition());
-  dds::DataReader* r = bank.reader();
-  dds::DataWriter* w = op.writer();
-  dds::DataWriter* plain_writer = plain.writer();
-  dds::DataReader* plain_reader = plain.reader();
+  fastdds::DataReader* r = bank.reader();
+  fastdds::DataWriter* w = op.writer();
+  fastdds::DataWriter* plain_writer = plain.writer();
+  fastdds::DataReader* plain_reader = plain.reader();
   ASSERT_TRUE(r != nullptr && w != nullptr && plain_writer != nullptr && plain_reader != nullptr);
   ASSERT_TRUE(wait_for([&] { return matched(r) == 1 && matched(w) == 1; }, kMatchTimeout));
   ASSERT_TRUE(wait_for([&] { return matched(plain_writer) == 1 && matched(plain_reader) == 1; }, kMatchTimeout));
@@ -236,10 +236,10 @@ TEST_F(SecureBus, ForeignCaIdentityNeverMatches) {
   Peer op(kDomain, "keystore", "operator", partition());
   // A valid enclave of another keystore whose grants cover writing and reading fault commands.
   Peer foreign(kDomain, "foreign", "bridge", partition());
-  dds::DataReader* r = bank.reader();
-  dds::DataWriter* w = op.writer();
-  dds::DataWriter* foreign_writer = foreign.writer();
-  dds::DataReader* foreign_reader = foreign.reader();
+  fastdds::DataReader* r = bank.reader();
+  fastdds::DataWriter* w = op.writer();
+  fastdds::DataWriter* foreign_writer = foreign.writer();
+  fastdds::DataReader* foreign_reader = foreign.reader();
   ASSERT_TRUE(r != nullptr && w != nullptr && foreign_writer != nullptr && foreign_reader != nullptr);
   ASSERT_TRUE(wait_for([&] { return matched(r) == 1 && matched(w) == 1; }, kMatchTimeout));
   ASSERT_TRUE(wait_for([&] { return matched(foreign_writer) == 1 && matched(foreign_reader) == 1; }, kMatchTimeout));
@@ -267,4 +267,4 @@ TEST_F(SecureBus, EndpointOutsideTheRunPartitionsIsRefused) {
 }
 
 }  // namespace
-}  // namespace fcs::service
+}  // namespace fcs::dds

@@ -10,7 +10,7 @@ foreach(src IN LISTS FCS_UNIT_TEST_SOURCES)
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   # The tests find config/ (scenarios and presets) in the source tree.
   target_compile_definitions(${target} PRIVATE FCS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  target_link_libraries(${target} PRIVATE fcs_core fcs_config fcs_io yaml-cpp GTest::gtest_main fcs_warnings)
+  target_link_libraries(${target} PRIVATE fcs_loop fcs_config fcs_io yaml-cpp GTest::gtest_main fcs_warnings)
   gtest_discover_tests(${target}
     PROPERTIES LABELS unit
     DISCOVERY_TIMEOUT 60)

@@ -21,8 +21,9 @@
 // claims hold for every surface, the ones flagged unrecoverable included: the airframe holds them
 // through the elevons' adverse yaw and sideslip, which the moment-set analysis does not count
 // (FaultRunsFaultTolerantWls, at the end).
-#include "fcs/closed_loop.hpp"
+#include "fcs/components.hpp"
 #include "fcs/config/loader.hpp"
+#include "fcs/loop/closed_loop.hpp"
 #include "fcs/metrics.hpp"
 #include "test_support.hpp"
 
@@ -401,7 +402,7 @@ Scenario scenario(const std::string& allocator, bool reconfiguration, int surfac
 
 RunResult run(const std::string& allocator, bool reconfiguration, int surface, Fault fault, bool with_shadow) {
   const Scenario s = scenario(allocator, reconfiguration, surface, fault);
-  ClosedLoop loop(s);
+  ClosedLoop loop(s, test::shipped_settings());
   const EffectivenessMatrix Z = s.aircraft.effectiveness();
   MetricsAccumulator metrics(Z, s.aircraft.limits);
   Scenario s_on = s;

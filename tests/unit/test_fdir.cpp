@@ -2,6 +2,7 @@
 // The "measured" surface here is the bank's own chain (ActuatorChannel) with a fault installed, driven
 // by a command that sweeps the surface's travel, so each test is the detector against the real fault
 // model rather than against a hand-made signal.
+#include "fcs/components.hpp"
 #include "fcs/config/loader.hpp"
 #include "fcs/fault.hpp"
 #include "fcs/fdir.hpp"

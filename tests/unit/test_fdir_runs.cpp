@@ -1,8 +1,8 @@
 // FDIR in the closed loop (fcs-sim's ClosedLoop, the code the services run): no false alarm and no
 // change to the trace on the nominal paper runs, every fault of the bank on every surface detected on
 // that surface, and the allocator flying around what was detected (reconfiguration: detected).
-#include "fcs/closed_loop.hpp"
 #include "fcs/config/loader.hpp"
+#include "fcs/loop/fly.hpp"
 #include "fcs/metrics.hpp"
 #include "test_support.hpp"
 
@@ -27,19 +27,13 @@ struct LoopRun {
 };
 
 LoopRun fly(const Scenario& s) {
-  ClosedLoop loop(s);
-  MetricsAccumulator m(s.aircraft.effectiveness(), s.aircraft.limits);
   LoopRun r;
   r.rows.reserve(static_cast<std::size_t>(s.steps()));
-  TraceRow row;
-  while (!loop.done()) {
-    loop.step(row);
-    m.add(row);
-    r.rows.push_back(row);
-  }
-  r.events = loop.events();
-  r.metrics = m.result();
-  if (s.fdir.enabled()) r.fdir = run_fdir_metrics(s, loop.fdir_detections());
+  const Flight f = fcs::fly(s, shipped_settings(),
+                            [&](const TraceRow& row, const ControllerDiagnostics&) { r.rows.push_back(row); });
+  r.events = f.events;
+  r.metrics = f.metrics;
+  if (f.metrics.fdir) r.fdir = *f.metrics.fdir;
   return r;
 }
 
@@ -127,8 +121,8 @@ TEST(FdirRuns, TheResponseSwitchesTheAllocatorAtTheFirstDetection) {
   ASSERT_TRUE(s.fdir.response_allocator);
   const LoopRun r = fly(s);
   ASSERT_EQ(r.events.size(), 2u);
-  EXPECT_EQ(r.events[0].id, node::EventId::kFaultDetected);
-  EXPECT_EQ(r.events[1].id, node::EventId::kAllocatorSwitched);
+  EXPECT_EQ(r.events[0].id, fcs::EventId::kFaultDetected);
+  EXPECT_EQ(r.events[1].id, fcs::EventId::kAllocatorSwitched);
   EXPECT_EQ(r.events[1].step, r.events[0].step);
   EXPECT_NE(r.events[1].text.find("wls_fault_tolerant"), std::string::npos) << r.events[1].text;
 }

@@ -1,8 +1,8 @@
 // End to end: the paper's 20 s runs (A10) in process, from the shipped scenarios, checked against
 // the paper's claims (adaptive beats baseline; the pure sign form chatters) and the surface limits.
 #include "fcs/actuator.hpp"
-#include "fcs/closed_loop.hpp"
 #include "fcs/config/loader.hpp"
+#include "fcs/loop/closed_loop.hpp"
 #include "fcs/metrics.hpp"
 #include "fcs/trace.hpp"
 #include "test_support.hpp"
@@ -31,7 +31,7 @@ PaperRunResult run(const std::string& name) {
   PaperRunResult out;
   out.scenario = config::load_scenario(test::scenario_path(name));
   const Scenario& s = out.scenario;
-  ClosedLoop loop(s);
+  ClosedLoop loop(s, test::shipped_settings());
   MetricsAccumulator acc(s.aircraft.effectiveness(), s.aircraft.limits);
   ActuatorBank shadow(s.aircraft.limits, s.actuator);
   const double dt = s.step_s;
@@ -129,7 +129,7 @@ INSTANTIATE_TEST_SUITE_P(Scenarios, PaperLimits,
 TEST(PaperRunDeterminism, SameScenarioSameNumbers) {
   // SPEC §8 relies on it: two runs of the same scenario agree to the last bit.
   const Scenario s = config::load_scenario(test::scenario_path("paper-backlash"));
-  ClosedLoop a(s), b(s);
+  ClosedLoop a(s, test::shipped_settings()), b(s, test::shipped_settings());
   TraceRow ra, rb;
   for (int k = 0; k < 3000; ++k) {
     a.step(ra);

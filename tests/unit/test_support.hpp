@@ -1,7 +1,10 @@
 // Shared helpers for the unit tests: where config/ lives, a temp directory, small matrix helpers.
 #pragma once
 
+#include "fcs/config/loader.hpp"
+#include "fcs/config/node_settings.hpp"
 #include "fcs/model.hpp"
+#include "fcs/node/loop_node.hpp"
 #include "fcs/types.hpp"
 
 #include <gtest/gtest.h>
@@ -23,6 +26,13 @@ inline std::filesystem::path source_dir() { return std::filesystem::path(FCS_SOU
 inline std::filesystem::path config_dir() { return source_dir() / "config"; }
 inline std::string scenario_path(const std::string& name) {
   return (config_dir() / "scenarios" / (name + ".yaml")).string();
+}
+
+// The nodes' settings as the services run them: the shipped config/services.yaml's.
+inline const node::NodeSettings& shipped_settings() {
+  static const node::NodeSettings s =
+      config::node_settings(config::load_services_config((config_dir() / "services.yaml").string()));
+  return s;
 }
 
 // A fresh directory under the system temp dir, removed when the object goes away.

@@ -18,7 +18,7 @@ add_library(fcs_bridge STATIC src/config.cpp src/core.cpp src/fault_json.cpp src
 target_include_directories(fcs_bridge PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(fcs_bridge
   PUBLIC fcs_recording fcs_fault_args fcs_core nlohmann_json::nlohmann_json
-  PRIVATE fcs_service fcs_config yaml-cpp fcs_warnings)
+  PRIVATE fcs_dds fcs_config yaml-cpp fcs_warnings)
 
 add_executable(fcs-bridge main.cpp server.cpp bus.cpp)
 # websocketpp on standalone asio, C++11 STL (no Boost).
@@ -26,4 +26,4 @@ target_compile_definitions(fcs-bridge PRIVATE ASIO_STANDALONE _WEBSOCKETPP_CPP11
   FCS_DEFAULT_SCENARIO="${PROJECT_SOURCE_DIR}/config/scenarios/paper-deadzone.yaml"
   FCS_DEFAULT_WEB_ROOT="${PROJECT_SOURCE_DIR}/web/dashboard")
 target_include_directories(fcs-bridge SYSTEM PRIVATE ${WEBSOCKETPP_INCLUDE_DIR} ${FCS_ASIO_INCLUDE_DIR})
-target_link_libraries(fcs-bridge PRIVATE fcs_bridge fcs_recording fcs_service fcs_config CLI11::CLI11 fcs_warnings)
+target_link_libraries(fcs-bridge PRIVATE fcs_bridge fcs_recording fcs_dds fcs_config CLI11::CLI11 fcs_warnings)

@@ -1,9 +1,9 @@
 #include "bus.hpp"
 
+#include "fcs/dds/bus.hpp"
+#include "fcs/dds/raw.hpp"
+#include "fcs/dds/topics.hpp"
 #include "fcs/recording/topics.hpp"
-#include "fcs/service/bus.hpp"
-#include "fcs/service/raw.hpp"
-#include "fcs/service/topics.hpp"
 
 #include <stdexcept>
 
@@ -19,40 +19,40 @@ namespace {
 // loop topics with the lockstep profile (no deadline; fcs/virtual_command's keeps EXCLUSIVE ownership,
 // as its writers ask).
 const char* reader_profile(const TopicInfo& t) {
-  namespace topic = service::topic;
-  namespace profile = service::profile;
+  namespace topic = dds::topic;
+  namespace profile = dds::profile;
   if (t.name == topic::kEvent) return profile::kEventReader;
   if (t.transient_local) return profile::kSurfaceKeyedReader;
-  return profile::loop_reader(t.name, service::Mode::kLockstep);
+  return profile::loop_reader(t.name, dds::Mode::kLockstep);
 }
 
 }  // namespace
 
 struct Bus::Impl {
-  service::EventQueue events;  // closed: the bus's match and discovery notices are not acted on, dropped
-  std::unique_ptr<service::Bus> bus;
-  service::RawWriter* fault_writer = nullptr;
-  service::RawSample fault_sample;
+  dds::EventQueue events;  // closed: the bus's match and discovery notices are not acted on, dropped
+  std::unique_ptr<dds::Bus> bus;
+  dds::RawWriter* fault_writer = nullptr;
+  dds::RawSample fault_sample;
 
   ~Impl() {
     if (bus) bus->shutdown();  // no handler runs afterwards
   }
 };
 
-Bus::Bus(const service::ParticipantOptions& p, SharedDropOldestQueue<BusSample>& queue, bool fault_writer)
+Bus::Bus(const dds::ParticipantOptions& p, SharedDropOldestQueue<BusSample>& queue, bool fault_writer)
     : impl_(std::make_unique<Impl>()) {
   Impl& d = *impl_;
   d.events.close();
   // It takes every loop topic, as fcs-record does: the same larger receive buffers.
-  d.bus = std::make_unique<service::Bus>(p, d.events, recording::enlarge_receive_buffers);
+  d.bus = std::make_unique<dds::Bus>(p, d.events, recording::enlarge_receive_buffers);
   for (const TopicInfo& t : recording::topics()) {
     const TopicInfo* topic = &t;
     d.bus->raw_reader(t.name.c_str(), reader_profile(t), {},
-                      [topic, &queue](const service::RawSample& s, const service::RawSampleInfo&) {
+                      [topic, &queue](const dds::RawSample& s, const dds::RawSampleInfo&) {
                         queue.push(BusSample{topic, s.bytes});
                       });
-    if (fault_writer && t.name == service::topic::kFaultCommand) {
-      d.fault_writer = &d.bus->raw_writer(t.name.c_str(), service::profile::kSurfaceKeyedWriter, {});
+    if (fault_writer && t.name == dds::topic::kFaultCommand) {
+      d.fault_writer = &d.bus->raw_writer(t.name.c_str(), dds::profile::kSurfaceKeyedWriter, {});
     }
   }
 }

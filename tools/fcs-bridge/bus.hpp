@@ -4,7 +4,7 @@
 // queue and return: they never wait for the websocket thread, so a slow client cannot reach the loop.
 #pragma once
 
-#include "fcs/service/participant.hpp"
+#include "fcs/dds/participant.hpp"
 
 #include "fcs/bridge/core.hpp"
 #include "fcs/bridge/queues.hpp"
@@ -20,7 +20,7 @@ class Bus {
  public:
   // The QoS profiles must be loaded (recording::join_bus_config). Throws std::runtime_error.
   // Joins as p.name in p.run's partitions (every run for kAnyRun: fault commands then reach each one).
-  Bus(const service::ParticipantOptions& p, SharedDropOldestQueue<BusSample>& queue, bool fault_writer);
+  Bus(const dds::ParticipantOptions& p, SharedDropOldestQueue<BusSample>& queue, bool fault_writer);
   ~Bus();
   Bus(const Bus&) = delete;
   Bus& operator=(const Bus&) = delete;

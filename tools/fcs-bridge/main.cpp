@@ -49,10 +49,10 @@ int main(int argc, char** argv) {
   std::string services_config;
   std::string bridge_config;
   std::string web_root = FCS_DEFAULT_WEB_ROOT;
-  fcs::service::ParticipantOptions participant =
-      fcs::service::participant_options("fcs-bridge", 0, fcs::service::Role::kObserver, fcs::service::kAnyRun);
+  fcs::dds::ParticipantOptions participant =
+      fcs::dds::participant_options("fcs-bridge", 0, fcs::dds::Role::kObserver, fcs::dds::kAnyRun);
   participant.identity = "bridge";  // its enclave in a keystore, unless --identity
-  fcs::service::add_network_options(app, participant, true);
+  fcs::dds::add_network_options(app, participant, true);
   app.add_option("--domain", domain, "DDS domain id (default: default_domain_id of the services config)")
       ->check(CLI::Range(0, 232));
   app.add_option("--port", port, "TCP port of the WebSocket server and the page (0: any free port)")
@@ -76,7 +76,7 @@ int main(int argc, char** argv) {
     if (bridge_config.empty()) bridge_config = default_bridge_config_path(services_config);
     options.config = load_bridge_config(bridge_config);
     fcs::recording::join_bus_config(services_config, domain);
-    fcs::service::check_participant_options(participant);
+    fcs::dds::check_participant_options(participant);
     participant.domain_id = domain;
     files = std::make_unique<StaticFiles>(web_root);
     if (!is_ip_address(address)) throw std::invalid_argument("--address '" + address + "': not an IP address");
@@ -90,7 +90,7 @@ int main(int argc, char** argv) {
     BridgeCore core(options);
     SharedDropOldestQueue<BusSample> queue(options.config.bus_queue_max_samples);
     std::unique_ptr<Bus> bus;
-    Server server(options.config, core, *files, queue, [&bus](const fcs::msg::FaultCommand& c, std::string& why) {
+    Server server(options.config, core, *files, queue, [&bus](const fcs::bus::FaultCommand& c, std::string& why) {
       return bus != nullptr && bus->write_fault_command(encode_fault_command(c), why);
     });
     const std::uint16_t bound = server.listen(address, static_cast<std::uint16_t>(port));

@@ -7,6 +7,7 @@
 #include "fcs/bridge/core.hpp"
 #include "fcs/bridge/queues.hpp"
 #include "fcs/bridge/static_files.hpp"
+#include "fcs/bus/types.hpp"
 
 #include <cstdint>
 #include <functional>
@@ -18,7 +19,7 @@ namespace fcs::bridge {
 class Server {
  public:
   // Publishes a fault command on the bus; false with the reason when it could not.
-  using FaultWriter = std::function<bool(const msg::FaultCommand&, std::string& why)>;
+  using FaultWriter = std::function<bool(const bus::FaultCommand&, std::string& why)>;
 
   Server(const BridgeConfig& config, BridgeCore& core, const StaticFiles& files, SharedDropOldestQueue<BusSample>& bus,
          FaultWriter write_fault);

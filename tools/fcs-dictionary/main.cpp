@@ -3,11 +3,11 @@
 // producer, consumers and QoS profiles per mode; the event ids, surface conditions and the fault
 // command's types and parameters (from the scenario schema's faults[] keys). Written at build time
 // beside the binaries (and installed with them).
+#include "fcs/bus/bus_table.hpp"
 #include "fcs/config/idl_fields.hpp"
 #include "fcs/config/schema.hpp"
 #include "fcs/fault.hpp"
 #include "fcs/fdir.hpp"
-#include "fcs/node/bus_table.hpp"
 #include "fcs/node/fields.hpp"
 
 #include <CLI/CLI.hpp>
@@ -23,7 +23,7 @@ namespace {
 using nlohmann::json;
 
 // The fields of a topic; `watchable`: an fdir watch may read it (config/fdir/*.yaml watches).
-json fields_of(const fcs::node::TopicInfo& t) {
+json fields_of(const fcs::bus::TopicInfo& t) {
   json out = json::array();
   for (const fcs::config::IdlField& f : fcs::config::idl_fields(t.type)) {
     json j = {{"path", f.path},
@@ -38,13 +38,19 @@ json fields_of(const fcs::node::TopicInfo& t) {
 }
 
 json dictionary() {
-  namespace node = fcs::node;
+  namespace bus = fcs::bus;
   json topics = json::array();
-  for (const node::TopicInfo& t : node::bus_table()) {
-    const auto names = [](const std::vector<std::string_view>& v) {
-      std::vector<std::string> s(v.begin(), v.end());
+  for (const bus::TopicInfo& t : bus::bus_table()) {
+    const auto names = [](const std::vector<bus::Consumer>& v) {
+      std::vector<std::string> s;
+      for (const bus::Consumer& c : v) s.emplace_back(c.service);
       return s;
     };
+    // The consumers that read the topic only in some runs, with when.
+    json conditions = json::object();
+    for (const auto* list : {&t.consumers_lockstep, &t.consumers_realtime})
+      for (const bus::Consumer& c : *list)
+        if (c.when != bus::When::kAlways) conditions[std::string(c.service)] = bus::when_text(c.when);
     topics.push_back(
         {{"name", t.name},
          {"type", t.type},
@@ -52,6 +58,7 @@ json dictionary() {
          {"keyed", t.keyed},
          {"producer", std::string(t.producer)},
          {"consumers", {{"lockstep", names(t.consumers_lockstep)}, {"realtime", names(t.consumers_realtime)}}},
+         {"consumers_when", conditions},
          {"qos",
           {{"writer", {{"lockstep", t.writer_lockstep}, {"realtime", t.writer_realtime}}},
            {"reader", {{"lockstep", t.reader_lockstep}, {"realtime", t.reader_realtime}}}}},
@@ -59,7 +66,7 @@ json dictionary() {
          {"fields", fields_of(t)}});
   }
   json events = json::array();
-  for (int i = 0; i < node::kEventIds; ++i) events.push_back(node::event_name(static_cast<node::EventId>(i)));
+  for (int i = 0; i < fcs::kEventIds; ++i) events.push_back(fcs::event_name(static_cast<fcs::EventId>(i)));
   json comparisons = json::array();
   for (int i = 0; i < fcs::kWatchComparisons; ++i)
     comparisons.push_back(fcs::comparison_name(static_cast<fcs::WatchComparison>(i)));
@@ -76,7 +83,7 @@ json dictionary() {
     fault_keys.push_back(j);
   }
   json services = json::array();
-  for (std::string_view s : node::kAllServiceNames) services.push_back(std::string(s));
+  for (std::string_view s : bus::kAllServiceNames) services.push_back(std::string(s));
   return {{"services", services},
           {"topics", topics},
           {"event_ids", events},

@@ -5,12 +5,11 @@
 //   Exit codes: 0 acknowledged (or listed), 1 no actuator_bank answered / it refused, 2 bad arguments.
 #include "fcs/config/loader.hpp"
 #include "fcs/config/services.hpp"
+#include "fcs/dds/bus.hpp"
+#include "fcs/dds/topics.hpp"
 #include "fcs/fault.hpp"
-#include "fcs/service/bus.hpp"
-#include "fcs/service/service.hpp"
-#include "fcs/service/topics.hpp"
-#include "fcs/service/translate.hpp"
-#include "fcs/tools/fault_args.hpp"
+#include "fcs/fault_args.hpp"
+#include "fcs/node/samples.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -23,7 +22,7 @@
 #include <string>
 #include <vector>
 
-namespace fcs::service {
+namespace fcs::dds {
 namespace {
 
 using namespace std::chrono_literals;
@@ -45,9 +44,10 @@ void print_health(const msg::SurfaceHealth& h) {
   std::printf(
       "%-13s fault=%-21s command_id=%llu effectiveness=%.3f position_fixed=%d fixed_position_deg=%.3f "
       "position_deg=%.3f failsafe=%d step=%lld detail=%s\n",
-      h.surface().c_str(), fault_type_msg_name(h.active_fault()), static_cast<unsigned long long>(h.fault_command_id()),
-      h.effectiveness(), h.position_fixed() ? 1 : 0, h.fixed_position_rad() * kDegPerRad, h.position_rad() * kDegPerRad,
-      h.failsafe() ? 1 : 0, static_cast<long long>(h.step()), h.detail().c_str());
+      h.surface().c_str(), node::fault_type_msg_name(static_cast<bus::FaultType>(h.active_fault())),
+      static_cast<unsigned long long>(h.fault_command_id()), h.effectiveness(), h.position_fixed() ? 1 : 0,
+      h.fixed_position_rad() * kDegPerRad, h.position_rad() * kDegPerRad, h.failsafe() ? 1 : 0,
+      static_cast<long long>(h.step()), h.detail().c_str());
   std::fflush(stdout);
 }
 
@@ -73,7 +73,7 @@ bool join_run(Bus& bus, EventQueue& events, const Waits& w) {
 }
 
 // Publishes the commands and waits for an acknowledgement of each. 0: all accepted.
-int send(const ParticipantOptions& p, const Waits& w, const std::vector<msg::FaultCommand>& commands) {
+int send(const ParticipantOptions& p, const Waits& w, const std::vector<bus::FaultCommand>& commands) {
   const int domain = p.domain_id;
   const double timeout_s = w.timeout_s;
   EventQueue events;
@@ -81,16 +81,16 @@ int send(const ParticipantOptions& p, const Waits& w, const std::vector<msg::Fau
   if (!join_run(bus, events, w)) return 1;
   std::map<std::string, msg::SurfaceHealth> acks;  // surface -> its acknowledgement
   std::map<std::string, std::uint64_t> wanted;
-  for (const auto& c : commands) wanted[c.surface().to_string()] = c.command_id();
+  for (const auto& c : commands) wanted[c.surface] = c.command_id;
   bus.reader<msg::SurfaceHealth>(topic::kSurfaceHealth, profile::kSurfaceKeyedReader, {}, Dispatch::kQueued,
                                  [&](const msg::SurfaceHealth& h, const SampleMeta&) {
                                    const auto it = wanted.find(h.surface().to_string());
                                    if (it != wanted.end() && h.last_command_id() == it->second) acks[it->first] = h;
                                  });
-  auto& writer = bus.writer<msg::FaultCommand>(topic::kFaultCommand, profile::kSurfaceKeyedWriter, {});
+  auto& writer = bus.writer<bus::FaultCommand>(topic::kFaultCommand, profile::kSurfaceKeyedWriter, {});
   for (const auto& c : commands) {
     if (!writer.write(c))
-      std::fprintf(stderr, "fcs-fault: writing the fault command for %s failed\n", c.surface().c_str());
+      std::fprintf(stderr, "fcs-fault: writing the fault command for %s failed\n", c.surface.c_str());
   }
   const auto until =
       Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
@@ -162,10 +162,10 @@ int list(const ParticipantOptions& p, const Waits& w) {
 }
 
 }  // namespace
-}  // namespace fcs::service
+}  // namespace fcs::dds
 
 int main(int argc, char** argv) {
-  using namespace fcs::service;
+  using namespace fcs::dds;
   CLI::App app{"fcs-fault: inject, clear and list surface faults on a running FCS loop (SPEC §4)"};
   app.require_subcommand(1);
   Options o;
@@ -225,7 +225,7 @@ int main(int argc, char** argv) {
     o.participant.finds_run = !run_given;
     check_participant_options(o.participant);
     // The command is checked before anything joins the bus.
-    std::vector<fcs::msg::FaultCommand> commands;
+    std::vector<fcs::bus::FaultCommand> commands;
     const std::uint64_t id = fcs::tools::new_command_id();
     if (clear->parsed()) {
       if (!o.all && o.fault.surface.empty()) throw Usage{"clear needs --surface NAME or --all"};

@@ -37,18 +37,17 @@
 #include <string>
 
 #include "fcs/config/services.hpp"
-#include "fcs/service/bus.hpp"
-#include "fcs/service/event_queue.hpp"
-#include "fcs/service/service.hpp"
-#include "fcs/service/topics.hpp"
-#include "fcs/service/translate.hpp"
-#include "fcs/service/validation.hpp"
+#include "fcs/dds/bus.hpp"
+#include "fcs/dds/event_queue.hpp"
+#include "fcs/dds/topics.hpp"
+#include "fcs/node/samples.hpp"
 
 namespace {
 
-using namespace fcs::service;
+using namespace fcs::dds;
 namespace msg = fcs::msg;
 namespace node = fcs::node;
+namespace bus = fcs::bus;
 using fcs::condition_name;
 using fcs::SurfaceCondition;
 
@@ -57,6 +56,10 @@ extern "C" void on_signal(int) { g_stop.store(true); }
 
 // Surface names in SPEC §2 order; state names as every service logs them.
 const auto& kSurfaces = fcs::kSurfaceNames;
+
+const char* state_name(msg::ServiceState s) {
+  return node::state_name(node::state_of(static_cast<bus::ServiceState>(s)));
+}
 
 const char* fault_name(msg::FaultType f) {
   switch (f) {
@@ -147,10 +150,10 @@ class Monitor {
                                    [this](const msg::SurfaceState& s, const SampleMeta&) { surface_state_ = s; });
     bus_.reader<msg::SurfaceDiagnosis>(topic::kSurfaceDiagnosis, loop, {}, Dispatch::kQueued,
                                        [this](const msg::SurfaceDiagnosis& d, const SampleMeta&) { diagnosis_ = d; });
-    bus_.reader<msg::Event>(topic::kEvent, profile::kEventReader, {}, Dispatch::kQueued,
-                            [this](const msg::Event& e, const SampleMeta&) {
-                              if (auto v = check_values(e)) return;  // counted by the services, not shown here
-                              events_.push_back(sample_of(e));
+    bus_.reader<bus::Event>(topic::kEvent, profile::kEventReader, {}, Dispatch::kQueued,
+                            [this](const bus::Event& e, const SampleMeta&) {
+                              if (auto v = node::check_event(e)) return;  // counted by the services, not shown here
+                              events_.push_back(node::event_of(e));
                               while (events_.size() > events_shown_) events_.pop_front();
                             });
     bus_.reader<msg::AircraftState>(topic::kAircraftState, loop, {}, Dispatch::kQueued,
@@ -232,8 +235,8 @@ class Monitor {
       << ", \"latency_us\": " << json_number(loop_latency_us_) << "},\n  \"events\": [";
     for (std::size_t i = 0; i < events_.size(); ++i) {
       const node::EventRecord& e = events_[i];
-      o << (i ? ",\n    " : "\n    ") << "{\"id\": " << json_string(node::event_name(e.id))
-        << ", \"severity\": " << json_string(node::severity_name(e.severity))
+      o << (i ? ",\n    " : "\n    ") << "{\"id\": " << json_string(fcs::event_name(e.id))
+        << ", \"severity\": " << json_string(fcs::severity_name(e.severity))
         << ", \"source\": " << json_string(e.source) << ", \"step\": " << e.step << ", \"surface\": "
         << (e.surface >= 0 ? json_string(std::string(kSurfaces[static_cast<std::size_t>(e.surface)])) : "null")
         << ", \"condition\": " << (e.condition.empty() ? "null" : json_string(e.condition))
@@ -283,15 +286,18 @@ class Monitor {
       << (loop_latency_us_ ? json_number(loop_latency_us_) + " us" : "-") << "\n";
     if (!events_.empty()) o << "\nEVENTS (latest " << events_.size() << ")\n";
     for (const node::EventRecord& e : events_) {
-      std::snprintf(line, sizeof line, "%-8s %-18s %-14s step %-7lld %s\n", node::severity_name(e.severity),
-                    node::event_name(e.id), e.source.c_str(), static_cast<long long>(e.step), e.text.c_str());
+      std::snprintf(line, sizeof line, "%-8s %-18s %-14s step %-7lld %s\n", fcs::severity_name(e.severity),
+                    fcs::event_name(e.id), e.source.c_str(), static_cast<long long>(e.step), e.text.c_str());
       o << line;
     }
     return o.str();
   }
 
  private:
-  static std::uint64_t rejected(const msg::ServiceStatus& s) { return rejected_total(s); }
+  static std::uint64_t rejected(const msg::ServiceStatus& s) {
+    return s.rejected_non_finite() + s.rejected_out_of_range() + s.rejected_stale() + s.rejected_duplicate() +
+           s.rejected_out_of_sequence() + s.rejected_malformed() + s.rejected_unexpected_writer();
+  }
   SurfaceCondition diagnosed(std::size_t i) const { return static_cast<SurfaceCondition>(diagnosis_->condition()[i]); }
   // The five services first, in bus order, then anything else that published a status.
   std::vector<std::string> service_names() const {

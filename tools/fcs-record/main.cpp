@@ -41,18 +41,18 @@
 #include <vector>
 
 #include "fcs/config/services.hpp"
+#include "fcs/dds/bus.hpp"
+#include "fcs/dds/raw.hpp"
+#include "fcs/dds/topics.hpp"
 #include "fcs/idl_text.hpp"
 #include "fcs/mcap/writer.hpp"
 #include "fcs/recording/topics.hpp"
-#include "fcs/service/bus.hpp"
-#include "fcs/service/raw.hpp"
-#include "fcs/service/topics.hpp"
 
 namespace {
 
 namespace dds = eprosima::fastdds::dds;
+using fcs::dds::RawSample;
 using fcs::recording::TopicInfo;
-using fcs::service::RawSample;
 
 std::atomic<bool> g_stop{false};
 extern "C" void on_signal(int) { g_stop.store(true); }
@@ -67,7 +67,7 @@ std::uint64_t wall_ns() {
 struct Recorded {
   const TopicInfo* info = nullptr;
   std::string qos_profile;
-  fcs::service::RawReader* reader = nullptr;
+  fcs::dds::RawReader* reader = nullptr;
   std::uint16_t channel = 0;
   std::uint64_t messages = 0;
   std::uint64_t bytes = 0;
@@ -82,18 +82,18 @@ struct Recorded {
 // The recorder's own profiles (config/qos/fcs_profiles.xml): keep-all, no deadline, automatic
 // liveliness; transient-local on the keyed topics and fcs/event, EXCLUSIVE ownership on fcs/virtual_command.
 const char* reader_profile(const TopicInfo& t) {
-  if (t.keyed != t.transient_local && t.name != fcs::service::topic::kEvent) {
+  if (t.keyed != t.transient_local && t.name != fcs::dds::topic::kEvent) {
     throw std::runtime_error(t.name +
                              ": no recorder profile for a topic that is keyed but not transient-local, or "
                              "the other way round");
   }
-  return fcs::service::profile::recorder_reader(t.name);
+  return fcs::dds::profile::recorder_reader(t.name);
 }
 
 class Recorder {
  public:
   // The services' --await-recorder waits for this participant name (p.name).
-  Recorder(const fcs::service::ParticipantOptions& p, const std::vector<const TopicInfo*>& topics)
+  Recorder(const fcs::dds::ParticipantOptions& p, const std::vector<const TopicInfo*>& topics)
       : bus_(p, events_, fcs::recording::enlarge_receive_buffers) {
     events_.close();  // nothing here acts on the bus's match and discovery notices: dropped
     for (const TopicInfo* t : topics) {
@@ -141,7 +141,7 @@ class Recorder {
   }
 
   void drain(fcs::mcap::Writer& w) {
-    fcs::service::RawSampleInfo info;
+    fcs::dds::RawSampleInfo info;
     for (auto& r : recorded_) {
       while (r->reader->take(sample_, info)) {
         if (!info.valid) {
@@ -195,8 +195,8 @@ class Recorder {
   }
 
  private:
-  fcs::service::EventQueue events_;
-  fcs::service::Bus bus_;
+  fcs::dds::EventQueue events_;
+  fcs::dds::Bus bus_;
   dds::WaitSet waitset_;
   std::vector<std::unique_ptr<Recorded>> recorded_;
   RawSample sample_;
@@ -243,8 +243,8 @@ struct Options {
   bool quiet = false;
   double batch_ms = 50.0;
   // Every run on the domain unless --run (or FCS_RUN, which deploy/launch.sh sets) picks one.
-  fcs::service::ParticipantOptions participant = fcs::service::participant_options(
-      std::string(fcs::service::name::kRecorder), 0, fcs::service::Role::kObserver, fcs::service::kAnyRun);
+  fcs::dds::ParticipantOptions participant = fcs::dds::participant_options(
+      std::string(fcs::dds::name::kRecorder), 0, fcs::dds::Role::kObserver, fcs::dds::kAnyRun);
 };
 
 void add_options(CLI::App& app, Options& o) {
@@ -268,7 +268,7 @@ void add_options(CLI::App& app, Options& o) {
       ->capture_default_str();
   app.add_flag("-q,--quiet", o.quiet, "no progress line");
   o.participant.identity = "recorder";  // its enclave in a keystore, unless --identity
-  fcs::service::add_network_options(app, o.participant, true);
+  fcs::dds::add_network_options(app, o.participant, true);
 }
 
 // Records until SIGINT/SIGTERM or --duration-s after `start`, closing a chunk at least every
@@ -352,7 +352,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    fcs::service::check_participant_options(o.participant);
+    fcs::dds::check_participant_options(o.participant);
   } catch (const std::exception& e) {
     std::cerr << "fcs-record: " << e.what() << "\n";
     return 2;

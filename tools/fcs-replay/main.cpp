@@ -46,17 +46,17 @@
 #include <vector>
 
 #include "fcs/config/services.hpp"
+#include "fcs/dds/bus.hpp"
+#include "fcs/dds/raw.hpp"
+#include "fcs/dds/topics.hpp"
 #include "fcs/mcap/reader.hpp"
 #include "fcs/recording/replay.hpp"
 #include "fcs/recording/topics.hpp"
-#include "fcs/service/bus.hpp"
-#include "fcs/service/raw.hpp"
-#include "fcs/service/topics.hpp"
 
 namespace {
 
+using fcs::dds::RawSample;
 using fcs::recording::TopicInfo;
-using fcs::service::RawSample;
 using Clock = std::chrono::steady_clock;
 
 namespace exit_code {
@@ -83,9 +83,8 @@ struct Stalled {
 // One stand-in participant with its writers and readers.
 class Participant {
  public:
-  Participant(const fcs::service::ParticipantOptions& p, fcs::service::Mode mode,
-              fcs::recording::OutputComparison* compare, std::mutex* compare_mutex,
-              std::condition_variable* compare_changed)
+  Participant(const fcs::dds::ParticipantOptions& p, fcs::dds::Mode mode, fcs::recording::OutputComparison* compare,
+              std::mutex* compare_mutex, std::condition_variable* compare_changed)
       : name_(p.name),
         mode_(mode),
         compare_(compare),
@@ -102,10 +101,10 @@ class Participant {
   Participant& operator=(const Participant&) = delete;
 
   void add_writer(const TopicInfo& t) {
-    namespace profile = fcs::service::profile;
-    const char* profile_name = t.name == fcs::service::topic::kServiceStatus ? profile::kStatusWriter
-                               : t.keyed                                     ? profile::kSurfaceKeyedWriter
-                                                                             : profile::replay_writer(t.name, mode_);
+    namespace profile = fcs::dds::profile;
+    const char* profile_name = t.name == fcs::dds::topic::kServiceStatus ? profile::kStatusWriter
+                               : t.keyed                                 ? profile::kSurfaceKeyedWriter
+                                                                         : profile::replay_writer(t.name, mode_);
     writers_[t.name] = &bus_.raw_writer(t.name.c_str(), profile_name, {});
   }
 
@@ -113,7 +112,7 @@ class Participant {
   // the others' are taken and dropped, so that their keep-all histories never hold a writer back.
   void add_reader(const TopicInfo& t, bool collect) {
     const TopicInfo* topic = &t;
-    auto handler = [this, topic, collect](const RawSample& sample, const fcs::service::RawSampleInfo&) {
+    auto handler = [this, topic, collect](const RawSample& sample, const fcs::dds::RawSampleInfo&) {
       if (!collect) return;
       const auto step = fcs::recording::loop_step(*topic, sample.bytes.data(), sample.bytes.size());
       if (!step) return;
@@ -123,27 +122,27 @@ class Participant {
       }
       compare_changed_->notify_all();
     };
-    readers_[&bus_.raw_reader(t.name.c_str(), fcs::service::profile::recorder_reader(t.name), {}, handler)] = &t;
+    readers_[&bus_.raw_reader(t.name.c_str(), fcs::dds::profile::recorder_reader(t.name), {}, handler)] = &t;
   }
 
-  fcs::service::RawWriter* writer(const std::string& topic_name) const {
+  fcs::dds::RawWriter* writer(const std::string& topic_name) const {
     const auto it = writers_.find(topic_name);
     return it == writers_.end() ? nullptr : it->second;
   }
-  const std::map<std::string, fcs::service::RawWriter*>& writers() const { return writers_; }
-  const std::map<fcs::service::RawReader*, const TopicInfo*>& readers() const { return readers_; }
+  const std::map<std::string, fcs::dds::RawWriter*>& writers() const { return writers_; }
+  const std::map<fcs::dds::RawReader*, const TopicInfo*>& readers() const { return readers_; }
   const std::string& name() const { return name_; }
 
  private:
   std::string name_;
-  fcs::service::Mode mode_;
+  fcs::dds::Mode mode_;
   fcs::recording::OutputComparison* compare_;
   std::mutex* compare_mutex_;
   std::condition_variable* compare_changed_;
-  fcs::service::EventQueue events_;
-  fcs::service::Bus bus_;
-  std::map<std::string, fcs::service::RawWriter*> writers_;
-  std::map<fcs::service::RawReader*, const TopicInfo*> readers_;
+  fcs::dds::EventQueue events_;
+  fcs::dds::Bus bus_;
+  std::map<std::string, fcs::dds::RawWriter*> writers_;
+  std::map<fcs::dds::RawReader*, const TopicInfo*> readers_;
 };
 
 std::string join(const std::vector<const TopicInfo*>& v) {
@@ -169,9 +168,9 @@ struct Options {
   double settle_s = 2.0;
   std::string services_config = FCS_DEFAULT_SERVICES_CONFIG;
   bool quiet = false;
-  fcs::service::Mode mode = fcs::service::Mode::kLockstep;
+  fcs::dds::Mode mode = fcs::dds::Mode::kLockstep;
   // The stand-ins join this run (--run, FCS_RUN; default: DDS's default partition), named per service.
-  fcs::service::ParticipantOptions participant = fcs::service::participant_options("", 0, fcs::service::Role::kTool);
+  fcs::dds::ParticipantOptions participant = fcs::dds::participant_options("", 0, fcs::dds::Role::kTool);
 };
 
 void add_options(CLI::App& app, Options& o) {
@@ -196,13 +195,13 @@ void add_options(CLI::App& app, Options& o) {
       ->check(CLI::NonNegativeNumber);
   app.add_option("--services-config", o.services_config, "services config (QoS profile file, match_timeout_s)");
   app.add_flag("-q,--quiet", o.quiet, "no progress line");
-  fcs::service::add_network_options(app, o.participant);
+  fcs::dds::add_network_options(app, o.participant);
 }
 
 // The option combinations CLI11 does not check; prints the first one that is wrong.
 bool options_consistent(const Options& o) {
   try {
-    fcs::service::check_participant_options(o.participant);
+    fcs::dds::check_participant_options(o.participant);
   } catch (const std::exception& e) {
     std::cerr << "fcs-replay: " << e.what() << "\n";
     return false;
@@ -276,14 +275,14 @@ struct StandIns {
   std::map<std::string, Participant*> publisher_of;  // topic (but service_status) -> its stand-in
 };
 
-StandIns make_stand_ins(const fcs::recording::ReplayPlan& plan, const fcs::service::ParticipantOptions& base,
-                        fcs::service::Mode mode, SharedComparison& shared) {
+StandIns make_stand_ins(const fcs::recording::ReplayPlan& plan, const fcs::dds::ParticipantOptions& base,
+                        fcs::dds::Mode mode, SharedComparison& shared) {
   StandIns s;
   std::set<const TopicInfo*> collected;  // live output topics with a collecting reader
   for (const auto& stand_in : plan.stand_ins) {
-    fcs::service::ParticipantOptions options = base;
+    fcs::dds::ParticipantOptions options = base;
     options.name = stand_in.participant;
-    fcs::service::check_participant_options(options);  // its enclave, with a keystore
+    fcs::dds::check_participant_options(options);  // its enclave, with a keystore
     auto p = std::make_unique<Participant>(options, mode, &shared.comparison, &shared.mutex, &shared.changed);
     for (const TopicInfo* t : stand_in.writes) p->add_writer(*t);
     for (const TopicInfo* t : stand_in.reads) p->add_reader(*t, collected.insert(t).second);
@@ -291,7 +290,7 @@ StandIns make_stand_ins(const fcs::recording::ReplayPlan& plan, const fcs::servi
               << join(stand_in.reads) << "\n";
     s.by_name[stand_in.participant] = p.get();
     for (const TopicInfo* t : stand_in.writes)
-      if (t->name != fcs::service::topic::kServiceStatus) s.publisher_of[t->name] = p.get();
+      if (t->name != fcs::dds::topic::kServiceStatus) s.publisher_of[t->name] = p.get();
     s.participants.push_back(std::move(p));
   }
   return s;
@@ -299,13 +298,13 @@ StandIns make_stand_ins(const fcs::recording::ReplayPlan& plan, const fcs::servi
 
 // What the live services have not matched yet: each stand-in loop writer must be matched by every
 // live service that reads its topic, each stand-in reader by its live writer. Empty when all have.
-std::string unmatched(const StandIns& stand_ins, const std::vector<std::string>& live, fcs::service::Mode mode) {
+std::string unmatched(const StandIns& stand_ins, const std::vector<std::string>& live, fcs::dds::Mode mode) {
   std::string waiting;
   for (const auto& p : stand_ins.participants) {
     for (const auto& [topic_name, w] : p->writers()) {
       const TopicInfo* t = fcs::recording::find_topic(topic_name);
       if (t->keyed) continue;
-      const auto readers = fcs::service::loop_topic_readers(topic_name, mode);
+      const auto readers = fcs::dds::topic_readers(topic_name, mode);
       const auto want = std::count_if(live.begin(), live.end(), [&](const std::string& l) {
         return std::find(readers.begin(), readers.end(), l) != readers.end();
       });
@@ -322,7 +321,7 @@ std::string unmatched(const StandIns& stand_ins, const std::vector<std::string>&
 
 // Waits until the live services have matched the stand-ins (or a signal came); false after
 // match_timeout_s, with what was still missing printed.
-bool wait_for_live_match(const StandIns& stand_ins, const std::vector<std::string>& live, fcs::service::Mode mode,
+bool wait_for_live_match(const StandIns& stand_ins, const std::vector<std::string>& live, fcs::dds::Mode mode,
                          double match_timeout_s) {
   const auto deadline = Clock::now() + seconds(match_timeout_s);
   for (;;) {
@@ -352,7 +351,7 @@ class Replayer {
         // answered the previous step (as the plant paces the full loop), so a fast replay cannot
         // overrun their readers and their step gates see every step in order; --rate only bounds
         // the speed then.
-        paced_by_live_(o.mode == fcs::service::Mode::kLockstep && !live.empty()),
+        paced_by_live_(o.mode == fcs::dds::Mode::kLockstep && !live.empty()),
         step_timeout_(std::chrono::duration_cast<Clock::duration>(
             std::chrono::duration<double, std::milli>(config.lockstep_step_timeout_ms))),
         tty_(!o.quiet && ::isatty(STDERR_FILENO) == 1) {}
@@ -434,7 +433,7 @@ class Replayer {
 
   void assert_liveliness() const {
     for (const auto& p : stand_ins_.participants)
-      if (auto* w = p->writer(fcs::service::topic::kServiceStatus)) w->assert_liveliness();
+      if (auto* w = p->writer(fcs::dds::topic::kServiceStatus)) w->assert_liveliness();
   }
 
   // Sleeps until `due` (steady clock), keeping the stand-ins' status liveliness asserted.
@@ -471,7 +470,7 @@ class Replayer {
   // The stand-in that publishes `m`: a status goes out from the participant of the service that sent
   // it (nullptr: a live service's own status, not replayed).
   Participant* sender(const fcs::recording::TimedMessage& m) const {
-    if (m.topic->name != fcs::service::topic::kServiceStatus) return stand_ins_.publisher_of.at(m.topic->name);
+    if (m.topic->name != fcs::dds::topic::kServiceStatus) return stand_ins_.publisher_of.at(m.topic->name);
     const std::string from = fcs::recording::status_sender(m.bytes.data(), m.bytes.size());
     if (std::find(live_.begin(), live_.end(), from) != live_.end()) return nullptr;
     const auto it = stand_ins_.by_name.find(from);
@@ -609,7 +608,7 @@ int main(int argc, char** argv) {
   Options o;
   add_options(app, o);
   CLI11_PARSE(app, argc, argv);
-  o.mode = o.mode_name == "realtime" ? fcs::service::Mode::kRealtime : fcs::service::Mode::kLockstep;
+  o.mode = o.mode_name == "realtime" ? fcs::dds::Mode::kRealtime : fcs::dds::Mode::kLockstep;
   if (!options_consistent(o)) return exit_code::kUsage;
 
   std::unique_ptr<fcs::mcap::Reader> reader;

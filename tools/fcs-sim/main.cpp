@@ -1,11 +1,11 @@
 // fcs-sim: the whole closed loop in one process.
-//   scenario.yaml -> ClosedLoop (guidance -> controller -> allocator -> actuator_bank -> plant) -> trace.csv,
-//   metrics.json
-#include "fcs/closed_loop.hpp"
+//   scenario.yaml -> fly (guidance -> controller -> allocator -> actuator_bank -> plant) -> trace.csv,
+//   metrics.json; the nodes run with the services' settings (config/services.yaml), as the processes do.
 #include "fcs/config/loader.hpp"
+#include "fcs/config/node_settings.hpp"
 #include "fcs/io/metrics_json.hpp"
 #include "fcs/io/trace_csv.hpp"
-#include "fcs/metrics.hpp"
+#include "fcs/loop/fly.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -16,9 +16,11 @@
 
 int main(int argc, char** argv) {
   CLI::App app{"fcs-sim: runs an FCS scenario in one process and writes DIR/trace.csv and DIR/metrics.json"};
-  std::string scenario_path, out_dir;
+  std::string scenario_path, out_dir, services_config;
   bool quiet = false;
   app.add_option("--scenario", scenario_path, "scenario YAML (e.g. config/scenarios/paper-deadzone.yaml)")->required();
+  app.add_option("--services-config", services_config,
+                 "services config the nodes take their settings from (default: <scenario dir>/../services.yaml)");
   app.add_option("--out", out_dir, "output directory (created if missing)")->required();
   app.add_flag("--quiet", quiet, "print nothing on success");
   try {
@@ -33,19 +35,14 @@ int main(int argc, char** argv) {
     std::filesystem::create_directories(out_dir, ec);
     if (ec) throw std::runtime_error("cannot create output directory " + out_dir + ": " + ec.message());
 
+    const fcs::node::NodeSettings settings = fcs::config::node_settings_for(scenario_path, services_config);
+
     const auto wall_start = std::chrono::steady_clock::now();
-    fcs::ClosedLoop loop(scenario);
-    fcs::MetricsAccumulator metrics(scenario.aircraft.effectiveness(), scenario.aircraft.limits);
     fcs::io::TraceCsvWriter trace(out_dir + "/trace.csv");
-    fcs::TraceRow row;
-    while (!loop.done()) {
-      loop.step(row);
-      trace.write(row);
-      metrics.add(row);
-    }
+    const fcs::Flight flight = fcs::fly(
+        scenario, settings, [&](const fcs::TraceRow& row, const fcs::ControllerDiagnostics&) { trace.write(row); });
     trace.close();
-    fcs::RunMetrics m = metrics.result();
-    if (scenario.fdir.enabled()) m.fdir = fcs::run_fdir_metrics(scenario, loop.fdir_detections());
+    const fcs::RunMetrics& m = flight.metrics;
     fcs::io::write_metrics_json(out_dir + "/metrics.json", m, scenario.name);
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
 
@@ -60,9 +57,9 @@ int main(int argc, char** argv) {
       for (double v : m.total_variation_deg) tv += v;
       std::printf("  total variation %.1f deg (all surfaces), allocation error rms %.4f rad/s^2\n", tv,
                   m.allocation_error_rms);
-      for (const fcs::node::EventRecord& e : loop.events()) {
-        std::printf("  event %s %s %s: %s\n", fcs::node::event_name(e.id), fcs::node::severity_name(e.severity),
-                    e.source.c_str(), e.text.c_str());
+      for (const fcs::node::EventRecord& e : flight.events) {
+        std::printf("  event %s %s %s: %s\n", fcs::event_name(e.id), fcs::severity_name(e.severity), e.source.c_str(),
+                    e.text.c_str());
       }
       if (m.fdir) {
         std::printf("  fdir: %zu detections, %zu false alarms, %zu missed\n", m.fdir->detections.size(),

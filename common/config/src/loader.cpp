@@ -1,7 +1,7 @@
 #include "fcs/config/loader.hpp"
 
+#include "fcs/bus/bus_table.hpp"
 #include "fcs/config/idl_fields.hpp"
-#include "fcs/node/bus_table.hpp"
 #include "fcs/node/fields.hpp"
 #include "validate.hpp"
 #include "yaml_doc.hpp"
@@ -280,7 +280,7 @@ std::vector<FdirAction> load_fdir_actions(const Values& v) {
              : type == "park"             ? FdirActionType::kPark
              : type == "switch_allocator" ? FdirActionType::kSwitchAllocator
                                           : FdirActionType::kEvent;
-    a.severity = *node::severity_from_name(v.text(pre + ".severity"));  // the schema checked the name
+    a.severity = *fcs::severity_from_name(v.text(pre + ".severity"));  // the schema checked the name
     if (a.type == FdirActionType::kReconfigure || a.type == FdirActionType::kPark)
       a.surface = surface_index(v.text(pre + ".surface"));
     if (a.type == FdirActionType::kReconfigure) a.condition = *condition_from_name(v.text(pre + ".condition"));
@@ -351,7 +351,7 @@ void watch_field(const Values& v, const std::string& pre, FdirWatch& w) {
     v.fail(pre + ".topic", "a topic an fdir watch reads (" + joined(names) + ")");
   }
   w.field = v.text(pre + ".field");
-  const std::vector<IdlField> fields = idl_fields(node::topic_info(w.topic).type);
+  const std::vector<IdlField> fields = idl_fields(bus::topic_info(w.topic).type);
   const auto f = std::find_if(fields.begin(), fields.end(), [&](const IdlField& x) { return x.path == w.field; });
   w.field_index = node::watchable_field_index(w.topic, w.field);
   if (f == fields.end() || w.field_index < 0) {

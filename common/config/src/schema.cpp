@@ -75,8 +75,8 @@ std::vector<std::string> comparison_names() {
 }
 std::vector<std::string> severity_names() {
   std::vector<std::string> out;
-  out.reserve(node::kSeverities);
-  for (int i = 0; i < node::kSeverities; ++i) out.emplace_back(node::severity_name(static_cast<node::Severity>(i)));
+  out.reserve(fcs::kSeverities);
+  for (int i = 0; i < fcs::kSeverities; ++i) out.emplace_back(fcs::severity_name(static_cast<fcs::Severity>(i)));
   return out;
 }
 

@@ -2,10 +2,10 @@
 
 #include "fcs/bridge/fault_json.hpp"
 #include "fcs/bridge/samples.hpp"
+#include "fcs/dds/topics.hpp"
+#include "fcs/fault_args.hpp"
 #include "fcs/idl_text.hpp"
-#include "fcs/service/topics.hpp"
-#include "fcs/service/translate.hpp"
-#include "fcs/tools/fault_args.hpp"
+#include "fcs/node/samples.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -217,14 +217,14 @@ void BridgeCore::client_advertise(Client& c, const json& message) {
                                      : "";
     if (!id) {
       status(c, StatusLevel::kError, "fcs-bridge: a client channel needs an unsigned 'id': " + ch.dump());
-    } else if (topic != service::topic::kFaultCommand) {
-      status(c, StatusLevel::kError,
-             std::string("fcs-bridge: clients may publish only ") + service::topic::kFaultCommand + ", not '" + topic +
-                 "'");
+    } else if (topic != dds::topic::kFaultCommand) {
+      status(
+          c, StatusLevel::kError,
+          std::string("fcs-bridge: clients may publish only ") + dds::topic::kFaultCommand + ", not '" + topic + "'");
     } else if (encoding != "json") {
       status(c, StatusLevel::kError,
-             std::string("fcs-bridge: ") + service::topic::kFaultCommand + " takes the encoding 'json', not '" +
-                 encoding + "'");
+             std::string("fcs-bridge: ") + dds::topic::kFaultCommand + " takes the encoding 'json', not '" + encoding +
+                 "'");
     } else {
       c.published[*id] = topic;
     }
@@ -280,7 +280,7 @@ std::uint64_t BridgeCore::next_command_id() {
 }
 
 void BridgeCore::on_fault_json(ClientId id, Client& c, std::string_view text) {
-  std::vector<msg::FaultCommand> commands;
+  std::vector<bus::FaultCommand> commands;
   try {
     commands = fault_commands_of_json(text, options_.limits, next_command_id());
   } catch (const tools::FaultArgsError& e) {
@@ -288,28 +288,28 @@ void BridgeCore::on_fault_json(ClientId id, Client& c, std::string_view text) {
     return;
   }
   for (const auto& command : commands) {
-    pending_acks_[command.command_id()] = PendingAck{id, command.surface().to_string()};
+    pending_acks_[command.command_id] = PendingAck{id, command.surface};
     status(c, StatusLevel::kInfo,
-           "fcs-bridge: fault command " + std::to_string(command.command_id()) + " (" +
-               service::fault_type_msg_name(command.type()) + " on " + command.surface().to_string() +
+           "fcs-bridge: fault command " + std::to_string(command.command_id) + " (" +
+               node::fault_type_msg_name(command.type) + " on " + command.surface +
                ") published; waiting for actuator_bank");
     fault_commands_.push_back(command);
   }
 }
 
-std::vector<msg::FaultCommand> BridgeCore::take_fault_commands() {
-  std::vector<msg::FaultCommand> out;
+std::vector<bus::FaultCommand> BridgeCore::take_fault_commands() {
+  std::vector<bus::FaultCommand> out;
   out.swap(fault_commands_);
   return out;
 }
 
-void BridgeCore::fault_command_failed(const msg::FaultCommand& command, const std::string& why) {
-  const auto it = pending_acks_.find(command.command_id());
+void BridgeCore::fault_command_failed(const bus::FaultCommand& command, const std::string& why) {
+  const auto it = pending_acks_.find(command.command_id);
   if (it == pending_acks_.end()) return;
   const auto c = clients_.find(it->second.client);
   if (c != clients_.end()) {
     status(c->second, StatusLevel::kError,
-           "fcs-bridge: fault command " + std::to_string(command.command_id()) + " was not published: " + why);
+           "fcs-bridge: fault command " + std::to_string(command.command_id) + " was not published: " + why);
   }
   pending_acks_.erase(it);
 }
@@ -345,7 +345,7 @@ void BridgeCore::on_sample(const BusSample& sample) {
   if (sample.topic->keyed) {
     const std::string key = sample_key(*sample.topic, sample.bytes.data(), sample.bytes.size());
     if (!key.empty()) latest_[channel][key] = Latest{stamp, sample.bytes};
-    if (sample.topic->name == service::topic::kSurfaceHealth) check_acknowledgement(sample);
+    if (sample.topic->name == dds::topic::kSurfaceHealth) check_acknowledgement(sample);
   }
   // The keyed state topics (statuses, health, fault commands) are a few samples a second and each is
   // the latest state of its key: a slow client loses loop samples first.

@@ -35,7 +35,7 @@ double number_field(const json& j, const char* key) {
 
 }  // namespace
 
-std::vector<msg::FaultCommand> fault_commands_of_json(std::string_view text,
+std::vector<bus::FaultCommand> fault_commands_of_json(std::string_view text,
                                                       const std::array<SurfaceLimits, kSurfaces>& limits,
                                                       std::uint64_t command_id) {
   const json j = json::parse(text.begin(), text.end(), nullptr, false);

@@ -1,8 +1,8 @@
 #include "fcs/bridge/samples.hpp"
 
-#include "fcs/idl/fcsPubSubTypes.h"
-#include "fcs/service/raw.hpp"
-#include "fcs/service/topics.hpp"
+#include "fcs/dds/raw.hpp"
+#include "fcs/dds/topics.hpp"
+#include "fcs/dds/types.hpp"
 
 #include <fastdds/rtps/common/SerializedPayload.h>
 
@@ -18,7 +18,7 @@ template <class PubSub, class T>
 std::optional<T> decode_as(const std::uint8_t* bytes, std::size_t size) {
   static PubSub type;  // stateless; used on the websocket thread only
   T sample;
-  if (!service::decode(type, bytes, size, &sample)) return std::nullopt;
+  if (!dds::decode(type, bytes, size, &sample)) return std::nullopt;
   return sample;
 }
 
@@ -26,7 +26,7 @@ std::optional<T> decode_as(const std::uint8_t* bytes, std::size_t size) {
 
 std::optional<std::uint64_t> sample_sim_time_ns(const recording::TopicInfo& topic, const std::uint8_t* bytes,
                                                 std::size_t size) {
-  if (topic.name == service::topic::kSurfaceHealth) {
+  if (topic.name == dds::topic::kSurfaceHealth) {
     const auto h = decode_surface_health(bytes, size);
     if (!h || !std::isfinite(h->sim_time_s()) || h->sim_time_s() < 0.0) return std::nullopt;
     return static_cast<std::uint64_t>(std::llround(h->sim_time_s() * 1e9));
@@ -49,7 +49,7 @@ std::optional<std::uint64_t> sample_sim_time_ns(const recording::TopicInfo& topi
 }
 
 std::string sample_key(const recording::TopicInfo& topic, const std::uint8_t* bytes, std::size_t size) {
-  namespace t = service::topic;
+  namespace t = dds::topic;
   if (topic.name == t::kSurfaceHealth) {
     const auto h = decode_surface_health(bytes, size);
     return h ? h->surface().to_string() : "";
@@ -69,11 +69,13 @@ std::optional<msg::SurfaceHealth> decode_surface_health(const std::uint8_t* byte
   return decode_as<msg::SurfaceHealthPubSubType, msg::SurfaceHealth>(bytes, size);
 }
 
-std::vector<std::uint8_t> encode_fault_command(const msg::FaultCommand& command) {
+std::vector<std::uint8_t> encode_fault_command(const bus::FaultCommand& command) {
   static msg::FaultCommandPubSubType type;
+  msg::FaultCommand m;
+  dds::to_dds(command, m);
   eprosima::fastrtps::rtps::SerializedPayload_t payload(type.m_typeSize);
-  if (!type.serialize(const_cast<msg::FaultCommand*>(&command), &payload)) {
-    throw std::runtime_error("cannot serialize the fault command for " + command.surface().to_string());
+  if (!type.serialize(&m, &payload)) {
+    throw std::runtime_error("cannot serialize the fault command for " + command.surface);
   }
   return std::vector<std::uint8_t>(payload.data, payload.data + payload.length);
 }

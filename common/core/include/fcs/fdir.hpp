@@ -9,8 +9,8 @@
 
 #include "fcs/actuator.hpp"
 #include "fcs/allocator.hpp"
+#include "fcs/events.hpp"
 #include "fcs/model.hpp"
-#include "fcs/node/node.hpp"
 
 #include <array>
 #include <cstdint>

@@ -70,7 +70,7 @@ enum class FdirActionType { kEvent, kReconfigure, kPark, kSwitchAllocator };
 struct FdirAction {
   std::string name;
   FdirActionType type = FdirActionType::kEvent;
-  node::Severity severity = node::Severity::kWarning;
+  fcs::Severity severity = fcs::Severity::kWarning;
   int surface = -1;                                       // reconfigure, park
   SurfaceCondition condition = SurfaceCondition::kStuck;  // reconfigure: stuck (fixed where it is) or floating
   std::optional<AllocatorConfig> allocator;               // switch_allocator: the preset switched to

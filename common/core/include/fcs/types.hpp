@@ -31,6 +31,20 @@ inline constexpr std::array<std::string_view, kStates> kStateNames = {"alpha", "
 inline constexpr std::array<std::string_view, kAxes> kAxisNames = {"roll", "pitch", "yaw"};
 inline constexpr std::array<std::string_view, kAxes> kReferenceNames = {"alpha", "beta", "p"};
 
+// A fixed-size array of numbers (a bus sample's field) as a vector, and back; values copied bit for bit.
+template <int N>
+Eigen::Matrix<double, N, 1> to_vector(const std::array<double, static_cast<std::size_t>(N)>& a) {
+  Eigen::Matrix<double, N, 1> v;
+  for (int i = 0; i < N; ++i) v[i] = a[static_cast<std::size_t>(i)];
+  return v;
+}
+template <int N>
+std::array<double, static_cast<std::size_t>(N)> to_array(const Eigen::Matrix<double, N, 1>& v) {
+  std::array<double, static_cast<std::size_t>(N)> a{};
+  for (int i = 0; i < N; ++i) a[static_cast<std::size_t>(i)] = v[i];
+  return a;
+}
+
 // Index of a surface name in kSurfaceNames, or -1.
 int surface_index(std::string_view name);
 

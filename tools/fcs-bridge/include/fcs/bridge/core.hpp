@@ -8,6 +8,7 @@
 #include "fcs/bridge/config.hpp"
 #include "fcs/bridge/protocol.hpp"
 #include "fcs/bridge/queues.hpp"
+#include "fcs/bus/types.hpp"
 #include "fcs/idl/fcs.h"
 #include "fcs/model.hpp"
 #include "fcs/recording/topics.hpp"
@@ -73,9 +74,9 @@ class BridgeCore {
   DropOldestQueue<Frame>* outbox(ClientId id);
   std::vector<ClientId> clients() const;
   // Fault commands accepted from clients since the last call, to be written on fcs/fault_command.
-  std::vector<msg::FaultCommand> take_fault_commands();
+  std::vector<bus::FaultCommand> take_fault_commands();
   // Writing one of them failed: its client is told why.
-  void fault_command_failed(const msg::FaultCommand& command, const std::string& why);
+  void fault_command_failed(const bus::FaultCommand& command, const std::string& why);
 
   const std::vector<ChannelInfo>& channels() const { return channels_; }
   std::optional<std::uint64_t> sim_time_ns() const { return sim_time_ns_; }
@@ -133,7 +134,7 @@ class BridgeCore {
   ClientId next_client_ = 1;
   std::optional<std::uint64_t> sim_time_ns_;
   std::map<std::uint32_t, std::map<std::string, Latest>> latest_;  // keyed channels: key -> latest
-  std::vector<msg::FaultCommand> fault_commands_;
+  std::vector<bus::FaultCommand> fault_commands_;
   std::map<std::uint64_t, PendingAck> pending_acks_;  // command id -> who sent it
   std::uint64_t last_command_id_ = 0;
   std::uint64_t bus_dropped_ = 0;

@@ -4,9 +4,10 @@
 //   {"surface": "left_elevon", "type": "none"}      clears the surface's faults ("all": every surface)
 #pragma once
 
+#include "fcs/bus/types.hpp"
+#include "fcs/fault_args.hpp"
 #include "fcs/idl/fcs.h"
 #include "fcs/model.hpp"
-#include "fcs/tools/fault_args.hpp"
 
 #include <array>
 #include <cstdint>
@@ -17,7 +18,7 @@ namespace fcs::bridge {
 
 // Throws tools::FaultArgsError naming what is wrong: not a JSON object, an unknown or mistyped
 // field, an unknown surface or type, a missing parameter, or validate_fault's reason.
-std::vector<msg::FaultCommand> fault_commands_of_json(std::string_view text,
+std::vector<bus::FaultCommand> fault_commands_of_json(std::string_view text,
                                                       const std::array<SurfaceLimits, kSurfaces>& limits,
                                                       std::uint64_t command_id);
 

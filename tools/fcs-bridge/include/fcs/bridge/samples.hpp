@@ -3,6 +3,7 @@
 // and the fault commands it publishes.
 #pragma once
 
+#include "fcs/bus/types.hpp"
 #include "fcs/idl/fcs.h"
 #include "fcs/recording/topics.hpp"
 
@@ -26,6 +27,6 @@ std::string sample_key(const recording::TopicInfo& topic, const std::uint8_t* by
 std::optional<msg::SurfaceHealth> decode_surface_health(const std::uint8_t* bytes, std::size_t size);
 
 // A fault command as CDR bytes (encapsulation header + body), as the raw writer publishes it.
-std::vector<std::uint8_t> encode_fault_command(const msg::FaultCommand& command);
+std::vector<std::uint8_t> encode_fault_command(const bus::FaultCommand& command);
 
 }  // namespace fcs::bridge

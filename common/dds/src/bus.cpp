@@ -1,0 +1,336 @@
+#include "fcs/dds/bus.hpp"
+
+#include "fcs/dds/type_support.hpp"
+
+#include "fcs/config/loader.hpp"
+#include "fcs/dds/topics.hpp"
+
+#include <fastcdr/Cdr.h>
+#include <fastcdr/FastBuffer.h>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastrtps/config.h>
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <optional>
+
+namespace fcs::dds {
+
+namespace {
+std::atomic<std::uint64_t> g_malformed_payloads{0};
+}  // namespace
+
+std::uint64_t malformed_payloads() { return g_malformed_payloads.load(); }
+
+void detail::count_malformed_payload() { g_malformed_payloads.fetch_add(1); }
+
+namespace {
+using eprosima::fastrtps::types::ReturnCode_t;
+std::string g_qos_source;  // the profile file in use, for error messages
+}  // namespace
+
+namespace detail {
+
+double seconds_of(const eprosima::fastrtps::Duration_t& d) {
+  if (d == eprosima::fastrtps::c_TimeInfinite) return HUGE_VAL;
+  return static_cast<double>(d.seconds) + 1e-9 * static_cast<double>(d.nanosec);
+}
+
+void missing_profile(const char* kind, const char* profile) {
+  throw config::ConfigError(g_qos_source + ": no <" + kind + "> profile named '" + profile + "'");
+}
+
+void endpoint_refused(const Bus& bus, const char* kind, const char* topic_name) {
+  const ParticipantOptions& o = bus.options();
+  std::string why = std::string("cannot create the ") + kind + " of " + topic_name;
+  if (o.secure()) why += ": refused by access control (enclave " + o.enclave() + " of " + o.keystore + ")";
+  throw std::runtime_error(why);
+}
+
+void delete_writer(fastdds::Publisher* p, fastdds::DataWriter* w) {
+  if (p == nullptr || w == nullptr) return;
+  w->set_listener(nullptr);
+  p->delete_datawriter(w);
+}
+
+void delete_reader(fastdds::Subscriber* s, fastdds::DataReader* r) {
+  if (s == nullptr || r == nullptr) return;
+  r->set_listener(nullptr);
+  s->delete_datareader(r);
+}
+
+}  // namespace detail
+
+std::string load_qos_profiles(const std::string& configured_file) {
+  auto* factory = fastdds::DomainParticipantFactory::get_instance();
+  const char* env = std::getenv("FASTRTPS_DEFAULT_PROFILES_FILE");
+  if (env != nullptr && *env != '\0') {
+    // Fast DDS reads this file itself; loading ours as well would define every profile twice.
+    g_qos_source = env;
+    if (factory->load_profiles() != ReturnCode_t::RETCODE_OK) {
+      throw config::ConfigError(g_qos_source + " (FASTRTPS_DEFAULT_PROFILES_FILE): Fast DDS could not load it");
+    }
+  } else {
+    g_qos_source = configured_file;
+    if (factory->load_XML_profiles_file(configured_file) != ReturnCode_t::RETCODE_OK) {
+      throw config::ConfigError(configured_file + ": Fast DDS could not load the QoS profiles (its log says why)");
+    }
+  }
+  fastdds::DomainParticipantQos qos;
+  if (factory->get_participant_qos_from_profile(profile::kParticipant, qos) != ReturnCode_t::RETCODE_OK) {
+    detail::missing_profile("participant", profile::kParticipant);
+  }
+  return g_qos_source;
+}
+
+Bus::Bus(const ParticipantOptions& options, EventQueue& events,
+         const std::function<void(fastdds::DomainParticipantQos&)>& adjust)
+    : events_(events), options_(options) {
+  // The XTypes type objects of our types, and Fast DDS's TypeObjectFactory singleton with them, are
+  // built (in create_participant) before the participant exists. Built lazily (the first reader's
+  // createData), their construction raced the receive thread building the dynamic type of a remote
+  // endpoint's type object from the same factory during discovery (Fast DDS 2.9.1).
+  participant_ = create_participant(options_, this, adjust);
+  fastdds::PublisherQos pub_qos = fastdds::PUBLISHER_QOS_DEFAULT;
+  fastdds::SubscriberQos sub_qos = fastdds::SUBSCRIBER_QOS_DEFAULT;
+  apply_run_partition(pub_qos.partition(), options_);
+  apply_run_partition(sub_qos.partition(), options_);
+  publisher_ = participant_->create_publisher(pub_qos);
+  subscriber_ = participant_->create_subscriber(sub_qos);
+  if (publisher_ == nullptr || subscriber_ == nullptr) {
+    shutdown();
+    throw std::runtime_error("cannot create the DDS publisher/subscriber");
+  }
+}
+
+Bus::~Bus() { shutdown(); }
+
+void Bus::set_run(const std::string& run) {
+  if (!endpoints_.empty()) throw std::logic_error("Bus::set_run after an endpoint was created");
+  options_.run = run;
+  fastdds::PublisherQos pub_qos = publisher_->get_qos();
+  fastdds::SubscriberQos sub_qos = subscriber_->get_qos();
+  apply_run_partition(pub_qos.partition(), options_);
+  apply_run_partition(sub_qos.partition(), options_);
+  if (publisher_->set_qos(pub_qos) != ReturnCode_t::RETCODE_OK ||
+      subscriber_->set_qos(sub_qos) != ReturnCode_t::RETCODE_OK) {
+    throw std::runtime_error("cannot move the publisher/subscriber to run " + run);
+  }
+}
+
+void Bus::shutdown() {
+  if (participant_ == nullptr) return;
+  endpoints_.clear();  // each deletes its DataReader/DataWriter (listener detached first)
+  for (auto& [name, t] : topics_) participant_->delete_topic(t.topic);
+  topics_.clear();
+  if (publisher_) participant_->delete_publisher(publisher_);
+  if (subscriber_) participant_->delete_subscriber(subscriber_);
+  publisher_ = nullptr;
+  subscriber_ = nullptr;
+  fastdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+  participant_ = nullptr;
+}
+
+fastdds::Topic* Bus::topic(const char* name, const fastdds::TypeSupport& type, bool raw) {
+  auto it = topics_.find(name);
+  if (it != topics_.end()) {
+    if (it->second.raw != raw)
+      throw std::logic_error(std::string(name) + ": typed and raw endpoints in one participant");
+    return it->second.topic;
+  }
+  if (fcs::dds::register_type(participant_, type) != ReturnCode_t::RETCODE_OK) {
+    throw std::runtime_error(std::string("cannot register type ") + type.get_type_name());
+  }
+  fastdds::Topic* t = participant_->create_topic(name, type.get_type_name(), fastdds::TOPIC_QOS_DEFAULT);
+  if (t == nullptr) throw std::runtime_error(std::string("cannot create topic ") + name);
+  topics_.emplace(name, TopicEntry{t, raw});
+  return t;
+}
+
+void Bus::on_participant_discovery(fastdds::DomainParticipant*,
+                                   eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) {
+  using Status = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo::DISCOVERY_STATUS;
+  {
+    std::lock_guard<std::mutex> lock(participants_mutex_);
+    const auto& prefix = info.info.m_guid.guidPrefix;
+    if (info.status == Status::DISCOVERED_PARTICIPANT || info.status == Status::CHANGED_QOS_PARTICIPANT) {
+      RemoteIdentity who = remote_identity(info.info);
+#if HAVE_SECURITY
+      // Secure: what a participant without an identity token (plain DDS, never authenticated)
+      // announces is not believed -- it could otherwise pose as an older run and stop ours.
+      if (options_.secure() && info.info.identity_token_.class_id().empty()) {
+        RemoteIdentity unproven;
+        unproven.name = who.name;
+        who = unproven;
+      }
+#endif
+      participants_[prefix] = who;
+    } else {
+      participants_.erase(prefix);
+    }
+  }
+  post_match_changed();  // a match may have been waiting for its participant's name
+}
+
+std::string Bus::participant_of(const InstanceHandle& remote_endpoint) const {
+  return identity_of(remote_endpoint).name;
+}
+
+RemoteIdentity Bus::identity_of(const InstanceHandle& remote_endpoint) const {
+  const auto guid = eprosima::fastrtps::rtps::iHandle2GUID(remote_endpoint);
+  if (participant_ != nullptr && guid.guidPrefix == participant_->guid().guidPrefix) {  // our own endpoint
+    return RemoteIdentity{name_, options_.run, role_name(options_.role), "", process_started_ms()};
+  }
+  std::lock_guard<std::mutex> lock(participants_mutex_);
+  const auto it = participants_.find(guid.guidPrefix);
+  return it == participants_.end() ? RemoteIdentity{} : it->second;
+}
+
+std::vector<RemoteIdentity> Bus::foreign_services() const {
+  std::vector<RemoteIdentity> out;
+  std::lock_guard<std::mutex> lock(participants_mutex_);
+  for (const auto& [prefix, who] : participants_) {
+    if (who.role == role_name(Role::kService) && !who.run.empty() && who.run != options_.run) out.push_back(who);
+  }
+  return out;
+}
+
+std::vector<RemoteIdentity> Bus::discovered() const {
+  std::vector<RemoteIdentity> out;
+  std::lock_guard<std::mutex> lock(participants_mutex_);
+  for (const auto& [prefix, who] : participants_)
+    if (!who.run.empty()) out.push_back(who);
+  return out;
+}
+
+std::string find_run(Bus& bus, EventQueue& events, std::string_view service, double timeout_s, double settle_ms) {
+  using namespace std::chrono_literals;
+  const int domain = bus.options().domain_id;
+  const auto until =
+      Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
+  std::optional<Clock::time_point> settle;
+  std::map<std::string, std::string> runs;  // run -> its hosts of `service`
+  while (Clock::now() < until && !(settle && Clock::now() >= *settle)) {
+    EventQueue::Event e;
+    if (events.pop_until(std::min(until, Clock::now() + 20ms), e)) e();
+    for (const auto& who : bus.discovered()) {
+      if (who.name != service || who.role != role_name(Role::kService)) continue;
+      std::string& hosts = runs[who.run];
+      if (hosts.find(who.host) == std::string::npos) hosts += (hosts.empty() ? "" : ", ") + who.host;
+      if (!settle)
+        settle = Clock::now() +
+                 std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double, std::milli>(settle_ms));
+    }
+  }
+  if (runs.empty()) {
+    throw std::runtime_error("no " + std::string(service) + " answered on domain " + std::to_string(domain) +
+                             " within " + fmt::format("{:.1f}", timeout_s) + " s (none discovered)");
+  }
+  if (runs.size() > 1) {
+    std::string list;
+    for (const auto& [run, hosts] : runs) list += fmt::format("{}{} ({})", list.empty() ? "" : "; ", run, hosts);
+    throw std::runtime_error("domain " + std::to_string(domain) + " carries several runs: " + list +
+                             "; pick one with --run");
+  }
+  return runs.begin()->first;
+}
+
+std::string Bus::unreached_servers() const {
+  std::string s;
+  std::lock_guard<std::mutex> lock(participants_mutex_);
+  const auto& servers = options_.network.discovery_servers;
+  for (std::size_t id = 0; id < servers.size(); ++id) {
+    if (participants_.count(discovery_server_prefix(static_cast<int>(id))) > 0) continue;
+    s += (s.empty() ? "" : ", ") + ("discovery server " + std::to_string(id) + " at " + servers[id]);
+  }
+  return s;
+}
+
+int Endpoint::matches() const {
+  std::lock_guard<std::mutex> lock(match_mutex_);
+  return static_cast<int>(matched_.size());
+}
+
+std::string Endpoint::missing_peers() const {
+  std::vector<std::string> present;
+  {
+    std::lock_guard<std::mutex> lock(match_mutex_);
+    for (const auto& h : matched_) present.push_back(bus_.participant_of(h));
+  }
+  std::string missing;
+  for (const auto& want : expected_peers_) {
+    if (std::find(present.begin(), present.end(), want) != present.end()) continue;
+    missing += (missing.empty() ? "" : ", ") + want;
+  }
+  return missing;
+}
+
+void Endpoint::match_changed(const InstanceHandle& remote, int count_change) {
+  {
+    std::lock_guard<std::mutex> lock(match_mutex_);
+    if (count_change > 0) {
+      matched_.push_back(remote);
+    } else if (count_change < 0) {
+      const auto it = std::find(matched_.begin(), matched_.end(), remote);
+      if (it != matched_.end()) matched_.erase(it);
+    }
+  }
+  bus_.post_match_changed();
+}
+
+void Bus::post_match_changed() {
+  events_.post([this] {
+    if (match_handler_) match_handler_();
+  });
+}
+
+void Bus::remove(const Endpoint& endpoint) {
+  const auto it =
+      std::find_if(endpoints_.begin(), endpoints_.end(), [&](const auto& e) { return e.get() == &endpoint; });
+  if (it == endpoints_.end()) throw std::logic_error("Bus::remove: not an endpoint of this bus");
+  endpoints_.erase(it);
+}
+
+bool Bus::all_matched() const {
+  for (const auto& e : endpoints_)
+    if (!e->matched()) return false;
+  return true;
+}
+
+std::string Bus::unmatched() const {
+  std::string s = unreached_servers();
+  if (!s.empty()) s = "never reached " + s;
+  for (const auto& e : endpoints_) {
+    const std::string missing = e->missing_peers();
+    if (missing.empty()) continue;
+    if (!s.empty()) s += "; ";
+    s += e->kind() + " " + e->topic() + ": waiting for " + missing;
+  }
+  return s;
+}
+
+std::uint64_t Bus::requested_deadline_misses() const {
+  std::uint64_t n = 0;
+  for (const auto& e : endpoints_)
+    if (e->kind() == "reader") n += e->deadline_misses();
+  return n;
+}
+
+std::uint64_t Bus::superseded_samples() const {
+  std::uint64_t n = 0;
+  for (const auto& e : endpoints_) n += e->superseded();
+  return n;
+}
+
+std::uint64_t Bus::offered_deadline_misses() const {
+  std::uint64_t n = 0;
+  for (const auto& e : endpoints_)
+    if (e->kind() == "writer") n += e->deadline_misses();
+  return n;
+}
+
+}  // namespace fcs::dds
