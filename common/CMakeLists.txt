@@ -46,10 +46,12 @@ add_library(fcs_config STATIC
   config/src/loader.cpp
   config/src/services.cpp
   config/src/schema.cpp
+  config/src/tables.cpp
   config/src/validate.cpp
   config/src/markdown.cpp
   config/src/inspect.cpp
   config/src/inventory.cpp
+  config/src/bridge.cpp
   config/src/idl_fields.cpp
 )
 target_include_directories(fcs_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/config/include)

@@ -1,7 +1,7 @@
-# fcs-bridge (docs/BRIDGE.md): the Foxglove WebSocket server and its dashboard page. Read by
-# tools/fcs-bridge (its own loader); the page gets the dashboard section through the server's
-# serverInfo metadata. Every bound protects the loop: the DDS side only ever appends to a bounded
-# queue and never waits for a client.
+# fcs-bridge (docs/BRIDGE.md): the Foxglove WebSocket server and its dashboard page. A file kind of
+# the config schema (docs/CONFIG.md lists the keys; `fcs-config check bridge FILE`); the page gets
+# the dashboard section through the server's serverInfo metadata. Every bound protects the loop: the
+# DDS side only ever appends to a bounded queue and never waits for a client.
 bus_queue_max_samples: 20000            # DDS listeners -> websocket thread; full: the oldest sample is dropped
                                         # (2 s of a lockstep run: five loop samples a step at ~2000 steps/s)
 client_queue_max_messages: 20000        # per client, waiting to be handed to the socket; full: the oldest is dropped

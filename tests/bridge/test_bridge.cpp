@@ -687,14 +687,14 @@ TEST(BridgeConfig, ErrorsNameTheKey) {
     return s.replace(at, from.size(), to);
   };
   EXPECT_NE(refusal_of(replace("time_period_ms: 50", "time_period_ms: -5"))
-                .find("key 'time_period_ms': expected a positive number, got '-5'"),
+                .find("key 'time_period_ms': expected a finite number > 0, got '-5'"),
             std::string::npos);
   EXPECT_NE(refusal_of(replace("client_queue_max_messages:", "client_queue_max_messagez:"))
-                .find("unknown key 'client_queue_max_messagez'"),
+                .find("key 'client_queue_max_messagez' is not known here"),
             std::string::npos);
   EXPECT_NE(refusal_of(replace("  history_s: 20", "  history_s: ten")).find("key 'dashboard.history_s'"),
             std::string::npos);
-  EXPECT_NE(refusal_of(good + "dispatch_period_ms: 3\n").find("given twice"), std::string::npos);
+  EXPECT_NE(refusal_of(good + "dispatch_period_ms: 3\n").find("appears twice"), std::string::npos);
   EXPECT_NE(refusal_of("bus_queue_max_samples: 10\n").find("is missing"), std::string::npos);
   EXPECT_NE(refusal_of(replace("bus_queue_max_samples: 20000", "bus_queue_max_samples: 2.5")).find("whole number"),
             std::string::npos);

@@ -16,7 +16,7 @@ expect_exit() {
 }
 expect_exit 2 "/nonexistent/bridge.yaml: cannot open file" --bridge-config /nonexistent/bridge.yaml
 sed 's/^time_period_ms: 50/time_period_ms: 0/' "$FCS_SOURCE_DIR/config/bridge.yaml" >"$out/bad-bridge.yaml"
-expect_exit 2 "key 'time_period_ms': expected a positive number, got '0'" --bridge-config "$out/bad-bridge.yaml"
+expect_exit 2 "key 'time_period_ms': expected a finite number > 0, got '0'" --bridge-config "$out/bad-bridge.yaml"
 expect_exit 2 "--address 'localhostt': not an IP address" --address localhostt
 mkdir -p "$out/empty-web"
 expect_exit 2 "no index.html" --web-root "$out/empty-web"

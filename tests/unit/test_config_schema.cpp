@@ -1,7 +1,7 @@
 // The config schema (fcs/config/schema.hpp) against itself, the key names and the shipped config/
 // files: units agree with the names' suffixes, the table is well formed, every key of a shipped file
-// is declared and every required key is there, defaults agree with the structs' own, and
-// values_of answers what the launcher asks.
+// is declared and every required key is there, every key but free text fills a field, defaults
+// agree with the structs' own, and values_of answers what the launcher asks.
 #include "fcs/config/loader.hpp"
 #include "fcs/config/schema.hpp"
 #include "fcs/config/services.hpp"
@@ -60,7 +60,8 @@ TEST(ConfigSchema, TablesAreWellFormed) {
         const std::string owner = by_name ? schema::parent_path(parent) : parent.substr(0, parent.find("[]"));
         ASSERT_EQ(seen.count(owner), 1u) << s.name << ": " << k.path << " comes before its parent " << owner;
         const Type t = seen[owner]->type;
-        EXPECT_TRUE(t == Type::kSection || t == Type::kNamedSections || t == Type::kList) << k.path;
+        EXPECT_TRUE(t == Type::kSection || t == Type::kNamedSections || t == Type::kMapOf || t == Type::kList)
+            << k.path;
       }
       EXPECT_FALSE(k.meaning.empty()) << s.name << ": " << k.path << " has no meaning";
       if (!k.when_key.empty()) {
@@ -73,6 +74,21 @@ TEST(ConfigSchema, TablesAreWellFormed) {
         }
       }
       seen[k.path] = &k;
+    }
+  }
+}
+
+// Every key fills the field it declares, but sections (their keys do), free text, and the few a
+// rule across keys reads (listed in the schema's rules).
+TEST(ConfigSchema, EveryKeyButFreeTextAndRuleKeysFillsAField) {
+  const std::vector<std::string> unbound = {"scenario:description", "aircraft:name",         "aircraft:description",
+                                            "actuator:description", "allocator:description", "controller:description",
+                                            "fdir:description",     "fdir:watches[].action"};
+  for (const FileSchema& s : schema::file_schemas()) {
+    for (const Key& k : s.keys) {
+      const bool container = k.type == Type::kSection || k.type == Type::kNamedSections;
+      const bool listed = std::find(unbound.begin(), unbound.end(), s.name + ":" + k.path) != unbound.end();
+      EXPECT_EQ(k.binding == nullptr, container || listed) << s.name << ": " << k.path;
     }
   }
 }
@@ -190,23 +206,6 @@ void replace_in(const fs::path& file, const std::string& from, const std::string
   ASSERT_NE(at, std::string::npos) << file << " has no '" << from << "'";
   text.replace(at, from.size(), to);
   std::ofstream(file, std::ios::trunc) << text;
-}
-
-TEST(ConfigSchema, MonitorDefaultsAreTheStructsDefaults) {
-  test::TempDir dir("schema_monitor");
-  const fs::path services = fs::path(copy_of_config(dir)) / "services.yaml";
-  replace_in(services, "\nmonitor:", "\n# monitor:");
-  replace_in(services, "  discovery_s: 3", "# discovery_s: 3");
-  replace_in(services, "  refresh_period_ms: 500", "# refresh_period_ms: 500");
-  replace_in(services, "  events_shown: 10", "# events_shown: 10");
-  const config::ServicesConfig c = config::load_services_config(services.string());
-  const config::MonitorTimings defaults;
-  EXPECT_EQ(c.monitor.discovery_s, defaults.discovery_s);
-  EXPECT_EQ(c.monitor.refresh_period_ms, defaults.refresh_period_ms);
-  EXPECT_EQ(c.monitor.events_shown, defaults.events_shown);
-  const auto v = schema::values_of(schema::FileKind::kServices, services.string(),
-                                   {"monitor.discovery_s", "monitor.refresh_period_ms", "monitor.events_shown"});
-  EXPECT_EQ(v, (std::vector<std::string>{"3", "500", "10"}));
 }
 
 TEST(ConfigSchema, FaultDefaultsAreTheStructsDefaults) {

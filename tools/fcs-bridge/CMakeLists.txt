@@ -13,12 +13,12 @@ if(NOT websocketpp_FOUND OR NOT nlohmann_json_FOUND OR NOT FCS_ASIO_INCLUDE_DIR)
   return()
 endif()
 
-add_library(fcs_bridge STATIC src/config.cpp src/core.cpp src/fault_json.cpp src/protocol.cpp src/samples.cpp
+add_library(fcs_bridge STATIC src/core.cpp src/fault_json.cpp src/protocol.cpp src/samples.cpp
                               src/static_files.cpp)
 target_include_directories(fcs_bridge PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(fcs_bridge
-  PUBLIC fcs_recording fcs_fault_args fcs_core nlohmann_json::nlohmann_json
-  PRIVATE fcs_service fcs_config yaml-cpp fcs_warnings)
+  PUBLIC fcs_recording fcs_fault_args fcs_core fcs_config nlohmann_json::nlohmann_json
+  PRIVATE fcs_service yaml-cpp fcs_warnings)
 
 add_executable(fcs-bridge main.cpp server.cpp bus.cpp)
 # websocketpp on standalone asio, C++11 STL (no Boost).

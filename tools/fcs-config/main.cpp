@@ -7,7 +7,8 @@
 //   fcs-config check KIND FILE...        loads each FILE as the run does; "FILE: ok" per file
 //   fcs-config get KIND FILE KEY...      the validated value of each KEY, one per line (defaults applied)
 //   fcs-config hosts FILE                a host inventory, checked, as deploy/launch.sh --hosts reads it
-// KIND: services, scenario, aircraft, actuator, allocator, controller. Exit 2 for a bad file or key.
+// KIND: every file kind of the schema (services, scenario, the presets, bridge, hosts).
+// Exit 2 for a bad file or key.
 #include "fcs/config/inventory.hpp"
 #include "fcs/config/loader.hpp"
 #include "fcs/config/schema.hpp"
@@ -146,6 +147,8 @@ std::string bus_topics() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  std::string kinds;
+  for (const std::string& k : kind_names()) kinds += (kinds.empty() ? "" : ", ") + k;
   CLI::App app{"fcs-config: the config schema (docs/CONFIG.md): validate files, read validated values"};
   app.require_subcommand(1);
   CLI::App* schema_cmd = app.add_subcommand("schema", "print docs/CONFIG.md, generated from the schema");
@@ -159,14 +162,10 @@ int main(int argc, char** argv) {
   std::string kind, file;
   std::vector<std::string> files, keys;
   CLI::App* check_cmd = app.add_subcommand("check", "load each FILE as a file of KIND, as the run does");
-  check_cmd->add_option("kind", kind, "services, scenario, aircraft, actuator, allocator or controller")
-      ->required()
-      ->check(CLI::IsMember(kind_names()));
+  check_cmd->add_option("kind", kind, "the file kind: " + kinds)->required()->check(CLI::IsMember(kind_names()));
   check_cmd->add_option("files", files, "config files")->required();
   CLI::App* get_cmd = app.add_subcommand("get", "print the validated value of each KEY of FILE, one per line");
-  get_cmd->add_option("kind", kind, "services, scenario, aircraft, actuator, allocator or controller")
-      ->required()
-      ->check(CLI::IsMember(kind_names()));
+  get_cmd->add_option("kind", kind, "the file kind: " + kinds)->required()->check(CLI::IsMember(kind_names()));
   get_cmd->add_option("file", file, "config file")->required();
   get_cmd->add_option("keys", keys, "dotted key paths, e.g. launch.stop_timeout_s or faults[0].at_s")->required();
   CLI::App* processes_cmd = app.add_subcommand(

@@ -1,7 +1,6 @@
 // fcs-config's questions to the loaders: is this file good, what is the validated value of a key.
 #include "fcs/config/loader.hpp"
 #include "fcs/config/schema.hpp"
-#include "fcs/config/services.hpp"
 
 #include "validate.hpp"
 
@@ -28,7 +27,13 @@ std::string text_of(const Key& k, const detail::Value& v, const std::string& whe
     case Type::kString:
     case Type::kEnum:
     case Type::kPreset:
+    case Type::kFile:
       return v.text;
+    case Type::kNames: {
+      std::string out;
+      for (const std::string& n : v.names) out += (out.empty() ? "" : " ") + n;
+      return out;
+    }
     case Type::kVector:
       return joined(v.numbers, 0, v.numbers.size());
     case Type::kMatrix: {
@@ -40,7 +45,26 @@ std::string text_of(const Key& k, const detail::Value& v, const std::string& whe
     }
     case Type::kSection:
     case Type::kNamedSections:
+    case Type::kMapOf:
       throw ConfigError(where + " is a section: ask for one of its keys");
+    case Type::kDistribution: {
+      // "uniform 0.5 1.5", "normal MEAN SIGMA MIN MAX", "choice a b", "fixed 2"
+      std::string out = v.distribution;
+      const auto add = [&out](const std::string& x) { out += " " + x; };
+      if (v.distribution == "normal") {
+        for (double x : {v.mean, v.sigma}) add(detail::shortest(x));
+      }
+      if (v.distribution == "uniform" || v.distribution == "normal") {
+        for (double x : {v.min, v.max}) add(detail::shortest(x));
+      } else if (!v.names.empty()) {
+        for (const std::string& n : v.names) add(n);
+      } else if (v.distribution == "fixed") {
+        add(detail::shortest(v.number));
+      } else {
+        for (double x : v.numbers) add(detail::shortest(x));
+      }
+      return out;
+    }
     case Type::kList:
       throw ConfigError(where + " is a list of " + std::to_string(v.count) + " entries: ask for " + k.path +
                         "[<i>].<key>");
@@ -50,31 +74,7 @@ std::string text_of(const Key& k, const detail::Value& v, const std::string& whe
 
 }  // namespace
 
-void check_file(FileKind kind, const std::string& path) {
-  switch (kind) {
-    case FileKind::kServices:
-      load_services_config(path);
-      return;
-    case FileKind::kScenario:
-      load_scenario(path);
-      return;
-    case FileKind::kAircraft:
-      load_aircraft(path);
-      return;
-    case FileKind::kActuator:
-      load_actuator_preset(path);
-      return;
-    case FileKind::kAllocator:
-      load_allocator(path);
-      return;
-    case FileKind::kController:
-      load_controller(path);
-      return;
-    case FileKind::kFdir:
-      load_fdir(path);
-      return;
-  }
-}
+void check_file(FileKind kind, const std::string& path) { file_schema(kind).load(path); }
 
 std::vector<std::string> values_of(FileKind kind, const std::string& path, const std::vector<std::string>& keys) {
   check_file(kind, path);

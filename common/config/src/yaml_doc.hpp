@@ -1,17 +1,16 @@
-// The YAML document wrapper shared by the config loaders (scenario and presets in loader.cpp, the
-// services file in services.cpp): every accessor throws ConfigError naming the file, the key and
-// what was expected. Internal to fcs_config.
+// The YAML document wrapper under the schema validator (validate.cpp): every accessor throws
+// ConfigError naming the file, the key and what was expected. Internal to fcs_config (and
+// fcs_campaign).
 #pragma once
 
 #include "fcs/config/loader.hpp"
+#include "fcs/config/schema.hpp"
 
-#include <Eigen/Dense>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cmath>
 #include <fstream>
-#include <initializer_list>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -51,6 +50,9 @@ class YamlDoc {
       throw ConfigError(path + ": expected a mapping of keys at the top level, got " + kind_of(root_));
     refuse_duplicate_keys(root_, "");
   }
+  // A document made in memory (a campaign's drawn fault); `name` stands for its file in messages.
+  YamlDoc(std::string name, YAML::Node root) : path_(std::move(name)), root_(std::move(root)) {}
+
   const YAML::Node& root() const { return root_; }
   const std::string& path() const { return path_; }
 
@@ -100,23 +102,21 @@ class YamlDoc {
   }
 
   // Rejects keys the schema does not know (typos would otherwise be silently ignored).
-  void only_keys(const YAML::Node& map, const std::string& prefix, std::initializer_list<const char*> known) const {
+  void only_keys(const YAML::Node& map, const std::string& prefix, const std::vector<std::string>& known) const {
     for (const auto& kv : map) {
       const std::string k = key_name(kv.first, prefix);
-      bool ok = false;
-      std::string list;
-      for (const char* c : known) {
-        ok = ok || k == c;
-        list += (list.empty() ? "" : ", ") + std::string(c);
+      if (std::find(known.begin(), known.end(), k) == known.end()) {
+        throw ConfigError(path_ + ": key '" + join(prefix, k) +
+                          "' is not known here (known keys: " + comma_list(known) + ")");
       }
-      if (!ok)
-        throw ConfigError(path_ + ": key '" + join(prefix, k) + "' is not known here (known keys: " + list + ")");
     }
   }
 
   double number(const YAML::Node& map, const std::string& prefix, const std::string& key) const {
-    const YAML::Node n = child(map, prefix, key);
-    return to_number(n, join(prefix, key));
+    return to_number(child(map, prefix, key), join(prefix, key));
+  }
+  double positive(const YAML::Node& map, const std::string& prefix, const std::string& key) const {
+    return bounded(map, prefix, key, "a finite number > 0", [](double v) { return v > 0.0; });
   }
   double to_number(const YAML::Node& n, const std::string& full_key) const {
     if (!n.IsScalar()) fail(full_key, "a number", n);
@@ -130,15 +130,24 @@ class YamlDoc {
     return v;
   }
   // A number with a bound; any failure (not a number, not finite, out of bound) states the whole expectation.
-  double non_negative(const YAML::Node& map, const std::string& prefix, const std::string& key) const {
-    return bounded(map, prefix, key, "a finite number >= 0", [](double v) { return v >= 0.0; });
+  template <class Ok>
+  double bounded(const YAML::Node& map, const std::string& prefix, const std::string& key, const std::string& expected,
+                 Ok ok) const {
+    const YAML::Node n = child(map, prefix, key);
+    const std::string full = join(prefix, key);
+    if (!n.IsScalar()) fail(full, expected, n);
+    double v = 0.0;
+    try {
+      v = n.as<double>();
+    } catch (const YAML::Exception&) {
+      fail(full, expected, n);
+    }
+    if (!std::isfinite(v) || !ok(v)) fail(full, expected, n);
+    return v;
   }
-  double positive(const YAML::Node& map, const std::string& prefix, const std::string& key) const {
-    return bounded(map, prefix, key, "a finite number > 0", [](double v) { return v > 0.0; });
-  }
-  // A whole number in [min_value, max_value].
-  int integer(const YAML::Node& map, const std::string& prefix, const std::string& key, int min_value,
-              int max_value = kNoUpperBound) const {
+  // A whole number in [min_value, max_value]; max_value kNoUpperBound is stated as ">= min_value".
+  long long integer(const YAML::Node& map, const std::string& prefix, const std::string& key, long long min_value,
+                    long long max_value) const {
     const YAML::Node n = child(map, prefix, key);
     const std::string full = join(prefix, key);
     const std::string expected = max_value == kNoUpperBound ? "a whole number >= " + std::to_string(min_value)
@@ -152,9 +161,9 @@ class YamlDoc {
       fail(full, expected, n);
     }
     if (v < min_value || v > max_value) fail(full, expected, n);
-    return static_cast<int>(v);
+    return v;
   }
-  static constexpr int kNoUpperBound = 1000000;
+  static constexpr long long kNoUpperBound = schema::kMaxInteger;
   bool boolean(const YAML::Node& map, const std::string& prefix, const std::string& key) const {
     const YAML::Node n = child(map, prefix, key);
     if (!n.IsScalar()) fail(join(prefix, key), "true or false", n);
@@ -169,83 +178,21 @@ class YamlDoc {
     if (!n.IsScalar() || n.Scalar().empty()) fail(join(prefix, key), "a non-empty string", n);
     return n.Scalar();
   }
-  std::string one_of(const YAML::Node& map, const std::string& prefix, const std::string& key,
-                     std::initializer_list<const char*> options) const {
-    std::string v = string(map, prefix, key);
-    std::string list;
-    for (const char* o : options) {
-      if (v == o) return v;
-      list += (list.empty() ? "" : ", ") + std::string(o);
-    }
-    fail(join(prefix, key), "one of " + list, map[key]);
-  }
-  YAML::Node mapping(const YAML::Node& map, const std::string& prefix, const std::string& key) const {
-    const YAML::Node n = child(map, prefix, key);
-    if (!n.IsMap()) fail(join(prefix, key), "a mapping", n);
-    return n;
-  }
-  template <class Ok>
-  double bounded(const YAML::Node& map, const std::string& prefix, const std::string& key, const char* expected,
-                 Ok ok) const {
-    const YAML::Node n = child(map, prefix, key);
-    const std::string full = join(prefix, key);
-    if (!n.IsScalar()) fail(full, expected, n);
-    double v = 0.0;
-    try {
-      v = n.as<double>();
-    } catch (const YAML::Exception&) {
-      fail(full, expected, n);
-    }
-    if (!std::isfinite(v) || !ok(v)) fail(full, expected, n);
-    return v;
-  }
-
-  template <int N>
-  Eigen::Matrix<double, N, 1> vector(const YAML::Node& map, const std::string& prefix, const std::string& key) const {
-    const YAML::Node n = child(map, prefix, key);
-    const std::string full = join(prefix, key);
-    if (!n.IsSequence() || n.size() != static_cast<std::size_t>(N))
-      fail(full, "a list of " + std::to_string(N) + " numbers", n);
-    Eigen::Matrix<double, N, 1> v;
-    for (int i = 0; i < N; ++i) v[i] = to_number(n[static_cast<std::size_t>(i)], full + "[" + std::to_string(i) + "]");
-    return v;
-  }
-  template <int R, int C>
-  Eigen::Matrix<double, R, C> matrix(const YAML::Node& map, const std::string& prefix, const std::string& key) const {
-    const YAML::Node n = child(map, prefix, key);
-    const std::string full = join(prefix, key);
-    const std::string shape = "a " + std::to_string(R) + "x" + std::to_string(C) + " matrix (a list of " +
-                              std::to_string(R) + " rows of " + std::to_string(C) + " numbers)";
-    if (!n.IsSequence() || n.size() != static_cast<std::size_t>(R)) fail(full, shape, n);
-    Eigen::Matrix<double, R, C> m;
-    for (int i = 0; i < R; ++i) {
-      const YAML::Node row = n[static_cast<std::size_t>(i)];
-      const std::string rk = full + "[" + std::to_string(i) + "]";
-      if (!row.IsSequence() || row.size() != static_cast<std::size_t>(C)) {
-        fail(rk, "a row of " + std::to_string(C) + " numbers (the whole key must be " + shape + ")", row);
-      }
-      for (int j = 0; j < C; ++j)
-        m(i, j) = to_number(row[static_cast<std::size_t>(j)], rk + "[" + std::to_string(j) + "]");
-    }
-    return m;
-  }
-
-  // Runtime-sized forms of only_keys, one_of, vector and matrix (same messages), for the
-  // schema-driven validator whose key lists and shapes come from tables.
-  void only_keys(const YAML::Node& map, const std::string& prefix, const std::vector<std::string>& known) const {
-    for (const auto& kv : map) {
-      const std::string k = key_name(kv.first, prefix);
-      if (std::find(known.begin(), known.end(), k) == known.end()) {
-        throw ConfigError(path_ + ": key '" + join(prefix, k) +
-                          "' is not known here (known keys: " + comma_list(known) + ")");
-      }
-    }
+  // A name, one of `options`, at `full_key`.
+  std::string name_of(const YAML::Node& n, const std::string& full_key, const std::vector<std::string>& options) const {
+    if (n.IsScalar() && std::find(options.begin(), options.end(), n.Scalar()) != options.end()) return n.Scalar();
+    fail(full_key, "one of " + comma_list(options), n);
   }
   std::string one_of(const YAML::Node& map, const std::string& prefix, const std::string& key,
                      const std::vector<std::string>& options) const {
     std::string v = string(map, prefix, key);
     if (std::find(options.begin(), options.end(), v) != options.end()) return v;
     fail(join(prefix, key), "one of " + comma_list(options), map[key]);
+  }
+  YAML::Node mapping(const YAML::Node& map, const std::string& prefix, const std::string& key) const {
+    const YAML::Node n = child(map, prefix, key);
+    if (!n.IsMap()) fail(join(prefix, key), "a mapping", n);
+    return n;
   }
   // A list of exactly n finite numbers.
   std::vector<double> numbers(const YAML::Node& map, const std::string& prefix, const std::string& key,

@@ -1,6 +1,8 @@
 // Loads config/services.yaml: the timing and validation choices of the distributed run (SPEC §8,
 // §9) that are not DDS QoS (the QoS itself is the XML profile file it names). Every error names
-// the file, the key and what was expected, like the scenario loader.
+// the file, the key and what was expected, like the scenario loader. The structs hold no defaults
+// of their own (zero until loaded): every field is filled from the file or the schema's default,
+// so load_services_config(path) is all a caller needs for the values the services run with.
 #pragma once
 
 #include "fcs/config/loader.hpp"
@@ -23,11 +25,11 @@ struct LaunchTimings {
   double discovery_server_start_timeout_s = 0.0;  // --hosts: how long the discovery server gets to start
 };
 
-// fcs-monitor's timing (optional section `monitor`; these defaults when absent).
+// fcs-monitor's timing (optional section `monitor`; the schema's defaults when absent).
 struct MonitorTimings {
-  double discovery_s = 3.0;          // --once: how long to listen before printing the snapshot
-  double refresh_period_ms = 500.0;  // live table: time between redraws
-  int events_shown = 10;             // the latest fcs/event samples it shows
+  double discovery_s = 0.0;        // --once: how long to listen before printing the snapshot
+  double refresh_period_ms = 0.0;  // live table: time between redraws
+  int events_shown = 0;            // the latest fcs/event samples it shows
 };
 
 // fcs-controller and its hot standby (deploy/launch.sh --standby-controller). fcs/virtual_command

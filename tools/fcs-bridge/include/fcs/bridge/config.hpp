@@ -1,44 +1,15 @@
-// config/bridge.yaml: the bounds and periods of fcs-bridge and the settings of its dashboard page.
+// config/bridge.yaml as fcs-bridge reads it: a file kind of the config schema, loaded by fcs_config
+// (fcs/config/bridge.hpp) with the errors of every config file.
 #pragma once
 
-#include <cstddef>
-#include <map>
-#include <string>
+#include "fcs/config/bridge.hpp"
 
 namespace fcs::bridge {
 
-// The values are config/bridge.yaml's (every key is required there); zero until loaded.
-struct DashboardConfig {
-  double redraw_rate_hz = 0.0;
-  double table_refresh_hz = 0.0;
-  double history_s = 0.0;
-  double line_gap_s = 0.0;
-  double rate_window_s = 0.0;
-  double status_alive_timeout_s = 0.0;
-  std::size_t events_shown = 0;
-};
-
-struct BridgeConfig {
-  std::string source_file;
-  std::size_t bus_queue_max_samples = 0;
-  std::size_t client_queue_max_messages = 0;
-  std::size_t client_queue_max_bytes = 0;
-  std::size_t socket_buffer_max_bytes = 0;
-  std::size_t socket_send_buffer_bytes = 0;
-  double dispatch_period_ms = 0.0;
-  double time_period_ms = 0.0;
-  double drop_status_period_ms = 0.0;
-  DashboardConfig dashboard;
-};
-
-// Loads and checks the file: every key present, numbers positive, nothing unknown. Throws
-// config::ConfigError naming the file, the key and what was expected.
-BridgeConfig load_bridge_config(const std::string& path);
-
-// The bridge config beside a services config (<its directory>/bridge.yaml).
-std::string default_bridge_config_path(const std::string& services_config_path);
-
-// The dashboard settings as serverInfo metadata: "dashboard.redraw_rate_hz" -> "30", ...
-std::map<std::string, std::string> dashboard_metadata(const DashboardConfig& d);
+using config::BridgeConfig;
+using config::dashboard_metadata;
+using config::DashboardConfig;
+using config::default_bridge_config_path;
+using config::load_bridge_config;
 
 }  // namespace fcs::bridge
