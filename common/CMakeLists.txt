@@ -52,6 +52,7 @@ add_library(fcs_config STATIC
   config/src/inspect.cpp
   config/src/inventory.cpp
   config/src/bridge.cpp
+  config/src/tree.cpp
   config/src/idl_fields.cpp
 )
 target_include_directories(fcs_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/config/include)

@@ -1,8 +1,10 @@
 # fcs_campaign: Monte Carlo campaigns over the core (campaign files, dispersion sampling, runs on
-# threads, runs.csv / summary.json / worst-run config trees). No DDS. The campaign loader reads YAML
-# through fcs_config's YamlDoc (config/src/yaml_doc.hpp), so its errors read like the scenario loader's.
+# threads, runs.csv / summary.json / worst-run config trees). No DDS. Campaign files are a file kind
+# of fcs_config's schema (campaign_schema.cpp, on fcs_config's internal headers in config/src):
+# validated and read like every config file, dispersions set and written through the scenario's table.
 add_library(fcs_campaign STATIC
   src/random.cpp
+  src/campaign_schema.cpp
   src/campaign_loader.cpp
   src/sample.cpp
   src/runner.cpp

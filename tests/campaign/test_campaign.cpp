@@ -256,9 +256,9 @@ TEST_F(CampaignRuns, SamplesKeepToTheirDistributions) {
     for (std::size_t i = 0; i < c.parameters.size(); ++i) {
       const Parameter& p = c.parameters[i];
       const Value& v = s.values[i];
-      if (p.target == Target::kFault && p.row == 0 && p.fault_field == FaultField::kType) type = v.name;
-      if (p.target == Target::kFault && p.row == 0 && type.size() && p.fault_field != FaultField::kType) {
-        EXPECT_EQ(v.kind == Value::Kind::kNone, !fault_field_applies(p.fault_field, *fault_type_from_name(type)))
+      if (p.fault == 0 && p.fault_key == "type") type = v.name;
+      if (p.fault == 0 && type.size() && p.fault_key != "type") {
+        EXPECT_EQ(v.kind == Value::Kind::kNone, !fault_key_applies(p.fault_key, *fault_type_from_name(type)))
             << p.name << " of a " << type << " fault";
       }
       if (v.kind != Value::Kind::kNumber) continue;

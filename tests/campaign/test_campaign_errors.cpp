@@ -1,7 +1,8 @@
 // Every way a campaign file can be wrong, one table: each row breaks one thing of a valid campaign
 // (kValid) in a private copy of config/ and states the loader's exact message -- the file, the key path
-// and what was expected, as for scenarios (tests/unit/test_config_errors.cpp). "{file}" stands for the
-// campaign file, "{dir}" for the copy of config/.
+// and what was expected, as for scenarios (tests/unit/test_config_errors.cpp): a campaign is a file kind
+// of the same schema, read by the same validator. A dispersed number's range is the bound of the key it
+// sets. "{file}" stands for the campaign file, "{dir}" for the copy of config/.
 #include "campaign_test_support.hpp"
 #include "fcs/campaign/campaign.hpp"
 #include "fcs/config/loader.hpp"
@@ -87,39 +88,39 @@ const Case kCases[] = {
 
   // ---- dispersions: outside the physical range, named by key
   {"negative_width", kWidth, "actuator.dead_zone_right_rad: {distribution: uniform, min: -0.01, max: 0.05}",
-   "{file}: key 'dispersions.actuator.dead_zone_right_rad.min': expected a number > 0 (a dead-zone width in rad, z_r and z_l of eq. 7), got '-0.01'"},
+   "{file}: key 'dispersions.actuator.dead_zone_right_rad.min': expected a number > 0 (the bound of actuator.dead_zone_right_rad), got '-0.01'"},
   {"zero_width_fixed", kWidth, "actuator.dead_zone_right_rad: 0",
-   "{file}: key 'dispersions.actuator.dead_zone_right_rad': expected a number > 0 (a dead-zone width in rad, z_r and z_l of eq. 7), got '0'"},
+   "{file}: key 'dispersions.actuator.dead_zone_right_rad': expected a number > 0 (the bound of actuator.dead_zone_right_rad), got '0'"},
   {"negative_width_in_a_choice", kWidth, "actuator.dead_zone_right_rad: {distribution: choice, values: [0.02, -0.02]}",
-   "{file}: key 'dispersions.actuator.dead_zone_right_rad.values[1]': expected a number > 0 (a dead-zone width in rad, z_r and z_l of eq. 7), got '-0.02'"},
+   "{file}: key 'dispersions.actuator.dead_zone_right_rad.values[1]': expected a number > 0 (the bound of actuator.dead_zone_right_rad), got '-0.02'"},
   {"slope_zero", kSlope, "actuator.slope: {distribution: normal, mean: 1.12, sigma: 0.1, min: 0, max: 1.35}",
-   "{file}: key 'dispersions.actuator.slope.min': expected a number > 0 (the actuator slope phi, eq. 6), got '0'"},
+   "{file}: key 'dispersions.actuator.slope.min': expected a number > 0 (the bound of actuator.slope), got '0'"},
   {"slope_negative_max", kSlope, "actuator.slope: {distribution: uniform, min: -2, max: -1}",
-   "{file}: key 'dispersions.actuator.slope.min': expected a number > 0 (the actuator slope phi, eq. 6), got '-2'"},
+   "{file}: key 'dispersions.actuator.slope.min': expected a number > 0 (the bound of actuator.slope), got '-2'"},
   {"scale_negative", "aircraft.Z_gamma_scale.r: {distribution: uniform, min: 0.5, max: 1.5}", "aircraft.Z_gamma_scale.r: {distribution: uniform, min: -0.5, max: 1.5}",
    "{file}: key 'dispersions.aircraft.Z_gamma_scale.r.min': expected a number > 0 (a factor on the nominal effectiveness; a scale cannot change its sign), got '-0.5'"},
   {"disturbance_negative", kSlope, "aircraft.disturbance_d.gain_rad: {distribution: uniform, min: -0.01, max: 0.02}",
-   "{file}: key 'dispersions.aircraft.disturbance_d.gain_rad.min': expected a number >= 0 (the disturbance amplitude d, eq. 49), got '-0.01'"},
+   "{file}: key 'dispersions.aircraft.disturbance_d.gain_rad.min': expected a number >= 0 (the bound of aircraft.disturbance_d.gain_rad), got '-0.01'"},
   {"rate_limit_zero", kSlope, "aircraft.surfaces.*.rate_limit_deg_s: {distribution: uniform, min: 0, max: 150}",
-   "{file}: key 'dispersions.aircraft.surfaces.*.rate_limit_deg_s.min': expected a number > 0 (a rate limit in deg/s), got '0'"},
+   "{file}: key 'dispersions.aircraft.surfaces.*.rate_limit_deg_s.min': expected a number > 0 (the bound of aircraft.surfaces.<surface>.rate_limit_deg_s), got '0'"},
   {"no_dead_zone_to_disperse", "base_scenario: paper-deadzone", "base_scenario: paper-backlash",
-   "{file}: key 'dispersions.actuator.dead_zone_right_rad': the base scenario's actuator preset 'backlash' has no dead zone to disperse"},
+   "{file}: key 'dispersions.actuator.dead_zone_right_rad': the base scenario's actuator preset 'backlash' has nonlinearity backlash: it has no dead_zone_right_rad to disperse (nonlinearity dead_zone has)"},
   {"backlash_left_not_negative", kWidth, "actuator.backlash_left_rad: {distribution: uniform, min: -0.02, max: 0.01}",
-   "{file}: key 'dispersions.actuator.backlash_left_rad.max': expected a number < 0 (the backlash gap Z_l < 0 of eq. 10, in rad), got '0.01'"},
+   "{file}: key 'dispersions.actuator.backlash_left_rad.max': expected a number < 0 (the bound of actuator.backlash_left_rad: Z_l < 0, eq. 10), got '0.01'"},
   {"amt_limits_crossed", kSlope, "aircraft.surfaces.left_amt.position_max_deg: {distribution: uniform, min: -5, max: 60}",
    "{file}: key 'dispersions.aircraft.surfaces.left_amt.position_max_deg': lets left_amt's position_max_deg fall to or below its position_min_deg"},
   {"two_parameters_one_value", kSlope, "actuator.dead_zone_width_rad: {distribution: uniform, min: 0.01, max: 0.02}",
-   "{file}: key 'dispersions.actuator.dead_zone_width_rad': sets dead_zone_right_rad, which 'dispersions.actuator.dead_zone_right_rad' already sets"},
+   "{file}: key 'dispersions.actuator.dead_zone_width_rad': sets actuator.dead_zone_right_rad, which 'dispersions.actuator.dead_zone_right_rad' already sets"},
   {"wildcard_overlaps_row", kSlope, "aircraft.Z_gamma_scale.*.left_amt: {distribution: uniform, min: 0.9, max: 1.1}",
-   "{file}: key 'dispersions.aircraft.Z_gamma_scale.r': sets Z_gamma[r][left_amt], which 'dispersions.aircraft.Z_gamma_scale.*.left_amt' already sets"},
+   "{file}: key 'dispersions.aircraft.Z_gamma_scale.r': sets aircraft.Z_gamma_si.r.left_amt, which 'dispersions.aircraft.Z_gamma_scale.*.left_amt' already sets"},
   {"unknown_parameter", kSlope, "actuator.sloop: 1.1",
-   "{file}: key 'dispersions.actuator.sloop': not a parameter that can be dispersed (known: aircraft.Z_gamma_si.<row>.<surface>, aircraft.Z_gamma_scale.<row>.<surface>, aircraft.Z_gamma_scale.<row>, aircraft.uncertainty_f_delta.gain, aircraft.uncertainty_f_delta.yaw_factor, aircraft.disturbance_d.gain_rad, aircraft.disturbance_d.weights.<surface>, aircraft.surfaces.<surface>.rate_limit_deg_s | position_min_deg | position_max_deg, actuator.slope | dead_zone_width_rad | dead_zone_right_rad | dead_zone_left_rad | backlash_gap_rad | backlash_right_rad | backlash_left_rad, initial_state.alpha_deg | beta_deg | p_deg_s | q_deg_s | r_deg_s, reference[<i>].value_deg | value_deg_s; <row> is alpha, beta, p, q, r or *, <surface> a surface name or *)"},
+   "{file}: key 'dispersions.actuator.sloop': not a parameter that can be dispersed (known: aircraft.Z_gamma_si.<row>.<surface>, aircraft.Z_gamma_scale.<row>.<surface>, aircraft.Z_gamma_scale.<row>, aircraft.uncertainty_f_delta.gain, aircraft.uncertainty_f_delta.yaw_factor, aircraft.disturbance_d.gain_rad, aircraft.disturbance_d.weights.<surface>, aircraft.surfaces.<surface>.rate_limit_deg_s, aircraft.surfaces.<surface>.position_min_deg, aircraft.surfaces.<surface>.position_max_deg, actuator.slope, actuator.dead_zone_width_rad, actuator.dead_zone_right_rad, actuator.dead_zone_left_rad, actuator.backlash_gap_rad, actuator.backlash_right_rad, actuator.backlash_left_rad, initial_state.alpha_deg, initial_state.beta_deg, initial_state.p_deg_s, initial_state.q_deg_s, initial_state.r_deg_s, reference[<i>].value_deg, reference[<i>].value_deg_s; <row> is alpha, beta, p, q, r or *; <surface> is left_elevon, right_elevon, pitch_flap, left_amt, right_amt or *; <i> the index of an entry of the base scenario's list)"},
   {"unknown_surface", kSlope, "aircraft.surfaces.rudder.rate_limit_deg_s: 100",
-   "{file}: key 'dispersions.aircraft.surfaces.rudder.rate_limit_deg_s': not a parameter that can be dispersed (known: aircraft.Z_gamma_si.<row>.<surface>, aircraft.Z_gamma_scale.<row>.<surface>, aircraft.Z_gamma_scale.<row>, aircraft.uncertainty_f_delta.gain, aircraft.uncertainty_f_delta.yaw_factor, aircraft.disturbance_d.gain_rad, aircraft.disturbance_d.weights.<surface>, aircraft.surfaces.<surface>.rate_limit_deg_s | position_min_deg | position_max_deg, actuator.slope | dead_zone_width_rad | dead_zone_right_rad | dead_zone_left_rad | backlash_gap_rad | backlash_right_rad | backlash_left_rad, initial_state.alpha_deg | beta_deg | p_deg_s | q_deg_s | r_deg_s, reference[<i>].value_deg | value_deg_s; <row> is alpha, beta, p, q, r or *, <surface> a surface name or *)"},
+   "{file}: key 'dispersions.aircraft.surfaces.rudder.rate_limit_deg_s': not a parameter that can be dispersed (known: aircraft.Z_gamma_si.<row>.<surface>, aircraft.Z_gamma_scale.<row>.<surface>, aircraft.Z_gamma_scale.<row>, aircraft.uncertainty_f_delta.gain, aircraft.uncertainty_f_delta.yaw_factor, aircraft.disturbance_d.gain_rad, aircraft.disturbance_d.weights.<surface>, aircraft.surfaces.<surface>.rate_limit_deg_s, aircraft.surfaces.<surface>.position_min_deg, aircraft.surfaces.<surface>.position_max_deg, actuator.slope, actuator.dead_zone_width_rad, actuator.dead_zone_right_rad, actuator.dead_zone_left_rad, actuator.backlash_gap_rad, actuator.backlash_right_rad, actuator.backlash_left_rad, initial_state.alpha_deg, initial_state.beta_deg, initial_state.p_deg_s, initial_state.q_deg_s, initial_state.r_deg_s, reference[<i>].value_deg, reference[<i>].value_deg_s; <row> is alpha, beta, p, q, r or *; <surface> is left_elevon, right_elevon, pitch_flap, left_amt, right_amt or *; <i> the index of an entry of the base scenario's list)"},
   {"reference_out_of_range", "reference[2].value_deg_s:", "reference[3].value_deg_s:",
-   "{file}: key 'dispersions.reference[3].value_deg_s': the base scenario has 3 reference steps (reference[0] to reference[2])"},
+   "{file}: key 'dispersions.reference[3].value_deg_s': the base scenario's reference has 3 entries (reference[0] to reference[2])"},
   {"reference_wrong_unit", "reference[2].value_deg_s:", "reference[2].value_deg:",
-   "{file}: key 'dispersions.reference[2].value_deg': reference[2] is a p step: its value is value_deg_s"},
+   "{file}: key 'dispersions.reference[2].value_deg': the base scenario's reference[2] has channel p: it has no value_deg to disperse (channel alpha or beta has)"},
 
   // ---- distributions
   {"unknown_distribution", kSlope, "actuator.slope: {distribution: lognormal, min: 0.9, max: 1.35}",

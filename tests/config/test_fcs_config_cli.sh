@@ -35,17 +35,24 @@ unknown="fcs-config: $config/services.yaml: key 'launch.stop_time' is not a key 
 expect 2 "$unknown (docs/CONFIG.md lists them)" get services "$config/services.yaml" launch.stop_time
 expect 2 "fcs-config: $work/none.yaml: cannot open file" check scenario "$work/none.yaml"
 
-# bridge.yaml and host inventories are file kinds of the same schema: checked, read and
+# bridge.yaml, host inventories and campaigns are file kinds of the same schema: checked, read and
 # refused the same way.
 expect 0 "$config/bridge.yaml: ok" check bridge "$config/bridge.yaml"
 expect 0 $'100\n0.05' get bridge "$config/bridge.yaml" dashboard.events_shown dashboard.line_gap_s
 expect 0 $'controller allocator fdir\n11811' get hosts "$config/hosts/netns-three-discovery-server.yaml" \
   'hosts[1].services' discovery_server.port
+expect 0 $'3\nuniform 0.9 1.35\nnormal 0 1 -3 3' get campaign "$config/campaigns/deadzone.yaml" \
+  worst.runs_per_metric dispersions.actuator.slope dispersions.initial_state.alpha_deg
 sed 's/^time_period_ms: .*/time_period_ms: -5/' "$config/bridge.yaml" >"$work/bridge.yaml"
 expect 2 "fcs-config: $work/bridge.yaml: key 'time_period_ms': expected a finite number > 0, got '-5'" \
   check bridge "$work/bridge.yaml"
 sed 's/services: \[actuator_bank\]/services: [actuator_bank, plant]/' "$config/hosts/netns-three.yaml" >"$work/hosts.yaml"
 expect 2 "fcs-config: $work/hosts.yaml: key 'hosts[2].services': plant is placed on two hosts" check hosts "$work/hosts.yaml"
+mkdir -p "$work/campaigns"
+sed 's/runs_per_metric: 3/runs_per_metric: 0/' "$config/campaigns/deadzone.yaml" >"$work/campaigns/deadzone.yaml"
+ln -s "$config/scenarios" "$work/scenarios"
+expect 2 "fcs-config: $work/campaigns/deadzone.yaml: key 'worst.runs_per_metric': expected a whole number in [1, 100], got '0'" \
+  check campaign "$work/campaigns/deadzone.yaml"
 
 # A kind fcs-config does not know, and a missing key argument, are usage errors (exit 2).
 "$fcs_config" get nonsense "$config/services.yaml" launch.stop_timeout_s >/dev/null 2>&1
@@ -55,7 +62,7 @@ expect 2 "fcs-config: $work/hosts.yaml: key 'hosts[2].services': plant is placed
 # The schema's Markdown names every file kind (read whole: grep -q on a pipe would cut the writer short).
 markdown=$("$fcs_config" schema) || fail "fcs-config schema exited $?"
 for location in services.yaml 'scenarios/*.yaml' 'aircraft/*.yaml' 'actuators/*.yaml' 'allocators/*.yaml' \
-  'controllers/*.yaml' 'fdir/*.yaml' bridge.yaml 'hosts/*.yaml'; do
+  'controllers/*.yaml' 'fdir/*.yaml' bridge.yaml 'hosts/*.yaml' 'campaigns/*.yaml'; do
   grep -qxF "## config/$location" <<<"$markdown" || fail "fcs-config schema has no section config/$location"
 done
 echo "test_fcs_config_cli: get, check and schema answer as documented, for every file kind"

@@ -7,8 +7,9 @@
 //   fcs-config check KIND FILE...        loads each FILE as the run does; "FILE: ok" per file
 //   fcs-config get KIND FILE KEY...      the validated value of each KEY, one per line (defaults applied)
 //   fcs-config hosts FILE                a host inventory, checked, as deploy/launch.sh --hosts reads it
-// KIND: every file kind of the schema (services, scenario, the presets, bridge, hosts).
+// KIND: every file kind of the schema (services, scenario, the presets, bridge, hosts, campaign).
 // Exit 2 for a bad file or key.
+#include "fcs/campaign/campaign.hpp"
 #include "fcs/config/inventory.hpp"
 #include "fcs/config/loader.hpp"
 #include "fcs/config/schema.hpp"
@@ -147,6 +148,7 @@ std::string bus_topics() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  schema::add_file_schema(fcs::campaign::campaign_schema());
   std::string kinds;
   for (const std::string& k : kind_names()) kinds += (kinds.empty() ? "" : ", ") + k;
   CLI::App app{"fcs-config: the config schema (docs/CONFIG.md): validate files, read validated values"};

@@ -1,8 +1,11 @@
 #include "fcs/campaign/sample.hpp"
 
+#include "drawn.hpp"
 #include "fcs/campaign/random.hpp"
 #include "fcs/fault.hpp"
+#include "tree.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cstdio>
 #include <optional>
@@ -37,158 +40,35 @@ Value draw(const Distribution& d, RandomStream& r) {
   return v;
 }
 
-// The fields of one drawn fault.
-struct DrawnFault {
-  int surface = 0;
-  FaultType type = FaultType::kStuck;
-  double at_s = 0.0;
-  std::optional<double> duration_s, angle_deg, factor, bias_deg, growth_deg, amplitude_deg, frequency_hz;
-  std::string direction = "latched", mode = "liquid";
-};
-
-// Writes one drawn number where parameter `p` lands in `s` (the reference steps apart, in
-// `reference`): degrees times kRadPerDeg, scales multiplied out of the base scenario's value.
-void set_scenario_value(const Campaign& c, const Parameter& p, double x, Scenario& s,
-                        std::vector<ReferenceStep>& reference) {
-  AircraftModel& a = s.aircraft;
-  ActuatorPreset& act = s.actuator;
-  const auto col = static_cast<std::size_t>(p.col);
-  switch (p.target) {
-    case Target::kZGammaEntry:
-      a.Z_gamma(p.row, p.col) = x;
-      break;
-    case Target::kZGammaEntryScale:
-      a.Z_gamma(p.row, p.col) = c.base.aircraft.Z_gamma(p.row, p.col) * x;
-      break;
-    case Target::kZGammaRowScale:
-      for (int j = 0; j < kSurfaces; ++j) a.Z_gamma(p.row, j) = c.base.aircraft.Z_gamma(p.row, j) * x;
-      break;
-    case Target::kFDeltaGain:
-      a.f_delta_gain = x;
-      break;
-    case Target::kFDeltaYawFactor:
-      a.f_delta_yaw_factor = x;
-      break;
-    case Target::kDisturbanceGain:
-      a.disturbance_gain_rad = x;
-      break;
-    case Target::kDisturbanceWeight:
-      a.disturbance_weights[p.col] = x;
-      break;
-    case Target::kRateLimit:
-      a.limits[col].rate_limit_rad_s = x * kRadPerDeg;
-      break;
-    case Target::kPositionMin:
-      a.limits[col].position_min_rad = x * kRadPerDeg;
-      break;
-    case Target::kPositionMax:
-      a.limits[col].position_max_rad = x * kRadPerDeg;
-      break;
-    case Target::kSlope:
-      act.slope = x;
-      break;
-    case Target::kDeadZoneWidth:
-      act.deadzone_right_rad = act.deadzone_left_rad = x;
-      break;
-    case Target::kDeadZoneRight:
-      act.deadzone_right_rad = x;
-      break;
-    case Target::kDeadZoneLeft:
-      act.deadzone_left_rad = x;
-      break;
-    case Target::kBacklashGap:
-      act.backlash_right_rad = x;
-      act.backlash_left_rad = -x;
-      break;
-    case Target::kBacklashRight:
-      act.backlash_right_rad = x;
-      break;
-    case Target::kBacklashLeft:
-      act.backlash_left_rad = x;
-      break;
-    case Target::kInitialState:
-      s.initial_state[p.row] = x * kRadPerDeg;
-      break;
-    case Target::kReferenceValue:
-      reference[static_cast<std::size_t>(p.row)].value = x * kRadPerDeg;
-      break;
-    case Target::kFault:  // a field of a drawn fault: set_fault_field()
-      break;
-  }
-}
-
-// Writes one drawn value into the fault it belongs to.
-void set_fault_field(FaultField field, const Value& val, DrawnFault& f) {
-  const double x = val.number;
-  switch (field) {
-    case FaultField::kSurface:
-      f.surface = surface_index(val.name);
-      break;
-    case FaultField::kType:
-      f.type = *fault_type_from_name(val.name);
-      break;
-    case FaultField::kAtS:
-      f.at_s = x;
-      break;
-    case FaultField::kDurationS:
-      f.duration_s = x;
-      break;
-    case FaultField::kAngleDeg:
-      f.angle_deg = x;
-      break;
-    case FaultField::kDirection:
-      f.direction = val.name;
-      break;
-    case FaultField::kFactor:
-      f.factor = x;
-      break;
-    case FaultField::kBiasDeg:
-      f.bias_deg = x;
-      break;
-    case FaultField::kGrowthDeg:
-      f.growth_deg = x;
-      break;
-    case FaultField::kAmplitudeDeg:
-      f.amplitude_deg = x;
-      break;
-    case FaultField::kFrequencyHz:
-      f.frequency_hz = x;
-      break;
-    case FaultField::kMode:
-      f.mode = val.name;
-      break;
-  }
-}
-
-// The k-th drawn fault as the core schedules it; std::invalid_argument when validate_fault refuses
-// it against the dispersed aircraft's limits.
-ScheduledFault scheduled_fault(const DrawnFault& f, std::size_t k, const AircraftModel& a) {
-  ScheduledFault sf;
-  sf.surface = f.surface;
-  FaultSpec& spec = sf.spec;
-  spec.type = f.type;
-  spec.id = "campaign-fault-" + std::to_string(k);
-  spec.activation_s = f.at_s;
-  spec.duration_s = f.duration_s.value_or(0.0);
-  if (f.angle_deg) spec.angle_rad = *f.angle_deg * kRadPerDeg;
-  spec.hardover = f.direction == "upper"   ? HardoverDirection::kUpper
-                  : f.direction == "lower" ? HardoverDirection::kLower
-                                           : HardoverDirection::kLatched;
-  if (f.factor) spec.factor = *f.factor;
-  if (f.bias_deg) spec.bias_rad = *f.bias_deg * kRadPerDeg;
-  if (f.growth_deg) spec.growth_rad = *f.growth_deg * kRadPerDeg;
-  if (f.amplitude_deg) spec.amplitude_rad = *f.amplitude_deg * kRadPerDeg;
-  if (f.frequency_hz) spec.frequency_hz = *f.frequency_hz;
-  spec.oscillation = f.mode == "solid" ? OscillationMode::kSolid : OscillationMode::kLiquid;
-  const std::string why = validate_fault(spec, a.limits[static_cast<std::size_t>(f.surface)]);
-  if (!why.empty()) {
-    throw std::invalid_argument("faults[" + std::to_string(k) + "]: " + why + " (surface " +
-                                std::string(kSurfaceNames[static_cast<std::size_t>(f.surface)]) + ")");
-  }
-  return sf;
-}
-
 }  // namespace
+
+namespace detail {
+
+double setting_value(const Campaign& c, const Setting& s, double x) {
+  switch (s.how) {
+    case Setting::How::kValue:
+      break;
+    case Setting::How::kNegated:
+      return -x;
+    case Setting::How::kScaled:
+      return config::tree::number(c.base, *s.tree) * x;
+  }
+  return x;
+}
+
+std::vector<std::pair<std::string, std::string>> drawn_fault(const Campaign& c, const Sample& sample, std::size_t k) {
+  std::vector<std::pair<std::string, std::string>> f;
+  for (std::size_t i = 0; i < c.parameters.size(); ++i) {
+    const Parameter& p = c.parameters[i];
+    const Value& val = sample.values[i];
+    if (p.fault != static_cast<int>(k) || val.kind == Value::Kind::kNone) continue;
+    f.emplace_back(p.fault_key, format_value(val));
+    if (p.fault_key == "type") f.emplace_back("id", "campaign-fault-" + std::to_string(k));
+  }
+  return f;
+}
+
+}  // namespace detail
 
 std::string format_number(double v) {
   char buf[40];
@@ -231,15 +111,14 @@ Sample draw_sample(const Campaign& c, std::uint64_t seed, std::int64_t run) {
   std::vector<std::optional<FaultType>> types(static_cast<std::size_t>(c.fault_count));
   for (std::size_t i = 0; i < c.parameters.size(); ++i) {
     const Parameter& p = c.parameters[i];
-    if (p.target == Target::kFault && p.fault_field == FaultField::kType) {
-      types[static_cast<std::size_t>(p.row)] = fault_type_from_name(s.values[i].name);
-    }
+    if (p.fault >= 0 && p.fault_key == "type")
+      types[static_cast<std::size_t>(p.fault)] = fault_type_from_name(s.values[i].name);
   }
   for (std::size_t i = 0; i < c.parameters.size(); ++i) {
     const Parameter& p = c.parameters[i];
-    if (p.target != Target::kFault) continue;
-    const auto& type = types[static_cast<std::size_t>(p.row)];
-    if (type && !fault_field_applies(p.fault_field, *type)) s.values[i] = Value{};
+    if (p.fault < 0 || p.read_by.empty()) continue;
+    const auto& type = types[static_cast<std::size_t>(p.fault)];
+    if (type && std::find(p.read_by.begin(), p.read_by.end(), *type) == p.read_by.end()) s.values[i] = Value{};
   }
   return s;
 }
@@ -253,19 +132,24 @@ Scenario scenario_for(const Campaign& c, const Sample& sample, std::size_t varia
   if (c.duration_s) s.duration_s = *c.duration_s;
   s.controller = v.controller_config;
   s.allocator = v.allocator_config;
-  std::vector<ReferenceStep> reference = s.reference.steps();
-  std::vector<DrawnFault> faults(static_cast<std::size_t>(c.fault_count));
   for (std::size_t i = 0; i < c.parameters.size(); ++i) {
     const Parameter& p = c.parameters[i];
-    const Value& val = sample.values[i];
-    if (p.target != Target::kFault) {
-      set_scenario_value(c, p, val.number, s, reference);
-    } else if (val.kind != Value::Kind::kNone) {
-      set_fault_field(p.fault_field, val, faults[static_cast<std::size_t>(p.row)]);
+    for (const Setting& set : p.sets) {
+      config::tree::set_number(s, *set.tree, detail::setting_value(c, set, sample.values[i].number));
     }
   }
-  s.reference = ReferenceProfile(std::move(reference));
-  for (std::size_t k = 0; k < faults.size(); ++k) s.faults.push_back(scheduled_fault(faults[k], k, s.aircraft));
+  // The drawn faults after the base scenario's, as the loader reads the entries the scenario tree
+  // writes for them; std::invalid_argument when the core refuses one against the dispersed
+  // aircraft's limits.
+  for (std::size_t k = 0; k < static_cast<std::size_t>(c.fault_count); ++k) {
+    config::tree::append_entry(s, "faults", detail::drawn_fault(c, sample, k));
+    const ScheduledFault& f = s.faults.back();
+    const std::string why = validate_fault(f.spec, s.aircraft.limits[static_cast<std::size_t>(f.surface)]);
+    if (!why.empty()) {
+      throw std::invalid_argument("faults[" + std::to_string(k) + "]: " + why + " (surface " +
+                                  std::string(kSurfaceNames[static_cast<std::size_t>(f.surface)]) + ")");
+    }
+  }
   return s;
 }
 

@@ -1,9 +1,14 @@
 #include "fcs/campaign/scenario_tree.hpp"
 
+#include "drawn.hpp"
+#include "tree.hpp"
+
 #include <yaml-cpp/yaml.h>
 
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <set>
 #include <stdexcept>
 
 namespace fcs::campaign {
@@ -27,8 +32,6 @@ void copy_verbatim(const fs::path& from, const fs::path& to) {
   if (ec) throw std::runtime_error("cannot copy " + from.string() + " to " + to.string() + ": " + ec.message());
 }
 
-const char* const kInitialStateKeys[kStates] = {"alpha_deg", "beta_deg", "p_deg_s", "q_deg_s", "r_deg_s"};
-
 void create_tree_dirs(const fs::path& root) {
   for (const char* kind : {"scenarios", "aircraft", "actuators", "controllers", "allocators"}) {
     std::error_code ec;
@@ -37,113 +40,42 @@ void create_tree_dirs(const fs::path& root) {
   }
 }
 
-// The base files a run rewrites, as loaded, and whether the run changed each preset's values.
+// The base files a run rewrites, as loaded, by the scenario key that names each ("" the scenario
+// itself), and whether the run changed each.
 struct TreeDocs {
-  YAML::Node scenario, aircraft, actuator;
-  bool aircraft_changed = false, actuator_changed = false;
+  std::map<std::string, YAML::Node> docs;
+  std::set<std::string> changed;
 
-  void z_entry(const Scenario& s, int row, int col) {
-    aircraft["Z_gamma_si"][static_cast<std::size_t>(row)][static_cast<std::size_t>(col)] =
-        format_number(s.aircraft.Z_gamma(row, col));
-    aircraft_changed = true;
-  }
-  void air(const char* section, const char* key, double value) {
-    aircraft[section][key] = format_number(value);
-    aircraft_changed = true;
-  }
-  void act(const char* key, double value) {
-    actuator[key] = format_number(value);
-    actuator_changed = true;
+  // A number where the loader reads it: its key's place in the file of the tree the key is in.
+  void set(const config::tree::TreeKey& k, double value) {
+    const auto doc = docs.find(k.preset);
+    if (doc == docs.end()) throw std::logic_error("a campaign sets " + k.path + ", in a file it does not write");
+    config::tree::write(doc->second, k, format_number(value));
+    changed.insert(k.preset);
   }
 };
 
-// The name, description, presets and duration of the run in its scenario file.
-void write_scenario_header(const Campaign& c, const Variant& v, const Scenario& s, const std::string& what,
-                           YAML::Node& scenario) {
-  scenario["name"] = s.name;
-  scenario["description"] = what + ", written by fcs-campaign";
-  scenario["controller"] = v.controller;
-  scenario["allocator"] = v.allocator;
-  scenario["reconfiguration"] = reconfiguration_name(v.reconfiguration);
-  if (c.duration_s) scenario["duration_s"] = format_number(*c.duration_s);
+std::string text_of(const Scenario& s, const std::string& key) {
+  return config::tree::written(s, *config::tree::find(key)).Scalar();
 }
 
-// Writes one drawn value where the loader reads it: the value as flown (`s`), or, for keys in degrees,
-// the value as drawn. A fault field goes into its entry of `faults`.
-void write_value(const Parameter& p, const Value& val, const Scenario& s, TreeDocs& d,
-                 std::vector<YAML::Node>& faults) {
-  switch (p.target) {
-    case Target::kZGammaEntry:
-    case Target::kZGammaEntryScale:
-      d.z_entry(s, p.row, p.col);
-      break;
-    case Target::kZGammaRowScale:
-      for (int j = 0; j < kSurfaces; ++j) d.z_entry(s, p.row, j);
-      break;
-    case Target::kFDeltaGain:
-      d.air("uncertainty_f_delta", "gain", s.aircraft.f_delta_gain);
-      break;
-    case Target::kFDeltaYawFactor:
-      d.air("uncertainty_f_delta", "yaw_factor", s.aircraft.f_delta_yaw_factor);
-      break;
-    case Target::kDisturbanceGain:
-      d.air("disturbance_d", "gain_rad", s.aircraft.disturbance_gain_rad);
-      break;
-    case Target::kDisturbanceWeight:
-      d.aircraft["disturbance_d"]["weights"][static_cast<std::size_t>(p.col)] =
-          format_number(s.aircraft.disturbance_weights[p.col]);
-      d.aircraft_changed = true;
-      break;
-    // Limits are in degrees in the file: the value as drawn, which the loader turns into s's radians.
-    case Target::kRateLimit:
-    case Target::kPositionMin:
-    case Target::kPositionMax: {
-      const std::string surface(kSurfaceNames[static_cast<std::size_t>(p.col)]);
-      const char* key = p.target == Target::kRateLimit     ? "rate_limit_deg_s"
-                        : p.target == Target::kPositionMin ? "position_min_deg"
-                                                           : "position_max_deg";
-      d.aircraft["surfaces"][surface][key] = format_number(val.number);
-      d.aircraft_changed = true;
-      break;
-    }
-    case Target::kSlope:
-      d.act("slope", s.actuator.slope);
-      break;
-    case Target::kDeadZoneWidth:
-    case Target::kDeadZoneRight:
-    case Target::kDeadZoneLeft:
-      d.act("dead_zone_right_rad", s.actuator.deadzone_right_rad);
-      d.act("dead_zone_left_rad", s.actuator.deadzone_left_rad);
-      break;
-    case Target::kBacklashGap:
-    case Target::kBacklashRight:
-    case Target::kBacklashLeft:
-      d.act("backlash_right_rad", s.actuator.backlash_right_rad);
-      d.act("backlash_left_rad", s.actuator.backlash_left_rad);
-      break;
-    case Target::kInitialState:
-      d.scenario["initial_state"][kInitialStateKeys[p.row]] = format_number(val.number);
-      break;
-    case Target::kReferenceValue: {
-      YAML::Node step = d.scenario["reference"][static_cast<std::size_t>(p.row)];
-      step[step["value_deg_s"].IsDefined() ? "value_deg_s" : "value_deg"] = format_number(val.number);
-      break;
-    }
-    case Target::kFault: {
-      YAML::Node& f = faults[static_cast<std::size_t>(p.row)];
-      if (val.kind == Value::Kind::kNone) break;
-      f[fault_field_key(p.fault_field)] = format_value(val);
-      if (p.fault_field == FaultField::kType) f["id"] = "campaign-fault-" + std::to_string(p.row);
-      break;
-    }
-  }
+// The name, description, presets and duration of the run in its scenario file.
+void write_scenario_header(const Campaign& c, const Scenario& s, const std::string& what, YAML::Node& scenario) {
+  scenario["name"] = text_of(s, "name");
+  scenario["description"] = what + ", written by fcs-campaign";
+  for (const char* key : {"controller", "allocator", "reconfiguration"}) scenario[key] = text_of(s, key);
+  if (c.duration_s) scenario["duration_s"] = format_number(config::tree::number(s, *config::tree::find("duration_s")));
 }
 
 // The drawn faults after the base scenario's.
-void append_faults(YAML::Node& scenario, const std::vector<YAML::Node>& faults) {
+void append_faults(const Campaign& c, const Sample& sample, YAML::Node& scenario) {
   YAML::Node fault_list = scenario["faults"];
-  for (const YAML::Node& f : faults) fault_list.push_back(f);
-  if (!faults.empty()) fault_list.SetStyle(YAML::EmitterStyle::Block);
+  for (std::size_t k = 0; k < static_cast<std::size_t>(c.fault_count); ++k) {
+    YAML::Node f(YAML::NodeType::Map);
+    for (const auto& [key, text] : detail::drawn_fault(c, sample, k)) f[key] = text;
+    fault_list.push_back(f);
+  }
+  if (c.fault_count > 0) fault_list.SetStyle(YAML::EmitterStyle::Block);
 }
 
 // The preset's own description no longer describes the dispersed values.
@@ -187,28 +119,32 @@ std::string write_scenario_tree(const Campaign& c, const Sample& sample, std::si
   create_tree_dirs(root);
 
   TreeDocs d;
-  d.scenario = YAML::LoadFile(c.base_scenario_file);
-  d.aircraft = YAML::LoadFile(c.aircraft_file);
-  d.actuator = YAML::LoadFile(c.actuator_file);
-  const std::string aircraft_name = d.scenario["aircraft"].Scalar();
-  const std::string actuator_name = d.scenario["actuator"].Scalar();
+  d.docs[""] = YAML::LoadFile(c.base_scenario_file);
+  d.docs["aircraft"] = YAML::LoadFile(c.aircraft_file);
+  d.docs["actuator"] = YAML::LoadFile(c.actuator_file);
+  YAML::Node& scenario = d.docs[""];
+  const std::string aircraft_name = scenario["aircraft"].Scalar();
+  const std::string actuator_name = scenario["actuator"].Scalar();
 
   const std::string what = "run " + std::to_string(sample.run) + " of campaign " + c.name + " (seed " +
                            std::to_string(sample.seed) + "), variant " + v.name;
-  write_scenario_header(c, v, s, what, d.scenario);
-  std::vector<YAML::Node> faults(static_cast<std::size_t>(c.fault_count));
-  for (std::size_t i = 0; i < c.parameters.size(); ++i) write_value(c.parameters[i], sample.values[i], s, d, faults);
-  append_faults(d.scenario, faults);
-  redescribe(d.aircraft, what);
-  redescribe(d.actuator, what);
+  write_scenario_header(c, s, what, scenario);
+  for (std::size_t i = 0; i < c.parameters.size(); ++i) {
+    for (const Setting& set : c.parameters[i].sets) {
+      d.set(*set.tree, detail::setting_value(c, set, sample.values[i].number));
+    }
+  }
+  append_faults(c, sample, scenario);
+  redescribe(d.docs["aircraft"], what);
+  redescribe(d.docs["actuator"], what);
 
   const std::string header = "# " + what + ". Written by fcs-campaign; re-fly: fcs-sim --scenario <this file>\n";
   const fs::path scenario_file = root / "scenarios" / (s.name + ".yaml");
-  write_yaml(scenario_file, d.scenario, header);
-  write_preset(d.aircraft_changed, d.aircraft, "# The aircraft of " + what + ".\n", c.aircraft_file,
-               root / "aircraft" / (aircraft_name + ".yaml"));
-  write_preset(d.actuator_changed, d.actuator, "# The actuators of " + what + ".\n", c.actuator_file,
-               root / "actuators" / (actuator_name + ".yaml"));
+  write_yaml(scenario_file, scenario, header);
+  write_preset(d.changed.count("aircraft") != 0, d.docs["aircraft"], "# The aircraft of " + what + ".\n",
+               c.aircraft_file, root / "aircraft" / (aircraft_name + ".yaml"));
+  write_preset(d.changed.count("actuator") != 0, d.docs["actuator"], "# The actuators of " + what + ".\n",
+               c.actuator_file, root / "actuators" / (actuator_name + ".yaml"));
   copy_verbatim(v.controller_file, root / "controllers" / (v.controller + ".yaml"));
   copy_verbatim(v.allocator_file, root / "allocators" / (v.allocator + ".yaml"));
   if (!c.services_file.empty()) copy_services(c.services_file, root);

@@ -96,12 +96,17 @@ inline Key matrix(const std::string& path, std::size_t rows, std::size_t cols, c
   k.cols = cols;
   return k;
 }
-inline Key names(const std::string& path, const std::vector<std::string>& choices, const std::string& list_expected,
-                 std::size_t min_entries = 0) {
-  Key k = key(path, Type::kNames);
-  k.values = choices;
+// A list key (kList, kNames): what it must be, as messages say it, and how many entries at least.
+inline Key listed(const std::string& path, Type type, const std::string& list_expected, std::size_t min_entries) {
+  Key k = key(path, type);
   k.list_expected = list_expected;
   k.min_entries = min_entries;
+  return k;
+}
+inline Key names(const std::string& path, const std::vector<std::string>& choices, const std::string& list_expected,
+                 std::size_t min_entries = 0) {
+  Key k = listed(path, Type::kNames, list_expected, min_entries);
+  k.values = choices;
   return k;
 }
 inline Key section(const std::string& path) { return key(path, Type::kSection); }
@@ -119,10 +124,8 @@ inline Key map_of(const std::string& path, const std::string& noun, const std::s
 }
 inline Key list(const std::string& path, const std::string& list_expected, const std::string& entry_expected,
                 std::size_t min_entries = 0) {
-  Key k = key(path, Type::kList);
-  k.list_expected = list_expected;
+  Key k = listed(path, Type::kList, list_expected, min_entries);
   k.entry_expected = entry_expected;
-  k.min_entries = min_entries;
   return k;
 }
 // names: a distribution of names (each one of them); empty: of numbers.

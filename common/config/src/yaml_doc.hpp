@@ -112,12 +112,6 @@ class YamlDoc {
     }
   }
 
-  double number(const YAML::Node& map, const std::string& prefix, const std::string& key) const {
-    return to_number(child(map, prefix, key), join(prefix, key));
-  }
-  double positive(const YAML::Node& map, const std::string& prefix, const std::string& key) const {
-    return bounded(map, prefix, key, "a finite number > 0", [](double v) { return v > 0.0; });
-  }
   double to_number(const YAML::Node& n, const std::string& full_key) const {
     if (!n.IsScalar()) fail(full_key, "a number", n);
     double v = 0.0;

@@ -3,13 +3,19 @@
 // (controller / allocator presets) every dispersed run is flown with, so that they compare run by run.
 #pragma once
 
+#include "fcs/config/schema.hpp"
 #include "fcs/metrics.hpp"
 #include "fcs/scenario.hpp"
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
+
+namespace fcs::config::tree {
+struct TreeKey;  // common/config/src/tree.hpp
+}  // namespace fcs::config::tree
 
 namespace fcs::campaign {
 
@@ -36,46 +42,26 @@ struct Value {
   std::string name;
 };
 
-// What a dispersed parameter sets. Units are those of the config file the value lands in.
-enum class Target {
-  kZGammaEntry,        // aircraft Z_gamma_si[row][col], SI
-  kZGammaEntryScale,   // factor on Z_gamma[row][col]
-  kZGammaRowScale,     // factor on every entry of Z_gamma row `row`
-  kFDeltaGain,         // aircraft uncertainty_f_delta.gain
-  kFDeltaYawFactor,    // aircraft uncertainty_f_delta.yaw_factor
-  kDisturbanceGain,    // aircraft disturbance_d.gain_rad
-  kDisturbanceWeight,  // aircraft disturbance_d.weights[col]
-  kRateLimit,          // aircraft surfaces.<col>.rate_limit_deg_s
-  kPositionMin,        // aircraft surfaces.<col>.position_min_deg
-  kPositionMax,        // aircraft surfaces.<col>.position_max_deg
-  kSlope,              // actuator slope (phi)
-  kDeadZoneWidth,      // actuator dead_zone_right_rad = dead_zone_left_rad
-  kDeadZoneRight,      // actuator dead_zone_right_rad (z_r, eq. 7)
-  kDeadZoneLeft,       // actuator dead_zone_left_rad (z_l, eq. 7)
-  kBacklashGap,        // actuator backlash_right_rad = g, backlash_left_rad = -g
-  kBacklashRight,      // actuator backlash_right_rad (Z_r, eq. 10)
-  kBacklashLeft,       // actuator backlash_left_rad, < 0 (Z_l, eq. 10)
-  kInitialState,       // scenario initial_state, state `row`, deg or deg/s
-  kReferenceValue,     // scenario reference[row] value, deg or deg/s
-  kFault,              // field `fault_field` of drawn fault `row`
+// One number a dispersed parameter sets: a key of the base scenario or of its aircraft or
+// actuator preset, by its path from the scenario (the config tree the campaign writes per run), an
+// entry of a vector or matrix key by its names: "aircraft.surfaces.left_amt.rate_limit_deg_s",
+// "aircraft.Z_gamma_si.r.left_amt", "actuator.dead_zone_right_rad", "reference[2].value_deg_s".
+struct Setting {
+  enum class How { kValue, kNegated, kScaled };  // the drawn x, -x, or x times the base scenario's value
+  std::string key;
+  How how = How::kValue;
+  std::shared_ptr<const config::tree::TreeKey> tree;  // the key, resolved against the schema once
 };
-
-// The keys of a fault, as in scenario files: surface, type, at_s, duration_s, angle_deg, direction,
-// factor, bias_deg, growth_deg, amplitude_deg, frequency_hz, mode.
-// clang-format off
-enum class FaultField { kSurface, kType, kAtS, kDurationS, kAngleDeg, kDirection, kFactor, kBiasDeg, kGrowthDeg,
-                        kAmplitudeDeg, kFrequencyHz, kMode };
-// clang-format on
 
 // One dispersed quantity: a column of runs.csv.
 struct Parameter {
   // The column, e.g. "actuator.dead_zone_width_rad", "aircraft.Z_gamma_scale.r.left_amt", "faults[0].at_s".
   std::string name;
-  std::string key;  // its key path in the campaign file (a wildcard key names several parameters)
-  Target target = Target::kFault;
-  int row = 0;  // Z_gamma row, state, reference step or fault index
-  int col = 0;  // surface
-  FaultField fault_field = FaultField::kSurface;
+  std::string key;                 // its key path in the campaign file (a wildcard key names several parameters)
+  std::vector<Setting> sets;       // what it sets in the base scenario's tree (none for a drawn fault's field)
+  int fault = -1;                  // a drawn fault's field: the fault's index,
+  std::string fault_key;           // the key of scenario faults it fills ("at_s", "surface", ...)
+  std::vector<FaultType> read_by;  // and the fault types that read it (empty: every type)
   Distribution distribution;
 };
 
@@ -108,10 +94,10 @@ struct Campaign {
   std::vector<Variant> variants;      // the first is the reference of the paired differences
   std::vector<Parameter> parameters;  // runs.csv's parameter columns, in the file's order
   int fault_count = 0;
-  double envelope_period_s = 0.1;  // how often alpha, beta, p are kept for the envelope plots
+  double envelope_period_s = 0.0;  // how often alpha, beta, p are kept for the envelope plots
   DepartureLimits departure;
   std::vector<std::string> worst_metrics;  // metric names (metric_fields()) to rank runs by
-  int worst_runs_per_metric = 3;
+  int worst_runs_per_metric = 0;
   // The files the runs are built from (the written worst-run trees copy or edit them).
   std::string base_scenario_file, aircraft_file, actuator_file;
   std::string services_file;      // <config>/services.yaml if it exists (deploy/launch.sh reads it)
@@ -123,15 +109,20 @@ struct Campaign {
   std::int64_t envelope_samples() const;       // samples at steps 0, stride, 2 stride, ... < steps()
 };
 
-// Whether a fault field is read by faults of this type (surface, type, at_s, duration_s: by every type).
-bool fault_field_applies(FaultField field, FaultType type);
-// The key of a fault field in scenario and campaign files ("at_s", "angle_deg", ...).
-const char* fault_field_key(FaultField field);
+// Whether faults of this type read the key of scenario faults (surface, type, at_s, duration_s: every
+// type), as the scenario schema says.
+bool fault_key_applies(const std::string& key, FaultType type);
 
 // Loads and validates a campaign file. The base scenario is <dir of file>/../scenarios/<name>.yaml,
 // variant presets <dir>/../controllers|allocators/<name>.yaml. Throws config::ConfigError naming the
 // file, the key path and what was expected.
 Campaign load_campaign(const std::string& path);
+
+// The campaign file kind of the config schema (fcs-config adds it: check, get, docs/CONFIG.md).
+const config::schema::FileSchema& campaign_schema();
+// The parameters a campaign may disperse, as docs and messages name them
+// ("aircraft.surfaces.<surface>.rate_limit_deg_s", ...).
+std::vector<std::string> dispersible_parameters();
 
 // The metrics of metrics.json, by their JSON path ("rms.alpha_deg", "total_variation_deg.left_amt", ...),
 // in metrics.json's order: the metric columns of runs.csv.
