@@ -94,15 +94,18 @@ add_library(fcs_config STATIC
   config/src/loader.cpp
   config/src/services.cpp
   config/src/schema.cpp
+  config/src/tables.cpp
   config/src/validate.cpp
   config/src/markdown.cpp
   config/src/inspect.cpp
   config/src/inventory.cpp
+  config/src/bridge.cpp
+  config/src/tree.cpp
   config/src/idl_fields.cpp
   config/src/node_settings.cpp
 )
 target_include_directories(fcs_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/config/include)
-target_link_libraries(fcs_config PUBLIC fcs_core fcs_node PRIVATE fcs_wire fcs_units yaml-cpp fcs_warnings)
+target_link_libraries(fcs_config PUBLIC fcs_core fcs_node fcs_units PRIVATE fcs_wire yaml-cpp fcs_warnings)
 
 add_library(fcs_io STATIC io/src/trace_csv.cpp io/src/metrics_json.cpp)
 target_include_directories(fcs_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/io/include)

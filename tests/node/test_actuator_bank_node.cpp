@@ -160,12 +160,9 @@ TEST(ActuatorBankNode, FaultCommandsAreScheduledOrRefusedAndAcknowledgedOnTheSur
   EXPECT_FALSE(rig.states.back().position_fixed[4]);
   EXPECT_EQ(rig.health.back().surface, "right_amt");
 
-  // A command the transport's value check refused (a factor outside the IDL's range): refused with
-  // the reason, and acknowledged.
-  FaultSpec loss = stuck;
-  loss.type = FaultType::kLossOfEffectiveness;
-  loss.factor = 0.5;
-  bus::FaultCommand out_of_range = fault_command("left_amt", 21, loss);
+  // A command the transport's value check refused and the node's own would pass (a stuck fault that
+  // carries a factor outside the IDL's range): refused with the transport's reason, and acknowledged.
+  bus::FaultCommand out_of_range = fault_command("left_amt", 21, stuck);
   out_of_range.factor = 2.0;
   const auto verdict = bus::check_values(out_of_range, bus::SampleLimits{3.14, 100.0, 10000.0});
   ASSERT_TRUE(verdict.has_value());
