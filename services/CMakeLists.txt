@@ -7,6 +7,7 @@ find_package(OpenSSL 3 REQUIRED)  # libcrypto: the DDS-Security enclave checks (
 add_library(fcs_service STATIC
   skeleton/src/bus.cpp
   skeleton/src/event_queue.cpp
+  skeleton/src/fastdds_log.cpp
   skeleton/src/participant.cpp
   skeleton/src/peer_watch.cpp
   skeleton/src/raw.cpp

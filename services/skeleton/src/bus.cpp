@@ -4,6 +4,7 @@
 #include "fcs/idl/type_support.hpp"
 
 #include "fcs/config/loader.hpp"
+#include "fcs/service/fastdds_log.hpp"
 #include "fcs/service/topics.hpp"
 
 #include <fastcdr/Cdr.h>
@@ -99,7 +100,8 @@ void detail::count_malformed_payload() { g_malformed_payloads.fetch_add(1); }
 
 namespace {
 using eprosima::fastrtps::types::ReturnCode_t;
-std::string g_qos_source;  // the profile file in use, for error messages
+std::string g_qos_source;      // the profile file in use, for error messages
+std::string g_qos_configured;  // the one the services config names
 }  // namespace
 
 namespace detail {
@@ -110,10 +112,18 @@ double seconds_of(const eprosima::fastrtps::Duration_t& d) {
 }
 
 void missing_profile(const char* kind, const char* profile) {
-  throw config::ConfigError(g_qos_source + ": no <" + kind + "> profile named '" + profile + "'");
+  flush_fastdds_log();  // what Fast DDS said of the file comes before our conclusion
+  std::string why = g_qos_source + ": no <" + kind + "> profile named '" + profile + "'";
+  // A stale variable left in the environment is the usual cause: name it.
+  if (!g_qos_configured.empty() && g_qos_source != g_qos_configured) {
+    why += " (FASTRTPS_DEFAULT_PROFILES_FILE names this file instead of " + g_qos_configured +
+           ", the services config's; unset the variable or point it at a file with the FCS profiles)";
+  }
+  throw config::ConfigError(why);
 }
 
 void endpoint_refused(const Bus& bus, const char* kind, const char* topic_name) {
+  flush_fastdds_log();
   const ParticipantOptions& o = bus.options();
   std::string why = std::string("cannot create the ") + kind + " of " + topic_name;
   if (o.secure()) why += ": refused by access control (enclave " + o.enclave() + " of " + o.keystore + ")";
@@ -135,17 +145,22 @@ void delete_reader(dds::Subscriber* s, dds::DataReader* r) {
 }  // namespace detail
 
 std::string load_qos_profiles(const std::string& configured_file) {
+  route_fastdds_log_if_unrouted();  // the XML parser's complaints come as our lines
   auto* factory = dds::DomainParticipantFactory::get_instance();
   const char* env = std::getenv("FASTRTPS_DEFAULT_PROFILES_FILE");
   if (env != nullptr && *env != '\0') {
     // Fast DDS reads this file itself; loading ours as well would define every profile twice.
     g_qos_source = env;
+    g_qos_configured = configured_file;
     if (factory->load_profiles() != ReturnCode_t::RETCODE_OK) {
+      flush_fastdds_log();
       throw config::ConfigError(g_qos_source + " (FASTRTPS_DEFAULT_PROFILES_FILE): Fast DDS could not load it");
     }
   } else {
     g_qos_source = configured_file;
+    g_qos_configured = configured_file;
     if (factory->load_XML_profiles_file(configured_file) != ReturnCode_t::RETCODE_OK) {
+      flush_fastdds_log();
       throw config::ConfigError(configured_file + ": Fast DDS could not load the QoS profiles (its log says why)");
     }
   }

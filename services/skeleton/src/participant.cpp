@@ -2,13 +2,12 @@
 
 #include "fcs/config/loader.hpp"
 #include "fcs/service/bus.hpp"
+#include "fcs/service/fastdds_log.hpp"
 #include "fcs/service/security.hpp"
 #include "fcs/service/topics.hpp"
 
 #include <CLI/CLI.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
-#include <fastdds/dds/log/Log.hpp>
-#include <fastdds/dds/log/StdoutErrConsumer.hpp>
 #include <fastdds/rtps/attributes/ServerAttributes.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
@@ -231,8 +230,7 @@ dds::DomainParticipantQos participant_qos(const ParticipantOptions& o) {
   dds::DomainParticipantQos qos;
   if (dds::DomainParticipantFactory::get_instance()->get_participant_qos_from_profile(profile::kParticipant, qos) !=
       eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
-    throw ConfigError(std::string("no <participant> profile named '") + profile::kParticipant +
-                      "' in the QoS profiles");
+    detail::missing_profile("participant", profile::kParticipant);
   }
   qos.name(o.name);
   const NetworkOptions& n = o.network;
@@ -262,18 +260,15 @@ void apply_run_partition(dds::PartitionQosPolicy& partition, const ParticipantOp
 
 dds::DomainParticipant* create_participant(const ParticipantOptions& o, dds::DomainParticipantListener* listener,
                                            const std::function<void(dds::DomainParticipantQos&)>& adjust) {
-  // Fast DDS logs its errors to stdout by default, into a tool's --json output; to stderr instead.
-  static std::once_flag log_to_stderr;
-  std::call_once(log_to_stderr, [] {
-    dds::Log::ClearConsumers();
-    dds::Log::RegisterConsumer(std::make_unique<dds::StdoutErrConsumer>());
-  });
+  // Fast DDS logs its errors to stdout by default, into a tool's --json output: through ours instead.
+  route_fastdds_log_if_unrouted();
   register_idl_type_objects();  // before the participant (see bus.hpp)
   dds::DomainParticipantQos qos = participant_qos(o);
   if (adjust) adjust(qos);
   dds::DomainParticipant* p = dds::DomainParticipantFactory::get_instance()->create_participant(
       static_cast<dds::DomainId_t>(o.domain_id), qos, listener, dds::StatusMask::none());
   if (p == nullptr) {
+    flush_fastdds_log();
     throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(o.domain_id) +
                              (o.network.interface.empty() ? std::string() : " on " + o.network.interface) +
                              " (Fast DDS's log says why)");

@@ -1,6 +1,7 @@
 #include "fcs/service/service.hpp"
 
 #include "fcs/config/loader.hpp"
+#include "fcs/service/fastdds_log.hpp"
 
 #include <CLI/CLI.hpp>
 #include <spdlog/sinks/stdout_sinks.h>
@@ -137,6 +138,7 @@ int service_main(int argc, char** argv, const ServiceInfo& info, const ServiceFa
     return app.exit(e) == 0 ? exit_code::kOk : exit_code::kConfig;
   }
   use_stderr_logger(info.name);
+  route_fastdds_log_to_default_logger();
   RunContext ctx;
   try {
     const std::string qos_source = load_run(info, cl, ctx);
