@@ -1,3 +1,4 @@
+add_subdirectory(cli)
 add_subdirectory(fcs-sim)
 add_subdirectory(fcs-config)
 add_subdirectory(fcs-campaign)

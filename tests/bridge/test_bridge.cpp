@@ -478,7 +478,9 @@ TEST(BridgeCore, AllowedFaultCommandIsConvertedPublishedAndItsAcknowledgementRep
   s = statuses(drain(core, id));
   ASSERT_EQ(s.size(), 3u);
   EXPECT_NE(s[0]["message"].get<std::string>().find("client channel 5 was not advertised"), std::string::npos);
-  EXPECT_EQ(s[1]["message"], "fcs-bridge: fault command refused: unknown surface 'left_elevonx'");
+  EXPECT_EQ(s[1]["message"],
+            "fcs-bridge: fault command refused: unknown surface 'left_elevonx' (the surfaces: left_elevon, "
+            "right_elevon, pitch_flap, left_amt, right_amt)");
   EXPECT_NE(s[2]["message"].get<std::string>().find("outside the surface's limits"), std::string::npos) << s[2];
   EXPECT_TRUE(core.take_fault_commands().empty());
 
@@ -555,8 +557,15 @@ TEST(FaultJson, RefusesWhatFcsFaultRefusesNamingTheField) {
   EXPECT_EQ(refusal(R"({"surface": "left_elevon", "type": "stuck", "angle_deg": "3"})"),
             "'angle_deg' must be a number, got a string");
   EXPECT_EQ(refusal(R"({"surface": 3, "type": "stuck"})"), "'surface' must be a string, got a number");
-  EXPECT_EQ(refusal(R"({"surface": "left_wing", "type": "stuck"})"), "unknown surface 'left_wing'");
-  EXPECT_EQ(refusal(R"({"surface": "left_elevon", "type": "melted"})"), "unknown fault type 'melted'");
+  EXPECT_EQ(refusal(R"({"surface": "left_wing", "type": "stuck"})"),
+            "unknown surface 'left_wing' (the surfaces: left_elevon, right_elevon, pitch_flap, left_amt, right_amt)");
+  EXPECT_EQ(refusal(R"({"surface": "left_elevon", "type": "melted"})"),
+            "unknown fault type 'melted' (the types: stuck, hardover, float, loss_of_effectiveness, bias, "
+            "rate_degradation, deadzone_growth, backlash_growth, oscillation)");
+  EXPECT_EQ(refusal(R"({"surface": "left_elevon", "type": "stuck", "factor": 0.5})"),
+            "'factor' does not apply to a stuck fault (stuck takes 'angle_deg')");
+  EXPECT_EQ(refusal(R"({"surface": "left_elevon", "type": "float", "mode": "solid"})"),
+            "'mode' does not apply to a float fault (float takes no parameter)");
   EXPECT_EQ(refusal(R"({"surface": "left_elevon", "type": "loss_of_effectiveness"})"),
             "loss_of_effectiveness needs 'factor'");
   EXPECT_EQ(refusal(R"({"surface": "left_elevon", "type": "oscillation", "amplitude_deg": 1})"),
@@ -570,7 +579,8 @@ TEST(FaultJson, RefusesWhatFcsFaultRefusesNamingTheField) {
             std::string::npos);
   EXPECT_EQ(refusal(R"({"surface": "left_elevon", "type": "none", "angle_deg": 1})"),
             "clearing (type 'none') takes no 'angle_deg'");
-  EXPECT_EQ(refusal(R"({"surface": "all", "type": "stuck"})"), "unknown surface 'all'");
+  EXPECT_EQ(refusal(R"({"surface": "all", "type": "stuck"})"),
+            "unknown surface 'all' (the surfaces: left_elevon, right_elevon, pitch_flap, left_amt, right_amt)");
 }
 
 TEST(FaultJson, GivesTheCommandFcsFaultWouldSend) {

@@ -26,4 +26,4 @@ target_compile_definitions(fcs-bridge PRIVATE ASIO_STANDALONE _WEBSOCKETPP_CPP11
   FCS_DEFAULT_SCENARIO="${PROJECT_SOURCE_DIR}/config/scenarios/paper-deadzone.yaml"
   FCS_DEFAULT_WEB_ROOT="${PROJECT_SOURCE_DIR}/web/dashboard")
 target_include_directories(fcs-bridge SYSTEM PRIVATE ${WEBSOCKETPP_INCLUDE_DIR} ${FCS_ASIO_INCLUDE_DIR})
-target_link_libraries(fcs-bridge PRIVATE fcs_bridge fcs_recording fcs_service fcs_config CLI11::CLI11 fcs_warnings)
+target_link_libraries(fcs-bridge PRIVATE fcs_bridge fcs_recording fcs_service fcs_config CLI11::CLI11 fcs_tool_cli fcs_warnings)

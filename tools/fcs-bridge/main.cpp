@@ -18,6 +18,7 @@
 #include "fcs/bridge/static_files.hpp"
 #include "fcs/config/loader.hpp"
 #include "fcs/recording/topics.hpp"
+#include "fcs/tools/cli.hpp"
 
 #include <CLI/CLI.hpp>
 #include <arpa/inet.h>
@@ -66,7 +67,7 @@ int main(int argc, char** argv) {
                  "services config (default: services.yaml beside the scenario's presets)");
   app.add_option("--bridge-config", bridge_config, "bridge config (default: bridge.yaml beside the services config)");
   app.add_option("--web-root", web_root, "the dashboard page's files")->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = fcs::tools::parse_command_line(app, argc, argv, "fcs-bridge")) return *code;
 
   CoreOptions options;
   std::unique_ptr<StaticFiles> files;
@@ -81,7 +82,7 @@ int main(int argc, char** argv) {
     files = std::make_unique<StaticFiles>(web_root);
     if (!is_ip_address(address)) throw std::invalid_argument("--address '" + address + "': not an IP address");
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "fcs-bridge: %s\n", e.what());
+    std::fprintf(stderr, "fcs-bridge: %s\n", fcs::tools::with_scenario_hint(e.what(), scenario_path).c_str());
     return 2;
   }
   options.allow_fault_commands = allow_faults;

@@ -6,6 +6,7 @@
 #include "fcs/campaign/outputs.hpp"
 #include "fcs/campaign/runner.hpp"
 #include "fcs/config/loader.hpp"
+#include "fcs/tools/cli.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -114,11 +115,7 @@ int main(int argc, char** argv) {
   merge->add_option("--campaign", merge_campaign, "campaign file (default: the one the shards recorded)");
   merge->add_flag("--quiet", quiet, "print nothing on success");
   merge->add_flag("--no-plots", no_plots, "skip the plots");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  }
+  if (const auto code = fcs::tools::parse_command_line(app, argc, argv, "fcs-campaign")) return *code;
 
   try {
     if (merge->parsed()) {

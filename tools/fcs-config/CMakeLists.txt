@@ -1,5 +1,5 @@
 add_executable(fcs-config main.cpp)
-target_link_libraries(fcs-config PRIVATE fcs_config CLI11::CLI11 fcs_warnings)
+target_link_libraries(fcs-config PRIVATE fcs_config CLI11::CLI11 fcs_tool_cli fcs_warnings)
 
 # docs/CONFIG.md from the schema: `cmake --build build --target config-doc` (ctest config.docs_current
 # fails while the committed file differs).

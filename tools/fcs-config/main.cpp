@@ -12,6 +12,7 @@
 #include "fcs/config/loader.hpp"
 #include "fcs/config/schema.hpp"
 #include "fcs/node/bus_table.hpp"
+#include "fcs/tools/cli.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -175,11 +176,7 @@ int main(int argc, char** argv) {
   CLI::App* hosts_cmd = app.add_subcommand(
       "hosts", "check a host inventory (deploy/launch.sh --hosts) and print it as tab-separated lines");
   hosts_cmd->add_option("file", file, "inventory YAML, e.g. config/hosts/netns-three.yaml")->required();
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : kConfigError;
-  }
+  if (const auto code = fcs::tools::parse_command_line(app, argc, argv, "fcs-config")) return *code;
   try {
     if (*schema_cmd) {
       std::fputs(schema::markdown().c_str(), stdout);

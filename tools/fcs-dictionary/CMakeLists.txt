@@ -2,7 +2,7 @@
 # change (it is built from fcs-dictionary, which links them).
 find_package(nlohmann_json 3.2 CONFIG REQUIRED)
 add_executable(fcs-dictionary main.cpp)
-target_link_libraries(fcs-dictionary PRIVATE fcs_idl_cdr fcs_config fcs_core nlohmann_json::nlohmann_json CLI11::CLI11
+target_link_libraries(fcs-dictionary PRIVATE fcs_idl_cdr fcs_config fcs_core nlohmann_json::nlohmann_json CLI11::CLI11 fcs_tool_cli
                                              fcs_warnings)
 set(FCS_DICTIONARY ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/fcs_dictionary.json)
 add_custom_command(OUTPUT ${FCS_DICTIONARY}

@@ -9,6 +9,7 @@
 #include "fcs/fdir.hpp"
 #include "fcs/node/bus_table.hpp"
 #include "fcs/node/fields.hpp"
+#include "fcs/tools/cli.hpp"
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -91,11 +92,7 @@ int main(int argc, char** argv) {
   CLI::App app{"fcs-dictionary: write fcs_dictionary.json (the bus table, the IDL's fields and units, event ids)"};
   std::string out;
   app.add_option("--out", out, "file to write (default: standard output)");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  }
+  if (const auto code = fcs::tools::parse_command_line(app, argc, argv, "fcs-dictionary")) return *code;
   try {
     const std::string text = dictionary().dump(2) + "\n";
     if (out.empty()) {

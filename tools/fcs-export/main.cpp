@@ -41,6 +41,7 @@
 #include "fcs/io/trace_csv.hpp"
 #include "fcs/mcap/reader.hpp"
 #include "fcs/metrics.hpp"
+#include "fcs/tools/cli.hpp"
 #include "fcs/trace.hpp"
 
 namespace {
@@ -539,7 +540,7 @@ int main(int argc, char** argv) {
   app.add_option("--scenario", scenario_path, "the run's scenario: its aircraft makes metrics.json possible")
       ->check(CLI::ExistingFile);
   app.add_option("--topics", topic_list, "comma-separated topics to export (default: all)");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = fcs::tools::parse_command_line(app, argc, argv, "fcs-export")) return *code;
 
   std::optional<fcs::Scenario> scenario;
   fcs::mcap::ReadOptions options;

@@ -10,6 +10,7 @@
 #include "fcs/service/service.hpp"
 #include "fcs/service/topics.hpp"
 #include "fcs/service/translate.hpp"
+#include "fcs/tools/cli.hpp"
 #include "fcs/tools/fault_args.hpp"
 
 #include <CLI/CLI.hpp>
@@ -202,11 +203,7 @@ int main(int argc, char** argv) {
   auto* surf = clear->add_option("--surface", o.fault.surface, "surface name");
   auto* all = clear->add_flag("--all", o.all, "every surface");
   surf->excludes(all);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  }
+  if (const auto code = fcs::tools::parse_command_line(app, argc, argv, "fcs-fault")) return *code;
   try {
     const fcs::Scenario scenario = fcs::config::load_scenario(o.scenario);
     const auto services = fcs::config::load_services_config(fcs::config::default_services_config_path(o.scenario));
@@ -231,6 +228,8 @@ int main(int argc, char** argv) {
       if (!o.all && o.fault.surface.empty()) throw Usage{"clear needs --surface NAME or --all"};
       commands = fcs::tools::clear_commands(o.fault.surface, o.all, id);
     } else if (inject->parsed()) {
+      o.fault.direction_given = inject->count("--direction") > 0;
+      o.fault.mode_given = inject->count("--mode") > 0;
       commands.push_back(fcs::tools::inject_command(o.fault, scenario.aircraft.limits, id));
     }
     if (!run_given) o.participant.run = kAnyRun;  // narrowed to the one run there is (join_run)
@@ -241,7 +240,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "fcs-fault: %s\n", u.reason.c_str());
     return 2;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "fcs-fault: %s\n", e.what());
+    std::fprintf(stderr, "fcs-fault: %s\n", fcs::tools::with_scenario_hint(e.what(), o.scenario).c_str());
     return 2;
   }
 }

@@ -43,6 +43,7 @@
 #include "fcs/service/topics.hpp"
 #include "fcs/service/translate.hpp"
 #include "fcs/service/validation.hpp"
+#include "fcs/tools/cli.hpp"
 
 namespace {
 
@@ -344,11 +345,7 @@ int main(int argc, char** argv) {
   app.add_flag("--once", once, "listen for monitor.discovery_s, print one snapshot and exit");
   app.add_flag("--json", as_json, "JSON instead of a table");
   app.add_option("--services-config", services_config, "services config (QoS profile file, monitor timing)");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  }
+  if (const auto code = fcs::tools::parse_command_line(app, argc, argv, "fcs-monitor")) return *code;
 
   fcs::config::ServicesConfig config;
   try {

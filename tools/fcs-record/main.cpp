@@ -23,7 +23,8 @@
 // as such.
 // Chunks close at --chunk-size or --chunk-interval-s, whichever comes first: a recorder killed
 // with SIGKILL loses at most that much. SIGINT/SIGTERM close the file properly (summary, footer).
-// Exit status: 0 recorded (lost samples are reported, not an error); 1 cannot record; 2 usage.
+// Exit status: 0 recorded (lost samples are reported, not an error); 1 cannot record; 2 usage, or a bad services config
+// or QoS profile file.
 #include <fastdds/dds/core/condition/WaitSet.hpp>
 #include <unistd.h>
 
@@ -47,6 +48,7 @@
 #include "fcs/service/bus.hpp"
 #include "fcs/service/raw.hpp"
 #include "fcs/service/topics.hpp"
+#include "fcs/tools/cli.hpp"
 
 namespace {
 
@@ -338,7 +340,7 @@ int main(int argc, char** argv) {
   CLI::App app{"fcs-record: record the FCS topics to an MCAP file"};
   Options o;
   add_options(app, o);
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = fcs::tools::parse_command_line(app, argc, argv, "fcs-record")) return *code;
 
   std::vector<const TopicInfo*> topics;
   try {
@@ -358,10 +360,15 @@ int main(int argc, char** argv) {
     return 2;
   }
 
+  try {
+    fcs::recording::join_bus_config(o.services_config, o.domain);
+  } catch (const std::exception& e) {
+    std::cerr << "fcs-record: " << e.what() << "\n";
+    return 2;  // the services config or the QoS profiles
+  }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   try {
-    fcs::recording::join_bus_config(o.services_config, o.domain);
     o.participant.domain_id = o.domain;
     Recorder rec(o.participant, topics);
     fcs::mcap::Writer writer;

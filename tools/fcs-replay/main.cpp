@@ -52,6 +52,7 @@
 #include "fcs/service/bus.hpp"
 #include "fcs/service/raw.hpp"
 #include "fcs/service/topics.hpp"
+#include "fcs/tools/cli.hpp"
 
 namespace {
 
@@ -608,7 +609,7 @@ int main(int argc, char** argv) {
   CLI::App app{"fcs-replay: republish an MCAP recording of the FCS bus with its recorded timing"};
   Options o;
   add_options(app, o);
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = fcs::tools::parse_command_line(app, argc, argv, "fcs-replay")) return *code;
   o.mode = o.mode_name == "realtime" ? fcs::service::Mode::kRealtime : fcs::service::Mode::kLockstep;
   if (!options_consistent(o)) return exit_code::kUsage;
 
@@ -635,6 +636,9 @@ int main(int argc, char** argv) {
   std::signal(SIGTERM, on_signal);
   try {
     return replay(o, *reader, recorded, *plan, live);
+  } catch (const fcs::config::ConfigError& e) {
+    std::cerr << "fcs-replay: " << e.what() << "\n";  // the services config or the QoS profiles
+    return exit_code::kUsage;
   } catch (const std::exception& e) {
     std::cerr << "fcs-replay: " << e.what() << "\n";
     return exit_code::kFailed;

@@ -1,2 +1,2 @@
 add_executable(fcs-sim main.cpp)
-target_link_libraries(fcs-sim PRIVATE fcs_core fcs_config fcs_io CLI11::CLI11 fcs_warnings)
+target_link_libraries(fcs-sim PRIVATE fcs_core fcs_config fcs_io CLI11::CLI11 fcs_tool_cli fcs_warnings)

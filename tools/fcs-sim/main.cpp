@@ -6,6 +6,7 @@
 #include "fcs/io/metrics_json.hpp"
 #include "fcs/io/trace_csv.hpp"
 #include "fcs/metrics.hpp"
+#include "fcs/tools/cli.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -21,11 +22,7 @@ int main(int argc, char** argv) {
   app.add_option("--scenario", scenario_path, "scenario YAML (e.g. config/scenarios/paper-deadzone.yaml)")->required();
   app.add_option("--out", out_dir, "output directory (created if missing)")->required();
   app.add_flag("--quiet", quiet, "print nothing on success");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  }
+  if (const auto code = fcs::tools::parse_command_line(app, argc, argv, "fcs-sim")) return *code;
 
   try {
     const fcs::Scenario scenario = fcs::config::load_scenario(scenario_path);
@@ -72,7 +69,7 @@ int main(int argc, char** argv) {
     }
     return m.bounded ? 0 : 1;
   } catch (const fcs::config::ConfigError& e) {
-    std::fprintf(stderr, "fcs-sim: %s\n", e.what());
+    std::fprintf(stderr, "fcs-sim: %s\n", fcs::tools::with_scenario_hint(e.what(), scenario_path).c_str());
     return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "fcs-sim: error: %s\n", e.what());

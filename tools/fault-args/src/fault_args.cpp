@@ -3,7 +3,9 @@
 #include "fcs/service/translate.hpp"
 #include "fcs/types.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <vector>
 
 namespace fcs::tools {
 
@@ -16,11 +18,58 @@ std::string arg_name(std::string field, ArgNames names) {
   return "--" + field;
 }
 
+std::string surface_names() {
+  std::string n;
+  for (const auto name : kSurfaceNames) n += (n.empty() ? "" : ", ") + std::string(name);
+  return n;
+}
+
+std::string type_names() {
+  std::string n;
+  for (int t = 0; t <= static_cast<int>(FaultType::kOscillation); ++t)
+    n += (n.empty() ? "" : ", ") + std::string(fault_type_name(static_cast<FaultType>(t)));
+  return n;
+}
+
+std::string unknown_surface(const std::string& surface) {
+  return "unknown surface '" + surface + "' (the surfaces: " + surface_names() + ")";
+}
+
+// The parameters a type takes; one given to a type that does not take it is refused.
+void refuse_parameters_not_taken(const FaultArgs& o, FaultType type, ArgNames names) {
+  struct Parameter {
+    const char* field;
+    bool given;
+    std::vector<FaultType> takes;
+  };
+  const Parameter parameters[] = {
+      {"angle_deg", o.angle_deg.has_value(), {FaultType::kStuck}},
+      {"direction", o.direction_given, {FaultType::kHardover}},
+      {"factor", o.factor.has_value(), {FaultType::kLossOfEffectiveness, FaultType::kRateDegradation}},
+      {"bias_deg", o.bias_deg.has_value(), {FaultType::kBias}},
+      {"growth_deg", o.growth_deg.has_value(), {FaultType::kDeadzoneGrowth, FaultType::kBacklashGrowth}},
+      {"amplitude_deg", o.amplitude_deg.has_value(), {FaultType::kOscillation}},
+      {"frequency_hz", o.frequency_hz.has_value(), {FaultType::kOscillation}},
+      {"mode", o.mode_given, {FaultType::kOscillation}},
+  };
+  std::string taken;
+  for (const Parameter& p : parameters) {
+    if (std::find(p.takes.begin(), p.takes.end(), type) != p.takes.end())
+      taken += (taken.empty() ? "" : ", ") + arg_name(p.field, names);
+  }
+  for (const Parameter& p : parameters) {
+    if (!p.given || std::find(p.takes.begin(), p.takes.end(), type) != p.takes.end()) continue;
+    throw FaultArgsError(arg_name(p.field, names) + " does not apply to a " + fault_type_name(type) + " fault (" +
+                         fault_type_name(type) + " takes " + (taken.empty() ? "no parameter" : taken) + ")");
+  }
+}
+
 }  // namespace
 
 FaultSpec build_fault_spec(const FaultArgs& o, const SurfaceLimits& limits, ArgNames names) {
   const auto type = fault_type_from_name(o.type);
-  if (!type) throw FaultArgsError("unknown fault type '" + o.type + "'");
+  if (!type) throw FaultArgsError("unknown fault type '" + o.type + "' (the types: " + type_names() + ")");
+  refuse_parameters_not_taken(o, *type, names);
   FaultSpec f;
   f.type = *type;
   f.activation_s = o.at_s;
@@ -75,7 +124,7 @@ FaultSpec build_fault_spec(const FaultArgs& o, const SurfaceLimits& limits, ArgN
 msg::FaultCommand inject_command(const FaultArgs& args, const std::array<SurfaceLimits, kSurfaces>& limits,
                                  std::uint64_t command_id, ArgNames names) {
   const int i = surface_index(args.surface);
-  if (i < 0) throw FaultArgsError("unknown surface '" + args.surface + "'");
+  if (i < 0) throw FaultArgsError(unknown_surface(args.surface));
   FaultSpec f = build_fault_spec(args, limits[static_cast<std::size_t>(i)], names);
   f.id = std::to_string(command_id);
   return service::make_fault_command(args.surface, command_id, false, f);
@@ -88,7 +137,7 @@ std::vector<msg::FaultCommand> clear_commands(const std::string& surface, bool a
     if (!all && name != surface) continue;
     commands.push_back(service::make_fault_command(name, first_id + static_cast<std::uint64_t>(i), true, FaultSpec{}));
   }
-  if (commands.empty()) throw FaultArgsError("unknown surface '" + surface + "'");
+  if (commands.empty()) throw FaultArgsError(unknown_surface(surface));
   return commands;
 }
 

@@ -73,6 +73,8 @@ std::vector<msg::FaultCommand> fault_commands_of_json(std::string_view text,
   if (j.contains("duration_s")) a.duration_s = number_field(j, "duration_s");
   if (j.contains("direction")) a.direction = text_field(j, "direction");
   if (j.contains("mode")) a.mode = text_field(j, "mode");
+  a.direction_given = j.contains("direction");
+  a.mode_given = j.contains("mode");
   return {tools::inject_command(a, limits, command_id, tools::ArgNames::kFields)};
 }
 

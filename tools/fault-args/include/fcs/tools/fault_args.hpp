@@ -24,6 +24,8 @@ struct FaultArgs {
   std::optional<double> angle_deg, factor, bias_deg, growth_deg, amplitude_deg, frequency_hz;
   std::string direction = "latched";  // hardover: latched | upper | lower
   std::string mode = "liquid";        // oscillation: liquid | solid
+  bool direction_given = false;       // direction and mode were asked for (not the defaults): a type
+  bool mode_given = false;            // that does not take them refuses them
   double at_s = 0.0;                  // activation sim time
   double duration_s = 0.0;            // 0: until cleared
 };
@@ -37,12 +39,13 @@ class FaultArgsError : public std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
-// The fault spec of an inject, checked: throws FaultArgsError for an unknown type, a parameter the
-// type needs and lacks, a bad direction or mode, or validate_fault's reason.
+// The fault spec of an inject, checked: throws FaultArgsError for an unknown type (listing the
+// types), a parameter the type needs and lacks, one it does not take, a bad direction or mode, or
+// validate_fault's reason.
 FaultSpec build_fault_spec(const FaultArgs& args, const SurfaceLimits& limits, ArgNames names = ArgNames::kFlags);
 
 // The fcs/fault_command injecting `args` (build_fault_spec on the surface's limits; the spec's id is
-// command_id). Throws FaultArgsError, also for an unknown surface.
+// command_id). Throws FaultArgsError, also for an unknown surface (listing the surfaces).
 msg::FaultCommand inject_command(const FaultArgs& args, const std::array<SurfaceLimits, kSurfaces>& limits,
                                  std::uint64_t command_id, ArgNames names = ArgNames::kFlags);
 
