@@ -39,7 +39,13 @@ launch:
   exit_timeout_s: 15                      # after the plant exits, how long the others get to exit on their own
   stop_timeout_s: 5                       # after SIGTERM, how long before SIGKILL (> final_status_ack_timeout_ms)
   discovery_server_start_timeout_s: 5     # --hosts with a discovery server: how long it gets to start
+  restart_limit: 3                        # realtime: a service other than the plant that dies is restarted at most
+                                          # this often per run (0: never; launch.sh --no-restart)
+  restart_backoff_ms: 200                 # realtime: its first restart this long after its death, each further one
+                                          # twice as long after (the loop flies without it meanwhile)
+  waiting_report_period_s: 5              # until every service is READY: how often the launcher says what it waits for
 monitor:                                  # fcs-monitor (optional section)
   discovery_s: 3                          # --once: listen this long before printing the snapshot
   refresh_period_ms: 500                  # live table: time between redraws
   events_shown: 10                        # how many of the latest fcs/event samples it shows
+  stale_after_ms: 600                     # a status older than this, its writer not declared lost yet: "stale"

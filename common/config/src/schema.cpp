@@ -182,6 +182,18 @@ std::vector<Key> services_section_keys() {
           .greater(0)
           .optional("5")
           .means("--hosts with a discovery server: how long the server gets to report it is running"),
+      whole("launch.restart_limit", 0, 100)
+          .optional("3")
+          .means("realtime: how many times in one run a service other than the plant that dies is restarted "
+                 "(0: never, as with --no-restart)"),
+      number("launch.restart_backoff_ms", "ms")
+          .at_least(0)
+          .optional("200")
+          .means("realtime: how long after a service's death its first restart comes; each further restart of "
+                 "it waits twice as long"),
+      whole("launch.waiting_report_period_s", 1, kMaxInteger, "s")
+          .optional("5")
+          .means("until every service is READY: how often the launcher says it is still waiting, and for what"),
       section("monitor").optional().means("fcs-monitor's timing"),
       number("monitor.discovery_s", "s")
           .greater(0)
@@ -196,6 +208,11 @@ std::vector<Key> services_section_keys() {
       whole("monitor.events_shown", 1, 10000)
           .defaults_to("10")
           .means("how many of the latest fcs/event samples it shows"),
+      number("monitor.stale_after_ms", "ms")
+          .greater(0)
+          .optional("600")
+          .means("a service whose latest status is older than this, while its status writer is not declared "
+                 "lost yet, is shown stale (a few status_period_ms)"),
   };
 }
 

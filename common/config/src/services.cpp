@@ -74,6 +74,9 @@ ServicesConfig load_services_config(const std::string& path) {
   c.launch.exit_timeout_s = v.number("launch.exit_timeout_s");
   c.launch.stop_timeout_s = v.number("launch.stop_timeout_s");
   c.launch.discovery_server_start_timeout_s = v.number("launch.discovery_server_start_timeout_s");
+  c.launch.restart_limit = v.integer("launch.restart_limit");
+  c.launch.restart_backoff_ms = v.number("launch.restart_backoff_ms");
+  c.launch.waiting_report_period_s = v.integer("launch.waiting_report_period_s");
   if (!(c.launch.stop_timeout_s * 1e3 > c.final_status_ack_timeout_ms)) {
     v.doc().fail_msg("launch.stop_timeout_s",
                      "must exceed final_status_ack_timeout_ms, or services are killed while saying goodbye");
@@ -82,6 +85,7 @@ ServicesConfig load_services_config(const std::string& path) {
   c.monitor.discovery_s = v.number("monitor.discovery_s");
   c.monitor.refresh_period_ms = v.number("monitor.refresh_period_ms");
   c.monitor.events_shown = v.integer("monitor.events_shown");
+  c.monitor.stale_after_ms = v.number("monitor.stale_after_ms");
   return c;
 }
 

@@ -21,6 +21,9 @@ struct LaunchTimings {
   double exit_timeout_s = 0.0;                    // after the plant exits, how long the others get to exit on their own
   double stop_timeout_s = 0.0;                    // after SIGTERM, how long before SIGKILL
   double discovery_server_start_timeout_s = 0.0;  // --hosts: how long the discovery server gets to start
+  int restart_limit = 0;                          // realtime: restarts per service and run (0: none)
+  double restart_backoff_ms = 0.0;                // realtime: wait before the first restart, doubled each time
+  int waiting_report_period_s = 0;                // until all are READY: how often the launcher reports
 };
 
 // fcs-monitor's timing (optional section `monitor`; these defaults when absent).
@@ -28,6 +31,7 @@ struct MonitorTimings {
   double discovery_s = 3.0;          // --once: how long to listen before printing the snapshot
   double refresh_period_ms = 500.0;  // live table: time between redraws
   int events_shown = 10;             // the latest fcs/event samples it shows
+  double stale_after_ms = 600.0;     // a status older than this (writer not declared lost): stale
 };
 
 // fcs-controller and its hot standby (deploy/launch.sh --standby-controller). fcs/virtual_command
