@@ -33,13 +33,10 @@ fcs_integration_test(start_order_reverse      120      test_start_order.sh      
 fcs_integration_test(start_order_random       120      test_start_order.sh               random 75)
 fcs_integration_test(rogue_publisher          120      test_rogue_publisher.sh           130)
 fcs_integration_test(config_cli               60       test_config_cli.sh)
-fcs_integration_test(failsafe                 120      test_failsafe.sh                  77)
 fcs_integration_test(stalled_service          120      test_stalled_service.sh           stall 78)
 fcs_integration_test(silent_service           120      test_stalled_service.sh           silent 79)
 fcs_integration_test(bad_scenario             120      test_bad_scenario.sh)
-# Every tool's refusals (exit 2 naming the option, the valid names, the variable); joins no bus.
-fcs_integration_test(tool_errors              60       test_tool_errors.sh               95)
-fcs_integration_test(monitor                  120      test_monitor.sh                   97)
+fcs_integration_test(monitor                  120      test_monitor.sh                   97)  # and 98, 99
 # Faults over DDS, domain ids 80-89: a fault scenario with reconfiguration, lockstep over five
 # processes, matches fcs-sim byte for byte (health travels on surface_state to the allocator).
 fcs_integration_test(lockstep_fault_stuck_reconfig    240  test_lockstep_matches_sim.sh  fault-stuck-left-elevon-wls-reconfig 80)
@@ -55,16 +52,14 @@ fcs_integration_test(lockstep_fdir_watches            240  test_lockstep_matches
 # allocators/wls_fault_tolerant.yaml (W_v and u_d of the wls objective) over DDS: the right AMT
 # floating, which only that preset keeps bounded (docs/FAULTS.md), the same numbers as fcs-sim.
 fcs_integration_test(lockstep_fault_float_amt_fault_tolerant 240  test_lockstep_matches_sim.sh  fault-float-right-amt-wls-fault-tolerant-reconfig 82)
-# Resilience, domain ids 110-119: in realtime, each service SIGKILLed mid-run and restarted,
-# then frozen (SIGSTOP) and resumed; the plant killed ends the run cleanly (docs/RESILIENCE.md).
-fcs_integration_test(kill_restart_guidance      90  test_kill_restart.sh  guidance 110)
-fcs_integration_test(kill_restart_controller    90  test_kill_restart.sh  controller 111)
-fcs_integration_test(kill_restart_allocator     90  test_kill_restart.sh  allocator 112)
-fcs_integration_test(kill_restart_actuator_bank 90  test_kill_restart.sh  actuator_bank 113)
-fcs_integration_test(kill_plant                 90  test_kill_restart.sh  plant 114)
+# Resilience and supervision, domain ids 110-119 (docs/RESILIENCE.md): one realtime run under
+# launch.sh in which each service but the plant is SIGKILLed (restarted by the launcher, rejoins)
+# and frozen (SIGSTOP until the bus shows it, SIGCONT), read off the bus; the plant killed in a loop
+# started by hand (the others fail cleanly naming it) and under launch.sh (the run stops, blamed).
+fcs_integration_test(supervision                150  test_supervision.sh  loop 110)
+fcs_integration_test(kill_plant                 60   test_supervision.sh  plant 114)
 # Exit 77: the realtime loop was already failing before the first signal (machine too loaded).
-set_tests_properties(integration.kill_restart_guidance integration.kill_restart_controller
-  integration.kill_restart_allocator integration.kill_restart_actuator_bank PROPERTIES SKIP_RETURN_CODE 77)
+set_tests_properties(integration.supervision PROPERTIES SKIP_RETURN_CODE 77)
 # Hot-standby controller, domain ids 120-129: SIGKILL the primary controller mid-run; the
 # allocator's commands continue within a deadline and the tracking holds (docs/RESILIENCE.md).
 fcs_integration_test(standby_controller               180  test_standby_controller.sh  120)

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # A service that stops answering in lockstep (the controller frozen with SIGSTOP) ends the run, and
-# the plant and the launcher name it:
+# the plant and the launcher name it (the launcher blames the frozen controller, not the plant):
 #   stall:  lockstep_step_timeout_ms set below the liveliness lease -> the plant exits 3, "lockstep
 #           stalled at step k: waited ... for fcs/virtual_command (from controller), ..."
 #   silent: the shipped config (5 s step timeout, 2 s lease) -> the controller's service_status
@@ -34,13 +34,14 @@ if [[ $kind == stall ]]; then
   [[ $rc -eq 3 ]] || fail "launch.sh exited $rc, expected 3 (stalled)"
   grep -qE "lockstep stalled at step [0-9]+: waited 500 ms for fcs/virtual_command \(from controller\)" "$plant_log" ||
     fail "the plant did not report the stall naming the step and the controller"
-  grep -qE "launch: failed: plant \(exit 3\): (plant: )?lockstep stalled at step" "$work/launch.err" ||
-    fail "the launcher did not report the stall"
+  # The frozen controller is blamed, not the plant that reported the stall.
+  grep -qE "launch: failed: controller \(frozen, then stopped by the launcher\): .*plant \(exit 3\): (plant: )?lockstep stalled at step" \
+    "$work/launch.err" || fail "the launcher did not blame the frozen controller for the stall"
 else
   [[ $rc -eq 1 ]] || fail "launch.sh exited $rc, expected 1"
   grep -qE "controller went silent \(service_status liveliness lost\) at step [0-9]+, which was waiting for fcs/virtual_command \(from controller\)" \
     "$plant_log" || fail "the plant did not name the silent controller and the step"
-  grep -q "launch: failed: plant (exit 4): .*controller went silent" "$work/launch.err" ||
-    fail "the launcher did not name the cause"
+  grep -qE "launch: failed: controller \(frozen, then stopped by the launcher\): .*plant \(exit 4\): .*controller went silent" \
+    "$work/launch.err" || fail "the launcher did not blame the frozen controller"
 fi
 note "$kind detected and named"
