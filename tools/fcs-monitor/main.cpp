@@ -7,18 +7,24 @@
 // (transient-local), and the latest sample of fcs/surface_command, fcs/surface_state and
 // fcs/aircraft_state.
 //
-// A service is alive when its status has been received, its status writer has not lost liveliness
-// (nor been silent for longer than the lease), and its state is neither FAILED, STOPPED nor FINISHED.
-// A service never heard from (e.g. killed before the monitor started: its transient-local status
-// died with it) is listed as not alive with state "UNKNOWN".
+// Each service's presence: "not_heard" (no status in this monitor's window: killed before it
+// started, not discovered yet, or absent), "alive" (a recent status, its writer alive, a
+// working state), "ended" (FINISHED, FAILED or STOPPED), "stale" (no status for
+// monitor.stale_after_ms, its writer not declared lost yet) or "gone" (its writer's liveliness
+// lapsed: the lease). Only "alive" is alive.
+// Every sample is handled on the DDS listener thread under one lock and only the newest loop sample
+// is kept, so that a 1 kHz loop queues no work ahead of a status on a busy machine.
 // Loop latency: aircraft_state publish time (CLOCK_MONOTONIC, in the sample) to the monitor's
 // reception of the surface_command of the same step (latest pair); per service, the processing time
 // from its status.
 //
-// --once: listen for monitor.discovery_s of the services config, print one snapshot, exit 0.
+// --once: print one snapshot monitor.discovery_s after the process started (joining the bus
+// included), exit 0, or 3 when nothing of FCS was heard on the domain (the output says so).
 // Otherwise: redraw a table in place every monitor.refresh_period_ms until SIGINT/SIGTERM.
-// --json: the snapshot (or each redraw) as JSON instead of a table.
-// Exit status: 0; 1 cannot join the bus; 2 usage or config error.
+// --json: the snapshot (or each redraw) as JSON instead of a table. Values from the bus are printed
+// exactly (the shortest text that reads back as the same double), times measured here to the
+// microsecond (status_age_s) or nanosecond (latency_us).
+// Exit status: 0; 1 cannot join the bus; 2 usage or config error; 3 (--once) nothing heard.
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -30,8 +36,10 @@
 #include <csignal>
 #include <cstdio>
 #include <deque>
+#include <fmt/format.h>
 #include <iostream>
 #include <map>
+#include <mutex>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -52,6 +60,9 @@ namespace msg = fcs::msg;
 namespace node = fcs::node;
 using fcs::condition_name;
 using fcs::SurfaceCondition;
+
+// --once on a domain where nothing of FCS was heard (no service status, no service participant).
+constexpr int kNothingHeard = 3;
 
 std::atomic<bool> g_stop{false};
 extern "C" void on_signal(int) { g_stop.store(true); }
@@ -102,12 +113,25 @@ std::string json_string(const std::string& s) {
   return out + "\"";
 }
 
-// A JSON number, or null for NaN/Inf/absent.
-std::string json_number(std::optional<double> v) {
-  if (!v || !std::isfinite(*v)) return "null";
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", *v);
-  return buf;
+// How a service stands in this monitor's window, from its latest status and its status writer's
+// liveliness: not heard from at all in the window (it may exist but not be discovered yet), alive,
+// ended (its state is FINISHED, FAILED or STOPPED), stale (no status for stale_after, though its
+// writer was not declared lost yet) or gone (its writer's liveliness lapsed: killed, frozen, cut off).
+enum class Presence { kNotHeard, kAlive, kEnded, kStale, kGone };
+const char* presence_name(Presence p) {
+  switch (p) {
+    case Presence::kNotHeard:
+      return "not_heard";
+    case Presence::kAlive:
+      return "alive";
+    case Presence::kEnded:
+      return "ended";
+    case Presence::kStale:
+      return "stale";
+    case Presence::kGone:
+      return "gone";
+  }
+  return "?";
 }
 
 struct ServiceView {
@@ -117,11 +141,24 @@ struct ServiceView {
   Clock::time_point last_received{};
 };
 
+// Numbers as precise as they are: a value from the bus in its shortest exact form (it reads back as
+// the same double), a time measured here to the microsecond (s) or the nanosecond (us).
+std::string exact(double v) { return std::isfinite(v) ? fmt::format("{}", v) : "null"; }
+std::string exact(std::optional<double> v) { return v ? exact(*v) : "null"; }
+std::string fixed(double v, int decimals) { return std::isfinite(v) ? fmt::format("{:.{}f}", v, decimals) : "null"; }
+
 class Monitor {
  public:
-  Monitor(const ParticipantOptions& p, double lease_s, int events_shown, EventQueue& events)
-      : lease_s_(lease_s), events_shown_(static_cast<std::size_t>(events_shown)), bus_(p, events) {
-    auto& status = bus_.reader<msg::ServiceStatus>(topic::kServiceStatus, profile::kStatusReader, {}, Dispatch::kQueued,
+  Monitor(const ParticipantOptions& p, double stale_after_s, int events_shown, EventQueue& events)
+      : stale_after_s_(stale_after_s), events_shown_(static_cast<std::size_t>(events_shown)), bus_(p, events) {
+    // Every sample is handled on the listener thread that took it, under mutex_, and keeps only what
+    // the snapshot shows: a 1 kHz loop cannot queue work ahead of a status, however busy the machine.
+    bus_.set_inline_runner([this](FunctionRef handler) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      handler();
+      return true;
+    });
+    auto& status = bus_.reader<msg::ServiceStatus>(topic::kServiceStatus, profile::kStatusReader, {}, Dispatch::kInline,
                                                    [this](const msg::ServiceStatus& s, const SampleMeta& m) {
                                                      ServiceView& v = services_[s.service().to_string()];
                                                      v.status = s;
@@ -130,31 +167,32 @@ class Monitor {
                                                      v.last_received = m.received;
                                                    });
     status.on_liveliness_changed([this](const InstanceHandle& h, bool alive) {
+      std::lock_guard<std::mutex> lock(mutex_);
       for (auto& [name, v] : services_)
         if (v.writer == h) v.liveliness_lost = !alive;
     });
     bus_.reader<msg::SurfaceHealth>(
-        topic::kSurfaceHealth, profile::kSurfaceKeyedReader, {}, Dispatch::kQueued,
+        topic::kSurfaceHealth, profile::kSurfaceKeyedReader, {}, Dispatch::kInline,
         [this](const msg::SurfaceHealth& h, const SampleMeta&) { health_[h.surface().to_string()] = h; });
     const char* loop = profile::loop_reader(Mode::kLockstep);  // no deadline: the monitor never complains
-    bus_.reader<msg::SurfaceCommand>(topic::kSurfaceCommand, loop, {}, Dispatch::kQueued,
+    bus_.reader<msg::SurfaceCommand>(topic::kSurfaceCommand, loop, {}, Dispatch::kInlineNewest,
                                      [this](const msg::SurfaceCommand& c, const SampleMeta& m) {
                                        command_ = c;
                                        const auto it = state_publish_ns_.find(c.step());
                                        if (it != state_publish_ns_.end())
                                          loop_latency_us_ = static_cast<double>(to_ns(m.received) - it->second) / 1e3;
                                      });
-    bus_.reader<msg::SurfaceState>(topic::kSurfaceState, loop, {}, Dispatch::kQueued,
+    bus_.reader<msg::SurfaceState>(topic::kSurfaceState, loop, {}, Dispatch::kInlineNewest,
                                    [this](const msg::SurfaceState& s, const SampleMeta&) { surface_state_ = s; });
-    bus_.reader<msg::SurfaceDiagnosis>(topic::kSurfaceDiagnosis, loop, {}, Dispatch::kQueued,
+    bus_.reader<msg::SurfaceDiagnosis>(topic::kSurfaceDiagnosis, loop, {}, Dispatch::kInlineNewest,
                                        [this](const msg::SurfaceDiagnosis& d, const SampleMeta&) { diagnosis_ = d; });
-    bus_.reader<msg::Event>(topic::kEvent, profile::kEventReader, {}, Dispatch::kQueued,
+    bus_.reader<msg::Event>(topic::kEvent, profile::kEventReader, {}, Dispatch::kInline,
                             [this](const msg::Event& e, const SampleMeta&) {
                               if (auto v = check_values(e)) return;  // counted by the services, not shown here
                               events_.push_back(sample_of(e));
                               while (events_.size() > events_shown_) events_.pop_front();
                             });
-    bus_.reader<msg::AircraftState>(topic::kAircraftState, loop, {}, Dispatch::kQueued,
+    bus_.reader<msg::AircraftState>(topic::kAircraftState, loop, {}, Dispatch::kInlineNewest,
                                     [this](const msg::AircraftState& a, const SampleMeta&) {
                                       aircraft_step_ = a.step();
                                       state_publish_ns_[a.step()] = a.publish_time_ns();
@@ -164,27 +202,17 @@ class Monitor {
   }
   ~Monitor() { bus_.shutdown(); }
 
-  bool alive(const ServiceView& v, Clock::time_point now) const {
-    if (!v.status || v.liveliness_lost) return false;
-    if (std::chrono::duration<double>(now - v.last_received).count() > lease_s_) return false;
-    const auto s = v.status->state();
-    return s != msg::SERVICE_FAILED && s != msg::SERVICE_STOPPED && s != msg::SERVICE_FINISHED;
+  // Nothing of FCS heard in the window: no status, no service participant.
+  bool empty() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return services_.empty() && runs().empty();
   }
 
-  // The runs whose services are on the domain: run -> "plant@host, guidance@host, ...".
-  std::map<std::string, std::string> runs() const {
-    std::map<std::string, std::string> out;
-    for (const RemoteIdentity& who : bus_.discovered()) {
-      if (who.role != role_name(Role::kService)) continue;
-      std::string& list = out[who.run];
-      list += (list.empty() ? "" : ", ") + who.name + "@" + who.host;
-    }
-    return out;
-  }
-
-  std::string json(Clock::time_point now) {
+  std::string json(Clock::time_point now, int domain, double window_s) {
+    std::lock_guard<std::mutex> lock(mutex_);
     std::ostringstream o;
-    o << "{\n  \"runs\": {";
+    o << "{\n  \"domain\": " << domain << ",\n  \"window_s\": " << fixed(window_s, 3)
+      << ",\n  \"empty\": " << (services_.empty() && runs().empty() ? "true" : "false") << ",\n  \"runs\": {";
     bool first_run = true;
     for (const auto& [run, services] : runs()) {
       o << (first_run ? "" : ", ") << json_string(run) << ": " << json_string(services);
@@ -194,35 +222,37 @@ class Monitor {
     bool first = true;
     for (const std::string& name : service_names()) {
       const ServiceView& v = services_[name];
+      const Presence p = presence(v, now);
       o << (first ? "\n" : ",\n") << "    " << json_string(name)
-        << ": {\"alive\": " << (alive(v, now) ? "true" : "false");
+        << ": {\"alive\": " << (p == Presence::kAlive ? "true" : "false")
+        << ", \"presence\": " << json_string(presence_name(p));
       first = false;
       if (!v.status) {
-        o << ", \"state\": \"UNKNOWN\"}";
+        o << ", \"state\": null}";
         continue;
       }
       const msg::ServiceStatus& s = *v.status;
       o << ", \"state\": " << json_string(state_name(s.state())) << ", \"mode\": " << json_string(s.mode().to_string())
         << ", \"liveliness_lost\": " << (v.liveliness_lost ? "true" : "false")
-        << ", \"status_age_s\": " << json_number(std::chrono::duration<double>(now - v.last_received).count())
+        << ", \"status_age_s\": " << fixed(std::chrono::duration<double>(now - v.last_received).count(), 6)
         << ", \"deadline_misses\": " << s.deadline_misses_requested() + s.deadline_misses_offered()
         << ", \"rejected_samples\": " << rejected(s) << ", \"steps_processed\": " << s.loop().steps_processed()
         << ", \"last_step\": " << s.loop().last_step()
-        << ", \"processing_time_mean_us\": " << json_number(s.loop().processing_time_mean_us())
-        << ", \"processing_time_max_us\": " << json_number(s.loop().processing_time_max_us())
+        << ", \"processing_time_mean_us\": " << exact(s.loop().processing_time_mean_us())
+        << ", \"processing_time_max_us\": " << exact(s.loop().processing_time_max_us())
         << ", \"detail\": " << json_string(s.detail().to_string()) << "}";
     }
-    o << "\n  },\n  \"surfaces\": {";
+    o << (first ? "},\n  \"surfaces\": {" : "\n  },\n  \"surfaces\": {");
     for (std::size_t i = 0; i < kSurfaces.size(); ++i) {
       const auto h = health_.find(std::string(kSurfaces[i]));
       const bool has = h != health_.end();
       o << (i == 0 ? "\n" : ",\n") << "    \"" << kSurfaces[i] << "\": {"
-        << "\"command_rad\": " << json_number(command_ ? std::optional<double>(command_->u()[i]) : std::nullopt)
+        << "\"command_rad\": " << exact(command_ ? std::optional<double>(command_->u()[i]) : std::nullopt)
         << ", \"position_rad\": "
-        << json_number(surface_state_ ? std::optional<double>(surface_state_->gamma()[i]) : std::nullopt)
+        << exact(surface_state_ ? std::optional<double>(surface_state_->gamma()[i]) : std::nullopt)
         << ", \"fault\": " << (has ? json_string(fault_name(h->second.active_fault())) : "null")
         << ", \"fault_command_id\": " << (has ? std::to_string(h->second.fault_command_id()) : "null")
-        << ", \"effectiveness\": " << json_number(has ? std::optional<double>(h->second.effectiveness()) : std::nullopt)
+        << ", \"effectiveness\": " << exact(has ? std::optional<double>(h->second.effectiveness()) : std::nullopt)
         << ", \"failsafe\": " << (has ? (h->second.failsafe() ? "true" : "false") : "null")
         << ", \"health_detail\": " << (has ? json_string(h->second.detail().to_string()) : "null")
         << ", \"diagnosis\": " << (diagnosis_ ? json_string(condition_name(diagnosed(i))) : "null") << "}";
@@ -230,7 +260,7 @@ class Monitor {
     o << "\n  },\n  \"loop\": {\"aircraft_step\": " << (aircraft_step_ ? std::to_string(*aircraft_step_) : "null")
       << ", \"surface_command_step\": " << (command_ ? std::to_string(command_->step()) : "null")
       << ", \"surface_state_step\": " << (surface_state_ ? std::to_string(surface_state_->step()) : "null")
-      << ", \"latency_us\": " << json_number(loop_latency_us_) << "},\n  \"events\": [";
+      << ", \"latency_us\": " << (loop_latency_us_ ? fixed(*loop_latency_us_, 3) : "null") << "},\n  \"events\": [";
     for (std::size_t i = 0; i < events_.size(); ++i) {
       const node::EventRecord& e = events_[i];
       o << (i ? ",\n    " : "\n    ") << "{\"id\": " << json_string(node::event_name(e.id))
@@ -244,21 +274,33 @@ class Monitor {
     return o.str();
   }
 
-  std::string table(Clock::time_point now) {
+  std::string table(Clock::time_point now, int domain, double listened_s) {
+    std::lock_guard<std::mutex> lock(mutex_);
     std::ostringstream o;
+    if (services_.empty() && runs().empty()) {
+      o << "domain " << domain << ": no FCS service heard from in "
+        << fmt::format("{:g}", std::round(listened_s * 10) / 10) << " s\n";
+      return o.str();
+    }
     for (const auto& [run, services] : runs()) o << "run " << run << ": " << services << "\n";
     char line[256];
-    std::snprintf(line, sizeof line, "%-14s %-5s %-9s %-9s %9s %9s %10s %12s %12s\n", "SERVICE", "ALIVE", "STATE",
-                  "MODE", "DL_MISS", "REJECTED", "LAST_STEP", "PROC_MEAN_US", "PROC_MAX_US");
+    std::snprintf(line, sizeof line, "%-18s %-5s %-18s %-9s %-9s %9s %9s %10s %12s %12s\n", "SERVICE", "ALIVE",
+                  "PRESENCE", "STATE", "MODE", "DL_MISS", "REJECTED", "LAST_STEP", "PROC_MEAN_US", "PROC_MAX_US");
     o << line;
     for (const std::string& name : service_names()) {
       const ServiceView& v = services_[name];
+      const Presence p = presence(v, now);
+      std::string presence_text = presence_name(p);
+      if (p == Presence::kNotHeard) presence_text = "not heard";
+      if (p == Presence::kStale)
+        presence_text = "stale " + fixed(std::chrono::duration<double>(now - v.last_received).count(), 1) + " s";
       if (!v.status) {
-        std::snprintf(line, sizeof line, "%-14s %-5s %-9s\n", name.c_str(), "no", "UNKNOWN");
+        std::snprintf(line, sizeof line, "%-18s %-5s %-18s\n", name.c_str(), "no", presence_text.c_str());
       } else {
         const msg::ServiceStatus& s = *v.status;
-        std::snprintf(line, sizeof line, "%-14s %-5s %-9s %-9s %9llu %9llu %10lld %12.1f %12.1f\n", name.c_str(),
-                      alive(v, now) ? "yes" : "NO", state_name(s.state()), s.mode().c_str(),
+        std::snprintf(line, sizeof line, "%-18s %-5s %-18s %-9s %-9s %9llu %9llu %10lld %12.1f %12.1f\n", name.c_str(),
+                      p == Presence::kAlive ? "yes" : "NO", presence_text.c_str(), state_name(s.state()),
+                      s.mode().c_str(),
                       static_cast<unsigned long long>(s.deadline_misses_requested() + s.deadline_misses_offered()),
                       static_cast<unsigned long long>(rejected(s)), static_cast<long long>(s.loop().last_step()),
                       s.loop().processing_time_mean_us(), s.loop().processing_time_max_us());
@@ -269,19 +311,21 @@ class Monitor {
     std::snprintf(line, sizeof line, "%-14s %12s %12s %-22s %6s %-8s %-22s\n", "SURFACE", "COMMAND_RAD", "POSITION_RAD",
                   "FAULT", "EFF", "FAILSAFE", "DIAGNOSIS");
     o << line;
+    const auto cell = [](bool has, double v, int decimals) { return has ? fixed(v, decimals) : std::string("-"); };
     for (std::size_t i = 0; i < kSurfaces.size(); ++i) {
       const auto h = health_.find(std::string(kSurfaces[i]));
       const bool has = h != health_.end();
-      std::snprintf(line, sizeof line, "%-14s %12.5f %12.5f %-22s %6.2f %-8s %-22s\n",
-                    std::string(kSurfaces[i]).c_str(), command_ ? command_->u()[i] : NAN,
-                    surface_state_ ? surface_state_->gamma()[i] : NAN, has ? fault_name(h->second.active_fault()) : "?",
-                    has ? h->second.effectiveness() : NAN, has ? (h->second.failsafe() ? "YES" : "no") : "?",
-                    diagnosis_ ? condition_name(diagnosed(i)) : "-");
+      std::snprintf(line, sizeof line, "%-14s %12s %12s %-22s %6s %-8s %-22s\n", std::string(kSurfaces[i]).c_str(),
+                    cell(command_.has_value(), command_ ? command_->u()[i] : 0.0, 5).c_str(),
+                    cell(surface_state_.has_value(), surface_state_ ? surface_state_->gamma()[i] : 0.0, 5).c_str(),
+                    has ? fault_name(h->second.active_fault()) : "-",
+                    cell(has, has ? h->second.effectiveness() : 0.0, 2).c_str(),
+                    has ? (h->second.failsafe() ? "YES" : "no") : "-", diagnosis_ ? condition_name(diagnosed(i)) : "-");
       o << line;
     }
     o << "\nloop: aircraft_state step " << (aircraft_step_ ? std::to_string(*aircraft_step_) : "-")
       << ", surface_command step " << (command_ ? std::to_string(command_->step()) : "-") << ", latency "
-      << (loop_latency_us_ ? json_number(loop_latency_us_) + " us" : "-") << "\n";
+      << (loop_latency_us_ ? fixed(*loop_latency_us_, 1) + " us" : "-") << "\n";
     if (!events_.empty()) o << "\nEVENTS (latest " << events_.size() << ")\n";
     for (const node::EventRecord& e : events_) {
       std::snprintf(line, sizeof line, "%-8s %-18s %-14s step %-7lld %s\n", node::severity_name(e.severity),
@@ -292,19 +336,42 @@ class Monitor {
   }
 
  private:
+  Presence presence(const ServiceView& v, Clock::time_point now) const {
+    if (!v.status) return Presence::kNotHeard;
+    const auto s = v.status->state();
+    if (s == msg::SERVICE_FAILED || s == msg::SERVICE_STOPPED || s == msg::SERVICE_FINISHED) return Presence::kEnded;
+    if (v.liveliness_lost) return Presence::kGone;
+    if (std::chrono::duration<double>(now - v.last_received).count() > stale_after_s_) return Presence::kStale;
+    return Presence::kAlive;
+  }
+
+  // The runs whose services are on the domain: run -> "plant@host, guidance@host, ...".
+  std::map<std::string, std::string> runs() const {
+    std::map<std::string, std::string> out;
+    for (const RemoteIdentity& who : bus_.discovered()) {
+      if (who.role != role_name(Role::kService)) continue;
+      std::string& list = out[who.run];
+      list += (list.empty() ? "" : ", ") + who.name + "@" + who.host;
+    }
+    return out;
+  }
+
   static std::uint64_t rejected(const msg::ServiceStatus& s) { return rejected_total(s); }
   SurfaceCondition diagnosed(std::size_t i) const { return static_cast<SurfaceCondition>(diagnosis_->condition()[i]); }
-  // The five services first, in bus order, then anything else that published a status.
+  // Nothing heard: none. Else the five services first, in bus order, then anything else that
+  // published a status (fcs-fdir, the hot standby).
   std::vector<std::string> service_names() const {
     std::vector<std::string> names;
+    if (services_.empty()) return names;
     for (const auto n : kServiceNames) names.emplace_back(n);
     for (const auto& [n, v] : services_)
       if (std::find(names.begin(), names.end(), n) == names.end()) names.push_back(n);
     return names;
   }
 
-  double lease_s_;
+  double stale_after_s_;
   std::size_t events_shown_;
+  std::mutex mutex_;  // the listener threads write, the snapshot reads
   Bus bus_;
   std::map<std::string, ServiceView> services_;
   std::map<std::string, msg::SurfaceHealth> health_;
@@ -331,6 +398,8 @@ void pump(EventQueue& events, Clock::time_point until) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // --once answers discovery_s after the process started: joining the bus is part of the window.
+  const auto started = Clock::now();
   CLI::App app{"fcs-monitor: services and surfaces of an FCS run, live or as one snapshot"};
   int domain = -1;
   bool once = false;
@@ -342,7 +411,8 @@ int main(int argc, char** argv) {
   add_network_options(app, participant, true);
   app.add_option("--domain", domain, "DDS domain id (default: default_domain_id of the services config)")
       ->check(CLI::Range(0, 232));
-  app.add_flag("--once", once, "listen for monitor.discovery_s, print one snapshot and exit");
+  app.add_flag("--once", once,
+               "print one snapshot monitor.discovery_s after starting, and exit (3: nothing of FCS heard)");
   app.add_flag("--json", as_json, "JSON instead of a table");
   app.add_option("--services-config", services_config, "services config (QoS profile file, monitor timing)");
   if (const auto code = fcs::tools::parse_command_line(app, argc, argv, "fcs-monitor")) return *code;
@@ -362,31 +432,33 @@ int main(int argc, char** argv) {
   std::signal(SIGTERM, on_signal);
   EventQueue events;
   try {
-    // The status liveliness lease of the QoS profile (fcs_status_reader): 2 s.
-    constexpr double kStatusLeaseS = 2.0;
     participant.domain_id = domain;
-    Monitor monitor(participant, kStatusLeaseS, config.monitor.events_shown, events);
-    const auto start = Clock::now();
+    Monitor monitor(participant, config.monitor.stale_after_ms / 1e3, config.monitor.events_shown, events);
+    const double window_s = config.monitor.discovery_s;
     if (once) {
-      pump(events, start + std::chrono::duration_cast<Clock::duration>(
-                               std::chrono::duration<double>(config.monitor.discovery_s)));
+      pump(events, started + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(window_s)));
       const auto now = Clock::now();
-      std::cout << (as_json ? monitor.json(now) : monitor.table(now)) << std::flush;
-    } else {
-      const auto period = std::chrono::duration_cast<Clock::duration>(
-          std::chrono::duration<double>(config.monitor.refresh_period_ms / 1e3));
-      const bool tty = ::isatty(STDOUT_FILENO) == 1;
-      auto next = start;
-      while (!g_stop.load()) {
-        pump(events, next);
-        if (g_stop.load()) break;
-        const auto now = Clock::now();
-        std::string frame = as_json ? monitor.json(now) : monitor.table(now);
-        if (tty) std::cout << "\x1b[H\x1b[2J";  // home, clear
-        std::cout << "fcs-monitor: domain " << domain << "\n" << frame << std::flush;
-        next += period;
-        if (next < now) next = now + period;
-      }
+      std::cout << (as_json ? monitor.json(now, domain, window_s) : monitor.table(now, domain, window_s)) << std::flush;
+      const bool empty = monitor.empty();
+      if (empty)
+        std::cerr << "fcs-monitor: domain " << domain << ": no FCS service heard from in " << window_s << " s\n";
+      events.close();
+      return empty ? kNothingHeard : 0;
+    }
+    const auto period = std::chrono::duration_cast<Clock::duration>(
+        std::chrono::duration<double>(config.monitor.refresh_period_ms / 1e3));
+    const bool tty = ::isatty(STDOUT_FILENO) == 1;
+    auto next = Clock::now();
+    while (!g_stop.load()) {
+      pump(events, next);
+      if (g_stop.load()) break;
+      const auto now = Clock::now();
+      const double listened_s = std::chrono::duration<double>(now - started).count();
+      std::string frame = as_json ? monitor.json(now, domain, listened_s) : monitor.table(now, domain, listened_s);
+      if (tty) std::cout << "\x1b[H\x1b[2J";  // home, clear
+      std::cout << "fcs-monitor: domain " << domain << "\n" << frame << std::flush;
+      next += period;
+      if (next < now) next = now + period;
     }
     events.close();
     return 0;
