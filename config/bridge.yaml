@@ -13,6 +13,8 @@ socket_send_buffer_bytes: 262144        # per client: the TCP socket's kernel se
 dispatch_period_ms: 5                   # the websocket thread takes the bus queue and fills the sockets this often
 time_period_ms: 50                      # sim time (time message, opcode 0x02) to each client at most this often
 drop_status_period_ms: 1000             # a client that lost messages is told so at most this often
+stall_report_ms: 250                    # the bridge got no CPU this long (its dispatch that late): every client is
+                                        # told, as it is of steps missing on the bus (its DDS threads starved too)
 dashboard:                              # web/dashboard (sent as serverInfo metadata "dashboard.<key>")
   redraw_rate_hz: 30                    # plots are redrawn from the buffer at most this often
   table_refresh_hz: 5                   # the tables (services, health, rates, sim time) at most this often

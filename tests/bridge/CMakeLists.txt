@@ -14,6 +14,8 @@
 #   bridge.line_path         the dashboard's plot line: breaks where samples are missing, nowhere else
 #   bridge.cli               bad arguments and files (exit 2, named), a port in use (exit 1), the
 #                            page over plain HTTP, 404s, a handshake without our subprotocols (400)
+#   bridge.runs              an FDIR run then a plain one: a late client gets the second run's services
+#                            only; ten realtime runs with two clients: the final statuses, or the reason
 # The node project (tests/bridge/js, pinned by its package-lock.json) is copied into the build tree
 # and installed there by `npm ci` (the bridge.js_install fixture), as tests/mcap does.
 if(NOT TARGET fcs_bridge)
@@ -74,6 +76,7 @@ fcs_bridge_test(stalled_realtime   150      TRUE    test_stalled_realtime.sh    
 fcs_bridge_test(fault_commands     150      FALSE   test_fault_commands.sh       162)
 fcs_bridge_test(replay             150      FALSE   test_replay.sh               163)
 fcs_bridge_test(cli                60       FALSE   test_cli.sh                  166)
+fcs_bridge_test(runs               180      FALSE   test_runs.sh                 164)
 if(FCS_CHROMIUM_EXECUTABLE)
   fcs_bridge_test(dashboard_browser 150     TRUE    test_dashboard_browser.sh    165)
 else()

@@ -43,10 +43,10 @@ std::vector<std::uint8_t> encode(const T& sample) {
   return {payload.data, payload.data + payload.length};
 }
 
-BusSample sample_of(const char* topic_name, std::vector<std::uint8_t> bytes) {
+BusSample sample_of(const char* topic_name, std::vector<std::uint8_t> bytes, std::string run = "") {
   const auto* t = recording::find_topic(topic_name);
   EXPECT_NE(t, nullptr);
-  return BusSample{t, std::move(bytes)};
+  return BusSample{t, std::move(bytes), std::move(run)};
 }
 
 BusSample aircraft_state(std::int64_t step) {
@@ -56,12 +56,12 @@ BusSample aircraft_state(std::int64_t step) {
                                               step, static_cast<double>(step) * 1e-3, x, 123456789)));
 }
 
-BusSample service_status(const std::string& service, msg::ServiceState state) {
+BusSample service_status(const std::string& service, msg::ServiceState state, std::string run = "") {
   msg::ServiceStatus s;
   s.service(service);
   s.state(state);
   s.mode("lockstep");
-  return sample_of(topic::kServiceStatus, encode<msg::ServiceStatusPubSubType>(s));
+  return sample_of(topic::kServiceStatus, encode<msg::ServiceStatusPubSubType>(s), std::move(run));
 }
 
 BusSample surface_health(const std::string& surface, double t_s, std::uint64_t last_command_id = 0,
@@ -351,6 +351,36 @@ TEST(BridgeCore, LateJoinersGetTheLatestStatusAndHealthAtOnce) {
   EXPECT_EQ(m[3].payload, latest_right.bytes);
 }
 
+TEST(BridgeCore, ALateJoinerGetsTheServicesOfTheRunsOnTheBusNotOfEndedOnes) {
+  BridgeCore core(options());
+  const ClientId watching = core.connect("watching", Clock::now());
+  drain(core, watching);
+  // Run A had fcs-fdir and ended; run B (plain) starts.
+  for (const char* s : {"plant", "guidance", "controller", "allocator", "actuator_bank", "fdir"})
+    core.on_sample(service_status(s, msg::SERVICE_FINISHED, "A"));
+  core.on_sample(service_status("plant", msg::SERVICE_STARTING, "B"));
+  for (const char* s : {"guidance", "controller", "allocator", "actuator_bank"})
+    core.on_sample(service_status(s, msg::SERVICE_READY, "B"));
+  const auto told = statuses(drain(core, watching));
+  ASSERT_EQ(told.size(), 1u);
+  EXPECT_EQ(told[0]["id"], "fcs-bridge.run");
+  EXPECT_EQ(told[0]["message"], "fcs-bridge: run B on the bus; the ended run(s) A forgotten");
+
+  const ClientId late = core.connect("late", Clock::now());
+  drain(core, late);
+  core.on_text(late, subscribe_json(1, channel_id(core, topic::kServiceStatus)));
+  const auto m = messages(drain(core, late));
+  ASSERT_EQ(m.size(), 5u);  // run B's five, not run A's fdir
+  for (const auto& d : m) EXPECT_NE(d.payload, service_status("fdir", msg::SERVICE_FINISHED, "A").bytes);
+
+  // A run still going on when another starts (two loops on one domain) is kept.
+  core.on_sample(service_status("plant", msg::SERVICE_RUNNING, "C"));
+  const ClientId later = core.connect("later", Clock::now());
+  drain(core, later);
+  core.on_text(later, subscribe_json(1, channel_id(core, topic::kServiceStatus)));
+  EXPECT_EQ(messages(drain(core, later)).size(), 6u);  // B's five and C's plant
+}
+
 TEST(BridgeCore, ASlowClientLosesItsOldestMessagesAndIsToldTheOthersLoseNothing) {
   BridgeCore core(options());
   const auto t0 = Clock::now();
@@ -404,6 +434,36 @@ TEST(BridgeCore, TellsEveryClientWhenTheBusQueueDropped) {
   EXPECT_NE(s[0]["message"].get<std::string>().find("dropped 17 samples"), std::string::npos) << s[0];
 }
 
+TEST(BridgeCore, TellsEveryClientOfLoopStepsThatNeverReachedItAndOfItsStalls) {
+  BridgeCore core(options());
+  const auto t0 = Clock::now();
+  const ClientId id = core.connect("c", t0);
+  drain(core, id);
+  const auto from = [](BusSample s, std::uint64_t writer) {
+    s.writer = writer;
+    return s;
+  };
+  for (std::int64_t k : {10, 11, 12, 20, 21}) core.on_sample(from(aircraft_state(k), 7));  // 13..19 lost
+  core.on_sample(from(aircraft_state(5000), 8));  // another writer (a restarted plant): its own sequence
+  core.on_sample(from(aircraft_state(5001), 8));
+  core.on_sample(from(aircraft_state(15), 7));  // older: not a gap
+  EXPECT_EQ(core.missing_steps().at(topic::kAircraftState), 7u);
+  core.tick(t0 + 1500ms);
+  auto s = statuses(drain(core, id));
+  ASSERT_EQ(s.size(), 1u);
+  EXPECT_EQ(s[0]["id"], "fcs-bridge.bus-missing");
+  EXPECT_EQ(s[0]["message"],
+            "fcs-bridge: 7 loop samples never reached the bridge (steps missing, in all: fcs/aircraft_state 7)");
+  core.on_stall(612.4);
+  s = statuses(drain(core, id));
+  ASSERT_EQ(s.size(), 1u);
+  EXPECT_EQ(s[0]["id"], "fcs-bridge.stall");
+  EXPECT_EQ(s[0]["message"],
+            "fcs-bridge: the bridge got no CPU for 612 ms: what the bus sent meanwhile may be lost (steps missing are "
+            "reported)");
+  EXPECT_EQ(core.stalls(), 1u);
+}
+
 TEST(BridgeCore, SendsSimTimeAtMostEveryTimePeriod) {
   BridgeCore core(options());
   const auto t0 = Clock::now();
@@ -433,6 +493,18 @@ TEST(BridgeCore, SendsSimTimeAtMostEveryTimePeriod) {
   EXPECT_EQ(core.sim_time_ns(), 5'000'000'000u);
   core.on_sample(aircraft_state(0));
   EXPECT_EQ(core.sim_time_ns(), 0u);
+  // Only the loop drives the clock: neither an event nor a restarted bank's health at t = 0 is a new run.
+  core.on_sample(aircraft_state(7000));
+  core.on_sample(surface_health("left_amt", 0.0));
+  msg::Event e;
+  e.serial(1);
+  e.id(msg::EVENT_INPUT_LOST);
+  e.severity(msg::SEVERITY_WARNING);
+  e.source("plant");
+  e.step(7000);
+  e.sim_time_s(7.0);
+  core.on_sample(sample_of(topic::kEvent, encode<msg::EventPubSubType>(e)));
+  EXPECT_EQ(core.sim_time_ns(), 7'000'000'000u);
 }
 
 // ---- fault commands ----
@@ -641,6 +713,12 @@ TEST(Samples, SimTimeOfEveryLoopTopicAndOfHealth) {
             19'999'000'000ull);
   const BusSample h = surface_health("left_amt", 7.25);
   EXPECT_EQ(sample_sim_time_ns(*h.topic, h.bytes.data(), h.bytes.size()), 7'250'000'000ull);
+  msg::Event e;  // begins with its serial, not a step: no sim time of its own
+  e.serial(1);
+  e.id(msg::EVENT_INPUT_LOST);
+  e.sim_time_s(19.999);
+  const auto e_bytes = encode<msg::EventPubSubType>(e);
+  EXPECT_EQ(sample_sim_time_ns(*recording::find_topic(topic::kEvent), e_bytes.data(), e_bytes.size()), std::nullopt);
   const BusSample st = service_status("plant", msg::SERVICE_RUNNING);
   EXPECT_EQ(sample_sim_time_ns(*st.topic, st.bytes.data(), st.bytes.size()), std::nullopt);
   EXPECT_EQ(sample_key(*st.topic, st.bytes.data(), st.bytes.size()), "plant");

@@ -7,11 +7,21 @@
 
 #include <stdexcept>
 
+#include <functional>
+
 namespace fcs::bridge {
 
 using recording::TopicInfo;
 
 namespace {
+
+// A writer's GUID as one number (its step sequence is kept per writer).
+std::uint64_t writer_id(const eprosima::fastrtps::rtps::GUID_t& g) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (const auto b : g.guidPrefix.value) h = (h ^ b) * 1099511628211ull;
+  for (const auto b : g.entityId.value) h = (h ^ b) * 1099511628211ull;
+  return h == 0 ? 1 : h;
+}
 
 // The profiles of the XML as they are: the keyed state topics transient-local, keep-last per instance,
 // with no liveliness asked of the writers (a late bridge still gets every surface's health and every
@@ -32,6 +42,7 @@ struct Bus::Impl {
   service::EventQueue events;  // closed: the bus's match and discovery notices are not acted on, dropped
   std::unique_ptr<service::Bus> bus;
   service::RawWriter* fault_writer = nullptr;
+  std::vector<std::pair<const TopicInfo*, service::RawReader*>> readers;
   service::RawSample fault_sample;
 
   ~Impl() {
@@ -47,10 +58,13 @@ Bus::Bus(const service::ParticipantOptions& p, SharedDropOldestQueue<BusSample>&
   d.bus = std::make_unique<service::Bus>(p, d.events, recording::enlarge_receive_buffers);
   for (const TopicInfo& t : recording::topics()) {
     const TopicInfo* topic = &t;
-    d.bus->raw_reader(t.name.c_str(), reader_profile(t), {},
-                      [topic, &queue](const service::RawSample& s, const service::RawSampleInfo&) {
-                        queue.push(BusSample{topic, s.bytes});
-                      });
+    service::Bus* bus = d.bus.get();
+    auto& r = d.bus->raw_reader(
+        t.name.c_str(), reader_profile(t), {},
+        [topic, &queue, bus](const service::RawSample& s, const service::RawSampleInfo& info) {
+          queue.push(BusSample{topic, s.bytes, bus->identity_of(info.publication_handle).run, writer_id(info.writer)});
+        });
+    d.readers.emplace_back(topic, &r);
     if (fault_writer && t.name == service::topic::kFaultCommand) {
       d.fault_writer = &d.bus->raw_writer(t.name.c_str(), service::profile::kSurfaceKeyedWriter, {});
     }
@@ -58,6 +72,17 @@ Bus::Bus(const service::ParticipantOptions& p, SharedDropOldestQueue<BusSample>&
 }
 
 Bus::~Bus() = default;
+
+std::string Bus::dds_losses() const {
+  std::string out;
+  for (const auto& [topic, r] : impl_->readers) {
+    const std::int32_t lost = r->lost(), rejected = r->rejected();
+    if (lost == 0 && rejected == 0) continue;
+    out += (out.empty() ? "" : ", ") + topic->name + " " + std::to_string(lost) + " lost" +
+           (rejected > 0 ? " " + std::to_string(rejected) + " rejected" : "");
+  }
+  return out;
+}
 
 bool Bus::write_fault_command(const std::vector<std::uint8_t>& bytes, std::string& why) {
   if (impl_->fault_writer == nullptr) {

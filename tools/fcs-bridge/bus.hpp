@@ -25,6 +25,10 @@ class Bus {
   Bus(const Bus&) = delete;
   Bus& operator=(const Bus&) = delete;
 
+  // What DDS itself lost (never received: a gap the writer could no longer repair) or rejected (no
+  // room in a reader's history) on each topic so far; "" when nothing.
+  std::string dds_losses() const;
+
   // Publishes a fault command's CDR bytes; false (why says so) when there is no writer or DDS refuses it.
   bool write_fault_command(const std::vector<std::uint8_t>& bytes, std::string& why);
 

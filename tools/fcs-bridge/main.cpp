@@ -101,9 +101,17 @@ int main(int argc, char** argv) {
         "fcs-bridge: serving ws://%s:%u (Foxglove) and http://%s:%u/ (dashboard) for domain %d; fault commands %s\n",
         address.c_str(), bound, address.c_str(), bound, domain, allow_faults ? "allowed" : "off");
     server.run();
+    const std::string lost = bus->dds_losses();
     bus.reset();
-    std::fprintf(stderr, "fcs-bridge: stopped; %llu bus samples dropped before reaching the clients\n",
-                 static_cast<unsigned long long>(queue.dropped()));
+    std::string missing;
+    for (const auto& [topic, n] : core.missing_steps())
+      missing += (missing.empty() ? "" : ", ") + topic + " " + std::to_string(n);
+    std::fprintf(stderr,
+                 "fcs-bridge: stopped; %llu bus samples dropped before reaching the clients; loop steps that never "
+                 "reached the bridge: %s; lost by DDS: %s; %llu stalls (no CPU, longest %.0f ms)\n",
+                 static_cast<unsigned long long>(queue.dropped()), missing.empty() ? "none" : missing.c_str(),
+                 lost.empty() ? "none" : lost.c_str(), static_cast<unsigned long long>(core.stalls()),
+                 core.longest_stall_ms());
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "fcs-bridge: %s\n", e.what());

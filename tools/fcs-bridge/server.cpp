@@ -42,6 +42,7 @@ struct Server::Impl {
   std::map<connection_hdl, ClientId, std::owner_less<connection_hdl>> ids;
   std::map<ClientId, connection_hdl> handles;
   bool stopping = false;
+  Clock::time_point due{};  // when the next dispatch is due
 
   void setup() {
     // websocketpp's own log stays off: a client that goes away mid-write is routine here, and every
@@ -173,6 +174,16 @@ struct Server::Impl {
   }
 
   void dispatch() {
+    // A dispatch much later than its period: the process got no CPU meanwhile.
+    const auto now = Clock::now();
+    if (due != Clock::time_point{}) {
+      const double late_ms = std::chrono::duration<double, std::milli>(now - due).count();
+      if (late_ms > config.stall_report_ms) {
+        core.on_stall(late_ms);
+        std::fprintf(stderr, "fcs-bridge: no CPU for %.0f ms (its dispatch that late): bus samples may be lost\n",
+                     late_ms);
+      }
+    }
     std::uint64_t dropped = 0;
     for (const BusSample& s : bus.take_all(dropped)) core.on_sample(s);
     if (dropped > 0) core.on_bus_dropped(dropped);
@@ -181,6 +192,7 @@ struct Server::Impl {
     for (const ClientId id : core.clients()) flush(id);
     if (stopping) return;
     timer.expires_after(period(config.dispatch_period_ms));
+    due = Clock::now() + period(config.dispatch_period_ms);
     timer.async_wait([this](const std::error_code& e) {
       if (!e) dispatch();
     });

@@ -240,6 +240,20 @@ function renderTables(now) {
   $("run-mode").textContent = runMode ? `${runMode} run` : "";
 }
 
+// The bridge saw a new run and forgot the ended ones: so does the page (their services, surfaces'
+// health and diagnosis, events); the runs still on the bus fill the tables again with their next
+// statuses.
+function forgetEndedRuns() {
+  services.clear();
+  health.clear();
+  diagnosis.clear();
+  events.length = 0;
+  eventKinds.clear();
+  eventsChanged = true;
+  $("services").tBodies[0].replaceChildren();
+  dirty = true;
+}
+
 function renderEvents() {
   eventsChanged = false;
   document.body.dataset.events = [...eventKinds].join(" ");
@@ -387,7 +401,10 @@ function connect() {
       const m = JSON.parse(event.data);
       if (m.op === "serverInfo") onServerInfo(m);
       else if (m.op === "advertise") onAdvertise(m.channels);
-      else if (m.op === "status") logStatus(m.level, m.message);
+      else if (m.op === "status") {
+        if (m.id === "fcs-bridge.run") forgetEndedRuns();
+        logStatus(m.level, m.message);
+      }
       return;
     }
     const bytes = new Uint8Array(event.data);

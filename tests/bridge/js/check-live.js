@@ -8,7 +8,7 @@
 // it advertises, writes --ready, and takes messages until --done exists (the test creates it once
 // the run is over); then checks, exiting 1 on any failure:
 //   - serverInfo declares `time`; every FCS topic is advertised once as cdr / omgidl with the IDL;
-//   - every advertised channel delivered messages;
+//   - every advertised channel delivered messages (not with --any-channels);
 //   - with --trace (a lockstep run's): fcs/aircraft_state, fcs/reference, fcs/surface_command,
 //     fcs/surface_state decoded with @foxglove/omgidl-serialization have one message per step from
 //     their first step to the trace's last, equal to trace.csv's x, r, u, gamma exactly, each stamped
@@ -18,7 +18,11 @@
 //     0: the first step may be as late as --max-first-step (default 0);
 //   - the dashboard's own decoder (web/dashboard/idl-cdr.mjs) decodes every message of every
 //     channel to the same values as the official decoder;
-//   - the bridge dropped nothing of this client's (no drop status), unless --allow-drops.
+//   - the bridge dropped nothing of this client's (no drop status), unless --allow-drops;
+//   - with --final-statuses N: the last fcs/service_status of N services says FINISHED (and of no
+//     more: a service of an earlier run does not show), or the bridge said why not (a stall, steps
+//     missing on the bus, messages dropped: its status ids fcs-bridge.stall, .bus-missing, .dropped,
+//     .bus-dropped).
 "use strict";
 
 const fs = require("fs");
@@ -38,7 +42,7 @@ const kTopics = ["fcs/aircraft_state", "fcs/reference", "fcs/virtual_command", "
 
 async function main() {
   const o = parseArgs(process.argv.slice(2), { url: "", subprotocol: "", ready: "", done: "", trace: "", summary: "",
-    max_first_step: "0", allow_drops: false });
+    max_first_step: "0", allow_drops: false, final_statuses: "", any_channels: false });
   if (!o.url || !o.subprotocol || !o.ready || !o.done) throw new Error("missing option (see the header)");
   const failures = [];
   const fail = (m) => {
@@ -75,7 +79,8 @@ async function main() {
       fail(`${c.topic}: advertised as ${c.encoding}/${c.schemaEncoding} ${c.schemaName}, schema ${c.schema === idl ? "= idl/fcs.idl" : "differs from idl/fcs.idl"}`);
   }
   const topicOf = new Map([...s.channels].map(([id, c]) => [c.topic, id]));
-  for (const [id, list] of received) if (list.length === 0) fail(`${s.channels.get(id).topic}: no message received`);
+  if (!o.any_channels)
+    for (const [id, list] of received) if (list.length === 0) fail(`${s.channels.get(id).topic}: no message received`);
 
   // Decoded, against trace.csv.
   const official = decoders(s.channels);
@@ -122,7 +127,7 @@ async function main() {
   }
 
   const times = s.times.map((t) => Number(t) / 1e9);
-  if (times.length < 2) fail(`only ${times.length} time messages`);
+  if (times.length < 2 && !o.any_channels) fail(`only ${times.length} time messages`);
   // The first time message may be a previous run's (the bridge outlives runs): the clock then
   // starts over once, at the new run's first step.
   const back = times.filter((t, i) => i > 0 && t < times[i - 1]).length;
@@ -134,8 +139,24 @@ async function main() {
   }
   const drops = s.statuses.filter((x) => /dropped/.test(x.message));
   if (drops.length && !o.allow_drops) fail(`the bridge dropped messages of this client: ${drops[0].message}`);
+  let finals = null;
+  const explained = s.statuses.filter((x) => /^fcs-bridge\.(stall|bus-missing|dropped|bus-dropped)$/.test(x.id ?? ""));
+  if (o.final_statuses) {
+    // The last status of each service (the latest run's: the bridge announces a new run first).
+    const finished = enumIndex(idl, "ServiceState", "SERVICE_FINISHED");
+    const last = new Map();
+    const statusChannel = topicOf.get("fcs/service_status");
+    for (const m of received.get(statusChannel) ?? []) {
+      const v = plain(official.get(statusChannel).readMessage(m.data));
+      last.set(v.service, v.state);
+    }
+    finals = [...last].filter(([, st]) => st === finished).map(([n]) => n).sort();
+    const want = Number(o.final_statuses);
+    if ((finals.length !== want || last.size !== want) && explained.length === 0)
+      fail(`final statuses: ${finals.length} FINISHED of ${last.size} services (${[...last.keys()].sort()}), expected ${want}, and the bridge reported nothing that explains it`);
+  }
 
-  const summary = { subprotocol: s.ws.protocol, steps: o.trace ? rows.length : null, first_steps: firstSteps, messages: counts, time_messages: times.length,
+  const summary = { finished: finals, explained: explained.map((x) => x.message), subprotocol: s.ws.protocol, steps: o.trace ? rows.length : null, first_steps: firstSteps, messages: counts, time_messages: times.length,
     last_time_s: times[times.length - 1], drop_statuses: drops.length, cross_checked_messages: crossChecked, statuses: s.statuses.map((x) => x.message), failures };
   if (o.summary) fs.writeFileSync(o.summary, JSON.stringify(summary, null, 2));
   console.log(`check-live (${s.ws.protocol}): messages ${JSON.stringify(counts)}; ` +
@@ -144,6 +165,14 @@ async function main() {
   console.log(`check-live (${s.ws.protocol}): every channel received${o.trace ? `; aircraft_state, reference, ` +
     `surface_command, surface_state equal trace.csv step for step (of ${rows.length} steps, from steps ` +
     `${JSON.stringify(firstSteps)})` : ""}`);
+}
+
+// The position of a value in an enum of the IDL text (as CDR encodes it).
+function enumIndex(idl, name, value) {
+  const m = new RegExp(`enum ${name}\\s*\\{([^}]*)\\}`).exec(idl);
+  if (!m) throw new Error(`no enum ${name} in the IDL`);
+  const names = m[1].replace(/\/\/.*$/gm, "").split(",").map((x) => x.trim()).filter((x) => x);
+  return names.indexOf(value);
 }
 
 // The path of the first value that differs between two decoded messages ("" for the whole), or null.

@@ -95,7 +95,8 @@ BridgeConfig load_bridge_config(const std::string& path) {
   const YAML::Node& root = r.root();
   r.exactly(root, "",
             {"bus_queue_max_samples", "client_queue_max_messages", "client_queue_max_bytes", "socket_buffer_max_bytes",
-             "socket_send_buffer_bytes", "dispatch_period_ms", "time_period_ms", "drop_status_period_ms", "dashboard"});
+             "socket_send_buffer_bytes", "dispatch_period_ms", "time_period_ms", "drop_status_period_ms",
+             "stall_report_ms", "dashboard"});
   BridgeConfig c;
   c.source_file = path;
   c.bus_queue_max_samples = r.count(root, "", "bus_queue_max_samples");
@@ -106,6 +107,7 @@ BridgeConfig load_bridge_config(const std::string& path) {
   c.dispatch_period_ms = r.positive(root, "", "dispatch_period_ms");
   c.time_period_ms = r.positive(root, "", "time_period_ms");
   c.drop_status_period_ms = r.positive(root, "", "drop_status_period_ms");
+  c.stall_report_ms = r.positive(root, "", "stall_report_ms");
   const YAML::Node d = r.mapping(root, "", "dashboard");
   r.exactly(d, "dashboard",
             {"redraw_rate_hz", "table_refresh_hz", "history_s", "line_gap_s", "rate_window_s", "status_alive_timeout_s",

@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 
 namespace fcs::bridge {
 
@@ -20,6 +21,9 @@ namespace {
 
 constexpr const char* kDropStatusId = "fcs-bridge.dropped";
 constexpr const char* kBusDropStatusId = "fcs-bridge.bus-dropped";
+constexpr const char* kRunStatusId = "fcs-bridge.run";
+constexpr const char* kStallStatusId = "fcs-bridge.stall";
+constexpr const char* kMissingStatusId = "fcs-bridge.bus-missing";
 // A sim time this far behind the newest one is a new run (or a replay started over), not a late sample.
 constexpr std::uint64_t kRestartBackstepNs = 1'000'000'000;
 
@@ -332,19 +336,71 @@ void BridgeCore::check_acknowledgement(const BusSample& sample) {
   pending_acks_.erase(it);
 }
 
+void BridgeCore::note_run(const BusSample& sample) {
+  if (sample.run.empty()) return;
+  const bool first_of_run = runs_.emplace(sample.run, false).second;
+  if (sample.topic->name == service::topic::kServiceStatus) {
+    const auto s = decode_service_status(sample.bytes.data(), sample.bytes.size());
+    if (s && s->service().to_string() == service::name::kPlant) {
+      const auto st = s->state();
+      runs_[sample.run] = st == msg::SERVICE_FINISHED || st == msg::SERVICE_FAILED || st == msg::SERVICE_STOPPED;
+    }
+  }
+  if (!first_of_run || runs_.size() < 2) return;
+  std::string forgotten;
+  for (auto it = runs_.begin(); it != runs_.end();) {
+    if (it->first == sample.run || !it->second) {
+      ++it;
+      continue;
+    }
+    forgotten += (forgotten.empty() ? "" : ", ") + it->first;
+    for (auto& [channel, keys] : latest_) {
+      for (auto k = keys.begin(); k != keys.end();) k = k->second.run == it->first ? keys.erase(k) : std::next(k);
+    }
+    it = runs_.erase(it);
+  }
+  for (auto& [id, c] : clients_) {
+    status(c, StatusLevel::kInfo,
+           "fcs-bridge: run " + sample.run + " on the bus" +
+               (forgotten.empty() ? std::string() : "; the ended run(s) " + forgotten + " forgotten"),
+           kRunStatusId);
+  }
+}
+
 void BridgeCore::on_sample(const BusSample& sample) {
   if (sample.topic == nullptr) return;
+  note_run(sample);
   const auto& topics = recording::topics();
   const auto index = static_cast<std::size_t>(sample.topic - topics.data());
   if (index >= topics.size()) return;
   const auto channel = static_cast<std::uint32_t>(index + 1);
   const auto t = sample_sim_time_ns(*sample.topic, sample.bytes.data(), sample.bytes.size());
-  if (t && (!sim_time_ns_ || *t > *sim_time_ns_ || *t + kRestartBackstepNs < *sim_time_ns_)) sim_time_ns_ = t;
+  // The run's clock follows the loop topics only: a health report's time is its sender's (a restarted
+  // actuator_bank reports t = 0 before its first step), not the run's.
+  const bool loop = !sample.topic->transient_local;
+  if (t && loop && (!sim_time_ns_ || *t > *sim_time_ns_ || *t + kRestartBackstepNs < *sim_time_ns_)) sim_time_ns_ = t;
+  if (loop && sample.writer != 0 && sample.bytes.size() >= 12) {
+    // Each loop writer sends one sample a step: a step it skipped in what reached us was lost on the
+    // way (steps it never sent, dead or not yet started, come from no writer).
+    std::int64_t step = 0;
+    for (int i = 0; i < 8; ++i) {
+      const auto b = static_cast<std::uint64_t>(sample.bytes[4 + static_cast<std::size_t>(i)]);
+      step = static_cast<std::int64_t>(static_cast<std::uint64_t>(step) |
+                                       (sample.bytes[1] == 1 ? b << (8 * i) : b << (8 * (7 - i))));
+    }
+    const auto last = last_step_.find(sample.writer);
+    if (last != last_step_.end() && step > last->second + 1) {
+      const auto skipped = static_cast<std::uint64_t>(step - last->second - 1);
+      missing_steps_[sample.topic->name] += skipped;
+      missing_total_ += skipped;
+    }
+    if (last == last_step_.end() || step > last->second) last_step_[sample.writer] = step;
+  }
   // Samples without a sim time of their own (statuses, fault commands) are stamped with the run's.
   const std::uint64_t stamp = t ? *t : sim_time_ns_.value_or(0);
   if (sample.topic->keyed) {
     const std::string key = sample_key(*sample.topic, sample.bytes.data(), sample.bytes.size());
-    if (!key.empty()) latest_[channel][key] = Latest{stamp, sample.bytes};
+    if (!key.empty()) latest_[channel][sample.run + "/" + key] = Latest{stamp, sample.bytes, sample.run};
     if (sample.topic->name == service::topic::kSurfaceHealth) check_acknowledgement(sample);
   }
   // The keyed state topics (statuses, health, fault commands) are a few samples a second and each is
@@ -358,6 +414,19 @@ void BridgeCore::on_sample(const BusSample& sample) {
 }
 
 void BridgeCore::on_bus_dropped(std::uint64_t samples) { bus_dropped_ += samples; }
+
+void BridgeCore::on_stall(double late_ms) {
+  ++stalls_;
+  longest_stall_ms_ = std::max(longest_stall_ms_, late_ms);
+  char text[64];
+  std::snprintf(text, sizeof text, "%.0f", late_ms);
+  for (auto& [id, c] : clients_) {
+    status(c, StatusLevel::kWarning,
+           std::string("fcs-bridge: the bridge got no CPU for ") + text +
+               " ms: what the bus sent meanwhile may be lost (steps missing are reported)",
+           kStallStatusId);
+  }
+}
 
 void BridgeCore::tick(Clock::time_point now) {
   for (auto& [id, c] : clients_) {
@@ -377,6 +446,17 @@ void BridgeCore::tick(Clock::time_point now) {
                  " bytes per client and never holds up the loop",
              kDropStatusId);
       c.drops_reported = c.outbox.dropped();
+      c.last_drop_report = now;
+    }
+    if (missing_total_ > c.missing_reported) {
+      std::string per_topic;
+      for (const auto& [topic, n] : missing_steps_)
+        per_topic += (per_topic.empty() ? "" : ", ") + topic + " " + std::to_string(n);
+      status(c, StatusLevel::kWarning,
+             "fcs-bridge: " + std::to_string(missing_total_ - c.missing_reported) +
+                 " loop samples never reached the bridge (steps missing, in all: " + per_topic + ")",
+             kMissingStatusId);
+      c.missing_reported = missing_total_;
       c.last_drop_report = now;
     }
     if (bus_dropped_ > c.bus_drops_reported) {

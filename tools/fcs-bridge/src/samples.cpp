@@ -31,7 +31,8 @@ std::optional<std::uint64_t> sample_sim_time_ns(const recording::TopicInfo& topi
     if (!h || !std::isfinite(h->sim_time_s()) || h->sim_time_s() < 0.0) return std::nullopt;
     return static_cast<std::uint64_t>(std::llround(h->sim_time_s() * 1e9));
   }
-  if (topic.keyed) return std::nullopt;
+  // Only the loop topics' types begin with step and sim_time_s (an event begins with its serial).
+  if (topic.transient_local) return std::nullopt;
   // Plain CDR (encapsulation 0x0000 big-endian, 0x0001 little-endian), then the body: step (int64)
   // at offset 0 and sim_time_s (double) at 8, both 8-aligned from the body's start.
   constexpr std::size_t kHeader = 4;
@@ -59,7 +60,7 @@ std::string sample_key(const recording::TopicInfo& topic, const std::uint8_t* by
     return c ? c->surface().to_string() : "";
   }
   if (topic.name == t::kServiceStatus) {
-    const auto s = decode_as<msg::ServiceStatusPubSubType, msg::ServiceStatus>(bytes, size);
+    const auto s = decode_service_status(bytes, size);
     return s ? s->service().to_string() : "";
   }
   return "";
@@ -67,6 +68,10 @@ std::string sample_key(const recording::TopicInfo& topic, const std::uint8_t* by
 
 std::optional<msg::SurfaceHealth> decode_surface_health(const std::uint8_t* bytes, std::size_t size) {
   return decode_as<msg::SurfaceHealthPubSubType, msg::SurfaceHealth>(bytes, size);
+}
+
+std::optional<msg::ServiceStatus> decode_service_status(const std::uint8_t* bytes, std::size_t size) {
+  return decode_as<msg::ServiceStatusPubSubType, msg::ServiceStatus>(bytes, size);
 }
 
 std::vector<std::uint8_t> encode_fault_command(const msg::FaultCommand& command) {

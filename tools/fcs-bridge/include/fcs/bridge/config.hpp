@@ -28,6 +28,7 @@ struct BridgeConfig {
   double dispatch_period_ms = 0.0;
   double time_period_ms = 0.0;
   double drop_status_period_ms = 0.0;
+  double stall_report_ms = 0.0;  // the websocket thread this late (no CPU): the clients are told
   DashboardConfig dashboard;
 };
 

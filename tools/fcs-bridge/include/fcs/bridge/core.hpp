@@ -35,10 +35,13 @@ struct Frame {
   std::string data;
 };
 
-// A sample taken from the bus: its topic and the serialized payload exactly as published.
+// A sample taken from the bus: its topic, the serialized payload exactly as published, and the run
+// of the participant that wrote it ("" when not known yet).
 struct BusSample {
   const recording::TopicInfo* topic = nullptr;
   std::vector<std::uint8_t> bytes;
+  std::string run;
+  std::uint64_t writer = 0;  // which writer (a hash of its GUID; 0: not known), for its step sequence
 };
 
 struct CoreOptions {
@@ -62,10 +65,16 @@ class BridgeCore {
   void on_binary(ClientId id, const std::uint8_t* data, std::size_t size);
 
   // A sample from the bus: stamped with its sim time, kept as its key's latest (keyed topics),
-  // queued for every client subscribed to its channel.
+  // queued for every client subscribed to its channel. The first sample of a run not seen before
+  // forgets the latest samples of the runs whose plant has ended (FINISHED, FAILED, STOPPED): a late
+  // joiner gets the services of the runs on the bus, not of earlier ones; every client is told
+  // (status id "fcs-bridge.run"), and the dashboard clears its tables.
   void on_sample(const BusSample& sample);
   // The bus queue dropped this many samples before the websocket thread took them.
   void on_bus_dropped(std::uint64_t samples);
+  // The websocket thread ran `late_ms` late (the process got no CPU): every client is told that what
+  // the bus sent meanwhile may be lost (status id "fcs-bridge.stall").
+  void on_stall(double late_ms);
   // Periodic: time messages, and the statuses of clients (and of the bus queue) that dropped messages.
   void tick(Clock::time_point now);
 
@@ -89,6 +98,11 @@ class BridgeCore {
   std::optional<ClientStats> stats(ClientId id) const;
   void set_subprotocol(ClientId id, std::string subprotocol);
   std::uint64_t bus_dropped() const { return bus_dropped_; }
+  // Steps a loop topic's writer skipped in what reached the bridge (samples DDS could no longer
+  // repair for it), per topic; and the stalls.
+  const std::map<std::string, std::uint64_t>& missing_steps() const { return missing_steps_; }
+  std::uint64_t stalls() const { return stalls_; }
+  double longest_stall_ms() const { return longest_stall_ms_; }
 
  private:
   struct Client {
@@ -106,10 +120,12 @@ class BridgeCore {
     std::optional<std::uint64_t> time_sent;
     Clock::time_point last_time_frame{};
     std::uint64_t bus_drops_reported = 0;
+    std::uint64_t missing_reported = 0;
   };
   struct Latest {
     std::uint64_t time_ns = 0;
     std::vector<std::uint8_t> bytes;
+    std::string run;
   };
   struct PendingAck {
     ClientId client = 0;
@@ -125,6 +141,7 @@ class BridgeCore {
   void client_unadvertise(Client& c, const nlohmann::json& message);
   void on_fault_json(ClientId id, Client& c, std::string_view text);
   void check_acknowledgement(const BusSample& sample);
+  void note_run(const BusSample& sample);
   std::uint64_t next_command_id();
 
   CoreOptions options_;
@@ -132,11 +149,17 @@ class BridgeCore {
   std::map<ClientId, Client> clients_;
   ClientId next_client_ = 1;
   std::optional<std::uint64_t> sim_time_ns_;
-  std::map<std::uint32_t, std::map<std::string, Latest>> latest_;  // keyed channels: key -> latest
+  std::map<std::uint32_t, std::map<std::string, Latest>> latest_;  // keyed channels: run/key -> latest
+  std::map<std::string, bool> runs_;                               // the runs seen: run -> its plant has ended
   std::vector<msg::FaultCommand> fault_commands_;
   std::map<std::uint64_t, PendingAck> pending_acks_;  // command id -> who sent it
   std::uint64_t last_command_id_ = 0;
   std::uint64_t bus_dropped_ = 0;
+  std::map<std::uint64_t, std::int64_t> last_step_;     // loop writer -> the last step it sent us
+  std::map<std::string, std::uint64_t> missing_steps_;  // loop topic -> steps skipped
+  std::uint64_t missing_total_ = 0;
+  std::uint64_t stalls_ = 0;
+  double longest_stall_ms_ = 0.0;
   std::string server_info_;
   std::string advertise_;
 };

@@ -15,7 +15,8 @@
 namespace fcs::bridge {
 
 // The sim time of a loop-topic sample (every loop type begins with step, sim_time_s) or of a
-// surface_health sample, in ns; none for the other topics and for bytes that do not decode.
+// surface_health sample, in ns; none for the other topics (fcs/event begins with its serial, not a
+// step) and for bytes that do not decode.
 std::optional<std::uint64_t> sample_sim_time_ns(const recording::TopicInfo& topic, const std::uint8_t* bytes,
                                                 std::size_t size);
 
@@ -24,6 +25,7 @@ std::optional<std::uint64_t> sample_sim_time_ns(const recording::TopicInfo& topi
 std::string sample_key(const recording::TopicInfo& topic, const std::uint8_t* bytes, std::size_t size);
 
 std::optional<msg::SurfaceHealth> decode_surface_health(const std::uint8_t* bytes, std::size_t size);
+std::optional<msg::ServiceStatus> decode_service_status(const std::uint8_t* bytes, std::size_t size);
 
 // A fault command as CDR bytes (encapsulation header + body), as the raw writer publishes it.
 std::vector<std::uint8_t> encode_fault_command(const msg::FaultCommand& command);
