@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # fcs-fault against a running realtime loop: an injected stuck fault is acknowledged by
-# actuator_bank and shows in the trace; bad parameters exit non-zero with the reason; a NaN fault
-# command published straight on the bus is refused and counted by actuator_bank.
+# actuator_bank (scheduled at its time; one due now "at once") and shows in the trace; through a
+# fail-safe episode the faulty surfaces' health still names their faults; bad parameters exit
+# non-zero with the reason; a NaN fault command published straight on the bus is refused and counted
+# by actuator_bank.
 # usage: test_fault_cli.sh DOMAIN
 source "$(dirname "$0")/lib.sh"
 domain=$1
@@ -30,20 +32,46 @@ rc=0
 [[ $rc -eq 1 ]] || fail "fcs-fault without a loop exited $rc, expected 1"
 grep -q "no actuator_bank answered on domain $domain" "$work/none.err" || fail "no 'no actuator_bank answered': $(cat "$work/none.err")"
 
-scenario=$(short_scenario paper-deadzone 9)
-"$launch" --scenario "$scenario" --mode realtime --domain "$domain" --out "$work/rt" 2>"$work/launch.err" &
-launch_pid=$!
-background_pids+=("$launch_pid")
-sleep 1.5
+scenario=$(short_scenario paper-deadzone 12)
+launch_background "$work/rt" --scenario "$scenario" --mode realtime --domain "$domain"
 "$fault" inject --domain "$domain" --surface left_elevon --type stuck --angle-deg 5 --at-s 3 --timeout-s 10 \
   >"$work/inject.out" 2>&1 || { cat "$work/inject.out" >&2; fail "fcs-fault inject exited non-zero"; }
-grep -q "left_elevon: acknowledged" "$work/inject.out" || fail "no acknowledgement: $(cat "$work/inject.out")"
-"$FCS_BIN_DIR/fcs-test-bus-probe" rogue-fault --domain "$domain" --scenario "$scenario" --duration-s 5 >"$work/rogue.out" ||
+grep -q "left_elevon: acknowledged: fault command [0-9]*: stuck scheduled at sim time 3 s" "$work/inject.out" ||
+  fail "no acknowledgement of the scheduled fault: $(cat "$work/inject.out")"
+# A fault due at once is acknowledged as such, not "scheduled at 0.000000 s".
+"$fault" inject --domain "$domain" --surface pitch_flap --type bias --bias-deg 0.1 --timeout-s 10 \
+  >"$work/inject-now.out" 2>&1 || { cat "$work/inject-now.out" >&2; fail "fcs-fault inject (at once) exited non-zero"; }
+# (fcs-fault reports the health it saw last: this acknowledgement or the next step's "fault bias active";
+# the bank's log has the acknowledgement itself)
+grep -q "pitch_flap: acknowledged" "$work/inject-now.out" || fail "the fault due at once: $(cat "$work/inject-now.out")"
+grep -qE "actuator_bank: fault command [0-9]+: bias scheduled at once \(sim time [0-9.]+ s\) on pitch_flap" \
+  "$work/rt/actuator_bank.log" || fail "the fault due at once: $(grep "fault command" "$work/rt/actuator_bank.log")"
+# Through a fail-safe episode (the allocator frozen until the bank reports it, then resumed) the
+# faulty surfaces' health still names their faults: "healthy" it is not.
+list_until() {  # PATTERN: fcs-fault list until its output matches (10 s)
+  local _
+  for _ in $(seq 1 10); do
+    "$fault" list --domain "$domain" --timeout-s 5 >"$work/list.out" 2>&1 && grep -qE "$1" "$work/list.out" && return 0
+  done
+  fail "fcs-fault list never showed '$1': $(cat "$work/list.out")"
+}
+list_until "^left_elevon +fault=stuck"
+allocator=$(cat "$work/rt/allocator.pid")
+kill -STOP "$allocator"
+list_until "failsafe=1"
+kill -CONT "$allocator"
+list_until "^left_elevon .*failsafe=0 .*detail=fault stuck active: surface commands returned"
+grep -qE "^pitch_flap .*detail=fault bias active: surface commands returned" "$work/list.out" ||
+  fail "pitch_flap's health after the fail-safe: $(cat "$work/list.out")"
+grep -qE "^right_elevon .*detail=healthy: surface commands returned" "$work/list.out" ||
+  fail "right_elevon's health after the fail-safe: $(cat "$work/list.out")"
+note "after a fail-safe the faulty surfaces' health still names their faults"
+"$FCS_BIN_DIR/fcs-test-bus-probe" rogue-fault --domain "$domain" --scenario "$scenario" --duration-s 3 >"$work/rogue.out" ||
   fail "the rogue fault publisher failed"
 "$fault" list --domain "$domain" --timeout-s 5 >"$work/list.out" || fail "fcs-fault list exited non-zero"
 cat "$work/list.out"
 [[ $(grep -c 'fault=' "$work/list.out") -eq 5 ]] || fail "fcs-fault list did not show five surfaces"
-wait "$launch_pid" || { cat "$work/launch.err" >&2; fail "launch.sh exited non-zero"; }
+wait "$launch_pid" || { cat "$work/rt.err" >&2; fail "launch.sh exited non-zero"; }
 
 # The trace: gamma_left_elevon = 5 deg from ~3 s on. In realtime the plant integrates the latest
 # surface state it has, which lags under load: the first row at 5 deg lies in [3, 4) s, and every

@@ -133,7 +133,7 @@ TEST(ActuatorBankNode, FaultCommandsAreScheduledOrRefusedAndAcknowledgedOnTheSur
   EXPECT_EQ(rig.health.back().surface, 4);
   EXPECT_EQ(rig.health.back().last_command_id, 17u);
   EXPECT_FALSE(rig.health.back().last_command_refused);
-  EXPECT_EQ(rig.health.back().detail, "fault command 17: stuck scheduled at 0.002000 s");
+  EXPECT_EQ(rig.health.back().detail, "fault command 17: stuck scheduled at sim time 0.002 s");
   for (std::int64_t k = 0; k < 5; ++k) rig.node.on_command(command(s, k, deflected()), rig.io.now());
   EXPECT_TRUE(rig.states.back().position_fixed[4]);
 

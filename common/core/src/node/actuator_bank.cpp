@@ -67,8 +67,10 @@ void ActuatorBankNode::on_fault_command(const FaultCommandSample& c) {
     health_[i] = stage_.health(c.surface, produced_t_s_);
     detail = "fault command " + std::to_string(c.command_id) + ": faults cleared";
   } else {
-    detail = "fault command " + std::to_string(c.command_id) + ": " + fault_type_name(c.spec.type) + " scheduled at " +
-             std::to_string(c.spec.activation_s) + " s";
+    // A fault due already is active from the next step, not "scheduled at" a past time.
+    detail = "fault command " + std::to_string(c.command_id) + ": " + fault_type_name(c.spec.type) +
+             (c.spec.activation_s <= produced_t_s_ ? fmt::format(" scheduled at once (sim time {:g} s)", produced_t_s_)
+                                                   : fmt::format(" scheduled at sim time {:g} s", c.spec.activation_s));
   }
   io_.log(LogLevel::kInfo, "actuator_bank: " + detail + " on " + c.surface_name);
   publish_surface_health(c.surface, detail);
@@ -223,7 +225,18 @@ void ActuatorBankNode::emit(std::int64_t k, const SurfaceVector& u, double dt_s,
 }
 
 void ActuatorBankNode::publish_all_health(const std::string& detail) {
-  for (int i = 0; i < kSurfaces; ++i) publish_surface_health(i, detail);
+  // Every surface's report, the faulty ones still naming their fault ("healthy" would say otherwise).
+  const std::string healthy = "healthy";
+  for (int i = 0; i < kSurfaces; ++i) {
+    const SurfaceHealth& h = health_[static_cast<std::size_t>(i)];
+    if (!h.fault_active || !h.type) {
+      publish_surface_health(i, detail);
+      continue;
+    }
+    const std::string fault = std::string("fault ") + fault_type_name(*h.type) + " active";
+    publish_surface_health(
+        i, detail.rfind(healthy, 0) == 0 ? fault + detail.substr(healthy.size()) : detail + " (" + fault + ")");
+  }
 }
 
 void ActuatorBankNode::publish_surface_health(int i, const std::string& detail) {
