@@ -63,6 +63,12 @@ expect 2 "--timeout-s" -- "$bin/fcs-fault" inject --surface left_elevon --type s
 expect 2 "--scenario" -- "$bin/fcs-sim" --scenario
 expect 2 "--jobs" -- "$tools_dir/make-faults" --jobs many
 
+# ---- fcs-replay joins no secured bus: --keystore is not offered, and refused with the reason
+replay_help=$("$bin/fcs-replay" --help)
+grep -q -- "--keystore" <<<"$replay_help" && fail "fcs-replay --help offers --keystore"
+expect 2 "fcs-replay does not join a secured bus" -- "$bin/fcs-replay" "$mcap" --keystore "$work"
+FCS_KEYSTORE=$work expect 2 "--keystore \(FCS_KEYSTORE\)" -- "$bin/fcs-replay" "$mcap"
+
 # ---- unknown names: the valid ones listed
 surfaces="left_elevon, right_elevon, pitch_flap, left_amt, right_amt"
 expect 2 "unknown surface 'left_elevn' \(the surfaces: $surfaces\)" -- \

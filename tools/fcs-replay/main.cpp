@@ -198,10 +198,19 @@ void add_options(CLI::App& app, Options& o) {
   app.add_option("--services-config", o.services_config, "services config (QoS profile file, match_timeout_s)");
   app.add_flag("-q,--quiet", o.quiet, "no progress line");
   fcs::service::add_network_options(app, o.participant);
+  // Not offered: fcs-replay has no identity of its own, and its stand-ins would act as the services.
+  // Kept only to refuse it, and FCS_KEYSTORE, with the reason (options_consistent).
+  app.get_option("--keystore")->group("");
 }
 
 // The option combinations CLI11 does not check; prints the first one that is wrong.
 bool options_consistent(const Options& o) {
+  if (o.participant.secure()) {
+    std::cerr << "fcs-replay: --keystore (FCS_KEYSTORE) " << o.participant.keystore
+              << ": fcs-replay does not join a secured bus: it has no identity of its own, and its stand-ins "
+                 "would act as the services (docs/SECURITY.md); unset FCS_KEYSTORE or replay on a plain domain\n";
+    return false;
+  }
   try {
     fcs::service::check_participant_options(o.participant);
   } catch (const std::exception& e) {
