@@ -36,6 +36,10 @@ fcs_integration_test(config_cli               60       test_config_cli.sh)
 fcs_integration_test(stalled_service          120      test_stalled_service.sh           stall 78)
 fcs_integration_test(silent_service           120      test_stalled_service.sh           silent 79)
 fcs_integration_test(bad_scenario             120      test_bad_scenario.sh)
+# Every tool's refusals (exit 2 naming the option, the valid names, the variable); joins no bus.
+fcs_integration_test(tool_errors              60       test_tool_errors.sh               95)
+# What the docs claim against what the programs do (grants, topics, check-mcap.js, shard.json).
+fcs_integration_test(doc_claims               60       test_doc_claims.sh)
 fcs_integration_test(monitor                  120      test_monitor.sh                   97)  # and 98, 99
 # Faults over DDS, domain ids 80-89: a fault scenario with reconfiguration, lockstep over five
 # processes, matches fcs-sim byte for byte (health travels on surface_state to the allocator).

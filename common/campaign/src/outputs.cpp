@@ -138,7 +138,7 @@ std::string shard_json(const ShardInfo& s) {
   out += "  \"seed\": " + std::to_string(s.seed) + ",\n";
   out += "  \"runs\": " + std::to_string(s.runs) + ",\n";
   out += "  \"shard\": {\"index\": " + std::to_string(s.index) + ", \"count\": " + std::to_string(s.count) +
-         ", \"first_run\": " + std::to_string(s.first) + ", \"last_run\": " + std::to_string(s.last) + "}\n";
+         ", \"first_run\": " + std::to_string(s.first) + ", \"last_run\": " + std::to_string(s.last - 1) + "}\n";
   return out + "}\n";
 }
 
@@ -333,7 +333,7 @@ ShardInfo read_shard_json(const std::string& path) {
     s.index = n["shard"]["index"].as<int>();
     s.count = n["shard"]["count"].as<int>();
     s.first = n["shard"]["first_run"].as<std::int64_t>();
-    s.last = n["shard"]["last_run"].as<std::int64_t>();
+    s.last = n["shard"]["last_run"].as<std::int64_t>() + 1;  // the file says the last run, inclusive
     return s;
   } catch (const std::exception& e) {
     throw std::runtime_error(path + ": not a shard.json written by fcs-campaign (" + e.what() + ")");

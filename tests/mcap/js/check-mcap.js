@@ -21,12 +21,24 @@
 "use strict";
 
 const fs = require("fs");
-const { McapIndexedReader, McapStreamReader } = require("@mcap/core");
-const { crc32 } = require("@foxglove/crc");
-const { parseIDL } = require("@foxglove/omgidl-parser");
-const { MessageReader } = require("@foxglove/omgidl-serialization");
-const zstd = require("@foxglove/wasm-zstd");
-const lz4 = require("@foxglove/wasm-lz4");
+// The packages come from `npm ci` in this directory (the mcap_js_install test does it), not from a
+// build: without them, say how to get them (exit 2) rather than fail with a module stack trace.
+function need(name) {
+  try {
+    return require(name);
+  } catch (e) {
+    if (e.code !== "MODULE_NOT_FOUND") throw e;
+    console.error(`check-mcap.js: ${name} is not installed beside this script: run 'npm ci' in ${__dirname}, ` +
+      "or 'ctest --test-dir build -R mcap_js_install'");
+    process.exit(2);
+  }
+}
+const { McapIndexedReader, McapStreamReader } = need("@mcap/core");
+const { crc32 } = need("@foxglove/crc");
+const { parseIDL } = need("@foxglove/omgidl-parser");
+const { MessageReader } = need("@foxglove/omgidl-serialization");
+const zstd = need("@foxglove/wasm-zstd");
+const lz4 = need("@foxglove/wasm-lz4");
 
 function usage() {
   console.error("usage: node check-mcap.js FILE.mcap [--expect EXPECTED.json] [--trace TRACE.csv] [--dump-json OUT.json]");
