@@ -35,7 +35,7 @@ fcs_integration_test(rogue_publisher          120      test_rogue_publisher.sh  
 fcs_integration_test(config_cli               60       test_config_cli.sh)
 fcs_integration_test(stalled_service          120      test_stalled_service.sh           stall 78)
 fcs_integration_test(silent_service           120      test_stalled_service.sh           silent 79)
-fcs_integration_test(bad_scenario             120      test_bad_scenario.sh)
+fcs_integration_test(bad_scenario             120      test_bad_scenario.sh              96)
 # Every tool's refusals (exit 2 naming the option, the valid names, the variable); joins no bus.
 fcs_integration_test(tool_errors              60       test_tool_errors.sh               95)
 # What the docs claim against what the programs do (grants, topics, check-mcap.js, shard.json).

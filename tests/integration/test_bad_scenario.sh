@@ -1,7 +1,12 @@
 #!/usr/bin/env bash
 # A missing or malformed scenario makes each service and the launcher exit 2 with the reason; so does a
-# bad fdir watch table (a field its topic's IDL type does not have), naming the file and key.
+# bad fdir watch table (a field its topic's IDL type does not have), naming the file and key. The
+# launcher's own refusals (a scenario given by name, a bad --order, an option without its value, an
+# inventory whose namespace is not there) exit 2 having created nothing; with --await-recorder and no
+# recorder it says what the services wait for while they wait.
+# usage: test_bad_scenario.sh DOMAIN
 source "$(dirname "$0")/lib.sh"
+domain=$1
 
 missing=$work/no-such-scenario.yaml
 malformed=$(short_scenario paper-deadzone 1)
@@ -51,3 +56,43 @@ expect_2 fcs-allocator "$watches" "$reason" "$FCS_BIN_DIR/fcs-allocator"
 expect_2 launch.sh "$watches" "$reason" "$launch" --out "$work/out"
 [[ ! -e $work/out/plant.log ]] || fail "launch.sh started services for a bad scenario"
 note "every service and the launcher exit 2 naming the problem"
+
+# The launcher's refusals: exit 2, the reason, nothing created (no DIR, no run_id).
+good=$(short_scenario paper-deadzone 1)
+refused() {  # reason-fragment launch-args...
+  local reason=$1 out rc=0
+  shift
+  rm -rf "$work/refused"
+  out=$("$launch" --out "$work/refused" "$@" 2>&1) || rc=$?
+  [[ $rc -eq 2 ]] || fail "launch.sh $*: exit $rc, expected 2: $out"
+  grep -qF -- "$reason" <<<"$out" || fail "launch.sh $*: no '$reason' in: $out"
+  [[ ! -e $work/refused ]] || fail "launch.sh $* created $work/refused for a refused run"
+}
+(cd "$FCS_SOURCE_DIR" && refused "--scenario paper-deadzone: cannot open file (a file is expected; the scenario of that name is config/scenarios/paper-deadzone.yaml)" --scenario paper-deadzone)
+refused "--order: expected each of plant guidance controller allocator actuator_bank once, got 'plant,guidance'" \
+  --scenario "$good" --order plant,guidance
+refused "--mode: expects a value: lockstep or realtime" --scenario "$good" --mode
+refused "unknown argument '--fast'" --scenario "$good" --fast
+cat >"$work/no-netns-hosts.yaml" <<'YAML'
+hosts:
+  - {name: a, address: 10.254.1.1, prefix: ip netns exec fcs-no-such-namespace, services: [plant, guidance, controller, allocator, actuator_bank]}
+YAML
+refused "host a runs through 'ip netns exec fcs-no-such-namespace', but there is no network namespace fcs-no-such-namespace (create the inventory's namespaces first, e.g. deploy/netns.sh up 3)" \
+  --scenario "$good" --hosts "$work/no-netns-hosts.yaml"
+note "the launcher's refusals: exit 2, the reason, nothing created"
+
+# --await-recorder and no recorder: said at once, and again while the services wait (a 2 s match
+# timeout, a report every second), then the run fails naming what they waited for.
+rm "$work/config/services.yaml"
+sed -e 's/^match_timeout_s: .*/match_timeout_s: 2/' -e 's/^  waiting_report_period_s: .*/  waiting_report_period_s: 1/' \
+  "$FCS_SOURCE_DIR/config/services.yaml" >"$work/config/services.yaml"
+rc=0
+"$launch" --scenario "$good" --domain "$domain" --await-recorder --out "$work/await" 2>"$work/await.err" || rc=$?
+[[ $rc -eq 3 ]] || fail "--await-recorder without a recorder: exit $rc, expected 3: $(cat "$work/await.err")"
+grep -q "^launch: --await-recorder: the services report READY only once an fcs-record of run .* reads their topics; start it now (fcs-record -o FILE.mcap --domain $domain --run " \
+  "$work/await.err" || fail "the launcher did not say what --await-recorder waits for: $(cat "$work/await.err")"
+grep -q "^launch: not every service READY after 1 s .*; with --await-recorder they wait for an fcs-record of run" \
+  "$work/await.err" || fail "the launcher was silent while the services waited: $(cat "$work/await.err")"
+grep -q "^launch: failed: .*endpoints not matched after 2 s: .*fcs-record" "$work/await.err" ||
+  fail "the failure does not name fcs-record: $(tail -n 2 "$work/await.err")"
+note "--await-recorder without a recorder: said at once, while waiting, and in the failure"
