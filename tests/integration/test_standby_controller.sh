@@ -126,8 +126,8 @@ assert_le "weight-norm jump at the takeover (relative)" "$(num weight_norm_jump_
 # 15.2 / 23.9 deg/s, at load averages of 5-10 (fcs-sim, the ideal loop, over the second after: 2.8
 # deg, 0.4 deg/s; realtime on this shared 2-core machine loses the rest to loop delay, as
 # test_realtime_tracks.sh shows; at a load of 9.6, beta reached 9.6 deg after the kill). Bound: at
-# most twice the second before plus a margin for the load (5 deg, 20 deg/s), and never beyond 20 deg (test_kill_restart.sh's bound for a loop that lost its
-# controller for 2.5 s): the takeover must not turn a tracking loop into a worse one.
+# most twice the second before plus a margin for the load (5 deg, 20 deg/s), and never beyond 20 deg (a third of test_supervision.sh's bound for a loop that lost its
+# controller for a while, 60 deg): the takeover must not turn a tracking loop into a worse one.
 bound() { awk -v b="$1" -v m="$2" -v cap="$3" 'BEGIN { x = 2 * b + m; print (x < cap ? x : cap) }'; }
 assert_le "max |alpha - alpha_ref| after the kill (deg)" "$(num after_kill_max_alpha_err_deg)" \
   "$(bound "$(num before_kill_max_alpha_err_deg)" 5 20)"
