@@ -24,8 +24,13 @@ grep -q "(and fdir)" "$work/rt/plant.log" || fail "the plant did not wait for fd
 # fcs-monitor shows the detection as an event, and the diagnosis on that surface.
 seen=""
 for _ in $(seq 1 20); do
+  kill -0 "$launch_pid" 2>/dev/null || break  # the run is over: nothing more to see
+  rc=0
   "$FCS_BIN_DIR/fcs-monitor" --once --json --domain "$domain" --services-config "$services_config" \
-    >"$work/monitor.json" 2>"$work/monitor.err" || fail "fcs-monitor exited $?: $(cat "$work/monitor.err")"
+    >"$work/monitor.json" 2>"$work/monitor.err" || rc=$?
+  # 3: nothing of FCS heard in this snapshot's window (a busy machine): the next one may.
+  [[ $rc -eq 0 || $rc -eq 3 ]] || fail "fcs-monitor exited $rc: $(cat "$work/monitor.err")"
+  [[ $rc -eq 3 ]] && continue
   if /usr/bin/python3 - "$work/monitor.json" <<'PY'
 import json, sys
 m = json.load(open(sys.argv[1]))
