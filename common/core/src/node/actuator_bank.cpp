@@ -233,9 +233,9 @@ void ActuatorBankNode::publish_all_health(const std::string& detail) {
       publish_surface_health(i, detail);
       continue;
     }
-    const std::string fault = std::string("fault ") + fault_type_name(*h.type) + " active";
-    publish_surface_health(
-        i, detail.rfind(healthy, 0) == 0 ? fault + detail.substr(healthy.size()) : detail + " (" + fault + ")");
+    const std::string fault = fmt::format("fault {} active", fault_type_name(*h.type));
+    publish_surface_health(i, detail.rfind(healthy, 0) == 0 ? fault + detail.substr(healthy.size())
+                                                            : fmt::format("{} ({})", detail, fault));
   }
 }
 
