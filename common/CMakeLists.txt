@@ -118,6 +118,7 @@ add_subdirectory(mcap)
 add_subdirectory(campaign)
 
 # The DDS runtime and what is built on it: without Fast DDS only the in-process parts are built.
+add_subdirectory(cli)
 add_subdirectory(dds)
 add_subdirectory(service)
 add_subdirectory(recording)

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Style gates of the test command:
 #   1. clang-format (.clang-format) reports nothing on any tracked C/C++ file;
-#   2. clang-tidy (.clang-tidy) reports nothing on the translation units of common/ and services/.
+#   2. clang-tidy (.clang-tidy) reports nothing on the translation units of common/ and services/;
+#   3. no include runs up a layer (deploy/check-layers.py, docs/ARCHITECTURE.md).
 # Usage: deploy/check-style.sh [BUILD_DIR]   (default: build)
 # BUILD_DIR must be configured and built: clang-tidy reads its compile_commands.json and needs the
 # IDL headers the build generates. Exit status: 0 clean, 1 a finding (listed above it), 2 usage.
@@ -71,4 +72,7 @@ if ! printf '%s\n' "${units[@]}" | sort -u |
 else
   echo "check-style: clang-tidy: ${#units[@]} translation units clean ($((SECONDS - start)) s)"
 fi
+
+# 3. The layers.
+/usr/bin/python3 "$root/deploy/check-layers.py" --root "$root" || status=1
 exit $status

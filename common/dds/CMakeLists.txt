@@ -42,6 +42,7 @@ add_library(fcs_dds STATIC
   src/type_support.cpp
   src/bus.cpp
   src/event_queue.cpp
+  src/fastdds_log.cpp
   src/participant.cpp
   src/raw.cpp
   src/security.cpp

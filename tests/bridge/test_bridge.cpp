@@ -60,10 +60,10 @@ msg::Reference reference(std::int64_t step, double t_s, const AxisVector& r) {
   return msg_of(plain);
 }
 
-BusSample sample_of(const char* topic_name, std::vector<std::uint8_t> bytes) {
+BusSample sample_of(const char* topic_name, std::vector<std::uint8_t> bytes, std::string run = "") {
   const auto* t = recording::find_topic(topic_name);
   EXPECT_NE(t, nullptr);
-  return BusSample{t, std::move(bytes)};
+  return BusSample{t, std::move(bytes), std::move(run)};
 }
 
 BusSample aircraft_state(std::int64_t step) {
@@ -74,12 +74,12 @@ BusSample aircraft_state(std::int64_t step) {
   return sample_of(topic::kAircraftState, encode<msg::AircraftStatePubSubType>(msg_of(a)));
 }
 
-BusSample service_status(const std::string& service, msg::ServiceState state) {
+BusSample service_status(const std::string& service, msg::ServiceState state, std::string run = "") {
   msg::ServiceStatus s;
   s.service(service);
   s.state(state);
   s.mode("lockstep");
-  return sample_of(topic::kServiceStatus, encode<msg::ServiceStatusPubSubType>(s));
+  return sample_of(topic::kServiceStatus, encode<msg::ServiceStatusPubSubType>(s), std::move(run));
 }
 
 BusSample surface_health(const std::string& surface, double t_s, std::uint64_t last_command_id = 0,
@@ -369,6 +369,36 @@ TEST(BridgeCore, LateJoinersGetTheLatestStatusAndHealthAtOnce) {
   EXPECT_EQ(m[3].payload, latest_right.bytes);
 }
 
+TEST(BridgeCore, ALateJoinerGetsTheServicesOfTheRunsOnTheBusNotOfEndedOnes) {
+  BridgeCore core(options());
+  const ClientId watching = core.connect("watching", Clock::now());
+  drain(core, watching);
+  // Run A had fcs-fdir and ended; run B (plain) starts.
+  for (const char* s : {"plant", "guidance", "controller", "allocator", "actuator_bank", "fdir"})
+    core.on_sample(service_status(s, msg::SERVICE_FINISHED, "A"));
+  core.on_sample(service_status("plant", msg::SERVICE_STARTING, "B"));
+  for (const char* s : {"guidance", "controller", "allocator", "actuator_bank"})
+    core.on_sample(service_status(s, msg::SERVICE_READY, "B"));
+  const auto told = statuses(drain(core, watching));
+  ASSERT_EQ(told.size(), 1u);
+  EXPECT_EQ(told[0]["id"], "fcs-bridge.run");
+  EXPECT_EQ(told[0]["message"], "fcs-bridge: run B on the bus; the ended run(s) A forgotten");
+
+  const ClientId late = core.connect("late", Clock::now());
+  drain(core, late);
+  core.on_text(late, subscribe_json(1, channel_id(core, topic::kServiceStatus)));
+  const auto m = messages(drain(core, late));
+  ASSERT_EQ(m.size(), 5u);  // run B's five, not run A's fdir
+  for (const auto& d : m) EXPECT_NE(d.payload, service_status("fdir", msg::SERVICE_FINISHED, "A").bytes);
+
+  // A run still going on when another starts (two loops on one domain) is kept.
+  core.on_sample(service_status("plant", msg::SERVICE_RUNNING, "C"));
+  const ClientId later = core.connect("later", Clock::now());
+  drain(core, later);
+  core.on_text(later, subscribe_json(1, channel_id(core, topic::kServiceStatus)));
+  EXPECT_EQ(messages(drain(core, later)).size(), 6u);  // B's five and C's plant
+}
+
 TEST(BridgeCore, ASlowClientLosesItsOldestMessagesAndIsToldTheOthersLoseNothing) {
   BridgeCore core(options());
   const auto t0 = Clock::now();
@@ -422,6 +452,36 @@ TEST(BridgeCore, TellsEveryClientWhenTheBusQueueDropped) {
   EXPECT_NE(s[0]["message"].get<std::string>().find("dropped 17 samples"), std::string::npos) << s[0];
 }
 
+TEST(BridgeCore, TellsEveryClientOfLoopStepsThatNeverReachedItAndOfItsStalls) {
+  BridgeCore core(options());
+  const auto t0 = Clock::now();
+  const ClientId id = core.connect("c", t0);
+  drain(core, id);
+  const auto from = [](BusSample s, std::uint64_t writer) {
+    s.writer = writer;
+    return s;
+  };
+  for (std::int64_t k : {10, 11, 12, 20, 21}) core.on_sample(from(aircraft_state(k), 7));  // 13..19 lost
+  core.on_sample(from(aircraft_state(5000), 8));  // another writer (a restarted plant): its own sequence
+  core.on_sample(from(aircraft_state(5001), 8));
+  core.on_sample(from(aircraft_state(15), 7));  // older: not a gap
+  EXPECT_EQ(core.missing_steps().at(topic::kAircraftState), 7u);
+  core.tick(t0 + 1500ms);
+  auto s = statuses(drain(core, id));
+  ASSERT_EQ(s.size(), 1u);
+  EXPECT_EQ(s[0]["id"], "fcs-bridge.bus-missing");
+  EXPECT_EQ(s[0]["message"],
+            "fcs-bridge: 7 loop samples never reached the bridge (steps missing, in all: fcs/aircraft_state 7)");
+  core.on_stall(612.4);
+  s = statuses(drain(core, id));
+  ASSERT_EQ(s.size(), 1u);
+  EXPECT_EQ(s[0]["id"], "fcs-bridge.stall");
+  EXPECT_EQ(s[0]["message"],
+            "fcs-bridge: the bridge got no CPU for 612 ms: what the bus sent meanwhile may be lost (steps missing are "
+            "reported)");
+  EXPECT_EQ(core.stalls(), 1u);
+}
+
 TEST(BridgeCore, SendsSimTimeAtMostEveryTimePeriod) {
   BridgeCore core(options());
   const auto t0 = Clock::now();
@@ -451,6 +511,18 @@ TEST(BridgeCore, SendsSimTimeAtMostEveryTimePeriod) {
   EXPECT_EQ(core.sim_time_ns(), 5'000'000'000u);
   core.on_sample(aircraft_state(0));
   EXPECT_EQ(core.sim_time_ns(), 0u);
+  // Only the loop drives the clock: neither an event nor a restarted bank's health at t = 0 is a new run.
+  core.on_sample(aircraft_state(7000));
+  core.on_sample(surface_health("left_amt", 0.0));
+  msg::Event e;
+  e.serial(1);
+  e.id(msg::EVENT_INPUT_LOST);
+  e.severity(msg::SEVERITY_WARNING);
+  e.source("plant");
+  e.step(7000);
+  e.sim_time_s(7.0);
+  core.on_sample(sample_of(topic::kEvent, encode<msg::EventPubSubType>(e)));
+  EXPECT_EQ(core.sim_time_ns(), 7'000'000'000u);
 }
 
 // ---- fault commands ----
@@ -496,7 +568,9 @@ TEST(BridgeCore, AllowedFaultCommandIsConvertedPublishedAndItsAcknowledgementRep
   s = statuses(drain(core, id));
   ASSERT_EQ(s.size(), 3u);
   EXPECT_NE(s[0]["message"].get<std::string>().find("client channel 5 was not advertised"), std::string::npos);
-  EXPECT_EQ(s[1]["message"], "fcs-bridge: fault command refused: unknown surface 'left_elevonx'");
+  EXPECT_EQ(s[1]["message"],
+            "fcs-bridge: fault command refused: unknown surface 'left_elevonx' (the surfaces: left_elevon, "
+            "right_elevon, pitch_flap, left_amt, right_amt)");
   EXPECT_NE(s[2]["message"].get<std::string>().find("outside the surface's limits"), std::string::npos) << s[2];
   EXPECT_TRUE(core.take_fault_commands().empty());
 
@@ -573,8 +647,15 @@ TEST(FaultJson, RefusesWhatFcsFaultRefusesNamingTheField) {
   EXPECT_EQ(refusal(R"({"surface": "left_elevon", "type": "stuck", "angle_deg": "3"})"),
             "'angle_deg' must be a number, got a string");
   EXPECT_EQ(refusal(R"({"surface": 3, "type": "stuck"})"), "'surface' must be a string, got a number");
-  EXPECT_EQ(refusal(R"({"surface": "left_wing", "type": "stuck"})"), "unknown surface 'left_wing'");
-  EXPECT_EQ(refusal(R"({"surface": "left_elevon", "type": "melted"})"), "unknown fault type 'melted'");
+  EXPECT_EQ(refusal(R"({"surface": "left_wing", "type": "stuck"})"),
+            "unknown surface 'left_wing' (the surfaces: left_elevon, right_elevon, pitch_flap, left_amt, right_amt)");
+  EXPECT_EQ(refusal(R"({"surface": "left_elevon", "type": "melted"})"),
+            "unknown fault type 'melted' (the types: stuck, hardover, float, loss_of_effectiveness, bias, "
+            "rate_degradation, deadzone_growth, backlash_growth, oscillation)");
+  EXPECT_EQ(refusal(R"({"surface": "left_elevon", "type": "stuck", "factor": 0.5})"),
+            "'factor' does not apply to a stuck fault (stuck takes 'angle_deg')");
+  EXPECT_EQ(refusal(R"({"surface": "left_elevon", "type": "float", "mode": "solid"})"),
+            "'mode' does not apply to a float fault (float takes no parameter)");
   EXPECT_EQ(refusal(R"({"surface": "left_elevon", "type": "loss_of_effectiveness"})"),
             "loss_of_effectiveness needs 'factor'");
   EXPECT_EQ(refusal(R"({"surface": "left_elevon", "type": "oscillation", "amplitude_deg": 1})"),
@@ -588,7 +669,8 @@ TEST(FaultJson, RefusesWhatFcsFaultRefusesNamingTheField) {
             std::string::npos);
   EXPECT_EQ(refusal(R"({"surface": "left_elevon", "type": "none", "angle_deg": 1})"),
             "clearing (type 'none') takes no 'angle_deg'");
-  EXPECT_EQ(refusal(R"({"surface": "all", "type": "stuck"})"), "unknown surface 'all'");
+  EXPECT_EQ(refusal(R"({"surface": "all", "type": "stuck"})"),
+            "unknown surface 'all' (the surfaces: left_elevon, right_elevon, pitch_flap, left_amt, right_amt)");
 }
 
 TEST(FaultJson, GivesTheCommandFcsFaultWouldSend) {
@@ -649,6 +731,12 @@ TEST(Samples, SimTimeOfEveryLoopTopicAndOfHealth) {
             19'999'000'000ull);
   const BusSample h = surface_health("left_amt", 7.25);
   EXPECT_EQ(sample_sim_time_ns(*h.topic, h.bytes.data(), h.bytes.size()), 7'250'000'000ull);
+  msg::Event e;  // begins with its serial, not a step: no sim time of its own
+  e.serial(1);
+  e.id(msg::EVENT_INPUT_LOST);
+  e.sim_time_s(19.999);
+  const auto e_bytes = encode<msg::EventPubSubType>(e);
+  EXPECT_EQ(sample_sim_time_ns(*recording::find_topic(topic::kEvent), e_bytes.data(), e_bytes.size()), std::nullopt);
   const BusSample st = service_status("plant", msg::SERVICE_RUNNING);
   EXPECT_EQ(sample_sim_time_ns(*st.topic, st.bytes.data(), st.bytes.size()), std::nullopt);
   EXPECT_EQ(sample_key(*st.topic, st.bytes.data(), st.bytes.size()), "plant");

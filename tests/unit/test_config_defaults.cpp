@@ -78,9 +78,13 @@ std::vector<std::pair<std::string, double>> services_fields(const ServicesConfig
       {"launch.exit_timeout_s", c.launch.exit_timeout_s},
       {"launch.stop_timeout_s", c.launch.stop_timeout_s},
       {"launch.discovery_server_start_timeout_s", c.launch.discovery_server_start_timeout_s},
+      {"launch.restart_limit", static_cast<double>(c.launch.restart_limit)},
+      {"launch.restart_backoff_ms", c.launch.restart_backoff_ms},
+      {"launch.waiting_report_period_s", static_cast<double>(c.launch.waiting_report_period_s)},
       {"monitor.discovery_s", c.monitor.discovery_s},
       {"monitor.refresh_period_ms", c.monitor.refresh_period_ms},
       {"monitor.events_shown", c.monitor.events_shown},
+      {"monitor.stale_after_ms", c.monitor.stale_after_ms},
   };
 }
 
@@ -95,6 +99,7 @@ std::vector<std::pair<std::string, double>> bridge_fields(const BridgeConfig& c)
       {"dispatch_period_ms", c.dispatch_period_ms},
       {"time_period_ms", c.time_period_ms},
       {"drop_status_period_ms", c.drop_status_period_ms},
+      {"stall_report_ms", c.stall_report_ms},
       {"dashboard.redraw_rate_hz", d.redraw_rate_hz},
       {"dashboard.table_refresh_hz", d.table_refresh_hz},
       {"dashboard.history_s", d.history_s},
@@ -182,7 +187,9 @@ TEST(OneSourceOfDefaults, OptionalKeysDefaultToTheShippedValues) {
     }
   }
   EXPECT_EQ(optional, (std::vector<std::string>{"fault_settle_ms", "fault_delivery_timeout_ms",
-                                                "launch.discovery_server_start_timeout_s", "monitor"}));
+                                                "launch.discovery_server_start_timeout_s", "launch.restart_limit",
+                                                "launch.restart_backoff_ms", "launch.waiting_report_period_s",
+                                                "monitor", "monitor.stale_after_ms"}));
   test::TempDir dir("defaults");
   const std::string bare = without(dir, optional);
   const YAML::Node b = YAML::LoadFile(bare);

@@ -16,6 +16,7 @@
 #include "fcs/bridge/core.hpp"
 #include "fcs/bridge/samples.hpp"
 #include "fcs/bridge/static_files.hpp"
+#include "fcs/cli.hpp"
 #include "fcs/config/loader.hpp"
 #include "fcs/recording/topics.hpp"
 
@@ -66,7 +67,7 @@ int main(int argc, char** argv) {
                  "services config (default: services.yaml beside the scenario's presets)");
   app.add_option("--bridge-config", bridge_config, "bridge config (default: bridge.yaml beside the services config)");
   app.add_option("--web-root", web_root, "the dashboard page's files")->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = fcs::tools::parse_command_line(app, argc, argv, "fcs-bridge")) return *code;
 
   CoreOptions options;
   std::unique_ptr<StaticFiles> files;
@@ -81,7 +82,7 @@ int main(int argc, char** argv) {
     files = std::make_unique<StaticFiles>(web_root);
     if (!is_ip_address(address)) throw std::invalid_argument("--address '" + address + "': not an IP address");
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "fcs-bridge: %s\n", e.what());
+    std::fprintf(stderr, "fcs-bridge: %s\n", fcs::tools::with_scenario_hint(e.what(), scenario_path).c_str());
     return 2;
   }
   options.allow_fault_commands = allow_faults;
@@ -100,9 +101,17 @@ int main(int argc, char** argv) {
         "fcs-bridge: serving ws://%s:%u (Foxglove) and http://%s:%u/ (dashboard) for domain %d; fault commands %s\n",
         address.c_str(), bound, address.c_str(), bound, domain, allow_faults ? "allowed" : "off");
     server.run();
+    const std::string lost = bus->dds_losses();
     bus.reset();
-    std::fprintf(stderr, "fcs-bridge: stopped; %llu bus samples dropped before reaching the clients\n",
-                 static_cast<unsigned long long>(queue.dropped()));
+    std::string missing;
+    for (const auto& [topic, n] : core.missing_steps())
+      missing += (missing.empty() ? "" : ", ") + topic + " " + std::to_string(n);
+    std::fprintf(stderr,
+                 "fcs-bridge: stopped; %llu bus samples dropped before reaching the clients; loop steps that never "
+                 "reached the bridge: %s; lost by DDS: %s; %llu stalls (no CPU, longest %.0f ms)\n",
+                 static_cast<unsigned long long>(queue.dropped()), missing.empty() ? "none" : missing.c_str(),
+                 lost.empty() ? "none" : lost.c_str(), static_cast<unsigned long long>(core.stalls()),
+                 core.longest_stall_ms());
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "fcs-bridge: %s\n", e.what());

@@ -11,6 +11,7 @@
 // Exit 2 for a bad file or key.
 #include "fcs/bus/bus_table.hpp"
 #include "fcs/campaign/campaign.hpp"
+#include "fcs/cli.hpp"
 #include "fcs/config/inventory.hpp"
 #include "fcs/config/loader.hpp"
 #include "fcs/config/schema.hpp"
@@ -169,11 +170,7 @@ int main(int argc, char** argv) {
   CLI::App* hosts_cmd = app.add_subcommand(
       "hosts", "check a host inventory (deploy/launch.sh --hosts) and print it as tab-separated lines");
   hosts_cmd->add_option("file", file, "inventory YAML, e.g. config/hosts/netns-three.yaml")->required();
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : kConfigError;
-  }
+  if (const auto code = fcs::tools::parse_command_line(app, argc, argv, "fcs-config")) return *code;
   try {
     if (*schema_cmd) {
       std::fputs(schema::markdown().c_str(), stdout);

@@ -4,6 +4,7 @@
 // command's types and parameters (from the scenario schema's faults[] keys). Written at build time
 // beside the binaries (and installed with them).
 #include "fcs/bus/bus_table.hpp"
+#include "fcs/cli.hpp"
 #include "fcs/config/idl_fields.hpp"
 #include "fcs/config/schema.hpp"
 #include "fcs/fault.hpp"
@@ -98,11 +99,7 @@ int main(int argc, char** argv) {
   CLI::App app{"fcs-dictionary: write fcs_dictionary.json (the bus table, the IDL's fields and units, event ids)"};
   std::string out;
   app.add_option("--out", out, "file to write (default: standard output)");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  }
+  if (const auto code = fcs::tools::parse_command_line(app, argc, argv, "fcs-dictionary")) return *code;
   try {
     const std::string text = dictionary().dump(2) + "\n";
     if (out.empty()) {

@@ -35,6 +35,7 @@
 #include <string>
 #include <vector>
 
+#include "fcs/cli.hpp"
 #include "fcs/config/loader.hpp"
 #include "fcs/idl_cdr.hpp"
 #include "fcs/io/metrics_json.hpp"
@@ -539,7 +540,7 @@ int main(int argc, char** argv) {
   app.add_option("--scenario", scenario_path, "the run's scenario: its aircraft makes metrics.json possible")
       ->check(CLI::ExistingFile);
   app.add_option("--topics", topic_list, "comma-separated topics to export (default: all)");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = fcs::tools::parse_command_line(app, argc, argv, "fcs-export")) return *code;
 
   std::optional<fcs::Scenario> scenario;
   fcs::mcap::ReadOptions options;

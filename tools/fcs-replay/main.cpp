@@ -45,6 +45,7 @@
 #include <thread>
 #include <vector>
 
+#include "fcs/cli.hpp"
 #include "fcs/config/services.hpp"
 #include "fcs/dds/bus.hpp"
 #include "fcs/dds/raw.hpp"
@@ -196,10 +197,19 @@ void add_options(CLI::App& app, Options& o) {
   app.add_option("--services-config", o.services_config, "services config (QoS profile file, match_timeout_s)");
   app.add_flag("-q,--quiet", o.quiet, "no progress line");
   fcs::dds::add_network_options(app, o.participant);
+  // Not offered: fcs-replay has no identity of its own, and its stand-ins would act as the services.
+  // Kept only to refuse it, and FCS_KEYSTORE, with the reason (options_consistent).
+  app.get_option("--keystore")->group("");
 }
 
 // The option combinations CLI11 does not check; prints the first one that is wrong.
 bool options_consistent(const Options& o) {
+  if (o.participant.secure()) {
+    std::cerr << "fcs-replay: --keystore (FCS_KEYSTORE) " << o.participant.keystore
+              << ": fcs-replay does not join a secured bus: it has no identity of its own, and its stand-ins "
+                 "would act as the services (docs/SECURITY.md); unset FCS_KEYSTORE or replay on a plain domain\n";
+    return false;
+  }
   try {
     fcs::dds::check_participant_options(o.participant);
   } catch (const std::exception& e) {
@@ -607,7 +617,7 @@ int main(int argc, char** argv) {
   CLI::App app{"fcs-replay: republish an MCAP recording of the FCS bus with its recorded timing"};
   Options o;
   add_options(app, o);
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = fcs::tools::parse_command_line(app, argc, argv, "fcs-replay")) return *code;
   o.mode = o.mode_name == "realtime" ? fcs::dds::Mode::kRealtime : fcs::dds::Mode::kLockstep;
   if (!options_consistent(o)) return exit_code::kUsage;
 
@@ -634,6 +644,9 @@ int main(int argc, char** argv) {
   std::signal(SIGTERM, on_signal);
   try {
     return replay(o, *reader, recorded, *plan, live);
+  } catch (const fcs::config::ConfigError& e) {
+    std::cerr << "fcs-replay: " << e.what() << "\n";  // the services config or the QoS profiles
+    return exit_code::kUsage;
   } catch (const std::exception& e) {
     std::cerr << "fcs-replay: " << e.what() << "\n";
     return exit_code::kFailed;

@@ -1,6 +1,7 @@
 // fcs-sim: the whole closed loop in one process.
 //   scenario.yaml -> fly (guidance -> controller -> allocator -> actuator_bank -> plant) -> trace.csv,
 //   metrics.json; the nodes run with the services' settings (config/services.yaml), as the processes do.
+#include "fcs/cli.hpp"
 #include "fcs/config/loader.hpp"
 #include "fcs/config/node_settings.hpp"
 #include "fcs/io/metrics_json.hpp"
@@ -23,11 +24,7 @@ int main(int argc, char** argv) {
                  "services config the nodes take their settings from (default: <scenario dir>/../services.yaml)");
   app.add_option("--out", out_dir, "output directory (created if missing)")->required();
   app.add_flag("--quiet", quiet, "print nothing on success");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  }
+  if (const auto code = fcs::tools::parse_command_line(app, argc, argv, "fcs-sim")) return *code;
 
   try {
     const fcs::Scenario scenario = fcs::config::load_scenario(scenario_path);
@@ -69,7 +66,7 @@ int main(int argc, char** argv) {
     }
     return m.bounded ? 0 : 1;
   } catch (const fcs::config::ConfigError& e) {
-    std::fprintf(stderr, "fcs-sim: %s\n", e.what());
+    std::fprintf(stderr, "fcs-sim: %s\n", fcs::tools::with_scenario_hint(e.what(), scenario_path).c_str());
     return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "fcs-sim: error: %s\n", e.what());

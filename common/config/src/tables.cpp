@@ -161,6 +161,21 @@ std::vector<Key> services_section_keys() {
           .optional("5")
           .means("--hosts with a discovery server: how long the server gets to report it is running")
           .to(launch.then(&LaunchTimings::discovery_server_start_timeout_s)),
+      whole("launch.restart_limit", 0, 100)
+          .optional("3")
+          .means("realtime: how many times in one run a service other than the plant that dies is restarted "
+                 "(0: never, as with --no-restart)")
+          .to(launch.then(&LaunchTimings::restart_limit)),
+      number("launch.restart_backoff_ms", "ms")
+          .at_least(0)
+          .optional("200")
+          .means("realtime: how long after a service's death its first restart comes; each further restart of "
+                 "it waits twice as long")
+          .to(launch.then(&LaunchTimings::restart_backoff_ms)),
+      whole("launch.waiting_report_period_s", 1, kMaxInteger, "s")
+          .optional("5")
+          .means("until every service is READY: how often the launcher says it is still waiting, and for what")
+          .to(launch.then(&LaunchTimings::waiting_report_period_s)),
       section("monitor").optional().means("fcs-monitor's timing"),
       number("monitor.discovery_s", "s")
           .greater(0)
@@ -178,6 +193,12 @@ std::vector<Key> services_section_keys() {
           .defaults_to("10")
           .means("how many of the latest fcs/event samples it shows")
           .to(monitor.then(&MonitorTimings::events_shown)),
+      number("monitor.stale_after_ms", "ms")
+          .greater(0)
+          .optional("600")
+          .means("a service whose latest status is older than this, while its status writer is not declared "
+                 "lost yet, is shown stale (a few status_period_ms)")
+          .to(monitor.then(&MonitorTimings::stale_after_ms)),
   };
 }
 
@@ -809,6 +830,11 @@ FileSchema bridge_schema() {
                   .greater(0)
                   .means("a client that lost messages is told so at most this often")
                   .to(at(&BridgeConfig::drop_status_period_ms)),
+              number("stall_report_ms", "ms")
+                  .greater(0)
+                  .means("the bridge got no CPU this long (its dispatch that late): every client is told, as it is "
+                         "of steps missing on the bus (its DDS threads starved too)")
+                  .to(at(&BridgeConfig::stall_report_ms)),
               section("dashboard").means("web/dashboard, sent as serverInfo metadata `dashboard.<key>`"),
               number("dashboard.redraw_rate_hz", "Hz")
                   .greater(0)

@@ -2,13 +2,12 @@
 
 #include "fcs/config/loader.hpp"
 #include "fcs/dds/bus.hpp"
+#include "fcs/dds/fastdds_log.hpp"
 #include "fcs/dds/security.hpp"
 #include "fcs/dds/topics.hpp"
 
 #include <CLI/CLI.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
-#include <fastdds/dds/log/Log.hpp>
-#include <fastdds/dds/log/StdoutErrConsumer.hpp>
 #include <fastdds/rtps/attributes/ServerAttributes.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
@@ -231,8 +230,7 @@ fastdds::DomainParticipantQos participant_qos(const ParticipantOptions& o) {
   fastdds::DomainParticipantQos qos;
   if (fastdds::DomainParticipantFactory::get_instance()->get_participant_qos_from_profile(profile::kParticipant, qos) !=
       eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
-    throw ConfigError(std::string("no <participant> profile named '") + profile::kParticipant +
-                      "' in the QoS profiles");
+    detail::missing_profile("participant", profile::kParticipant);
   }
   qos.name(o.name);
   const NetworkOptions& n = o.network;
@@ -263,18 +261,15 @@ void apply_run_partition(fastdds::PartitionQosPolicy& partition, const Participa
 fastdds::DomainParticipant* create_participant(const ParticipantOptions& o,
                                                fastdds::DomainParticipantListener* listener,
                                                const std::function<void(fastdds::DomainParticipantQos&)>& adjust) {
-  // Fast DDS logs its errors to stdout by default, into a tool's --json output; to stderr instead.
-  static std::once_flag log_to_stderr;
-  std::call_once(log_to_stderr, [] {
-    fastdds::Log::ClearConsumers();
-    fastdds::Log::RegisterConsumer(std::make_unique<fastdds::StdoutErrConsumer>());
-  });
+  // Fast DDS logs its errors to stdout by default, into a tool's --json output: through ours instead.
+  route_fastdds_log_if_unrouted();
   register_idl_type_objects();  // before the participant (see bus.hpp)
   fastdds::DomainParticipantQos qos = participant_qos(o);
   if (adjust) adjust(qos);
   fastdds::DomainParticipant* p = fastdds::DomainParticipantFactory::get_instance()->create_participant(
       static_cast<fastdds::DomainId_t>(o.domain_id), qos, listener, fastdds::StatusMask::none());
   if (p == nullptr) {
+    flush_fastdds_log();
     throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(o.domain_id) +
                              (o.network.interface.empty() ? std::string() : " on " + o.network.interface) +
                              " (Fast DDS's log says why)");
