@@ -36,7 +36,7 @@ EOF
 }
 deadline_ms=$(xml_period_ms fcs_loop_reader_realtime deadline)
 lease_ms=$(xml_period_ms fcs_status_reader lease_duration)
-peer_failed=$(sed -n 's/.*kPeerFailed = \([0-9]*\);.*/\1/p' "$FCS_SOURCE_DIR/common/core/include/fcs/node/node.hpp")
+peer_failed=$(sed -n 's/.*kPeerFailed = \([0-9]*\);.*/\1/p' "$FCS_SOURCE_DIR/common/node/include/fcs/node/node.hpp")
 [[ -n $deadline_ms && -n $lease_ms && -n $peer_failed ]] || fail "cannot read the deadline, the lease or kPeerFailed"
 
 readonly services=(plant guidance controller allocator actuator_bank)
