@@ -1,4 +1,4 @@
-# tests/security: DDS-Security (deploy/security/, fcs/service/security.hpp). Label `security`; DDS
+# tests/security: DDS-Security (deploy/security/, fcs/dds/security.hpp). Label `security`; DDS
 # domains 180-189. The keystores are made once per ctest run by the fixture security_keystores.
 set(FCS_SECURITY_MAKE_KEYSTORE ${PROJECT_SOURCE_DIR}/deploy/security/make-keystore.sh)
 set(FCS_SECURITY_KEYSTORES ${CMAKE_CURRENT_BINARY_DIR}/keystores)
@@ -44,3 +44,5 @@ endfunction()
 fcs_security_run_test(lockstep_run  180  test_secure_lockstep.sh  ${FCS_SECURITY_KEYSTORES}/keystore 186)
 fcs_security_run_test(access        120  test_secure_access.sh    ${FCS_SECURITY_KEYSTORES} 187)
 fcs_security_run_test(run_wire      120  test_secure_run_wire.sh  ${FCS_SECURITY_KEYSTORES}/keystore 188)
+fcs_security_run_test(lockstep_fdir 180  test_secure_lockstep.sh  ${FCS_SECURITY_KEYSTORES}/keystore 189
+                      fault-stuck-left-elevon-wls-detected)
