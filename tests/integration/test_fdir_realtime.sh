@@ -2,7 +2,9 @@
 # FDIR in a realtime run (recorded): a stuck fault injected with fcs-fault while the loop runs, which
 # only the actuator bank knows of, is detected by fcs-fdir from the surface positions; the detection
 # is an fcs/event that fcs-monitor shows, fcs-record records, and metrics.json counts against the
-# fault the bank reported (no false alarm, nothing missed).
+# fault the bank reported (no false alarm, nothing missed). No service rejects a sample of this
+# healthy run (events whose condition is a topic or a peer included), and every event fcs-monitor
+# shows was published, every one published well before its snapshot shown.
 # usage: test_fdir_realtime.sh DOMAIN
 source "$(dirname "$0")/lib.sh"
 domain=$1
@@ -13,7 +15,10 @@ scenario=${base%.yaml}-fdir.yaml
 sed -e "s/^reconfiguration: .*/reconfiguration: none\nfdir: default/" -e "s/^name: .*/name: paper-deadzone-9s-fdir/" \
   "$base" >"$scenario"
 grep -q "^fdir: default" "$scenario" || fail "could not add fdir to $scenario"
-services_config=$work/config/services.yaml
+# The monitor keeps every event of the run (events_shown well above what a run publishes).
+services_config=$work/config/services-monitor.yaml
+sed -e 's/^  events_shown: .*/  events_shown: 1000/' "$work/config/services.yaml" >"$services_config"
+grep -q "^  events_shown: 1000" "$services_config" || fail "could not set monitor.events_shown"
 
 launch_background "$work/rt" --scenario "$scenario" --mode realtime --domain "$domain" --record "$work/rt.mcap"
 grep -q "(and fdir)" "$work/rt/plant.log" || fail "the plant did not wait for fdir: $(grep READY "$work/rt/plant.log")"
@@ -63,7 +68,7 @@ PY
 grep -q "event fault_detected" "$work/rt/fdir.log" || fail "fdir did not log the event"
 
 # The recording holds the event and the diagnosis.
-"$FCS_BIN_DIR/fcs-export" "$work/rt.mcap" --out "$work/export" --topics fcs/event,fcs/surface_diagnosis \
+"$FCS_BIN_DIR/fcs-export" "$work/rt.mcap" --out "$work/export" --topics fcs/event,fcs/surface_diagnosis,fcs/service_status \
   >"$work/export.out" 2>&1 || fail "fcs-export exited $?: $(cat "$work/export.out")"
 events_csv=$(ls "$work/export"/*event*.csv 2>/dev/null | head -n 1)
 [[ -n $events_csv ]] || fail "no event CSV in $(ls "$work/export")"
@@ -72,3 +77,26 @@ grep -q ",fault_detected,error,fdir,[0-9]*,[0-9.]*,right_elevon,[a-z_]*," "$even
 diagnosis_csv=$(ls "$work/export"/*surface_diagnosis*.csv 2>/dev/null | head -n 1)
 [[ -n $diagnosis_csv && $(wc -l <"$diagnosis_csv") -gt 1000 ]] || fail "the recording has no diagnosis samples"
 note "the recording holds the fault_detected event and $(($(wc -l <"$diagnosis_csv") - 1)) diagnosis samples"
+
+# Nothing of this healthy run was rejected, by any service (each one's last status in the recording).
+status_csv=$(ls "$work/export"/*service_status*.csv 2>/dev/null | head -n 1)
+[[ -n $status_csv ]] || fail "no service_status CSV in $(ls "$work/export")"
+/usr/bin/python3 - "$status_csv" "$events_csv" "$work/monitor.json" <<'PY' || fail "rejections or events: see above"
+import csv, json, sys
+last = {}
+for row in csv.DictReader(open(sys.argv[1])):
+    last[row["service"]] = row
+assert set(last) >= {"plant", "guidance", "controller", "allocator", "actuator_bank", "fdir"}, sorted(last)
+for service, row in sorted(last.items()):
+    rejected = {k: row[k] for k in row if k.startswith("rejected_") and row[k] not in ("0", "")}
+    assert not rejected, f"{service} rejected samples of a healthy run: {rejected}"
+published = [(r["source"], r["id"], int(r["step"])) for r in csv.DictReader(open(sys.argv[2]))]
+shown = [(e["source"], e["id"], e["step"]) for e in json.load(open(sys.argv[3]))["events"]]
+assert shown, "fcs-monitor showed no event"
+missing = [e for e in shown if e not in published]
+assert not missing, f"fcs-monitor showed events nobody published: {missing}"
+latest = max(step for _, _, step in shown)
+unseen = [e for e in published if e[2] < latest - 1000 and e not in shown]
+assert not unseen, f"fcs-monitor left out events published a second before its snapshot: {unseen}"
+print(f"rejected: 0 in every service; fcs-monitor showed {len(shown)} of the run's {len(published)} events")
+PY
