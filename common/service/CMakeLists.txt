@@ -5,6 +5,7 @@ add_library(fcs_service STATIC
   src/peer_watch.cpp
   src/service.cpp
   src/service_main.cpp
+  src/status.cpp
 )
 target_include_directories(fcs_service PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(fcs_service

@@ -29,6 +29,12 @@ std::uint64_t malformed_payloads() { return g_malformed_payloads.load(); }
 
 void detail::count_malformed_payload() { g_malformed_payloads.fetch_add(1); }
 
+LivelinessTransition liveliness_transition(int alive_count_change, int not_alive_count_change) {
+  if (alive_count_change > 0) return LivelinessTransition::kAlive;
+  if (not_alive_count_change > 0 || alive_count_change < 0) return LivelinessTransition::kLost;
+  return LivelinessTransition::kNone;
+}
+
 namespace {
 using eprosima::fastrtps::types::ReturnCode_t;
 std::string g_qos_source;      // the profile file in use, for error messages
@@ -270,18 +276,22 @@ int Endpoint::matches() const {
   return static_cast<int>(matched_.size());
 }
 
+std::string missing_peers(const std::vector<std::string>& expected, const std::vector<std::string>& matched) {
+  std::string missing;
+  for (const auto& want : expected) {
+    if (std::find(matched.begin(), matched.end(), want) != matched.end()) continue;
+    missing += (missing.empty() ? "" : ", ") + want;
+  }
+  return missing;
+}
+
 std::string Endpoint::missing_peers() const {
   std::vector<std::string> present;
   {
     std::lock_guard<std::mutex> lock(match_mutex_);
     for (const auto& h : matched_) present.push_back(bus_.participant_of(h));
   }
-  std::string missing;
-  for (const auto& want : expected_peers_) {
-    if (std::find(present.begin(), present.end(), want) != present.end()) continue;
-    missing += (missing.empty() ? "" : ", ") + want;
-  }
-  return missing;
+  return dds::missing_peers(expected_peers_, present);
 }
 
 void Endpoint::match_changed(const InstanceHandle& remote, int count_change) {

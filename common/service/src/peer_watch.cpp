@@ -9,8 +9,11 @@
 
 namespace fcs::service {
 
-PeerWatch::PeerWatch(std::string self, const Bus& bus, double silence_confirm_ms, Reject reject)
-    : self_(std::move(self)), bus_(bus), silence_confirm_ms_(silence_confirm_ms), reject_(std::move(reject)) {}
+PeerWatch::PeerWatch(std::string self, ParticipantOf participant_of, double silence_confirm_ms, Reject reject)
+    : self_(std::move(self)),
+      participant_of_(std::move(participant_of)),
+      silence_confirm_ms_(silence_confirm_ms),
+      reject_(std::move(reject)) {}
 
 std::optional<bus::ServiceStatus> PeerWatch::on_sample(const bus::ServiceStatus& s, const SampleMeta& meta) {
   const std::string who = s.service;
@@ -22,7 +25,7 @@ std::optional<bus::ServiceStatus> PeerWatch::on_sample(const bus::ServiceStatus&
     reject_(Verdict{Rejection::kOutOfRange, "status for unknown service '" + who + "'"});
     return std::nullopt;
   }
-  const std::string writer = bus_.participant_of(meta.publication_handle);
+  const std::string writer = participant_of_(meta.publication_handle);
   // A transient-local status can arrive before its writer's participant is announced to us.
   constexpr std::size_t kMaxUndiscovered = 64;
   if (writer.empty() && undiscovered_.size() < kMaxUndiscovered) {
@@ -35,6 +38,7 @@ std::optional<bus::ServiceStatus> PeerWatch::on_sample(const bus::ServiceStatus&
   }
   if (who == self_) return std::nullopt;  // our own status, back from our own writer
   silence_suspects_.erase(who);           // a sample: not silent
+  silent_.erase(who);
   const bool known = std::any_of(status_writers_.begin(), status_writers_.end(),
                                  [&](const auto& p) { return p.first == meta.publication_handle; });
   if (!known) status_writers_.emplace_back(meta.publication_handle, who);
@@ -67,6 +71,7 @@ void PeerWatch::on_liveliness(const InstanceHandle& handle, bool alive, Clock::t
     }
     const auto it = peers_.find(who);
     if (it != peers_.end() && node::terminal(node::state_of(it->second.state))) return;
+    if (silent_.count(who) > 0) return;  // already confirmed silent: the same silence
     // Confirmed only if it stays silent for silence_confirm_ms: a service that was itself frozen
     // (SIGSTOP) sees every peer's lease lapse at once when it resumes, before their samples come in.
     if (silence_suspects_.count(who) == 0) {
@@ -87,6 +92,7 @@ std::vector<std::string> PeerWatch::confirm_silences(Clock::time_point now) {
     }
     spdlog::error("{}: {} went silent (service_status liveliness lost)", self_, it->first);
     silent.push_back(it->first);
+    silent_.insert(it->first);
     it = silence_suspects_.erase(it);
   }
   return silent;

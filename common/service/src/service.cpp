@@ -62,8 +62,10 @@ Service::Service(std::string_view name, RunContext ctx, EventQueue& events)
       mode_(ctx_.options.mode),
       events_(events),
       bus_(participant_options(name, ctx_.options), events),
-      peer_watch_(std::string(name), bus_, ctx_.config.silence_confirm_ms,
-                  [this](const Verdict& v) { reject(topic::kServiceStatus, v); }) {
+      peer_watch_(
+          std::string(name), [this](const InstanceHandle& h) { return bus_.participant_of(h); },
+          ctx_.config.silence_confirm_ms, [this](const Verdict& v) { reject(topic::kServiceStatus, v); }),
+      isolation_(ctx_.options.domain_id, dds::process_started_ms()) {
   limits_ = sample_limits(config_);
   // service_status is transient-local: a late reader still gets the latest status, so nobody waits for it.
   const bus::TopicInfo& status = bus::topic_info(topic::kServiceStatus);
@@ -115,27 +117,10 @@ Service::~Service() {
 void Service::check_other_runs() {
   if (done_) return;
   const std::vector<RemoteIdentity> others = bus_.foreign_services();
-  // The other loop was on the domain first (its oldest service started before this one): refuse, so
-  // that it flies on untouched. A loop that was here first only notes the newcomers.
-  const std::int64_t mine = dds::process_started_ms();
-  std::string first_run;
-  for (const auto& o : others) {
-    if (o.started_ms > 0 && o.started_ms < mine) first_run = o.run;
-  }
   const bool running = state_ != node::ServiceState::kStarting && state_ != node::ServiceState::kReady;
-  if (!running && !first_run.empty()) {
-    std::string hosts;
-    for (const auto& o : others) {
-      if (o.run == first_run) hosts += (hosts.empty() ? "" : ", ") + o.name + " on " + o.host;
-    }
-    finish(exit_code::kConfig, fmt::format("domain {} already carries run {} ({}): one loop per domain; stop it or "
-                                           "choose another --domain",
-                                           ctx_.options.domain_id, first_run, hosts));
-    return;
-  }
-  for (const auto& o : others) {
-    const std::string key = o.run + "/" + o.name + "/" + o.host;
-    if (!foreign_seen_.emplace(key, o).second) continue;
+  const RunIsolation::Decision d = isolation_.on_discovery(others, running);
+  if (d.refuse) return finish(exit_code::kConfig, *d.refuse);
+  for (const auto& o : d.newly_seen) {
     spdlog::warn("ignoring {} of run {} on {}: another loop on domain {} (its samples are in another partition)",
                  o.name, o.run, o.host, ctx_.options.domain_id);
   }
@@ -183,8 +168,8 @@ int Service::run() {
       "{} exits {}: state {}, deadline misses {} (requested {}, offered {}), rejected {} ({}), {} outputs, "
       "{} samples superseded by newer ones; participants of other runs ignored: {}; input gaps: {}",
       name_, exit_code_, node::state_name(state_), deadline_misses(), bus_.requested_deadline_misses(),
-      bus_.offered_deadline_misses(), rejections_.total(), rejections_.summary(), steps_processed_,
-      bus_.superseded_samples(), foreign_seen_.size(),
+      bus_.offered_deadline_misses(), rejections_.total(), rejections_.summary(), loop_.steps_processed,
+      bus_.superseded_samples(), isolation_.ignored(),
       mode_ == Mode::kRealtime && node_ != nullptr ? node_->input_gap_summary() : std::string("n/a (lockstep)"));
   // Listener threads may be waiting for the lock; they must get it (and see done_) before their
   // readers can be deleted.
@@ -253,25 +238,16 @@ void Service::publish_status() {
     rejections_.by_kind[static_cast<std::size_t>(Rejection::kMalformed)] += malformed - malformed_seen_;
     malformed_seen_ = malformed;
   }
-  bus::ServiceStatus s;
-  s.service = name_;
-  s.state = node::state_msg(state_);
-  s.mode = std::string(mode_name(mode_));
-  s.deadline_misses_requested = bus_.requested_deadline_misses();
-  s.deadline_misses_offered = bus_.offered_deadline_misses();
-  s.rejected_non_finite = rejections_[Rejection::kNonFinite];
-  s.rejected_out_of_range = rejections_[Rejection::kOutOfRange];
-  s.rejected_stale = rejections_[Rejection::kStale];
-  s.rejected_duplicate = rejections_[Rejection::kDuplicate];
-  s.rejected_out_of_sequence = rejections_[Rejection::kOutOfSequence];
-  s.rejected_malformed = rejections_[Rejection::kMalformed];
-  s.rejected_unexpected_writer = rejections_[Rejection::kUnexpectedWriter];
-  s.loop.steps_processed = steps_processed_;
-  s.loop.last_step = last_step_;
-  s.loop.last_sim_time_s = last_sim_time_s_;
-  s.loop.processing_time_mean_us = steps_processed_ ? processing_sum_us_ / static_cast<double>(steps_processed_) : 0.0;
-  s.loop.processing_time_max_us = processing_max_us_;
-  s.detail = detail_;  // cut to its bound on the wire; the log has the whole text
+  StatusInputs in;
+  in.service = name_;
+  in.state = state_;
+  in.mode = mode_;
+  in.deadline_misses_requested = bus_.requested_deadline_misses();
+  in.deadline_misses_offered = bus_.offered_deadline_misses();
+  in.rejections = rejections_;
+  in.loop = loop_;
+  in.detail = detail_;
+  const bus::ServiceStatus s = status_sample(in);
   if (!status_writer_->write(s)) spdlog::warn("{}: service_status write failed", name_);
 }
 
@@ -317,12 +293,7 @@ void Service::event(const node::EventRecord& e) {
 }
 
 void Service::output(std::int64_t step, double sim_time_s, node::TimePoint input_received) {
-  ++steps_processed_;
-  last_step_ = step;
-  last_sim_time_s_ = sim_time_s;
-  const double us = std::chrono::duration<double, std::micro>(Clock::now() - input_received).count();
-  processing_sum_us_ += us;
-  processing_max_us_ = std::max(processing_max_us_, us);
+  loop_.output(step, sim_time_s, std::chrono::duration<double, std::micro>(Clock::now() - input_received).count());
 }
 
 void Service::on_status_sample(const bus::ServiceStatus& s, const SampleMeta& meta) {
@@ -333,8 +304,9 @@ void Service::handle_peer_status(const bus::ServiceStatus& s) {
   if (done_) return;
   const std::string& who = s.service;
   if (silent_peers_.erase(who) > 0) {
-    event(node::EventRecord{fcs::EventId::kPeerReturned, fcs::Severity::kInfo, name_, last_step_, last_sim_time_s_, -1,
-                            who, who + " publishes its status again (" + state_name(s.state) + ")"});
+    event(node::EventRecord{fcs::EventId::kPeerReturned, fcs::Severity::kInfo, name_, loop_.last_step,
+                            loop_.last_sim_time_s, -1, who,
+                            who + " publishes its status again (" + state_name(s.state) + ")"});
   }
   on_peer_status(s);
 }
@@ -343,8 +315,8 @@ void Service::confirm_silences(Clock::time_point now) {
   for (const std::string& who : peer_watch_.confirm_silences(now)) {
     if (done_) return;
     silent_peers_.insert(who);
-    event(node::EventRecord{fcs::EventId::kPeerLost, fcs::Severity::kWarning, name_, last_step_, last_sim_time_s_, -1,
-                            who,
+    event(node::EventRecord{fcs::EventId::kPeerLost, fcs::Severity::kWarning, name_, loop_.last_step,
+                            loop_.last_sim_time_s, -1, who,
                             who + " went silent: its service_status liveliness lapsed and stayed lapsed for " +
                                 fmt::format("{:g}", ctx_.config.silence_confirm_ms) + " ms"});
     on_peer_silent(who);

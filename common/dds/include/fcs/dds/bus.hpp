@@ -61,6 +61,12 @@ struct WireOf<T, std::void_t<typename PlainOf<T>::type>> {
   static void from_wire(const type& m, T& s) { s = m; }
 };
 
+// What a change of a reader's liveliness status says of one writer: it became alive, it was lost
+// (its lease lapsed, or it went away while alive), or nothing new -- a writer already lost being
+// removed (its participant's lease ending later) is not a second loss.
+enum class LivelinessTransition { kNone, kAlive, kLost };
+LivelinessTransition liveliness_transition(int alive_count_change, int not_alive_count_change);
+
 // Payloads that did not deserialize in this process (bad CDR), over every reader and topic.
 std::uint64_t malformed_payloads();
 namespace detail {
@@ -132,6 +138,11 @@ class FunctionRef {
   void* object_;
   void (*call_)(void*);
 };
+
+// The expected services among the participants of an endpoint's matched remote endpoints that are
+// missing ("controller, plant"; "" when all are there): a participant of another name -- a recorder,
+// a rogue, "controllers" -- stands in for none.
+std::string missing_peers(const std::vector<std::string>& expected, const std::vector<std::string>& matched);
 
 // Match bookkeeping shared by readers and writers. An endpoint counts as matched once it has
 // matched an endpoint of every service it expects (by participant name), so a third participant

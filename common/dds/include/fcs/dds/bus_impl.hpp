@@ -163,7 +163,9 @@ void Reader<T>::on_requested_deadline_missed(fastdds::DataReader*, const fastdds
 
 template <class T>
 void Reader<T>::on_liveliness_changed(fastdds::DataReader*, const fastdds::LivelinessChangedStatus& s) {
-  const bool alive = s.not_alive_count_change <= 0 && s.alive_count_change > 0;
+  const LivelinessTransition t = liveliness_transition(s.alive_count_change, s.not_alive_count_change);
+  if (t == LivelinessTransition::kNone) return;
+  const bool alive = t == LivelinessTransition::kAlive;
   const InstanceHandle handle = s.last_publication_handle;
   bus_.events().post([this, handle, alive] {
     if (liveliness_handler_) liveliness_handler_(handle, alive);

@@ -9,6 +9,7 @@
 #include <functional>
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -25,7 +26,9 @@ using dds::SampleMeta;
 class PeerWatch {
  public:
   using Reject = std::function<void(const Verdict&)>;
-  PeerWatch(std::string self, const Bus& bus, double silence_confirm_ms, Reject reject);
+  // The name of the participant a writer belongs to ("" while it is not discovered): the bus's.
+  using ParticipantOf = std::function<std::string(const InstanceHandle&)>;
+  PeerWatch(std::string self, ParticipantOf participant_of, double silence_confirm_ms, Reject reject);
 
   // A status sample: the status to act on, or none (rejected, our own, or its writer's participant
   // not discovered yet -- then it is held and handed back by retry_undiscovered()).
@@ -34,7 +37,7 @@ class PeerWatch {
   std::vector<bus::ServiceStatus> retry_undiscovered();
   // A status writer's liveliness changed at `now`.
   void on_liveliness(const InstanceHandle& handle, bool alive, Clock::time_point now);
-  // The services whose silence is confirmed at `now` (each reported once).
+  // The services whose silence is confirmed at `now`: each once, until a status of it comes again.
   std::vector<std::string> confirm_silences(Clock::time_point now);
   // When the next silence would be confirmed (none: no suspect).
   std::optional<Clock::time_point> next_confirmation() const;
@@ -42,12 +45,13 @@ class PeerWatch {
 
  private:
   std::string self_;
-  const Bus& bus_;
+  ParticipantOf participant_of_;
   double silence_confirm_ms_;
   Reject reject_;
   std::map<std::string, bus::ServiceStatus> peers_;
   std::vector<std::pair<InstanceHandle, std::string>> status_writers_;  // liveliness handle -> service
   std::map<std::string, Clock::time_point> silence_suspects_;           // lease lapsed -> when to confirm it
+  std::set<std::string> silent_;                                        // confirmed, and no status since
   std::vector<std::pair<bus::ServiceStatus, SampleMeta>> undiscovered_;
 };
 

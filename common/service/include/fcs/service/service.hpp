@@ -15,6 +15,7 @@
 #include "fcs/node/ports.hpp"
 #include "fcs/scenario.hpp"
 #include "fcs/service/peer_watch.hpp"
+#include "fcs/service/status.hpp"
 
 #include <chrono>
 #include <cstdint>
@@ -121,7 +122,7 @@ class Service : public node::NodeIo {
 
   const std::map<std::string, bus::ServiceStatus>& peers() const { return peer_watch_.peers(); }
   // Participants of other runs this service saw and ignored.
-  std::size_t foreign_participants_ignored() const { return foreign_seen_.size(); }
+  std::size_t foreign_participants_ignored() const { return isolation_.ignored(); }
   const RejectionCounters& rejections() const { return rejections_; }
   std::uint64_t deadline_misses() const { return bus_.requested_deadline_misses() + bus_.offered_deadline_misses(); }
   bool ready() const { return ready_; }
@@ -174,14 +175,10 @@ class Service : public node::NodeIo {
   Clock::time_point next_status_;
 
   RejectionCounters rejections_;
-  std::map<std::string, RemoteIdentity> foreign_seen_;  // other runs' services, by run + name + host
-  std::uint64_t malformed_seen_ = 0;                    // malformed_payloads() already counted in rejections_
+  RunIsolation isolation_;
+  std::uint64_t malformed_seen_ = 0;  // malformed_payloads() already counted in rejections_
   std::map<std::pair<std::string, int>, std::uint64_t> rejections_by_topic_;
-  std::uint64_t steps_processed_ = 0;
-  std::int64_t last_step_ = -1;
-  double last_sim_time_s_ = 0.0;
-  double processing_sum_us_ = 0.0;
-  double processing_max_us_ = 0.0;
+  LoopCounters loop_;
 };
 
 // A service that is its node and nothing more: the node built from the run, its ports wired.
