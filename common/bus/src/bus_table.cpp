@@ -12,8 +12,8 @@ constexpr const char* kLoopWriterLockstep = "fcs_loop_writer_lockstep";
 constexpr const char* kLoopWriterRealtime = "fcs_loop_writer_realtime";
 constexpr const char* kLoopReaderLockstep = "fcs_loop_reader_lockstep";
 constexpr const char* kLoopReaderRealtime = "fcs_loop_reader_realtime";
-constexpr const char* kKeyedWriter = "fcs_surface_keyed_writer";
-constexpr const char* kKeyedReader = "fcs_surface_keyed_reader";
+constexpr const char* kKeyedWriter = profile::kSurfaceKeyedWriter;
+constexpr const char* kKeyedReader = profile::kSurfaceKeyedReader;
 
 // The loop topics, in chain order.
 std::vector<TopicInfo> loop_topics() {
@@ -134,10 +134,10 @@ std::vector<TopicInfo> state_topics() {
        "every service",
        {},
        {},
-       "fcs_status_writer",
-       "fcs_status_writer",
-       "fcs_status_reader",
-       "fcs_status_reader",
+       profile::kStatusWriter,
+       profile::kStatusWriter,
+       profile::kStatusReader,
+       profile::kStatusReader,
        "state, counters and loop statistics of each service"},
       {topic::kEvent,
        "fcs::msg::Event",
@@ -147,10 +147,10 @@ std::vector<TopicInfo> state_topics() {
        // The plant reads the FDIR's detections for metrics.json `fdir`.
        {{kPlant, When::kFdir}},
        {{kPlant, When::kFdir}},
-       "fcs_event_writer",
-       "fcs_event_writer",
-       "fcs_event_reader",
-       "fcs_event_reader",
+       profile::kEventWriter,
+       profile::kEventWriter,
+       profile::kEventReader,
+       profile::kEventReader,
        "detections, recoveries, fail-safe, standby takeover, rejected commands"},
   };
 }

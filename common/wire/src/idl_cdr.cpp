@@ -313,6 +313,20 @@ const Type* Schema::find(const std::string& qualified) const {
   return it == types_.end() ? nullptr : it->second.get();
 }
 
+std::string element_path(const std::string& member_path, const std::vector<std::uint32_t>& dims, std::size_t k) {
+  std::string path = member_path;
+  if (dims.empty()) return path;
+  // Row-major index per dimension.
+  std::size_t rest = k;
+  std::vector<std::size_t> idx(dims.size());
+  for (std::size_t d = dims.size(); d-- > 0;) {
+    idx[d] = rest % dims[d];
+    rest /= dims[d];
+  }
+  for (std::size_t v : idx) path += "[" + std::to_string(v) + "]";
+  return path;
+}
+
 namespace {
 
 void flatten_into(const Type& t, const std::string& prefix, std::vector<Leaf>& out) {
@@ -320,17 +334,7 @@ void flatten_into(const Type& t, const std::string& prefix, std::vector<Leaf>& o
     std::size_t count = 1;
     for (std::uint32_t d : m.dims) count *= d;
     for (std::size_t k = 0; k < count; ++k) {
-      std::string path = prefix + m.name;
-      if (!m.dims.empty()) {
-        // Row-major index per dimension.
-        std::size_t rest = k;
-        std::vector<std::size_t> idx(m.dims.size());
-        for (std::size_t d = m.dims.size(); d-- > 0;) {
-          idx[d] = rest % m.dims[d];
-          rest /= m.dims[d];
-        }
-        for (std::size_t v : idx) path += "[" + std::to_string(v) + "]";
-      }
+      const std::string path = element_path(prefix + m.name, m.dims, k);
       if (m.type->kind == Kind::Struct) {
         flatten_into(*m.type, path + ".", out);
       } else {

@@ -76,16 +76,7 @@ void collect(const Schema& schema, const Type& t, const std::string& prefix, std
     for (std::uint32_t d : m.dims) count *= d;
     const std::string member_path = prefix + m.name;
     for (std::size_t k = 0; k < count; ++k) {
-      std::string path = member_path;
-      if (!m.dims.empty()) {
-        std::size_t rest = k;
-        std::vector<std::size_t> idx(m.dims.size());
-        for (std::size_t d = m.dims.size(); d-- > 0;) {
-          idx[d] = rest % m.dims[d];
-          rest /= m.dims[d];
-        }
-        for (std::size_t v : idx) path += "[" + std::to_string(v) + "]";
-      }
+      const std::string path = element_path(member_path, m.dims, k);
       if (m.type->kind == Kind::Struct) {
         collect(schema, *m.type, path + ".", out);
         continue;

@@ -87,6 +87,9 @@ class Schema {
   friend class Parser;
 };
 
+// The path of entry k (row-major) of a member: "x[2]", "m[1][0]"; the member's path for a scalar.
+std::string element_path(const std::string& member_path, const std::vector<std::uint32_t>& dims, std::size_t k);
+
 // The leaves of `root` in serialization order.
 std::vector<Leaf> flatten(const Type& root);
 

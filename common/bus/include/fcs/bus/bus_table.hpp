@@ -54,8 +54,16 @@ inline constexpr std::array<std::string_view, 5> kServiceNames = {name::kPlant, 
 inline constexpr std::array<std::string_view, 6> kAllServiceNames = {
     name::kPlant, name::kGuidance, name::kController, name::kAllocator, name::kActuatorBank, name::kFdir};
 
+// QoS profile names (config/qos/fcs_profiles.xml) of the participant and of the topics that are
+// not loop topics; the loop topics' are their rows'.
 namespace profile {
 inline constexpr const char* kParticipant = "fcs_participant";
+inline constexpr const char* kSurfaceKeyedWriter = "fcs_surface_keyed_writer";
+inline constexpr const char* kSurfaceKeyedReader = "fcs_surface_keyed_reader";
+inline constexpr const char* kStatusWriter = "fcs_status_writer";
+inline constexpr const char* kStatusReader = "fcs_status_reader";
+inline constexpr const char* kEventWriter = "fcs_event_writer";
+inline constexpr const char* kEventReader = "fcs_event_reader";
 }  // namespace profile
 
 // When a consumer reads a topic: always, or only in runs of a shape (RunShape).

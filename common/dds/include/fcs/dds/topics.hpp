@@ -17,13 +17,13 @@ namespace name = bus::name;
 using bus::kServiceNames;
 
 namespace profile {
+using bus::profile::kEventReader;
+using bus::profile::kEventWriter;
 using bus::profile::kParticipant;
-inline constexpr const char* kSurfaceKeyedWriter = "fcs_surface_keyed_writer";
-inline constexpr const char* kSurfaceKeyedReader = "fcs_surface_keyed_reader";
-inline constexpr const char* kStatusWriter = "fcs_status_writer";
-inline constexpr const char* kStatusReader = "fcs_status_reader";
-inline constexpr const char* kEventWriter = "fcs_event_writer";
-inline constexpr const char* kEventReader = "fcs_event_reader";
+using bus::profile::kStatusReader;
+using bus::profile::kStatusWriter;
+using bus::profile::kSurfaceKeyedReader;
+using bus::profile::kSurfaceKeyedWriter;
 // The profiles a topic's writers and readers take in `mode` (the bus table's).
 const char* loop_writer(std::string_view topic_name, Mode mode);
 const char* loop_reader(std::string_view topic_name, Mode mode);
