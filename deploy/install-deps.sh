@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
-# Installs the Debian packages FCS needs to build, test, run and plot.
-# Idempotent: apt-get skips what is already installed. Needs root (or sudo).
+# Installs the Debian packages FCS needs to build, test, run and plot, and the tests' JavaScript
+# packages (tests/js_workspace.sh: one npm workspace, from npm's cache when it has them).
+# Idempotent: apt-get and npm skip what is already installed. Needs root (or sudo) for apt-get.
 set -euo pipefail
+cd "$(dirname "$0")/.."
 
 packages=(
   build-essential cmake pkg-config git
@@ -27,9 +29,9 @@ packages=(
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
 
-# Node.js + npm for the MCAP conformance tests (tests/mcap/js: the official @mcap/core reader,
-# installed by `npm ci` inside ctest). Only when missing: a machine may have its own Node.js
-# (e.g. a nodesource build that bundles npm), which Debian's npm package would conflict with.
+# Node.js + npm for the tests' JavaScript (tests/mcap/js: the official @mcap/core reader;
+# tests/bridge/js: the Foxglove client, puppeteer-core). Only when missing: a machine may have its
+# own Node.js (e.g. a nodesource build that bundles npm), which Debian's npm package would conflict with.
 if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
   packages+=(nodejs npm)
 fi
@@ -41,10 +43,11 @@ done
 
 if [ ${#missing[@]} -eq 0 ]; then
   echo "install-deps: all ${#packages[@]} packages already installed"
-  exit 0
+else
+  echo "install-deps: installing ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  $SUDO apt-get update
+  $SUDO apt-get install -y --no-install-recommends "${missing[@]}"
 fi
 
-echo "install-deps: installing ${missing[*]}"
-export DEBIAN_FRONTEND=noninteractive
-$SUDO apt-get update
-$SUDO apt-get install -y --no-install-recommends "${missing[@]}"
+./tests/js_workspace.sh install

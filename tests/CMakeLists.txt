@@ -1,5 +1,15 @@
 # Every test runs through ctest. Unit tests mirror common/; integration tests start processes.
 include(GoogleTest)
+
+# The JavaScript of tests/mcap/js and tests/bridge/js is one npm workspace (tests/package.json),
+# installed into tests/node_modules by deploy/install-deps.sh, not by a test: the fixture fcs_js
+# only checks that it is installed from the committed lockfile, and names the command if not.
+find_program(FCS_NODE_EXECUTABLE node)
+if(FCS_NODE_EXECUTABLE)
+  add_test(NAME js_installed COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/js_workspace.sh check)
+  set_tests_properties(js_installed PROPERTIES FIXTURES_SETUP fcs_js LABELS "mcap;recording;bridge" TIMEOUT 30)
+endif()
+
 add_subdirectory(unit)
 add_subdirectory(integration)
 add_subdirectory(config)
@@ -13,3 +23,4 @@ add_subdirectory(bridge)
 add_subdirectory(security)
 add_subdirectory(network)
 add_subdirectory(multihost)
+

@@ -14,8 +14,8 @@
 #   bridge.line_path         the dashboard's plot line: breaks where samples are missing, nowhere else
 #   bridge.cli               bad arguments and files (exit 2, named), a port in use (exit 1), the
 #                            page over plain HTTP, 404s, a handshake without our subprotocols (400)
-# The node project (tests/bridge/js, pinned by its package-lock.json) is copied into the build tree
-# and installed there by `npm ci` (the bridge.js_install fixture), as tests/mcap does.
+# The node project (tests/bridge/js) is a workspace of tests/package.json, installed by
+# deploy/install-deps.sh (the js_installed fixture checks that it is), as tests/mcap's.
 if(NOT TARGET fcs_bridge)
   return()
 endif()
@@ -25,11 +25,9 @@ target_compile_definitions(fcs_bridge_tests PRIVATE FCS_SOURCE_DIR="${PROJECT_SO
 target_link_libraries(fcs_bridge_tests PRIVATE fcs_bridge fcs_service fcs_config GTest::gtest_main fcs_warnings)
 gtest_discover_tests(fcs_bridge_tests PROPERTIES LABELS bridge DISCOVERY_TIMEOUT 60)
 
-find_program(FCS_NODE_EXECUTABLE node)
-find_program(FCS_NPM_EXECUTABLE npm)
 find_program(FCS_CHROMIUM_EXECUTABLE chromium PATHS /usr/bin NO_DEFAULT_PATH)
-if(NOT FCS_NODE_EXECUTABLE OR NOT FCS_NPM_EXECUTABLE OR NOT TARGET fcs-bridge)
-  message(WARNING "node/npm or fcs-bridge missing: the bridge's end-to-end tests are not registered")
+if(NOT FCS_NODE_EXECUTABLE OR NOT TARGET fcs-bridge)
+  message(WARNING "node or fcs-bridge missing: the bridge's end-to-end tests are not registered")
   return()
 endif()
 
@@ -37,17 +35,7 @@ endif()
 add_test(NAME bridge.line_path COMMAND ${FCS_NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/js/line-path-test.mjs)
 set_tests_properties(bridge.line_path PROPERTIES LABELS bridge ENVIRONMENT "FCS_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 
-set(FCS_BRIDGE_JS_DIR ${CMAKE_CURRENT_BINARY_DIR}/js)
-foreach(f package.json package-lock.json lib.js check-live.js stall-client.js fault-client.js browser.js)
-  configure_file(${CMAKE_CURRENT_SOURCE_DIR}/js/${f} ${FCS_BRIDGE_JS_DIR}/${f} COPYONLY)
-endforeach()
-add_test(NAME bridge.js_install
-  COMMAND ${FCS_NPM_EXECUTABLE} ci --prefer-offline --no-audit --no-fund --loglevel=error
-  WORKING_DIRECTORY ${FCS_BRIDGE_JS_DIR})
-# puppeteer-core never downloads a browser; this keeps any other package from trying.
-set_tests_properties(bridge.js_install PROPERTIES
-  FIXTURES_SETUP fcs_bridge_js LABELS bridge TIMEOUT 300 RESOURCE_LOCK fcs_bridge_js_dir
-  ENVIRONMENT "PUPPETEER_SKIP_DOWNLOAD=1")
+set(FCS_BRIDGE_JS_DIR ${CMAKE_CURRENT_SOURCE_DIR}/js)
 
 set(FCS_BRIDGE_ENV
   "FCS_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
@@ -64,7 +52,7 @@ function(fcs_bridge_test name timeout_s serial script)
   add_test(NAME bridge.${name}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${script} ${CMAKE_CURRENT_BINARY_DIR}/${name} ${ARGN})
   set_tests_properties(bridge.${name} PROPERTIES
-    FIXTURES_REQUIRED fcs_bridge_js RUN_SERIAL ${serial} LABELS bridge TIMEOUT ${timeout_s}
+    FIXTURES_REQUIRED fcs_js RUN_SERIAL ${serial} LABELS bridge TIMEOUT ${timeout_s}
     ENVIRONMENT "${FCS_BRIDGE_ENV}")
 endfunction()
 

@@ -1,8 +1,9 @@
 # tests/recording: fcs-record and fcs-export on a real distributed run (deploy/launch.sh, the
-# lockstep paper run), checked with the official TypeScript MCAP reader (tests/mcap/js, installed
-# by the fcs_mcap_js fixture). Labelled `mcap` and `recording`; serial, because a 2-core machine
-# shared with other suites could starve the run. DDS domains 91-94 (tests/integration uses
-# 71-89).
+# lockstep paper run), checked with the official TypeScript MCAP reader (tests/mcap/js, installed by
+# deploy/install-deps.sh, checked by the js_installed fixture). Labelled `mcap` and `recording`;
+# serial, because a 2-core machine shared with other suites could starve the run. DDS domains 91-94
+# (tests/integration uses 71-89).
+
 if(TARGET fcs-record AND TARGET fcs-export AND TARGET fcs-replay AND FCS_NODE_EXECUTABLE)
   foreach(case paper sigkill replay)
     if(case STREQUAL paper)
@@ -16,7 +17,7 @@ if(TARGET fcs-record AND TARGET fcs-export AND TARGET fcs-replay AND FCS_NODE_EX
       COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/record_run.sh ${case} ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
               ${FCS_MCAP_JS_DIR} ${CMAKE_CURRENT_BINARY_DIR}/${case} ${domain})
     set_tests_properties(recording_${case} PROPERTIES
-      FIXTURES_REQUIRED fcs_mcap_js LABELS "mcap;recording" TIMEOUT 240 RUN_SERIAL TRUE)
+      FIXTURES_REQUIRED fcs_js LABELS "mcap;recording" TIMEOUT 240 RUN_SERIAL TRUE)
   endforeach()
 endif()
 
