@@ -1,14 +1,16 @@
 #!/usr/bin/env bash
 # Hardening checks, run by deploy/test.sh after the main ctest run (needs deploy/install-deps.sh):
-#   1. the unit and node tests (ctest -L 'unit|node', but the sweeps over every surface and fault) built
-#      with AddressSanitizer + UndefinedBehaviorSanitizer; any report aborts the test, so the run fails;
+#   1. the unit, node and skeleton tests (ctest -L 'unit|node|skeleton', but the sweeps over every
+#      surface and fault) built with AddressSanitizer + UndefinedBehaviorSanitizer; any report aborts
+#      the test, so the run fails;
 #   2. every libFuzzer target of fuzz/ for a bounded time, from its committed seeds
 #      (fuzz/corpus/<target>) and, for the config loaders, the shipped config/ files; any crash,
 #      sanitizer report, leak, timeout or escaped exception fails, and the input that did it is
 #      kept in the build dir (reproduce: <build>/bin/<target> <input>).
 # One clang build (-DFCS_BUILD_FUZZ=ON, which implies the sanitizers) serves both, so common/ is
-# compiled once; it builds only the unit tests and the fuzzers with what they link (for the IDL
-# targets the generated types and the service skeleton; no service executables, tools or benchmarks).
+# compiled once; it builds only the targets fcs_fast_tests (tests/CMakeLists.txt: the executables of
+# those tests) and fcs_fuzzers, with what they link (for the IDL targets the generated types and the
+# service skeleton; no service executables, tools or benchmarks).
 #
 # Usage: deploy/test-hardening.sh [--no-unit] [--no-fuzz]
 # Environment: FCS_HARDENING_BUILD_DIR (default build-hardening); FCS_FUZZ_SECONDS per config
@@ -41,13 +43,10 @@ CC=clang CXX=clang++ cmake -S . -B "$build_dir" \
   -DFCS_BUILD_FUZZ=ON -DFCS_BUILD_TESTS=ON -DFCS_BUILD_BENCH=OFF >/dev/null
 
 targets=()
-if [ "$run_unit" = 1 ]; then
-  mapfile -t targets < <(cmake --build "$build_dir" --target help | grep -oE '\bfcs_(unit|node)_test_[A-Za-z0-9_]+' | sort -u)
-  if [ ${#targets[@]} -eq 0 ]; then echo "test-hardening: no unit test targets found" >&2; exit 1; fi
-fi
+if [ "$run_unit" = 1 ]; then targets+=(fcs_fast_tests); fi
 if [ "$run_fuzz" = 1 ]; then targets+=(fcs_fuzzers); fi
 [ ${#targets[@]} -gt 0 ] || exit 0
-echo "test-hardening: building ${#targets[@]} targets with ASan + UBSan in $build_dir"
+echo "test-hardening: building ${targets[*]} with ASan + UBSan in $build_dir"
 cmake --build "$build_dir" -j"$jobs" --target "${targets[@]}"
 
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1}
@@ -58,8 +57,8 @@ export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 # ctest of deploy/test.sh runs them.
 readonly sweeps='^(FaultRuns\.PaperDeadzoneWithAFaultAtEightSeconds|FdirRuns\.EveryFaultOnEverySurfaceIsDetectedOnThatSurface|FaultRunsFaultTolerantWls\.(EverySurfaceAndFaultStaysBounded|ReconfigurationLowersTheClosedLoopAllocationErrorForEveryStuckAndHardover))$'
 if [ "$run_unit" = 1 ]; then
-  echo "test-hardening: unit and node tests under ASan + UBSan (without the fault sweeps)"
-  ctest --test-dir "$build_dir" -L 'unit|node' -E "$sweeps" -j"$jobs" --output-on-failure
+  echo "test-hardening: unit, node and skeleton tests under ASan + UBSan (without the fault sweeps)"
+  ctest --test-dir "$build_dir" -L '^(unit|node|skeleton)$' -E "$sweeps" -j"$jobs" --output-on-failure
 fi
 
 [ "$run_fuzz" = 1 ] || exit 0

@@ -24,3 +24,16 @@ add_subdirectory(security)
 add_subdirectory(network)
 add_subdirectory(multihost)
 
+# fcs_fast_tests: the executables of the tests labelled unit, node and skeleton (these directories),
+# all that deploy/test-hardening.sh builds of tests/ under the sanitizers. A directory with tests of
+# those labels joins this list.
+add_custom_target(fcs_fast_tests)
+foreach(dir unit node services)
+  get_property(targets DIRECTORY ${dir} PROPERTY BUILDSYSTEM_TARGETS)
+  foreach(target IN LISTS targets)
+    get_target_property(type ${target} TYPE)
+    if(type STREQUAL "EXECUTABLE")
+      add_dependencies(fcs_fast_tests ${target})
+    endif()
+  endforeach()
+endforeach()

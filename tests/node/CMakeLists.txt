@@ -1,12 +1,9 @@
 # Node tests (ctest -L node): each service's behaviour without DDS and with a fake clock
-# (common/core/include/fcs/node). One executable per node; each test_*.cpp is picked up.
+# (common/core/include/fcs/node). Every test_*.cpp of this directory goes into one executable,
+# fcs_node_tests; ctest lists each test by its own name.
 file(GLOB FCS_NODE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
-foreach(src IN LISTS FCS_NODE_TEST_SOURCES)
-  get_filename_component(name ${src} NAME_WE)
-  set(target fcs_node_${name})
-  add_executable(${target} ${src})
-  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests/unit)
-  target_compile_definitions(${target} PRIVATE FCS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  target_link_libraries(${target} PRIVATE fcs_core fcs_config GTest::gtest_main fcs_warnings)
-  gtest_discover_tests(${target} PROPERTIES LABELS node DISCOVERY_TIMEOUT 60)
-endforeach()
+add_executable(fcs_node_tests ${FCS_NODE_TEST_SOURCES})
+target_include_directories(fcs_node_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests/unit)
+target_compile_definitions(fcs_node_tests PRIVATE FCS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(fcs_node_tests PRIVATE fcs_core fcs_config GTest::gtest_main fcs_warnings)
+gtest_discover_tests(fcs_node_tests PROPERTIES LABELS node DISCOVERY_TIMEOUT 60)
