@@ -7,6 +7,7 @@ cd "$(dirname "$0")/.."
 
 packages=(
   build-essential cmake pkg-config git
+  ccache ninja-build                         # deploy/cmake-args.sh: compiler cache, and Ninja for new build dirs
   libfastrtps-dev fastddsgen fastdds-tools   # Fast DDS 2.9, IDL generator, fastdds CLI
   cyclonedds-dev cyclonedds-tools            # tests/interop: Cyclone DDS 0.10 and its idlc (docs/INTEROP.md)
   libeigen3-dev libslicot-dev                # linear algebra, SB02MD Riccati solver

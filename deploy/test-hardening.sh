@@ -10,7 +10,8 @@
 # One clang build (-DFCS_BUILD_FUZZ=ON, which implies the sanitizers) serves both, so common/ is
 # compiled once; it builds only the targets fcs_fast_tests (tests/CMakeLists.txt: the executables of
 # those tests) and fcs_fuzzers, with what they link (for the IDL targets the generated types and the
-# service skeleton; no service executables, tools or benchmarks).
+# service skeleton; no service executables, tools or benchmarks). Through ccache when it is installed
+# (deploy/cmake-args.sh), so a second run compiles only what changed.
 #
 # Usage: deploy/test-hardening.sh [--no-unit] [--no-fuzz]
 # Environment: FCS_HARDENING_BUILD_DIR (default build-hardening); FCS_FUZZ_SECONDS per config
@@ -19,6 +20,7 @@
 # fuzzers run side by side).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source deploy/cmake-args.sh
 
 run_unit=1
 run_fuzz=1
@@ -37,10 +39,11 @@ jobs=${FCS_JOBS:-2}
 
 # -O1 -g1: the sanitizers' recommended optimisation, with line numbers in reports; no -DNDEBUG,
 # so assertions (ours and Eigen's index checks) are on too.
+fcs_cmake_args "$build_dir"
 CC=clang CXX=clang++ cmake -S . -B "$build_dir" \
   -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
-  -DFCS_BUILD_FUZZ=ON -DFCS_BUILD_TESTS=ON -DFCS_BUILD_BENCH=OFF >/dev/null
+  -DFCS_BUILD_FUZZ=ON -DFCS_BUILD_TESTS=ON -DFCS_BUILD_BENCH=OFF "${FCS_CMAKE_ARGS[@]}" >/dev/null
 
 targets=()
 if [ "$run_unit" = 1 ]; then targets+=(fcs_fast_tests); fi

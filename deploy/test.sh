@@ -1,13 +1,16 @@
 #!/usr/bin/env bash
-# The test command: installs the Debian dependencies, builds (Release, warnings as errors), checks the
+# The test command: installs the Debian dependencies, builds (Release, warnings as errors; through
+# ccache and Ninja when installed, deploy/cmake-args.sh), checks the
 # style (deploy/check-style.sh: clang-format, clang-tidy) and runs every test through ctest.
 # Works on a fresh Debian 12 machine as root (or with sudo). Usage: deploy/test.sh [extra ctest args]
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source deploy/cmake-args.sh
 
 ./deploy/install-deps.sh
 build_dir=${FCS_BUILD_DIR:-build}
-cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Release -DFCS_WERROR=ON
+fcs_cmake_args "$build_dir"
+cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Release -DFCS_WERROR=ON "${FCS_CMAKE_ARGS[@]}"
 cmake --build "$build_dir" -j2
 ./deploy/check-style.sh "$build_dir"
 # Leftovers of killed DDS runs would let old shared-memory segments leak into new tests.
