@@ -1,16 +1,35 @@
 #!/usr/bin/env bash
 # Style gates of the test command:
 #   1. clang-format (.clang-format) reports nothing on any tracked C/C++ file;
-#   2. clang-tidy (.clang-tidy) reports nothing on the translation units of common/ and services/.
-# Usage: deploy/check-style.sh [BUILD_DIR]   (default: build)
+#   2. clang-tidy (.clang-tidy) reports nothing on the translation units of common/ and services/;
+#      with --changed (deploy/test.sh --quick) only on those changed against the upstream branch
+#      (committed since the merge base, staged, unstaged or untracked): a changed source itself, and
+#      for a changed header the units that include it.
+# Usage: deploy/check-style.sh [--format | --tidy] [--changed] [BUILD_DIR]   (default: build)
+# --format or --tidy runs that gate alone (default: both; deploy/test.sh runs clang-tidy beside ctest).
 # BUILD_DIR must be configured and built: clang-tidy reads its compile_commands.json and needs the
 # IDL headers the build generates. Exit status: 0 clean, 1 a finding (listed above it), 2 usage.
-# FCS_STYLE_JOBS sets the parallel jobs (default 2).
+# FCS_STYLE_JOBS sets the parallel jobs (default 2). The upstream branch: FCS_STYLE_BASE, else the
+# branch's upstream (@{upstream}), else origin/main, main, origin/master or master, the first there.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$(pwd)
+changed_only=0 run_format=1 run_tidy=1
+while [ $# -gt 0 ]; do
+  case $1 in
+    --changed) changed_only=1 ;;
+    --format) run_tidy=0 ;;
+    --tidy) run_format=0 ;;
+    -*) echo "usage: $0 [--format | --tidy] [--changed] [BUILD_DIR]" >&2; exit 2 ;;
+    *) break ;;
+  esac
+  shift
+done
+[ $# -le 1 ] || { echo "usage: $0 [--format | --tidy] [--changed] [BUILD_DIR]" >&2; exit 2; }
 build_dir=${1:-build}
 jobs=${FCS_STYLE_JOBS:-2}
+# For deploy/test.sh's table of where the time went.
+report() { if [ -n "${FCS_STAGE_TIMES:-}" ]; then printf 'style\t%s\n' "$1" >>"$FCS_STAGE_TIMES"; fi; }
 
 # Version 14 by name when there: another version formats some constructs differently.
 pick() { command -v "$1-14" || command -v "$1" || true; }
@@ -21,7 +40,7 @@ if [ -z "$clang_format" ] || [ -z "$clang_tidy" ]; then
   exit 2
 fi
 
-if [ ! -f "$build_dir/compile_commands.json" ]; then
+if [ "$run_tidy" = 1 ] && [ ! -f "$build_dir/compile_commands.json" ]; then
   echo "check-style: no $build_dir/compile_commands.json: configure and build first (deploy/test.sh does)" >&2
   exit 2
 fi
@@ -33,42 +52,84 @@ trap 'rm -f "$log"' EXIT
 
 # 1. Formatting. Nothing tracked is generated or vendored; a file that is goes in the exclusion here.
 start=$SECONDS
-mapfile -d '' sources < <(git ls-files -z -- '*.c' '*.h' '*.cpp' '*.hpp')
-if ! printf '%s\0' "${sources[@]}" |
-    xargs -0 -r -P "$jobs" -n 16 "$clang_format" --dry-run --Werror >"$log" 2>&1; then
-  # One line per file (clang-format reports every place, with the source line).
-  grep -oE '^[^:]+:[0-9]+:[0-9]+: (warning|error): ' "$log" | cut -d: -f1 | sort | uniq -c |
-    awk '{ printf "  %s: %d places\n", $2, $1 }' >&2
-  grep -E ': (fatal )?error: ' "$log" | grep -v 'code should be clang-formatted' >&2 || true
-  echo "check-style: clang-format: the files above are not formatted; fix with" \
-       "git ls-files -z '*.c' '*.h' '*.cpp' '*.hpp' | xargs -0 $clang_format -i" >&2
-  status=1
-else
-  echo "check-style: clang-format: ${#sources[@]} files formatted ($((SECONDS - start)) s)"
+if [ "$run_format" = 1 ]; then
+  mapfile -d '' sources < <(git ls-files -z -- '*.c' '*.h' '*.cpp' '*.hpp')
+  if ! printf '%s\0' "${sources[@]}" |
+      xargs -0 -r -P "$jobs" -n 16 "$clang_format" --dry-run --Werror >"$log" 2>&1; then
+    # One line per file (clang-format reports every place, with the source line).
+    grep -oE '^[^:]+:[0-9]+:[0-9]+: (warning|error): ' "$log" | cut -d: -f1 | sort | uniq -c |
+      awk '{ printf "  %s: %d places\n", $2, $1 }' >&2
+    grep -E ': (fatal )?error: ' "$log" | grep -v 'code should be clang-formatted' >&2 || true
+    echo "check-style: clang-format: the files above are not formatted; fix with" \
+         "git ls-files -z '*.c' '*.h' '*.cpp' '*.hpp' | xargs -0 $clang_format -i" >&2
+    status=1
+  else
+    echo "check-style: clang-format: ${#sources[@]} files formatted ($((SECONDS - start)) s)"
+  fi
+  report "clang-format $((SECONDS - start)) s"
 fi
+[ "$run_tidy" = 1 ] || exit $status
 
 # 2. Static analysis, on the translation units of common/ and services/ (not the generated IDL code).
 start=$SECONDS
-mapfile -t units < <(/usr/bin/python3 - "$build_dir/compile_commands.json" "$root" <<'EOF'
-import json, os, sys
+changed=()
+scope="translation units"
+if [ "$changed_only" = 1 ]; then
+  base=${FCS_STYLE_BASE:-}
+  if [ -z "$base" ]; then
+    base=$(git rev-parse --abbrev-ref --symbolic-full-name '@{upstream}' 2>/dev/null) || base=""
+  fi
+  if [ -z "$base" ]; then
+    for ref in origin/main main origin/master master; do
+      if git rev-parse -q --verify "$ref^{commit}" >/dev/null; then base=$ref; break; fi
+    done
+  fi
+  [ -n "$base" ] || { echo "check-style: --changed: no upstream branch (set FCS_STYLE_BASE)" >&2; exit 2; }
+  merge_base=$(git merge-base HEAD "$base") || { echo "check-style: --changed: no merge base of HEAD and $base" >&2; exit 2; }
+  mapfile -t changed < <({ git diff --name-only --diff-filter=d "$merge_base" --; git ls-files --others --exclude-standard; } |
+                         grep -E '^(common|services)/.*\.(c|h|cpp|hpp)$' | sort -u)
+  scope="translation units changed against $base"
+fi
+mapfile -t units < <(/usr/bin/python3 - "$build_dir/compile_commands.json" "$root" "$changed_only" "${changed[@]}" <<'EOF'
+import json, os, re, sys
 root = os.path.realpath(sys.argv[2])
+changed_only = sys.argv[3] == "1"
+changed = [os.path.join(root, f) for f in sys.argv[4:]]
+units = set()
 for entry in json.load(open(sys.argv[1])):
     f = os.path.realpath(os.path.join(entry["directory"], entry["file"]))
     if f.startswith((root + "/common/", root + "/services/")):
-        print(f)
+        units.add(f)
+if changed_only:
+    picked = {f for f in changed if f in units}
+    # A header: the units that include it, by the name they include it with (the part after
+    # include/, or its file name next to the sources).
+    for h in (f for f in changed if f.endswith((".h", ".hpp"))):
+        name = h.split("/include/", 1)[1] if "/include/" in h else os.path.basename(h)
+        pattern = re.compile(r'#\s*include\s*"([^"]*/)?' + re.escape(name) + '"')
+        picked |= {u for u in units if pattern.search(open(u, errors="replace").read())}
+    units = picked
+for u in sorted(units):
+    print(u)
 EOF
 )
 if [ ${#units[@]} -eq 0 ]; then
+  if [ "$changed_only" = 1 ]; then
+    echo "check-style: clang-tidy: no $scope"
+    report "clang-tidy: no unit changed"
+    exit $status
+  fi
   echo "check-style: clang-tidy: no translation unit of common/ or services/ in $build_dir/compile_commands.json" >&2
   exit 2
 fi
 # Each unit's output in one piece (clang-tidy prints it at the end), so parallel units do not interleave.
-if ! printf '%s\n' "${units[@]}" | sort -u |
+if ! printf '%s\n' "${units[@]}" |
     xargs -r -P "$jobs" -n 1 "$clang_tidy" -p "$build_dir" --quiet >"$log" 2>&1; then
   grep -vE '^[0-9]+ warnings? (generated|treated as errors)\.$|^Suppressed [0-9]+ warnings' "$log" >&2 || true
   echo "check-style: clang-tidy: findings above ($(grep -cE ': (warning|error): ' "$log" || true) diagnostics)" >&2
   status=1
 else
-  echo "check-style: clang-tidy: ${#units[@]} translation units clean ($((SECONDS - start)) s)"
+  echo "check-style: clang-tidy: ${#units[@]} $scope clean ($((SECONDS - start)) s)"
 fi
+report "clang-tidy $((SECONDS - start)) s (${#units[@]} units)"
 exit $status

@@ -23,3 +23,14 @@ fcs_cmake_args() {
   fi
 }
 
+# ccache's hit and miss counters (0 0 without ccache), to say what a build took from the cache.
+fcs_ccache_counts() {
+  if command -v ccache >/dev/null 2>&1; then
+    ccache --print-stats 2>/dev/null | awk '
+      $1 ~ /^(direct_cache_hit|preprocessed_cache_hit)$/ { hit += $2 }
+      $1 ~ /^cache_miss$/ { miss += $2 }
+      END { print hit + 0, miss + 0 }'
+  else
+    echo 0 0
+  fi
+}

@@ -36,9 +36,12 @@ build_dir=${FCS_HARDENING_BUILD_DIR:-build-hardening}
 fuzz_seconds=${FCS_FUZZ_SECONDS:-12}
 fuzz_idl_seconds=${FCS_FUZZ_IDL_SECONDS:-6}
 jobs=${FCS_JOBS:-2}
+# For deploy/test.sh's table of where the time went.
+report() { if [ -n "${FCS_STAGE_TIMES:-}" ]; then printf 'hardening\t%s\n' "$1" >>"$FCS_STAGE_TIMES"; fi; }
 
 # -O1 -g1: the sanitizers' recommended optimisation, with line numbers in reports; no -DNDEBUG,
 # so assertions (ours and Eigen's index checks) are on too.
+start=$SECONDS
 fcs_cmake_args "$build_dir"
 CC=clang CXX=clang++ cmake -S . -B "$build_dir" \
   -DCMAKE_BUILD_TYPE=RelWithDebInfo \
@@ -50,7 +53,10 @@ if [ "$run_unit" = 1 ]; then targets+=(fcs_fast_tests); fi
 if [ "$run_fuzz" = 1 ]; then targets+=(fcs_fuzzers); fi
 [ ${#targets[@]} -gt 0 ] || exit 0
 echo "test-hardening: building ${targets[*]} with ASan + UBSan in $build_dir"
+read -r -a cached_before < <(fcs_ccache_counts)
 cmake --build "$build_dir" -j"$jobs" --target "${targets[@]}"
+read -r -a cached_after < <(fcs_ccache_counts)
+report "build $((SECONDS - start)) s (ccache: $((cached_after[0] - cached_before[0])) hits, $((cached_after[1] - cached_before[1])) compiled)"
 
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
@@ -60,8 +66,10 @@ export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 # ctest of deploy/test.sh runs them.
 readonly sweeps='^(FaultRuns\.PaperDeadzoneWithAFaultAtEightSeconds|FdirRuns\.EveryFaultOnEverySurfaceIsDetectedOnThatSurface|FaultRunsFaultTolerantWls\.(EverySurfaceAndFaultStaysBounded|ReconfigurationLowersTheClosedLoopAllocationErrorForEveryStuckAndHardover))$'
 if [ "$run_unit" = 1 ]; then
+  start=$SECONDS
   echo "test-hardening: unit, node and skeleton tests under ASan + UBSan (without the fault sweeps)"
   ctest --test-dir "$build_dir" -L '^(unit|node|skeleton)$' -E "$sweeps" -j"$jobs" --output-on-failure
+  report "sanitizer tests $((SECONDS - start)) s"
 fi
 
 [ "$run_fuzz" = 1 ] || exit 0
@@ -105,6 +113,7 @@ run_fuzzer() {
 # passes, it says so and its line here should go.
 declare -A known_failures=()
 
+start=$SECONDS
 echo "test-hardening: fuzzing ${#fuzzers[@]} targets (config loaders ${fuzz_seconds} s, IDL types ${fuzz_idl_seconds} s each), $jobs at a time"
 declare -A pid_of=()
 failed=()
@@ -136,6 +145,7 @@ for name in "${fuzzers[@]}"; do
   pid_of[$!]=$name
 done
 while [ ${#pid_of[@]} -gt 0 ]; do finish_one; done
+report "fuzzing $((SECONDS - start)) s"
 
 if [ ${#failed[@]} -gt 0 ]; then
   echo "test-hardening: fuzzing found ${#failed[@]} failing target(s): ${failed[*]}" >&2

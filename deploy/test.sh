@@ -1,21 +1,110 @@
 #!/usr/bin/env bash
-# The test command: installs the Debian dependencies, builds (Release, warnings as errors; through
-# ccache and Ninja when installed, deploy/cmake-args.sh), checks the
-# style (deploy/check-style.sh: clang-format, clang-tidy) and runs every test through ctest.
-# Works on a fresh Debian 12 machine as root (or with sudo). Usage: deploy/test.sh [extra ctest args]
+# The test command. Works on a fresh Debian 12 machine as root (or with sudo).
+#   deploy/test.sh [extra ctest args]
+#     installs the Debian dependencies and the tests' JavaScript (deploy/install-deps.sh), builds
+#     (Release, warnings as errors, through ccache when it is installed), checks the style
+#     (deploy/check-style.sh: clang-format, clang-tidy on every translation unit), runs every test
+#     through ctest, then the hardening checks (deploy/test-hardening.sh: the unit, node and skeleton
+#     tests under ASan + UBSan, the fuzzers; FCS_HARDENING=0 skips them).
+#   deploy/test.sh --quick [extra ctest args]
+#     the same install check and incremental build, then the unit, node and skeleton tests and the
+#     doc-freshness checks (ctest -L 'unit|node|skeleton|config'), clang-format, and clang-tidy on
+#     the translation units changed against the upstream branch (deploy/check-style.sh --changed).
+# Both end with where the time went: each stage's seconds and the 15 slowest tests.
+# Environment: FCS_BUILD_DIR (default build), FCS_JOBS (default 2: build, style and ctest jobs).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source deploy/cmake-args.sh
 
-./deploy/install-deps.sh
+quick=0
+if [ "${1:-}" = --quick ]; then
+  quick=1
+  shift
+fi
 build_dir=${FCS_BUILD_DIR:-build}
-fcs_cmake_args "$build_dir"
-cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Release -DFCS_WERROR=ON "${FCS_CMAKE_ARGS[@]}"
-cmake --build "$build_dir" -j2
-./deploy/check-style.sh "$build_dir"
-# Leftovers of killed DDS runs would let old shared-memory segments leak into new tests.
-rm -rf /dev/shm/fastrtps_* /dev/shm/fast_datasharing* 2>/dev/null || true
-ctest --test-dir "$build_dir" -j2 --output-on-failure "$@"
-# Unit tests under ASan + UBSan, and the fuzz targets for a bounded time (own build dir, clang);
-# FCS_HARDENING=0 skips them.
-[ "${FCS_HARDENING:-1}" = 0 ] || ./deploy/test-hardening.sh
+jobs=${FCS_JOBS:-2}
+readonly quick_labels='^(unit|node|skeleton|config)$'
+
+[ "${FCS_HARDENING:-1}" != 0 ] && hardening=1 || hardening=0
+
+# Each stage's time, and what the scripts say of its parts (lines "stage<TAB>note" in
+# FCS_STAGE_TIMES, e.g. "style<TAB>clang-tidy 213 s"), for the table at the end.
+stage_names=() stage_secs=() stage_notes=()
+export FCS_STAGE_TIMES
+FCS_STAGE_TIMES=$(mktemp "${TMPDIR:-/tmp}/fcs-stage-times.XXXXXX")
+junit=""
+load_at_start=$(cut -d' ' -f1-3 /proc/loadavg)
+start_all=$SECONDS
+
+parts_of() {  # the notes reported for stage $1, joined by commas
+  awk -F'\t' -v s="$1" '$1 == s { printf "%s%s", n++ ? ", " : "", $2 }' "$FCS_STAGE_TIMES"
+}
+
+# stage NAME COMMAND...: runs COMMAND, records its time; its failure ends the run (after the table).
+stage() {
+  local name=$1 start=$SECONDS rc=0 note
+  shift
+  echo "test.sh: == $name"
+  "$@" || rc=$?
+  note=$(parts_of "$name")
+  [ "$rc" -eq 0 ] || note="FAILED (exit $rc)${note:+; $note}"
+  stage_names+=("$name") stage_secs+=($((SECONDS - start))) stage_notes+=("$note")
+  return "$rc"
+}
+
+summary() {
+  local rc=$? i
+  trap - EXIT
+  echo
+  echo "test.sh: where the time went ($([ "$quick" = 1 ] && echo "--quick" || echo "full"); load average" \
+       "$load_at_start at the start, $(cut -d' ' -f1-3 /proc/loadavg) at the end, $(nproc) cores)"
+  printf '  %-10s %7s  %s\n' stage seconds ""
+  for i in "${!stage_names[@]}"; do
+    printf '  %-10s %7d  %s\n' "${stage_names[$i]}" "${stage_secs[$i]}" "${stage_notes[$i]}"
+  done
+  printf '  %-10s %7d\n' total $((SECONDS - start_all))
+  if [ -n "$junit" ] && [ -s "$junit" ]; then
+    echo "  the 15 slowest tests (ctest -j$jobs; wall seconds each):"
+    /usr/bin/python3 - "$junit" <<'EOF' || true
+import sys
+import xml.etree.ElementTree as ET
+cases = ET.parse(sys.argv[1]).getroot().iter("testcase")
+rows = sorted(((float(c.get("time", 0)), c.get("name"), c.get("status", "")) for c in cases), reverse=True)
+for t, name, status in rows[:15]:
+    print("    %7.1f  %s%s" % (t, name, "" if status in ("run", "") else "  (" + status + ")"))
+EOF
+  fi
+  rm -f "$FCS_STAGE_TIMES"
+  exit "$rc"
+}
+trap summary EXIT
+
+configure_and_build() {
+  local before after
+  fcs_cmake_args "$build_dir"
+  cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Release -DFCS_WERROR=ON "${FCS_CMAKE_ARGS[@]}" >/dev/null
+  read -r -a before < <(fcs_ccache_counts)
+  cmake --build "$build_dir" -j"$jobs"
+  read -r -a after < <(fcs_ccache_counts)
+  printf 'build\tccache: %d hits, %d compiled\n' $((after[0] - before[0])) $((after[1] - before[1])) >>"$FCS_STAGE_TIMES"
+}
+
+run_ctest() {
+  # Leftovers of killed DDS runs would let old shared-memory segments leak into new tests.
+  rm -rf /dev/shm/fastrtps_* /dev/shm/fast_datasharing* 2>/dev/null || true
+  junit=$(cd "$build_dir" && pwd)/Testing/fcs-ctest-junit.xml
+  rm -f "$junit"
+  ctest --test-dir "$build_dir" -j"$jobs" --output-on-failure --output-junit "$junit" "$@"
+}
+
+export FCS_JOBS=$jobs FCS_STYLE_JOBS=${FCS_STYLE_JOBS:-$jobs}
+stage install ./deploy/install-deps.sh
+stage build configure_and_build
+if [ "$quick" = 1 ]; then
+  stage style ./deploy/check-style.sh --changed "$build_dir"
+  stage ctest run_ctest -L "$quick_labels" "$@"
+else
+  stage style ./deploy/check-style.sh "$build_dir"
+  stage ctest run_ctest "$@"
+  [ "$hardening" = 0 ] || stage hardening ./deploy/test-hardening.sh
+fi
