@@ -25,9 +25,12 @@ function(fcs_integration_test name timeout_s script)
     ENVIRONMENT "${FCS_INTEGRATION_ENV}")
 endfunction()
 
+# The lockstep byte-identity runs (test_lockstep_matches_sim.sh SCENARIO DOMAIN [DURATION_S]): the
+# paper run in full once (paper-deadzone, 20 s); the others 10 s, which takes in the reference steps
+# (p at 6 s, alpha at 7 s) and the faults at 8 s with 2 s after them (detections come within 0.2 s).
 #                    name                     timeout  script                            args (domain ids 71-79)
 fcs_integration_test(lockstep_paper_deadzone  240      test_lockstep_matches_sim.sh      paper-deadzone 71)
-fcs_integration_test(lockstep_paper_backlash  240      test_lockstep_matches_sim.sh      paper-backlash 72)
+fcs_integration_test(lockstep_paper_backlash  240      test_lockstep_matches_sim.sh      paper-backlash 72 10)
 fcs_integration_test(realtime_paper_deadzone  180      test_realtime_tracks.sh           73)
 fcs_integration_test(start_order_reverse      120      test_start_order.sh               reverse 74)
 fcs_integration_test(start_order_random       120      test_start_order.sh               random 75)
@@ -40,19 +43,19 @@ fcs_integration_test(bad_scenario             120      test_bad_scenario.sh)
 fcs_integration_test(monitor                  120      test_monitor.sh                   97)
 # Faults over DDS, domain ids 80-89: a fault scenario with reconfiguration, lockstep over five
 # processes, matches fcs-sim byte for byte (health travels on surface_state to the allocator).
-fcs_integration_test(lockstep_fault_stuck_reconfig    240  test_lockstep_matches_sim.sh  fault-stuck-left-elevon-wls-reconfig 80)
-fcs_integration_test(lockstep_fault_hardover_reconfig 240  test_lockstep_matches_sim.sh  fault-hardover-pitch-flap-wls-reconfig 81)
+fcs_integration_test(lockstep_fault_stuck_reconfig    240  test_lockstep_matches_sim.sh  fault-stuck-left-elevon-wls-reconfig 80 10)
+fcs_integration_test(lockstep_fault_hardover_reconfig 240  test_lockstep_matches_sim.sh  fault-hardover-pitch-flap-wls-reconfig 81 10)
 fcs_integration_test(fault_cli                        120  test_fault_cli.sh  84)
 # FDIR over DDS: reconfiguration from fcs-fdir's diagnosis, lockstep over six processes, equals fcs-sim;
 # realtime: a fault injected with fcs-fault is detected, shown by fcs-monitor and recorded.
-fcs_integration_test(lockstep_fdir_detected           240  test_lockstep_matches_sim.sh  fault-stuck-left-elevon-wls-detected 86)
+fcs_integration_test(lockstep_fdir_detected           240  test_lockstep_matches_sim.sh  fault-stuck-left-elevon-wls-detected 86 10)
 fcs_integration_test(fdir_realtime                    120  test_fdir_realtime.sh  87)
 # The limit-watches table over DDS (fdir reads aircraft_state too; a gross-residual trip isolates the
 # right elevon before the residual test classifies it): lockstep equals fcs-sim.
-fcs_integration_test(lockstep_fdir_watches            240  test_lockstep_matches_sim.sh  fault-float-right-elevon-watches 88)
+fcs_integration_test(lockstep_fdir_watches            240  test_lockstep_matches_sim.sh  fault-float-right-elevon-watches 88 10)
 # allocators/wls_fault_tolerant.yaml (W_v and u_d of the wls objective) over DDS: the right AMT
 # floating, which only that preset keeps bounded (docs/FAULTS.md), the same numbers as fcs-sim.
-fcs_integration_test(lockstep_fault_float_amt_fault_tolerant 240  test_lockstep_matches_sim.sh  fault-float-right-amt-wls-fault-tolerant-reconfig 82)
+fcs_integration_test(lockstep_fault_float_amt_fault_tolerant 240  test_lockstep_matches_sim.sh  fault-float-right-amt-wls-fault-tolerant-reconfig 82 10)
 # Resilience, domain ids 110-119: in realtime, each service SIGKILLed mid-run and restarted,
 # then frozen (SIGSTOP) and resumed; the plant killed ends the run cleanly (docs/RESILIENCE.md).
 fcs_integration_test(kill_restart_guidance      90  test_kill_restart.sh  guidance 110)
