@@ -25,6 +25,35 @@ fail() {
 }
 note() { echo "$test_name: $*"; }
 
+# wait_until SECONDS COMMAND...: runs COMMAND every 0.1 s until it succeeds (status 0) or SECONDS
+# (whole seconds) have passed (status 1). Nothing in the tests waits a fixed time for something:
+# they wait for the state they need, with a bound.
+wait_until() {
+  local seconds=$1 deadline
+  shift
+  deadline=$((${EPOCHREALTIME/./} + seconds * 1000000))
+  until "$@"; do
+    ((${EPOCHREALTIME/./} < deadline)) || return 1
+    sleep 0.1
+  done
+}
+# wait_for SECONDS WHAT COMMAND...: wait_until, failing the test with "WHAT: not within SECONDS s".
+wait_for() {
+  local seconds=$1 what=$2
+  shift 2
+  wait_until "$seconds" "$@" || fail "$what: not within $seconds s"
+}
+
+# fcs-monitor --once --json on DOMAIN into FILE (the run's services config), then PYTHON_CONDITION
+# on its JSON as `m`: monitor_shows DOMAIN FILE PYTHON_CONDITION. For wait_until/wait_for.
+monitor_shows() {
+  "$FCS_BIN_DIR/fcs-monitor" --once --json --domain "$1" --services-config "${monitor_services_config:-$FCS_SOURCE_DIR/config/services.yaml}" \
+    >"$2" 2>"$2.err" || return 1
+  /usr/bin/python3 -c 'import json, sys
+m = json.load(open(sys.argv[1]))
+sys.exit(0 if eval(sys.argv[2]) else 1)' "$2" "$3"
+}
+
 # Fast DDS leaves shared-memory segments behind when a process dies; remove those no live process
 # holds (fastdds shm clean only touches zombies, so tests running in parallel are safe).
 clean_shm_leftovers() {
@@ -58,20 +87,24 @@ fdir_scenario() {
 }
 
 # launch_background OUT_DIR LAUNCH_ARGS...: deploy/launch.sh --out OUT_DIR in the background (stderr to
-# OUT_DIR.err), then up to 30 s for its plant to report all five services READY. Sets launch_pid.
+# OUT_DIR.err), then up to 30 s for its plant to report all five services READY (the plant starts
+# step 0 then). Sets launch_pid.
 launch_background() {
-  local out=$1 _
+  local out=$1
   shift
   "$launch" --out "$out" "$@" 2>"$out.err" &
   launch_pid=$!
   background_pids+=("$launch_pid")
-  for _ in $(seq 1 300); do
-    grep -q "all five services READY" "$out/plant.log" 2>/dev/null && return 0
-    kill -0 "$launch_pid" 2>/dev/null || break
-    sleep 0.1
-  done
-  fail "the run in $out did not start: $(tail -n 3 "$out.err")"
+  wait_until 30 run_started "$out" "$launch_pid" && grep -q "all five services READY" "$out/plant.log" 2>/dev/null ||
+    fail "the run in $out did not start: $(tail -n 3 "$out.err")"
 }
+# run_started OUT_DIR PID: the plant's log says all five READY, or the launcher PID is gone (both end the wait).
+run_started() {
+  grep -q "all five services READY" "$1/plant.log" 2>/dev/null || ! kill -0 "$2" 2>/dev/null
+}
+
+# trace_has_rows FILE N: the plant's trace.csv (written as the run goes) has more than N steps.
+trace_has_rows() { [[ -f $1 && $(($(wc -l <"$1") - 1)) -gt $2 ]]; }
 
 # fcs-sim SCENARIO OUT_DIR
 run_sim() {

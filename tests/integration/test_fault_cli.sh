@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # fcs-fault against a running realtime loop: an injected stuck fault is acknowledged by
 # actuator_bank and shows in the trace; bad parameters exit non-zero with the reason; a NaN fault
-# command published straight on the bus is refused and counted by actuator_bank.
+# command published straight on the bus is refused by actuator_bank, logged with its topic and kind
+# and counted in its fcs/service_status (read off the bus by fcs-test-bus-probe watch).
 # usage: test_fault_cli.sh DOMAIN
 source "$(dirname "$0")/lib.sh"
 domain=$1
@@ -31,19 +32,19 @@ rc=0
 grep -q "no actuator_bank answered on domain $domain" "$work/none.err" || fail "no 'no actuator_bank answered': $(cat "$work/none.err")"
 
 scenario=$(short_scenario paper-deadzone 9)
-"$launch" --scenario "$scenario" --mode realtime --domain "$domain" --out "$work/rt" 2>"$work/launch.err" &
-launch_pid=$!
-background_pids+=("$launch_pid")
-sleep 1.5
+"$FCS_BIN_DIR/fcs-test-bus-probe" watch --domain "$domain" --scenario "$scenario" --duration-s 60 >"$work/watch.out" 2>&1 &
+background_pids+=("$!")
+launch_background "$work/rt" --scenario "$scenario" --mode realtime --domain "$domain"
 "$fault" inject --domain "$domain" --surface left_elevon --type stuck --angle-deg 5 --at-s 3 --timeout-s 10 \
   >"$work/inject.out" 2>&1 || { cat "$work/inject.out" >&2; fail "fcs-fault inject exited non-zero"; }
 grep -q "left_elevon: acknowledged" "$work/inject.out" || fail "no acknowledgement: $(cat "$work/inject.out")"
+rogue_at_ns=${EPOCHREALTIME/./}000
 "$FCS_BIN_DIR/fcs-test-bus-probe" rogue-fault --domain "$domain" --scenario "$scenario" --duration-s 5 >"$work/rogue.out" ||
   fail "the rogue fault publisher failed"
 "$fault" list --domain "$domain" --timeout-s 5 >"$work/list.out" || fail "fcs-fault list exited non-zero"
 cat "$work/list.out"
 [[ $(grep -c 'fault=' "$work/list.out") -eq 5 ]] || fail "fcs-fault list did not show five surfaces"
-wait "$launch_pid" || { cat "$work/launch.err" >&2; fail "launch.sh exited non-zero"; }
+wait "$launch_pid" || { cat "$work/rt.err" >&2; fail "launch.sh exited non-zero"; }
 
 # The trace: gamma_left_elevon = 5 deg from ~3 s on. In realtime the plant integrates the latest
 # surface state it has, which lags under load: the first row at 5 deg lies in [3, 4) s, and every
@@ -62,6 +63,17 @@ awk -F, -v want="$(awk 'BEGIN { printf "%.12f", 5 * 3.14159265358979323846 / 180
 ' "$work/rt/trace.csv" || fail "the stuck fault does not show in trace.csv"
 note "stuck at 5 deg from ~3 s in trace.csv"
 
+# The refusal is logged naming topic and kind, and counted: actuator_bank's rejections on
+# fcs/service_status rise after the rogue command (statuses received before it against the last one).
 grep -q "rejected fcs/fault_command sample (non_finite)" "$work/rt/actuator_bank.log" ||
-  fail "actuator_bank did not refuse the NaN fault command"
-note "NaN fault command refused and counted by actuator_bank"
+  fail "actuator_bank did not log the refusal of the NaN fault command"
+read -r before after < <(awk -v t="$rogue_at_ns" '
+  $1 == "service_status" && $2 == "actuator_bank" {
+    for (i = 3; i <= NF; ++i) { if ($i ~ /^rejected=/) r = substr($i, 10) + 0; if ($i ~ /^recv_wall_ns=/) at = substr($i, 14) + 0 }
+    if (at < t) before = r
+    last = r
+  }
+  END { print before + 0, last + 0 }' "$work/watch.out")
+((after >= before + 1)) ||
+  fail "actuator_bank's service_status counts $before rejections before the rogue command and $after at the end"
+note "NaN fault command refused by actuator_bank: logged, and counted on fcs/service_status ($before -> $after)"

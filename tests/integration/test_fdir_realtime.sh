@@ -22,11 +22,10 @@ grep -q "(and fdir)" "$work/rt/plant.log" || fail "the plant did not wait for fd
   >"$work/inject.out" 2>&1 || fail "fcs-fault inject exited non-zero: $(cat "$work/inject.out")"
 
 # fcs-monitor shows the detection as an event, and the diagnosis on that surface.
-seen=""
-for _ in $(seq 1 20); do
+detection_shown() {
   "$FCS_BIN_DIR/fcs-monitor" --once --json --domain "$domain" --services-config "$services_config" \
     >"$work/monitor.json" 2>"$work/monitor.err" || fail "fcs-monitor exited $?: $(cat "$work/monitor.err")"
-  if /usr/bin/python3 - "$work/monitor.json" <<'PY'
+  /usr/bin/python3 - "$work/monitor.json" <<'PY'
 import json, sys
 m = json.load(open(sys.argv[1]))
 ok = any(e["id"] == "fault_detected" and e["source"] == "fdir" and e["surface"] == "right_elevon" for e in m["events"])
@@ -34,10 +33,8 @@ ok = ok and m["surfaces"]["right_elevon"]["diagnosis"] not in (None, "healthy")
 ok = ok and all(m["surfaces"][s]["diagnosis"] == "healthy" for s in m["surfaces"] if s != "right_elevon")
 sys.exit(0 if ok else 1)
 PY
-  then seen=yes; break; fi
-  sleep 0.5
-done
-[[ -n $seen ]] || fail "fcs-monitor never showed the detection: $(cat "$work/monitor.json")"
+}
+wait_until 30 detection_shown || fail "fcs-monitor never showed the detection: $(cat "$work/monitor.json")"
 note "fcs-monitor shows the fault_detected event and the diagnosis of right_elevon only"
 
 wait "$launch_pid" || fail "launch.sh exited $?: $(tail -n 5 "$work/rt.err")"

@@ -19,41 +19,30 @@ trap '[[ -n $launch_pid ]] && kill -CONT "$launch_pid" 2>/dev/null; cleanup; cle
 scenario=$(short_scenario paper-deadzone 30)
 monitor=$FCS_BIN_DIR/fcs-monitor
 
-"$launch" --scenario "$scenario" --mode realtime --domain "$domain" --out "$work/rt" 2>"$work/launch.err" &
-launch_pid=$!
-background_pids+=("$launch_pid")
-for _ in $(seq 1 300); do
-  grep -q "all five services READY" "$work/rt/plant.log" 2>/dev/null && break
-  sleep 0.1
-done
-grep -q "all five services READY" "$work/rt/plant.log" || { cat "$work/launch.err" >&2; fail "the run did not start"; }
-sleep 1
+launch_background "$work/rt" --scenario "$scenario" --mode realtime --domain "$domain"
 
-"$monitor" --once --json --domain "$domain" --services-config "$work/config/services.yaml" \
-  >"$work/before.json" 2>"$work/before.err" || fail "fcs-monitor exited $?: $(cat "$work/before.err")"
-kill -STOP "$launch_pid"
-victim=guidance
-kill -KILL "$(cat "$work/rt/$victim.pid")"
-note "killed $victim"
-"$FCS_BIN_DIR/fcs-test-health-probe" --domain "$domain" --services-config "$work/config/services.yaml" \
-  --surface pitch_flap --duration-s 8 2>"$work/probe.err" &
-background_pids+=("$!")
-sleep 1
-"$monitor" --once --json --domain "$domain" --services-config "$work/config/services.yaml" \
-  >"$work/after.json" 2>"$work/after.err" || fail "fcs-monitor exited $?: $(cat "$work/after.err")"
-# A service failing after guidance may be tearing down (status writer gone) during the snapshot:
-# it must have exited shortly after.
-sleep 3
-exited=()
-for s in plant controller allocator actuator_bank; do
-  # (the frozen launcher does not reap: an exited service is a zombie)
-  state=$(awk '{ print $3 }' "/proc/$(cat "$work/rt/$s.pid")/stat" 2>/dev/null)
-  [[ -z $state || $state == Z ]] && exited+=("$s")
-done
-kill -CONT "$launch_pid"
-wait "$launch_pid"
-note "launch.sh exited $? (the killed service fails the run)"
-
+# snapshot NAME: fcs-monitor --once --json into NAME.json.
+snapshot() {
+  "$monitor" --once --json --domain "$domain" --services-config "$work/config/services.yaml" \
+    >"$work/$1.json" 2>"$work/$1.err" || fail "fcs-monitor exited $?: $(cat "$work/$1.err")"
+}
+# The services of the run that have exited (the frozen launcher does not reap: an exited service
+# is a zombie).
+exited_services() {
+  local s state
+  for s in plant controller allocator actuator_bank; do
+    state=$(awk '{ print $3 }' "/proc/$(cat "$work/rt/$s.pid")/stat" 2>/dev/null)
+    [[ -z $state || $state == Z ]] && echo "$s"
+  done
+}
+# Until the snapshot is right (bounded): the loop flying before the kill; after it, guidance gone,
+# the others failed naming it or exited, and the probe's fault shown.
+snapshot_before_ok() { snapshot before && check "$work/before.json" "$victim" before >/dev/null; }
+snapshot_after_ok() {
+  snapshot after
+  exited=$(exited_services | tr '\n' ' ')
+  check "$work/after.json" "$victim" after "$exited" >/dev/null
+}
 check() {
   /usr/bin/python3 -c '
 import json, sys
@@ -88,6 +77,21 @@ for e in errors:
     print(file + ": " + e)
 sys.exit(1 if errors else 0)' "$@"
 }
-check "$work/before.json" "$victim" before || { cat "$work/before.json" >&2; fail "snapshot before the kill wrong"; }
-check "$work/after.json" "$victim" after "${exited[*]}" || { cat "$work/after.json" >&2; fail "snapshot after the kill wrong"; }
+victim=guidance
+wait_until 20 snapshot_before_ok ||
+  { check "$work/before.json" "$victim" before; cat "$work/before.json" >&2; fail "snapshot before the kill wrong"; }
+kill -STOP "$launch_pid"
+kill -KILL "$(cat "$work/rt/$victim.pid")"
+note "killed $victim"
+"$FCS_BIN_DIR/fcs-test-health-probe" --domain "$domain" --services-config "$work/config/services.yaml" \
+  --surface pitch_flap --duration-s 30 2>"$work/probe.err" &
+background_pids+=("$!")
+# A service failing after guidance may be tearing down (status writer gone) during a snapshot: it
+# passes once it has exited.
+exited=""
+wait_until 25 snapshot_after_ok ||
+  { check "$work/after.json" "$victim" after "$exited"; cat "$work/after.json" >&2; fail "snapshot after the kill wrong"; }
+kill -CONT "$launch_pid"
+wait "$launch_pid"
+note "launch.sh exited $? (the killed service fails the run)"
 note "before: all five alive; after: $victim not alive, the others alive or failed naming it; the fault on pitch_flap"

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Realtime over three namespaces; the actuator bank's host is cut off (nftables drops everything on
-# its link) for CUT_S seconds mid-run, then healed. What docs/RESILIENCE.md and docs/DEPLOY.md state:
+# its link) for CUT_S seconds once the run has flown 1 s (its trace.csv), then healed. What docs/RESILIENCE.md and docs/DEPLOY.md state:
 #   1. the bank, its surface_command gone, enters the fail-safe (hold, then slew) and leaves it when
 #      the commands return; the cut is shorter than the status lease, so nobody is declared lost;
 #   2. the run completes: every service exits 0 and the trace has every step.
@@ -12,9 +12,9 @@ make_hosts 3
 write_inventory "$work/hosts.yaml"
 
 launch_background "$work/dds" --scenario "$scenario" --mode realtime --domain "$domain" --hosts "$work/hosts.yaml"
-sleep 2
+wait_for 30 "the run flying 1000 steps" trace_has_rows "$work/dds/trace.csv" 1000
 "$netfault" partition "$(host_ns 3)" || fail "deploy/netfault.sh partition failed"
-sleep "$cut_s"
+sleep "$cut_s"  # the cut itself: it lasts CUT_S s, shorter than the status lease
 "$netfault" heal "$(host_ns 3)" || fail "deploy/netfault.sh heal failed"
 wait "$launch_pid" || { cat "$work/dds.err" >&2; fail "launch.sh exited non-zero after the partition (logs in $work/dds)"; }
 

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# One loop cannot break another. A lockstep run on DOMAIN, and 1.5 s into it a second
+# One loop cannot break another. A lockstep run on DOMAIN, and once it has flown 500 steps a second
 # deploy/launch.sh on the same domain (a mistake anyone makes on a shared network):
 #   1. the second launch refuses: exit 2, naming the domain and the running run;
 #   2. the first run flies on untouched: its trace equals fcs-sim's byte for byte;
@@ -12,7 +12,7 @@ scenario=$(short_scenario paper-deadzone 8)
 run_sim "$scenario" "$work/sim"
 
 launch_background "$work/first" --scenario "$scenario" --mode lockstep --domain "$domain"
-sleep 1.5
+wait_for 30 "the first run flying 500 steps" trace_has_rows "$work/first/trace.csv" 500
 kill -0 "$launch_pid" 2>/dev/null || fail "the first run ended before the second launch (scenario too short)"
 first_run=$(cat "$work/first/run_id")
 

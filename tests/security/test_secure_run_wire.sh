@@ -12,6 +12,13 @@ if [[ $(id -u) -ne 0 ]] || ! command -v tcpdump >/dev/null; then
 fi
 scenario=$(short_scenario paper-deadzone 2)
 
+# capture_settled FILE: FILE did not grow over the last 0.3 s.
+capture_settled() {
+  local size
+  size=$(stat -c %s "$1")
+  sleep 0.3
+  [[ $(stat -c %s "$1") -eq $size ]]
+}
 # run NAME [LAUNCH ARGS...]: a lockstep run captured into NAME.pcap (this domain's ports only).
 run() {
   local name=$1 pid _
@@ -25,7 +32,8 @@ run() {
   done
   "$launch" --scenario "$scenario" --mode lockstep --domain "$domain" --out "$work/$name" "$@" 2>"$work/$name.err" ||
     { kill "$pid"; cat "$work/$name.err" >&2; fail "the $name run failed"; }
-  sleep 0.5  # the last datagrams
+  # The last datagrams: until the capture stops growing (tcpdump -U writes each packet at once).
+  wait_until 10 capture_settled "$work/$name.pcap"
   kill -INT "$pid"
   wait "$pid"
 }

@@ -18,7 +18,7 @@
 
 const fs = require("fs");
 const puppeteer = require("puppeteer-core");
-const { parseArgs, sleep } = require("./lib.js");
+const { parseArgs } = require("./lib.js");
 
 async function main() {
   const o = parseArgs(process.argv.slice(2), {
@@ -87,19 +87,21 @@ async function main() {
     });
     if (buttonsShown !== (o.faults === "allowed")) errors.push(`fault buttons ${buttonsShown ? "shown" : "hidden"} with fault commands ${o.faults}`);
 
-    // Pause holds the plots: no redraw for a while, though data keeps coming; Resume draws again.
+    // Pause holds the plots: no redraw while data keeps coming (the rates table, which goes on,
+    // shows new rates); Resume draws again.
     await page.click("#pause");
-    await sleep(150);
+    await page.waitForFunction(() => document.body.dataset.paused === "true", { timeout: 5000, polling: 20 });
     const before = await page.evaluate(() => Number(document.body.dataset.redraws));
     const rxBefore = await page.evaluate(() => document.querySelector("#rates tbody").textContent);
-    await sleep(600);
+    const dataCame = await page.waitForFunction((rx) => document.querySelector("#rates tbody").textContent !== rx,
+      { timeout: 10000, polling: 50 }, rxBefore).then(() => true, () => false);
     const after = await page.evaluate(() => Number(document.body.dataset.redraws));
-    const rxAfter = await page.evaluate(() => document.querySelector("#rates tbody").textContent);
     if (after !== before) errors.push(`the plots were redrawn ${after - before} times while paused`);
     await page.click("#pause");
-    await sleep(300);
-    const resumed = await page.evaluate(() => Number(document.body.dataset.redraws));
-    if (rxAfter !== rxBefore && resumed <= after) errors.push("no redraw after Resume");
+    if (dataCame) {
+      await page.waitForFunction((n) => Number(document.body.dataset.redraws) > n, { timeout: 10000, polling: 50 }, after)
+        .catch(() => errors.push("no redraw after Resume"));
+    }
 
     const shown = await page.evaluate(() => ({
       plots: document.body.dataset.plotsWithData,

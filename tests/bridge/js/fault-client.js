@@ -17,8 +17,8 @@ async function main() {
   const o = parseArgs(process.argv.slice(2), { url: "", subprotocol: "foxglove.sdk.v1", commands: "", ready: "", done: "", out: "" });
   const commands = JSON.parse(fs.readFileSync(o.commands, "utf8"));
   const s = await connect(o.url, o.subprotocol);
+  // The bridge handles a client's messages in order: the advertisement before the commands on it.
   const channel = s.client.advertise({ topic: "fcs/fault_command", encoding: "json", schemaName: "fcs::msg::FaultCommand" });
-  await sleep(100);
   const encoder = new TextEncoder();
   for (const c of commands) {
     const before = s.statuses.length;
@@ -28,7 +28,6 @@ async function main() {
   }
   fs.writeFileSync(o.ready, "sent\n");
   await waitForFile(o.done, 600000);
-  await sleep(200);
   s.client.close();
   const statuses = s.statuses.map(({ level, message }) => ({ level, message }));
   fs.writeFileSync(o.out, JSON.stringify(statuses, null, 2));

@@ -24,7 +24,9 @@ async function main() {
     lastMessageAt = Date.now();
   });
   for (const [id] of s.channels) s.client.subscribe(id);
-  await sleep(200);
+  // The subscriptions handed to the kernel (reading stops below, writing does not).
+  for (let waited = 0; s.ws.bufferedAmount > 0 && waited < 5000; waited += 10) await sleep(10);
+  if (s.ws.bufferedAmount > 0) throw new Error("the subscriptions were not sent within 5 s");
   s.ws._socket.pause();  // stop reading: nothing more is taken off the socket
   const stalledAt = messages;
   fs.writeFileSync(o.ready, "stalled\n");
