@@ -23,14 +23,14 @@ fcs_cmake_args() {
   fi
 }
 
-# ccache's hit and miss counters (0 0 without ccache), to say what a build took from the cache.
+# What ccache did for one build: fcs_ccache_log FILE exports CCACHE_STATSLOG=FILE (ccache appends
+# each compile's counters to it, so builds running side by side count apart); fcs_ccache_counts
+# FILE prints its hits and compiles ("0 0" without ccache).
+fcs_ccache_log() {
+  : >"$1"
+  export CCACHE_STATSLOG=$1
+}
 fcs_ccache_counts() {
-  if command -v ccache >/dev/null 2>&1; then
-    ccache --print-stats 2>/dev/null | awk '
-      $1 ~ /^(direct_cache_hit|preprocessed_cache_hit)$/ { hit += $2 }
-      $1 ~ /^cache_miss$/ { miss += $2 }
-      END { print hit + 0, miss + 0 }'
-  else
-    echo 0 0
-  fi
+  awk '$1 == "direct_cache_hit" || $1 == "preprocessed_cache_hit" { h++ } $1 == "cache_miss" { m++ }
+       END { print h + 0, m + 0 }' "$1" 2>/dev/null || echo 0 0
 }

@@ -53,10 +53,12 @@ if [ "$run_unit" = 1 ]; then targets+=(fcs_fast_tests); fi
 if [ "$run_fuzz" = 1 ]; then targets+=(fcs_fuzzers); fi
 [ ${#targets[@]} -gt 0 ] || exit 0
 echo "test-hardening: building ${targets[*]} with ASan + UBSan in $build_dir"
-read -r -a cached_before < <(fcs_ccache_counts)
-cmake --build "$build_dir" -j"$jobs" --target "${targets[@]}"
-read -r -a cached_after < <(fcs_ccache_counts)
-report "build $((SECONDS - start)) s (ccache: $((cached_after[0] - cached_before[0])) hits, $((cached_after[1] - cached_before[1])) compiled)"
+(
+  fcs_ccache_log "$build_dir/ccache-stats.log"
+  cmake --build "$build_dir" -j"$jobs" --target "${targets[@]}"
+)
+read -r -a cached < <(fcs_ccache_counts "$build_dir/ccache-stats.log")
+report "build $((SECONDS - start)) s (ccache: ${cached[0]} hits, ${cached[1]} compiled)"
 
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
