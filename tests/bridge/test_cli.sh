@@ -28,7 +28,9 @@ base=http://127.0.0.1:$bridge_port
 curl -s -i --max-time 10 "$base/" >"$out/index.http" || fail "GET / failed"
 grep -q "^HTTP/1.1 200" "$out/index.http" && grep -qi "^Content-Type: text/html" "$out/index.http" &&
   grep -q "<title>FCS live</title>" "$out/index.http" || fail "GET / did not serve the page: $(head -5 "$out/index.http")"
-curl -s -i --max-time 10 "$base/app.mjs" | grep -qi "^Content-Type: text/javascript" || fail "app.mjs not served as JavaScript"
+# (Into a file: grep -q ending a pipe early makes curl fail on SIGPIPE, and pipefail fails the test.)
+curl -s -i --max-time 10 "$base/app.mjs" >"$out/app.http" || fail "GET /app.mjs failed"
+grep -qi "^Content-Type: text/javascript" "$out/app.http" || fail "app.mjs not served as JavaScript: $(head -5 "$out/app.http")"
 curl -s -i --max-time 10 --path-as-is "$base/../../etc/passwd" >"$out/404.http"
 grep -q "^HTTP/1.1 404" "$out/404.http" || fail "a path outside the page was not refused: $(head -3 "$out/404.http")"
 curl -s -i --max-time 10 -H "Connection: Upgrade" -H "Upgrade: websocket" -H "Sec-WebSocket-Version: 13" \
