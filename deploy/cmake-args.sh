@@ -28,7 +28,9 @@ fcs_cmake_args() {
 # FILE prints its hits and compiles ("0 0" without ccache).
 fcs_ccache_log() {
   : >"$1"
-  export CCACHE_STATSLOG=$1
+  # Absolute: ccache runs in the build's subdirectories.
+  CCACHE_STATSLOG=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
+  export CCACHE_STATSLOG
 }
 fcs_ccache_counts() {
   awk '$1 == "direct_cache_hit" || $1 == "preprocessed_cache_hit" { h++ } $1 == "cache_miss" { m++ }
