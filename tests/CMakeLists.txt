@@ -1,5 +1,15 @@
 # Every test runs through ctest. Unit tests mirror common/; integration tests start processes.
 include(GoogleTest)
+
+# The JavaScript of tests/mcap/js and tests/bridge/js is one npm workspace (tests/package.json),
+# installed into tests/node_modules by deploy/install-deps.sh, not by a test: the fixture fcs_js
+# only checks that it is installed from the committed lockfile, and names the command if not.
+find_program(FCS_NODE_EXECUTABLE node)
+if(FCS_NODE_EXECUTABLE)
+  add_test(NAME js_installed COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/js_workspace.sh check)
+  set_tests_properties(js_installed PROPERTIES FIXTURES_SETUP fcs_js LABELS "mcap;recording;bridge" TIMEOUT 30)
+endif()
+
 add_subdirectory(unit)
 add_subdirectory(integration)
 add_subdirectory(config)
@@ -15,3 +25,17 @@ add_subdirectory(bridge)
 add_subdirectory(security)
 add_subdirectory(network)
 add_subdirectory(multihost)
+
+# fcs_fast_tests: the executables of the tests labelled unit, node and skeleton (these directories),
+# all that deploy/test-hardening.sh builds of tests/ under the sanitizers. A directory with tests of
+# those labels joins this list.
+add_custom_target(fcs_fast_tests)
+foreach(dir unit node services)
+  get_property(targets DIRECTORY ${dir} PROPERTY BUILDSYSTEM_TARGETS)
+  foreach(target IN LISTS targets)
+    get_target_property(type ${target} TYPE)
+    if(type STREQUAL "EXECUTABLE")
+      add_dependencies(fcs_fast_tests ${target})
+    endif()
+  endforeach()
+endforeach()

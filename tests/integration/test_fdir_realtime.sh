@@ -27,16 +27,14 @@ grep -q "(and fdir)" "$work/rt/plant.log" || fail "the plant did not wait for fd
   >"$work/inject.out" 2>&1 || fail "fcs-fault inject exited non-zero: $(cat "$work/inject.out")"
 
 # fcs-monitor shows the detection as an event, and the diagnosis on that surface.
-seen=""
-for _ in $(seq 1 20); do
-  kill -0 "$launch_pid" 2>/dev/null || break  # the run is over: nothing more to see
-  rc=0
+detection_shown() {
+  local rc=0
   "$FCS_BIN_DIR/fcs-monitor" --once --json --domain "$domain" --services-config "$services_config" \
     >"$work/monitor.json" 2>"$work/monitor.err" || rc=$?
   # 3: nothing of FCS heard in this snapshot's window (a busy machine): the next one may.
-  [[ $rc -eq 0 || $rc -eq 3 ]] || fail "fcs-monitor exited $rc: $(cat "$work/monitor.err")"
-  [[ $rc -eq 3 ]] && continue
-  if /usr/bin/python3 - "$work/monitor.json" <<'PY'
+  [[ $rc -eq 3 ]] && return 1
+  [[ $rc -eq 0 ]] || fail "fcs-monitor exited $rc: $(cat "$work/monitor.err")"
+  /usr/bin/python3 - "$work/monitor.json" <<'PY'
 import json, sys
 m = json.load(open(sys.argv[1]))
 ok = any(e["id"] == "fault_detected" and e["source"] == "fdir" and e["surface"] == "right_elevon" for e in m["events"])
@@ -44,10 +42,8 @@ ok = ok and m["surfaces"]["right_elevon"]["diagnosis"] not in (None, "healthy")
 ok = ok and all(m["surfaces"][s]["diagnosis"] == "healthy" for s in m["surfaces"] if s != "right_elevon")
 sys.exit(0 if ok else 1)
 PY
-  then seen=yes; break; fi
-  sleep 0.5
-done
-[[ -n $seen ]] || fail "fcs-monitor never showed the detection: $(cat "$work/monitor.json")"
+}
+wait_until 30 detection_shown || fail "fcs-monitor never showed the detection: $(cat "$work/monitor.json")"
 note "fcs-monitor shows the fault_detected event and the diagnosis of right_elevon only"
 
 wait "$launch_pid" || fail "launch.sh exited $?: $(tail -n 5 "$work/rt.err")"
