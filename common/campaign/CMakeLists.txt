@@ -10,6 +10,7 @@ add_library(fcs_campaign STATIC
   src/runner.cpp
   src/scenario_tree.cpp
   src/outputs.cpp
+  src/statistics.cpp
 )
 target_include_directories(fcs_campaign PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                         PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../config/src)

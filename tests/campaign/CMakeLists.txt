@@ -1,7 +1,7 @@
 # fcs_campaign's tests (ctest -L campaign): one GoogleTest executable for the library, and the CLI
 # end to end (threads, shards + merge, GNU parallel, fcs-sim re-flies). Test campaigns are in campaigns/
 # and short (2 s runs, a few dozen of them).
-add_executable(fcs_campaign_tests test_campaign.cpp test_campaign_errors.cpp)
+add_executable(fcs_campaign_tests test_campaign.cpp test_campaign_errors.cpp test_statistics.cpp)
 target_include_directories(fcs_campaign_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests/unit)
 target_compile_definitions(fcs_campaign_tests PRIVATE FCS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(fcs_campaign_tests PRIVATE fcs_campaign fcs_config fcs_io yaml-cpp GTest::gtest_main fcs_warnings)
