@@ -19,7 +19,8 @@ class ConfigCopy {
  public:
   explicit ConfigCopy(const std::string& tag) : dir_(tag) {
     namespace fs = std::filesystem;
-    for (const char* kind : {"aircraft", "actuators", "allocators", "controllers", "scenarios", "qos", "campaigns"}) {
+    for (const char* kind :
+         {"aircraft", "actuators", "allocators", "controllers", "scenarios", "qos", "campaigns", "fdir"}) {
       fs::copy(config_dir() / kind, dir_.path() / kind, fs::copy_options::recursive);
     }
     fs::copy_file(config_dir() / "services.yaml", dir_.path() / "services.yaml");

@@ -11,6 +11,8 @@
 #include "validate.hpp"
 #include "yaml_doc.hpp"
 
+#include <yaml-cpp/yaml.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -360,6 +362,39 @@ void check_duration(const Values& v, const Campaign& c) {
   }
 }
 
+// A variant of an fdir campaign flies with FDIR; an fdir preset that changes the allocator needs the
+// allocator to reconfigure from detection (as a scenario's fdir key does). The allocator presets
+// the fdir preset names are inputs of the runs.
+void check_variant_fdir(const Values& v, const std::string& pre, CampaignKind kind, Variant& var) {
+  const std::string key = pre + ".fdir";
+  if (kind == CampaignKind::kFdir && !var.fdir_config.enabled()) {
+    v.doc().fail_msg(key,
+                     "a campaign of kind fdir flies every variant with FDIR: give the variant an fdir preset "
+                     "(the base scenario has " +
+                         (var.fdir.empty() ? std::string("none") : "'" + var.fdir + "', disabled") + ")");
+  }
+  if (var.fdir.empty()) return;
+  const bool detected = var.reconfiguration == Reconfiguration::kDetected;
+  const YAML::Node preset = YAML::LoadFile(var.fdir_file);
+  const fs::path allocators = fs::path(var.fdir_file).parent_path().parent_path() / "allocators";
+  if (preset["response"] && preset["response"]["allocator"]) {
+    if (!detected)
+      v.doc().fail_msg(key,
+                       "its fdir preset switches the allocator (response.allocator): needs "
+                       "reconfiguration: detected");
+    var.fdir_allocator_files.push_back((allocators / (preset["response"]["allocator"].Scalar() + ".yaml")).string());
+  }
+  for (const FdirAction& a : var.fdir_config.actions) {
+    const bool changes_allocator = a.type == FdirActionType::kPark || a.type == FdirActionType::kSwitchAllocator;
+    if (changes_allocator && !detected) {
+      v.doc().fail_msg(key, "its fdir preset's action " + a.name +
+                                " (park or switch_allocator) needs "
+                                "reconfiguration: detected");
+    }
+    if (a.allocator) var.fdir_allocator_files.push_back((allocators / (a.allocator->name + ".yaml")).string());
+  }
+}
+
 // Each variant named once, its presets the base scenario's where it names none.
 void complete_variants(const Values& v, const fs::path& root, Campaign& c) {
   for (std::size_t i = 0; i < c.variants.size(); ++i) {
@@ -383,11 +418,20 @@ void complete_variants(const Values& v, const fs::path& root, Campaign& c) {
       var.allocator_file = (root / "allocators" / (var.allocator + ".yaml")).string();
       var.allocator_config = c.base.allocator;
     }
+    if (!v.has(pre + ".fdir")) {
+      var.fdir_config = c.base.fdir;
+      var.fdir = c.base.fdir.name;
+      if (!var.fdir.empty()) var.fdir_file = (root / "fdir" / (var.fdir + ".yaml")).string();
+    }
+    var.fdir_config.name = var.fdir;
     if (!v.has(pre + ".reconfiguration")) {
       var.reconfiguration = c.base.allocator.reconfiguration;
-    } else if (var.reconfiguration == Reconfiguration::kDetected && c.base.fdir.mode != FdirMode::kActive) {
-      v.fail(pre + ".reconfiguration", "none or truth, or a base scenario with an fdir preset in active mode");
+    } else if (var.reconfiguration == Reconfiguration::kDetected && var.fdir_config.mode != FdirMode::kActive) {
+      v.fail(pre + ".reconfiguration",
+             "none or truth, or an fdir preset (the variant's or the base scenario's) in "
+             "active mode");
     }
+    check_variant_fdir(v, pre, c.kind, var);
     var.controller_config.name = var.controller;
     var.allocator_config.name = var.allocator;
     var.allocator_config.reconfiguration = var.reconfiguration;
@@ -656,15 +700,22 @@ void check_worst(const Values& v, const Campaign& c) {
   }
 }
 
-// What the runs depend on: the campaign and every file its scenarios are built from.
-std::uint64_t fingerprint(const std::string& path, const Campaign& c) {
-  std::uint64_t h = fnv1a64(read_text(path));
-  std::vector<std::string> files = {c.base_scenario_file, c.aircraft_file, c.actuator_file};
+// What the runs depend on: the campaign and every file its scenarios are built from (in order).
+std::vector<std::string> input_files(const std::string& path, const Campaign& c) {
+  std::vector<std::string> files = {path, c.base_scenario_file, c.aircraft_file, c.actuator_file};
   for (const Variant& v : c.variants) {
     files.push_back(v.controller_file);
     files.push_back(v.allocator_file);
+    if (v.fdir_file.empty()) continue;
+    files.push_back(v.fdir_file);
+    files.insert(files.end(), v.fdir_allocator_files.begin(), v.fdir_allocator_files.end());
   }
-  for (const std::string& f : files) h = fnv1a64(read_text(f), fnv1a64(std::string(1, '\0'), h));
+  return files;
+}
+
+std::uint64_t fingerprint(const std::vector<std::string>& files) {
+  std::uint64_t h = fnv1a64(read_text(files.front()));
+  for (std::size_t i = 1; i < files.size(); ++i) h = fnv1a64(read_text(files[i]), fnv1a64(std::string(1, '\0'), h));
   return h;
 }
 
@@ -695,9 +746,13 @@ Campaign load_campaign(const std::string& path) {
   }
   check_envelope_period(v, c);
   check_worst(v, c);
-  c.fingerprint = fingerprint(path, c);
+  if (!(c.statistics.confidence < 1.0)) v.fail("statistics.confidence", "a fraction in (0, 1)");
+  c.inputs = input_files(path, c);
+  c.fingerprint = fingerprint(c.inputs);
   return c;
 }
+
+const char* campaign_kind_name(CampaignKind k) { return k == CampaignKind::kFdir ? "fdir" : "control"; }
 
 std::int64_t Campaign::steps() const { return static_cast<std::int64_t>(std::llround(duration() / base.step_s)); }
 std::int64_t Campaign::envelope_stride_steps() const {

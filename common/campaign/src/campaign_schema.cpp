@@ -14,6 +14,7 @@ using config::detail::preset_into;
 using config::schema::FileKind;
 using config::schema::FileSchema;
 using config::schema::Key;
+using config::schema::Op;
 using config::schema::Type;
 namespace table = config::schema::table;
 
@@ -80,6 +81,13 @@ FileSchema make_campaign_schema() {
           table::text("name")
               .means("the campaign: it names files, and prefixes the worst runs' scenario names")
               .to(field(&Campaign::name)),
+          table::choice(
+              "kind", table::named<CampaignKind>({{"control", CampaignKind::kControl}, {"fdir", CampaignKind::kFdir}}))
+              .optional("control")
+              .means("control: tracking, departures and paired comparisons; fdir: also the FDIR's detections of "
+                     "the drawn faults (every variant flies with an fdir preset; runs.csv gains the `fdir.*` "
+                     "columns, summary.json the `fdir` tables)")
+              .to(field(&Campaign::kind)),
           table::text("description")
               .optional()
               .means("free text (summary.json carries it)")
@@ -113,6 +121,14 @@ FileSchema make_campaign_schema() {
               .means("the allocator preset; absent: the base scenario's")
               .to(variant_preset(FileKind::kAllocator, &Variant::allocator_config, &Variant::allocator,
                                  &Variant::allocator_file, &config::load_allocator)),
+          table::preset("variants[].fdir", "fdir")
+              .optional()
+              .means("the fdir preset (docs/FDIR.md); absent: the base scenario's (or none)")
+              .to(preset_into<Campaign, FdirConfig>(
+                      FileKind::kFdir, v.then(&Variant::fdir_config),
+                      [](const std::string& path, const std::string&) { return config::load_fdir(path); })
+                      .named(v.then(&Variant::fdir))
+                      .located(v.then(&Variant::fdir_file))),
           table::choice("variants[].reconfiguration",
                         table::named_by(&reconfiguration_name,
                                         {Reconfiguration::kNone, Reconfiguration::kTruth, Reconfiguration::kDetected}))
@@ -132,7 +148,13 @@ FileSchema make_campaign_schema() {
        {"base_scenario", "no fault of it has an id `campaign-fault-<k>` (the drawn faults' ids)"},
        {"duration_s", "a whole number of the base scenario's steps, at most 1e9 of them"},
        {"variants[].name", "unique"},
-       {"variants[].reconfiguration", "`detected` needs a base scenario with an `fdir` preset in `active` mode"},
+       {"variants[].reconfiguration",
+        "`detected` needs an `fdir` preset (the variant's or the base scenario's) in "
+        "`active` mode"},
+       {"variants[].fdir",
+        "with `kind: fdir`, every variant has one (its own or the base scenario's); a preset "
+        "with `response.allocator`, `park` or `switch_allocator` needs `reconfiguration: detected`"},
+       {"statistics.confidence", "less than 1"},
        {"dispersions.<parameter>",
         "a parameter the list names; every number it can draw within the bounds of the key it sets (a `_scale` "
         "> 0); present in the base scenario (a dead zone's keys only with a dead-zone actuator preset, a "
@@ -175,6 +197,27 @@ FileSchema make_campaign_schema() {
       table::whole("worst.runs_per_metric", 1, 100)
           .means("how many runs to keep per metric")
           .to(field(&Campaign::worst_runs_per_metric)),
+      table::section("statistics")
+          .optional()
+          .means("how summary.json states the uncertainty of its figures (docs/CAMPAIGNS.md)"),
+      table::number("statistics.confidence")
+          .bound(Op::kGreater, 0, "")
+          .optional("0.95")
+          .means("the confidence level, a fraction, of every interval and bound: an interval is two-sided "
+                 "((1 - confidence) / 2 in each tail: Clopper-Pearson for a proportion, percentile bootstrap for "
+                 "a mean or percentile), a bound one-sided (1 - confidence in its tail; 0 of N runs: upper bound "
+                 "1 - (1 - confidence)^(1/N))")
+          .to(field(&Campaign::statistics).then(&StatisticsSettings::confidence)),
+      table::whole("statistics.bootstrap_resamples", 100, 100000)
+          .optional("1000")
+          .means("resamples of each bootstrap interval (drawn from streams keyed by the seed and what is "
+                 "resampled, so the same for any thread count and sharding)")
+          .to(field(&Campaign::statistics).then(&StatisticsSettings::bootstrap_resamples)),
+      table::whole("statistics.until_check_every", 1, 1000000000)
+          .optional("100")
+          .means("fcs-campaign --until checks its target after every this many runs (so the runs it stops at do "
+                 "not depend on the thread count)")
+          .to(field(&Campaign::statistics).then(&StatisticsSettings::until_check_every)),
   };
   for (const Key& k : tail) s.keys.push_back(k);
   return s;

@@ -1,9 +1,11 @@
 #include "fcs/campaign/runner.hpp"
 
+#include "fcs/components.hpp"
 #include "fcs/config/loader.hpp"
 #include "fcs/config/node_settings.hpp"
 #include "fcs/loop/fly.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <exception>
@@ -57,6 +59,7 @@ RunResult fly_run_with(const Campaign& c, const node::NodeSettings& settings, st
         }
       });
       out.metrics = flight.metrics;
+      if (c.kind == CampaignKind::kFdir) out.fdir = fdir_outcome(c, s, flight);
       have_reference = true;
     } catch (const std::exception& e) {
       out = VariantRun{};
@@ -75,39 +78,91 @@ RunResult fly_run(const Campaign& c, std::uint64_t seed, std::int64_t run) {
 
 std::vector<RunResult> fly_runs(const Campaign& c, std::uint64_t seed, std::int64_t first, std::int64_t last,
                                 int threads, const std::function<void(std::int64_t)>& on_done) {
-  if (threads < 1) throw std::invalid_argument("fly_runs: threads must be >= 1");
   if (last < first) throw std::invalid_argument("fly_runs: last < first");
-  const node::NodeSettings settings = settings_of(c);
-  std::vector<RunResult> results(static_cast<std::size_t>(last - first));
-  std::atomic<std::int64_t> next{first};
-  std::atomic<bool> stop{false};
-  std::mutex mutex;  // guards finished, failure and on_done
+  std::vector<std::int64_t> runs;
+  for (std::int64_t r = first; r < last; ++r) runs.push_back(r);
+  std::vector<RunResult> results(runs.size());
   std::int64_t finished = 0;
+  fly_run_list(c, seed, runs, threads, [&](RunResult&& r) {
+    const auto at = static_cast<std::size_t>(r.sample.run - first);
+    results[at] = std::move(r);
+    if (on_done) on_done(++finished);
+  });
+  return results;
+}
+
+void fly_run_list(const Campaign& c, std::uint64_t seed, const std::vector<std::int64_t>& runs, int threads,
+                  const std::function<void(RunResult&&)>& on_run) {
+  if (threads < 1) throw std::invalid_argument("fly_runs: threads must be >= 1");
+  const node::NodeSettings settings = settings_of(c);
+  std::atomic<std::size_t> next{0};
+  std::atomic<bool> stop{false};
+  std::mutex mutex;  // guards failure and on_run
   std::exception_ptr failure;
   auto work = [&] {
     while (!stop.load()) {
-      const std::int64_t run = next.fetch_add(1);
-      if (run >= last) return;
+      const std::size_t i = next.fetch_add(1);
+      if (i >= runs.size()) return;
       try {
-        results[static_cast<std::size_t>(run - first)] = fly_run_with(c, settings, seed, run);
+        RunResult r = fly_run_with(c, settings, seed, runs[i]);
+        const std::lock_guard<std::mutex> lock(mutex);
+        if (!stop.load()) on_run(std::move(r));
       } catch (...) {
         const std::lock_guard<std::mutex> lock(mutex);
         if (!failure) failure = std::current_exception();
         stop = true;
         return;
       }
-      const std::lock_guard<std::mutex> lock(mutex);
-      ++finished;
-      if (on_done) on_done(finished);
     }
   };
-  const auto n = static_cast<std::size_t>(std::min<std::int64_t>(threads, std::max<std::int64_t>(1, last - first)));
+  const auto n = std::min<std::size_t>(static_cast<std::size_t>(threads), std::max<std::size_t>(1, runs.size()));
   std::vector<std::thread> pool;
   for (std::size_t i = 1; i < n; ++i) pool.emplace_back(work);
   work();
   for (auto& t : pool) t.join();
   if (failure) std::rethrow_exception(failure);
-  return results;
+}
+
+FdirOutcome fdir_outcome(const Campaign& c, const Scenario& s, const Flight& flight) {
+  FdirOutcome out;
+  out.false_alarm_t_s = std::numeric_limits<double>::quiet_NaN();
+  if (!flight.metrics.fdir) return out;
+  const FdirMetrics& m = *flight.metrics.fdir;
+  out.detections = static_cast<std::int64_t>(m.detections.size());
+  out.false_alarms = static_cast<std::int64_t>(m.false_alarms.size());
+  out.missed = static_cast<std::int64_t>(m.missed.size());
+  if (!m.false_alarms.empty()) {
+    const FdirDetectionRecord& f = m.false_alarms.front();
+    out.false_alarm_surface = kSurfaceNames[static_cast<std::size_t>(f.surface)];
+    out.false_alarm_condition = f.condition;
+    out.false_alarm_t_s = step_time(f.detection_step, s.step_s);
+  }
+  // The drawn faults follow the base scenario's in the scenario (scenario_for).
+  const std::vector<InjectedFault> injected = injected_faults(s);
+  const std::size_t first = injected.size() - static_cast<std::size_t>(c.fault_count);
+  for (std::size_t k = first; k < injected.size(); ++k) {
+    const InjectedFault& f = injected[k];
+    FaultOutcome o;
+    o.latency_ms = std::numeric_limits<double>::quiet_NaN();
+    const auto d = std::find_if(m.detections.begin(), m.detections.end(), [&](const FdirDetectionRecord& r) {
+      return r.surface == f.surface && r.onset_step == f.onset_step && r.injected_type == f.type;
+    });
+    if (d != m.detections.end()) {
+      o.detected = true;
+      o.condition = d->condition;
+      o.latency_ms = d->latency_ms.value_or(o.latency_ms);
+      // Its diagnosis as the fault ends: the last the FDIR announced for the surface until then.
+      const std::int64_t end = f.end_step < 0 ? std::numeric_limits<std::int64_t>::max() : f.end_step;
+      o.final_condition = o.condition;
+      for (const node::EventRecord& e : flight.events) {
+        if (e.surface != f.surface || e.step < d->detection_step || e.step >= end) continue;
+        if (e.id == EventId::kFaultDetected || e.id == EventId::kFaultReclassified) o.final_condition = e.condition;
+        if (e.id == EventId::kFaultRecovered) o.final_condition = condition_name(SurfaceCondition::kHealthy);
+      }
+    }
+    out.faults.push_back(std::move(o));
+  }
+  return out;
 }
 
 bool departed(const Campaign& c, const RunMetrics& m) {

@@ -132,6 +132,7 @@ Scenario scenario_for(const Campaign& c, const Sample& sample, std::size_t varia
   if (c.duration_s) s.duration_s = *c.duration_s;
   s.controller = v.controller_config;
   s.allocator = v.allocator_config;
+  s.fdir = v.fdir_config;
   for (std::size_t i = 0; i < c.parameters.size(); ++i) {
     const Parameter& p = c.parameters[i];
     for (const Setting& set : p.sets) {

@@ -64,6 +64,7 @@ void write_scenario_header(const Campaign& c, const Scenario& s, const std::stri
   scenario["name"] = text_of(s, "name");
   scenario["description"] = what + ", written by fcs-campaign";
   for (const char* key : {"controller", "allocator", "reconfiguration"}) scenario[key] = text_of(s, key);
+  if (!s.fdir.name.empty()) scenario["fdir"] = s.fdir.name;
   if (c.duration_s) scenario["duration_s"] = format_number(config::tree::number(s, *config::tree::find("duration_s")));
 }
 
@@ -147,6 +148,13 @@ std::string write_scenario_tree(const Campaign& c, const Sample& sample, std::si
                c.actuator_file, root / "actuators" / (actuator_name + ".yaml"));
   copy_verbatim(v.controller_file, root / "controllers" / (v.controller + ".yaml"));
   copy_verbatim(v.allocator_file, root / "allocators" / (v.allocator + ".yaml"));
+  if (!v.fdir.empty()) {
+    std::error_code ec;
+    fs::create_directories(root / "fdir", ec);
+    if (ec) throw std::runtime_error("cannot create " + (root / "fdir").string() + ": " + ec.message());
+    copy_verbatim(v.fdir_file, root / "fdir" / (v.fdir + ".yaml"));
+    for (const std::string& f : v.fdir_allocator_files) copy_verbatim(f, root / "allocators" / fs::path(f).filename());
+  }
   if (!c.services_file.empty()) copy_services(c.services_file, root);
   return scenario_file.string();
 }

@@ -65,16 +65,20 @@ struct Parameter {
   Distribution distribution;
 };
 
-// One way of flying every run: the controller and allocator presets (and reconfiguration switch).
+// One way of flying every run: the controller, allocator and fdir presets (and reconfiguration switch).
 struct Variant {
   std::string name;        // a column prefix in runs.csv and a directory name
   std::string controller;  // preset names, as a scenario names them
   std::string allocator;
+  std::string fdir;  // "": the run has no FDIR
   Reconfiguration reconfiguration = Reconfiguration::kNone;
   ControllerConfig controller_config;
   AllocatorConfig allocator_config;
+  FdirConfig fdir_config;
   std::string controller_file;  // where the presets were read
   std::string allocator_file;
+  std::string fdir_file;                          // "" without FDIR
+  std::vector<std::string> fdir_allocator_files;  // the allocator presets the fdir preset names
 };
 
 // A run departs when it is unbounded or any of its max |errors| exceeds these.
@@ -84,8 +88,20 @@ struct DepartureLimits {
   double max_abs_p_deg_s = 0.0;
 };
 
+// control: tracking and departures; fdir: also the FDIR's detections, against the drawn faults.
+enum class CampaignKind { kControl, kFdir };
+const char* campaign_kind_name(CampaignKind k);
+
+// How summary.json states the uncertainty of its figures, and how often --until looks at it.
+struct StatisticsSettings {
+  double confidence = 0.0;      // of every interval (two-sided) and bound (one-sided), in (0, 1)
+  int bootstrap_resamples = 0;  // resamples of each bootstrap interval
+  int until_check_every = 0;    // --until: the target is checked after every this many runs
+};
+
 struct Campaign {
   std::string name;
+  CampaignKind kind = CampaignKind::kControl;
   std::string description;
   std::string source_file;
   std::string base_scenario_name;
@@ -98,10 +114,12 @@ struct Campaign {
   DepartureLimits departure;
   std::vector<std::string> worst_metrics;  // metric names (metric_fields()) to rank runs by
   int worst_runs_per_metric = 0;
+  StatisticsSettings statistics;
   // The files the runs are built from (the written worst-run trees copy or edit them).
   std::string base_scenario_file, aircraft_file, actuator_file;
-  std::string services_file;      // <config>/services.yaml if it exists (deploy/launch.sh reads it)
-  std::uint64_t fingerprint = 0;  // FNV-1a of the campaign file, the files above and the variants' presets
+  std::string services_file;        // <config>/services.yaml if it exists (deploy/launch.sh reads it)
+  std::uint64_t fingerprint = 0;    // FNV-1a of the campaign file, the files above and the variants' presets
+  std::vector<std::string> inputs;  // those files, in the order hashed
 
   double duration() const { return duration_s ? *duration_s : base.duration_s; }
   std::int64_t steps() const;

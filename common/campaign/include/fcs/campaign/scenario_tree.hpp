@@ -2,6 +2,7 @@
 //   DIR/scenarios/<campaign>-run-NNNNNN-<variant>.yaml   the base scenario with the run's values and faults
 //   DIR/aircraft/<name>.yaml, DIR/actuators/<name>.yaml  the base presets with the run's dispersed values
 //   DIR/controllers/<name>.yaml, DIR/allocators/<name>.yaml  the variant's presets, copied
+//   DIR/fdir/<name>.yaml                                  its fdir preset (and the allocators it names)
 //   DIR/services.yaml and its QoS profile file            copied when the campaign's config has them
 // Every value is written shortest-exact in the unit of its key, so loading the tree gives
 // scenario_for(c, sample, variant) bit for bit.
