@@ -67,36 +67,9 @@ for s in paper-deadzone paper-deadzone-baseline; do
   "$bin/fcs-sim" --scenario "$tmp/config/scenarios/$s.yaml" --out "$tmp/sim-$s" --quiet
 done
 
-# compare.py RUNS_CSV RUN VARIANT METRICS_JSON: every metric of metrics.json equals the row's, as doubles.
-cat >"$tmp/compare.py" <<'EOF'
-import csv, json, sys
-runs_csv, run, variant, metrics_json = sys.argv[1:5]
-row = [r for r in csv.DictReader(open(runs_csv)) if r["run"] == run][0]
-m = json.load(open(metrics_json))
-def leaves(d, prefix=""):
-    for k, v in d.items():
-        if isinstance(v, dict):
-            yield from leaves(v, prefix + k + ".")
-        elif k != "scenario":
-            yield prefix + k, v
-n = 0
-for key, value in leaves(m):
-    cell = row[variant + "." + key]
-    if isinstance(value, bool):
-        ok = cell == ("true" if value else "false")
-    elif value is None:
-        ok = cell in ("nan", "-nan", "inf", "-inf")
-    else:
-        ok = float(cell) == float(value)
-    if not ok:
-        sys.exit("%s run %s %s.%s: runs.csv %s, metrics.json %s" % (runs_csv, run, variant, key, cell, value))
-    n += 1
-if row[variant + ".error"] or n != 20:
-    sys.exit("run %s %s: error '%s', %d metrics compared" % (run, variant, row[variant + ".error"], n))
-EOF
 for run in 0 1; do
-  $py "$tmp/compare.py" "$tmp/nominal/runs.csv" $run adaptive_nn "$tmp/sim-paper-deadzone/metrics.json" || fail "nominal run $run"
-  $py "$tmp/compare.py" "$tmp/nominal/runs.csv" $run baseline "$tmp/sim-paper-deadzone-baseline/metrics.json" || fail "nominal run $run"
+  $py "$src/tests/campaign/compare_metrics.py" "$tmp/nominal/runs.csv" $run adaptive_nn "$tmp/sim-paper-deadzone/metrics.json" || fail "nominal run $run"
+  $py "$src/tests/campaign/compare_metrics.py" "$tmp/nominal/runs.csv" $run baseline "$tmp/sim-paper-deadzone-baseline/metrics.json" || fail "nominal run $run"
 done
 
 echo "== worst runs re-flown by fcs-sim"
@@ -120,7 +93,7 @@ for entry in "${worst[@]}"; do
   [[ -f $tmp/tree-$variant-$run/services.yaml ]] || fail "the tree of run $run ($variant) has no services.yaml"
   # fcs-sim exits 1 for an unbounded run; its metrics.json is written all the same.
   "$bin/fcs-sim" --scenario "$tmp/tree-$variant-$run/scenarios/$(basename "$scenario")" --out "$tmp/refly-$variant-$run" --quiet || true
-  $py "$tmp/compare.py" "$tmp/t1/runs.csv" "$run" "$variant" "$tmp/refly-$variant-$run/metrics.json" || fail "worst run $run ($variant)"
+  $py "$src/tests/campaign/compare_metrics.py" "$tmp/t1/runs.csv" "$run" "$variant" "$tmp/refly-$variant-$run/metrics.json" || fail "worst run $run ($variant)"
 done
 
 echo "== bad input exits 2 naming the key"

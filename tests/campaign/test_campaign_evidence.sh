@@ -1,0 +1,224 @@
+#!/usr/bin/env bash
+# fcs-campaign as evidence, end to end, one part per ctest entry:
+#   summary  summary.json's bounds are the Clopper-Pearson bounds of its counts (scipy's beta quantiles)
+#   until    --until stops at a checkpoint and writes what a fixed campaign of that many runs writes
+#   resume   a campaign killed with SIGKILL mid-run and resumed equals an uninterrupted one
+#   rerun    rerun DIR --runs LIST re-flies runs into config trees whose trace and metrics are the rows'
+set -euo pipefail
+
+part=${1:?usage: test_campaign_evidence.sh summary|until|resume|rerun}
+src=${FCS_SOURCE_DIR:?FCS_SOURCE_DIR is not set}
+bin=${FCS_BIN_DIR:?FCS_BIN_DIR is not set}
+campaign=$bin/fcs-campaign
+py=/usr/bin/python3
+tmp=$(mktemp -d)
+pid=
+trap '[[ -n $pid ]] && kill -9 "$pid" 2>/dev/null; rm -rf "$tmp"' EXIT
+
+fail() {
+  echo "FAIL: $*" >&2
+  exit 1
+}
+
+# A private copy of config/ with the test campaigns; ci-deadzone checks --until every 10 runs.
+cp -r "$src/config" "$tmp/config"
+cp "$src"/tests/campaign/campaigns/*.yaml "$tmp/config/campaigns/"
+ci=$tmp/config/campaigns/ci-deadzone.yaml
+printf 'statistics: {confidence: 0.95, bootstrap_resamples: 200, until_check_every: 10}\n' >>"$ci"
+
+same() {  # same DIR_A DIR_B FILE...: byte for byte
+  local a=$1 b=$2
+  shift 2
+  for f in "$@"; do
+    cmp -s "$a/$f" "$b/$f" || fail "$a/$f and $b/$f differ"
+  done
+}
+same_outputs() {  # every file a campaign writes, summary.json included
+  same "$1" "$2" runs.csv envelope.csv shard.json summary.json
+  diff -r "$1/worst" "$2/worst" >/dev/null || fail "$1/worst and $2/worst differ"
+}
+kill_after() {  # kill_after DIR RECORDS ARGS...: fcs-campaign ARGS --out DIR, SIGKILLed once DIR's journal has RECORDS runs
+  local dir=$1 records=$2
+  shift 2
+  "$campaign" "$@" --out "$dir" --quiet --no-plots &
+  pid=$!
+  for _ in $(seq 1 3000); do
+    [[ -s $dir/runs.journal && $(grep -c '^@end ' "$dir/runs.journal") -ge $records ]] && break
+    sleep 0.01
+  done
+  kill -9 "$pid"
+  wait "$pid" 2>/dev/null || true
+  pid=
+}
+expect_exit() {  # expect_exit CODE TEXT CMD...: exits CODE, saying TEXT
+  local code=$1 text=$2
+  shift 2
+  set +e
+  out=$("$@" 2>&1)
+  rc=$?
+  set -e
+  [[ $rc -eq $code && $out == *"$text"* ]] || fail "$*: exit $rc (expected $code), '$out' (expected '$text')"
+}
+
+case $part in
+summary)
+  "$campaign" --campaign "$ci" --runs 40 --seed 3 --threads 2 --out "$tmp/s" --quiet --no-plots
+  $py - "$tmp/s/summary.json" <<'EOF' || fail "summary.json's bounds"
+import json, math, sys
+from scipy.stats import beta
+s = json.load(open(sys.argv[1]))
+conf = s["statistics"]["confidence"]
+assert conf == 0.95, conf
+a = 1 - conf
+def check(what, b):
+    k, n = b["k"], b["n"]
+    lo = 0.0 if k == 0 else beta.ppf(a / 2, k, n - k + 1)
+    hi = 1.0 if k == n else beta.ppf(1 - a / 2, k + 1, n - k)
+    ub = 1.0 if k == n else beta.ppf(1 - a, k + 1, n - k)
+    lb = 0.0 if k == 0 else beta.ppf(a, k, n - k + 1)
+    if k == 0:  # the bound a user quotes for "none in N"
+        assert abs(b["upper_bound"] - (1 - a ** (1 / n))) < 1e-12, (what, b)
+    for got, want in ((b["interval"][0], lo), (b["interval"][1], hi), (b["upper_bound"], ub), (b["lower_bound"], lb)):
+        assert abs(got - want) <= 1e-9 * max(want, 1e-300), (what, b, lo, hi, ub, lb)
+    assert b["estimate"] == k / n, (what, b)
+checked = zeros = 0
+for v, p in s["per_variant"].items():
+    assert p["departed"]["n"] == p["flown"] == 40, (v, p["departed"])
+    assert p["departed"]["k"] == len(p["departed_runs"]), (v, p["departed"])
+    for name in ("bounded", "departed"):
+        check(v + "." + name, p[name])
+        checked += 1
+    for name, b in p["departed_by"].items():
+        check(v + ".departed_by." + name, b)
+        zeros += b["k"] == 0
+        checked += 1
+    for m, st in p["metrics"].items():
+        for q in ("mean", "p50", "p95", "p99"):
+            lo, hi = st["interval"][q]
+            if st["count"] > st["non_finite"] and not st[q] is None and math.isfinite(st[q]):
+                assert lo <= hi, (v, m, q, st)
+for v, p in s["paired"].items():
+    for m, q in p["metrics"].items():
+        check(v + " paired " + m, q["reference_lower"])
+        lo, hi = q["difference"]["interval"]["mean"]
+        assert lo <= q["difference"]["mean"] <= hi, (v, m, q["difference"])
+        checked += 1
+    d = p["departed"]
+    assert d["interval"][0] <= d["difference"] <= d["interval"][1], (v, d)
+assert zeros >= 1, "no proportion with 0 of N to check the closed form on"
+print("checked", checked, "proportions,", zeros, "of them 0 of N")
+EOF
+  # The bootstrap is seeded: the same summary on 1 thread.
+  "$campaign" --campaign "$ci" --runs 40 --seed 3 --threads 1 --out "$tmp/s1" --quiet --no-plots
+  same_outputs "$tmp/s" "$tmp/s1"
+  ;;
+
+until)
+  # A target met at a checkpoint before the cap: the runs are those of the fixed campaign of that length.
+  target='departed.upper<0.3'
+  "$campaign" --campaign "$ci" --runs 200 --seed 11 --threads 2 --until "$target" --out "$tmp/u2" --quiet --no-plots
+  stopped=$($py -c 'import json, sys; s = json.load(open(sys.argv[1]))["stopping"]; assert s["target_met"], s
+print(s["stopped_at"])' "$tmp/u2/summary.json")
+  [[ $stopped -gt 10 && $stopped -lt 200 && $((stopped % 10)) -eq 0 ]] || fail "--until stopped at $stopped runs"
+  reason=$($py -c 'import json, sys; print(json.load(open(sys.argv[1]))["stopping"]["reason"])' "$tmp/u2/summary.json")
+  [[ $reason == "stopped at $stopped runs, the first check at which every target held: $target met ("* ]] ||
+    fail "stopping reason: '$reason'"
+  # At the checkpoint before, the target did not hold (read from the fixed campaign of that length).
+  "$campaign" --campaign "$ci" --runs $((stopped - 10)) --seed 11 --threads 2 --out "$tmp/before" --quiet --no-plots
+  $py - "$tmp/before/summary.json" <<'EOF' || fail "the target already held at the check before the stop"
+import json, sys
+s = json.load(open(sys.argv[1]))
+assert max(p["departed"]["upper_bound"] for p in s["per_variant"].values()) >= 0.3, s["per_variant"]
+EOF
+  "$campaign" --campaign "$ci" --runs "$stopped" --seed 11 --threads 1 --out "$tmp/fixed" --quiet --no-plots
+  same "$tmp/u2" "$tmp/fixed" runs.csv envelope.csv shard.json
+  diff -r "$tmp/u2/worst" "$tmp/fixed/worst" >/dev/null || fail "worst/ differs from the fixed campaign's"
+  # summary.json too, but for how the campaign stopped.
+  $py - "$tmp/u2/summary.json" "$tmp/fixed/summary.json" <<'EOF' || fail "summary.json differs beyond 'stopping'"
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:3])
+assert b["stopping"] == {"rule": "fixed", "runs": a["stopping"]["stopped_at"]}, b["stopping"]
+a.pop("stopping"), b.pop("stopping")
+assert a == b
+EOF
+  # The same stop on 1 thread, byte for byte.
+  "$campaign" --campaign "$ci" --runs 200 --seed 11 --threads 1 --until "$target" --out "$tmp/u1" --quiet --no-plots
+  same_outputs "$tmp/u1" "$tmp/u2"
+  # A target not met by the cap: every run flown, and the summary says so.
+  "$campaign" --campaign "$ci" --runs 25 --seed 11 --threads 2 --until 'baseline.departed.upper<0.001' \
+    --out "$tmp/cap" --quiet --no-plots
+  $py - "$tmp/cap/summary.json" <<'EOF' || fail "cap: summary.json's stopping"
+import json, sys
+s = json.load(open(sys.argv[1]))["stopping"]
+assert s["stopped_at"] == 25 and not s["target_met"], s
+assert s["reason"].startswith("the cap of 25 runs was reached: baseline.departed.upper<0.001 not met (baseline "), s
+EOF
+  [[ $(wc -l <"$tmp/cap/runs.csv") -eq 26 ]] || fail "cap: runs.csv has not 25 rows"
+  expect_exit 2 "the measure 'width' is not upper, lower or halfwidth" \
+    "$campaign" --campaign "$ci" --runs 20 --seed 1 --until 'departed.width<0.1' --out "$tmp/bad" --quiet
+  expect_exit 2 "'rms.gamma.p95' is not departed, bounded, false_alarm or a real metric" \
+    "$campaign" --campaign "$ci" --runs 20 --seed 1 --until 'rms.gamma.p95.halfwidth<0.1' --out "$tmp/bad" --quiet
+  expect_exit 2 "--until stops a whole campaign" \
+    "$campaign" --campaign "$ci" --runs 20 --seed 1 --shard 0/2 --until 'departed.upper<0.1' --out "$tmp/bad" --quiet
+  ;;
+
+resume)
+  runs=300
+  "$campaign" --campaign "$ci" --runs $runs --seed 5 --threads 2 --out "$tmp/full" --quiet --no-plots
+  # Killed after at least 40 runs are journaled, well before the end (it flies about 100 runs/s per thread).
+  kill_after "$tmp/k" 40 --campaign "$ci" --runs $runs --seed 5 --threads 2
+  [[ -f $tmp/k/progress.json && ! -e $tmp/k/runs.csv ]] || fail "the campaign finished before it was killed"
+  journaled=$(grep -c '^@end ' "$tmp/k/runs.journal")
+  # A torn last record (a write cut short) is dropped and its run flown again.
+  printf '@run 9999 120 0\nrun,half a row' >>"$tmp/k/runs.journal"
+  out=$("$campaign" resume "$tmp/k" --threads 1 --no-plots)
+  [[ $out == *"resumed: $journaled runs were in the journal, $((runs - journaled)) flown now"* ]] ||
+    fail "resume said '$out' ($journaled runs were journaled)"
+  same_outputs "$tmp/k" "$tmp/full"
+  [[ ! -e $tmp/k/runs.journal && ! -e $tmp/k/progress.json ]] || fail "resume left its journal behind"
+  expect_exit 2 "holds no unfinished campaign (no progress.json; its campaign is finished)" \
+    "$campaign" resume "$tmp/k" --no-plots
+  # An --until campaign resumes to the same stop.
+  "$campaign" --campaign "$ci" --runs 200 --seed 11 --threads 2 --until 'departed.upper<0.3' --out "$tmp/u" \
+    --quiet --no-plots
+  kill_after "$tmp/uk" 15 --campaign "$ci" --runs 200 --seed 11 --threads 2 --until 'departed.upper<0.3'
+  if [[ -f $tmp/uk/progress.json ]]; then
+    "$campaign" resume "$tmp/uk" --threads 1 --quiet --no-plots
+    same_outputs "$tmp/uk" "$tmp/u"
+  else
+    echo "note: the --until campaign finished before it was killed; its resume is not tested this time"
+  fi
+  # The campaign file changed since the campaign started: refused, naming it.
+  kill_after "$tmp/c" 1 --campaign "$ci" --runs $runs --seed 5 --threads 1
+  if [[ -f $tmp/c/progress.json ]]; then
+    sed -i 's/max: 0.024}/max: 0.025}/' "$ci"
+    expect_exit 1 "its runs were started from another version of $ci" "$campaign" resume "$tmp/c" --no-plots
+  fi
+  ;;
+
+rerun)
+  "$campaign" --campaign "$ci" --runs 12 --seed 7 --threads 2 --out "$tmp/c" --quiet --no-plots
+  out=$("$campaign" rerun "$tmp/c" --runs 2,5-6 --out "$tmp/r")
+  [[ $(grep -c "(as in the campaign's row)" <<<"$out") -eq 6 ]] || fail "rerun: '$out'"
+  for run in 2 5 6; do
+    for v in adaptive_nn baseline; do
+      d=$tmp/r/$v/run-$(printf %06d $run)
+      [[ $(wc -l <"$d/trace.csv") -gt 100 ]] || fail "rerun $run $v: no trace"
+      $py "$src/tests/campaign/compare_metrics.py" "$tmp/c/runs.csv" $run $v "$d/metrics.json" || fail "rerun $run $v: metrics.json"
+      # The tree is fcs-sim's scenario: fcs-sim re-flies it to the same trace (exit 1 if unbounded).
+      "$bin/fcs-sim" --scenario "$d/scenarios/ci-deadzone-run-$(printf %06d $run)-$v.yaml" --out "$tmp/sim" --quiet || true
+      cmp -s "$tmp/sim/trace.csv" "$d/trace.csv" || fail "rerun $run $v: fcs-sim flies the tree to another trace"
+    done
+  done
+  "$campaign" rerun "$tmp/c" --runs 3 --variant baseline --out "$tmp/r1" --quiet
+  [[ -d $tmp/r1/baseline/run-000003 && ! -e $tmp/r1/adaptive_nn ]] || fail "--variant baseline"
+  expect_exit 2 "run 12 is not one of $tmp/c's runs (0 to 11)" "$campaign" rerun "$tmp/c" --runs 11-12
+  expect_exit 2 "'3,x': 'x' is not a run number" "$campaign" rerun "$tmp/c" --runs 3,x
+  expect_exit 2 "has no variant 'nope'" "$campaign" rerun "$tmp/c" --runs 3 --variant nope
+  ;;
+
+*)
+  fail "unknown part '$part'"
+  ;;
+esac
+echo "PASS $part"
