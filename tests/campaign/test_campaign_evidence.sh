@@ -3,10 +3,11 @@
 #   summary  summary.json's bounds are the Clopper-Pearson bounds of its counts (scipy's beta quantiles)
 #   until    --until stops at a checkpoint and writes what a fixed campaign of that many runs writes
 #   resume   a campaign killed with SIGKILL mid-run and resumed equals an uninterrupted one
+#   sensitivity  summary.json's rank correlations are scipy's Spearman rho of runs.csv's columns
 #   rerun    rerun DIR --runs LIST re-flies runs into config trees whose trace and metrics are the rows'
 set -euo pipefail
 
-part=${1:?usage: test_campaign_evidence.sh summary|until|resume|rerun}
+part=${1:?usage: test_campaign_evidence.sh summary|sensitivity|until|resume|rerun}
 src=${FCS_SOURCE_DIR:?FCS_SOURCE_DIR is not set}
 bin=${FCS_BIN_DIR:?FCS_BIN_DIR is not set}
 campaign=$bin/fcs-campaign
@@ -111,6 +112,52 @@ EOF
   # The bootstrap is seeded: the same summary on 1 thread.
   "$campaign" --campaign "$ci" --runs 40 --seed 3 --threads 1 --out "$tmp/s1" --quiet --no-plots
   same_outputs "$tmp/s" "$tmp/s1"
+  ;;
+
+sensitivity)
+  "$campaign" --campaign "$ci" --runs 60 --seed 4 --threads 2 --out "$tmp/s" --quiet --no-plots
+  $py - "$tmp/s/summary.json" "$tmp/s/runs.csv" <<'EOF' || fail "summary.json's sensitivity"
+import csv, json, math, sys
+from scipy.stats import spearmanr
+s = json.load(open(sys.argv[1]))
+rows = list(csv.DictReader(open(sys.argv[2])))
+sens, lim = s["sensitivity"], s["departure"]
+def column(name):  # a parameter's values per run, or (name=value) its indicator; None where it has none
+    if "=" in name:
+        key, value = name.split("=", 1)
+        return [None if r[key] == "" else float(r[key] == value) for r in rows]
+    return [None if r[name] == "" else float(r[name]) for r in rows]
+def departed(r, v):
+    if r[v + ".error"]:
+        return None
+    return float(r[v + ".bounded"] != "true" or not (float(r[v + ".max_abs.alpha_deg"]) <= lim["max_abs_alpha_deg"]
+                 and float(r[v + ".max_abs.beta_deg"]) <= lim["max_abs_beta_deg"]
+                 and float(r[v + ".max_abs.p_deg_s"]) <= lim["max_abs_p_deg_s"]))
+def rho(x, y):
+    pairs = [(a, b) for a, b in zip(x, y) if a is not None and b is not None and not math.isnan(b)]
+    if len(pairs) < 3 or len(set(a for a, _ in pairs)) < 2 or len(set(b for _, b in pairs)) < 2:
+        return None
+    return spearmanr([a for a, _ in pairs], [b for _, b in pairs]).correlation
+names = sens["parameters"]
+assert "actuator.slope" in names and "faults[0].type=stuck" in names, names
+checked = 0
+for v, per in sens["per_variant"].items():
+    outcomes = {"departed": [departed(r, v) for r in rows]}
+    for m in ("rms.alpha_deg", "rms.beta_deg", "max_abs.p_deg_s", "allocation_error_rms"):
+        outcomes[m] = [None if r[v + ".error"] else float(r[v + "." + m]) for r in rows]
+    for outcome, y in outcomes.items():
+        got = per[outcome]
+        assert len(got) == len(names), (v, outcome)
+        for name, g in zip(names, got):
+            want = rho(column(name), y)
+            assert (g is None) == (want is None) and (g is None or abs(g - want) < 1e-12), (v, outcome, name, g, want)
+            checked += 1
+    # The departure drivers: the largest |rho| with departing, first.
+    drivers = per["departure_drivers"]
+    finite = sorted((abs(x) for x in per["departed"] if x is not None and x != 0), reverse=True)
+    assert [abs(d["rho"]) for d in drivers] == finite[:len(drivers)], (v, drivers)
+print("checked", checked, "rank correlations against scipy")
+EOF
   ;;
 
 until)
