@@ -50,7 +50,7 @@ parallel --halt now,fail=1 -j2 "$campaign" --campaign "$ci" --runs $runs --seed 
   --out "$tmp/p{}" --quiet --no-plots ::: 0 1 2 3
 "$campaign" merge "$tmp"/p{0,1,2,3} --out "$tmp/pmerged" --quiet
 same_outputs "$tmp/t1" "$tmp/pmerged"
-for png in rms-histograms envelope paired; do
+for png in rms-histograms envelope paired sensitivity; do
   [[ -s $tmp/pmerged/plots/$png.png ]] || fail "no plots/$png.png"
 done
 
