@@ -16,8 +16,8 @@ set_tests_properties(campaign.cli PROPERTIES
   TIMEOUT 120
   ENVIRONMENT "FCS_SOURCE_DIR=${PROJECT_SOURCE_DIR};FCS_BIN_DIR=${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 
-# Campaigns as evidence (docs/CAMPAIGNS.md): summary.json's bounds and rank correlations, --until, resume after SIGKILL, rerun.
-foreach(part summary sensitivity until resume rerun)
+# Campaigns as evidence (docs/CAMPAIGNS.md): summary.json's bounds and rank correlations, --until, resume after SIGKILL, rerun, kind fdir.
+foreach(part summary sensitivity until resume rerun fdir)
   add_test(NAME campaign.${part} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_campaign_evidence.sh ${part})
   set_tests_properties(campaign.${part} PROPERTIES
     LABELS campaign

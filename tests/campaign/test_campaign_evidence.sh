@@ -4,10 +4,11 @@
 #   until    --until stops at a checkpoint and writes what a fixed campaign of that many runs writes
 #   resume   a campaign killed with SIGKILL mid-run and resumed equals an uninterrupted one
 #   sensitivity  summary.json's rank correlations are scipy's Spearman rho of runs.csv's columns
+#   fdir     kind fdir: detection, isolation, latency and false-alarm tables are runs.csv's cells counted
 #   rerun    rerun DIR --runs LIST re-flies runs into config trees whose trace and metrics are the rows'
 set -euo pipefail
 
-part=${1:?usage: test_campaign_evidence.sh summary|sensitivity|until|resume|rerun}
+part=${1:?usage: test_campaign_evidence.sh summary|sensitivity|until|resume|rerun|fdir}
 src=${FCS_SOURCE_DIR:?FCS_SOURCE_DIR is not set}
 bin=${FCS_BIN_DIR:?FCS_BIN_DIR is not set}
 campaign=$bin/fcs-campaign
@@ -262,6 +263,83 @@ rerun)
   expect_exit 2 "run 12 is not one of $tmp/c's runs (0 to 11)" "$campaign" rerun "$tmp/c" --runs 11-12
   expect_exit 2 "'3,x': 'x' is not a run number" "$campaign" rerun "$tmp/c" --runs 3,x
   expect_exit 2 "has no variant 'nope'" "$campaign" rerun "$tmp/c" --runs 3 --variant nope
+  ;;
+
+fdir)
+  # kind fdir: one drawn fault per run; its tables are runs.csv's fdir cells counted, with their bounds.
+  fd=$tmp/config/campaigns/ci-fdir.yaml
+  "$campaign" --campaign "$fd" --runs 60 --seed 3 --threads 2 --out "$tmp/f" --quiet --no-plots
+  # And with no drawn fault: every detection is a false alarm.
+  sed '/^faults:/,/^envelope_period_s:/{/^envelope_period_s:/!d}' "$fd" | sed 's/^name: ci-fdir/name: ci-fdir-nominal\nfaults: []/' \
+    >"$tmp/config/campaigns/ci-fdir-nominal.yaml"
+  "$campaign" --campaign "$tmp/config/campaigns/ci-fdir-nominal.yaml" --runs 50 --seed 3 --threads 2 --out "$tmp/n" \
+    --quiet --no-plots
+  $py - "$tmp/f" "$tmp/n" <<'EOF' || fail "the fdir tables"
+import collections, csv, json, math, sys
+from scipy.stats import beta
+EXPECTED = {"stuck": "stuck", "hardover": "hardover", "float": "floating",
+            "loss_of_effectiveness": "loss_of_effectiveness", "bias": "unknown_anomaly"}
+def load(d):
+    return json.load(open(d + "/summary.json")), list(csv.DictReader(open(d + "/runs.csv")))
+def check_bounds(what, b, k, n, conf):
+    a = 1 - conf
+    assert (b["k"], b["n"]) == (k, n), (what, b, k, n)
+    ub = 1.0 if k == n else beta.ppf(1 - a, k + 1, n - k)
+    if k == 0:
+        ub = 1 - a ** (1 / n)
+    assert abs(b["upper_bound"] - ub) <= 1e-9 * ub, (what, b, ub)
+def nearest_rank(sorted_values, p):
+    return sorted_values[max(1, math.ceil(p / 100 * len(sorted_values))) - 1]
+s, rows = load(sys.argv[1])
+conf = s["statistics"]["confidence"]
+groups = 0
+for v, p in s["per_variant"].items():
+    f = p["fdir"]
+    for g in f["faults"]:
+        mine = [r for r in rows if r["faults[0].type"] == g["type"] and r["faults[0].surface"] == g["surface"]
+                and not r[v + ".error"]]
+        det = [r for r in mine if r[v + ".fdir.faults[0].detected"] == "true"]
+        assert g["injected"] == len(mine) and g["detected"] == len(det), (v, g["type"], g["surface"])
+        check_bounds("missed", g["missed"], len(mine) - len(det), len(mine), conf)
+        assert g["expected_condition"] == EXPECTED[g["type"]], g
+        first = collections.Counter(r[v + ".fdir.faults[0].condition"] for r in det)
+        if len(mine) > len(det):
+            first["missed"] = len(mine) - len(det)
+        assert g["condition"] == dict(first), (v, g["type"], g["surface"], g["condition"], first)
+        isolated = sum(1 for r in det if r[v + ".fdir.faults[0].condition"] == EXPECTED[g["type"]])
+        assert g["isolated"]["k"] == isolated and g["isolated"]["n"] == len(det), (v, g)
+        lat = sorted(float(r[v + ".fdir.faults[0].latency_ms"]) for r in det)
+        if lat:
+            assert g["latency_ms"]["p50"] == nearest_rank(lat, 50) and g["latency_ms"]["max"] == lat[-1], (v, g)
+        groups += 1
+    # The confusion matrix: per injected type, the first diagnoses counted over every surface.
+    conds = f["confusion"]["conditions"]
+    for t, counts in f["confusion"]["first"].items():
+        want = collections.Counter()
+        for r in rows:
+            if r["faults[0].type"] == t and not r[v + ".error"]:
+                want[r[v + ".fdir.faults[0].condition"] if r[v + ".fdir.faults[0].detected"] == "true" else "missed"] += 1
+        assert dict(zip(conds, counts)) == {c: want.get(c, 0) for c in conds}, (v, t, counts, want)
+    fa = sum(1 for r in rows if not r[v + ".error"] and r[v + ".fdir.false_alarms"] != "0")
+    check_bounds("false alarms", f["false_alarm_runs"], fa, sum(1 for r in rows if not r[v + ".error"]), conf)
+assert groups >= 20, groups
+# Nominal: P(a run has a false alarm) bounded; 0 in N gives 1 - 0.05^(1/N).
+s, rows = load(sys.argv[2])
+for v, p in s["per_variant"].items():
+    f = p["fdir"]
+    assert not f["faults"], f["faults"]
+    fa = sum(1 for r in rows if r[v + ".fdir.false_alarms"] != "0")
+    check_bounds("nominal false alarms", f["false_alarm_runs"], fa, len(rows), conf)
+    print(v, "nominal: false alarms in", fa, "of", len(rows), "runs, P <=", f["false_alarm_runs"]["upper_bound"])
+print("checked", groups, "(type, surface) groups")
+EOF
+  # The fdir cells are the flight's: rerun flies runs again and compares every cell of the row.
+  out=$("$campaign" rerun "$tmp/f" --runs 0-5 --out "$tmp/r")
+  [[ $(grep -c "(as in the campaign's row)" <<<"$out") -eq 12 ]] || fail "fdir rerun: '$out'"
+  grep -q '"fdir"' "$tmp/r/baseline/run-000000/metrics.json" || fail "the rerun's metrics.json has no fdir"
+  # The same tables on 1 thread.
+  "$campaign" --campaign "$fd" --runs 60 --seed 3 --threads 1 --out "$tmp/f1" --quiet --no-plots
+  same_outputs "$tmp/f" "$tmp/f1"
   ;;
 
 *)
