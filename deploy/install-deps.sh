@@ -16,6 +16,7 @@ packages=(
   python3-matplotlib python3-numpy           # fcs-plot (run by /usr/bin/python3)
   procps psmisc                              # pgrep/pkill/killall for the launcher
   parallel                                   # GNU parallel: fcs-campaign shards (tests/campaign, docs/CAMPAIGNS.md)
+  slurm-wlm munge                            # deploy/slurm-campaign.sh; tests/campaign starts a one-node cluster
   libwebsocketpp-dev libasio-dev nlohmann-json3-dev  # fcs-bridge: WebSocket server on standalone asio, JSON
   chromium fonts-dejavu-core                 # tests/bridge: the dashboard page in a real (headless) browser
   openssl libssl-dev                         # deploy/security/make-keystore.sh; libcrypto for the enclave checks

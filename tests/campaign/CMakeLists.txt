@@ -24,3 +24,11 @@ foreach(part summary sensitivity until resume rerun fdir)
     TIMEOUT 120
     ENVIRONMENT "FCS_SOURCE_DIR=${PROJECT_SOURCE_DIR};FCS_BIN_DIR=${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 endforeach()
+
+# deploy/slurm-campaign.sh on a one-node Slurm cluster the test starts (ctest -L slurm): the job array's
+# merged shards equal a single-process campaign byte for byte.
+add_test(NAME campaign.slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_campaign_slurm.sh)
+set_tests_properties(campaign.slurm PROPERTIES
+  LABELS "campaign;slurm"
+  TIMEOUT 180
+  ENVIRONMENT "FCS_SOURCE_DIR=${PROJECT_SOURCE_DIR};FCS_BIN_DIR=${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
