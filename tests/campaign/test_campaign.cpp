@@ -266,7 +266,8 @@ TEST_F(CampaignRuns, SamplesKeepToTheirDistributions) {
 
 // Loading a written tree gives the scenario the campaign flew, bit for bit, for every kind of dispersion.
 TEST_F(CampaignRuns, AWrittenTreeLoadsAsTheScenarioFlown) {
-  for (const char* name : {"ci-deadzone", "ci-backlash", "deadzone", "backlash", "none", "faults-allocators"}) {
+  for (const char* name :
+       {"ci-deadzone", "ci-backlash", "deadzone", "backlash", "none", "faults-allocators", "ci-fdir", "fdir-faults"}) {
     const Campaign c = load_campaign(config_.campaign(name));
     for (std::int64_t run = 0; run < 6; ++run) {
       const Sample sample = draw_sample(c, 17, run);
