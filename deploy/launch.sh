@@ -54,8 +54,7 @@ bin_dir=${FCS_BIN_DIR:-$repo/build/bin}
 services=(plant guidance controller allocator actuator_bank)  # and fdir when the scenario names one (below)
 
 usage() {
-  # The header comment, up to `set -uo pipefail`.
-  awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "${BASH_SOURCE[0]}"
+  header_usage
   cat <<EOF
 ORDER is a comma-separated list of the run's services (the five, and fdir when the scenario names an
 fdir preset), or 'reverse' or 'random'
@@ -63,13 +62,8 @@ fdir preset), or 'reverse' or 'random'
 EOF
 }
 
-say() { echo "launch: $*" >&2; }
-die() {
-  local code=$1
-  shift
-  say "$*"
-  exit "$code"
-}
+# shellcheck source=script-lib.sh
+source "$(dirname "${BASH_SOURCE[0]}")/script-lib.sh"
 
 # What an option takes, for the message that says it is missing.
 expects() {

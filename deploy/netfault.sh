@@ -18,17 +18,9 @@ set -euo pipefail
 
 readonly table=(inet fcs_netfault)
 
-say() { echo "netfault: $*" >&2; }
-die() {
-  local code=$1
-  shift
-  say "$*"
-  exit "$code"
-}
-usage() {
-  # The header comment, up to `set -euo pipefail`.
-  awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "${BASH_SOURCE[0]}"
-}
+# shellcheck source=script-lib.sh
+source "$(dirname "${BASH_SOURCE[0]}")/script-lib.sh"
+usage() { header_usage; }
 
 [[ $# -gt 0 ]] || { usage >&2; die 2 "expected a command: loss, partition, heal or show"; }
 cmd=$1

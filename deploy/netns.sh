@@ -16,17 +16,9 @@ readonly state_dir=/run/fcs-netns
 readonly max_hosts=253   # .1 to .253: .254 is the bridge, .255 the broadcast address
 readonly ifname_max=15   # Linux interface names: IFNAMSIZ 16 with the terminating NUL
 
-say() { echo "netns: $*" >&2; }
-die() {
-  local code=$1
-  shift
-  say "$*"
-  exit "$code"
-}
-usage() {
-  # The header comment, up to `set -euo pipefail`.
-  awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "${BASH_SOURCE[0]}"
-}
+# shellcheck source=script-lib.sh
+source "$(dirname "${BASH_SOURCE[0]}")/script-lib.sh"
+usage() { header_usage; }
 
 [[ $# -gt 0 ]] || { usage >&2; die 2 "expected a command: up or down"; }
 cmd=$1

@@ -60,3 +60,44 @@ node_bg() {
 plant_wall_s() {
   sed -n 's/.* s sim) in \([0-9.]*\) s wall.*/\1/p' "$1/plant.log" | tail -n 1
 }
+
+# fly_with_clients NAME MODE stall|nostall [--require-drops] CHECK_LIVE_ARGS...: one run of
+# $scenario under launch.sh (MODE, into $out/NAME) watched through $url by a check-live.js client
+# (CHECK_LIVE_ARGS) and, with stall, by a second client that subscribes to everything and stops
+# reading (--require-drops: it must be told it lost messages). fcs-fault publishes a fault due after
+# the run's end, so fcs/fault_command carries a sample without changing the run.
+fly_with_clients() {
+  local name=$1 mode=$2 stall=$3 checker stalled="" rc=0 stall_args=()
+  shift 3
+  if [[ ${1:-} == --require-drops ]]; then
+    stall_args+=(--require-drops)
+    shift
+  fi
+  node_bg "$name-client" check-live.js --url "$url" --ready "$out/$name.ready" --done "$out/$name.done" \
+    --summary "$out/$name-client.json" "$@"
+  checker=$node_pid
+  wait_for_file "$out/$name.ready" 20 "$checker" || fail "the client did not subscribe: $(cat "$out/$name-client.log")"
+  if [[ $stall == stall ]]; then
+    node_bg "$name-stalled" stall-client.js --url "$url" --subprotocol foxglove.websocket.v1 \
+      --ready "$out/$name.stalled" --done "$out/$name.done" --summary "$out/$name-stalled.json" "${stall_args[@]}"
+    stalled=$node_pid
+    wait_for_file "$out/$name.stalled" 20 "$stalled" || fail "the stalled client did not start: $(cat "$out/$name-stalled.log")"
+  fi
+  "$FCS_BIN_DIR/fcs-fault" inject --domain "$domain" --scenario "$scenario" --surface right_amt --type float \
+    --at-s 1000 --timeout-s 30 >"$out/$name-fault.log" 2>&1 &
+  local fault=$!
+  background_pids+=("$fault")
+  "$launch" --scenario "$scenario" --mode "$mode" --domain "$domain" --out "$out/$name" 2>"$out/$name-launch.log" ||
+    fail "run $name failed: $(tail -3 "$out/$name-launch.log")"
+  wait "$fault" || fail "fcs-fault inject exited non-zero: $(cat "$out/$name-fault.log")"
+  touch "$out/$name.done"
+  wait "$checker" || rc=$?
+  cat "$out/$name-client.log"
+  [[ $rc -eq 0 ]] || fail "run $name: the client's checks failed"
+  if [[ -n $stalled ]]; then
+    rc=0
+    wait "$stalled" || rc=$?
+    cat "$out/$name-stalled.log"
+    [[ $rc -eq 0 ]] || fail "run $name: the stalled client's checks failed (with --require-drops: it was not told it lost messages)"
+  fi
+}

@@ -19,35 +19,9 @@ url=ws://127.0.0.1:$bridge_port
 
 # run_lockstep NAME SUBPROTOCOL stall|nostall: sets wall_s.
 run_lockstep() {
-  local name=$1 subprotocol=$2 stall=$3 checker stalled="" rc=0
-  node_bg "$name-client" check-live.js --url "$url" --subprotocol "$subprotocol" --ready "$out/$name.ready" \
-    --done "$out/$name.done" --trace "$out/$name/trace.csv" --max-first-step 2000 \
-    --summary "$out/$name-client.json"
-  checker=$node_pid
-  wait_for_file "$out/$name.ready" 20 "$checker" || fail "the $subprotocol client did not subscribe: $(cat "$out/$name-client.log")"
-  if [[ $stall == stall ]]; then
-    node_bg "$name-stalled" stall-client.js --url "$url" --subprotocol foxglove.websocket.v1 \
-      --ready "$out/$name.stalled" --done "$out/$name.done" --summary "$out/$name-stalled.json" --require-drops
-    stalled=$node_pid
-    wait_for_file "$out/$name.stalled" 20 "$stalled" || fail "the stalled client did not start: $(cat "$out/$name-stalled.log")"
-  fi
-  "$FCS_BIN_DIR/fcs-fault" inject --domain "$domain" --scenario "$scenario" --surface right_amt --type float \
-    --at-s 1000 --timeout-s 30 >"$out/$name-fault.log" 2>&1 &
-  local fault=$!
-  background_pids+=("$fault")
-  "$launch" --scenario "$scenario" --mode lockstep --domain "$domain" --out "$out/$name" 2>"$out/$name-launch.log" ||
-    fail "run $name failed: $(tail -3 "$out/$name-launch.log")"
-  wait "$fault" || fail "fcs-fault inject exited non-zero: $(cat "$out/$name-fault.log")"
-  touch "$out/$name.done"
-  wait "$checker" || rc=$?
-  cat "$out/$name-client.log"
-  [[ $rc -eq 0 ]] || fail "run $name: the $subprotocol client's checks failed"
-  if [[ -n $stalled ]]; then
-    rc=0
-    wait "$stalled" || rc=$?
-    cat "$out/$name-stalled.log"
-    [[ $rc -eq 0 ]] || fail "run $name: the stalled client was not told that it lost messages"
-  fi
+  local name=$1 subprotocol=$2 stall=$3
+  fly_with_clients "$name" lockstep "$stall" --require-drops --subprotocol "$subprotocol" \
+    --trace "$out/$name/trace.csv" --max-first-step 2000
   wall_s=$(plant_wall_s "$out/$name")
   [[ -n $wall_s ]] || fail "run $name: no wall time in plant.log"
 }

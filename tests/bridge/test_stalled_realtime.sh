@@ -15,34 +15,8 @@ url=ws://127.0.0.1:$bridge_port
 
 # run_realtime NAME stall|nostall: sets p50 and p99 (us).
 run_realtime() {
-  local name=$1 stall=$2 checker stalled="" rc=0
-  node_bg "$name-client" check-live.js --url "$url" --subprotocol foxglove.sdk.v1 --ready "$out/$name.ready" \
-    --done "$out/$name.done" --allow-drops --summary "$out/$name-client.json"
-  checker=$node_pid
-  wait_for_file "$out/$name.ready" 20 "$checker" || fail "the client did not subscribe: $(cat "$out/$name-client.log")"
-  if [[ $stall == stall ]]; then
-    node_bg "$name-stalled" stall-client.js --url "$url" --subprotocol foxglove.websocket.v1 \
-      --ready "$out/$name.stalled" --done "$out/$name.done" --summary "$out/$name-stalled.json"
-    stalled=$node_pid
-    wait_for_file "$out/$name.stalled" 20 "$stalled" || fail "the stalled client did not start: $(cat "$out/$name-stalled.log")"
-  fi
-  "$FCS_BIN_DIR/fcs-fault" inject --domain "$domain" --scenario "$scenario" --surface right_amt --type float \
-    --at-s 1000 --timeout-s 30 >"$out/$name-fault.log" 2>&1 &
-  local fault=$!
-  background_pids+=("$fault")
-  "$launch" --scenario "$scenario" --mode realtime --domain "$domain" --out "$out/$name" 2>"$out/$name-launch.log" ||
-    fail "run $name failed: $(tail -3 "$out/$name-launch.log")"
-  wait "$fault" || fail "fcs-fault inject exited non-zero: $(cat "$out/$name-fault.log")"
-  touch "$out/$name.done"
-  wait "$checker" || rc=$?
-  cat "$out/$name-client.log"
-  [[ $rc -eq 0 ]] || fail "run $name: the client's checks failed"
-  if [[ -n $stalled ]]; then
-    rc=0
-    wait "$stalled" || rc=$?
-    cat "$out/$name-stalled.log"
-    [[ $rc -eq 0 ]] || fail "run $name: the stalled client failed"
-  fi
+  local name=$1 stall=$2
+  fly_with_clients "$name" realtime "$stall" --subprotocol foxglove.sdk.v1 --allow-drops
   p50=$(json_number "$out/$name/metrics.json" loop_latency_us p50)
   p99=$(json_number "$out/$name/metrics.json" loop_latency_us p99)
   [[ -n $p50 && -n $p99 ]] || fail "run $name: no loop_latency_us in metrics.json"

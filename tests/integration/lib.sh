@@ -1,48 +1,9 @@
 # Shared by the integration tests (sourced). Environment from tests/integration/CMakeLists.txt:
 # FCS_SOURCE_DIR (the repository), FCS_BIN_DIR (the built binaries).
-set -uo pipefail
-
 : "${FCS_SOURCE_DIR:?}" "${FCS_BIN_DIR:?}"
 export FCS_BIN_DIR
 launch=$FCS_SOURCE_DIR/deploy/launch.sh
-test_name=$(basename "$0" .sh)
-work=$(mktemp -d "${TMPDIR:-/tmp}/fcs_it_${test_name}_XXXXXX")
-background_pids=()
-
-cleanup() {
-  local p
-  for p in "${background_pids[@]+"${background_pids[@]}"}"; do kill "$p" 2>/dev/null; done
-  wait 2>/dev/null
-  if [[ ${keep_work:-0} -eq 0 ]]; then rm -rf "$work"; fi
-}
-trap cleanup EXIT
-
-fail() {
-  echo "FAIL ($test_name): $*" >&2
-  keep_work=1
-  echo "kept $work" >&2
-  exit 1
-}
-note() { echo "$test_name: $*"; }
-
-# wait_until SECONDS COMMAND...: runs COMMAND every 0.1 s until it succeeds (status 0) or SECONDS
-# (whole seconds) have passed (status 1). Nothing in the tests waits a fixed time for something:
-# they wait for the state they need, with a bound.
-wait_until() {
-  local seconds=$1 deadline
-  shift
-  deadline=$((${EPOCHREALTIME/./} + seconds * 1000000))
-  until "$@"; do
-    ((${EPOCHREALTIME/./} < deadline)) || return 1
-    sleep 0.1
-  done
-}
-# wait_for SECONDS WHAT COMMAND...: wait_until, failing the test with "WHAT: not within SECONDS s".
-wait_for() {
-  local seconds=$1 what=$2
-  shift 2
-  wait_until "$seconds" "$@" || fail "$what: not within $seconds s"
-}
+source "$FCS_SOURCE_DIR/tests/harness.sh"
 
 # fcs-monitor --once --json on DOMAIN into FILE (the run's services config), then PYTHON_CONDITION
 # on its JSON as `m`: monitor_shows DOMAIN FILE PYTHON_CONDITION. For wait_until/wait_for.

@@ -2,39 +2,20 @@
 # Shared by the network tests (sourced). Environment from tests/network/CMakeLists.txt:
 # FCS_SOURCE_DIR (the repository). Each test makes its own namespaces with the prefix fcsn<pid>
 # and removes them on exit, whatever the outcome; it touches no other namespace.
-set -uo pipefail
-
 : "${FCS_SOURCE_DIR:?}"
 netns=$FCS_SOURCE_DIR/deploy/netns.sh
 netfault=$FCS_SOURCE_DIR/deploy/netfault.sh
-test_name=$(basename "$0" .sh)
+harness_tag=net harness_kill_signal=KILL
+source "$FCS_SOURCE_DIR/tests/harness.sh"
 prefix=fcsn$$
-work=$(mktemp -d "${TMPDIR:-/tmp}/fcs_net_${test_name}_XXXXXX")
 extra_namespaces=()  # made by the test itself, not by netns.sh
 used_prefixes=()     # every prefix given to netns_up, taken down on exit
-background_pids=()
-
-cleanup() {
-  local p ns
-  for p in "${background_pids[@]+"${background_pids[@]}"}"; do kill -KILL "$p" 2>/dev/null; done
-  wait 2>/dev/null
+remove_namespaces() {
+  local ns p
   for ns in "${extra_namespaces[@]+"${extra_namespaces[@]}"}"; do ip netns del "$ns" 2>/dev/null; done
   for p in "${used_prefixes[@]+"${used_prefixes[@]}"}"; do "$netns" down --prefix "$p" >/dev/null 2>&1; done
-  if [[ ${keep_work:-0} -eq 0 ]]; then rm -rf "$work"; fi
 }
-trap cleanup EXIT
-
-fail() {
-  echo "FAIL ($test_name): $*" >&2
-  keep_work=1
-  echo "kept $work" >&2
-  exit 1
-}
-note() { echo "$test_name: $*"; }
-skip() {
-  echo "SKIP ($test_name): $*"
-  exit 77
-}
+cleanup_steps+=(remove_namespaces)
 
 # Namespaces of a test that was killed outright (a ctest timeout: SIGKILL, no trap runs): prefixes
 # fcsn<pid> whose process is gone.
