@@ -20,11 +20,8 @@ fi
 "$launch" --scenario "$scenario" --domain "$domain" --out "$work/dds" 2>"$work/launch.err" &
 launch_pid=$!
 background_pids+=("$launch_pid")
-for _ in $(seq 1 300); do
-  grep -q "all five services READY" "$work/dds/plant.log" 2>/dev/null && break
-  sleep 0.1
-done
-sleep 1
+# Freeze the controller once the loop flies (500 steps in the trace).
+wait_for 30 "the run flying 500 steps" trace_has_rows "$work/dds/trace.csv" 500
 kill -STOP "$(cat "$work/dds/controller.pid")"
 wait "$launch_pid"
 rc=$?
