@@ -4,6 +4,7 @@
 "use strict";
 
 const fs = require("fs");
+const { plain } = require("../../mcap/js/values.js");
 const WebSocket = require("ws");
 const { FoxgloveClient } = require("@foxglove/ws-protocol");
 const { parseIDL } = require("@foxglove/omgidl-parser");
@@ -55,18 +56,6 @@ function decoders(channels) {
   return out;
 }
 
-// BigInt -> Number when exact, typed arrays -> arrays: values two decoders can be compared by.
-function plain(v) {
-  if (typeof v === "bigint") return Number.isSafeInteger(Number(v)) ? Number(v) : v.toString();
-  if (ArrayBuffer.isView(v)) return Array.from(v, plain);
-  if (Array.isArray(v)) return v.map(plain);
-  if (v && typeof v === "object") {
-    const o = {};
-    for (const [k, x] of Object.entries(v)) o[k] = plain(x);
-    return o;
-  }
-  return v;
-}
 
 function readTrace(path) {
   const lines = fs.readFileSync(path, "utf8").split("\n").filter((l) => l.length > 0);

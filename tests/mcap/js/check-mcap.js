@@ -21,6 +21,7 @@
 "use strict";
 
 const fs = require("fs");
+const { plain } = require("./values.js");
 // The packages come from `npm ci` in this directory (the mcap_js_install test does it), not from a
 // build: without them, say how to get them (exit 2) rather than fail with a module stack trace.
 function need(name) {
@@ -72,18 +73,6 @@ const decompressHandlers = {
   lz4: (buffer, decompressedSize) => lz4(buffer, Number(decompressedSize)),
 };
 
-// Decoded values -> plain JSON-comparable values (BigInt -> Number when exact, typed arrays -> arrays).
-function plain(v) {
-  if (typeof v === "bigint") return Number.isSafeInteger(Number(v)) ? Number(v) : v.toString();
-  if (ArrayBuffer.isView(v)) return Array.from(v, plain);
-  if (Array.isArray(v)) return v.map(plain);
-  if (v && typeof v === "object") {
-    const o = {};
-    for (const [k, x] of Object.entries(v)) o[k] = plain(x);
-    return o;
-  }
-  return v;
-}
 
 function deepEqual(a, b, path, diffs) {
   if (typeof a !== typeof b || Array.isArray(a) !== Array.isArray(b)) {
