@@ -65,6 +65,20 @@ add_custom_command(
   COMMENT "fcs-idlgen: the per-topic layer from idl/fcs.idl and the bus table"
   VERBATIM)
 
+# The fuzzers' seed samples (fuzz/seeds/*.seed, field by field) as CDR payloads of today's IDL, in
+# build/fuzz-seeds/idl_<topic>/: a field added to the IDL is in them (zero) with nothing else edited.
+file(GLOB FCS_FUZZ_SEED_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/fuzz/seeds/*.seed)
+set(FCS_FUZZ_SEED_DIR ${PROJECT_BINARY_DIR}/fuzz-seeds CACHE INTERNAL "the generated fuzz seeds")
+add_custom_command(
+  OUTPUT ${FCS_FUZZ_SEED_DIR}/stamp
+  COMMAND ${CMAKE_COMMAND} -E rm -rf ${FCS_FUZZ_SEED_DIR}
+  COMMAND fcs-idlgen --idl ${FCS_IDL_FILE} --seeds ${PROJECT_SOURCE_DIR}/fuzz/seeds --seeds-out ${FCS_FUZZ_SEED_DIR}
+  COMMAND ${CMAKE_COMMAND} -E touch ${FCS_FUZZ_SEED_DIR}/stamp
+  DEPENDS fcs-idlgen ${FCS_IDL_FILE} ${FCS_FUZZ_SEED_FILES}
+  COMMENT "fcs-idlgen: the fuzz seeds as payloads of idl/fcs.idl"
+  VERBATIM)
+add_custom_target(fcs_fuzz_seeds ALL DEPENDS ${FCS_FUZZ_SEED_DIR}/stamp)
+
 # The plain types, field tables, value checks and topic list (no DDS).
 add_library(fcs_bus STATIC ${FCS_BUS_GENERATED}/bus_types.cpp)
 target_include_directories(fcs_bus PUBLIC ${FCS_BUS_GENERATED})

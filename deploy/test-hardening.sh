@@ -3,8 +3,9 @@
 #   1. the unit, node and skeleton tests (ctest -L 'unit|node|skeleton', but the sweeps over every
 #      surface and fault) built with AddressSanitizer + UndefinedBehaviorSanitizer; any report aborts
 #      the test, so the run fails;
-#   2. every libFuzzer target of fuzz/ for a bounded time, from its committed seeds
-#      (fuzz/corpus/<target>) and, for the config loaders, the shipped config/ files; any crash,
+#   2. every libFuzzer target of fuzz/ for a bounded time, from its seeds (fuzz/corpus/<target>
+#      committed, build/fuzz-seeds/<target> made from fuzz/seeds) and, for the config loaders, the
+#      shipped config/ files; any crash,
 #      sanitizer report, leak, timeout or escaped exception fails, and the input that did it is
 #      kept in the build dir (reproduce: <build>/bin/<target> <input>).
 # One clang build (-DFCS_BUILD_FUZZ=ON, which implies the sanitizers) serves both, so common/ is
@@ -106,6 +107,7 @@ run_fuzzer() {
   [ -n "${seeds[$name]:-}" ] && [ -f fuzz/config.dict ] && args+=(-dict=fuzz/config.dict)
   local dirs=("$corpus")
   [ -d "fuzz/corpus/$short" ] && dirs+=("fuzz/corpus/$short")
+  [ -d "$build_dir/fuzz-seeds/$short" ] && dirs+=("$build_dir/fuzz-seeds/$short")
   [ -n "${seeds[$name]:-}" ] && dirs+=("${seeds[$name]}")
   "$build_dir/bin/$name" "${args[@]}" "${dirs[@]}" >"$out_dir/$short.log" 2>&1
 }

@@ -1,7 +1,8 @@
 # fuzz/: libFuzzer targets (FCS_BUILD_FUZZ=ON, clang only). The top level compiles every C/C++
 # target with ASan + UBSan + fuzzer coverage when FCS_BUILD_FUZZ is on; these executables add
 # libFuzzer's main. deploy/test-hardening.sh builds `fcs_fuzzers` and runs each for a bounded time
-# on fuzz/corpus/<name> (committed seeds) plus the shipped config/ files.
+# on fuzz/corpus/<name> (committed inputs of the config loaders), the IDL types' seeds the build makes
+# from fuzz/seeds (build/fuzz-seeds/idl_<type>) and the shipped config/ files.
 #   fcs_fuzz_scenario     load_scenario (presets resolve in a temp copy of config/)
 #   fcs_fuzz_aircraft     load_aircraft
 #   fcs_fuzz_actuator     load_actuator_preset
@@ -13,6 +14,7 @@
 #                         only when the DDS runtime is configured (fcs_dds)
 
 add_custom_target(fcs_fuzzers)
+add_dependencies(fcs_fuzzers fcs_fuzz_seeds)
 
 # Coverage feedback (and comparison tracing) for the code under test only, so that the unit tests
 # sharing this build (deploy/test-hardening.sh) run without it.

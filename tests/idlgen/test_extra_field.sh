@@ -2,7 +2,7 @@
 # One more field in idl/fcs.idl, and nothing else: fcs-idlgen and fastddsgen are run on a copy of the
 # IDL with a double at the end of SurfaceState, and what they generate is compiled with the node's
 # field table and tested (extra_field_probe.cpp) -- the cheap form of rebuilding the tree with the
-# field. usage: test_extra_field.sh SOURCE_DIR IDLGEN CXX INCLUDE_DIRS LIBS
+# field; and the fuzz seeds fcs-idlgen makes from fuzz/seeds follow it. usage: test_extra_field.sh SOURCE_DIR IDLGEN CXX INCLUDE_DIRS LIBS
 #   INCLUDE_DIRS, LIBS: ';'-separated (CMake lists)
 set -uo pipefail
 src=$1 idlgen=$2 cxx=$3 includes=$4 libs=$5
@@ -37,3 +37,24 @@ IFS=';' read -r -a lib_list <<<"$libs"
   "${lib_list[@]}" -lfastrtps -lfastcdr >"$work/compile.log" 2>&1 ||
   fail "what the generators made of the copy does not compile: $(head -40 "$work/compile.log")"
 "$work/probe" "$work/fcs.idl" || fail "the probe of the extra field failed"
+
+# The fuzz seeds follow: SurfaceState's seed of the copy is one double longer (the field zero), the
+# other topics' seeds unchanged.
+"$idlgen" --idl "$src/idl/fcs.idl" --seeds "$src/fuzz/seeds" --seeds-out "$work/seeds-now" || fail "seeds of idl/fcs.idl"
+"$idlgen" --idl "$work/fcs.idl" --seeds "$src/fuzz/seeds" --seeds-out "$work/seeds-extra" || fail "seeds of the copy"
+now=$(stat -c %s "$work/seeds-now/idl_surface_state/typical.bin")
+extra=$(stat -c %s "$work/seeds-extra/idl_surface_state/typical.bin")
+((extra == now + 8)) || fail "the surface_state seed: $now bytes, $extra with the extra double (expected $((now + 8)))"
+cmp -s "$work/seeds-now/idl_reference/typical.bin" "$work/seeds-extra/idl_reference/typical.bin" ||
+  fail "the reference seed changed with a field of SurfaceState"
+"$idlgen" --idl "$work/fcs.idl" --dump-seed fcs::msg::SurfaceState "$work/seeds-extra/idl_surface_state/typical.bin" |
+  grep -qx "extra_probe_rad 0" || fail "the surface_state seed of the copy does not hold extra_probe_rad 0"
+
+# A bad seed is refused naming its file and line.
+mkdir -p "$work/bad"
+printf 'type fcs::msg::Reference\nno_such_leaf 1\n' >"$work/bad/reference.seed"
+"$idlgen" --idl "$src/idl/fcs.idl" --seeds "$work/bad" --seeds-out "$work/bad-out" 2>"$work/bad.err" &&
+  fail "a seed naming no leaf was accepted"
+grep -q "reference.seed:2: no leaf no_such_leaf in fcs::msg::Reference" "$work/bad.err" ||
+  fail "the bad seed's error: $(cat "$work/bad.err")"
+echo "idlgen.extra_field: the generated layer and the fuzz seeds follow a field added to the IDL"

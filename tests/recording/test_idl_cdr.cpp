@@ -28,6 +28,9 @@ std::vector<fcs::idl::Value> round_trip(T& sample, const char* type_name, std::v
   std::vector<fcs::idl::Value> values;
   EXPECT_TRUE(fcs::idl::decode(*root, payload.data, payload.length, values));
   EXPECT_EQ(values.size(), leaves->size());
+  // And back: the values encode to the bytes Fast DDS wrote (the fuzz seeds are made this way).
+  EXPECT_EQ(fcs::idl::encode(*root, values), std::vector<std::uint8_t>(payload.data, payload.data + payload.length))
+      << type_name;
   // One byte short: the decoder says so instead of reading past the end.
   std::vector<fcs::idl::Value> cut;
   EXPECT_FALSE(fcs::idl::decode(*root, payload.data, payload.length - 1, cut));

@@ -258,13 +258,12 @@ TEST(WriterCheck, OnlyTheTopicsProducer) {
   EXPECT_STREQ(fcs::bus::rejection_name(Rejection::kUnexpectedWriter), "unexpected_writer");
 }
 
-// The committed fuzz seeds (fuzz/corpus/idl_<topic>/typical.bin) are real samples of today's types:
-// each deserializes through the services' type support and passes the value checks. A seed left
-// behind by an IDL change (a field added) would be a malformed payload, and the fuzzer would start
-// from nothing but the header.
+// The fuzz seeds the build makes from fuzz/seeds/<topic>.seed (build/fuzz-seeds/idl_<topic>/typical.bin)
+// are real samples of today's types: each deserializes through the services' type support and
+// passes the value checks, so the fuzzers start from valid samples, also after a field is added.
 template <class PubSub>
 typename PubSub::type seed_sample(const std::string& topic) {
-  const std::string path = std::string(FCS_SOURCE_DIR) + "/fuzz/corpus/idl_" + topic + "/typical.bin";
+  const std::string path = std::string(FCS_FUZZ_SEED_DIR) + "/idl_" + topic + "/typical.bin";
   std::ifstream in(path, std::ios::binary);
   EXPECT_TRUE(in.good()) << "cannot open " << path;
   const std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

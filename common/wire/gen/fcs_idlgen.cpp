@@ -8,6 +8,11 @@
 //              for field, so a value crosses the bus bit for bit), the fastddsgen type support of each,
 //              and the string bounds of a serialized payload (fastddsgen's reader cuts an oversized
 //              string silently; these catch it).
+//   --seeds DIR --seeds-out DIR  each DIR/<topic>[.<name>].seed (a line "type fcs::msg::T", then
+//              "leaf value" lines) as a CDR payload of T in DIR/idl_<topic>/<name or typical>.bin, the fuzzers'
+//              starting samples; a leaf a seed does not name is zero (empty, the first enumerator), so the seeds follow
+//              the IDL when a field is added.
+//   --dump-seed TYPE FILE  a payload of TYPE (a fuzzer's input) printed as seed text.
 // What a member's comment says (unit, range, enum) is read by fcs/idl_facts.hpp.
 #include "fcs/bus/bus_table.hpp"
 #include "fcs/idl_cdr.hpp"
@@ -659,10 +664,126 @@ class BoundedReader {
   return c.str();
 }
 
+// ---- fuzz seeds
+
+std::string seed_text(const Type& root, const std::vector<fcs::idl::Value>& values) {
+  const auto leaves = fcs::idl::flatten(root);
+  std::ostringstream o;
+  o << "type " << root.name << "\n";
+  for (std::size_t k = 0; k < leaves.size(); ++k) {
+    const auto& v = values[k];
+    o << leaves[k].path << " ";
+    switch (v.kind) {
+      case Kind::Bool:
+        o << (v.b ? "true" : "false");
+        break;
+      case Kind::Float32:
+      case Kind::Float64:
+        o << exact(v.f);
+        break;
+      case Kind::Int16:
+      case Kind::Int32:
+      case Kind::Int64:
+        o << v.i;
+        break;
+      case Kind::String:
+      case Kind::Enum:
+        o << v.s;
+        break;
+      default:
+        o << v.u;
+    }
+    o << "\n";
+  }
+  return o.str();
+}
+
+// A seed file's values, one per leaf of its type; fails naming the file and line of a bad one.
+std::vector<std::uint8_t> seed_payload(const Schema& schema, const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) fail("cannot open " + file.string());
+  std::string line;
+  const Type* root = nullptr;
+  std::vector<fcs::idl::Leaf> leaves;
+  std::vector<fcs::idl::Value> values;
+  int n = 0;
+  const auto where = [&] { return file.string() + ":" + std::to_string(n) + ": "; };
+  while (std::getline(in, line)) {
+    ++n;
+    if (line.empty() || line[0] == '#') continue;
+    const auto space = line.find(' ');
+    const std::string key = line.substr(0, space);
+    const std::string text = space == std::string::npos ? "" : line.substr(space + 1);
+    if (root == nullptr) {
+      if (key != "type") fail(where() + "expected 'type fcs::msg::T' first");
+      root = schema.find(text);
+      if (root == nullptr || root->kind != Kind::Struct) fail(where() + "no struct " + text + " in the IDL");
+      leaves = fcs::idl::flatten(*root);
+      values.resize(leaves.size());
+      for (std::size_t k = 0; k < leaves.size(); ++k) {
+        values[k].kind = leaves[k].kind;
+        if (leaves[k].enum_type) values[k].s = leaves[k].enum_type->enumerators.at(0);
+      }
+      continue;
+    }
+    std::size_t k = 0;
+    while (k < leaves.size() && leaves[k].path != key) ++k;
+    if (k == leaves.size()) fail(where() + "no leaf " + key + " in " + root->name);
+    auto& v = values[k];
+    char* end = nullptr;
+    switch (v.kind) {
+      case Kind::Bool:
+        if (text != "true" && text != "false") fail(where() + key + ": expected true or false, not '" + text + "'");
+        v.b = text == "true";
+        continue;
+      case Kind::Float32:
+      case Kind::Float64:
+        v.f = std::strtod(text.c_str(), &end);
+        break;
+      case Kind::Int16:
+      case Kind::Int32:
+      case Kind::Int64:
+        v.i = std::strtoll(text.c_str(), &end, 10);
+        break;
+      case Kind::String:
+      case Kind::Enum:
+        v.s = text;
+        continue;
+      default:
+        v.u = std::strtoull(text.c_str(), &end, 10);
+    }
+    if (text.empty() || end == nullptr || *end != '\0') fail(where() + key + ": not a number: '" + text + "'");
+  }
+  if (root == nullptr) fail(file.string() + ": empty (expected 'type fcs::msg::T' first)");
+  try {
+    return fcs::idl::encode(*root, values);
+  } catch (const fcs::idl::IdlError& e) {
+    fail(file.string() + ": " + e.what());
+  }
+}
+
+void write_seeds(const Schema& schema, const std::filesystem::path& in, const std::filesystem::path& out) {
+  std::vector<std::filesystem::path> files;
+  for (const auto& e : std::filesystem::directory_iterator(in))
+    if (e.path().extension() == ".seed") files.push_back(e.path());
+  if (files.empty()) fail("no .seed file in " + in.string());
+  for (const auto& f : files) {
+    const auto bytes = seed_payload(schema, f);
+    const std::string stem = f.stem().string();  // <topic> (typical.bin) or <topic>.<name> (<name>.bin)
+    const auto dot = stem.find('.');
+    const std::string name = dot == std::string::npos ? "typical" : stem.substr(dot + 1);
+    const auto path = out / ("idl_" + stem.substr(0, dot)) / (name + ".bin");
+    std::filesystem::create_directories(path.parent_path());
+    std::ofstream o(path, std::ios::binary);
+    o.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+    if (!o) fail("cannot write " + path.string());
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string idl, bus_dir, dds_dir;
+  std::string idl, bus_dir, dds_dir, seeds_in, seeds_out, dump_type, dump_file;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     const auto value = [&]() -> std::string {
@@ -675,16 +796,42 @@ int main(int argc, char** argv) {
       bus_dir = value();
     } else if (a == "--dds") {
       dds_dir = value();
+    } else if (a == "--seeds") {
+      seeds_in = value();
+    } else if (a == "--seeds-out") {
+      seeds_out = value();
+    } else if (a == "--dump-seed") {
+      dump_type = value();
+      dump_file = value();
     } else {
-      fail("unknown option " + a + " (usage: fcs-idlgen --idl FILE [--bus DIR] [--dds DIR])");
+      fail("unknown option " + a +
+           " (usage: fcs-idlgen --idl FILE [--bus DIR] [--dds DIR] [--seeds DIR --seeds-out DIR] [--dump-seed TYPE "
+           "FILE])");
     }
   }
   if (idl.empty()) fail("--idl FILE is required");
+  if (seeds_in.empty() != seeds_out.empty()) fail("--seeds and --seeds-out go together");
   std::ifstream in(idl);
   if (!in) fail("cannot open " + idl);
   std::stringstream text;
   text << in.rdbuf();
   try {
+    if (!seeds_in.empty() || !dump_type.empty()) {
+      const Schema schema(text.str());
+      if (!seeds_in.empty()) write_seeds(schema, seeds_in, seeds_out);
+      if (!dump_type.empty()) {
+        const Type* root = schema.find(dump_type);
+        if (root == nullptr || root->kind != Kind::Struct) fail("no struct " + dump_type + " in " + idl);
+        std::ifstream f(dump_file, std::ios::binary);
+        if (!f) fail("cannot open " + dump_file);
+        const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+        std::vector<fcs::idl::Value> values;
+        if (!fcs::idl::decode(*root, bytes.data(), bytes.size(), values))
+          fail(dump_file + ": not a CDR payload of " + dump_type);
+        std::cout << seed_text(*root, values);
+      }
+    }
+    if (bus_dir.empty() && dds_dir.empty()) return 0;
     const Model m(text.str(), std::filesystem::path(idl).filename().string());
     if (!bus_dir.empty()) {
       write_file(std::filesystem::path(bus_dir) / "fcs/bus/types.hpp", bus_header(m));

@@ -447,7 +447,81 @@ void read_value(CdrReader& r, const Type& t, std::vector<Value>& out) {
   out.push_back(std::move(v));
 }
 
+class CdrWriter {
+ public:
+  void put(std::uint64_t v, std::size_t size) {
+    while (bytes_.size() % size != 0) bytes_.push_back(0);  // aligned like the reader
+    for (std::size_t k = 0; k < size; ++k) bytes_.push_back(static_cast<std::uint8_t>(v >> (8 * k)));
+  }
+  void string(const std::string& s) {
+    put(s.size() + 1, 4);
+    bytes_.insert(bytes_.end(), s.begin(), s.end());
+    bytes_.push_back(0);
+  }
+  std::vector<std::uint8_t>& bytes() { return bytes_; }
+
+ private:
+  std::vector<std::uint8_t> bytes_;
+};
+
+void write_value(CdrWriter& w, const Leaf& leaf, const Value& v) {
+  if (v.kind != leaf.kind) throw IdlError(leaf.path + ": a value of another kind");
+  switch (v.kind) {
+    case Kind::Bool:
+      return w.put(v.b ? 1 : 0, 1);
+    case Kind::Octet:
+    case Kind::Char:
+      return w.put(v.u, 1);
+    case Kind::Int16:
+      return w.put(static_cast<std::uint64_t>(v.i), 2);
+    case Kind::UInt16:
+      return w.put(v.u, 2);
+    case Kind::Int32:
+      return w.put(static_cast<std::uint64_t>(v.i), 4);
+    case Kind::UInt32:
+      return w.put(v.u, 4);
+    case Kind::Int64:
+      return w.put(static_cast<std::uint64_t>(v.i), 8);
+    case Kind::UInt64:
+      return w.put(v.u, 8);
+    case Kind::Float32: {
+      const auto f = static_cast<float>(v.f);
+      std::uint32_t bits;
+      std::memcpy(&bits, &f, 4);
+      return w.put(bits, 4);
+    }
+    case Kind::Float64: {
+      std::uint64_t bits;
+      std::memcpy(&bits, &v.f, 8);
+      return w.put(bits, 8);
+    }
+    case Kind::String:
+      return w.string(v.s);
+    case Kind::Enum: {
+      const auto& names = leaf.enum_type->enumerators;
+      for (std::size_t k = 0; k < names.size(); ++k)
+        if (names[k] == v.s) return w.put(k, 4);
+      throw IdlError(leaf.path + ": '" + v.s + "' is not an enumerator of " + leaf.enum_type->name);
+    }
+    case Kind::Struct:
+      break;
+  }
+}
+
 }  // namespace
+
+std::vector<std::uint8_t> encode(const Type& root, const std::vector<Value>& values) {
+  const std::vector<Leaf> leaves = flatten(root);
+  if (values.size() != leaves.size())
+    throw IdlError(root.name + ": " + std::to_string(values.size()) + " values for " + std::to_string(leaves.size()) +
+                   " leaves");
+  CdrWriter w;
+  for (std::size_t k = 0; k < leaves.size(); ++k) write_value(w, leaves[k], values[k]);
+  std::vector<std::uint8_t> out(4 + w.bytes().size(), 0);
+  out[1] = 0x01;  // encapsulation 00 01 00 00: XCDR1 plain CDR, little endian
+  std::copy(w.bytes().begin(), w.bytes().end(), out.begin() + 4);
+  return out;
+}
 
 std::vector<Leaf> flatten(const Type& root) {
   std::vector<Leaf> out;

@@ -97,4 +97,9 @@ std::vector<Leaf> flatten(const Type& root);
 // flatten(root). Returns false when the data is short or the encapsulation is not XCDR1 plain CDR.
 bool decode(const Type& root, const std::uint8_t* data, std::size_t size, std::vector<Value>& out);
 
+// The inverse: one Value per leaf of flatten(root) (the kind of each leaf's type; enums by
+// enumerator name in s) serialized as Fast DDS 2.x does, little endian, encapsulation included.
+// Throws IdlError naming the leaf whose value is missing, of another kind or not an enumerator.
+std::vector<std::uint8_t> encode(const Type& root, const std::vector<Value>& values);
+
 }  // namespace fcs::idl
