@@ -1,6 +1,6 @@
 // fcs-actuator-bank: fcs/surface_command (u_k) -> ActuatorBankNode -> fcs/surface_state (gamma_k), fcs/surface_health
-//   fcs/fault_command (validated by the node, applied at its activation sim time); realtime: fcs/aircraft_state
-//   clocks the fail-safe while commands are missing.
+//   fcs/fault_command (validated by the node, applied at its activation sim time); realtime: the node's
+//   wake-ups clock the fail-safe while commands are missing.
 #include "fcs/node/actuator_bank.hpp"
 #include "fcs/service/service.hpp"
 
@@ -16,6 +16,9 @@ class ActuatorBankService final : public Service {
   }
 
  private:
+  std::optional<Clock::time_point> next_wakeup() const override { return node_.next_wakeup(); }
+  void on_wakeup(Clock::time_point now) override { node_.on_wakeup(now); }
+
   node::ActuatorBankNode node_;
 };
 

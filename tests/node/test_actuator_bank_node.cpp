@@ -1,4 +1,5 @@
-// ActuatorBankNode: the fail-safe's hold -> slew -> at fail-safe -> resume timing on a fake clock;
+// ActuatorBankNode: the fail-safe's hold -> slew -> at fail-safe -> resume timing on a fake clock
+// (its own wake-ups, one behind the loop's step);
 // a command the fail-safe already answered; joining a running loop at rest; fault commands accepted
 // and refused with their acknowledgement; the step equal to the actuator stage's.
 #include "fcs/components.hpp"
@@ -34,6 +35,10 @@ struct BankRig {
     node.publish_health = [this](const bus::SurfaceHealth& h) { health.push_back(h); };
     node.set_input_deadline_ms(bus::topic::kSurfaceCommand, 5.0);
     node.start();
+  }
+  // What the service's loop does: run the node's wake-up once it is due.
+  void wake() {
+    if (const auto due = node.next_wakeup(); due && io.now() >= *due) node.on_wakeup(io.now());
   }
   FakeIo io;
   node::ActuatorBankNode node;
@@ -73,16 +78,18 @@ TEST(ActuatorBankNode, FailsafeHoldsThenSlewsThenResumesOnTheFakeClock) {
   BankRig rig(s, bus::Mode::kRealtime);
   std::int64_t k = 0;
   for (; k < 200; ++k, rig.io.advance_ms(1.0)) {
-    rig.node.on_state(state_sample(s, k), rig.io.now());
+    EXPECT_FALSE(rig.node.next_wakeup()) << "no wake-ups while commands arrive";
     rig.node.on_command(command(s, k, deflected()), rig.io.now());
   }
   const SurfaceVector before = vec(rig.states.back().gamma);
-  // Commands stop; aircraft states go on every ms.
-  const node::TimePoint stopped = rig.io.now();
+  // Commands stop (the last, step 199, 1 ms ago); the loop's clock runs on: step k is due now.
   int holding_at = -1, slewing_at = -1, at_failsafe_at = -1;
   for (int ms = 0; ms < 1000 && at_failsafe_at < 0; ++ms, ++k, rig.io.advance_ms(1.0)) {
     if (ms >= 6) rig.node.input_deadline_missed(bus::topic::kSurfaceCommand);
-    rig.node.on_state(state_sample(s, k), rig.io.now());
+    rig.wake();
+    if (!rig.states.empty()) {
+      ASSERT_LT(rig.states.back().step, k) << "never ahead of the plant's step";
+    }
     const auto& last = rig.io.states;
     if (!last.empty() && holding_at < 0 && last.back().detail.find("holding") != std::string::npos) holding_at = ms;
     if (!last.empty() && slewing_at < 0 && last.back().detail.find("slewing") != std::string::npos) slewing_at = ms;
@@ -109,7 +116,7 @@ TEST(ActuatorBankNode, FailsafeHoldsThenSlewsThenResumesOnTheFakeClock) {
   rig.node.on_command(command(s, k + 1, deflected()), rig.io.now());
   EXPECT_FALSE(rig.states.back().failsafe);
   EXPECT_EQ(rig.states.back().step, k + 1);
-  (void)stopped;
+  EXPECT_FALSE(rig.node.next_wakeup()) << "the fail-safe's clock stops with the fail-safe";
 }
 
 TEST(ActuatorBankNode, RestartedBankJoinsAtRestAtItsFirstCommand) {

@@ -51,9 +51,8 @@ TEST(BusTable, LoopTopicsFormTheLockstepChain) {
   }
   EXPECT_EQ(topic_readers(topic::kAircraftState, Mode::kLockstep),
             (std::vector<std::string>{"guidance", "controller"}));
-  EXPECT_EQ(topic_readers(topic::kAircraftState, Mode::kRealtime),
-            (std::vector<std::string>{"guidance", "controller", "actuator_bank"}))
-      << "realtime: the fail-safe's clock";
+  EXPECT_EQ(topic_readers(topic::kAircraftState, Mode::kRealtime), (std::vector<std::string>{"guidance", "controller"}))
+      << "the bank's fail-safe keeps its own clock";
   EXPECT_EQ(topic_readers(topic::kReference, Mode::kRealtime, RunShape{true, false, false}),
             (std::vector<std::string>{"controller", "controller_standby"}));
   EXPECT_THROW(topic_info("fcs/nothing"), std::invalid_argument);
@@ -69,8 +68,14 @@ TEST(BusTable, AnFdirRunsPlantReadsTheEventsAndTheSurfaceHealth) {
     EXPECT_EQ(topic_readers(topic::kSurfaceHealth, m, fdir), std::vector<std::string>{"plant"});
     EXPECT_EQ(topic_readers(topic::kEvent, m, fdir), std::vector<std::string>{"plant"});
     EXPECT_TRUE(topic_readers(topic::kSurfaceHealth, m).empty()) << "without fdir: observers only";
-    EXPECT_EQ(topic_readers(topic::kSurfaceState, m, fdir), (std::vector<std::string>{"plant", "allocator", "fdir"}));
   }
+  EXPECT_EQ(topic_readers(topic::kSurfaceState, Mode::kRealtime, fdir),
+            (std::vector<std::string>{"plant", "allocator", "fdir"}));
+  EXPECT_EQ(topic_readers(topic::kSurfaceState, Mode::kLockstep, fdir), (std::vector<std::string>{"plant", "fdir"}))
+      << "lockstep: the allocator reads the surface states only for the truth's health";
+  fdir.truth_reconfiguration = true;
+  EXPECT_EQ(topic_readers(topic::kSurfaceState, Mode::kLockstep, fdir),
+            (std::vector<std::string>{"plant", "allocator", "fdir"}));
   EXPECT_TRUE(topic_info(topic::kSurfaceHealth).ever_consumed_by("plant"));
   EXPECT_NE(bus_table_markdown().find("plant (with fdir)"), std::string::npos);
 }

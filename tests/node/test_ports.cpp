@@ -66,12 +66,14 @@ std::unique_ptr<node::LoopNode> make_node(const std::string& service, const Scen
 }
 
 TEST(Ports, EveryNodesPortsAreTheBusTablesEndpointsOfItsServiceInEveryRun) {
-  // Plain; FDIR reconfiguring from detection; FDIR whose watch table reads aircraft_state; a standby.
+  // Plain; reconfiguring from the truth; FDIR reconfiguring from detection; FDIR whose watch table reads
+  // aircraft_state; a standby.
   Scenario watching = load("fault-stuck-left-elevon-wls-detected");
   watching.fdir = config::load_fdir((config_dir() / "fdir" / "limit-watches.yaml").string());
   ASSERT_TRUE(node::run_shape(watching, false).fdir_reads_aircraft_state);
   const std::vector<std::pair<Scenario, bool>> runs = {
       {load("paper-deadzone"), false},
+      {load("fault-stuck-left-elevon-wls-reconfig"), false},
       {load("fault-stuck-left-elevon-wls-detected"), false},
       {watching, false},
       {load("paper-deadzone"), true},

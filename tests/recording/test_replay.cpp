@@ -122,8 +122,10 @@ TEST(ReplayPlan, RefusesTopicsItCannotReplayAndNamesThem) {
 }
 
 TEST(ReplayPlan, WarnsAboutALiveServiceInputThatNothingPublishes) {
+  // Realtime: the allocator reads surface_state in every run (lockstep only reconfiguring from the truth).
   const std::vector<const TopicInfo*> only_v{find_topic("fcs/virtual_command")};
-  const auto plan = fcs::recording::plan_replay({"allocator"}, all_topics(), only_v, Mode::kLockstep);
+  EXPECT_TRUE(fcs::recording::plan_replay({"allocator"}, all_topics(), only_v, Mode::kLockstep).warnings.empty());
+  const auto plan = fcs::recording::plan_replay({"allocator"}, all_topics(), only_v, Mode::kRealtime);
   EXPECT_EQ(names(plan.replayed), std::vector<std::string>{"fcs/virtual_command"});
   ASSERT_EQ(plan.warnings.size(), 1u);
   EXPECT_EQ(plan.warnings[0],

@@ -25,8 +25,7 @@ std::vector<TopicInfo> loop_topics() {
        false,
        kPlant,
        {kGuidance, kController, {kFdir, When::kFdirWatchesAircraftState}},
-       // realtime: the actuator_bank's fail-safe is clocked by the aircraft states
-       {kGuidance, kController, kActuatorBank, {kFdir, When::kFdirWatchesAircraftState}},
+       {kGuidance, kController, {kFdir, When::kFdirWatchesAircraftState}},
        kLoopWriterLockstep,
        kLoopWriterRealtime,
        kLoopReaderLockstep,
@@ -69,13 +68,14 @@ std::vector<TopicInfo> loop_topics() {
        kLoopReaderLockstep,
        kLoopReaderRealtime,
        "u_k, allocation error, saturation, with r_k, v_k"},
-      // The loop's one health channel: the allocator pairs step k's health with step k.
+      // The loop's one health channel: the allocator pairs step k's health with step k. Lockstep: only
+      // reconfiguring from the truth; realtime always (where the surfaces are: held command, rate box).
       {topic::kSurfaceState,
        "fcs::msg::SurfaceState",
        true,
        false,
        kActuatorBank,
-       {kPlant, kAllocator, {kFdir, When::kFdir}},
+       {kPlant, {kAllocator, When::kTruthReconfiguration}, {kFdir, When::kFdir}},
        {kPlant, kAllocator, {kFdir, When::kFdir}},
        kLoopWriterLockstep,
        kLoopWriterRealtime,
@@ -185,6 +185,8 @@ const char* when_text(When w) {
       return "when fdir's watches read it";
     case When::kDetectedReconfiguration:
       return "reconfiguration: detected";
+    case When::kTruthReconfiguration:
+      return "reconfiguration: truth";
   }
   return "";
 }
@@ -199,6 +201,8 @@ bool holds(When when, const RunShape& shape) {
       return shape.fdir && shape.fdir_reads_aircraft_state;
     case When::kDetectedReconfiguration:
       return shape.detected_reconfiguration;
+    case When::kTruthReconfiguration:
+      return shape.truth_reconfiguration;
   }
   return false;
 }

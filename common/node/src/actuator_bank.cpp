@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <stdexcept>
 #include <string_view>
@@ -20,11 +21,6 @@ ActuatorBankNode::ActuatorBankNode(const Scenario& scenario, Mode mode, const No
   for (int i = 0; i < kSurfaces; ++i) health_[static_cast<std::size_t>(i)] = stage_.health(i, 0.0);
   ports_.input<bus::SurfaceCommand>(topic::kSurfaceCommand,
                                     [this](const bus::SurfaceCommand& u, TimePoint t) { on_command(u, t); });
-  if (!lockstep()) {
-    state_input_ = &add_input(topic::kAircraftState);
-    ports_.input<bus::AircraftState>(topic::kAircraftState,
-                                     [this](const bus::AircraftState& x, TimePoint t) { on_state(x, t); });
-  }
   // A fault command the transport's value check refuses is still answered: refused, with the reason.
   ports_.input<bus::FaultCommand>(
       topic::kFaultCommand, [this](const bus::FaultCommand& c, TimePoint) { on_fault_command(c); },
@@ -131,6 +127,9 @@ void ActuatorBankNode::on_command(const bus::SurfaceCommand& cmd, TimePoint rece
   }
   if (!lockstep() && actuated_step_ < 0 && k > 0) join_at(k, u);
   lineage_ = lineage_of(cmd);
+  clock_origin_step_ = k;
+  clock_origin_ = received;
+  clock_step_ = k;
   emit(k, u, span_dt(k, actuated_step_), false, received);
   if (resumed) report_resumed(k);
 }
@@ -180,15 +179,31 @@ void ActuatorBankNode::on_command_deadline_missed() {
   publish_all_health("fail-safe: holding the last command");
 }
 
-void ActuatorBankNode::on_state(const bus::AircraftState& x, TimePoint received) {
-  if (state_input_ == nullptr || !admit(*state_input_, x.step, x.sim_time_s, received)) return;
-  if (!failsafe_.active()) return;
+Clock::duration ActuatorBankNode::step_period() const {
+  return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(scenario_.step_s));
+}
+
+std::int64_t ActuatorBankNode::clock_step(TimePoint now) const {
+  return clock_origin_step_ + static_cast<std::int64_t>((now - clock_origin_) / step_period()) - 1;
+}
+
+std::optional<TimePoint> ActuatorBankNode::next_wakeup() const {
+  if (lockstep() || !failsafe_.active() || clock_origin_step_ < 0 || clock_step_ + 1 >= scenario_.steps())
+    return std::nullopt;
+  // clock_step(t) reaches clock_step_ + 1 at origin + (clock_step_ + 2 - origin step) periods.
+  return clock_origin_ + (clock_step_ + 2 - clock_origin_step_) * step_period();
+}
+
+void ActuatorBankNode::on_wakeup(TimePoint now) {
+  if (!next_wakeup()) return;
+  const std::int64_t k = std::min(clock_step(now), scenario_.steps() - 1);
+  if (k <= clock_step_) return;
+  clock_step_ = k;
   const FailsafePhase before = failsafe_.phase();
   failsafe_.update(now_s());
-  // Holding: the surfaces stay where the last command put them. Slewing: one actuator step per state
-  // not yet answered by a command.
-  if (failsafe_.drives_surfaces() && x.step > produced_step_) {
-    const std::int64_t k = x.step;
+  // Holding: the surfaces stay where the last command put them. Slewing: one actuator step per loop
+  // step not yet answered by a command.
+  if (failsafe_.drives_surfaces() && k > produced_step_) {
     // The surfaces stood still while holding: slewing starts from now, one step at a time.
     if (before == FailsafePhase::kHolding) actuated_step_ = k - 1;
     SurfaceVector previous;
@@ -196,11 +211,11 @@ void ActuatorBankNode::on_state(const bus::AircraftState& x, TimePoint received)
     const double dt_s = span_dt(k, actuated_step_);
     const SurfaceVector u = failsafe_.command(now_s(), dt_s, previous);
     lineage_.u = u;  // r and v stay those of the last command
-    emit(k, u, dt_s, true, received);
+    emit(k, u, dt_s, true, now);
   }
-  if (before == FailsafePhase::kHolding && failsafe_.drives_surfaces()) report_phase(FailsafePhase::kSlewing, x.step);
+  if (before == FailsafePhase::kHolding && failsafe_.drives_surfaces()) report_phase(FailsafePhase::kSlewing, k);
   if (failsafe_.phase() == FailsafePhase::kAtFailsafe && before != FailsafePhase::kAtFailsafe) {
-    report_phase(FailsafePhase::kAtFailsafe, x.step);
+    report_phase(FailsafePhase::kAtFailsafe, k);
   }
 }
 

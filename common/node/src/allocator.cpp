@@ -15,12 +15,15 @@ AllocatorNode::AllocatorNode(const Scenario& scenario, Mode mode, const NodeSett
     : LoopNode(std::string(name::kAllocator), scenario, mode, settings, io),
       allocation_(make_allocation_stage(scenario)),
       command_input_(add_input(topic::kVirtualCommand)),
-      state_input_(add_input(topic::kSurfaceState)),
       allocation_name_(scenario.allocator.name) {
   ports_.input<bus::VirtualCommand>(topic::kVirtualCommand,
                                     [this](const bus::VirtualCommand& v, TimePoint t) { on_virtual_command(v, t); });
-  ports_.input<bus::SurfaceState>(topic::kSurfaceState,
-                                  [this](const bus::SurfaceState& s, TimePoint t) { on_surface_state(s, t); });
+  // Lockstep needs the surface states only for the truth's health; realtime also for where the surfaces are.
+  if (!lockstep() || scenario.allocator.reconfiguration == Reconfiguration::kTruth) {
+    state_input_ = &add_input(topic::kSurfaceState);
+    ports_.input<bus::SurfaceState>(topic::kSurfaceState,
+                                    [this](const bus::SurfaceState& s, TimePoint t) { on_surface_state(s, t); });
+  }
   if (scenario.allocator.reconfiguration == Reconfiguration::kDetected) {
     diagnosis_input_ = &add_input(topic::kSurfaceDiagnosis);
     ports_.input<bus::SurfaceDiagnosis>(
@@ -105,7 +108,7 @@ void AllocatorNode::on_surface_diagnosis(const bus::SurfaceDiagnosis& d, TimePoi
 }
 
 void AllocatorNode::on_surface_state(const bus::SurfaceState& s, TimePoint received) {
-  if (!admit(state_input_, s.step, s.sim_time_s, received)) return;
+  if (state_input_ == nullptr || !admit(*state_input_, s.step, s.sim_time_s, received)) return;
   latest_gamma_ = to_vector<kSurfaces>(s.gamma);
   gamma_step_ = s.step;
   gamma_received_ = received;

@@ -15,6 +15,7 @@ bus::RunShape run_shape(const Scenario& scenario, bool standby_controller) {
   for (const FdirWatch& w : scenario.fdir.watches)
     s.fdir_reads_aircraft_state |= s.fdir && w.topic == topic::kAircraftState;
   s.detected_reconfiguration = scenario.allocator.reconfiguration == Reconfiguration::kDetected;
+  s.truth_reconfiguration = scenario.allocator.reconfiguration == Reconfiguration::kTruth;
   return s;
 }
 

@@ -64,6 +64,7 @@ enum class When {
   kFdir,                      // the run has fdir (its scenario names an fdir preset)
   kFdirWatchesAircraftState,  // and fdir's watch table reads fcs/aircraft_state
   kDetectedReconfiguration,   // the allocator reconfigures from the FDIR's diagnosis
+  kTruthReconfiguration,      // the allocator reconfigures from the health the bank reports
 };
 struct Consumer {
   Consumer(std::string_view s, When w = When::kAlways) : service(s), when(w) {}  // NOLINT: a bare name reads always
@@ -107,6 +108,7 @@ struct RunShape {
   bool fdir = false;                       // fdir reads surface_state
   bool fdir_reads_aircraft_state = false;  // and aircraft_state, when a watch of its table does
   bool detected_reconfiguration = false;   // the allocator reads surface_diagnosis
+  bool truth_reconfiguration = false;      // the allocator reads surface_state in lockstep too
 };
 // Whether a consumer's condition holds in a run of `shape`.
 bool holds(When when, const RunShape& shape);

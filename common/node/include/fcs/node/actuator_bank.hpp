@@ -2,7 +2,8 @@
 //   faults: the scenario's, plus fault commands (validated, applied at their activation sim time);
 //   every change of a surface's health, and every fault command handled, goes out as a health report.
 //   realtime fail-safe: the surface_command deadline missed -> FailsafeMonitor: hold the last command
-//   for failsafe_hold_ms, then slew to the fail-safe positions, clocked by the aircraft states.
+//   for failsafe_hold_ms, then slew to the fail-safe positions, one step per step_s of its own clock
+//   (the node's wake-ups; the loop's steps counted from the last command, never ahead of the plant's).
 #pragma once
 
 #include "fcs/failsafe.hpp"
@@ -13,6 +14,7 @@
 #include <array>
 #include <cmath>
 #include <functional>
+#include <optional>
 
 namespace fcs::node {
 
@@ -25,8 +27,10 @@ class ActuatorBankNode final : public LoopNode {
   // Publishes every surface's initial health (call once the outputs are connected).
   void start();
   void on_command(const bus::SurfaceCommand& u, TimePoint received);
-  // Realtime: the fail-safe's clock (one actuator step per aircraft state while commands are missing).
-  void on_state(const bus::AircraftState& x, TimePoint received);
+  // Realtime, while the fail-safe is active: when the fail-safe's next step is due (none otherwise).
+  std::optional<TimePoint> next_wakeup() const;
+  // The fail-safe's clock: one actuator step per loop step while commands are missing.
+  void on_wakeup(TimePoint now);
   // A fault command; `invalid`: the transport's value check refused it (it is refused, and says why).
   void on_fault_command(const bus::FaultCommand& c, const std::optional<Verdict>& invalid = std::nullopt);
 
@@ -39,6 +43,10 @@ class ActuatorBankNode final : public LoopNode {
  private:
   void on_input_lost(const char* topic_name) override;
   void on_command_deadline_missed();
+  // The loop step at `now` counted from the last command followed, one behind so that a late tick of
+  // the plant's never sees a surface state ahead of its aircraft state.
+  std::int64_t clock_step(TimePoint now) const;
+  Clock::duration step_period() const;
   void join_at(std::int64_t k, const SurfaceVector& u);
   void report_resumed(std::int64_t k);
   void report_phase(FailsafePhase phase, std::int64_t k);
@@ -57,7 +65,9 @@ class ActuatorBankNode final : public LoopNode {
   Lineage lineage_;  // of the surface state being produced: the last command's r, v and the u followed
   FailsafeMonitor failsafe_;
   Input& command_input_;
-  Input* state_input_ = nullptr;     // realtime only
+  std::int64_t clock_origin_step_ = -1;  // the fail-safe's clock: the last command followed, and when
+  TimePoint clock_origin_{};
+  std::int64_t clock_step_ = -1;     // the last step the fail-safe's clock handled
   std::int64_t produced_step_ = -1;  // last step answered on surface_state
   std::int64_t actuated_step_ = -1;  // last step the actuator chain was stepped for
   double produced_t_s_ = 0.0;

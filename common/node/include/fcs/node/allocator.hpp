@@ -1,6 +1,7 @@
 // allocator: v_k -> AllocationStage::allocate -> u_k. With reconfiguration it flies around the
 // faults whose health fcs/surface_state carries: lockstep allocates step k+1 only with the health
-// after actuator step k (as the in-process loop does), realtime uses the latest.
+// after actuator step k (as the in-process loop does), realtime uses the latest. Lockstep reads
+// fcs/surface_state only when reconfiguring from the truth (nothing else of it is used there).
 // Realtime resilience (docs/RESILIENCE.md): surface_state missing for surface_state_hold_after_ms ->
 // hold the command that keeps the surfaces where they last reported; virtual_command back after a
 // gap, or joining a running loop -> the rate box restarts from where the surfaces are.
@@ -45,7 +46,7 @@ class AllocatorNode final : public LoopNode {
 
   AllocationStage allocation_;
   Input& command_input_;
-  Input& state_input_;
+  Input* state_input_ = nullptr;      // realtime, or reconfiguring from the truth
   Input* diagnosis_input_ = nullptr;  // reconfiguration: detected
   bool switched_ = false;             // the FDIR's response allocator is in force
   int allocator_action_ = -1;         // the fdir switch_allocator action in force
