@@ -82,6 +82,7 @@ add_library(fcs_node STATIC
   node/src/fields.cpp
   node/src/watch.cpp
   node/src/samples.cpp
+  node/src/quantiles.cpp
 )
 target_include_directories(fcs_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/node/include)
 target_link_libraries(fcs_node PUBLIC fcs_core fcs_bus PRIVATE fmt::fmt fcs_warnings)

@@ -44,6 +44,12 @@ launch:
   restart_backoff_ms: 200                 # realtime: its first restart this long after its death, each further one
                                           # twice as long after (the loop flies without it meanwhile)
   waiting_report_period_s: 5              # until every service is READY: how often the launcher says what it waits for
+statistics:                               # run-long loop statistics (latency, tick lateness) in fixed memory
+  quantile_relative_error: 0.005          # p50/p99 in metrics.json within this fraction of the exact value
+                                          # (a log histogram: about 55 KB per statistic, whatever the run's length)
+  latency_window_steps: 10000             # plant: publish times kept for this many steps; a surface state of an
+                                          # older step is flown but its latency is not measured (counted in
+                                          # metrics.json loop_latency_unmeasured)
 monitor:                                  # fcs-monitor (optional section)
   discovery_s: 3                          # --once: listen this long before printing the snapshot
   refresh_period_ms: 500                  # live table: time between redraws

@@ -4,7 +4,8 @@
 //      (the transports the loop leaves out; --skip-transports), with the CPU time per round trip;
 //   2. the five-service realtime loop at 1 kHz for --seconds (deploy/launch.sh, paper-deadzone with
 //      a shorter duration, its own domain): loop latency from the plant's metrics.json, tick
-//      overruns, CPU and peak resident memory per service sampled from /proc/<pid> while it runs;
+//      overruns, CPU, peak resident memory and VmRSS growth (from a tenth of the run to its end) per
+//      service sampled from /proc/<pid> while it runs;
 //      then the paced ping-pong again: latency_ratio = loop p50 / (2 x the mean of the two paced p50s);
 //   3. the lockstep paper scenario (20 s sim) over DDS: steps per second against the bound of a
 //      ping-pong with the lockstep loop profiles (flat out);
@@ -135,6 +136,7 @@ struct ServiceFigures {
   double cpu_pct_steady = NAN;  // % of one core over the steady part of the run
   double hwm_mb = 0;
   double rss_mb = 0;
+  double rss_growth_mb = NAN;  // VmRSS at the last sample minus VmRSS a tenth of the way into the run
   bool seen = false;
 };
 
@@ -203,6 +205,13 @@ RunResult run_launch(const fs::path& src, const fs::path& scenario, const char* 
       for (const auto& x : v)
         if (x.t >= v.front().t + steady_skip_s) {
           a = &x;
+          break;
+        }
+      // Memory that grows with the run's length: from a tenth of the run (60 s of 600 s) to its end.
+      const double tenth = v.front().t + 0.1 * (v.back().t - v.front().t);
+      for (const auto& x : v)
+        if (x.t >= tenth) {
+          f.rss_growth_mb = static_cast<double>(v.back().rss_kb - x.rss_kb) / 1024.0;
           break;
         }
       if (a && v.back().t - a->t > 0.5) {
@@ -598,6 +607,8 @@ class Bench {
     for (const auto& s : kServices) {
       const auto& f = rt_.services.at(s);
       targets_.push_back({s + "_hwm_mb", "resident memory (VmHWM) < 40 MB", f.hwm_mb, 40, f.seen && f.hwm_mb < 40});
+      targets_.push_back({s + "_rss_growth_mb", "VmRSS at the end within 1 MB of its value a tenth into the run",
+                          f.rss_growth_mb, 1, f.seen && std::abs(f.rss_growth_mb) <= 1});
       targets_.push_back(
           {s + "_cpu_pct", "CPU < 15 % of a core at 1 kHz", f.cpu_pct_steady, 15, f.cpu_pct_steady < 15});
     }
@@ -688,9 +699,11 @@ void Bench::print_json_realtime() const {
   bool first = true;
   for (const auto& s : kServices) {
     const auto& f = rt_.services.at(s);
-    std::printf("%s\"%s\": {\"cpu_s\": %s, \"cpu_pct_of_core\": %s, \"vm_hwm_mb\": %s, \"vm_rss_max_mb\": %s}",
-                first ? "" : ", ", s.c_str(), num(f.cpu_s).c_str(), num(f.cpu_pct_steady).c_str(),
-                num(f.hwm_mb).c_str(), num(f.rss_mb).c_str());
+    std::printf(
+        "%s\"%s\": {\"cpu_s\": %s, \"cpu_pct_of_core\": %s, \"vm_hwm_mb\": %s, \"vm_rss_max_mb\": %s, "
+        "\"vm_rss_growth_mb\": %s}",
+        first ? "" : ", ", s.c_str(), num(f.cpu_s).c_str(), num(f.cpu_pct_steady).c_str(), num(f.hwm_mb).c_str(),
+        num(f.rss_mb).c_str(), num(f.rss_growth_mb).c_str());
     first = false;
   }
   std::printf("}, \"cpu_us_per_step_all_services\": %s},\n", num(loop_cpu_us_per_step_).c_str());
@@ -792,10 +805,11 @@ void Bench::print_text_runs() const {
       "  plant tick jitter (wake-up lateness) p50 %.1f us, p99 %.1f us, max %.1f us; tick overruns %.0f, steps "
       "without surface state %.0f, deadline misses %.0f\n",
       m_.jit_p50, m_.jit_p99, m_.jit_max, m_.overruns, m_.unanswered, m_.deadline_misses);
-  std::printf("  %-14s %8s %10s %10s\n", "service", "cpu_s", "cpu_%core", "VmHWM_MB");
+  std::printf("  %-14s %8s %10s %10s %14s\n", "service", "cpu_s", "cpu_%core", "VmHWM_MB", "RSS_growth_MB");
   for (const auto& s : kServices) {
     const auto& f = rt_.services.at(s);
-    std::printf("  %-14s %8.2f %10.1f %10.1f\n", s.c_str(), f.cpu_s, f.cpu_pct_steady, f.hwm_mb);
+    std::printf("  %-14s %8.2f %10.1f %10.1f %14.3f\n", s.c_str(), f.cpu_s, f.cpu_pct_steady, f.hwm_mb,
+                f.rss_growth_mb);
   }
   std::printf("  CPU of the five services: %.1f us per step\n", loop_cpu_us_per_step_);
   std::printf("  latency_ratio = p50 / (2 x mean paced RTT p50 before/after, %.1f us) = %.2f\n\n", floor_paced_p50_us_,

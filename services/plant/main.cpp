@@ -1,6 +1,7 @@
 // fcs-plant: fcs/surface_state (gamma_k) -> PlantNode (RK4, eq. 45-49; the run's conductor) -> fcs/aircraft_state
 // (x_{k+1})
-//   writes t, x, r, v, u, gamma of every step -> trace.csv, and the run's report -> metrics.json
+//   writes t, x, r, v, u, gamma of every step -> trace.csv, and the run's report -> metrics.json;
+//   realtime: each loop latency as measured -> loop_latency.csv
 #include "fcs/io/metrics_json.hpp"
 #include "fcs/io/trace_csv.hpp"
 #include "fcs/node/plant.hpp"
@@ -25,6 +26,10 @@ class PlantService final : public Service {
     trace_ = std::make_unique<io::TraceCsvWriter>(out + "/trace.csv");
     attach(node_);
     node_.write_row = [this](const TraceRow& row) { trace_->write(row); };
+    if (mode_ == Mode::kRealtime) {
+      latency_ = std::make_unique<io::LoopLatencyCsvWriter>(out + "/loop_latency.csv");
+      node_.write_latency = [this](std::int64_t k, double us) { latency_->write(k, us); };
+    }
     node_.write_report = [this](const node::RunReport& r) { write_report(r); };
     node_.describe_unmatched = [this] { return bus_.unmatched(); };
   }
@@ -32,6 +37,7 @@ class PlantService final : public Service {
   // The trace is complete whatever ends the run.
   void finish(int code, const std::string& detail) override {
     if (trace_) trace_->close();
+    if (latency_) latency_->close();
     Service::finish(code, detail);
   }
 
@@ -46,6 +52,7 @@ class PlantService final : public Service {
 
   void write_report(node::RunReport r) {
     trace_->close();
+    if (latency_) latency_->close();
     for (const std::string& line : r.peer_reports) spdlog::info("plant: {}", line);
     spdlog::info("plant final: deadline misses {}, rejected {} ({})", deadline_misses(), rejections().total(),
                  rejections().summary());
@@ -53,7 +60,6 @@ class PlantService final : public Service {
     const std::string& out = ctx_.options.out_dir;
     io::write_metrics_json(out + "/metrics.json", r.metrics, scenario_.name, r.extra);
     if (mode_ == Mode::kRealtime) {
-      io::write_loop_latency_csv(out + "/loop_latency.csv", r.latency_step, r.latency_us);
       spdlog::info("plant: wrote {0}/trace.csv, {0}/metrics.json and {0}/loop_latency.csv", out);
     } else {
       spdlog::info("plant: wrote {0}/trace.csv and {0}/metrics.json", out);
@@ -62,6 +68,7 @@ class PlantService final : public Service {
 
   node::PlantNode node_;
   std::unique_ptr<io::TraceCsvWriter> trace_;
+  std::unique_ptr<io::LoopLatencyCsvWriter> latency_;  // realtime
 };
 
 }  // namespace

@@ -57,10 +57,17 @@ lat=$work/rt/loop_latency.csv
 [[ $(head -n 1 "$lat") == "step,latency_us" ]] || fail "loop_latency.csv: no header"
 [[ $(($(wc -l <"$lat") - 1)) -eq $(json_number "$m" loop_latency_samples) ]] ||
   fail "loop_latency.csv has $(($(wc -l <"$lat") - 1)) rows, metrics.json counts $(json_number "$m" loop_latency_samples)"
-/usr/bin/python3 - "$lat" "$p50" <<'EOF_PY' || fail "loop_latency.csv does not give metrics.json's p50"
+# metrics.json's quantiles come from a fixed-memory histogram: within its stated relative error of
+# the exact nearest-rank values; the maximum is exact.
+err=$(json_number "$m" loop_statistics_relative_error)
+/usr/bin/python3 - "$lat" "$p50" "$p99" "$max" "$err" <<'EOF_PY' || fail "loop_latency.csv does not give metrics.json's p50, p99 and max"
 import csv, math, sys
 v = sorted(float(r["latency_us"]) for r in csv.DictReader(open(sys.argv[1])))
-p50 = v[min(len(v), max(math.ceil(0.5 * len(v)), 1)) - 1]  # nearest rank, as the plant computes it
-sys.exit(0 if abs(p50 - float(sys.argv[2])) <= 1e-6 * max(1.0, p50) else 1)
+p50, p99, mx, err = (float(a) for a in sys.argv[2:6])
+rank = lambda p: v[min(len(v), max(math.ceil(p / 100 * len(v)), 1)) - 1]  # nearest rank
+ok = abs(rank(50) - p50) <= err * rank(50) * (1 + 1e-9) and abs(rank(99) - p99) <= err * rank(99) * (1 + 1e-9)
+ok = ok and abs(v[-1] - mx) <= 1e-9 * mx and 0 < err < 0.01
+if not ok: print(f"exact p50 {rank(50)} p99 {rank(99)} max {v[-1]}; metrics {p50} {p99} {mx}, error {err}")
+sys.exit(0 if ok else 1)
 EOF_PY
 note "loop latency p50 ${p50} us, p99 ${p99} us, max ${max} us; deadline misses $(json_number "$m" deadline_misses)"

@@ -216,6 +216,50 @@ TEST_F(RealtimePlantNodeTest, TicksOnTheClockWithTheLatestSurfaceState) {
   EXPECT_EQ(io_.finished->code, node::exit_code::kOk);
 }
 
+// Run-long figures in fixed memory: each latency goes out as it is measured (loop_latency.csv); a
+// surface state of a step older than latency_window_steps is flown, counted, but has no latency.
+TEST(RealtimePlantNode, LatenciesStreamOutAndAStepOlderThanTheWindowIsCountedUnmeasured) {
+  Scenario s = load("paper-deadzone");
+  s.duration_s = 0.05;
+  node::NodeSettings settings = shipped_settings();
+  settings.latency_window_steps = 4;
+  FakeIo io;
+  io.set_state(node::ServiceState::kStarting, "");
+  node::PlantNode plant(s, bus::Mode::kRealtime, settings, io);
+  std::vector<std::pair<std::int64_t, double>> streamed;
+  std::optional<node::RunReport> report;
+  plant.publish_state = [](const bus::AircraftState&) {};
+  plant.write_row = [](const TraceRow&) {};
+  plant.write_report = [&](const node::RunReport& r) { report = r; };
+  plant.write_latency = [&](std::int64_t k, double us) { streamed.emplace_back(k, us); };
+  plant.on_ready();
+  for (const auto& who : kOthers) plant.on_peer_status(who, peer(node::ServiceState::kReady));
+  const auto answer = [&](std::int64_t k) {
+    plant.on_surface_state(node::surface_state_sample(k, step_time(k, s.step_s), SurfaceVector::Zero(), false, {}),
+                           io.now());
+  };
+  for (std::int64_t k = 1; k <= 6; ++k) {
+    io.advance_ms(1.0);
+    plant.on_wakeup(io.now());
+  }
+  io.advance_ms(0.25);
+  answer(1);  // published 6 steps ago: beyond the window of 4
+  answer(5);  // 1.25 ms after its publication
+  for (std::int64_t k = 7; k <= 50; ++k) {
+    io.advance_ms(1.0);
+    plant.on_wakeup(io.now());
+  }
+  for (const auto& who : kOthers) plant.on_peer_status(who, peer(node::ServiceState::kFinished, 49));
+  ASSERT_TRUE(report);
+  ASSERT_EQ(streamed.size(), 1u);
+  EXPECT_EQ(streamed[0].first, 5);
+  EXPECT_NEAR(streamed[0].second, 1250.0, 1e-6);
+  EXPECT_EQ(report->extra.at("loop_latency_samples"), 1.0);
+  EXPECT_EQ(report->extra.at("loop_latency_unmeasured"), 1.0);
+  EXPECT_EQ(report->extra.at("realtime_steps_without_surface_state"), 48.0) << "both answers were flown";
+  EXPECT_NEAR(report->extra.at("loop_latency_us.p50"), 1250.0, 1e-6);
+}
+
 TEST_F(RealtimePlantNodeTest, FliesOnWithoutALostServiceAndTakesItBack) {
   all_ready();
   io_.advance_ms(1.0);

@@ -81,6 +81,8 @@ std::vector<std::pair<std::string, double>> services_fields(const ServicesConfig
       {"launch.restart_limit", static_cast<double>(c.launch.restart_limit)},
       {"launch.restart_backoff_ms", c.launch.restart_backoff_ms},
       {"launch.waiting_report_period_s", static_cast<double>(c.launch.waiting_report_period_s)},
+      {"statistics.quantile_relative_error", c.statistics.quantile_relative_error},
+      {"statistics.latency_window_steps", static_cast<double>(c.statistics.latency_window_steps)},
       {"monitor.discovery_s", c.monitor.discovery_s},
       {"monitor.refresh_period_ms", c.monitor.refresh_period_ms},
       {"monitor.events_shown", c.monitor.events_shown},

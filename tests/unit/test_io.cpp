@@ -201,7 +201,12 @@ TEST(LoopLatencyCsv, OneRowPerSampleThatReadsBackExactly) {
   const std::string path = (dir.path() / "loop_latency.csv").string();
   const std::vector<std::int64_t> steps = {0, 1, 3, 2};  // arrival order, a step may be missing
   const std::vector<double> us = {412.25, 0.1 + 0.2, 1e-7, 123456.789};
-  io::write_loop_latency_csv(path, steps, us);
+  {
+    io::LoopLatencyCsvWriter w(path);
+    for (std::size_t i = 0; i < steps.size(); ++i) w.write(steps[i], us[i]);
+    w.close();
+    EXPECT_THROW(w.write(4, 1.0), std::runtime_error) << "closed";
+  }
   const auto lines = split(read_all(path), '\n');
   ASSERT_EQ(lines.size(), steps.size() + 2);  // header, rows, the empty string after the final newline
   EXPECT_EQ(lines[0], "step,latency_us");
@@ -211,10 +216,9 @@ TEST(LoopLatencyCsv, OneRowPerSampleThatReadsBackExactly) {
     EXPECT_EQ(std::stoll(cells[0]), steps[i]);
     EXPECT_EQ(std::strtod(cells[1].c_str(), nullptr), us[i]) << cells[1] << " does not read back bit for bit";
   }
-  EXPECT_THROW(io::write_loop_latency_csv(path, {1, 2}, {1.0}), std::invalid_argument);
   const std::string bad = (dir.path() / "no" / "such" / "loop_latency.csv").string();
   try {
-    io::write_loop_latency_csv(bad, steps, us);
+    io::LoopLatencyCsvWriter w(bad);
     FAIL() << "expected std::runtime_error";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find(bad), std::string::npos) << e.what();

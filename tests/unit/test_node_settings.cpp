@@ -25,6 +25,8 @@ const std::vector<Setting>& settings_and_keys() {
       {"input_gap_event_limit", [](const node::NodeSettings& s) { return double(s.input_gap_event_limit); }},
       {"controller.weight_log_period_steps",
        [](const node::NodeSettings& s) { return double(s.weight_log_period_steps); }},
+      {"statistics.quantile_relative_error", [](const node::NodeSettings& s) { return s.quantile_relative_error; }},
+      {"statistics.latency_window_steps", [](const node::NodeSettings& s) { return double(s.latency_window_steps); }},
   };
   return all;
 }

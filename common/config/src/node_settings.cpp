@@ -12,6 +12,8 @@ node::NodeSettings node_settings(const ServicesConfig& c, bool standby_controlle
   s.input_gap_log_limit = c.input_gap_log_limit;
   s.input_gap_event_limit = c.input_gap_event_limit;
   s.weight_log_period_steps = c.controller.weight_log_period_steps;
+  s.quantile_relative_error = c.statistics.quantile_relative_error;
+  s.latency_window_steps = c.statistics.latency_window_steps;
   s.standby_controller = standby_controller;
   return s;
 }

@@ -118,6 +118,7 @@ std::vector<Key> services_section_keys() {
   const auto controller = field(&ServicesConfig::controller);
   const auto launch = field(&ServicesConfig::launch);
   const auto monitor = field(&ServicesConfig::monitor);
+  const auto statistics = field(&ServicesConfig::statistics);
   return {
       section("sample_limits").means("a loop sample beyond these is rejected as out of range"),
       number("sample_limits.angle_abs_max_rad", "rad")
@@ -176,6 +177,16 @@ std::vector<Key> services_section_keys() {
           .optional("5")
           .means("until every service is READY: how often the launcher says it is still waiting, and for what")
           .to(launch.then(&LaunchTimings::waiting_report_period_s)),
+      section("statistics").means("run-long loop statistics (latency, tick lateness) in fixed memory"),
+      number("statistics.quantile_relative_error")
+          .greater(0)
+          .means("the p50 and p99 of loop latency and tick lateness in metrics.json are within this fraction of "
+                 "the exact nearest-rank value (a log histogram; below 1)")
+          .to(statistics.then(&StatisticsSettings::quantile_relative_error)),
+      whole("statistics.latency_window_steps", 1, kMaxInteger, "steps")
+          .means("plant: publish times kept for this many steps; a surface state of an older step is flown but "
+                 "its latency not measured (metrics.json loop_latency_unmeasured)")
+          .to(statistics.then(&StatisticsSettings::latency_window_steps)),
       section("monitor").optional().means("fcs-monitor's timing"),
       number("monitor.discovery_s", "s")
           .greater(0)

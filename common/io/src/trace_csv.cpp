@@ -38,21 +38,34 @@ void format_trace_row(const TraceRow& row, std::string& out) {
   for (int i = 0; i < kSurfaces; ++i) append_number(out, row.gamma[i]);
 }
 
-void write_loop_latency_csv(const std::string& path, const std::vector<std::int64_t>& steps,
-                            const std::vector<double>& latency_us) {
-  if (steps.size() != latency_us.size())
-    throw std::invalid_argument("write_loop_latency_csv: steps and latencies differ in length");
-  std::FILE* f = std::fopen(path.c_str(), "w");
-  if (!f) throw std::runtime_error("cannot open " + path + " for writing: " + std::strerror(errno));
-  std::string out = "step,latency_us\n";
-  out.reserve(out.size() + 24 * steps.size());
-  for (std::size_t i = 0; i < steps.size(); ++i) {
-    out.append(std::to_string(steps[i]));
-    append_number(out, latency_us[i]);
-    out.push_back('\n');
+LoopLatencyCsvWriter::LoopLatencyCsvWriter(const std::string& path) : path_(path) {
+  f_ = std::fopen(path.c_str(), "w");
+  if (!f_) throw std::runtime_error("cannot open " + path + " for writing: " + std::strerror(errno));
+  const std::string h = "step,latency_us\n";
+  if (std::fwrite(h.data(), 1, h.size(), f_) != h.size())
+    throw std::runtime_error("write to " + path_ + " failed: " + std::strerror(errno));
+  line_.reserve(64);
+}
+
+LoopLatencyCsvWriter::~LoopLatencyCsvWriter() {
+  if (f_) std::fclose(f_);
+}
+
+void LoopLatencyCsvWriter::write(std::int64_t step, double latency_us) {
+  if (!f_) throw std::runtime_error("write to " + path_ + " after it was closed");
+  line_ = std::to_string(step);
+  append_number(line_, latency_us);
+  line_.push_back('\n');
+  if (std::fwrite(line_.data(), 1, line_.size(), f_) != line_.size())
+    throw std::runtime_error("write to " + path_ + " failed: " + std::strerror(errno));
+}
+
+void LoopLatencyCsvWriter::close() {
+  if (f_ && std::fclose(f_) != 0) {
+    f_ = nullptr;
+    throw std::runtime_error("closing " + path_ + " failed: " + std::strerror(errno));
   }
-  const bool ok = std::fwrite(out.data(), 1, out.size(), f) == out.size();
-  if (std::fclose(f) != 0 || !ok) throw std::runtime_error("write to " + path + " failed: " + std::strerror(errno));
+  f_ = nullptr;
 }
 
 TraceCsvWriter::TraceCsvWriter(const std::string& path) : path_(path) {

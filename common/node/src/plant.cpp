@@ -12,20 +12,23 @@ namespace {
 
 struct LatencySummary {
   double p50_us = 0.0, p99_us = 0.0, max_us = 0.0;
-  std::size_t samples = 0;
+  std::uint64_t samples = 0;
 };
 
-// Nearest-rank percentiles of per-step latencies.
-LatencySummary summarize(std::vector<double> us) {
+// Nearest-rank percentiles (within the histogram's relative error) and the exact maximum.
+LatencySummary summarize(const StreamingQuantiles& us) {
   LatencySummary s;
-  s.samples = us.size();
-  if (us.empty()) return s;
-  std::sort(us.begin(), us.end());
-  s.p50_us = percentile_nearest_rank(us, 50.0);
-  s.p99_us = percentile_nearest_rank(us, 99.0);
-  s.max_us = us.back();
+  s.samples = us.count();
+  if (s.samples == 0) return s;
+  s.p50_us = us.quantile(50.0);
+  s.p99_us = us.quantile(99.0);
+  s.max_us = us.max();
   return s;
 }
+
+// The histograms' range in microseconds: from the steady clock's nanosecond to 10^12 us (11.6 days).
+constexpr double kSmallestUs = 1e-3;
+constexpr double kLargestUs = 1e12;
 
 bool working(ServiceState st) {
   return st == ServiceState::kReady || st == ServiceState::kRunning || st == ServiceState::kFailsafe;
@@ -40,8 +43,9 @@ PlantNode::PlantNode(const Scenario& scenario, Mode mode, const NodeSettings& se
       steps_(scenario.steps()),
       surface_state_(add_input(topic::kSurfaceState)),
       created_(io.now()),
-      published_(static_cast<std::size_t>(steps_)),
-      answered_(static_cast<std::size_t>(steps_), false) {
+      published_(static_cast<std::size_t>(settings.latency_window_steps), {-1, TimePoint{}}),
+      latency_us_(settings.quantile_relative_error, kSmallestUs, kLargestUs),
+      tick_lateness_us_(settings.quantile_relative_error, kSmallestUs, kLargestUs) {
   // Until the first surface state arrives (realtime), the surfaces are where the bank starts.
   latest_gamma_ = make_actuator_bank(scenario).output();
   // No answer can exist for a state not yet published.
@@ -120,10 +124,6 @@ void PlantNode::maybe_start() {
   }
   phase_ = Phase::kRunning;
   run_started_ = io_.now();
-  // One sample per step, allocated here rather than on the per-step path.
-  latency_us_.reserve(static_cast<std::size_t>(steps_));
-  latency_step_.reserve(static_cast<std::size_t>(steps_));
-  if (!lockstep()) tick_lateness_us_.reserve(static_cast<std::size_t>(steps_));
   const double waited_s = std::chrono::duration<double>(run_started_ - created_).count();
   io_.log(LogLevel::kInfo,
           fmt::format("plant: all five services READY{}{} after {:.3f} s; starting step 0 of {} ({})",
@@ -153,7 +153,7 @@ void PlantNode::publish_state_now(TimePoint now) {
   row_.x = plant_.state();
   step_started_ = now;
   surface_state_.gate.set_ceiling(k_);
-  published_[static_cast<std::size_t>(k_)] = now;
+  published_[static_cast<std::size_t>(k_) % published_.size()] = {k_, now};
   bus::AircraftState x = state_sample(k_, t_s, row_.x);
   x.publish_time_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(now.time_since_epoch()).count();
   publish_state(x);
@@ -161,11 +161,17 @@ void PlantNode::publish_state_now(TimePoint now) {
 
 void PlantNode::on_surface_state(const bus::SurfaceState& g, TimePoint received) {
   if (!admit(surface_state_, g.step, g.sim_time_s, received)) return;
-  const auto k = static_cast<std::size_t>(g.step);
-  // Loop latency: state published -> the surface state of that step received.
-  latency_us_.push_back(std::chrono::duration<double, std::micro>(received - published_[k]).count());
-  latency_step_.push_back(g.step);
-  answered_[k] = true;
+  // Loop latency: state published -> the surface state of that step received (admitted steps only
+  // rise, so each step is answered once).
+  ++answered_;
+  const auto& [step, published] = published_[static_cast<std::size_t>(g.step) % published_.size()];
+  if (step == g.step) {
+    const double us = std::chrono::duration<double, std::micro>(received - published).count();
+    latency_us_.add(us);
+    if (write_latency && !lockstep()) write_latency(g.step, us);
+  } else {
+    ++latency_unmeasured_;
+  }
   last_input_received_ = received;
   // Realtime keeps the latest for the next tick; lockstep's step k ends with gamma_k.
   if (!lockstep()) {
@@ -228,7 +234,7 @@ void PlantNode::on_wakeup(TimePoint now) {
     case Phase::kRunning:
       if (lockstep()) return stall();
       // Tick jitter: how late this tick's wake-up is against its absolute schedule.
-      tick_lateness_us_.push_back(std::chrono::duration<double, std::micro>(now - tick_time(k_ + 1)).count());
+      tick_lateness_us_.add(std::chrono::duration<double, std::micro>(now - tick_time(k_ + 1)).count());
       if (now - tick_time(k_ + 1) > tick_time(1) - tick_time(0)) ++tick_overruns_;
       return complete_step(now);
     case Phase::kCollectingAnswers:
@@ -372,15 +378,14 @@ RunReport PlantNode::make_report() const {
     r.extra["loop_latency_us.p99"] = l.p99_us;
     r.extra["loop_latency_us.max"] = l.max_us;
     r.extra["loop_latency_samples"] = static_cast<double>(l.samples);
-    r.extra["realtime_steps_without_surface_state"] =
-        static_cast<double>(std::count(answered_.begin(), answered_.end(), false));
+    r.extra["loop_latency_unmeasured"] = static_cast<double>(latency_unmeasured_);
+    r.extra["loop_statistics_relative_error"] = latency_us_.relative_error();
+    r.extra["realtime_steps_without_surface_state"] = static_cast<double>(steps_ - answered_);
     r.extra["realtime_tick_overruns"] = static_cast<double>(tick_overruns_);
     const LatencySummary j = summarize(tick_lateness_us_);
     r.extra["tick_jitter_us.p50"] = j.p50_us;
     r.extra["tick_jitter_us.p99"] = j.p99_us;
     r.extra["tick_jitter_us.max"] = j.max_us;
-    r.latency_step = latency_step_;
-    r.latency_us = latency_us_;
   }
   return r;
 }

@@ -46,6 +46,12 @@ struct ControllerRedundancy {
   int weight_log_period_steps = 0;  // both instances log ||W_hat|| (and v) at every step that is a multiple of this
 };
 
+// Run-long statistics kept in fixed memory (fcs/node/quantiles.hpp).
+struct StatisticsSettings {
+  double quantile_relative_error = 0.0;  // quantiles within this fraction of the exact value
+  int latency_window_steps = 0;          // plant: publish times kept this many steps for the loop latency
+};
+
 struct ServicesConfig {
   std::string source_file;
   std::string qos_profiles_file;  // resolved against the directory of source_file
@@ -69,6 +75,7 @@ struct ServicesConfig {
   SampleLimits limits;
   ControllerRedundancy controller;
   LaunchTimings launch;
+  StatisticsSettings statistics;
   MonitorTimings monitor;
 };
 

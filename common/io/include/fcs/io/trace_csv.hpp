@@ -16,11 +16,23 @@ std::string trace_csv_header();
 // Formats one row (no trailing newline) into out, reusing its capacity.
 void format_trace_row(const TraceRow& row, std::string& out);
 
-// loop_latency.csv (realtime runs): "step,latency_us", one row per surface state the plant received,
-// in arrival order (the distribution behind metrics.json's loop_latency_us). Throws
-// std::runtime_error naming the path.
-void write_loop_latency_csv(const std::string& path, const std::vector<std::int64_t>& steps,
-                            const std::vector<double>& latency_us);
+// loop_latency.csv (realtime runs): "step,latency_us", one row per loop latency the plant measured,
+// in arrival order (the distribution behind metrics.json's loop_latency_us), written as measured so
+// that a run of any length keeps none in memory. Throws std::runtime_error naming the path.
+class LoopLatencyCsvWriter {
+ public:
+  explicit LoopLatencyCsvWriter(const std::string& path);
+  ~LoopLatencyCsvWriter();
+  LoopLatencyCsvWriter(const LoopLatencyCsvWriter&) = delete;
+  LoopLatencyCsvWriter& operator=(const LoopLatencyCsvWriter&) = delete;
+  void write(std::int64_t step, double latency_us);
+  void close();
+
+ private:
+  std::string path_;
+  std::FILE* f_ = nullptr;
+  std::string line_;
+};
 
 class TraceCsvWriter {
  public:

@@ -23,6 +23,8 @@ struct NodeSettings {
   int input_gap_log_limit = 0;               // per input: gaps logged one by one, the rest counted
   int input_gap_event_limit = 0;             // per input: the first gaps raised as events (input_lost/returned)
   int weight_log_period_steps = 0;           // controller: log ||W_hat|| and v every this many steps
+  double quantile_relative_error = 0.0;      // run-long statistics: quantiles within this fraction
+  int latency_window_steps = 0;              // plant: publish times kept this many steps for the latency
   bool standby_controller = false;           // the run has a hot-standby controller (the command line's)
 };
 

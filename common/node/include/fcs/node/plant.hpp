@@ -9,6 +9,7 @@
 #include "fcs/metrics.hpp"
 #include "fcs/model.hpp"
 #include "fcs/node/loop_node.hpp"
+#include "fcs/node/quantiles.hpp"
 #include "fcs/node/samples.hpp"
 #include "fcs/trace.hpp"
 
@@ -20,12 +21,10 @@
 
 namespace fcs::node {
 
-// What the plant knows at the end of the run, for metrics.json and loop_latency.csv.
+// What the plant knows at the end of the run, for metrics.json.
 struct RunReport {
-  RunMetrics metrics;                   // deadline_misses: the other services' (the adapter adds its own)
-  std::map<std::string, double> extra;  // realtime: loop latency, tick jitter, steps without surface state
-  std::vector<std::int64_t> latency_step;
-  std::vector<double> latency_us;
+  RunMetrics metrics;                     // deadline_misses: the other services' (the adapter adds its own)
+  std::map<std::string, double> extra;    // realtime: loop latency, tick jitter, steps without surface state
   std::vector<std::string> peer_reports;  // each service's final counters, one line each
 };
 
@@ -37,6 +36,8 @@ class PlantNode final : public LoopNode {
   std::function<void(const bus::AircraftState&)> publish_state;
   std::function<void(const TraceRow&)> write_row;
   std::function<void(const RunReport&)> write_report;
+  // Realtime: each loop latency as it is measured (loop_latency.csv), so that none is kept in memory.
+  std::function<void(std::int64_t step, double latency_us)> write_latency;
   // The transport's account of endpoints not matched yet (for the start gate's timeout message).
   std::function<std::string()> describe_unmatched;
 
@@ -95,11 +96,13 @@ class PlantNode final : public LoopNode {
   TraceRow row_;
   Lineage latest_lineage_;  // realtime: of the latest surface state
   SurfaceVector latest_gamma_ = SurfaceVector::Zero();
-  std::vector<TimePoint> published_;
-  std::vector<bool> answered_;
-  std::vector<double> latency_us_;
-  std::vector<std::int64_t> latency_step_;
-  std::vector<double> tick_lateness_us_;  // realtime: wake-up time - scheduled tick time, per step (us)
+  // Run-long figures in fixed memory: the publish times of the last latency_window_steps steps (by
+  // step modulo the window), the steps answered, and the distributions.
+  std::vector<std::pair<std::int64_t, TimePoint>> published_;
+  std::int64_t answered_ = 0;
+  std::int64_t latency_unmeasured_ = 0;  // surface states of steps older than the window
+  StreamingQuantiles latency_us_;
+  StreamingQuantiles tick_lateness_us_;  // realtime: wake-up time - scheduled tick time (us)
   std::int64_t tick_overruns_ = 0;
   std::map<std::string, std::int64_t> lost_;
   std::vector<FdirDetectionRecord> detections_;
