@@ -24,3 +24,10 @@ target_compile_definitions(fcs-bench-loop PRIVATE FCS_SOURCE_DIR="${PROJECT_SOUR
 add_executable(fcs-bench-campaign campaign/main.cpp)
 target_link_libraries(fcs-bench-campaign PRIVATE fcs_campaign fcs_config CLI11::CLI11 fcs_warnings)
 target_compile_definitions(fcs-bench-campaign PRIVATE FCS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# fcs-sim's start-up, design and trace writing against the simulation alone, ratios in the same run
+# (docs/PERFORMANCE.md). Spawns build/bin/fcs-sim. No DDS.
+add_executable(fcs-bench-sim sim/main.cpp)
+target_link_libraries(fcs-bench-sim PRIVATE fcs_loop fcs_config fcs_io CLI11::CLI11 fcs_cli fcs_warnings)
+target_compile_definitions(fcs-bench-sim PRIVATE FCS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(fcs-bench-sim fcs-sim)
