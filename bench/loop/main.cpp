@@ -4,7 +4,7 @@
 //      (the transports the loop leaves out; --skip-transports), with the CPU time per round trip;
 //   2. the five-service realtime loop at 1 kHz for --seconds (deploy/launch.sh, paper-deadzone with
 //      a shorter duration, its own domain): loop latency from the plant's metrics.json, tick
-//      overruns, CPU, peak resident memory and VmRSS growth (from a tenth of the run to its end) per
+//      overruns, CPU, peak resident memory and VmRSS growth (from a tenth of the run to 95 % of it) per
 //      service sampled from /proc/<pid> while it runs;
 //      then the paced ping-pong again: latency_ratio = loop p50 / (2 x the mean of the two paced p50s);
 //   3. the lockstep paper scenario (20 s sim) over DDS: steps per second against the bound of a
@@ -136,7 +136,7 @@ struct ServiceFigures {
   double cpu_pct_steady = NAN;  // % of one core over the steady part of the run
   double hwm_mb = 0;
   double rss_mb = 0;
-  double rss_growth_mb = NAN;  // VmRSS at the last sample minus VmRSS a tenth of the way into the run
+  double rss_growth_mb = NAN;  // VmRSS at 95 % of the sampled time minus VmRSS at a tenth of it
   bool seen = false;
 };
 
@@ -207,13 +207,16 @@ RunResult run_launch(const fs::path& src, const fs::path& scenario, const char* 
           a = &x;
           break;
         }
-      // Memory that grows with the run's length: from a tenth of the run (60 s of 600 s) to its end.
-      const double tenth = v.front().t + 0.1 * (v.back().t - v.front().t);
-      for (const auto& x : v)
-        if (x.t >= tenth) {
-          f.rss_growth_mb = static_cast<double>(v.back().rss_kb - x.rss_kb) / 1024.0;
-          break;
-        }
+      // Memory that grows with the run's length: from a tenth of the sampled time (60 s of 600 s) to
+      // 95 % of it (the last samples are the exit, which frees the DDS participant).
+      const double span = v.back().t - v.front().t;
+      const ProcSample* from = nullptr;
+      const ProcSample* to = nullptr;
+      for (const auto& x : v) {
+        if (!from && x.t >= v.front().t + 0.1 * span) from = &x;
+        if (x.t <= v.front().t + 0.95 * span) to = &x;
+      }
+      if (from && to && to->t > from->t) f.rss_growth_mb = static_cast<double>(to->rss_kb - from->rss_kb) / 1024.0;
       if (a && v.back().t - a->t > 0.5) {
         f.cpu_pct_steady =
             100.0 * static_cast<double>(v.back().ticks - a->ticks) / static_cast<double>(hz) / (v.back().t - a->t);
@@ -607,7 +610,7 @@ class Bench {
     for (const auto& s : kServices) {
       const auto& f = rt_.services.at(s);
       targets_.push_back({s + "_hwm_mb", "resident memory (VmHWM) < 40 MB", f.hwm_mb, 40, f.seen && f.hwm_mb < 40});
-      targets_.push_back({s + "_rss_growth_mb", "VmRSS at the end within 1 MB of its value a tenth into the run",
+      targets_.push_back({s + "_rss_growth_mb", "VmRSS at 95 % of the run within 1 MB of its value at a tenth",
                           f.rss_growth_mb, 1, f.seen && std::abs(f.rss_growth_mb) <= 1});
       targets_.push_back(
           {s + "_cpu_pct", "CPU < 15 % of a core at 1 kHz", f.cpu_pct_steady, 15, f.cpu_pct_steady < 15});
