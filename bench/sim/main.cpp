@@ -74,6 +74,7 @@ Cost cost_of(const std::function<void()>& f) {
 // Runs argv to its end (output to /dev/null); throws when it cannot start or does not exit 0.
 void run_process(const std::vector<std::string>& args) {
   std::vector<char*> argv;
+  argv.reserve(args.size() + 1);
   for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
   posix_spawn_file_actions_t quiet;
@@ -95,20 +96,20 @@ std::string beside_this_program(const std::string& name) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"fcs-bench-sim: fcs-sim's start-up, design and output against the simulation alone, in one run"};
-  std::string scenario_path = std::string(FCS_SOURCE_DIR) + "/config/scenarios/paper-deadzone.yaml";
-  std::string fcs_sim = beside_this_program("fcs-sim");
-  std::string out_dir = "/tmp/fcs-bench-sim";
-  int repeats = 15;
-  bool json = false;
-  app.add_option("--scenario", scenario_path, "scenario YAML (default: paper-deadzone)");
-  app.add_option("--fcs-sim", fcs_sim, "the fcs-sim binary (default: beside this one)");
-  app.add_option("--out", out_dir, "scratch directory for the traces (created; default /tmp/fcs-bench-sim)");
-  app.add_option("--repeats", repeats, "measurements of each kind (median)")->check(CLI::Range(1, 1000));
-  app.add_flag("--json", json, "print one JSON object");
-  if (const auto code = fcs::tools::parse_command_line(app, argc, argv, "fcs-bench-sim")) return *code;
-
   try {
+    CLI::App app{"fcs-bench-sim: fcs-sim's start-up, design and output against the simulation alone, in one run"};
+    std::string scenario_path = std::string(FCS_SOURCE_DIR) + "/config/scenarios/paper-deadzone.yaml";
+    std::string fcs_sim = beside_this_program("fcs-sim");
+    std::string out_dir = "/tmp/fcs-bench-sim";
+    int repeats = 15;
+    bool json = false;
+    app.add_option("--scenario", scenario_path, "scenario YAML (default: paper-deadzone)");
+    app.add_option("--fcs-sim", fcs_sim, "the fcs-sim binary (default: beside this one)");
+    app.add_option("--out", out_dir, "scratch directory for the traces (created; default /tmp/fcs-bench-sim)");
+    app.add_option("--repeats", repeats, "measurements of each kind (median)")->check(CLI::Range(1, 1000));
+    app.add_flag("--json", json, "print one JSON object");
+    if (const auto code = fcs::tools::parse_command_line(app, argc, argv, "fcs-bench-sim")) return *code;
+
     std::filesystem::create_directories(out_dir);
     const fcs::Scenario scenario = fcs::config::load_scenario(scenario_path);
     const fcs::node::NodeSettings settings = fcs::config::node_settings_for(scenario_path);
@@ -183,8 +184,14 @@ int main(int argc, char** argv) {
         1e3 * (process_cpu - sim_cpu), 1e3 * (median(cpu["trace"]) - sim_cpu), 1e3 * median(cpu["exec"]),
         1e3 * median(cpu["load"]));
     return 0;
+  } catch (const fcs::config::ConfigError& e) {
+    std::fprintf(stderr, "fcs-bench-sim: %s\n", e.what());
+    return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "fcs-bench-sim: error: %s\n", e.what());
+    return 1;
+  } catch (...) {
+    std::fprintf(stderr, "fcs-bench-sim: error: unknown exception\n");
     return 1;
   }
 }
