@@ -1,5 +1,5 @@
 # tests/security: DDS-Security (deploy/security/, fcs/dds/security.hpp). Label `security`; DDS
-# domains 180-189. The keystores are made once per ctest run by the fixture security_keystores.
+# domains 180-199. The keystores are made once per ctest run by the fixture security_keystores.
 set(FCS_SECURITY_MAKE_KEYSTORE ${PROJECT_SOURCE_DIR}/deploy/security/make-keystore.sh)
 set(FCS_SECURITY_KEYSTORES ${CMAKE_CURRENT_BINARY_DIR}/keystores)
 
@@ -46,3 +46,12 @@ fcs_security_run_test(access        120  test_secure_access.sh    ${FCS_SECURITY
 fcs_security_run_test(run_wire      120  test_secure_run_wire.sh  ${FCS_SECURITY_KEYSTORES}/keystore 188)
 fcs_security_run_test(lockstep_fdir 180  test_secure_lockstep.sh  ${FCS_SECURITY_KEYSTORES}/keystore 189
                       fault-stuck-left-elevon-wls-detected)
+
+# Identity bound to role (domains 190-199): a forger of statuses, then the runs it attacks.
+add_executable(fcs_security_forge_status forge_status.cpp)
+target_link_libraries(fcs_security_forge_status PRIVATE fcs_dds fcs_warnings)
+target_compile_definitions(fcs_security_forge_status PRIVATE FCS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+fcs_security_run_test(forgery       180  test_secure_forgery.sh   $<TARGET_FILE:fcs_security_forge_status>
+                      ${FCS_SECURITY_KEYSTORES}/keystore 191)
+fcs_security_run_test(isolation     180  test_secure_isolation.sh $<TARGET_FILE:fcs_security_forge_status>
+                      ${FCS_SECURITY_KEYSTORES} 192)

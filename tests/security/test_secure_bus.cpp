@@ -23,6 +23,7 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -264,6 +265,69 @@ TEST_F(SecureBus, EndpointOutsideTheRunPartitionsIsRefused) {
   Peer in_run(kDomain, "keystore", "operator", partition());
   EXPECT_NE(in_run.writer(), nullptr);
   EXPECT_EQ(in_run.reader(), nullptr);  // operator does not subscribe fault commands at all
+}
+
+// A participant may call itself "plant"; only the plant's certificate makes it the plant. Three
+// Buses as the services build them: a reader (guidance) of fcs/service_status, the plant, and the
+// fdir identity calling itself "plant". Both statuses arrive (fdir may publish service_status);
+// the reader believes the first writer is the plant and names the second by its certificate, and
+// each writer's GUID proves the subject it came from and no other.
+TEST_F(SecureBus, ServiceNameBelievedOnlyWithThatServiceCertificate) {
+  constexpr int kDomain = 190;
+  const auto options = [](const char* name, const char* identity) {
+    ParticipantOptions o =
+        participant_options(name, kDomain, Role::kService, "security-test-" + std::to_string(::getpid()));
+    o.keystore = (kKeystores / "keystore").string();
+    o.identity = identity;
+    return o;
+  };
+  EventQueue reader_events, plant_events, impostor_events;
+  Bus reader_bus(options("guidance", "guidance"), reader_events);
+  Bus plant_bus(options("plant", "plant"), plant_events);
+  Bus impostor_bus(options("plant", "fdir"), impostor_events);
+  std::mutex mutex;
+  std::vector<InstanceHandle> writers;
+  reader_bus.set_inline_runner([](FunctionRef f) {
+    f();
+    return true;
+  });
+  reader_bus.reader<bus::ServiceStatus>(
+      topic::kServiceStatus, profile::kStatusReader, {}, Dispatch::kInline,
+      [&](const bus::ServiceStatus&, const SampleMeta& m) {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (std::find(writers.begin(), writers.end(), m.publication_handle) == writers.end())
+          writers.push_back(m.publication_handle);
+      });
+  auto& genuine = plant_bus.writer<bus::ServiceStatus>(topic::kServiceStatus, profile::kStatusWriter, {});
+  auto& forged = impostor_bus.writer<bus::ServiceStatus>(topic::kServiceStatus, profile::kStatusWriter, {});
+  bus::ServiceStatus s;
+  s.service = "plant";
+  s.mode = "lockstep";
+  s.state = bus::ServiceState::SERVICE_RUNNING;
+  const auto both_arrived = [&] {
+    genuine.write(s);
+    s.state = bus::ServiceState::SERVICE_FAILED;
+    forged.write(s);
+    s.state = bus::ServiceState::SERVICE_RUNNING;
+    std::lock_guard<std::mutex> lock(mutex);
+    return writers.size() == 2;
+  };
+  ASSERT_TRUE(wait_for(both_arrived, kMatchTimeout)) << "statuses arrived from " << writers.size() << " writer(s)";
+  std::vector<std::string> names;
+  for (const InstanceHandle& h : writers) names.push_back(reader_bus.participant_of(h));
+  std::sort(names.begin(), names.end());
+  EXPECT_EQ(names, (std::vector<std::string>{"plant", "plant (certificate fdir)"}));
+  for (const InstanceHandle& h : writers) {
+    const auto guid = eprosima::fastrtps::rtps::iHandle2GUID(h);
+    GuidPrefixBytes prefix{};
+    std::copy(std::begin(guid.guidPrefix.value), std::end(guid.guidPrefix.value), prefix.begin());
+    const RemoteIdentity who = reader_bus.identity_of(h);
+    EXPECT_TRUE(who.authenticated);
+    const std::string other = who.certified == "plant" ? "fdir" : "plant";
+    EXPECT_EQ(certified_enclave(prefix, "/O=FCS/CN=" + who.certified), who.certified);
+    EXPECT_EQ(certified_enclave(prefix, "/O=FCS/CN=" + other), "") << "a GUID proves one subject only";
+    EXPECT_EQ(certified_enclave(prefix, "/CN=" + who.certified + "/O=FCS"), "") << "the RDN order is the subject's";
+  }
 }
 
 }  // namespace

@@ -2,8 +2,10 @@
 
 #include "fcs/dds/type_support.hpp"
 
+#include "fcs/bus/bus_table.hpp"
 #include "fcs/config/loader.hpp"
 #include "fcs/dds/fastdds_log.hpp"
+#include "fcs/dds/security.hpp"
 #include "fcs/dds/topics.hpp"
 
 #include <fastcdr/Cdr.h>
@@ -188,33 +190,82 @@ void Bus::on_participant_discovery(fastdds::DomainParticipant*,
         unproven.name = who.name;
         who = unproven;
       }
+      // The subject its identity token claims, kept only if its GUID comes from it: once the
+      // participant authenticates, the handshake has checked that GUID against its certificate.
+      if (options_.secure()) {
+        for (const auto& p : info.info.identity_token_.properties()) {
+          if (p.name() != "dds.cert.sn") continue;
+          GuidPrefixBytes bytes{};
+          std::copy(std::begin(prefix.value), std::end(prefix.value), bytes.begin());
+          who.certified = certified_enclave(bytes, p.value());
+        }
+      }
 #endif
       participants_[prefix] = who;
     } else {
       participants_.erase(prefix);
+      authenticated_.erase(prefix);
     }
   }
   post_match_changed();  // a match may have been waiting for its participant's name
 }
 
+#if HAVE_SECURITY
+void Bus::onParticipantAuthentication(fastdds::DomainParticipant*,
+                                      eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) {
+  using Status = eprosima::fastrtps::rtps::ParticipantAuthenticationInfo::AUTHENTICATION_STATUS;
+  {
+    std::lock_guard<std::mutex> lock(participants_mutex_);
+    if (info.status == Status::AUTHORIZED_PARTICIPANT) {
+      authenticated_.insert(info.guid.guidPrefix);
+    } else {
+      authenticated_.erase(info.guid.guidPrefix);
+      authentications_failed_.fetch_add(1);
+    }
+  }
+  post_match_changed();  // statuses held for it, run isolation and snapshots may be decided now
+}
+#endif
+
+std::string believed_name(const RemoteIdentity& who, bool secure) {
+  if (!secure || who.name.empty()) return who.name;
+  if (!who.authenticated) return "";
+  const bool claims_service =
+      std::any_of(bus::kAllServiceNames.begin(), bus::kAllServiceNames.end(),
+                  [&](std::string_view service) { return bus::is_instance_of(who.name, service); });
+  if (!claims_service || who.certified == who.name) return who.name;
+  return who.name + " (certificate " + (who.certified.empty() ? std::string("not its GUID's") : who.certified) + ")";
+}
+
 std::string Bus::participant_of(const InstanceHandle& remote_endpoint) const {
-  return identity_of(remote_endpoint).name;
+  return believed_name(identity_of(remote_endpoint), options_.secure());
+}
+
+RemoteIdentity Bus::identity_locked(const eprosima::fastrtps::rtps::GuidPrefix_t& prefix) const {
+  const auto it = participants_.find(prefix);
+  if (it == participants_.end()) return RemoteIdentity{};
+  RemoteIdentity who = it->second;
+  who.authenticated = authenticated_.count(prefix) > 0;
+  if (!who.authenticated) who.certified.clear();
+  return who;
 }
 
 RemoteIdentity Bus::identity_of(const InstanceHandle& remote_endpoint) const {
   const auto guid = eprosima::fastrtps::rtps::iHandle2GUID(remote_endpoint);
   if (participant_ != nullptr && guid.guidPrefix == participant_->guid().guidPrefix) {  // our own endpoint
-    return RemoteIdentity{name_, options_.run, role_name(options_.role), "", process_started_ms()};
+    return RemoteIdentity{name_, options_.run,      role_name(options_.role), "", process_started_ms(),
+                          true,  options_.enclave()};
   }
   std::lock_guard<std::mutex> lock(participants_mutex_);
-  const auto it = participants_.find(guid.guidPrefix);
-  return it == participants_.end() ? RemoteIdentity{} : it->second;
+  return identity_locked(guid.guidPrefix);
 }
 
 std::vector<RemoteIdentity> Bus::foreign_services() const {
   std::vector<RemoteIdentity> out;
   std::lock_guard<std::mutex> lock(participants_mutex_);
-  for (const auto& [prefix, who] : participants_) {
+  for (const auto& [prefix, announced] : participants_) {
+    const RemoteIdentity who = identity_locked(prefix);
+    if (options_.secure() && !who.authenticated) continue;
     if (who.role == role_name(Role::kService) && !who.run.empty() && who.run != options_.run) out.push_back(who);
   }
   return out;
@@ -223,8 +274,8 @@ std::vector<RemoteIdentity> Bus::foreign_services() const {
 std::vector<RemoteIdentity> Bus::discovered() const {
   std::vector<RemoteIdentity> out;
   std::lock_guard<std::mutex> lock(participants_mutex_);
-  for (const auto& [prefix, who] : participants_)
-    if (!who.run.empty()) out.push_back(who);
+  for (const auto& [prefix, announced] : participants_)
+    if (!announced.run.empty()) out.push_back(identity_locked(prefix));
   return out;
 }
 
@@ -240,6 +291,7 @@ std::string find_run(Bus& bus, EventQueue& events, std::string_view service, dou
     if (events.pop_until(std::min(until, Clock::now() + 20ms), e)) e();
     for (const auto& who : bus.discovered()) {
       if (who.name != service || who.role != role_name(Role::kService)) continue;
+      if (bus.options().secure() && believed_name(who, true) != who.name) continue;  // not proven yet
       std::string& hosts = runs[who.run];
       if (hosts.find(who.host) == std::string::npos) hosts += (hosts.empty() ? "" : ", ") + who.host;
       if (!settle)

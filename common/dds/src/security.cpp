@@ -37,6 +37,7 @@ struct OpenSslFree {
   void operator()(X509_STORE* p) const { X509_STORE_free(p); }
   void operator()(X509_STORE_CTX* p) const { X509_STORE_CTX_free(p); }
   void operator()(STACK_OF(X509) * p) const { sk_X509_free(p); }
+  void operator()(X509_NAME* p) const { X509_NAME_free(p); }
 };
 template <class T>
 using Owned = std::unique_ptr<T, OpenSslFree>;
@@ -394,6 +395,43 @@ void apply_security(eprosima::fastdds::dds::DomainParticipantQos& qos, const Sec
   set_property(qos, "dds.sec.access.builtin.Access-Permissions.governance", file_uri(f.governance));
   set_property(qos, "dds.sec.access.builtin.Access-Permissions.permissions", file_uri(f.permissions));
   set_property(qos, "dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+}
+
+std::string certified_enclave(const GuidPrefixBytes& prefix, const std::string& subject_oneline) {
+  // "/O=FCS/CN=plant" -> the name, entry by entry, encoded as openssl req encodes -subj (UTF8String).
+  Owned<X509_NAME> name(X509_NAME_new());
+  if (!name || subject_oneline.size() < 2 || subject_oneline[0] != '/') return "";
+  std::string cn;
+  std::size_t at = 1;
+  while (at <= subject_oneline.size()) {
+    std::size_t end = subject_oneline.find('/', at);
+    if (end == std::string::npos) end = subject_oneline.size();
+    const std::string entry = subject_oneline.substr(at, end - at);
+    const std::size_t eq = entry.find('=');
+    if (eq == std::string::npos || eq == 0) return "";
+    const std::string key = entry.substr(0, eq);
+    const std::string value = entry.substr(eq + 1);
+    if (X509_NAME_add_entry_by_txt(name.get(), key.c_str(), MBSTRING_UTF8,
+                                   reinterpret_cast<const unsigned char*>(value.c_str()), -1, -1, 0) != 1) {
+      ERR_clear_error();
+      return "";
+    }
+    if (key == "CN") cn = value;
+    at = end + 1;
+  }
+  unsigned char md[EVP_MAX_MD_SIZE];
+  unsigned int length = 0;
+  if (X509_NAME_digest(name.get(), EVP_sha256(), md, &length) != 1 || length < 6) {
+    ERR_clear_error();
+    return "";
+  }
+  // As Fast DDS's PKIDH checks it: bits 1..47 of the prefix are bits 0..46 of the digest.
+  md[5] &= 0xFE;
+  for (std::size_t i = 0; i < 6; ++i) {
+    const auto bits = static_cast<unsigned char>((prefix[i] << 1) | (i < 5 ? prefix[i + 1] >> 7 : 0));
+    if ((prefix[0] & 0x80) == 0 || bits != md[i]) return "";
+  }
+  return cn;
 }
 
 }  // namespace fcs::dds

@@ -7,6 +7,8 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <optional>
+#include <type_traits>
 
 namespace fcs::service {
 
@@ -44,6 +46,14 @@ std::int64_t step_of(const T&, long) {
 
 bool contains(const std::vector<std::string>& v, const std::string& x) {
   return std::find(v.begin(), v.end(), x) != v.end();
+}
+
+// An event speaks for the service it names as its source: only that service's participant may
+// write it (under security, the participant with that service's certificate). A writer not
+// discovered yet ("") is not judged: under security a matched writer always is.
+std::optional<Verdict> check_event_source(const bus::Event& e, const std::string& writer) {
+  if (writer.empty() || writer == e.source) return std::nullopt;
+  return Verdict{Rejection::kUnexpectedWriter, "event of " + e.source + " written by participant '" + writer + "'"};
 }
 
 // The topics every service writes and reads itself (the skeleton, not the node).
@@ -364,6 +374,10 @@ void Service::subscribe(const bus::TopicInfo& t, const node::Ports::Input& in) {
                      [this, topic_name, one_producer, &in](const T& s, const SampleMeta& meta) {
                        if (one_producer) {
                          if (auto v = bus::check_writer(topic_name, bus_.participant_of(meta.publication_handle)))
+                           return reject(topic_name, *v);
+                       }
+                       if constexpr (std::is_same_v<T, bus::Event>) {
+                         if (auto v = check_event_source(s, bus_.participant_of(meta.publication_handle)))
                            return reject(topic_name, *v);
                        }
                        if (auto v = bus::check_values(s, limits_)) {

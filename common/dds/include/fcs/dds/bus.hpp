@@ -21,6 +21,7 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <fastrtps/config.h>
 
 #include <atomic>
 #include <cstdint>
@@ -28,6 +29,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -143,6 +145,12 @@ class FunctionRef {
 // missing ("controller, plant"; "" when all are there): a participant of another name -- a recorder,
 // a rogue, "controllers" -- stands in for none.
 std::string missing_peers(const std::vector<std::string>& expected, const std::vector<std::string>& matched);
+
+// The name a participant is believed to have: the one it announced -- under security only once it
+// authenticated ("" before, as for one not discovered), and the name of a service (or of an instance
+// of one) only with that service's certificate; else "NAME (certificate CN)", which is no service's
+// name, so that the writer checks reject what it writes in a service's name.
+std::string believed_name(const RemoteIdentity& who, bool secure);
 
 // Match bookkeeping shared by readers and writers. An endpoint counts as matched once it has
 // matched an endpoint of every service it expects (by participant name), so a third participant
@@ -298,14 +306,18 @@ class Bus final : private fastdds::DomainParticipantListener {
   bool all_matched() const;
   // "reader fcs/reference: waiting for guidance; writer fcs/surface_command: waiting for plant".
   std::string unmatched() const;
-  // The name of the participant an endpoint belongs to: ours, or a discovered one ("" if not discovered).
+  // The name of the participant an endpoint belongs to: ours, or a discovered one's as believed
+  // (believed_name; "" if not discovered, or under security not authenticated yet).
   std::string participant_of(const InstanceHandle& remote_endpoint) const;
   // What the participant of an endpoint announced about itself (empty name if not discovered).
   RemoteIdentity identity_of(const InstanceHandle& remote_endpoint) const;
-  // The discovered loop services of other runs than ours (another loop on the domain).
+  // The discovered loop services of other runs than ours (another loop on the domain); under
+  // security only those that authenticated: an announcement is no proof.
   std::vector<RemoteIdentity> foreign_services() const;
-  // Every discovered participant that announced an identity.
+  // Every discovered participant that announced an identity (authenticated or not: see the field).
   std::vector<RemoteIdentity> discovered() const;
+  // Remote participants whose authentication failed (secure only).
+  std::uint64_t authentications_failed() const { return authentications_failed_.load(); }
   // The configured discovery servers not discovered yet: "discovery server 0 at 10.0.0.1:11811" ("" if none).
   std::string unreached_servers() const;
   const ParticipantOptions& options() const { return options_; }
@@ -337,12 +349,20 @@ class Bus final : private fastdds::DomainParticipantListener {
  private:
   void on_participant_discovery(fastdds::DomainParticipant*,
                                 eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override;
+#if HAVE_SECURITY
+  void onParticipantAuthentication(fastdds::DomainParticipant*,
+                                   eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override;
+#endif
+  // What `prefix` announced, with what its authentication proved (under participants_mutex_).
+  RemoteIdentity identity_locked(const eprosima::fastrtps::rtps::GuidPrefix_t& prefix) const;
 
   EventQueue& events_;
   ParticipantOptions options_;
   const std::string& name_ = options_.name;  // this participant's
   mutable std::mutex participants_mutex_;
   std::map<eprosima::fastrtps::rtps::GuidPrefix_t, RemoteIdentity> participants_;  // discovered
+  std::set<eprosima::fastrtps::rtps::GuidPrefix_t> authenticated_;                 // secure: authorized
+  std::atomic<std::uint64_t> authentications_failed_{0};
   fastdds::DomainParticipant* participant_ = nullptr;
   fastdds::Publisher* publisher_ = nullptr;
   fastdds::Subscriber* subscriber_ = nullptr;

@@ -107,6 +107,10 @@ struct RemoteIdentity {
   std::string role;             // "service" | "tool" | "observer" | ""
   std::string host;             // its --interface, else its host name
   std::int64_t started_ms = 0;  // its start, ms since the epoch
+  // Secure: it passed authentication with this participant, and the enclave (certificate CN) its
+  // GUID proves ("" when it has not authenticated or its GUID is not its certificate's).
+  bool authenticated = false;
+  std::string certified;
 };
 // Property names.
 inline constexpr const char* kRunProperty = "fcs.run";

@@ -6,6 +6,8 @@
 
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 
+#include <array>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 
@@ -50,5 +52,17 @@ void check_enclave(const SecurityOptions& options);
 // replacing any of the same name; nothing for an empty keystore. Call check_enclave first: Fast
 // DDS itself only logs why it refuses a participant.
 void apply_security(eprosima::fastdds::dds::DomainParticipantQos& qos, const SecurityOptions& options);
+
+// Who a secure participant is. DDS-Security derives a participant's GUID from its certificate: the
+// first 47 bits of the GUID prefix (after a leading 1 bit) are the SHA-256 of the certificate's
+// subject, and the authentication handshake refuses a participant whose GUID does not come from
+// the certificate it proves it holds. So once a participant has authenticated, its GUID prefix
+// tells whose certificate it holds, whatever name it gives itself.
+using GuidPrefixBytes = std::array<std::uint8_t, 12>;
+
+// The CN of a subject as the identity token's dds.cert.sn carries it (X509_NAME_oneline form,
+// "/O=FCS/CN=plant"), when the GUID prefix comes from that subject; "" otherwise (no CN, a subject
+// that does not parse, or a GUID that is not this subject's).
+std::string certified_enclave(const GuidPrefixBytes& prefix, const std::string& subject_oneline);
 
 }  // namespace fcs::dds
