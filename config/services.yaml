@@ -49,3 +49,5 @@ monitor:                                  # fcs-monitor (optional section)
   refresh_period_ms: 500                  # live table: time between redraws
   events_shown: 10                        # how many of the latest fcs/event samples it shows
   stale_after_ms: 600                     # a status older than this, its writer not declared lost yet: "stale"
+  secure_wait_s: 20                       # --once with --keystore: after discovery_s, wait at most this much longer
+                                          # for every participant discovered to authenticate and each service's status

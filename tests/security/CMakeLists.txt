@@ -55,3 +55,5 @@ fcs_security_run_test(forgery       180  test_secure_forgery.sh   $<TARGET_FILE:
                       ${FCS_SECURITY_KEYSTORES}/keystore 191)
 fcs_security_run_test(isolation     180  test_secure_isolation.sh $<TARGET_FILE:fcs_security_forge_status>
                       ${FCS_SECURITY_KEYSTORES} 192)
+fcs_security_run_test(snapshot      240  test_secure_snapshot.sh  $<TARGET_FILE:fcs_security_forge_status>
+                      ${FCS_SECURITY_KEYSTORES} 193)

@@ -85,6 +85,7 @@ std::vector<std::pair<std::string, double>> services_fields(const ServicesConfig
       {"monitor.refresh_period_ms", c.monitor.refresh_period_ms},
       {"monitor.events_shown", c.monitor.events_shown},
       {"monitor.stale_after_ms", c.monitor.stale_after_ms},
+      {"monitor.secure_wait_s", c.monitor.secure_wait_s},
   };
 }
 
@@ -189,7 +190,7 @@ TEST(OneSourceOfDefaults, OptionalKeysDefaultToTheShippedValues) {
   EXPECT_EQ(optional, (std::vector<std::string>{"fault_settle_ms", "fault_delivery_timeout_ms",
                                                 "launch.discovery_server_start_timeout_s", "launch.restart_limit",
                                                 "launch.restart_backoff_ms", "launch.waiting_report_period_s",
-                                                "monitor", "monitor.stale_after_ms"}));
+                                                "monitor", "monitor.stale_after_ms", "monitor.secure_wait_s"}));
   test::TempDir dir("defaults");
   const std::string bare = without(dir, optional);
   const YAML::Node b = YAML::LoadFile(bare);

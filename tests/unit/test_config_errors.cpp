@@ -251,7 +251,7 @@ const Case kCases[] = {
   {"services_stop_before_ack", V, kServicesYaml, kServicesYaml, "stop_timeout_s: 5", "stop_timeout_s: 0.5",
    "{dir}/services.yaml: key 'launch.stop_timeout_s': must exceed final_status_ack_timeout_ms, or services are killed while saying goodbye"},
   {"services_monitor_unknown_key", V, kServicesYaml, kServicesYaml, "discovery_s: 3", "discovery_sec: 3",
-   "{dir}/services.yaml: key 'monitor.discovery_sec' is not known here (known keys: discovery_s, refresh_period_ms, events_shown, stale_after_ms)"},
+   "{dir}/services.yaml: key 'monitor.discovery_sec' is not known here (known keys: discovery_s, refresh_period_ms, events_shown, stale_after_ms, secure_wait_s)"},
   {"services_qos_file_missing", V, kServicesYaml, kServicesYaml, "qos_profiles_file: qos/fcs_profiles.xml", "qos_profiles_file: qos/none.xml",
    "{dir}/services.yaml: key 'qos_profiles_file': expected an existing QoS profile file, got 'qos/none.xml' ({dir}/qos/none.xml: no such file)"},
   {"services_qos_file_is_a_directory", V, kServicesYaml, kServicesYaml, "qos_profiles_file: qos/fcs_profiles.xml", "qos_profiles_file: qos",

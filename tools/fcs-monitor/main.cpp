@@ -19,7 +19,11 @@
 // from its status.
 //
 // --once: print one snapshot monitor.discovery_s after the process started (joining the bus
-// included), exit 0, or 3 when nothing of FCS was heard on the domain (the output says so).
+// included), exit 0, or 3 when nothing of FCS was heard on the domain (the output says so). With
+// --keystore it then waits, at most monitor.secure_wait_s more, until every participant it discovered
+// (of the run, with --run) has authenticated and each authenticated service's status has arrived, and
+// names those that never authenticated ("unauthenticated", and on stderr).
+// Statuses and events count only from the service they name (under security: its certificate).
 // Otherwise: redraw a table in place every monitor.refresh_period_ms until SIGINT/SIGTERM.
 // --json: the snapshot (or each redraw) as JSON instead of a table. Values from the bus are printed
 // exactly (the shortest text that reads back as the same double), times measured here to the
@@ -163,6 +167,7 @@ class Monitor {
     });
     auto& status = bus_.reader<msg::ServiceStatus>(topic::kServiceStatus, profile::kStatusReader, {}, Dispatch::kInline,
                                                    [this](const msg::ServiceStatus& s, const SampleMeta& m) {
+                                                     if (!speaks_for(s.service().to_string(), m)) return;
                                                      ServiceView& v = services_[s.service().to_string()];
                                                      v.status = s;
                                                      v.writer = m.publication_handle;
@@ -190,8 +195,9 @@ class Monitor {
     bus_.reader<msg::SurfaceDiagnosis>(topic::kSurfaceDiagnosis, loop, {}, Dispatch::kInlineNewest,
                                        [this](const msg::SurfaceDiagnosis& d, const SampleMeta&) { diagnosis_ = d; });
     bus_.reader<bus::Event>(topic::kEvent, profile::kEventReader, {}, Dispatch::kInline,
-                            [this](const bus::Event& e, const SampleMeta&) {
+                            [this](const bus::Event& e, const SampleMeta& m) {
                               if (auto v = node::check_event(e)) return;  // counted by the services, not shown here
+                              if (!speaks_for(e.source, m)) return;
                               events_.push_back(node::event_of(e));
                               while (events_.size() > events_shown_) events_.pop_front();
                             });
@@ -204,6 +210,27 @@ class Monitor {
                                     });
   }
   ~Monitor() { bus_.shutdown(); }
+
+  // Secure --once: every participant discovered (of the run, with --run) has authenticated, and each
+  // authenticated service's status has arrived; nothing left to wait for.
+  bool settled() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (const RemoteIdentity& who : of_run(bus_.discovered())) {
+      if (!who.authenticated) return false;
+      if (who.role == role_name(Role::kService) && services_.count(believed_name(who, true)) == 0) return false;
+    }
+    return true;
+  }
+
+  // Participants discovered (of the run, with --run) that have not authenticated with this monitor:
+  // "plant (run flight-1)". Under plain DDS: none.
+  std::vector<std::string> unauthenticated() {
+    std::vector<std::string> out;
+    if (!bus_.options().secure()) return out;
+    for (const RemoteIdentity& who : of_run(bus_.discovered()))
+      if (!who.authenticated) out.push_back(who.name + " (run " + who.run + ")");
+    return out;
+  }
 
   // Nothing of FCS heard in the window: no status, no service participant.
   bool empty() {
@@ -220,6 +247,15 @@ class Monitor {
     for (const auto& [run, services] : runs()) {
       o << (first_run ? "" : ", ") << json_string(run) << ": " << json_string(services);
       first_run = false;
+    }
+    o << "},\n  \"unauthenticated\": [";
+    const std::vector<std::string> never = unauthenticated_;
+    for (std::size_t i = 0; i < never.size(); ++i) o << (i ? ", " : "") << json_string(never[i]);
+    o << "],\n  \"rejected_statuses_and_events\": {";
+    bool first_rejected = true;
+    for (const auto& [name, n] : rejected_speakers_) {
+      o << (first_rejected ? "" : ", ") << json_string(name) << ": " << n;
+      first_rejected = false;
     }
     o << "},\n  \"services\": {";
     bool first = true;
@@ -286,6 +322,11 @@ class Monitor {
       return o.str();
     }
     for (const auto& [run, services] : runs()) o << "run " << run << ": " << services << "\n";
+    if (!unauthenticated_.empty()) {
+      std::string list;
+      for (const auto& n : unauthenticated_) list += (list.empty() ? "" : ", ") + n;
+      o << "never authenticated: " << list << "\n";
+    }
     char line[256];
     std::snprintf(line, sizeof line, "%-18s %-5s %-18s %-9s %-9s %9s %9s %10s %12s %12s\n", "SERVICE", "ALIVE",
                   "PRESENCE", "STATE", "MODE", "DL_MISS", "REJECTED", "LAST_STEP", "PROC_MEAN_US", "PROC_MAX_US");
@@ -339,6 +380,18 @@ class Monitor {
   }
 
  private:
+  // A status or event in the name of `service` counts only from that service's participant (under
+  // security, the one holding its certificate); others are counted by the name they forged, and
+  // the first of each is logged. A writer not discovered yet is not judged (see believed_name).
+  bool speaks_for(const std::string& service, const SampleMeta& m) {
+    const std::string writer = bus_.participant_of(m.publication_handle);
+    if (writer.empty() || fcs::bus::is_instance_of(writer, service)) return true;
+    if (rejected_speakers_[service]++ == 0)
+      std::cerr << "fcs-monitor: rejected a status or event of " << service << " written by participant '" << writer
+                << "'\n";
+    return false;
+  }
+
   Presence presence(const ServiceView& v, Clock::time_point now) const {
     if (!v.status) return Presence::kNotHeard;
     const auto s = v.status->state();
@@ -346,6 +399,13 @@ class Monitor {
     if (v.liveliness_lost) return Presence::kGone;
     if (std::chrono::duration<double>(now - v.last_received).count() > stale_after_s_) return Presence::kStale;
     return Presence::kAlive;
+  }
+
+  std::vector<RemoteIdentity> of_run(std::vector<RemoteIdentity> all) const {
+    const std::string& run = bus_.options().run;
+    if (run == kAnyRun) return all;
+    all.erase(std::remove_if(all.begin(), all.end(), [&](const RemoteIdentity& w) { return w.run != run; }), all.end());
+    return all;
   }
 
   // The runs whose services are on the domain: run -> "plant@host, guidance@host, ...".
@@ -380,6 +440,11 @@ class Monitor {
   std::mutex mutex_;  // the listener threads write, the snapshot reads
   Bus bus_;
   std::map<std::string, ServiceView> services_;
+  std::map<std::string, std::uint64_t> rejected_speakers_;  // service named -> samples not from it
+
+ public:
+  // The snapshot's list of participants that never authenticated (unauthenticated(), when it was taken).
+  std::vector<std::string> unauthenticated_;
   std::map<std::string, msg::SurfaceHealth> health_;
   std::optional<msg::SurfaceCommand> command_;
   std::optional<msg::SurfaceState> surface_state_;
@@ -442,9 +507,29 @@ int main(int argc, char** argv) {
     Monitor monitor(participant, config.monitor.stale_after_ms / 1e3, config.monitor.events_shown, events);
     const double window_s = config.monitor.discovery_s;
     if (once) {
-      pump(events, started + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(window_s)));
+      const auto seconds = [](double s) {
+        return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
+      };
+      pump(events, started + seconds(window_s));
+      if (participant.secure()) {
+        // Authentication handshakes may outlast the window: wait for them (and the statuses they
+        // unlock), bounded, and name whoever never authenticated.
+        const auto bound = Clock::now() + seconds(config.monitor.secure_wait_s);
+        while (!g_stop.load() && Clock::now() < bound && !monitor.settled())
+          pump(events, std::min(bound, Clock::now() + std::chrono::milliseconds(50)));
+        monitor.unauthenticated_ = monitor.unauthenticated();
+        if (!monitor.unauthenticated_.empty()) {
+          std::string list;
+          for (const auto& n : monitor.unauthenticated_) list += (list.empty() ? "" : ", ") + n;
+          std::cerr << "fcs-monitor: never authenticated within "
+                    << fmt::format("{:g}", window_s + config.monitor.secure_wait_s) << " s: " << list << "\n";
+        }
+      }
       const auto now = Clock::now();
-      std::cout << (as_json ? monitor.json(now, domain, window_s) : monitor.table(now, domain, window_s)) << std::flush;
+      // Secured, the window is as long as the wait took.
+      const double listened_s = participant.secure() ? std::chrono::duration<double>(now - started).count() : window_s;
+      std::cout << (as_json ? monitor.json(now, domain, listened_s) : monitor.table(now, domain, listened_s))
+                << std::flush;
       const bool empty = monitor.empty();
       if (empty)
         std::cerr << "fcs-monitor: domain " << domain << ": no FCS service heard from in " << window_s << " s\n";
@@ -459,7 +544,8 @@ int main(int argc, char** argv) {
       pump(events, next);
       if (g_stop.load()) break;
       const auto now = Clock::now();
-      const double listened_s = std::chrono::duration<double>(now - started).count();
+      // Secured, the window is as long as the wait took.
+      const double listened_s = participant.secure() ? std::chrono::duration<double>(now - started).count() : window_s;
       std::string frame = as_json ? monitor.json(now, domain, listened_s) : monitor.table(now, domain, listened_s);
       if (tty) std::cout << "\x1b[H\x1b[2J";  // home, clear
       std::cout << "fcs-monitor: domain " << domain << "\n" << frame << std::flush;

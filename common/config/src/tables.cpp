@@ -199,6 +199,12 @@ std::vector<Key> services_section_keys() {
           .means("a service whose latest status is older than this, while its status writer is not declared "
                  "lost yet, is shown stale (a few status_period_ms)")
           .to(monitor.then(&MonitorTimings::stale_after_ms)),
+      number("monitor.secure_wait_s", "s")
+          .at_least(0)
+          .optional("20")
+          .means("--once with --keystore: after discovery_s, how much longer it waits at most for every "
+                 "participant discovered to authenticate and for the status of each authenticated service")
+          .to(monitor.then(&MonitorTimings::secure_wait_s)),
   };
 }
 

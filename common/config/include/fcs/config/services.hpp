@@ -34,6 +34,7 @@ struct MonitorTimings {
   double refresh_period_ms = 0.0;  // live table: time between redraws
   int events_shown = 0;            // the latest fcs/event samples it shows
   double stale_after_ms = 0.0;     // a status older than this (writer not declared lost): stale
+  double secure_wait_s = 0.0;      // --once secured: the longest further wait for authentications and statuses
 };
 
 // fcs-controller and its hot standby (deploy/launch.sh --standby-controller). fcs/virtual_command
