@@ -5,6 +5,7 @@
 #   OUT/foreign         another make-keystore.sh run: CAs of its own, unknown to the others
 #   OUT/expired.cert.pem  operator's key certified by OUT/keystore's identity CA, valid two days in 2020
 #   OUT/future.cert.pem   the same, valid two days in 2090
+#   OUT/revoked         a copy of OUT/keystore whose CRL (revoke.sh) revokes operator
 # make_test_keystores.sh MAKE_KEYSTORE FCS_CONFIG OUT
 set -euo pipefail
 make_keystore=$1 fcs_config=$2 out=$3
@@ -50,4 +51,7 @@ certify() {
 }
 certify expired 20200101000000Z 20200103000000Z
 certify future 20900101000000Z 20900103000000Z
-echo "make_test_keystores: $out/{keystore,keystore-sign,foreign,expired.cert.pem,future.cert.pem}"
+rm -rf "$out/revoked"
+cp -r "$out/keystore" "$out/revoked"
+"$(dirname "$make_keystore")/revoke.sh" "$out/revoked" operator
+echo "make_test_keystores: $out/{keystore,keystore-sign,foreign,expired.cert.pem,future.cert.pem,revoked}"

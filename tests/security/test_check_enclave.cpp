@@ -169,6 +169,44 @@ TEST_F(CheckEnclave, GarbageKey) {
   expect_error(file("key.pem"), "not an unencrypted PEM private key");
 }
 
+// revoke.sh's CRL: the revoked identity refused at start, naming the CRL; the others pass, and their
+// participants get the CRL for their handshakes; a CRL past its next update or of another CA refused.
+TEST_F(CheckEnclave, RevokedIdentity) {
+  fs::remove_all(keystore());
+  fs::copy(kKeystores / "revoked", keystore(), fs::copy_options::recursive);
+  expect_error(file("cert.pem"), "revoked on ");
+  expect_error(file("cert.pem"), "public/identity_ca.crl.pem");
+  EXPECT_NO_THROW(check_enclave(options("actuator_bank")));
+  eprosima::fastdds::dds::DomainParticipantQos qos;
+  apply_security(qos, options("actuator_bank"));
+  const std::string* crl = nullptr;
+  for (const auto& p : qos.properties().properties())
+    if (p.name() == "dds.sec.auth.builtin.PKI-DH.identity_crl") crl = &p.value();
+  ASSERT_NE(crl, nullptr) << "no identity_crl property";
+  EXPECT_EQ(*crl, "file://" + fs::absolute(keystore()).lexically_normal().string() + "/public/identity_ca.crl.pem");
+}
+
+TEST_F(CheckEnclave, CrlOfAnotherCaOrExpired) {
+  const fs::path crl = keystore() / "public/identity_ca.crl.pem";
+  const std::string base = "openssl ca -batch -gencrl -config /dev/stdin -out '" + crl.string() + "' ";
+  // Signed by the permissions CA, not the identity CA.
+  const std::string cnf =
+      "printf '[ca]\\ndefault_ca=x\\n[x]\\ndatabase=" + (dir_ / "index.txt").string() + "\\ndefault_md=sha256\\n' | ";
+  write(dir_ / "index.txt", "");
+  ASSERT_EQ(std::system((cnf + base + "-crldays 1 -cert '" + (keystore() / "public/permissions_ca.cert.pem").string() +
+                         "' -keyfile '" + (keystore() / "private/permissions_ca.key.pem").string() + "' 2>/dev/null")
+                            .c_str()),
+            0);
+  expect_error(crl, "not signed by the identity CA", "actuator_bank");
+  // The identity CA's, but past its next update (due 1 s after it was made).
+  ASSERT_EQ(
+      std::system((cnf + base + "-crlsec 1 -cert '" + (keystore() / "public/identity_ca.cert.pem").string() +
+                   "' -keyfile '" + (keystore() / "private/identity_ca.key.pem").string() + "' 2>/dev/null && sleep 2")
+                      .c_str()),
+      0);
+  expect_error(crl, "expired on ", "actuator_bank");
+}
+
 TEST_F(CheckEnclave, ExpiredCertificate) {
   fs::copy_file(kKeystores / "expired.cert.pem", file("cert.pem"), fs::copy_options::overwrite_existing);
   expect_error(file("cert.pem"), "expired on 2020-01-03T00:00:00Z");

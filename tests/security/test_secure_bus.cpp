@@ -267,6 +267,26 @@ TEST_F(SecureBus, EndpointOutsideTheRunPartitionsIsRefused) {
   EXPECT_EQ(in_run.reader(), nullptr);  // operator does not subscribe fault commands at all
 }
 
+// Revocation (revoke.sh): with the CRL that revokes operator, the actuator bank never matches the
+// operator's fault command writer -- Fast DDS's handshake refuses the revoked certificate, here held
+// by a process without the CRL (the keystore before revocation: the same certificate and key) --
+// while the bridge, not revoked, matches under the same CRL.
+TEST_F(SecureBus, RevokedIdentityNeverMatches) {
+  constexpr int kDomain = 194;
+  Peer bank(kDomain, "revoked", "actuator_bank", partition());
+  Peer revoked(kDomain, "keystore", "operator", partition());
+  Peer bridge(kDomain, "revoked", "bridge", partition());
+  fastdds::DataReader* r = bank.reader();
+  fastdds::DataWriter* from_revoked = revoked.writer();
+  fastdds::DataWriter* from_bridge = bridge.writer();
+  ASSERT_NE(r, nullptr);
+  ASSERT_NE(from_revoked, nullptr);
+  ASSERT_NE(from_bridge, nullptr);
+  ASSERT_TRUE(wait_for([&] { return matched(from_bridge) == 1; }, kMatchTimeout)) << "the bridge never matched";
+  EXPECT_FALSE(wait_for([&] { return matched(from_revoked) > 0; }, kSilence)) << "the revoked operator matched";
+  EXPECT_EQ(matched(r), 1) << "the bank matched more than the bridge";
+}
+
 // A participant may call itself "plant"; only the plant's certificate makes it the plant. Three
 // Buses as the services build them: a reader (guidance) of fcs/service_status, the plant, and the
 // fdir identity calling itself "plant". Both statuses arrive (fdir may publish service_status);

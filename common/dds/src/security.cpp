@@ -38,6 +38,7 @@ struct OpenSslFree {
   void operator()(X509_STORE_CTX* p) const { X509_STORE_CTX_free(p); }
   void operator()(STACK_OF(X509) * p) const { sk_X509_free(p); }
   void operator()(X509_NAME* p) const { X509_NAME_free(p); }
+  void operator()(X509_CRL* p) const { X509_CRL_free(p); }
 };
 template <class T>
 using Owned = std::unique_ptr<T, OpenSslFree>;
@@ -329,6 +330,28 @@ void set_property(eprosima::fastdds::dds::DomainParticipantQos& qos, const std::
   props.emplace_back(name, value);
 }
 
+// The keystore's CRL (revoke.sh): the identity CA's, current, and not listing this identity.
+void check_revocation(const EnclaveFiles& f, const std::string& text, X509* identity_ca, X509* cert) {
+  Owned<BIO> in = memory_bio(text);
+  Owned<X509_CRL> crl(PEM_read_bio_X509_CRL(in.get(), nullptr, nullptr, nullptr));
+  if (!crl) fail(f.identity_crl, "not a PEM certificate revocation list (" + openssl_errors() + ")");
+  EVP_PKEY* ca_key = X509_get0_pubkey(identity_ca);
+  if (ca_key == nullptr || X509_CRL_verify(crl.get(), ca_key) != 1) {
+    ERR_clear_error();
+    fail(f.identity_crl, "not signed by the identity CA " + f.identity_ca);
+  }
+  const ASN1_TIME* next = X509_CRL_get0_nextUpdate(crl.get());
+  if (next != nullptr && X509_cmp_current_time(next) <= 0) {
+    fail(f.identity_crl, "expired on " + iso_time(next) +
+                             ": Fast DDS would refuse every peer; renew it (deploy/security/revoke.sh KEYSTORE)");
+  }
+  X509_REVOKED* revoked = nullptr;
+  if (X509_CRL_get0_by_cert(crl.get(), &revoked, cert) == 1) {
+    fail(f.certificate,
+         "revoked on " + iso_time(X509_REVOKED_get0_revocationDate(revoked)) + " (listed in " + f.identity_crl + ")");
+  }
+}
+
 }  // namespace
 
 EnclaveFiles enclave_files(const SecurityOptions& options) {
@@ -344,7 +367,8 @@ EnclaveFiles enclave_files(const SecurityOptions& options) {
           (e / "cert.pem").string(),
           (e / "key.pem").string(),
           (e / "governance.p7s").string(),
-          (e / "permissions.p7s").string()};
+          (e / "permissions.p7s").string(),
+          (k / "public" / "identity_ca.crl.pem").string()};
 }
 
 void check_enclave(const SecurityOptions& options) {
@@ -381,6 +405,8 @@ void check_enclave(const SecurityOptions& options) {
   const std::string permissions =
       signed_content(f.permissions, permissions_text, permissions_ca.get(), f.permissions_ca);
   check_grant(f.permissions, permissions, cert.get(), f.certificate);
+  if (fs::exists(f.identity_crl, ec))
+    check_revocation(f, read_file(f.identity_crl, "identity CRL"), identity_ca.get(), cert.get());
 }
 
 void apply_security(eprosima::fastdds::dds::DomainParticipantQos& qos, const SecurityOptions& options) {
@@ -390,6 +416,9 @@ void apply_security(eprosima::fastdds::dds::DomainParticipantQos& qos, const Sec
   set_property(qos, "dds.sec.auth.builtin.PKI-DH.identity_ca", file_uri(f.identity_ca));
   set_property(qos, "dds.sec.auth.builtin.PKI-DH.identity_certificate", file_uri(f.certificate));
   set_property(qos, "dds.sec.auth.builtin.PKI-DH.private_key", file_uri(f.private_key));
+  std::error_code ec;
+  if (std::filesystem::exists(f.identity_crl, ec))
+    set_property(qos, "dds.sec.auth.builtin.PKI-DH.identity_crl", file_uri(f.identity_crl));
   set_property(qos, "dds.sec.access.plugin", "builtin.Access-Permissions");
   set_property(qos, "dds.sec.access.builtin.Access-Permissions.permissions_ca", file_uri(f.permissions_ca));
   set_property(qos, "dds.sec.access.builtin.Access-Permissions.governance", file_uri(f.governance));

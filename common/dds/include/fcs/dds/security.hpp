@@ -34,6 +34,7 @@ struct EnclaveFiles {
   std::string private_key;     // enclaves/<identity>/key.pem
   std::string governance;      // enclaves/<identity>/governance.p7s
   std::string permissions;     // enclaves/<identity>/permissions.p7s
+  std::string identity_crl;    // public/identity_ca.crl.pem: revoked identities (optional: revoke.sh makes it)
 };
 
 // Throws SecurityError for an empty keystore or an identity that is not a plain name.
@@ -44,11 +45,14 @@ EnclaveFiles enclave_files(const SecurityOptions& options);
 // parse and are valid now; the identity certificate is signed by the identity CA and does not
 // chain to the permissions CA; the key matches the certificate; governance and permissions are
 // S/MIME documents signed by the permissions CA itself; the permissions hold a grant for the
-// certificate's subject (compared in RFC 2253 order, as Fast DDS does) whose validity covers now.
-// Nothing to check for an empty keystore. Throws SecurityError.
+// certificate's subject (compared in RFC 2253 order, as Fast DDS does) whose validity covers now;
+// with a CRL, it is the identity CA's, not past its next update (Fast DDS would then refuse every
+// peer), and does not list this identity. Nothing to check for an empty keystore. Throws
+// SecurityError.
 void check_enclave(const SecurityOptions& options);
 
-// Adds the DDS-Security properties for the enclave (file: URIs of absolute paths) to `qos`,
+// Adds the DDS-Security properties for the enclave (file: URIs of absolute paths; the CRL when the
+// keystore has one, so that every handshake refuses a revoked peer) to `qos`,
 // replacing any of the same name; nothing for an empty keystore. Call check_enclave first: Fast
 // DDS itself only logs why it refuses a participant.
 void apply_security(eprosima::fastdds::dds::DomainParticipantQos& qos, const SecurityOptions& options);
