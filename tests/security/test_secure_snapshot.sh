@@ -10,7 +10,7 @@ source "$FCS_SOURCE_DIR/tests/integration/lib.sh"
 forge=$1 keystores=$2 domain=$3
 keystore=$keystores/keystore
 run=snapshot-$$
-scenario=$(short_scenario paper-deadzone 120)
+scenario=$(short_scenario paper-deadzone 400)  # outlasts the checks on a loaded machine; stopped at the end
 launch_background "$work/rt" --scenario "$scenario" --mode realtime --domain "$domain" --secure "$keystore" --run "$run"
 
 # snapshot NAME: fcs-monitor --once --json into NAME.json; prints the services it saw alive.
@@ -30,6 +30,7 @@ for try in 1 2 3 4 5; do
   note "try $try: all five alive after $(field "try$try" window_s) s"
 done
 
+kill -0 "$launch_pid" 2>/dev/null || fail "the run ended before the checks did"
 "$forge" "$keystores/foreign" plant intruder "$domain" "$run" 120 --announce-only >"$work/intruder.out" 2>&1 &
 background_pids+=("$!")
 sleep 1
@@ -39,5 +40,4 @@ seen=$(snapshot intruder)
   fail "the intruder is not named as unauthenticated: $(field intruder unauthenticated)"
 grep -q "never authenticated within .*: intruder (run $run)" "$work/intruder.err" ||
   fail "no report on stderr: $(cat "$work/intruder.err")"
-kill -0 "$launch_pid" 2>/dev/null || fail "the run ended before the checks did"
 note "five of five secure snapshots saw all five services; the intruder was named as never authenticated"

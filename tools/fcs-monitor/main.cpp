@@ -211,11 +211,12 @@ class Monitor {
   }
   ~Monitor() { bus_.shutdown(); }
 
-  // Secure --once: every participant discovered (of the run, with --run) has authenticated, and each
-  // authenticated service's status has arrived; nothing left to wait for.
+  // Secure --once: every participant discovered (of the run, with --run) has authenticated or failed
+  // to, and each authenticated service's status has arrived; nothing left to wait for.
   bool settled() {
     std::lock_guard<std::mutex> lock(mutex_);
     for (const RemoteIdentity& who : of_run(bus_.discovered())) {
+      if (who.authentication_failed) continue;
       if (!who.authenticated) return false;
       if (who.role == role_name(Role::kService) && services_.count(believed_name(who, true)) == 0) return false;
     }

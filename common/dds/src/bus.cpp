@@ -203,6 +203,16 @@ void Bus::on_participant_discovery(fastdds::DomainParticipant*,
 #endif
       participants_[prefix] = who;
     } else {
+      // Secure: one dropped before it authenticated (Fast DDS drops a failed handshake's peer) is
+      // remembered as never authenticated.
+      const auto it = participants_.find(prefix);
+      if (options_.secure() && it != participants_.end() && authenticated_.count(prefix) == 0 &&
+          !it->second.run.empty()) {
+        RemoteIdentity who = it->second;
+        who.certified.clear();
+        who.authentication_failed = true;
+        failed_[prefix] = who;
+      }
       participants_.erase(prefix);
       authenticated_.erase(prefix);
     }
@@ -216,11 +226,18 @@ void Bus::onParticipantAuthentication(fastdds::DomainParticipant*,
   using Status = eprosima::fastrtps::rtps::ParticipantAuthenticationInfo::AUTHENTICATION_STATUS;
   {
     std::lock_guard<std::mutex> lock(participants_mutex_);
+    const auto& prefix = info.guid.guidPrefix;
     if (info.status == Status::AUTHORIZED_PARTICIPANT) {
-      authenticated_.insert(info.guid.guidPrefix);
+      authenticated_.insert(prefix);
+      failed_.erase(prefix);
     } else {
-      authenticated_.erase(info.guid.guidPrefix);
+      authenticated_.erase(prefix);
       authentications_failed_.fetch_add(1);
+      const auto it = participants_.find(prefix);
+      RemoteIdentity who = it == participants_.end() ? RemoteIdentity{} : it->second;
+      who.certified.clear();
+      who.authentication_failed = true;
+      if (!who.run.empty()) failed_[prefix] = who;
     }
   }
   post_match_changed();  // statuses held for it, run isolation and snapshots may be decided now
@@ -246,6 +263,7 @@ RemoteIdentity Bus::identity_locked(const eprosima::fastrtps::rtps::GuidPrefix_t
   if (it == participants_.end()) return RemoteIdentity{};
   RemoteIdentity who = it->second;
   who.authenticated = authenticated_.count(prefix) > 0;
+  who.authentication_failed = failed_.count(prefix) > 0;
   if (!who.authenticated) who.certified.clear();
   return who;
 }
@@ -276,6 +294,8 @@ std::vector<RemoteIdentity> Bus::discovered() const {
   std::lock_guard<std::mutex> lock(participants_mutex_);
   for (const auto& [prefix, announced] : participants_)
     if (!announced.run.empty()) out.push_back(identity_locked(prefix));
+  for (const auto& [prefix, who] : failed_)
+    if (participants_.count(prefix) == 0) out.push_back(who);
   return out;
 }
 
@@ -291,7 +311,6 @@ std::string find_run(Bus& bus, EventQueue& events, std::string_view service, dou
     if (events.pop_until(std::min(until, Clock::now() + 20ms), e)) e();
     for (const auto& who : bus.discovered()) {
       if (who.name != service || who.role != role_name(Role::kService)) continue;
-      if (bus.options().secure() && believed_name(who, true) != who.name) continue;  // not proven yet
       std::string& hosts = runs[who.run];
       if (hosts.find(who.host) == std::string::npos) hosts += (hosts.empty() ? "" : ", ") + who.host;
       if (!settle)

@@ -314,7 +314,8 @@ class Bus final : private fastdds::DomainParticipantListener {
   // The discovered loop services of other runs than ours (another loop on the domain); under
   // security only those that authenticated: an announcement is no proof.
   std::vector<RemoteIdentity> foreign_services() const;
-  // Every discovered participant that announced an identity (authenticated or not: see the field).
+  // Every discovered participant that announced an identity (authenticated or not: see the fields),
+  // and under security those whose authentication failed, though Fast DDS has dropped them.
   std::vector<RemoteIdentity> discovered() const;
   // Remote participants whose authentication failed (secure only).
   std::uint64_t authentications_failed() const { return authentications_failed_.load(); }
@@ -362,6 +363,8 @@ class Bus final : private fastdds::DomainParticipantListener {
   mutable std::mutex participants_mutex_;
   std::map<eprosima::fastrtps::rtps::GuidPrefix_t, RemoteIdentity> participants_;  // discovered
   std::set<eprosima::fastrtps::rtps::GuidPrefix_t> authenticated_;                 // secure: authorized
+  // Secure: participants whose authentication failed, kept after Fast DDS drops them.
+  std::map<eprosima::fastrtps::rtps::GuidPrefix_t, RemoteIdentity> failed_;
   std::atomic<std::uint64_t> authentications_failed_{0};
   fastdds::DomainParticipant* participant_ = nullptr;
   fastdds::Publisher* publisher_ = nullptr;

@@ -111,6 +111,7 @@ struct RemoteIdentity {
   // GUID proves ("" when it has not authenticated or its GUID is not its certificate's).
   bool authenticated = false;
   std::string certified;
+  bool authentication_failed = false;  // secure: its authentication failed (it will not authenticate)
 };
 // Property names.
 inline constexpr const char* kRunProperty = "fcs.run";
