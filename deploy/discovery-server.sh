@@ -2,9 +2,9 @@
 # deploy/discovery-server.sh IP PORT [ID]: a Fast DDS discovery server (fast-discovery-server of
 # fastdds-tools) for FCS clients, listening on IP:PORT only, UDP only, as server ID (default 0: the
 # position in the clients' --discovery-server list). The server gets a participant profile written
-# for IP (to $FCS_RUNTIME_DIR, default $TMPDIR or /tmp): unrestricted, it would answer clients on
-# its own host at 127.0.0.1, where clients bound to their --interface do not listen. The script
-# execs the server (same pid), which stops on SIGINT only. deploy/launch.sh --hosts runs it.
+# for IP (to $FCS_RUNTIME_DIR, default $TMPDIR or /tmp), so that it listens and answers on IP
+# alone. The script execs the server (same pid), which stops on SIGINT only. deploy/launch.sh
+# --hosts runs it.
 set -euo pipefail
 [[ $# -ge 2 && $# -le 3 ]] || { echo "usage: $0 IP PORT [ID]" >&2; exit 2; }
 ip=$1 port=$2 id=${3:-0}

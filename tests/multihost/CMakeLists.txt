@@ -26,3 +26,4 @@ fcs_multihost_test(host_never_up              120  test_host_never_up.sh        
 fcs_multihost_test(by_hand                    120  test_by_hand.sh                156)
 fcs_multihost_test(network_options            120  test_network_options.sh        157)
 fcs_multihost_test(second_loop                120  test_second_loop.sh            158)
+fcs_multihost_test(bare_discovery_server      120  test_bare_discovery_server.sh  159)

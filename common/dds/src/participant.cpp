@@ -9,6 +9,8 @@
 #include <CLI/CLI.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/rtps/attributes/ServerAttributes.h>
+#include <fastdds/rtps/transport/ChainingTransport.h>
+#include <fastdds/rtps/transport/ChainingTransportDescriptor.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 
@@ -91,19 +93,113 @@ std::string host_name() {
   return name;
 }
 
-// The profile's UDPv4 transport (buffer sizes, initial peers range), bound to `interface` only.
-void bind_interface(fastdds::DomainParticipantQos& qos, const std::string& interface) {
-  std::shared_ptr<eprosima::fastdds::rtps::UDPv4TransportDescriptor> udp;
+namespace transport = eprosima::fastdds::rtps;
+
+// The UDPv4 transport of `interface` that also listens on 127.0.0.1, at the port of every unicast
+// channel it opens on the interface. A Fast DDS 2.9 discovery server without an interface whitelist
+// (`fast-discovery-server -i 0 -l IP -p PORT`) answers a client of its own host at 127.0.0.1: it
+// finds the client's address among its own and, loopback being allowed to it, sends there instead
+// (UDPTransportInterface::transform_remote_locator). Sending, announced locators and every other
+// decision stay the interface transport's; only the reception gains the loopback sockets.
+class InterfaceWithLoopbackEar;
+
+struct InterfaceWithLoopbackEarDescriptor final : transport::ChainingTransportDescriptor {
+  InterfaceWithLoopbackEarDescriptor(const std::shared_ptr<transport::UDPv4TransportDescriptor>& udp, std::string ip)
+      : ChainingTransportDescriptor(udp),
+        interface(std::move(ip)),
+        ear(std::make_shared<transport::UDPv4TransportDescriptor>(*udp)) {
+    ear->interfaceWhiteList = {"127.0.0.1"};
+  }
+  transport::TransportInterface* create_transport() const override;
+
+  std::string interface;
+  std::shared_ptr<transport::UDPv4TransportDescriptor> ear;  // loopback-only, used for reception alone
+};
+
+class InterfaceWithLoopbackEar final : public transport::ChainingTransport {
+ public:
+  explicit InterfaceWithLoopbackEar(const InterfaceWithLoopbackEarDescriptor& d)
+      : ChainingTransport(d), descriptor_(d) {}
+
+  bool init(const rtps::PropertyPolicy* properties) override {
+    if (!ChainingTransport::init(properties)) return false;
+    ear_.reset(descriptor_.ear->create_transport());
+    return ear_ != nullptr && ear_->init(properties);
+  }
+  transport::TransportDescriptorInterface* get_configuration() override { return &descriptor_; }
+
+  // The interface's channel, and for a unicast one on the interface the same port on loopback;
+  // both or neither (so that Fast DDS moves on to the next port when either is taken). The samples
+  // go straight to Fast DDS's receiver, as the output channels' go straight to the sockets.
+  bool OpenInputChannel(const rtps::Locator_t& loc, transport::TransportReceiverInterface* receiver,
+                        std::uint32_t max_message_size) override {
+    if (!low_level_transport_->OpenInputChannel(loc, receiver, max_message_size)) return false;
+    if (!on_interface(loc) || ear_->OpenInputChannel(loopback(loc), receiver, max_message_size)) return true;
+    low_level_transport_->CloseInputChannel(loc);
+    return false;
+  }
+  bool CloseInputChannel(const rtps::Locator_t& loc) override {
+    if (on_interface(loc)) ear_->CloseInputChannel(loopback(loc));
+    return low_level_transport_->CloseInputChannel(loc);
+  }
+  bool OpenOutputChannel(transport::SendResourceList& senders, const rtps::Locator_t& loc) override {
+    return low_level_transport_->OpenOutputChannel(senders, loc);
+  }
+  // Unused (no channel above is wrapped), but ChainingTransport asks for them.
+  bool send(rtps::SenderResource* low_sender_resource, const rtps::octet* buffer, std::uint32_t size,
+            rtps::LocatorsIterator* begin, rtps::LocatorsIterator* end,
+            const std::chrono::steady_clock::time_point& timeout) override {
+    return low_sender_resource->send(buffer, size, begin, end, timeout);
+  }
+  void receive(transport::TransportReceiverInterface* next, const rtps::octet* buffer, std::uint32_t size,
+               const rtps::Locator_t& local, const rtps::Locator_t& remote) override {
+    next->OnDataReceived(buffer, size, local, remote);
+  }
+
+ private:
+  bool on_interface(const rtps::Locator_t& loc) const {
+    return loc.kind == LOCATOR_KIND_UDPv4 && !rtps::IPLocator::isMulticast(loc) &&
+           rtps::IPLocator::toIPv4string(loc) == descriptor_.interface;
+  }
+  static rtps::Locator_t loopback(rtps::Locator_t loc) {
+    rtps::IPLocator::setIPv4(loc, "127.0.0.1");
+    return loc;
+  }
+
+  InterfaceWithLoopbackEarDescriptor descriptor_;
+  std::unique_ptr<transport::TransportInterface> ear_;
+};
+
+transport::TransportInterface* InterfaceWithLoopbackEarDescriptor::create_transport() const {
+  return new InterfaceWithLoopbackEar(*this);
+}
+
+// The profile's UDPv4 transport (buffer sizes, initial peers range), bound to `interface` only; with
+// `loopback_ear`, also listening on 127.0.0.1 (InterfaceWithLoopbackEar).
+void bind_interface(fastdds::DomainParticipantQos& qos, const std::string& interface, bool loopback_ear) {
+  std::shared_ptr<transport::UDPv4TransportDescriptor> udp;
   for (const auto& t : qos.transport().user_transports) {
-    if (auto u = std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(t)) {
-      udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(*u);
+    if (auto u = std::dynamic_pointer_cast<transport::UDPv4TransportDescriptor>(t)) {
+      udp = std::make_shared<transport::UDPv4TransportDescriptor>(*u);
       break;
     }
   }
-  if (!udp) udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+  if (!udp) udp = std::make_shared<transport::UDPv4TransportDescriptor>();
   udp->interfaceWhiteList = {interface};
   qos.transport().use_builtin_transports = false;  // UDP only: no shared memory across hosts
-  qos.transport().user_transports = {udp};
+  if (loopback_ear) {
+    qos.transport().user_transports = {std::make_shared<InterfaceWithLoopbackEarDescriptor>(udp, interface)};
+  } else {
+    qos.transport().user_transports = {udp};
+  }
+}
+
+// A discovery server of the list listens on an address of this host.
+bool server_on_this_host(const NetworkOptions& n) {
+  const auto here = host_addresses();
+  return std::any_of(n.discovery_servers.begin(), n.discovery_servers.end(), [&](const std::string& s) {
+    return std::find(here.begin(), here.end(), parse_server(s).ip) != here.end();
+  });
 }
 
 void use_peers(fastdds::DomainParticipantQos& qos, const NetworkOptions& n) {
@@ -234,7 +330,7 @@ fastdds::DomainParticipantQos participant_qos(const ParticipantOptions& o) {
   }
   qos.name(o.name);
   const NetworkOptions& n = o.network;
-  if (!n.interface.empty()) bind_interface(qos, n.interface);
+  if (!n.interface.empty()) bind_interface(qos, n.interface, server_on_this_host(n));
   if (!n.peers.empty()) use_peers(qos, n);
   if (!n.discovery_servers.empty()) use_discovery_servers(qos, n, o.role);
   apply_security(qos, SecurityOptions{o.keystore, o.enclave()});
