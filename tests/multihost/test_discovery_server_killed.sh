@@ -17,9 +17,11 @@ launch_background "$work/dds" --scenario "$scenario" --mode realtime --domain "$
 server_pid=$(cat "$work/dds/discovery_server.pid") || fail "no discovery_server.pid"
 kill -KILL "$server_pid" || fail "cannot kill the discovery server ($server_pid)"
 
+# fcs-monitor exits 3 when it hears nobody, as it should here.
 in_host 2 "$FCS_BIN_DIR/fcs-monitor" --once --json --domain "$domain" --interface "$(host_ip 2)" \
-  --discovery-server "$(host_ip 1):$port" >"$work/monitor.json" 2>"$work/monitor.err" ||
-  fail "fcs-monitor exited $?: $(cat "$work/monitor.err")"
+  --discovery-server "$(host_ip 1):$port" >"$work/monitor.json" 2>"$work/monitor.err"
+rc=$?
+[[ $rc -eq 3 ]] || fail "fcs-monitor exited $rc, expected 3 (nobody heard): $(cat "$work/monitor.err")"
 wait "$launch_pid" || { cat "$work/dds.err" >&2; fail "the run failed after the discovery server was killed"; }
 steps=$(($(wc -l <"$work/dds/trace.csv") - 1))
 [[ $steps -eq $((seconds * 1000)) ]] || fail "trace.csv has $steps steps, expected $((seconds * 1000))"
