@@ -1,9 +1,11 @@
 #!/usr/bin/env python3
 """Compares what fcs-cyclone-observer decoded (OBS_DIR/<topic>.csv) with the run's trace.csv.
 
-  check_observed.py OBS_DIR TRACE_CSV
+  check_observed.py [--joined] OBS_DIR TRACE_CSV
 
-Every loop topic must hold each step of the run exactly once (none lost, none twice), and every
+Every loop topic must hold each step of the run exactly once (none lost, none twice) -- with
+--joined (a reader that joined a running run), each step from the first it received to the run's
+last --, and every
 value the trace records must be the one Cyclone decoded, exactly (both sides print doubles so that
 they read back to the same bits): x from fcs/aircraft_state; r from fcs/reference; v from
 fcs/virtual_command; u from fcs/surface_command; gamma and the lineage r, v, u from
@@ -47,10 +49,14 @@ def fail(why):
 
 
 def main():
-    if len(sys.argv) != 3:
+    args = sys.argv[1:]
+    joined = args[:1] == ["--joined"]
+    if joined:
+        args = args[1:]
+    if len(args) != 2:
         print(__doc__, file=sys.stderr)
         sys.exit(2)
-    obs_dir, trace_path = sys.argv[1], sys.argv[2]
+    obs_dir, trace_path = args
     trace = rows(trace_path)
     steps = len(trace)
     if steps == 0:
@@ -68,20 +74,24 @@ def main():
             if k in by_step:
                 fail("fcs/%s: step %d arrived twice" % (topic, k))
             by_step[k] = r
-        missing = [k for k in range(steps) if k not in by_step]
         extra = sorted(k for k in by_step if not 0 <= k < steps)
-        if missing:
-            fail("fcs/%s: %d of %d steps never arrived (first: %d)" % (topic, len(missing), steps, missing[0]))
         if extra:
             fail("fcs/%s: steps outside the run: %s" % (topic, extra[:5]))
-        for k in range(steps):
+        if joined and not by_step:
+            fail("fcs/%s: no sample arrived" % topic)
+        first = min(by_step) if joined else 0
+        missing = [k for k in range(first, steps) if k not in by_step]
+        if missing:
+            fail("fcs/%s: %d of steps %d..%d never arrived (first: %d)"
+                 % (topic, len(missing), first, steps - 1, missing[0]))
+        for k in range(first, steps):
             for obs_col, trace_col in pairs:
                 got, want = float(by_step[k][obs_col]), float(trace[k][trace_col])
                 if got != want:
                     fail("fcs/%s step %d: %s = %r decoded by Cyclone, trace.csv %s = %r"
                          % (topic, k, obs_col, got, trace_col, want))
                 compared += 1
-        print("fcs/%s: steps 0..%d, each once, equal to trace.csv" % (topic, steps - 1))
+        print("fcs/%s: steps %d..%d, each once, equal to trace.csv" % (topic, first, steps - 1))
 
     finished = {r["service"] for r in rows(obs_dir + "/service_status.csv") if int(r["state"]) == SERVICE_FINISHED}
     if finished != set(SERVICES):

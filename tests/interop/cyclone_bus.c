@@ -41,10 +41,18 @@ static dds_entity_t topic_of(dds_entity_t participant, enum fcs_topic_id id) {
 
 /* What every FCS endpoint of the topic has in common. Plain CDR (XCDR1) is the only data
  * representation Fast DDS 2.9 reads and writes: stated, not left to Cyclone's default. */
-/* The run's DDS partition, as the FCS participants take it: none for run "default" (or no FCS_RUN),
- * else "fcs.run.<FCS_RUN>" (deploy/launch.sh exports FCS_RUN). On a reader's or writer's QoS, Cyclone
- * gives the partition to the implicit subscriber or publisher it creates. */
+static const char* g_partition = NULL;
+void fcs_set_partition(const char* partition) { g_partition = partition; }
+
+/* The run's DDS partition: the one fcs_set_partition named, else as the FCS participants take it:
+ * none for run "default" (or no FCS_RUN), else "fcs.run.<FCS_RUN>" (deploy/launch.sh exports
+ * FCS_RUN). On a reader's or writer's QoS, Cyclone gives the partition to the implicit subscriber or
+ * publisher it creates. */
 static void set_run_partition(dds_qos_t* qos) {
+  if (g_partition != NULL) {
+    dds_qset_partition1(qos, g_partition);
+    return;
+  }
   const char* run = getenv("FCS_RUN");
   if (run == NULL || *run == '\0' || strcmp(run, "default") == 0) return;
   char partition[96];

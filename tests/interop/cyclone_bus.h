@@ -34,6 +34,9 @@ extern const struct fcs_topic_info fcs_topics[FCS_TOPIC_COUNT];
 
 /* Prints "<program>: <what>: <reason>" and exits 1. */
 void fcs_die(const char* what, dds_return_t rc);
+/* The DDS partition of every reader and writer made afterwards (a run's is "fcs.run.<DIR/run_id>"),
+ * instead of the one FCS_RUN names. */
+void fcs_set_partition(const char* partition);
 /* A participant on `domain` whose name (PID_ENTITY_NAME) the services see. */
 dds_entity_t fcs_participant(int domain, const char* name);
 /* A reader that matches every writer of the topic the services create (lockstep or realtime) and

@@ -1,12 +1,13 @@
 /* fcs-cyclone-observer: a Cyclone DDS reader of every FCS topic. Each sample goes to
  * OUT/<topic>.csv as decoded (doubles with 17 significant digits, so that they read back exactly),
  * for check_observed.py to compare with the run's trace.csv.
- *   fcs-cyclone-observer --domain N --out DIR [--name NAME] [--timeout-s S]
+ *   fcs-cyclone-observer --domain N --out DIR [--name NAME] [--partition P] [--timeout-s S]
  * Prints "observing" once every reader exists. Exits 0 once every loop topic and fcs/service_status
  * has had a writer and every writer it matched is gone again (the run is over and the services have
  * deleted their endpoints); 1 when that has not happened within S seconds (default 120); 2 on bad
  * arguments. NAME (default fcs-cyclone-observer) is the participant name the services see:
- * "fcs-record" makes it the recorder that deploy/launch.sh --await-recorder waits for. */
+ * "fcs-record" makes it the recorder that deploy/launch.sh --await-recorder waits for. P is the DDS
+ * partition of its readers (a launched run's: fcs.run.<DIR/run_id>); without it, the run FCS_RUN names. */
 #include "cyclone_bus.h"
 
 #include <inttypes.h>
@@ -230,14 +231,16 @@ int main(int argc, char** argv) {
       name = v;
     else if (v != NULL && strcmp(a, "--timeout-s") == 0)
       timeout_s = fcs_arg_double(a, v);
+    else if (v != NULL && strcmp(a, "--partition") == 0)
+      fcs_set_partition(v);
     else {
-      fprintf(stderr, "usage: %s --domain N --out DIR [--name NAME] [--timeout-s S]\n", fcs_program);
+      fprintf(stderr, "usage: %s --domain N --out DIR [--name NAME] [--partition P] [--timeout-s S]\n", fcs_program);
       return 2;
     }
     ++i;
   }
   if (domain < 0 || out_dir == NULL) {
-    fprintf(stderr, "usage: %s --domain N --out DIR [--name NAME] [--timeout-s S]\n", fcs_program);
+    fprintf(stderr, "usage: %s --domain N --out DIR [--name NAME] [--partition P] [--timeout-s S]\n", fcs_program);
     return 2;
   }
   signal(SIGINT, on_signal);
