@@ -124,7 +124,8 @@ def check(root):
                             continue
                         problems.append(
                             f"{rel}:{number}: includes {m.group(1)} ({', '.join(sorted(found))}), "
-                            f"above {part}, which may include only {', '.join(sorted(allowed[part] - {part})) or 'nothing'}")
+                            f"above {part}, which may include only "
+                            f"{', '.join(sorted(allowed[part] - {part})) or 'nothing'}")
     return problems
 
 

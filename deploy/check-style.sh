@@ -2,7 +2,9 @@
 # Style gates of the test command:
 #   1. clang-format (.clang-format) reports nothing on any tracked C/C++ file;
 #   2. clang-tidy (.clang-tidy) reports nothing on the translation units of common/ and services/;
-#   3. no include runs up a layer (deploy/check-layers.py, docs/ARCHITECTURE.md).
+#   3. no include runs up a layer (deploy/check-layers.py, docs/ARCHITECTURE.md);
+#   4. flake8 (.flake8) reports nothing on the tracked Python (*.py and python scripts);
+#   5. shellcheck reports nothing on the tracked shell scripts (*.sh and bash/sh scripts).
 # Usage: deploy/check-style.sh [BUILD_DIR]   (default: build)
 # BUILD_DIR must be configured and built: clang-tidy reads its compile_commands.json and needs the
 # IDL headers the build generates. Exit status: 0 clean, 1 a finding (listed above it), 2 usage.
@@ -17,8 +19,9 @@ jobs=${FCS_STYLE_JOBS:-2}
 pick() { command -v "$1-14" || command -v "$1" || true; }
 clang_format=$(pick clang-format)
 clang_tidy=$(pick clang-tidy)
-if [ -z "$clang_format" ] || [ -z "$clang_tidy" ]; then
-  echo "check-style: needs clang-format and clang-tidy (deploy/install-deps.sh installs them)" >&2
+if [ -z "$clang_format" ] || [ -z "$clang_tidy" ] || ! command -v flake8 >/dev/null ||
+  ! command -v shellcheck >/dev/null; then
+  echo "check-style: needs clang-format, clang-tidy, flake8 and shellcheck (deploy/install-deps.sh installs them)" >&2
   exit 2
 fi
 
@@ -75,4 +78,34 @@ fi
 
 # 3. The layers.
 /usr/bin/python3 "$root/deploy/check-layers.py" --root "$root" || status=1
+
+# Tracked files by extension, or extension-less ones whose #! line names the interpreter.
+scripts() {  # scripts EXTENSION SHEBANG_REGEX
+  git ls-files -z | while IFS= read -r -d '' f; do
+    [[ -f $f ]] || continue
+    if [[ $f == *."$1" ]] || { [[ $(basename "$f") != *.* ]] && head -n 1 "$f" | grep -qE "^#!.*($2)"; }; then
+      printf '%s\0' "$f"
+    fi
+  done
+}
+
+# 4. Python (Debian's flake8, settings in .flake8).
+mapfile -d '' python < <(scripts py 'python')
+if flake8 "${python[@]}" >"$log" 2>&1; then
+  echo "check-style: flake8: ${#python[@]} Python files clean"
+else
+  cat "$log" >&2
+  echo "check-style: flake8: findings above" >&2
+  status=1
+fi
+
+# 5. Shell (sourced libraries followed from each script's directory).
+mapfile -d '' shell < <(scripts sh 'bash|/sh')
+if shellcheck -x -P SCRIPTDIR -f gcc "${shell[@]}" >"$log" 2>&1; then
+  echo "check-style: shellcheck: ${#shell[@]} shell scripts clean"
+else
+  cat "$log" >&2
+  echo "check-style: shellcheck: findings above" >&2
+  status=1
+fi
 exit $status

@@ -13,6 +13,7 @@ packages=(
   libzstd-dev liblz4-dev
   clang libclang-rt-14-dev                   # deploy/test-hardening.sh: libFuzzer, ASan/UBSan runtimes
   clang-format-14 clang-tidy-14              # deploy/check-style.sh (14: the version .clang-format is checked with)
+  flake8 shellcheck                          # deploy/check-style.sh: the Python and the shell scripts
   python3-matplotlib python3-numpy           # fcs-plot (run by /usr/bin/python3)
   procps psmisc                              # pgrep/pkill/killall for the launcher
   parallel                                   # GNU parallel: fcs-campaign shards (tests/campaign, docs/CAMPAIGNS.md)

@@ -552,6 +552,7 @@ stop_recorder() {
 }
 
 # Whatever still runs goes with us; the state directory and the pid files too.
+# shellcheck disable=SC2317 # run by the EXIT trap
 cleanup() {
   trap '' INT TERM
   stop_all
@@ -561,6 +562,7 @@ cleanup() {
   rm -rf "$state"
 }
 trap cleanup EXIT
+# shellcheck disable=SC2317 # run by the INT and TERM traps
 on_signal() { [[ -n $interrupted ]] || interrupted=$1; }
 trap 'on_signal INT' INT
 trap 'on_signal TERM' TERM

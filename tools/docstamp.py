@@ -200,6 +200,6 @@ def check_main(repo, page, inputs, block=None, prog="docstamp"):
     except Stale as e:
         print("%s: %s" % (prog, e if "is stale" in str(e) else "%s; regenerate it with tools/%s" % (e, prog)))
         return 1
-    print("%s: %s is current (made by %s from commit %s)" % (prog, page, got["generator"],
-                                                            got["commit"][:10]))
+    print("%s: %s is current (made by %s from commit %s)" % (
+        prog, page, got["generator"], got["commit"][:10]))
     return 0

@@ -12,8 +12,8 @@ import sys
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt
-import numpy as np
+import matplotlib.pyplot as plt  # noqa: E402 (after matplotlib.use)
+import numpy as np  # noqa: E402
 
 run = json.load(open(sys.argv[1]))
 rtt = {"paced": [], "flat_out": []}

@@ -1,3 +1,4 @@
+# shellcheck shell=bash
 # Shared by the bridge's end-to-end tests (sourced): SCRIPT OUT_DIR DOMAIN. Builds on
 # tests/integration/lib.sh (short_scenario, json_number, fail, the cleanup of background_pids);
 # everything a test wants kept (logs, runs, screenshots) goes to OUT_DIR, in the build tree.

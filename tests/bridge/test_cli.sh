@@ -26,8 +26,8 @@ note "bad arguments and files: exit 2 with the reason"
 start_bridge bridge
 base=http://127.0.0.1:$bridge_port
 curl -s -i --max-time 10 "$base/" >"$out/index.http" || fail "GET / failed"
-grep -q "^HTTP/1.1 200" "$out/index.http" && grep -qi "^Content-Type: text/html" "$out/index.http" &&
-  grep -q "<title>FCS live</title>" "$out/index.http" || fail "GET / did not serve the page: $(head -5 "$out/index.http")"
+{ grep -q "^HTTP/1.1 200" "$out/index.http" && grep -qi "^Content-Type: text/html" "$out/index.http" &&
+  grep -q "<title>FCS live</title>" "$out/index.http"; } || fail "GET / did not serve the page: $(head -5 "$out/index.http")"
 # (into a file: grep -q would close the pipe early, and pipefail report curl's SIGPIPE)
 curl -s -i --max-time 10 "$base/app.mjs" >"$out/app.http" || fail "GET /app.mjs failed"
 grep -qi "^Content-Type: text/javascript" "$out/app.http" || fail "app.mjs not served as JavaScript"
@@ -36,13 +36,14 @@ grep -q "^HTTP/1.1 404" "$out/404.http" || fail "a path outside the page was not
 curl -s -i --max-time 10 -H "Connection: Upgrade" -H "Upgrade: websocket" -H "Sec-WebSocket-Version: 13" \
   -H "Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==" -H "Sec-WebSocket-Protocol: foxglove.websocket.v2" "$base/" \
   >"$out/handshake.http"
-grep -q "^HTTP/1.1 400" "$out/handshake.http" && grep -q "foxglove.sdk.v1 or foxglove.websocket.v1; this client offered foxglove.websocket.v2" \
-  "$out/handshake.http" || fail "a handshake without our subprotocols was not refused with both named: $(cat "$out/handshake.http")"
+{ grep -q "^HTTP/1.1 400" "$out/handshake.http" &&
+  grep -q "foxglove.sdk.v1 or foxglove.websocket.v1; this client offered foxglove.websocket.v2" "$out/handshake.http"; } ||
+  fail "a handshake without our subprotocols was not refused with both named: $(cat "$out/handshake.http")"
 note "the page is served, other paths 404, a wrong subprotocol 400"
 
 rc=0
 timeout 20 "$bridge" --domain "$domain" --port "$bridge_port" >"$out/busy.log" 2>&1 || rc=$?
-[[ $rc -eq 1 ]] && grep -q "cannot listen on 127.0.0.1:$bridge_port" "$out/busy.log" ||
+{ [[ $rc -eq 1 ]] && grep -q "cannot listen on 127.0.0.1:$bridge_port" "$out/busy.log"; } ||
   fail "a second bridge on port $bridge_port exited $rc: $(cat "$out/busy.log")"
 stop_bridge bridge
 note "a port in use: exit 1; SIGTERM: exit 0"

@@ -11,9 +11,12 @@ d = json.load(open(sys.argv[1]))
 topics = subprocess.run([sys.argv[2], "bus", "--format", "topics"], check=True, capture_output=True,
                         text=True).stdout.split()
 failures = []
+
+
 def check(ok, what):
     if not ok:
         failures.append(what)
+
 
 check([t["name"] for t in d["topics"]] == topics, f"topics {[t['name'] for t in d['topics']]} != bus {topics}")
 by_name = {t["name"]: t for t in d["topics"]}
@@ -45,7 +48,8 @@ check("fdir" in d["services"], "services")
 # What an fdir watch table may name (config/fdir/*.yaml watches): fields of three topics, not the adapter's stamp.
 check(fields["x[0]"]["watchable"] and not fields["publish_time_ns"]["watchable"], "aircraft_state watchable fields")
 check(all(not f["watchable"] for f in by_name["fcs/surface_health"]["fields"]), "surface_health is not watchable")
-check([f["unit"] for f in state.values() if f["path"].startswith("r[")] == ["rad", "rad", "rad/s"], "surface_state r units")
+check([f["unit"] for f in state.values() if f["path"].startswith("r[")] == ["rad", "rad", "rad/s"],
+      "surface_state r units")
 check(d["watch_comparisons"] == ["gt", "ge", "lt", "le", "abs_gt"], "watch comparisons")
 check({"watch_fired", "watch_cleared", "watch_stale"} <= set(d["event_ids"]), "watch event ids")
 for f in failures:

@@ -1,3 +1,4 @@
+# shellcheck shell=bash
 # Shared by the integration tests (sourced). Environment from tests/integration/CMakeLists.txt:
 # FCS_SOURCE_DIR (the repository), FCS_BIN_DIR (the built binaries).
 set -uo pipefail
@@ -53,7 +54,7 @@ fdir_scenario() {
   out=${base%.yaml}-fdir.yaml
   sed -e "s/^name: .*/name: $1-$2s-fdir/" -e "s/^reconfiguration: .*/reconfiguration: none\nfdir: default/" \
     -e "s/^faults: .*/faults: [{surface: left_elevon, type: bias, at_s: 1.0, bias_deg: 1.0}]/" "$base" >"$out"
-  grep -q "^fdir: default" "$out" && grep -q "type: bias" "$out" || fail "could not add fdir and a fault to $out"
+  { grep -q "^fdir: default" "$out" && grep -q "type: bias" "$out"; } || fail "could not add fdir and a fault to $out"
   echo "$out"
 }
 

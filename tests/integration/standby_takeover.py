@@ -189,7 +189,8 @@ def plot(o, v, u, trace, sim, wp, ws, last_primary, first_standby, t_kill):
     w0, w1 = t_kill - 1.5, t_kill + 1.5
     tr = [r for r in trace if w0 <= r["t_s"] <= w1]
     sm = [r for r in sim if w0 <= r["t_s"] <= w1]
-    for a, key, ref, unit in ((ax[1], "alpha_rad", "alpha_ref_rad", "alpha (deg)"), (ax[2], "p_rad_s", "p_ref_rad_s", "p (deg/s)")):
+    for a, key, ref, unit in ((ax[1], "alpha_rad", "alpha_ref_rad", "alpha (deg)"),
+                              (ax[2], "p_rad_s", "p_ref_rad_s", "p (deg/s)")):
         a.plot([r["t_s"] for r in tr], [r[key] * DEG for r in tr], label="realtime, primary killed")
         a.plot([r["t_s"] for r in sm], [r[key] * DEG for r in sm], "--", lw=1, label="fcs-sim (no kill)")
         a.plot([r["t_s"] for r in tr], [r[ref] * DEG for r in tr], ":", color="k", lw=1, label="reference")

@@ -17,6 +17,7 @@ diff <(echo "$listed") <("$config" bus --format grants) >"$work/grants.diff" ||
 
 # INTEROP.md: the rows of the table "| Topic | Type | Key | Written by |".
 topics=$("$config" bus --format topics)
+# shellcheck disable=SC2016 # the backquotes are Markdown's, not the shell's
 rows=$(awk '/^\| Topic \| Type \| Key \| Written by \|/ { on = 1; next } on && !/^\|/ { exit } on && /^\| `/' "$docs/INTEROP.md" |
   sed 's/^| `\([^`]*\)`.*/\1/')
 diff <(sort <<<"$topics") <(sort <<<"$rows") >"$work/interop.diff" ||
@@ -34,7 +35,7 @@ cp "$FCS_SOURCE_DIR/tests/mcap/js/check-mcap.js" "$work/js/"
 if command -v node >/dev/null; then
   rc=0
   node "$work/js/check-mcap.js" "$work/none.mcap" >"$work/check.out" 2>&1 || rc=$?
-  [[ $rc -eq 2 ]] && grep -q "not installed beside this script: run 'npm ci' in $work/js" "$work/check.out" ||
+  { [[ $rc -eq 2 ]] && grep -q "not installed beside this script: run 'npm ci' in $work/js" "$work/check.out"; } ||
     fail "check-mcap.js without its packages: exit $rc: $(cat "$work/check.out")"
 fi
 

@@ -70,16 +70,17 @@ grep -q "event fault_detected" "$work/rt/fdir.log" || fail "fdir did not log the
 # The recording holds the event and the diagnosis.
 "$FCS_BIN_DIR/fcs-export" "$work/rt.mcap" --out "$work/export" --topics fcs/event,fcs/surface_diagnosis,fcs/service_status \
   >"$work/export.out" 2>&1 || fail "fcs-export exited $?: $(cat "$work/export.out")"
-events_csv=$(ls "$work/export"/*event*.csv 2>/dev/null | head -n 1)
+first_file() { [[ -e $1 ]] && echo "$1"; }  # the first match of a glob, or nothing
+events_csv=$(first_file "$work/export"/*event*.csv)
 [[ -n $events_csv ]] || fail "no event CSV in $(ls "$work/export")"
 grep -q ",fault_detected,error,fdir,[0-9]*,[0-9.]*,right_elevon,[a-z_]*," "$events_csv" ||
   fail "the recording has no fault_detected event for right_elevon: $(head -n 5 "$events_csv")"
-diagnosis_csv=$(ls "$work/export"/*surface_diagnosis*.csv 2>/dev/null | head -n 1)
+diagnosis_csv=$(first_file "$work/export"/*surface_diagnosis*.csv)
 [[ -n $diagnosis_csv && $(wc -l <"$diagnosis_csv") -gt 1000 ]] || fail "the recording has no diagnosis samples"
 note "the recording holds the fault_detected event and $(($(wc -l <"$diagnosis_csv") - 1)) diagnosis samples"
 
 # Nothing of this healthy run was rejected, by any service (each one's last status in the recording).
-status_csv=$(ls "$work/export"/*service_status*.csv 2>/dev/null | head -n 1)
+status_csv=$(first_file "$work/export"/*service_status*.csv)
 [[ -n $status_csv ]] || fail "no service_status CSV in $(ls "$work/export")"
 /usr/bin/python3 - "$status_csv" "$events_csv" "$work/monitor.json" <<'PY' || fail "rejections or events: see above"
 import csv, json, sys

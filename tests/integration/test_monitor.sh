@@ -46,7 +46,7 @@ within 1
 /usr/bin/python3 -c 'import json, sys; d = json.load(open(sys.argv[1])); assert d["empty"] and not d["services"], d' \
   "$work/empty.json" || fail "an empty domain: the JSON does not say so: $(cat "$work/empty.json")"
 once "$work/empty.txt" "$short_config" $((domain + 2))
-[[ $once_rc -eq 3 ]] && grep -q "no FCS service heard from in 1 s" "$work/empty.txt" ||
+{ [[ $once_rc -eq 3 ]] && grep -q "no FCS service heard from in 1 s" "$work/empty.txt"; } ||
   fail "an empty domain: the table does not say so (exit $once_rc): $(cat "$work/empty.txt")"
 note "empty domain: said so, exit 3, in $once_s s"
 

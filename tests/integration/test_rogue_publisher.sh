@@ -47,7 +47,7 @@ plant_rc=$?
 for p in "${others[@]}"; do wait "$p" || fail "a service exited $? (logs in $out)"; done
 wait "$probe_pid"
 probe_rc=$?
-cat "$work/probe.out" | grep -v '^expect'
+grep -v '^expect' "$work/probe.out"
 [[ $plant_rc -eq 0 ]] || { tail -n 20 "$out/plant.log" >&2; fail "fcs-plant exited $plant_rc"; }
 [[ $probe_rc -eq 0 ]] || { tail -n 20 "$out/guidance.log" >&2; fail "the hostile probe exited $probe_rc"; }
 grep -q '^hostile: 4 bursts' "$work/probe.out" || fail "the probe did not send its four bursts"

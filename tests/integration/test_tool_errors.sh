@@ -80,7 +80,8 @@ mkdir -p "$work/config/scenarios"
 for d in aircraft actuators allocators controllers fdir qos; do ln -s "$FCS_SOURCE_DIR/config/$d" "$work/config/$d"; done
 ln -s "$FCS_SOURCE_DIR/config/services.yaml" "$work/config/services.yaml"
 sed 's/^allocator: .*/allocator: wlss/' "$scenario" >"$work/config/scenarios/bad-preset.yaml"
-known=$(ls "$FCS_SOURCE_DIR/config/allocators" | sed 's/\.yaml$//' | sort | paste -sd, | sed 's/,/, /g')
+known=$(cd "$FCS_SOURCE_DIR/config/allocators" && printf '%s\n' * | sed 's/\.yaml$//' | sort | paste -sd, |
+  sed 's/,/, /g')
 expect 2 "unknown allocators preset 'wlss' .*known: $known\)" -- "$bin/fcs-sim" --scenario "$work/config/scenarios/bad-preset.yaml" --out "$work/sim"
 expect 2 "unknown allocators preset 'wlss'" -- \
   "$bin/fcs-fault" inject --scenario "$work/config/scenarios/bad-preset.yaml" --surface left_elevon --type float

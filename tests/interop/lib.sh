@@ -1,3 +1,4 @@
+# shellcheck shell=bash
 # Shared by the interop tests (sourced): tests/integration/lib.sh (work dir, cleanup, fail, fcs-sim,
 # run comparison) plus Cyclone DDS configured for the FCS bus.
 source "$FCS_SOURCE_DIR/tests/integration/lib.sh"

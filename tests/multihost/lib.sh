@@ -1,7 +1,9 @@
+# shellcheck shell=bash
 # Shared by the multi-host tests (sourced): tests/integration/lib.sh plus a network of namespaces
 # that the test builds with deploy/netns.sh and removes on exit, and inventories for it.
 source "$FCS_SOURCE_DIR/tests/integration/lib.sh"
 netns=$FCS_SOURCE_DIR/deploy/netns.sh
+# shellcheck disable=SC2034 # for the tests that source this
 netfault=$FCS_SOURCE_DIR/deploy/netfault.sh
 
 # Each test its own namespaces and subnet, so that tests never share a network.

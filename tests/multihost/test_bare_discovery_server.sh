@@ -11,6 +11,7 @@ domain=$1
 port=$((11811 + domain))
 
 # The command exactly as README.md has it, with IP and PORT filled in.
+# shellcheck disable=SC2016 # the backquotes are Markdown's, not the shell's
 readme_cmd=$(grep -o '`fast-discovery-server [^`]*`' "$FCS_SOURCE_DIR/README.md" | head -n 1 | tr -d '`')
 [[ $readme_cmd == "fast-discovery-server -i 0 -l IP -p PORT" ]] ||
   fail "README.md's discovery-server command is '$readme_cmd', not the one this test runs"

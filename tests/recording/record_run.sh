@@ -33,7 +33,7 @@ recorder=$!
 launcher=""
 cleanup() {
   kill -KILL "$recorder" 2>/dev/null || true
-  [[ -n $launcher ]] && kill -TERM "$launcher" 2>/dev/null || true
+  if [[ -n $launcher ]]; then kill -TERM "$launcher" 2>/dev/null || true; fi
 }
 trap cleanup EXIT
 for _ in $(seq 100); do
@@ -87,9 +87,10 @@ cat "$work/record.log"
 if [[ $case_name == replay ]]; then
   replay_domain=$((domain + 1))
   allocator=""
+  # shellcheck disable=SC2317 # run by the EXIT trap
   cleanup() {
     kill -KILL "$recorder" 2>/dev/null || true
-    [[ -n $allocator ]] && kill -KILL "$allocator" 2>/dev/null || true
+    if [[ -n $allocator ]]; then kill -KILL "$allocator" 2>/dev/null || true; fi
   }
   # run_replay SCENARIO NAME REPLAY_ARGS...: a live allocator on SCENARIO against the recording;
   # sets replay_rc and allocator_rc.
@@ -140,7 +141,7 @@ if [[ $case_name == replay ]]; then
   "$bin/fcs-replay" "$work/bogus.mcap" --domain "$replay_domain" >"$work/bogus.log" 2>&1
   rc=$?
   set -e
-  ((rc == 1)) && grep -q "not an MCAP file" "$work/bogus.log" || fail "not-MCAP: exit $rc, $(cat "$work/bogus.log")"
+  { ((rc == 1)) && grep -q "not an MCAP file" "$work/bogus.log"; } || fail "not-MCAP: exit $rc, $(cat "$work/bogus.log")"
   echo "replay: the live allocator reproduced all 20000 recorded surface commands; damage and differences reported"
   exit 0
 fi

@@ -32,8 +32,8 @@ capture() {
   tcpdump -i any -U -w "$raw" >"$work/$name.tcpdump.log" 2>&1 &
   tcpdump_pid=$!
   mark() {  # mark WORD: sends WORD to the probe port until tcpdump has it
-    local i
-    for i in $(seq 100); do
+    local _
+    for _ in $(seq 100); do
       printf 'fcs-wire-%s' "$1" >/dev/udp/127.0.0.1/$probe
       grep -q -a -F "fcs-wire-$1" "$raw" 2>/dev/null && return 0
       sleep 0.1
