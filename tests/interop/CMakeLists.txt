@@ -44,7 +44,7 @@ endfunction()
 #                name                    timeout  script                     args (domain ids 140-149)
 fcs_interop_test(cyclone_reader          120      test_cyclone_reader.sh     paper-none 140)
 fcs_interop_test(cyclone_fault_writer    120      test_cyclone_fault.sh      142)
-fcs_interop_test(cyclone_joins_run       180      test_cyclone_joins_run.sh  paper-none 141)
+fcs_interop_test(cyclone_joins_run       240      test_cyclone_joins_run.sh  paper-none 141)
 # No process registers a topic type around fcs::idl::register_type (a source check: no DDS, no build).
 add_test(NAME interop.type_registration COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_type_registration.sh)
 set_tests_properties(interop.type_registration PROPERTIES LABELS interop TIMEOUT 30

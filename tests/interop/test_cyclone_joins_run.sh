@@ -2,7 +2,8 @@
 # A Cyclone DDS reader joins a running deploy/launch.sh run exactly as docs/INTEROP.md says: the
 # Cyclone configuration is the page's XML fragment (which must equal config/interop/cyclonedds.xml
 # but for comments), the partition fcs.run.<DIR/run_id>, started once DIR/run_id exists, while the
-# launcher runs under an identity it made itself. Asserted: Cyclone accepted every endpoint; every
+# launcher runs under an identity it made itself; a second reader with the wildcard fcs.run.* beside
+# it. Asserted, for both: Cyclone accepted every endpoint; every
 # loop topic holds each step from its first sample to the run's last, once, with trace.csv's values
 # (check_observed.py --joined); every service FINISHED; the run is fcs-sim's, byte for byte.
 # usage: test_cyclone_joins_run.sh SCENARIO_NAME DOMAIN
@@ -41,17 +42,25 @@ done
 run_id=$(head -n 1 "$work/dds/run_id")
 note "joining run $run_id"
 
-mkdir -p "$work/cyclone"
+# The run's partition, and the wildcard the page offers for every run on the domain.
+mkdir -p "$work/cyclone" "$work/cyclone_any"
 "$FCS_BIN_DIR/fcs-cyclone-observer" --domain "$domain" --out "$work/cyclone" --partition "fcs.run.$run_id" \
-  --timeout-s 100 >"$work/observer.out" 2>"$work/observer.err" &
+  --timeout-s 200 >"$work/observer.out" 2>"$work/observer.err" &
 observer_pid=$!
 background_pids+=("$observer_pid")
+"$FCS_BIN_DIR/fcs-cyclone-observer" --domain "$domain" --out "$work/cyclone_any" --partition 'fcs.run.*' \
+  --timeout-s 200 >"$work/observer_any.out" 2>"$work/observer_any.err" &
+observer_any_pid=$!
+background_pids+=("$observer_any_pid")
 wait "$launch_pid" || { cat "$work/launch.err" >&2; fail "launch.sh exited non-zero (logs in $work/dds)"; }
 wait_after_run "$observer_pid" observer
+wait_after_run "$observer_any_pid" observer_any
 cat "$work/observer.out"
 
-assert_cyclone_accepted_everything "$work/observer.err"
-/usr/bin/python3 "$(dirname "$0")/check_observed.py" --joined "$work/cyclone" "$work/dds/trace.csv" ||
-  fail "what Cyclone decoded is not the run's trace.csv from its first sample on"
+for d in cyclone cyclone_any; do
+  assert_cyclone_accepted_everything "$work/${d/cyclone/observer}.err"
+  /usr/bin/python3 "$(dirname "$0")/check_observed.py" --joined "$work/$d" "$work/dds/trace.csv" ||
+    fail "what Cyclone decoded ($d) is not the run's trace.csv from its first sample on"
+done
 assert_identical_runs "$work/sim" "$work/dds"
 note "run $run_id joined from DIR/run_id: every step from the first matched sample on, identical to fcs-sim"
