@@ -180,16 +180,32 @@ def recorded(page_path, block=None):
                 % (page_path, " for block " + block if block else ""))
 
 
+def _changed_since(repo, commit, inputs):
+    """The input files that differ from `commit` (committed since, or changed in the tree); None when
+    git cannot tell (no checkout, or the commit is not in this history)."""
+    try:
+        files = input_files(repo, inputs)
+        changed = set(_git(repo, "diff", "--name-only", commit, "--", *files).split())
+        untracked = _git(repo, "ls-files", "--others", "--exclude-standard", "--", *files).split()
+        return sorted(changed.union(untracked))
+    except (Dirty, Stale, OSError):
+        return None
+
+
 def check(repo, page, inputs, block=None):
-    """Stale naming the page and how to regenerate it when its inputs changed since it was made."""
+    """Stale naming the page, the inputs that changed and how to regenerate it, when its inputs
+    changed since it was made."""
     got = recorded(os.path.join(repo, page), block)
     now = inputs_hash(repo, inputs)
     if got["inputs"] != now:
-        raise Stale("%s%s is stale: its inputs (%s) changed since %s made it from commit %s "
-                    "(inputs %s..., now %s...); regenerate it with %s and commit it"
-                    % (page, " (block %s)" % block if block else "", ", ".join(inputs),
-                       got["generator"], got["commit"][:10], got["inputs"][:12], now[:12],
-                       got["generator"]))
+        changed = _changed_since(repo, got["commit"], inputs)
+        if changed:
+            what = ", ".join(changed[:8]) + (" and %d more" % (len(changed) - 8) if len(changed) > 8 else "")
+        else:
+            what = "inputs hash %s..., recorded %s..." % (now[:12], got["inputs"][:12])
+        raise Stale("%s%s is stale: changed since %s made it from commit %s: %s; regenerate it with %s "
+                    "and commit it" % (page, " (block %s)" % block if block else "", got["generator"],
+                                       got["commit"][:10], what, got["generator"]))
     return got
 
 
