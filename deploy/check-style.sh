@@ -5,7 +5,10 @@
 #      with --changed (deploy/test.sh --quick) only on those changed against the upstream branch
 #      (committed since the merge base, staged, unstaged or untracked): a changed source itself, and
 #      for a changed header the units that include it.
-#   3. no include runs up a layer (deploy/check-layers.py, docs/ARCHITECTURE.md), with the format gate.
+#   3. no include runs up a layer (deploy/check-layers.py, docs/ARCHITECTURE.md);
+#   4. flake8 (.flake8) reports nothing on the tracked Python (*.py and python scripts);
+#   5. shellcheck reports nothing on the tracked shell scripts (*.sh and bash/sh scripts).
+#   3 to 5 run with the format gate.
 # Usage: deploy/check-style.sh [--format | --tidy] [--changed] [BUILD_DIR]   (default: build)
 # --format or --tidy runs that gate alone (default: both; deploy/test.sh runs clang-tidy beside ctest).
 # BUILD_DIR must be configured and built: clang-tidy reads its compile_commands.json and needs the
@@ -36,8 +39,9 @@ report() { if [ -n "${FCS_STAGE_TIMES:-}" ]; then printf 'style\t%s\n' "$1" >>"$
 pick() { command -v "$1-14" || command -v "$1" || true; }
 clang_format=$(pick clang-format)
 clang_tidy=$(pick clang-tidy)
-if [ -z "$clang_format" ] || [ -z "$clang_tidy" ]; then
-  echo "check-style: needs clang-format and clang-tidy (deploy/install-deps.sh installs them)" >&2
+if [ -z "$clang_format" ] || [ -z "$clang_tidy" ] || ! command -v flake8 >/dev/null ||
+  ! command -v shellcheck >/dev/null; then
+  echo "check-style: needs clang-format, clang-tidy, flake8 and shellcheck (deploy/install-deps.sh installs them)" >&2
   exit 2
 fi
 
@@ -70,6 +74,36 @@ if [ "$run_format" = 1 ]; then
   report "clang-format $((SECONDS - start)) s"
   # 3. The layers.
   /usr/bin/python3 "$root/deploy/check-layers.py" --root "$root" || status=1
+
+  # Tracked files by extension, or extension-less ones whose #! line names the interpreter.
+  scripts() {  # scripts EXTENSION SHEBANG_REGEX
+    git ls-files -z | while IFS= read -r -d '' f; do
+      [[ -f $f ]] || continue
+      if [[ $f == *."$1" ]] || { [[ $(basename "$f") != *.* ]] && head -n 1 "$f" | grep -qE "^#!.*($2)"; }; then
+        printf '%s\0' "$f"
+      fi
+    done
+  }
+
+  # 4. Python (Debian's flake8, settings in .flake8).
+  mapfile -d '' python < <(scripts py 'python')
+  if flake8 "${python[@]}" >"$log" 2>&1; then
+    echo "check-style: flake8: ${#python[@]} Python files clean"
+  else
+    cat "$log" >&2
+    echo "check-style: flake8: findings above" >&2
+    status=1
+  fi
+
+  # 5. Shell (sourced libraries followed from each script's directory).
+  mapfile -d '' shell < <(scripts sh 'bash|/sh')
+  if shellcheck -x -P SCRIPTDIR -f gcc "${shell[@]}" >"$log" 2>&1; then
+    echo "check-style: shellcheck: ${#shell[@]} shell scripts clean"
+  else
+    cat "$log" >&2
+    echo "check-style: shellcheck: findings above" >&2
+    status=1
+  fi
 fi
 [ "$run_tidy" = 1 ] || exit $status
 
