@@ -29,6 +29,7 @@ add_library(fcs_core STATIC
   core/src/scenario.cpp
   core/src/components.cpp
   core/src/events.cpp
+  core/src/parameters.cpp
   core/src/fault.cpp
   core/src/fdir.cpp
   core/src/failsafe.cpp
@@ -82,6 +83,7 @@ add_library(fcs_node STATIC
   node/src/fields.cpp
   node/src/watch.cpp
   node/src/samples.cpp
+  node/src/parameters.cpp
 )
 target_include_directories(fcs_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/node/include)
 target_link_libraries(fcs_node PUBLIC fcs_core fcs_bus PRIVATE fmt::fmt fcs_warnings)
@@ -103,6 +105,7 @@ add_library(fcs_config STATIC
   config/src/tree.cpp
   config/src/idl_fields.cpp
   config/src/node_settings.cpp
+  config/src/parameters.cpp
 )
 target_include_directories(fcs_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/config/include)
 target_link_libraries(fcs_config PUBLIC fcs_core fcs_node fcs_units PRIVATE fcs_wire yaml-cpp fcs_warnings)

@@ -523,6 +523,7 @@ class DeferredGuidanceNode final : public node::LoopNode {
       : LoopNode(std::string(name::kGuidance), s, mode, settings, io) {
     ports_.input<bus::AircraftState>(topic::kAircraftState, std::move(on_state));
     ports_.output(topic::kReference, publish_reference);
+    enable_parameters();
   }
   std::function<void(const bus::Reference&)> publish_reference;
 };

@@ -31,7 +31,7 @@ TEST(BusTable, EveryTopicOnceWithAProducerAndItsProfilesDefinedInTheQosFile) {
     const std::string type = std::string(t.type).substr(std::string("fcs::msg::").size());
     EXPECT_NE(idl.find("struct " + type + " {"), std::string::npos) << t.name << ": " << t.type;
   }
-  EXPECT_EQ(names.size(), 10u);
+  EXPECT_EQ(names.size(), 13u);
 }
 
 TEST(BusTable, LoopTopicsFormTheLockstepChain) {

@@ -36,7 +36,7 @@ Topics table_outputs(const std::string& service) {
   for (const bus::TopicInfo& info : bus::bus_table()) {
     const std::string name = info.name;
     if (name == bus::topic::kServiceStatus || name == bus::topic::kEvent) continue;
-    if (bus::is_instance_of(service, info.producer)) t.insert(name);
+    if (bus::produced_by(info, service)) t.insert(name);
   }
   return t;
 }

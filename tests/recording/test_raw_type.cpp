@@ -72,7 +72,7 @@ TEST(RawTopicType, KeepsTheExactPayloadAndTheKey) {
 }
 
 TEST(Topics, TableMatchesTheGeneratedTypesAndTheIdl) {
-  ASSERT_EQ(fcs::recording::topics().size(), 10U);
+  ASSERT_EQ(fcs::recording::topics().size(), 13U);
   const std::string idl(fcs::idl::fcs_idl_text());
   for (const auto& t : fcs::recording::topics()) {
     auto type = t.make_type();

@@ -59,7 +59,8 @@ TEST(ReplayPlan, StandsInForEveryServiceButTheLiveAllocator) {
   EXPECT_EQ(names(plan.replayed),
             (std::vector<std::string>{"fcs/aircraft_state", "fcs/reference", "fcs/virtual_command", "fcs/surface_state",
                                       "fcs/surface_diagnosis", "fcs/surface_health", "fcs/fault_command",
-                                      "fcs/service_status", "fcs/event"}));
+                                      "fcs/service_status", "fcs/event", "fcs/parameter_request", "fcs/parameter_ack",
+                                      "fcs/parameter_value"}));
   EXPECT_EQ(names(plan.live_outputs), std::vector<std::string>{"fcs/surface_command"});
   EXPECT_TRUE(plan.warnings.empty());
   EXPECT_EQ(stand_in(plan, "allocator"), nullptr);
@@ -125,9 +126,12 @@ TEST(ReplayPlan, WarnsAboutALiveServiceInputThatNothingPublishes) {
   const std::vector<const TopicInfo*> only_v{find_topic("fcs/virtual_command")};
   const auto plan = fcs::recording::plan_replay({"allocator"}, all_topics(), only_v, Mode::kLockstep);
   EXPECT_EQ(names(plan.replayed), std::vector<std::string>{"fcs/virtual_command"});
-  ASSERT_EQ(plan.warnings.size(), 1u);
+  ASSERT_EQ(plan.warnings.size(), 2u);
   EXPECT_EQ(plan.warnings[0],
             "the live allocator reads fcs/surface_state, which is neither replayed nor published "
+            "by a live service: it will wait for it");
+  EXPECT_EQ(plan.warnings[1],
+            "the live allocator reads fcs/parameter_request, which is neither replayed nor published "
             "by a live service: it will wait for it");
 }
 

@@ -132,7 +132,7 @@ TEST(SampleValidation, EnumsAndEnumeratorIntegersAreKnownOnes) {
   using E = bus::Event;
   expect_cases<E>(e,
                   {
-                      {"id beyond EventId", [](E& s) { s.id = static_cast<bus::EventId>(15); }, Rejection::kOutOfRange},
+                      {"id beyond EventId", [](E& s) { s.id = static_cast<bus::EventId>(16); }, Rejection::kOutOfRange},
                       {"severity beyond EventSeverity", [](E& s) { s.severity = static_cast<bus::EventSeverity>(-1); },
                        Rejection::kOutOfRange},
                       {"NaN sim time", [](E& s) { s.sim_time_s = kNaN; }, Rejection::kNonFinite},

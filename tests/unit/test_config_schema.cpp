@@ -81,9 +81,10 @@ TEST(ConfigSchema, TablesAreWellFormed) {
 // Every key fills the field it declares, but sections (their keys do), free text, and the few a
 // rule across keys reads (listed in the schema's rules).
 TEST(ConfigSchema, EveryKeyButFreeTextAndRuleKeysFillsAField) {
-  const std::vector<std::string> unbound = {"scenario:description", "aircraft:name",         "aircraft:description",
-                                            "actuator:description", "allocator:description", "controller:description",
-                                            "fdir:description",     "fdir:watches[].action"};
+  const std::vector<std::string> unbound = {
+      "scenario:description", "aircraft:name",         "aircraft:description",
+      "actuator:description", "allocator:description", "controller:description",
+      "fdir:description",     "fdir:watches[].action", "scenario:parameter_changes[].value"};
   for (const FileSchema& s : schema::file_schemas()) {
     for (const Key& k : s.keys) {
       const bool container = k.type == Type::kSection || k.type == Type::kNamedSections;

@@ -82,7 +82,7 @@ Grant service_grant(std::string_view service, std::string_view as) {
   for (const fcs::bus::TopicInfo& t : fcs::bus::bus_table()) {
     const bool status = std::string_view(t.name) == topic::kServiceStatus;
     const bool everyone_writes = status || std::string_view(t.name) == topic::kEvent;
-    if (everyone_writes || t.producer == as) add_unique(g.publishes, t.name);
+    if (everyone_writes || fcs::bus::produced_by(t, as)) add_unique(g.publishes, t.name);
     if (status || t.ever_consumed_by(as)) add_unique(g.subscribes, t.name);
   }
   return g;
@@ -94,11 +94,12 @@ std::vector<std::string> all_topics() {
   return v;
 }
 
-// The topics the bus table gives the operator's tool (fcs-fault) to produce: fcs/fault_command.
+// The topics the bus table gives the operator's tools (fcs-fault, fcs-param) to produce:
+// fcs/fault_command, fcs/parameter_request.
 std::vector<std::string> operator_topics() {
   std::vector<std::string> v;
   for (const fcs::bus::TopicInfo& t : fcs::bus::bus_table()) {
-    if (t.producer == fcs::bus::name::kOperator) v.emplace_back(t.name);
+    if (fcs::bus::operator_tool(t.producer)) v.emplace_back(t.name);
   }
   return v;
 }
@@ -111,8 +112,10 @@ std::vector<Grant> grants() {
     if (s == name::kController) out.push_back(service_grant(name::kControllerStandby, name::kController));
   }
   out.push_back(service_grant(name::kFdir, name::kFdir));
-  // operator (fcs-fault): writes the fault commands, waits for their acknowledgement on surface_health.
-  out.push_back({"operator", operator_topics(), {fcs::bus::topic::kSurfaceHealth}});
+  // operator (fcs-fault, fcs-param): writes fault commands and parameter requests, waits for their
+  // acknowledgements (surface_health, parameter_ack) and reads the parameters in force.
+  namespace topic = fcs::bus::topic;
+  out.push_back({"operator", operator_topics(), {topic::kSurfaceHealth, topic::kParameterAck, topic::kParameterValue}});
   // monitor (fcs-monitor) and recorder (fcs-record) only listen, to the whole bus.
   out.push_back({"monitor", {}, all_topics()});
   out.push_back({"recorder", {}, all_topics()});

@@ -82,9 +82,12 @@ struct Recorded {
 };
 
 // The recorder's own profiles (config/qos/fcs_profiles.xml): keep-all, no deadline, automatic
-// liveliness; transient-local on the keyed topics and fcs/event, EXCLUSIVE ownership on fcs/virtual_command.
+// liveliness; transient-local on the keyed topics and those with the event profiles (fcs/event, the
+// parameter requests and acknowledgements), EXCLUSIVE ownership on fcs/virtual_command.
 const char* reader_profile(const TopicInfo& t) {
-  if (t.keyed != t.transient_local && t.name != fcs::dds::topic::kEvent) {
+  const bool event_history =
+      std::string_view(fcs::bus::topic_info(t.name).writer_lockstep) == fcs::dds::profile::kEventWriter;
+  if (t.keyed != t.transient_local && !event_history) {
     throw std::runtime_error(t.name +
                              ": no recorder profile for a topic that is keyed but not transient-local, or "
                              "the other way round");

@@ -155,9 +155,46 @@ std::vector<TopicInfo> state_topics() {
   };
 }
 
+// Run-time parameters: requests from the operator's tool to every service that owns keys (the plant
+// answers the keys nobody may tune), their acknowledgements, and the values in force per key.
+std::vector<TopicInfo> parameter_topics() {
+  using namespace name;
+  const std::vector<Consumer> owners = {kPlant, kGuidance, kController, kAllocator, {kFdir, When::kFdir}};
+  return {
+      {topic::kParameterRequest, "fcs::msg::ParameterRequest", false, false, kParameterTool, owners, owners,
+       "fcs_event_writer", "fcs_event_writer", "fcs_event_reader", "fcs_event_reader",
+       "a new value for a run-time parameter, from a step on"},
+      {topic::kParameterAck,
+       "fcs::msg::ParameterAck",
+       false,
+       false,
+       kTunableServices,
+       {},
+       {},
+       "fcs_event_writer",
+       "fcs_event_writer",
+       "fcs_event_reader",
+       "fcs_event_reader",
+       "a parameter request scheduled, applied (with its step) or refused (with the reason)"},
+      {topic::kParameterValue,
+       "fcs::msg::ParameterValue",
+       false,
+       true,
+       kTunableServices,
+       {},
+       {},
+       kKeyedWriter,
+       kKeyedWriter,
+       kKeyedReader,
+       kKeyedReader,
+       "per run-time parameter: the value in force, since which step"},
+  };
+}
+
 std::vector<TopicInfo> make_table() {
   std::vector<TopicInfo> t = loop_topics();
   for (TopicInfo& s : state_topics()) t.push_back(std::move(s));
+  for (TopicInfo& s : parameter_topics()) t.push_back(std::move(s));
   return t;
 }
 
@@ -216,13 +253,27 @@ std::vector<std::string> topic_readers(std::string_view topic_name, Mode mode, c
   for (const Consumer& c : t.consumers(mode)) {
     if (holds(c.when, shape)) readers.emplace_back(c.service);
   }
-  if (shape.standby_controller && (topic_name == topic::kAircraftState || topic_name == topic::kReference)) {
+  if (shape.standby_controller && (topic_name == topic::kAircraftState || topic_name == topic::kReference ||
+                                   topic_name == topic::kParameterRequest)) {
     readers.emplace_back(name::kControllerStandby);
   }
   return readers;
 }
 
 std::string_view topic_producer(std::string_view topic_name) { return topic_info(topic_name).producer; }
+
+bool produced_by(const TopicInfo& t, std::string_view service) {
+  if (t.producer != name::kTunableServices) return is_instance_of(service, t.producer);
+  for (const auto* list : {&topic_info(topic::kParameterRequest).consumers_lockstep,
+                           &topic_info(topic::kParameterRequest).consumers_realtime})
+    for (const Consumer& c : *list)
+      if (is_instance_of(service, c.service)) return true;
+  return false;
+}
+
+bool operator_tool(std::string_view participant) {
+  return participant == name::kOperator || participant == name::kParameterTool;
+}
 
 bool is_instance_of(std::string_view participant, std::string_view service) {
   return participant.compare(0, service.size(), service) == 0 &&

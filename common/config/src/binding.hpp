@@ -158,6 +158,12 @@ struct PresetBound : Bound<Root> {
                            const std::vector<std::size_t>& entry) const = 0;
   virtual YAML::Node write_in(const Root& root, const Indices& at, const schema::Key& key,
                               const Indices& key_at) const = 0;
+  // `key` read from a validated value into the preset's struct, as the preset's loader reads it.
+  virtual void read_in(Root& root, const Indices& at, const schema::Key& key, const Value& v,
+                       const Values& all) const = 0;
+  // A list key of the preset: its entries.
+  virtual std::size_t size_in(const Root& root, const Indices& at, const schema::Key& key,
+                              const Indices& key_at) const = 0;
 };
 
 // The binding of `key` into a Root; a key bound to another struct is a table bug.
@@ -461,6 +467,14 @@ class PresetBinding final : public PresetBound<Root> {
   YAML::Node write_in(const Root& root, const Indices& at, const schema::Key& key,
                       const Indices& key_at) const override {
     return bound<Sub>(key).write(s_.sub.get(root, at), key_at);
+  }
+  void read_in(Root& root, const Indices& at, const schema::Key& key, const Value& v,
+               const Values& all) const override {
+    s_.sub.modify(root, at, [&](Sub& sub) { bound<Sub>(key).read(sub, v, all); });
+  }
+  std::size_t size_in(const Root& root, const Indices& at, const schema::Key& key,
+                      const Indices& key_at) const override {
+    return bound<Sub>(key).size(s_.sub.get(root, at), key_at);
   }
 
  private:

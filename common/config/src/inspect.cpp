@@ -68,6 +68,12 @@ std::string text_of(const Key& k, const detail::Value& v, const std::string& whe
     case Type::kList:
       throw ConfigError(where + " is a list of " + std::to_string(v.count) + " entries: ask for " + k.path +
                         "[<i>].<key>");
+    case Type::kValue: {
+      if (v.node.IsScalar()) return v.node.Scalar();
+      std::string out;
+      for (std::size_t i = 0; i < v.node.size(); ++i) out += (i == 0 ? "" : " ") + v.node[i].Scalar();
+      return out;
+    }
   }
   return "";
 }

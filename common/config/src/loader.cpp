@@ -6,7 +6,9 @@
 #include "binding.hpp"
 #include "fcs/bus/bus_table.hpp"
 #include "fcs/config/idl_fields.hpp"
+#include "fcs/config/parameters.hpp"
 #include "fcs/node/fields.hpp"
+#include "parameter_yaml.hpp"
 #include "table.hpp"
 #include "validate.hpp"
 #include "yaml_doc.hpp"
@@ -277,6 +279,29 @@ void check_fdir(const Values& v, const Scenario& s) {
   }
 }
 
+// Each change checked as the run will apply it: in step order, against the run as the changes before it
+// left it.
+void check_parameter_changes(const Values& v, Scenario& s) {
+  Scenario tuned = s;
+  for (std::size_t i = 0; i < s.parameter_changes.size(); ++i) {
+    const std::string pre = indexed("parameter_changes", i);
+    ParameterChange& c = s.parameter_changes[i];
+    c.source = pre;
+    if (c.step >= s.steps()) v.fail(pre + ".step", "a step of the run [0, " + std::to_string(s.steps()) + ")");
+    if (i > 0 && c.step < s.parameter_changes[i - 1].step)
+      v.fail(pre + ".step", "a step no earlier than the change before it (step order)");
+    if (std::string why = tunable_key_problem(c.key); !why.empty()) v.doc().fail_msg(pre + ".key", why);
+    try {
+      c.value = tunable_value_of_yaml(c.key, v.node(pre + ".value"));
+    } catch (const ConfigError& e) {
+      v.doc().fail_msg(pre + ".value", e.what());
+    }
+    if (std::string why = check_tunable(c.key, c.value); !why.empty()) v.doc().fail_msg(pre + ".value", why);
+    if (std::string why = s.parameters->check(tuned, c.key, c.value); !why.empty()) v.doc().fail_msg(pre, why);
+    s.parameters->apply(tuned, c.key, c.value);
+  }
+}
+
 }  // namespace
 
 Scenario load_scenario(const std::string& path) {
@@ -291,6 +316,8 @@ Scenario load_scenario(const std::string& path) {
     if (!(st.end_s > st.start_s)) v.fail(indexed("reference", i) + ".end_s", "a time after start_s");
   }
   check_faults(v, s);
+  s.parameters = parameter_schema();
+  check_parameter_changes(v, s);
   return s;
 }
 

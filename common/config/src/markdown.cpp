@@ -66,38 +66,30 @@ std::string type_text(const Key& k) {
     case Type::kDistribution:
       return k.values.empty() ? "distribution of numbers"
                               : "distribution of names, each one of " + codes(k.values, ", ");
+    case Type::kValue:
+      return "a number, a list of numbers or a name, as the key it sets takes";
   }
   return "";
 }
 
-std::string range_text(const Key& k) {
-  if (k.type == Type::kInteger) {
-    const std::string lo = std::to_string(k.min_integer);
-    return k.max_integer == kMaxInteger ? ">= " + lo : "[" + lo + ", " + std::to_string(k.max_integer) + "]";
-  }
-  if (k.op == Op::kNone) return "";
-  const char* op = k.op == Op::kGreater ? "> " : k.op == Op::kGreaterEqual ? ">= " : "< ";
-  const std::string bound = (k.type == Type::kVector ? "each " : "") + std::string(op) + detail::shortest(k.limit);
-  return k.bound_note.empty() ? bound : bound + " (" + k.bound_note + ")";
-}
-
 std::string presence_text(const Key& k) {
+  const std::string tunable = k.run_time_tunable ? "; **tunable at run time**" : "";
   std::string when;
   if (!k.when_key.empty()) when = "if " + code(k.when_key) + " is " + codes(k.when_values, " or ") + ": ";
   if (k.required) {
     const std::string parent = parent_path(k.path);
     const std::string absent =
         k.default_value.empty() ? "" : " (" + code(k.default_value) + " when " + code(parent) + " is absent)";
-    return when + "required" + absent;
+    return when + "required" + absent + tunable;
   }
-  return when + "optional" + (k.default_value.empty() ? "" : ", default " + code(k.default_value));
+  return when + "optional" + (k.default_value.empty() ? "" : ", default " + code(k.default_value)) + tunable;
 }
 
 void file_section(std::ostringstream& os, const FileSchema& s) {
   os << "\n## " << s.location << "\n\n" << s.about << " `fcs-config check " << s.name << " FILE` loads one.\n\n";
   os << "| Key | Type | Unit | Range | Present | Meaning |\n|---|---|---|---|---|---|\n";
   for (const Key& k : s.keys) {
-    os << "| " << code(k.path) << " | " << cell(type_text(k)) << " | " << k.unit << " | " << cell(range_text(k))
+    os << "| " << code(k.path) << " | " << cell(type_text(k)) << " | " << k.unit << " | " << cell(detail::range_text(k))
        << " | " << cell(presence_text(k)) << " | " << cell(k.meaning) << " |\n";
   }
   if (s.rules.empty()) return;
@@ -125,7 +117,11 @@ void conventions(std::ostringstream& os) {
         "- A distribution (campaign files) is a number (fixed) or `{distribution: uniform, min, max}`, "
         "`{distribution: normal, mean, sigma, min, max}` or `{distribution: choice, values: [...], weights: [...]}` "
         "(weights optional, each > 0); one of names is a name or a choice among names. Its numbers are in the "
-        "unit of the key it draws.\n";
+        "unit of the key it draws.\n"
+        "- A key **tunable at run time** may change while the run flies, at a step boundary: `fcs-param set`, "
+        "a scenario's `parameter_changes` (docs/PARAMETERS.md). Its name there is "
+        "its path from the scenario: the scenario's own keys as in its file, a preset's after the scenario key "
+        "naming the preset (`controller.k1`, `fdir.watches[0].limit_deg`).\n";
 }
 
 }  // namespace

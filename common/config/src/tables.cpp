@@ -247,6 +247,7 @@ std::vector<Key> scenario_top_keys() {
           .to(scenario_preset(FileKind::kActuator, &Scenario::actuator, &load_actuator_preset)
                   .named(field(&Scenario::actuator_preset_name))),
       preset("allocator", "allocators")
+          .tunable()
           .means("the control allocator, `config/allocators/<name>.yaml`")
           .to(scenario_preset(FileKind::kAllocator, &Scenario::allocator, &load_allocator)
                   .named(field(&Scenario::allocator).then(&AllocatorConfig::name))),
@@ -294,10 +295,12 @@ std::vector<Key> scenario_reference_keys() {
           .means("the reference this step adds to")
           .to(each.then(&ReferenceStep::axis)),
       number("reference[].value_deg", "deg")
+          .tunable()
           .when("channel", {"alpha", "beta"})
           .means("the step's height")
           .to_rad(each.then(&ReferenceStep::value)),
       number("reference[].value_deg_s", "deg/s")
+          .tunable()
           .when("channel", {"p"})
           .means("the step's height")
           .to_rad(each.then(&ReferenceStep::value)),
@@ -379,6 +382,26 @@ std::vector<Key> scenario_fault_keys() {
   };
 }
 
+// Run-time parameter changes the run makes at step boundaries, as fcs-param would (docs/PARAMETERS.md).
+std::vector<Key> scenario_parameter_change_keys() {
+  const auto change = field(&Scenario::parameter_changes).entry(0);
+  return {
+      list("parameter_changes", "a list of changes {step, key, value} (or [])", "a mapping {step, key, value}")
+          .optional("[]")
+          .means("run-time parameters set during the run: each in force from the boundary before its step, "
+                 "applied by the service that owns the key")
+          .to(field(&Scenario::parameter_changes)),
+      whole("parameter_changes[].step", 0, 1000000000)
+          .means("the step from which the value is in force")
+          .to(change.then(&ParameterChange::step)),
+      text("parameter_changes[].key")
+          .means("a key tunable at run time, by its path from the scenario (`controller.k1`, "
+                 "`reference[0].value_deg`)")
+          .to(change.then(&ParameterChange::key)),
+      key("parameter_changes[].value", Type::kValue).means("its new value, in the key's unit, as its file writes it"),
+  };
+}
+
 std::vector<Rule> scenario_rules() {
   return {
       {"aircraft, actuator, allocator, controller, fdir",
@@ -397,6 +420,10 @@ std::vector<Rule> scenario_rules() {
        "acceptable for the surface's limits: a stuck angle within them; loss_of_effectiveness factor in [0, 1], "
        "rate_degradation factor in (0, 1]; bias, growth (>= 0) and amplitude (>= 0) no larger than the surface's "
        "travel"},
+      {"parameter_changes[].step", "within the run (before the last step's end), in step order"},
+      {"parameter_changes[].key, value",
+       "a key tunable at run time in this run (its preset present, its `when` holding, its list entry there), and a "
+       "value of its type, within its range, that the component it tunes accepts (docs/PARAMETERS.md)"},
   };
 }
 
@@ -411,6 +438,7 @@ FileSchema scenario_schema() {
                [](const std::string& path) { load_scenario(path); }};
   for (Key& k : scenario_reference_keys()) s.keys.push_back(std::move(k));
   for (Key& k : scenario_fault_keys()) s.keys.push_back(std::move(k));
+  for (Key& k : scenario_parameter_change_keys()) s.keys.push_back(std::move(k));
   return s;
 }
 
@@ -529,48 +557,55 @@ FileSchema actuator_schema() {
 FileSchema allocator_schema() {
   const std::vector<std::string> wls = {"wls"};
   const auto w = field(&AllocatorConfig::wls);
-  return {
-      FileKind::kAllocator,
-      "allocator",
-      "config/allocators/*.yaml",
-      "The control allocator: u from the virtual command v, Z u = v within the surfaces' position and rate "
-      "limits.",
-      {
-          text("description").optional().means("free text"),
-          choice("type",
-                 named<AllocatorKind>({{"pseudo_inverse", AllocatorKind::kPseudoInverse},
-                                       {"redistributed_pseudo_inverse", AllocatorKind::kRedistributedPseudoInverse},
-                                       {"wls", AllocatorKind::kWls}}))
-              .means("the method")
-              .to(field(&AllocatorConfig::kind)),
-          numbers("weights_B", kSurfaces)
-              .bound(Op::kGreater, 0, "")
-              .means("B's diagonal (A6); also W = B^-2 in "
-                     "the controller design (eq. 16)")
-              .to(field(&AllocatorConfig::B_diagonal)),
-          section("wls")
-              .when("type", wls)
-              .means("min ||W_u (u - u_d)||^2 + gamma ||W_v (Z u - v)||^2 in the "
-                     "position and rate box, by active set"),
-          numbers("wls.W_u", kSurfaces)
-              .bound(Op::kGreater, 0, "")
-              .means("weights on u - u_d (1/rad)")
-              .to(w.then(&WlsParameters::W_u_diagonal)),
-          numbers("wls.W_v", kAxes)
-              .bound(Op::kGreater, 0, "")
-              .means("weights on Z u - v, roll, pitch, yaw "
-                     "(s^2/rad)")
-              .to(w.then(&WlsParameters::W_v_diagonal)),
-          number("wls.gamma").greater(0).means("priority of Z u = v over u near u_d").to(w.then(&WlsParameters::gamma)),
-          numbers("wls.u_desired_deg", kSurfaces, "deg")
-              .means("u_d, one per surface")
-              .to_rad(w.then(&WlsParameters::u_desired)),
-          whole("wls.max_iterations", 1)
-              .means("active-set iterations per allocation")
-              .to(w.then(&WlsParameters::max_iterations)),
-      },
-      {},
-      [](const std::string& path) { load_allocator(path); }};
+  return {FileKind::kAllocator,
+          "allocator",
+          "config/allocators/*.yaml",
+          "The control allocator: u from the virtual command v, Z u = v within the surfaces' position and rate "
+          "limits.",
+          {
+              text("description").optional().means("free text"),
+              choice("type",
+                     named<AllocatorKind>({{"pseudo_inverse", AllocatorKind::kPseudoInverse},
+                                           {"redistributed_pseudo_inverse", AllocatorKind::kRedistributedPseudoInverse},
+                                           {"wls", AllocatorKind::kWls}}))
+                  .means("the method")
+                  .to(field(&AllocatorConfig::kind)),
+              numbers("weights_B", kSurfaces)
+                  .bound(Op::kGreater, 0, "")
+                  .tunable()
+                  .means("B's diagonal (A6); also W = B^-2 in "
+                         "the controller design (eq. 16)")
+                  .to(field(&AllocatorConfig::B_diagonal)),
+              section("wls")
+                  .when("type", wls)
+                  .means("min ||W_u (u - u_d)||^2 + gamma ||W_v (Z u - v)||^2 in the "
+                         "position and rate box, by active set"),
+              numbers("wls.W_u", kSurfaces)
+                  .bound(Op::kGreater, 0, "")
+                  .tunable()
+                  .means("weights on u - u_d (1/rad)")
+                  .to(w.then(&WlsParameters::W_u_diagonal)),
+              numbers("wls.W_v", kAxes)
+                  .bound(Op::kGreater, 0, "")
+                  .tunable()
+                  .means("weights on Z u - v, roll, pitch, yaw "
+                         "(s^2/rad)")
+                  .to(w.then(&WlsParameters::W_v_diagonal)),
+              number("wls.gamma")
+                  .greater(0)
+                  .tunable()
+                  .means("priority of Z u = v over u near u_d")
+                  .to(w.then(&WlsParameters::gamma)),
+              numbers("wls.u_desired_deg", kSurfaces, "deg")
+                  .tunable()
+                  .means("u_d, one per surface")
+                  .to_rad(w.then(&WlsParameters::u_desired)),
+              whole("wls.max_iterations", 1)
+                  .means("active-set iterations per allocation")
+                  .to(w.then(&WlsParameters::max_iterations)),
+          },
+          {},
+          [](const std::string& path) { load_allocator(path); }};
 }
 
 std::string watchable_topic_list() {
@@ -607,20 +642,27 @@ std::vector<Key> fdir_table_keys() {
       choice("watches[].comparison", named_by<WatchComparison>(&comparison_name, kWatchComparisons))
           .means("fails a step when value > limit, >=, <, <=, or |value| > limit")
           .to(w.then(&FdirWatch::comparison)),
-      number("watches[].limit").optional().means("the limit of a field without a unit").to(limit),
-      number("watches[].limit_rad", "rad").optional().means("the limit of a field in rad").to(limit),
+      number("watches[].limit").optional().tunable().means("the limit of a field without a unit").to(limit),
+      number("watches[].limit_rad", "rad").optional().tunable().means("the limit of a field in rad").to(limit),
       number("watches[].limit_deg", "deg")
           .optional()
+          .tunable()
           .means("the limit of a field in rad, given in degrees")
           .to_rad(limit),
-      number("watches[].limit_rad_s", "rad/s").optional().means("the limit of a field in rad/s").to(limit),
+      number("watches[].limit_rad_s", "rad/s").optional().tunable().means("the limit of a field in rad/s").to(limit),
       number("watches[].limit_deg_s", "deg/s")
           .optional()
+          .tunable()
           .means("the limit of a field in rad/s, given in deg/s")
           .to_rad(limit),
-      number("watches[].limit_rad_s2", "rad/s^2").optional().means("the limit of a field in rad/s^2").to(limit),
-      number("watches[].limit_s", "s").optional().means("the limit of a field in s").to(limit),
+      number("watches[].limit_rad_s2", "rad/s^2")
+          .optional()
+          .tunable()
+          .means("the limit of a field in rad/s^2")
+          .to(limit),
+      number("watches[].limit_s", "s").optional().tunable().means("the limit of a field in s").to(limit),
       whole("watches[].persistence_steps", 1, kMaxInteger, "steps")
+          .tunable()
           .means("failing steps in a row that fire it")
           .to(w.then(&FdirWatch::persistence_steps)),
       number("watches[].stale_age_ms", "ms")
@@ -683,33 +725,41 @@ FileSchema fdir_schema() {
               .to(field(&FdirConfig::mode)),
           section("detection").means("the residual test, per surface"),
           number("detection.residual_threshold_deg", "deg")
+              .tunable()
               .greater(0)
               .means("|measured - model| above this fails a step")
               .to_rad(d.then(&FdirDetection::residual_threshold_rad)),
           whole("detection.persistence_steps", 1, kMaxInteger, "steps")
+              .tunable()
               .means("failing steps in a row before a detection")
               .to(d.then(&FdirDetection::persistence_steps)),
           whole("detection.recovery_steps", 1, kMaxInteger, "steps")
+              .tunable()
               .means("steps in a row on which the surface matches its healthy model where the fault would "
                      "not, before a recovery")
               .to(d.then(&FdirDetection::recovery_steps)),
           number("detection.still_threshold_deg", "deg")
+              .tunable()
               .at_least(0)
               .means("a surface that moved at most this in a step did not move")
               .to_rad(d.then(&FdirDetection::still_threshold_rad)),
           number("detection.zero_tolerance_deg", "deg")
+              .tunable()
               .at_least(0)
               .means("a surface within this of 0 trails at zero (floating)")
               .to_rad(d.then(&FdirDetection::zero_tolerance_rad)),
           number("detection.stop_tolerance_deg", "deg")
+              .tunable()
               .at_least(0)
               .means("within this of a limit: at the stop")
               .to_rad(d.then(&FdirDetection::stop_tolerance_rad)),
           number("detection.fit_tolerance")
+              .tunable()
               .greater(0)
               .means("loss of effectiveness: the relative misfit of measured = k model allowed")
               .to(d.then(&FdirDetection::fit_tolerance)),
           number("detection.full_rate_fraction")
+              .tunable()
               .greater(0)
               .means("a step moving at least this fraction of the rate limit moves at full rate (hard-over "
                      "slew); slower steady motion is a degraded rate")
@@ -750,7 +800,7 @@ FileSchema controller_schema() {
                                                     {"baseline", ControllerKind::kBaseline}}))
                   .means("the controller")
                   .to(field(&ControllerConfig::kind)),
-              number("k1").greater(0).means("linear gain (eq. 22)").to(field(&ControllerConfig::k1)),
+              number("k1").greater(0).tunable().means("linear gain (eq. 22)").to(field(&ControllerConfig::k1)),
               numbers("riccati_J_diagonal", kStates)
                   .bound(Op::kGreater, 0, "J positive definite")
                   .means("J of the Riccati equation, diagonal (A7)")
@@ -762,11 +812,13 @@ FileSchema controller_schema() {
                   .to(field(&ControllerConfig::max_riccati_relative_residual)),
               number("k2")
                   .at_least(0)
+                  .tunable()
                   .when("type", nn)
                   .means("robust gain (rad/s^2)")
                   .to(a.then(&AdaptiveNnParameters::k2)),
               number("adaptation_gain_Gamma")
                   .at_least(0)
+                  .tunable()
                   .when("type", nn)
                   .means("Gamma = this times I")
                   .to(a.then(&AdaptiveNnParameters::adaptation_gain)),
@@ -783,6 +835,7 @@ FileSchema controller_schema() {
                   .to(a.then(&AdaptiveNnParameters::robust_term)),
               number("boundary_layer_delta")
                   .greater(0)
+                  .tunable()
                   .when("type", nn)
                   .means("delta of sat(eta / delta) (A9)")
                   .to(a.then(&AdaptiveNnParameters::boundary_layer_delta)),

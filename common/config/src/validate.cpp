@@ -163,6 +163,16 @@ class Validator {
       case Type::kDistribution:
         distribution(k, v.node, full, v);
         break;
+      case Type::kValue: {
+        // What it must be depends on the key it sets: the loader's rule reads it (fcs/config/parameters.hpp).
+        bool scalars = v.node.IsScalar();
+        if (v.node.IsSequence()) {
+          scalars = true;
+          for (std::size_t i = 0; i < v.node.size(); ++i) scalars = scalars && v.node[i].IsScalar();
+        }
+        if (!scalars) d_.fail(full, "a number, a list of numbers or a name", v.node);
+        break;
+      }
     }
     out_.set(full, std::move(v));
   }
@@ -299,6 +309,17 @@ class Validator {
 std::string bound_text(const Key& k) {
   const char* op = k.op == Op::kGreater ? "> " : k.op == Op::kGreaterEqual ? ">= " : "< ";
   return op + shortest(k.limit);
+}
+
+std::string range_text(const Key& k) {
+  if (k.type == Type::kInteger) {
+    const std::string lo = std::to_string(k.min_integer);
+    return k.max_integer == schema::kMaxInteger ? ">= " + lo : "[" + lo + ", " + std::to_string(k.max_integer) + "]";
+  }
+  if (k.op == Op::kNone) return "";
+  const char* op = k.op == Op::kGreater ? "> " : k.op == Op::kGreaterEqual ? ">= " : "< ";
+  const std::string bound = (k.type == Type::kVector ? "each " : "") + std::string(op) + shortest(k.limit);
+  return k.bound_note.empty() ? bound : bound + " (" + k.bound_note + ")";
 }
 
 bool within(const Key& k, double v) {

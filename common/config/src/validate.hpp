@@ -97,6 +97,8 @@ Values validate_entry(const YamlDoc& doc, const schema::FileSchema& schema, cons
 // Whether v keeps the key's bound (a key without one: always), and the bound as messages state it ("> 0").
 bool within(const schema::Key& k, double v);
 std::string bound_text(const schema::Key& k);
+// The values a key takes, as docs/CONFIG.md's Range column states them ("> 0", "[1, 100]", "each > 0"; "" any).
+std::string range_text(const schema::Key& k);
 
 // A number in its shortest form that reads back exactly ("0.001", "1e-09"); whole numbers in full ("1000000").
 std::string shortest(double v);

@@ -4,9 +4,10 @@ namespace fcs {
 
 const char* event_name(EventId id) {
   static constexpr const char* kNames[kEventIds] = {
-      "fault_detected",   "fault_reclassified", "fault_recovered",    "failsafe_entered", "failsafe_exited",
-      "standby_takeover", "command_rejected",   "allocator_switched", "watch_fired",      "watch_cleared",
-      "watch_stale",      "input_lost",         "input_returned",     "peer_lost",        "peer_returned"};
+      "fault_detected",  "fault_reclassified", "fault_recovered",  "failsafe_entered",
+      "failsafe_exited", "standby_takeover",   "command_rejected", "allocator_switched",
+      "watch_fired",     "watch_cleared",      "watch_stale",      "input_lost",
+      "input_returned",  "peer_lost",          "peer_returned",    "parameter_changed"};
   return kNames[static_cast<int>(id)];
 }
 

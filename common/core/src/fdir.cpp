@@ -354,6 +354,10 @@ void FaultDetector::pause() {
   for (SurfaceMonitor& m : monitors_) m.pause();
 }
 
+void FaultDetector::retune(const FdirDetection& detection) {
+  for (SurfaceMonitor& m : monitors_) m.retune(detection);
+}
+
 FdirMetrics fdir_metrics(const std::vector<FdirDetectionRecord>& detections, const std::vector<InjectedFault>& injected,
                          double step_s, std::int64_t grace_steps) {
   FdirMetrics m;

@@ -12,7 +12,8 @@ const char* loop_writer(Mode mode) { return loop_writer(topic::kAircraftState, m
 const char* loop_reader(Mode mode) { return loop_reader(topic::kAircraftState, mode); }
 
 const char* recorder_reader(std::string_view topic_name) {
-  if (topic_name == topic::kEvent) return "fcs_recorder_event_reader";
+  // fcs/event and the parameter requests and acknowledgements: the event profiles' history.
+  if (std::string_view(bus::topic_info(topic_name).writer_lockstep) == kEventWriter) return "fcs_recorder_event_reader";
   if (bus::topic_info(topic_name).keyed) return "fcs_recorder_keyed_reader";
   return topic_name == topic::kVirtualCommand ? "fcs_recorder_command_reader" : "fcs_recorder_loop_reader";
 }

@@ -16,7 +16,14 @@ AllocatorNode::AllocatorNode(const Scenario& scenario, Mode mode, const NodeSett
       allocation_(make_allocation_stage(scenario)),
       command_input_(add_input(topic::kVirtualCommand)),
       state_input_(add_input(topic::kSurfaceState)),
+      parameters_(enable_parameters()),
       allocation_name_(scenario.allocator.name) {
+  // Once the FDIR's response has switched the preset, the scenario's allocator is no longer the one flying.
+  parameters_.veto = [this](const std::string& key) -> std::string {
+    if (!switched_allocator_) return "";
+    return key + ": the FDIR's response allocator " + allocation_name_ +
+           " is in force; run-time changes tune the scenario's allocator only";
+  };
   ports_.input<bus::VirtualCommand>(topic::kVirtualCommand,
                                     [this](const bus::VirtualCommand& v, TimePoint t) { on_virtual_command(v, t); });
   ports_.input<bus::SurfaceState>(topic::kSurfaceState,
@@ -31,7 +38,14 @@ AllocatorNode::AllocatorNode(const Scenario& scenario, Mode mode, const NodeSett
                                        reconfiguration_name(scenario.allocator.reconfiguration)));
 }
 
+void AllocatorNode::begin_step(std::int64_t k) {
+  if (!parameters_.at_boundary(k)) return;
+  allocation_.replace_allocator(make_allocator(parameters_.tuned()));
+  allocation_name_ = parameters_.tuned().allocator.name;
+}
+
 bus::SurfaceCommand AllocatorNode::command_for(const bus::VirtualCommand& v, double dt_s) {
+  begin_step(v.step);
   const AllocationResult a = allocation_.allocate(to_vector<kAxes>(v.v), dt_s);
   return surface_command_sample(v.step, step_time(v.step, scenario_.step_s), a, lineage_of(v));
 }
@@ -85,6 +99,7 @@ void AllocatorNode::switch_to(const AllocatorConfig& to, std::int64_t k, const s
   Scenario s = scenario_;
   s.allocator = to;
   allocation_.replace_allocator(make_allocator(s));
+  switched_allocator_ = true;
   raise(EventId::kAllocatorSwitched, Severity::kWarning, k, -1,
         fmt::format("allocator switched from {} to {} from step {} on ({})", allocation_name_, to.name, k + 1, why));
   allocation_name_ = to.name;
@@ -163,6 +178,7 @@ double AllocatorNode::restart_box_from_surfaces(std::int64_t k) {
 
 void AllocatorNode::allocate(const bus::VirtualCommand& v, TimePoint received) {
   const std::int64_t k = v.step;
+  begin_step(k);
   const AxisVector vk = to_vector<kAxes>(v.v);
   if (!lockstep()) {
     if (const AllocationResult* held = held_command(k)) return publish(v, *held, received);

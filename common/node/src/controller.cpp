@@ -14,14 +14,24 @@ ControllerNode::ControllerNode(std::string name, const Scenario& scenario, Mode 
     : LoopNode(std::move(name), scenario, mode, settings, io),
       controller_(make_controller(scenario)),
       state_input_(add_input(topic::kAircraftState)),
-      reference_input_(add_input(topic::kReference)) {
+      reference_input_(add_input(topic::kReference)),
+      parameters_(enable_parameters()) {
   ports_.input<bus::AircraftState>(topic::kAircraftState,
                                    [this](const bus::AircraftState& x, TimePoint t) { on_state(x, t); });
   ports_.input<bus::Reference>(topic::kReference, [this](const bus::Reference& r, TimePoint t) { on_reference(r, t); });
   ports_.output(topic::kVirtualCommand, publish_command);
 }
 
+void ControllerNode::retune() {
+  std::unique_ptr<Controller> next = make_controller(parameters_.tuned());
+  auto* from = dynamic_cast<AdaptiveNnController*>(controller_.get());
+  auto* to = dynamic_cast<AdaptiveNnController*>(next.get());
+  if (from != nullptr && to != nullptr) to->set_weights(from->weights());
+  controller_ = std::move(next);
+}
+
 bus::VirtualCommand ControllerNode::command_for(const bus::AircraftState& x, const AxisVector& r, double dt_s) {
+  if (parameters_.at_boundary(x.step)) retune();
   ControllerDiagnostics diag;
   const AxisVector v = controller_->step(state_of(x), r, dt_s, &diag);
   return virtual_command_sample(x.step, step_time(x.step, scenario_.step_s), v, diag, r);

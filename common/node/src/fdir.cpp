@@ -10,7 +10,8 @@ FdirNode::FdirNode(const Scenario& scenario, Mode mode, const NodeSettings& sett
     : LoopNode(std::string(name::kFdir), scenario, mode, settings, io),
       detector_(scenario.aircraft.limits, scenario.actuator, scenario.fdir.detection),
       watches_(scenario.fdir.watches, scenario.fdir.actions, scenario.step_s),
-      state_input_(add_input(topic::kSurfaceState)) {
+      state_input_(add_input(topic::kSurfaceState)),
+      parameters_(enable_parameters()) {
   ports_.input<bus::SurfaceState>(topic::kSurfaceState,
                                   [this](const bus::SurfaceState& s, TimePoint t) { on_surface_state(s, t); });
   if (reads_aircraft_state()) {
@@ -62,6 +63,10 @@ void FdirNode::process(const bus::SurfaceState& s, const bus::AircraftState* sta
 }
 
 bus::SurfaceDiagnosis FdirNode::diagnose(const bus::SurfaceState& s, const bus::AircraftState* state, double dt_s) {
+  if (parameters_.at_boundary(s.step)) {
+    detector_.retune(parameters_.tuned().fdir.detection);
+    watches_.retune(parameters_.tuned().fdir.watches);
+  }
   if (s.failsafe) {
     detector_.pause();  // the fail-safe's own command, not the loop's: judged again once commands resume
   } else {

@@ -97,6 +97,14 @@ std::string LoopNode::input_gap_summary() const {
   return s.empty() ? "none" : s;
 }
 
+Tunables& LoopNode::enable_parameters() {
+  if (!tunables_) {
+    tunables_ = std::make_unique<Tunables>(name_, scenario_, mode_, io_);
+    tunables_->declare(ports_);
+  }
+  return *tunables_;
+}
+
 double LoopNode::span_dt(std::int64_t k, std::int64_t last) const {
   if (lockstep() || last < 0) return scenario_.step_s;
   return static_cast<double>(k - last) * scenario_.step_s;

@@ -55,6 +55,8 @@ PlantNode::PlantNode(const Scenario& scenario, Mode mode, const NodeSettings& se
                                      [this](const bus::SurfaceHealth& h, TimePoint) { on_surface_health(h); });
   }
   ports_.output(topic::kAircraftState, publish_state);
+  // The plant answers the parameter requests no other service owns (the model, the step): refused.
+  enable_parameters();
 }
 
 // The services the plant conducts: the five, and the hot standby when the run has one (it must be

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <stdexcept>
 
 namespace fcs::node {
 
@@ -15,6 +16,11 @@ WatchTable::WatchTable(std::vector<FdirWatch> watches, std::vector<FdirAction> a
       state_(watches_.size()),
       last_fired_(actions_.size(), -1),
       step_s_(step_s) {}
+
+void WatchTable::retune(const std::vector<FdirWatch>& watches) {
+  if (watches.size() != watches_.size()) throw std::logic_error("a run-time change does not add or remove watches");
+  watches_ = watches;
+}
 
 bool WatchTable::reads(std::string_view topic_name) const {
   for (const FdirWatch& w : watches_)

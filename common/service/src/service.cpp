@@ -450,7 +450,7 @@ void Service::attach(node::LoopNode& n) {
                              " in this run, its node " + (in ? "has" : "has no") + " input port for it");
     }
     if (in != nullptr) bus::with_topic_type(t.name, [&](auto tag) { subscribe<typename decltype(tag)::type>(t, *in); });
-    const bool writes = !skeleton_topic(t.name) && node::is_instance_of(name_, t.producer);
+    const bool writes = !skeleton_topic(t.name) && bus::produced_by(t, name_);
     bool has_output = false;
     for (const node::Ports::Output& out : ports.outputs()) has_output = has_output || t.name == std::string(out.topic);
     if (writes != has_output) {
@@ -459,6 +459,8 @@ void Service::attach(node::LoopNode& n) {
     }
     if (writes) bus::with_topic_type(t.name, [&](auto tag) { publish<typename decltype(tag)::type>(t, readers); });
   }
+  // The values in force of the service's run-time parameters, for late readers (transient-local).
+  if (node::Tunables* p = n.parameters()) p->start();
 }
 
 }  // namespace fcs::service

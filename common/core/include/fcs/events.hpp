@@ -24,8 +24,9 @@ enum class EventId {
   kInputReturned,      // any loop service (realtime): samples of that input came back
   kPeerLost,           // any service: a peer's service_status liveliness lapsed for good (condition: the peer)
   kPeerReturned,       // any service: a peer that went silent publishes its status again
+  kParameterChanged,   // a tunable service: a run-time parameter took a new value at a step boundary
 };
-inline constexpr int kEventIds = 15;
+inline constexpr int kEventIds = 16;
 const char* event_name(EventId id);  // "fault_detected", ...
 enum class Severity { kInfo, kWarning, kError, kCritical };
 inline constexpr int kSeverities = 4;

@@ -82,6 +82,8 @@ class SurfaceMonitor {
   DiagnosisChange step(std::int64_t k, double command_rad, double measured_rad, double dt_s);
   // Commands stopped (fail-safe): nothing is judged until the next step, which restarts the model.
   void pause() { anchored_ = false; }
+  // New thresholds from the next step on (a run-time change); the window and counts carry on.
+  void retune(const FdirDetection& detection) { p_ = detection; }
   const SurfaceDiagnosis& diagnosis() const { return diagnosis_; }
 
  private:
@@ -117,6 +119,7 @@ class FaultDetector {
   std::array<DiagnosisChange, kSurfaces> step(std::int64_t k, const SurfaceVector& command,
                                               const SurfaceVector& measured, double dt_s);
   void pause();
+  void retune(const FdirDetection& detection);
   const SurfaceDiagnosis& diagnosis(int surface) const {
     return monitors_[static_cast<std::size_t>(surface)].diagnosis();
   }

@@ -8,8 +8,10 @@
 #include "fcs/fault.hpp"
 #include "fcs/fdir.hpp"
 #include "fcs/model.hpp"
+#include "fcs/parameters.hpp"
 #include "fcs/reference.hpp"
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -103,7 +105,12 @@ struct Scenario {
   FdirConfig fdir;
   StateVector initial_state = StateVector::Zero();
   double duration_s = 20.0;
-  double step_s = 0.001;       // dt
+  double step_s = 0.001;  // dt
+  // Run-time parameter changes the scenario schedules (parameter_changes:), in step order.
+  std::vector<ParameterChange> parameter_changes;
+  // The tunable keys and how to check and apply a change (the config schema's); null: a scenario
+  // built in code, whose parameters cannot change.
+  std::shared_ptr<const ParameterSchema> parameters;
   std::int64_t steps() const;  // round(duration / dt)
 };
 

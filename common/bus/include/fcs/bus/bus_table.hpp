@@ -28,6 +28,9 @@ inline constexpr const char* kSurfaceHealth = "fcs/surface_health";
 inline constexpr const char* kFaultCommand = "fcs/fault_command";
 inline constexpr const char* kServiceStatus = "fcs/service_status";
 inline constexpr const char* kEvent = "fcs/event";
+inline constexpr const char* kParameterRequest = "fcs/parameter_request";
+inline constexpr const char* kParameterAck = "fcs/parameter_ack";
+inline constexpr const char* kParameterValue = "fcs/parameter_value";
 }  // namespace topic
 
 // Service names: the keys of fcs/service_status and the process names (fcs-<name with '-'>).
@@ -46,6 +49,10 @@ inline constexpr std::string_view kControllerStandby = "controller_standby";
 inline constexpr std::string_view kRecorder = "fcs-record";
 // fcs-fault's participant: the operator's tool, the producer of fcs/fault_command.
 inline constexpr std::string_view kOperator = "fcs-fault";
+// fcs-param's participant: the operator's tool for run-time parameters, the producer of fcs/parameter_request.
+inline constexpr std::string_view kParameterTool = "fcs-param";
+// The producer of fcs/parameter_ack and fcs/parameter_value: each service that reads fcs/parameter_request.
+inline constexpr std::string_view kTunableServices = "every service that reads parameter requests";
 }  // namespace name
 inline constexpr std::array<std::string_view, 5> kServiceNames = {name::kPlant, name::kGuidance, name::kController,
                                                                   name::kAllocator, name::kActuatorBank};
@@ -111,10 +118,16 @@ struct RunShape {
 // Whether a consumer's condition holds in a run of `shape`.
 bool holds(When when, const RunShape& shape);
 // The services that read a topic in `mode` in a run of `shape` (a loop topic's writer waits for all
-// of them before READY). With a hot standby, controller_standby reads aircraft_state and reference too.
+// of them before READY). With a hot standby, controller_standby reads aircraft_state, reference and
+// parameter_request too.
 std::vector<std::string> topic_readers(std::string_view topic_name, Mode mode, const RunShape& shape = {});
 // The service that publishes a topic.
 std::string_view topic_producer(std::string_view topic_name);
+// Whether `service` (or an instance of it, "<name>_<role>") writes the topic: its producer, or one of
+// the group its producer names (kTunableServices: the readers of fcs/parameter_request in either mode).
+bool produced_by(const TopicInfo& t, std::string_view service);
+// The tools that speak for the operator (fcs-fault, fcs-param): their topics are the operator's grant.
+bool operator_tool(std::string_view participant);
 // "<name>" or an instance of it "<name>_<role>" (a hot-standby controller).
 bool is_instance_of(std::string_view participant, std::string_view service);
 // Who may write a topic that one service produces (SPEC §2, §9): that service or an instance of it;

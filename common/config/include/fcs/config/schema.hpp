@@ -45,6 +45,7 @@ enum class Type {
   kMapOf,          // a mapping of any names (`noun`) to the one key declared under path.<noun>
   kList,           // a list of mappings of the keys declared under path[]
   kDistribution,   // a number, or {distribution: uniform | normal | choice, ...}; of names when `values` is set
+  kValue,          // a number, a list of numbers or a name: the value of the key a sibling names (parameter_changes)
 };
 
 // A numeric bound `value OP limit` (numbers; vectors: every entry).
@@ -85,6 +86,8 @@ struct Key {
   std::string when_key;         // present only when the sibling when_key has one of when_values
   std::vector<std::string> when_values;
   std::string meaning;
+  // The run may change it at a step boundary (fcs-param, parameter_changes; fcs/parameters.hpp).
+  bool run_time_tunable = false;
   std::shared_ptr<const Binding> binding;  // nullptr: free text, or read by a rule across keys
 
   Key& greater(double v) { return bound(Op::kGreater, v, ""); }
@@ -112,6 +115,11 @@ struct Key {
   }
   Key& means(const std::string& text) {
     meaning = text;
+    return *this;
+  }
+  // A gain, weight, threshold, limit or reference the run may change while it flies.
+  Key& tunable() {
+    run_time_tunable = true;
     return *this;
   }
   Key& entries(std::vector<std::string> nouns, std::vector<std::vector<std::string>> names) {

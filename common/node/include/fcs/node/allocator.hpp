@@ -1,9 +1,9 @@
-// allocator: v_k -> AllocationStage::allocate -> u_k. With reconfiguration it flies around the
-// faults whose health fcs/surface_state carries: lockstep allocates step k+1 only with the health
-// after actuator step k (as the in-process loop does), realtime uses the latest.
-// Realtime resilience (docs/RESILIENCE.md): surface_state missing for surface_state_hold_after_ms ->
-// hold the command that keeps the surfaces where they last reported; virtual_command back after a
-// gap, or joining a running loop -> the rate box restarts from where the surfaces are.
+// allocator: v_k -> AllocationStage::allocate -> u_k; its preset and weights are run-time parameters. With
+// reconfiguration it flies around the faults whose health fcs/surface_state carries: lockstep allocates step k+1 only
+// with the health after actuator step k (as the in-process loop does), realtime uses the latest. Realtime resilience
+// (docs/RESILIENCE.md): surface_state missing for surface_state_hold_after_ms -> hold the command that keeps the
+// surfaces where they last reported; virtual_command back after a gap, or joining a running loop -> the rate box
+// restarts from where the surfaces are.
 #pragma once
 
 #include "fcs/allocator.hpp"
@@ -42,12 +42,17 @@ class AllocatorNode final : public LoopNode {
   const AllocationResult* held_command(std::int64_t k);
   double restart_box_from_surfaces(std::int64_t k);
   void publish(const bus::VirtualCommand& v, const AllocationResult& a, TimePoint received);
+  // The run-time changes due at step k: the allocator rebuilt from the tuned scenario (health and rate
+  // box kept).
+  void begin_step(std::int64_t k);
 
   AllocationStage allocation_;
   Input& command_input_;
   Input& state_input_;
+  Tunables& parameters_;
   Input* diagnosis_input_ = nullptr;  // reconfiguration: detected
-  bool switched_ = false;             // the FDIR's response allocator is in force
+  bool switched_ = false;             // the FDIR has responded to a detection
+  bool switched_allocator_ = false;   // an FDIR response or action switched the preset
   int allocator_action_ = -1;         // the fdir switch_allocator action in force
   std::string allocation_name_;       // the allocator preset in force
   std::int64_t last_step_ = -1;

@@ -1,6 +1,7 @@
-// controller: x_k + r_k -> Controller::step (eq. 28-31) -> v_k. The hot standby runs this same node
-// on the same samples, so its adaptive weights stay those of the primary; which one's commands
-// count is the transport's (EXCLUSIVE ownership of fcs/virtual_command).
+// controller: x_k + r_k -> Controller::step (eq. 28-31) -> v_k; k1, k2, Gamma and delta are run-time
+// parameters (a change redesigns the controller at the step boundary and keeps W_hat). The hot standby runs this same
+// node on the same samples, so its adaptive weights stay those of the primary; which one's commands count is the
+// transport's (EXCLUSIVE ownership of fcs/virtual_command).
 #pragma once
 
 #include "fcs/controller.hpp"
@@ -39,10 +40,13 @@ class ControllerNode final : public LoopNode {
     TimePoint received;
   };
   void maybe_step();
+  // A change of its gains: the controller rebuilt from the tuned scenario, its adaptive weights kept.
+  void retune();
 
   std::unique_ptr<Controller> controller_;
   Input& state_input_;
   Input& reference_input_;
+  Tunables& parameters_;
   std::optional<Latest<bus::AircraftState>> state_;
   std::optional<Latest<AxisVector>> reference_;
   std::int64_t last_step_ = -1;

@@ -2,7 +2,8 @@
 // each surface's diagnosis (fcs/surface_diagnosis), with an event at each detection, change of
 // condition and recovery; then the preset's watch table (fields of aircraft_state, surface_state and
 // this diagnosis against limits), whose actions raise events, or isolate or park a surface, or switch
-// the allocator preset, through the diagnosis.
+// the allocator preset, through the diagnosis. The thresholds and the watches' limits are run-time
+// parameters.
 // While the actuator bank is in fail-safe nothing is judged. Lockstep answers every step in order
 // (the allocator pairs step k's diagnosis with its step k+1, as it does the truth), and a table that
 // watches aircraft_state waits for that step's aircraft_state too.
@@ -47,6 +48,7 @@ class FdirNode final : public LoopNode {
   FaultDetector detector_;
   WatchTable watches_;
   Input& state_input_;
+  Tunables& parameters_;
   Input* aircraft_input_ = nullptr;
   std::int64_t last_step_ = -1;
   std::vector<FdirDetectionRecord> detections_;

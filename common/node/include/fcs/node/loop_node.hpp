@@ -4,10 +4,12 @@
 #pragma once
 
 #include "fcs/node/node.hpp"
+#include "fcs/node/parameters.hpp"
 #include "fcs/node/ports.hpp"
 #include "fcs/scenario.hpp"
 
 #include <deque>
+#include <memory>
 #include <string>
 
 namespace fcs::node {
@@ -48,6 +50,8 @@ class LoopNode {
   bool input_lost(const char* topic_name) const;
   // "fcs/surface_command 2 (longest 63.0 ms), ..." for the exit log.
   std::string input_gap_summary() const;
+  // The node's run-time parameters, when its service reads fcs/parameter_request (else null).
+  Tunables* parameters() { return tunables_.get(); }
 
  protected:
   struct Input {
@@ -68,6 +72,8 @@ class LoopNode {
   // dt of a stage answering step k whose last answer was for step `last` (-1: none): lockstep always
   // dt; realtime spans every step since the last answer.
   double span_dt(std::int64_t k, std::int64_t last) const;
+  // The service reads fcs/parameter_request: its ports declared, its scenario's changes scheduled.
+  Tunables& enable_parameters();
 
   const std::string name_;
   const Scenario scenario_;
@@ -80,6 +86,7 @@ class LoopNode {
   Input* find(const char* topic_name);
   const Input* find(const char* topic_name) const;
   std::deque<Input> inputs_;
+  std::unique_ptr<Tunables> tunables_;
 };
 
 }  // namespace fcs::node

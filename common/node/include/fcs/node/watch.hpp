@@ -26,6 +26,8 @@ class WatchTable {
   // stale age, is stale.
   std::vector<WatchOutcome> step(std::int64_t k, double t_s, const WatchedStep& step);
   bool reads(std::string_view topic_name) const;
+  // The watches' limits and persistence changed at run time: from the next step on, their counts kept.
+  void retune(const std::vector<FdirWatch>& watches);
   const FdirWatch& watch(int i) const { return watches_[static_cast<std::size_t>(i)]; }
   const FdirAction& action_of(int watch) const;
   // "watch NAME: fcs/aircraft_state x[0] = 0.3721 rad > 0.3491 rad for 50 steps"
