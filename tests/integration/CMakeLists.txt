@@ -56,6 +56,9 @@ fcs_integration_test(lockstep_fdir_watches            240  test_lockstep_matches
 # allocators/wls_fault_tolerant.yaml (W_v and u_d of the wls objective) over DDS: the right AMT
 # floating, which only that preset keeps bounded (docs/FAULTS.md), the same numbers as fcs-sim.
 fcs_integration_test(lockstep_fault_float_amt_fault_tolerant 240  test_lockstep_matches_sim.sh  fault-float-right-amt-wls-fault-tolerant-reconfig 82)
+# Run-time parameters over DDS, domain ids 211-214 (docs/PARAMETERS.md): fcs-param set at a named
+# lockstep step equals fcs-sim with the change in parameter_changes, byte for byte.
+fcs_integration_test(param_lockstep                   240  test_param_lockstep.sh  211)
 # Resilience and supervision, domain ids 110-119 (docs/RESILIENCE.md): one realtime run under
 # launch.sh in which each service but the plant is SIGKILLed (restarted by the launcher, rejoins)
 # and frozen (SIGSTOP until the bus shows it, SIGCONT), read off the bus; the plant killed in a loop
