@@ -452,8 +452,17 @@ void check_in_base(const Doc& d, const Parameter& p, const tree::TreeKey& k, con
     const auto lk = tree::find(list);
     const std::size_t n = lk ? tree::entries(base, *lk) : 0;
     if (i >= n) {
-      d.fail_msg(p.key, "the base scenario's " + list + " has " + std::to_string(n) + " entries" +
-                            (n == 0 ? "" : " (" + list + "[0] to " + list + "[" + std::to_string(n - 1) + "])"));
+      std::string why = "the base scenario's ";
+      why.append(list).append(" has ").append(std::to_string(n)).append(" entries");
+      if (n > 0)
+        why.append(" (")
+            .append(list)
+            .append("[0] to ")
+            .append(list)
+            .append("[")
+            .append(std::to_string(n - 1))
+            .append("])");
+      d.fail_msg(p.key, why);
     }
     ++from;
   }
@@ -600,7 +609,9 @@ bool fault_key_given(const Values& v, const std::string& path, const Key& k, con
   if (!v.has(path)) {
     for (const std::string& t : types) {
       if (k.required && (users.empty() || std::find(users.begin(), users.end(), t) != users.end())) {
-        throw ConfigError(v.doc().path() + ": key '" + path + "' is missing (a " + t + " fault needs it)");
+        std::string why = v.doc().path();
+        why.append(": key '").append(path).append("' is missing (a ").append(t).append(" fault needs it)");
+        throw ConfigError(why);
       }
     }
     return false;
@@ -667,7 +678,8 @@ void read_fault(const Values& v, std::size_t i, const std::array<InnerLimits, kS
   for (const Key* k : config::detail::children(campaign_schema(), "faults[]")) {
     const std::string key = config::schema::leaf_name(k->path);
     if (key == "surface" || key == "type" || key == "at_s") continue;
-    const std::string path = pre + "." + key;
+    std::string path = pre;
+    path += "." + key;
     const Key& scenario_key = scenario_fault_key(key);
     if (!fault_key_given(v, path, scenario_key, types)) continue;
     const ConfigValue& dist = v.at(path);

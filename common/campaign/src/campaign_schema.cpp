@@ -66,9 +66,61 @@ config::detail::PresetSpec<Campaign, Config> variant_preset(FileKind kind, Confi
       .located(v.then(file));
 }
 
+// The keys after the faults: the envelope, departure, worst-run and statistics sections.
+std::vector<Key> campaign_tail_keys() {
+  const auto departure = field(&Campaign::departure);
+  return {
+      table::number("envelope_period_s", "s")
+          .greater(0)
+          .optional("0.1")
+          .means("how often alpha, beta and p are kept for envelope.csv")
+          .to(field(&Campaign::envelope_period_s)),
+      table::section("departure").means("a run departs when it is unbounded or any of its max |errors| exceeds these"),
+      table::number("departure.max_abs_alpha_deg", "deg")
+          .greater(0)
+          .means("max |alpha - alpha_ref|")
+          .to_degrees(departure.then(&DepartureLimits::max_abs_alpha_deg)),
+      table::number("departure.max_abs_beta_deg", "deg")
+          .greater(0)
+          .means("max |beta - beta_ref|")
+          .to_degrees(departure.then(&DepartureLimits::max_abs_beta_deg)),
+      table::number("departure.max_abs_p_deg_s", "deg/s")
+          .greater(0)
+          .means("max |p - p_ref|")
+          .to_degrees(departure.then(&DepartureLimits::max_abs_p_deg_s)),
+      table::section("worst").means("per variant, the worst runs by each metric, each with a re-flyable scenario"),
+      table::names("worst.metrics", real_metrics(), "a non-empty list of metric names", 1)
+          .means("metrics.json's real-valued metrics to rank the runs by")
+          .to(field(&Campaign::worst_metrics)),
+      table::whole("worst.runs_per_metric", 1, 100)
+          .means("how many runs to keep per metric")
+          .to(field(&Campaign::worst_runs_per_metric)),
+      table::section("statistics")
+          .optional()
+          .means("how summary.json states the uncertainty of its figures (docs/CAMPAIGNS.md)"),
+      table::number("statistics.confidence")
+          .bound(Op::kGreater, 0, "")
+          .optional("0.95")
+          .means("the confidence level, a fraction, of every interval and bound: an interval is two-sided "
+                 "((1 - confidence) / 2 in each tail: Clopper-Pearson for a proportion, percentile bootstrap for "
+                 "a mean or percentile), a bound one-sided (1 - confidence in its tail; 0 of N runs: upper bound "
+                 "1 - (1 - confidence)^(1/N))")
+          .to(field(&Campaign::statistics).then(&StatisticsSettings::confidence)),
+      table::whole("statistics.bootstrap_resamples", 100, 100000)
+          .optional("1000")
+          .means("resamples of each bootstrap interval (drawn from streams keyed by the seed and what is "
+                 "resampled, so the same for any thread count and sharding)")
+          .to(field(&Campaign::statistics).then(&StatisticsSettings::bootstrap_resamples)),
+      table::whole("statistics.until_check_every", 1, 1000000000)
+          .optional("100")
+          .means("fcs-campaign --until checks its target after every this many runs (so the runs it stops at do "
+                 "not depend on the thread count)")
+          .to(field(&Campaign::statistics).then(&StatisticsSettings::until_check_every)),
+  };
+}
+
 FileSchema make_campaign_schema() {
   const auto v = field(&Campaign::variants).entry(0);
-  const auto departure = field(&Campaign::departure);
   FileSchema s{
       FileKind::kCampaign,
       "campaign",
@@ -171,55 +223,7 @@ FileSchema make_campaign_schema() {
        {"worst.metrics", "each once"}},
       [](const std::string& path) { load_campaign(path); }};
   for (Key& k : fault_keys()) s.keys.push_back(std::move(k));
-  const std::vector<Key> tail = {
-      table::number("envelope_period_s", "s")
-          .greater(0)
-          .optional("0.1")
-          .means("how often alpha, beta and p are kept for envelope.csv")
-          .to(field(&Campaign::envelope_period_s)),
-      table::section("departure").means("a run departs when it is unbounded or any of its max |errors| exceeds these"),
-      table::number("departure.max_abs_alpha_deg", "deg")
-          .greater(0)
-          .means("max |alpha - alpha_ref|")
-          .to_degrees(departure.then(&DepartureLimits::max_abs_alpha_deg)),
-      table::number("departure.max_abs_beta_deg", "deg")
-          .greater(0)
-          .means("max |beta - beta_ref|")
-          .to_degrees(departure.then(&DepartureLimits::max_abs_beta_deg)),
-      table::number("departure.max_abs_p_deg_s", "deg/s")
-          .greater(0)
-          .means("max |p - p_ref|")
-          .to_degrees(departure.then(&DepartureLimits::max_abs_p_deg_s)),
-      table::section("worst").means("per variant, the worst runs by each metric, each with a re-flyable scenario"),
-      table::names("worst.metrics", real_metrics(), "a non-empty list of metric names", 1)
-          .means("metrics.json's real-valued metrics to rank the runs by")
-          .to(field(&Campaign::worst_metrics)),
-      table::whole("worst.runs_per_metric", 1, 100)
-          .means("how many runs to keep per metric")
-          .to(field(&Campaign::worst_runs_per_metric)),
-      table::section("statistics")
-          .optional()
-          .means("how summary.json states the uncertainty of its figures (docs/CAMPAIGNS.md)"),
-      table::number("statistics.confidence")
-          .bound(Op::kGreater, 0, "")
-          .optional("0.95")
-          .means("the confidence level, a fraction, of every interval and bound: an interval is two-sided "
-                 "((1 - confidence) / 2 in each tail: Clopper-Pearson for a proportion, percentile bootstrap for "
-                 "a mean or percentile), a bound one-sided (1 - confidence in its tail; 0 of N runs: upper bound "
-                 "1 - (1 - confidence)^(1/N))")
-          .to(field(&Campaign::statistics).then(&StatisticsSettings::confidence)),
-      table::whole("statistics.bootstrap_resamples", 100, 100000)
-          .optional("1000")
-          .means("resamples of each bootstrap interval (drawn from streams keyed by the seed and what is "
-                 "resampled, so the same for any thread count and sharding)")
-          .to(field(&Campaign::statistics).then(&StatisticsSettings::bootstrap_resamples)),
-      table::whole("statistics.until_check_every", 1, 1000000000)
-          .optional("100")
-          .means("fcs-campaign --until checks its target after every this many runs (so the runs it stops at do "
-                 "not depend on the thread count)")
-          .to(field(&Campaign::statistics).then(&StatisticsSettings::until_check_every)),
-  };
-  for (const Key& k : tail) s.keys.push_back(k);
+  for (Key& k : campaign_tail_keys()) s.keys.push_back(std::move(k));
   return s;
 }
 

@@ -232,7 +232,8 @@ Outcome run_plan(const std::string& dir, const Campaign& c, const Plan& plan, in
 
   Journal journal(fs::path(dir) / "runs.journal", true);
   Outcome out;
-  const auto [first, last] = shard_range(plan.runs, plan.shard_index, plan.shard_count);
+  const auto range = shard_range(plan.runs, plan.shard_index, plan.shard_count);
+  const std::int64_t first = range.first, last = range.second;  // (lambdas below capture them)
   std::int64_t done = 0;
   for (const auto& entry : journal.rows()) {
     if (entry.first >= first && entry.first < last) ++done;

@@ -42,7 +42,8 @@ std::vector<std::int64_t> parse_run_list(const std::string& text) {
     }
     const std::int64_t a = run_number(item.substr(0, dash), text), b = run_number(item.substr(dash + 1), text);
     if (b < a || b - a > 1000000)
-      throw std::invalid_argument("'" + text + "': '" + item + "' is not a range a-b, a <= b");
+      throw std::invalid_argument(
+          std::string("'").append(text).append("': '").append(item).append("' is not a range a-b, a <= b"));
     for (std::int64_t r = a; r <= b; ++r) out.push_back(r);
   }
   std::sort(out.begin(), out.end());

@@ -74,7 +74,8 @@ VariantData read_variant(const std::string& where, const Campaign& c, const Runs
   std::vector<int> cols, fdir_cols;
   for (const MetricField& f : fields) cols.push_back(column(t, variant + "." + f.name));
   if (c.kind == CampaignKind::kFdir) {
-    for (const std::string& f : fdir_columns(c)) fdir_cols.push_back(column(t, variant + "." + f));
+    const std::string prefix = variant + ".";
+    for (const std::string& f : fdir_columns(c)) fdir_cols.push_back(column(t, prefix + f));
   }
   vd.fdir.assign(fdir_cols.size(), std::vector<std::string>(t.rows.size()));
   for (std::size_t r = 0; r < t.rows.size(); ++r) {
@@ -569,6 +570,7 @@ std::vector<FaultGroup> fault_groups(const Campaign& c, const RunsTable& t, cons
     }
   }
   std::vector<FaultGroup> out;
+  out.reserve(groups.size());
   for (auto& [key, g] : groups) out.push_back(std::move(g));
   return out;
 }
@@ -703,6 +705,7 @@ double rho(const std::vector<double>& x, const std::vector<double>& y) {
 
 std::vector<double> rhos(const std::vector<Column>& params, const std::vector<double>& y) {
   std::vector<double> out;
+  out.reserve(params.size());
   for (const Column& p : params) out.push_back(rho(p.x, y));
   return out;
 }

@@ -335,8 +335,8 @@ class EntriesBinding final : public Bound<Root> {
     return out;
   }
   void set_number(Root& root, const Indices& at, const std::vector<std::size_t>& entry, double x) const override {
-    const auto [r, c] = position(entry);
-    f_.modify(root, at, [&](M& m) { m(r, c) = x * scale_; });
+    const auto rc = position(entry);
+    f_.modify(root, at, [&](M& m) { m(rc.first, rc.second) = x * scale_; });
   }
   double number(const Root& root, const Indices& at, const std::vector<std::size_t>& entry) const override {
     const auto [r, c] = position(entry);
@@ -497,6 +497,9 @@ std::shared_ptr<const schema::Binding> make_binding(const schema::Key& k, const 
   const double scale = c == Conversion::kRad ? kRadPerDeg : 1.0;
   constexpr bool kReal = std::is_same_v<T, double> || std::is_same_v<T, std::optional<double>>;
   constexpr bool kWhole = std::is_integral_v<T> && !std::is_same_v<T, bool>;
+  // For a given T, if constexpr leaves the cases that do not apply as a bare break.
+  // NOLINTBEGIN(bugprone-branch-clone)
+  // break.
   switch (k.type) {
     case Type::kNumber:
       if constexpr (kReal) return std::make_shared<NumberBinding<Root, T>>(f, scale, k);
@@ -529,6 +532,7 @@ std::shared_ptr<const schema::Binding> make_binding(const schema::Key& k, const 
     default:
       break;
   }
+  // NOLINTEND(bugprone-branch-clone)
   throw std::logic_error("config key '" + k.path + "': its field does not fit the key's type");
 }
 

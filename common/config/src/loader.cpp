@@ -84,7 +84,7 @@ void check_surface_limits(const Values& v) {
 AircraftModel load_aircraft(const std::string& path) {
   const Doc d(path);
   const Values v = validated(d, FileKind::kAircraft);
-  const AircraftModel m = detail::read_as<AircraftModel>(v);
+  AircraftModel m = detail::read_as<AircraftModel>(v);
   check_surface_limits(v);
   return m;
 }
@@ -102,7 +102,7 @@ AllocatorConfig load_allocator(const std::string& path) {
 ControllerConfig load_controller(const std::string& path) {
   const Doc d(path);
   const Values v = validated(d, FileKind::kController);
-  const ControllerConfig c = detail::read_as<ControllerConfig>(v);
+  ControllerConfig c = detail::read_as<ControllerConfig>(v);
   if (c.kind == ControllerKind::kAdaptiveNn && !(c.adaptive.rbf_center_max > c.adaptive.rbf_center_min)) {
     v.fail("rbf.center_max", "a number greater than rbf.center_min");
   }

@@ -51,7 +51,7 @@ class YamlDoc {
     refuse_duplicate_keys(root_, "");
   }
   // A document made in memory (a campaign's drawn fault); `name` stands for its file in messages.
-  YamlDoc(std::string name, YAML::Node root) : path_(std::move(name)), root_(std::move(root)) {}
+  YamlDoc(std::string name, const YAML::Node& root) : path_(std::move(name)), root_(root) {}
 
   const YAML::Node& root() const { return root_; }
   const std::string& path() const { return path_; }

@@ -14,6 +14,6 @@ namespace fcs::dds {
 // parameters (PID_TYPE_IDV1, PID_TYPE_OBJECTV1) are still announced: Fast DDS matches its own
 // endpoints structurally on them, and other vendors ignore them.
 eprosima::fastrtps::types::ReturnCode_t register_type(eprosima::fastdds::dds::DomainParticipant* participant,
-                                                      eprosima::fastdds::dds::TypeSupport type);
+                                                      const eprosima::fastdds::dds::TypeSupport& type);
 
 }  // namespace fcs::dds
