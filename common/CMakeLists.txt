@@ -125,7 +125,7 @@ add_library(fcs_config STATIC
 target_include_directories(fcs_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/config/include)
 target_link_libraries(fcs_config PUBLIC fcs_core fcs_node fcs_units PRIVATE fcs_wire yaml-cpp fcs_warnings)
 
-add_library(fcs_io STATIC io/src/trace_csv.cpp io/src/metrics_json.cpp)
+add_library(fcs_io STATIC io/src/trace_csv.cpp io/src/metrics_json.cpp io/src/json.cpp)
 target_include_directories(fcs_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/io/include)
 target_link_libraries(fcs_io PUBLIC fcs_core PRIVATE fcs_warnings)
 

@@ -53,6 +53,7 @@
 #include "fcs/dds/bus.hpp"
 #include "fcs/dds/event_queue.hpp"
 #include "fcs/dds/topics.hpp"
+#include "fcs/io/json.hpp"
 #include "fcs/node/samples.hpp"
 
 namespace {
@@ -103,22 +104,7 @@ const char* fault_name(msg::FaultType f) {
   return "invalid";
 }
 
-std::string json_string(const std::string& s) {
-  std::string out = "\"";
-  for (const char c : s) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", static_cast<unsigned>(static_cast<unsigned char>(c)));
-      out += buf;
-    } else {
-      out += c;
-    }
-  }
-  return out + "\"";
-}
+using fcs::io::json_string;
 
 // How a service stands in this monitor's window, from its latest status and its status writer's
 // liveliness: not heard from at all in the window (it may exist but not be discovered yet), alive,

@@ -12,6 +12,7 @@
 #include "fcs/dds/bus.hpp"
 #include "fcs/dds/topics.hpp"
 #include "fcs/fault_args.hpp"
+#include "fcs/io/json.hpp"
 #include "fcs/node/parameters.hpp"
 
 #include <CLI/CLI.hpp>
@@ -41,22 +42,7 @@ struct Waits {
   double delivery_ms = 0.0;
 };
 
-std::string json_string(const std::string& s) {
-  std::string out = "\"";
-  for (const char c : s) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", static_cast<unsigned>(static_cast<unsigned char>(c)));
-      out += buf;
-    } else {
-      out += c;
-    }
-  }
-  return out + "\"";
-}
+using fcs::io::json_string;
 
 // A value as JSON: a number, a list of numbers or a string.
 std::string json_value(const TunableValue& v) {

@@ -2,6 +2,8 @@
 // fcs_campaign.
 #pragma once
 
+#include "fcs/io/json.hpp"
+
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -18,7 +20,7 @@ std::vector<std::string> read_lines(const std::filesystem::path& path);
 std::vector<std::string> split_csv(const std::string& line);
 std::string join_csv(const std::vector<std::string>& cells);
 
-std::string json_string(const std::string& s);
+using fcs::io::json_string;
 // Shortest exact, null for NaN and infinities (JSON has neither).
 std::string json_number(double v);
 // A JSON list of numbers.
