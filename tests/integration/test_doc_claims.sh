@@ -31,7 +31,7 @@ grep -q "(default: all ${words[$n]})" "$docs/RECORDING.md" ||
 
 # check-mcap.js, copied where no packages are.
 mkdir -p "$work/js"
-cp "$FCS_SOURCE_DIR/tests/mcap/js/check-mcap.js" "$work/js/"
+cp "$FCS_SOURCE_DIR/tests/mcap/js/check-mcap.js" "$FCS_SOURCE_DIR/tests/mcap/js/values.js" "$work/js/"
 if command -v node >/dev/null; then
   rc=0
   node "$work/js/check-mcap.js" "$work/none.mcap" >"$work/check.out" 2>&1 || rc=$?

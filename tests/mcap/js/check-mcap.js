@@ -22,7 +22,7 @@
 
 const fs = require("fs");
 const { plain } = require("./values.js");
-// The packages come from `npm ci` in this directory (the mcap_js_install test does it), not from a
+// The packages come from the tests' npm workspace (deploy/install-deps.sh installs it), not from a
 // build: without them, say how to get them (exit 2) rather than fail with a module stack trace.
 function need(name) {
   try {
@@ -30,7 +30,7 @@ function need(name) {
   } catch (e) {
     if (e.code !== "MODULE_NOT_FOUND") throw e;
     console.error(`check-mcap.js: ${name} is not installed beside this script: run 'npm ci' in ${__dirname}, ` +
-      "or 'ctest --test-dir build -R mcap_js_install'");
+      "or deploy/install-deps.sh (the tests' workspace, tests/node_modules)");
     process.exit(2);
   }
 }
