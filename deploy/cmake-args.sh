@@ -1,3 +1,4 @@
+# shellcheck shell=bash
 # Sourced by deploy/test.sh and deploy/test-hardening.sh: what every build of the test command is
 # configured with. fcs_cmake_args BUILD_DIR sets the array FCS_CMAKE_ARGS:
 #   - ccache (deploy/install-deps.sh) as the C/C++ compiler launcher when it is installed, so that a

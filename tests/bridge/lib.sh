@@ -67,6 +67,7 @@ plant_wall_s() {
 # (CHECK_LIVE_ARGS) and, with stall, by a second client that subscribes to everything and stops
 # reading (--require-drops: it must be told it lost messages). fcs-fault publishes a fault due after
 # the run's end, so fcs/fault_command carries a sample without changing the run.
+# shellcheck disable=SC2154 # url and scenario are the calling test's
 fly_with_clients() {
   local name=$1 mode=$2 stall=$3 checker stalled="" rc=0 stall_args=()
   shift 3

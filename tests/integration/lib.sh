@@ -57,7 +57,7 @@ launch_background() {
   "$launch" --out "$out" "$@" 2>"$out.err" &
   launch_pid=$!
   background_pids+=("$launch_pid")
-  wait_until 30 run_started "$out" "$launch_pid" && grep -q "all five services READY" "$out/plant.log" 2>/dev/null ||
+  { wait_until 30 run_started "$out" "$launch_pid" && grep -q "all five services READY" "$out/plant.log" 2>/dev/null; } ||
     fail "the run in $out did not start: $(tail -n 3 "$out.err")"
 }
 # run_started OUT_DIR PID: the plant's log says all five READY, or the launcher PID is gone (both end the wait).

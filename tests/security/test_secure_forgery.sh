@@ -15,7 +15,7 @@ scenario=$(short_scenario paper-deadzone 10)
 for identity in monitor bridge; do
   rc=0
   "$forge" "$keystore" "$identity" plant "$domain" "$run" 1 >"$work/$identity.out" 2>&1 || rc=$?
-  [[ $rc -eq 3 ]] && grep -q "refused by access control" "$work/$identity.out" ||
+  { [[ $rc -eq 3 ]] && grep -q "refused by access control" "$work/$identity.out"; } ||
     fail "the $identity key's status writer was not refused by access control (exit $rc): $(cat "$work/$identity.out")"
 done
 

@@ -13,14 +13,16 @@ keystore=$keystores/keystore
 scenario=$(short_scenario paper-deadzone 5)
 run_sim "$scenario" "$work/sim"
 
-# announce NAME KEYSTORE IDENTITY: a participant "plant" of run intruder-$$, started now.
+# announce NAME KEYSTORE IDENTITY: a participant "plant" of run intruder-$$, started now; sets announced_pid.
 announce() {
   "$forge" "$2" "$3" plant "$domain" "intruder-$$" 300 --announce-only >"$work/$1.out" 2>&1 &
-  background_pids+=("$!")
-  eval "$1_pid=$!"
+  announced_pid=$!
+  background_pids+=("$announced_pid")
 }
 announce plain - plant
+plain_pid=$announced_pid
 announce foreign "$keystores/foreign" plant
+foreign_pid=$announced_pid
 sleep 2
 kill -0 "$plain_pid" "$foreign_pid" || fail "an announcer ended early: $(cat "$work/plain.out" "$work/foreign.out")"
 "$launch" --scenario "$scenario" --mode lockstep --domain "$domain" --out "$work/dds" --secure "$keystore" \

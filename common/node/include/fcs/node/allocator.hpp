@@ -50,7 +50,7 @@ class AllocatorNode final : public LoopNode {
 
   AllocationStage allocation_;
   Input& command_input_;
-  Input* state_input_ = nullptr;      // realtime, or reconfiguring from the truth
+  Input* state_input_ = nullptr;  // realtime, or reconfiguring from the truth
   Tunables& parameters_;
   Input* diagnosis_input_ = nullptr;  // reconfiguration: detected
   bool switched_ = false;             // the FDIR has responded to a detection
