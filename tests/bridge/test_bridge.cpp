@@ -304,7 +304,7 @@ TEST(BridgeCore, AdvertisesEveryTopicAsTheRecordingsDo) {
     EXPECT_EQ(c["schemaName"], t->type_name);
     EXPECT_EQ(c["schema"], std::string(idl::fcs_idl_text()));
   }
-  EXPECT_EQ(topics.size(), 10u);
+  EXPECT_EQ(topics.size(), recording::topics().size());  // each topic once
 }
 
 TEST(BridgeCore, ForwardsThePayloadUnchangedStampedWithSimTime) {

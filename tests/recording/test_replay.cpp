@@ -55,12 +55,11 @@ std::vector<std::uint8_t> surface_command(std::int64_t step, double u0) {
 
 TEST(ReplayPlan, StandsInForEveryServiceButTheLiveAllocator) {
   const auto plan = fcs::recording::plan_replay({"allocator"}, all_topics(), {}, Mode::kLockstep);
-  // Everything but what the live allocator publishes.
+  // Everything but what the live allocator publishes and the services' answers to parameter requests.
   EXPECT_EQ(names(plan.replayed),
             (std::vector<std::string>{"fcs/aircraft_state", "fcs/reference", "fcs/virtual_command", "fcs/surface_state",
                                       "fcs/surface_diagnosis", "fcs/surface_health", "fcs/fault_command",
-                                      "fcs/service_status", "fcs/event", "fcs/parameter_request", "fcs/parameter_ack",
-                                      "fcs/parameter_value"}));
+                                      "fcs/service_status", "fcs/event", "fcs/parameter_request"}));
   EXPECT_EQ(names(plan.live_outputs), std::vector<std::string>{"fcs/surface_command"});
   EXPECT_TRUE(plan.warnings.empty());
   EXPECT_EQ(stand_in(plan, "allocator"), nullptr);
@@ -89,12 +88,14 @@ TEST(ReplayPlan, StandsInForEveryServiceButTheLiveAllocator) {
   // Fault commands (from fcs-fault), events and statuses of other senders go out as fcs-replay.
   const auto* other = stand_in(plan, fcs::recording::kReplayParticipant);
   ASSERT_NE(other, nullptr);
-  EXPECT_EQ(names(other->writes), (std::vector<std::string>{"fcs/fault_command", "fcs/service_status", "fcs/event"}));
+  EXPECT_EQ(names(other->writes), (std::vector<std::string>{"fcs/fault_command", "fcs/service_status", "fcs/event",
+                                                            "fcs/parameter_request"}));
 }
 
 TEST(ReplayPlan, WithoutLiveServicesEverythingIsReplayedAndNothingRead) {
   const auto plan = fcs::recording::plan_replay({}, all_topics(), {}, Mode::kRealtime);
-  EXPECT_EQ(plan.replayed.size(), fcs::recording::topics().size());
+  // Every topic but the services' answers to parameter requests (the replayed requests make them anew).
+  EXPECT_EQ(plan.replayed.size(), fcs::recording::topics().size() - 2);
   EXPECT_TRUE(plan.live_outputs.empty());
   for (const auto& s : plan.stand_ins) EXPECT_TRUE(s.reads.empty()) << s.participant;
   ASSERT_NE(stand_in(plan, "plant"), nullptr);
@@ -128,12 +129,9 @@ TEST(ReplayPlan, WarnsAboutALiveServiceInputThatNothingPublishes) {
   EXPECT_TRUE(fcs::recording::plan_replay({"allocator"}, all_topics(), only_v, Mode::kLockstep).warnings.empty());
   const auto plan = fcs::recording::plan_replay({"allocator"}, all_topics(), only_v, Mode::kRealtime);
   EXPECT_EQ(names(plan.replayed), std::vector<std::string>{"fcs/virtual_command"});
-  ASSERT_EQ(plan.warnings.size(), 2u);
+  ASSERT_EQ(plan.warnings.size(), 1u);
   EXPECT_EQ(plan.warnings[0],
             "the live allocator reads fcs/surface_state, which is neither replayed nor published "
-            "by a live service: it will wait for it");
-  EXPECT_EQ(plan.warnings[1],
-            "the live allocator reads fcs/parameter_request, which is neither replayed nor published "
             "by a live service: it will wait for it");
 }
 

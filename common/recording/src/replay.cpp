@@ -87,8 +87,13 @@ ReplayPlan plan_replay(const std::vector<std::string>& live, const std::vector<c
       throw std::invalid_argument(t->name + " is published by the live " + producer_of(*t) +
                                   ", it cannot be replayed too");
   }
+  // The services' answers to parameter requests are not replayed unless asked for: the replayed
+  // requests (or the live services) make them anew.
+  const auto answer = [](const TopicInfo* t) {
+    return t->name == topic::kParameterAck || t->name == topic::kParameterValue;
+  };
   for (const TopicInfo* t : requested.empty() ? recorded : requested)
-    if (!is_live(producer_of(*t))) plan.replayed.push_back(t);
+    if (!is_live(producer_of(*t)) && !(requested.empty() && answer(t))) plan.replayed.push_back(t);
   for (const auto& t : topics())
     if (!t.keyed && is_live(producer_of(t))) plan.live_outputs.push_back(&t);
   const bool statuses = std::any_of(plan.replayed.begin(), plan.replayed.end(),
@@ -106,14 +111,24 @@ ReplayPlan plan_replay(const std::vector<std::string>& live, const std::vector<c
     if (!in.writes.empty() || !in.reads.empty()) plan.stand_ins.push_back(std::move(in));
   }
   StandIn other{kReplayParticipant, {}, {}};
+  // What no service's stand-in publishes (fault commands, events, the parameter topics) goes out
+  // from this one, with the statuses.
+  const auto written = [&](const TopicInfo* t) {
+    return std::any_of(plan.stand_ins.begin(), plan.stand_ins.end(),
+                       [&](const StandIn& in) { return contains(in.writes, t); });
+  };
   for (const TopicInfo* t : plan.replayed)
-    if (t->name == topic::kFaultCommand || t->name == topic::kServiceStatus || t->name == topic::kEvent)
-      other.writes.push_back(t);
+    if (t->name == topic::kServiceStatus || !written(t)) other.writes.push_back(t);
   if (!other.writes.empty()) plan.stand_ins.push_back(std::move(other));
 
   for (const auto& l : live) {
     for (const auto& t : topics()) {
-      if (t.keyed || !contains(dds::topic_readers(t.name, mode), l)) continue;
+      // Keyed topics and those no service publishes (fault commands, events, parameter requests)
+      // are occasional inputs: nothing waits for them.
+      const std::string p = producer_of(t);
+      const bool by_service =
+          std::find(bus::kAllServiceNames.begin(), bus::kAllServiceNames.end(), p) != bus::kAllServiceNames.end();
+      if (t.keyed || !by_service || !contains(dds::topic_readers(t.name, mode), l)) continue;
       if (is_live(producer_of(t)) || contains(plan.replayed, &t)) continue;
       plan.warnings.push_back("the live " + l + " reads " + t.name + ", which is neither replayed nor published by a " +
                               "live service: it will wait for it");

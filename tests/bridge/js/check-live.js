@@ -38,7 +38,9 @@ const kLoopFields = {
 };
 const kTopics = ["fcs/aircraft_state", "fcs/reference", "fcs/virtual_command", "fcs/surface_command",
   "fcs/surface_state", "fcs/surface_diagnosis", "fcs/surface_health", "fcs/fault_command", "fcs/service_status",
-  "fcs/event"];
+  "fcs/event", "fcs/parameter_request", "fcs/parameter_ack", "fcs/parameter_value"];
+// Advertised, but carried only when someone tunes the run (fcs-param): no message is required there.
+const kOnDemand = new Set(["fcs/parameter_request", "fcs/parameter_ack", "fcs/parameter_value"]);
 
 async function main() {
   const o = parseArgs(process.argv.slice(2), { url: "", subprotocol: "", ready: "", done: "", trace: "", summary: "",
@@ -80,7 +82,8 @@ async function main() {
   }
   const topicOf = new Map([...s.channels].map(([id, c]) => [c.topic, id]));
   if (!o.any_channels)
-    for (const [id, list] of received) if (list.length === 0) fail(`${s.channels.get(id).topic}: no message received`);
+    for (const [id, list] of received)
+      if (list.length === 0 && !kOnDemand.has(s.channels.get(id).topic)) fail(`${s.channels.get(id).topic}: no message received`);
 
   // Decoded, against trace.csv.
   const official = decoders(s.channels);
