@@ -402,12 +402,13 @@ void Service::publish(const bus::TopicInfo& t, std::vector<std::string> readers)
   // A loop topic's writer waits for its readers (and fcs-record's, with --await-recorder) before READY.
   if (!t.loop) readers.clear();
   if (t.loop && ctx_.options.await_recorder) readers.emplace_back(name::kRecorder);
-  // EXCLUSIVE ownership (fcs/virtual_command): the hot standby publishes at the lower strength.
+  // EXCLUSIVE ownership (fcs/virtual_command): the hot standby publishes at the lower strength. Its
+  // answers to parameter requests are its own (not a loop topic), and need none.
   const int strength = ctx_.options.standby ? config_.controller.ownership_strength_standby
                                             : config_.controller.ownership_strength_primary;
   Writer<T>& writer =
       bus_.writer<T>(t.name, t.writer_profile(mode_), std::move(readers), static_cast<std::uint32_t>(strength));
-  if (ctx_.options.standby && !writer.exclusive_ownership()) {
+  if (ctx_.options.standby && t.loop && !writer.exclusive_ownership()) {
     throw config::ConfigError(std::string("--standby: the QoS profile ") + t.writer_profile(mode_) + " of " + t.name +
                               " must have EXCLUSIVE ownership, or readers would take both controllers' commands");
   }
