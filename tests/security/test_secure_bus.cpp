@@ -301,12 +301,13 @@ TEST_F(SecureBus, ServiceNameBelievedOnlyWithThatServiceCertificate) {
     o.identity = identity;
     return o;
   };
+  // Declared before the buses: a reader callback may still run while they shut down.
+  std::mutex mutex;
+  std::vector<InstanceHandle> writers;
   EventQueue reader_events, plant_events, impostor_events;
   Bus reader_bus(options("guidance", "guidance"), reader_events);
   Bus plant_bus(options("plant", "plant"), plant_events);
   Bus impostor_bus(options("plant", "fdir"), impostor_events);
-  std::mutex mutex;
-  std::vector<InstanceHandle> writers;
   reader_bus.set_inline_runner([](FunctionRef f) {
     f();
     return true;
