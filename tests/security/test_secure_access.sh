@@ -41,9 +41,10 @@ seen=$(snapshot plain)
 rc=0
 "${fault[@]}" --run secure-access --surface right_elevon --type float >"$work/plain-fault.out" 2>&1 || rc=$?
 [[ $rc -eq 1 ]] || fail "fcs-fault without credentials exited $rc, expected 1: $(cat "$work/plain-fault.out")"
-# 2. A foreign CA.
-seen=$(snapshot foreign --keystore "$keystores/foreign" --run secure-access)
-[[ -z $seen ]] || fail "an identity from a foreign CA saw: $seen"
+# 2. A foreign CA, listening beside the checks below: its snapshot waits out the monitor's whole
+# secure_wait_s for handshakes that never complete (the run must outlive its discovery window).
+snapshot foreign --keystore "$keystores/foreign" --run secure-access >"$work/foreign.seen" &
+foreign_pid=$!
 # 3. Access control.
 rc=0
 "${fault[@]}" --keystore "$keystore" --identity monitor --surface pitch_flap --type float >"$work/monitor-fault.out" 2>&1 ||
@@ -59,6 +60,9 @@ grep -q "refused by access control" "$work/monitor-fault.out" ||
 grep -q "left_elevon: acknowledged" "$work/operator-fault.out" || fail "no acknowledgement: $(cat "$work/operator-fault.out")"
 
 kill -0 "$launch_pid" 2>/dev/null || fail "the run ended before the checks did (scenario too short for this machine)"
+wait "$foreign_pid" || fail "the foreign-CA snapshot failed"
+seen=$(cat "$work/foreign.seen")
+[[ -z $seen ]] || fail "an identity from a foreign CA saw: $seen"
 wait "$launch_pid" || { cat "$work/rt.err" >&2; fail "the secure realtime run failed"; }
 # 4. Only the operator's command reached the bank.
 applied=$(grep -c "actuator_bank: fault command .* scheduled at" "$work/rt/actuator_bank.log")
