@@ -95,6 +95,17 @@ BusSample surface_health(const std::string& surface, double t_s, std::uint64_t l
   return sample_of(topic::kSurfaceHealth, encode<msg::SurfaceHealthPubSubType>(h));
 }
 
+BusSample event(const std::string& surface, std::int64_t step) {
+  msg::Event e;
+  e.serial(1);
+  e.id(msg::EVENT_FAULT_DETECTED);
+  e.source("fdir");
+  e.step(step);
+  e.sim_time_s(static_cast<double>(step) * 1e-3);
+  e.surface(surface);
+  return sample_of(topic::kEvent, encode<msg::EventPubSubType>(e));
+}
+
 std::uint32_t u32_at(const std::string& s, std::size_t at) {
   std::uint32_t v = 0;
   for (int i = 3; i >= 0; --i) v = v << 8 | static_cast<std::uint8_t>(s[at + static_cast<std::size_t>(i)]);
@@ -409,7 +420,10 @@ TEST(BridgeCore, ASlowClientLosesItsOldestMessagesAndIsToldTheOthersLoseNothing)
   core.on_text(fast, subscribe_json(1, ch));
   core.on_text(slow, subscribe_json(2, channel_id(core, topic::kSurfaceHealth)));
   const BusSample health = surface_health("pitch_flap", 0.0);
+  core.on_text(slow, subscribe_json(3, channel_id(core, topic::kEvent)));
   core.on_sample(health);  // a keyed-topic sample: the slow client loses loop samples before it
+  const BusSample detected = event("left_elevon", 1009);
+  core.on_sample(detected);  // and an event: rare, and each one is news
   drain(core, fast);
   std::vector<Data> fast_got;
   for (int k = 0; k < 1000; ++k) {
@@ -429,6 +443,9 @@ TEST(BridgeCore, ASlowClientLosesItsOldestMessagesAndIsToldTheOthersLoseNothing)
   EXPECT_EQ(m.back().time_ns, 999'000'000ull);  // the newest are kept
   EXPECT_EQ(m.front().subscription, 2u);        // and the health sample, though older
   EXPECT_EQ(m.front().payload, health.bytes);
+  ASSERT_GE(m.size(), 2u);
+  EXPECT_EQ(m[1].subscription, 3u);
+  EXPECT_EQ(m[1].payload, detected.bytes);
   EXPECT_EQ(json::parse(frames[0].data)["op"], "serverInfo");  // as the protocol's own messages
   const auto s = statuses(frames);
   ASSERT_EQ(s.size(), 1u);

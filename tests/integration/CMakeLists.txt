@@ -62,6 +62,8 @@ fcs_integration_test(lockstep_fault_float_amt_fault_tolerant 240  test_lockstep_
 # Run-time parameters over DDS, domain ids 211-214 (docs/PARAMETERS.md): fcs-param set at a named
 # lockstep step equals fcs-sim with the change in parameter_changes, byte for byte.
 fcs_integration_test(param_lockstep                   240  test_param_lockstep.sh  211)
+# fcs-param list on a running FDIR loop: every key the services announce, as recorded.
+fcs_integration_test(param_list                       120  test_param_list.sh      212)
 # Resilience and supervision, domain ids 110-119 (docs/RESILIENCE.md): one realtime run under
 # launch.sh in which each service but the plant is SIGKILLed (restarted by the launcher, rejoins)
 # and frozen (SIGSTOP until the bus shows it, SIGCONT), read off the bus; the plant killed in a loop

@@ -23,16 +23,16 @@ std::uint64_t writer_id(const eprosima::fastrtps::rtps::GUID_t& g) {
   return h == 0 ? 1 : h;
 }
 
-// The profiles of the XML as they are: the keyed state topics transient-local, keep-last per instance,
-// with no liveliness asked of the writers (a late bridge still gets every surface's health and every
-// service's status, and a service that stops is the services' business), the events so far, and the
-// loop topics with the lockstep profile (no deadline; fcs/virtual_command's keeps EXCLUSIVE ownership,
-// as its writers ask).
+// The profiles of the XML as they are: the state topics, the events and the parameter topics with
+// their readers' profiles (bus table), the statuses with no liveliness asked of the writers (a late
+// bridge still gets every service's status, and a service that stops is the services' business), and
+// the loop topics with the lockstep profile (no deadline; fcs/virtual_command's keeps EXCLUSIVE
+// ownership, as its writers ask).
 const char* reader_profile(const TopicInfo& t) {
   namespace topic = dds::topic;
   namespace profile = dds::profile;
-  if (t.name == topic::kEvent) return profile::kEventReader;
-  if (t.transient_local) return profile::kSurfaceKeyedReader;
+  if (t.name == topic::kServiceStatus) return profile::kSurfaceKeyedReader;  // no liveliness asked
+  if (t.transient_local) return bus::topic_info(t.name).reader_profile(dds::Mode::kLockstep);
   return profile::loop_reader(t.name, dds::Mode::kLockstep);
 }
 
@@ -59,11 +59,14 @@ Bus::Bus(const dds::ParticipantOptions& p, SharedDropOldestQueue<BusSample>& que
   for (const TopicInfo& t : recording::topics()) {
     const TopicInfo* topic = &t;
     dds::Bus* bus = d.bus.get();
-    auto& r = d.bus->raw_reader(
-        t.name.c_str(), reader_profile(t), {},
-        [topic, &queue, bus](const dds::RawSample& s, const dds::RawSampleInfo& info) {
-          queue.push(BusSample{topic, s.bytes, bus->identity_of(info.publication_handle).run, writer_id(info.writer)});
-        });
+    auto& r = d.bus->raw_reader(t.name.c_str(), reader_profile(t), {},
+                                [topic, &queue, bus](const dds::RawSample& s, const dds::RawSampleInfo& info) {
+                                  // A writer of no run (this bridge's own fault commands, heard by its reader) belongs
+                                  // to none.
+                                  std::string run = bus->identity_of(info.publication_handle).run;
+                                  if (run == dds::kAnyRun) run.clear();
+                                  queue.push(BusSample{topic, s.bytes, std::move(run), writer_id(info.writer)});
+                                });
     d.readers.emplace_back(topic, &r);
     if (fault_writer && t.name == dds::topic::kFaultCommand) {
       d.fault_writer = &d.bus->raw_writer(t.name.c_str(), dds::profile::kSurfaceKeyedWriter, {});

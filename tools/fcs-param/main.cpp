@@ -134,7 +134,7 @@ int list(const ParticipantOptions& p, const Waits& w, const std::string& key, bo
   Bus bus(p, events);
   if (!join_run(bus, events, w)) return 1;
   std::vector<bus::ParameterValue> values;
-  bus.reader<bus::ParameterValue>(topic::kParameterValue, profile::kSurfaceKeyedReader, {}, Dispatch::kQueued,
+  bus.reader<bus::ParameterValue>(topic::kParameterValue, profile::kParameterValueReader, {}, Dispatch::kQueued,
                                   [&](const bus::ParameterValue& v, const SampleMeta&) {
                                     if (!key.empty() && v.key != key) return;
                                     for (bus::ParameterValue& x : values) {

@@ -103,9 +103,9 @@ class Participant {
 
   void add_writer(const TopicInfo& t) {
     namespace profile = fcs::dds::profile;
-    const char* profile_name = t.name == fcs::dds::topic::kServiceStatus ? profile::kStatusWriter
-                               : t.keyed                                 ? profile::kSurfaceKeyedWriter
-                                                                         : profile::replay_writer(t.name, mode_);
+    // The keyed state topics as their own writers publish them; the others paced for a replay.
+    const char* profile_name =
+        t.keyed ? fcs::bus::topic_info(t.name).writer_profile(mode_) : profile::replay_writer(t.name, mode_);
     writers_[t.name] = &bus_.raw_writer(t.name.c_str(), profile_name, {});
   }
 

@@ -183,10 +183,10 @@ std::vector<TopicInfo> parameter_topics() {
        kTunableServices,
        {},
        {},
-       kKeyedWriter,
-       kKeyedWriter,
-       kKeyedReader,
-       kKeyedReader,
+       profile::kParameterValueWriter,
+       profile::kParameterValueWriter,
+       profile::kParameterValueReader,
+       profile::kParameterValueReader,
        "per run-time parameter: the value in force, since which step"},
   };
 }

@@ -18,7 +18,7 @@
 
 const fs = require("fs");
 const puppeteer = require("puppeteer-core");
-const { parseArgs } = require("./lib.js");
+const { parseArgs, kTopics, kOnDemand } = require("./lib.js");
 
 async function main() {
   const o = parseArgs(process.argv.slice(2), {
@@ -114,7 +114,11 @@ async function main() {
     }));
     if (shown.services.length < 5) errors.push(`the service table has ${shown.services.length} rows`);
     if (shown.health.length !== 5 || shown.health.some((h) => h.split(":").includes("–"))) errors.push(`surface health: ${shown.health}`);
-    if (shown.rates.length !== 10) errors.push(`message rates for ${shown.rates.length} topics`);
+    // A rate for every topic the run carries, and for no topic the bridge does not advertise.
+    const rated = new Set(shown.rates.map((r) => r.split(" ")[0]));
+    const unrated = kTopics.filter((t) => !kOnDemand.has(t) && !rated.has(t));
+    const unknown = [...rated].filter((t) => !kTopics.includes(t));
+    if (unrated.length || unknown.length) errors.push(`message rates missing for [${unrated}], shown for unknown [${unknown}]`);
     await page.screenshot({ path: o.screenshot });
     console.log(`browser: plots with data ${shown.plots} (${shown.points.join(", ")}); sim time ${shown.simTime} s; ${shown.redraws} redraws`);
     console.log(`browser: services ${JSON.stringify(shown.services)}`);

@@ -27,7 +27,7 @@
 
 const fs = require("fs");
 const path = require("path");
-const { parseArgs, connect, decoders, plain, readTrace, waitForFile } = require("./lib.js");
+const { parseArgs, connect, decoders, plain, readTrace, waitForFile, kTopics, kOnDemand } = require("./lib.js");
 
 const kSurfaces = ["left_elevon", "right_elevon", "pitch_flap", "left_amt", "right_amt"];
 const kLoopFields = {
@@ -36,12 +36,6 @@ const kLoopFields = {
   "fcs/surface_command": ["u", kSurfaces.map((s) => `u_${s}_rad`)],
   "fcs/surface_state": ["gamma", kSurfaces.map((s) => `gamma_${s}_rad`)],
 };
-const kTopics = ["fcs/aircraft_state", "fcs/reference", "fcs/virtual_command", "fcs/surface_command",
-  "fcs/surface_state", "fcs/surface_diagnosis", "fcs/surface_health", "fcs/fault_command", "fcs/service_status",
-  "fcs/event", "fcs/parameter_request", "fcs/parameter_ack", "fcs/parameter_value"];
-// Advertised, but carried only when someone tunes the run (fcs-param): no message is required there.
-const kOnDemand = new Set(["fcs/parameter_request", "fcs/parameter_ack", "fcs/parameter_value"]);
-
 async function main() {
   const o = parseArgs(process.argv.slice(2), { url: "", subprotocol: "", ready: "", done: "", trace: "", summary: "",
     max_first_step: "0", allow_drops: false, final_statuses: "", any_channels: false });

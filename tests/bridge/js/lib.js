@@ -10,6 +10,13 @@ const { FoxgloveClient } = require("@foxglove/ws-protocol");
 const { parseIDL } = require("@foxglove/omgidl-parser");
 const { MessageReader } = require("@foxglove/omgidl-serialization");
 
+// Every topic the bridge advertises (the bus table's, docs/BUS.md).
+const kTopics = ["fcs/aircraft_state", "fcs/reference", "fcs/virtual_command", "fcs/surface_command",
+  "fcs/surface_state", "fcs/surface_diagnosis", "fcs/surface_health", "fcs/fault_command", "fcs/service_status",
+  "fcs/event", "fcs/parameter_request", "fcs/parameter_ack", "fcs/parameter_value"];
+// Advertised, but carried only when someone tunes the run (fcs-param): no message is required there.
+const kOnDemand = new Set(["fcs/parameter_request", "fcs/parameter_ack", "fcs/parameter_value"]);
+
 function parseArgs(argv, spec) {
   const out = { ...spec };
   for (let i = 0; i < argv.length; ++i) {
@@ -82,4 +89,4 @@ function waitForFile(path, timeoutMs) {
 
 const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
 
-module.exports = { parseArgs, connect, decoders, plain, readTrace, waitForFile, sleep };
+module.exports = { kTopics, kOnDemand, parseArgs, connect, decoders, plain, readTrace, waitForFile, sleep };

@@ -403,13 +403,13 @@ void BridgeCore::on_sample(const BusSample& sample) {
     if (!key.empty()) latest_[channel][sample.run + "/" + key] = Latest{stamp, sample.bytes, sample.run};
     if (sample.topic->name == dds::topic::kSurfaceHealth) check_acknowledgement(sample);
   }
-  // The keyed state topics (statuses, health, fault commands) are a few samples a second and each is
-  // the latest state of its key: a slow client loses loop samples first.
+  // The state topics (statuses, health, fault commands) and the events are a few samples a second,
+  // each one news: a slow client loses loop samples first.
   for (auto& [id, c] : clients_) {
     const auto sub = c.by_channel.find(channel);
     if (sub == c.by_channel.end()) continue;
     queue(c, Frame{true, message_data_frame(sub->second, stamp, sample.bytes.data(), sample.bytes.size())},
-          sample.topic->keyed);
+          sample.topic->transient_local);
   }
 }
 

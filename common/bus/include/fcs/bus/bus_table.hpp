@@ -71,6 +71,8 @@ inline constexpr const char* kStatusWriter = "fcs_status_writer";
 inline constexpr const char* kStatusReader = "fcs_status_reader";
 inline constexpr const char* kEventWriter = "fcs_event_writer";
 inline constexpr const char* kEventReader = "fcs_event_reader";
+inline constexpr const char* kParameterValueWriter = "fcs_parameter_value_writer";
+inline constexpr const char* kParameterValueReader = "fcs_parameter_value_reader";
 }  // namespace profile
 
 // When a consumer reads a topic: always, or only in runs of a shape (RunShape).

@@ -19,6 +19,8 @@ using bus::kServiceNames;
 namespace profile {
 using bus::profile::kEventReader;
 using bus::profile::kEventWriter;
+using bus::profile::kParameterValueReader;
+using bus::profile::kParameterValueWriter;
 using bus::profile::kParticipant;
 using bus::profile::kStatusReader;
 using bus::profile::kStatusWriter;

@@ -133,7 +133,7 @@ class BridgeCore {
     std::string surface;
   };
 
-  // keep: a frame the outbox drops only when nothing else can go (statuses, keyed-topic samples).
+  // keep: a frame the outbox drops only when nothing else can go (statuses, state topics, events).
   void queue(Client& c, Frame f, bool keep);
   void status(Client& c, StatusLevel level, const std::string& message, std::string_view id = "");
   void subscribe(Client& c, const nlohmann::json& message);
