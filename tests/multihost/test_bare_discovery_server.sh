@@ -18,7 +18,8 @@ readme_cmd=$(grep -o '`fast-discovery-server [^`]*`' "$FCS_SOURCE_DIR/README.md"
 read -r -a server_cmd <<<"${readme_cmd/IP/$(host_ip 1)}"
 server_cmd=("${server_cmd[@]/PORT/$port}")
 
-scenario=$(short_scenario paper-deadzone 3)
+# Long enough (20 000 lockstep steps, several seconds) to outlast the monitor's discovery window.
+scenario=$(short_scenario paper-deadzone 20)
 run_sim "$scenario" "$work/sim"
 make_hosts 2
 mkdir -p "$work/dds"
