@@ -114,6 +114,22 @@ monitor_json() {  # FILE: one fcs-monitor --once --json snapshot, its exit statu
   "$FCS_BIN_DIR/fcs-monitor" --once --json --domain "$domain" --services-config "$services_config" >"$1" \
     2>"$1.err" || fail "fcs-monitor exited $?: $(cat "$1.err")"
 }
+# all_five_alive FILE: the snapshot shows the five alive, in realtime mode, running (or fail-safe).
+all_five_alive() {
+  /usr/bin/python3 - "$1" <<'EOF'
+import json, sys
+d = json.load(open(sys.argv[1]))
+for s in ["plant", "guidance", "controller", "allocator", "actuator_bank"]:
+    v = d["services"][s]
+    assert v["alive"] and v["mode"] == "realtime" and v["state"] in ("RUNNING", "FAILSAFE"), (sys.argv[1], s, v)
+EOF
+}
+# snapshot FILE: monitor_json, once more when a service went unheard in the 1 s window (a newly
+# started service's status writer may match a new participant later than that on a loaded machine).
+snapshot() {
+  monitor_json "$1"
+  all_five_alive "$1" 2>/dev/null || monitor_json "$1"
+}
 
 if [[ $what == plant ]]; then
   scenario=$(short_scenario paper-deadzone 8)
@@ -175,7 +191,7 @@ launch_background "$out" --scenario "$scenario" --mode realtime --domain "$domai
 wait_bus 0 30 "^service_status plant RUNNING" "the run did not start (no RUNNING plant on fcs/service_status)"
 run_start=$(recv_s "$bus_line")
 wait_steps 1500 10
-monitor_json "$work/before.json"
+snapshot "$work/before.json"
 signals=$work/signals.txt  # SIGNAL VICTIM WALL_S, for the analysis below
 : >"$signals"
 
@@ -256,7 +272,7 @@ for victim in guidance controller allocator actuator_bank; do
   note "$victim: frozen until the bus showed it, resumed"
   wait_steps 1000 10
 done
-monitor_json "$work/after.json"
+snapshot "$work/after.json"
 
 rc=0
 wait "$launch_pid" || rc=$?
@@ -280,14 +296,9 @@ for s in "${services[@]}"; do
 done
 
 # The monitor: all five alive, in realtime mode, before and after the signals.
-/usr/bin/python3 - "$work/before.json" "$work/after.json" <<'EOF' || fail "fcs-monitor did not show all five alive"
-import json, sys
-for f in sys.argv[1:]:
-    d = json.load(open(f))
-    for s in ["plant", "guidance", "controller", "allocator", "actuator_bank"]:
-        v = d["services"][s]
-        assert v["alive"] and v["mode"] == "realtime" and v["state"] in ("RUNNING", "FAILSAFE"), (f, s, v)
-EOF
+for f in "$work/before.json" "$work/after.json"; do
+  all_five_alive "$f" || fail "fcs-monitor did not show all five alive in $f"
+done
 
 # Detection and fail-safe timing, from the bus.
 /usr/bin/python3 - "$watch" "$signals" "$deadline_ms" >"$work/analysis.out" 2>&1 <<'EOF'

@@ -128,6 +128,7 @@ std::size_t entries(const Scenario& s, const TreeKey& k) {
   return detail::bound<Scenario>(*k.key.key).size(s, k.key.at);
 }
 
+// NOLINTNEXTLINE(performance-unnecessary-value-param): a YAML::Node is a handle, written through
 void write(YAML::Node doc, const TreeKey& k, const std::string& text) {
   write_at(doc, segments(k.file_path), 0, k, text);
 }
@@ -147,11 +148,12 @@ void append_entry(Scenario& s, const std::string& list, const std::vector<std::p
   entries_of.read(s, count, none);
   const std::vector<const schema::Key*> keys = detail::children(scenario, l->key->path + "[]");
   std::map<std::string, std::string> text;  // each key's text, given or its default, as keys are read
-  for (const auto& [leaf, t] : given) {
+  for (const auto& entry : given) {
+    const std::string& leaf = entry.first;
     if (std::none_of(keys.begin(), keys.end(),
                      [&](const schema::Key* k) { return schema::leaf_name(k->path) == leaf; }))
       throw std::logic_error("config tree: " + list + " entries have no key " + leaf);
-    text[leaf] = t;
+    text[leaf] = entry.second;
   }
   detail::Indices at = l->at;
   at.push_back(n);
