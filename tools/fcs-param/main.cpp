@@ -128,29 +128,51 @@ int set(const ParticipantOptions& p, const Waits& w, const bus::ParameterRequest
   return rc;
 }
 
-// The values in force (only `key` when given), in the order the services announced them.
+// The services of the run that read parameter requests (each announces its keys), as discovered
+// within settle_ms of its plant (or by the timeout).
+std::vector<std::string> key_owners(Bus& bus, EventQueue& events, const Waits& w) {
+  const auto until = after_s(w.timeout_s);
+  const bus::TopicInfo& requests = bus::topic_info(topic::kParameterRequest);
+  std::optional<Clock::time_point> settle;
+  std::vector<std::string> owners;
+  while (Clock::now() < until && !(settle && Clock::now() > *settle)) {
+    EventQueue::Event e;
+    if (events.pop_until(std::min(until, Clock::now() + 20ms), e)) e();
+    owners.clear();
+    for (const auto& who : bus.discovered()) {
+      if (who.run != bus.options().run || who.role != role_name(Role::kService)) continue;
+      if (who.name == name::kPlant && !settle) settle = node::after_ms(Clock::now(), w.settle_ms);
+      if (requests.ever_consumed_by(who.name)) owners.push_back(who.name);
+    }
+  }
+  return owners;
+}
+
+// The values in force (only `key` when given), in the order the services announced them: once the
+// reader matched every owner of keys discovered in the run, what they announce within settle_ms.
 int list(const ParticipantOptions& p, const Waits& w, const std::string& key, bool json) {
   EventQueue events;
   Bus bus(p, events);
   if (!join_run(bus, events, w)) return 1;
   std::vector<bus::ParameterValue> values;
-  bus.reader<bus::ParameterValue>(topic::kParameterValue, profile::kParameterValueReader, {}, Dispatch::kQueued,
-                                  [&](const bus::ParameterValue& v, const SampleMeta&) {
-                                    if (!key.empty() && v.key != key) return;
-                                    for (bus::ParameterValue& x : values) {
-                                      if (x.key == v.key) {
-                                        x = v;
-                                        return;
-                                      }
-                                    }
-                                    values.push_back(v);
-                                  });
+  auto& reader = bus.reader<bus::ParameterValue>(topic::kParameterValue, profile::kParameterValueReader,
+                                                 key_owners(bus, events, w), Dispatch::kQueued,
+                                                 [&](const bus::ParameterValue& v, const SampleMeta&) {
+                                                   if (!key.empty() && v.key != key) return;
+                                                   for (bus::ParameterValue& x : values) {
+                                                     if (x.key == v.key) {
+                                                       x = v;
+                                                       return;
+                                                     }
+                                                   }
+                                                   values.push_back(v);
+                                                 });
   const auto until = after_s(w.timeout_s);
   std::optional<Clock::time_point> settle;
   while (Clock::now() < until && !(settle && Clock::now() > *settle)) {
     EventQueue::Event e;
     if (events.pop_until(std::min(until, Clock::now() + 50ms), e)) e();
-    if (!values.empty() && !settle) settle = node::after_ms(Clock::now(), w.settle_ms);
+    if (reader.matched() && !values.empty() && !settle) settle = node::after_ms(Clock::now(), w.settle_ms);
   }
   bus.shutdown();
   events.close();
