@@ -35,11 +35,12 @@ struct Usage {
 };
 
 // How long fcs-param waits, and for what (--timeout-s, fault_settle_ms, fault_delivery_timeout_ms: the
-// operator tools' waits of the services config).
+// operator tools' waits of the services config; monitor.discovery_s: list's discovery window).
 struct Waits {
   double timeout_s = 0.0;
   double settle_ms = 0.0;
   double delivery_ms = 0.0;
+  double discovery_s = 0.0;
 };
 
 using fcs::io::json_string;
@@ -128,20 +129,20 @@ int set(const ParticipantOptions& p, const Waits& w, const bus::ParameterRequest
   return rc;
 }
 
-// The services of the run that read parameter requests (each announces its keys), as discovered
-// within settle_ms of its plant (or by the timeout).
+// The services of the run that read parameter requests (each announces its keys): all that any run
+// has, or those discovered within the discovery window (a run without fdir) or the timeout.
 std::vector<std::string> key_owners(Bus& bus, EventQueue& events, const Waits& w) {
-  const auto until = after_s(w.timeout_s);
+  const auto until = after_s(std::min(w.timeout_s, w.discovery_s));
   const bus::TopicInfo& requests = bus::topic_info(topic::kParameterRequest);
-  std::optional<Clock::time_point> settle;
+  std::size_t possible = 0;
+  for (const auto service : bus::kAllServiceNames) possible += requests.ever_consumed_by(service) ? 1 : 0;
   std::vector<std::string> owners;
-  while (Clock::now() < until && !(settle && Clock::now() > *settle)) {
+  while (Clock::now() < until && owners.size() < possible) {
     EventQueue::Event e;
     if (events.pop_until(std::min(until, Clock::now() + 20ms), e)) e();
     owners.clear();
     for (const auto& who : bus.discovered()) {
       if (who.run != bus.options().run || who.role != role_name(Role::kService)) continue;
-      if (who.name == name::kPlant && !settle) settle = node::after_ms(Clock::now(), w.settle_ms);
       if (requests.ever_consumed_by(who.name)) owners.push_back(who.name);
     }
   }
@@ -250,7 +251,8 @@ int main(int argc, char** argv) {
     participant.finds_run = !run_given;
     check_participant_options(participant);
     if (!run_given) participant.run = kAnyRun;  // narrowed to the one run there is (join_run)
-    const Waits waits{timeout_s, services.fault_settle_ms, services.fault_delivery_timeout_ms};
+    const Waits waits{timeout_s, services.fault_settle_ms, services.fault_delivery_timeout_ms,
+                      services.monitor.discovery_s};
     if (list_cmd->parsed()) return list(participant, waits, "", json);
     if (get_cmd->parsed()) {
       if (!fcs::config::schema_key(get_key)) throw Usage{"unknown key '" + get_key + "'"};
