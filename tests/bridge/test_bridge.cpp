@@ -394,6 +394,10 @@ TEST(BridgeCore, ALateJoinerGetsTheServicesOfTheRunsOnTheBusNotOfEndedOnes) {
   ASSERT_EQ(told.size(), 1u);
   EXPECT_EQ(told[0]["id"], "fcs-bridge.run");
   EXPECT_EQ(told[0]["message"], "fcs-bridge: run B on the bus; the ended run(s) A forgotten");
+  // A late sample of the forgotten run A brings neither A back nor B's statuses down.
+  core.on_sample(service_status("fdir", msg::SERVICE_FINISHED, "A"));
+  EXPECT_TRUE(statuses(drain(core, watching)).empty());
+  EXPECT_EQ(core.late_of_forgotten_runs(), 1u);
 
   const ClientId late = core.connect("late", Clock::now());
   drain(core, late);

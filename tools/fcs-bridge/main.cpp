@@ -108,10 +108,11 @@ int main(int argc, char** argv) {
       missing += (missing.empty() ? "" : ", ") + topic + " " + std::to_string(n);
     std::fprintf(stderr,
                  "fcs-bridge: stopped; %llu bus samples dropped before reaching the clients; loop steps that never "
-                 "reached the bridge: %s; lost by DDS: %s; %llu stalls (no CPU, longest %.0f ms)\n",
+                 "reached the bridge: %s; lost by DDS: %s; %llu stalls (no CPU, longest %.0f ms); %llu late samples "
+                 "of forgotten runs not forwarded\n",
                  static_cast<unsigned long long>(queue.dropped()), missing.empty() ? "none" : missing.c_str(),
                  lost.empty() ? "none" : lost.c_str(), static_cast<unsigned long long>(core.stalls()),
-                 core.longest_stall_ms());
+                 core.longest_stall_ms(), static_cast<unsigned long long>(core.late_of_forgotten_runs()));
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "fcs-bridge: %s\n", e.what());

@@ -336,8 +336,9 @@ void BridgeCore::check_acknowledgement(const BusSample& sample) {
   pending_acks_.erase(it);
 }
 
-void BridgeCore::note_run(const BusSample& sample) {
-  if (sample.run.empty()) return;
+bool BridgeCore::note_run(const BusSample& sample) {
+  if (sample.run.empty()) return true;
+  if (forgotten_.count(sample.run) != 0) return false;
   const bool first_of_run = runs_.emplace(sample.run, false).second;
   if (sample.topic->name == dds::topic::kServiceStatus) {
     const auto s = decode_service_status(sample.bytes.data(), sample.bytes.size());
@@ -346,7 +347,7 @@ void BridgeCore::note_run(const BusSample& sample) {
       runs_[sample.run] = st == msg::SERVICE_FINISHED || st == msg::SERVICE_FAILED || st == msg::SERVICE_STOPPED;
     }
   }
-  if (!first_of_run || runs_.size() < 2) return;
+  if (!first_of_run || runs_.size() < 2) return true;
   std::string forgotten;
   for (auto it = runs_.begin(); it != runs_.end();) {
     if (it->first == sample.run || !it->second) {
@@ -357,6 +358,7 @@ void BridgeCore::note_run(const BusSample& sample) {
     for (auto& [channel, keys] : latest_) {
       for (auto k = keys.begin(); k != keys.end();) k = k->second.run == it->first ? keys.erase(k) : std::next(k);
     }
+    forgotten_.insert(it->first);
     it = runs_.erase(it);
   }
   for (auto& [id, c] : clients_) {
@@ -365,11 +367,15 @@ void BridgeCore::note_run(const BusSample& sample) {
                (forgotten.empty() ? std::string() : "; the ended run(s) " + forgotten + " forgotten"),
            kRunStatusId);
   }
+  return true;
 }
 
 void BridgeCore::on_sample(const BusSample& sample) {
   if (sample.topic == nullptr) return;
-  note_run(sample);
+  if (!note_run(sample)) {  // a late sample of a run the clients were told is over
+    ++late_of_forgotten_;
+    return;
+  }
   const auto& topics = recording::topics();
   const auto index = static_cast<std::size_t>(sample.topic - topics.data());
   if (index >= topics.size()) return;

@@ -21,6 +21,7 @@
 #include <functional>
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -99,6 +100,8 @@ class BridgeCore {
   std::optional<ClientStats> stats(ClientId id) const;
   void set_subprotocol(ClientId id, std::string subprotocol);
   std::uint64_t bus_dropped() const { return bus_dropped_; }
+  // Samples of a forgotten run that arrived after it was forgotten (not forwarded).
+  std::uint64_t late_of_forgotten_runs() const { return late_of_forgotten_; }
   // Steps a loop topic's writer skipped in what reached the bridge (samples DDS could no longer
   // repair for it), per topic; and the stalls.
   const std::map<std::string, std::uint64_t>& missing_steps() const { return missing_steps_; }
@@ -142,7 +145,8 @@ class BridgeCore {
   void client_unadvertise(Client& c, const nlohmann::json& message);
   void on_fault_json(ClientId id, Client& c, std::string_view text);
   void check_acknowledgement(const BusSample& sample);
-  void note_run(const BusSample& sample);
+  // False for a sample of a run already forgotten (a late one): it is no news of a new run.
+  bool note_run(const BusSample& sample);
   std::uint64_t next_command_id();
 
   CoreOptions options_;
@@ -152,6 +156,8 @@ class BridgeCore {
   std::optional<std::uint64_t> sim_time_ns_;
   std::map<std::uint32_t, std::map<std::string, Latest>> latest_;  // keyed channels: run/key -> latest
   std::map<std::string, bool> runs_;                               // the runs seen: run -> its plant has ended
+  std::set<std::string> forgotten_;                                // ended runs forgotten for a newer one
+  std::uint64_t late_of_forgotten_ = 0;
   std::vector<bus::FaultCommand> fault_commands_;
   std::map<std::uint64_t, PendingAck> pending_acks_;  // command id -> who sent it
   std::uint64_t last_command_id_ = 0;
