@@ -5,6 +5,7 @@ if(TARGET fcs_dds)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_extra_field.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:fcs-idlgen>
             ${CMAKE_CXX_COMPILER}
             "${PROJECT_SOURCE_DIR}/common/bus/include;${PROJECT_SOURCE_DIR}/common/node/include;${PROJECT_SOURCE_DIR}/common/wire/include"
-            "$<TARGET_FILE:fcs_wire>;$<TARGET_FILE:fcs_units>;$<TARGET_FILE:fcs_bus_table>")
+            "$<TARGET_FILE:fcs_wire>;$<TARGET_FILE:fcs_units>;$<TARGET_FILE:fcs_bus_table>"
+            "${FCS_SANITIZER_FLAGS}")
   set_tests_properties(idlgen.extra_field PROPERTIES LABELS "unit" TIMEOUT 300)
 endif()

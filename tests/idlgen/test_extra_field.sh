@@ -2,10 +2,11 @@
 # One more field in idl/fcs.idl, and nothing else: fcs-idlgen and fastddsgen are run on a copy of the
 # IDL with a double at the end of SurfaceState, and what they generate is compiled with the node's
 # field table and tested (extra_field_probe.cpp) -- the cheap form of rebuilding the tree with the
-# field; and the fuzz seeds fcs-idlgen makes from fuzz/seeds follow it. usage: test_extra_field.sh SOURCE_DIR IDLGEN CXX INCLUDE_DIRS LIBS
-#   INCLUDE_DIRS, LIBS: ';'-separated (CMake lists)
+# field; and the fuzz seeds fcs-idlgen makes from fuzz/seeds follow it. usage: test_extra_field.sh SOURCE_DIR IDLGEN CXX INCLUDE_DIRS LIBS [SANITIZER_FLAGS]
+#   INCLUDE_DIRS, LIBS, SANITIZER_FLAGS: ';'-separated (CMake lists); the flags the libraries were
+#   built with (the sanitizer build's), so that the probe links against them
 set -uo pipefail
-src=$1 idlgen=$2 cxx=$3 includes=$4 libs=$5
+src=$1 idlgen=$2 cxx=$3 includes=$4 libs=$5 sanitizer=${6:-}
 fail() { echo "FAIL: $*" >&2; exit 1; }
 work=$(mktemp -d "${TMPDIR:-/tmp}/fcs_idl_extra_XXXXXX")
 trap 'rm -rf "$work"' EXIT
@@ -31,7 +32,9 @@ include_flags=(-I "$work/bus" -I "$work/dds" -I "$work/fastddsgen")
 IFS=';' read -r -a dirs <<<"$includes"
 for d in "${dirs[@]}"; do include_flags+=(-I "$d"); done
 IFS=';' read -r -a lib_list <<<"$libs"
-"$cxx" -std=c++17 -O0 -w "${include_flags[@]}" -o "$work/probe" \
+sanitizer_flags=()
+[[ -z $sanitizer ]] || IFS=';' read -r -a sanitizer_flags <<<"$sanitizer"
+"$cxx" -std=c++17 -O0 -w "${sanitizer_flags[@]}" "${include_flags[@]}" -o "$work/probe" \
   "$src/tests/idlgen/extra_field_probe.cpp" "$work/bus/bus_types.cpp" "$work/dds/dds_types.cpp" \
   "$src/common/node/src/fields.cpp" "$work/fastddsgen/fcs/idl/fcs.cxx" "$work/fastddsgen/fcs/idl/fcsPubSubTypes.cxx" \
   "${lib_list[@]}" -lfastrtps -lfastcdr >"$work/compile.log" 2>&1 ||
