@@ -16,10 +16,10 @@ if(TARGET fcs-dictionary)
   set_tests_properties(config.dictionary PROPERTIES LABELS config TIMEOUT 60)
 endif()
 # The generated pages against their inputs (a hash, no run), and the check failing when an input
-# changes (in a committed copy of the tree). CAMPAIGNS.md joins the first list once tools/make-campaigns
-# has stamped it.
+# changes (in a committed copy of the tree).
 add_test(NAME config.generated_docs_current
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_docs_generated.sh ${PROJECT_SOURCE_DIR} make-results make-faults)
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_docs_generated.sh ${PROJECT_SOURCE_DIR} make-results make-faults
+          make-campaigns)
 add_test(NAME config.generated_docs_stale_detected
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_docs_stale.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(config.generated_docs_current config.generated_docs_stale_detected PROPERTIES
