@@ -26,13 +26,15 @@ short_config=$work/config/services-1s.yaml
 sed 's/^  discovery_s: *[0-9.]*/  discovery_s: 1/' "$services_config" >"$short_config"
 grep -q "^  discovery_s: 1" "$short_config" || fail "could not set monitor.discovery_s"
 
-# once OUT CONFIG DOMAIN [--json]: one snapshot; sets once_rc and once_s (its wall time).
+# once OUT CONFIG DOMAIN [--json]: one snapshot; sets once_rc and once_s (its wall time). At the
+# services' SCHED_FIFO priority, as an operator runs it beside realtime loops (docs/USAGE.md): under
+# the normal scheduler two loops' SCHED_FIFO threads left it, on two cores, 1.9 s late once.
 once() {
   local out=$1 config=$2 d=$3 t0
   shift 3
   t0=$EPOCHREALTIME
   once_rc=0
-  "$monitor" --once --domain "$d" --services-config "$config" "$@" >"$out" 2>"$out.err" || once_rc=$?
+  chrt -f 10 "$monitor" --once --domain "$d" --services-config "$config" "$@" >"$out" 2>"$out.err" || once_rc=$?
   once_s=$(awk -v a="$t0" -v b="$EPOCHREALTIME" 'BEGIN { printf "%.2f", b - a }')
 }
 within() {  # WINDOW_S: the last snapshot answered within WINDOW_S + 1 s
