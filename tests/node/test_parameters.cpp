@@ -223,22 +223,30 @@ TEST(Parameters, TheServicesKeysWithTheirValues) {
   EXPECT_EQ(rig.values[0].service, "controller");
 }
 
+// `s` with one parameter change: KEY = TEXT from STEP on, as a scenario's parameter_changes[0].
+Scenario with_change(const Scenario& s, std::int64_t step, const std::string& key, const std::string& text) {
+  ParameterChange c;
+  c.step = step;
+  c.key = key;
+  c.value = config::tunable_value_of_text(key, text);
+  c.source = "parameter_changes[0]";
+  Scenario tuned = s;
+  tuned.parameter_changes = {c};
+  return tuned;
+}
+
+// fly() of `s` with its trace rows.
+Flight fly_traced(const Scenario& s, std::vector<TraceRow>& rows) {
+  return fly(s, shipped_settings(), [&](const TraceRow& row, const ControllerDiagnostics&) { rows.push_back(row); });
+}
+
 TEST(Parameters, FlyHonoursTheScenariosParameterChanges) {
   const Scenario base = load("paper-deadzone");
   Scenario s = base;
   s.duration_s = 8.0;
-  Scenario tuned = s;
-  ParameterChange c;
-  c.step = 6500;
-  c.key = "reference[0].value_deg";
-  c.value = config::tunable_value_of_text(c.key, "2");
-  c.source = "parameter_changes[0]";
-  tuned.parameter_changes = {c};
   std::vector<TraceRow> a, b;
-  const Flight fa =
-      fly(s, shipped_settings(), [&](const TraceRow& row, const ControllerDiagnostics&) { a.push_back(row); });
-  const Flight fb =
-      fly(tuned, shipped_settings(), [&](const TraceRow& row, const ControllerDiagnostics&) { b.push_back(row); });
+  const Flight fa = fly_traced(s, a);
+  const Flight fb = fly_traced(with_change(s, 6500, "reference[0].value_deg", "2"), b);
   ASSERT_EQ(a.size(), b.size());
   ASSERT_EQ(a.size(), 8000u);
   // alpha's reference steps up at 7 s: 5 deg in the scenario, 2 deg with the change at step 6500.
@@ -267,14 +275,8 @@ std::int64_t first_event(const Flight& f, EventId id) {
 
 TEST(Parameters, AnFdirThresholdChangedBeforeTheFaultDelaysItsDetection) {
   const Scenario s = load("fault-stuck-left-elevon-wls-detected");
-  Scenario tuned = s;
-  ParameterChange c;
-  c.step = 100;
-  c.key = "fdir.detection.persistence_steps";
-  c.value = config::tunable_value_of_text(c.key, "60");
-  tuned.parameter_changes = {c};
   const Flight a = fly(s, shipped_settings());
-  const Flight b = fly(tuned, shipped_settings());
+  const Flight b = fly(with_change(s, 100, "fdir.detection.persistence_steps", "60"), shipped_settings());
   const std::int64_t at = first_event(a, EventId::kFaultDetected);
   ASSERT_GT(at, 100);
   EXPECT_EQ(first_event(b, EventId::kFaultDetected), at + 60 - s.fdir.detection.persistence_steps)
@@ -285,18 +287,9 @@ TEST(Parameters, AnFdirThresholdChangedBeforeTheFaultDelaysItsDetection) {
 TEST(Parameters, TheAllocatorPresetChangesAtItsStep) {
   Scenario s = load("paper-deadzone");
   s.duration_s = 10.0;
-  Scenario tuned = s;
-  ParameterChange c;
-  c.step = 7200;
-  c.key = "allocator";
-  c.value = config::tunable_value_of_text(c.key, "wls");
-  c.source = "parameter_changes[0]";
-  tuned.parameter_changes = {c};
   std::vector<TraceRow> a, b;
-  const Flight fa =
-      fly(s, shipped_settings(), [&](const TraceRow& row, const ControllerDiagnostics&) { a.push_back(row); });
-  const Flight fb =
-      fly(tuned, shipped_settings(), [&](const TraceRow& row, const ControllerDiagnostics&) { b.push_back(row); });
+  const Flight fa = fly_traced(s, a);
+  const Flight fb = fly_traced(with_change(s, 7200, "allocator", "wls"), b);
   for (std::size_t k = 0; k < 7200; ++k) ASSERT_EQ(a[k].u, b[k].u) << k;
   EXPECT_NE(a[7200].u, b[7200].u) << "wls allocates from step 7200";
   ASSERT_EQ(first_event(fb, EventId::kParameterChanged), 7200);
