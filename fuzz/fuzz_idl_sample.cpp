@@ -3,27 +3,30 @@
 // the type comes from the name it is run as (fcs_fuzz_idl_surface_command -> SurfaceCommand, links
 // made by fuzz/CMakeLists.txt), so each type has its own target, corpus and reproducer. Each input
 // goes through what a service does with a received sample:
-//   1. deserialize through the type support the services register, CheckedPubSubType<<Type>PubSubType>
-//      (services/skeleton bus.hpp). Returning false is the rejection (Fast DDS drops the sample,
-//      the service counts it as malformed). Any exception escaping is a bug: the DataReader of
-//      Fast DDS 2.9 calls the type's deserialize directly, so it would escape take_next_sample()
-//      on the listener thread and end the service.
-//   2. the consumer: for a loop topic, check_values and a StepGate (lockstep and realtime) -- the
-//      validation every loop reader applies -- then the translation of an accepted sample; for
-//      fcs/fault_command, fault_request_of and ActuatorStage::schedule_fault (std::invalid_argument
-//      is the documented refusal), then actuator steps at its activation time; for status, health
-//      and events, what the services and fcs-monitor read of them; for a diagnosis, the allocator's
-//      view of it.
+//   1. deserialize through the type support every process registers, CheckedPubSubType<<Type>PubSubType>
+//      (fcs/dds/bus.hpp). Returning false is the rejection (Fast DDS drops the sample, the service
+//      counts it as malformed). Any exception escaping is a bug: the DataReader of Fast DDS 2.9 calls
+//      the type's deserialize directly, so it would escape take_next_sample() on the listener thread
+//      and end the service.
+//   2. the conversion to the plain bus type (from_dds) and the transport's value check
+//      (bus::check_values), then what the node does with an accepted sample: for a loop topic, a
+//      StepGate (lockstep and realtime) and the conversions the nodes read it through; for
+//      fcs/fault_command, fault_request_of, validate_fault and ActuatorStage::schedule_fault
+//      (std::invalid_argument is the documented refusal), then actuator steps at its activation time;
+//      for status, health and events, what the services and fcs-monitor read of them; for a
+//      diagnosis, the allocator's view of it.
 // Oracles: no crash, no sanitizer report (ASan + UBSan), no other exception, and SPEC §9's rule
 // that nothing non-finite is applied: every number of an accepted sample that a consumer uses is
 // finite, and an accepted fault leaves the surfaces' outputs finite.
 #include "fcs/actuator.hpp"
+#include "fcs/components.hpp"
 #include "fcs/config/loader.hpp"
+#include "fcs/dds/bus.hpp"
 #include "fcs/fault.hpp"
+#include "fcs/fdir.hpp"
 #include "fcs/idl/fcsPubSubTypes.h"
-#include "fcs/service/service.hpp"
-#include "fcs/service/translate.hpp"
-#include "fcs/service/validation.hpp"
+#include "fcs/node/node.hpp"
+#include "fcs/node/samples.hpp"
 
 #include <fastcdr/exceptions/Exception.h>
 #include <fastdds/rtps/common/SerializedPayload.h>
@@ -41,7 +44,7 @@
 namespace {
 
 using namespace fcs;
-using namespace fcs::service;
+using fcs::dds::CheckedPubSubType;
 const char* g_type = "?";  // the IDL type under test, for messages
 
 [[noreturn]] void bug(const std::string& what) {
@@ -51,8 +54,8 @@ const char* g_type = "?";  // the IDL type under test, for messages
 
 // Plausibility bounds of the kind config/services.yaml gives (the values do not matter to the
 // checks' logic; fixed here so the target does not depend on that file's current contents).
-config::SampleLimits limits() {
-  config::SampleLimits l;
+bus::SampleLimits limits() {
+  bus::SampleLimits l;
   l.angle_abs_max_rad = 1.0;
   l.rate_abs_max_rad_s = 10.0;
   l.angular_acceleration_abs_max_rad_s2 = 1000.0;
@@ -73,77 +76,77 @@ void require_finite(const std::array<double, N>& a, const char* field) {
 void require_finite(double v, const char* field) {
   if (!std::isfinite(v)) bug(std::string("accepted a sample with non-finite ") + field);
 }
+template <class Vector>
+void require_finite_vector(const Vector& v, const char* field) {
+  for (Eigen::Index i = 0; i < v.size(); ++i) {
+    if (!std::isfinite(v[i]))
+      bug(std::string("accepted a sample whose ") + field + "[" + std::to_string(i) + "] reads non-finite");
+  }
+}
 
-// A loop sample: validated as Service::subscribe_loop does, by a fresh realtime gate and by a
-// lockstep gate that has accepted step 99 (so stale, duplicate and out-of-sequence are reachable).
+// A loop sample: validated as a service's reader and its node do, by the value check, a fresh
+// realtime gate and a lockstep gate that has accepted step 99 (so stale, duplicate and
+// out-of-sequence are reachable).
 template <class T>
 bool accepted_loop_sample(const T& s) {
-  const auto l = limits();
-  const bool values_ok = !check_values(s, l).has_value();
-  StepGate realtime(kSteps, kDt, false);
-  StepGate lockstep(kSteps, kDt, true);
+  const bool values_ok = !bus::check_values(s, limits()).has_value();
+  node::StepGate realtime(kSteps, kDt, false);
+  node::StepGate lockstep(kSteps, kDt, true);
   lockstep.accept(99);
   lockstep.set_ceiling(200);
-  const bool realtime_ok = values_ok && !realtime.check(s.step(), s.sim_time_s()).has_value();
-  const bool lockstep_ok = values_ok && !lockstep.check(s.step(), s.sim_time_s()).has_value();
+  const bool realtime_ok = values_ok && !realtime.check(s.step, s.sim_time_s).has_value();
+  const bool lockstep_ok = values_ok && !lockstep.check(s.step, s.sim_time_s).has_value();
   if (realtime_ok || lockstep_ok) {
-    if (s.step() < 0 || s.step() >= kSteps) bug("accepted a step outside the run");
-    require_finite(s.sim_time_s(), "sim_time_s");
+    if (s.step < 0 || s.step >= kSteps) bug("accepted a step outside the run");
+    require_finite(s.sim_time_s, "sim_time_s");
   }
-  if (lockstep_ok && s.step() != 100) bug("lockstep gate accepted a step other than the next one");
+  if (lockstep_ok && s.step != 100) bug("lockstep gate accepted a step other than the next one");
   return realtime_ok || lockstep_ok;
 }
 
-void consume(const msg::AircraftState& s) {
-  if (!accepted_loop_sample(s)) return;
-  require_finite(s.x(), "x");
-  (void)state_of(s);
+void require_finite_lineage(const node::Lineage& l) {
+  require_finite_vector(l.r, "lineage r");
+  require_finite_vector(l.v, "lineage v");
+  require_finite_vector(l.u, "lineage u");
 }
-void consume(const msg::Reference& s) {
+
+void consume(const bus::AircraftState& s) {
   if (!accepted_loop_sample(s)) return;
-  require_finite(s.r(), "r");
-  (void)reference_of(s);
+  require_finite(s.x, "x");
+  require_finite_vector(node::state_of(s), "x");
 }
-void consume(const msg::VirtualCommand& s) {
+void consume(const bus::Reference& s) {
   if (!accepted_loop_sample(s)) return;
-  require_finite(s.v(), "v");
-  require_finite(s.r(), "r");  // lineage, passed on by the allocator
-  (void)virtual_command_of(s);
+  require_finite(s.r, "r");
 }
-void consume(const msg::SurfaceCommand& s) {
+void consume(const bus::VirtualCommand& s) {
   if (!accepted_loop_sample(s)) return;
-  require_finite(s.u(), "u");
-  // lineage, passed on by the actuator_bank to the plant's trace
-  require_finite(s.r(), "r");
-  require_finite(s.v(), "v");
-  (void)surface_command_of(s);
+  require_finite(s.v, "v");
+  require_finite_lineage(node::lineage_of(s));  // r, passed on by the allocator
+  (void)node::diagnostics_of(s);
 }
-void consume(const msg::SurfaceState& s) {
+void consume(const bus::SurfaceCommand& s) {
   if (!accepted_loop_sample(s)) return;
-  require_finite(s.gamma(), "gamma");
-  (void)surface_state_of(s);
-  // The plant traces the lineage (services/plant on_surface_state).
-  const Lineage l = lineage_of(s);
-  for (int i = 0; i < kAxes; ++i) {
-    if (!std::isfinite(l.r[i]) || !std::isfinite(l.v[i]))
-      bug("accepted a surface state with a non-finite lineage r or v");
-  }
+  require_finite(s.u, "u");
+  require_finite_lineage(node::lineage_of(s));  // r, v: passed on by the actuator_bank to the plant's trace
+  (void)node::allocation_of(s);
+}
+void consume(const bus::SurfaceState& s) {
+  if (!accepted_loop_sample(s)) return;
+  require_finite(s.gamma, "gamma");
+  require_finite_lineage(node::lineage_of(s));  // the plant's trace row
+  // The allocator applies the health a surface state carries.
   for (int i = 0; i < kSurfaces; ++i) {
-    if (!std::isfinite(l.u[i])) bug("accepted a surface state with a non-finite lineage u");
-  }
-  // The allocator applies the health a surface state carries (services/allocator on_surface_state).
-  for (int i = 0; i < kSurfaces; ++i) {
-    const SurfaceAllocationHealth h = allocation_health_of(s, i, 1.12);
+    const SurfaceAllocationHealth h = allocation_health(node::health_of(s, i), 1.12);
     require_finite(h.effectiveness, "effectiveness");
     if (h.position_fixed) require_finite(h.fixed_position_rad, "fixed_position_rad");
   }
 }
 
-// The allocator's view of a diagnosis (reconfiguration: detected, services/allocator).
-void consume(const msg::SurfaceDiagnosis& s) {
+// The allocator's view of a diagnosis (reconfiguration: detected).
+void consume(const bus::SurfaceDiagnosis& s) {
   if (!accepted_loop_sample(s)) return;
-  const node::SurfaceDiagnosisSample d = sample_of(s);
-  for (const SurfaceDiagnosis& x : d.surfaces) {
+  for (const SurfaceDiagnosis& x : node::diagnoses_of(s)) {
     const SurfaceAllocationHealth h = allocation_health(x, 1.12);
     require_finite(h.effectiveness, "effectiveness");
     if (h.position_fixed) require_finite(h.fixed_position_rad, "position_rad or stuck_position_rad");
@@ -151,15 +154,15 @@ void consume(const msg::SurfaceDiagnosis& s) {
 }
 
 // What the plant (metrics), fcs-monitor and fcs-record's readers take of an event.
-void consume(const msg::Event& e) {
-  if (check_values(e)) return;
-  const node::EventRecord r = sample_of(e);
+void consume(const bus::Event& e) {
+  if (bus::check_values(e, limits()) || node::check_event(e)) return;
+  const node::EventRecord r = node::event_of(e);
   (void)fcs::event_name(r.id);
   (void)fcs::severity_name(r.severity);
   if (r.surface >= kSurfaces) bug("accepted an event on surface " + std::to_string(r.surface));
 }
 
-// fcs/fault_command as actuator_bank handles it (on_fault_command).
+// fcs/fault_command as the actuator_bank node handles it (ActuatorBankNode::on_fault_command).
 const AircraftModel& aircraft() {
   static const AircraftModel m = config::load_aircraft(std::string(FCS_SOURCE_DIR) + "/config/aircraft/ice101.yaml");
   return m;
@@ -169,16 +172,18 @@ const ActuatorPreset& preset() {
       config::load_actuator_preset(std::string(FCS_SOURCE_DIR) + "/config/actuators/backlash.yaml");
   return p;
 }
-void consume(const msg::FaultCommand& c) {
-  const FaultRequest r = fault_request_of(c);
-  (void)fault_type_msg_name(c.type());
+void consume(const bus::FaultCommand& c) {
+  const node::FaultRequest r = node::fault_request_of(c);
+  (void)node::fault_type_msg_name(c.type);
   if (!r.error.empty()) return;
   if (r.surface < 0 || r.surface >= kSurfaces) bug("fault_request_of accepted a surface index out of range");
+  if (bus::check_values(c, limits())) return;  // refused (counted and reported by actuator_bank)
   ActuatorStage stage(ActuatorBank(aircraft().limits, preset()));
   if (r.clear) {
     stage.clear_faults(r.surface);
     return;
   }
+  if (!validate_fault(r.spec, aircraft().limits[static_cast<std::size_t>(r.surface)]).empty()) return;
   try {
     stage.schedule_fault(r.surface, r.spec);
   } catch (const std::invalid_argument&) {
@@ -200,17 +205,16 @@ void consume(const msg::FaultCommand& c) {
 }
 
 // What the services (peer status) and fcs-monitor read of these.
-void consume(const msg::SurfaceHealth& h) {
-  (void)h.surface().to_string();
-  (void)h.detail().to_string();
-  (void)fault_type_msg_name(h.active_fault());
-  (void)surface_index(h.surface().to_string());
+void consume(const bus::SurfaceHealth& h) {
+  if (bus::check_values(h, limits())) return;
+  (void)node::fault_type_msg_name(h.active_fault);
+  (void)surface_index(h.surface);
 }
-void consume(const msg::ServiceStatus& s) {
-  (void)s.service().to_string();
-  (void)s.mode().to_string();
-  (void)s.detail().to_string();
-  (void)state_name(s.state());
+void consume(const bus::ServiceStatus& s) {
+  if (bus::check_values(s, limits())) return;
+  const node::PeerStatus p = node::peer_status_of(s);
+  (void)node::state_name(p.state);
+  (void)node::rejected_total(s);
 }
 
 template <class Sample, class SampleType>
@@ -219,7 +223,7 @@ int run_one(const std::uint8_t* data, std::size_t size) {
   eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(size));
   if (size > 0) std::memcpy(payload.data, data, size);
   payload.length = static_cast<std::uint32_t>(size);
-  Sample sample = blank<Sample>();
+  Sample sample = fcs::dds::blank<Sample>();
   bool ok = false;
   try {
     ok = type.deserialize(&payload, &sample);
@@ -232,7 +236,9 @@ int run_one(const std::uint8_t* data, std::size_t size) {
   }
   if (!ok) return 0;  // the documented rejection: Fast DDS drops the sample
   try {
-    consume(sample);
+    typename fcs::dds::PlainOf<Sample>::type plain;
+    fcs::dds::from_dds(sample, plain);
+    consume(plain);
   } catch (const std::exception& e) {
     bug(std::string("exception escaped the consumer: ") + typeid(e).name() + ": " + e.what());
   }
