@@ -1,6 +1,15 @@
 # Every test runs through ctest. Unit tests mirror common/; integration tests start processes.
 include(GoogleTest)
 
+# fcs_unity_tests(TARGET): compile a multi-file test executable in batches of a few files (CMake's
+# unity build), so that GoogleTest's and Eigen's templates are instantiated and optimised once per
+# batch rather than once per file: about half the compile time of these targets, in the Release and
+# the sanitizer builds. Each file's anonymous namespace is then shared with its batch: names there
+# must be unique within the directory (tests/unit/test_support.hpp holds the shared ones).
+function(fcs_unity_tests target)
+  set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 6)
+endfunction()
+
 # The JavaScript of tests/mcap/js and tests/bridge/js is one npm workspace (tests/package.json),
 # installed into tests/node_modules by deploy/install-deps.sh, not by a test: the fixture fcs_js
 # only checks that it is installed from the committed lockfile, and names the command if not.

@@ -5,6 +5,7 @@ add_executable(fcs_campaign_tests test_campaign.cpp test_campaign_errors.cpp tes
 target_include_directories(fcs_campaign_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests/unit)
 target_compile_definitions(fcs_campaign_tests PRIVATE FCS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(fcs_campaign_tests PRIVATE fcs_campaign fcs_config fcs_io yaml-cpp GTest::gtest_main fcs_warnings)
+fcs_unity_tests(fcs_campaign_tests)
 gtest_discover_tests(fcs_campaign_tests
   TEST_PREFIX campaign.
   PROPERTIES LABELS campaign

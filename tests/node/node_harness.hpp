@@ -73,6 +73,10 @@ class FakeIo final : public node::NodeIo {
   node::ServiceState state_ = node::ServiceState::kRunning;
 };
 
+// A virtual command v (roll, pitch, yaw moments) and a reference r that several node tests feed in.
+inline AxisVector demand(double roll = 2.0) { return (AxisVector() << roll, -1.0, 0.5).finished(); }
+inline AxisVector reference() { return (AxisVector() << 0.05, 0.0, 0.1).finished(); }
+
 inline Scenario load(const std::string& name) { return config::load_scenario(scenario_path(name)); }
 
 inline bus::AircraftState state_sample(const Scenario& s, std::int64_t k, const StateVector& x = StateVector::Zero()) {

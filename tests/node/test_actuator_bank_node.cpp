@@ -10,14 +10,14 @@
 namespace fcs::test {
 namespace {
 
-AxisVector demand() { return (AxisVector() << 1.0, 2.0, 3.0).finished(); }
+AxisVector bank_demand() { return (AxisVector() << 1.0, 2.0, 3.0).finished(); }
 
 bus::SurfaceCommand command(const Scenario& s, std::int64_t k, const SurfaceVector& u) {
   AllocationResult a;
   a.u = u;
   node::Lineage from;
   from.r = (AxisVector() << 0.05, 0.0, 0.1).finished();
-  from.v = demand();
+  from.v = bank_demand();
   return node::surface_command_sample(k, step_time(k, s.step_s), a, from);
 }
 
@@ -58,7 +58,7 @@ TEST(ActuatorBankNode, LockstepStepEqualsTheActuatorStageAndCarriesLineageAndHea
   }
   const bus::SurfaceState& last = rig.states.back();
   EXPECT_EQ(vec(last.u), deflected());
-  EXPECT_EQ(vec(last.v), demand());
+  EXPECT_EQ(vec(last.v), bank_demand());
   EXPECT_TRUE(last.position_fixed[0]) << "the scenario's stuck left elevon, after its onset";
   EXPECT_FALSE(last.position_fixed[1]);
   // The change of health went out once, with the step it took effect at.

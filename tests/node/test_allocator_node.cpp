@@ -10,9 +10,6 @@
 namespace fcs::test {
 namespace {
 
-AxisVector demand(double roll = 2.0) { return (AxisVector() << roll, -1.0, 0.5).finished(); }
-AxisVector reference() { return (AxisVector() << 0.05, 0.0, 0.1).finished(); }
-
 bus::VirtualCommand command(const Scenario& s, std::int64_t k, double roll = 2.0) {
   return node::virtual_command_sample(k, step_time(k, s.step_s), demand(roll), ControllerDiagnostics{}, reference());
 }

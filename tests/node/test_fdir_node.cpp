@@ -119,9 +119,8 @@ struct DetectedAllocatorRig {
   std::vector<bus::SurfaceCommand> published;
 };
 
-AxisVector demand() { return (AxisVector() << 2.0, -1.0, 0.5).finished(); }
 
-bus::VirtualCommand command(const Scenario& s, std::int64_t k) {
+bus::VirtualCommand unreferenced_command(const Scenario& s, std::int64_t k) {
   return node::virtual_command_sample(k, step_time(k, s.step_s), demand(), ControllerDiagnostics{}, AxisVector::Zero());
 }
 
@@ -142,9 +141,9 @@ bus::SurfaceDiagnosis diagnosis(const Scenario& s, std::int64_t k, bool stuck) {
 TEST(AllocatorNodeDetected, PairsStepKWithTheDiagnosisOfStepKMinusOneAndIgnoresTheTruth) {
   const Scenario s = fdir_scenario();
   DetectedAllocatorRig rig(s);
-  rig.node.on_virtual_command(command(s, 0), rig.io.now());
+  rig.node.on_virtual_command(unreferenced_command(s, 0), rig.io.now());
   ASSERT_EQ(rig.published.size(), 1u);
-  rig.node.on_virtual_command(command(s, 1), rig.io.now());
+  rig.node.on_virtual_command(unreferenced_command(s, 1), rig.io.now());
   // The truth's health on surface_state does not release it: only the diagnosis does.
   bus::SurfaceState truth = state(s, 0, SurfaceVector::Zero(), SurfaceVector::Zero());
   truth.position_fixed[1] = true;
@@ -164,7 +163,7 @@ TEST(AllocatorNodeDetected, TheResponseSwitchesThePresetOnceAndSaysSo) {
   s.fdir = config::load_fdir((config_dir() / "fdir" / "wls-fault-tolerant-response.yaml").string());
   DetectedAllocatorRig rig(s);
   for (std::int64_t k = 0; k < 4; ++k) {
-    rig.node.on_virtual_command(command(s, k), rig.io.now());
+    rig.node.on_virtual_command(unreferenced_command(s, k), rig.io.now());
     rig.node.on_surface_diagnosis(diagnosis(s, k, k >= 2), rig.io.now());
   }
   ASSERT_EQ(rig.io.events.size(), 1u);

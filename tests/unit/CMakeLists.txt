@@ -9,6 +9,7 @@ target_include_directories(fcs_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # The tests find config/ (scenarios and presets) in the source tree.
 target_compile_definitions(fcs_unit_tests PRIVATE FCS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(fcs_unit_tests PRIVATE fcs_loop fcs_config fcs_io yaml-cpp GTest::gtest_main fcs_warnings)
+fcs_unity_tests(fcs_unit_tests)
 gtest_discover_tests(fcs_unit_tests
   PROPERTIES LABELS unit
   DISCOVERY_TIMEOUT 60)

@@ -26,17 +26,17 @@ namespace {
 namespace fs = std::filesystem;
 using test::paper_limits;
 
-constexpr int kLeftElevon = 0;
-constexpr int kPitchFlap = 2;
-constexpr int kRightAmt = 4;
+using test::kLeftElevon;
+using test::kPitchFlap;
+using test::kRightAmt;
 
 // dt and activation times are powers of two, so t_k = k dt is exact and "onset at activation" is
 // decided by the fault, not by rounding.
-constexpr double kDt = 1.0 / 128.0;
+constexpr double kExactDt = 1.0 / 128.0;
 constexpr double kOnset = 0.5;  // step 64
 constexpr std::int64_t kOnsetStep = 64;
 
-double t_of(std::int64_t k) { return static_cast<double>(k) * kDt; }
+double t_of(std::int64_t k) { return static_cast<double>(k) * kExactDt; }
 
 ActuatorPreset none_preset() {
   ActuatorPreset p;
@@ -88,8 +88,8 @@ struct Pair {
     std::vector<Step> out;
     for (std::int64_t k = 0; k < steps; ++k) {
       const double t = t_of(k), u = command(t);
-      const double h = healthy.step(u, t, kDt).output_rad;
-      const ActuatorStepReport r = faulty.step(u, t, kDt);
+      const double h = healthy.step(u, t, kExactDt).output_rad;
+      const ActuatorStepReport r = faulty.step(u, t, kExactDt);
       out.push_back({t, u, h, r.output_rad, r});
     }
     return out;
@@ -166,7 +166,7 @@ TEST(StuckFault, AtTheLimitsIsAccepted) {
 std::vector<double> slew(double from, double target, const SurfaceLimits& l, int steps) {
   std::vector<double> out;
   double u = from;
-  const double d = l.rate_limit_rad_s * kDt;
+  const double d = l.rate_limit_rad_s * kExactDt;
   for (int i = 0; i < steps; ++i) {
     u = std::clamp(std::clamp(target, u - d, u + d), l.position_min_rad, l.position_max_rad);
     out.push_back(u);
@@ -190,7 +190,7 @@ void expect_hardover(int surface, HardoverDirection dir, const std::function<dou
   // It reaches the limit and stays there, whatever the command does.
   EXPECT_EQ(steps.back().faulty, target);
   // Every step before reaching the limit moved by exactly the rate limit.
-  const double d = l.rate_limit_rad_s * kDt;
+  const double d = l.rate_limit_rad_s * kExactDt;
   double prev = steps[kOnsetStep - 1].rep.command_rad;
   for (int i = 0; i < 200 && want[i] != target; ++i) {
     EXPECT_NEAR(std::abs(want[i] - prev), d, 1e-15);
@@ -292,16 +292,16 @@ TEST(RateDegradationFault, RateLimitTimesFraction) {
   const auto steps = p.run(kOnsetStep + 60, [](double t) { return std::fmod(t, 0.5) < 0.25 ? 0.5 : -0.5; });
   for (std::int64_t k = 1; k < static_cast<std::int64_t>(steps.size()); ++k) {
     const double moved = std::abs(steps[k].faulty - steps[k - 1].faulty);
-    const double limit = l.rate_limit_rad_s * (steps[k].t >= kOnset ? frac : 1.0) * kDt;
+    const double limit = l.rate_limit_rad_s * (steps[k].t >= kOnset ? frac : 1.0) * kExactDt;
     ASSERT_LE(moved, limit * (1 + 1e-12)) << "t = " << steps[k].t;
     if (steps[k].rep.rate_limited) {
       ASSERT_NEAR(moved, limit, 1e-15) << "t = " << steps[k].t;
     }
   }
   // After onset the slew is exactly fraction * rho * dt per step, before it the full rate.
-  EXPECT_NEAR(std::abs(steps[kOnsetStep + 10].faulty - steps[kOnsetStep + 9].faulty), frac * l.rate_limit_rad_s * kDt,
+  EXPECT_NEAR(std::abs(steps[kOnsetStep + 10].faulty - steps[kOnsetStep + 9].faulty), frac * l.rate_limit_rad_s * kExactDt,
               1e-15);
-  EXPECT_NEAR(std::abs(steps[kOnsetStep + 10].healthy - steps[kOnsetStep + 9].healthy), l.rate_limit_rad_s * kDt,
+  EXPECT_NEAR(std::abs(steps[kOnsetStep + 10].healthy - steps[kOnsetStep + 9].healthy), l.rate_limit_rad_s * kExactDt,
               1e-15);
 }
 
@@ -317,14 +317,14 @@ TEST(DeadzoneGrowthFault, BandWidenedOnBothSides) {
     ch.set_fault_stage(std::make_unique<SurfaceFault>(f, limits_of(kLeftElevon)));
     // Approach u slowly enough that the rate limit is not involved.
     double out = 0.0;
-    for (int k = 0; k < 40; ++k) out = ch.step(u, t_of(k), kDt).output_rad;
+    for (int k = 0; k < 40; ++k) out = ch.step(u, t_of(k), kExactDt).output_rad;
     EXPECT_DOUBLE_EQ(out, dead_zone(u, dz.slope, dz.deadzone_right_rad + g, dz.deadzone_left_rad + g)) << "u = " << u;
   }
   // u = 0.05 is outside the healthy band (0.025) but inside the grown one (0.055).
   ActuatorChannel ch(limits_of(kLeftElevon), dz);
   ch.set_fault_stage(std::make_unique<SurfaceFault>(f, limits_of(kLeftElevon)));
   double out = 1.0;
-  for (int k = 0; k < 40; ++k) out = ch.step(0.05, t_of(k), kDt).output_rad;
+  for (int k = 0; k < 40; ++k) out = ch.step(0.05, t_of(k), kExactDt).output_rad;
   EXPECT_EQ(out, 0.0);
   EXPECT_GT(dead_zone(0.05, dz.slope, dz.deadzone_right_rad, dz.deadzone_left_rad), 0.0);
 }
@@ -399,7 +399,7 @@ TEST(OscillationFault, SolidReplacesTheOutput) {
   }
   // Amplitude exact: the sampled peak is within one step's change of the amplitude.
   EXPECT_LE(peak, f.amplitude_rad);
-  EXPECT_GT(peak, f.amplitude_rad * std::cos(2.0 * kPi * f.frequency_hz * kDt));
+  EXPECT_GT(peak, f.amplitude_rad * std::cos(2.0 * kPi * f.frequency_hz * kExactDt));
 }
 
 TEST(OscillationFault, FrequencyExact) {
@@ -459,7 +459,7 @@ TEST(FaultTiming, DurationEndsItAndTheHealthyChainResumes) {
     }
     EXPECT_TRUE(differed) << fault_type_name(type) << " had no effect while active";
     const SurfaceFault sf(f, limits_of(kLeftElevon));
-    EXPECT_TRUE(sf.active_at(0.75 - kDt));
+    EXPECT_TRUE(sf.active_at(0.75 - kExactDt));
     EXPECT_FALSE(sf.active_at(0.75));
     // Once it has ended the surface follows its commands again (within the rate limit: a hard-over
     // surface slews back), and well before the end of the run it is exactly healthy.
@@ -474,7 +474,7 @@ TEST(FaultTiming, ClearRestoresTheHealthyChain) {
   for (std::int64_t k = 0; k < 300; ++k) {
     const double t = t_of(k), u = slow_sine(t);
     if (k == 100) faulty.clear_fault();
-    const double h = healthy.step(u, t, kDt).output_rad, f = faulty.step(u, t, kDt).output_rad;
+    const double h = healthy.step(u, t, kExactDt).output_rad, f = faulty.step(u, t, kExactDt).output_rad;
     if (k < 100) {
       ASSERT_EQ(f, 0.0);
     } else {
@@ -506,7 +506,7 @@ TEST(ActuatorStageFaults, InstalledAtActivationAndReportedOnHealth) {
   EXPECT_EQ(installed_fault(stage.bank(), kPitchFlap), nullptr);  // queued, not yet installed
   for (std::int64_t k = 0; k < kOnsetStep + 10; ++k) {
     const double t = t_of(k);
-    const SurfaceVector g = stage.step(slow_commands(t), t, kDt);
+    const SurfaceVector g = stage.step(slow_commands(t), t, kExactDt);
     const SurfaceHealth h = stage.health(kPitchFlap, t);
     if (k < kOnsetStep) {
       EXPECT_FALSE(h.fault_active) << k;
@@ -550,7 +550,7 @@ TEST(ActuatorStageFaults, HealthOfEachType) {
     stage.schedule_fault(kLeftElevon, f);
     double before_onset = 0.0;
     for (std::int64_t k = 0; k < kOnsetStep + 3; ++k) {
-      const SurfaceVector g = stage.step(slow_commands(t_of(k)), t_of(k), kDt);
+      const SurfaceVector g = stage.step(slow_commands(t_of(k)), t_of(k), kExactDt);
       if (k == kOnsetStep - 1) before_onset = g[kLeftElevon];
     }
     const double t = t_of(kOnsetStep + 2);
@@ -576,7 +576,7 @@ TEST(ActuatorStageFaults, HardoverHealthEndsAtTheLimit) {
   ActuatorStage stage = paper_stage();
   FaultSpec f = spec(FaultType::kHardover);  // latched: the command is positive at onset
   stage.schedule_fault(kRightAmt, f);
-  for (std::int64_t k = 0; k < kOnsetStep + 128; ++k) stage.step(slow_commands(t_of(k)), t_of(k), kDt);
+  for (std::int64_t k = 0; k < kOnsetStep + 128; ++k) stage.step(slow_commands(t_of(k)), t_of(k), kExactDt);
   const SurfaceHealth h = stage.health(kRightAmt, t_of(kOnsetStep + 127));
   EXPECT_TRUE(h.position_fixed);
   EXPECT_EQ(h.fixed_position_rad, limits_of(kRightAmt).position_max_rad);
@@ -585,8 +585,8 @@ TEST(ActuatorStageFaults, HardoverHealthEndsAtTheLimit) {
 TEST(ActuatorStageFaults, DurationEndReportsHealthy) {
   ActuatorStage stage = paper_stage();
   stage.schedule_fault(kLeftElevon, spec(FaultType::kFloat, kOnset, 0.25));
-  for (std::int64_t k = 0; k < 128; ++k) stage.step(slow_commands(t_of(k)), t_of(k), kDt);
-  EXPECT_TRUE(stage.health(kLeftElevon, 0.75 - kDt).fault_active);
+  for (std::int64_t k = 0; k < 128; ++k) stage.step(slow_commands(t_of(k)), t_of(k), kExactDt);
+  EXPECT_TRUE(stage.health(kLeftElevon, 0.75 - kExactDt).fault_active);
   const SurfaceHealth h = stage.health(kLeftElevon, 0.75);
   EXPECT_FALSE(h.fault_active);
   EXPECT_EQ(h.effectiveness, 1.0);
@@ -597,15 +597,15 @@ TEST(ActuatorStageFaults, ClearRemovesInstalledAndQueued) {
   ActuatorStage stage = paper_stage();
   stage.schedule_fault(kLeftElevon, spec(FaultType::kFloat, 0.0));
   stage.schedule_fault(kLeftElevon, spec(FaultType::kStuck, 1.0));  // queued for later
-  stage.step(slow_commands(0.0), 0.0, kDt);
+  stage.step(slow_commands(0.0), 0.0, kExactDt);
   EXPECT_TRUE(stage.health(kLeftElevon, 0.0).fault_active);
   stage.clear_faults(kLeftElevon);
   EXPECT_FALSE(stage.health(kLeftElevon, 0.0).fault_active);
   ActuatorStage healthy = paper_stage();
-  healthy.step(slow_commands(0.0), 0.0, kDt);
+  healthy.step(slow_commands(0.0), 0.0, kExactDt);
   for (std::int64_t k = 1; k < 256; ++k) {  // past 1.0 s: the queued stuck must not appear
-    const SurfaceVector a = stage.step(slow_commands(t_of(k)), t_of(k), kDt);
-    const SurfaceVector b = healthy.step(slow_commands(t_of(k)), t_of(k), kDt);
+    const SurfaceVector a = stage.step(slow_commands(t_of(k)), t_of(k), kExactDt);
+    const SurfaceVector b = healthy.step(slow_commands(t_of(k)), t_of(k), kExactDt);
     ASSERT_EQ(a, b) << "k = " << k;
   }
   EXPECT_EQ(installed_fault(stage.bank(), kLeftElevon), nullptr);
@@ -619,7 +619,7 @@ TEST(ActuatorStageFaults, LaterFaultReplacesEarlier) {
   stage.schedule_fault(kLeftElevon, loe);
   for (std::int64_t k = 0; k < 96; ++k) {
     const double t = t_of(k);
-    const SurfaceVector g = stage.step(slow_commands(t), t, kDt);
+    const SurfaceVector g = stage.step(slow_commands(t), t, kExactDt);
     const double u = slow_commands(t)[kLeftElevon];
     if (t < 0.25) {
       ASSERT_EQ(g[kLeftElevon], u);
@@ -746,7 +746,7 @@ TEST(FaultValidation, ScheduleFaultRefusesWithTheReasonAndQueuesNothing) {
           << e.what();
     }
   }
-  stage.step(slow_commands(0.0), 0.0, kDt);
+  stage.step(slow_commands(0.0), 0.0, kExactDt);
   for (int i = 0; i < kSurfaces; ++i) EXPECT_FALSE(stage.health(i, 0.0).fault_active) << i;
   EXPECT_THROW(inject_fault(stage.bank(), kRightAmt, f), std::invalid_argument);
 }

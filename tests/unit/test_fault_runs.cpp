@@ -206,7 +206,11 @@ const AircraftModel& ice101() {
   return m;
 }
 
-constexpr int kLeftElevon = 0, kRightElevon = 1, kPitchFlap = 2, kLeftAmt = 3, kRightAmt = 4;
+using test::kLeftAmt;
+using test::kLeftElevon;
+using test::kPitchFlap;
+using test::kRightAmt;
+using test::kRightElevon;
 
 // ---------------------------------------------------------------------------- analysis tests
 

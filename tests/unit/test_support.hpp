@@ -97,6 +97,9 @@ inline StateSurfaceMatrix paper_Z_gamma() {
   return Z;
 }
 
+// The surfaces' indices (the order of kSurfaceNames), for tests that name one.
+inline constexpr int kLeftElevon = 0, kRightElevon = 1, kPitchFlap = 2, kLeftAmt = 3, kRightAmt = 4;
+
 // Largest real part of the eigenvalues of A.
 template <typename Derived>
 double spectral_abscissa(const Eigen::MatrixBase<Derived>& A) {
