@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # fcs-bridge across runs (docs/BRIDGE.md):
-#   1. a run with FDIR, then one without (lockstep, 2 s and 1 s): a client that connects afterwards gets
+#   1. a run with FDIR, then one without (lockstep, 2 s each): a client that connects afterwards gets
 #      the five services of the second run, FINISHED, and no fcs-fdir; a client attached through
 #      both is told of the new run (status fcs-bridge.run);
 #   2. ten realtime runs (1 s each) with two clients attached: each client's last fcs/service_status
@@ -31,7 +31,9 @@ client through "$out/through.done"
 through=$node_pid
 subscribed through "$through"
 fdir=$(fdir_scenario paper-deadzone 2)  # its fault at 1 s
-plain=$(short_scenario paper-deadzone 1)
+# 2 s, not 1: the services do not wait for the bridge (docs/BRIDGE.md), and a 1 s lockstep run's plant
+# lives 0.8 s, on a loaded machine less than the bridge may take to discover and match it.
+plain=$(short_scenario paper-deadzone 2)
 "$launch" --scenario "$fdir" --domain "$domain" --out "$out/fdir" 2>"$out/fdir.err" || fail "the FDIR run failed: $(tail -n 3 "$out/fdir.err")"
 grep -q "fdir exited 0" "$out/fdir.err" || fail "the FDIR run had no fcs-fdir: $(cat "$out/fdir.err")"
 "$launch" --scenario "$plain" --domain "$domain" --out "$out/plain" 2>"$out/plain.err" || fail "the plain run failed: $(tail -n 3 "$out/plain.err")"

@@ -6,6 +6,9 @@
 #   3. fcs-fault --identity monitor, a valid identity without the publish grant, is refused by
 #      access control; fcs-fault as operator (its default) is acknowledged;
 #   4. afterwards the actuator bank applied exactly one fault command, the operator's;
+#   6. fcs-param set as monitor or with a service's key (guidance: no grant to publish
+#      fcs/parameter_request) is refused by access control; as operator the controller applies it,
+#      and that change is the only one it applied.
 #   5. a permissions document with a broken signature is refused at start (exit 2, naming it).
 # The tools run SCHED_FIFO at the services' priority (chrt -f 10): on two cores the encrypted
 # realtime loop's SCHED_FIFO threads would otherwise starve their authentication handshakes.
@@ -59,6 +62,18 @@ grep -q "refused by access control" "$work/monitor-fault.out" ||
   fail "fcs-fault as operator exited $?: $(cat "$work/operator-fault.out")"
 grep -q "left_elevon: acknowledged" "$work/operator-fault.out" || fail "no acknowledgement: $(cat "$work/operator-fault.out")"
 
+# 6. Run-time parameters: only the operator's identity may set one.
+param=(chrt -f 10 "$FCS_BIN_DIR/fcs-param" set --domain "$domain" --run secure-access --keystore "$keystore")
+for who in monitor guidance; do
+  rc=0
+  "${param[@]}" controller.k1=4.0 --identity "$who" --timeout-s 2 >"$work/param-$who.out" 2>&1 || rc=$?
+  [[ $rc -ne 0 ]] || fail "fcs-param set --identity $who was not refused"
+  grep -q "refused by access control" "$work/param-$who.out" ||
+    fail "fcs-param set --identity $who: no access-control refusal: $(cat "$work/param-$who.out")"
+done
+"${param[@]}" controller.k1=2.5 --timeout-s 10 >"$work/param-operator.out" 2>&1 ||
+  fail "fcs-param set as operator exited $?: $(cat "$work/param-operator.out")"
+
 kill -0 "$launch_pid" 2>/dev/null || fail "the run ended before the checks did (scenario too short for this machine)"
 wait "$foreign_pid" || fail "the foreign-CA snapshot failed"
 seen=$(cat "$work/foreign.seen")
@@ -69,6 +84,10 @@ applied=$(grep -c "actuator_bank: fault command .* scheduled at" "$work/rt/actua
 [[ $applied -eq 1 ]] || fail "the actuator bank applied $applied fault commands, expected 1 (the operator's)"
 grep -q "actuator_bank: fault command .* stuck scheduled at .* on left_elevon" "$work/rt/actuator_bank.log" ||
   fail "the operator's stuck left_elevon is not the one applied"
+changes=$(grep -c "controller: parameter controller.k1 = " "$work/rt/controller.log" || true)
+[[ $changes -eq 1 ]] || fail "the controller applied $changes changes of controller.k1, expected 1 (the operator's)"
+grep -q "controller: parameter controller.k1 = 2.5 (was 1.5)" "$work/rt/controller.log" ||
+  fail "the operator's controller.k1 = 2.5 is not the one applied: $(grep "parameter controller" "$work/rt/controller.log")"
 
 # 5. A broken signature, refused before any DDS traffic.
 cp -r "$keystore" "$work/tampered"
@@ -86,4 +105,4 @@ rc=0
   --run tampered --check >"$work/tampered.out" 2>&1 || rc=$?
 [[ $rc -eq 2 ]] || fail "a tampered permissions document: fcs-plant exited $rc, expected 2"
 grep -q "$permissions" "$work/tampered.out" || fail "the refusal does not name the file: $(cat "$work/tampered.out")"
-note "no credentials and a foreign CA see nothing, monitor refused, operator applied; tampered permissions refused: $(tail -n 1 "$work/tampered.out")"
+note "no credentials and a foreign CA see nothing, monitor and a service key refused (faults, parameters), operator applied; tampered permissions refused: $(tail -n 1 "$work/tampered.out")"
