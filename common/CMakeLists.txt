@@ -141,3 +141,16 @@ add_subdirectory(dds)
 add_subdirectory(service)
 add_subdirectory(recording)
 add_subdirectory(fault_args)
+
+# The libraries compile in unity batches of up to eight sources, as the multi-file test executables
+# do (tests/CMakeLists.txt): the headers, Eigen's templates above all, are parsed, instantiated and
+# optimised once per batch. A batch shares one anonymous namespace, so names there are unique
+# within a library. GCC's -Wsubobject-linkage would flag every class of a source whose members use
+# that namespace's types (a batch includes the sources as headers); it says nothing about one file.
+# Not fcs_dds: Fast DDS's headers declare comparison operators that make Eigen's ambiguous.
+foreach(lib fcs_core fcs_node fcs_config fcs_campaign fcs_service fcs_io fcs_mcap fcs_wire fcs_loop fcs_recording)
+  if(TARGET ${lib})
+    set_target_properties(${lib} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+    target_compile_options(${lib} PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-subobject-linkage>)
+  endif()
+endforeach()

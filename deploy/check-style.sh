@@ -127,13 +127,31 @@ if [ "$changed_only" = 1 ]; then
                          grep -E '^(common|services)/.*\.(c|h|cpp|hpp)$' | sort -u)
   scope="translation units changed against $base"
 fi
-mapfile -t units < <(/usr/bin/python3 - "$build_dir/compile_commands.json" "$root" "$changed_only" "${changed[@]}" <<'EOF'
+# The database clang-tidy reads: the build's, with each unity batch (CMake UNITY_BUILD: the libraries'
+# sources compile in batches) replaced by its sources, each with the batch's command, so that every
+# source is analysed as its own unit.
+tidy_db=$(mktemp -d "${TMPDIR:-/tmp}/fcs-tidy-db.XXXXXX")
+trap 'rm -rf "$log" "$tidy_db"' EXIT
+mapfile -t units < <(/usr/bin/python3 - "$build_dir/compile_commands.json" "$root" "$changed_only" "$tidy_db" "${changed[@]}" <<'EOF'
 import json, os, re, sys
 root = os.path.realpath(sys.argv[2])
 changed_only = sys.argv[3] == "1"
-changed = [os.path.join(root, f) for f in sys.argv[4:]]
-units = set()
+tidy_db = sys.argv[4]
+changed = [os.path.join(root, f) for f in sys.argv[5:]]
+entries = []
 for entry in json.load(open(sys.argv[1])):
+    f = os.path.realpath(os.path.join(entry["directory"], entry["file"]))
+    if not re.search(r"/Unity/unity_[0-9]+_cxx\.cxx$", f):
+        entries.append(entry)
+        continue
+    for source in re.findall(r'^#include "([^"]+)"', open(f).read(), re.M):
+        e = dict(entry, file=source)
+        e["command"] = " ".join(source if w == entry["file"] else w for w in entry["command"].split(" ")
+                                if w != "-Wno-subobject-linkage")
+        entries.append(e)
+json.dump(entries, open(os.path.join(tidy_db, "compile_commands.json"), "w"), indent=1)
+units = set()
+for entry in entries:
     f = os.path.realpath(os.path.join(entry["directory"], entry["file"]))
     if f.startswith((root + "/common/", root + "/services/")):
         units.add(f)
@@ -161,7 +179,7 @@ if [ ${#units[@]} -eq 0 ]; then
 fi
 # Each unit's output in one piece (clang-tidy prints it at the end), so parallel units do not interleave.
 if ! printf '%s\n' "${units[@]}" |
-    xargs -r -P "$jobs" -n 1 "$clang_tidy" -p "$build_dir" --quiet >"$log" 2>&1; then
+    xargs -r -P "$jobs" -n 1 "$clang_tidy" -p "$tidy_db" --quiet >"$log" 2>&1; then
   grep -vE '^[0-9]+ warnings? (generated|treated as errors)\.$|^Suppressed [0-9]+ warnings' "$log" >&2 || true
   echo "check-style: clang-tidy: findings above ($(grep -cE ': (warning|error): ' "$log" || true) diagnostics)" >&2
   status=1

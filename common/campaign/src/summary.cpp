@@ -31,7 +31,6 @@ using detail::json_string;
 using detail::parse_number;
 using detail::write_file;
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // ---- reading runs.csv
 

@@ -9,10 +9,14 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
 namespace fcs::campaign {
+
+// What a statistic of no data is.
+inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // The regularized incomplete beta function I_x(a, b) (a, b > 0, 0 <= x <= 1), by its continued
 // fraction. Throws std::domain_error for arguments outside that range.
