@@ -12,7 +12,6 @@ StateVector some_state(std::int64_t k) {
   return (StateVector() << 0.01 * std::sin(0.01 * k), 0.002, 0.03 * std::cos(0.02 * k), -0.01, 0.004).finished();
 }
 
-
 bus::Reference reference_sample(const Scenario& s, std::int64_t k) {
   bus::Reference r;
   r.step = k;

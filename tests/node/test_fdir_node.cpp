@@ -119,7 +119,6 @@ struct DetectedAllocatorRig {
   std::vector<bus::SurfaceCommand> published;
 };
 
-
 bus::VirtualCommand unreferenced_command(const Scenario& s, std::int64_t k) {
   return node::virtual_command_sample(k, step_time(k, s.step_s), demand(), ControllerDiagnostics{}, AxisVector::Zero());
 }

@@ -299,8 +299,8 @@ TEST(RateDegradationFault, RateLimitTimesFraction) {
     }
   }
   // After onset the slew is exactly fraction * rho * dt per step, before it the full rate.
-  EXPECT_NEAR(std::abs(steps[kOnsetStep + 10].faulty - steps[kOnsetStep + 9].faulty), frac * l.rate_limit_rad_s * kExactDt,
-              1e-15);
+  EXPECT_NEAR(std::abs(steps[kOnsetStep + 10].faulty - steps[kOnsetStep + 9].faulty),
+              frac * l.rate_limit_rad_s * kExactDt, 1e-15);
   EXPECT_NEAR(std::abs(steps[kOnsetStep + 10].healthy - steps[kOnsetStep + 9].healthy), l.rate_limit_rad_s * kExactDt,
               1e-15);
 }

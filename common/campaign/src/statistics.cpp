@@ -13,7 +13,6 @@ namespace fcs::campaign {
 
 namespace {
 
-
 // log Gamma(x) for x > 0 (lgamma_r: std::lgamma writes the global signgam, a race between threads).
 double log_gamma(double x) {
   int sign = 0;

@@ -31,7 +31,6 @@ using detail::json_string;
 using detail::parse_number;
 using detail::write_file;
 
-
 // ---- reading runs.csv
 
 int column(const RunsTable& t, const std::string& name) {
