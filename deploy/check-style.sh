@@ -127,45 +127,37 @@ if [ "$changed_only" = 1 ]; then
                          grep -E '^(common|services)/.*\.(c|h|cpp|hpp)$' | sort -u)
   scope="translation units changed against $base"
 fi
-# The database clang-tidy reads: the build's, with each unity batch (CMake UNITY_BUILD: the libraries'
-# sources compile in batches) replaced by its sources, each with the batch's command, so that every
-# source is analysed as its own unit.
-tidy_db=$(mktemp -d "${TMPDIR:-/tmp}/fcs-tidy-db.XXXXXX")
-trap 'rm -rf "$log" "$tidy_db"' EXIT
-mapfile -t units < <(/usr/bin/python3 - "$build_dir/compile_commands.json" "$root" "$changed_only" "$tidy_db" "${changed[@]}" <<'EOF'
+# The units: every translation unit of common/ and services/ in the build's database. A unity batch
+# (CMake UNITY_BUILD: the libraries' sources compile in batches, in the build directory) is analysed
+# whole, as it compiles: its sources are parsed once, and clang-tidy reports what it finds in each
+# of them (HeaderFilterRegex covers common/*/src). Each line: the unit, then "unity" or "source".
+mapfile -t units < <(/usr/bin/python3 - "$build_dir/compile_commands.json" "$root" "$changed_only" "${changed[@]}" <<'EOF'
 import json, os, re, sys
 root = os.path.realpath(sys.argv[2])
 changed_only = sys.argv[3] == "1"
-tidy_db = sys.argv[4]
-changed = [os.path.join(root, f) for f in sys.argv[5:]]
-entries = []
+changed = [os.path.join(root, f) for f in sys.argv[4:]]
+ours = (root + "/common/", root + "/services/")
+units = {}  # unit -> the sources it compiles
 for entry in json.load(open(sys.argv[1])):
     f = os.path.realpath(os.path.join(entry["directory"], entry["file"]))
-    if not re.search(r"/Unity/unity_[0-9]+_cxx\.cxx$", f):
-        entries.append(entry)
-        continue
-    for source in re.findall(r'^#include "([^"]+)"', open(f).read(), re.M):
-        e = dict(entry, file=source)
-        e["command"] = " ".join(source if w == entry["file"] else w for w in entry["command"].split(" ")
-                                if w != "-Wno-subobject-linkage")
-        entries.append(e)
-json.dump(entries, open(os.path.join(tidy_db, "compile_commands.json"), "w"), indent=1)
-units = set()
-for entry in entries:
-    f = os.path.realpath(os.path.join(entry["directory"], entry["file"]))
-    if f.startswith((root + "/common/", root + "/services/")):
-        units.add(f)
+    if re.search(r"/Unity/unity_[0-9]+_cxx\.cxx$", f):
+        sources = [os.path.realpath(x) for x in re.findall(r'^#include "([^"]+)"', open(f).read(), re.M)]
+        if sources and all(x.startswith(ours) for x in sources):
+            units[f] = sources
+    elif f.startswith(ours):
+        units[f] = [f]
 if changed_only:
-    picked = {f for f in changed if f in units}
+    picked = {u for u, sources in units.items() if any(x in changed for x in sources)}
     # A header: the units that include it, by the name they include it with (the part after
     # include/, or its file name next to the sources).
     for h in (f for f in changed if f.endswith((".h", ".hpp"))):
         name = h.split("/include/", 1)[1] if "/include/" in h else os.path.basename(h)
         pattern = re.compile(r'#\s*include\s*"([^"]*/)?' + re.escape(name) + '"')
-        picked |= {u for u in units if pattern.search(open(u, errors="replace").read())}
-    units = picked
+        picked |= {u for u, sources in units.items()
+                   if any(pattern.search(open(x, errors="replace").read()) for x in sources)}
+    units = {u: units[u] for u in picked}
 for u in sorted(units):
-    print(u)
+    print(u, "unity" if units[u] != [u] else "source")
 EOF
 )
 if [ ${#units[@]} -eq 0 ]; then
@@ -178,13 +170,27 @@ if [ ${#units[@]} -eq 0 ]; then
   exit 2
 fi
 # Each unit's output in one piece (clang-tidy prints it at the end), so parallel units do not interleave.
-if ! printf '%s\n' "${units[@]}" |
-    xargs -r -P "$jobs" -n 1 "$clang_tidy" -p "$tidy_db" --quiet >"$log" 2>&1; then
+# A batch includes its sources as .cpp files by design: bugprone-suspicious-include is off for it
+# only (it still holds every source of ours to include headers alone), and clang is told not to
+# mind the GCC-only warning option the batched libraries compile with (common/CMakeLists.txt).
+# shellcheck disable=SC2317  # called by xargs, through bash -c
+tidy_one() {  # UNIT unity|source
+  local extra=()
+  [ "$2" = unity ] && extra=(--checks=-bugprone-suspicious-include --extra-arg=-Wno-unknown-warning-option)
+  "$clang_tidy" -p "$build_dir" --quiet "${extra[@]}" "$1"
+}
+export -f tidy_one
+export clang_tidy build_dir
+n_sources=0 n_batches=0
+for u in "${units[@]}"; do
+  if [ "${u##* }" = unity ]; then n_batches=$((n_batches + 1)); else n_sources=$((n_sources + 1)); fi
+done
+if ! printf '%s\n' "${units[@]}" | xargs -r -P "$jobs" -n 2 bash -c 'tidy_one "$@"' tidy_one >"$log" 2>&1; then
   grep -vE '^[0-9]+ warnings? (generated|treated as errors)\.$|^Suppressed [0-9]+ warnings' "$log" >&2 || true
   echo "check-style: clang-tidy: findings above ($(grep -cE ': (warning|error): ' "$log" || true) diagnostics)" >&2
   status=1
 else
-  echo "check-style: clang-tidy: ${#units[@]} $scope clean ($((SECONDS - start)) s)"
+  echo "check-style: clang-tidy: ${#units[@]} $scope clean ($n_batches unity batches, $n_sources single sources; $((SECONDS - start)) s)"
 fi
-report "clang-tidy $((SECONDS - start)) s (${#units[@]} units)"
+report "clang-tidy $((SECONDS - start)) s (${#units[@]} units: $n_batches unity batches, $n_sources single sources)"
 exit $status
