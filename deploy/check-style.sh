@@ -190,7 +190,7 @@ if ! printf '%s\n' "${units[@]}" | xargs -r -P "$jobs" -n 2 bash -c 'tidy_one "$
   echo "check-style: clang-tidy: findings above ($(grep -cE ': (warning|error): ' "$log" || true) diagnostics)" >&2
   status=1
 else
-  echo "check-style: clang-tidy: ${#units[@]} $scope clean ($n_batches unity batches, $n_sources single sources; $((SECONDS - start)) s)"
+  echo "check-style: clang-tidy: ${#units[@]} $scope clean ($n_batches unity batches and $n_sources single sources; $((SECONDS - start)) s)"
 fi
-report "clang-tidy $((SECONDS - start)) s (${#units[@]} units: $n_batches unity batches, $n_sources single sources)"
+report "clang-tidy $((SECONDS - start)) s (${#units[@]} units: $n_batches unity batches and $n_sources single sources)"
 exit $status
