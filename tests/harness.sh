@@ -26,6 +26,10 @@ fail() {
   exit 1
 }
 note() { echo "$test_name: $*"; }
+# The services' SCHED_FIFO priority (realtime_fifo_priority of config/services.yaml): the tools that
+# must keep up beside realtime loops run at it (chrt -f "$fifo_priority"), as docs/USAGE.md says.
+fifo_priority=$(sed -n 's/^realtime_fifo_priority: *\([0-9]*\).*/\1/p' "$FCS_SOURCE_DIR/config/services.yaml")
+[[ -n $fifo_priority ]] || { echo "harness: no realtime_fifo_priority in $FCS_SOURCE_DIR/config/services.yaml" >&2; exit 1; }
 skip() {
   echo "SKIP ($test_name): $*"
   exit 77

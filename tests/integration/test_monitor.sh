@@ -34,7 +34,7 @@ once() {
   shift 3
   t0=$EPOCHREALTIME
   once_rc=0
-  chrt -f 10 "$monitor" --once --domain "$d" --services-config "$config" "$@" >"$out" 2>"$out.err" || once_rc=$?
+  chrt -f "$fifo_priority" "$monitor" --once --domain "$d" --services-config "$config" "$@" >"$out" 2>"$out.err" || once_rc=$?
   once_s=$(awk -v a="$t0" -v b="$EPOCHREALTIME" 'BEGIN { printf "%.2f", b - a }')
 }
 within() {  # WINDOW_S: the last snapshot answered within WINDOW_S + 1 s

@@ -6,11 +6,11 @@
 #   3. fcs-fault --identity monitor, a valid identity without the publish grant, is refused by
 #      access control; fcs-fault as operator (its default) is acknowledged;
 #   4. afterwards the actuator bank applied exactly one fault command, the operator's;
-#   6. fcs-param set as monitor or with a service's key (guidance: no grant to publish
-#      fcs/parameter_request) is refused by access control; as operator the controller applies it,
+#   6. fcs-param set as monitor (no grant to publish fcs/parameter_request) or with a service's key
+#      (guidance: none to read its acknowledgements either) is refused by access control; as operator the controller applies it,
 #      and that change is the only one it applied.
 #   5. a permissions document with a broken signature is refused at start (exit 2, naming it).
-# The tools run SCHED_FIFO at the services' priority (chrt -f 10): on two cores the encrypted
+# The tools run SCHED_FIFO at the services' priority (chrt -f at realtime_fifo_priority): on two cores the encrypted
 # realtime loop's SCHED_FIFO threads would otherwise starve their authentication handshakes.
 # usage: test_secure_access.sh KEYSTORES_DIR DOMAIN
 source "$FCS_SOURCE_DIR/tests/integration/lib.sh"
@@ -24,12 +24,12 @@ launch_background "$work/rt" --scenario "$scenario" --mode realtime --domain "$d
 snapshot() {
   local name=$1
   shift
-  chrt -f 10 "$FCS_BIN_DIR/fcs-monitor" --once --json --domain "$domain" "$@" >"$work/$name.json" 2>"$work/$name.err" ||
+  chrt -f "$fifo_priority" "$FCS_BIN_DIR/fcs-monitor" --once --json --domain "$domain" "$@" >"$work/$name.json" 2>"$work/$name.err" ||
     fail "fcs-monitor ($name) exited $?: $(tail -n 2 "$work/$name.err")"
   /usr/bin/python3 -c 'import json, sys; s = json.load(open(sys.argv[1]))
 print(" ".join(sorted(n for n, v in s["services"].items() if v["alive"])))' "$work/$name.json"
 }
-fault_base=(chrt -f 10 "$FCS_BIN_DIR/fcs-fault" inject --domain "$domain" --scenario "$scenario")
+fault_base=(chrt -f "$fifo_priority" "$FCS_BIN_DIR/fcs-fault" inject --domain "$domain" --scenario "$scenario")
 fault=("${fault_base[@]}" --timeout-s 2)
 
 # The monitor identity of the run's keystore sees all five (so that the checks below can fail).
@@ -63,7 +63,7 @@ grep -q "refused by access control" "$work/monitor-fault.out" ||
 grep -q "left_elevon: acknowledged" "$work/operator-fault.out" || fail "no acknowledgement: $(cat "$work/operator-fault.out")"
 
 # 6. Run-time parameters: only the operator's identity may set one.
-param=(chrt -f 10 "$FCS_BIN_DIR/fcs-param" set --domain "$domain" --run secure-access --keystore "$keystore")
+param=(chrt -f "$fifo_priority" "$FCS_BIN_DIR/fcs-param" set --domain "$domain" --run secure-access --keystore "$keystore")
 for who in monitor guidance; do
   rc=0
   "${param[@]}" controller.k1=4.0 --identity "$who" --timeout-s 2 >"$work/param-$who.out" 2>&1 || rc=$?

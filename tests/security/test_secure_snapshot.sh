@@ -2,7 +2,7 @@
 # A secure snapshot that sees the run: on a secured realtime run, `fcs-monitor --keystore --once`
 # shows all five services alive on five tries out of five, because it waits (bounded,
 # monitor.secure_wait_s) until the participants it discovered have authenticated and their statuses
-# arrived. It runs at the services' priority (chrt -f 10, docs/SECURITY.md): on two loaded cores the
+# arrived. It runs at the services' priority (chrt -f at realtime_fifo_priority, docs/SECURITY.md): on two loaded cores the
 # secured loop's SCHED_FIFO threads starve a normal-priority monitor's endpoint handshakes. A sixth try, with a participant of a foreign CA
 # announcing itself in the run, still shows the five and names the one that never authenticated.
 # usage: test_secure_snapshot.sh FORGE_STATUS KEYSTORES_DIR DOMAIN
@@ -15,7 +15,7 @@ launch_background "$work/rt" --scenario "$scenario" --mode realtime --domain "$d
 
 # snapshot NAME: fcs-monitor --once --json into NAME.json; prints the services it saw alive.
 snapshot() {
-  chrt -f 10 "$FCS_BIN_DIR/fcs-monitor" --once --json --domain "$domain" --keystore "$keystore" --run "$run" \
+  chrt -f "$fifo_priority" "$FCS_BIN_DIR/fcs-monitor" --once --json --domain "$domain" --keystore "$keystore" --run "$run" \
     >"$work/$1.json" 2>"$work/$1.err" || fail "fcs-monitor ($1) exited $?: $(tail -n 2 "$work/$1.err")"
   /usr/bin/python3 -c 'import json, sys; s = json.load(open(sys.argv[1]))
 print(" ".join(sorted(n for n, v in s["services"].items() if v["alive"])))' "$work/$1.json"
