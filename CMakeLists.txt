@@ -37,6 +37,12 @@ if(FCS_WERROR)
   target_compile_options(fcs_warnings INTERFACE -Werror)
 endif()
 
+# Glue: a tool's or test probe's own sources, which read arguments and call the libraries (those stay
+# at the build type's -O3). -O1 halves their compile, mostly CLI11, which is header-only and emits
+# its whole parser in every tool; nothing they do is measured (bench/ keeps -O3).
+add_library(fcs_glue INTERFACE)
+target_compile_options(fcs_glue INTERFACE $<$<CONFIG:Release>:-O1>)
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)

@@ -13,3 +13,11 @@ if(TARGET fcs_dds AND TARGET fcs_service)
   add_subdirectory(fcs-monitor)
   add_subdirectory(fcs-bridge)
 endif()
+
+# The tools' mains are glue (CMakeLists.txt: fcs_glue); the libraries they call keep -O3.
+foreach(tool fcs-sim fcs-config fcs-campaign fcs-record fcs-replay fcs-export fcs-dictionary fcs-fault
+             fcs-param fcs-monitor fcs-bridge)
+  if(TARGET ${tool})
+    target_link_libraries(${tool} PRIVATE fcs_glue)
+  endif()
+endforeach()

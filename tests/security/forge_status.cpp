@@ -2,6 +2,8 @@
 // DDS) as a loop service of run RUN under a participant name of its choosing, and publishes "plant
 // FAILED" on fcs/service_status until SECONDS have passed, printing how many readers it reached at
 // most; with --announce-only it publishes nothing and only announces itself (run, role, start).
+// Once its participant is up (and its writer, when it writes) it prints "forge_status: announcing"
+// or "forge_status: writing", which the tests wait for.
 //   forge_status KEYSTORE IDENTITY NAME DOMAIN RUN SECONDS [--announce-only]
 // Exit 0 after SECONDS; 3 when access control refuses the writer (the message says so); 2 usage.
 #include "fcs/dds/bus.hpp"
@@ -44,6 +46,8 @@ int main(int argc, char** argv) {
       std::cerr << "forge_status: " << e.what() << "\n";
       return 3;
     }
+    // The tests wait for this line before they start the run the forger is to reach.
+    std::cout << "forge_status: writing as " << o.name << " of run " << o.run << std::endl;
     fcs::bus::ServiceStatus s;
     s.service = "plant";
     s.mode = "lockstep";

@@ -23,7 +23,7 @@ run_sim "$scenario" "$work/sim"
 "$forge" "$keystore" fdir plant "$domain" "$run" 600 >"$work/forge.out" 2>"$work/forge.err" &
 forge_pid=$!
 background_pids+=("$forge_pid")
-sleep 1
+wait_for 30 "the forger writing" grep -q "^forge_status: writing" "$work/forge.out"
 "$launch" --scenario "$scenario" --mode lockstep --domain "$domain" --out "$work/dds" --secure "$keystore" \
   --run "$run" 2>"$work/launch.err" ||
   { tail -n 20 "$work/launch.err" >&2; fail "the run did not go on: launch.sh exited non-zero (logs in $work/dds)"; }

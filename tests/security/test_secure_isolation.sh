@@ -19,11 +19,14 @@ announce() {
   announced_pid=$!
   background_pids+=("$announced_pid")
 }
+# announcing NAME: waits until announcer NAME's participant is up.
+announcing() { wait_for 30 "announcer $1 up" grep -q "^forge_status: announcing" "$work/$1.out"; }
 announce plain - plant
 plain_pid=$announced_pid
 announce foreign "$keystores/foreign" plant
 foreign_pid=$announced_pid
-sleep 2
+announcing plain
+announcing foreign
 kill -0 "$plain_pid" "$foreign_pid" || fail "an announcer ended early: $(cat "$work/plain.out" "$work/foreign.out")"
 "$launch" --scenario "$scenario" --mode lockstep --domain "$domain" --out "$work/dds" --secure "$keystore" \
   --run "secured-$$" 2>"$work/launch.err" ||
@@ -33,7 +36,7 @@ kill "$plain_pid" "$foreign_pid" 2>/dev/null
 
 # Control: an authenticated participant of an older run is another loop on the domain.
 announce genuine "$keystore" plant
-sleep 2
+announcing genuine
 rc=0
 "$launch" --scenario "$scenario" --mode lockstep --domain "$domain" --out "$work/refused" --secure "$keystore" \
   --run "secured2-$$" 2>"$work/refused.err" || rc=$?

@@ -33,7 +33,7 @@ done
 kill -0 "$launch_pid" 2>/dev/null || fail "the run ended before the checks did"
 "$forge" "$keystores/foreign" plant intruder "$domain" "$run" 120 --announce-only >"$work/intruder.out" 2>&1 &
 background_pids+=("$!")
-sleep 1
+wait_for 30 "the intruder announcing" grep -q "^forge_status: announcing" "$work/intruder.out"
 seen=$(snapshot intruder)
 [[ $seen == "$all_five" ]] || fail "with an unauthenticated intruder the monitor saw '$seen' alive"
 [[ $(field intruder unauthenticated) == "['intruder (run $run)']" ]] ||
