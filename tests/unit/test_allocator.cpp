@@ -5,8 +5,6 @@
 
 #include <gtest/gtest.h>
 
-#include <Eigen/Dense>
-#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <memory>
@@ -21,8 +19,7 @@ EffectivenessMatrix paper_Z() { return test::paper_Z_gamma().bottomRows<3>(); } 
 
 // Orthonormal basis of the null space of Z (m - n = 2 columns), from an SVD.
 Eigen::Matrix<double, kSurfaces, kSurfaces - kAxes> null_space(const EffectivenessMatrix& Z) {
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(Eigen::MatrixXd(Z), Eigen::ComputeFullV);
-  return svd.matrixV().rightCols<kSurfaces - kAxes>();
+  return test::null_space(Z);
 }
 
 // Independent solution of  min ||B u||^2  s.t.  Z u = v  by its KKT system
@@ -35,7 +32,7 @@ SurfaceVector kkt_solution(const EffectivenessMatrix& Z, const SurfaceVector& B,
   K.bottomLeftCorner<3, 5>() = Z;
   Eigen::Matrix<double, 8, 1> rhs = Eigen::Matrix<double, 8, 1>::Zero();
   rhs.tail<3>() = v;
-  const Eigen::Matrix<double, 8, 1> sol = K.fullPivLu().solve(rhs);
+  const Eigen::Matrix<double, 8, 1> sol = test::solve(K, rhs);
   return sol.head<5>();
 }
 

@@ -6,7 +6,6 @@
 
 #include <gtest/gtest.h>
 
-#include <Eigen/Dense>
 #include <algorithm>
 #include <random>
 #include <stdexcept>
@@ -74,8 +73,7 @@ TEST_P(Design, RiccatiSolutionIsAccurateSymmetricPositiveDefinite) {
   EXPECT_LT(r, 1e-9);
   EXPECT_LT(d_.riccati_relative_residual, 1e-9);
   EXPECT_LE((d_.P - d_.P.transpose()).norm(), 1e-12 * d_.P.norm());
-  Eigen::SelfAdjointEigenSolver<StateMatrix> es(0.5 * (d_.P + d_.P.transpose()));
-  EXPECT_GT(es.eigenvalues().minCoeff(), 0.0);
+  EXPECT_GT(test::symmetric_eigenvalues(0.5 * (d_.P + d_.P.transpose())).minCoeff(), 0.0);
   // It is the CARE solution with A = M, G = k1 Z1 Z1^T, Q = J.
   const RiccatiSolution s = solve_care(model_.M, d_.k1 * d_.Z1 * d_.Z1.transpose(), J);
   EXPECT_LE((s.X - d_.P).norm(), 1e-9 * d_.P.norm());
@@ -87,8 +85,7 @@ TEST_P(Design, ClosedLoopIsHurwitz) {
   EXPECT_LT(test::spectral_abscissa(Acl), 0.0);
   // Eq. 22 gives a Lyapunov certificate: Acl^T P + P Acl = -J - k1 P Z1 Z1^T P < 0.
   const StateMatrix L = Acl.transpose() * d_.P + d_.P * Acl;
-  Eigen::SelfAdjointEigenSolver<StateMatrix> es(0.5 * (L + L.transpose()));
-  EXPECT_LT(es.eigenvalues().maxCoeff(), 0.0);
+  EXPECT_LT(test::symmetric_eigenvalues(0.5 * (L + L.transpose())).maxCoeff(), 0.0);
 }
 
 TEST_P(Design, ReferenceStateSatisfiesEq24AndEq25) {
@@ -96,7 +93,7 @@ TEST_P(Design, ReferenceStateSatisfiesEq24AndEq25) {
   H(0, 0) = H(1, 1) = H(2, 2) = 1.0;  // [alpha, beta, p]
   EXPECT_EQ(d_.H, H);
   const StateMatrix K = d_.k1 * d_.Z1 * d_.Z1.transpose() * d_.P - model_.M;
-  const AxisMatrix G0 = H * K.inverse() * d_.Z1;
+  const AxisMatrix G0 = H * test::inverse(K) * d_.Z1;
   EXPECT_LE((d_.G0 - G0).norm(), 1e-10 * G0.norm());
   EXPECT_LE((d_.G0_inverse * d_.G0 - AxisMatrix::Identity()).norm(), 1e-10);
   std::mt19937_64 rng(3);

@@ -4,9 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include <Eigen/Dense>
 #include <cmath>
-#include <unsupported/Eigen/MatrixFunctions>
 
 namespace fcs {
 namespace {
@@ -23,7 +21,7 @@ StateVector exact_linear(const AircraftModel& m, const StateVector& x0, const Su
   Eigen::Matrix<double, 6, 6> A = Eigen::Matrix<double, 6, 6>::Zero();
   A.topLeftCorner<5, 5>() = m.M;
   A.topRightCorner<5, 1>() = m.Z_gamma * g;
-  const Eigen::Matrix<double, 6, 6> E = (A * h).exp();
+  const Eigen::Matrix<double, 6, 6> E = test::expm(A * h);
   Eigen::Matrix<double, 6, 1> z;
   z << x0, 1.0;
   return (E * z).head<5>();
@@ -100,7 +98,7 @@ TEST(Model, Rk4AgreesWithTheMatrixExponentialToRk4Accuracy) {
   Eigen::Matrix<double, 6, 6> A = Eigen::Matrix<double, 6, 6>::Zero();
   A.topLeftCorner<5, 5>() = m.M;
   A.topRightCorner<5, 1>() = m.Z_gamma * kG;
-  const double normA = A.operatorNorm();
+  const double normA = test::operator_norm(A);
   const double normz = std::sqrt(x0.squaredNorm() + 1.0);
   for (double h : {1e-3, 1e-2, 5e-2}) {
     const StateVector exact = exact_linear(m, x0, kG, h);
@@ -148,14 +146,14 @@ TEST(Model, Rk4StagesAdvanceTimeAndHoldGamma) {
 
 TEST(Model, OpenLoopHasTheUnstableLateralEigenvalue) {
   const StateMatrix M = ice101_reference_model().M;
-  Eigen::EigenSolver<StateMatrix> es(M);
+  const Eigen::VectorXcd eig = test::eigenvalues(M);
   int unstable = 0;
   double lambda = 0.0;
   for (int i = 0; i < kStates; ++i) {
-    if (es.eigenvalues()[i].real() > 0) {
+    if (eig[i].real() > 0) {
       ++unstable;
-      lambda = es.eigenvalues()[i].real();
-      EXPECT_NEAR(es.eigenvalues()[i].imag(), 0.0, 1e-12);
+      lambda = eig[i].real();
+      EXPECT_NEAR(eig[i].imag(), 0.0, 1e-12);
     }
   }
   EXPECT_EQ(unstable, 1);

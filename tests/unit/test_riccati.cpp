@@ -75,9 +75,8 @@ TEST(SolveCare, RandomStabilisableProblems) {
     EXPECT_NEAR(s.relative_residual, r, 1e-12 + 0.01 * r);
     EXPECT_NEAR(care_relative_residual(A, G, Q, s.X), r, 1e-14 + 1e-6 * r);
     EXPECT_LE((s.X - s.X.transpose()).norm(), 1e-10 * s.X.norm());
-    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (s.X + s.X.transpose()));
-    EXPECT_GT(es.eigenvalues().minCoeff(), 0.0);           // Q > 0 makes X > 0
-    EXPECT_LT(test::spectral_abscissa(A - G * s.X), 0.0);  // stabilising
+    EXPECT_GT(test::symmetric_eigenvalues(0.5 * (s.X + s.X.transpose())).minCoeff(), 0.0);  // Q > 0: X > 0
+    EXPECT_LT(test::spectral_abscissa(A - G * s.X), 0.0);                                   // stabilising
   }
 }
 

@@ -6,10 +6,11 @@
 #include "fcs/model.hpp"
 #include "fcs/node/loop_node.hpp"
 #include "fcs/types.hpp"
+#include "linalg.hpp"
 
 #include <gtest/gtest.h>
 
-#include <Eigen/Dense>
+#include <Eigen/Core>
 #include <array>
 #include <cstdint>
 #include <filesystem>
@@ -99,13 +100,5 @@ inline StateSurfaceMatrix paper_Z_gamma() {
 
 // The surfaces' indices (the order of kSurfaceNames), for tests that name one.
 inline constexpr int kLeftElevon = 0, kRightElevon = 1, kPitchFlap = 2, kLeftAmt = 3, kRightAmt = 4;
-
-// Largest real part of the eigenvalues of A.
-template <typename Derived>
-double spectral_abscissa(const Eigen::MatrixBase<Derived>& A) {
-  Eigen::MatrixXd a = A;
-  Eigen::EigenSolver<Eigen::MatrixXd> es(a);
-  return es.eigenvalues().real().maxCoeff();
-}
 
 }  // namespace fcs::test

@@ -4,6 +4,7 @@
 // the cheapest feasible one. The cost is strictly convex (W_u > 0), so that optimum is unique.
 #include "fcs/allocator.hpp"
 #include "fcs/model.hpp"
+#include "linalg.hpp"
 
 #include <gtest/gtest.h>
 
@@ -181,7 +182,7 @@ TEST(RedistributedPseudoInverse, StaysInBoxAndEqualsPseudoInverseInside) {
             Zfree.col(Zfree.cols() - 1) = m.effectiveness().col(i);
           }
         }
-        const auto rank = Zfree.cols() == 0 ? 0 : Eigen::FullPivLU<Eigen::MatrixXd>(Zfree).rank();
+        const auto rank = Zfree.cols() == 0 ? 0 : fcs::test::rank(Zfree);
         EXPECT_LT(rank, kAxes) << "trial " << trial << ": error " << r.allocation_error
                                << " with free surfaces spanning";
       }
