@@ -19,7 +19,7 @@ endif()
 # changes (in a committed copy of the tree).
 add_test(NAME config.generated_docs_current
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_docs_generated.sh ${PROJECT_SOURCE_DIR} make-results make-faults
-          make-campaigns)
+          make-campaigns make-performance)
 add_test(NAME config.generated_docs_stale_detected
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_docs_stale.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(config.generated_docs_current config.generated_docs_stale_detected PROPERTIES

@@ -2,11 +2,12 @@
 # The staleness check of the generated pages fails when an input changes, and only then.
 # usage: test_docs_stale.sh SOURCE_DIR
 # In a committed copy of SOURCE_DIR's tree, for each generator (make-results, make-faults,
-# make-campaigns) and one input of its own: --check passes; a change to a file that is no input
-# keeps it passing; a change to the input makes it fail naming the page and the generator; the
+# make-campaigns, make-performance) and one input of its own: --check passes; a change to a file
+# that is no input keeps it passing; a change to the input makes it fail naming the page and the generator; the
 # generator refuses to make a page from the uncommitted input; committing the change leaves the
 # page stale; restoring the input makes it current again. A change to the simulator's code makes
-# all three stale, and an input that names no file any more is an error.
+# the three pages flown with it stale (PERFORMANCE.md's inputs are the benchmarks, not the code
+# they measure), and an input that names no file any more is an error.
 set -uo pipefail
 src=$(cd "$1" && pwd)
 work=$(mktemp -d "${TMPDIR:-/tmp}/fcs_docs_stale_XXXXXX")
@@ -33,7 +34,7 @@ import importlib.machinery, importlib.util, os, re, sys
 repo = sys.argv[1]
 sys.path.insert(0, os.path.join(repo, "tools"))
 import docstamp
-for gen in ("make-results", "make-faults", "make-campaigns"):
+for gen in ("make-results", "make-faults", "make-campaigns", "make-performance"):
     loader = importlib.machinery.SourceFileLoader(gen.replace("-", "_"), os.path.join(repo, "tools", gen))
     module = importlib.util.module_from_spec(importlib.util.spec_from_loader(loader.name, loader))
     loader.exec_module(module)
@@ -62,7 +63,8 @@ expect() {
 # generator page input, then the generator's options that run nothing (reuse earlier outputs)
 for case in "make-results RESULTS config/scenarios/paper-deadzone.yaml --no-run" \
   "make-faults FAULTS config/allocators/wls.yaml --no-run" \
-  "make-campaigns CAMPAIGNS config/campaigns/deadzone.yaml --no-run --no-bench"; do
+  "make-campaigns CAMPAIGNS config/campaigns/deadzone.yaml --no-run --no-bench" \
+  "make-performance PERFORMANCE bench/loop/main.cpp --no-run"; do
   read -r gen page input no_run <<<"$case"
   read -r -a no_run <<<"$no_run"
   tool=$repo/tools/$gen
