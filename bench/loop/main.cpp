@@ -2,7 +2,7 @@
 //   1. the ping-pong floor (fcs::bench::run_pingpong: AircraftState -> SurfaceState, the loop's QoS
 //      and transport, paced at 1 kHz and flat out), and the same over shared memory and data sharing
 //      (the transports the loop leaves out; --skip-transports), with the CPU time per round trip;
-//   2. the five-service realtime loop at 1 kHz for --seconds (deploy/launch.sh, paper-deadzone with
+//   2. the five-service realtime loop at --rate (1 kHz) for --seconds (deploy/launch.sh, paper-deadzone with
 //      a shorter duration, its own domain): loop latency from the plant's metrics.json, tick
 //      overruns, CPU, peak resident memory and VmRSS growth (from a tenth of the run to 95 % of it) per
 //      service sampled from /proc/<pid> while it runs;
@@ -85,7 +85,9 @@ double json_number(const std::string& text, const std::string& key, std::size_t 
 }
 
 // A scenario directory laid out as config/ is (presets resolve from the scenario's parent).
-fs::path make_config_copy(const fs::path& tmp, const fs::path& src, double duration_s, const std::string& name) {
+// step_s > 0 replaces the scenario's step (the realtime loop's rate).
+fs::path make_config_copy(const fs::path& tmp, const fs::path& src, double duration_s, const std::string& name,
+                          double step_s = 0.0) {
   fs::create_directories(tmp / "scenarios");
   // Copies, not links: the run uses one snapshot of the configuration even if the tree changes meanwhile.
   for (const char* d : {"aircraft", "actuators", "allocators", "controllers", "qos"}) {
@@ -97,6 +99,12 @@ fs::path make_config_copy(const fs::path& tmp, const fs::path& src, double durat
   std::string line;
   while (std::getline(in, line)) {
     if (line.rfind("duration_s:", 0) == 0) line = "duration_s: " + std::to_string(duration_s);
+    if (step_s > 0.0 && line.rfind("step_s:", 0) == 0) {
+      std::ostringstream step;
+      step.precision(17);
+      step << "step_s: " << step_s;
+      line = step.str();
+    }
     out << line << '\n';
   }
   return tmp / "scenarios" / (name + ".yaml");
@@ -272,6 +280,7 @@ struct Options {
   bool json = false, skip_lockstep = false, skip_recorder = false, skip_transports = false, secure = false;
   bool netns = false;
   double seconds = 10.0;
+  int rate_hz = 1000;
   int domain = 60;
   std::size_t count = 5000;
   std::string keep;
@@ -280,6 +289,10 @@ struct Options {
 void add_options(CLI::App& app, Options& o) {
   app.add_flag("--json", o.json, "print one JSON object");
   app.add_option("--seconds", o.seconds, "realtime loop duration (sim = wall seconds)")->capture_default_str();
+  app.add_option("--rate", o.rate_hz,
+                 "the realtime loops' rate in Hz (the scenario's step_s = 1 / rate; lockstep keeps the paper's)")
+      ->check(CLI::Range(1, 20000))
+      ->capture_default_str();
   app.add_option("--domain", o.domain,
                  "first of the four DDS domain ids used (ping-pong, realtime, lockstep, realtime recorded)")
       ->capture_default_str();
@@ -430,7 +443,7 @@ class Bench {
   // with the mean of the floor measured just before and just after it.
   bool realtime() {
     note("realtime loop");
-    rt_scn_ = make_config_copy(cfg_, src_, o_.seconds, "paper-deadzone-short");
+    rt_scn_ = make_config_copy(cfg_, src_, o_.seconds, "paper-deadzone-short", 1.0 / o_.rate_hz);
     rt_ = run_launch_retry(src_, rt_scn_, "realtime", o_.domain + 1, tmp_ / "realtime");
     m_ = loop_metrics(rt_.metrics);
     note("ping-pong floor again, after the realtime loop");
@@ -595,7 +608,10 @@ class Bench {
 
   void collect_targets() {
     targets_.push_back({"loop_p50_vs_floor", "latency_ratio <= 1.25", latency_ratio_, 1.25, latency_ratio_ <= 1.25});
-    targets_.push_back({"loop_p99_us", "loop p99 < 1000 us at 1 kHz", m_.lat_p99, 1000, m_.lat_p99 < 1000});
+    // Within one period: 1 ms at 1 kHz, 500 us at 2 kHz.
+    const double period_us = 1e6 / o_.rate_hz;
+    targets_.push_back({"loop_p99_us", "loop p99 < " + num(period_us) + " us (one period)", m_.lat_p99, period_us,
+                        m_.lat_p99 < period_us});
     if (!o_.skip_recorder) {
       targets_.push_back({"recorder_latency_ratio", "recorded / unrecorded loop p50 < 1.05", recorder_latency_ratio_,
                           1.05, recorder_latency_ratio_ < 1.05});
@@ -612,8 +628,10 @@ class Bench {
       targets_.push_back({s + "_hwm_mb", "resident memory (VmHWM) < 40 MB", f.hwm_mb, 40, f.seen && f.hwm_mb < 40});
       targets_.push_back({s + "_rss_growth_mb", "VmRSS at 95 % of the run within 1 MB of its value at a tenth",
                           f.rss_growth_mb, 1, f.seen && std::abs(f.rss_growth_mb) <= 1});
-      targets_.push_back(
-          {s + "_cpu_pct", "CPU < 15 % of a core at 1 kHz", f.cpu_pct_steady, 15, f.cpu_pct_steady < 15});
+      if (o_.rate_hz == 1000) {
+        targets_.push_back(
+            {s + "_cpu_pct", "CPU < 15 % of a core at 1 kHz", f.cpu_pct_steady, 15, f.cpu_pct_steady < 15});
+      }
     }
     for (const auto& t : targets_) met_ += t.met ? 1 : 0;
   }
@@ -691,14 +709,15 @@ void Bench::print_json_floors() const {
 
 void Bench::print_json_realtime() const {
   std::printf(
-      "  \"realtime\": {\"seconds\": %s, \"attempts\": %d, \"exit_status\": %d, \"steps\": %s, \"loop_latency_us\": "
+      "  \"realtime\": {\"rate_hz\": %d, \"seconds\": %s, \"attempts\": %d, \"exit_status\": %d, \"steps\": %s, "
+      "\"loop_latency_us\": "
       "{\"p50\": %s, \"p99\": %s, "
       "\"max\": %s, \"samples\": %s}, \"tick_jitter_us\": {\"p50\": %s, \"p99\": %s, \"max\": %s}, "
       "\"tick_overruns\": %s, \"steps_without_surface_state\": %s, \"deadline_misses\": %s,\n    \"services\": {",
-      num(o_.seconds).c_str(), rt_.attempts, rt_.exit_status, num(m_.steps).c_str(), num(m_.lat_p50).c_str(),
-      num(m_.lat_p99).c_str(), num(m_.lat_max).c_str(), num(m_.lat_n).c_str(), num(m_.jit_p50).c_str(),
-      num(m_.jit_p99).c_str(), num(m_.jit_max).c_str(), num(m_.overruns).c_str(), num(m_.unanswered).c_str(),
-      num(m_.deadline_misses).c_str());
+      o_.rate_hz, num(o_.seconds).c_str(), rt_.attempts, rt_.exit_status, num(m_.steps).c_str(),
+      num(m_.lat_p50).c_str(), num(m_.lat_p99).c_str(), num(m_.lat_max).c_str(), num(m_.lat_n).c_str(),
+      num(m_.jit_p50).c_str(), num(m_.jit_p99).c_str(), num(m_.jit_max).c_str(), num(m_.overruns).c_str(),
+      num(m_.unanswered).c_str(), num(m_.deadline_misses).c_str());
   bool first = true;
   for (const auto& s : kServices) {
     const auto& f = rt_.services.at(s);
@@ -801,9 +820,9 @@ void Bench::print_text_floors() const {
 
 void Bench::print_text_runs() const {
   std::printf(
-      "realtime loop, 1 kHz, %.0f s (exit %d, attempts %d): latency p50 %.1f us, p99 %.1f us, max %.1f us over %.0f "
-      "steps\n",
-      o_.seconds, rt_.exit_status, rt_.attempts, m_.lat_p50, m_.lat_p99, m_.lat_max, m_.lat_n);
+      "realtime loop, %d Hz, %.0f s (exit %d, attempts %d): latency p50 %.1f us, p99 %.1f us, max %.1f us over "
+      "%.0f steps\n",
+      o_.rate_hz, o_.seconds, rt_.exit_status, rt_.attempts, m_.lat_p50, m_.lat_p99, m_.lat_max, m_.lat_n);
   std::printf(
       "  plant tick jitter (wake-up lateness) p50 %.1f us, p99 %.1f us, max %.1f us; tick overruns %.0f, steps "
       "without surface state %.0f, deadline misses %.0f\n",
