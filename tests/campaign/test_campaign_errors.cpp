@@ -9,9 +9,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 namespace fcs::campaign {
 namespace {
@@ -64,7 +66,7 @@ const Case kCases[] = {
   {"name_with_a_slash", "name: t\n", "name: a/b\n",
    "{file}: key 'name': expected a name of letters, digits, '-' and '_' (it names files), got 'a/b'"},
   {"unknown_base_scenario", "base_scenario: paper-deadzone", "base_scenario: paper-deadzon",
-   "{file}: key 'base_scenario': unknown scenarios preset 'paper-deadzon' (no file {dir}/scenarios/paper-deadzon.yaml; known: fault-float-left-elevon-reconfig, fault-float-right-amt-wls-fault-tolerant-reconfig, fault-float-right-elevon-watches, fault-hardover-left-amt-wls-fault-tolerant-reconfig, fault-hardover-pitch-flap-wls, fault-hardover-pitch-flap-wls-reconfig, fault-loss-right-amt-wls-reconfig, fault-oscillation-right-elevon, fault-stuck-left-elevon, fault-stuck-left-elevon-wls-detected, fault-stuck-left-elevon-wls-reconfig, fault-stuck-right-amt-wls-fault-tolerant, paper-backlash, paper-backlash-baseline, paper-backlash-sign, paper-deadzone, paper-deadzone-baseline, paper-deadzone-sign, paper-none, paper-none-baseline, paper-none-sign)"},
+   "{file}: key 'base_scenario': unknown scenarios preset 'paper-deadzon' (no file {dir}/scenarios/paper-deadzon.yaml; known: {scenarios})"},
   {"base_scenario_path", "base_scenario: paper-deadzone", "base_scenario: ../scenarios/paper-deadzone",
    "{file}: key 'base_scenario': expected a preset name (no path separators), got '../scenarios/paper-deadzone'"},
   {"duration_not_whole_steps", "duration_s: 2.0", "duration_s: 2.0005",
@@ -229,7 +231,16 @@ TEST_P(CampaignErrors, ExactMessage) {
   } catch (const std::exception& e) {
     FAIL() << c.label << ": threw something other than ConfigError: " << e.what();
   }
-  EXPECT_EQ(message, replace_all(replace_all(c.expected, "{file}", file), "{dir}", config_.path().string()));
+  // The presets the loader knows: the scenarios shipped in config/ (copied), by name.
+  std::vector<std::string> names;
+  for (const auto& entry : std::filesystem::directory_iterator(config_.path() / "scenarios")) {
+    if (entry.path().extension() == ".yaml") names.push_back(entry.path().stem().string());
+  }
+  std::sort(names.begin(), names.end());
+  std::string scenarios;
+  for (const std::string& n : names) scenarios += (scenarios.empty() ? "" : ", ") + n;
+  EXPECT_EQ(message, replace_all(replace_all(replace_all(c.expected, "{file}", file), "{dir}", config_.path().string()),
+                                 "{scenarios}", scenarios));
 }
 
 INSTANTIATE_TEST_SUITE_P(Table, CampaignErrors, ::testing::ValuesIn(kCases),

@@ -37,7 +37,7 @@ using namespace std::chrono_literals;
 using eprosima::fastrtps::types::ReturnCode_t;
 
 const fs::path kKeystores = FCS_TEST_KEYSTORES;
-constexpr auto kMatchTimeout = 10s;  // discovery and the authentication handshake, on a loaded machine
+constexpr auto kMatchTimeout = 30s;  // discovery and the authentication handshakes, on a loaded 2-core machine
 constexpr auto kSilence = 3s;        // how long a refused peer is watched for a match or a sample
 
 // Polls `done` every 20 ms until it holds or `timeout` passes.
