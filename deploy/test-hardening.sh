@@ -16,7 +16,7 @@
 #
 # Usage: deploy/test-hardening.sh [--no-unit] [--no-fuzz]
 # Environment: FCS_HARDENING_BUILD_DIR (default build-hardening); FCS_FUZZ_SECONDS per config
-# loader target (default 12) and FCS_FUZZ_IDL_SECONDS per IDL type (default 6: fixed-size CDR
+# loader target (default 12) and FCS_FUZZ_IDL_SECONDS per IDL type (default 3: fixed-size CDR
 # samples, whose coverage levels off within seconds); FCS_JOBS (default 2: build jobs, and
 # fuzzers run side by side).
 set -euo pipefail
@@ -35,7 +35,7 @@ done
 
 build_dir=${FCS_HARDENING_BUILD_DIR:-build-hardening}
 fuzz_seconds=${FCS_FUZZ_SECONDS:-12}
-fuzz_idl_seconds=${FCS_FUZZ_IDL_SECONDS:-6}
+fuzz_idl_seconds=${FCS_FUZZ_IDL_SECONDS:-3}
 jobs=${FCS_JOBS:-2}
 # For deploy/test.sh's table of where the time went.
 report() { if [ -n "${FCS_STAGE_TIMES:-}" ]; then printf 'hardening\t%s\n' "$1" >>"$FCS_STAGE_TIMES"; fi; }

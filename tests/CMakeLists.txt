@@ -1,6 +1,12 @@
 # Every test runs through ctest. Unit tests mirror common/; integration tests start processes.
 include(GoogleTest)
 
+# The tests' own sources are glue (CMakeLists.txt: fcs_glue): they set cases up and check results,
+# while the code under test is the libraries', at the build type's -O3. -O1 saves a third of
+# their compile. On x86-64 floating point is the same at either level (no fast-math; the baseline
+# instruction set has no FMA to contract into).
+link_libraries(fcs_glue)
+
 # fcs_unity_tests(TARGET): compile a multi-file test executable in batches of a few files (CMake's
 # unity build), so that GoogleTest's and Eigen's templates are instantiated and optimised once per
 # batch rather than once per file: about half the compile time of these targets, in the Release and

@@ -24,7 +24,7 @@ endif()
 
 add_executable(fcs_bridge_tests test_bridge.cpp)
 target_compile_definitions(fcs_bridge_tests PRIVATE FCS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(fcs_bridge_tests PRIVATE fcs_bridge fcs_dds fcs_config GTest::gtest_main fcs_glue fcs_warnings)
+target_link_libraries(fcs_bridge_tests PRIVATE fcs_bridge fcs_dds fcs_config GTest::gtest_main fcs_warnings)
 gtest_discover_tests(fcs_bridge_tests PROPERTIES LABELS bridge DISCOVERY_TIMEOUT 60)
 
 find_program(FCS_CHROMIUM_EXECUTABLE chromium PATHS /usr/bin NO_DEFAULT_PATH)

@@ -3,11 +3,11 @@
 # parallel (ctest -j2), and cleans the shared-memory segments dead processes left behind.
 
 add_executable(fcs-test-bus-probe bus_probe.cpp)
-target_link_libraries(fcs-test-bus-probe PRIVATE fcs_service fcs_config CLI11::CLI11 fcs_glue fcs_warnings)
+target_link_libraries(fcs-test-bus-probe PRIVATE fcs_service fcs_config CLI11::CLI11 fcs_warnings)
 add_executable(fcs-test-command-probe command_probe.cpp)
-target_link_libraries(fcs-test-command-probe PRIVATE fcs_service fcs_config CLI11::CLI11 fcs_glue fcs_warnings)
+target_link_libraries(fcs-test-command-probe PRIVATE fcs_service fcs_config CLI11::CLI11 fcs_warnings)
 add_executable(fcs-test-health-probe health_probe.cpp)
-target_link_libraries(fcs-test-health-probe PRIVATE fcs_service fcs_config CLI11::CLI11 fcs_glue fcs_warnings)
+target_link_libraries(fcs-test-health-probe PRIVATE fcs_service fcs_config CLI11::CLI11 fcs_warnings)
 
 set(FCS_INTEGRATION_ENV
   "FCS_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
