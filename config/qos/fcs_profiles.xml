@@ -9,8 +9,8 @@
   <profiles>
     <!-- Loopback only, UDP only. Shared memory (the SHM transport and data sharing) is left out on
          purpose: its segments are guarded by interprocess mutexes, so a service that is killed or
-         stopped (SIGSTOP) while holding one blocks every other service -- the failure the
-         fail-safe and the stall detection exist to survive. Through the kernel's loopback a dead
+         stopped (SIGSTOP) while holding one blocks every other service (the failure the
+         fail-safe and the stall detection exist to survive). Through the kernel's loopback a dead
          peer costs nothing but its samples. Discovery is unicast to the local ports of the first
          maxInitialPeersRange participants of the domain (5 services plus tools). -->
     <transport_descriptors>
@@ -53,13 +53,16 @@
 
     <!-- Loop topics (aircraft_state, reference, virtual_command, surface_command, surface_state)
          in lockstep: reliable, keep-last, no deadline (the plant's step timeout covers stalls).
-         The depth absorbs bursts from a misbehaving writer so that a valid sample of the step is
-         never displaced before it is taken. -->
+         The writer's depth is how far back a reader that lost a datagram can still be repaired:
+         the loop waits for its own readers, not for a recorder, so at the fastest lockstep rate
+         (about 5000 steps/s) 1024 samples are four heartbeat periods (below) of a recorder's lag.
+         The reader's depth absorbs bursts from a misbehaving writer so that a valid sample of the
+         step is never displaced before it is taken. -->
     <data_writer profile_name="fcs_loop_writer_lockstep">
       <topic>
         <historyQos>
           <kind>KEEP_LAST</kind>
-          <depth>32</depth>
+          <depth>1024</depth>
         </historyQos>
       </topic>
       <qos>
@@ -179,7 +182,7 @@
       <topic>
         <historyQos>
           <kind>KEEP_LAST</kind>
-          <depth>32</depth>
+          <depth>1024</depth>  <!-- as fcs_loop_writer_lockstep: a recorder's repairs -->
         </historyQos>
       </topic>
       <qos>
