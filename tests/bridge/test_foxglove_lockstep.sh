@@ -6,8 +6,9 @@
 # Each client receives every advertised channel (fcs-fault publishes a fault on fcs/fault_command
 # during the run, due after its end so the run is not changed) and its decoded aircraft_state,
 # reference, surface_command and surface_state equal trace.csv step for step (js/check-live.js),
-# from step 0 or, when discovery was slow, from a step within the first 2000 (the services do not
-# wait for the bridge) on to the last.
+# from step 0 or, when discovery was slow, from a step in the run's first half (the services do not
+# wait for the bridge, and on a loaded machine matching one writer can take half a second: over
+# 2000 lockstep steps) on to the last.
 # The stalled client is told it lost its oldest messages, and the loop is not slowed: run B's
 # lockstep wall time within 1.5 x run A's + 1 s (a blocked DDS side would stall the run: the
 # plant gives up after lockstep_step_timeout_ms).
@@ -21,7 +22,7 @@ url=ws://127.0.0.1:$bridge_port
 run_lockstep() {
   local name=$1 subprotocol=$2 stall=$3
   fly_with_clients "$name" lockstep "$stall" --require-drops --subprotocol "$subprotocol" \
-    --trace "$out/$name/trace.csv" --max-first-step 2000
+    --trace "$out/$name/trace.csv" --max-first-step 5000
   wall_s=$(plant_wall_s "$out/$name")
   [[ -n $wall_s ]] || fail "run $name: no wall time in plant.log"
 }
