@@ -16,7 +16,8 @@
 #     the same install check and incremental build, then the unit, node and skeleton tests and the
 #     doc-freshness checks (ctest -L 'unit|node|skeleton|config'), clang-format, and clang-tidy on
 #     the translation units changed against the upstream branch (deploy/check-style.sh --changed).
-# Both end with where the time went: each stage's seconds and the 15 slowest tests.
+# Both end with where the time went: each stage's wall and CPU seconds (its processes' user + system
+# time), how busy that kept the cores, and the 15 slowest tests.
 # Environment: FCS_BUILD_DIR (default build), FCS_JOBS (default 2: build, style and ctest jobs).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -34,9 +35,10 @@ readonly quick_labels='^(unit|node|skeleton|config)$'
 beside=${FCS_BESIDE:-1}
 [ "${FCS_HARDENING:-1}" != 0 ] && hardening=1 || hardening=0
 
-# Each stage's time, and what the scripts say of its parts (lines "stage<TAB>note" in
+# Each stage's wall and CPU time, and what the scripts say of its parts (lines "stage<TAB>note" in
 # FCS_STAGE_TIMES, e.g. "style<TAB>clang-tidy 213 s"), for the table at the end.
-stage_names=() stage_secs=() stage_notes=()
+stage_names=() stage_secs=() stage_cpus=() stage_notes=()
+clk_tck=$(getconf CLK_TCK)
 export FCS_STAGE_TIMES
 FCS_STAGE_TIMES=$(mktemp "${TMPDIR:-/tmp}/fcs-stage-times.XXXXXX")
 junit=""
@@ -47,15 +49,26 @@ parts_of() {  # the notes reported for stage $1, joined by commas
   awk -F'\t' -v s="$1" '$1 == s { printf "%s%s", n++ ? ", " : "", $2 }' "$FCS_STAGE_TIMES"
 }
 
-# stage NAME COMMAND...: runs COMMAND, records its time; its failure ends the run (after the table).
+# CPU seconds (user + system) of what this (sub)shell has started and waited for: its children's
+# times in /proc/PID/stat (cutime, cstime), which include theirs. write_cpu FILE writes them.
+write_cpu() {
+  local f
+  read -r -a f <"/proc/$BASHPID/stat"
+  echo $(((f[15] + f[16]) / clk_tck)) >"$1"
+}
+cpu_file=$(mktemp "${TMPDIR:-/tmp}/fcs-stage-cpu.XXXXXX")
+
+# stage NAME COMMAND...: runs COMMAND (in a subshell, whose CPU time is then its own), records its
+# times; its failure ends the run (after the table).
 stage() {
   local name=$1 start=$SECONDS rc=0 note
   shift
   echo "test.sh: == $name"
-  "$@" || rc=$?
+  ( rc=0; "$@" || rc=$?; write_cpu "$cpu_file"; exit "$rc" ) || rc=$?
   note=$(parts_of "$name")
   [ "$rc" -eq 0 ] || note="FAILED (exit $rc)${note:+; $note}"
-  stage_names+=("$name") stage_secs+=($((SECONDS - start))) stage_notes+=("$note")
+  stage_names+=("$name") stage_secs+=($((SECONDS - start))) stage_cpus+=("$(cat "$cpu_file" 2>/dev/null || echo "?")")
+  stage_notes+=("$note")
   return "$rc"
 }
 
@@ -67,11 +80,15 @@ summary() {
   echo
   echo "test.sh: where the time went ($([ "$quick" = 1 ] && echo "--quick" || echo "full"); load average" \
        "$load_at_start at the start, $(cut -d' ' -f1-3 /proc/loadavg) at the end, $(nproc) cores)"
-  printf '  %-10s %7s  %s\n' stage seconds ""
+  local cpu_total=0 wall_total=$((SECONDS - start_all))
+  printf '  %-10s %7s %7s  %s\n' stage seconds "CPU s" ""
   for i in "${!stage_names[@]}"; do
-    printf '  %-10s %7d  %s\n' "${stage_names[$i]}" "${stage_secs[$i]}" "${stage_notes[$i]}"
+    printf '  %-10s %7d %7s  %s\n' "${stage_names[$i]}" "${stage_secs[$i]}" "${stage_cpus[$i]}" "${stage_notes[$i]}"
+    [[ ${stage_cpus[$i]} == "?" ]] || cpu_total=$((cpu_total + stage_cpus[i]))
   done
-  printf '  %-10s %7d\n' total $((SECONDS - start_all))
+  # The cores' busy share: what the stages used of the wall time's CPU seconds.
+  printf '  %-10s %7d %7d  %d %% of %d cores\n' total "$wall_total" "$cpu_total" \
+    $((100 * cpu_total / ((wall_total > 0 ? wall_total : 1) * $(nproc)))) "$(nproc)"
   if [ -n "$junit" ] && [ -s "$junit" ]; then
     echo "  the 15 slowest tests (ctest -j$jobs; wall seconds each):"
     /usr/bin/python3 - "$junit" <<'EOF' || true
@@ -83,7 +100,7 @@ for t, name, status in rows[:15]:
     print("    %7.1f  %s%s" % (t, name, "" if status in ("run", "") else "  (" + status + ")"))
 EOF
   fi
-  rm -f "$FCS_STAGE_TIMES"
+  rm -f "$FCS_STAGE_TIMES" "$cpu_file"
   [ -z "${beside_dir:-}" ] || rm -rf "$beside_dir"
   exit "$rc"
 }
@@ -101,10 +118,9 @@ configure_and_build() {
   printf 'build\tccache: %d hits, %d compiled\n' "${counts[0]}" "${counts[1]}" >>"$FCS_STAGE_TIMES"
 }
 
-run_ctest() {
+run_ctest() {  # (in stage's subshell: $junit is set before it)
   # Leftovers of killed DDS runs would let old shared-memory segments leak into new tests.
   rm -rf /dev/shm/fastrtps_* /dev/shm/fast_datasharing* 2>/dev/null || true
-  junit=$(cd "$build_dir" && pwd)/Testing/fcs-ctest-junit.xml
   rm -f "$junit"
   ctest --test-dir "$build_dir" -j"$jobs" --output-on-failure --output-junit "$junit" "$@"
 }
@@ -127,6 +143,7 @@ start_beside() {
     rc=0
     idle ./deploy/check-style.sh --tidy "$build_dir" >"$beside_dir/tidy.log" 2>&1 || rc=$?
     echo "$rc" >"$beside_dir/tidy.rc"
+    write_cpu "$beside_dir/cpu"
   ) &
   beside_pid=$!
   set +m
@@ -156,6 +173,7 @@ export FCS_JOBS=$jobs FCS_STYLE_JOBS=${FCS_STYLE_JOBS:-$jobs}
 stage install ./deploy/install-deps.sh
 if [ "$quick" = 0 ] && [ "$beside" = 1 ]; then start_beside; fi
 stage build configure_and_build
+junit=$(cd "$build_dir" && pwd)/Testing/fcs-ctest-junit.xml
 if [ "$quick" = 1 ]; then
   stage style ./deploy/check-style.sh --changed "$build_dir"
   stage ctest run_ctest -L "$quick_labels" "$@"
@@ -169,7 +187,7 @@ elif [ "$beside" = 1 ]; then
   note=$(parts_of style | grep -o 'clang-tidy[^,]*' || true)
   [ "$hardening" = 0 ] || note="$note, sanitizer $(parts_of hardening)"
   [ "$beside_rc" = 0 ] || note="FAILED; $note"
-  stage_names+=("beside") stage_secs+=($((SECONDS - beside_start)))
+  stage_names+=("beside") stage_secs+=($((SECONDS - beside_start))) stage_cpus+=("$(cat "$beside_dir/cpu" 2>/dev/null || echo "?")")
   stage_notes+=("$note; $(parts_of beside)")
   [ "$beside_rc" = 0 ] || exit "$beside_rc"
   if [ "$hardening" = 1 ]; then
