@@ -30,6 +30,13 @@ add_subdirectory(integration)
 add_subdirectory(config)
 add_subdirectory(mcap)
 add_subdirectory(recording)
+# Under the sanitizers (deploy/test-hardening.sh) the node and skeleton tests compile at -O0: clang's
+# instrumented -O1 of a test source costs about 2.5 times its -O0, and what those tests run is the
+# libraries' code, which keeps the sanitizer build's -O1. The unit tests keep -O1: some compute their
+# references in the test itself (the allocators' brute-force optimum), 3-5 times slower at -O0.
+if(FCS_SANITIZE OR FCS_BUILD_FUZZ)
+  set(FCS_SANITIZER_TEST_OPTIONS -O0)
+endif()
 add_subdirectory(services)
 add_subdirectory(node)
 add_subdirectory(layers)

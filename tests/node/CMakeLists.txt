@@ -2,6 +2,7 @@
 # (common/core/include/fcs/node). Every test_*.cpp of this directory goes into one executable,
 # fcs_node_tests; ctest lists each test by its own name.
 file(GLOB FCS_NODE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+add_compile_options(${FCS_SANITIZER_TEST_OPTIONS})  # -O0 under the sanitizers (tests/CMakeLists.txt)
 add_executable(fcs_node_tests ${FCS_NODE_TEST_SOURCES})
 target_include_directories(fcs_node_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests/unit)
 target_compile_definitions(fcs_node_tests PRIVATE FCS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
