@@ -15,7 +15,7 @@
 #   bridge.cli               bad arguments and files (exit 2, named), a port in use (exit 1), the
 #                            page over plain HTTP, 404s, a handshake without our subprotocols (400)
 #   bridge.runs              an FDIR run then a plain one: a late client gets the second run's services
-#                            only; ten realtime runs with two clients: the final statuses, or the reason
+#                            only; five realtime runs with two clients: the final statuses, or the reason
 # The node project (tests/bridge/js) is a workspace of tests/package.json, installed by
 # deploy/install-deps.sh (the js_installed fixture checks that it is), as tests/mcap's.
 if(NOT TARGET fcs_bridge)

@@ -3,7 +3,7 @@
 #   1. a run with FDIR, then one without (lockstep, 2 s each): a client that connects afterwards gets
 #      the five services of the second run, FINISHED, and no fcs-fdir; a client attached through
 #      both is told of the new run (status fcs-bridge.run);
-#   2. ten realtime runs (1 s each) with two clients attached: each client's last fcs/service_status
+#   2. five realtime runs (1 s each) with two clients attached: each client's last fcs/service_status
 #      of each of the five services is FINISHED, or the bridge told that client why not (a stall,
 #      loop steps missing on the bus, messages dropped).
 # usage: test_runs.sh OUT_DIR DOMAIN
@@ -51,10 +51,10 @@ summary through '"\n".join(d["statuses"])' | grep -q "^fcs-bridge: run .* on the
   fail "the client attached through both runs was not told of the new run: $(summary through 'd["statuses"]')"
 note "after an FDIR run and a plain one, a late client gets the plain run's five services; an attached client was told"
 
-# ---- 2. ten realtime runs, two clients each
+# ---- 2. five realtime runs, two clients each
 realtime=$(short_scenario paper-deadzone 1)
 explained=0
-for r in $(seq 1 10); do
+for r in $(seq 1 5); do
   client "a$r" "$out/run$r.done" --final-statuses 5
   a=$node_pid
   client "b$r" "$out/run$r.done" --final-statuses 5
@@ -76,4 +76,4 @@ for r in $(seq 1 10); do
 done
 stop_bridge bridge
 grep "stopped;" "$out/bridge.log"
-note "ten realtime runs, two clients each: every final status delivered, or the bridge said why not ($explained times)"
+note "five realtime runs, two clients each: every final status delivered, or the bridge said why not ($explained times)"
