@@ -1,6 +1,7 @@
 // fcs-mcap-selftest: writes an MCAP file with fcs_mcap the way fcs-record does (omgidl schemas,
-// cdr channels, chunked, indexed) from deterministic samples, plus a JSON file of what a reader
-// must find in it (per-topic counts and a few decoded samples). The conformance test
+// cdr channels, chunked, indexed) from deterministic samples, with an attachment (every byte value) and
+// a metadata record, plus a JSON file of what a reader must find in it (per-topic counts, a few
+// decoded samples, the attachment and the metadata). The conformance test
 // (tests/mcap/js/check-mcap.js) reads the file with the official TypeScript reader and compares.
 //
 //   fcs-mcap-selftest --out FILE.mcap --expect FILE.json [--compression zstd|lz4|none]
@@ -8,7 +9,8 @@
 //   fcs-mcap-selftest --bench [--messages N]     writer throughput, 8 topics
 //   fcs-mcap-selftest --check FILE [--expect-counts TOPIC=N,...]
 //                     reads any MCAP file with fcs_mcap's reader (all, then each topic through
-//                     the index) and checks it is intact and holds these message counts
+//                     the index, then the attachments and metadata alone) and checks it is
+//                     intact and holds these message counts
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -154,6 +156,16 @@ std::string read_text(const std::string& path) {
   return s.str();
 }
 
+std::string hex(const std::string& bytes) {
+  static const char* const kDigits = "0123456789abcdef";
+  std::string out;
+  for (unsigned char c : bytes) {
+    out += kDigits[c >> 4];
+    out += kDigits[c & 15];
+  }
+  return out;
+}
+
 int write_file(const std::string& out, const std::string& expect, const std::string& idl_path,
                fcs::mcap::Compression compression, std::int64_t steps, std::uint64_t chunk_size) {
   const std::string idl = read_text(idl_path);
@@ -176,6 +188,15 @@ int write_file(const std::string& out, const std::string& expect, const std::str
   std::vector<std::int64_t> counts(topics.size(), 0);
   std::vector<std::vector<std::string>> samples(topics.size());
   const std::uint64_t t0 = 1700000000000000000ULL;
+  // An attachment of every byte value (its CRC covers binary data) and a metadata record, before the
+  // messages, as fcs-record writes its run manifest.
+  std::string every_byte;
+  for (int b = 0; b < 256; ++b) every_byte.push_back(static_cast<char>(b));
+  const std::map<std::string, std::string> meta{{"compression", std::string(fcs::mcap::compression_name(compression))},
+                                                {"steps", std::to_string(steps)},
+                                                {"empty", ""}};
+  w.add_attachment("selftest/every-byte.bin", "application/octet-stream", every_byte, t0, t0 - 1);
+  w.add_metadata("fcs.selftest", meta);
   for (std::int64_t i = 0; i < steps; ++i) {
     for (std::size_t k = 0; k < topics.size(); ++k) {
       if (i % topics[k].every != 0) continue;
@@ -200,7 +221,16 @@ int write_file(const std::string& out, const std::string& expect, const std::str
     for (std::size_t s = 0; s < samples[k].size(); ++s) e << (s ? ", " : "") << samples[k][s];
     e << "]}" << (k + 1 < topics.size() ? "," : "") << "\n";
   }
-  e << "  }\n}\n";
+  e << "  },\n  \"attachments\": [{\"name\": \"selftest/every-byte.bin\", \"media_type\": "
+       "\"application/octet-stream\", \"log_time\": \""
+    << t0 << "\", \"create_time\": \"" << t0 - 1 << "\", \"data_hex\": \"" << hex(every_byte)
+    << "\"}],\n  \"metadata\": [{\"name\": \"fcs.selftest\", \"metadata\": {";
+  bool first = true;
+  for (const auto& [k, v] : meta) {
+    e << (first ? "" : ", ") << "\"" << k << "\": \"" << v << "\"";
+    first = false;
+  }
+  e << "}}]\n}\n";
   if (!e) throw std::runtime_error("cannot write " + expect);
   const auto st = w.statistics();
   std::cout << out << ": " << st.message_count << " messages, " << st.chunk_count << " chunks, " << st.file_bytes
@@ -324,6 +354,21 @@ int check(const std::string& path, const std::string& expect_counts) {
                 << (r.ok() ? "" : ": " + r.describe()) << "\n";
       ++failures;
     }
+  }
+  // The attachments and metadata alone (through their indexes when the file has them), as many as
+  // the statistics count.
+  const auto records = reader.read_attachments();
+  std::cout << "  " << reader.attachments().size() << " attachments, " << reader.metadata().size()
+            << " metadata records\n";
+  if (!records.ok()) {
+    std::cout << "  FAIL: reading the attachments and metadata: " << records.describe() << "\n";
+    ++failures;
+  }
+  if (reader.statistics() && (reader.statistics()->attachment_count != reader.attachments().size() ||
+                              reader.statistics()->metadata_count != reader.metadata().size())) {
+    std::cout << "  FAIL: the statistics count " << reader.statistics()->attachment_count << " attachments and "
+              << reader.statistics()->metadata_count << " metadata records\n";
+    ++failures;
   }
   std::cout << (failures == 0 ? "OK" : "FAIL") << "\n";
   return failures == 0 ? 0 : 1;

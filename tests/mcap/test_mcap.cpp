@@ -9,6 +9,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <random>
 #include <string>
 #include <vector>
@@ -485,6 +486,219 @@ TEST(NotMcap, TextFileEmptyFileAndMissingFile) {
     EXPECT_EQ(e.problem().kind, ProblemKind::Io);
     EXPECT_NE(std::string(e.what()).find("cannot open"), std::string::npos);
   }
+}
+
+// ---------------------------------------------------------------- attachments and metadata
+
+// Binary data (NULs, every byte value), an empty attachment, and a metadata record, between messages.
+const std::string kBinary = [] {
+  std::string b;
+  for (int i = 0; i < 600; ++i) b.push_back(static_cast<char>(i % 256));
+  return b;
+}();
+const std::map<std::string, std::string> kRunMeta{{"run_id", "r1"}, {"mode", "lockstep"}, {"empty", ""}};
+
+// Writes an attachment and the metadata first, then `steps` steps of messages in small chunks, then
+// a second (empty) attachment.
+std::vector<Recorded> write_with_attachments(const std::string& path, const WriterOptions& options, int steps) {
+  Writer w;
+  w.open(path, options);
+  w.add_attachment("config/a.yaml", "application/yaml", kBinary, 11, 22);
+  w.add_metadata("fcs.run", kRunMeta);
+  const std::uint16_t ch = w.add_channel(0, "fcs/x", "");
+  std::vector<Recorded> all;
+  for (int i = 0; i < steps; ++i) {
+    Recorded r{ch, static_cast<std::uint32_t>(i + 1), 1000ULL + static_cast<std::uint64_t>(i), 0,
+               std::vector<std::uint8_t>(40, static_cast<std::uint8_t>(i % 5))};
+    w.write(r.channel, r.sequence, r.log_time, r.publish_time, r.data.data(), r.data.size());
+    all.push_back(std::move(r));
+  }
+  w.add_attachment("late.txt", "text/plain", "", 33);
+  w.close();
+  return all;
+}
+
+void expect_written_attachments(const Reader& reader) {
+  ASSERT_EQ(reader.attachments().size(), 2U);
+  const Attachment& a = reader.attachments()[0];
+  EXPECT_EQ(a.name, "config/a.yaml");
+  EXPECT_EQ(a.media_type, "application/yaml");
+  EXPECT_EQ(a.data, kBinary);
+  EXPECT_EQ(a.log_time, 11U);
+  EXPECT_EQ(a.create_time, 22U);
+  EXPECT_EQ(reader.attachments()[1].name, "late.txt");
+  EXPECT_EQ(reader.attachments()[1].data, "");
+  EXPECT_EQ(reader.attachments()[1].log_time, 33U);
+  EXPECT_EQ(reader.attachments()[1].create_time, 0U);
+  ASSERT_EQ(reader.metadata().size(), 1U);
+  EXPECT_EQ(reader.metadata()[0].name, "fcs.run");
+  EXPECT_EQ(reader.metadata()[0].metadata, kRunMeta);
+}
+
+TEST(Attachments, RoundTripThroughTheIndexesAndTheSequentialPass) {
+  TempDir dir;
+  const std::string path = dir.file("att.mcap");
+  WriterOptions opt;
+  opt.chunk_size = 2 * 1024;
+  const auto written = write_with_attachments(path, opt, 500);
+
+  Reader reader(path);
+  ASSERT_TRUE(reader.indexed());
+  ASSERT_TRUE(reader.statistics().has_value());
+  EXPECT_EQ(reader.statistics()->attachment_count, 2U);
+  EXPECT_EQ(reader.statistics()->metadata_count, 1U);
+  ASSERT_EQ(reader.attachment_indexes().size(), 2U);
+  EXPECT_EQ(reader.attachment_indexes()[0].name, "config/a.yaml");
+  EXPECT_EQ(reader.attachment_indexes()[0].media_type, "application/yaml");
+  EXPECT_EQ(reader.attachment_indexes()[0].data_size, kBinary.size());
+  EXPECT_EQ(reader.attachment_indexes()[0].log_time, 11U);
+  EXPECT_EQ(reader.attachment_indexes()[0].create_time, 22U);
+  ASSERT_EQ(reader.metadata_indexes().size(), 1U);
+  EXPECT_EQ(reader.metadata_indexes()[0].name, "fcs.run");
+  EXPECT_TRUE(reader.attachments().empty());  // nothing read yet
+
+  // Through the indexes.
+  ReadResult r = reader.read_attachments();
+  EXPECT_TRUE(r.ok()) << r.describe();
+  EXPECT_EQ(r.messages, 0U);
+  expect_written_attachments(reader);
+  EXPECT_EQ(reader.attachments()[0].offset, reader.attachment_indexes()[0].offset);
+
+  // The sequential pass of read() keeps them too, and checks them against the statistics.
+  ReadResult result;
+  EXPECT_TRUE(read_all(reader, &result) == written);
+  EXPECT_TRUE(result.ok()) << result.describe();
+  expect_written_attachments(reader);
+
+  // The stored CRC is the CRC-32 of the record's fields before it (log_time .. data).
+  const auto bytes = read_bytes(path);
+  const AttachmentIndex& ai = reader.attachment_indexes()[0];
+  const std::uint8_t* rec = bytes.data() + ai.offset;
+  EXPECT_EQ(rec[0], static_cast<std::uint8_t>(Opcode::Attachment));
+  const std::size_t content = static_cast<std::size_t>(ai.length) - kRecordHeaderSize;
+  std::uint32_t stored = 0;
+  std::memcpy(&stored, rec + ai.length - 4, 4);  // little-endian host (x86, arm)
+  EXPECT_EQ(stored, crc32(rec + kRecordHeaderSize, content - 4));
+  EXPECT_NE(stored, 0U);
+}
+
+TEST(Attachments, UnindexedFileIsReadSequentially) {
+  TempDir dir;
+  const std::string path = dir.file("att.mcap");
+  write_with_attachments(path, {}, 50);
+  const auto bytes = read_bytes(path);
+  // Cut the footer and the summary off: the file reads as one whose writer was killed.
+  Reader full(path);
+  const ChunkIndex& last = full.chunk_indexes().back();
+  write_bytes(dir.file("cut.mcap"), bytes, static_cast<std::size_t>(last.chunk_start_offset + last.chunk_length));
+  Reader cut(dir.file("cut.mcap"));
+  EXPECT_FALSE(cut.indexed());
+  const ReadResult r = cut.read_attachments();
+  expect_written_attachments(cut);
+  EXPECT_FALSE(r.ok());  // it says the file is damaged
+}
+
+// Every cut point: the attachment and metadata written before the cut come back, the damage is
+// reported, nothing after it is invented.
+TEST(Attachments, TruncatedFileYieldsThoseBeforeTheDamage) {
+  TempDir dir;
+  const std::string path = dir.file("att.mcap");
+  WriterOptions opt;
+  opt.chunk_size = 1024;
+  write_with_attachments(path, opt, 200);
+  const auto bytes = read_bytes(path);
+  Reader full(path);
+  const AttachmentIndex first = full.attachment_indexes().at(0);
+  const MetadataIndex meta = full.metadata_indexes().at(0);
+  const AttachmentIndex late = full.attachment_indexes().at(1);
+  const std::string cut = dir.file("cut.mcap");
+  int checked = 0;
+  for (std::size_t n = static_cast<std::size_t>(first.offset); n < bytes.size();
+       n += n < first.offset + first.length + 64 ? 7 : 97) {
+    write_bytes(cut, bytes, n);
+    Reader reader(cut);
+    const ReadResult r = reader.read_attachments();
+    const std::size_t attachments = (n >= first.offset + first.length) + (n >= late.offset + late.length);
+    ASSERT_EQ(reader.attachments().size(), attachments) << "cut at " << n;
+    ASSERT_EQ(reader.metadata().size(), n >= meta.offset + meta.length ? 1U : 0U) << "cut at " << n;
+    if (attachments > 0) {
+      EXPECT_EQ(reader.attachments()[0].data, kBinary) << "cut at " << n;
+    }
+    ASSERT_FALSE(r.ok()) << "cut at " << n;  // every cut is reported
+    ++checked;
+  }
+  EXPECT_GT(checked, 100);
+}
+
+TEST(Attachments, CrcMismatchIsReportedAndTheAttachmentLeftOut) {
+  TempDir dir;
+  const std::string path = dir.file("att.mcap");
+  write_with_attachments(path, {}, 20);
+  auto bytes = read_bytes(path);
+  Reader full(path);
+  const AttachmentIndex ai = full.attachment_indexes().at(0);
+  const std::size_t at = static_cast<std::size_t>(ai.offset + ai.length - 4 - 100);  // inside the data
+  bytes[at] ^= 0x40;
+  write_bytes(dir.file("flip.mcap"), bytes, bytes.size());
+  Reader reader(dir.file("flip.mcap"));
+  ReadResult r = reader.read_attachments();  // through the indexes (the summary is intact)
+  EXPECT_TRUE(r.indexed);
+  ASSERT_EQ(r.problems.size(), 1U) << r.describe();
+  EXPECT_EQ(r.problems[0].kind, ProblemKind::CrcMismatch);
+  EXPECT_EQ(r.problems[0].offset, ai.offset);
+  EXPECT_NE(
+      r.problems[0].message.find("attachment 'config/a.yaml' CRC mismatch at offset " + std::to_string(ai.offset)),
+      std::string::npos)
+      << r.problems[0].message;
+  ASSERT_EQ(reader.attachments().size(), 1U);
+  EXPECT_EQ(reader.attachments()[0].name, "late.txt");
+  EXPECT_EQ(reader.metadata().size(), 1U);
+  // The sequential pass sees it too (and the data section CRC no longer matches).
+  ReadResult result;
+  read_all(reader, &result);
+  EXPECT_NE(result.describe().find("attachment 'config/a.yaml' CRC mismatch"), std::string::npos) << result.describe();
+}
+
+// A writer that indexes an attachment at the wrong offset (as @mcap/core 2.2.2's does unchunked):
+// the index is reported, and the records are found by the sequential pass all the same.
+TEST(Attachments, AnIndexPointingElsewhereIsReportedAndTheRecordsFound) {
+  TempDir dir;
+  const std::string path = dir.file("att.mcap");
+  write_with_attachments(path, {}, 20);
+  auto bytes = read_bytes(path);
+  Reader full(path);
+  const AttachmentIndex ai = full.attachment_indexes().at(0);
+  // The Attachment Index record: opcode, length, then the offset it points at.
+  std::size_t at = 0;
+  for (std::size_t i = bytes.size() - 17; i > 0 && at == 0; --i) {
+    if (bytes[i] != static_cast<std::uint8_t>(Opcode::AttachmentIndex)) continue;
+    std::uint64_t offset = 0;
+    std::memcpy(&offset, bytes.data() + i + 9, 8);  // little-endian host
+    if (offset == ai.offset) at = i + 9;
+  }
+  ASSERT_NE(at, 0U);
+  bytes[at] = static_cast<std::uint8_t>(bytes[at] + 1);
+  std::memset(bytes.data() + bytes.size() - kMagic.size() - 4, 0, 4);  // summary CRC 0: none stored
+  write_bytes(dir.file("moved.mcap"), bytes, bytes.size());
+  Reader reader(dir.file("moved.mcap"));
+  ASSERT_TRUE(reader.indexed());
+  const ReadResult r = reader.read_attachments();
+  ASSERT_EQ(r.problems.size(), 1U) << r.describe();
+  EXPECT_EQ(r.problems[0].kind, ProblemKind::IndexMismatch);
+  EXPECT_NE(r.problems[0].message.find("the Attachment Index points at offset " + std::to_string(ai.offset + 1)),
+            std::string::npos)
+      << r.problems[0].message;
+  expect_written_attachments(reader);
+}
+
+TEST(Attachments, WriterRefusesThemWhenClosed) {
+  TempDir dir;
+  Writer w;
+  EXPECT_THROW(w.add_attachment("a", "text/plain", "x"), WriteError);
+  EXPECT_THROW(w.add_metadata("m", {}), WriteError);
+  w.open(dir.file("x.mcap"));
+  w.close();
+  EXPECT_THROW(w.add_attachment("a", "text/plain", "x"), WriteError);
 }
 
 TEST(Format, Crc32MatchesTheStandardCheckValue) {

@@ -128,6 +128,46 @@ bool parse_chunk_index(detail::Cursor& c, ChunkIndex& ci) {
   return c.ok();
 }
 
+bool parse_attachment_index(detail::Cursor& c, AttachmentIndex& a) {
+  a.offset = c.u64();
+  a.length = c.u64();
+  a.log_time = c.u64();
+  a.create_time = c.u64();
+  a.data_size = c.u64();
+  a.name = c.str();
+  a.media_type = c.str();
+  return c.ok();
+}
+
+bool parse_metadata_index(detail::Cursor& c, MetadataIndex& m) {
+  m.offset = c.u64();
+  m.length = c.u64();
+  m.name = c.str();
+  return c.ok();
+}
+
+// An Attachment record's content; `computed` is the CRC of the fields before the stored one.
+bool parse_attachment(const std::uint8_t* p, std::size_t n, Attachment& a, std::uint32_t& stored,
+                      std::uint32_t& computed) {
+  detail::Cursor c(p, n);
+  a.log_time = c.u64();
+  a.create_time = c.u64();
+  a.name = c.str();
+  a.media_type = c.str();
+  a.data = std::string(c.bytes(c.u64()));
+  const std::size_t covered = c.position();
+  stored = c.u32();
+  if (!c.ok()) return false;
+  computed = crc32(p, covered);
+  return true;
+}
+
+bool parse_metadata(detail::Cursor& c, Metadata& m) {
+  m.name = c.str();
+  m.metadata = c.string_map();
+  return c.ok();
+}
+
 }  // namespace
 
 std::string ReadResult::describe() const {
@@ -155,6 +195,10 @@ struct Reader::Impl {
   std::map<std::uint16_t, Channel> channels;
   std::optional<Statistics> statistics;
   std::vector<ChunkIndex> chunk_indexes;
+  std::vector<AttachmentIndex> attachment_indexes;
+  std::vector<MetadataIndex> metadata_indexes;
+  std::vector<Attachment> attachments;  // what the last sequential pass or read_attachments() found
+  std::vector<Metadata> metadata;
 
   detail::Decompressor decompressor;
   detail::ByteBuffer chunk_buffer;
@@ -165,6 +209,7 @@ struct Reader::Impl {
   const ReadOptions* options = nullptr;
   std::set<std::uint16_t> wanted;  // channel ids passing the topic filter (when filtering by topic)
   bool filter_topics = false;
+  bool records_only = false;  // read_attachments(): chunks and messages skipped
   std::map<std::uint16_t, std::uint64_t> delivered_per_channel;
 
   Problem problem(ProblemKind kind, std::uint64_t offset, const std::string& what) const {
@@ -177,6 +222,9 @@ struct Reader::Impl {
     result->problems.push_back(problem(kind, offset, what));
   }
   std::string delivered_note() const {
+    if (records_only)
+      return "; the " + std::to_string(attachments.size()) + " attachments and " + std::to_string(metadata.size()) +
+             " metadata records before it were read";
     return "; the " + std::to_string(result->messages) + " messages before it were delivered";
   }
 
@@ -232,6 +280,8 @@ struct Reader::Impl {
     channels.clear();
     statistics.reset();
     chunk_indexes.clear();
+    attachment_indexes.clear();
+    metadata_indexes.clear();
     summary_problem = problem(kind, offset, what);
   }
 
@@ -339,8 +389,22 @@ struct Reader::Impl {
         if (ok) chunk_indexes.push_back(std::move(ci));
         return ok;
       }
+      case Opcode::AttachmentIndex: {
+        AttachmentIndex a;
+        const bool ok = parse_attachment_index(c, a) && a.offset >= header_end && a.length >= kRecordHeaderSize &&
+                        a.offset + a.length <= data_end;
+        if (ok) attachment_indexes.push_back(std::move(a));
+        return ok;
+      }
+      case Opcode::MetadataIndex: {
+        MetadataIndex m;
+        const bool ok = parse_metadata_index(c, m) && m.offset >= header_end && m.length >= kRecordHeaderSize &&
+                        m.offset + m.length <= data_end;
+        if (ok) metadata_indexes.push_back(std::move(m));
+        return ok;
+      }
       default:
-        return true;  // Summary Offset, attachment/metadata indexes, future records: not needed
+        return true;  // Summary Offset, future records: not needed
     }
   }
 
@@ -625,11 +689,23 @@ struct Reader::Impl {
       detail::Cursor c(body, n);
       switch (static_cast<Opcode>(op)) {
         case Opcode::Chunk:
-          process_chunk(body, n, pos);
+          if (!records_only) process_chunk(body, n, pos);
           break;
         case Opcode::Message:
-          deliver(body, n, pos, where);
+          if (!records_only) deliver(body, n, pos, where);
           break;
+        case Opcode::Attachment:
+          add_attachment(body, n, pos);
+          break;
+        case Opcode::Metadata: {
+          Metadata m;
+          m.offset = pos;
+          if (parse_metadata(c, m))
+            metadata.push_back(std::move(m));
+          else
+            report(ProblemKind::Corrupt, pos, "malformed Metadata record " + where);
+          break;
+        }
         case Opcode::Schema: {
           Schema s;
           if (parse_schema(c, s))
@@ -654,9 +730,64 @@ struct Reader::Impl {
           report(ProblemKind::Corrupt, pos, "second Header record at offset " + std::to_string(pos));
           break;
         default:
-          break;  // Message Index, Attachment, Metadata, unknown records: nothing to deliver
+          break;  // Message Index, unknown records: nothing to deliver
       }
       pos += kRecordHeaderSize + len;
+    }
+  }
+
+  // An Attachment record's content (the record starts at `offset`): kept when its CRC matches.
+  bool add_attachment(const std::uint8_t* p, std::size_t n, std::uint64_t offset) {
+    Attachment a;
+    a.offset = offset;
+    std::uint32_t stored = 0;
+    std::uint32_t computed = 0;
+    if (!parse_attachment(p, n, a, stored, computed)) {
+      report(ProblemKind::Corrupt, offset, "malformed Attachment record at offset " + std::to_string(offset));
+      return false;
+    }
+    if (stored != 0 && stored != computed) {
+      report(ProblemKind::CrcMismatch, offset,
+             "attachment '" + a.name + "' CRC mismatch at offset " + std::to_string(offset) + " (stored " +
+                 hex32(stored) + ", computed " + hex32(computed) + "); it is left out");
+      return false;
+    }
+    attachments.push_back(std::move(a));
+    return true;
+  }
+
+  // The record an attachment or metadata index points at; nullptr (reported) when it is not one.
+  const std::uint8_t* indexed_record(Opcode op, std::uint64_t offset, std::uint64_t length) {
+    const std::uint8_t* p = source->read(offset, static_cast<std::size_t>(length));
+    if (p == nullptr) {
+      report(ProblemKind::Io, offset, std::string("read failed: ") + std::strerror(errno));
+      return nullptr;
+    }
+    if (p[0] != static_cast<std::uint8_t>(op) || detail::get_le(p + 1, 8) != length - kRecordHeaderSize) {
+      report(ProblemKind::IndexMismatch, offset,
+             "the " + std::string(opcode_name(static_cast<std::uint8_t>(op))) + " Index points at offset " +
+                 std::to_string(offset) + ", where there is no " + record_name(static_cast<std::uint8_t>(op)) + " of " +
+                 std::to_string(length) + " bytes; skipped");
+      return nullptr;
+    }
+    return p + kRecordHeaderSize;
+  }
+
+  void seek_attachments() {
+    for (const AttachmentIndex& ai : attachment_indexes) {
+      const std::uint8_t* p = indexed_record(Opcode::Attachment, ai.offset, ai.length);
+      if (p != nullptr) add_attachment(p, static_cast<std::size_t>(ai.length - kRecordHeaderSize), ai.offset);
+    }
+    for (const MetadataIndex& mi : metadata_indexes) {
+      const std::uint8_t* p = indexed_record(Opcode::Metadata, mi.offset, mi.length);
+      if (p == nullptr) continue;
+      detail::Cursor c(p, static_cast<std::size_t>(mi.length - kRecordHeaderSize));
+      Metadata m;
+      m.offset = mi.offset;
+      if (parse_metadata(c, m))
+        metadata.push_back(std::move(m));
+      else
+        report(ProblemKind::Corrupt, mi.offset, "malformed Metadata record at offset " + std::to_string(mi.offset));
     }
   }
 
@@ -700,6 +831,14 @@ struct Reader::Impl {
                "the Statistics record counts " + std::to_string(count) + " messages on channel " + std::to_string(id) +
                    ", the data section holds " + std::to_string(got));
     }
+    if (st.attachment_count != attachments.size())
+      report(ProblemKind::IndexMismatch, data_end_offset,
+             "the Statistics record counts " + std::to_string(st.attachment_count) +
+                 " attachments, the data section holds " + std::to_string(attachments.size()) + " intact ones");
+    if (st.metadata_count != metadata.size())
+      report(ProblemKind::IndexMismatch, data_end_offset,
+             "the Statistics record counts " + std::to_string(st.metadata_count) +
+                 " metadata records, the data section holds " + std::to_string(metadata.size()));
     if (st.chunk_count != 0 && st.chunk_count != result->chunks)
       report(ProblemKind::IndexMismatch, data_end_offset,
              "the Statistics record counts " + std::to_string(st.chunk_count) + " chunks, the data section holds " +
@@ -722,6 +861,10 @@ const std::map<std::uint16_t, Schema>& Reader::schemas() const { return impl_->s
 const std::map<std::uint16_t, Channel>& Reader::channels() const { return impl_->channels; }
 const std::optional<Statistics>& Reader::statistics() const { return impl_->statistics; }
 const std::vector<ChunkIndex>& Reader::chunk_indexes() const { return impl_->chunk_indexes; }
+const std::vector<AttachmentIndex>& Reader::attachment_indexes() const { return impl_->attachment_indexes; }
+const std::vector<MetadataIndex>& Reader::metadata_indexes() const { return impl_->metadata_indexes; }
+const std::vector<Attachment>& Reader::attachments() const { return impl_->attachments; }
+const std::vector<Metadata>& Reader::metadata() const { return impl_->metadata; }
 
 ReadResult Reader::read(const MessageCallback& on_message, const ReadOptions& options) {
   Impl& r = *impl_;
@@ -743,6 +886,8 @@ ReadResult Reader::read(const MessageCallback& on_message, const ReadOptions& op
   if (r.indexed && filtered && !r.chunk_indexes.empty()) {
     r.seek_chunks();
   } else {
+    r.attachments.clear();
+    r.metadata.clear();
     r.sequential();
     if (r.indexed && result.reached_data_end && !filtered) r.check_statistics();
     // A damaged summary matters only if the data itself is intact (otherwise the damage found in
@@ -753,6 +898,38 @@ ReadResult Reader::read(const MessageCallback& on_message, const ReadOptions& op
   r.result = nullptr;
   r.callback = nullptr;
   r.options = nullptr;
+  return result;
+}
+
+ReadResult Reader::read_attachments() {
+  Impl& r = *impl_;
+  ReadResult result;
+  result.indexed = r.indexed;
+  r.result = &result;
+  r.attachments.clear();
+  r.metadata.clear();
+  const bool index_complete = r.indexed && r.statistics &&
+                              r.statistics->attachment_count == r.attachment_indexes.size() &&
+                              r.statistics->metadata_count == r.metadata_indexes.size();
+  if (index_complete) r.seek_attachments();
+  // An index that points elsewhere has been reported; the records themselves may still be intact,
+  // and the pass reports again what is wrong with them.
+  auto& problems = result.problems;
+  const auto misplaced = [](const Problem& p) { return p.kind == ProblemKind::IndexMismatch; };
+  const bool index_wrong = std::any_of(problems.begin(), problems.end(), misplaced);
+  if (!index_complete || index_wrong) {
+    problems.erase(std::remove_if(problems.begin(), problems.end(), [&](const Problem& p) { return !misplaced(p); }),
+                   problems.end());
+    r.attachments.clear();
+    r.metadata.clear();
+    r.filter_topics = false;  // a channel found on the way is not matched against an earlier read's topics
+    r.records_only = true;
+    r.sequential();  // throws only from a message callback, which this pass has none of
+    r.records_only = false;
+    if (!r.indexed && r.summary_damaged && result.reached_data_end && problems.empty())
+      problems.push_back(*r.summary_problem);
+  }
+  r.result = nullptr;
   return result;
 }
 

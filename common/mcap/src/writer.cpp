@@ -46,6 +46,23 @@ struct ChunkIndexEntry {
   std::uint64_t uncompressed_size;
 };
 
+// Where an Attachment or Metadata record went, for its index record in the summary.
+struct AttachmentIndexEntry {
+  std::uint64_t offset;
+  std::uint64_t length;
+  std::uint64_t log_time;
+  std::uint64_t create_time;
+  std::uint64_t data_size;
+  std::string name;
+  std::string media_type;
+};
+
+struct MetadataIndexEntry {
+  std::uint64_t offset;
+  std::uint64_t length;
+  std::string name;
+};
+
 void encode_schema(detail::ByteBuffer& b, const SchemaEntry& s) {
   const std::size_t at = b.begin_record(static_cast<std::uint8_t>(Opcode::Schema));
   b.u16(s.id);
@@ -86,6 +103,8 @@ struct Writer::Impl {
   std::uint64_t chunk_end_time = 0;
   std::uint64_t chunk_messages = 0;
   std::vector<ChunkIndexEntry> chunk_indexes;
+  std::vector<AttachmentIndexEntry> attachment_indexes;
+  std::vector<MetadataIndexEntry> metadata_indexes;
 
   std::uint64_t message_count = 0;
   std::uint64_t message_bytes = 0;
@@ -222,8 +241,8 @@ struct Writer::Impl {
       out.u64(message_count);
       out.u16(static_cast<std::uint16_t>(schemas.size()));
       out.u32(static_cast<std::uint32_t>(channels.size()));
-      out.u32(0);  // attachments
-      out.u32(0);  // metadata
+      out.u32(static_cast<std::uint32_t>(attachment_indexes.size()));
+      out.u32(static_cast<std::uint32_t>(metadata_indexes.size()));
       out.u32(static_cast<std::uint32_t>(chunk_indexes.size()));
       out.u64(message_start_time);
       out.u64(message_end_time);
@@ -250,6 +269,28 @@ struct Writer::Impl {
         out.str(compression_name(compressor->compression()));
         out.u64(ci.compressed_size);
         out.u64(ci.uncompressed_size);
+        out.end_record(at);
+      }
+    });
+    group(Opcode::AttachmentIndex, [&] {
+      for (const auto& a : attachment_indexes) {
+        const std::size_t at = out.begin_record(static_cast<std::uint8_t>(Opcode::AttachmentIndex));
+        out.u64(a.offset);
+        out.u64(a.length);
+        out.u64(a.log_time);
+        out.u64(a.create_time);
+        out.u64(a.data_size);
+        out.str(a.name);
+        out.str(a.media_type);
+        out.end_record(at);
+      }
+    });
+    group(Opcode::MetadataIndex, [&] {
+      for (const auto& m : metadata_indexes) {
+        const std::size_t at = out.begin_record(static_cast<std::uint8_t>(Opcode::MetadataIndex));
+        out.u64(m.offset);
+        out.u64(m.length);
+        out.str(m.name);
         out.end_record(at);
       }
     });
@@ -344,6 +385,38 @@ std::uint16_t Writer::add_channel(std::uint16_t schema_id, const std::string& to
   impl_->write_out(b.data(), b.size());
   impl_->channels.push_back(std::move(c));
   return impl_->channels.back().id;
+}
+
+void Writer::add_attachment(const std::string& name, const std::string& media_type, const std::string& data,
+                            std::uint64_t log_time, std::uint64_t create_time) {
+  if (!is_open()) throw WriteError(path_ + ": add_attachment '" + name + "' on a closed writer");
+  detail::ByteBuffer b;
+  b.reserve(kRecordHeaderSize + 8 + 8 + 4 + name.size() + 4 + media_type.size() + 8 + data.size() + 4);
+  const std::size_t at = b.begin_record(static_cast<std::uint8_t>(Opcode::Attachment));
+  b.u64(log_time);
+  b.u64(create_time);
+  b.str(name);
+  b.str(media_type);
+  b.u64(data.size());  // Bytes with a uint64 length, unlike a String
+  b.raw(data.data(), data.size());
+  // The CRC covers every field before it: from log_time to the end of data.
+  b.u32(crc32(b.data() + kRecordHeaderSize, b.size() - kRecordHeaderSize));
+  b.end_record(at);
+  const std::uint64_t offset = impl_->position;
+  impl_->write_out(b.data(), b.size());
+  impl_->attachment_indexes.push_back({offset, b.size(), log_time, create_time, data.size(), name, media_type});
+}
+
+void Writer::add_metadata(const std::string& name, const std::map<std::string, std::string>& entries) {
+  if (!is_open()) throw WriteError(path_ + ": add_metadata '" + name + "' on a closed writer");
+  detail::ByteBuffer b;
+  const std::size_t at = b.begin_record(static_cast<std::uint8_t>(Opcode::Metadata));
+  b.str(name);
+  b.string_map(entries);
+  b.end_record(at);
+  const std::uint64_t offset = impl_->position;
+  impl_->write_out(b.data(), b.size());
+  impl_->metadata_indexes.push_back({offset, b.size(), name});
 }
 
 void Writer::write(std::uint16_t channel_id, std::uint32_t sequence, std::uint64_t log_time, std::uint64_t publish_time,

@@ -3,6 +3,7 @@
 // official TypeScript reader, @mcap/core, and Foxglove's OMG IDL / CDR decoder.
 //
 //   node check-mcap.js FILE.mcap [--expect EXPECTED.json] [--trace TRACE.csv] [--dump-json OUT.json]
+//                      [--attachments-out DIR]
 //
 // Checks, failing (exit 1) on the first class of problem found:
 //   - McapIndexedReader opens the file through its summary (footer, summary CRC);
@@ -10,17 +11,24 @@
 //     a full McapStreamReader pass, which also requires the closing footer and magic);
 //   - one channel per topic, message encoding "cdr", schema encoding "omgidl";
 //   - the message count per channel equals the Statistics record's (and both passes agree);
+//   - every attachment reads through its Attachment Index with its CRC checked, every metadata
+//     record through its Metadata Index, as many of each as the Statistics record counts and the
+//     linear pass finds;
 //   - every payload decodes with @foxglove/omgidl-serialization using the schema recorded in the
 //     file (the IDL text), with the schema name as the root type;
-//   - with --expect: the per-topic counts and the listed samples (index -> decoded value) match;
+//   - with --expect: the per-topic counts and the listed samples (index -> decoded value) match, and
+//     the attachments and metadata listed (name, media type, times, data as hex; name, pairs);
 //   - with --trace (an FCS run's trace.csv, lockstep): each loop topic has one message per step,
 //     from its first recorded step to the run's last without a gap (a recorder that matched a
 //     publisher late misses a prefix, which fcs-record reports), and the decoded x, r, v, u,
 //     gamma of every step equal the trace's values exactly; --trace-complete: from step 0.
 // --dump-json writes {topic: [decoded messages...]} for other checks (e.g. against trace.csv).
+// --attachments-out DIR writes each attachment as DIR/<its name> and the metadata records as
+// DIR/metadata.json ([{name, metadata: {key: value}}]), as the official reader read them.
 "use strict";
 
 const fs = require("fs");
+const path = require("path");
 const { plain } = require("./values.js");
 // The packages come from the tests' npm workspace (deploy/install-deps.sh installs it), not from a
 // build: without them, say how to get them (exit 2) rather than fail with a module stack trace.
@@ -42,7 +50,8 @@ const zstd = need("@foxglove/wasm-zstd");
 const lz4 = need("@foxglove/wasm-lz4");
 
 function usage() {
-  console.error("usage: node check-mcap.js FILE.mcap [--expect EXPECTED.json] [--trace TRACE.csv] [--dump-json OUT.json]");
+  console.error("usage: node check-mcap.js FILE.mcap [--expect EXPECTED.json] [--trace TRACE.csv] [--dump-json OUT.json] " +
+    "[--attachments-out DIR]");
   process.exit(2);
 }
 
@@ -147,11 +156,13 @@ async function main() {
   let dumpPath;
   let tracePath;
   let traceComplete = false;
+  let attachmentsOut;
   for (let i = 0; i < args.length; ++i) {
     if (args[i] === "--expect") expectPath = args[++i];
     else if (args[i] === "--trace") tracePath = args[++i];
     else if (args[i] === "--trace-complete") traceComplete = true;
     else if (args[i] === "--dump-json") dumpPath = args[++i];
+    else if (args[i] === "--attachments-out") attachmentsOut = args[++i];
     else if (args[i].startsWith("--")) usage();
     else if (!file) file = args[i];
     else usage();
@@ -233,7 +244,23 @@ async function main() {
       fail(`Statistics counts ${stats.chunkCount} chunks, the summary indexes ${reader.chunkIndexes.length}`);
   }
 
-  // 5. A full linear pass with the stream reader: every record, chunk CRCs, footer, magic.
+  // 4b. Attachments and metadata through their indexes (attachment CRCs validated).
+  const attachments = [];
+  for await (const a of reader.readAttachments({ validateCrcs: true })) attachments.push(a);
+  const metadata = [];
+  for await (const m of reader.readMetadata()) metadata.push(m);
+  if (attachments.length !== reader.attachmentIndexes.length)
+    fail(`read ${attachments.length} attachments, the summary indexes ${reader.attachmentIndexes.length}`);
+  if (metadata.length !== reader.metadataIndexes.length)
+    fail(`read ${metadata.length} metadata records, the summary indexes ${reader.metadataIndexes.length}`);
+  if (stats && stats.attachmentCount !== attachments.length)
+    fail(`read ${attachments.length} attachments, Statistics says ${stats.attachmentCount}`);
+  if (stats && stats.metadataCount !== metadata.length)
+    fail(`read ${metadata.length} metadata records, Statistics says ${stats.metadataCount}`);
+
+  // 5. A full linear pass with the stream reader: every record, chunk and attachment CRCs, footer, magic.
+  let streamAttachments = 0;
+  let streamMetadata = 0;
   {
     const stream = new McapStreamReader({ decompressHandlers, validateCrcs: true });
     const streamCounts = new Map();
@@ -245,12 +272,17 @@ async function main() {
       while ((rec = stream.nextRecord())) {
         if (rec.type === "Message") streamCounts.set(rec.channelId, (streamCounts.get(rec.channelId) ?? 0) + 1);
         if (rec.type === "DataEnd") dataEnd = true;
+        if (rec.type === "Attachment") streamAttachments++;
+        if (rec.type === "Metadata") streamMetadata++;
       }
     }
     if (!stream.done()) fail("McapStreamReader: the file does not end in a valid footer and magic");
     if (!dataEnd) fail("McapStreamReader: no Data End record");
     for (const [id, n] of counts)
       if ((streamCounts.get(id) ?? 0) !== n) fail(`channel ${id}: stream pass read ${streamCounts.get(id) ?? 0}, indexed ${n}`);
+    if (streamAttachments !== attachments.length || streamMetadata !== metadata.length)
+      fail(`stream pass read ${streamAttachments} attachments and ${streamMetadata} metadata records, ` +
+        `indexed ${attachments.length} and ${metadata.length}`);
   }
 
   // 6. Expectations.
@@ -279,6 +311,39 @@ async function main() {
     }
     for (const topic of topics.keys())
       if (!(topic in expect.topics)) fail(`topic ${topic} in the file is not expected`);
+    if (expect.attachments) {
+      const got = attachments.map((a) => ({
+        name: a.name,
+        media_type: a.mediaType,
+        log_time: String(a.logTime),
+        create_time: String(a.createTime),
+        data_hex: Buffer.from(a.data).toString("hex"),
+      }));
+      const diffs = [];
+      deepEqual(got, expect.attachments, "attachments", diffs);
+      for (const d of diffs.slice(0, 5)) fail(`attachment differs: ${d}`);
+    }
+    if (expect.metadata) {
+      const got = metadata.map((m) => ({ name: m.name, metadata: Object.fromEntries(m.metadata) }));
+      const diffs = [];
+      deepEqual(got, expect.metadata, "metadata", diffs);
+      for (const d of diffs.slice(0, 5)) fail(`metadata differs: ${d}`);
+    }
+  }
+
+  if (attachmentsOut) {
+    for (const a of attachments) {
+      const target = path.resolve(attachmentsOut, a.name);
+      if (!target.startsWith(path.resolve(attachmentsOut) + path.sep)) {
+        fail(`attachment name '${a.name}' leads outside ${attachmentsOut}`);
+        continue;
+      }
+      fs.mkdirSync(path.dirname(target), { recursive: true });
+      fs.writeFileSync(target, a.data);
+    }
+    fs.mkdirSync(attachmentsOut, { recursive: true });
+    fs.writeFileSync(path.join(attachmentsOut, "metadata.json"),
+      JSON.stringify(metadata.map((m) => ({ name: m.name, metadata: Object.fromEntries(m.metadata) }))));
   }
 
   if (tracePath) compareTrace(tracePath, topics, decoded, fail, traceComplete);
@@ -301,12 +366,13 @@ async function main() {
       `compression ${[...new Set(reader.chunkIndexes.map((c) => c.compression || "none"))].join("/")}`,
   );
   console.log(lines.join("\n"));
+  console.log(`  ${attachments.length} attachments, ${metadata.length} metadata records`);
   if (failures.length > 0) {
     console.error(`FAIL: ${failures.length} problem(s):`);
     for (const f of failures) console.error(`  - ${f}`);
     process.exit(1);
   }
-  console.log("OK: @mcap/core reads it indexed, CRCs match, counts match, every payload decodes");
+  console.log("OK: @mcap/core reads it indexed, CRCs match, counts match, every payload decodes, the attachments and metadata read");
 }
 
 main().catch((e) => {

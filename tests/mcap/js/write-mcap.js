@@ -34,7 +34,10 @@ const layouts = {
   "chunked-zstd": { useChunks: true, chunkSize: 4096, compressChunk: (d) => ({ compression: "zstd", compressedData: zstd.compress(d, 3) }) },
   "chunked-none": { useChunks: true, chunkSize: 4096 },
   "chunked-repeat": { useChunks: true, chunkSize: 2048, repeatSchemas: true, repeatChannels: true },
-  unchunked: { useChunks: false, useChunkIndex: false, useMessageIndex: false },
+  // Unchunked, @mcap/core 2.2.2's writer indexes an attachment at the offset where its buffered
+  // messages start (its own reader refuses that index too): no attachment index, which readers then
+  // find by a linear pass.
+  unchunked: { useChunks: false, useChunkIndex: false, useMessageIndex: false, useAttachmentIndex: false },
 };
 
 async function writeFile(file, options) {

@@ -2,7 +2,8 @@
 // MCAP reader (https://mcap.dev/spec) for files from any conforming writer.
 //
 // Opening reads the Header and, when the file ends in a valid Footer, the summary (schemas,
-// channels, statistics, chunk indexes; its CRC checked). read() then delivers the messages:
+// channels, statistics, chunk, attachment and metadata indexes; its CRC checked). read() then
+// delivers the messages:
 //   - without filters, by one sequential pass over the data section, checking the data section
 //     CRC, every chunk's CRC and the counts against the summary's statistics;
 //   - with topic / time filters on an indexed, chunked file, by seeking to the chunks that can
@@ -15,6 +16,10 @@
 //   "run.mcap: truncated at byte 1048580 inside a Chunk record (offset 1040000, 9000 content bytes declared)"
 //   "run.mcap: chunk CRC mismatch at offset 2104 (stored 0x1a2b3c4d, computed 0x99aa0011)"
 // A file that is not MCAP at all fails at construction with ReadError ("not an MCAP file (bad magic)").
+//
+// Attachments and Metadata records (files and string maps stored beside the messages) are kept by
+// every sequential pass of read(), and read_attachments() reads just them; a damaged file yields
+// those written before the damage.
 
 #include <cstddef>
 #include <cstdint>
@@ -101,6 +106,41 @@ struct ChunkIndex {
   std::uint64_t uncompressed_size = 0;
 };
 
+// An Attachment record: a file stored in the recording. Its CRC has been checked (one that does not
+// match is reported and left out).
+struct Attachment {
+  std::uint64_t offset = 0;       // of the record in the file
+  std::uint64_t log_time = 0;     // ns
+  std::uint64_t create_time = 0;  // ns
+  std::string name;
+  std::string media_type;
+  std::string data;
+};
+
+// A Metadata record: a name and its string pairs.
+struct Metadata {
+  std::uint64_t offset = 0;  // of the record in the file
+  std::string name;
+  std::map<std::string, std::string> metadata;
+};
+
+// The summary's index records of the attachments and metadata (offset and length of the record).
+struct AttachmentIndex {
+  std::uint64_t offset = 0;
+  std::uint64_t length = 0;
+  std::uint64_t log_time = 0;
+  std::uint64_t create_time = 0;
+  std::uint64_t data_size = 0;
+  std::string name;
+  std::string media_type;
+};
+
+struct MetadataIndex {
+  std::uint64_t offset = 0;
+  std::uint64_t length = 0;
+  std::string name;
+};
+
 // One message, as delivered to the callback. `data` points into the reader's buffers and is valid
 // only during the callback: copy what you keep.
 struct Message {
@@ -151,13 +191,25 @@ class Reader {
   // sequential pass found.
   const std::map<std::uint16_t, Schema>& schemas() const;
   const std::map<std::uint16_t, Channel>& channels() const;
-  const std::optional<Statistics>& statistics() const;   // from the summary
-  const std::vector<ChunkIndex>& chunk_indexes() const;  // from the summary, in file order
+  const std::optional<Statistics>& statistics() const;             // from the summary
+  const std::vector<ChunkIndex>& chunk_indexes() const;            // from the summary, in file order
+  const std::vector<AttachmentIndex>& attachment_indexes() const;  // from the summary
+  const std::vector<MetadataIndex>& metadata_indexes() const;      // from the summary
+  // The Attachment and Metadata records the last sequential pass of read() (not one that seeks
+  // through the chunk indexes) or the last read_attachments() found, in file order.
+  const std::vector<Attachment>& attachments() const;
+  const std::vector<Metadata>& metadata() const;
 
   using MessageCallback = std::function<void(const Message&)>;
   // Delivers the messages (in file order) and reports what is damaged; see the file comment.
   // Never throws for damage in the file (only for exceptions thrown by the callback).
   ReadResult read(const MessageCallback& on_message, const ReadOptions& options = {});
+  // Reads the Attachment and Metadata records only (then in attachments() and metadata()): through
+  // the summary's indexes when the file is indexed and its statistics count as many as it indexes,
+  // otherwise (or when an index points at no such record: reported) by a sequential pass that skips
+  // the chunks undecoded, up to any damage, which it reports as read() does. ReadResult::messages
+  // is 0.
+  ReadResult read_attachments();
 
  private:
   struct Impl;

@@ -3,11 +3,11 @@
 //
 // Layout written:
 //   Magic, Header,
-//   { Schema | Channel }            written straight to the data section when added,
+//   { Schema | Channel | Attachment | Metadata }   written straight to the data section when added,
 //   { Chunk, Message Index... }     one per chunk: a single write(2) of the whole group,
 //   Data End (data section CRC),
-//   Summary: Schema..., Channel..., Statistics, Chunk Index...,
-//   Summary Offset... (one per group), Footer (summary CRC), Magic.
+//   Summary: Schema..., Channel..., Statistics, Chunk Index..., Attachment Index...,
+//   Metadata Index..., Summary Offset... (one per group), Footer (summary CRC), Magic.
 //
 // Crash safety: every chunk, together with its message indexes, reaches the kernel in one write(2)
 // when it is closed, and nothing is buffered in user space between chunks. A process killed with
@@ -76,6 +76,13 @@ class Writer {
   // no schema.
   std::uint16_t add_channel(std::uint16_t schema_id, const std::string& topic, const std::string& message_encoding,
                             const std::map<std::string, std::string>& metadata = {});
+
+  // An Attachment record (a file: name, media type, its bytes, with their CRC), written to the data
+  // section at once in one write(2), so that a recorder killed later keeps it. Times in ns.
+  void add_attachment(const std::string& name, const std::string& media_type, const std::string& data,
+                      std::uint64_t log_time = 0, std::uint64_t create_time = 0);
+  // A Metadata record (a name and string pairs), written like an attachment.
+  void add_metadata(const std::string& name, const std::map<std::string, std::string>& entries);
 
   // Appends one message. log_time / publish_time in ns. sequence: the publisher's counter.
   void write(std::uint16_t channel_id, std::uint32_t sequence, std::uint64_t log_time, std::uint64_t publish_time,
