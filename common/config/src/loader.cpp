@@ -321,4 +321,11 @@ Scenario load_scenario(const std::string& path) {
   return s;
 }
 
+Scenario load_scenario(const std::string& path, std::vector<std::string>& files_read) {
+  const detail::FileLog log;
+  Scenario s = load_scenario(path);
+  files_read = log.files();
+  return s;
+}
+
 }  // namespace fcs::config

@@ -33,10 +33,35 @@ inline std::string kind_of(const YAML::Node& n) {
   return "nothing";
 }
 
+// The files the loaders open on this thread while a FileLog lives (every loader reads its files as
+// YamlDocs): each path once, as opened, in the order first opened. Nested logs all see the files.
+class FileLog {
+ public:
+  FileLog() : outer_(innermost()) { innermost() = this; }
+  ~FileLog() { innermost() = outer_; }
+  FileLog(const FileLog&) = delete;
+  FileLog& operator=(const FileLog&) = delete;
+  const std::vector<std::string>& files() const { return files_; }
+  static void opened(const std::string& path) {
+    for (FileLog* log = innermost(); log != nullptr; log = log->outer_) {
+      if (std::find(log->files_.begin(), log->files_.end(), path) == log->files_.end()) log->files_.push_back(path);
+    }
+  }
+
+ private:
+  static FileLog*& innermost() {
+    thread_local FileLog* log = nullptr;
+    return log;
+  }
+  FileLog* outer_;
+  std::vector<std::string> files_;
+};
+
 // One YAML document and where it came from; every accessor throws ConfigError naming file and key.
 class YamlDoc {
  public:
   explicit YamlDoc(const std::string& path) : path_(path) {
+    FileLog::opened(path);
     std::ifstream f(path);
     if (!f) throw ConfigError(path + ": cannot open file");
     try {

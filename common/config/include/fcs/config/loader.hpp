@@ -6,6 +6,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace fcs::config {
 
@@ -18,6 +19,9 @@ class ConfigError : public std::runtime_error {
 // as <dir of scenario>/../<kind>/<name>.yaml, where kind is aircraft, actuators, allocators,
 // controllers. Throws ConfigError.
 Scenario load_scenario(const std::string& path);
+// The same load, and every file it read: the scenario first, then each preset (and the presets those
+// name) in the order the loader opened them, each once, each path as the loader opened it.
+Scenario load_scenario(const std::string& path, std::vector<std::string>& files_read);
 
 // Loaders for the individual preset files (each throws ConfigError).
 AircraftModel load_aircraft(const std::string& path);
