@@ -22,8 +22,8 @@ if(TARGET fcs-record AND TARGET fcs-export AND TARGET fcs-replay AND FCS_NODE_EX
 endif()
 
 if(TARGET fcs_recording)
-  add_executable(fcs_recording_tests test_raw_type.cpp test_replay.cpp)
-  target_link_libraries(fcs_recording_tests PRIVATE fcs_recording GTest::gtest_main fcs_warnings)
+  add_executable(fcs_recording_tests test_raw_type.cpp test_replay.cpp test_manifest.cpp)
+  target_link_libraries(fcs_recording_tests PRIVATE fcs_recording fcs_manifest GTest::gtest_main fcs_warnings)
   fcs_unity_tests(fcs_recording_tests)
   target_compile_definitions(fcs_recording_tests PRIVATE FCS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(fcs_recording_tests PROPERTIES LABELS "mcap;recording" DISCOVERY_TIMEOUT 60)
