@@ -10,8 +10,10 @@
 # everything (SIGTERM, then SIGKILL after launch.stop_timeout_s) on completion, on a failure, or on
 # SIGINT (Ctrl-C) or SIGTERM to the launcher. DIR gets every service's log (<service>.log) plus
 # trace.csv and metrics.json, and <service>.pid while the service runs. --record starts fcs-record
-# first (log: DIR/record.log), makes every service wait for it (--await-recorder) so the recording
-# holds the run from step 0, and closes the recording (SIGINT) once the services have stopped.
+# first (log: DIR/record.log) with the run's scenario, mode, services config and run id, so that the
+# recording starts with the run manifest (docs/RECORDING.md), makes every service wait for it
+# (--await-recorder) so the recording holds the run from step 0, and closes the recording (SIGINT)
+# once the services have stopped.
 # --await-recorder makes them wait for an fcs-record started by someone else.
 # Supervision (realtime): a service other than the plant that dies during the run is restarted, up to
 # launch.restart_limit times per service, the first time launch.restart_backoff_ms after its death
@@ -581,7 +583,8 @@ fi
 if [[ -n $record ]]; then
   [[ -x $bin_dir/fcs-record ]] || die 1 "$bin_dir/fcs-record not found (build first, or set FCS_BIN_DIR)"
   mkdir -p "$(dirname "$record")"
-  record_args=(-o "$record" -q)
+  # The run's scenario, mode and services config: the recording starts with its manifest.
+  record_args=(-o "$record" -q --scenario "$scenario" --mode "$mode")
   [[ -n $keystore ]] && record_args+=(--keystore "$keystore")
   [[ -n $domain ]] && record_args+=(--domain "$domain")
   [[ -n $services_config ]] && record_args+=(--services-config "$services_config")

@@ -1,8 +1,15 @@
 // fcs-record: records the FCS bus to an MCAP file (https://mcap.dev/spec).
 //
-//   fcs-record -o FILE.mcap [--domain N] [--topics LIST] [--duration-s S] [--run ID] [network options]
+//   fcs-record -o FILE.mcap [--scenario FILE [--mode lockstep|realtime]] [--domain N] [--topics LIST]
+//              [--duration-s S] [--run ID] [network options]
 //              [--compression zstd|lz4|none] [--chunk-size BYTES] [--chunk-interval-s S]
 //              [--services-config FILE] [--stats-json FILE] [--batch-ms MS] [--quiet]
+//
+// With --scenario (deploy/launch.sh --record passes the run's), the file starts with the run
+// manifest (fcs/recording/manifest.hpp, docs/RECORDING.md): metadata "fcs.run" (run id, code
+// version, mode, paths) and one attachment per config file the run reads (the scenario, its
+// presets, the services config, the QoS profile), so that fcs-export and fcs-refly need nothing
+// but the recording. Without it the recording has no manifest, which fcs-record says once.
 //
 // One channel per topic (message encoding "cdr"; metadata: DDS type and the recorder's QoS), one
 // schema per type (encoding "omgidl", data = idl/fcs.idl, name = the type's qualified name).
@@ -24,7 +31,7 @@
 // Chunks close at --chunk-size or --chunk-interval-s, whichever comes first: a recorder killed
 // with SIGKILL loses at most that much. SIGINT/SIGTERM close the file properly (summary, footer).
 // Exit status: 0 recorded (lost samples are reported, not an error); 1 cannot record; 2 usage, or a bad services config
-// or QoS profile file.
+// or QoS profile file, or a scenario (--scenario) that does not load.
 #include <fastdds/dds/core/condition/WaitSet.hpp>
 #include <unistd.h>
 
@@ -37,6 +44,7 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -48,6 +56,7 @@
 #include "fcs/dds/topics.hpp"
 #include "fcs/idl_text.hpp"
 #include "fcs/mcap/writer.hpp"
+#include "fcs/recording/manifest.hpp"
 #include "fcs/recording/topics.hpp"
 
 namespace {
@@ -244,6 +253,8 @@ struct Options {
   std::uint64_t chunk_size = 1024 * 1024;
   double chunk_interval_s = 1.0;
   std::string services_config = FCS_DEFAULT_SERVICES_CONFIG;
+  std::string scenario;  // the run's: its manifest goes into the file
+  std::string mode;      // the run's mode, for the manifest ("" unknown)
   std::string stats_json;
   bool quiet = false;
   double batch_ms = 50.0;
@@ -265,7 +276,15 @@ void add_options(CLI::App& app, Options& o) {
       ->check(CLI::PositiveNumber);
   app.add_option("--chunk-interval-s", o.chunk_interval_s, "and at least this often (bounds what SIGKILL loses)")
       ->check(CLI::PositiveNumber);
-  app.add_option("--services-config", o.services_config, "services config (names the QoS profile file)");
+  app.add_option("--scenario", o.scenario,
+                 "the run's scenario: the file starts with the run manifest (the scenario, every preset and "
+                 "config the run reads, run id, code version)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--mode", o.mode, "the run's mode, recorded in the manifest: lockstep | realtime")
+      ->check(CLI::IsMember({"lockstep", "realtime"}));
+  app.add_option("--services-config", o.services_config,
+                 "services config (names the QoS profile file; default with --scenario: the scenario's "
+                 "../services.yaml, as the services take it)");
   app.add_option("--stats-json", o.stats_json,
                  "write per-topic counts (messages, lost, rejected, gaps) here at the end");
   app.add_option("--batch-ms", o.batch_ms, "take the samples every this many ms (0: as each arrives)")
@@ -363,12 +382,27 @@ int main(int argc, char** argv) {
     return 2;
   }
 
+  if (!o.scenario.empty() && app.count("--services-config") == 0)
+    o.services_config = fcs::config::default_services_config_path(o.scenario);
+  if (!o.mode.empty() && o.scenario.empty()) {
+    std::cerr << "fcs-record: --mode is recorded in the run manifest, which needs --scenario FILE\n";
+    return 2;
+  }
+  std::optional<fcs::recording::RunManifest> manifest;
   try {
-    fcs::recording::join_bus_config(o.services_config, o.domain);
+    std::string qos_file;
+    fcs::recording::join_bus_config(o.services_config, o.domain, &qos_file);
+    if (!o.scenario.empty()) {
+      const std::string run = o.participant.run == fcs::dds::kAnyRun ? "" : o.participant.run;
+      manifest = fcs::recording::make_manifest(o.scenario, o.services_config, qos_file, run, o.mode);
+    }
   } catch (const std::exception& e) {
     std::cerr << "fcs-record: " << e.what() << "\n";
-    return 2;  // the services config or the QoS profiles
+    return 2;  // the services config, the QoS profiles or the scenario
   }
+  if (!manifest)
+    std::cerr << "fcs-record: no --scenario: the recording holds no run manifest (fcs-export will need "
+                 "--scenario FILE for metrics.json)\n";
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   try {
@@ -380,9 +414,13 @@ int main(int argc, char** argv) {
     opt.chunk_size = o.chunk_size;
     opt.library = "fcs-record (fcs_mcap)";
     writer.open(o.output, opt);
+    if (manifest) fcs::recording::write_manifest(writer, *manifest);  // first, so a cut file keeps it
     rec.add_channels(writer);
-    std::cerr << "fcs-record: recording " << topics.size() << " topics on domain " << o.domain << " to " << o.output
-              << std::endl;
+    std::cerr << "fcs-record: recording " << topics.size() << " topics on domain " << o.domain << " to " << o.output;
+    if (manifest)
+      std::cerr << " (run manifest: " << manifest->scenario_path << " and " << manifest->config_files.size() - 1
+                << " other config files, code version " << manifest->code_version << ")";
+    std::cerr << std::endl;
 
     const bool tty = !o.quiet && ::isatty(STDERR_FILENO) == 1;
     const auto start = std::chrono::steady_clock::now();

@@ -70,9 +70,10 @@ void enlarge_receive_buffers(eprosima::fastdds::dds::DomainParticipantQos& qos) 
   }
 }
 
-config::ServicesConfig join_bus_config(const std::string& services_config_path, int& domain) {
+config::ServicesConfig join_bus_config(const std::string& services_config_path, int& domain, std::string* qos_source) {
   config::ServicesConfig config = config::load_services_config(services_config_path);
-  dds::load_qos_profiles(config.qos_profiles_file);
+  const std::string source = dds::load_qos_profiles(config.qos_profiles_file);
+  if (qos_source != nullptr) *qos_source = source;
   if (domain < 0) domain = config.default_domain_id;
   return config;
 }

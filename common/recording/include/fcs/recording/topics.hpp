@@ -39,7 +39,9 @@ void enlarge_receive_buffers(eprosima::fastdds::dds::DomainParticipantQos& qos);
 
 // What a recording tool needs before it joins the bus, as the services do it: the services config,
 // its QoS profiles loaded, and the domain (a negative `domain` becomes default_domain_id).
-// Throws config::ConfigError / std::runtime_error naming the file.
-config::ServicesConfig join_bus_config(const std::string& services_config_path, int& domain);
+// `qos_source` (optional) gets the QoS profile file in use (FASTRTPS_DEFAULT_PROFILES_FILE's, or
+// the config's). Throws config::ConfigError / std::runtime_error naming the file.
+config::ServicesConfig join_bus_config(const std::string& services_config_path, int& domain,
+                                       std::string* qos_source = nullptr);
 
 }  // namespace fcs::recording
