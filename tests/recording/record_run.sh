@@ -2,20 +2,25 @@
 # Records the lockstep paper run (paper-none) through deploy/launch.sh with fcs-record, then checks
 # the file, per case:
 #   record_run.sh paper   BIN_DIR JS_DIR WORK_DIR DOMAIN
-#     SIGINT after the run: the official TypeScript reader (@mcap/core) opens the file indexed, the
-#     CRCs match, one channel per topic, every loop topic has one message per step from step 0
-#     and none was lost or missed (the services wait for the recorder: --await-recorder), the
-#     payloads decoded with the recorded IDL equal trace.csv; fcs-export reproduces trace.csv byte
-#     for byte and metrics.json's values.
+#     deploy/launch.sh --record: the official TypeScript reader (@mcap/core) opens the file indexed,
+#     the CRCs match, one channel per topic, every loop topic has one message per step from step 0
+#     and none was lost or missed (the services wait for the recorder), the payloads decoded with
+#     the recorded IDL equal trace.csv; the run manifest read by @mcap/core holds the run's id and
+#     mode and exactly the config files of the run, byte for byte; fcs-export without --scenario
+#     (the manifest's, in a temporary directory it removes) reproduces trace.csv byte for byte and
+#     metrics.json's values, and --scenario still overrides the manifest.
 #   record_run.sh replay  BIN_DIR JS_DIR WORK_DIR DOMAIN
 #     fcs-replay of that recording into a live fcs-allocator (on DOMAIN + 1; fcs-replay stands in for
 #     the other four services) reproduces the recorded surface_command of every step (--compare),
 #     and the allocator finishes with the replayed plant; an allocator with other weights is caught
 #     (exit 4, steps that differ); a truncated copy replays its prefix and exits 3 naming the
 #     damage; a file that is not MCAP exits 1.
+#     The recorder was started without --scenario: it says once that the recording has no manifest,
+#     and fcs-export says what metrics.json is missing.
 #   record_run.sh sigkill BIN_DIR JS_DIR WORK_DIR DOMAIN
 #     SIGKILL mid-run: fcs-export reads the prefix (exit 3, "not closed"), and its trace.csv holds
-#     at least 2000 steps, equal to the plant's rows of the same steps.
+#     at least 2000 steps, equal to the plant's rows of the same steps; the manifest, written
+#     first, survives: metrics.json is written without --scenario.
 set -euo pipefail
 case_name=$1 bin=$2 js=$3 work=$4 domain=$5
 repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
@@ -28,9 +33,89 @@ fail() {
   exit 1
 }
 
-"$bin/fcs-record" -o "$work/run.mcap" --domain "$domain" --stats-json "$work/stats.json" -q >"$work/record.log" 2>&1 &
+# compare_metrics PLANT.json EXPORTED.json: equal but for the latencies each measures its own way.
+compare_metrics() {
+  python3 - "$1" "$2" <<'PY'
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:])
+a.pop("loop_latency_us", None)
+b.pop("recorded_loop_latency_us", None)
+if a != b:
+    sys.exit(f"FAIL: exported metrics differ:\n{a}\n{b}")
+PY
+}
+
+if [[ $case_name == paper ]]; then
+  # The launcher starts fcs-record with the run's scenario, mode, services config and run id.
+  FCS_BIN_DIR=$bin "$repo/deploy/launch.sh" --scenario "$scenario" --domain "$domain" --out "$work/run" \
+    --record "$work/run.mcap" >"$work/launch.log" 2>&1 || fail "the run failed: $(tail -5 "$work/launch.log")"
+  cat "$work/run/record.log"
+  node "$js/check-mcap.js" "$work/run.mcap" --trace "$work/run/trace.csv" --trace-complete \
+    --attachments-out "$work/attachments"
+
+  # Every published loop sample was recorded: 20000 per loop topic, nothing lost, rejected, missing
+  # from the sequence or missed before matching (fcs-record's summary adds those after the count).
+  for t in aircraft_state reference virtual_command surface_command surface_state; do
+    grep -Eq "^  fcs/$t +20000 messages$" "$work/run/record.log" ||
+      fail "fcs/$t: not 20000 messages without loss: $(grep "fcs/$t " "$work/run/record.log")"
+  done
+
+  # The manifest, as the official reader reads it: the run's identity, and exactly its config files.
+  grep -q "run manifest: scenarios/paper-none.yaml and 6 other config files" "$work/run/record.log" ||
+    fail "fcs-record did not write the run manifest"
+  files=(scenarios/paper-none.yaml aircraft/ice101.yaml actuators/none.yaml allocators/pseudo_inverse.yaml
+    controllers/adaptive_nn.yaml services.yaml qos/fcs_profiles.xml)
+  for f in "${files[@]}"; do
+    cmp "$repo/config/$f" "$work/attachments/config/$f" || fail "attachment config/$f differs from config/$f"
+  done
+  held=$(cd "$work/attachments" && find . -type f ! -name metadata.json | sort | tr '\n' ' ')
+  expected=$(printf './config/%s\n' "${files[@]}" | sort | tr '\n' ' ')
+  [[ $held == "$expected" ]] || fail "the recording's config attachments are [$held], expected [$expected]"
+  python3 - "$work/attachments/metadata.json" "$(cat "$work/run/run_id")" "${files[@]}" <<'PY'
+import json, sys
+records = [r for r in json.load(open(sys.argv[1])) if r["name"] == "fcs.run"]
+if len(records) != 1:
+    sys.exit(f"FAIL: {len(records)} fcs.run metadata records")
+m = records[0]["metadata"]
+want = {"manifest_version": "1", "run_id": sys.argv[2], "mode": "lockstep",
+        "scenario_path": "scenarios/paper-none.yaml", "services_config_path": "services.yaml",
+        "qos_profile_path": "qos/fcs_profiles.xml", "config_files": "\n".join(sorted(sys.argv[3:]))}
+bad = {k: (m.get(k), v) for k, v in want.items() if m.get(k) != v}
+if bad or not m.get("code_version"):
+    sys.exit(f"FAIL: fcs.run differs (got, expected): {bad}, code_version {m.get('code_version')!r}")
+PY
+
+  # fcs-export needs no --scenario: the manifest's, materialized in a temporary directory it removes.
+  mkdir -p "$work/tmp"
+  TMPDIR=$work/tmp "$bin/fcs-export" "$work/run.mcap" --out "$work/export" >"$work/export.log" 2>&1 ||
+    fail "fcs-export failed: $(cat "$work/export.log")"
+  cat "$work/export.log"
+  grep -q "scenario scenarios/paper-none.yaml from the recording's run manifest (run $(cat "$work/run/run_id"), lockstep" \
+    "$work/export.log" || fail "fcs-export did not take the scenario from the manifest"
+  [[ -z $(ls -A "$work/tmp") ]] || fail "fcs-export left its temporary directory: $(ls -A "$work/tmp")"
+  cmp "$work/run/trace.csv" "$work/export/trace.csv" || fail "exported trace.csv differs from the plant's"
+  compare_metrics "$work/run/metrics.json" "$work/export/metrics.json"
+  for t in aircraft_state reference virtual_command surface_command surface_state surface_health fault_command service_status; do
+    [[ -f $work/export/$t.csv ]] || fail "fcs-export wrote no $t.csv"
+  done
+  # --scenario overrides the manifest (metrics.json carries the scenario's name).
+  "$bin/fcs-export" "$work/run.mcap" --out "$work/export-other" --scenario "$repo/config/scenarios/paper-deadzone.yaml" \
+    >"$work/export-other.log" 2>&1 || fail "fcs-export --scenario failed: $(cat "$work/export-other.log")"
+  ! grep -q "from the recording's run manifest" "$work/export-other.log" || fail "--scenario did not override the manifest"
+  grep -q '"paper-deadzone"' "$work/export-other/metrics.json" || fail "metrics.json of --scenario does not name it"
+  echo "paper: recorded through launch.sh --record, checked by @mcap/core, equal to trace.csv, manifest complete;" \
+    "export without --scenario round-trips trace.csv and metrics.json"
+  exit 0
+fi
+
+# The other cases start their recorder themselves: sigkill kills it mid-run.
+recorder_args=()
+[[ $case_name == sigkill ]] && recorder_args=(--scenario "$scenario" --mode lockstep)
+
+"$bin/fcs-record" -o "$work/run.mcap" --domain "$domain" "${recorder_args[@]}" -q >"$work/record.log" 2>&1 &
 recorder=$!
 launcher=""
+# shellcheck disable=SC2317 # run by the EXIT trap
 cleanup() {
   kill -KILL "$recorder" 2>/dev/null || true
   if [[ -n $launcher ]]; then kill -TERM "$launcher" 2>/dev/null || true; fi
@@ -74,7 +159,10 @@ if [[ $case_name == sigkill ]]; then
   [[ $first == 0 ]] || fail "the recovered trace starts at step $first, not 0"
   head -n $((rows + 1)) "$work/run/trace.csv" | cmp - "$work/export/trace.csv" ||
     fail "the recovered trace differs from the plant's steps 0..$((rows - 1))"
-  echo "sigkill: steps 0..$((rows - 1)) recovered, equal to the plant's trace.csv"
+  # The manifest comes first in the file: the killed recording keeps it.
+  grep -q "from the recording's run manifest" "$work/export.log" || fail "the killed recording lost its manifest"
+  grep -q '"paper-none"' "$work/export/metrics.json" || fail "no metrics.json from the killed recording's manifest"
+  echo "sigkill: steps 0..$((rows - 1)) recovered, equal to the plant's trace.csv; the manifest survived"
   exit 0
 fi
 
@@ -142,37 +230,14 @@ if [[ $case_name == replay ]]; then
   rc=$?
   set -e
   { ((rc == 1)) && grep -q "not an MCAP file" "$work/bogus.log"; } || fail "not-MCAP: exit $rc, $(cat "$work/bogus.log")"
+  # Recorded without --scenario: fcs-record said so once, and fcs-export says what metrics.json lacks.
+  n=$(grep -c "no --scenario: the recording holds no run manifest" "$work/record.log" || true)
+  ((n == 1)) || fail "fcs-record reported the missing manifest $n times, expected once"
+  "$bin/fcs-export" "$work/run.mcap" --out "$work/export" --topics service_status >"$work/export.log" 2>&1 ||
+    fail "fcs-export failed: $(cat "$work/export.log")"
+  grep -q "metrics: not written (they need the run's aircraft: the recording holds no usable run manifest, give --scenario FILE)" \
+    "$work/export.log" || fail "fcs-export did not say what metrics.json lacks: $(cat "$work/export.log")"
   echo "replay: the live allocator reproduced all 20000 recorded surface commands; damage and differences reported"
   exit 0
 fi
-
-node "$js/check-mcap.js" "$work/run.mcap" --trace "$work/run/trace.csv"
-
-# Every published loop sample was recorded: none lost, none missed before matching (the services
-# waited for the recorder), 20000 per loop topic.
-python3 - "$work/stats.json" <<'PY'
-import json, sys
-s = json.load(open(sys.argv[1]))
-loop = ["fcs/aircraft_state", "fcs/reference", "fcs/virtual_command", "fcs/surface_command", "fcs/surface_state"]
-bad = [f"{t}: lost {v['lost']}, rejected {v['rejected']}, gaps {v['sequence_gaps']}, missed before matching "
-       f"{v['missed_at_start']}, recorded {v['messages']} of 20000"
-       for t, v in s["topics"].items()
-       if t in loop and (v["lost"] or v["rejected"] or v["sequence_gaps"] or v["missed_at_start"] or v["messages"] != 20000)]
-if bad:
-    sys.exit("FAIL: " + "; ".join(bad))
-PY
-
-"$bin/fcs-export" "$work/run.mcap" --out "$work/export" --scenario "$scenario" || fail "fcs-export failed"
-cmp "$work/run/trace.csv" "$work/export/trace.csv" || fail "exported trace.csv differs from the plant's"
-python3 - "$work/run/metrics.json" "$work/export/metrics.json" <<'PY'
-import json, sys
-a, b = (json.load(open(p)) for p in sys.argv[1:])
-a.pop("loop_latency_us", None)
-b.pop("recorded_loop_latency_us", None)
-if a != b:
-    sys.exit(f"FAIL: exported metrics differ:\n{a}\n{b}")
-PY
-for t in aircraft_state reference virtual_command surface_command surface_state surface_health fault_command service_status; do
-  [[ -f $work/export/$t.csv ]] || fail "fcs-export wrote no $t.csv"
-done
-echo "paper: recorded, checked by @mcap/core, equal to trace.csv; export round-trips trace.csv and metrics.json"
+fail "unknown case '$case_name' (paper, sigkill or replay)"

@@ -14,13 +14,18 @@
 //                   step that has all five loop samples, pairing samples by their step index. In
 //                   lockstep this is the plant's trace.csv to the bit; in realtime the plant's rows
 //                   take the latest samples at each tick, so they differ where samples arrive late.
-// DIR/metrics.json  with --scenario (the aircraft's effectiveness and limits come from it): the
-//                   metrics of SPEC §10 over trace.csv, the deadline misses from each service's
-//                   last service_status, and the loop latency the recorder saw (aircraft_state ->
+// DIR/metrics.json  the metrics of SPEC §10 over trace.csv (the aircraft's effectiveness and limits
+//                   come from the run's scenario), the deadline misses from each service's last
+//                   service_status, and the loop latency the recorder saw (aircraft_state ->
 //                   surface_state of the same step, reception times).
+// The scenario: --scenario FILE, else the one in the recording's run manifest (fcs-record
+// --scenario, deploy/launch.sh --record), materialized with the run's presets into a temporary
+// directory that is removed once it is loaded. A recording with neither gets no metrics.json, and
+// the report says what is missing.
 // Damaged files (truncated, killed recorder, CRC mismatch) are exported up to the damage, and the
 // damage is reported. Exit status: 0 exported; 3 exported, but the file is damaged (everything
-// before the damage was exported); 1 cannot read the file at all (missing, not MCAP); 2 usage.
+// before the damage was exported, or its run manifest is unusable); 1 cannot read the file at all
+// (missing, not MCAP); 2 usage, or a scenario (given, or the manifest's) that does not load.
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <array>
@@ -42,6 +47,7 @@
 #include "fcs/io/trace_csv.hpp"
 #include "fcs/mcap/reader.hpp"
 #include "fcs/metrics.hpp"
+#include "fcs/recording/manifest.hpp"
 #include "fcs/trace.hpp"
 
 namespace {
@@ -323,7 +329,8 @@ class Exporter {
     if (metrics_ && trace_rows_ > 0)
       os << "  metrics -> " << out_dir_ << "/metrics.json\n";
     else if (!metrics_)
-      os << "  metrics: not written (they need the aircraft of the run: --scenario FILE)\n";
+      os << "  metrics: not written (they need the run's aircraft: the recording holds no usable run manifest, "
+            "give --scenario FILE)\n";
   }
 
  private:
@@ -537,19 +544,46 @@ int main(int argc, char** argv) {
   std::string topic_list;
   app.add_option("FILE", input, "MCAP file (fcs-record)")->required();
   app.add_option("--out", out_dir, "output directory (created)")->required();
-  app.add_option("--scenario", scenario_path, "the run's scenario: its aircraft makes metrics.json possible")
+  app.add_option("--scenario", scenario_path,
+                 "the run's scenario, for metrics.json (default: the one in the recording's run manifest)")
       ->check(CLI::ExistingFile);
   app.add_option("--topics", topic_list, "comma-separated topics to export (default: all)");
   if (const auto code = fcs::tools::parse_command_line(app, argc, argv, "fcs-export")) return *code;
 
   std::optional<fcs::Scenario> scenario;
   fcs::mcap::ReadOptions options;
+  std::string manifest_problem;  // a manifest that is there but unusable: the file is damaged
   try {
     if (!scenario_path.empty()) scenario = fcs::config::load_scenario(scenario_path);
     options.topics = split_topics(topic_list);
   } catch (const std::exception& e) {
     std::cerr << "fcs-export: " << e.what() << "\n";
     return 2;
+  }
+  if (!scenario) {
+    std::optional<fcs::recording::RunManifest> manifest;
+    try {
+      manifest = fcs::recording::read_manifest(input);  // damage is reported by the export's own read
+    } catch (const fcs::recording::ManifestError& e) {
+      manifest_problem = e.what();
+      std::cerr << "fcs-export: " << manifest_problem << "\n";
+    } catch (const fcs::mcap::ReadError&) {
+      // not MCAP at all: the export below says so
+    }
+    if (manifest) {
+      try {
+        const fcs::recording::TemporaryDirectory dir("fcs-export");
+        scenario = fcs::config::load_scenario(fcs::recording::materialize(*manifest, dir.path()));
+      } catch (const std::exception& e) {
+        std::cerr << "fcs-export: the scenario " << manifest->scenario_path
+                  << " of the recording's run manifest does not load: " << e.what() << " (give --scenario FILE)\n";
+        return 2;
+      }
+      std::cerr << "fcs-export: scenario " << manifest->scenario_path << " from the recording's run manifest (run "
+                << (manifest->run_id.empty() ? "unnamed" : manifest->run_id) << ", "
+                << (manifest->mode.empty() ? "mode unknown" : manifest->mode) << ", code version "
+                << manifest->code_version << ")\n";
+    }
   }
   try {
     fcs::mcap::Reader reader(input);
@@ -564,6 +598,10 @@ int main(int argc, char** argv) {
     if (!result.ok()) {
       std::cerr << "fcs-export: the file is damaged; everything before the damage was exported:\n"
                 << result.describe() << "\n";
+      return 3;
+    }
+    if (!manifest_problem.empty()) {
+      std::cerr << "fcs-export: the file's run manifest is unusable (above); the rest was exported\n";
       return 3;
     }
     return 0;
