@@ -685,55 +685,62 @@ struct Reader::Impl {
       }
       crc = crc32_update(crc, header_bytes, kRecordHeaderSize);
       crc = crc32_update(crc, body, n);
-      const std::string where = "at offset " + std::to_string(pos);
-      detail::Cursor c(body, n);
-      switch (static_cast<Opcode>(op)) {
-        case Opcode::Chunk:
-          if (!records_only) process_chunk(body, n, pos);
-          break;
-        case Opcode::Message:
-          if (!records_only) deliver(body, n, pos, where);
-          break;
-        case Opcode::Attachment:
-          add_attachment(body, n, pos);
-          break;
-        case Opcode::Metadata: {
-          Metadata m;
-          m.offset = pos;
-          if (parse_metadata(c, m))
-            metadata.push_back(std::move(m));
-          else
-            report(ProblemKind::Corrupt, pos, "malformed Metadata record " + where);
-          break;
-        }
-        case Opcode::Schema: {
-          Schema s;
-          if (parse_schema(c, s))
-            add_schema(std::move(s), pos);
-          else
-            report(ProblemKind::Corrupt, pos, "malformed Schema record " + where);
-          break;
-        }
-        case Opcode::Channel: {
-          Channel ch;
-          if (parse_channel(c, ch))
-            add_channel(std::move(ch), pos);
-          else
-            report(ProblemKind::Corrupt, pos, "malformed Channel record " + where);
-          break;
-        }
-        case Opcode::Footer:
-          report(ProblemKind::Corrupt, pos,
-                 "Footer at offset " + std::to_string(pos) + " without a Data End record before it");
-          return;
-        case Opcode::Header:
-          report(ProblemKind::Corrupt, pos, "second Header record at offset " + std::to_string(pos));
-          break;
-        default:
-          break;  // Message Index, unknown records: nothing to deliver
-      }
+      if (!sequential_record(op, body, n, pos)) return;
       pos += kRecordHeaderSize + len;
     }
+  }
+
+  // One record of the data section outside chunks (the record starts at `pos`); false when the pass
+  // must stop there.
+  bool sequential_record(std::uint8_t op, const std::uint8_t* body, std::size_t n, std::uint64_t pos) {
+    const std::string where = "at offset " + std::to_string(pos);
+    detail::Cursor c(body, n);
+    switch (static_cast<Opcode>(op)) {
+      case Opcode::Chunk:
+        if (!records_only) process_chunk(body, n, pos);
+        break;
+      case Opcode::Message:
+        if (!records_only) deliver(body, n, pos, where);
+        break;
+      case Opcode::Attachment:
+        add_attachment(body, n, pos);
+        break;
+      case Opcode::Metadata: {
+        Metadata m;
+        m.offset = pos;
+        if (parse_metadata(c, m))
+          metadata.push_back(std::move(m));
+        else
+          report(ProblemKind::Corrupt, pos, "malformed Metadata record " + where);
+        break;
+      }
+      case Opcode::Schema: {
+        Schema s;
+        if (parse_schema(c, s))
+          add_schema(std::move(s), pos);
+        else
+          report(ProblemKind::Corrupt, pos, "malformed Schema record " + where);
+        break;
+      }
+      case Opcode::Channel: {
+        Channel ch;
+        if (parse_channel(c, ch))
+          add_channel(std::move(ch), pos);
+        else
+          report(ProblemKind::Corrupt, pos, "malformed Channel record " + where);
+        break;
+      }
+      case Opcode::Footer:
+        report(ProblemKind::Corrupt, pos,
+               "Footer at offset " + std::to_string(pos) + " without a Data End record before it");
+        return false;
+      case Opcode::Header:
+        report(ProblemKind::Corrupt, pos, "second Header record at offset " + std::to_string(pos));
+        break;
+      default:
+        break;  // Message Index, unknown records: nothing to deliver
+    }
+    return true;
   }
 
   // An Attachment record's content (the record starts at `offset`): kept when its CRC matches.

@@ -76,6 +76,7 @@ RunManifest make_manifest(const std::string& scenario_file, const std::string& s
   std::vector<std::string> read;
   config::load_scenario(scenario_file, read);  // the loader says which files a load of it reads
   std::vector<fs::path> files;
+  files.reserve(read.size() + 2);
   for (const std::string& f : read) files.push_back(normal(f));
   const fs::path scenario = normal(scenario_file);
   const fs::path services = services_config.empty() ? fs::path() : normal(services_config);
