@@ -57,3 +57,6 @@ monitor:                                  # fcs-monitor (optional section)
   stale_after_ms: 600                     # a status older than this, its writer not declared lost yet: "stale"
   secure_wait_s: 20                       # --once with --keystore: after discovery_s, wait at most this much longer
                                           # for every participant discovered to authenticate and each service's status
+refly:                                    # fcs-refly (optional section): a re-flight of a realtime recording
+  part_angle_tolerance_deg: 0.01          # parts from it where alpha, beta, u or gamma differ by more than this,
+  part_rate_tolerance_deg_s: 0.1          # or p, q, r by more than this (lockstep recordings: bit for bit)

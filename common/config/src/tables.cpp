@@ -119,6 +119,7 @@ std::vector<Key> services_section_keys() {
   const auto launch = field(&ServicesConfig::launch);
   const auto monitor = field(&ServicesConfig::monitor);
   const auto statistics = field(&ServicesConfig::statistics);
+  const auto refly = field(&ServicesConfig::refly);
   return {
       section("sample_limits").means("a loop sample beyond these is rejected as out of range"),
       number("sample_limits.angle_abs_max_rad", "rad")
@@ -216,6 +217,19 @@ std::vector<Key> services_section_keys() {
           .means("--once with --keystore: after discovery_s, how much longer it waits at most for every "
                  "participant discovered to authenticate and for the status of each authenticated service")
           .to(monitor.then(&MonitorTimings::secure_wait_s)),
+      section("refly").optional().means("fcs-refly: where a re-flight of a realtime recording parts from it "
+                                        "(lockstep recordings are compared bit for bit)"),
+      number("refly.part_angle_tolerance_deg", "deg")
+          .greater(0)
+          .optional("0.01")
+          .means("the flights part at the first step where alpha, beta, a command u or a deflection gamma "
+                 "differs by more than this")
+          .to_rad(refly.then(&ReflyTolerances::part_angle_tolerance_rad)),
+      number("refly.part_rate_tolerance_deg_s", "deg/s")
+          .greater(0)
+          .optional("0.1")
+          .means("... or p, q or r by more than this")
+          .to_rad(refly.then(&ReflyTolerances::part_rate_tolerance_rad_s)),
   };
 }
 

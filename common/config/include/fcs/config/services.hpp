@@ -53,6 +53,13 @@ struct StatisticsSettings {
   int latency_window_steps = 0;          // plant: publish times kept this many steps for the loop latency
 };
 
+// fcs-refly: where a re-flight of a realtime recording parts from the recorded flight (lockstep
+// recordings are compared bit for bit). Optional section `refly`; the schema's defaults when absent.
+struct ReflyTolerances {
+  double part_angle_tolerance_rad = 0.0;   // alpha, beta, u, gamma
+  double part_rate_tolerance_rad_s = 0.0;  // p, q, r
+};
+
 struct ServicesConfig {
   std::string source_file;
   std::string qos_profiles_file;  // resolved against the directory of source_file
@@ -78,6 +85,7 @@ struct ServicesConfig {
   LaunchTimings launch;
   StatisticsSettings statistics;
   MonitorTimings monitor;
+  ReflyTolerances refly;
 };
 
 // Throws ConfigError.
