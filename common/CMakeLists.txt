@@ -9,6 +9,8 @@
 #   config, io, mcap, campaign  YAML loaders, trace/metrics writers, MCAP, Monte Carlo campaigns
 #   dds                         the DDS runtime: participant, security, typed and raw endpoints
 #   service, recording, fault_args   the service skeleton, the recording library, fault arguments
+#   recorded                    a recording read back as a flight (no DDS): its trace, its events as
+#                               scenario entries, fcs-refly's re-flight and comparison
 
 set(FCS_IDL_FILE ${PROJECT_SOURCE_DIR}/idl/fcs.idl)
 
@@ -141,6 +143,7 @@ add_subdirectory(dds)
 add_subdirectory(service)
 add_subdirectory(recording)
 add_subdirectory(fault_args)
+add_subdirectory(recorded)
 
 # The libraries compile in unity batches of up to eight sources, as the multi-file test executables
 # do (tests/CMakeLists.txt): the headers, Eigen's templates above all, are parsed, instantiated and
@@ -148,7 +151,8 @@ add_subdirectory(fault_args)
 # within a library. GCC's -Wsubobject-linkage would flag every class of a source whose members use
 # that namespace's types (a batch includes the sources as headers); it says nothing about one file.
 # Not fcs_dds: Fast DDS's headers declare comparison operators that make Eigen's ambiguous.
-foreach(lib fcs_core fcs_node fcs_config fcs_campaign fcs_service fcs_io fcs_mcap fcs_wire fcs_loop fcs_recording)
+foreach(lib fcs_core fcs_node fcs_config fcs_campaign fcs_service fcs_io fcs_mcap fcs_wire fcs_loop fcs_recording
+            fcs_recorded)
   if(TARGET ${lib})
     set_target_properties(${lib} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
     target_compile_options(${lib} PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-subobject-linkage>)

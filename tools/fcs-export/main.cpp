@@ -42,6 +42,7 @@
 #include "fcs/io/trace_csv.hpp"
 #include "fcs/mcap/reader.hpp"
 #include "fcs/metrics.hpp"
+#include "fcs/recorded/trace.hpp"
 #include "fcs/trace.hpp"
 
 namespace {
@@ -198,58 +199,12 @@ class Row {
   std::string s_;
 };
 
-double as_double(const fcs::idl::Value& v) {
-  using fcs::idl::Kind;
-  switch (v.kind) {
-    case Kind::Float32:
-    case Kind::Float64:
-      return v.f;
-    case Kind::Int16:
-    case Kind::Int32:
-    case Kind::Int64:
-      return static_cast<double>(v.i);
-    default:
-      return static_cast<double>(v.u);
-  }
-}
-
-std::int64_t as_int(const fcs::idl::Value& v) {
-  using fcs::idl::Kind;
-  if (v.kind == Kind::Int16 || v.kind == Kind::Int32 || v.kind == Kind::Int64) return v.i;
-  if (v.kind == Kind::Float32 || v.kind == Kind::Float64) return static_cast<std::int64_t>(v.f);
-  return static_cast<std::int64_t>(v.u);
-}
-
-// Which part of a trace row a loop topic supplies: the step, the sim time, and the array.
-enum class Part { X = 1, R = 2, V = 4, U = 8, Gamma = 16 };
-constexpr unsigned kAllParts = 31;
-
-struct LoopRole {
-  Part part;
-  const char* field;  // the array member
-  std::size_t length;
-};
-
-std::optional<LoopRole> loop_role(const std::string& topic) {
-  if (topic == "fcs/aircraft_state") return LoopRole{Part::X, "x", 5};
-  if (topic == "fcs/reference") return LoopRole{Part::R, "r", 3};
-  if (topic == "fcs/virtual_command") return LoopRole{Part::V, "v", 3};
-  if (topic == "fcs/surface_command") return LoopRole{Part::U, "u", 5};
-  if (topic == "fcs/surface_state") return LoopRole{Part::Gamma, "gamma", 5};
-  return std::nullopt;
-}
-
-struct PartialStep {
-  fcs::TraceRow row;
-  unsigned have = 0;
-  std::uint64_t state_log_time = 0;
-  std::uint64_t gamma_log_time = 0;
-};
-
 class Exporter {
  public:
   Exporter(std::string out_dir, std::optional<fcs::Scenario> scenario)
-      : out_dir_(std::move(out_dir)), scenario_(std::move(scenario)) {
+      : out_dir_(std::move(out_dir)),
+        scenario_(std::move(scenario)),
+        loop_([this](const fcs::recorded::LoopTrace::Step& s) { write_trace_row(s); }) {
     if (scenario_)
       metrics_ =
           std::make_unique<fcs::MetricsAccumulator>(scenario_->aircraft.effectiveness(), scenario_->aircraft.limits);
@@ -278,7 +233,7 @@ class Exporter {
     line_ += '\n';
     std::fwrite(line_.data(), 1, line_.size(), c.file);
     ++c.rows;
-    if (c.role && c.step_leaf && c.array_leaf) add_loop_sample(c, m.log_time);
+    if (c.loop) loop_.add(*c.loop, values_, m.log_time);
     if (c.is_status) remember_status(c);
   }
 
@@ -298,7 +253,7 @@ class Exporter {
       c.file = nullptr;
       if (failed) throw std::runtime_error(c.path + ": write failed");
     }
-    emit_complete_steps(true);
+    loop_.finish();
     if (trace_) trace_->close();
     if (metrics_ && trace_rows_ > 0) write_metrics();
   }
@@ -318,7 +273,8 @@ class Exporter {
     else
       os << "  trace: no complete loop step (needs aircraft_state, reference, virtual_command, surface_command, "
             "surface_state)";
-    if (incomplete_steps_ > 0) os << "; " << incomplete_steps_ << " steps lacked a loop sample and were left out";
+    if (loop_.incomplete_steps() > 0)
+      os << "; " << loop_.incomplete_steps() << " steps lacked a loop sample and were left out";
     os << "\n";
     if (metrics_ && trace_rows_ > 0)
       os << "  metrics -> " << out_dir_ << "/metrics.json\n";
@@ -336,8 +292,7 @@ class Exporter {
     const fcs::idl::Type* root = nullptr;
     std::vector<fcs::idl::Leaf> leaves;
     std::vector<Column> columns;
-    std::optional<LoopRole> role;
-    std::optional<std::size_t> step_leaf, time_leaf, array_leaf;
+    std::optional<fcs::recorded::LoopSlots> loop;
     bool is_status = false;
     std::optional<std::size_t> service_leaf, misses_requested_leaf, misses_offered_leaf;
     std::uint64_t rows = 0;
@@ -399,16 +354,7 @@ class Exporter {
     header += '\n';
     std::fwrite(header.data(), 1, header.size(), c.file);
 
-    c.role = loop_role(ch.topic);
-    if (c.role) {
-      c.step_leaf = leaf_index(c, "step");
-      c.time_leaf = leaf_index(c, "sim_time_s");
-      c.array_leaf = leaf_index(c, std::string(c.role->field) + "[0]");
-      if (c.array_leaf && (*c.array_leaf + c.role->length > c.leaves.size() ||
-                           c.leaves[*c.array_leaf + c.role->length - 1].path !=
-                               std::string(c.role->field) + "[" + std::to_string(c.role->length - 1) + "]"))
-        c.array_leaf.reset();
-    }
+    c.loop = fcs::recorded::loop_slots(ch.topic, c.leaves);
     if (ch.topic == "fcs/service_status") {
       c.is_status = true;
       c.service_leaf = leaf_index(c, "service");
@@ -418,59 +364,13 @@ class Exporter {
     return channels_.emplace(ch.id, std::move(c)).first;
   }
 
-  void add_loop_sample(const ChannelExport& c, std::uint64_t log_time) {
-    const std::int64_t k = as_int(values_[*c.step_leaf]);
-    PartialStep& p = pending_[k];
-    p.row.step = k;
-    const std::size_t a = *c.array_leaf;
-    switch (c.role->part) {
-      case Part::X:
-        for (int j = 0; j < 5; ++j) p.row.x[j] = as_double(values_[a + static_cast<std::size_t>(j)]);
-        if (c.time_leaf) p.row.t_s = as_double(values_[*c.time_leaf]);
-        p.state_log_time = log_time;
-        break;
-      case Part::R:
-        for (int j = 0; j < 3; ++j) p.row.r[j] = as_double(values_[a + static_cast<std::size_t>(j)]);
-        break;
-      case Part::V:
-        for (int j = 0; j < 3; ++j) p.row.v[j] = as_double(values_[a + static_cast<std::size_t>(j)]);
-        break;
-      case Part::U:
-        for (int j = 0; j < 5; ++j) p.row.u[j] = as_double(values_[a + static_cast<std::size_t>(j)]);
-        break;
-      case Part::Gamma:
-        for (int j = 0; j < 5; ++j) p.row.gamma[j] = as_double(values_[a + static_cast<std::size_t>(j)]);
-        p.gamma_log_time = log_time;
-        break;
-    }
-    p.have |= static_cast<unsigned>(c.role->part);
-    newest_step_ = std::max(newest_step_, k);
-    emit_complete_steps(false);
-  }
-
   void remember_status(const ChannelExport& c) {
     if (!c.service_leaf || !c.misses_requested_leaf || !c.misses_offered_leaf) return;
-    last_misses_[values_[*c.service_leaf].s] =
-        as_int(values_[*c.misses_requested_leaf]) + as_int(values_[*c.misses_offered_leaf]);
+    last_misses_[values_[*c.service_leaf].s] = fcs::recorded::integer_of(values_[*c.misses_requested_leaf]) +
+                                               fcs::recorded::integer_of(values_[*c.misses_offered_leaf]);
   }
 
-  // Emits the steps that are complete, in order. A step still incomplete when samples 1000 steps
-  // later have arrived is given up (one of its samples was not recorded).
-  void emit_complete_steps(bool at_end) {
-    while (!pending_.empty()) {
-      auto it = pending_.begin();
-      if (it->second.have == kAllParts) {
-        write_trace_row(it->second);
-      } else if (at_end || newest_step_ - it->first > 1000) {
-        ++incomplete_steps_;
-      } else {
-        break;
-      }
-      pending_.erase(it);
-    }
-  }
-
-  void write_trace_row(const PartialStep& p) {
+  void write_trace_row(const fcs::recorded::LoopTrace::Step& p) {
     if (!trace_) trace_ = std::make_unique<fcs::io::TraceCsvWriter>(out_dir_ + "/trace.csv");
     trace_->write(p.row);
     if (metrics_) metrics_->add(p.row);
@@ -505,10 +405,8 @@ class Exporter {
   Row row_;
   std::string line_;
   std::map<std::string, std::int64_t> last_misses_;
-  std::map<std::int64_t, PartialStep> pending_;
-  std::int64_t newest_step_ = 0;
+  fcs::recorded::LoopTrace loop_;
   std::uint64_t trace_rows_ = 0;
-  std::uint64_t incomplete_steps_ = 0;
   std::unique_ptr<fcs::io::TraceCsvWriter> trace_;
   std::unique_ptr<fcs::MetricsAccumulator> metrics_;
   std::vector<double> latency_us_;
