@@ -39,8 +39,8 @@ expect() {
 }
 
 # ---- a bad option: exit 2, naming it, for every tool
-for t in fcs-sim fcs-config fcs-campaign fcs-dictionary fcs-export fcs-record fcs-replay fcs-fault fcs-monitor \
-  fcs-bridge; do
+for t in fcs-sim fcs-config fcs-campaign fcs-dictionary fcs-export fcs-refly fcs-record fcs-replay fcs-fault \
+  fcs-monitor fcs-bridge; do
   expect 2 "--no-such-option" -- "$bin/$t" --no-such-option
 done
 # (argparse, with the arguments they require)

@@ -34,3 +34,23 @@ if(TARGET fcs_recording AND TARGET fcs_wire)
   target_link_libraries(fcs_idl_cdr_tests PRIVATE fcs_wire fcs_recording GTest::gtest_main fcs_warnings)
   gtest_discover_tests(fcs_idl_cdr_tests PROPERTIES LABELS "mcap;recording" DISCOVERY_TIMEOUT 60)
 endif()
+
+# fcs_recorded (no DDS): a recording written in process read back as trace rows and events, rebuilt
+# into a scenario; the what-if checks; where traces part.
+if(TARGET fcs_recorded)
+  add_executable(fcs_recorded_tests test_recorded.cpp)
+  target_link_libraries(fcs_recorded_tests PRIVATE fcs_recorded fcs_mcap fcs_wire fcs_config fcs_bus_table
+                        GTest::gtest_main fcs_warnings)
+  target_compile_definitions(fcs_recorded_tests PRIVATE FCS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(fcs_recorded_tests PROPERTIES LABELS "unit;recording" DISCOVERY_TIMEOUT 60)
+endif()
+
+# fcs-refly of a lockstep run recorded through deploy/launch.sh --record, with a fault from
+# fcs-fault and a parameter from fcs-param at named times: the re-flight is the plant's trace.csv
+# and metrics.json byte for byte; with --set the flights part where the comparison says. Domain 221.
+if(TARGET fcs-record AND TARGET fcs-refly AND TARGET fcs-fault AND TARGET fcs-param)
+  add_test(NAME recording_refly COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_refly.sh 221)
+  set_tests_properties(recording_refly PROPERTIES
+    LABELS "recording" TIMEOUT 180 RUN_SERIAL TRUE
+    ENVIRONMENT "FCS_SOURCE_DIR=${PROJECT_SOURCE_DIR};FCS_BIN_DIR=${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+endif()
