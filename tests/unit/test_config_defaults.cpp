@@ -88,6 +88,8 @@ std::vector<std::pair<std::string, double>> services_fields(const ServicesConfig
       {"monitor.events_shown", c.monitor.events_shown},
       {"monitor.stale_after_ms", c.monitor.stale_after_ms},
       {"monitor.secure_wait_s", c.monitor.secure_wait_s},
+      {"refly.part_angle_tolerance_deg", c.refly.part_angle_tolerance_deg},
+      {"refly.part_rate_tolerance_deg_s", c.refly.part_rate_tolerance_deg_s},
   };
 }
 
@@ -192,7 +194,8 @@ TEST(OneSourceOfDefaults, OptionalKeysDefaultToTheShippedValues) {
   EXPECT_EQ(optional, (std::vector<std::string>{"fault_settle_ms", "fault_delivery_timeout_ms",
                                                 "launch.discovery_server_start_timeout_s", "launch.restart_limit",
                                                 "launch.restart_backoff_ms", "launch.waiting_report_period_s",
-                                                "monitor", "monitor.stale_after_ms", "monitor.secure_wait_s"}));
+                                                "monitor", "monitor.stale_after_ms", "monitor.secure_wait_s", "refly",
+                                                "refly.part_angle_tolerance_deg", "refly.part_rate_tolerance_deg_s"}));
   test::TempDir dir("defaults");
   const std::string bare = without(dir, optional);
   const YAML::Node b = YAML::LoadFile(bare);

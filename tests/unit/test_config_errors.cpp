@@ -233,7 +233,7 @@ const Case kCases[] = {
   {"services_missing_key", V, kServicesYaml, kServicesYaml, "failsafe_hold_ms: 50", "",
    "{dir}/services.yaml: key 'failsafe_hold_ms' is missing"},
   {"services_unknown_key", V, kServicesYaml, kServicesYaml, "status_period_ms: 200", "status_period_ms: 200\ndeadline_msec: 5",
-   "{dir}/services.yaml: key 'deadline_msec' is not known here (known keys: qos_profiles_file, default_domain_id, status_period_ms, match_timeout_s, lockstep_step_timeout_ms, finish_timeout_ms, final_status_ack_timeout_ms, failsafe_hold_ms, fault_ack_timeout_s, fault_settle_ms, fault_delivery_timeout_ms, rejection_log_limit, input_gap_log_limit, input_gap_event_limit, silence_confirm_ms, surface_state_hold_after_ms, realtime_fifo_priority, sample_limits, controller, launch, statistics, monitor)"},
+   "{dir}/services.yaml: key 'deadline_msec' is not known here (known keys: qos_profiles_file, default_domain_id, status_period_ms, match_timeout_s, lockstep_step_timeout_ms, finish_timeout_ms, final_status_ack_timeout_ms, failsafe_hold_ms, fault_ack_timeout_s, fault_settle_ms, fault_delivery_timeout_ms, rejection_log_limit, input_gap_log_limit, input_gap_event_limit, silence_confirm_ms, surface_state_hold_after_ms, realtime_fifo_priority, sample_limits, controller, launch, statistics, monitor, refly)"},
   {"services_fifo_priority_too_high", V, kServicesYaml, kServicesYaml, "realtime_fifo_priority: 10", "realtime_fifo_priority: 100",
    "{dir}/services.yaml: key 'realtime_fifo_priority': expected a whole number in [0, 99], got '100'"},
   {"services_fifo_priority_fraction", V, kServicesYaml, kServicesYaml, "realtime_fifo_priority: 10", "realtime_fifo_priority: 2.5",

@@ -224,12 +224,12 @@ std::vector<Key> services_section_keys() {
           .optional("0.01")
           .means("the flights part at the first step where alpha, beta, a command u or a deflection gamma "
                  "differs by more than this")
-          .to_rad(refly.then(&ReflyTolerances::part_angle_tolerance_rad)),
+          .to_degrees(refly.then(&ReflyTolerances::part_angle_tolerance_deg)),
       number("refly.part_rate_tolerance_deg_s", "deg/s")
           .greater(0)
           .optional("0.1")
           .means("... or p, q or r by more than this")
-          .to_rad(refly.then(&ReflyTolerances::part_rate_tolerance_rad_s)),
+          .to_degrees(refly.then(&ReflyTolerances::part_rate_tolerance_deg_s)),
   };
 }
 

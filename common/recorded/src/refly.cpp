@@ -538,9 +538,8 @@ ReflyResult refly(const ReflyOptions& o) {
   r.recorded = recorded_metrics.result();
   io::write_metrics_json((out / "recorded" / "metrics.json").string(), r.recorded, recorded_scenario.name);
 
-  r.parting =
-      compare_traces(rec.trace, rows, rec.mode == "lockstep", services.refly.part_angle_tolerance_rad * kDegPerRad,
-                     services.refly.part_rate_tolerance_rad_s * kDegPerRad);
+  r.parting = compare_traces(rec.trace, rows, rec.mode == "lockstep", services.refly.part_angle_tolerance_deg,
+                             services.refly.part_rate_tolerance_deg_s);
   if (rec.mode.empty())
     r.notes.push_back("the recording has no service_status, so its mode is unknown: compared with the tolerances");
   r.plots = o.plots ? draw_plots(o, out) : "not drawn (--no-plots)";

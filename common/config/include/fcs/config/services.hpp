@@ -56,8 +56,8 @@ struct StatisticsSettings {
 // fcs-refly: where a re-flight of a realtime recording parts from the recorded flight (lockstep
 // recordings are compared bit for bit). Optional section `refly`; the schema's defaults when absent.
 struct ReflyTolerances {
-  double part_angle_tolerance_rad = 0.0;   // alpha, beta, u, gamma
-  double part_rate_tolerance_rad_s = 0.0;  // p, q, r
+  double part_angle_tolerance_deg = 0.0;   // alpha, beta, u, gamma
+  double part_rate_tolerance_deg_s = 0.0;  // p, q, r
 };
 
 struct ServicesConfig {
