@@ -5,6 +5,6 @@ add_library(fcs_recorded STATIC src/trace.cpp src/recording.cpp src/refly.cpp)
 target_include_directories(fcs_recorded PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(fcs_recorded
   PUBLIC fcs_wire fcs_loop fcs_config fcs_core
-  PRIVATE fcs_mcap fcs_io fcs_node yaml-cpp fmt::fmt fcs_warnings)
+  PRIVATE fcs_manifest fcs_mcap fcs_io fcs_node yaml-cpp fmt::fmt fcs_warnings)
 # The overlay plots: tools/fcs-plot of this source tree unless FCS_PLOT names another.
 target_compile_definitions(fcs_recorded PRIVATE FCS_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/tools/fcs-plot/fcs-plot")

@@ -8,6 +8,7 @@
 #include "fcs/mcap/writer.hpp"
 #include "fcs/recorded/recording.hpp"
 #include "fcs/recorded/refly.hpp"
+#include "fcs/recording/manifest.hpp"
 
 #include <gtest/gtest.h>
 
@@ -80,6 +81,7 @@ class RecordingWriter {
     ++sequence_;
     writer_.write(channels_[topic], sequence_, sequence_ * 1000, sequence_ * 1000, bytes.data(), bytes.size());
   }
+  void manifest(const fcs::recording::RunManifest& m) { fcs::recording::write_manifest(writer_, m); }
   void close() { writer_.close(); }
 
  private:
@@ -294,7 +296,36 @@ TEST_F(Recorded, WhatIfChanges) {
       EXPECT_NE(std::string(e.what()).find(reason), std::string::npos) << e.what();
     }
   }
+  // No run manifest in this recording, and no --scenario: nothing to fly.
   EXPECT_THROW(fcs::recorded::scenario_of(path_, std::nullopt, dir_.string()), fcs::recorded::ReflyUsage);
+}
+
+// With a run manifest the scenario comes from it; --scenario overrides it, and the notes say so.
+TEST(RecordedManifest, TheScenarioComesFromTheRecording) {
+  const fs::path dir = fs::temp_directory_path() / "fcs_recorded_manifest";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string path = (dir / "run.mcap").string();
+  const std::string config = std::string(FCS_SOURCE_DIR) + "/config";
+  {
+    RecordingWriter w(path);
+    w.manifest(fcs::recording::make_manifest(config + "/scenarios/paper-deadzone.yaml", config + "/services.yaml",
+                                             config + "/qos/fcs_profiles.xml", "run-7", "lockstep"));
+    w.add("fcs/aircraft_state", loop_sample("x", 5, 0, 0.1));
+    w.close();
+  }
+  const auto s = fcs::recorded::scenario_of(path, std::nullopt, (dir / "a").string());
+  EXPECT_EQ(s.scenario_file, (dir / "a" / "run-config" / "scenarios" / "paper-deadzone.yaml").string());
+  EXPECT_EQ(s.mode, "lockstep");
+  EXPECT_NE(s.origin.find("run manifest (scenarios/paper-deadzone.yaml, run run-7"), std::string::npos) << s.origin;
+  EXPECT_TRUE(s.note.empty());
+  EXPECT_EQ(fcs::config::load_scenario(s.scenario_file).name, "paper-deadzone");
+  EXPECT_TRUE(fs::exists(s.services_config)) << s.services_config;
+  const auto o = fcs::recorded::scenario_of(path, config + "/scenarios/paper-none.yaml", (dir / "b").string());
+  EXPECT_EQ(fcs::config::load_scenario(o.scenario_file).name, "paper-none");
+  EXPECT_NE(o.note.find("instead of the recording's own scenario (scenarios/paper-deadzone.yaml"), std::string::npos)
+      << o.note;
+  if (!HasFailure()) fs::remove_all(dir);
 }
 
 TEST(RecordedCompare, WhereTracesPart) {

@@ -1,14 +1,16 @@
 #!/usr/bin/env bash
 # fcs-refly of a lockstep run recorded through deploy/launch.sh --record, with a bias injected by
 # fcs-fault (due at 1 s) and controller.k1 set by fcs-param at a named step, both over the bus:
-#   - without a what-if the re-flight is the plant's trace.csv and metrics.json byte for byte, and
+#   - without a what-if (the scenario from the recording's run manifest) the re-flight is the
+#     plant's trace.csv and metrics.json byte for byte, and
 #     comparison.json lists the fault at the step it took effect and the change at its step, the
 #     flights not parting; fcs-sim of the scenario without them is another flight (so the two
 #     events are what makes it equal);
 #   - with --set controller.k1=VALUE the flights part, and the comparison names the step where the
 #     two trace.csv files first differ;
-#   - --controller baseline and --allocator wls re-fly; a bad --set (unknown key, out of range),
-#     an unknown preset and a recording without a manifest and no --scenario exit 2 with the reason.
+#   - --controller baseline has the metrics of fcs-sim of the baseline scenario with the recorded
+#     events; --allocator wls re-flies; a bad --set (unknown key, out of range) and an unknown preset
+#     exit 2 with the reason. (The what-ifs fly --scenario, the same file as the manifest's.)
 # usage: test_refly.sh DOMAIN
 # shellcheck source=../integration/lib.sh
 source "$FCS_SOURCE_DIR/tests/integration/lib.sh"
@@ -35,8 +37,8 @@ wait "$param_pid" || fail "fcs-param exited $?: $(cat "$work/param.out")"
 wait "$fault_pid" || fail "fcs-fault exited $?: $(cat "$work/fault.out")"
 cmp -s "$work/sim-plain/trace.csv" "$work/dds/trace.csv" && fail "the fault and the change made no difference to the run"
 
-# As it was: the plant's files, byte for byte.
-"$refly" "$work/run.mcap" --out "$work/refly" --scenario "$scenario" --no-plots >"$work/refly.out" 2>&1 ||
+# As it was, the scenario from the recording's run manifest: the plant's files, byte for byte.
+"$refly" "$work/run.mcap" --out "$work/refly" --no-plots >"$work/refly.out" 2>&1 ||
   fail "fcs-refly exited $?: $(cat "$work/refly.out")"
 cat "$work/refly.out"
 assert_identical_runs "$work/dds" "$work/refly"
@@ -45,6 +47,7 @@ import json, sys
 c = json.load(open(sys.argv[1]))
 key, value, at_step, fault_at_s = sys.argv[2], sys.argv[3], int(sys.argv[4]), float(sys.argv[5])
 assert c["mode"] == "lockstep", c["mode"]
+assert c["scenario_from"].startswith("the recording's run manifest (scenarios/paper-deadzone-3s.yaml"), c["scenario_from"]
 f = c["faults"]
 assert len(f) == 1 and f[0]["surface"] == "left_elevon" and f[0]["type"] == "bias", f
 assert f[0]["step"] == round(fault_at_s / 0.001) and f[0]["at_s"] == fault_at_s, f
@@ -108,5 +111,4 @@ refused() {  # REASON ARGS...: fcs-refly exits 2 saying REASON
 refused "unknown key 'controller.k9'" --scenario "$scenario" --set controller.k9=1
 refused "controller.k1 must be a finite number > 0, got -1" --scenario "$scenario" --set controller.k1=-1
 refused "unknown controllers preset 'fastest'" --scenario "$scenario" --controller fastest
-refused "give the run's scenario with --scenario FILE"
 note "bad what-ifs refused with the reason (exit 2)"

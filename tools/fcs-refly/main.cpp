@@ -4,8 +4,9 @@
 //   fcs-refly RECORDING.mcap --out DIR [--scenario FILE] [--set KEY=VALUE ...] [--controller NAME]
 //             [--allocator NAME] [--no-plots]
 //
-// The run is rebuilt from the recording: its scenario (--scenario FILE, with the presets and
-// services config of FILE's config tree, copied to DIR/run-config), the fault commands at the steps
+// The run is rebuilt from the recording: its scenario (the recording's run manifest, materialized
+// into DIR/run-config; --scenario FILE instead flies FILE with the presets and services config of its
+// config tree, copied there), the fault commands at the steps
 // they took effect (fcs/fault_command, echoed by fcs/surface_health) and the parameter changes at the
 // steps they were in force from (fcs/parameter_ack), as the scenario's own `faults:` and
 // `parameter_changes:` entries (DIR/run-config/scenarios/<name>-refly.yaml, which fcs-sim flies
@@ -18,7 +19,7 @@
 // tools/fcs-plot and matplotlib, overlay plots of alpha, beta, p and the surfaces in DIR/plots.
 // Exit status: 0 re-flown (and, without a what-if, the flights did not part); 4 re-flown as it was,
 // but the flights part; 1 cannot read the recording or write DIR; 2 usage (a bad --set key or
-// value, an unknown preset, a recording without a manifest and no --scenario).
+// value, an unknown preset, a recording without a usable run manifest and no --scenario).
 #include "fcs/cli.hpp"
 #include "fcs/config/loader.hpp"
 #include "fcs/recorded/refly.hpp"
@@ -42,7 +43,9 @@ int main(int argc, char** argv) {
       ->required()
       ->check(CLI::ExistingFile);
   app.add_option("--out", o.out_dir, "output directory (created)")->required();
-  app.add_option("--scenario", scenario, "the run's scenario (its config tree gives the presets)");
+  app.add_option("--scenario", scenario,
+                 "fly this scenario (its config tree gives the presets) instead of the recording's own (its run "
+                 "manifest)");
   app.add_option("--set", sets, "KEY=VALUE: a tunable key (docs/PARAMETERS.md) in force from step 0; repeatable");
   app.add_option("--controller", o.what_if.controller, "fly this controller preset instead of the run's");
   app.add_option("--allocator", o.what_if.allocator, "fly this allocator preset instead of the run's");

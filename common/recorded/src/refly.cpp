@@ -8,6 +8,7 @@
 #include "fcs/io/metrics_json.hpp"
 #include "fcs/io/trace_csv.hpp"
 #include "fcs/loop/fly.hpp"
+#include "fcs/recording/manifest.hpp"
 
 #include <fcntl.h>
 #include <sys/wait.h>
@@ -75,16 +76,38 @@ std::optional<fs::path> qos_file_of(const fs::path& services) {
 
 RunSource scenario_of(const std::string& recording, const std::optional<std::string>& scenario_override,
                       const std::string& dir) {
+  const fs::path to = fs::path(dir) / "run-config";
+  std::optional<recording::RunManifest> manifest;
+  std::string unusable;
+  try {
+    manifest = recording::read_manifest(recording);
+  } catch (const recording::ManifestError& e) {
+    unusable = e.what();
+  } catch (const mcap::ReadError& e) {
+    throw std::runtime_error(e.what());
+  }
   if (!scenario_override) {
-    throw ReflyUsage(recording +
-                     ": the recording holds no run manifest (the run's scenario and presets): give the run's "
-                     "scenario with --scenario FILE");
+    if (!manifest) {
+      throw ReflyUsage(recording + ": " +
+                       (unusable.empty() ? std::string("the recording holds no run manifest")
+                                         : "its run manifest is unusable (" + unusable + ")") +
+                       ": give the run's scenario with --scenario FILE");
+    }
+    RunSource s;
+    s.scenario_file = recording::materialize(*manifest, to.string());
+    s.services_config = manifest->services_config_path.empty() ? config::default_services_config_path(s.scenario_file)
+                                                               : (to / manifest->services_config_path).string();
+    s.config_root = to.string();
+    s.origin = "the recording's run manifest (" + manifest->scenario_path + ", run " +
+               (manifest->run_id.empty() ? "unnamed" : manifest->run_id) + ", code version " + manifest->code_version +
+               ")";
+    s.mode = manifest->mode;
+    return s;
   }
   const fs::path scenario(*scenario_override);
   std::error_code ec;
   if (!fs::is_regular_file(scenario, ec)) throw ReflyUsage("--scenario " + scenario.string() + ": no such file");
   const fs::path root = fs::absolute(scenario).parent_path().parent_path();
-  const fs::path to = fs::path(dir) / "run-config";
   for (const char* kind : {"aircraft", "actuators", "allocators", "controllers", "fdir"})
     if (fs::is_directory(root / kind, ec)) copy_into(root / kind, to / kind);
   const fs::path services = root / "services.yaml";
@@ -95,8 +118,14 @@ RunSource scenario_of(const std::string& recording, const std::optional<std::str
   RunSource s;
   s.scenario_file = (to / "scenarios" / scenario.filename()).string();
   copy_into(scenario, s.scenario_file);
+  s.services_config = config::default_services_config_path(s.scenario_file);
   s.config_root = to.string();
   s.origin = "--scenario " + scenario.string();
+  if (manifest) {
+    s.mode = manifest->mode;
+    s.note = "--scenario " + scenario.string() + " is flown instead of the recording's own scenario (" +
+             manifest->scenario_path + ", in its run manifest)";
+  }
   return s;
 }
 
@@ -402,6 +431,7 @@ void write_comparison(const fs::path& out, const ReflyOptions& o, const ReflyRes
   j += "  \"recording\": " + io::json_string(o.recording) + ",\n";
   j += "  \"mode\": " + io::json_string(r.mode) + ",\n";
   j += "  \"scenario\": " + io::json_string(r.scenario_file) + ",\n";
+  j += "  \"scenario_from\": " + io::json_string(r.origin) + ",\n";
   std::vector<std::string> sets;
   for (const auto& [k, v] : o.what_if.sets) sets.push_back(k + "=" + v);
   j += "  \"what_if\": {\"set\": " + json_list(sets) + ", \"controller\": " + io::json_string(o.what_if.controller) +
@@ -443,8 +473,8 @@ void write_comparison(const fs::path& out, const ReflyOptions& o, const ReflyRes
 
   // comparison.md
   std::string m = "# Re-flight of " + o.recording + "\n\n";
-  m += fmt::format("Recorded in {} mode; re-flown in process from `{}`", r.mode.empty() ? "an unknown" : r.mode,
-                   r.scenario_file);
+  m += fmt::format("Recorded in {} mode; the run's scenario from {}; re-flown in process from `{}`",
+                   r.mode.empty() ? "an unknown" : r.mode, r.origin, r.scenario_file);
   if (o.what_if.any()) {
     std::vector<std::string> w;
     for (const std::string& x : sets) w.push_back("`--set " + x + "`");
@@ -504,18 +534,20 @@ ReflyResult refly(const ReflyOptions& o) {
                              ": no complete loop step recorded (needs aircraft_state, reference, "
                              "virtual_command, surface_command and surface_state of a step)");
   const RunSource source = scenario_of(o.recording, o.scenario, o.out_dir);
+  if (r.mode.empty()) r.mode = source.mode;
+  r.origin = source.origin;
   const Scenario recorded_scenario = config::load_scenario(source.scenario_file);
   const Reconstruction rebuilt = reconstruct(rec, recorded_scenario);
   r.notes = rebuilt.notes;
+  if (!source.note.empty()) r.notes.insert(r.notes.begin(), source.note);
   if (!rec.damage.empty()) r.notes.push_back("the recording is damaged; it was read up to the damage: " + rec.damage);
   if (rec.incomplete_steps > 0)
     r.notes.push_back(std::to_string(rec.incomplete_steps) + " recorded steps lack a loop sample and are not compared");
   r.scenario_file = write_reflight(source, rebuilt, o.what_if, r.notes);
 
   const Scenario scenario = config::load_scenario(r.scenario_file);
-  const node::NodeSettings settings = config::node_settings_for(r.scenario_file);
-  const config::ServicesConfig services =
-      config::load_services_config(config::default_services_config_path(r.scenario_file));
+  const node::NodeSettings settings = config::node_settings_for(r.scenario_file, source.services_config);
+  const config::ServicesConfig services = config::load_services_config(source.services_config);
 
   std::vector<TraceRow> rows;
   rows.reserve(static_cast<std::size_t>(scenario.steps()));
@@ -538,10 +570,12 @@ ReflyResult refly(const ReflyOptions& o) {
   r.recorded = recorded_metrics.result();
   io::write_metrics_json((out / "recorded" / "metrics.json").string(), r.recorded, recorded_scenario.name);
 
-  r.parting = compare_traces(rec.trace, rows, rec.mode == "lockstep", services.refly.part_angle_tolerance_deg,
+  r.parting = compare_traces(rec.trace, rows, r.mode == "lockstep", services.refly.part_angle_tolerance_deg,
                              services.refly.part_rate_tolerance_deg_s);
-  if (rec.mode.empty())
-    r.notes.push_back("the recording has no service_status, so its mode is unknown: compared with the tolerances");
+  if (r.mode.empty())
+    r.notes.push_back(
+        "neither the recording's service_status nor a run manifest gives its mode: compared with the "
+        "tolerances");
   r.plots = o.plots ? draw_plots(o, out) : "not drawn (--no-plots)";
   write_comparison(out, o, r, rebuilt, scenario);
   return r;

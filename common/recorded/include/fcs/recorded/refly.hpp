@@ -28,15 +28,20 @@ class ReflyUsage : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// The recorded run's scenario, copied into a config tree of its own.
+// The recorded run's scenario, in a config tree of its own.
 struct RunSource {
-  std::string scenario_file;  // DIR/config/scenarios/<file>
-  std::string config_root;    // DIR/config
-  std::string origin;         // where it came from, for the report ("--scenario FILE")
+  std::string scenario_file;    // DIR/run-config/scenarios/<file>
+  std::string services_config;  // the run's services.yaml there
+  std::string config_root;      // DIR/run-config
+  std::string origin;           // where it came from, for the report
+  std::string mode;             // the manifest's mode ("" without one)
+  std::string note;             // a manifest overridden by --scenario ("" otherwise)
 };
 
-// The run's scenario: `scenario_override` (--scenario FILE) with the presets, services config and
-// QoS of its config tree (FILE/../..). Throws ReflyUsage when there is none to be had.
+// The run's scenario: the recording's run manifest (fcs/recording/manifest.hpp) materialized, or
+// `scenario_override` (--scenario FILE, which wins over the manifest) with the presets, services
+// config and QoS of its config tree (FILE/../..), copied. Throws ReflyUsage when the recording has no
+// usable manifest and no FILE is given.
 RunSource scenario_of(const std::string& recording, const std::optional<std::string>& scenario_override,
                       const std::string& dir);
 
@@ -75,7 +80,7 @@ Parting compare_traces(const std::vector<TraceRow>& recorded, const std::vector<
 struct ReflyOptions {
   std::string recording;
   std::string out_dir;
-  std::optional<std::string> scenario;  // --scenario FILE
+  std::optional<std::string> scenario;  // --scenario FILE (default: the recording's run manifest)
   WhatIf what_if;
   bool plots = true;      // draw DIR/plots with fcs-plot
   std::string plot_tool;  // fcs-plot's path ("": FCS_PLOT, else the one of this source tree)
@@ -83,6 +88,7 @@ struct ReflyOptions {
 
 struct ReflyResult {
   std::string scenario_file;  // the re-flight's
+  std::string origin;         // where the run's scenario came from (RunSource::origin)
   std::string mode;           // of the recording
   RunMetrics recorded, reflown;
   Parting parting;
