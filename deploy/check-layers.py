@@ -30,7 +30,8 @@ LAYERS = [
     ("dds", "common/dds", ["bus", "config", "core", "wire"]),
     ("fault_args", "common/fault_args", ["node", "core", "bus"]),
     ("recording", "common/recording", ["dds", "mcap", "wire", "bus", "config", "core"]),
-    ("recorded", "common/recorded", ["recording", "mcap", "wire", "loop", "config", "io", "node", "core", "bus", "units"]),
+    ("recorded", "common/recorded",
+     ["recording", "mcap", "wire", "loop", "config", "io", "node", "core", "bus", "units"]),
     ("service", "common/service", ["dds", "node", "loop", "config", "io", "bus", "core", "cli"]),
     ("services", "services", ["service", "dds", "node", "loop", "config", "io", "bus", "core"]),
 ]
