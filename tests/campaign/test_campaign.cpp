@@ -237,6 +237,11 @@ TEST_F(CampaignRuns, MergeRefusesShardsThatDoNotMakeOneCampaign) {
   EXPECT_EQ(message({a0}), "merge: shard 1/2 is missing or repeated (shards given: 0)");
   EXPECT_EQ(message({a0, a0}), "merge: shard 1/2 is missing or repeated (shards given: 0, 0)");
   EXPECT_EQ(message({a1, a0}), "merged");
+  const std::string none = (out_.path() / "no-such-shard").string(), empty = (out_.path() / "empty").string();
+  fs::create_directories(empty);
+  EXPECT_EQ(message({a0, none}), "merge: " + none + ": no such directory (a shard's --out)");
+  EXPECT_EQ(message({empty, a1}), "merge: " + empty + "/shard.json: missing (" + empty +
+                                      " is not the output of fcs-campaign --shard, or that run did not finish)");
 }
 
 TEST_F(CampaignRuns, SamplesKeepToTheirDistributions) {

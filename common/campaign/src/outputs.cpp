@@ -267,7 +267,16 @@ ShardInfo merge_shards(const std::vector<std::string>& dirs, const std::string& 
   if (dirs.empty()) throw std::runtime_error("merge: no shard directories given");
   std::vector<std::pair<ShardInfo, std::string>> shards;
   shards.reserve(dirs.size());
-  for (const std::string& d : dirs) shards.emplace_back(read_shard_json((fs::path(d) / "shard.json").string()), d);
+  for (const std::string& d : dirs) {
+    // What is missing, said as such: the parse error of a file that is not there names neither.
+    if (!fs::is_directory(d)) throw std::runtime_error("merge: " + d + ": no such directory (a shard's --out)");
+    const fs::path file = fs::path(d) / "shard.json";
+    if (!fs::exists(file)) {
+      throw std::runtime_error("merge: " + file.string() + ": missing (" + d +
+                               " is not the output of fcs-campaign --shard, or that run did not finish)");
+    }
+    shards.emplace_back(read_shard_json(file.string()), d);
+  }
   const ShardInfo& a = shards.front().first;
   const std::string& first_dir = shards.front().second;
   for (const auto& [s, d] : shards) {
