@@ -22,6 +22,7 @@
 #include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -277,7 +278,13 @@ std::vector<std::string> row_names() {
   return names;
 }
 
-bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+// Bit for bit (tells -0 from +0 and NaN payloads apart, as cmp of two trace files would).
+bool same_bits(double a, double b) {
+  std::uint64_t x = 0, y = 0;
+  std::memcpy(&x, &a, sizeof x);
+  std::memcpy(&y, &b, sizeof y);
+  return x == y;
+}
 
 }  // namespace
 
@@ -358,6 +365,7 @@ std::string draw_plots(const ReflyOptions& o, const fs::path& out) {
       dup2(fd, 2);
     }
     std::vector<char*> argv;
+    argv.reserve(args.size() + 1);
     for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
     argv.push_back(nullptr);
     execv(python.c_str(), argv.data());
@@ -477,6 +485,7 @@ void write_comparison(const fs::path& out, const ReflyOptions& o, const ReflyRes
                    r.mode.empty() ? "an unknown" : r.mode, r.origin, r.scenario_file);
   if (o.what_if.any()) {
     std::vector<std::string> w;
+    w.reserve(sets.size() + 2);
     for (const std::string& x : sets) w.push_back("`--set " + x + "`");
     if (!o.what_if.controller.empty()) w.push_back("`--controller " + o.what_if.controller + "`");
     if (!o.what_if.allocator.empty()) w.push_back("`--allocator " + o.what_if.allocator + "`");
