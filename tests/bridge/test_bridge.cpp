@@ -1,19 +1,23 @@
 // fcs_bridge without sockets or DDS: the bounded queues, the protocol's frames, the core's channels,
-// subscriptions, late joiners, slow clients, sim time and client fault commands, the JSON fault
-// command check (the same as fcs-fault's), the config loader and the static files.
+// subscriptions, late joiners, slow clients, sim time, client fault commands and parameter requests,
+// the JSON fault command and parameter request checks (fcs-fault's and fcs-param's), the config loader
+// and the static files.
 #include "fcs/bridge/config.hpp"
 #include "fcs/bridge/core.hpp"
 #include "fcs/bridge/fault_json.hpp"
+#include "fcs/bridge/parameter_json.hpp"
 #include "fcs/bridge/protocol.hpp"
 #include "fcs/bridge/queues.hpp"
 #include "fcs/bridge/samples.hpp"
 #include "fcs/bridge/static_files.hpp"
 #include "fcs/config/loader.hpp"
+#include "fcs/config/parameters.hpp"
 #include "fcs/dds/topics.hpp"
 #include "fcs/dds/types.hpp"
 #include "fcs/fault_args.hpp"
 #include "fcs/idl/fcsPubSubTypes.h"
 #include "fcs/idl_text.hpp"
+#include "fcs/node/parameters.hpp"
 #include "fcs/node/samples.hpp"
 #include "fcs/recording/topics.hpp"
 
@@ -183,6 +187,19 @@ std::string client_message(std::uint32_t channel, const std::string& payload) {
   m[0] = static_cast<char>(opcode::kClientMessageData);
   for (int i = 0; i < 4; ++i) m[1 + static_cast<std::size_t>(i)] = static_cast<char>((channel >> (8 * i)) & 0xFF);
   return m + payload;
+}
+
+BusSample parameter_ack(std::uint64_t request_id, bus::ParameterOutcome outcome, std::int64_t step,
+                        const std::string& reason) {
+  bus::ParameterAck a;
+  a.request_id = request_id;
+  a.service = "controller";
+  a.key = "controller.k1";
+  a.outcome = outcome;
+  a.step = step;
+  a.sim_time_s = static_cast<double>(step) * 1e-3;
+  a.reason = reason;
+  return sample_of(topic::kParameterAck, encode<msg::ParameterAckPubSubType>(msg_of(a)));
 }
 
 CoreOptions options(bool allow_faults = false) {
@@ -559,9 +576,158 @@ TEST(BridgeCore, FaultCommandsAreRefusedUnlessAllowed) {
   ASSERT_EQ(s.size(), 2u);
   EXPECT_EQ(s[0]["level"], 2);
   EXPECT_NE(s[0]["message"].get<std::string>().find("--allow-fault-commands"), std::string::npos);
-  EXPECT_NE(s[1]["message"].get<std::string>().find("fault command refused: client publishing is off"),
+  EXPECT_NE(s[1]["message"].get<std::string>().find("client message refused: client publishing is off"),
             std::string::npos);
   EXPECT_TRUE(core.take_fault_commands().empty());
+}
+
+TEST(BridgeCore, EachClientTopicNeedsItsOwnFlag) {
+  CoreOptions o = options(true);  // fault commands, not parameter changes
+  BridgeCore core(o);
+  const ClientId id = core.connect("c", Clock::now());
+  const json info = json::parse(drain(core, id)[0].data);
+  EXPECT_EQ(info["metadata"]["fcs.fault_commands"], "allowed");
+  EXPECT_EQ(info["metadata"]["fcs.parameter_changes"], "off");
+  core.on_text(id, advertise_json_of({{1, "fcs/fault_command", "json"}, {2, "fcs/parameter_request", "json"}}));
+  auto s = statuses(drain(core, id));
+  ASSERT_EQ(s.size(), 1u);
+  EXPECT_EQ(s[0]["message"], "fcs-bridge: parameter requests need fcs-bridge --allow-parameter-changes");
+  const std::string m = client_message(2, R"({"key": "controller.k1", "value": 2.5})");
+  core.on_binary(id, reinterpret_cast<const std::uint8_t*>(m.data()), m.size());
+  s = statuses(drain(core, id));
+  ASSERT_EQ(s.size(), 1u);
+  EXPECT_NE(s[0]["message"].get<std::string>().find("client channel 2 was not advertised"), std::string::npos);
+  EXPECT_TRUE(core.take_parameter_requests().empty());
+
+  o.allow_fault_commands = false;
+  o.allow_parameter_changes = true;
+  BridgeCore params(o);
+  const ClientId p = params.connect("p", Clock::now());
+  const json pinfo = json::parse(drain(params, p)[0].data);
+  EXPECT_EQ(pinfo["capabilities"], json::array({"time", "clientPublish"}));
+  EXPECT_EQ(pinfo["metadata"]["fcs.parameter_changes"], "allowed");
+  params.on_text(p, advertise_json_of({{1, "fcs/fault_command", "json"}, {2, "fcs/parameter_request", "json"}}));
+  s = statuses(drain(params, p));
+  ASSERT_EQ(s.size(), 1u);
+  EXPECT_EQ(s[0]["message"], "fcs-bridge: fault commands need fcs-bridge --allow-fault-commands");
+}
+
+TEST(BridgeCore, AllowedParameterRequestIsCheckedPublishedAndItsAcknowledgementReported) {
+  CoreOptions o = options(false);
+  o.allow_parameter_changes = true;
+  BridgeCore core(o);
+  const ClientId id = core.connect("c", Clock::now());
+  drain(core, id);
+  core.on_text(id, advertise_json_of({{7, "fcs/parameter_request", "json"}}));
+  EXPECT_TRUE(statuses(drain(core, id)).empty());
+  const auto send = [&](const std::string& payload) {
+    const std::string m = client_message(7, payload);
+    core.on_binary(id, reinterpret_cast<const std::uint8_t*>(m.data()), m.size());
+  };
+  // Unknown key, wrong type, out of range, not tunable: refused with the reason, nothing published.
+  send(R"({"key": "controller.k9", "value": 2})");
+  send(R"({"key": "controller.k1", "value": "fast"})");
+  send(R"({"key": "controller.k1", "value": -1})");
+  send(R"({"key": "step_s", "value": 0.002})");
+  auto s = statuses(drain(core, id));
+  ASSERT_EQ(s.size(), 4u);
+  for (const auto& st : s) {
+    EXPECT_EQ(st["level"], 2);
+    EXPECT_NE(st["message"].get<std::string>().find("fcs-bridge: parameter request refused: "), std::string::npos)
+        << st;
+  }
+  EXPECT_NE(s[0]["message"].get<std::string>().find("controller.k9"), std::string::npos) << s[0];
+  EXPECT_NE(s[1]["message"].get<std::string>().find("controller.k1"), std::string::npos) << s[1];
+  EXPECT_NE(s[2]["message"].get<std::string>().find("controller.k1"), std::string::npos) << s[2];
+  EXPECT_NE(s[3]["message"].get<std::string>().find("step_s"), std::string::npos) << s[3];
+  EXPECT_TRUE(core.take_parameter_requests().empty());
+
+  send(R"({"key": "controller.k1", "value": 2.5, "at_step": 1500})");
+  const auto requests = core.take_parameter_requests();
+  ASSERT_EQ(requests.size(), 1u);
+  const bus::ParameterRequest& r = requests[0];
+  EXPECT_EQ(r.key, "controller.k1");
+  EXPECT_EQ(r.at_step, 1500);
+  EXPECT_GT(r.request_id, 1000u);
+  EXPECT_EQ(node::tunable_value_of(r.setting).text(), "2.5");
+  s = statuses(drain(core, id));
+  ASSERT_EQ(s.size(), 1u);
+  EXPECT_EQ(s[0]["level"], 0);
+  EXPECT_EQ(s[0]["message"], "fcs-bridge: parameter request " + std::to_string(r.request_id) +
+                                 " (controller.k1 = 2.5) published; waiting for the service owning it");
+
+  core.on_sample(parameter_ack(r.request_id + 1, bus::ParameterOutcome::PARAMETER_APPLIED, 10, "x"));  // not ours
+  EXPECT_TRUE(statuses(drain(core, id)).empty());
+  core.on_sample(parameter_ack(r.request_id, bus::ParameterOutcome::PARAMETER_SCHEDULED, 1500, "scheduled"));
+  core.on_sample(parameter_ack(r.request_id, bus::ParameterOutcome::PARAMETER_APPLIED, 1500, "k1 1.5 -> 2.5"));
+  core.on_sample(parameter_ack(r.request_id, bus::ParameterOutcome::PARAMETER_APPLIED, 1500, "again"));  // answered
+  s = statuses(drain(core, id));
+  ASSERT_EQ(s.size(), 2u);
+  const std::string what = "parameter request " + std::to_string(r.request_id) + " (controller.k1)";
+  EXPECT_EQ(s[0]["message"], "controller scheduled " + what + " from step 1500: scheduled");
+  EXPECT_EQ(s[1]["message"], "controller applied " + what + " from step 1500: k1 1.5 -> 2.5");
+
+  send(R"({"key": "controller.k1", "value": [1, 2]})");
+  s = statuses(drain(core, id));
+  ASSERT_EQ(s.size(), 1u);
+  EXPECT_NE(s[0]["message"].get<std::string>().find("controller.k1"), std::string::npos) << s[0];
+  send(R"({"key": "controller.k1", "value": 3})");
+  const auto refused = core.take_parameter_requests();
+  ASSERT_EQ(refused.size(), 1u);
+  drain(core, id);
+  core.on_sample(parameter_ack(refused[0].request_id, bus::ParameterOutcome::PARAMETER_REFUSED, 20, "not now"));
+  s = statuses(drain(core, id));
+  ASSERT_EQ(s.size(), 1u);
+  EXPECT_EQ(s[0]["level"], 2);
+  EXPECT_EQ(s[0]["message"], "controller refused parameter request " + std::to_string(refused[0].request_id) +
+                                 " (controller.k1): not now");
+
+  send(R"({"key": "controller.k1", "value": 3})");
+  const auto failed = core.take_parameter_requests();
+  ASSERT_EQ(failed.size(), 1u);
+  drain(core, id);
+  core.parameter_request_failed(failed[0], "the writer refused it");
+  s = statuses(drain(core, id));
+  ASSERT_EQ(s.size(), 1u);
+  EXPECT_NE(s[0]["message"].get<std::string>().find("was not published: the writer refused it"), std::string::npos);
+}
+
+TEST(ParameterJson, RefusesMalformedRequestsNamingTheField) {
+  const auto refusal = [](const std::string& text) -> std::string {
+    try {
+      parameter_request_of_json(text, 1);
+    } catch (const ParameterJsonError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_EQ(refusal("{"), "the parameter request is not JSON");
+  EXPECT_EQ(refusal("[1]"), "the parameter request must be a JSON object, got [1]");
+  EXPECT_EQ(refusal(R"({"value": 1})"), "the parameter request needs a string 'key'");
+  EXPECT_EQ(refusal(R"({"key": "controller.k1"})"), "the parameter request needs 'value'");
+  EXPECT_EQ(refusal(R"({"key": "controller.k1", "value": 1, "when": 3})"),
+            "unknown field 'when' in the parameter request (key, value, at_step)");
+  EXPECT_EQ(refusal(R"({"key": "controller.k1", "value": 1, "at_step": -2})"),
+            "'at_step' must be a step (>= 0) or -1 (the next step), got -2");
+  EXPECT_EQ(refusal(R"({"key": "allocator.weights_B", "value": [1, "a"]})"),
+            "'value' of allocator.weights_B: a list holds numbers only, got \"a\"");
+  EXPECT_EQ(refusal(R"({"key": "controller.k1", "value": {}})"),
+            "'value' of controller.k1 must be a number, a list of numbers or a name, got {}");
+  // What the schema says of each (the same text fcs-param set prints).
+  EXPECT_EQ(refusal(R"({"key": "controller.k1", "value": -1})"),
+            config::check_tunable("controller.k1", config::tunable_value_of_text("controller.k1", "-1")));
+}
+
+TEST(ParameterJson, GivesTheRequestFcsParamWouldSend) {
+  for (const auto& [json_value, text] :
+       std::vector<std::pair<std::string, std::string>>{{"[1, 1, 2, 1, 1]", "1,1,2,1,1"}, {"\"wls\"", "wls"}}) {
+    const std::string key = json_value[0] == '[' ? "allocator.weights_B" : "allocator";
+    const bus::ParameterRequest r =
+        parameter_request_of_json(R"({"key": ")" + key + R"(", "value": )" + json_value + "}", 42);
+    EXPECT_EQ(r.request_id, 42u);
+    EXPECT_EQ(r.at_step, -1);
+    EXPECT_EQ(r.setting, node::setting_sample(config::tunable_value_of_text(key, text))) << key;
+  }
 }
 
 TEST(BridgeCore, AllowedFaultCommandIsConvertedPublishedAndItsAcknowledgementReported) {
@@ -575,7 +741,8 @@ TEST(BridgeCore, AllowedFaultCommandIsConvertedPublishedAndItsAcknowledgementRep
               {{3, "fcs/fault_command", "json"}, {4, "fcs/aircraft_state", "json"}, {5, "fcs/fault_command", "cdr"}}));
   auto s = statuses(drain(core, id));
   ASSERT_EQ(s.size(), 2u);
-  EXPECT_NE(s[0]["message"].get<std::string>().find("publish only fcs/fault_command, not 'fcs/aircraft_state'"),
+  EXPECT_NE(s[0]["message"].get<std::string>().find(
+                "publish only fcs/fault_command and fcs/parameter_request, not 'fcs/aircraft_state'"),
             std::string::npos);
   EXPECT_NE(s[1]["message"].get<std::string>().find("takes the encoding 'json', not 'cdr'"), std::string::npos);
 

@@ -61,7 +61,7 @@ stop_bridge bridge-allowed
 start_bridge bridge-off --scenario "$base"
 case_run off "[$stuck]"
 has_status off 2 "client publishing is off"
-has_status off 2 "fault command refused: client publishing is off"
+has_status off 2 "client message refused: client publishing is off (fcs-bridge --allow-fault-commands"
 same_trace off sim-base
 stop_bridge bridge-off
 note "without --allow-fault-commands the command is refused with a status and the run is unchanged"

@@ -1,6 +1,6 @@
 # fcs-bridge: the Foxglove WebSocket server and the dashboard page (docs/BRIDGE.md).
-#   fcs_bridge   the protocol side (channels, subscriptions, bounded outboxes, fault commands from
-#                JSON), no sockets and no DDS: unit-tested in tests/bridge
+#   fcs_bridge   the protocol side (channels, subscriptions, bounded outboxes, fault commands and
+#                parameter requests from JSON), no sockets and no DDS: unit-tested in tests/bridge
 #   fcs-bridge   that library on websocketpp + standalone asio (server.cpp) and one DDS participant
 #                (bus.cpp)
 # websocketpp (header-only, on standalone asio) and nlohmann-json are Debian packages
@@ -13,11 +13,11 @@ if(NOT websocketpp_FOUND OR NOT nlohmann_json_FOUND OR NOT FCS_ASIO_INCLUDE_DIR)
   return()
 endif()
 
-add_library(fcs_bridge STATIC src/core.cpp src/fault_json.cpp src/protocol.cpp src/samples.cpp
-                              src/static_files.cpp)
+add_library(fcs_bridge STATIC src/core.cpp src/fault_json.cpp src/parameter_json.cpp src/protocol.cpp
+                              src/samples.cpp src/static_files.cpp)
 target_include_directories(fcs_bridge PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(fcs_bridge
-  PUBLIC fcs_recording fcs_fault_args fcs_core fcs_config nlohmann_json::nlohmann_json
+  PUBLIC fcs_recording fcs_fault_args fcs_core fcs_node fcs_config nlohmann_json::nlohmann_json
   PRIVATE fcs_dds yaml-cpp fcs_warnings)
 
 add_executable(fcs-bridge main.cpp server.cpp bus.cpp)

@@ -42,15 +42,17 @@ struct Bus::Impl {
   dds::EventQueue events;  // closed: the bus's match and discovery notices are not acted on, dropped
   std::unique_ptr<dds::Bus> bus;
   dds::RawWriter* fault_writer = nullptr;
+  dds::RawWriter* parameter_writer = nullptr;
   std::vector<std::pair<const TopicInfo*, dds::RawReader*>> readers;
-  dds::RawSample fault_sample;
+  dds::RawSample sample;  // the one being written
 
   ~Impl() {
     if (bus) bus->shutdown();  // no handler runs afterwards
   }
 };
 
-Bus::Bus(const dds::ParticipantOptions& p, SharedDropOldestQueue<BusSample>& queue, bool fault_writer)
+Bus::Bus(const dds::ParticipantOptions& p, SharedDropOldestQueue<BusSample>& queue, bool fault_writer,
+         bool parameter_writer)
     : impl_(std::make_unique<Impl>()) {
   Impl& d = *impl_;
   d.events.close();
@@ -70,6 +72,9 @@ Bus::Bus(const dds::ParticipantOptions& p, SharedDropOldestQueue<BusSample>& que
     d.readers.emplace_back(topic, &r);
     if (fault_writer && t.name == dds::topic::kFaultCommand) {
       d.fault_writer = &d.bus->raw_writer(t.name.c_str(), dds::profile::kSurfaceKeyedWriter, {});
+    }
+    if (parameter_writer && t.name == dds::topic::kParameterRequest) {
+      d.parameter_writer = &d.bus->raw_writer(t.name.c_str(), dds::profile::kEventWriter, {});
     }
   }
 }
@@ -92,9 +97,22 @@ bool Bus::write_fault_command(const std::vector<std::uint8_t>& bytes, std::strin
     why = "fcs-bridge has no fault command writer (started without --allow-fault-commands)";
     return false;
   }
-  impl_->fault_sample.bytes = bytes;
-  if (!impl_->fault_writer->write(impl_->fault_sample)) {
+  impl_->sample.bytes = bytes;
+  if (!impl_->fault_writer->write(impl_->sample)) {
     why = "the DDS writer of fcs/fault_command refused the sample";
+    return false;
+  }
+  return true;
+}
+
+bool Bus::write_parameter_request(const std::vector<std::uint8_t>& bytes, std::string& why) {
+  if (impl_->parameter_writer == nullptr) {
+    why = "fcs-bridge has no parameter request writer (started without --allow-parameter-changes)";
+    return false;
+  }
+  impl_->sample.bytes = bytes;
+  if (!impl_->parameter_writer->write(impl_->sample)) {
+    why = "the DDS writer of fcs/parameter_request refused the sample";
     return false;
   }
   return true;

@@ -1,12 +1,15 @@
 // fcs-bridge: the FCS bus, live, for Foxglove (ws://ADDRESS:PORT, Foxglove WebSocket protocol v1) and for
 // its own dashboard page (http://ADDRESS:PORT/, web/dashboard). docs/BRIDGE.md.
 //
-//   fcs-bridge [--domain N] [--port 8765] [--address 127.0.0.1] [--allow-fault-commands] [--run ID]
-//              [--scenario FILE] [--services-config FILE] [--bridge-config FILE] [--web-root DIR]
+//   fcs-bridge [--domain N] [--port 8765] [--address 127.0.0.1] [--allow-fault-commands]
+//              [--allow-parameter-changes] [--overlay TRACE] [--run ID] [--scenario FILE]
+//              [--services-config FILE] [--bridge-config FILE] [--web-root DIR]
 //
 // One channel per FCS topic (encoding cdr, schema omgidl = idl/fcs.idl, as fcs-record writes them),
 // each sample's CDR bytes forwarded unchanged and stamped with the run's sim time (the `time`
-// capability). Client publish of fcs/fault_command (JSON) only with --allow-fault-commands.
+// capability). Client publish of fcs/fault_command (JSON) only with --allow-fault-commands, of
+// fcs/parameter_request (JSON) only with --allow-parameter-changes. --overlay serves a trace.csv
+// (fcs-refly's or fcs-sim's) at /overlay/trace.csv, which the dashboard draws over the run.
 // Exit status: 0 stopped by SIGINT/SIGTERM; 1 cannot serve (address in use, DDS); 2 bad arguments,
 // config, scenario or web root.
 #include "bus.hpp"
@@ -25,11 +28,15 @@
 
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 #include <memory>
 #include <stdexcept>
 #include <string>
 
 namespace {
+
+// Where the dashboard finds --overlay's trace (serverInfo's fcs.overlay names the file it came from).
+constexpr const char* kOverlayResource = "/overlay/trace.csv";
 
 bool is_ip_address(const std::string& text) {
   in6_addr v6{};
@@ -46,6 +53,8 @@ int main(int argc, char** argv) {
   int port = 8765;
   std::string address = "127.0.0.1";
   bool allow_faults = false;
+  bool allow_parameters = false;
+  std::string overlay;
   std::string scenario_path = FCS_DEFAULT_SCENARIO;
   std::string services_config;
   std::string bridge_config;
@@ -62,6 +71,11 @@ int main(int argc, char** argv) {
   app.add_option("--address", address, "address to listen on")->capture_default_str();
   app.add_flag("--allow-fault-commands", allow_faults,
                "let clients publish fcs/fault_command (JSON, checked as fcs-fault checks its flags)");
+  app.add_flag("--allow-parameter-changes", allow_parameters,
+               "let clients publish fcs/parameter_request (JSON, checked against the schema as fcs-param set checks)");
+  app.add_option("--overlay", overlay,
+                 "a trace.csv (fcs-refly's, fcs-sim's), or the directory holding it, that the dashboard draws over "
+                 "the run");
   app.add_option("--scenario", scenario_path, "scenario YAML giving the surfaces' limits (fault commands)");
   app.add_option("--services-config", services_config,
                  "services config (default: services.yaml beside the scenario's presets)");
@@ -80,26 +94,40 @@ int main(int argc, char** argv) {
     fcs::dds::check_participant_options(participant);
     participant.domain_id = domain;
     files = std::make_unique<StaticFiles>(web_root);
+    if (!overlay.empty()) {
+      std::string trace = overlay;
+      if (std::error_code ec; std::filesystem::is_directory(overlay, ec)) trace = overlay + "/trace.csv";
+      files->add_file(kOverlayResource, trace);
+      options.metadata["fcs.overlay"] = trace;
+    }
     if (!is_ip_address(address)) throw std::invalid_argument("--address '" + address + "': not an IP address");
   } catch (const std::exception& e) {
     std::fprintf(stderr, "fcs-bridge: %s\n", fcs::tools::with_scenario_hint(e.what(), scenario_path).c_str());
     return 2;
   }
   options.allow_fault_commands = allow_faults;
+  options.allow_parameter_changes = allow_parameters;
   options.metadata["fcs.domain"] = std::to_string(domain);
   try {
     BridgeCore core(options);
     SharedDropOldestQueue<BusSample> queue(options.config.bus_queue_max_samples);
     std::unique_ptr<Bus> bus;
-    Server server(options.config, core, *files, queue, [&bus](const fcs::bus::FaultCommand& c, std::string& why) {
+    Server::Writers writers;
+    writers.fault = [&bus](const fcs::bus::FaultCommand& c, std::string& why) {
       return bus != nullptr && bus->write_fault_command(encode_fault_command(c), why);
-    });
+    };
+    writers.parameter = [&bus](const fcs::bus::ParameterRequest& r, std::string& why) {
+      return bus != nullptr && bus->write_parameter_request(encode_parameter_request(r), why);
+    };
+    Server server(options.config, core, *files, queue, writers);
     const std::uint16_t bound = server.listen(address, static_cast<std::uint16_t>(port));
-    bus = std::make_unique<Bus>(participant, queue, allow_faults);
-    std::fprintf(
-        stderr,
-        "fcs-bridge: serving ws://%s:%u (Foxglove) and http://%s:%u/ (dashboard) for domain %d; fault commands %s\n",
-        address.c_str(), bound, address.c_str(), bound, domain, allow_faults ? "allowed" : "off");
+    bus = std::make_unique<Bus>(participant, queue, allow_faults, allow_parameters);
+    std::fprintf(stderr,
+                 "fcs-bridge: serving ws://%s:%u (Foxglove) and http://%s:%u/ (dashboard) for domain %d; fault "
+                 "commands %s; parameter changes %s%s%s\n",
+                 address.c_str(), bound, address.c_str(), bound, domain, allow_faults ? "allowed" : "off",
+                 allow_parameters ? "allowed" : "off", overlay.empty() ? "" : "; overlay ",
+                 options.metadata.count("fcs.overlay") ? options.metadata["fcs.overlay"].c_str() : "");
     server.run();
     const std::string lost = bus->dds_losses();
     bus.reset();

@@ -27,14 +27,14 @@ Clock::duration period(double ms) {
 }  // namespace
 
 struct Server::Impl {
-  Impl(const BridgeConfig& c, BridgeCore& k, const StaticFiles& f, SharedDropOldestQueue<BusSample>& b, FaultWriter w)
-      : config(c), core(k), files(f), bus(b), write_fault(std::move(w)), timer(io), signals(io, SIGINT, SIGTERM) {}
+  Impl(const BridgeConfig& c, BridgeCore& k, const StaticFiles& f, SharedDropOldestQueue<BusSample>& b, Writers w)
+      : config(c), core(k), files(f), bus(b), writers(std::move(w)), timer(io), signals(io, SIGINT, SIGTERM) {}
 
   const BridgeConfig& config;
   BridgeCore& core;
   const StaticFiles& files;
   SharedDropOldestQueue<BusSample>& bus;
-  FaultWriter write_fault;
+  Writers writers;
   asio::io_context io;
   WsServer ws;
   asio::steady_timer timer;
@@ -145,14 +145,18 @@ struct Server::Impl {
     } else {
       core.on_binary(it->second, reinterpret_cast<const std::uint8_t*>(payload.data()), payload.size());
     }
-    write_fault_commands();
+    write_client_messages();
     flush(it->second);
   }
 
-  void write_fault_commands() {
+  void write_client_messages() {
     for (const auto& c : core.take_fault_commands()) {
       std::string why;
-      if (!write_fault(c, why)) core.fault_command_failed(c, why);
+      if (!writers.fault(c, why)) core.fault_command_failed(c, why);
+    }
+    for (const auto& r : core.take_parameter_requests()) {
+      std::string why;
+      if (!writers.parameter(r, why)) core.parameter_request_failed(r, why);
     }
   }
 
@@ -188,7 +192,7 @@ struct Server::Impl {
     for (const BusSample& s : bus.take_all(dropped)) core.on_sample(s);
     if (dropped > 0) core.on_bus_dropped(dropped);
     core.tick(Clock::now());
-    write_fault_commands();
+    write_client_messages();
     for (const ClientId id : core.clients()) flush(id);
     if (stopping) return;
     timer.expires_after(period(config.dispatch_period_ms));
@@ -211,8 +215,8 @@ struct Server::Impl {
 };
 
 Server::Server(const BridgeConfig& config, BridgeCore& core, const StaticFiles& files,
-               SharedDropOldestQueue<BusSample>& bus, FaultWriter write_fault)
-    : impl_(std::make_unique<Impl>(config, core, files, bus, std::move(write_fault))) {
+               SharedDropOldestQueue<BusSample>& bus, Writers writers)
+    : impl_(std::make_unique<Impl>(config, core, files, bus, std::move(writers))) {
   impl_->setup();
 }
 

@@ -18,11 +18,14 @@ namespace fcs::bridge {
 
 class Server {
  public:
-  // Publishes a fault command on the bus; false with the reason when it could not.
-  using FaultWriter = std::function<bool(const bus::FaultCommand&, std::string& why)>;
+  // Publish what clients sent on the bus; false with the reason when they could not.
+  struct Writers {
+    std::function<bool(const bus::FaultCommand&, std::string& why)> fault;
+    std::function<bool(const bus::ParameterRequest&, std::string& why)> parameter;
+  };
 
   Server(const BridgeConfig& config, BridgeCore& core, const StaticFiles& files, SharedDropOldestQueue<BusSample>& bus,
-         FaultWriter write_fault);
+         Writers writers);
   ~Server();
   // Binds address:port (port 0: any free port). Throws std::runtime_error naming the address.
   // Returns the port bound.

@@ -1,17 +1,22 @@
 // The FCS dashboard: a Foxglove WebSocket client (protocol v1) of the fcs-bridge that serves this
 // page. Messages are decoded with the IDL the bridge advertises (idl-cdr.mjs) into buffers; plots
 // and tables are redrawn from those buffers at dashboard.redraw_rate_hz (config/bridge.yaml, sent
-// in serverInfo's metadata), never per message.
+// in serverInfo's metadata), never per message. With fcs-bridge --allow-parameter-changes the
+// parameter panel sets run-time parameters (fcs/parameter_request); with --overlay the plots draw a
+// re-flight's trace.csv (fcs-refly) over the run.
 import { enumNames, makeReader, parseIdl } from "./idl-cdr.mjs";
 import { linePath } from "./line-path.mjs";
 
 const SURFACES = ["left_elevon", "right_elevon", "pitch_flap", "left_amt", "right_amt"];
 const DEG = 180 / Math.PI;
-const COLORS = { value: "#1f5fbf", ref: "#d9480f" };
-const FAULT_CHANNEL = 1;  // our client channel for fcs/fault_command
+const COLORS = { value: "#1f5fbf", ref: "#d9480f", overlay: "#2b8a3e" };
+const FAULT_CHANNEL = 1;      // our client channels: fcs/fault_command
+const PARAMETER_CHANNEL = 2;  // and fcs/parameter_request
+const OVERLAY_URL = "/overlay/trace.csv";
 // The topics the page shows; the others' messages are counted, not decoded.
 const DECODED = new Set(["fcs/aircraft_state", "fcs/reference", "fcs/surface_command", "fcs/surface_state",
-  "fcs/service_status", "fcs/surface_health", "fcs/surface_diagnosis", "fcs/event"]);
+  "fcs/service_status", "fcs/surface_health", "fcs/surface_diagnosis", "fcs/event", "fcs/parameter_value",
+  "fcs/parameter_ack"]);
 
 // config/bridge.yaml's dashboard section, from serverInfo's metadata; nothing is drawn before it came.
 const SETTINGS = ["redraw_rate_hz", "table_refresh_hz", "history_s", "line_gap_s", "rate_window_s",
@@ -58,6 +63,13 @@ class Plot {
     parent.appendChild(this.el);
     this.canvas = this.el.querySelector("canvas");
     this.points = 0;
+    this.overlay = null;  // { t, y }: a re-flight's line over the run's sim time
+  }
+  setOverlay(t, y) {
+    this.overlay = { t, y };
+    this.el.dataset.overlayPoints = "0";
+    this.el.querySelector(".legend").insertAdjacentHTML("beforeend",
+      `<span style="color:${COLORS.overlay}">┅ re-flight</span>`);
   }
   push(line, t, y) {
     this.lines[line].series.push(t, y);
@@ -103,6 +115,13 @@ class Plot {
         if (y[k] > yMax) yMax = y[k];
       }
     }
+    if (this.overlay) {  // the re-flight sets the scale too, where it parts from the run
+      const { t, y } = this.overlay;
+      for (let k = lowerBound(t, tMin); k < t.length && t[k] <= tMax; k++) {
+        if (y[k] < yMin) yMin = y[k];
+        if (y[k] > yMax) yMax = y[k];
+      }
+    }
     if (yMax - yMin < 1e-3) {
       yMin -= 0.5;
       yMax += 0.5;
@@ -144,7 +163,38 @@ class Plot {
       g.stroke();
       g.setLineDash([]);
     }
+    if (this.overlay) {
+      // The re-flight over the window's sim time, up to the run's newest sample.
+      const { t, y } = this.overlay;
+      const first = lowerBound(t, tMin);
+      const end = lowerBound(t, tMax + 1e-9);
+      g.strokeStyle = COLORS.overlay;
+      g.lineWidth = 1.2;
+      g.setLineDash([2, 2]);
+      g.beginPath();
+      const tv = t.subarray(0, end);
+      for (const { k, join } of linePath(tv, y.subarray(0, end), first, Math.max(1, Math.floor((end - first) / W)),
+        settings.line_gap_s)) {
+        if (join) g.lineTo(X(t[k]), Y(y[k]));
+        else g.moveTo(X(t[k]), Y(y[k]));
+      }
+      g.stroke();
+      g.setLineDash([]);
+      this.el.dataset.overlayPoints = String(Math.max(0, end - first));
+    }
   }
+}
+
+// The first index of the sorted array `a` whose value is >= v.
+function lowerBound(a, v) {
+  let lo = 0;
+  let hi = a.length;
+  while (lo < hi) {
+    const mid = (lo + hi) >> 1;
+    if (a[mid] < v) lo = mid + 1;
+    else hi = mid;
+  }
+  return lo;
 }
 
 const plots = [];
@@ -174,7 +224,10 @@ const rates = new Map();      // topic -> { total, buckets: Map(100-ms bucket ->
 const BUCKET_MS = 100;
 let simTime = null;
 let runMode = "";
-let names = { service: [], fault: [], condition: [], event: [], severity: [] };
+const parameters = new Map();  // key -> its latest fcs/parameter_value
+const parameterLog = [];       // the newest fcs/parameter_ack samples, newest first
+let parametersChanged = false;
+let names = { service: [], fault: [], condition: [], event: [], severity: [], parameterType: [], outcome: [] };
 // "CONDITION_LOSS_OF_EFFECTIVENESS" -> "loss_of_effectiveness"
 const enumText = (list, v, prefix) => (list[v] ?? String(v)).replace(prefix, "").toLowerCase();
 
@@ -227,6 +280,7 @@ function renderTables(now) {
       h ? (h.failsafe ? "yes" : "no") : "–", [gamma.has(s) ? `${(gamma.get(s) * DEG).toFixed(2)}°` : "–", "num"]]);
   }
   if (eventsChanged) renderEvents();
+  if (parametersChanged) renderParameters();
   const oldest = Math.floor((now - settings.rate_window_s * 1000) / BUCKET_MS);
   for (const [topic, r] of rates) {
     let n = 0;
@@ -273,6 +327,63 @@ function renderEvents() {
   }));
 }
 
+// A ParameterSetting as fcs-param prints it: 2.5, 1, 1, 2, 1, 1 or wls.
+function settingText(s) {
+  const type = names.parameterType[s.type] ?? "";
+  if (type === "PARAMETER_NUMBERS") return [...s.values].slice(0, s.count).join(", ");
+  if (type === "PARAMETER_NAME") return s.name;
+  return String(s.value);
+}
+
+// What a person typed for a key of `type`, as the bridge takes it; an Error naming what is wrong
+// (the bridge and the owning service check the key's range and the run).
+function parseSetting(text, type, key) {
+  const t = text.trim();
+  const number = (x) => {
+    if (!/^[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$/.test(x)) throw new Error(`${key}: '${x}' is not a number`);
+    return Number(x);
+  };
+  if (type === "PARAMETER_NAME") {
+    if (!/^[A-Za-z0-9_.-]+$/.test(t)) throw new Error(`${key} takes a name, got '${t}'`);
+    return t;
+  }
+  if (type === "PARAMETER_NUMBERS") {
+    const parts = t.replace(/^\[|\]$/g, "").split(/[\s,]+/).filter((x) => x !== "");
+    if (parts.length === 0) throw new Error(`${key} takes a list of numbers`);
+    return parts.map(number);
+  }
+  const v = number(t);
+  if (type === "PARAMETER_INTEGER" && !Number.isInteger(v)) throw new Error(`${key} takes a whole number, got ${t}`);
+  return v;
+}
+
+function renderParameters() {
+  parametersChanged = false;
+  for (const [key, v] of parameters) {
+    const row = rowOf("params", key, 6,
+      `<td class="param-col"><input type="text" data-key="${key}" spellcheck="false"><button type="button" data-key="${key}">set</button></td>`);
+    setCells(row, [key, [settingText(v.setting), "num"], v.setting.unit || "–", v.range || "any", v.service,
+      [v.step < 0 ? "start" : v.step, "num"]]);
+  }
+  const body = $("param-log").tBodies[0];
+  body.replaceChildren(...parameterLog.map((a) => {
+    const tr = document.createElement("tr");
+    const outcome = enumText(names.outcome, a.outcome, "PARAMETER_");
+    tr.className = `outcome-${outcome}`;
+    tr.dataset.key = a.key;
+    tr.dataset.outcome = outcome;
+    for (const v of [a.step, a.sim_time_s.toFixed(3), a.service, a.key, settingText(a.setting), outcome, a.reason]) {
+      const td = document.createElement("td");
+      td.textContent = String(v);
+      tr.appendChild(td);
+    }
+    return tr;
+  }));
+  document.body.dataset.parameterCount = String(parameters.size);
+  document.body.dataset.parameterChanges = parameterLog.filter((a) => names.outcome[a.outcome] === "PARAMETER_APPLIED")
+    .map((a) => a.key).join(" ");
+}
+
 function logStatus(level, message) {
   const li = document.createElement("li");
   li.className = `level-${level}`;
@@ -286,6 +397,7 @@ function logStatus(level, message) {
 
 let ws = null;
 let faultsAllowed = false;
+let parametersAllowed = false;
 const channels = new Map();      // channel id -> { topic, read }
 const readersBySchema = new Map();
 let dirty = true;
@@ -305,8 +417,53 @@ function onServerInfo(info) {
   $("fault-note").textContent = faultsAllowed
     ? "Fault buttons publish fcs/fault_command through the bridge, active from the current sim time."
     : "Fault commands are off (fcs-bridge --allow-fault-commands turns them on).";
-  if (faultsAllowed) {
-    ws.send(JSON.stringify({ op: "advertise", channels: [{ id: FAULT_CHANNEL, topic: "fcs/fault_command", encoding: "json", schemaName: "fcs::msg::FaultCommand" }] }));
+  const publish = [];
+  if (faultsAllowed && info.metadata?.["fcs.fault_commands"] === "allowed") {
+    publish.push({ id: FAULT_CHANNEL, topic: "fcs/fault_command", encoding: "json", schemaName: "fcs::msg::FaultCommand" });
+  }
+  parametersAllowed = faultsAllowed && info.metadata?.["fcs.parameter_changes"] === "allowed";
+  document.body.dataset.parameters = parametersAllowed ? "allowed" : "off";
+  $("param-note").textContent = parametersAllowed
+    ? "A new value goes to the service owning the key (fcs/parameter_request), in force from its next step."
+    : "Parameter changes are off (fcs-bridge --allow-parameter-changes turns them on).";
+  if (parametersAllowed) {
+    publish.push({ id: PARAMETER_CHANNEL, topic: "fcs/parameter_request", encoding: "json", schemaName: "fcs::msg::ParameterRequest" });
+  }
+  if (publish.length) ws.send(JSON.stringify({ op: "advertise", channels: publish }));
+  if (info.metadata?.["fcs.overlay"] && !overlayLoaded) loadOverlay(info.metadata["fcs.overlay"]);
+}
+
+// The re-flight's trace.csv the bridge serves (--overlay): α, β, p and each surface's γ over t_s.
+let overlayLoaded = false;
+async function loadOverlay(source) {
+  overlayLoaded = true;
+  try {
+    const response = await fetch(OVERLAY_URL);
+    if (!response.ok) throw new Error(`${OVERLAY_URL}: HTTP ${response.status}`);
+    const lines = (await response.text()).trim().split("\n");
+    const header = lines[0].split(",");
+    const column = (name) => {
+      const i = header.indexOf(name);
+      if (i < 0) throw new Error(`${source} has no column ${name}`);
+      return i;
+    };
+    const wanted = [["t_s"], ["alpha_rad", plots.alpha], ["beta_rad", plots.beta], ["p_rad_s", plots.p],
+      ...SURFACES.map((s, i) => [`gamma_${s}_rad`, plots.surfaces[i]])];
+    const cols = wanted.map(([name]) => column(name));
+    const data = cols.map(() => new Float64Array(lines.length - 1));
+    for (let k = 1; k < lines.length; k++) {
+      const cells = lines[k].split(",");
+      cols.forEach((c, j) => { data[j][k - 1] = Number(cells[c]); });
+    }
+    wanted.forEach(([, plot], j) => {
+      if (plot) plot.setOverlay(data[0], data[j].map((v) => v * DEG));
+    });
+    document.body.dataset.overlay = String(lines.length - 1);
+    logStatus(0, `re-flight overlay: ${lines.length - 1} steps of ${source}`);
+    dirty = true;
+  } catch (e) {
+    document.body.dataset.overlay = "failed";
+    logStatus(2, `re-flight overlay not drawn: ${e.message}`);
   }
 }
 
@@ -323,6 +480,8 @@ function onAdvertise(list) {
         condition: enumNames(parsed, "fcs::msg::SurfaceCondition"),
         event: enumNames(parsed, "fcs::msg::EventId"),
         severity: enumNames(parsed, "fcs::msg::EventSeverity"),
+        parameterType: enumNames(parsed, "fcs::msg::ParameterType"),
+        outcome: enumNames(parsed, "fcs::msg::ParameterOutcome"),
       };
     }
     channels.set(ch.id, { topic: ch.topic, read: makeReader(parsed, ch.schemaName) });
@@ -377,6 +536,15 @@ function onMessage(channelId, bytes) {
       if (events.length > settings.events_shown) events.length = settings.events_shown;
       eventsChanged = true;
       break;
+    case "fcs/parameter_value":
+      parameters.set(m.key, m);
+      parametersChanged = true;
+      break;
+    case "fcs/parameter_ack":
+      parameterLog.unshift(m);
+      if (parameterLog.length > settings.events_shown) parameterLog.length = settings.events_shown;
+      parametersChanged = true;
+      break;
     default:
       break;
   }
@@ -414,16 +582,39 @@ function connect() {
   };
 }
 
-function sendFault(surface, type) {
-  if (!faultsAllowed || ws?.readyState !== WebSocket.OPEN) return;
-  const command = type === "none" ? { surface, type } : { surface, type, at_s: simTime ?? 0 };
-  const json = new TextEncoder().encode(JSON.stringify(command));
+// A client message (opcode 1) of JSON on one of our client channels.
+function publishJson(channel, message) {
+  const json = new TextEncoder().encode(JSON.stringify(message));
   const frame = new Uint8Array(5 + json.length);
-  new DataView(frame.buffer).setUint32(1, FAULT_CHANNEL, true);
+  new DataView(frame.buffer).setUint32(1, channel, true);
   frame[0] = 1;
   frame.set(json, 5);
   ws.send(frame);
-  logStatus(0, `sent ${JSON.stringify(command)}`);
+  logStatus(0, `sent ${JSON.stringify(message)}`);
+}
+
+function sendFault(surface, type) {
+  if (!faultsAllowed || ws?.readyState !== WebSocket.OPEN) return;
+  publishJson(FAULT_CHANNEL, type === "none" ? { surface, type } : { surface, type, at_s: simTime ?? 0 });
+}
+
+// The panel's "set" for `key`: checked here for its type (a clear error in the panel, nothing sent),
+// then by the bridge (the schema's range) and the owning service (the run).
+function sendParameter(key) {
+  const input = $("params").querySelector(`input[data-key="${key}"]`);
+  const current = parameters.get(key);
+  if (!input || !current || !parametersAllowed || ws?.readyState !== WebSocket.OPEN) return;
+  try {
+    const value = parseSetting(input.value, names.parameterType[current.setting.type], key);
+    input.classList.remove("invalid");
+    input.title = "";
+    publishJson(PARAMETER_CHANNEL, { key, value });
+  } catch (e) {
+    input.classList.add("invalid");
+    input.title = e.message;
+    $("param-note").textContent = `not sent: ${e.message}`;
+    logStatus(2, `parameter not sent: ${e.message}`);
+  }
 }
 
 // ---- redraw ----
@@ -461,6 +652,13 @@ $("pause").addEventListener("click", () => {
 $("health").addEventListener("click", (e) => {
   const b = e.target.closest("button[data-surface]");
   if (b) sendFault(b.dataset.surface, b.dataset.type);
+});
+$("params").addEventListener("click", (e) => {
+  const b = e.target.closest("button[data-key]");
+  if (b) sendParameter(b.dataset.key);
+});
+$("params").addEventListener("keydown", (e) => {
+  if (e.key === "Enter" && e.target.matches("input[data-key]")) sendParameter(e.target.dataset.key);
 });
 connect();
 requestAnimationFrame(frame);

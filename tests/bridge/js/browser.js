@@ -5,6 +5,8 @@
 //   node browser.js --url http://127.0.0.1:PORT/ --chromium /usr/bin/chromium --profile DIR
 //                   --screenshot OUT.png --ready FILE [--until-sim-time-s T] [--faults allowed|off]
 //                   [--click-fault SURFACE:TYPE --click-at-sim-time-s T0] [--expect-event ID:SURFACE]
+//                   [--parameters allowed|off] [--set-parameter KEY=VALUE --set-at-sim-time-s T1]
+//                   [--expect-overlay]
 //
 // Opens the page, writes --ready once it is connected (the test then starts the run), waits until
 // the page reports data in every plot and the sim time has passed T, checks that Pause holds the
@@ -13,6 +15,12 @@
 // T0 it clicks that fault button and waits for the page's surface-health table to show the fault
 // and its status log actuator_bank's acceptance. With --expect-event: the page has shown that fcs/event
 // on that surface (body data-events), and its surface-health table a diagnosis other than healthy there.
+// With --set-parameter: at sim time T1, in the parameter panel, a value not of the key's type is
+// refused by the page (marked, nothing sent), a negative one by the bridge (its status says why, the
+// value in force unchanged), then VALUE is set: the change log shows the owning service's
+// acknowledgement (applied, from a step), the panel the value in force from that step, and the events
+// table the service's parameter_changed event. With --expect-overlay: every plot draws the
+// re-flight (fcs-bridge --overlay) over the run.
 // Exit 1 on any failure, also on an error the page throws.
 "use strict";
 
@@ -23,7 +31,8 @@ const { parseArgs, kTopics, kOnDemand } = require("./lib.js");
 async function main() {
   const o = parseArgs(process.argv.slice(2), {
     url: "", chromium: "/usr/bin/chromium", profile: "", screenshot: "", ready: "", until_sim_time_s: "1", faults: "off",
-    timeout_s: "90", click_fault: "", click_at_sim_time_s: "0", expect_event: "",
+    timeout_s: "90", click_fault: "", click_at_sim_time_s: "0", expect_event: "", parameters: "off",
+    set_parameter: "", set_at_sim_time_s: "0", expect_overlay: false,
   });
   const browser = await puppeteer.launch({
     executablePath: o.chromium,
@@ -46,6 +55,8 @@ async function main() {
     const timeout = Number(o.timeout_s) * 1000;
     const simTimeReached = (t) => page.waitForFunction((x) => Number(document.getElementById("sim-time").textContent) >= x,
       { timeout, polling: 50 }, t);
+    // The change is checked at the end: the page takes seconds to show what a busy run sends.
+    const parameterSet = o.set_parameter ? await setParameter(page, o, simTimeReached, errors) : null;
     if (o.click_fault) {
       const [surface, type] = o.click_fault.split(":");
       await simTimeReached(Number(o.click_at_sim_time_s));
@@ -79,6 +90,19 @@ async function main() {
     }
     await page.waitForFunction((t) => document.body.dataset.allPlotsHaveData === "true" &&
       Number(document.getElementById("sim-time").textContent) >= t, { timeout, polling: 100 }, Number(o.until_sim_time_s));
+    if (parameterSet) await parameterSet();
+    const parameters = await page.evaluate(() => document.body.dataset.parameters);
+    if (parameters !== o.parameters) errors.push(`the page shows parameter changes '${parameters}', expected '${o.parameters}'`);
+    if (o.expect_overlay) {
+      const overlay = await page.evaluate(() => ({
+        steps: document.body.dataset.overlay,
+        drawn: [...document.querySelectorAll(".plot")].map((p) => `${p.id}=${p.dataset.overlayPoints ?? "none"}`),
+      }));
+      if (!(Number(overlay.steps) > 0) || overlay.drawn.some((d) => !(Number(d.split("=")[1]) > 0))) {
+        errors.push(`re-flight overlay: ${overlay.steps} steps loaded, drawn ${overlay.drawn.join(", ")}`);
+      }
+      console.log(`browser: re-flight overlay of ${overlay.steps} steps drawn (${overlay.drawn.join(", ")})`);
+    }
     const faults = await page.evaluate(() => document.body.dataset.faults);
     if (faults !== o.faults) errors.push(`the page shows fault commands '${faults}', expected '${o.faults}'`);
     const buttonsShown = await page.evaluate(() => {
@@ -129,6 +153,56 @@ async function main() {
   }
   for (const e of errors) console.error(`FAIL: ${e}`);
   process.exit(errors.length ? 1 : 0);
+}
+
+// The parameter panel: a value of the wrong type is refused in the page, one out of range by the
+// bridge, then KEY=VALUE is sent; the function returned checks that the service owning it applied it
+// (change log, value in force, event).
+async function setParameter(page, o, simTimeReached, errors) {
+  const eq = o.set_parameter.indexOf("=");
+  const key = o.set_parameter.slice(0, eq);
+  const value = o.set_parameter.slice(eq + 1);
+  const sel = (what) => `#params ${what}[data-key='${key}']`;
+  await page.waitForSelector(sel("input"), { timeout: 30000 }).catch(() => errors.push(`no ${key} in the parameter panel`));
+  const inForce = () => page.evaluate((k) => document.querySelector(`#params tr[data-key='${k}']`)?.cells[1].textContent, key);
+  const before = await inForce();
+  await simTimeReached(Number(o.set_at_sim_time_s));
+  // The value entered and "set" clicked in one round trip: the page is busy drawing a 1 kHz run, and
+  // typing key by key there took seconds.
+  const type = (text) => page.evaluate((k, t) => {
+    const input = document.querySelector(`#params input[data-key='${k}']`);
+    input.value = t;
+    document.querySelector(`#params button[data-key='${k}']`).click();
+  }, key, text);
+  const sent = () => page.evaluate(() => document.getElementById("status-log").textContent.split("sent {").length - 1);
+  const sentBefore = await sent();
+  await type("fast");
+  const marked = await page.evaluate((s) => document.querySelector(s).classList.contains("invalid"), sel("input"));
+  if (!marked || (await sent()) !== sentBefore) errors.push(`'fast' for ${key}: marked ${marked}, sent anyway ${(await sent()) - sentBefore}`);
+  await type("-1");
+  await page.waitForFunction(() => document.getElementById("status-log").textContent.includes("parameter request refused"),
+    { timeout: 10000, polling: 50 }).catch(() => errors.push(`${key}=-1 was not refused by the bridge`));
+  if ((await inForce()) !== before) errors.push(`${key} changed to ${await inForce()} after a refused request`);
+  await type(value);
+  const sentAt = await page.evaluate(() => document.getElementById("sim-time").textContent);
+  return async () => {
+    const applied = await page.waitForFunction((k, v) => {
+      const log = document.querySelector(`#param-log tr[data-key='${k}'][data-outcome='applied']`);
+      const row = document.querySelector(`#params tr[data-key='${k}']`);
+      return log && row && Number(row.cells[1].textContent) === Number(v) && row.cells[5].textContent === log.cells[0].textContent &&
+        (document.body.dataset.events ?? "").split(" ").includes("parameter_changed:-");
+    }, { timeout: 30000, polling: 100 }, key, value).then(() => true, () => false);
+    const shown = await page.evaluate((k) => ({
+      change: document.querySelector(`#param-log tr[data-key='${k}']`)?.textContent,
+      row: document.querySelector(`#params tr[data-key='${k}']`)?.textContent,
+      events: document.body.dataset.events,
+      log: document.getElementById("status-log").textContent.slice(0, 600),
+    }), key);
+    if (!applied) {
+      errors.push(`${key}=${value}: change log '${shown.change}', panel '${shown.row}', events '${shown.events}', status log '${shown.log}'`);
+    }
+    console.log(`browser: set ${key} from ${before} to ${value} in the panel (sent at sim time ${sentAt} s); change log: ${shown.change}`);
+  };
 }
 
 main().catch((e) => {

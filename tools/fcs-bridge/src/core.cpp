@@ -1,10 +1,12 @@
 #include "fcs/bridge/core.hpp"
 
 #include "fcs/bridge/fault_json.hpp"
+#include "fcs/bridge/parameter_json.hpp"
 #include "fcs/bridge/samples.hpp"
 #include "fcs/dds/topics.hpp"
 #include "fcs/fault_args.hpp"
 #include "fcs/idl_text.hpp"
+#include "fcs/node/parameters.hpp"
 #include "fcs/node/samples.hpp"
 
 #include <nlohmann/json.hpp>
@@ -56,12 +58,13 @@ BridgeCore::BridgeCore(CoreOptions options) : options_(std::move(options)) {
   ServerInfo info;
   info.name = "fcs-bridge";
   info.capabilities = {"time"};
-  if (options_.allow_fault_commands) {
+  if (options_.allow_fault_commands || options_.allow_parameter_changes) {
     info.capabilities.push_back("clientPublish");
     info.supported_encodings = {"json"};
   }
   info.metadata = dashboard_metadata(options_.config.dashboard);
   info.metadata["fcs.fault_commands"] = options_.allow_fault_commands ? "allowed" : "off";
+  info.metadata["fcs.parameter_changes"] = options_.allow_parameter_changes ? "allowed" : "off";
   for (const auto& [k, v] : options_.metadata) info.metadata[k] = v;
   info.session_id = std::to_string(std::chrono::system_clock::now().time_since_epoch().count());
   server_info_ = server_info_json(info);
@@ -87,6 +90,9 @@ void BridgeCore::disconnect(ClientId id) {
   clients_.erase(id);
   for (auto it = pending_acks_.begin(); it != pending_acks_.end();) {
     it = it->second.client == id ? pending_acks_.erase(it) : std::next(it);
+  }
+  for (auto it = pending_requests_.begin(); it != pending_requests_.end();) {
+    it = it->second == id ? pending_requests_.erase(it) : std::next(it);
   }
 }
 
@@ -143,9 +149,10 @@ void BridgeCore::on_text(ClientId id, std::string_view text) {
   } else if (op.empty()) {
     status(c, StatusLevel::kError, "fcs-bridge: a text message without a string 'op'");
   } else {
-    status(c, StatusLevel::kWarning,
-           "fcs-bridge: operation '" + op + "' is not supported (capabilities: time" +
-               std::string(options_.allow_fault_commands ? ", clientPublish)" : ")"));
+    status(
+        c, StatusLevel::kWarning,
+        "fcs-bridge: operation '" + op + "' is not supported (capabilities: time" +
+            std::string(options_.allow_fault_commands || options_.allow_parameter_changes ? ", clientPublish)" : ")"));
   }
 }
 
@@ -202,10 +209,22 @@ void BridgeCore::unsubscribe(Client& c, const json& message) {
   }
 }
 
+std::string BridgeCore::publish_refusal(const std::string& topic) const {
+  if (topic == dds::topic::kFaultCommand) {
+    return options_.allow_fault_commands ? "" : "fault commands need fcs-bridge --allow-fault-commands";
+  }
+  if (topic == dds::topic::kParameterRequest) {
+    return options_.allow_parameter_changes ? "" : "parameter requests need fcs-bridge --allow-parameter-changes";
+  }
+  return std::string("clients may publish only ") + dds::topic::kFaultCommand + " and " +
+         dds::topic::kParameterRequest + ", not '" + topic + "'";
+}
+
 void BridgeCore::client_advertise(Client& c, const json& message) {
-  if (!options_.allow_fault_commands) {
+  if (!options_.allow_fault_commands && !options_.allow_parameter_changes) {
     status(c, StatusLevel::kError,
-           "fcs-bridge: client publishing is off; fault commands need fcs-bridge --allow-fault-commands");
+           "fcs-bridge: client publishing is off; fault commands need fcs-bridge --allow-fault-commands, parameter "
+           "requests --allow-parameter-changes");
     return;
   }
   if (!message.contains("channels") || !message.at("channels").is_array()) {
@@ -221,14 +240,10 @@ void BridgeCore::client_advertise(Client& c, const json& message) {
                                      : "";
     if (!id) {
       status(c, StatusLevel::kError, "fcs-bridge: a client channel needs an unsigned 'id': " + ch.dump());
-    } else if (topic != dds::topic::kFaultCommand) {
-      status(
-          c, StatusLevel::kError,
-          std::string("fcs-bridge: clients may publish only ") + dds::topic::kFaultCommand + ", not '" + topic + "'");
+    } else if (const std::string refusal = publish_refusal(topic); !refusal.empty()) {
+      status(c, StatusLevel::kError, "fcs-bridge: " + refusal);
     } else if (encoding != "json") {
-      status(c, StatusLevel::kError,
-             std::string("fcs-bridge: ") + dds::topic::kFaultCommand + " takes the encoding 'json', not '" + encoding +
-                 "'");
+      status(c, StatusLevel::kError, "fcs-bridge: " + topic + " takes the encoding 'json', not '" + encoding + "'");
     } else {
       c.published[*id] = topic;
     }
@@ -258,9 +273,10 @@ void BridgeCore::on_binary(ClientId id, const std::uint8_t* data, std::size_t si
            "fcs-bridge: binary opcode " + std::to_string(data[0]) + " is not supported (only 1, client message data)");
     return;
   }
-  if (!options_.allow_fault_commands) {
+  if (!options_.allow_fault_commands && !options_.allow_parameter_changes) {
     status(c, StatusLevel::kError,
-           "fcs-bridge: fault command refused: client publishing is off (fcs-bridge --allow-fault-commands)");
+           "fcs-bridge: client message refused: client publishing is off (fcs-bridge --allow-fault-commands, "
+           "--allow-parameter-changes)");
     return;
   }
   if (size < 5) {
@@ -268,13 +284,19 @@ void BridgeCore::on_binary(ClientId id, const std::uint8_t* data, std::size_t si
     return;
   }
   const std::uint32_t channel = read_u32(data + 1);
-  if (!c.published.count(channel)) {
+  const auto published = c.published.find(channel);
+  if (published == c.published.end()) {
     status(c, StatusLevel::kError,
-           "fcs-bridge: fault command refused: client channel " + std::to_string(channel) +
-               " was not advertised (advertise fcs/fault_command with encoding json first)");
+           "fcs-bridge: client message refused: client channel " + std::to_string(channel) +
+               " was not advertised (advertise fcs/fault_command or fcs/parameter_request with encoding json first)");
     return;
   }
-  on_fault_json(id, c, std::string_view(reinterpret_cast<const char*>(data + 5), size - 5));
+  const std::string_view text(reinterpret_cast<const char*>(data + 5), size - 5);
+  if (published->second == dds::topic::kParameterRequest) {
+    on_parameter_json(id, c, text);
+  } else {
+    on_fault_json(id, c, text);
+  }
 }
 
 std::uint64_t BridgeCore::next_command_id() {
@@ -299,6 +321,64 @@ void BridgeCore::on_fault_json(ClientId id, Client& c, std::string_view text) {
                ") published; waiting for actuator_bank");
     fault_commands_.push_back(command);
   }
+}
+
+void BridgeCore::on_parameter_json(ClientId id, Client& c, std::string_view text) {
+  bus::ParameterRequest r;
+  try {
+    r = parameter_request_of_json(text, next_command_id());
+  } catch (const ParameterJsonError& e) {
+    status(c, StatusLevel::kError, std::string("fcs-bridge: parameter request refused: ") + e.what());
+    return;
+  }
+  pending_requests_[r.request_id] = id;
+  status(c, StatusLevel::kInfo,
+         "fcs-bridge: parameter request " + std::to_string(r.request_id) + " (" + r.key + " = " +
+             node::tunable_value_of(r.setting).text() + ") published; waiting for the service owning it");
+  parameter_requests_.push_back(std::move(r));
+}
+
+std::vector<bus::ParameterRequest> BridgeCore::take_parameter_requests() {
+  std::vector<bus::ParameterRequest> out;
+  out.swap(parameter_requests_);
+  return out;
+}
+
+void BridgeCore::parameter_request_failed(const bus::ParameterRequest& request, const std::string& why) {
+  const auto it = pending_requests_.find(request.request_id);
+  if (it == pending_requests_.end()) return;
+  const auto c = clients_.find(it->second);
+  if (c != clients_.end()) {
+    status(c->second, StatusLevel::kError,
+           "fcs-bridge: parameter request " + std::to_string(request.request_id) + " was not published: " + why);
+  }
+  pending_requests_.erase(it);
+}
+
+void BridgeCore::check_parameter_ack(const BusSample& sample) {
+  if (pending_requests_.empty()) return;
+  const auto a = decode_parameter_ack(sample.bytes.data(), sample.bytes.size());
+  if (!a) return;
+  const auto it = pending_requests_.find(a->request_id);
+  if (it == pending_requests_.end()) return;
+  const auto c = clients_.find(it->second);
+  const std::string what = "parameter request " + std::to_string(a->request_id) + " (" + a->key + ")";
+  if (a->outcome == bus::ParameterOutcome::PARAMETER_SCHEDULED) {
+    if (c != clients_.end()) {
+      status(c->second, StatusLevel::kInfo,
+             a->service + " scheduled " + what + " from step " + std::to_string(a->step) + ": " + a->reason);
+    }
+    return;  // its application is acknowledged again
+  }
+  if (c != clients_.end()) {
+    if (a->outcome == bus::ParameterOutcome::PARAMETER_REFUSED) {
+      status(c->second, StatusLevel::kError, a->service + " refused " + what + ": " + a->reason);
+    } else {
+      status(c->second, StatusLevel::kInfo,
+             a->service + " applied " + what + " from step " + std::to_string(a->step) + ": " + a->reason);
+    }
+  }
+  pending_requests_.erase(it);
 }
 
 std::vector<bus::FaultCommand> BridgeCore::take_fault_commands() {
@@ -409,6 +489,7 @@ void BridgeCore::on_sample(const BusSample& sample) {
     if (!key.empty()) latest_[channel][sample.run + "/" + key] = Latest{stamp, sample.bytes, sample.run};
     if (sample.topic->name == dds::topic::kSurfaceHealth) check_acknowledgement(sample);
   }
+  if (sample.topic->name == dds::topic::kParameterAck) check_parameter_ack(sample);
   // The state topics (statuses, health, fault commands) and the events are a few samples a second,
   // each one news: a slow client loses loop samples first.
   for (auto& [id, c] : clients_) {

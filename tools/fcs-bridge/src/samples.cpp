@@ -74,15 +74,35 @@ std::optional<msg::ServiceStatus> decode_service_status(const std::uint8_t* byte
   return decode_as<msg::ServiceStatusPubSubType, msg::ServiceStatus>(bytes, size);
 }
 
-std::vector<std::uint8_t> encode_fault_command(const bus::FaultCommand& command) {
-  static msg::FaultCommandPubSubType type;
-  msg::FaultCommand m;
-  dds::to_dds(command, m);
+std::optional<bus::ParameterAck> decode_parameter_ack(const std::uint8_t* bytes, std::size_t size) {
+  const auto m = decode_as<msg::ParameterAckPubSubType, msg::ParameterAck>(bytes, size);
+  if (!m) return std::nullopt;
+  bus::ParameterAck a;
+  dds::from_dds(*m, a);
+  return a;
+}
+
+namespace {
+
+// A plain sample (fcs/bus/types.hpp) as its topic's CDR bytes; `what` names it in an error.
+template <class Plain>
+std::vector<std::uint8_t> encode(const Plain& sample, const std::string& what) {
+  static typename dds::DdsType<Plain>::PubSub type;  // stateless; used on the websocket thread only
+  typename dds::DdsType<Plain>::Msg m;
+  dds::to_dds(sample, m);
   eprosima::fastrtps::rtps::SerializedPayload_t payload(type.m_typeSize);
-  if (!type.serialize(&m, &payload)) {
-    throw std::runtime_error("cannot serialize the fault command for " + command.surface);
-  }
+  if (!type.serialize(&m, &payload)) throw std::runtime_error("cannot serialize " + what);
   return std::vector<std::uint8_t>(payload.data, payload.data + payload.length);
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> encode_fault_command(const bus::FaultCommand& command) {
+  return encode(command, "the fault command for " + command.surface);
+}
+
+std::vector<std::uint8_t> encode_parameter_request(const bus::ParameterRequest& request) {
+  return encode(request, "the parameter request for " + request.key);
 }
 
 }  // namespace fcs::bridge

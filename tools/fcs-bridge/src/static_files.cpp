@@ -16,6 +16,7 @@ std::string content_type_of(std::string_view path) {
   if (ext == ".js" || ext == ".mjs") return "text/javascript; charset=utf-8";
   if (ext == ".css") return "text/css; charset=utf-8";
   if (ext == ".json") return "application/json";
+  if (ext == ".csv") return "text/csv; charset=utf-8";
   if (ext == ".svg") return "image/svg+xml";
   if (ext == ".png") return "image/png";
   if (ext == ".ico") return "image/x-icon";
@@ -40,6 +41,16 @@ StaticFiles::StaticFiles(const std::string& root) {
     files_[resource] = File{content_type_of(resource), body.str()};
   }
   if (!files_.count("/index.html")) throw std::runtime_error(root + ": no index.html (the dashboard's web root)");
+}
+
+void StaticFiles::add_file(const std::string& resource, const std::string& path) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) throw std::runtime_error(path + ": not a file");
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream body;
+  body << in.rdbuf();
+  if (!in) throw std::runtime_error(path + ": cannot read");
+  files_[resource] = File{content_type_of(resource), body.str()};
 }
 
 const StaticFiles::File* StaticFiles::find(std::string_view resource) const {

@@ -1,7 +1,8 @@
 // The protocol side of fcs-bridge, without sockets or DDS (tools/fcs-bridge/main.cpp wires it to
 // both; tests/bridge drives it directly): one channel per FCS topic, each client's subscriptions
 // and bounded outbox, the latest sample of every key of the keyed state topics for late joiners,
-// the run's sim time as the clock, and client-published fault commands. Everything runs on one
+// the run's sim time as the clock, and client-published fault commands and parameter requests
+// (each answered to its client from the bus: actuator_bank's health, fcs/parameter_ack). Everything runs on one
 // thread (the websocket thread); the bus side only fills a SharedDropOldestQueue.
 #pragma once
 
@@ -49,9 +50,10 @@ struct BusSample {
 struct CoreOptions {
   BridgeConfig config;
   bool allow_fault_commands = false;              // --allow-fault-commands
+  bool allow_parameter_changes = false;           // --allow-parameter-changes
   std::array<SurfaceLimits, kSurfaces> limits{};  // the surfaces' limits, for checking fault commands
   std::map<std::string, std::string> metadata;    // added to serverInfo's (domain, ...)
-  std::function<std::uint64_t()> command_ids;     // fault command ids (default tools::new_command_id)
+  std::function<std::uint64_t()> command_ids;     // fault command and request ids (default tools::new_command_id)
 };
 
 class BridgeCore {
@@ -87,6 +89,10 @@ class BridgeCore {
   std::vector<bus::FaultCommand> take_fault_commands();
   // Writing one of them failed: its client is told why.
   void fault_command_failed(const bus::FaultCommand& command, const std::string& why);
+  // Parameter requests accepted from clients since the last call, to be written on
+  // fcs/parameter_request; and a write that failed (its client is told why).
+  std::vector<bus::ParameterRequest> take_parameter_requests();
+  void parameter_request_failed(const bus::ParameterRequest& request, const std::string& why);
 
   const std::vector<ChannelInfo>& channels() const { return channels_; }
   std::optional<std::uint64_t> sim_time_ns() const { return sim_time_ns_; }
@@ -118,7 +124,7 @@ class BridgeCore {
     std::uint64_t queued = 0;
     std::map<std::uint32_t, std::uint32_t> subscriptions;  // subscription id -> channel id
     std::map<std::uint32_t, std::uint32_t> by_channel;     // channel id -> subscription id
-    std::map<std::uint32_t, std::string> published;        // client channel id -> topic (fault commands)
+    std::map<std::uint32_t, std::string> published;        // client channel id -> topic it publishes
     std::uint64_t drops_reported = 0;
     Clock::time_point last_drop_report{};
     std::optional<std::uint64_t> time_sent;
@@ -144,7 +150,11 @@ class BridgeCore {
   void client_advertise(Client& c, const nlohmann::json& message);
   void client_unadvertise(Client& c, const nlohmann::json& message);
   void on_fault_json(ClientId id, Client& c, std::string_view text);
+  void on_parameter_json(ClientId id, Client& c, std::string_view text);
   void check_acknowledgement(const BusSample& sample);
+  void check_parameter_ack(const BusSample& sample);
+  // "fault commands need --allow-fault-commands" for a topic clients may not publish now ("": they may).
+  std::string publish_refusal(const std::string& topic) const;
   // False for a sample of a run already forgotten (a late one): it is no news of a new run.
   bool note_run(const BusSample& sample);
   std::uint64_t next_command_id();
@@ -160,6 +170,8 @@ class BridgeCore {
   std::uint64_t late_of_forgotten_ = 0;
   std::vector<bus::FaultCommand> fault_commands_;
   std::map<std::uint64_t, PendingAck> pending_acks_;  // command id -> who sent it
+  std::vector<bus::ParameterRequest> parameter_requests_;
+  std::map<std::uint64_t, ClientId> pending_requests_;  // parameter request id -> who sent it
   std::uint64_t last_command_id_ = 0;
   std::uint64_t bus_dropped_ = 0;
   std::map<std::uint64_t, std::int64_t> last_step_;     // loop writer -> the last step it sent us

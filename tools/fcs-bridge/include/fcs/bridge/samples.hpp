@@ -1,6 +1,6 @@
 // What the bridge reads out of a raw CDR sample (the bytes it forwards unchanged) and how it
 // writes one: the sim time a message is stamped with, the instance key of the keyed state topics,
-// and the fault commands it publishes.
+// the acknowledgements it reports to clients, and the fault commands and parameter requests it publishes.
 #pragma once
 
 #include "fcs/bus/types.hpp"
@@ -27,8 +27,11 @@ std::string sample_key(const recording::TopicInfo& topic, const std::uint8_t* by
 
 std::optional<msg::SurfaceHealth> decode_surface_health(const std::uint8_t* bytes, std::size_t size);
 std::optional<msg::ServiceStatus> decode_service_status(const std::uint8_t* bytes, std::size_t size);
+std::optional<bus::ParameterAck> decode_parameter_ack(const std::uint8_t* bytes, std::size_t size);
 
-// A fault command as CDR bytes (encapsulation header + body), as the raw writer publishes it.
+// A fault command or a parameter request as CDR bytes (encapsulation header + body), as the raw
+// writer publishes it.
 std::vector<std::uint8_t> encode_fault_command(const bus::FaultCommand& command);
+std::vector<std::uint8_t> encode_parameter_request(const bus::ParameterRequest& request);
 
 }  // namespace fcs::bridge

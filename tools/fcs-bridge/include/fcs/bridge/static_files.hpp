@@ -20,13 +20,16 @@ class StaticFiles {
   explicit StaticFiles(const std::string& root);
   // The file a request names: "/" is /index.html, a query string is ignored. nullptr: none.
   const File* find(std::string_view resource) const;
+  // Serves `path`'s content at `resource` ("/overlay/trace.csv"). Throws std::runtime_error naming
+  // the file when it cannot be read.
+  void add_file(const std::string& resource, const std::string& path);
   std::size_t size() const { return files_.size(); }
 
  private:
   std::map<std::string, File, std::less<>> files_;  // "/index.html" -> file
 };
 
-// By extension: text/html, text/javascript (.js, .mjs), text/css, image/png, ...
+// By extension: text/html, text/javascript (.js, .mjs), text/css, text/csv, image/png, ...
 std::string content_type_of(std::string_view path);
 
 }  // namespace fcs::bridge
