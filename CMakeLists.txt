@@ -18,12 +18,15 @@ option(FCS_WERROR "Warnings are errors in our own targets (deploy/test.sh; off b
 
 # Sanitizers: for every C/C++ target of this project (not Fortran, not the system libraries). A
 # report aborts the process, so a test or fuzz run that hits one fails. fuzz/ adds libFuzzer's
-# coverage instrumentation to the libraries it fuzzes only.
+# coverage instrumentation to the libraries it fuzzes only. UBSan's vptr check (the dynamic type
+# behind every member call and cast through a polymorphic class) is left out: it cost a fifth of
+# the sanitizer build's compile time, and the dangling objects it would catch are ASan's.
 if(FCS_BUILD_FUZZ AND NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   message(FATAL_ERROR "FCS_BUILD_FUZZ needs clang (libFuzzer): configure with CC=clang CXX=clang++")
 endif()
 if(FCS_SANITIZE OR FCS_BUILD_FUZZ)
-  set(FCS_SANITIZER_FLAGS -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  set(FCS_SANITIZER_FLAGS -fsanitize=address,undefined -fno-sanitize=vptr -fno-omit-frame-pointer
+      -fno-sanitize-recover=all)
   foreach(flag IN LISTS FCS_SANITIZER_FLAGS)
     add_compile_options($<$<COMPILE_LANGUAGE:C,CXX>:${flag}>)
   endforeach()
