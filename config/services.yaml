@@ -58,5 +58,7 @@ monitor:                                  # fcs-monitor (optional section)
   secure_wait_s: 20                       # --once with --keystore: after discovery_s, wait at most this much longer
                                           # for every participant discovered to authenticate and each service's status
 refly:                                    # fcs-refly (optional section): a re-flight of a realtime recording
-  part_angle_tolerance_deg: 0.01          # parts from it where alpha, beta, u or gamma differ by more than this,
-  part_rate_tolerance_deg_s: 0.1          # or p, q, r by more than this (lockstep recordings: bit for bit)
+  part_angle_tolerance_deg: 0.05          # parts from it where alpha, beta, u or gamma differ by more than this,
+  part_rate_tolerance_deg_s: 0.1          # or p, q, r by more than this (lockstep recordings: bit for bit);
+                                          # a realtime sample a step late moves a command u by ~0.01 deg, a
+                                          # changed input (a gain, a fault) by tenths to degrees

@@ -53,4 +53,11 @@ if(TARGET fcs-record AND TARGET fcs-refly AND TARGET fcs-fault AND TARGET fcs-pa
   set_tests_properties(recording_refly PROPERTIES
     LABELS "recording" TIMEOUT 180 RUN_SERIAL TRUE
     ENVIRONMENT "FCS_SOURCE_DIR=${PROJECT_SOURCE_DIR};FCS_BIN_DIR=${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+  # A realtime run recorded with controller.k1 set by fcs-param mid-flight: the re-flight reproduces
+  # it within refly.part_*_tolerance_*, the change at its acknowledged step. Domain 222; serial, as
+  # it is realtime.
+  add_test(NAME recording_refly_realtime COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_refly_realtime.sh 222)
+  set_tests_properties(recording_refly_realtime PROPERTIES
+    LABELS "recording" TIMEOUT 120 RUN_SERIAL TRUE
+    ENVIRONMENT "FCS_SOURCE_DIR=${PROJECT_SOURCE_DIR};FCS_BIN_DIR=${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 endif()

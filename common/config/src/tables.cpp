@@ -221,7 +221,7 @@ std::vector<Key> services_section_keys() {
                                         "(lockstep recordings are compared bit for bit)"),
       number("refly.part_angle_tolerance_deg", "deg")
           .greater(0)
-          .optional("0.01")
+          .optional("0.05")
           .means("the flights part at the first step where alpha, beta, a command u or a deflection gamma "
                  "differs by more than this")
           .to_degrees(refly.then(&ReflyTolerances::part_angle_tolerance_deg)),
