@@ -31,9 +31,10 @@
 # --secure KEYSTORE runs the loop with DDS-Security (docs/SECURITY.md): every service, and fcs-record
 # with --record, takes --keystore KEYSTORE and acts as its own enclave (fcs-record as recorder).
 # Not with a discovery server (Fast DDS 2.9 has no secure one): use static peers.
-# Every run has an identity (--run ID, else FCS_RUN, else one made from host, time and pid; written
-# to DIR/run_id): its services and recorder publish in the DDS partition fcs.run.ID, so that a second
-# loop on the same domain cannot disturb this one (and refuses to start: exit 2).
+# Every run has an identity (--run ID, else FCS_RUN, else one made from host, time and pid -- under
+# --secure "secure-", time and pid; written to DIR/run_id): its services and recorder publish in the DDS
+# partition fcs.run.ID, so that a second loop on the same domain cannot disturb this one (and refuses
+# to start: exit 2).
 # Exit status: 0 when every service exited 0; 2 for a missing or malformed scenario, config or
 # option; 3 when the run stalled; 1 for any other failure; 130 after SIGINT, 143 after SIGTERM.
 # A failure names the service that caused it: services that stop because another one failed exit 4
@@ -123,7 +124,10 @@ fi
 [[ $start_gap_ms =~ ^[0-9]+$ ]] || die 2 "--start-gap-ms: expected a whole number, got '$start_gap_ms'"
 [[ -z $record || $record == *.mcap ]] || die 2 "--record: expected a FILE.mcap, got '$record'"
 
-if [[ -z $run ]]; then
+if [[ -z $run && -n $keystore ]]; then
+  # The run id is in every participant's clear announcement: under security it names no host.
+  run=secure-$(date +%Y%m%dT%H%M%S)-$$
+elif [[ -z $run ]]; then
   host=$(uname -n)
   run=$(echo "${host%%.*}" | tr -c 'A-Za-z0-9._\n-' '-')-$(date +%Y%m%dT%H%M%S)-$$
 fi

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # On the wire: tcpdump on loopback during a plain and a secure (ENCRYPT) lockstep run of the same
 # scenario. The plain capture holds the aircraft states' doubles (the 8 little-endian bytes of
-# alpha at steps of the trace), so the check can fail; the secure capture holds none of them.
+# alpha at steps of the trace), so the check can fail; the secure capture holds none of them. The
+# plain announcements name the host the services run on; the secure ones do not.
 # Needs root and tcpdump; skipped (77) without them.
 # usage: test_secure_run_wire.sh KEYSTORE DOMAIN
 source "$FCS_SOURCE_DIR/tests/integration/lib.sh"
@@ -56,3 +57,26 @@ secure=$(found "$work/secure.pcap")
 [[ $plain -ge 40 ]] || fail "the plain capture holds only $plain of 50 alpha values: the check cannot see samples"
 [[ $secure -eq 0 ]] || fail "the secure capture holds $secure of 50 alpha values in clear"
 note "alpha values on the wire: plain run $plain of 50, secure run $secure"
+
+# Where the services run: the plain announcements name this host (the fcs.host property, the run id
+# made from the host's name), the secure ones nowhere (docs/SECURITY.md).
+host=$(uname -n)
+host=${host%%.*}
+# named PCAP: "PROPERTY NAME_AS_A_STRING RUN_ID_FROM_HOST", how often each appears in the capture.
+named() {
+  /usr/bin/python3 - "$host" "$1" <<'PY'
+import re, struct, sys
+host, data = sys.argv[1].encode(), open(sys.argv[2], "rb").read()
+as_string = sum(data.count(struct.pack(e, len(host) + 1) + host + b"\0") for e in ("<I", ">I"))
+from_host = len(re.findall(re.escape(host) + rb"-20[0-9]{6}T", data))
+print(data.count(b"fcs.host"), as_string, from_host)
+PY
+}
+read -r -a plain_named < <(named "$work/plain.pcap")
+read -r -a secure_named < <(named "$work/secure.pcap")
+[[ ${plain_named[0]} -gt 0 && ${plain_named[1]} -gt 0 && ${plain_named[2]} -gt 0 ]] ||
+  fail "the plain capture: fcs.host ${plain_named[0]}, $host as a string ${plain_named[1]}, run ids from it ${plain_named[2]} times: the check cannot see them"
+[[ ${secure_named[*]} == "0 0 0" ]] ||
+  fail "the secure capture: fcs.host ${secure_named[0]}, $host as a string ${secure_named[1]}, run ids from it ${secure_named[2]} times"
+[[ $(cat "$work/secure/run_id") != *"$host"* ]] || fail "the secure run's id $(cat "$work/secure/run_id") names the host"
+note "the host on the wire: named in the plain run's announcements (${plain_named[*]}), nowhere in the secure run's"

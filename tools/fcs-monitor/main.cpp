@@ -401,7 +401,7 @@ class Monitor {
     for (const RemoteIdentity& who : bus_.discovered()) {
       if (who.role != role_name(Role::kService)) continue;
       std::string& list = out[who.run];
-      list += (list.empty() ? "" : ", ") + who.name + "@" + who.host;
+      list += (list.empty() ? "" : ", ") + located_name(who);
     }
     return out;
   }

@@ -312,7 +312,8 @@ std::string find_run(Bus& bus, EventQueue& events, std::string_view service, dou
     for (const auto& who : bus.discovered()) {
       if (who.name != service || who.role != role_name(Role::kService)) continue;
       std::string& hosts = runs[who.run];
-      if (hosts.find(who.host) == std::string::npos) hosts += (hosts.empty() ? "" : ", ") + who.host;
+      if (!who.host.empty() && hosts.find(who.host) == std::string::npos)
+        hosts += (hosts.empty() ? "" : ", ") + who.host;
       if (!settle)
         settle = Clock::now() +
                  std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double, std::milli>(settle_ms));
@@ -324,7 +325,8 @@ std::string find_run(Bus& bus, EventQueue& events, std::string_view service, dou
   }
   if (runs.size() > 1) {
     std::string list;
-    for (const auto& [run, hosts] : runs) list += fmt::format("{}{} ({})", list.empty() ? "" : "; ", run, hosts);
+    for (const auto& [run, hosts] : runs)
+      list += fmt::format("{}{}{}", list.empty() ? "" : "; ", run, hosts.empty() ? "" : " (" + hosts + ")");
     throw std::runtime_error("domain " + std::to_string(domain) + " carries several runs: " + list +
                              "; pick one with --run");
   }

@@ -337,7 +337,7 @@ fastdds::DomainParticipantQos participant_qos(const ParticipantOptions& o) {
   auto& props = qos.properties().properties();
   props.emplace_back(kRunProperty, o.run, true);
   props.emplace_back(kRoleProperty, role_name(o.role), true);
-  props.emplace_back(kHostProperty, n.interface.empty() ? host_name() : n.interface, true);
+  if (!o.secure()) props.emplace_back(kHostProperty, n.interface.empty() ? host_name() : n.interface, true);
   props.emplace_back(kStartedProperty, std::to_string(process_started_ms()), true);
   return qos;
 }
@@ -372,6 +372,8 @@ fastdds::DomainParticipant* create_participant(const ParticipantOptions& o,
   }
   return p;
 }
+
+std::string located_name(const RemoteIdentity& who) { return who.host.empty() ? who.name : who.name + "@" + who.host; }
 
 RemoteIdentity remote_identity(const rtps::ParticipantProxyData& data) {
   RemoteIdentity r;

@@ -131,8 +131,8 @@ void Service::check_other_runs() {
   const RunIsolation::Decision d = isolation_.on_discovery(others, running);
   if (d.refuse) return finish(exit_code::kConfig, *d.refuse);
   for (const auto& o : d.newly_seen) {
-    spdlog::warn("ignoring {} of run {} on {}: another loop on domain {} (its samples are in another partition)",
-                 o.name, o.run, o.host, ctx_.options.domain_id);
+    spdlog::warn("ignoring {} of run {}: another loop on domain {} (its samples are in another partition)",
+                 dds::located_name(o), o.run, ctx_.options.domain_id);
   }
 }
 

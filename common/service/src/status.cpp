@@ -53,7 +53,7 @@ RunIsolation::Decision RunIsolation::on_discovery(const std::vector<dds::RemoteI
   if (!running && !first_run.empty()) {
     std::string hosts;
     for (const auto& o : foreign) {
-      if (o.run == first_run) hosts += (hosts.empty() ? "" : ", ") + o.name + " on " + o.host;
+      if (o.run == first_run) hosts += (hosts.empty() ? "" : ", ") + o.name + (o.host.empty() ? "" : " on " + o.host);
     }
     d.refuse = fmt::format(
         "domain {} already carries run {} ({}): one loop per domain; stop it or choose another "

@@ -105,7 +105,7 @@ struct RemoteIdentity {
   std::string name;
   std::string run;              // "" when it announced none (not an FCS participant)
   std::string role;             // "service" | "tool" | "observer" | ""
-  std::string host;             // its --interface, else its host name
+  std::string host;             // its --interface, else its host name; "" under security (not announced)
   std::int64_t started_ms = 0;  // its start, ms since the epoch
   // Secure: it passed authentication with this participant, and the enclave (certificate CN) its
   // GUID proves ("" when it has not authenticated or its GUID is not its certificate's).
@@ -113,7 +113,10 @@ struct RemoteIdentity {
   std::string certified;
   bool authentication_failed = false;  // secure: its authentication failed (it will not authenticate)
 };
-// Property names.
+// "allocator@host", or "allocator" for a participant that announced no host.
+std::string located_name(const RemoteIdentity& who);
+// Property names (in the clear participant announcement: under security fcs.host is left out, an
+// outsider has no use for where each service runs).
 inline constexpr const char* kRunProperty = "fcs.run";
 inline constexpr const char* kRoleProperty = "fcs.role";
 inline constexpr const char* kHostProperty = "fcs.host";
