@@ -60,11 +60,13 @@ if [[ $case_name == paper ]]; then
       fail "fcs/$t: not 20000 messages without loss: $(grep "fcs/$t " "$work/run/record.log")"
   done
 
-  # The manifest, as the official reader reads it: the run's identity, and exactly its config files.
-  grep -q "run manifest: scenarios/paper-none.yaml and 6 other config files" "$work/run/record.log" ||
-    fail "fcs-record did not write the run manifest"
-  files=(scenarios/paper-none.yaml aircraft/ice101.yaml actuators/none.yaml allocators/pseudo_inverse.yaml
-    controllers/adaptive_nn.yaml services.yaml qos/fcs_profiles.xml)
+  # The manifest, as the official reader reads it: the run's identity, and exactly its config files
+  # (those the scenario's load read, and every allocator preset a live change can pick).
+  files=(scenarios/paper-none.yaml aircraft/ice101.yaml actuators/none.yaml controllers/adaptive_nn.yaml
+    services.yaml qos/fcs_profiles.xml)
+  for f in "$repo"/config/allocators/*.yaml; do files+=("allocators/${f##*/}"); done
+  grep -q "run manifest: scenarios/paper-none.yaml and $((${#files[@]} - 1)) other config files" "$work/run/record.log" ||
+    fail "fcs-record did not write the run manifest: $(grep "run manifest" "$work/run/record.log")"
   for f in "${files[@]}"; do
     cmp "$repo/config/$f" "$work/attachments/config/$f" || fail "attachment config/$f differs from config/$f"
   done

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "fcs/config/loader.hpp"
+#include "fcs/config/parameters.hpp"
 #include "fcs/config/services.hpp"
 #include "fcs/recording/manifest.hpp"
 
@@ -58,7 +59,18 @@ void write_recording(const std::string& path, const RunManifest& m) {
   w.close();
 }
 
-TEST(Manifest, HoldsExactlyTheFilesTheLoadReads) {
+// Every preset of the directories a run-time change picks presets from (config/allocators/).
+std::set<std::string> live_presets() {
+  std::set<std::string> out;
+  for (const std::string& dir : fcs::config::tunable_preset_dirs()) {
+    for (const auto& e : std::filesystem::directory_iterator(kConfig + "/" + dir)) {
+      if (e.path().extension() == ".yaml") out.insert(dir + "/" + e.path().filename().string());
+    }
+  }
+  return out;
+}
+
+TEST(Manifest, HoldsTheFilesTheLoadReadsAndEveryPresetALiveChangeCanPick) {
   const RunManifest m = repo_manifest();
   EXPECT_EQ(m.scenario_path, "scenarios/fault-float-right-elevon-watches.yaml");
   EXPECT_EQ(m.services_config_path, "services.yaml");
@@ -68,16 +80,21 @@ TEST(Manifest, HoldsExactlyTheFilesTheLoadReads) {
   EXPECT_EQ(m.code_version, std::string(fcs::recording::code_version()));
   EXPECT_FALSE(m.code_version.empty());
   // The scenario names aircraft, actuator, allocator, fdir and controller; the fdir preset's action
-  // switches to wls_fault_tolerant, which the loader reads too.
-  const std::set<std::string> expected{"scenarios/fault-float-right-elevon-watches.yaml",
-                                       "aircraft/ice101.yaml",
-                                       "actuators/deadzone.yaml",
-                                       "allocators/wls.yaml",
-                                       "fdir/limit-watches.yaml",
-                                       "allocators/wls_fault_tolerant.yaml",
-                                       "controllers/adaptive_nn.yaml",
-                                       "services.yaml",
-                                       "qos/fcs_profiles.xml"};
+  // switches to wls_fault_tolerant, which the loader reads too; fcs-param set allocator=NAME can
+  // load any allocator preset during the run.
+  EXPECT_EQ(fcs::config::tunable_preset_dirs(), std::vector<std::string>{"allocators"});
+  std::set<std::string> expected{"scenarios/fault-float-right-elevon-watches.yaml",
+                                 "aircraft/ice101.yaml",
+                                 "actuators/deadzone.yaml",
+                                 "allocators/wls.yaml",
+                                 "fdir/limit-watches.yaml",
+                                 "allocators/wls_fault_tolerant.yaml",
+                                 "controllers/adaptive_nn.yaml",
+                                 "services.yaml",
+                                 "qos/fcs_profiles.xml"};
+  const std::set<std::string> presets = live_presets();
+  EXPECT_GT(presets.size(), 3u);
+  expected.insert(presets.begin(), presets.end());
   EXPECT_EQ(keys(m), expected);
   for (const auto& [path, content] : m.config_files) EXPECT_EQ(content, slurp(kConfig + "/" + path)) << path;
 }

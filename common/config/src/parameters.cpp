@@ -10,6 +10,7 @@
 #include "tree.hpp"
 #include "validate.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <stdexcept>
@@ -396,6 +397,23 @@ std::string check_tunable(const std::string& key, const TunableValue& v) {
 }
 
 std::string tunable_key_problem(const std::string& key) { return find_tunable(key).why; }
+
+std::vector<std::string> tunable_preset_dirs() {
+  std::vector<std::string> dirs;
+  const auto note = [&](const Key& k) {
+    if (k.run_time_tunable && k.type == Type::kPreset && std::find(dirs.begin(), dirs.end(), k.noun) == dirs.end())
+      dirs.push_back(k.noun);
+  };
+  const schema::FileSchema& scenario = schema::file_schema(FileKind::kScenario);
+  for (const Key& k : scenario.keys) note(k);
+  for (const Key& pk : scenario.keys) {
+    if (pk.type != Type::kPreset) continue;
+    const auto* preset = dynamic_cast<const detail::PresetBound<Scenario>*>(pk.binding.get());
+    if (preset == nullptr) continue;
+    for (const Key& k : schema::file_schema(preset->kind()).keys) note(k);
+  }
+  return dirs;
+}
 
 TunableValue tunable_value_of_yaml(const std::string& key, const YAML::Node& node) {
   const Found f = find_tunable(key);

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "fcs/config/loader.hpp"
+#include "fcs/config/parameters.hpp"
 
 #ifndef FCS_CODE_VERSION
 #error "FCS_CODE_VERSION is defined by common/recording/CMakeLists.txt"
@@ -83,6 +84,16 @@ RunManifest make_manifest(const std::string& scenario_file, const std::string& s
   const fs::path qos = qos_profile_file.empty() ? fs::path() : normal(qos_profile_file);
   if (!services.empty()) files.push_back(services);
   if (!qos.empty()) files.push_back(qos);
+  // Every preset a live change (fcs-param set allocator=NAME) can load, not only the run's own.
+  const fs::path tree = normal(scenario_file).parent_path().parent_path();
+  for (const std::string& dir : config::tunable_preset_dirs()) {
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(tree / dir, ec)) {
+      const fs::path f = normal(e.path().string());
+      if (e.is_regular_file() && f.extension() == ".yaml" && std::find(files.begin(), files.end(), f) == files.end())
+        files.push_back(f);
+    }
+  }
 
   // The scenario's presets resolve in <scenario dir>/..; files outside it widen the root.
   fs::path root = scenario.parent_path().parent_path();

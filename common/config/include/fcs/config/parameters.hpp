@@ -10,6 +10,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace fcs::config {
 
@@ -27,5 +28,8 @@ TunableValue tunable_value_of_text(const std::string& key, const std::string& te
 // another type or unit, a number outside the key's range. The run's own checks (ParameterSchema::check)
 // include these.
 std::string check_tunable(const std::string& key, const TunableValue& v);
+// The preset directories of the config tree ("allocators") a run-time change can pick a preset from
+// (the tunable preset keys): a recording attaches all of their files, whichever the run picks.
+std::vector<std::string> tunable_preset_dirs();
 
 }  // namespace fcs::config
