@@ -92,30 +92,32 @@ std::string Bus::dds_losses() const {
   return out;
 }
 
-bool Bus::write_fault_command(const std::vector<std::uint8_t>& bytes, std::string& why) {
-  if (impl_->fault_writer == nullptr) {
-    why = "fcs-bridge has no fault command writer (started without --allow-fault-commands)";
+namespace {
+
+// Publishes bytes on `writer` (nullptr: the bridge was started without `flag`).
+bool write_raw(dds::RawWriter* writer, dds::RawSample& sample, const std::vector<std::uint8_t>& bytes,
+               const char* topic, const char* flag, std::string& why) {
+  if (writer == nullptr) {
+    why = std::string("fcs-bridge has no writer of ") + topic + " (started without " + flag + ")";
     return false;
   }
-  impl_->sample.bytes = bytes;
-  if (!impl_->fault_writer->write(impl_->sample)) {
-    why = "the DDS writer of fcs/fault_command refused the sample";
+  sample.bytes = bytes;
+  if (!writer->write(sample)) {
+    why = std::string("the DDS writer of ") + topic + " refused the sample";
     return false;
   }
   return true;
 }
 
+}  // namespace
+
+bool Bus::write_fault_command(const std::vector<std::uint8_t>& bytes, std::string& why) {
+  return write_raw(impl_->fault_writer, impl_->sample, bytes, dds::topic::kFaultCommand, "--allow-fault-commands", why);
+}
+
 bool Bus::write_parameter_request(const std::vector<std::uint8_t>& bytes, std::string& why) {
-  if (impl_->parameter_writer == nullptr) {
-    why = "fcs-bridge has no parameter request writer (started without --allow-parameter-changes)";
-    return false;
-  }
-  impl_->sample.bytes = bytes;
-  if (!impl_->parameter_writer->write(impl_->sample)) {
-    why = "the DDS writer of fcs/parameter_request refused the sample";
-    return false;
-  }
-  return true;
+  return write_raw(impl_->parameter_writer, impl_->sample, bytes, dds::topic::kParameterRequest,
+                   "--allow-parameter-changes", why);
 }
 
 }  // namespace fcs::bridge

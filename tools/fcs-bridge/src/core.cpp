@@ -88,11 +88,10 @@ ClientId BridgeCore::connect(std::string peer, Clock::time_point now) {
 
 void BridgeCore::disconnect(ClientId id) {
   clients_.erase(id);
-  for (auto it = pending_acks_.begin(); it != pending_acks_.end();) {
-    it = it->second.client == id ? pending_acks_.erase(it) : std::next(it);
-  }
-  for (auto it = pending_requests_.begin(); it != pending_requests_.end();) {
-    it = it->second == id ? pending_requests_.erase(it) : std::next(it);
+  for (Pending* pending : {&pending_acks_, &pending_requests_}) {
+    for (auto it = pending->begin(); it != pending->end();) {
+      it = it->second.client == id ? pending->erase(it) : std::next(it);
+    }
   }
 }
 
@@ -331,7 +330,7 @@ void BridgeCore::on_parameter_json(ClientId id, Client& c, std::string_view text
     status(c, StatusLevel::kError, std::string("fcs-bridge: parameter request refused: ") + e.what());
     return;
   }
-  pending_requests_[r.request_id] = id;
+  pending_requests_[r.request_id] = PendingAck{id, ""};
   status(c, StatusLevel::kInfo,
          "fcs-bridge: parameter request " + std::to_string(r.request_id) + " (" + r.key + " = " +
              node::tunable_value_of(r.setting).text() + ") published; waiting for the service owning it");
@@ -345,14 +344,18 @@ std::vector<bus::ParameterRequest> BridgeCore::take_parameter_requests() {
 }
 
 void BridgeCore::parameter_request_failed(const bus::ParameterRequest& request, const std::string& why) {
-  const auto it = pending_requests_.find(request.request_id);
-  if (it == pending_requests_.end()) return;
-  const auto c = clients_.find(it->second);
+  publish_failed(pending_requests_, request.request_id, "parameter request", why);
+}
+
+void BridgeCore::publish_failed(Pending& pending, std::uint64_t id, const std::string& what, const std::string& why) {
+  const auto it = pending.find(id);
+  if (it == pending.end()) return;
+  const auto c = clients_.find(it->second.client);
   if (c != clients_.end()) {
     status(c->second, StatusLevel::kError,
-           "fcs-bridge: parameter request " + std::to_string(request.request_id) + " was not published: " + why);
+           "fcs-bridge: " + what + " " + std::to_string(id) + " was not published: " + why);
   }
-  pending_requests_.erase(it);
+  pending.erase(it);
 }
 
 void BridgeCore::check_parameter_ack(const BusSample& sample) {
@@ -361,7 +364,7 @@ void BridgeCore::check_parameter_ack(const BusSample& sample) {
   if (!a) return;
   const auto it = pending_requests_.find(a->request_id);
   if (it == pending_requests_.end()) return;
-  const auto c = clients_.find(it->second);
+  const auto c = clients_.find(it->second.client);
   const std::string what = "parameter request " + std::to_string(a->request_id) + " (" + a->key + ")";
   if (a->outcome == bus::ParameterOutcome::PARAMETER_SCHEDULED) {
     if (c != clients_.end()) {
@@ -388,14 +391,7 @@ std::vector<bus::FaultCommand> BridgeCore::take_fault_commands() {
 }
 
 void BridgeCore::fault_command_failed(const bus::FaultCommand& command, const std::string& why) {
-  const auto it = pending_acks_.find(command.command_id);
-  if (it == pending_acks_.end()) return;
-  const auto c = clients_.find(it->second.client);
-  if (c != clients_.end()) {
-    status(c->second, StatusLevel::kError,
-           "fcs-bridge: fault command " + std::to_string(command.command_id) + " was not published: " + why);
-  }
-  pending_acks_.erase(it);
+  publish_failed(pending_acks_, command.command_id, "fault command", why);
 }
 
 void BridgeCore::check_acknowledgement(const BusSample& sample) {

@@ -139,8 +139,9 @@ class BridgeCore {
   };
   struct PendingAck {
     ClientId client = 0;
-    std::string surface;
+    std::string surface;  // fault commands: the surface its acknowledgement names
   };
+  using Pending = std::map<std::uint64_t, PendingAck>;  // command or request id -> who sent it
 
   // keep: a frame the outbox drops only when nothing else can go (statuses, state topics, events).
   void queue(Client& c, Frame f, bool keep);
@@ -152,6 +153,8 @@ class BridgeCore {
   void on_fault_json(ClientId id, Client& c, std::string_view text);
   void on_parameter_json(ClientId id, Client& c, std::string_view text);
   void check_acknowledgement(const BusSample& sample);
+  // A write on the bus failed: `what` id's client is told why, and it is no longer pending.
+  void publish_failed(Pending& pending, std::uint64_t id, const std::string& what, const std::string& why);
   void check_parameter_ack(const BusSample& sample);
   // "fault commands need --allow-fault-commands" for a topic clients may not publish now ("": they may).
   std::string publish_refusal(const std::string& topic) const;
@@ -169,9 +172,9 @@ class BridgeCore {
   std::set<std::string> forgotten_;                                // ended runs forgotten for a newer one
   std::uint64_t late_of_forgotten_ = 0;
   std::vector<bus::FaultCommand> fault_commands_;
-  std::map<std::uint64_t, PendingAck> pending_acks_;  // command id -> who sent it
+  Pending pending_acks_;  // fault command ids
   std::vector<bus::ParameterRequest> parameter_requests_;
-  std::map<std::uint64_t, ClientId> pending_requests_;  // parameter request id -> who sent it
+  Pending pending_requests_;  // parameter request ids
   std::uint64_t last_command_id_ = 0;
   std::uint64_t bus_dropped_ = 0;
   std::map<std::uint64_t, std::int64_t> last_step_;     // loop writer -> the last step it sent us
