@@ -21,13 +21,13 @@ target_include_directories(fcs_cyclone_bus PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${
 # fcs_warnings is C++ (-Wnon-virtual-dtor); the C programs get the C subset. idlc's fcs.c is compiled
 # here too: it is not ours, so its warnings stay off.
 set(FCS_INTEROP_C_WARNINGS -Wall -Wextra -Wpedantic -Wshadow)
-set_source_files_properties(cyclone_bus.c cyclone_observer.c cyclone_fault.c PROPERTIES
+set_source_files_properties(cyclone_bus.c cyclone_observer.c cyclone_fault.c cyclone_param.c PROPERTIES
   COMPILE_OPTIONS "${FCS_INTEROP_C_WARNINGS}")
-foreach(program observer fault)
+foreach(program observer fault param)
   add_executable(fcs-cyclone-${program} cyclone_${program}.c)
   target_link_libraries(fcs-cyclone-${program} PRIVATE fcs_cyclone_bus)
 endforeach()
-set_target_properties(fcs_cyclone_bus fcs-cyclone-observer fcs-cyclone-fault PROPERTIES
+set_target_properties(fcs_cyclone_bus fcs-cyclone-observer fcs-cyclone-fault fcs-cyclone-param PROPERTIES
   C_STANDARD 11 C_STANDARD_REQUIRED ON)
 
 # fcs_interop_test(NAME TIMEOUT_S script args...): as tests/integration's, serial (a multi-process run
@@ -45,6 +45,7 @@ endfunction()
 fcs_interop_test(cyclone_reader          120      test_cyclone_reader.sh     paper-none 140)
 fcs_interop_test(cyclone_fault_writer    120      test_cyclone_fault.sh      142)
 fcs_interop_test(cyclone_joins_run       240      test_cyclone_joins_run.sh  paper-none 141)
+fcs_interop_test(cyclone_param_writer    120      test_cyclone_param.sh      143)
 # No process registers a topic type around fcs::idl::register_type (a source check: no DDS, no build).
 add_test(NAME interop.type_registration COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_type_registration.sh)
 set_tests_properties(interop.type_registration PROPERTIES LABELS interop TIMEOUT 30

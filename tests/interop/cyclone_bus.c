@@ -8,15 +8,22 @@
 const char* fcs_program = "fcs-cyclone";
 
 const struct fcs_topic_info fcs_topics[FCS_TOPIC_COUNT] = {
-    [FCS_AIRCRAFT_STATE] = {"fcs/aircraft_state", "aircraft_state", &fcs_msg_AircraftState_desc, true, false, false},
-    [FCS_REFERENCE] = {"fcs/reference", "reference", &fcs_msg_Reference_desc, true, false, false},
-    [FCS_VIRTUAL_COMMAND] = {"fcs/virtual_command", "virtual_command", &fcs_msg_VirtualCommand_desc, true, false, true},
-    [FCS_SURFACE_COMMAND] = {"fcs/surface_command", "surface_command", &fcs_msg_SurfaceCommand_desc, true, false,
+    [FCS_AIRCRAFT_STATE] = {"fcs/aircraft_state", "aircraft_state", &fcs_msg_AircraftState_desc, true, false, false,
+                            false},
+    [FCS_REFERENCE] = {"fcs/reference", "reference", &fcs_msg_Reference_desc, true, false, false, false},
+    [FCS_VIRTUAL_COMMAND] = {"fcs/virtual_command", "virtual_command", &fcs_msg_VirtualCommand_desc, true, false, true,
                              false},
-    [FCS_SURFACE_STATE] = {"fcs/surface_state", "surface_state", &fcs_msg_SurfaceState_desc, true, false, false},
-    [FCS_SURFACE_HEALTH] = {"fcs/surface_health", "surface_health", &fcs_msg_SurfaceHealth_desc, false, true, false},
-    [FCS_FAULT_COMMAND] = {"fcs/fault_command", "fault_command", &fcs_msg_FaultCommand_desc, false, true, false},
-    [FCS_SERVICE_STATUS] = {"fcs/service_status", "service_status", &fcs_msg_ServiceStatus_desc, false, true, false},
+    [FCS_SURFACE_COMMAND] = {"fcs/surface_command", "surface_command", &fcs_msg_SurfaceCommand_desc, true, false, false,
+                             false},
+    [FCS_SURFACE_STATE] = {"fcs/surface_state", "surface_state", &fcs_msg_SurfaceState_desc, true, false, false, false},
+    [FCS_SURFACE_HEALTH] = {"fcs/surface_health", "surface_health", &fcs_msg_SurfaceHealth_desc, false, true, false,
+                            true},
+    [FCS_FAULT_COMMAND] = {"fcs/fault_command", "fault_command", &fcs_msg_FaultCommand_desc, false, true, false, true},
+    [FCS_SERVICE_STATUS] = {"fcs/service_status", "service_status", &fcs_msg_ServiceStatus_desc, false, true, false,
+                            true},
+    [FCS_PARAMETER_REQUEST] = {"fcs/parameter_request", "parameter_request", &fcs_msg_ParameterRequest_desc, false,
+                               true, false, false},
+    [FCS_PARAMETER_ACK] = {"fcs/parameter_ack", "parameter_ack", &fcs_msg_ParameterAck_desc, false, true, false, false},
 };
 
 void fcs_die(const char* what, dds_return_t rc) {
@@ -85,8 +92,9 @@ dds_entity_t fcs_reader(dds_entity_t participant, enum fcs_topic_id id) {
 
 dds_entity_t fcs_writer(dds_entity_t participant, enum fcs_topic_id id) {
   dds_qos_t* qos = common_qos(id);
-  /* The keyed topics keep the last sample per key, as the services' writers do. */
-  if (fcs_topics[id].transient_local) dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, 1);
+  /* The keyed topics keep the last sample per key, as the services' writers do; the requests the
+   * last 256, as fcs-param's writer. */
+  if (fcs_topics[id].transient_local) dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, fcs_topics[id].keyed ? 1 : 256);
   const dds_entity_t w = dds_create_writer(participant, topic_of(participant, id), qos, NULL);
   dds_delete_qos(qos);
   if (w < 0) fcs_die(fcs_topics[id].name, w);

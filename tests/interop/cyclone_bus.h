@@ -18,7 +18,10 @@ enum fcs_topic_id {
   FCS_SURFACE_HEALTH,
   FCS_FAULT_COMMAND,
   FCS_SERVICE_STATUS,
-  FCS_TOPIC_COUNT
+  FCS_PARAMETER_REQUEST,
+  FCS_PARAMETER_ACK,
+  FCS_TOPIC_COUNT,
+  FCS_OBSERVED_COUNT = FCS_PARAMETER_REQUEST /* fcs-cyclone-observer records the topics before it */
 };
 
 struct fcs_topic_info {
@@ -26,8 +29,9 @@ struct fcs_topic_info {
   const char* file_stem; /* "aircraft_state" */
   const dds_topic_descriptor_t* descriptor;
   bool loop;                /* one sample per step, VOLATILE */
-  bool transient_local;     /* keyed state topics: late joiners get the last value per key */
+  bool transient_local;     /* state topics: late joiners get the last value per key; requests: all */
   bool exclusive_ownership; /* fcs/virtual_command */
+  bool keyed;               /* one instance per key (a writer keeps the last sample of each) */
 };
 
 extern const struct fcs_topic_info fcs_topics[FCS_TOPIC_COUNT];
@@ -42,7 +46,8 @@ dds_entity_t fcs_participant(int domain, const char* name);
 /* A reader that matches every writer of the topic the services create (lockstep or realtime) and
  * keeps every sample until taken. */
 dds_entity_t fcs_reader(dds_entity_t participant, enum fcs_topic_id id);
-/* A writer every FCS reader of the topic matches (fcs/fault_command: what fcs-fault offers). */
+/* A writer every FCS reader of the topic matches (fcs/fault_command: what fcs-fault offers;
+ * fcs/parameter_request: what fcs-param offers, its last 256 requests kept). */
 dds_entity_t fcs_writer(dds_entity_t participant, enum fcs_topic_id id);
 
 /* Whole number / real command-line values; exit 2 naming the option on a bad one. */

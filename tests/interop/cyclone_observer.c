@@ -40,7 +40,7 @@ static void quoted(FILE* f, const char* s) {
   fputc('"', f);
 }
 
-static const char* const headers[FCS_TOPIC_COUNT] = {
+static const char* const headers[FCS_OBSERVED_COUNT] = {
     [FCS_AIRCRAFT_STATE] = "step,sim_time_s,x0,x1,x2,x3,x4,publish_time_ns",
     [FCS_REFERENCE] = "step,sim_time_s,r0,r1,r2",
     [FCS_VIRTUAL_COMMAND] =
@@ -162,6 +162,8 @@ static void write_row(FILE* f, enum fcs_topic_id id, const void* sample) {
       quoted(f, s->detail);
       break;
     }
+    case FCS_PARAMETER_REQUEST:
+    case FCS_PARAMETER_ACK:
     case FCS_TOPIC_COUNT:
       break;
   }
@@ -206,7 +208,7 @@ static void update_matches(struct observed* o, enum fcs_topic_id id) {
 
 /* Every loop topic and the status topic had writers, and no writer of any topic is left. */
 static bool run_over(const struct observed* obs) {
-  for (int id = 0; id < FCS_TOPIC_COUNT; ++id) {
+  for (int id = 0; id < FCS_OBSERVED_COUNT; ++id) {
     const bool required = fcs_topics[id].loop || id == FCS_SERVICE_STATUS;
     if (required && obs[id].writers_seen == 0) return false;
     if (obs[id].writers_now > 0) return false;
@@ -249,9 +251,9 @@ int main(int argc, char** argv) {
   const dds_entity_t participant = fcs_participant((int)domain, name);
   const dds_entity_t waitset = dds_create_waitset(participant);
   if (waitset < 0) fcs_die("dds_create_waitset", waitset);
-  struct observed obs[FCS_TOPIC_COUNT];
+  struct observed obs[FCS_OBSERVED_COUNT];
   memset(obs, 0, sizeof obs);
-  for (int id = 0; id < FCS_TOPIC_COUNT; ++id) {
+  for (int id = 0; id < FCS_OBSERVED_COUNT; ++id) {
     struct observed* o = &obs[id];
     char path[4096];
     snprintf(path, sizeof path, "%s/%s.csv", out_dir, fcs_topics[id].file_stem);
@@ -278,7 +280,7 @@ int main(int argc, char** argv) {
   while (!g_stop) {
     const dds_return_t woken = dds_waitset_wait_until(waitset, NULL, 0, deadline);
     if (woken < 0) fcs_die("dds_waitset_wait_until", woken);
-    for (int id = 0; id < FCS_TOPIC_COUNT; ++id) {
+    for (int id = 0; id < FCS_OBSERVED_COUNT; ++id) {
       uint32_t status = 0;
       dds_take_status(obs[id].reader, &status, DDS_DATA_AVAILABLE_STATUS | DDS_SUBSCRIPTION_MATCHED_STATUS);
       take_all(&obs[id], (enum fcs_topic_id)id);
@@ -294,7 +296,7 @@ int main(int argc, char** argv) {
     }
   }
   if (g_stop) fprintf(stderr, "%s: interrupted\n", fcs_program);
-  for (int id = 0; id < FCS_TOPIC_COUNT; ++id) {
+  for (int id = 0; id < FCS_OBSERVED_COUNT; ++id) {
     printf("topic %s samples=%" PRIu64 " writers_matched=%" PRIu32 "\n", fcs_topics[id].name, obs[id].samples,
            obs[id].writers_seen);
     fclose(obs[id].out);
