@@ -101,6 +101,36 @@ dds_entity_t fcs_writer(dds_entity_t participant, enum fcs_topic_id id) {
   return w;
 }
 
+dds_entity_t fcs_waitset(dds_entity_t participant, const dds_entity_t* readers, int n) {
+  const dds_entity_t waitset = dds_create_waitset(participant);
+  if (waitset < 0) fcs_die("dds_create_waitset", waitset);
+  for (int i = 0; i < n; ++i) {
+    const dds_entity_t data = dds_create_readcondition(readers[i], DDS_ANY_STATE);
+    if (data < 0) fcs_die("dds_create_readcondition", data);
+    const dds_return_t rc = dds_waitset_attach(waitset, data, (dds_attach_t)i);
+    if (rc < 0) fcs_die("dds_waitset_attach", rc);
+  }
+  return waitset;
+}
+
+bool fcs_final_status(const fcs_msg_ServiceStatus* s, const char* service) {
+  return strcmp(s->service, service) == 0 &&
+         (s->state == fcs_msg_SERVICE_FINISHED || s->state == fcs_msg_SERVICE_FAILED ||
+          s->state == fcs_msg_SERVICE_STOPPED);
+}
+
+bool fcs_common_option(const char* option, const char* value, long* domain, const char** name, double* timeout_s) {
+  if (strcmp(option, "--domain") == 0)
+    *domain = fcs_arg_long(option, value);
+  else if (strcmp(option, "--name") == 0)
+    *name = value;
+  else if (strcmp(option, "--timeout-s") == 0)
+    *timeout_s = fcs_arg_double(option, value);
+  else
+    return false;
+  return true;
+}
+
 long fcs_arg_long(const char* option, const char* value) {
   char* end = NULL;
   errno = 0;

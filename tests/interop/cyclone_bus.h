@@ -50,6 +50,14 @@ dds_entity_t fcs_reader(dds_entity_t participant, enum fcs_topic_id id);
  * fcs/parameter_request: what fcs-param offers, its last 256 requests kept). */
 dds_entity_t fcs_writer(dds_entity_t participant, enum fcs_topic_id id);
 
+/* A waitset on `participant` woken by any sample in any of the n readers. */
+dds_entity_t fcs_waitset(dds_entity_t participant, const dds_entity_t* readers, int n);
+/* `s` is `service`'s status in a final state (FINISHED, FAILED, STOPPED). */
+bool fcs_final_status(const fcs_msg_ServiceStatus* s, const char* service);
+/* The options every Cyclone program takes (--domain N, --name NAME, --timeout-s S): true when
+ * `option` is one of them (its value read into the one it sets). */
+bool fcs_common_option(const char* option, const char* value, long* domain, const char** name, double* timeout_s);
+
 /* Whole number / real command-line values; exit 2 naming the option on a bad one. */
 long fcs_arg_long(const char* option, const char* value);
 double fcs_arg_double(const char* option, const char* value);

@@ -119,13 +119,8 @@ int main(int argc, char** argv) {
     const char* a = argv[i];
     const char* v = i + 1 < argc ? argv[i + 1] : NULL;
     if (v == NULL) usage();
-    if (strcmp(a, "--domain") == 0)
-      domain = fcs_arg_long(a, v);
-    else if (strcmp(a, "--name") == 0)
-      name = v;
-    else if (strcmp(a, "--timeout-s") == 0)
-      timeout_s = fcs_arg_double(a, v);
-    else if (strcmp(a, "--command") == 0 && n_commands < MAX_COMMANDS)
+    if (fcs_common_option(a, v, &domain, &name, &timeout_s)) continue;
+    if (strcmp(a, "--command") == 0 && n_commands < MAX_COMMANDS)
       commands[n_commands++] = parse_command(v);
     else
       usage();
@@ -143,16 +138,9 @@ int main(int argc, char** argv) {
   }
   fflush(stdout);
 
-  const dds_entity_t waitset = dds_create_waitset(participant);
-  if (waitset < 0) fcs_die("dds_create_waitset", waitset);
   /* Wakes on any sample present in either reader (all are taken before waiting again). */
   const dds_entity_t readers[2] = {health, status};
-  for (int i = 0; i < 2; ++i) {
-    const dds_entity_t data = dds_create_readcondition(readers[i], DDS_ANY_STATE);
-    if (data < 0) fcs_die("dds_create_readcondition", data);
-    const dds_return_t rc = dds_waitset_attach(waitset, data, (dds_attach_t)i);
-    if (rc < 0) fcs_die("dds_waitset_attach", rc);
-  }
+  const dds_entity_t waitset = fcs_waitset(participant, readers, 2);
 
   const dds_time_t deadline = dds_time() + (dds_duration_t)(timeout_s * 1e9);
   fcs_msg_SurfaceHealth h[TAKE_BATCH];
@@ -184,10 +172,7 @@ int main(int argc, char** argv) {
       if (n < 0) fcs_die("dds_take fcs/service_status", n);
       for (dds_return_t i = 0; i < n; ++i) {
         const fcs_msg_ServiceStatus* x = &s[i];
-        if (!info[i].valid_data || strcmp(x->service, "actuator_bank") != 0) continue;
-        if (x->state != fcs_msg_SERVICE_FINISHED && x->state != fcs_msg_SERVICE_FAILED &&
-            x->state != fcs_msg_SERVICE_STOPPED)
-          continue;
+        if (!info[i].valid_data || !fcs_final_status(x, "actuator_bank")) continue;
         printf("final actuator_bank state=%d rejected_non_finite=%" PRIu64 " rejected_out_of_range=%" PRIu64
                " rejected_stale=%" PRIu64 " rejected_duplicate=%" PRIu64 " rejected_out_of_sequence=%" PRIu64
                " rejected_malformed=%" PRIu64 " rejected_unexpected_writer=%" PRIu64 "\n",

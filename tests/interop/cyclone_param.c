@@ -104,13 +104,8 @@ int main(int argc, char** argv) {
     const char* a = argv[i];
     const char* v = i + 1 < argc ? argv[i + 1] : NULL;
     if (v == NULL) usage();
-    if (strcmp(a, "--domain") == 0)
-      domain = fcs_arg_long(a, v);
-    else if (strcmp(a, "--name") == 0)
-      name = v;
-    else if (strcmp(a, "--timeout-s") == 0)
-      timeout_s = fcs_arg_double(a, v);
-    else if (strcmp(a, "--readers") == 0)
+    if (fcs_common_option(a, v, &domain, &name, &timeout_s)) continue;
+    if (strcmp(a, "--readers") == 0)
       readers_wanted = fcs_arg_long(a, v);
     else if (strcmp(a, "--request") == 0 && n_requests < MAX_REQUESTS)
       requests[n_requests++] = parse_request(v);
@@ -144,16 +139,9 @@ int main(int argc, char** argv) {
   }
   fflush(stdout);
 
-  const dds_entity_t waitset = dds_create_waitset(participant);
-  if (waitset < 0) fcs_die("dds_create_waitset", waitset);
   /* Wakes on any sample present in either reader (all are taken before waiting again). */
   const dds_entity_t readers[2] = {acks, status};
-  for (int i = 0; i < 2; ++i) {
-    const dds_entity_t data = dds_create_readcondition(readers[i], DDS_ANY_STATE);
-    if (data < 0) fcs_die("dds_create_readcondition", data);
-    const dds_return_t rc = dds_waitset_attach(waitset, data, (dds_attach_t)i);
-    if (rc < 0) fcs_die("dds_waitset_attach", rc);
-  }
+  const dds_entity_t waitset = fcs_waitset(participant, readers, 2);
 
   fcs_msg_ParameterAck a[TAKE_BATCH];
   fcs_msg_ServiceStatus s[TAKE_BATCH];
@@ -182,10 +170,7 @@ int main(int argc, char** argv) {
       if (n < 0) fcs_die("dds_take fcs/service_status", n);
       for (dds_return_t i = 0; i < n; ++i) {
         const fcs_msg_ServiceStatus* x = &s[i];
-        if (!info[i].valid_data || strcmp(x->service, "plant") != 0) continue;
-        if (x->state != fcs_msg_SERVICE_FINISHED && x->state != fcs_msg_SERVICE_FAILED &&
-            x->state != fcs_msg_SERVICE_STOPPED)
-          continue;
+        if (!info[i].valid_data || !fcs_final_status(x, "plant")) continue;
         printf("final plant state=%d\n", (int)x->state);
         fflush(stdout);
         dds_delete(participant);
