@@ -21,6 +21,8 @@ expect_exit 2 "--address 'localhostt': not an IP address" --address localhostt
 mkdir -p "$out/empty-web"
 expect_exit 2 "no index.html" --web-root "$out/empty-web"
 expect_exit 2 "/nonexistent/scenario.yaml: cannot open file" --scenario /nonexistent/scenario.yaml
+expect_exit 2 "/nonexistent/trace.csv: not a file" --overlay /nonexistent/trace.csv
+expect_exit 2 "$out/empty-web/trace.csv: not a file" --overlay "$out/empty-web"  # a directory without one
 note "bad arguments and files: exit 2 with the reason"
 
 start_bridge bridge
